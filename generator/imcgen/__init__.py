@@ -1,0 +1,3 @@
+"""imcgen: a code generator for the IMC protocol."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,35 @@
+"""`imcgen check SPEC`: every problem in one run, exit 1 on any error."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .check import check_spec
+from .spec import parse
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("spec", nargs="+", metavar="SPEC", help="IMC.xml file(s) to check")
+
+
+def run(args: argparse.Namespace) -> int:
+    status = 0
+    for path in args.spec:
+        spec, diags = parse(path)
+        if spec is not None:
+            diags = diags + check_spec(spec)
+        for d in sorted(diags):
+            print(d, file=sys.stderr)
+        errors = sum(1 for d in diags if d.severity == "error")
+        if errors or spec is None:
+            print(f"{path}: {errors} error(s)", file=sys.stderr)
+            status = 1
+            continue
+        warnings = len(diags) - errors
+        print(
+            f"{path}: ok: {spec.name} {spec.version}, {len(spec.messages)} messages"
+            f" ({len(spec.deprecated)} deprecated), {len(spec.groups)} groups,"
+            f" md5 {spec.md5}" + (f", {warnings} warning(s)" if warnings else "")
+        )
+    return status

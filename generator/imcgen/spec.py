@@ -1,0 +1,346 @@
+"""Loader: IMC.xml to the model, keeping the source line of every element.
+
+`load(path)` returns the model or raises SpecError with every diagnostic found.
+`parse(path)` returns (model or None, diagnostics) for the checker, which adds its
+own rules on top.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import textwrap
+from pathlib import Path
+
+from lxml import etree
+
+from .diagnostics import Diagnostic, SpecError
+from .model import (
+    Category,
+    Enumeration,
+    Field,
+    Flag,
+    Group,
+    Message,
+    Spec,
+    TypeDecl,
+    Unit,
+    Value,
+    ValuesKind,
+    inline_min_sizes,
+)
+
+_Element = etree._Element
+
+
+def _text(el: _Element | None) -> str:
+    if el is None:
+        return ""
+    return textwrap.dedent("".join(el.itertext())).strip()
+
+
+def _line(el: _Element) -> int:
+    return int(el.sourceline or 0)
+
+
+class _Loader:
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.diags: list[Diagnostic] = []
+
+    def error(self, el: _Element | int, message: str) -> None:
+        line = el if isinstance(el, int) else _line(el)
+        self.diags.append(Diagnostic(self.path, line, message))
+
+    def req(self, el: _Element, attr: str, what: str) -> str:
+        v = el.get(attr)
+        if v is None:
+            self.error(el, f"{what} has no '{attr}' attribute")
+            return ""
+        return v
+
+    def integer(self, el: _Element, attr: str, what: str) -> int | None:
+        raw = el.get(attr)
+        if raw is None:
+            self.error(el, f"{what} has no '{attr}' attribute")
+            return None
+        try:
+            return int(raw.strip(), 0)
+        except ValueError:
+            self.error(el, f"{what}: '{attr}' is not an integer: {raw!r}")
+            return None
+
+    # -- sections ---------------------------------------------------------------
+
+    def types(self, section: _Element | None) -> tuple[TypeDecl, ...]:
+        if section is None:
+            return ()
+        out = []
+        for t in section.findall("type"):
+            size = t.get("size")
+            out.append(
+                TypeDecl(
+                    name=self.req(t, "name", "type"),
+                    size=int(size) if size and size.isdigit() else None,
+                    description=_text(t.find("description")),
+                    line=_line(t),
+                )
+            )
+        return tuple(out)
+
+    def values(self, parent: _Element, what: str) -> tuple[Value, ...]:
+        out = []
+        for v in parent.findall("value"):
+            ident = self.integer(v, "id", f"value of {what}")
+            if ident is None:
+                continue
+            out.append(
+                Value(
+                    id=ident,
+                    id_text=(v.get("id") or "").strip(),
+                    name=v.get("name", ""),
+                    abbrev=self.req(v, "abbrev", f"value of {what}"),
+                    description=_text(v.find("description")),
+                    line=_line(v),
+                )
+            )
+        return tuple(out)
+
+    def defs(self, section: _Element | None, kind: ValuesKind) -> tuple[Enumeration, ...]:
+        if section is None:
+            return ()
+        out = []
+        for d in section.findall("def"):
+            abbrev = self.req(d, "abbrev", f"{kind} definition")
+            out.append(
+                Enumeration(
+                    kind=kind,
+                    name=d.get("name", abbrev),
+                    abbrev=abbrev,
+                    prefix=d.get("prefix"),
+                    values=self.values(d, f"{kind} {abbrev}"),
+                    description=_text(d.find("description")),
+                    line=_line(d),
+                )
+            )
+        return tuple(out)
+
+    def field(
+        self,
+        f: _Element,
+        owner: str | None,
+        enums: dict[str, Enumeration],
+        bitfields: dict[str, Enumeration],
+    ) -> Field:
+        abbrev = self.req(f, "abbrev", "field")
+        type_name = self.req(f, "type", f"field {abbrev}")
+        unit = f.get("unit")
+        values: Enumeration | None = None
+        enum_def, bitfield_def = f.get("enum-def"), f.get("bitfield-def")
+        if enum_def is not None:
+            values = enums.get(enum_def)
+        elif bitfield_def is not None:
+            values = bitfields.get(bitfield_def)
+        elif f.find("value") is not None:
+            kind: ValuesKind = (
+                "bitfield" if unit == "Bitfield" else "enum" if unit == "Enumerated" else "special"
+            )
+            values = Enumeration(
+                kind=kind,
+                name=f.get("name", abbrev),
+                abbrev=abbrev,
+                prefix=f.get("prefix"),
+                values=self.values(f, f"field {abbrev}"),
+                description="",
+                line=_line(f),
+                owner=owner,
+            )
+        fixed = (f.get("fixed") or "").strip().lower() == "true"
+        return Field(
+            name=f.get("name", abbrev),
+            abbrev=abbrev,
+            type_name=type_name,
+            line=_line(f),
+            unit=unit,
+            min=f.get("min"),
+            max=f.get("max"),
+            value=f.get("value"),
+            fixed=fixed,
+            prefix=f.get("prefix"),
+            enum_def=enum_def,
+            bitfield_def=bitfield_def,
+            message_type=f.get("message-type"),
+            note=f.get("note"),
+            description=_text(f.find("description")),
+            values=values,
+        )
+
+    # -- whole file ---------------------------------------------------------------
+
+    def load(self, data: bytes) -> Spec | None:
+        parser = etree.XMLParser(
+            resolve_entities=False, no_network=True, remove_comments=True, huge_tree=False
+        )
+        try:
+            root = etree.fromstring(data, parser)
+        except etree.XMLSyntaxError as e:
+            line = e.lineno or (e.position[0] if e.position else 0)
+            msg = e.msg or str(e)
+            # lxml appends ", line N, column M"; the line is already in the prefix
+            msg = msg.split(", line ")[0]
+            self.error(int(line or 0), f"malformed XML: {msg}")
+            return None
+        if root.tag != "messages":
+            self.error(root, f"root element is <{root.tag}>, expected <messages>")
+            return None
+
+        types = self.types(root.find("types"))
+        serialization = self.types(root.find("serialization"))
+        units = tuple(
+            Unit(self.req(u, "abbrev", "unit"), u.get("name", ""), _text(u.find("description")), _line(u))
+            for u in root.findall("units/unit")
+        )
+        flags = tuple(
+            Flag(self.req(u, "abbrev", "flag"), u.get("name", ""), _text(u.find("description")), _line(u))
+            for u in root.findall("flags/flag")
+        )
+        categories = tuple(
+            Category(self.req(c, "name", "category"), _line(c)) for c in root.findall("categories/category")
+        )
+        enumerations = self.defs(root.find("enumerations"), "enum")
+        bitfields = self.defs(root.find("bitfields"), "bitfield")
+        enums = {e.abbrev: e for e in enumerations}
+        bits = {e.abbrev: e for e in bitfields}
+
+        groups = []
+        for g in root.findall("message-groups/message-group"):
+            members = g.findall("message-type")
+            groups.append(
+                Group(
+                    name=g.get("name", ""),
+                    abbrev=self.req(g, "abbrev", "message-group"),
+                    members=tuple(self.req(m, "abbrev", "message-type") for m in members),
+                    member_lines=tuple(_line(m) for m in members),
+                    description=_text(g.find("description")),
+                    line=_line(g),
+                )
+            )
+        group_members = {g.abbrev: g.members for g in groups}
+
+        header_el, footer_el = root.find("header"), root.find("footer")
+        header = tuple(self.field(f, None, enums, bits) for f in root.findall("header/field"))
+        footer = tuple(self.field(f, None, enums, bits) for f in root.findall("footer/field"))
+
+        raw_msgs: list[tuple[_Element, int, str, tuple[Field, ...]]] = []
+        message_abbrevs = {m.get("abbrev") for m in root.findall("message")}
+        for m in root.findall("message"):
+            ident = self.integer(m, "id", "message")
+            abbrev = self.req(m, "abbrev", "message")
+            fields = []
+            for f in m.findall("field"):
+                fld = self.field(f, abbrev, enums, bits)
+                if fld.type_name in ("message", "message-list"):
+                    mt = fld.message_type
+                    allowed: tuple[str, ...] | None
+                    if mt is None:
+                        allowed = None
+                    elif mt in group_members and mt not in message_abbrevs:
+                        allowed = group_members[mt]
+                    elif mt in message_abbrevs:
+                        allowed = (mt,)
+                    else:
+                        allowed = ()  # names nothing: the checker reports it
+                    fld = _replace(fld, allowed=allowed)
+                fields.append(fld)
+            raw_msgs.append((m, ident if ident is not None else -1, abbrev, tuple(fields)))
+
+        fields_by_abbrev = {abbrev: fields for _, _, abbrev, fields in raw_msgs}
+        in_groups: dict[str, list[str]] = {}
+        for g in groups:
+            for member in g.members:
+                in_groups.setdefault(member, []).append(g.abbrev)
+
+        # minimum sizes need every message's fields first
+        provisional = tuple(
+            Message(id=i, name="", abbrev=a, line=0, fields=fs) for _, i, a, fs in raw_msgs
+        )
+        mins = inline_min_sizes(provisional, fields_by_abbrev)
+
+        messages = []
+        for el, ident, abbrev, fields in raw_msgs:
+            flag_text = el.get("flags") or ""
+            messages.append(
+                Message(
+                    id=ident,
+                    name=el.get("name", abbrev),
+                    abbrev=abbrev,
+                    line=_line(el),
+                    fields=fields,
+                    category=el.get("category"),
+                    source=el.get("source"),
+                    used_by=el.get("used-by"),
+                    flags=tuple(x.strip() for x in flag_text.split(",") if x.strip()),
+                    stable=(el.get("stable") or "true").strip().lower() != "false",
+                    description=_text(el.find("description")),
+                    min_payload_size=mins[abbrev],
+                    groups=tuple(in_groups.get(abbrev, ())),
+                )
+            )
+
+        return Spec(
+            path=self.path,
+            md5="",
+            name=root.get("name", ""),
+            long_name=root.get("long-name", ""),
+            version=root.get("version", ""),
+            description=_text(root.find("description")),
+            line=_line(root),
+            types=types,
+            serialization=serialization,
+            units=units,
+            flags=flags,
+            categories=categories,
+            enumerations=enumerations,
+            bitfields=bitfields,
+            groups=tuple(groups),
+            header=header,
+            footer=footer,
+            messages=tuple(messages),
+            header_description=_text(header_el.find("description")) if header_el is not None else "",
+            footer_description=_text(footer_el.find("description")) if footer_el is not None else "",
+        )
+
+
+def _replace(obj: Field, **changes: object) -> Field:
+    from dataclasses import replace
+
+    return replace(obj, **changes)  # type: ignore[arg-type]
+
+
+def parse(path: str | Path) -> tuple[Spec | None, list[Diagnostic]]:
+    """Load a spec, returning the model (None if it could not be built) and the
+    loader's diagnostics. The checker's rules are not run here."""
+    p = str(path)
+    try:
+        data = Path(p).read_bytes()
+    except OSError as e:
+        return None, [Diagnostic(p, 0, f"cannot read spec: {e.strerror or e}")]
+    loader = _Loader(p)
+    spec = loader.load(data)
+    if spec is not None:
+        from dataclasses import replace
+
+        spec = replace(spec, md5=hashlib.md5(data).hexdigest())
+    return spec, loader.diags
+
+
+def load(path: str | Path, check: bool = True) -> Spec:
+    """Load and check a spec; raise SpecError with every error if it is broken."""
+    spec, diags = parse(path)
+    if check:
+        from .check import check_spec
+
+        diags = diags + (check_spec(spec) if spec is not None else [])
+    errors = [d for d in diags if d.severity == "error"]
+    if errors or spec is None:
+        raise SpecError(sorted(errors))
+    return spec
