@@ -3,6 +3,17 @@
 `load(path)` returns the model or raises SpecError with every diagnostic found.
 `parse(path)` returns (model or None, diagnostics) for the checker, which adds its
 own rules on top.
+
+The loader never trusts its input: a path that is not a readable regular file, a
+file over MAX_SPEC_BYTES, malformed XML, a DTD (so no entity can expand, internal
+or external), a wrong root element, missing or non-integer attributes all become
+diagnostics, never exceptions. Attributes and child elements IMC.xml does not have
+are warned about (a misspelt `enum_def` would otherwise be dropped silently).
+
+What the loader reports and what the checker (`imcgen.check`) reports do not
+overlap. The loader reports what it cannot read: a message whose `id` is missing,
+not an integer or negative gets `UNREAD_ID` (-1), and the checker does not report
+that message's id again. Values whose `id` cannot be read are left out.
 """
 
 from __future__ import annotations
@@ -31,6 +42,88 @@ from .model import (
 
 _Element = etree._Element
 
+#: The largest spec file the loader reads (LSTS's IMC.xml is under 1 MiB).
+MAX_SPEC_BYTES = 64 * 1024 * 1024
+#: The id of a message whose `id` attribute is missing, not an integer or negative;
+#: the loader has reported it.
+UNREAD_ID = -1
+
+#: The attributes IMC.xml gives each element; anything else gets a warning.
+_KNOWN_ATTRIBUTES: dict[str, frozenset[str]] = {
+    "messages": frozenset({"name", "long-name", "version"}),
+    "type": frozenset({"name", "size"}),
+    "unit": frozenset({"abbrev", "name"}),
+    "flag": frozenset({"abbrev", "name"}),
+    "category": frozenset({"name"}),
+    "def": frozenset({"abbrev", "name", "prefix"}),
+    "value": frozenset({"id", "abbrev", "name"}),
+    "message-group": frozenset({"abbrev", "name"}),
+    "message-type": frozenset({"abbrev"}),
+    "message": frozenset(
+        {"id", "name", "abbrev", "category", "source", "flags", "used-by", "stable"}
+    ),
+    "field": frozenset(
+        {
+            "name",
+            "abbrev",
+            "type",
+            "unit",
+            "min",
+            "max",
+            "value",
+            "fixed",
+            "prefix",
+            "enum-def",
+            "bitfield-def",
+            "message-type",
+            "note",
+        }
+    ),
+}
+
+#: The child elements IMC.xml gives each element.
+_KNOWN_CHILDREN: dict[str, frozenset[str]] = {
+    "messages": frozenset(
+        {
+            "description",
+            "types",
+            "serialization",
+            "units",
+            "flags",
+            "categories",
+            "enumerations",
+            "bitfields",
+            "message-groups",
+            "header",
+            "footer",
+            "message",
+        }
+    ),
+    "types": frozenset({"description", "type"}),
+    "serialization": frozenset({"description", "type"}),
+    "type": frozenset({"description"}),
+    "units": frozenset({"description", "unit"}),
+    "unit": frozenset({"description"}),
+    "flags": frozenset({"description", "flag"}),
+    "flag": frozenset({"description"}),
+    "categories": frozenset({"description", "category"}),
+    "category": frozenset({"description"}),
+    "enumerations": frozenset({"description", "def"}),
+    "bitfields": frozenset({"description", "def"}),
+    "def": frozenset({"description", "value"}),
+    "value": frozenset({"description"}),
+    "message-groups": frozenset({"description", "message-group"}),
+    "message-group": frozenset({"description", "message-type"}),
+    "message-type": frozenset(),
+    "header": frozenset({"description", "field"}),
+    "footer": frozenset({"description", "field"}),
+    "message": frozenset({"description", "field"}),
+    "field": frozenset({"description", "value"}),
+    "description": frozenset(),
+}
+
+_XSI = "{http://www.w3.org/2001/XMLSchema-instance}"
+
 
 def _text(el: _Element | None) -> str:
     if el is None:
@@ -50,6 +143,27 @@ class _Loader:
     def error(self, el: _Element | int, message: str) -> None:
         line = el if isinstance(el, int) else _line(el)
         self.diags.append(Diagnostic(self.path, line, message))
+
+    def warning(self, el: _Element, message: str) -> None:
+        self.diags.append(Diagnostic(self.path, _line(el), message, "warning"))
+
+    def vocabulary(self, root: _Element) -> None:
+        """Warn about attributes and child elements that IMC.xml does not have."""
+        for el in root.iter():
+            if not isinstance(el.tag, str):
+                continue  # processing instructions
+            # a <message-type> in a group has an abbrev; `description` holds free text
+            known_attrs = _KNOWN_ATTRIBUTES.get(el.tag)
+            if known_attrs is not None:
+                for name in el.attrib:
+                    if name not in known_attrs and not name.startswith(_XSI):
+                        self.warning(el, f"<{el.tag}> has an unknown attribute '{name}'")
+            known_children = _KNOWN_CHILDREN.get(el.tag)
+            if known_children is None:
+                continue
+            for child in el:
+                if isinstance(child.tag, str) and child.tag not in known_children:
+                    self.warning(child, f"unknown element <{child.tag}> in <{el.tag}>")
 
     def req(self, el: _Element, attr: str, what: str) -> str:
         v = el.get(attr)
@@ -132,10 +246,14 @@ class _Loader:
         bitfields: dict[str, Enumeration],
     ) -> Field:
         abbrev = self.req(f, "abbrev", "field")
-        type_name = self.req(f, "type", f"field {abbrev}")
+        what = "field " + ".".join(x for x in (owner, abbrev) if x) if abbrev else "field"
+        type_name = self.req(f, "type", what)
         unit = f.get("unit")
         values: Enumeration | None = None
         enum_def, bitfield_def = f.get("enum-def"), f.get("bitfield-def")
+        if (enum_def is not None or bitfield_def is not None) and f.find("value") is not None:
+            ref = "enum-def" if enum_def is not None else "bitfield-def"
+            self.error(f, f"{what}: has both {ref} and its own <value>s")
         if enum_def is not None:
             values = enums.get(enum_def)
         elif bitfield_def is not None:
@@ -149,7 +267,7 @@ class _Loader:
                 name=f.get("name", abbrev),
                 abbrev=abbrev,
                 prefix=f.get("prefix"),
-                values=self.values(f, f"field {abbrev}"),
+                values=self.values(f, what),
                 description="",
                 line=_line(f),
                 owner=owner,
@@ -177,8 +295,23 @@ class _Loader:
     # -- whole file ---------------------------------------------------------------
 
     def load(self, data: bytes) -> Spec | None:
+        # No DTD: IMC.xml has none, and refusing it up front means no entity
+        # (internal or external) is ever expanded.
+        for marker in (b"<!DOCTYPE", b"<!ENTITY"):
+            at = data.find(marker)
+            if at >= 0:
+                self.error(
+                    data.count(b"\n", 0, at) + 1,
+                    "a DTD or entity declaration is not allowed in an IMC spec",
+                )
+                return None
         parser = etree.XMLParser(
-            resolve_entities=False, no_network=True, remove_comments=True, huge_tree=False
+            resolve_entities=False,
+            no_network=True,
+            load_dtd=False,
+            remove_comments=True,
+            remove_pis=True,
+            huge_tree=False,
         )
         try:
             root = etree.fromstring(data, parser)
@@ -187,24 +320,43 @@ class _Loader:
             msg = e.msg or str(e)
             # lxml appends ", line N, column M"; the line is already in the prefix
             msg = msg.split(", line ")[0]
-            self.error(int(line or 0), f"malformed XML: {msg}")
+            self.error(max(int(line or 0), 1), f"malformed XML: {msg}")
+            return None
+        except ValueError as e:  # e.g. a str with an encoding declaration, never bytes
+            self.error(1, f"malformed XML: {e}")
+            return None
+        if root.getroottree().docinfo.doctype:
+            # a DTD in an encoding the byte scan above cannot see (UTF-16, UTF-32)
+            self.error(1, "a DTD or entity declaration is not allowed in an IMC spec")
             return None
         if root.tag != "messages":
             self.error(root, f"root element is <{root.tag}>, expected <messages>")
             return None
+        self.vocabulary(root)
 
         types = self.types(root.find("types"))
         serialization = self.types(root.find("serialization"))
         units = tuple(
-            Unit(self.req(u, "abbrev", "unit"), u.get("name", ""), _text(u.find("description")), _line(u))
+            Unit(
+                self.req(u, "abbrev", "unit"),
+                u.get("name", ""),
+                _text(u.find("description")),
+                _line(u),
+            )
             for u in root.findall("units/unit")
         )
         flags = tuple(
-            Flag(self.req(u, "abbrev", "flag"), u.get("name", ""), _text(u.find("description")), _line(u))
+            Flag(
+                self.req(u, "abbrev", "flag"),
+                u.get("name", ""),
+                _text(u.find("description")),
+                _line(u),
+            )
             for u in root.findall("flags/flag")
         )
         categories = tuple(
-            Category(self.req(c, "name", "category"), _line(c)) for c in root.findall("categories/category")
+            Category(self.req(c, "name", "category"), _line(c))
+            for c in root.findall("categories/category")
         )
         enumerations = self.defs(root.find("enumerations"), "enum")
         bitfields = self.defs(root.find("bitfields"), "bitfield")
@@ -233,8 +385,12 @@ class _Loader:
         raw_msgs: list[tuple[_Element, int, str, tuple[Field, ...]]] = []
         message_abbrevs = {m.get("abbrev") for m in root.findall("message")}
         for m in root.findall("message"):
-            ident = self.integer(m, "id", "message")
             abbrev = self.req(m, "abbrev", "message")
+            what = f"message {abbrev}" if abbrev else "message"
+            ident = self.integer(m, "id", what)
+            if ident is not None and ident < 0:
+                self.error(m, f"{what}: id {ident} is negative")
+                ident = None
             fields = []
             for f in m.findall("field"):
                 fld = self.field(f, abbrev, enums, bits)
@@ -251,7 +407,7 @@ class _Loader:
                         allowed = ()  # names nothing: the checker reports it
                     fld = _replace(fld, allowed=allowed)
                 fields.append(fld)
-            raw_msgs.append((m, ident if ident is not None else -1, abbrev, tuple(fields)))
+            raw_msgs.append((m, ident if ident is not None else UNREAD_ID, abbrev, tuple(fields)))
 
         fields_by_abbrev = {abbrev: fields for _, _, abbrev, fields in raw_msgs}
         in_groups: dict[str, list[str]] = {}
@@ -305,8 +461,12 @@ class _Loader:
             header=header,
             footer=footer,
             messages=tuple(messages),
-            header_description=_text(header_el.find("description")) if header_el is not None else "",
-            footer_description=_text(footer_el.find("description")) if footer_el is not None else "",
+            header_description=_text(header_el.find("description"))
+            if header_el is not None
+            else "",
+            footer_description=_text(footer_el.find("description"))
+            if footer_el is not None
+            else "",
         )
 
 
@@ -316,14 +476,37 @@ def _replace(obj: Field, **changes: object) -> Field:
     return replace(obj, **changes)  # type: ignore[arg-type]
 
 
+class _Unreadable(Exception):
+    pass
+
+
+def _read(path: Path) -> bytes:
+    """The file's bytes; only a regular file of at most MAX_SPEC_BYTES (so neither a
+    FIFO nor /dev/zero can hang the loader or fill memory)."""
+    import stat
+
+    st = path.stat()
+    if stat.S_ISDIR(st.st_mode):
+        raise _Unreadable("is a directory")
+    if not stat.S_ISREG(st.st_mode):
+        raise _Unreadable("not a regular file")
+    with path.open("rb") as f:
+        data = f.read(MAX_SPEC_BYTES + 1)
+    if len(data) > MAX_SPEC_BYTES:
+        raise _Unreadable(f"larger than {MAX_SPEC_BYTES // (1024 * 1024)} MiB")
+    return data
+
+
 def parse(path: str | Path) -> tuple[Spec | None, list[Diagnostic]]:
     """Load a spec, returning the model (None if it could not be built) and the
     loader's diagnostics. The checker's rules are not run here."""
     p = str(path)
     try:
-        data = Path(p).read_bytes()
+        data = _read(Path(p))
     except OSError as e:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e.strerror or e}")]
+    except _Unreadable as e:
+        return None, [Diagnostic(p, 0, f"cannot read spec: {e}")]
     loader = _Loader(p)
     spec = loader.load(data)
     if spec is not None:
