@@ -218,7 +218,8 @@ def md_cell(text: str) -> str:
 def md_block(text: str) -> str:
     """A paragraph block: lines kept (without their indentation, which Markdown
     would read as code), escaped."""
-    return "\n".join(md_escape(line.strip()) for line in text.strip().splitlines())
+    lines = [md_escape(line.strip()) for line in text.strip().splitlines()]
+    return "\n".join(line for i, line in enumerate(lines) if line or lines[i - 1])
 
 
 def comment_safe(text: str) -> str:
