@@ -142,6 +142,8 @@ def unit_cell(pages: Pages, m: Message, f: Field) -> Cell:
     if e is not None and e.kind in ("enum", "bitfield"):
         word = f.unit or ("Enumerated" if e.kind == "enum" else "Bitfield")
         return Cell(word, pages.values(e, m))
+    if e is not None and not e.is_global:  # special values: the unit, and where they are listed
+        return Cell(f.unit or "-", pages.values(e, m))
     if f.unit is None and f.enum_def is not None:
         return Cell("Enumerated", label=f"Enum {f.enum_def}")
     if f.unit is None and f.bitfield_def is not None:
@@ -222,6 +224,14 @@ def md_block(text: str) -> str:
     return "\n".join(line for i, line in enumerate(lines) if line or lines[i - 1])
 
 
+def md_code(text: str) -> str:
+    """A code span holding text exactly, whatever backticks it contains."""
+    text = " ".join(text.split())
+    ticks = "`" * (max((len(r) for r in re.findall(r"`+", text)), default=0) + 1)
+    pad = " " if text.startswith("`") or text.endswith("`") else ""
+    return f"{ticks}{pad}{text}{pad}{ticks}"
+
+
 def comment_safe(text: str) -> str:
     """Text that can sit inside an HTML/XML comment."""
     while "--" in text:
@@ -279,7 +289,7 @@ def environment(spec: Spec, fmt: str) -> jinja2.Environment:
         INDEX_PAGE=INDEX_PAGE,
         ENUMS_PAGE=ENUMS_PAGE,
     )
-    env.filters.update(md=md_escape, md_cell=md_cell, md_block=md_block)
+    env.filters.update(md=md_escape, md_cell=md_cell, md_block=md_block, md_code=md_code)
     return env
 
 
