@@ -22,13 +22,13 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import lxml.html
+import lxml.html  # type: ignore[import-untyped]
 import pytest
-
 from imcgen import cli
 from imcgen.backends import available
 from imcgen.docs import render_docs
 from imcgen.generate import generate
+from imcgen.model import Spec
 from imcgen.spec import load
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -250,17 +250,17 @@ def project_md() -> dict[str, str]:
 
 
 @pytest.fixture(scope="module")
-def lsts():
+def lsts() -> Spec:
     return load(LSTS_5431)
 
 
 @pytest.fixture(scope="module")
-def lsts_md(lsts) -> dict[str, str]:
+def lsts_md(lsts: Spec) -> dict[str, str]:
     return render_docs(lsts, "md")
 
 
 @pytest.fixture(scope="module")
-def lsts_html(lsts) -> dict[str, str]:
+def lsts_html(lsts: Spec) -> dict[str, str]:
     return render_docs(lsts, "html")
 
 
@@ -272,16 +272,41 @@ def _category_pages(files: dict[str, str]) -> dict[str, str]:
 
 
 def test_seed_parser_reads_every_message_and_row(seed: list[Section]) -> None:
-    assert [s.bullets["Identification Number"] for s in seed] == ["651", "652", "655", "656", "657", "658", "660"]
+    assert [s.bullets["Identification Number"] for s in seed] == [
+        "651",
+        "652",
+        "655",
+        "656",
+        "657",
+        "658",
+        "660",
+    ]
     assert {s.category for s in seed} == {"Autonomy"}
     assert sum(len(s.rows) for s in seed) == 20
     enums = [c for s in seed for c in s.children]
     assert [e.title for e in enums] == ["Enum Command", "Enum Operation", "Enum Attribute type"]
     assert sum(len(e.rows) for e in enums) == 16
     trex_command = seed[1]
-    assert trex_command.rows[0] == ("Command", "command", "Enumerated (Enum Command)", "uint8_t", "", "Same as field type")
-    assert trex_command.rows[1][4] == "The id of the goal, if applicable (OP == POST_GOAL || OP == RECALL_GOAL)"
-    assert seed[4].rows[2] == ("Attributes", "attributes", "-", "message-list (TREX Attribute)", "", "Same as field type")
+    assert trex_command.rows[0] == (
+        "Command",
+        "command",
+        "Enumerated (Enum Command)",
+        "uint8_t",
+        "",
+        "Same as field type",
+    )
+    assert (
+        trex_command.rows[1][4]
+        == "The id of the goal, if applicable (OP == POST_GOAL || OP == RECALL_GOAL)"
+    )
+    assert seed[4].rows[2] == (
+        "Attributes",
+        "attributes",
+        "-",
+        "message-list (TREX Attribute)",
+        "",
+        "Same as field type",
+    )
     assert enums[0].rows[0] == ("0", "Disable TREX", "DISABLE", "-")
     assert enums[0].bullets == {"Abbreviation": "command", "Prefix": "OP"}
 
@@ -289,7 +314,8 @@ def test_seed_parser_reads_every_message_and_row(seed: list[Section]) -> None:
 def test_seed_parser_is_robust_to_whitespace() -> None:
     text = SEED.read_text(encoding="utf-8")
     mangled = "\r\n".join(
-        "\t" + re.sub(" ", lambda _m: "  ", line) + "  " if line.strip() else " \t" for line in text.splitlines()
+        "\t" + re.sub(" ", lambda _m: "  ", line) + "  " if line.strip() else " \t"
+        for line in text.splitlines()
     )
     assert parse_seed(mangled) == parse_seed(text)
 
@@ -304,7 +330,9 @@ def test_seed_parser_rejects_what_it_cannot_split() -> None:
 # -- acceptance: the seed's facts in the Markdown for spec/IMC.xml --------------------
 
 
-def test_markdown_carries_every_fact_of_the_seed(seed: list[Section], project_md: dict[str, str]) -> None:
+def test_markdown_carries_every_fact_of_the_seed(
+    seed: list[Section], project_md: dict[str, str]
+) -> None:
     got = {s.title: s for s in parse_markdown(_category_pages(project_md))}
     assert sorted(got) == sorted(s.title for s in seed), "the same messages, no more, no fewer"
     for want in seed:
@@ -312,11 +340,19 @@ def test_markdown_carries_every_fact_of_the_seed(seed: list[Section], project_md
         where = f"message {want.title}"
         assert have.category == want.category, where
         assert have.description == want.description, where
-        for key in ("Abbreviation", "Identification Number", "Payload Size", "Message Size", "Flags"):
+        for key in (
+            "Abbreviation",
+            "Identification Number",
+            "Payload Size",
+            "Message Size",
+            "Flags",
+        ):
             assert have.bullets.get(key) == want.bullets.get(key), f"{where}: {key}"
         assert have.header == FIELD_HEADER, where
         assert have.rows == want.rows, f"{where}: field rows"
-        assert [c.title for c in have.children] == [c.title for c in want.children], f"{where}: enumerations"
+        assert [c.title for c in have.children] == [c.title for c in want.children], (
+            f"{where}: enumerations"
+        )
         for hc, wc in zip(have.children, want.children, strict=True):
             assert hc.description == wc.description, f"{where}: {wc.title}"
             assert hc.bullets == wc.bullets, f"{where}: {wc.title}: Abbreviation and Prefix"
@@ -337,7 +373,9 @@ def test_markdown_index_names_the_spec(project_md: dict[str, str]) -> None:
 # -- LSTS 5.4.31: every message, one page per category --------------------------------
 
 
-def test_lsts_markdown_has_every_message_on_its_category_page(lsts, lsts_md: dict[str, str]) -> None:
+def test_lsts_markdown_has_every_message_on_its_category_page(
+    lsts: Spec, lsts_md: dict[str, str]
+) -> None:
     pages = _category_pages(lsts_md)
     assert len(pages) == len(lsts.categories_used) == 15
     parsed = parse_markdown(pages)
@@ -361,7 +399,7 @@ def test_lsts_markdown_has_every_message_on_its_category_page(lsts, lsts_md: dic
     assert any(r[3] == "message (Maneuver)" for r in vc.rows)
 
 
-def test_lsts_global_enumerations_page(lsts, lsts_md: dict[str, str]) -> None:
+def test_lsts_global_enumerations_page(lsts: Spec, lsts_md: dict[str, str]) -> None:
     page = lsts_md["enumerations.md"]
     for e in lsts.enumerations:
         assert f"\n## Enum {e.name}\n" in page
@@ -416,7 +454,9 @@ def _check_html(files: dict[str, str]) -> tuple[dict[str, lxml.html.HtmlElement]
     return docs, links
 
 
-def test_lsts_html_pages_parse_link_and_hold_every_message(lsts, lsts_html: dict[str, str]) -> None:
+def test_lsts_html_pages_parse_link_and_hold_every_message(
+    lsts: Spec, lsts_html: dict[str, str]
+) -> None:
     for text in lsts_html.values():
         assert not re.search(r"(?:href|src)\s*=\s*[\"']?https?:", text)
     assert len(_category_pages(lsts_html)) == len(lsts.categories_used)
@@ -458,7 +498,9 @@ def test_project_html_matches_the_seed_cells(seed: list[Section]) -> None:
 
 
 def test_html_and_markdown_escape_everything(tmp_path: Path) -> None:
-    nasty = 'a <b>bold</b> &amp; claim | x_ *y* [z](http://e.example) <script>alert(1)</script> -- end'
+    nasty = (
+        "a <b>bold</b> &amp; claim | x_ *y* [z](http://e.example) <script>alert(1)</script> -- end"
+    )
     xml = PROJECT_SPEC.read_text(encoding="utf-8").replace(
         "<description>The name or type of this event</description>",
         "<description>" + nasty.replace("&", "&amp;").replace("<", "&lt;") + "</description>",
@@ -483,24 +525,32 @@ def test_html_and_markdown_escape_everything(tmp_path: Path) -> None:
 # -- banners, determinism, CLI, backend ----------------------------------------------
 
 
-def test_every_file_starts_with_the_banner(lsts, lsts_md: dict[str, str], lsts_html: dict[str, str]) -> None:
+def test_every_file_starts_with_the_banner(
+    lsts: Spec, lsts_md: dict[str, str], lsts_html: dict[str, str]
+) -> None:
     for rel, text in {**lsts_md, **lsts_html}.items():
         assert text.startswith(BANNER_START), rel
         head = text.split("-->", 1)[0]
         assert lsts.version in head and lsts.md5 in head and "Do not edit" in head, rel
 
 
-def test_rendering_is_deterministic(lsts, lsts_md: dict[str, str], lsts_html: dict[str, str]) -> None:
+def test_rendering_is_deterministic(
+    lsts: Spec, lsts_md: dict[str, str], lsts_html: dict[str, str]
+) -> None:
     assert render_docs(lsts, "md") == lsts_md
     assert render_docs(lsts, "html") == lsts_html
 
 
 def _tree(root: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+    return {
+        str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()
+    }
 
 
 @pytest.mark.parametrize("fmt", ["md", "html"])
-def test_cli_writes_identical_bytes_twice(tmp_path: Path, fmt: str, capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_writes_identical_bytes_twice(
+    tmp_path: Path, fmt: str, capsys: pytest.CaptureFixture[str]
+) -> None:
     a, b = tmp_path / "a", tmp_path / "b"
     for out in (a, b, a):
         assert cli.main(["docs", "--spec", str(LSTS_5431), "--out", str(out), "--format", fmt]) == 0
@@ -517,7 +567,9 @@ def test_cli_default_format_is_markdown(tmp_path: Path) -> None:
 
 def test_cli_reports_a_broken_spec(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     bad = tmp_path / "bad.xml"
-    bad.write_text("<messages name='x' version='1'>\n<message id='1'\n</messages>\n", encoding="utf-8")
+    bad.write_text(
+        "<messages name='x' version='1'>\n<message id='1'\n</messages>\n", encoding="utf-8"
+    )
     assert cli.main(["docs", "--spec", str(bad), "--out", str(tmp_path / "out")]) == 1
     err = capsys.readouterr().err
     assert re.search(re.escape(str(bad)) + r":\d+: error: malformed XML", err)
@@ -548,3 +600,10 @@ def test_badges_slot(project_md: dict[str, str]) -> None:
     html = render_docs(spec, "html", badges={"TrexToken": ["<x>"]})
     assert '<span class="badge">&lt;x&gt;</span>' in html["autonomy.html"]
     assert md["index.md"] == project_md["index.md"]
+
+
+def test_cli_reports_an_unwritable_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder", encoding="utf-8")
+    assert cli.main(["docs", "--spec", str(PROJECT_SPEC), "--out", str(blocker)]) == 1
+    assert "imcgen docs: cannot write" in capsys.readouterr().err

@@ -196,14 +196,15 @@ def global_users(spec: Spec, e: Enumeration) -> list[tuple[Message, Field]]:
     out = []
     for m in sorted(spec.messages, key=lambda m: m.id):
         for f in m.fields:
-            if f.values is e:
+            named = f.enum_def if e.kind == "enum" else f.bitfield_def
+            if named == e.abbrev:
                 out.append((m, f))
     return out
 
 
 # -- escaping -----------------------------------------------------------------------
 
-_MD_SPECIAL = re.compile(r"[\\`*\[\]<&|]|^[#>]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])", re.M)
+_MD_SPECIAL = re.compile(r"[\\`*\[\]<&|]|^[#>]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])", re.MULTILINE)
 
 
 def md_escape(text: str) -> str:
@@ -308,7 +309,9 @@ def render_docs(
     by_cat: dict[str, list[Message]] = {c: [] for c in spec.categories_used}
     for m in spec.messages:
         by_cat[pages.category_of(m)].append(m)
-    categories = [(c, pages.categories[c], sorted(ms, key=lambda m: m.id)) for c, ms in by_cat.items()]
+    categories = [
+        (c, pages.categories[c], sorted(ms, key=lambda m: m.id)) for c, ms in by_cat.items()
+    ]
     common = {"categories": categories, "badges": dict(badges or {})}
     jobs: dict[str, tuple[str, Mapping[str, object]]] = {
         INDEX_PAGE + suffix: ("index" + suffix + ".j2", {**common, "here": INDEX_PAGE}),
@@ -326,7 +329,9 @@ def render_docs(
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})")
+    p.add_argument(
+        "--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})"
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="folder to write the pages into")
     p.add_argument(
         "--format",
@@ -334,14 +339,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=DEFAULT_FORMAT,
         help=f"md: Markdown pages; html: self-contained HTML pages (default: {DEFAULT_FORMAT})",
     )
-    p.add_argument("-v", "--verbose", action="store_true", help="list every file written or removed")
+    p.add_argument(
+        "-v", "--verbose", action="store_true", help="list every file written or removed"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     spec = load(args.spec)
     files = render_docs(spec, args.format)
     log = (lambda s: print(s, file=sys.stderr)) if args.verbose else None
-    changed = write_tree(Path(args.out), files, log=log)
+    try:
+        changed = write_tree(Path(args.out), files, log=log)
+    except OSError as e:
+        print(f"imcgen docs: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
+        return 1
     print(
         f"{len(files)} {args.format} page(s) for {spec.name} {spec.version}"
         f" ({len(spec.messages)} messages) in {args.out}, {len(changed)} changed"
