@@ -405,15 +405,16 @@ class _Checker:
         for n in ids:
             if n and not n & (n - 1):
                 singles |= n
+        all_ones = {(1 << w) - 1 for w in widths}
         for v, n in zip(e.values, ids, strict=True):
             if n == 0 or not n & (n - 1):
                 continue  # none, or one bit
-            if any(n == (1 << w) - 1 for w in widths):
+            if n in all_ones:
                 continue  # all bits of the field
             if n & ~singles == 0:
                 continue  # a named combination of the bitfield's bits
-            if all(m & n == 0 for m in ids if m != n):
-                continue  # a sub-field of its own
+            if all(m & n == 0 for m in ids if m != n and m not in all_ones):
+                continue  # a sub-field of its own (an all-ones ALL overlaps everything)
             self.error(
                 v.line,
                 f"{what}: value {v.abbrev} ({v.id_text}) is not a single bit, and neither combines"

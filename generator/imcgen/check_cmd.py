@@ -11,6 +11,19 @@ from .spec import parse
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("spec", nargs="+", metavar="SPEC", help="IMC.xml file(s) to check")
+    p.description = (
+        "Check IMC.xml specs: the loader's problems (unreadable file, malformed XML,"
+        " missing or non-integer attributes) and the checker's consistency rules"
+        " (see imcgen.check)."
+    )
+    p.epilog = (
+        "Every problem of every SPEC is reported in one run, on stderr, as"
+        " FILE:LINE: error: MESSAGE or FILE:LINE: warning: MESSAGE, sorted by line"
+        " (line 0: the file itself could not be read), then FILE: N error(s) for a SPEC"
+        " with errors. For each SPEC without errors, one line FILE: ok: NAME VERSION,"
+        " counts, MD5 goes to stdout. Exit status 0 when no SPEC has an error (warnings"
+        " do not fail a spec), 1 otherwise."
+    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -245,7 +245,7 @@ class _Loader:
         enums: dict[str, Enumeration],
         bitfields: dict[str, Enumeration],
     ) -> Field:
-        abbrev = self.req(f, "abbrev", "field")
+        abbrev = self.req(f, "abbrev", f"field of {owner}" if owner else "field")
         what = "field " + ".".join(x for x in (owner, abbrev) if x) if abbrev else "field"
         type_name = self.req(f, "type", what)
         unit = f.get("unit")
@@ -493,7 +493,7 @@ def _read(path: Path) -> bytes:
     with path.open("rb") as f:
         data = f.read(MAX_SPEC_BYTES + 1)
     if len(data) > MAX_SPEC_BYTES:
-        raise _Unreadable(f"larger than {MAX_SPEC_BYTES // (1024 * 1024)} MiB")
+        raise _Unreadable(f"larger than {MAX_SPEC_BYTES} bytes")
     return data
 
 
