@@ -1,0 +1,29 @@
+"""conformance/testee plug-in for python-pure: the generated pure-Python package.
+
+prepare() generates the ``imc`` package for the spec into build_dir/python (once
+per cache key) and returns the argv of the Python testee with that package.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+TESTEE = ROOT / "conformance" / "testees" / "python_testee.py"
+
+
+def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
+    package = build_dir / "python"
+    done = build_dir / "python.done"
+    if not done.is_file():
+        sys.path.insert(0, str(ROOT / "generator"))
+        from imcgen.generate import generate
+
+        log(f"generating the python package for {spec_path} into {package}")
+        generate(spec_path, build_dir, ["python"])
+        done.write_text("ok\n")
+    else:
+        log(f"using the cached package {package}")
+    return [sys.executable, str(TESTEE), "--path", str(package), "--backend", "python-pure"]

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""The testee of the Python backends (python-pure, and python-native later).
+
+    python_testee.py --path DIR [--backend NAME]
+
+Imports the generated package ``imc`` from DIR and speaks the JSON-lines protocol
+of ../shared/ARCHITECTURE.md: one request per line on stdin, one reply per line
+on stdout, until EOF. It uses only the public ``imc`` API, so every Python
+implementation is tested the same way. A malformed request gets a ``bad_value``
+reply and the testee goes on; an unexpected exception (a bug) gets a reply of
+kind ``internal``, never a crash.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from typing import Any
+
+MAX_LINE = 1 << 22  # 4 MiB: more than any 65535-byte packet's request needs
+
+
+def _no_constants(name: str) -> Any:
+    raise ValueError(f"{name} is not JSON")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--path", required=True, help="folder holding the imc package")
+    ap.add_argument("--backend", default="python-pure", help="name to report in info")
+    args = ap.parse_args()
+    if args.backend == "python-pure":
+        os.environ["IMC_PURE"] = "1"  # never the compiled module, should one be built
+    sys.path.insert(0, args.path)
+    import imc
+
+    if args.backend == "python-pure" and getattr(imc, "IMPLEMENTATION", "pure") != "pure":
+        print(f"testee: {args.path} gave the {imc.IMPLEMENTATION} implementation", file=sys.stderr)
+        return 1
+
+    def error(kind: str, detail: str) -> dict[str, Any]:
+        return {"ok": False, "error": kind, "detail": detail}
+
+    def handle(line: bytes) -> dict[str, Any]:
+        if len(line) > MAX_LINE:
+            return error("bad_value", f"request line of {len(line)} bytes")
+        try:
+            req = json.loads(line.decode("utf-8"), parse_constant=_no_constants)
+        except (ValueError, RecursionError) as e:
+            return error("bad_value", f"not a JSON request: {e}")
+        if not isinstance(req, dict):
+            return error("bad_value", "a request must be a JSON object")
+        op = req.get("op")
+        try:
+            if op == "info":
+                return {
+                    "ok": True,
+                    "backend": args.backend,
+                    "spec_md5": imc.SPEC_MD5,
+                    "messages": len(imc.MESSAGES),
+                }
+            if op == "decode":
+                text = req.get("hex")
+                strict = req.get("strict", False)
+                if not isinstance(text, str) or not isinstance(strict, bool):
+                    return error("bad_value", "decode needs 'hex' (string) and optional 'strict' (bool)")
+                try:
+                    buf = bytes.fromhex(text)
+                except ValueError:
+                    return error("bad_value", "'hex' is not a hex string")
+                msg = imc.decode(buf, strict=strict)
+                return {"ok": True, "message": msg.to_json()}
+            if op == "encode":
+                order = req.get("byte_order", "little")
+                if order not in ("little", "big"):
+                    return error("bad_value", "'byte_order' must be 'little' or 'big'")
+                if "message" not in req:
+                    return error("bad_value", "encode needs 'message'")
+                msg = imc.from_json(req["message"])
+                return {"ok": True, "hex": imc.encode(msg, byte_order=order).hex()}
+            return error("bad_value", f"unknown op {op!r}")
+        except imc.IMCError as e:
+            return error(e.kind, str(getattr(e, "detail", e)))
+        except RecursionError:
+            return error("too_deep", "nested too deep")
+        except Exception as e:  # a bug in the backend: report it, keep serving
+            return error("internal", f"{type(e).__name__}: {e}")
+
+    out = sys.stdout
+    for line in sys.stdin.buffer:
+        reply = handle(line.strip())
+        out.write(json.dumps(reply, allow_nan=False, separators=(",", ":")) + "\n")
+        out.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

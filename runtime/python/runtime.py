@@ -1,0 +1,816 @@
+"""The runtime of the pure-Python IMC codec: packet header and footer, CRC-16/ARC,
+byte order, buffer reading and writing, canonical JSON and errors.
+
+The generated ``messages`` module describes the messages of one spec; this module
+holds everything that is the same for every spec.
+
+Values and their Python types:
+
+- integer fields (enumerated and bitfield ones too) are ``int``; a decoded value
+  is a plain ``int`` even when it names no value of its enumeration, so nothing is
+  lost. The ``IntEnum``/``IntFlag`` classes are ``int`` subclasses and can be
+  assigned directly.
+- ``fp32_t``/``fp64_t`` fields are ``float``; an fp32 value is rounded to single
+  precision when it is written (and in ``to_json``).
+- ``rawdata`` fields are ``bytes``.
+- ``plaintext`` fields are ``str``. IMC text is a byte string, so the mapping must
+  be lossless: bytes are decoded as UTF-8 with the ``surrogateescape`` error
+  handler and encoded back the same way. Valid UTF-8 reads naturally; every byte
+  that is not part of valid UTF-8 becomes a lone surrogate U+DC80..U+DCFF and is
+  written back as the same byte, so decoding and re-encoding gives the bytes that
+  were read, whatever they were.
+- inline ``message`` fields hold a message or ``None``; ``message-list`` fields a
+  ``list`` whose elements may be ``None`` (a null element on the wire).
+
+Canonical JSON (the form of the conformance suite): integers as JSON integers,
+floats as numbers of the exact value of their width or the strings "NaN",
+"Infinity", "-Infinity"; rawdata as lowercase hex; plaintext as the raw bytes read
+as Latin-1 (one code point per byte).
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+import sys
+from collections.abc import Sequence
+from typing import Any, ClassVar, NamedTuple, Self, TypeVar
+
+__all__ = [
+    "BadCrc",
+    "BadInline",
+    "BadPayload",
+    "BadSync",
+    "BadValue",
+    "DEFAULT_MAX_DEPTH",
+    "ERROR_KINDS",
+    "FieldInfo",
+    "IMCError",
+    "MAX_PACKET_SIZE",
+    "Message",
+    "OutOfRange",
+    "Registry",
+    "TooDeep",
+    "TooLong",
+    "Truncated",
+    "UnknownMessage",
+    "crc16",
+    "encode",
+]
+
+#: The synchronisation number of IMC 5.x, as written by the packet's writer.
+SYNC = 0xFE54
+#: The synchronisation number as read when the writer used the other byte order.
+SYNC_SWAPPED = 0x54FE
+HEADER_SIZE = 20
+FOOTER_SIZE = 2
+MAX_PACKET_SIZE = 65535
+MAX_PAYLOAD_SIZE = MAX_PACKET_SIZE - HEADER_SIZE - FOOTER_SIZE
+NULL_ID = 0xFFFF
+#: Default nesting limit: a top-level message is at depth 1, a message inlined in
+#: it at depth 2, and so on; a message deeper than this is an error.
+DEFAULT_MAX_DEPTH = 32
+
+# -- errors -----------------------------------------------------------------------
+
+#: The closed set of error kinds.
+ERROR_KINDS = (
+    "bad_sync",
+    "truncated",
+    "bad_crc",
+    "unknown_message",
+    "bad_payload",
+    "bad_inline",
+    "too_deep",
+    "out_of_range",
+    "too_long",
+    "bad_value",
+)
+
+
+class IMCError(Exception):
+    """Every error of this package; ``kind`` is one of ``ERROR_KINDS``."""
+
+    kind: ClassVar[str] = "bad_value"
+
+    def __init__(self, detail: str) -> None:
+        super().__init__(detail)
+        self.detail = detail
+
+    def __str__(self) -> str:
+        return f"{self.kind}: {self.detail}"
+
+
+class BadSync(IMCError):
+    """The packet does not start with the synchronisation number."""
+
+    kind = "bad_sync"
+
+
+class Truncated(IMCError):
+    """The buffer is shorter than the header, or than its header says."""
+
+    kind = "truncated"
+
+
+class BadCrc(IMCError):
+    """The CRC-16 of the packet does not match its footer."""
+
+    kind = "bad_crc"
+
+
+class UnknownMessage(IMCError):
+    """A top-level message id or abbreviation that the spec does not define."""
+
+    kind = "unknown_message"
+
+
+class BadPayload(IMCError):
+    """A length, count or inline id runs past the payload, or (strict) bytes are left over."""
+
+    kind = "bad_payload"
+
+
+class BadInline(IMCError):
+    """An inline message of an unknown id or of a type the field does not allow."""
+
+    kind = "bad_inline"
+
+
+class TooDeep(IMCError):
+    """Inline messages nested deeper than the limit."""
+
+    kind = "too_deep"
+
+
+class OutOfRange(IMCError):
+    """A number outside the range of its wire type."""
+
+    kind = "out_of_range"
+
+
+class TooLong(IMCError):
+    """The packet would be longer than 65535 bytes."""
+
+    kind = "too_long"
+
+
+class BadValue(IMCError):
+    """A value of the wrong type, or an unknown key."""
+
+    kind = "bad_value"
+
+
+# -- byte order and fixed-size values ------------------------------------------------
+
+#: A struct pair indexed by byte order: 0 little-endian, 1 big-endian.
+StructPair = tuple[struct.Struct, struct.Struct]
+
+
+def pair(fmt: str) -> StructPair:
+    """The little- and big-endian structs of a format without a byte-order mark."""
+    return (struct.Struct("<" + fmt), struct.Struct(">" + fmt))
+
+
+_HEADER = pair("HHHdHBHB")
+_U16 = pair("H")
+_F32 = struct.Struct("<f")
+_U16_PACK = (_U16[0].pack, _U16[1].pack)
+_U16_UNPACK = (_U16[0].unpack_from, _U16[1].unpack_from)
+_NULL = (_U16[0].pack(NULL_ID), _U16[1].pack(NULL_ID))
+
+_ORDERS = {"little": 0, "big": 1}
+
+#: struct format character and (min, max) or None per fixed wire type
+_INT_RANGES = {
+    "int8_t": (-(1 << 7), (1 << 7) - 1),
+    "uint8_t": (0, (1 << 8) - 1),
+    "int16_t": (-(1 << 15), (1 << 15) - 1),
+    "uint16_t": (0, (1 << 16) - 1),
+    "int32_t": (-(1 << 31), (1 << 31) - 1),
+    "uint32_t": (0, (1 << 32) - 1),
+    "int64_t": (-(1 << 63), (1 << 63) - 1),
+}
+
+# -- CRC-16/ARC ---------------------------------------------------------------------
+
+
+def _crc_byte_table() -> list[int]:
+    table = []
+    for i in range(256):
+        c = i
+        for _ in range(8):
+            c = (c >> 1) ^ 0xA001 if c & 1 else c >> 1
+        table.append(c)
+    return table
+
+
+_CRC_BYTE = _crc_byte_table()
+# Two bytes at a time: after two steps the register depends only on
+# crc ^ (b0 | b1 << 8), so one lookup in a 65536-entry table replaces two.
+_CRC_WORD = [
+    (c >> 8) ^ _CRC_BYTE[c & 0xFF]
+    for c in [(v >> 8) ^ _CRC_BYTE[v & 0xFF] for v in range(1 << 16)]
+]
+_LITTLE_HOST = sys.byteorder == "little"
+
+
+def crc16(data: bytes | bytearray | memoryview, crc: int = 0) -> int:
+    """CRC-16/ARC (polynomial 0x8005 reflected, initial value 0, no final xor)."""
+    view = memoryview(data).cast("B")
+    n = len(view)
+    if _LITTLE_HOST:
+        table = _CRC_WORD
+        for word in view[: n & ~1].cast("H"):
+            crc = table[crc ^ word]
+        if n & 1:
+            crc = (crc >> 8) ^ _CRC_BYTE[(crc ^ view[n - 1]) & 0xFF]
+        return crc
+    for b in view:
+        crc = (crc >> 8) ^ _CRC_BYTE[(crc ^ b) & 0xFF]
+    return crc
+
+
+# -- the message base class -----------------------------------------------------------
+
+
+class FieldInfo(NamedTuple):
+    """What the generic code (JSON, repr, checks) knows of a field."""
+
+    #: the Python attribute
+    attr: str
+    #: the spec's abbrev: the JSON key
+    key: str
+    #: the wire type name (``uint8_t``, ``plaintext``, ``message-list``, ...)
+    wire: str
+    #: for inline fields: the abbrev of the message or group allowed; None means any
+    target: str | None = None
+
+
+class Registry(NamedTuple):
+    """The messages of a spec, by id and abbrev, and the groups by abbrev."""
+
+    by_id: dict[int, type[Message]]
+    by_abbrev: dict[str, type[Message]]
+    groups: dict[str, type[Message]]
+
+    def target(self, abbrev: str | None) -> type[Message]:
+        """The class an inline field of this target holds."""
+        if abbrev is None:
+            return Message
+        return self.by_abbrev.get(abbrev) or self.groups[abbrev]
+
+
+class Message:
+    """Base of every message class. Holds the header fields of a top-level message
+    (unused when the message is inlined) and any leftover payload bytes."""
+
+    __slots__ = ("timestamp", "src", "src_ent", "dst", "dst_ent", "extra")
+
+    #: identification number
+    ID: ClassVar[int]
+    #: abbreviated name, as in the spec and the JSON
+    ABBREV: ClassVar[str]
+    #: long name
+    NAME: ClassVar[str]
+    #: payload size in bytes if every field has a fixed size, else None
+    FIXED_SIZE: ClassVar[int | None]
+    #: smallest payload size in bytes
+    MIN_SIZE: ClassVar[int]
+    #: the spec's flags, e.g. ("periodic",)
+    FLAGS: ClassVar[tuple[str, ...]] = ()
+    DEPRECATED: ClassVar[bool] = False
+    _FIELDS: ClassVar[tuple[FieldInfo, ...]] = ()
+    _registry: ClassVar[Registry]
+
+    timestamp: float
+    src: int
+    src_ent: int
+    dst: int
+    dst_ent: int
+    #: payload bytes after the last field, as read; written back after the fields
+    extra: bytes
+
+    def __init__(self) -> None:
+        raise TypeError(f"{type(self).__name__} is abstract: instantiate a message class")
+
+    # generated per message
+    def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
+        raise NotImplementedError
+
+    def _write(self, out: list[bytes], o: int, budget: int) -> None:
+        raise NotImplementedError
+
+    def _set_defaults(self) -> None:
+        self.timestamp = -1.0
+        self.src = 0xFFFF
+        self.src_ent = 0xFF
+        self.dst = 0xFFFF
+        self.dst_ent = 0xFF
+        self.extra = b""
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        assert isinstance(other, Message)
+        return all(getattr(self, a) == getattr(other, a) for a in _HEADER_ATTRS) and all(
+            getattr(self, f.attr) == getattr(other, f.attr) for f in self._FIELDS
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        parts = [f"{f.attr}={getattr(self, f.attr)!r}" for f in self._FIELDS]
+        parts += [
+            f"{a}={getattr(self, a)!r}"
+            for a, default in zip(_HEADER_ATTRS, _HEADER_DEFAULTS, strict=True)
+            if getattr(self, a) != default
+        ]
+        return f"{type(self).__name__}({', '.join(parts)})"
+
+    def to_json(self) -> dict[str, Any]:
+        """The canonical JSON form of this message as a top-level message."""
+        out: dict[str, Any] = {"abbrev": self.ABBREV}
+        out["timestamp"] = _float_json(_check_float(self.timestamp, "fp64_t", "timestamp"))
+        for attr in _HEADER_ATTRS[1:]:
+            out[attr] = _check_int(getattr(self, attr), _HEADER_TYPES[attr], attr)
+        out["fields"] = _fields_json(self, DEFAULT_MAX_DEPTH - 1)
+        extra = _check_bytes(self.extra, "extra")
+        if extra:
+            out["extra"] = extra.hex()
+        return out
+
+    @classmethod
+    def from_json(cls, data: Any) -> Self:
+        """A message from its canonical JSON form (missing values take defaults)."""
+        msg = _message_from_json(data, cls._registry)
+        if not isinstance(msg, cls):
+            raise BadValue(f"{msg.ABBREV} is not a {cls.__name__}")
+        return msg
+
+
+_HEADER_ATTRS = ("timestamp", "src", "src_ent", "dst", "dst_ent")
+_HEADER_DEFAULTS = (-1.0, 0xFFFF, 0xFF, 0xFFFF, 0xFF)
+_HEADER_TYPES = {
+    "timestamp": "fp64_t",
+    "src": "uint16_t",
+    "src_ent": "uint8_t",
+    "dst": "uint16_t",
+    "dst_ent": "uint8_t",
+}
+
+M = TypeVar("M", bound=Message)
+
+# -- reading ----------------------------------------------------------------------
+
+
+def read_text(p: bytes, pos: int, o: int) -> tuple[str, int]:
+    """A plaintext field at pos: its value and the position after it."""
+    start = pos + 2
+    end = start + _U16_UNPACK[o](p, pos)[0]
+    if end > len(p):
+        raise BadPayload(f"a text of {end - start} bytes runs past the payload")
+    return p[start:end].decode("utf-8", "surrogateescape"), end
+
+
+def read_raw(p: bytes, pos: int, o: int) -> tuple[bytes, int]:
+    """A rawdata field at pos: its value and the position after it."""
+    start = pos + 2
+    end = start + _U16_UNPACK[o](p, pos)[0]
+    if end > len(p):
+        raise BadPayload(f"rawdata of {end - start} bytes runs past the payload")
+    return p[start:end], end
+
+
+def read_inline(
+    p: bytes, pos: int, o: int, budget: int, allowed: dict[int, type[M]]
+) -> tuple[M | None, int]:
+    """An inline message at pos (or None for the null id) and the position after it.
+    ``budget`` is how many levels may still be nested below the current message."""
+    ident = _U16_UNPACK[o](p, pos)[0]
+    if ident == NULL_ID:
+        return None, pos + 2
+    cls = allowed.get(ident)
+    if cls is None:
+        raise BadInline(f"inline message id {ident} is not allowed here")
+    if budget <= 0:
+        raise TooDeep("inline messages nested too deep")
+    msg = cls.__new__(cls)
+    msg._set_defaults()
+    return msg, msg._read(p, pos + 2, o, budget - 1)
+
+
+def read_list(
+    p: bytes, pos: int, o: int, budget: int, allowed: dict[int, type[M]]
+) -> tuple[list[M | None], int]:
+    """A message-list at pos and the position after it."""
+    count = _U16_UNPACK[o](p, pos)[0]
+    pos += 2
+    if 2 * count > len(p) - pos:
+        raise BadPayload(f"a list of {count} messages runs past the payload")
+    items: list[M | None] = []
+    for _ in range(count):
+        item, pos = read_inline(p, pos, o, budget, allowed)
+        items.append(item)
+    return items, pos
+
+
+def decode(
+    buf: bytes | bytearray | memoryview,
+    by_id: dict[int, type[Message]],
+    strict: bool = False,
+    max_depth: int = DEFAULT_MAX_DEPTH,
+) -> Message:
+    """One packet: checks sync, length, CRC, message id, then the payload."""
+    if not isinstance(buf, bytes):
+        if not isinstance(buf, (bytearray, memoryview)):
+            raise BadValue(f"expected bytes, got {type(buf).__name__}")
+        buf = bytes(buf)
+    n = len(buf)
+    if n < 2:
+        raise Truncated(f"{n} bytes: shorter than the synchronisation number")
+    if buf[0] == 0x54 and buf[1] == 0xFE:
+        o = 0
+    elif buf[0] == 0xFE and buf[1] == 0x54:
+        o = 1
+    else:
+        raise BadSync(f"synchronisation number {buf[0]:02x}{buf[1]:02x}")
+    if n < HEADER_SIZE:
+        raise Truncated(f"{n} bytes: shorter than the {HEADER_SIZE}-byte header")
+    _, ident, size, timestamp, src, src_ent, dst, dst_ent = _HEADER[o].unpack_from(buf)
+    end = HEADER_SIZE + size
+    if n < end + FOOTER_SIZE:
+        raise Truncated(f"{n} bytes: the header announces {end + FOOTER_SIZE}")
+    expected = _U16_UNPACK[o](buf, end)[0]
+    if crc16(memoryview(buf)[:end]) != expected:
+        raise BadCrc(f"CRC mismatch (footer {expected:#06x})")
+    cls = by_id.get(ident)
+    if cls is None:
+        raise UnknownMessage(f"message id {ident}")
+    msg = cls.__new__(cls)
+    msg.timestamp = timestamp
+    msg.src = src
+    msg.src_ent = src_ent
+    msg.dst = dst
+    msg.dst_ent = dst_ent
+    p = buf[HEADER_SIZE:end]
+    try:
+        pos = msg._read(p, 0, o, max_depth - 1)
+    except struct.error:
+        raise BadPayload(f"{cls.ABBREV}: a field runs past the {size}-byte payload") from None
+    if pos < size:
+        if strict:
+            raise BadPayload(f"{cls.ABBREV}: {size - pos} bytes left after the last field")
+        msg.extra = p[pos:]
+    else:
+        msg.extra = b""
+    return msg
+
+
+# -- writing -------------------------------------------------------------------------
+
+
+def write_text(out: list[bytes], o: int, value: str) -> None:
+    data = value.encode("utf-8", "surrogateescape")
+    if len(data) > MAX_PAYLOAD_SIZE:
+        raise TooLong(f"a text of {len(data)} bytes")
+    out.append(_U16_PACK[o](len(data)))
+    out.append(data)
+
+
+def write_raw(out: list[bytes], o: int, value: bytes) -> None:
+    if len(value) > MAX_PAYLOAD_SIZE:
+        raise TooLong(f"rawdata of {len(value)} bytes")
+    out.append(_U16_PACK[o](len(value)))
+    out.append(value)
+
+
+def write_inline(
+    out: list[bytes], o: int, budget: int, value: Message | None, allowed: type[Message]
+) -> None:
+    if value is None:
+        out.append(_NULL[o])
+        return
+    if not isinstance(value, allowed):
+        raise BadInline(f"{type(value).__name__} is not allowed here (expected {allowed.__name__})")
+    if budget <= 0:
+        raise TooDeep("inline messages nested too deep")
+    out.append(_U16_PACK[o](value.ID))
+    value._write(out, o, budget - 1)
+
+
+def write_list(
+    out: list[bytes],
+    o: int,
+    budget: int,
+    items: Sequence[Message | None],
+    allowed: type[Message],
+) -> None:
+    if len(items) > MAX_PAYLOAD_SIZE // 2:
+        raise TooLong(f"a list of {len(items)} messages")
+    out.append(_U16_PACK[o](len(items)))
+    for item in items:
+        write_inline(out, o, budget, item, allowed)
+
+
+def check_inline(value: M | None, allowed: type[Message], where: str) -> M | None:
+    """The value of an inline field, if the field may hold it."""
+    if value is not None and not isinstance(value, allowed):
+        raise BadInline(f"{where}: {type(value).__name__} is not allowed (expected {allowed.__name__})")
+    return value
+
+
+_ENCODE_ERRORS = (struct.error, TypeError, AttributeError, ValueError, OverflowError)
+
+
+def encode(msg: Message, byte_order: str = "little", max_depth: int = DEFAULT_MAX_DEPTH) -> bytes:
+    """The packet of a top-level message, little-endian unless byte_order="big"."""
+    o = _ORDERS.get(byte_order)
+    if o is None:
+        raise BadValue(f"byte_order must be 'little' or 'big', not {byte_order!r}")
+    if not isinstance(msg, Message) or not hasattr(type(msg), "ID"):
+        raise BadValue(f"expected a message, got {type(msg).__name__}")
+    out: list[bytes] = []
+    try:
+        msg._write(out, o, max_depth - 1)
+        if msg.extra:
+            out.append(msg.extra)
+        payload = b"".join(out)
+        size = len(payload)
+        if size > MAX_PAYLOAD_SIZE:
+            raise TooLong(f"a {msg.ABBREV} packet of {HEADER_SIZE + size + FOOTER_SIZE} bytes")
+        body = (
+            _HEADER[o].pack(
+                SYNC, msg.ID, size, msg.timestamp, msg.src, msg.src_ent, msg.dst, msg.dst_ent
+            )
+            + payload
+        )
+    except _ENCODE_ERRORS as e:
+        raise _diagnose(msg, e) from None
+    return body + _U16_PACK[o](crc16(body))
+
+
+def _diagnose(msg: Message, error: Exception) -> IMCError:
+    """The error a failed fast write stands for: the first bad value, found slowly."""
+    try:
+        for attr in _HEADER_ATTRS:
+            _check_value(getattr(msg, attr), _HEADER_TYPES[attr], None, f"{msg.ABBREV}.{attr}", msg)
+        _check_bytes(msg.extra, f"{msg.ABBREV}.extra")
+        _check_fields(msg, f"{msg.ABBREV}", DEFAULT_MAX_DEPTH)
+    except IMCError as found:
+        return found
+    return BadValue(f"{msg.ABBREV}: {error}")
+
+
+def _check_fields(msg: Message, where: str, budget: int) -> None:
+    for f in msg._FIELDS:
+        _check_value(getattr(msg, f.attr), f.wire, f.target, f"{where}.{f.key}", msg, budget)
+
+
+def _check_value(
+    value: Any, wire: str, target: str | None, where: str, owner: Message, budget: int = 0
+) -> None:
+    if wire in _INT_RANGES:
+        _check_int(value, wire, where)
+    elif wire in ("fp32_t", "fp64_t"):
+        _check_float(value, wire, where)
+    elif wire == "plaintext":
+        _text_bytes(value, where)
+    elif wire == "rawdata":
+        _check_bytes(value, where)
+    elif wire == "message":
+        _check_inline_value(value, target, where, owner, budget)
+    elif wire == "message-list":
+        if not isinstance(value, list):
+            raise BadValue(f"{where}: expected a list, got {type(value).__name__}")
+        if len(value) > MAX_PAYLOAD_SIZE // 2:
+            raise TooLong(f"{where}: a list of {len(value)} messages")
+        for i, item in enumerate(value):
+            _check_inline_value(item, target, f"{where}[{i}]", owner, budget)
+
+
+def _check_allowed(value: Any, target: str | None, where: str, owner: Message) -> Message:
+    allowed = owner._registry.target(target)
+    if not isinstance(value, allowed) or not hasattr(type(value), "ID"):
+        raise BadInline(f"{where}: {type(value).__name__} is not allowed")
+    return value
+
+
+def _check_inline_value(
+    value: Any, target: str | None, where: str, owner: Message, budget: int
+) -> None:
+    if value is None:
+        return
+    _check_allowed(value, target, where, owner)
+    if budget <= 1:
+        raise TooDeep(f"{where}: inline messages nested too deep")
+    _check_fields(value, where, budget - 1)
+
+
+def _check_int(value: Any, wire: str, where: str) -> int:
+    if not isinstance(value, int) or isinstance(value, bool):
+        raise BadValue(f"{where}: expected an integer, got {type(value).__name__}")
+    lo, hi = _INT_RANGES[wire]
+    if not lo <= value <= hi:
+        raise OutOfRange(f"{where}: {value} is outside {wire} ({lo}..{hi})")
+    return int(value)
+
+
+def _check_float(value: Any, wire: str, where: str) -> float:
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise BadValue(f"{where}: expected a number, got {type(value).__name__}")
+    try:
+        number = float(value)
+        if wire == "fp32_t":
+            number = _F32.unpack(_F32.pack(number))[0]
+    except OverflowError:
+        raise OutOfRange(f"{where}: {value} is outside {wire}") from None
+    return number
+
+
+def _check_bytes(value: Any, where: str) -> bytes:
+    if not isinstance(value, (bytes, bytearray)):
+        raise BadValue(f"{where}: expected bytes, got {type(value).__name__}")
+    if len(value) > MAX_PAYLOAD_SIZE:
+        raise TooLong(f"{where}: {len(value)} bytes")
+    return bytes(value)
+
+
+def _text_bytes(value: Any, where: str) -> bytes:
+    if not isinstance(value, str):
+        raise BadValue(f"{where}: expected str, got {type(value).__name__}")
+    try:
+        data = value.encode("utf-8", "surrogateescape")
+    except UnicodeEncodeError:
+        raise BadValue(f"{where}: text that no byte string maps to") from None
+    if len(data) > MAX_PAYLOAD_SIZE:
+        raise TooLong(f"{where}: a text of {len(data)} bytes")
+    return data
+
+
+# -- canonical JSON ------------------------------------------------------------------
+
+
+def _float_json(value: float) -> float | str:
+    if math.isnan(value):
+        return "NaN"
+    if math.isinf(value):
+        return "Infinity" if value > 0 else "-Infinity"
+    return value
+
+
+def _value_json(value: Any, f: FieldInfo, where: str, owner: Message, budget: int) -> Any:
+    wire = f.wire
+    if wire in _INT_RANGES:
+        return _check_int(value, wire, where)
+    if wire in ("fp32_t", "fp64_t"):
+        return _float_json(_check_float(value, wire, where))
+    if wire == "plaintext":
+        return _text_bytes(value, where).decode("latin-1")
+    if wire == "rawdata":
+        return _check_bytes(value, where).hex()
+    if wire == "message":
+        return _inline_json(value, f.target, where, owner, budget)
+    if not isinstance(value, list):
+        raise BadValue(f"{where}: expected a list, got {type(value).__name__}")
+    return [
+        _inline_json(item, f.target, f"{where}[{i}]", owner, budget) for i, item in enumerate(value)
+    ]
+
+
+def _inline_json(
+    value: Any, target: str | None, where: str, owner: Message, budget: int
+) -> dict[str, Any] | None:
+    if value is None:
+        return None
+    _check_allowed(value, target, where, owner)
+    if budget <= 0:
+        raise TooDeep(f"{where}: inline messages nested too deep")
+    return {"abbrev": value.ABBREV, "fields": _fields_json(value, budget - 1)}
+
+
+def _fields_json(msg: Message, budget: int) -> dict[str, Any]:
+    return {
+        f.key: _value_json(getattr(msg, f.attr), f, f"{msg.ABBREV}.{f.key}", msg, budget)
+        for f in msg._FIELDS
+    }
+
+
+_TOP_KEYS = frozenset(("abbrev", "fields", "extra", *_HEADER_ATTRS))
+_INLINE_KEYS = frozenset(("abbrev", "fields"))
+_SPECIAL_FLOATS = {"NaN": math.nan, "Infinity": math.inf, "-Infinity": -math.inf}
+
+
+def _message_from_json(data: Any, registry: Registry) -> Message:
+    if not isinstance(data, dict):
+        raise BadValue(f"a message must be an object, not {type(data).__name__}")
+    unknown = sorted(str(k) for k in data if k not in _TOP_KEYS)
+    if unknown:
+        raise BadValue(f"unknown key {unknown[0]!r}")
+    abbrev = data.get("abbrev")
+    if not isinstance(abbrev, str):
+        raise BadValue("a message needs its abbrev as a string")
+    cls = registry.by_abbrev.get(abbrev)
+    if cls is None:
+        raise UnknownMessage(f"no message {abbrev!r}")
+    msg = _fill(cls, data, abbrev, DEFAULT_MAX_DEPTH - 1, registry)
+    for attr in _HEADER_ATTRS:
+        if attr in data:
+            value = data[attr]
+            wire = _HEADER_TYPES[attr]
+            setattr(msg, attr, _number_from_json(value, wire, attr))
+    if "extra" in data:
+        msg.extra = _hex_from_json(data["extra"], "extra")
+    return msg
+
+
+def _fill(cls: type[Message], data: dict[str, Any], where: str, budget: int, registry: Registry) -> Message:
+    msg = cls()
+    fields = data.get("fields", {})
+    if not isinstance(fields, dict):
+        raise BadValue(f"{where}: fields must be an object")
+    known = {f.key: f for f in cls._FIELDS}
+    for key, value in fields.items():
+        f = known.get(key)
+        if f is None:
+            raise BadValue(f"{where}: unknown field {key!r}")
+        setattr(msg, f.attr, _field_from_json(value, f, f"{where}.{key}", budget, registry))
+    return msg
+
+
+def _field_from_json(value: Any, f: FieldInfo, where: str, budget: int, registry: Registry) -> Any:
+    wire = f.wire
+    if wire in _INT_RANGES or wire in ("fp32_t", "fp64_t"):
+        return _number_from_json(value, wire, where)
+    if wire == "plaintext":
+        if not isinstance(value, str):
+            raise BadValue(f"{where}: expected a string")
+        try:
+            return value.encode("latin-1").decode("utf-8", "surrogateescape")
+        except UnicodeEncodeError:
+            raise BadValue(f"{where}: a character above U+00FF") from None
+    if wire == "rawdata":
+        return _hex_from_json(value, where)
+    allowed = registry.target(f.target)
+    if wire == "message":
+        return _inline_from_json(value, allowed, where, budget, registry)
+    if not isinstance(value, list):
+        raise BadValue(f"{where}: expected a list")
+    if len(value) > MAX_PAYLOAD_SIZE // 2:
+        raise TooLong(f"{where}: a list of {len(value)} messages")
+    return [
+        _inline_from_json(item, allowed, f"{where}[{i}]", budget, registry)
+        for i, item in enumerate(value)
+    ]
+
+
+def _inline_from_json(
+    value: Any, allowed: type[Message], where: str, budget: int, registry: Registry
+) -> Message | None:
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise BadValue(f"{where}: an inline message must be an object or null")
+    unknown = sorted(str(k) for k in value if k not in _INLINE_KEYS)
+    if unknown:
+        raise BadValue(f"{where}: unknown key {unknown[0]!r}")
+    abbrev = value.get("abbrev")
+    if not isinstance(abbrev, str):
+        raise BadValue(f"{where}: an inline message needs its abbrev as a string")
+    cls = registry.by_abbrev.get(abbrev)
+    if cls is None or not issubclass(cls, allowed):
+        raise BadInline(f"{where}: {abbrev} is not allowed here")
+    if budget <= 0:
+        raise TooDeep(f"{where}: inline messages nested too deep")
+    return _fill(cls, value, f"{where}.{abbrev}", budget - 1, registry)
+
+
+def _number_from_json(value: Any, wire: str, where: str) -> int | float:
+    if wire in _INT_RANGES:
+        if type(value) is not int:
+            raise BadValue(f"{where}: expected an integer")
+        return _check_int(value, wire, where)
+    if isinstance(value, str):
+        special = _SPECIAL_FLOATS.get(value)
+        if special is None:
+            raise BadValue(f"{where}: {value!r} is not a number")
+        return special
+    if type(value) is not float and type(value) is not int:
+        raise BadValue(f"{where}: expected a number")
+    try:
+        return float(value)
+    except OverflowError:
+        raise OutOfRange(f"{where}: {value} is outside {wire}") from None
+
+
+def _hex_from_json(value: Any, where: str) -> bytes:
+    if not isinstance(value, str):
+        raise BadValue(f"{where}: expected a hex string")
+    try:
+        data = bytes.fromhex(value)
+    except ValueError:
+        raise BadValue(f"{where}: not a hex string") from None
+    if len(data) * 2 != len(value):
+        raise BadValue(f"{where}: not a hex string")
+    return data
+
