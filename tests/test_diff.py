@@ -1,0 +1,502 @@
+"""`imcgen diff`: the hand-made pairs of spec/tests/diff/ (one per kind), the three
+real LSTS history pairs in ../shared/imc/history/, 5.4.30 against 5.4.31, doc-only
+edits, output formats and exit statuses."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
+from imcgen.cli import main
+from imcgen.diff import KINDS, Change, DiffResult, diff_specs
+from imcgen.spec import load
+from lxml import etree
+
+PAIRS = ROOT / "spec" / "tests" / "diff"
+HISTORY = SHARED / "imc" / "history"
+
+NB = ("version_not_bumped", None, None, "breaking", "none")
+
+# (old, new, exit status, [(kind, message, field, wire, api)] in the order diff lists them)
+CASES: dict[str, tuple[str, str, int, list[tuple[str, str | None, str | None, str, str]]]] = {
+    "message_added": ("base", "message_added", 0, [
+        ("message_added", "Extra", None, "compatible", "compatible")]),
+    "message_removed": ("message_added", "base", 2, [
+        NB, ("message_removed", "Extra", None, "breaking", "breaking")]),
+    "message_renamed": ("base", "message_renamed", 0, [
+        ("message_renamed", "Record", None, "none", "breaking")]),
+    "message_id_changed": ("base", "message_id_changed", 2, [
+        NB, ("message_id_changed", "Data", None, "breaking", "compatible")]),
+    "message_id_reused": ("base", "message_id_reused", 2, [
+        NB,
+        ("message_added", "Blob", None, "breaking", "compatible"),
+        ("message_id_changed", "Data", None, "breaking", "compatible")]),
+    "field_appended": ("base", "field_appended", 2, [
+        NB, ("field_added", "Data", "extra", "breaking", "compatible")]),
+    "field_inserted": ("base", "field_inserted", 2, [
+        NB, ("field_added", "Data", "tag", "breaking", "compatible")]),
+    "field_removed": ("base", "field_removed", 2, [
+        NB, ("field_removed", "Data", "count", "breaking", "breaking")]),
+    "field_renamed": ("base", "field_renamed", 0, [
+        ("field_renamed", "Data", "total", "none", "breaking")]),
+    "field_type_changed": ("base", "field_type_changed", 2, [
+        NB, ("field_type_changed", "Data", "count", "breaking", "breaking")]),
+    "fields_reordered": ("base", "fields_reordered", 2, [
+        NB, ("fields_reordered", "Data", None, "breaking", "none")]),
+    "constraint_narrowed": ("base", "constraint_narrowed", 2, [
+        NB, ("inline_constraint_changed", "Plan", "step", "breaking", "breaking")]),
+    "constraint_widened": ("base", "constraint_widened", 0, [
+        ("inline_constraint_changed", "Plan", "next", "compatible", "compatible")]),
+    "constraint_any_narrowed": ("base", "constraint_any_narrowed", 2, [
+        NB, ("inline_constraint_changed", "Plan", "items", "breaking", "breaking")]),
+    "constraint_widened_to_any": ("constraint_any_narrowed", "base", 0, [
+        ("inline_constraint_changed", "Plan", "items", "compatible", "compatible")]),
+    "constraint_renamed": ("base", "constraint_renamed", 0, [
+        ("group_added", None, None, "none", "compatible"),
+        ("inline_constraint_changed", "Plan", "step", "none", "breaking")]),
+    "group_member_added": ("base", "group_member_added", 0, [
+        ("group_changed", None, None, "none", "compatible"),
+        ("inline_constraint_changed", "Plan", "step", "compatible", "compatible")]),
+    "group_member_removed": ("group_member_added", "base", 2, [
+        NB,
+        ("group_changed", None, None, "none", "breaking"),
+        ("inline_constraint_changed", "Plan", "step", "breaking", "breaking")]),
+    "group_added": ("base", "group_added", 0, [("group_added", None, None, "none", "compatible")]),
+    "group_removed": ("group_added", "base", 0, [
+        ("group_removed", None, None, "none", "breaking")]),
+    "enum_value_added": ("base", "enum_value_added", 0, [
+        ("enum_value_added", "Go", "kind", "compatible", "compatible")]),
+    "enum_value_removed": ("enum_value_added", "base", 2, [
+        NB, ("enum_value_removed", "Go", "kind", "breaking", "breaking")]),
+    "enum_value_renumbered": ("base", "enum_value_renumbered", 2, [
+        NB, ("enum_value_changed", "Go", "kind", "breaking", "compatible")]),
+    "enum_value_renamed": ("base", "enum_value_renamed", 0, [
+        ("enum_value_changed", "Go", "kind", "none", "breaking")]),
+    "enum_prefix_changed": ("base", "enum_prefix_changed", 0, [
+        ("enum_changed", "Go", "kind", "none", "breaking")]),
+    "enum_ref_changed": ("base", "enum_ref_changed", 0, [
+        ("enum_changed", "Go", "kind", "none", "breaking"),
+        ("enum_value_changed", "Go", "kind", "none", "breaking"),
+        ("doc_changed", "Go", "kind", "none", "none"),
+        ("enum_value_changed", "Go", "kind", "none", "breaking"),
+        ("doc_changed", "Go", "kind", "none", "none")]),
+    "global_enum_value_added": ("base", "global_enum_value_added", 0, [
+        ("enum_value_added", None, None, "compatible", "compatible"),
+        ("enum_value_added", "Go", "mode", "compatible", "compatible")]),
+    "global_enum_value_removed": ("global_enum_value_added", "base", 2, [
+        NB,
+        ("enum_value_removed", None, None, "breaking", "breaking"),
+        ("enum_value_removed", "Go", "mode", "breaking", "breaking")]),
+    "global_enum_prefix_changed": ("base", "global_enum_prefix_changed", 0, [
+        ("enum_changed", None, None, "none", "breaking")]),
+    "enum_added": ("base", "enum_added", 0, [("enum_added", None, None, "none", "compatible")]),
+    "enum_removed": ("enum_added", "base", 0, [("enum_removed", None, None, "none", "breaking")]),
+    "bitfield_value_added": ("base", "bitfield_value_added", 0, [
+        ("bitfield_value_added", "Go", "flags", "compatible", "compatible")]),
+    "bitfield_value_removed": ("bitfield_value_added", "base", 2, [
+        NB, ("bitfield_value_removed", "Go", "flags", "breaking", "breaking")]),
+    "bitfield_value_moved": ("base", "bitfield_value_moved", 2, [
+        NB, ("bitfield_value_changed", "Go", "flags", "breaking", "compatible")]),
+    "bitfield_value_renamed": ("base", "bitfield_value_renamed", 0, [
+        ("bitfield_value_changed", "Go", "flags", "none", "breaking")]),
+    "global_bitfield_value_added": ("base", "global_bitfield_value_added", 0, [
+        ("bitfield_value_added", None, None, "compatible", "compatible"),
+        ("bitfield_value_added", "Go", "opts", "compatible", "compatible")]),
+    "global_bitfield_value_removed": ("global_bitfield_value_added", "base", 2, [
+        NB,
+        ("bitfield_value_removed", None, None, "breaking", "breaking"),
+        ("bitfield_value_removed", "Go", "opts", "breaking", "breaking")]),
+    "global_bitfield_value_moved": ("base", "global_bitfield_value_moved", 2, [
+        NB,
+        ("bitfield_value_changed", None, None, "breaking", "compatible"),
+        ("bitfield_value_changed", "Go", "opts", "breaking", "compatible")]),
+    "global_bitfield_prefix_changed": ("base", "global_bitfield_prefix_changed", 0, [
+        ("bitfield_changed", None, None, "none", "breaking")]),
+    "bitfield_added": ("base", "bitfield_added", 0, [
+        ("bitfield_added", None, None, "none", "compatible")]),
+    "bitfield_removed": ("bitfield_added", "base", 0, [
+        ("bitfield_removed", None, None, "none", "breaking")]),
+    "unit_changed": ("base", "unit_changed", 0, [("unit_changed", "Go", "speed", "none", "none")]),
+    "range_changed": ("base", "range_changed", 0, [("range_changed", "Go", "speed", "none", "none")]),
+    "default_changed": ("base", "default_changed", 0, [
+        ("default_changed", "Go", "speed", "none", "compatible")]),
+    "doc_changed": ("base", "doc_changed", 0, [
+        ("doc_changed", "Go", None, "none", "none"),
+        ("doc_changed", "Go", "speed", "none", "none"),
+        ("doc_changed", "Go", "kind", "none", "none"),
+        ("doc_changed", "Data", "blob", "none", "none")]),
+    "doc_reflowed": ("base", "doc_reflowed", 0, []),
+    "flags_changed": ("base", "flags_changed", 0, [
+        ("flags_changed", "Stop", None, "none", "compatible")]),
+    "category_changed": ("base", "category_changed", 0, [
+        ("category_changed", "Data", None, "none", "none")]),
+    "spec_doc_changed": ("base", "spec_doc_changed", 0, [
+        ("spec_doc_changed", None, None, "none", "none")]),
+    "version_bumped": ("base", "version_bumped", 2, [
+        ("field_removed", "Data", "count", "breaking", "breaking")]),
+    "identical": ("base", "base", 0, []),
+}  # fmt: skip
+
+
+def _load(name: str, check: bool = True):  # type: ignore[no-untyped-def]
+    return load(PAIRS / f"{name}.xml", check=check)
+
+
+def _rows(changes: tuple[Change, ...]) -> list[tuple[str, str | None, str | None, str, str]]:
+    return [(c.kind, c.message, c.field, c.wire, c.api) for c in changes]
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_hand_made_pair(case: str, capsys: pytest.CaptureFixture[str]) -> None:
+    old, new, status, expected = CASES[case]
+    result = diff_specs(_load(old), _load(new))
+    assert _rows(result.changes) == expected
+    assert result.exit_status == status
+    assert result.wire_breaking == (status == 2)
+    assert result.version_bumped == (case == "version_bumped")
+    # the command agrees, in every format
+    for fmt in ("text", "md", "json"):
+        argv = ["diff", str(PAIRS / f"{old}.xml"), str(PAIRS / f"{new}.xml"), "--format", fmt]
+        assert main(argv) == status
+        out = capsys.readouterr().out
+        if fmt == "json":
+            rows = [
+                (c["kind"], c["message"], c["field"], c["wire"], c["api"])
+                for c in json.loads(out)["changes"]
+            ]
+            assert rows == expected
+        elif fmt == "text":
+            assert out.startswith(
+                ("WIRE-BREAKING: " if status else "wire-compatible: ", "no changes: ")
+            )
+
+
+def test_every_kind_has_a_pair() -> None:
+    seen = {row[0] for _, _, _, rows in CASES.values() for row in rows}
+    # header_changed needs a spec the checker rejects: test_header_changed_unchecked
+    assert seen | {"header_changed"} == set(KINDS)
+
+
+def test_header_changed_unchecked(capsys: pytest.CaptureFixture[str]) -> None:
+    result = diff_specs(_load("base"), _load("header_changed", check=False))
+    assert _rows(result.changes) == [NB, ("header_changed", None, None, "breaking", "breaking")]
+    assert result.changes[1].scope == "header"
+    new = str(PAIRS / "header_changed.xml")
+    assert main(["diff", str(PAIRS / "base.xml"), new]) == 1
+    err = capsys.readouterr().err
+    assert f"{new}:47: error: header field 6 is src_ent uint16_t" in err
+    assert main(["diff", "--no-check", str(PAIRS / "base.xml"), new]) == 2
+    captured = capsys.readouterr()
+    assert f"{new}:47: warning: header field 6" in captured.err
+    assert "header_changed" in captured.out
+
+
+def test_details_say_what_changed() -> None:
+    def details(new: str, old: str = "base") -> list[str]:
+        return [c.detail for c in diff_specs(_load(old), _load(new)).changes]
+
+    assert details("field_appended")[1] == "uint8_t field extra appended at position 3"
+    assert (
+        details("field_inserted")[1] == "uint8_t field tag inserted at position 1 of 3, before blob"
+    )
+    assert details("field_removed")[1] == "uint16_t field count removed from position 2 of 2"
+    assert details("field_renamed") == ["count -> total (uint16_t at position 2)"]
+    assert details("fields_reordered")[1] == "order blob, count -> count, blob"
+    assert (
+        details("constraint_narrowed")[1] == "message-type Motion -> Go: no longer accepts Stop (2)"
+    )
+    assert details("message_id_reused")[1:] == [
+        "message 4 Blob added, reusing the id of Data",
+        "id 4 -> 40",
+    ]
+    assert details("enum_value_renumbered")[1] == "value B renumbered: 1 -> 5"
+    assert (
+        details("global_bitfield_value_moved")[2]
+        == "bit SAFE renumbered: 0x02 -> 0x04 (global Opts)"
+    )
+    assert details("field_removed")[0] == "wire-breaking changes, but the version stays 1.0"
+
+
+def test_change_locations() -> None:
+    result = diff_specs(_load("base"), _load("message_id_changed"))
+    moved = result.changes[1]
+    assert (moved.scope, moved.message, moved.id) == ("message", "Data", 40)
+    result = diff_specs(_load("message_added"), _load("base"))
+    assert (result.changes[1].message, result.changes[1].id) == ("Extra", 5)  # OLD's, as it is gone
+    result = diff_specs(_load("base"), _load("global_enum_value_added"))
+    definition, use = result.changes
+    assert (definition.scope, definition.definition, definition.message) == ("enum", "Mode", None)
+    assert (use.scope, use.definition, use.message, use.id, use.field) == (
+        "message",
+        "Mode",
+        "Go",
+        1,
+        "mode",
+    )
+
+
+# -- the three LSTS history pairs -----------------------------------------------------
+
+
+def _layout(path: Path) -> dict[int, tuple[str, list[tuple[str, str, str]]]]:
+    """Straight from the XML, without imcgen's loader: id -> (abbrev, [(field abbrev,
+    type, the ids its message-type allows, a group resolved to its members)])."""
+    root = etree.parse(str(path)).getroot()
+    ids = {m.get("abbrev"): int(m.get("id"), 0) for m in root.findall("message")}
+    allowed = {a: str(i) for a, i in ids.items()}
+    for g in root.iter("message-group"):
+        members = sorted(ids[m.get("abbrev")] for m in g.findall("message-type"))
+        allowed[g.get("abbrev")] = ",".join(map(str, members))
+    out = {}
+    for m in root.findall("message"):
+        fields = [
+            (f.get("abbrev"), f.get("type"), allowed.get(f.get("message-type"), "*"))
+            for f in m.findall("field")
+        ]
+        out[int(m.get("id"), 0)] = (m.get("abbrev"), fields)
+    return out
+
+
+def _cross_check(before: Path, after: Path, changes: tuple[Change, ...]) -> None:
+    """Every message whose fields (abbrev, type, constraint) differ field by field
+    has a field- or constraint-level change in the diff, and no other message has;
+    every id whose abbrev changed is a message_renamed."""
+    old, new = _layout(before), _layout(after)
+    common = sorted(set(old) & set(new))
+    differs = {i for i in common if old[i][1] != new[i][1]}
+    field_kinds = {
+        "field_added", "field_removed", "field_renamed", "field_type_changed",
+        "fields_reordered", "inline_constraint_changed",
+    }  # fmt: skip
+    reported = {c.id for c in changes if c.kind in field_kinds}
+    assert reported == differs
+    renamed = {i for i in common if old[i][0] != new[i][0]}
+    assert {c.id for c in changes if c.kind == "message_renamed"} == renamed
+    assert {c.id for c in changes if c.kind == "message_added"} == set(new) - set(old)
+    assert {c.id for c in changes if c.kind == "message_removed"} == set(old) - set(new)
+
+
+def _history(commit: str, check: bool = True) -> tuple[Path, Path, DiffResult]:
+    before, after = HISTORY / f"{commit}-before.xml", HISTORY / f"{commit}-after.xml"
+    return before, after, diff_specs(load(before, check=check), load(after, check=check))
+
+
+def _full_rows(changes: tuple[Change, ...]) -> list[tuple[object, ...]]:
+    return [(c.kind, c.message, c.id, c.field, c.wire, c.api) for c in changes]
+
+
+def test_history_9dee697_keepsafe_folded_into_station_keeping_extended(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # StationKeeping (461) lost popup_period, popup_duration and flags; KeepSafe (495)
+    # became StationKeepingExtended and gained flags before custom; version 5.4.11 stayed.
+    before, after, result = _history("9dee697")
+    assert _full_rows(result.changes) == [
+        ("version_not_bumped", None, None, None, "breaking", "none"),
+        ("field_removed", "StationKeeping", 461, "popup_period", "breaking", "breaking"),
+        ("field_removed", "StationKeeping", 461, "popup_duration", "breaking", "breaking"),
+        ("field_removed", "StationKeeping", 461, "flags", "breaking", "breaking"),
+        ("message_renamed", "StationKeepingExtended", 495, None, "none", "breaking"),
+        ("doc_changed", "StationKeepingExtended", 495, None, "none", "none"),
+        ("doc_changed", "StationKeepingExtended", 495, None, "none", "none"),
+        ("field_added", "StationKeepingExtended", 495, "flags", "breaking", "compatible"),
+    ]
+    assert [c.detail for c in result.changes][4:] == [
+        "KeepSafe -> StationKeepingExtended",
+        "name 'Keep Safe' -> 'Station Keeping Extended'",
+        "description changed",
+        "uint8_t field flags inserted at position 11 of 12, before custom",
+    ]
+    _cross_check(before, after, result.changes)
+    assert main(["diff", str(before), str(after)]) == 2
+    out = capsys.readouterr().out
+    assert out.startswith("WIRE-BREAKING: IMC 5.4.11 -> IMC 5.4.11: 8 changes: 5 wire-breaking,")
+    assert "\nMessage 495 StationKeepingExtended  [wire-breaking]\n" in out
+
+
+def test_history_fcec5cb_rpm_op_moved_to_acoustic_release(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Rpm (250) lost op, which went to a new message AcousticRelease (217).
+    # Both files have AcousticStatus UNSUPPORTED = 666 in a uint8_t, which the checker
+    # rejects: diff exits 1 unless --no-check.
+    before, after, result = _history("fcec5cb", check=False)
+    assert _full_rows(result.changes) == [
+        ("version_not_bumped", None, None, None, "breaking", "none"),
+        ("message_added", "AcousticRelease", 217, None, "compatible", "compatible"),
+        ("field_removed", "Rpm", 250, "op", "breaking", "breaking"),
+    ]
+    _cross_check(before, after, result.changes)
+    assert main(["diff", str(before), str(after)]) == 1
+    err = capsys.readouterr().err
+    assert f"{before}:2386: error: field AcousticStatus.status: value UNSUPPORTED (666)" in err
+    assert f"{after}:2386: error: field AcousticStatus.status" in err
+    assert main(["diff", "--no-check", str(before), str(after)]) == 2
+
+
+def test_history_881dc16_typed_entity_parameter_editor(capsys: pytest.CaptureFixture[str]) -> None:
+    # A new message TypedEntityParameterEditor (2019) and a group holding it and
+    # TypedEntityParameter; QueryTypedEntityParameters.parameters now takes the group
+    # (widened); two visibility values added; ValuesIf moved to category CCU.
+    before, after, result = _history("881dc16")
+    assert _full_rows(result.changes) == [
+        ("group_added", None, None, None, "none", "compatible"),
+        ("inline_constraint_changed", "QueryTypedEntityParameters", 2016, "parameters", "compatible", "compatible"),
+        ("doc_changed", "QueryTypedEntityParameters", 2016, "parameters", "none", "none"),
+        ("doc_changed", "TypedEntityParameter", 2017, "visibility", "none", "none"),
+        ("doc_changed", "TypedEntityParameter", 2017, "visibility", "none", "none"),
+        ("enum_value_added", "TypedEntityParameter", 2017, "visibility", "compatible", "compatible"),
+        ("enum_value_added", "TypedEntityParameter", 2017, "visibility", "compatible", "compatible"),
+        ("category_changed", "ValuesIf", 2018, None, "none", "none"),
+        ("message_added", "TypedEntityParameterEditor", 2019, None, "compatible", "compatible"),
+    ]  # fmt: skip
+    assert result.changes[1].detail == (
+        "message-type TypedEntityParameter -> TypedEntityParametersOptions: "
+        "now also accepts TypedEntityParameterEditor (2019)"
+    )
+    _cross_check(before, after, result.changes)
+    assert not result.wire_breaking
+    assert main(["diff", str(before), str(after)]) == 0
+    assert capsys.readouterr().out.startswith(
+        "wire-compatible: IMC 5.4.30 -> IMC 5.4.30: 9 changes"
+    )
+
+
+# -- 5.4.30 -> 5.4.31 -----------------------------------------------------------------
+
+
+def test_5_4_30_to_5_4_31(capsys: pytest.CaptureFixture[str]) -> None:
+    old, new = load(IMC_5_4_30), load(IMC_5_4_31)
+    result = diff_specs(old, new)
+    kinds = [c.kind for c in result.changes]
+    added = [c.message for c in result.changes if c.kind == "message_added"]
+    assert added == [
+        "Power", "MessagePartControl", "QueryTypedEntityParameters", "TypedEntityParameter",
+        "ValuesIf", "BDI", "TypedEntityParameterEditor", "QueryBmsData", "BmsData",
+        "BmsCellVoltage", "BmsRegister",
+    ]  # fmt: skip
+    # no existing message's layout changed: nothing at field level, nothing moved or gone
+    layout = {
+        "field_added", "field_removed", "field_renamed", "field_type_changed", "fields_reordered",
+        "inline_constraint_changed", "message_removed", "message_renamed", "message_id_changed",
+    }  # fmt: skip
+    assert not layout & set(kinds)
+    _cross_check(IMC_5_4_30, IMC_5_4_31, result.changes)
+    # the one wire-breaking change: CurrentProfile.coord_sys ENU moved from 0x03 to 0x08
+    breaking = [
+        (c.kind, c.message, c.field, c.detail) for c in result.changes if c.wire == "breaking"
+    ]
+    assert breaking == [
+        (
+            "bitfield_value_changed",
+            "CurrentProfile",
+            "coord_sys",
+            "bit ENU renumbered: 0x03 -> 0x08",
+        )
+    ]
+    api_breaking = [(c.message, c.field, c.detail) for c in result.changes if c.api == "breaking"]
+    assert api_breaking == [
+        ("VerticalProfile", "parameter", "value 7 renamed: CURRENT_VELOCITY -> CURRENT_VELOCITY_N")
+    ]
+    assert result.version_bumped and "version_not_bumped" not in kinds
+    assert (len(result.changes), kinds.count("enum_value_added")) == (36, 8)
+    assert main(["diff", str(IMC_5_4_30), str(IMC_5_4_31), "--format", "json"]) == 2
+    data = json.loads(capsys.readouterr().out)
+    assert data["old"]["version"] == "5.4.30" and data["new"]["version"] == "5.4.31"
+    assert data["old"]["md5"] == "6e8033743562af8755e5e0350f6d63ca"
+    assert data["wire_breaking"] is True and data["version_bumped"] is True
+    assert len(data["changes"]) == 36
+    assert set(data["changes"][0]) >= {"kind", "message", "id", "field", "wire", "api", "detail"}
+
+
+def test_doc_only_edits_of_5_4_30_are_never_breaking(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rewrite every description and display name and re-indent: no false breaking."""
+    tree = etree.parse(str(IMC_5_4_30))
+    for el in tree.getroot().iter("description"):
+        el.text = "\n    Rewritten: " + " ".join("".join(el.itertext()).split()[::-1]) + "\n  "
+        for child in list(el):
+            el.remove(child)
+    for el in tree.getroot().iter("message", "field", "value"):
+        if el.get("name") is not None:
+            el.set("name", el.get("name", "") + " (renamed)")
+    for el in tree.getroot().iter("message"):
+        if el.get("category") is not None:
+            el.set("category", "Elsewhere")
+    edited = tmp_path / "IMC-docs.xml"
+    tree.write(str(edited), xml_declaration=True, encoding="UTF-8")
+    result = diff_specs(load(IMC_5_4_30), load(edited))
+    assert result.changes  # the edits were seen...
+    assert {c.kind for c in result.changes} == {
+        "doc_changed",
+        "category_changed",
+        "spec_doc_changed",
+    }
+    assert all(c.wire == "none" and c.api == "none" for c in result.changes)  # ...and harmless
+    assert main(["diff", str(IMC_5_4_30), str(edited)]) == 0
+    assert capsys.readouterr().out.startswith("wire-compatible:")
+
+
+# -- formats, determinism, errors -------------------------------------------------------
+
+
+def test_text_md_json_agree_and_are_deterministic(capsys: pytest.CaptureFixture[str]) -> None:
+    before, after = HISTORY / "9dee697-before.xml", HISTORY / "9dee697-after.xml"
+    outputs = {}
+    for fmt in ("text", "md", "json"):
+        main(["diff", str(before), str(after), "--format", fmt])
+        first = capsys.readouterr().out
+        main(["diff", str(before), str(after), "--format", fmt])
+        assert capsys.readouterr().out == first
+        outputs[fmt] = first
+    text, md, data = outputs["text"], outputs["md"], json.loads(outputs["json"])
+    assert text.splitlines()[0] == md.splitlines()[2].strip("*")
+    assert "## Message 461 StationKeeping (wire-breaking)" in md
+    assert "| field_removed | `popup_period` | breaking | breaking |" in md
+    assert "| kind | field | wire | api | detail |" in md
+    assert data["wire_breaking"] is True and data["version_bumped"] is False
+    assert data["old"]["fingerprint"] != data["new"]["fingerprint"]
+    assert len(data["old"]["fingerprint"]) == 16
+    for c in data["changes"]:
+        assert c["kind"] in KINDS
+        assert c["wire"] in ("breaking", "compatible", "none")
+        assert c["api"] in ("breaking", "compatible", "none")
+
+
+def test_message_status_for_docs() -> None:
+    _, _, result = _history("9dee697")
+    assert result.message_status(461) == "wire-breaking"
+    assert result.message_status(495) == "wire-breaking"
+    assert result.message_status(450) is None
+    r = diff_specs(_load("base"), _load("message_renamed"))
+    assert r.message_status(4) == "api-only"
+    r = diff_specs(_load("base"), _load("doc_changed"))
+    assert (r.message_status(1), r.message_status(4)) == ("docs-only", "docs-only")
+    r = diff_specs(_load("base"), _load("message_added"))
+    assert r.message_status(5) == "added"
+    assert list(r.messages()) == [(5, "Extra")]
+
+
+def test_broken_spec_and_usage_errors_exit_1(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    base = PAIRS / "base.xml"
+    broken = tmp_path / "broken.xml"
+    broken.write_text(base.read_text().replace('id="2" name="Stop"', 'id="1" name="Stop"'))
+    assert main(["diff", str(base), str(broken)]) == 1
+    err = capsys.readouterr().err
+    assert f"{broken}:" in err and "id 1 is already used by Go" in err
+    malformed = tmp_path / "malformed.xml"
+    malformed.write_text("<messages>\n<message id='1'>\n</messages>\n")
+    assert main(["diff", str(malformed), str(base), "--no-check"]) == 1
+    assert f"{malformed}:3: error: malformed XML" in capsys.readouterr().err
+    assert main(["diff", str(base), str(tmp_path / "missing.xml")]) == 1
+    assert "cannot read spec" in capsys.readouterr().err
+    for argv in (["diff", str(base)], ["diff", str(base), str(base), "--format", "html"]):
+        with pytest.raises(SystemExit) as e:
+            main(argv)
+        assert e.value.code == 1
+        assert "error:" in capsys.readouterr().err
