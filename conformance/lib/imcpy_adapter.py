@@ -85,3 +85,25 @@ def serialize(spec: Spec, m: dict[str, Any]) -> bytes:
     import imcpy
 
     return bytes(imcpy.Packet.serialize(to_imcpy(spec, m)))
+
+
+def _layout(spec: Spec, abbrev: str) -> tuple[object, ...] | None:
+    msg = spec.by_abbrev.get(abbrev)
+    if msg is None:
+        return None
+    return (msg.id, tuple((f.abbrev, f.type_name, f.allowed) for f in msg.fields))
+
+
+def same_layout(spec: Spec, imcpy_spec: Spec, m: dict[str, Any]) -> bool:
+    """Whether m, a message of `spec`, means the same bytes in imcpy's spec
+    (IMC 5.4.30): it and every message inside it have the same id and fields there."""
+    if _layout(spec, m["abbrev"]) != _layout(imcpy_spec, m["abbrev"]):
+        return False
+    msg = spec.by_abbrev[m["abbrev"]]
+    for f in msg.fields:
+        v = m.get("fields", {}).get(f.abbrev)
+        inner = [v] if f.type.kind == "message" else v if f.type.kind == "message-list" else []
+        for e in inner or []:
+            if e is not None and not same_layout(spec, imcpy_spec, e):
+                return False
+    return True

@@ -1,0 +1,128 @@
+"""The committed conformance corpus: rebuilding it gives the same bytes, every
+vector agrees with the reference codec, and every positive vector imcpy (DUNE's
+serializer, IMC 5.4.30) can express is serialized by imcpy to the same bytes."""
+
+from __future__ import annotations
+
+import sys
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from imcgen.spec import load
+
+from conftest import IMC_5_4_30, ROOT
+
+sys.path.insert(0, str(ROOT / "conformance" / "lib"))
+
+import corpus  # noqa: E402
+import imcpy_adapter  # noqa: E402
+from refcodec import Codec, CodecError  # noqa: E402
+
+CORPORA = sorted(p for p in corpus.CORPUS.iterdir() if p.is_dir())
+
+
+def _report(request: pytest.FixtureRequest, line: str) -> None:
+    """A line in pytest's output whatever the capture mode (skips are never silent)."""
+    tr = request.config.pluginmanager.get_plugin("terminalreporter")
+    if tr is not None:
+        tr.write_line(line)
+    else:
+        print(line)
+
+
+def test_rebuild_gives_the_same_bytes() -> None:
+    built = corpus.build_all()
+    on_disk = {
+        str(p.relative_to(corpus.CORPUS)): p.read_bytes()
+        for p in sorted(corpus.CORPUS.rglob("*"))
+        if p.is_file()
+    }
+    assert sorted(built) == sorted(on_disk), "a vector is missing or stale: run conformance/build_corpus"
+    differ = [rel for rel in built if built[rel] != on_disk[rel]]
+    assert not differ, f"rebuilt vectors differ: {differ[:5]}"
+
+
+def test_corpus_covers_every_message_and_error_kind() -> None:
+    from refcodec import DECODE_KINDS, ENCODE_KINDS
+
+    for d in CORPORA:
+        vectors = corpus.load_vectors(d)
+        spec = load(corpus.spec_path(vectors[0]["spec"]))
+        covered = {v["message"]["abbrev"] for v in vectors if "message" in v and "error" not in v}
+        assert covered == set(spec.by_abbrev), f"{d.name}: messages without a vector"
+    kinds = Counter()
+    for d in (corpus.CORPUS / "imc", corpus.CORPUS / "edge"):
+        for v in corpus.load_vectors(d):
+            if "error" in v:
+                kinds[(v["op"], v["error"])] += 1
+    for k in DECODE_KINDS:
+        assert kinds[("decode", k)] >= 1, f"no negative decode vector of kind {k}"
+    for k in ENCODE_KINDS:
+        assert kinds[("encode", k)] >= 1, f"no negative encode vector of kind {k}"
+
+
+@pytest.mark.parametrize("corpus_dir", CORPORA, ids=[d.name for d in CORPORA])
+def test_vectors_agree_with_the_reference(corpus_dir: Path) -> None:
+    vectors = corpus.load_vectors(corpus_dir)
+    spec = load(corpus.spec_path(vectors[0]["spec"]))
+    codec = Codec(spec)
+    for v in vectors:
+        assert v["case"] == f"{corpus_dir.name}/{Path(v['case']).name}"
+        if v.get("op") == "encode":
+            assert v["bin"] is None, f"{v['case']}: a negative encode vector has no .bin"
+            with pytest.raises(CodecError) as e:
+                codec.encode(v["message"], v["byte_order"])
+            assert e.value.kind == v["error"], v["case"]
+        elif "error" in v:
+            with pytest.raises(CodecError) as e:
+                codec.decode(v["bin"], strict=v["strict"])
+            assert e.value.kind == v["error"], v["case"]
+        else:
+            assert codec.decode(v["bin"]) == v["message"], v["case"]
+            assert codec.encode(v["message"], v["byte_order"]) == v["bin"], v["case"]
+
+
+def test_imcpy_serializes_every_vector_it_can(request: pytest.FixtureRequest) -> None:
+    if not imcpy_adapter.available():
+        pytest.fail("imcpy is a test dependency (pip install imcpy==1.1.2)")
+    imcpy_spec = load(IMC_5_4_30)
+    assert imcpy_adapter.imcpy_md5() == imcpy_spec.md5, "imcpy is not built from ../shared/imc/IMC-5.4.30.xml"
+    checked: Counter[str] = Counter()
+    skipped: Counter[str] = Counter()
+    mismatches: list[str] = []
+    for d in CORPORA:
+        vectors = corpus.load_vectors(d)
+        spec = load(corpus.spec_path(vectors[0]["spec"]))
+        codec = Codec(spec)
+        for v in vectors:
+            if "error" in v:
+                continue
+            m: dict[str, Any] = dict(v["message"])
+            if not imcpy_adapter.same_layout(spec, imcpy_spec, m):
+                skipped["message not in IMC 5.4.30 with this layout"] += 1
+                continue
+            m.pop("extra", None)  # imcpy drops leftover bytes: compare without them
+            want = codec.encode(m, "little")  # imcpy writes little-endian only
+            if v["byte_order"] == "little" and "extra" not in v["message"]:
+                assert want == v["bin"]
+            try:
+                got = imcpy_adapter.serialize(spec, m)
+            except imcpy_adapter.Unsupported as e:
+                skipped[str(e)] += 1
+                continue
+            checked[d.name] += 1
+            if got != want:
+                at = next((i for i, (a, b) in enumerate(zip(got, want)) if a != b), min(len(got), len(want)))
+                mismatches.append(f"{v['case']}: imcpy differs at byte {at}")
+    _report(request, f"imcpy agreed on {sum(checked.values())} vectors ({dict(checked)}); skipped: {dict(skipped)}")
+    assert not mismatches, mismatches[:10]
+    assert checked["imc"] >= 60 and checked["IMC-5.4.30"] >= 1400 and checked["IMC-5.4.31"] >= 500
+    # skips are only for what imcpy cannot express or does not know
+    assert set(skipped) <= {
+        "message not in IMC 5.4.30 with this layout",
+        "plaintext not valid UTF-8",
+        "null element in a message-list",
+    }, skipped
