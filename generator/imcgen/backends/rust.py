@@ -1,0 +1,416 @@
+"""Rust backend: a `no_std` + `alloc` crate (`imc`) with a struct per message.
+
+This module holds only what a template can't express: Rust identifier rules
+(keywords, case, collisions), the map from IMC wire types to Rust types and to
+the runtime's codec calls, and the list of files. The text is in
+`templates/rust/`; the hand-written runtime (header, CRC, reader/writer,
+errors, JSON) is in `runtime/rust/` and copied in.
+"""
+
+from __future__ import annotations
+
+import re
+import struct
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..model import Enumeration, Field, Message, Spec
+from ..render import environment, render_all
+
+NAME = "rust"
+DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
+
+RUNTIME_DIR = Path(__file__).resolve().parents[3] / "runtime" / "rust"
+#: runtime files copied into src/ as they are (after the banner)
+RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
+
+#: Rust's keywords (strict and reserved, 2021 edition).
+KEYWORDS = frozenset(
+    """as break const continue crate else enum extern false fn for if impl in let loop match mod
+    move mut pub ref return self Self static struct super trait true type unsafe use where while
+    async await dyn abstract become box do final macro override priv typeof unsized virtual yield
+    try gen union""".split()
+)
+#: Keywords that cannot be raw identifiers.
+NOT_RAW = frozenset({"crate", "self", "Self", "super", "_"})
+#: Type names the crate defines itself or uses unqualified.
+RESERVED_TYPES = frozenset(
+    """Message Packet Header Error ErrorKind Text ByteOrder Reader Writer DecodeOptions MessageType
+    Box Vec Option Result String Some None Ok Err Default Value Map Self""".split()
+)
+
+PRIMS = {
+    "int8_t": "i8",
+    "uint8_t": "u8",
+    "int16_t": "i16",
+    "uint16_t": "u16",
+    "int32_t": "i32",
+    "uint32_t": "u32",
+    "int64_t": "i64",
+    "fp32_t": "f32",
+    "fp64_t": "f64",
+}
+
+
+def words(text: str) -> list[str]:
+    """Split an abbrev into words: `camId` -> cam, Id; `TCPRequest` -> TCP, Request."""
+    parts = re.findall(r"[A-Z]+[0-9]*(?=[A-Z][a-z])|[A-Z]?[a-z]+[0-9]*|[A-Z]+[0-9]*|[0-9]+", text)
+    return [p for p in parts if p]
+
+
+def snake(text: str) -> str:
+    return "_".join(w.lower() for w in words(text)) or "x"
+
+
+def camel(text: str) -> str:
+    return "".join(w[:1].upper() + w[1:] for w in words(text)) or "X"
+
+
+def field_ident(abbrev: str) -> str:
+    name = snake(abbrev)
+    if name[0].isdigit():
+        name = "f_" + name
+    if name in NOT_RAW:
+        return name + "_"
+    if name in KEYWORDS:
+        return "r#" + name
+    return name
+
+
+def const_ident(abbrev: str) -> str:
+    name = "_".join(w.upper() for w in words(abbrev)) or "X"
+    if name[0].isdigit():
+        name = "V_" + name
+    return name
+
+
+def type_ident(text: str, taken: set[str]) -> str:
+    """A CamelCase type name for `text`, unique among `taken` (then added)."""
+    base = camel(text)
+    if base[0].isdigit():
+        base = "M" + base
+    if len(base) > 1 and base.isupper():
+        base = base[0] + base[1:].lower()  # RPM -> Rpm (clippy::upper_case_acronyms)
+    name = base
+    n = 2
+    while name in taken or name in RESERVED_TYPES or name in KEYWORDS:
+        name = f"{base}{n}"
+        n += 1
+    taken.add(name)
+    return name
+
+
+def rust_float(value: float, width: str) -> str:
+    """A float literal that reads back to the same value at that width, no
+    longer than it needs to be (clippy's excessive_precision)."""
+    if width == "f32":
+        exact = struct.unpack("<f", struct.pack("<f", value))[0]
+        for digits in range(1, 18):
+            text = f"{exact:.{digits}g}"
+            if struct.unpack("<f", struct.pack("<f", float(text)))[0] == exact:
+                break
+    else:
+        text = repr(value)
+    if "e" in text or "E" in text:
+        mant, exp = text.lower().split("e")
+        if "." not in mant:
+            mant += ".0"
+        return f"{mant}e{int(exp)}"
+    return text if "." in text else text + ".0"
+
+
+def doc_lines(text: str, width: int = 88) -> list[str]:
+    """Collapse a spec description into wrapped doc-comment lines. A line never
+    starts with something markdown would read as a list item or a heading."""
+    out: list[str] = []
+    for para in re.split(r"\n\s*\n", text.strip()):
+        ws = para.split()
+        line = ""
+        for w in ws:
+            marker = bool(re.match(r"^([-*+#>|]|\d+[.)])", w))
+            if line and (len(line) + 1 + len(w) <= width or marker):
+                line += " " + w
+            elif line:
+                out.append(line)
+                line = w
+            else:
+                line = w
+        if line:
+            out.append(line)
+        out.append("")
+    while out and not out[-1]:
+        out.pop()
+    if out and re.match(r"^([-*+#>|]|\d+[.)])", out[0]):
+        out[0] = "\\" + out[0]
+    return [ln.replace("[", "\\[").replace("]", "\\]") for ln in out]
+
+
+@dataclass
+class ValuesType:
+    """A Rust type for an enumeration (newtype with consts) or a bitfield."""
+
+    ident: str
+    kind: str  # "enum" or "bits"
+    prim: str
+    title: str
+    doc: list[str]
+    values: list[dict[str, object]] = field(default_factory=list)
+
+
+@dataclass
+class RustField:
+    ident: str
+    wire: str
+    kind: str  # int float enum bits plaintext rawdata inline inline_any list list_any
+    rust_type: str
+    prim: str
+    default: str | None  # None: the type's Default
+    doc: list[str]
+    size: int | None
+    inner: str = ""  # message type for inline/list
+    allowed: str = "None"  # Some(&[..]) / Some(groups::X) / None
+
+
+@dataclass
+class RustMessage:
+    ident: str
+    abbrev: str
+    id: int
+    title: str
+    doc: list[str]
+    fields: list[RustField]
+    fixed_size: int
+    is_fixed: bool
+    derive_default: bool
+    has_inline: bool
+    groups: list[str]
+    deprecated: bool
+
+
+def int_literal(v: int | float) -> str:
+    return str(int(v))
+
+
+def _values_doc(e: Enumeration) -> list[str]:
+    return doc_lines(e.description) if e.description else []
+
+
+def build_context(spec: Spec) -> dict[str, object]:
+    taken: set[str] = set()
+    msg_ident: dict[str, str] = {}
+    for m in spec.messages:
+        msg_ident[m.abbrev] = type_ident(m.abbrev, taken)
+    group_ident = {g.abbrev: type_ident(g.abbrev, set(RESERVED_TYPES)) for g in spec.groups}
+    group_const = {g.abbrev: const_ident(g.abbrev) for g in spec.groups}
+
+    values_types: list[ValuesType] = []
+    global_ident: dict[tuple[str, str], str] = {}
+
+    def make_values(e: Enumeration, ident: str, prim: str) -> ValuesType:
+        seen_ids: set[int] = set()
+        seen_names: set[str] = set()
+        vals = []
+        for v in e.values:
+            name = const_ident(v.abbrev)
+            while name in seen_names:
+                name += "_"
+            seen_names.add(name)
+            vals.append(
+                {
+                    "ident": name,
+                    "abbrev": v.abbrev,
+                    "lit": v.id_text if e.is_bitfield and v.id_text.lower().startswith("0x") else str(v.id),
+                    "id": v.id,
+                    "doc": doc_lines(v.name + (". " + v.description if v.description else "")),
+                    "first": v.id not in seen_ids,
+                }
+            )
+            seen_ids.add(v.id)
+        kind = "bits" if e.is_bitfield else "enum"
+        return ValuesType(ident, kind, prim, e.name, _values_doc(e), vals)
+
+    # global enumerations and bitfields: the width of the first field using each
+    for m in spec.messages:
+        for f in m.fields:
+            e = f.values
+            if e is None or not e.is_global or e.kind == "special":
+                continue
+            key = (e.kind, e.abbrev)
+            if key not in global_ident:
+                ident = type_ident(e.abbrev, taken)
+                global_ident[key] = ident
+                values_types.append(make_values(e, ident, PRIMS[f.type_name]))
+
+    messages: list[RustMessage] = []
+    for m in spec.messages:
+        ident = msg_ident[m.abbrev]
+        used: set[str] = set()
+        fields: list[RustField] = []
+        for f in m.fields:
+            fid = field_ident(f.abbrev)
+            while fid in used:
+                fid += "_"
+            used.add(fid)
+            fields.append(_field(spec, m, f, fid, ident, msg_ident, group_const, global_ident, taken, values_types, make_values))
+        # fixed-size fields plus the u16 length of each plaintext/rawdata
+        fixed = sum(f.size or (2 if f.kind in ("plaintext", "rawdata") else 0) for f in fields)
+        derive_default = all(f.default is None for f in fields)
+        doc = doc_lines(m.description) if m.description else []
+        messages.append(
+            RustMessage(
+                ident=ident,
+                abbrev=m.abbrev,
+                id=m.id,
+                title=m.name,
+                doc=doc,
+                fields=fields,
+                fixed_size=fixed,
+                is_fixed=not m.is_variable,
+                derive_default=derive_default,
+                has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
+                groups=[group_ident[g] for g in m.groups if g in group_ident],
+                deprecated=m.deprecated,
+            )
+        )
+    by_id = sorted(messages, key=lambda x: x.id)
+    groups = [
+        {
+            "ident": group_ident[g.abbrev],
+            "const": group_const[g.abbrev],
+            "title": g.name,
+            "doc": doc_lines(g.description) if g.description else [],
+            "members": [msg for msg in by_id if msg.abbrev in g.members],
+        }
+        for g in spec.groups
+    ]
+    kinds = {f.kind for msg in messages for f in msg.fields}
+    uses = {
+        "box": bool(kinds & {"inline", "inline_any"}),
+        "vec": bool(kinds & {"rawdata", "list", "list_any"}),
+        "codec": bool(kinds & {"inline", "inline_any", "list", "list_any"}),
+        "enums": bool(kinds & {"enum", "bits"}),
+        "groups": any(msg.groups for msg in messages)
+        or any("groups::" in f.allowed for msg in messages for f in msg.fields),
+        "text": "plaintext" in kinds,
+    }
+    return {
+        "uses": uses,
+        "messages": messages,
+        "by_id": by_id,
+        "values_types": values_types,
+        "groups": groups,
+        "crate_version": crate_version(spec.version),
+        "spec_doc": doc_lines(spec.description) if spec.description else [],
+    }
+
+
+def _field(
+    spec: Spec,
+    m: Message,
+    f: Field,
+    fid: str,
+    msg_ident_: str,
+    msg_ident: dict[str, str],
+    group_const: dict[str, str],
+    global_ident: dict[tuple[str, str], str],
+    taken: set[str],
+    values_types: list[ValuesType],
+    make_values,  # type: ignore[no-untyped-def]
+) -> RustField:
+    t = f.type
+    doc = doc_lines(f.name + (". " + f.description if f.description else ""))
+    if f.unit and f.unit not in ("Enumerated", "Bitfield"):
+        doc += ["", f"Unit: {f.unit}."]
+    e = f.values
+    if e is not None and e.kind == "special":
+        specials = ", ".join(f"{v.id_text} ({v.name})" for v in e.values)
+        doc += ["", f"Special values: {specials}."]
+    prim = PRIMS.get(f.type_name, "")
+    default = f.default
+    if t.kind == "int" and e is not None and e.kind in ("enum", "bitfield"):
+        if e.is_global:
+            vt_ident = global_ident[(e.kind, e.abbrev)]
+        else:
+            vt_ident = type_ident(msg_ident_ + camel(f.abbrev), taken)
+            values_types.append(make_values(e, vt_ident, prim))
+        kind = "bits" if e.is_bitfield else "enum"
+        dflt = None
+        if default:
+            lit = int_literal(default)
+            dflt = f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
+        return RustField(fid, f.abbrev, kind, vt_ident, prim, dflt, doc, t.size)
+    if t.kind == "int":
+        return RustField(fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size)
+    if t.kind == "float":
+        dflt = rust_float(float(default), prim) if default else None
+        return RustField(fid, f.abbrev, "float", prim, prim, dflt, doc, t.size)
+    if t.kind == "plaintext":
+        return RustField(fid, f.abbrev, "plaintext", "Text", "", None, doc, None)
+    if t.kind == "rawdata":
+        return RustField(fid, f.abbrev, "rawdata", "Vec<u8>", "", None, doc, None)
+    allowed = spec.allowed_messages(f)
+    single = f.allowed is not None and len(f.allowed) == 1 and len(allowed) == 1
+    list_ = t.kind == "message-list"
+    if single:
+        inner = msg_ident[allowed[0].abbrev]
+        kind = "list" if list_ else "inline"
+        rtype = f"Vec<{inner}>" if list_ else f"Option<Box<{inner}>>"
+        return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, inner=inner)
+    if f.allowed is None:
+        allowed_expr = "None"
+    elif f.message_type in group_const and f.message_type not in spec.by_abbrev:
+        allowed_expr = f"Some(groups::{group_const[f.message_type]})"
+    else:
+        allowed_expr = "Some(&[" + ", ".join(str(x.id) for x in allowed) + "])"
+    kind = "list_any" if list_ else "inline_any"
+    rtype = "Vec<Message>" if list_ else "Option<Box<Message>>"
+    return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
+
+
+def crate_version(version: str) -> str:
+    nums = re.findall(r"\d+", version)[:3]
+    while len(nums) < 3:
+        nums.append("0")
+    return ".".join(str(int(n)) for n in nums)
+
+
+def rustfmt(text: str, name: str) -> str:
+    """Format Rust source with rustfmt (edition 2021), in memory."""
+    try:
+        done = subprocess.run(
+            ["rustfmt", "--edition", "2021", "--emit", "stdout", "--quiet"],
+            input=text.encode(),
+            capture_output=True,
+            check=False,
+            timeout=300,
+        )
+    except FileNotFoundError as e:
+        raise RuntimeError("rustfmt is not installed (rustup component add rustfmt)") from e
+    if done.returncode != 0:
+        raise RuntimeError(f"rustfmt failed on {name}: {done.stderr.decode(errors='replace')[:2000]}")
+    return done.stdout.decode()
+
+
+def render(spec: Spec) -> dict[str, str | bytes]:
+    env = environment("rust", spec)
+    ctx = build_context(spec)
+    jobs = {
+        "Cargo.toml": ("Cargo.toml.j2", ctx),
+        "README.md": ("README.md.j2", ctx),
+        "src/lib.rs": ("lib.rs.j2", ctx),
+        "src/enums.rs": ("enums.rs.j2", ctx),
+        "src/messages.rs": ("messages.rs.j2", ctx),
+        "src/message.rs": ("message.rs.j2", ctx),
+        "src/groups.rs": ("groups.rs.j2", ctx),
+        "tests/roundtrip.rs": ("roundtrip.rs.j2", ctx),
+    }
+    out: dict[str, str | bytes] = {}
+    banner = env.globals["banner"]
+    for rel, text in render_all(env, jobs).items():
+        out[rel] = rustfmt(text, rel) if rel.endswith(".rs") else text
+    for name in RUNTIME_FILES:
+        body = (RUNTIME_DIR / name).read_text()
+        text = f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
+        out[f"src/{name}"] = rustfmt(text, name)
+    return out

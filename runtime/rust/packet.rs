@@ -1,0 +1,234 @@
+//! Packets: the header, the message trait every generated message implements,
+//! and the top-level `decode` and `encode`.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::crc::crc16;
+use crate::error::{Error, ErrorKind};
+use crate::wire::{ByteOrder, Reader, Writer};
+use crate::Message;
+
+/// Bytes before the payload.
+pub const HEADER_SIZE: usize = 20;
+/// Bytes after the payload (the CRC-16).
+pub const FOOTER_SIZE: usize = 2;
+/// The largest packet.
+pub const MAX_PACKET_SIZE: usize = 65535;
+/// The largest payload a packet can carry.
+pub const MAX_PAYLOAD_SIZE: usize = MAX_PACKET_SIZE - HEADER_SIZE - FOOTER_SIZE;
+/// The synchronisation number of IMC 5.x.
+pub const SYNC: u16 = 0xFE54;
+/// The id an inline message field carries when it holds nothing.
+pub const NULL_ID: u16 = 0xFFFF;
+/// The default limit of inline nesting.
+pub const DEFAULT_MAX_DEPTH: usize = 32;
+
+/// What every generated message is: its identity, its size and its codec.
+///
+/// The `*_at` methods carry the nesting depth of inline messages; a top-level
+/// payload is at depth 0. Use [`decode`] and [`encode`] for whole packets.
+pub trait MessageType: Sized + Default + Clone + PartialEq + core::fmt::Debug + Into<Message> {
+    /// The message id.
+    const ID: u16;
+    /// The abbreviation (the wire and JSON name).
+    const ABBREV: &'static str;
+    /// The full name.
+    const NAME: &'static str;
+    /// The payload size when every field has a fixed size.
+    const FIXED_SIZE: Option<usize>;
+
+    /// The payload size of the message at nesting `depth`.
+    fn size_at(&self, depth: usize) -> Result<usize, Error>;
+    /// Write the payload (no header, no CRC).
+    fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error>;
+    /// Read the payload (no header, no CRC).
+    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error>;
+
+    /// The payload's size in bytes, without encoding it.
+    fn payload_size(&self) -> Result<usize, Error> {
+        self.size_at(0)
+    }
+
+    /// The canonical JSON object of the fields.
+    #[cfg(feature = "serde")]
+    fn to_json_fields(&self) -> crate::json::Map;
+    /// The message from a canonical JSON object of fields: missing keys take
+    /// their defaults, an unknown key is `bad_value`.
+    #[cfg(feature = "serde")]
+    fn from_json_fields(fields: &crate::json::Map, depth: usize) -> Result<Self, Error>;
+}
+
+/// The header fields a user sets (sync, id and size follow from the rest).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Header {
+    /// Seconds since the Unix epoch.
+    pub timestamp: f64,
+    /// Source system.
+    pub src: u16,
+    /// Source entity.
+    pub src_ent: u8,
+    /// Destination system.
+    pub dst: u16,
+    /// Destination entity.
+    pub dst_ent: u8,
+}
+
+impl Default for Header {
+    /// DUNE's defaults, so a message whose header is never set encodes to the
+    /// same bytes as DUNE's.
+    fn default() -> Self {
+        Self {
+            timestamp: -1.0,
+            src: 0xFFFF,
+            src_ent: 0xFF,
+            dst: 0xFFFF,
+            dst_ent: 0xFF,
+        }
+    }
+}
+
+/// A whole packet: header, message and any payload bytes past the message's
+/// last field (a newer spec may have appended fields; they are re-emitted).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Packet {
+    /// The header.
+    pub header: Header,
+    /// The message.
+    pub message: Message,
+    /// Payload bytes after the last field, kept as they were.
+    pub extra: Vec<u8>,
+}
+
+impl Packet {
+    /// A packet with the default header and no extra bytes.
+    pub fn new(message: impl Into<Message>) -> Self {
+        Self {
+            header: Header::default(),
+            message: message.into(),
+            extra: Vec::new(),
+        }
+    }
+
+    /// The packet's size on the wire, without encoding it.
+    pub fn encoded_size(&self) -> Result<usize, Error> {
+        let size = HEADER_SIZE + self.message.size_at(0)? + self.extra.len() + FOOTER_SIZE;
+        if size > MAX_PACKET_SIZE {
+            return Err(Error::new(ErrorKind::TooLong, "the packet passes 65535 bytes"));
+        }
+        Ok(size)
+    }
+}
+
+/// How to decode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DecodeOptions {
+    /// Refuse payload bytes past the last field (`bad_payload`) instead of
+    /// keeping them in [`Packet::extra`].
+    pub strict: bool,
+    /// The deepest inline nesting accepted (`too_deep` past it).
+    pub max_depth: usize,
+}
+
+impl Default for DecodeOptions {
+    fn default() -> Self {
+        Self {
+            strict: false,
+            max_depth: DEFAULT_MAX_DEPTH,
+        }
+    }
+}
+
+/// Decode one packet from the start of `buf`, in either byte order.
+pub fn decode(buf: &[u8]) -> Result<Packet, Error> {
+    decode_with(buf, &DecodeOptions::default())
+}
+
+/// Decode one packet with options. Checks, in order: sync, length, CRC,
+/// message id, payload. Bytes in `buf` after the packet are ignored.
+pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
+    let order = match buf.get(..2) {
+        Some([0xFE, 0x54]) => ByteOrder::Big,
+        Some([0x54, 0xFE]) => ByteOrder::Little,
+        Some(_) => return Err(Error::new(ErrorKind::BadSync, "not an IMC 5 sync number")),
+        None => return Err(truncated()),
+    };
+    if buf.len() < HEADER_SIZE {
+        return Err(truncated());
+    }
+    let mut r = Reader::new(&buf[2..HEADER_SIZE], order, opts.max_depth);
+    let id = r.u16()?;
+    let size = usize::from(r.u16()?);
+    let header = Header {
+        timestamp: r.f64()?,
+        src: r.u16()?,
+        src_ent: r.u8()?,
+        dst: r.u16()?,
+        dst_ent: r.u8()?,
+    };
+    let end = HEADER_SIZE + size;
+    let Some(crc_bytes) = buf.get(end..end + FOOTER_SIZE) else {
+        return Err(truncated());
+    };
+    let crc_bytes = [crc_bytes[0], crc_bytes[1]];
+    let crc = match order {
+        ByteOrder::Little => u16::from_le_bytes(crc_bytes),
+        ByteOrder::Big => u16::from_be_bytes(crc_bytes),
+    };
+    if crc16(&buf[..end]) != crc {
+        return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
+    }
+    let mut r = Reader::new(&buf[HEADER_SIZE..end], order, opts.max_depth);
+    let Some(message) = Message::decode_id_at(id, &mut r, 0)? else {
+        return Err(Error::new(ErrorKind::UnknownMessage, "no message has this id"));
+    };
+    let extra = r.rest();
+    if opts.strict && !extra.is_empty() {
+        return Err(Error::new(ErrorKind::BadPayload, "bytes left after the last field"));
+    }
+    Ok(Packet {
+        header,
+        message,
+        extra: extra.to_vec(),
+    })
+}
+
+fn truncated() -> Error {
+    Error::new(ErrorKind::Truncated, "the buffer is shorter than the packet")
+}
+
+/// Encode a packet into a new buffer of exactly its size.
+pub fn encode(packet: &Packet, order: ByteOrder) -> Result<Vec<u8>, Error> {
+    let mut buf = vec![0u8; packet.encoded_size()?];
+    let n = encode_into(packet, order, &mut buf)?;
+    debug_assert_eq!(n, buf.len());
+    Ok(buf)
+}
+
+/// Encode a packet into `buf` without allocating; returns the bytes written.
+/// A buffer too small for the packet is `too_long`.
+pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<usize, Error> {
+    let size = packet.encoded_size()?;
+    let Some(out) = buf.get_mut(..size) else {
+        return Err(Error::new(ErrorKind::TooLong, "the buffer is too small for the packet"));
+    };
+    let payload = size - HEADER_SIZE - FOOTER_SIZE;
+    let h = &packet.header;
+    let (body, footer) = out.split_at_mut(size - FOOTER_SIZE);
+    let mut w = Writer::new(body, order);
+    w.u16(SYNC)?;
+    w.u16(packet.message.id())?;
+    w.count(payload)?;
+    w.f64(h.timestamp)?;
+    w.u16(h.src)?;
+    w.u8(h.src_ent)?;
+    w.u16(h.dst)?;
+    w.u8(h.dst_ent)?;
+    packet.message.encode_at(&mut w, 0)?;
+    w.raw(&packet.extra)?;
+    if w.position() != body.len() {
+        return Err(Error::new(ErrorKind::BadValue, "the message changed size while encoding"));
+    }
+    Writer::new(footer, order).u16(crc16(body))?;
+    Ok(size)
+}

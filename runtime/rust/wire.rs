@@ -1,0 +1,170 @@
+//! Byte order and the bounds-checked cursors that read and write a payload.
+
+use crate::error::{Error, ErrorKind};
+
+/// The byte order of every multi-byte value of a packet, CRC included.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ByteOrder {
+    /// Least significant byte first (what encoders write by default).
+    #[default]
+    Little,
+    /// Most significant byte first.
+    Big,
+}
+
+macro_rules! reader_methods {
+    ($($name:ident: $ty:ty),* $(,)?) => {
+        $(
+            #[doc = concat!("Read one `", stringify!($ty), "`.")]
+            #[inline]
+            pub fn $name(&mut self) -> Result<$ty, Error> {
+                let b = self.array()?;
+                Ok(if self.big { <$ty>::from_be_bytes(b) } else { <$ty>::from_le_bytes(b) })
+            }
+        )*
+    };
+}
+
+macro_rules! writer_methods {
+    ($($name:ident: $ty:ty),* $(,)?) => {
+        $(
+            #[doc = concat!("Write one `", stringify!($ty), "`.")]
+            #[inline]
+            pub fn $name(&mut self, v: $ty) -> Result<(), Error> {
+                self.array(if self.big { v.to_be_bytes() } else { v.to_le_bytes() })
+            }
+        )*
+    };
+}
+
+/// A cursor over a payload being decoded. Every read checks the bounds and
+/// fails with `bad_payload` past the end.
+#[derive(Debug)]
+pub struct Reader<'a> {
+    buf: &'a [u8],
+    pos: usize,
+    big: bool,
+    max_depth: usize,
+}
+
+impl<'a> Reader<'a> {
+    /// A reader over `buf` in `order`, refusing inline nesting past `max_depth`.
+    pub fn new(buf: &'a [u8], order: ByteOrder, max_depth: usize) -> Self {
+        Self {
+            buf,
+            pos: 0,
+            big: order == ByteOrder::Big,
+            max_depth,
+        }
+    }
+
+    /// The deepest inline nesting this reader accepts.
+    pub fn max_depth(&self) -> usize {
+        self.max_depth
+    }
+
+    /// The bytes not read yet.
+    pub fn rest(&self) -> &'a [u8] {
+        self.buf.get(self.pos..).unwrap_or_default()
+    }
+
+    #[inline]
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], Error> {
+        let end = self.pos + N;
+        match self.buf.get(self.pos..end) {
+            Some(s) => {
+                self.pos = end;
+                let mut b = [0u8; N];
+                b.copy_from_slice(s);
+                Ok(b)
+            }
+            None => Err(past_end()),
+        }
+    }
+
+    reader_methods!(
+        u8: u8, i8: i8, u16: u16, i16: i16, u32: u32, i32: i32, i64: i64, f32: f32, f64: f64,
+    );
+
+    /// Read a u16 length, then that many bytes (rawdata, plaintext).
+    #[inline]
+    pub fn bytes(&mut self) -> Result<&'a [u8], Error> {
+        let n = usize::from(self.u16()?);
+        let end = self.pos + n;
+        match self.buf.get(self.pos..end) {
+            Some(s) => {
+                self.pos = end;
+                Ok(s)
+            }
+            None => Err(past_end()),
+        }
+    }
+}
+
+fn past_end() -> Error {
+    Error::new(ErrorKind::BadPayload, "a field runs past the end of the payload")
+}
+
+/// A cursor over a caller's buffer being encoded into. Every write checks the
+/// bounds and fails with `too_long` past the end.
+#[derive(Debug)]
+pub struct Writer<'a> {
+    buf: &'a mut [u8],
+    pos: usize,
+    big: bool,
+}
+
+impl<'a> Writer<'a> {
+    /// A writer into `buf` in `order`.
+    pub fn new(buf: &'a mut [u8], order: ByteOrder) -> Self {
+        Self {
+            buf,
+            pos: 0,
+            big: order == ByteOrder::Big,
+        }
+    }
+
+    /// How many bytes have been written.
+    pub fn position(&self) -> usize {
+        self.pos
+    }
+
+    #[inline]
+    fn array<const N: usize>(&mut self, b: [u8; N]) -> Result<(), Error> {
+        self.raw(&b)
+    }
+
+    /// Write bytes as they are.
+    #[inline]
+    pub fn raw(&mut self, b: &[u8]) -> Result<(), Error> {
+        let end = self.pos + b.len();
+        match self.buf.get_mut(self.pos..end) {
+            Some(s) => {
+                s.copy_from_slice(b);
+                self.pos = end;
+                Ok(())
+            }
+            None => Err(Error::new(ErrorKind::TooLong, "the buffer is too small for the packet")),
+        }
+    }
+
+    writer_methods!(
+        u8: u8, i8: i8, u16: u16, i16: i16, u32: u32, i32: i32, i64: i64, f32: f32, f64: f64,
+    );
+
+    /// Write a u16 count (of a list, of bytes), refusing one past 65535.
+    #[inline]
+    pub fn count(&mut self, n: usize) -> Result<(), Error> {
+        match u16::try_from(n) {
+            Ok(n) => self.u16(n),
+            Err(_) => Err(Error::new(ErrorKind::TooLong, "a length or count passes 65535")),
+        }
+    }
+
+    /// Write a u16 length, then the bytes (rawdata, plaintext).
+    #[inline]
+    pub fn bytes(&mut self, b: &[u8]) -> Result<(), Error> {
+        self.count(b.len())?;
+        self.raw(b)
+    }
+}
