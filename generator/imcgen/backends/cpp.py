@@ -1,0 +1,398 @@
+"""C++17 backend: a CMake project with the library target ``imc::imc``.
+
+This module holds only what a template can't express: C++ identifier rules
+(keyword and macro escaping, nested type names), the wire-type to C++ type map,
+and the list of files to render. The text is in ``templates/cpp/``; the
+hand-written runtime (CRC-16, reader/writer, packet codec, JSON) is in
+``runtime/cpp/`` and is copied into the output. Every C++ file is run through
+clang-format (the runtime's ``.clang-format``) before it is returned.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from ..model import WIRE_TYPES, Enumeration, Field, Message, Spec
+from ..render import environment, templates_root
+
+NAME = "cpp"
+DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
+
+#: Messages per generated translation unit, so a large spec compiles in parallel.
+MESSAGES_PER_SOURCE = 12
+
+CPP_KEYWORDS = frozenset(
+    """alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t
+    char16_t char32_t class compl concept const consteval constexpr constinit const_cast
+    continue co_await co_return co_yield decltype default delete do double dynamic_cast else
+    enum explicit export extern false float for friend goto if inline int long mutable
+    namespace new noexcept not not_eq nullptr operator or or_eq private protected public
+    register reinterpret_cast requires return short signed sizeof static static_assert
+    static_cast struct switch template this thread_local throw true try typedef typeid
+    typename union unsigned using virtual void volatile wchar_t while xor xor_eq final
+    override import module""".split()
+)
+
+#: Macros that standard or POSIX headers (or GNU mode) may define.
+MACROS = frozenset(
+    """NULL EOF BUFSIZ FILENAME_MAX FOPEN_MAX TMP_MAX L_tmpnam SEEK_SET SEEK_CUR SEEK_END
+    EXIT_SUCCESS EXIT_FAILURE RAND_MAX MB_CUR_MAX CHAR_BIT INFINITY NAN HUGE_VAL HUGE_VALF
+    FP_NAN FP_INFINITE FP_ZERO FP_NORMAL FP_SUBNORMAL DOMAIN SING OVERFLOW UNDERFLOW TLOSS
+    PLOSS EDOM ERANGE EILSEQ EPERM ENOENT ESRCH EINTR EIO ENXIO E2BIG ENOEXEC EBADF ECHILD
+    EAGAIN ENOMEM EACCES EFAULT EBUSY EEXIST EXDEV ENODEV ENOTDIR EISDIR EINVAL ENFILE
+    EMFILE ENOTTY EFBIG ENOSPC ESPIPE EROFS EMLINK EPIPE ETIMEDOUT ECONNREFUSED ENOTSUP
+    ENOSYS EOVERFLOW ECANCELED assert errno stdin stdout stderr linux unix i386 major minor
+    offsetof setjmp va_arg va_start va_end""".split()
+)
+
+#: Names every message type already has (its base class and its own declarations).
+MESSAGE_MEMBERS = frozenset(
+    """header extra ID ABBREV IS_FIXED MIN_SIZE for_each_field message_id message_abbrev
+    clone payload_size encode_fields decode_fields visit_fields fields_equal Message Header
+    Writer Reader FieldVisitor ConstFieldVisitor imc std""".split()
+)
+
+#: Names in namespace imc that message, enum and group names must not take.
+NAMESPACE_NAMES = frozenset(
+    """Message Header Inline InlineOf InlineAny InlineBase AnyMessage ListRef InlineRef
+    FieldVisitor ConstFieldVisitor Reader Writer ByteOrder ByteView Errc Error Result
+    DecodeOptions is_bitfield any decode encode packet_size crc16 make_message message_id
+    message_abbrev error_name detail groups json spec std""".split()
+)
+
+INT_TYPES = {
+    "int8_t": "std::int8_t",
+    "uint8_t": "std::uint8_t",
+    "int16_t": "std::int16_t",
+    "uint16_t": "std::uint16_t",
+    "int32_t": "std::int32_t",
+    "uint32_t": "std::uint32_t",
+    "int64_t": "std::int64_t",
+}
+FLOAT_TYPES = {"fp32_t": "float", "fp64_t": "double"}
+
+#: The runtime files copied into the output, relative to runtime/cpp/.
+RUNTIME_FILES = (
+    ".clang-format",
+    "include/imc/codec.hpp",
+    "include/imc/crc16.hpp",
+    "include/imc/error.hpp",
+    "include/imc/json.hpp",
+    "include/imc/message.hpp",
+    "include/imc/wire.hpp",
+    "src/crc16.cpp",
+    "src/json.cpp",
+    "src/packet.cpp",
+)
+
+CPP_SUFFIXES = (".hpp", ".cpp", ".h", ".cc")
+
+
+def runtime_root() -> Path:
+    return templates_root().parent / "runtime" / "cpp"
+
+
+# --- identifiers ----------------------------------------------------------------
+
+
+def escape(name: str, taken: frozenset[str] = frozenset()) -> str:
+    """A C++ identifier for a spec name: keywords, macros and taken names get a
+    trailing underscore, a leading digit a leading underscore."""
+    ident = re.sub(r"[^A-Za-z0-9_]", "_", name)
+    if ident[:1].isdigit():
+        ident = "_" + ident
+    while ident in CPP_KEYWORDS or ident in MACROS or ident in taken:
+        ident += "_"
+    return ident
+
+
+def camel(name: str) -> str:
+    """z_units -> ZUnits, camId -> CamId."""
+    parts = [p for p in re.split(r"[^A-Za-z0-9]+", name) if p]
+    return "".join(p[:1].upper() + p[1:] for p in parts) or "Value"
+
+
+def type_name(name: str) -> str:
+    """A message, group or global enumeration name in namespace imc."""
+    return escape(name, NAMESPACE_NAMES)
+
+
+# --- values ---------------------------------------------------------------------
+
+
+def int_literal(value: int, wire: str) -> str:
+    if wire == "int64_t" and value == -(1 << 63):
+        return "-9223372036854775807 - 1"
+    if wire == "uint32_t" and value > 0x7FFFFFFF:
+        return f"{value}u"
+    return str(value)
+
+
+def float_literal(value: float, wire: str) -> str:
+    text = repr(float(value))
+    if text in ("inf", "-inf", "nan"):
+        limits = f"std::numeric_limits<{FLOAT_TYPES[wire]}>"
+        return {"inf": f"{limits}::infinity()", "-inf": f"-{limits}::infinity()"}.get(
+            text, f"{limits}::quiet_NaN()"
+        )
+    return text + ("f" if wire == "fp32_t" else "")
+
+
+def one_line(text: str) -> str:
+    """A description as one comment line: whitespace collapsed, no trailing backslash."""
+    return " ".join(text.split()).rstrip("\\").strip()
+
+
+def sentence(text: str) -> str:
+    """A description as a comment sentence, ending in a full stop."""
+    t = one_line(text)
+    return t if not t or t.endswith((".", "!", "?", ":")) else t + "."
+
+
+# --- context --------------------------------------------------------------------
+
+
+def enum_context(e: Enumeration, name: str, underlying: str) -> dict[str, object]:
+    values = []
+    taken: set[str] = set()
+    for v in e.values:
+        ident = escape(v.abbrev, frozenset(taken))
+        taken.add(ident)
+        values.append({"name": ident, "id": v.id_text, "doc": one_line(v.name)})
+    return {
+        "name": name,
+        "underlying": underlying,
+        "bitfield": e.is_bitfield,
+        "doc": one_line(e.name) + (". " + one_line(e.description) if e.description else ""),
+        "enumerators": values,
+    }
+
+
+def global_enums(spec: Spec) -> list[dict[str, object]]:
+    """Global enumerations and bitfields, with the integer type the fields using
+    them have (the widest, when fields differ)."""
+    width: dict[str, str] = {}
+    for m in spec.messages:
+        for f in m.fields:
+            if f.values is not None and f.values.is_global and f.type_name in INT_TYPES:
+                prev = width.get(f.values.abbrev)
+                if prev is None or f.type.bits > WIRE_TYPES[prev].bits:
+                    width[f.values.abbrev] = f.type_name
+    out = []
+    for e in list(spec.enumerations) + list(spec.bitfields):
+        wire = width.get(e.abbrev, "uint32_t" if e.is_bitfield else "uint8_t")
+        out.append(enum_context(e, type_name(e.abbrev), INT_TYPES[wire]))
+    return out
+
+
+def field_type(spec: Spec, f: Field, globals_: dict[str, dict[str, object]]) -> str:
+    """The member type: integer, float, enum class, string, bytes, inline handle or list."""
+    t = f.type
+    if t.kind == "int":
+        base = INT_TYPES[f.type_name]
+        if f.values is not None and f.values.is_global and f.values.kind in ("enum", "bitfield"):
+            g = globals_.get(f.values.abbrev)
+            if g is not None and g["underlying"] == base:
+                return f"imc::{g['name']}"
+        return base
+    if t.kind == "float":
+        return FLOAT_TYPES[f.type_name]
+    if t.kind == "plaintext":
+        return "std::string"
+    if t.kind == "rawdata":
+        return "std::vector<std::uint8_t>"
+    if f.message_type is not None and f.message_type in spec.by_abbrev:
+        handle = f"Inline<{type_name(f.message_type)}>"
+    elif f.message_type is not None and f.message_type in spec.group_by_abbrev:
+        handle = f"InlineOf<groups::{type_name(f.message_type)}>"
+    else:
+        handle = "InlineAny"
+    return f"std::vector<{handle}>" if t.kind == "message-list" else handle
+
+
+def message_context(
+    spec: Spec, m: Message, globals_: dict[str, dict[str, object]]
+) -> dict[str, object]:
+    struct = type_name(m.abbrev)
+    members: dict[str, str] = {}
+    for f in m.fields:
+        members[f.abbrev] = escape(
+            f.abbrev, MESSAGE_MEMBERS | {struct} | frozenset(members.values())
+        )
+    taken = set(members.values()) | MESSAGE_MEMBERS | {struct}
+    enums = []
+    specials = []
+    fields = []
+    fixed = 0
+    for f in m.fields:
+        ctype = field_type(spec, f, globals_)
+        default = f.default
+        init = ""
+        if (
+            f.values is not None
+            and not f.values.is_global
+            and f.values.kind in ("enum", "bitfield")
+        ):
+            suffix = "Bits" if f.values.is_bitfield else "Enum"
+            name = camel(f.abbrev)
+            while name in taken or name in CPP_KEYWORDS or name in MACROS:
+                name += suffix
+            taken.add(name)
+            enums.append(enum_context(f.values, name, INT_TYPES[f.type_name]))
+            ctype = name
+        if f.values is not None and f.values.kind == "special":
+            for v in f.values.values:
+                ident = escape(f"{f.abbrev.upper()}_{v.abbrev}", frozenset(taken))
+                taken.add(ident)
+                specials.append(
+                    {
+                        "type": INT_TYPES.get(f.type_name, "std::uint32_t"),
+                        "name": ident,
+                        "id": v.id_text,
+                        "doc": one_line(v.name),
+                    }
+                )
+        if f.type.kind == "int":
+            if default is not None and default != 0:
+                lit = int_literal(int(default), f.type_name)
+                init = (
+                    f" = {lit}" if ctype.startswith("std::") else f" = static_cast<{ctype}>({lit})"
+                )
+                if f.values is not None and f.values.kind in ("enum", "bitfield"):
+                    v = f.values.value_by_id(int(default))
+                    ename = next((e for e in enums if e["name"] == ctype), None)
+                    if v is not None and ename is not None:
+                        vname = next(x["name"] for x in ename["values"] if x["id"] == v.id_text)  # type: ignore[index]
+                        init = f" = {ctype}::{vname}"
+            else:
+                init = "{}" if not ctype.startswith("std::") else " = 0"
+        elif f.type.kind == "float":
+            init = " = " + float_literal(float(default or 0.0), f.type_name)
+        if f.type.size is not None:
+            fixed += f.type.size
+        else:
+            fixed += 2
+        doc = one_line(f.name)
+        if f.unit and f.unit not in ("Enumerated", "Bitfield"):
+            doc += f" ({f.unit})"
+        if f.description:
+            doc += ". " + sentence(f.description)
+        fields.append(
+            {
+                "abbrev": f.abbrev,
+                "member": members[f.abbrev],
+                "type": ctype,
+                "init": init,
+                "doc": doc,
+            }
+        )
+    doc = f"{one_line(m.name)} ({m.id})."
+    if m.description:
+        doc += " " + sentence(m.description)
+    return {
+        "name": struct,
+        "abbrev": m.abbrev,
+        "id": m.id,
+        "doc": doc,
+        "deprecated": m.deprecated,
+        "fixed": not m.is_variable,
+        "min_size": fixed,
+        "enums": enums,
+        "specials": specials,
+        "fields": fields,
+    }
+
+
+def context(spec: Spec) -> dict[str, object]:
+    enums = global_enums(spec)
+    by_abbrev = {str(e["name"]): e for e in enums}
+    globals_ = {
+        e.abbrev: by_abbrev[type_name(e.abbrev)]
+        for e in list(spec.enumerations) + list(spec.bitfields)
+    }
+    messages = [
+        message_context(spec, m, globals_) for m in sorted(spec.messages, key=lambda m: m.id)
+    ]
+    groups = []
+    for g in spec.groups:
+        ids = sorted(spec.by_abbrev[a].id for a in g.members if a in spec.by_abbrev)
+        groups.append(
+            {"name": type_name(g.abbrev), "abbrev": g.abbrev, "doc": one_line(g.name), "ids": ids}
+        )
+    chunks = [
+        messages[i : i + MESSAGES_PER_SOURCE] for i in range(0, len(messages), MESSAGES_PER_SOURCE)
+    ]
+    sources = [f"src/messages_{i:02d}.cpp" for i in range(len(chunks))]
+    version = re.match(r"\d+(\.\d+){0,3}", spec.version or "")
+    return {
+        "messages": messages,
+        "by_abbrev": sorted(messages, key=lambda m: str(m["abbrev"])),
+        "enums": enums,
+        "groups": groups,
+        "chunks": list(zip(sources, chunks)),
+        "sources": sources,
+        "runtime_sources": [p for p in RUNTIME_FILES if p.startswith("src/")],
+        "headers": [p for p in RUNTIME_FILES if p.startswith("include/")],
+        "project_version": version.group(0) if version else "0",
+    }
+
+
+# --- output ---------------------------------------------------------------------
+
+
+def clang_format(files: dict[str, str]) -> dict[str, str]:
+    """Formats every C++ file with the runtime's .clang-format, in memory."""
+    exe = shutil.which("clang-format")
+    if exe is None:
+        raise RuntimeError("the cpp backend needs clang-format (Debian package clang-format)")
+    style = f"file:{runtime_root() / '.clang-format'}"
+
+    def run(item: tuple[str, str]) -> tuple[str, str]:
+        rel, text = item
+        if not rel.endswith(CPP_SUFFIXES):
+            return rel, text
+        done = subprocess.run(
+            [exe, f"--style={style}", f"--assume-filename={rel}"],
+            input=text,
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        if done.returncode != 0:
+            raise RuntimeError(f"clang-format failed on {rel}: {done.stderr.strip()}")
+        return rel, done.stdout
+
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        return dict(pool.map(run, files.items()))
+
+
+def render(spec: Spec) -> dict[str, str | bytes]:
+    ctx = context(spec)
+    env = environment(NAME, spec)
+    jobs: dict[str, tuple[str, dict[str, object]]] = {
+        "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
+        "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),
+        "cmake/ImcGenerate.cmake": ("ImcGenerate.cmake.j2", ctx),
+        "include/imc/imc.hpp": ("imc.hpp.j2", ctx),
+        "include/imc/spec.hpp": ("spec.hpp.j2", ctx),
+        "include/imc/enums.hpp": ("enums.hpp.j2", ctx),
+        "include/imc/messages.hpp": ("messages.hpp.j2", ctx),
+        "src/factory.cpp": ("factory.cpp.j2", ctx),
+    }
+    for source, chunk in ctx["chunks"]:  # type: ignore[attr-defined]
+        jobs[source] = ("messages.cpp.j2", {**ctx, "chunk": chunk})
+    files: dict[str, str] = {
+        out: env.get_template(tpl).render(**c) for out, (tpl, c) in jobs.items()
+    }
+    banner = env.globals["banner"]
+    root = runtime_root()
+    for rel in RUNTIME_FILES:
+        text = (root / rel).read_text(encoding="utf-8")
+        prefix = "#" if rel == ".clang-format" else "//"
+        files[rel] = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
+    out: dict[str, str | bytes] = dict(sorted(clang_format(files).items()))
+    return out

@@ -1,0 +1,344 @@
+// The message base class, inline message handles, field visitors and the packet API.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "imc/error.hpp"
+#include "imc/wire.hpp"
+
+namespace imc {
+
+/// The nesting limit for inline messages, by default.
+inline constexpr unsigned default_max_depth = 32;
+/// Bytes before the payload and after it.
+inline constexpr std::size_t header_size = 20;
+inline constexpr std::size_t footer_size = 2;
+/// The largest packet a 16-bit size field allows.
+inline constexpr std::size_t max_packet_size = 65535;
+/// The id an inline message field carries when it holds nothing.
+inline constexpr std::uint16_t null_message_id = 0xFFFF;
+/// The synchronisation number of IMC 5.x.
+inline constexpr std::uint16_t sync_number = 0xFE54;
+
+/// The header values a packet carries besides the message (DUNE's defaults).
+struct Header {
+  double timestamp = -1.0;      ///< seconds since the epoch
+  std::uint16_t src = 0xFFFF;   ///< source system address
+  std::uint8_t src_ent = 0xFF;  ///< source entity
+  std::uint16_t dst = 0xFFFF;   ///< destination system address
+  std::uint8_t dst_ent = 0xFF;  ///< destination entity
+
+  friend bool operator==(const Header& a, const Header& b) noexcept;
+  friend bool operator!=(const Header& a, const Header& b) noexcept { return !(a == b); }
+};
+
+class FieldVisitor;
+class ConstFieldVisitor;
+
+/// Every message type derives from Message. Its fields are plain public members.
+class Message {
+ public:
+  virtual ~Message() = default;
+
+  Header header;
+  /// Payload bytes left after the last field this spec knows (kept, re-emitted).
+  std::vector<std::uint8_t> extra;
+
+  virtual std::uint16_t message_id() const noexcept = 0;
+  virtual std::string_view message_abbrev() const noexcept = 0;
+  virtual std::unique_ptr<Message> clone() const = 0;
+
+  /// Payload bytes of the fields, computed without encoding (extra not counted).
+  virtual std::size_t payload_size() const noexcept = 0;
+
+  /// Field-wise codec (no header, no extra): what an inline message is on the wire.
+  virtual bool encode_fields(Writer& w) const noexcept = 0;
+  virtual bool decode_fields(Reader& r) = 0;
+
+  /// Visits every field in spec order with its wire name (JSON and other tools).
+  virtual bool visit_fields(FieldVisitor& v) = 0;
+  virtual bool visit_fields(ConstFieldVisitor& v) const = 0;
+
+  /// Same type and same field values (floats compare by their bits, as on the wire).
+  virtual bool fields_equal(const Message& other) const noexcept = 0;
+
+  /// Same type, header, fields and extra bytes.
+  friend bool operator==(const Message& a, const Message& b) noexcept {
+    return a.header == b.header && a.extra == b.extra && a.fields_equal(b);
+  }
+  friend bool operator!=(const Message& a, const Message& b) noexcept { return !(a == b); }
+
+ protected:
+  Message() = default;
+  Message(const Message&) = default;
+  Message(Message&&) = default;
+  Message& operator=(const Message&) = default;
+  Message& operator=(Message&&) = default;
+};
+
+/// A new default message of that id or abbrev, or null when the spec has none.
+std::unique_ptr<Message> make_message(std::uint16_t id);
+std::unique_ptr<Message> make_message(std::string_view abbrev);
+/// The abbrev of a message id ("" if unknown), and the id of an abbrev (null_message_id).
+std::string_view message_abbrev(std::uint16_t id) noexcept;
+std::uint16_t message_id(std::string_view abbrev) noexcept;
+
+namespace detail {
+struct InlineAccess;
+}
+
+/// What all inline message handles share: they own one message or nothing.
+class InlineBase {
+ public:
+  Message* get() const noexcept { return ptr_.get(); }
+  explicit operator bool() const noexcept { return ptr_ != nullptr; }
+  void reset() noexcept { ptr_.reset(); }
+
+  friend bool operator==(const InlineBase& a, const InlineBase& b) noexcept {
+    if (!a.ptr_ || !b.ptr_) return !a.ptr_ && !b.ptr_;
+    return a.ptr_->fields_equal(*b.ptr_);
+  }
+  friend bool operator!=(const InlineBase& a, const InlineBase& b) noexcept { return !(a == b); }
+
+ protected:
+  InlineBase() = default;
+  ~InlineBase() = default;
+  InlineBase(const InlineBase& other) : ptr_(other.ptr_ ? other.ptr_->clone() : nullptr) {}
+  InlineBase(InlineBase&&) noexcept = default;
+  InlineBase& operator=(const InlineBase& other) {
+    if (this != &other) ptr_ = other.ptr_ ? other.ptr_->clone() : nullptr;
+    return *this;
+  }
+  InlineBase& operator=(InlineBase&&) noexcept = default;
+
+  std::unique_ptr<Message> ptr_;
+  friend struct detail::InlineAccess;
+};
+
+/// An inline message field that holds one message type T, or nothing.
+/// Only a T can be put in, which the compiler checks.
+template <class T>
+class Inline : public InlineBase {
+ public:
+  Inline() = default;
+  Inline(std::nullptr_t) {}  // NOLINT: implicit on purpose
+  Inline(T message) { ptr_ = std::make_unique<T>(std::move(message)); }  // NOLINT
+
+  static constexpr bool allows(std::uint16_t id) noexcept { return id == T::ID; }
+
+  T* get() const noexcept { return static_cast<T*>(ptr_.get()); }
+  T& operator*() const noexcept { return *get(); }
+  T* operator->() const noexcept { return get(); }
+
+  template <class... Args>
+  T& emplace(Args&&... args) {
+    auto p = std::make_unique<T>(std::forward<Args>(args)...);
+    T& ref = *p;
+    ptr_ = std::move(p);
+    return ref;
+  }
+  Inline& operator=(T message) {
+    emplace(std::move(message));
+    return *this;
+  }
+  Inline& operator=(std::nullptr_t) noexcept {
+    reset();
+    return *this;
+  }
+};
+
+/// The "message group" any message satisfies: a field of type message without a message-type.
+struct AnyMessage {
+  static constexpr std::string_view name = "Message";
+  static constexpr bool allows(std::uint16_t) noexcept { return true; }
+};
+
+/// An inline message field that holds a message of group G (or any message,
+/// G = AnyMessage), or nothing. Known types are checked at compile time,
+/// messages of a dynamic type at run time.
+template <class G>
+class InlineOf : public InlineBase {
+ public:
+  InlineOf() = default;
+  InlineOf(std::nullptr_t) {}  // NOLINT: implicit on purpose
+  template <class M, class = std::enable_if_t<std::is_base_of_v<Message, M>>>
+  InlineOf(M message) {  // NOLINT: implicit on purpose
+    static_assert(G::allows(M::ID), "this field does not allow that message type");
+    ptr_ = std::make_unique<M>(std::move(message));
+  }
+
+  static constexpr bool allows(std::uint16_t id) noexcept { return G::allows(id); }
+
+  Message* get() const noexcept { return ptr_.get(); }
+  Message& operator*() const noexcept { return *ptr_; }
+  Message* operator->() const noexcept { return ptr_.get(); }
+  /// The message as an M, or null when it holds nothing or another type.
+  template <class M>
+  M* get_if() const noexcept {
+    return ptr_ && ptr_->message_id() == M::ID ? static_cast<M*>(ptr_.get()) : nullptr;
+  }
+
+  template <class M, class... Args>
+  M& emplace(Args&&... args) {
+    static_assert(G::allows(M::ID), "this field does not allow that message type");
+    auto p = std::make_unique<M>(std::forward<Args>(args)...);
+    M& ref = *p;
+    ptr_ = std::move(p);
+    return ref;
+  }
+  /// Takes a message of a type known only at run time; false (and nothing
+  /// changed) when the field does not allow it.
+  bool set(std::unique_ptr<Message> message) noexcept {
+    if (message && !G::allows(message->message_id())) return false;
+    ptr_ = std::move(message);
+    return true;
+  }
+  InlineOf& operator=(std::nullptr_t) noexcept {
+    reset();
+    return *this;
+  }
+};
+
+using InlineAny = InlineOf<AnyMessage>;
+
+/// A message-list field, type-erased for visitors: a vector of inline handles.
+class ListRef {
+ public:
+  virtual std::size_t size() const noexcept = 0;
+  virtual const InlineBase& at(std::size_t i) const noexcept = 0;
+  virtual void resize(std::size_t n) = 0;
+  /// Puts a message (of an allowed type, or null) at i < size().
+  virtual void set(std::size_t i, std::unique_ptr<Message> m) = 0;
+  virtual bool allows(std::uint16_t id) const noexcept = 0;
+
+ protected:
+  ~ListRef() = default;
+};
+
+/// An inline message field, type-erased for visitors.
+struct InlineRef {
+  InlineBase& handle;
+  bool (*allows)(std::uint16_t id) noexcept;
+  void set(std::unique_ptr<Message> m) noexcept;
+};
+
+/// Sees every field of a message in spec order, with its wire name; returns
+/// false to stop. Enumerations and bitfields are seen as their integer.
+class FieldVisitor {
+ public:
+  virtual bool field(const char* name, std::int8_t& v) = 0;
+  virtual bool field(const char* name, std::uint8_t& v) = 0;
+  virtual bool field(const char* name, std::int16_t& v) = 0;
+  virtual bool field(const char* name, std::uint16_t& v) = 0;
+  virtual bool field(const char* name, std::int32_t& v) = 0;
+  virtual bool field(const char* name, std::uint32_t& v) = 0;
+  virtual bool field(const char* name, std::int64_t& v) = 0;
+  virtual bool field(const char* name, float& v) = 0;
+  virtual bool field(const char* name, double& v) = 0;
+  virtual bool field(const char* name, std::string& v) = 0;                ///< plaintext
+  virtual bool field(const char* name, std::vector<std::uint8_t>& v) = 0;  ///< rawdata
+  virtual bool field(const char* name, InlineRef v) = 0;
+  virtual bool field(const char* name, ListRef& v) = 0;
+
+ protected:
+  ~FieldVisitor() = default;
+};
+
+class ConstFieldVisitor {
+ public:
+  virtual bool field(const char* name, std::int8_t v) = 0;
+  virtual bool field(const char* name, std::uint8_t v) = 0;
+  virtual bool field(const char* name, std::int16_t v) = 0;
+  virtual bool field(const char* name, std::uint16_t v) = 0;
+  virtual bool field(const char* name, std::int32_t v) = 0;
+  virtual bool field(const char* name, std::uint32_t v) = 0;
+  virtual bool field(const char* name, std::int64_t v) = 0;
+  virtual bool field(const char* name, float v) = 0;
+  virtual bool field(const char* name, double v) = 0;
+  virtual bool field(const char* name, const std::string& v) = 0;
+  virtual bool field(const char* name, const std::vector<std::uint8_t>& v) = 0;
+  virtual bool field(const char* name, const InlineBase& v) = 0;
+  virtual bool field(const char* name, const ListRef& v) = 0;
+
+ protected:
+  ~ConstFieldVisitor() = default;
+};
+
+/// Bitfields: enum classes that the spec declares as bitfields get |, &, ^, ~.
+template <class E>
+struct is_bitfield : std::false_type {};
+
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E operator|(E a, E b) noexcept {
+  using U = std::underlying_type_t<E>;
+  return static_cast<E>(static_cast<U>(static_cast<U>(a) | static_cast<U>(b)));
+}
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E operator&(E a, E b) noexcept {
+  using U = std::underlying_type_t<E>;
+  return static_cast<E>(static_cast<U>(static_cast<U>(a) & static_cast<U>(b)));
+}
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E operator^(E a, E b) noexcept {
+  using U = std::underlying_type_t<E>;
+  return static_cast<E>(static_cast<U>(static_cast<U>(a) ^ static_cast<U>(b)));
+}
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E operator~(E a) noexcept {
+  using U = std::underlying_type_t<E>;
+  return static_cast<E>(static_cast<U>(~static_cast<U>(a)));
+}
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E& operator|=(E& a, E b) noexcept {
+  return a = a | b;
+}
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E& operator&=(E& a, E b) noexcept {
+  return a = a & b;
+}
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr E& operator^=(E& a, E b) noexcept {
+  return a = a ^ b;
+}
+/// True when any bit of `bits` is set in `value`.
+template <class E, class = std::enable_if_t<is_bitfield<E>::value>>
+constexpr bool any(E value, E bits = static_cast<E>(~std::underlying_type_t<E>{})) noexcept {
+  return static_cast<std::underlying_type_t<E>>(value & bits) != 0;
+}
+
+/// How decode reads a packet.
+struct DecodeOptions {
+  /// Leftover payload bytes are an error (bad_payload) instead of `extra`.
+  bool strict = false;
+  /// Inline messages may nest this deep; deeper is too_deep.
+  unsigned max_depth = default_max_depth;
+};
+
+/// Decodes one packet (header, payload, CRC) into a new message. Checks, in
+/// this order: sync, length, CRC, message id, payload. Both byte orders.
+Result<std::unique_ptr<Message>> decode(ByteView packet, const DecodeOptions& options = {});
+
+/// Decodes one packet into an existing message of the packet's type, reusing
+/// its storage (strings, lists, inline messages); unknown_message when the
+/// packet holds another type.
+Error decode(ByteView packet, Message& into, const DecodeOptions& options = {});
+
+/// The bytes encode() writes for this message: header, payload, extra and CRC.
+std::size_t packet_size(const Message& message) noexcept;
+
+/// Encodes a packet in the given byte order (little-endian by default).
+Result<std::vector<std::uint8_t>> encode(const Message& message,
+                                         ByteOrder order = ByteOrder::little);
+
+/// Encodes into `out` (resized to the packet), reusing its storage.
+Error encode(const Message& message, std::vector<std::uint8_t>& out,
+             ByteOrder order = ByteOrder::little);
+
+}  // namespace imc

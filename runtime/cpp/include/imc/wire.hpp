@@ -1,0 +1,202 @@
+// Byte order and the bounded reader/writer the generated codecs are built on.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "imc/error.hpp"
+
+namespace imc {
+
+/// The order of the bytes of every multi-byte value of a packet, CRC included.
+enum class ByteOrder : unsigned char { little, big };
+
+/// The byte order of the machine running this code.
+constexpr ByteOrder host_byte_order() noexcept {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  return ByteOrder::big;
+#else
+  return ByteOrder::little;
+#endif
+}
+
+/// A read-only view of bytes (what C++20 calls std::span<const std::uint8_t>).
+class ByteView {
+ public:
+  constexpr ByteView() = default;
+  constexpr ByteView(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  ByteView(const std::vector<std::uint8_t>& bytes)  // NOLINT: implicit on purpose
+      : data_(bytes.data()), size_(bytes.size()) {}
+
+  constexpr const std::uint8_t* data() const noexcept { return data_; }
+  constexpr std::size_t size() const noexcept { return size_; }
+  constexpr const std::uint8_t* begin() const noexcept { return data_; }
+  constexpr const std::uint8_t* end() const noexcept { return data_ + size_; }
+
+ private:
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+namespace detail {
+
+constexpr std::uint16_t byteswap(std::uint16_t v) noexcept {
+  return static_cast<std::uint16_t>((v >> 8) | (v << 8));
+}
+constexpr std::uint32_t byteswap(std::uint32_t v) noexcept {
+  return ((v & 0x000000FFu) << 24) | ((v & 0x0000FF00u) << 8) | ((v & 0x00FF0000u) >> 8) |
+         ((v & 0xFF000000u) >> 24);
+}
+constexpr std::uint64_t byteswap(std::uint64_t v) noexcept {
+  return (static_cast<std::uint64_t>(byteswap(static_cast<std::uint32_t>(v))) << 32) |
+         byteswap(static_cast<std::uint32_t>(v >> 32));
+}
+
+/// The unsigned integer of the same size as T (T an integer, enum or float).
+template <std::size_t N>
+struct UintOfSize;
+template <>
+struct UintOfSize<1> {
+  using type = std::uint8_t;
+};
+template <>
+struct UintOfSize<2> {
+  using type = std::uint16_t;
+};
+template <>
+struct UintOfSize<4> {
+  using type = std::uint32_t;
+};
+template <>
+struct UintOfSize<8> {
+  using type = std::uint64_t;
+};
+template <class T>
+using UintOf = typename UintOfSize<sizeof(T)>::type;
+
+template <class T>
+constexpr bool is_scalar_v = std::is_arithmetic_v<T> || std::is_enum_v<T>;
+
+}  // namespace detail
+
+/// Reads values from a payload, never past its end. Every multi-byte value is
+/// swapped when the packet's byte order is not the host's.
+class Reader {
+ public:
+  Reader(const std::uint8_t* begin, const std::uint8_t* end, bool swap, unsigned max_depth)
+      : p_(begin), end_(end), swap_(swap), max_depth_(max_depth) {}
+
+  std::size_t remaining() const noexcept { return static_cast<std::size_t>(end_ - p_); }
+  const std::uint8_t* position() const noexcept { return p_; }
+
+  /// Reads a scalar without a bounds check: the caller checked remaining().
+  template <class T>
+  void get_unchecked(T& value) noexcept {
+    static_assert(detail::is_scalar_v<T>);
+    if constexpr (sizeof(T) == 1) {
+      std::memcpy(&value, p_, 1);
+    } else {
+      detail::UintOf<T> bits;
+      std::memcpy(&bits, p_, sizeof bits);
+      if (swap_) bits = detail::byteswap(bits);
+      std::memcpy(&value, &bits, sizeof bits);
+    }
+    p_ += sizeof(T);
+  }
+
+  /// Reads a scalar, or fails with bad_payload when the payload ends first.
+  template <class T>
+  bool get(T& value, const char* where) noexcept {
+    if (remaining() < sizeof(T)) return fail(Errc::bad_payload, where);
+    get_unchecked(value);
+    return true;
+  }
+
+  /// Reads a u16 length then that many bytes into `out`.
+  template <class Bytes>
+  bool get_bytes(Bytes& out, const char* where) {
+    std::uint16_t n = 0;
+    if (!get(n, where)) return false;
+    if (remaining() < n) return fail(Errc::bad_payload, where);
+    out.assign(reinterpret_cast<const typename Bytes::value_type*>(p_),
+               reinterpret_cast<const typename Bytes::value_type*>(p_ + n));
+    p_ += n;
+    return true;
+  }
+
+  /// Steps into an inline message; fails with too_deep past the limit.
+  bool enter(const char* where) noexcept {
+    if (depth_ >= max_depth_) return fail(Errc::too_deep, where);
+    ++depth_;
+    return true;
+  }
+  void leave() noexcept { --depth_; }
+
+  bool fail(Errc code, const char* where) noexcept {
+    error_ = Error(code, where);
+    return false;
+  }
+  const Error& error() const noexcept { return error_; }
+
+ private:
+  const std::uint8_t* p_;
+  const std::uint8_t* end_;
+  bool swap_;
+  unsigned depth_ = 0;
+  unsigned max_depth_;
+  Error error_{};
+};
+
+/// Writes values into a buffer that the caller sized with the message's
+/// payload_size(), so it never checks bounds.
+class Writer {
+ public:
+  Writer(std::uint8_t* out, bool swap, unsigned max_depth)
+      : p_(out), swap_(swap), max_depth_(max_depth) {}
+
+  template <class T>
+  void put(T value) noexcept {
+    static_assert(detail::is_scalar_v<T>);
+    if constexpr (sizeof(T) == 1) {
+      std::memcpy(p_, &value, 1);
+    } else {
+      detail::UintOf<T> bits;
+      std::memcpy(&bits, &value, sizeof bits);
+      if (swap_) bits = detail::byteswap(bits);
+      std::memcpy(p_, &bits, sizeof bits);
+    }
+    p_ += sizeof(T);
+  }
+
+  void put_bytes(const void* data, std::size_t size) noexcept {
+    if (size != 0) std::memcpy(p_, data, size);
+    p_ += size;
+  }
+
+  bool enter(const char* where) noexcept {
+    if (depth_ >= max_depth_) return fail(Errc::too_deep, where);
+    ++depth_;
+    return true;
+  }
+  void leave() noexcept { --depth_; }
+
+  bool fail(Errc code, const char* where) noexcept {
+    error_ = Error(code, where);
+    return false;
+  }
+  const Error& error() const noexcept { return error_; }
+  std::uint8_t* position() const noexcept { return p_; }
+
+ private:
+  std::uint8_t* p_;
+  bool swap_;
+  unsigned depth_ = 0;
+  unsigned max_depth_;
+  Error error_{};
+};
+
+}  // namespace imc
