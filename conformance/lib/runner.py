@@ -1,0 +1,378 @@
+"""The conformance runner's logic: corpus and random checks of every backend's
+testee, the matrix, the failure lists. conformance/run is its command line."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from imcgen.model import Spec
+from imcgen.spec import load
+
+import corpus
+import imcpy_adapter
+from compare import first_byte_diff, message_diff
+from randmsg import RandomMessages
+from refcodec import Codec, CodecError, complete
+from testee import NoReply, Testee
+
+ROOT = Path(__file__).resolve().parents[2]
+BACKENDS_DIR = ROOT / "conformance" / "backends"
+FAILURES_DIR = ROOT / "conformance" / "failures"
+SHARED = ROOT.parent / "shared" / "imc"
+DEFAULT_SPECS = [
+    ROOT / "spec" / "IMC.xml",
+    ROOT / "spec" / "tests" / "edge.xml",
+    SHARED / "IMC-5.4.30.xml",
+    SHARED / "IMC-5.4.31.xml",
+]
+CHECKS = ("decode", "re-encode", "encode", "rejects", "random")
+BATCH = 400
+
+
+def discover_backends() -> list[str]:
+    return [p.stem.replace("_", "-") for p in sorted(BACKENDS_DIR.glob("*.py")) if not p.stem.startswith("_")]
+
+
+def load_failure_list(backend: str) -> set[str]:
+    p = FAILURES_DIR / f"{backend}.txt"
+    if not p.exists():
+        return set()
+    out = set()
+    for line in p.read_text(encoding="utf-8").splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            out.add(line)
+    return out
+
+
+def spec_label(spec: Spec, path: Path) -> str:
+    d = corpus.corpus_dir_for(path)
+    return d.name if d is not None else path.stem
+
+
+@dataclass
+class Result:
+    row: str  # backend, or "imcpy"
+    spec: str
+    check: str
+    case: str
+    ok: bool
+    detail: str = ""
+    expected_fail: bool = False  # listed in the failure list
+
+    @property
+    def miss(self) -> bool:
+        """A failure not listed, or a listed case that passes."""
+        return self.ok == self.expected_fail
+
+
+@dataclass
+class Run:
+    results: list[Result] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    errors: list[str] = field(default_factory=list)  # a testee that would not start, ...
+
+    def add(self, r: Result, listed: set[str]) -> None:
+        r.expected_fail = r.case in listed or f"{r.case}:{r.check}" in listed
+        self.results.append(r)
+
+    @property
+    def misses(self) -> list[Result]:
+        return [r for r in self.results if r.miss]
+
+    def matrix(self) -> dict[str, dict[str, dict[str, dict[str, int]]]]:
+        """spec -> row -> check -> {passed, total, expected_fail, misses}"""
+        out: dict[str, dict[str, dict[str, dict[str, int]]]] = {}
+        for r in self.results:
+            cell = out.setdefault(r.spec, {}).setdefault(r.row, {}).setdefault(
+                r.check, {"passed": 0, "total": 0, "expected_fail": 0, "misses": 0}
+            )
+            cell["total"] += 1
+            cell["passed"] += r.ok
+            cell["expected_fail"] += r.expected_fail and not r.ok
+            cell["misses"] += r.miss
+        return out
+
+
+def _reply_error(reply: dict[str, Any] | NoReply) -> str:
+    if isinstance(reply, NoReply):
+        return reply.why
+    if not reply.get("ok"):
+        return f"error {reply.get('error')}: {str(reply.get('detail', ''))[:100]}"
+    return ""
+
+
+def _hex_diff(reply: dict[str, Any] | NoReply, want: bytes) -> str:
+    """'' when the reply is ok and its hex is want; else what is wrong."""
+    err = _reply_error(reply)
+    if err:
+        return err
+    assert isinstance(reply, dict)
+    try:
+        got = bytes.fromhex(reply.get("hex", ""))
+    except (TypeError, ValueError):
+        return f"reply hex is not hex: {str(reply.get('hex'))[:40]!r}"
+    at = first_byte_diff(got, want)
+    if at is None:
+        return ""
+    return (
+        f"bytes differ at offset {at} (got {got[at:at + 8].hex() or 'end'}, want {want[at:at + 8].hex() or 'end'};"
+        f" {len(got)} vs {len(want)} bytes)"
+    )
+
+
+def _batched(t: Testee, reqs: list[Any]) -> list[dict[str, Any] | NoReply]:
+    out: list[dict[str, Any] | NoReply] = []
+    for i in range(0, len(reqs), BATCH):
+        out.extend(t.request_batch(reqs[i : i + BATCH]))
+    return out
+
+
+def check_corpus(run: Run, t: Testee, spec: Spec, label: str, vectors: list[dict[str, Any]], listed: set[str]) -> None:
+    row = t.backend
+    pos = [v for v in vectors if "error" not in v]
+    neg = [v for v in vectors if "error" in v]
+
+    # decode, then re-encode what the testee decoded, and encode the expected JSON
+    dec = _batched(t, [{"op": "decode", "hex": v["bin"].hex()} for v in pos])
+    reenc_reqs = []
+    for v, r in zip(pos, dec):
+        m = r.get("message") if isinstance(r, dict) and r.get("ok") else None
+        reenc_reqs.append({"op": "encode", "message": m if m is not None else {}, "byte_order": v["byte_order"]})
+    reenc = _batched(t, reenc_reqs)
+    enc = _batched(t, [{"op": "encode", "message": v["message"], "byte_order": v["byte_order"]} for v in pos])
+    for v, d, re_, e in zip(pos, dec, reenc, enc):
+        case = v["case"]
+        err = _reply_error(d)
+        if not err:
+            assert isinstance(d, dict)
+            err = message_diff(spec, v["message"], d.get("message")) or ""
+        run.add(Result(row, label, "decode", case, not err, err), listed)
+        if isinstance(d, dict) and d.get("ok"):
+            rerr = _hex_diff(re_, v["bin"])
+        else:
+            rerr = "decode failed"
+        run.add(Result(row, label, "re-encode", case, not rerr, rerr), listed)
+        eerr = _hex_diff(e, v["bin"])
+        run.add(Result(row, label, "encode", case, not eerr, eerr), listed)
+
+    reqs: list[Any] = []
+    for v in neg:
+        if v["op"] == "encode":
+            reqs.append({"op": "encode", "message": v["message"], "byte_order": v["byte_order"]})
+        else:
+            req: dict[str, Any] = {"op": "decode", "hex": v["bin"].hex()}
+            if v["strict"]:
+                req["strict"] = True
+            reqs.append(req)
+    for v, r in zip(neg, _batched(t, reqs)):
+        if isinstance(r, NoReply):
+            err = r.why
+        elif r.get("ok"):
+            err = f"accepted; expected error {v['error']}"
+        elif r.get("error") != v["error"]:
+            err = f"error {r.get('error')}, expected {v['error']}"
+        else:
+            err = ""
+        run.add(Result(row, label, "rejects", v["case"], not err, err), listed)
+
+
+def random_messages(spec: Spec, n: int, seed: int) -> list[tuple[str, dict[str, Any], str, bytes]]:
+    """(case id, message, byte order, reference bytes) for n random messages of
+    every message. Even-numbered ones keep to what imcpy can express (ASCII
+    plaintext, no null list elements); odd ones use any bytes, and every fourth
+    is big-endian."""
+    safe = RandomMessages(spec, seed, imcpy_safe=True)
+    wild = RandomMessages(spec, seed, imcpy_safe=False)
+    codec = Codec(spec)
+    out = []
+    for msg in spec.messages:
+        for i in range(n):
+            m = (safe if i % 2 == 0 else wild).message(msg, i)
+            order = "big" if i % 4 == 3 else "little"
+            try:
+                data = codec.encode(m, order)
+            except CodecError:
+                continue  # too long for a packet: cannot happen with the small sizes used
+            out.append((f"{msg.abbrev}/{i}", complete(spec, m), order, data))
+    return out
+
+
+def check_random(
+    run: Run, t: Testee, spec: Spec, label: str, cases: list[tuple[str, dict[str, Any], str, bytes]], listed: set[str]
+) -> dict[str, str]:
+    """Each random message encoded by the testee (== the reference bytes) and the
+    reference bytes decoded by it (== the message). Returns case -> testee hex."""
+    enc = _batched(t, [{"op": "encode", "message": m, "byte_order": o} for _, m, o, _ in cases])
+    dec = _batched(t, [{"op": "decode", "hex": b.hex()} for _, _, _, b in cases])
+    hexes = {}
+    for (cid, m, _, data), e, d in zip(cases, enc, dec):
+        case = f"random/{label}/{cid}"
+        err = _hex_diff(e, data)
+        if err:
+            err = "encode: " + err
+        else:
+            assert isinstance(e, dict)
+            hexes[cid] = e["hex"]
+            derr = _reply_error(d)
+            if not derr:
+                assert isinstance(d, dict)
+                derr = message_diff(spec, m, d.get("message")) or ""
+            err = "decode: " + derr if derr else ""
+        run.add(Result(t.backend, label, "random", case, not err, err), listed)
+    return hexes
+
+
+def check_imcpy(
+    run: Run,
+    spec: Spec,
+    label: str,
+    vectors: list[dict[str, Any]],
+    cases: list[tuple[str, dict[str, Any], str, bytes]],
+    imcpy_spec: Spec,
+) -> None:
+    """imcpy's bytes for every corpus vector and random message it can express."""
+    codec = Codec(spec)
+    skipped: dict[str, int] = {}
+
+    def one(check: str, case: str, m: dict[str, Any]) -> None:
+        if not imcpy_adapter.same_layout(spec, imcpy_spec, m):
+            return
+        m = dict(m)
+        m.pop("extra", None)
+        try:
+            got = imcpy_adapter.serialize(spec, m)
+        except imcpy_adapter.Unsupported as e:
+            skipped[str(e)] = skipped.get(str(e), 0) + 1
+            return
+        want = codec.encode(m, "little")
+        at = first_byte_diff(got, want)
+        detail = "" if at is None else f"imcpy's bytes differ at offset {at}"
+        run.add(Result("imcpy", label, check, case, at is None, detail), set())
+
+    for v in vectors:
+        if "error" not in v:
+            one("encode", v["case"], v["message"])
+    for cid, m, _, _ in cases:
+        one("random", f"random/{label}/{cid}", m)
+    if skipped:
+        run.notes.append(f"{label}: imcpy cannot express {sum(skipped.values())} messages: {skipped}")
+
+
+def run_all(
+    specs: list[Path],
+    backends: list[str],
+    n_random: int,
+    seed: int,
+    reply_timeout: float = 10.0,
+    use_imcpy: bool = True,
+    log: Any = print,
+) -> Run:
+    run = Run()
+    imcpy_spec = None
+    if use_imcpy and imcpy_adapter.available():
+        p = SHARED / "IMC-5.4.30.xml"
+        if p.exists():
+            imcpy_spec = load(p)
+            if imcpy_adapter.imcpy_md5() != imcpy_spec.md5:
+                run.errors.append("imcpy is not built from ../shared/imc/IMC-5.4.30.xml; imcpy checks off")
+                imcpy_spec = None
+    elif use_imcpy:
+        run.notes.append("imcpy is not installed: no imcpy checks")
+    listed = {b: load_failure_list(b) for b in backends}
+    for path in specs:
+        path = path.resolve()
+        spec = load(path)
+        label = spec_label(spec, path)
+        d = corpus.corpus_dir_for(path)
+        vectors = corpus.load_vectors(d) if d is not None and d.is_dir() else []
+        cases = random_messages(spec, n_random, seed)
+        log(f"{label}: {len(vectors)} vectors, {len(cases)} random messages")
+        hexes_by_backend: dict[str, dict[str, str]] = {}
+        for b in backends:
+            t0 = time.monotonic()
+            t = Testee(b, path, reply_timeout=reply_timeout)
+            info = t.start()
+            if isinstance(info, NoReply) or not info.get("ok"):
+                why = info.why if isinstance(info, NoReply) else str(info)
+                run.errors.append(f"{b} on {label}: the testee did not start: {why}\n{t.stderr_tail()}")
+                t.stop()
+                continue
+            if info.get("spec_md5") != spec.md5:
+                run.errors.append(f"{b} on {label}: testee reports spec_md5 {info.get('spec_md5')}, not {spec.md5}")
+            try:
+                check_corpus(run, t, spec, label, vectors, listed[b])
+                hexes_by_backend[b] = check_random(run, t, spec, label, cases, listed[b])
+                if t.restarts:
+                    run.errors.append(f"{b} on {label}: the testee was restarted {t.restarts} times")
+            finally:
+                t.stop()
+            log(f"  {b}: {time.monotonic() - t0:.1f} s")
+        if len(hexes_by_backend) > 1:
+            common = set.intersection(*(set(h) for h in hexes_by_backend.values()))
+            agree = sum(1 for c in common if len({h[c] for h in hexes_by_backend.values()}) == 1)
+            run.notes.append(f"{label}: backends agree byte-for-byte on {agree}/{len(cases)} random messages")
+        if imcpy_spec is not None:
+            check_imcpy(run, spec, label, vectors, cases, imcpy_spec)
+    return run
+
+
+def format_matrix(run: Run, max_failures: int = 10) -> str:
+    lines = []
+    mx = run.matrix()
+    for spec, rows in mx.items():
+        lines.append(f"\n{spec}")
+        width = max(len(r) for r in rows) + 2
+        lines.append(" " * width + "".join(f"{c:>14}" for c in CHECKS))
+        for row, cells in rows.items():
+            txt = []
+            for c in CHECKS:
+                cell = cells.get(c)
+                if cell is None:
+                    txt.append(f"{'-':>14}")
+                    continue
+                s = f"{cell['passed']}/{cell['total']}"
+                if cell["expected_fail"]:
+                    s += f" ({cell['expected_fail']}xf)"
+                if cell["misses"]:
+                    s += " !"
+                txt.append(f"{s:>14}")
+            lines.append(f"{row:<{width}}" + "".join(txt))
+    misses = run.misses
+    if misses:
+        lines.append(f"\n{len(misses)} misses; the first {min(max_failures, len(misses))}:")
+        for r in misses[:max_failures]:
+            what = "listed as failing but passes" if r.ok else r.detail
+            lines.append(f"  [{r.row} {r.check}] {r.case}: {what}")
+    for n in run.notes:
+        lines.append(f"note: {n}")
+    for e in run.errors:
+        lines.append(f"error: {e}")
+    lines.append("\nOK" if run_ok(run) else "\nFAILED")
+    return "\n".join(lines)
+
+
+def run_ok(run: Run) -> bool:
+    return not run.misses and not run.errors and bool(run.results)
+
+
+def to_json(run: Run, seconds: float, argv: dict[str, Any]) -> str:
+    misses = run.misses
+    doc = {
+        "ok": run_ok(run),
+        "seconds": round(seconds, 1),
+        "args": argv,
+        "matrix": run.matrix(),
+        "misses": len(misses),
+        "first_misses": [
+            {"row": r.row, "spec": r.spec, "check": r.check, "case": r.case, "passed": r.ok, "detail": r.detail}
+            for r in misses[:100]
+        ],
+        "notes": run.notes,
+        "errors": run.errors,
+    }
+    return json.dumps(doc, indent=1) + "\n"
