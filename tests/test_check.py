@@ -217,6 +217,28 @@ def test_deep_nesting(tmp_path: Path) -> None:
     assert "malformed XML" in one_error(path)
 
 
+def test_deep_inline_chain(tmp_path: Path) -> None:
+    """Thousands of messages each inlining the next: an error, not a RecursionError."""
+    head = (BROKEN / "duplicate_id.xml").read_text(encoding="utf-8").split("  <message ")[0]
+    n = 3000
+    body = (
+        "".join(
+            f'  <message id="{i + 1}" name="M{i}" abbrev="M{i}" category="Autonomy">'
+            f'<field name="n" abbrev="n" type="message" message-type="M{i + 1}"/></message>\n'
+            for i in range(n - 1)
+        )
+        + f'  <message id="{n}" name="M{n - 1}" abbrev="M{n - 1}" category="Autonomy"/>\n'
+    )
+    path = tmp_path / "chain.xml"
+    path.write_text(head + body + "</messages>\n", encoding="utf-8")
+    spec, diags = parse(path)
+    assert spec is not None
+    assert [str(d) for d in diags] == [
+        f"{path}:3: error: inline message fields nest too deeply to compute message sizes"
+    ]
+    assert check_spec(spec) == []
+
+
 def test_no_crash_on_mangled_specs(tmp_path: Path) -> None:
     """Truncations and byte flips of the project's spec: diagnostics, never exceptions."""
     data = PROJECT_SPEC.read_bytes()

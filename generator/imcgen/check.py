@@ -44,7 +44,8 @@ Warnings (reported, but the spec is still usable):
 - a message category not listed in `<categories>`; a field unit not declared in
   `<units>`; an inline enumeration or bitfield without a `prefix`; a field whose
   `unit` says the opposite of its `enum-def`/`bitfield-def` (Enumerated/Bitfield);
-  a `<types>` entry that is not an IMC type or whose size differs from IMC's.
+  a `<types>` entry that is not an IMC type or whose size differs from IMC's; a unit,
+  flag or category declared twice.
 """
 
 from __future__ import annotations
@@ -169,6 +170,19 @@ class _Checker:
                 self.warning(
                     t.line, f"type {t.name} has {size} in <types>, but IMC's {t.name} {ims}"
                 )
+
+    def vocabularies(self) -> None:
+        for kind, items in (
+            ("unit", [(u.abbrev, u.line) for u in self.spec.units]),
+            ("flag", [(f.abbrev, f.line) for f in self.spec.flags]),
+            ("category", [(c.name, c.line) for c in self.spec.categories]),
+        ):
+            seen: dict[str, int] = {}
+            for name, line in items:
+                if name in seen:
+                    self.warning(line, f"{kind} {name!r} is already declared at line {seen[name]}")
+                elif name:
+                    seen[name] = line
 
     def global_defs(self) -> None:
         for kind, defs in (
@@ -474,6 +488,7 @@ class _Checker:
             self.field(f, f"footer field {f.abbrev}")
         self.footer()
         self.types()
+        self.vocabularies()
         self.global_defs()
         self.groups()
         self.messages()

@@ -170,7 +170,20 @@ class _Loader:
         if v is None:
             self.error(el, f"{what} has no '{attr}' attribute")
             return ""
+        if not v.strip():
+            self.error(el, f"{what} has an empty '{attr}' attribute")
+            return ""
         return v
+
+    def boolean(self, el: _Element, attr: str, default: bool, what: str) -> bool:
+        raw = el.get(attr)
+        if raw is None:
+            return default
+        word = raw.strip().lower()
+        if word not in ("true", "false"):
+            self.error(el, f"{what}: '{attr}' is {raw!r}, not true or false")
+            return default
+        return word == "true"
 
     def integer(self, el: _Element, attr: str, what: str) -> int | None:
         raw = el.get(attr)
@@ -272,7 +285,7 @@ class _Loader:
                 line=_line(f),
                 owner=owner,
             )
-        fixed = (f.get("fixed") or "").strip().lower() == "true"
+        fixed = self.boolean(f, "fixed", False, what)
         return Field(
             name=f.get("name", abbrev),
             abbrev=abbrev,
@@ -419,7 +432,13 @@ class _Loader:
         provisional = tuple(
             Message(id=i, name="", abbrev=a, line=0, fields=fs) for _, i, a, fs in raw_msgs
         )
-        mins = inline_min_sizes(provisional, fields_by_abbrev)
+        try:
+            mins = inline_min_sizes(provisional, fields_by_abbrev)
+        except RecursionError:
+            # the size walk recurses once per inline level; a hostile chain of
+            # thousands of single-type message fields must not crash the loader
+            self.error(root, "inline message fields nest too deeply to compute message sizes")
+            mins = {}
 
         messages = []
         for el, ident, abbrev, fields in raw_msgs:
@@ -435,9 +454,9 @@ class _Loader:
                     source=el.get("source"),
                     used_by=el.get("used-by"),
                     flags=tuple(x.strip() for x in flag_text.split(",") if x.strip()),
-                    stable=(el.get("stable") or "true").strip().lower() != "false",
+                    stable=self.boolean(el, "stable", True, f"message {abbrev}"),
                     description=_text(el.find("description")),
-                    min_payload_size=mins[abbrev],
+                    min_payload_size=mins.get(abbrev, 0),
                     groups=tuple(in_groups.get(abbrev, ())),
                 )
             )
