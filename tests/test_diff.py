@@ -500,3 +500,51 @@ def test_broken_spec_and_usage_errors_exit_1(
             main(argv)
         assert e.value.code == 1
         assert "error:" in capsys.readouterr().err
+
+
+def test_renaming_everything_in_5_4_30_is_renames_only(tmp_path: Path) -> None:
+    """Every message and field abbrev renamed (references followed): one rename each,
+    nothing wire-level, identical fingerprints."""
+    tree = etree.parse(str(IMC_5_4_30))
+    root = tree.getroot()
+    for m in root.findall("message"):
+        m.set("abbrev", m.get("abbrev", "") + "V2")
+        for f in m.findall("field"):
+            f.set("abbrev", f.get("abbrev", "") + "_v2")
+    groups = {g.get("abbrev") for g in root.iter("message-group")}
+    for el in root.iter("message-type"):
+        el.set("abbrev", el.get("abbrev", "") + "V2")
+    for f in root.iter("field"):
+        mt = f.get("message-type")
+        if mt is not None and mt not in groups:
+            f.set("message-type", mt + "V2")
+    renamed = tmp_path / "IMC-renamed.xml"
+    tree.write(str(renamed), xml_declaration=True, encoding="UTF-8")
+    old, new = load(IMC_5_4_30), load(renamed)
+    result = diff_specs(old, new)
+    kinds = [c.kind for c in result.changes]
+    assert kinds.count("message_renamed") == len(old.messages)
+    assert kinds.count("field_renamed") == sum(len(m.fields) for m in old.messages)
+    assert set(kinds) == {"message_renamed", "field_renamed"}
+    assert not result.wire_breaking and result.exit_status == 0
+    assert result.old.fingerprint == result.new.fingerprint
+
+
+def test_a_spec_against_itself_has_no_changes(tmp_path: Path) -> None:
+    for path in (IMC_5_4_30, IMC_5_4_31, ROOT / "spec" / "IMC.xml", PAIRS / "base.xml"):
+        spec = load(path)
+        assert diff_specs(spec, spec).changes == ()
+    # duplicates (which the checker rejects) still pair one to one
+    text = (PAIRS / "base.xml").read_text()
+    text = text.replace(
+        '<value id="1" name="Beta" abbrev="B"/>',
+        '<value id="1" name="Beta" abbrev="B"/>\n      <value id="2" name="Bis" abbrev="B"/>',
+    ).replace(
+        '<field name="Count" abbrev="count" type="uint16_t"/>',
+        '<field name="Count" abbrev="count" type="uint16_t"/>\n'
+        '    <field name="Count" abbrev="count" type="uint16_t"/>',
+    )
+    dup = tmp_path / "dup.xml"
+    dup.write_text(text)
+    spec = load(dup, check=False)
+    assert diff_specs(spec, spec).changes == ()

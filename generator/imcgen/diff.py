@@ -38,7 +38,7 @@ import json
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Literal, NoReturn
+from typing import Literal, NoReturn, TypeVar
 
 from .check import check_spec
 from .diagnostics import SpecError
@@ -46,6 +46,7 @@ from .fingerprint import allowed_ids, spec_fingerprint
 from .model import Category, Enumeration, Field, Flag, Group, Message, Spec, Unit, Value
 from .spec import load
 
+T = TypeVar("T")
 Impact = Literal["breaking", "compatible", "none"]
 Scope = Literal["spec", "header", "footer", "enum", "bitfield", "group", "message"]
 
@@ -289,26 +290,11 @@ def _compare_values(
             (f"{family}_value_{suffix}" if not doc else "doc_changed", wire, api, detail, doc)
         )
 
-    new_by_abbrev = {v.abbrev: v for v in new}
-    pairs: list[tuple[Value, Value]] = []
-    old_left: list[Value] = []
-    for v in old:
-        n = new_by_abbrev.get(v.abbrev)
-        if n is not None:
-            pairs.append((v, n))
-        else:
-            old_left.append(v)
-    matched_new = {n.abbrev for _, n in pairs}
-    new_left = [v for v in new if v.abbrev not in matched_new]
-    new_left_by_id = {v.id: v for v in new_left}
-    removed: list[Value] = []
-    for v in old_left:
-        n = new_left_by_id.pop(v.id, None)
-        if n is not None:
-            pairs.append((v, n))
-        else:
-            removed.append(v)
-    added = [v for v in new_left if v.id in new_left_by_id]
+    match = _match(old, new, lambda v: (v.abbrev, v.id), lambda v: v.abbrev, lambda v: v.id)
+    pairs = [(old[i], new[j]) for i, j in match.items()]
+    removed = [v for i, v in enumerate(old) if i not in match]
+    taken = set(match.values())
+    added = [v for j, v in enumerate(new) if j not in taken]
 
     events: list[tuple[int, int, str, Impact, Impact, str, bool]] = []  # id, seq, ...
     for o, n in pairs:
@@ -564,30 +550,14 @@ class _Differ:
     # -- messages ----------------------------------------------------------------------
 
     def pair_messages(self) -> tuple[list[tuple[Message, Message]], list[Message], list[Message]]:
-        old, new = self.old, self.new
-        pairs: list[tuple[Message, Message]] = []
-        used_old: set[int] = set()
-        used_new: set[int] = set()
-
-        def take(o: Message, n: Message) -> None:
-            pairs.append((o, n))
-            used_old.add(o.id)
-            used_new.add(n.id)
-
-        for o in old.messages:  # same id, same abbrev
-            n = new.by_id.get(o.id)
-            if n is not None and n.abbrev == o.abbrev:
-                take(o, n)
-        for o in old.messages:  # same abbrev, another id: the message moved
-            n = new.by_abbrev.get(o.abbrev)
-            if o.id not in used_old and n is not None and n.id not in used_new:
-                take(o, n)
-        for o in old.messages:  # same id, another abbrev: the message was renamed
-            n = new.by_id.get(o.id)
-            if o.id not in used_old and n is not None and n.id not in used_new:
-                take(o, n)
-        removed = [m for m in old.messages if m.id not in used_old]
-        added = [m for m in new.messages if m.id not in used_new]
+        old, new = self.old.messages, self.new.messages
+        # same id and abbrev; then same abbrev at another id: the message moved; then
+        # same id with another abbrev: the message was renamed
+        match = _match(old, new, lambda m: (m.id, m.abbrev), lambda m: m.abbrev, lambda m: m.id)
+        pairs = [(old[i], new[j]) for i, j in match.items()]
+        removed = [m for i, m in enumerate(old) if i not in match]
+        taken = set(match.values())
+        added = [m for j, m in enumerate(new) if j not in taken]
         self.renamed = {o.abbrev: n.abbrev for o, n in pairs}
         return pairs, removed, added
 
@@ -657,14 +627,7 @@ class _Differ:
 
     def fields(self, om: Message, nm: Message, where: dict[str, object]) -> None:
         old, new = list(om.fields), list(nm.fields)
-        match: dict[int, int] = {}  # old index -> new index
-        old_index: dict[str, int] = {}
-        for i, f in enumerate(old):
-            old_index.setdefault(f.abbrev, i)
-        for j, f in enumerate(new):
-            k = old_index.get(f.abbrev)
-            if k is not None and k not in match:
-                match[k] = j
+        match = _match(old, new, lambda f: f.abbrev)  # old index -> new index
         matched_new = set(match.values())
         for j, f in enumerate(new):  # renames: same position, same wire type
             if (
@@ -860,6 +823,25 @@ class _Differ:
         values = _compare_values(ov.values if ov else (), nv.values if nv else (), family)
         for kind, wire, api, detail, _doc in values.items:
             self.emit(kind, wire, api, detail, **where)
+
+
+def _match(old: Sequence[T], new: Sequence[T], *keys: Callable[[T], object]) -> dict[int, int]:
+    """Pair items of OLD with items of NEW: for each key in turn, each unpaired old item
+    takes the first unpaired new item with the same key. Returns old index -> new index."""
+    match: dict[int, int] = {}
+    taken: set[int] = set()
+    for key in keys:
+        free: dict[object, list[int]] = {}
+        for j, n in enumerate(new):
+            if j not in taken:
+                free.setdefault(key(n), []).append(j)
+        for i, o in enumerate(old):
+            js = free.get(key(o)) if i not in match else None
+            if js:
+                j = js.pop(0)
+                match[i] = j
+                taken.add(j)
+    return dict(sorted(match.items()))
 
 
 def _names(items: Iterable[Unit | Flag | Category]) -> list[str]:
