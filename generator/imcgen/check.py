@@ -13,8 +13,9 @@ Errors (a spec with any of them produces no code):
   src uint16_t, src_ent uint8_t, dst uint16_t, dst_ent uint8_t, in that order;
   footer: not exactly one uint16_t field (the CRC-16).
 - messages: id 65535 (the null inline id), above 65535 or negative; a duplicate id
-  or abbrev; an abbrev that is not an identifier; a flag not declared in `<flags>`;
-  a minimum size over the 65535-byte packet limit.
+  or abbrev; an abbrev that is not an identifier; a flag not declared in `<flags>`
+  (an error, not a warning: a misspelt "deprecated" would silently change what the
+  backends emit); a minimum size over the 65535-byte packet limit.
 - groups: a duplicate abbrev, an abbrev that is also a message's (a `message-type`
   naming it would be ambiguous), a member that names no message, a member twice.
 - fields: a duplicate abbrev within a message (or the header); an abbrev that is

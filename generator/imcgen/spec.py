@@ -7,8 +7,10 @@ own rules on top.
 The loader never trusts its input: a path that is not a readable regular file, a
 file over MAX_SPEC_BYTES, malformed XML, a DTD (so no entity can expand, internal
 or external), a wrong root element, missing or non-integer attributes all become
-diagnostics, never exceptions. Attributes and child elements IMC.xml does not have
-are warned about (a misspelt `enum_def` would otherwise be dropped silently).
+diagnostics, never exceptions; so do an empty required attribute, a `fixed` or
+`stable` that is neither true nor false, and a chain of inline messages too deep to
+size. Attributes and child elements IMC.xml does not have are warned about (a
+misspelt `enum_def` would otherwise be dropped silently).
 
 What the loader reports and what the checker (`imcgen.check`) reports do not
 overlap. The loader reports what it cannot read: a message whose `id` is missing,
