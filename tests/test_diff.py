@@ -495,11 +495,21 @@ def test_broken_spec_and_usage_errors_exit_1(
     assert f"{malformed}:3: error: malformed XML" in capsys.readouterr().err
     assert main(["diff", str(base), str(tmp_path / "missing.xml")]) == 1
     assert "cannot read spec" in capsys.readouterr().err
-    for argv in (["diff", str(base)], ["diff", str(base), str(base), "--format", "html"]):
+    assert main(["diff", str(base)]) == 1
+    assert "OLD and NEW are required" in capsys.readouterr().err
+    for argv in (["diff", str(base), str(base), "--format", "html"], ["diff", "--bogus", "a", "b"]):
         with pytest.raises(SystemExit) as e:
             main(argv)
         assert e.value.code == 1
         assert "error:" in capsys.readouterr().err
+
+
+def test_list_kinds_is_the_closed_set(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["diff", "--list-kinds"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == list(KINDS)
+    for kind, text in KINDS.items():
+        assert "wire" in text or kind.startswith("bitfield_"), kind
 
 
 def test_renaming_everything_in_5_4_30_is_renames_only(tmp_path: Path) -> None:

@@ -959,8 +959,8 @@ FORMATS: dict[str, Callable[[DiffResult], str]] = {
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("old", metavar="OLD", help="the IMC.xml before the change")
-    p.add_argument("new", metavar="NEW", help="the IMC.xml after the change")
+    p.add_argument("old", metavar="OLD", nargs="?", help="the IMC.xml before the change")
+    p.add_argument("new", metavar="NEW", nargs="?", help="the IMC.xml after the change")
     p.add_argument(
         "--format",
         choices=sorted(FORMATS),
@@ -974,6 +974,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "value too wide for its type, say): its errors are printed as warnings; a spec "
         "the loader cannot read still exits 1",
     )
+    p.add_argument(
+        "--list-kinds",
+        action="store_true",
+        help="print every kind of change with its wire and API classes, and exit",
+    )
     p.epilog = (
         "Exit status: 0 when nothing is wire-breaking, 2 when something is, "
         "1 on a broken spec or a usage error."
@@ -985,6 +990,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         raise SystemExit(1)
 
     p.error = usage_error  # type: ignore[method-assign]
+
+    # argparse hands arguments a subcommand does not know to the top-level parser,
+    # which exits 2; claim them here so that they too exit 1
+    parse_known = p.parse_known_args
+
+    def parse_known_args(
+        args: Sequence[str] | None = None, namespace: argparse.Namespace | None = None
+    ) -> tuple[argparse.Namespace, list[str]]:
+        ns, extras = parse_known(args, namespace)
+        if extras:
+            usage_error(f"unrecognized arguments: {' '.join(extras)}")
+        return ns, extras
+
+    p.parse_known_args = parse_known_args  # type: ignore[method-assign,assignment]
 
 
 def load_pair(old_path: str, new_path: str, check: bool = True) -> tuple[Spec, Spec]:
@@ -1016,7 +1035,18 @@ def load_pair(old_path: str, new_path: str, check: bool = True) -> tuple[Spec, S
     return specs[0], specs[1]
 
 
+def format_kinds() -> str:
+    width = max(len(k) for k in KINDS)
+    return "".join(f"{kind.ljust(width)}  {text}\n" for kind, text in KINDS.items())
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.list_kinds:
+        sys.stdout.write(format_kinds())
+        return 0
+    if args.old is None or args.new is None:
+        print("imcgen diff: error: OLD and NEW are required (or --list-kinds)", file=sys.stderr)
+        return 1
     old, new = load_pair(args.old, args.new, check=not args.no_check)
     result = diff_specs(old, new)
     sys.stdout.write(FORMATS[args.format](result))
