@@ -558,3 +558,13 @@ def test_a_spec_against_itself_has_no_changes(tmp_path: Path) -> None:
     dup.write_text(text)
     spec = load(dup, check=False)
     assert diff_specs(spec, spec).changes == ()
+
+
+def test_pairs_tell_the_docs_what_to_put_side_by_side() -> None:
+    _, _, result = _history("9dee697")
+    assert result.old_id(495) == 495 and result.old_id(461) == 461
+    assert len(result.pairs) == 302
+    r = diff_specs(_load("base"), _load("message_id_changed"))
+    assert r.old_id(40) == 4 and r.old_id(4) is None
+    r = diff_specs(_load("base"), _load("message_added"))
+    assert r.old_id(5) is None

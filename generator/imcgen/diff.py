@@ -25,7 +25,14 @@ match by abbrev (a new id is a renumbering), then by id (a new abbrev is a renam
 
 A global enumeration's or bitfield's changes are listed once under the definition
 and again on every field that uses it in both specs (the documentation changes only
-under the definition), so that each message shows everything that affects it.
+under the definition), so that each message shows everything that affects it. A
+change to a message is listed on that message only, not again on the messages that
+may carry it inline (their `fingerprint.message_closure_fingerprint` changes).
+
+Both specs are loaded with `imcgen.spec.load`, so a spec the checker rejects exits 1
+with its diagnostics; `--no-check` compares such specs anyway (old LSTS files often
+fail a rule, such as AcousticStatus UNSUPPORTED = 666 in a uint8_t), printing the
+checker's errors as warnings. A spec the loader cannot read always exits 1.
 
 Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 when a spec is
 broken (its diagnostics are printed as file:line) or on a usage error.
@@ -174,6 +181,16 @@ class DiffResult:
     old: SpecSummary
     new: SpecSummary
     changes: tuple[Change, ...]
+    #: (OLD id, NEW id) of every message present in both, by NEW id: what the docs
+    #: put side by side (a renamed or moved message included)
+    pairs: tuple[tuple[int, int], ...] = ()
+
+    def old_id(self, new_id: int) -> int | None:
+        """The id in OLD of NEW's message `new_id`; None for an added message."""
+        for o, n in self.pairs:
+            if n == new_id:
+                return o
+        return None
 
     @property
     def wire_breaking(self) -> bool:
@@ -420,6 +437,7 @@ class _Differ:
         self.definitions("enum", old.enumerations, new.enumerations)
         self.definitions("bitfield", old.bitfields, new.bitfields)
         pairs, removed, added = self.pair_messages()
+        matched = tuple(sorted(((o.id, n.id) for o, n in pairs), key=lambda p: p[1]))
         self.groups(old.groups, new.groups)
         self.messages(pairs, removed, added)
         changes = self.changes
@@ -434,7 +452,7 @@ class _Differ:
                 ),
                 *changes,
             ]
-        return DiffResult(SpecSummary.of(old), SpecSummary.of(new), tuple(changes))
+        return DiffResult(SpecSummary.of(old), SpecSummary.of(new), tuple(changes), matched)
 
     def header(self, scope: Scope, old: tuple[Field, ...], new: tuple[Field, ...]) -> None:
         ot, nt = [f.type_name for f in old], [f.type_name for f in new]
@@ -1035,6 +1053,17 @@ def load_pair(old_path: str, new_path: str, check: bool = True) -> tuple[Spec, S
     return specs[0], specs[1]
 
 
+def _write(text: str) -> None:
+    """UTF-8 on stdout whatever the locale says (names and details may be non-ASCII)."""
+    buffer = getattr(sys.stdout, "buffer", None)
+    if buffer is None:
+        sys.stdout.write(text)
+        return
+    sys.stdout.flush()
+    buffer.write(text.encode("utf-8"))
+    buffer.flush()
+
+
 def format_kinds() -> str:
     width = max(len(k) for k in KINDS)
     return "".join(f"{kind.ljust(width)}  {text}\n" for kind, text in KINDS.items())
@@ -1042,14 +1071,14 @@ def format_kinds() -> str:
 
 def run(args: argparse.Namespace) -> int:
     if args.list_kinds:
-        sys.stdout.write(format_kinds())
+        _write(format_kinds())
         return 0
     if args.old is None or args.new is None:
         print("imcgen diff: error: OLD and NEW are required (or --list-kinds)", file=sys.stderr)
         return 1
     old, new = load_pair(args.old, args.new, check=not args.no_check)
     result = diff_specs(old, new)
-    sys.stdout.write(FORMATS[args.format](result))
+    _write(FORMATS[args.format](result))
     return result.exit_status
 
 
