@@ -65,7 +65,9 @@ def main() -> int:
                 text = req.get("hex")
                 strict = req.get("strict", False)
                 if not isinstance(text, str) or not isinstance(strict, bool):
-                    return error("bad_value", "decode needs 'hex' (string) and optional 'strict' (bool)")
+                    return error(
+                        "bad_value", "decode needs 'hex' (string) and optional 'strict' (bool)"
+                    )
                 try:
                     buf = bytes.fromhex(text)
                 except ValueError:
@@ -85,7 +87,7 @@ def main() -> int:
             return error(e.kind, str(getattr(e, "detail", e)))
         except RecursionError:
             return error("too_deep", "nested too deep")
-        except Exception as e:  # a bug in the backend: report it, keep serving
+        except Exception as e:  # noqa: BLE001 - a bug in the backend: report it, keep serving
             return error("internal", f"{type(e).__name__}: {e}")
 
     out = sys.stdout

@@ -37,16 +37,16 @@ from collections.abc import Sequence
 from typing import Any, ClassVar, NamedTuple, Self, TypeVar
 
 __all__ = [
+    "DEFAULT_MAX_DEPTH",
+    "ERROR_KINDS",
+    "MAX_PACKET_SIZE",
     "BadCrc",
     "BadInline",
     "BadPayload",
     "BadSync",
     "BadValue",
-    "DEFAULT_MAX_DEPTH",
-    "ERROR_KINDS",
     "FieldInfo",
     "IMCError",
-    "MAX_PACKET_SIZE",
     "Message",
     "OutOfRange",
     "Registry",
@@ -209,8 +209,7 @@ _CRC_BYTE = _crc_byte_table()
 # Two bytes at a time: after two steps the register depends only on
 # crc ^ (b0 | b1 << 8), so one lookup in a 65536-entry table replaces two.
 _CRC_WORD = [
-    (c >> 8) ^ _CRC_BYTE[c & 0xFF]
-    for c in [(v >> 8) ^ _CRC_BYTE[v & 0xFF] for v in range(1 << 16)]
+    (c >> 8) ^ _CRC_BYTE[c & 0xFF] for c in [(v >> 8) ^ _CRC_BYTE[v & 0xFF] for v in range(1 << 16)]
 ]
 _LITTLE_HOST = sys.byteorder == "little"
 
@@ -265,7 +264,7 @@ class Message:
     """Base of every message class. Holds the header fields of a top-level message
     (unused when the message is inlined) and any leftover payload bytes."""
 
-    __slots__ = ("timestamp", "src", "src_ent", "dst", "dst_ent", "extra")
+    __slots__ = ("dst", "dst_ent", "extra", "src", "src_ent", "timestamp")
 
     #: identification number
     ID: ClassVar[int]
@@ -516,7 +515,9 @@ def write_list(
 def check_inline(value: M | None, allowed: type[Message], where: str) -> M | None:
     """The value of an inline field, if the field may hold it."""
     if value is not None and not isinstance(value, allowed):
-        raise BadInline(f"{where}: {type(value).__name__} is not allowed (expected {allowed.__name__})")
+        raise BadInline(
+            f"{where}: {type(value).__name__} is not allowed (expected {allowed.__name__})"
+        )
     return value
 
 
@@ -724,7 +725,9 @@ def _message_from_json(data: Any, registry: Registry) -> Message:
     return msg
 
 
-def _fill(cls: type[Message], data: dict[str, Any], where: str, budget: int, registry: Registry) -> Message:
+def _fill(
+    cls: type[Message], data: dict[str, Any], where: str, budget: int, registry: Registry
+) -> Message:
     msg = cls()
     fields = data.get("fields", {})
     if not isinstance(fields, dict):
@@ -813,4 +816,3 @@ def _hex_from_json(value: Any, where: str) -> bytes:
     if len(data) * 2 != len(value):
         raise BadValue(f"{where}: not a hex string")
     return data
-

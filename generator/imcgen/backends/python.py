@@ -346,8 +346,17 @@ def _ops(fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
     return ops
 
 
-_SIZES = {"int8_t": 1, "uint8_t": 1, "int16_t": 2, "uint16_t": 2, "int32_t": 4, "uint32_t": 4,
-          "int64_t": 8, "fp32_t": 4, "fp64_t": 8}
+_SIZES = {
+    "int8_t": 1,
+    "uint8_t": 1,
+    "int16_t": 2,
+    "uint16_t": 2,
+    "int32_t": 4,
+    "uint32_t": 4,
+    "int64_t": 8,
+    "fp32_t": 4,
+    "fp64_t": 8,
+}
 
 
 def _message_ctx(spec: Spec, m: Message, names: _Names, structs: dict[str, str]) -> MessageCtx:
@@ -407,15 +416,16 @@ def context(spec: Spec) -> dict[str, object]:
             GroupCtx(
                 cls=names.groups[g.abbrev],
                 abbrev=g.abbrev,
-                doc=docstring(f"Message group {g.name}: the messages a field of this group may hold.",
-                              g.description),
+                doc=docstring(
+                    f"Message group {g.name}: the messages a field of this group may hold.",
+                    g.description,
+                ),
                 ids=f"_IDS_{names.groups[g.abbrev]}",
                 members=members,
             )
         )
     global_enums = [
-        _enum_ctx(e, names.enums[(e.kind, e.abbrev)])
-        for e in (*spec.enumerations, *spec.bitfields)
+        _enum_ctx(e, names.enums[(e.kind, e.abbrev)]) for e in (*spec.enumerations, *spec.bitfields)
     ]
     used_kinds = {fc.wire for mc in messages for fc in mc.fields}
     helpers = []
@@ -429,8 +439,10 @@ def context(spec: Spec) -> dict[str, object]:
         {fc.target for mc in messages for fc in mc.fields if fc.target in names.messages},
         key=lambda a: spec.by_abbrev[a].id,
     )
-    targets = [(f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
-               for a in single_targets]
+    targets = [
+        (f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
+        for a in single_targets
+    ]
     return {
         "messages": messages,
         "groups": groups,
@@ -489,6 +501,8 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     ):
         text = env.get_template(tpl).render(**ctx)
         files[out] = ruff_format(text, out)
-    files["imc/_pure/runtime.py"] = ruff_format(runtime_file(spec, str(banner)), "imc/_pure/runtime.py")
+    files["imc/_pure/runtime.py"] = ruff_format(
+        runtime_file(spec, str(banner)), "imc/_pure/runtime.py"
+    )
     files["imc/py.typed"] = f"{banner}\n"
     return files

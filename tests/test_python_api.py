@@ -1,0 +1,739 @@
+"""The pure-Python backend's package `imc`: API behaviour, the codec, canonical JSON,
+errors, agreement with imcpy (DUNE's serializer), and the generated code passing
+ruff, ruff format and mypy --strict.
+
+Each spec's package is generated into a temporary folder and imported under a
+name of its own (imc_project, imc_edge, ...), so several specs live side by side.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import random
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import pytest
+from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
+from imcgen.backends import python as backend
+from imcgen.generate import generate
+from imcgen.render import GENERATED_MARK
+
+RUFF = [sys.executable, "-m", "ruff"]
+
+
+def _load(folder: Path, name: str) -> ModuleType:
+    init = folder / "imc" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        name, init, submodule_search_locations=[str(folder / "imc")]
+    )
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="session")
+def built(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """The python package of every spec, generated once: name -> folder holding imc/."""
+    out: dict[str, Path] = {}
+    for name, path in (
+        ("project", PROJECT_SPEC),
+        ("edge", EDGE_SPEC),
+        ("lsts30", IMC_5_4_30),
+        ("lsts31", IMC_5_4_31),
+    ):
+        base = tmp_path_factory.mktemp(name)
+        generate(path, base, ["python"])
+        out[name] = base / "python"
+    return out
+
+
+@pytest.fixture(scope="session")
+def imc(built: dict[str, Path]) -> ModuleType:
+    return _load(built["project"], "imc_project")
+
+
+@pytest.fixture(scope="session")
+def edge(built: dict[str, Path]) -> ModuleType:
+    return _load(built["edge"], "imc_edge")
+
+
+@pytest.fixture(scope="session")
+def lsts(built: dict[str, Path]) -> ModuleType:
+    return _load(built["lsts30"], "imc_lsts30")
+
+
+def kind_of(excinfo: pytest.ExceptionInfo[BaseException]) -> str:
+    return str(getattr(excinfo.value, "kind", "?"))
+
+
+def packet(mod: ModuleType, ident: int, payload: bytes, order: str = "<") -> bytes:
+    """A packet built by hand, with a correct CRC."""
+    head = struct.pack(order + "HHHdHBHB", 0xFE54, ident, len(payload), 1.0, 1, 2, 3, 4)
+    body = head + payload
+    return body + struct.pack(order + "H", mod.crc16(body))
+
+
+def crc_reference(data: bytes) -> int:
+    crc = 0
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = (crc >> 1) ^ 0xA001 if crc & 1 else crc >> 1
+    return crc
+
+
+# -- CRC, defaults, repr, equality ---------------------------------------------------------
+
+
+def test_crc16_check_value_and_reference(imc: ModuleType) -> None:
+    assert imc.crc16(b"123456789") == 0xBB3D
+    rng = random.Random(7)
+    for n in (0, 1, 2, 3, 17, 108, 1001):
+        data = bytes(rng.randrange(256) for _ in range(n))
+        assert imc.crc16(data) == crc_reference(data), n
+        assert imc.crc16(bytearray(data)) == imc.crc16(memoryview(data))
+
+
+def test_defaults_and_header(imc: ModuleType, edge: ModuleType) -> None:
+    op = imc.TrexOperation()
+    assert (op.op, op.goal_id, op.token) == (0, "", None)
+    assert (op.timestamp, op.src, op.src_ent, op.dst, op.dst_ent) == (
+        -1.0,
+        0xFFFF,
+        0xFF,
+        0xFFFF,
+        0xFF,
+    )
+    assert op.extra == b""
+    assert imc.TrexPlan().tokens == [] and imc.TrexPlan().tokens is not imc.TrexPlan().tokens
+    floats = edge.Floats()
+    assert (floats.f32, floats.step, floats.percent) == (0.0, 30.0, 50)
+    assert isinstance(floats.step, float) and isinstance(floats.percent, int)
+    assert edge.Blobs().data == b"" and edge.Blobs().text == ""
+    # class attributes
+    assert imc.TrexToken.ID == 657 and imc.TrexToken.ABBREV == "TrexToken"
+    assert imc.TrexToken.NAME == "TREX Token"
+    assert imc.TrexToken.FIXED_SIZE is None and imc.TrexToken.MIN_SIZE == 6
+    assert edge.AllInts.FIXED_SIZE == edge.AllInts.MIN_SIZE == 1 + 1 + 2 + 2 + 4 + 4 + 8
+    assert imc.TrexOperation.MIN_SIZE == 11  # 1 + 2 + inline TrexToken at its minimum (2 + 6)
+    with pytest.raises(TypeError):
+        imc.TrexToken(timeline="a", bogus=1)
+    with pytest.raises(TypeError):
+        imc.TrexToken("positional")
+
+
+def test_deprecated_and_flags(imc: ModuleType) -> None:
+    assert imc.TrexObservation.DEPRECATED and imc.TrexCommand.DEPRECATED
+    assert imc.TrexObservation.FLAGS == ("deprecated",)
+    assert not imc.TrexOperation.DEPRECATED and imc.TrexOperation.FLAGS == ()
+    assert [m.ABBREV for m in imc.MESSAGES if m.DEPRECATED] == ["TrexObservation", "TrexCommand"]
+
+
+def test_repr_and_eq(imc: ModuleType) -> None:
+    tok = imc.TrexToken(timeline="t", predicate="p", attributes=[imc.TrexAttribute(name="a")])
+    text = repr(tok)
+    assert text.startswith(
+        "TrexToken(timeline='t', predicate='p', attributes=[TrexAttribute(name='a'"
+    )
+    assert "src=" not in text  # header values at their defaults are left out
+    assert "src=4660" in repr(imc.TrexToken(src=0x1234))
+    same = imc.TrexToken(timeline="t", predicate="p", attributes=[imc.TrexAttribute(name="a")])
+    assert tok == same
+    same.attributes[0].max = "9"
+    assert tok != same
+    assert imc.TrexToken() != imc.TrexToken(src=1)
+    assert imc.TrexObservation() != imc.Event()  # different types, same field values
+    with pytest.raises(AttributeError):
+        tok.not_a_field = 1  # __slots__
+    with pytest.raises(TypeError):
+        hash(tok)
+
+
+# -- enumerations, bitfields, groups --------------------------------------------------------
+
+
+def test_enums_scoped_and_global(imc: ModuleType, edge: ModuleType) -> None:
+    import enum
+
+    cmd, oper = imc.TrexCommand.Command, imc.TrexOperation.Operation
+    assert issubclass(cmd, enum.IntEnum) and issubclass(oper, enum.IntEnum)
+    assert cmd is not oper
+    assert cmd.POST_GOAL == 2 and oper.POST_TOKEN == 1 and not hasattr(cmd, "POST_TOKEN")
+    assert not hasattr(imc, "Command") and not hasattr(imc, "Operation")
+    assert imc.TrexAttribute.AttributeType.STRING == 4
+    # global enumerations and bitfields are module-level and shared by every field naming them
+    assert issubclass(edge.Mode, enum.IntEnum) and issubclass(edge.HealthFlags, enum.IntFlag)
+    # inline bitfields are IntFlag, scoped to their message
+    inline_flags = [
+        v
+        for v in vars(edge.Flagged).values()
+        if isinstance(v, type) and issubclass(v, enum.IntFlag)
+    ]
+    assert len(inline_flags) == 3
+    m = edge.Flagged(mode=next(iter(edge.Mode)), other_mode=list(edge.Mode)[-1])
+    assert edge.decode(edge.encode(m)) == m
+    # an undefined value is decoded, kept and shown as its integer
+    raw = imc.encode(imc.TrexCommand(command=200))
+    back = imc.decode(raw)
+    assert back.command == 200 and back.to_json()["fields"]["command"] == 200
+    assert imc.encode(back) == raw
+    member = imc.TrexCommand(command=cmd.ENABLE)
+    assert member.to_json()["fields"]["command"] == 1
+    assert type(member.to_json()["fields"]["command"]) is int
+
+
+def test_groups_are_abstract_bases(edge: ModuleType, lsts: ModuleType) -> None:
+    assert isinstance(edge.Circle(), edge.Shape) and isinstance(edge.Square(), edge.Shape)
+    assert not isinstance(edge.AllInts(), edge.Shape)
+    assert isinstance(lsts.Goto(), lsts.Maneuver) and not isinstance(
+        lsts.EstimatedState(), lsts.Maneuver
+    )
+    with pytest.raises(TypeError):
+        edge.Shape()
+    with pytest.raises(TypeError):
+        edge.Message()
+
+
+def test_inline_fields_accept_only_allowed(imc: ModuleType, edge: ModuleType) -> None:
+    with pytest.raises(imc.IMCError) as e:
+        imc.TrexOperation(token=imc.Event())
+    assert kind_of(e) == "bad_inline"
+    op = imc.TrexOperation(token=imc.TrexToken(timeline="x"))
+    with pytest.raises(imc.BadInline):
+        op.token = imc.TrexAttribute()
+    assert op.token == imc.TrexToken(timeline="x")
+    op.token = None
+    # lists are plain lists; a wrong element is caught on encode
+    plan = imc.TrexPlan(tokens=[imc.TrexToken(), imc.Event()])
+    with pytest.raises(imc.IMCError) as e:
+        imc.encode(plan)
+    assert kind_of(e) == "bad_inline"
+    # a group field takes its members only; an untyped field takes any message
+    drawing = edge.Drawing(
+        main=edge.Circle(radius=1.0), shapes=[edge.Square(), None, edge.Circle()]
+    )
+    drawing.anything = [edge.AllInts(), edge.Nest(), None]
+    assert edge.decode(edge.encode(drawing)) == drawing
+    with pytest.raises(edge.BadInline):
+        drawing.main = edge.AllInts()
+    drawing.shapes.append(edge.AllInts())
+    with pytest.raises(edge.BadInline):
+        edge.encode(drawing)
+    with pytest.raises(edge.BadInline):
+        drawing.to_json()
+
+
+# -- round trips ---------------------------------------------------------------------------------
+
+INT_RANGES = {
+    "int8_t": (-(1 << 7), (1 << 7) - 1),
+    "uint8_t": (0, 255),
+    "int16_t": (-(1 << 15), (1 << 15) - 1),
+    "uint16_t": (0, 65535),
+    "int32_t": (-(1 << 31), (1 << 31) - 1),
+    "uint32_t": (0, (1 << 32) - 1),
+    "int64_t": (-(1 << 63), (1 << 63) - 1),
+}
+
+
+def random_message(mod: ModuleType, cls: type, rng: random.Random, depth: int = 0) -> Any:
+    msg = cls()
+    for f in cls._FIELDS:
+        w = f.wire
+        if w in INT_RANGES:
+            lo, hi = INT_RANGES[w]
+            v: Any = rng.choice([lo, hi, 0, rng.randint(lo, hi)])
+        elif w == "fp32_t":
+            v = struct.unpack("<f", struct.pack("<f", rng.uniform(-1e6, 1e6)))[0]
+        elif w == "fp64_t":
+            v = rng.choice([-0.0, 5e-324, 1.7976931348623157e308, rng.uniform(-1e9, 1e9)])
+        elif w == "plaintext":
+            v = bytes(rng.randrange(256) for _ in range(rng.randint(0, 12))).decode(
+                "utf-8", "surrogateescape"
+            )
+        elif w == "rawdata":
+            v = bytes(rng.randrange(256) for _ in range(rng.randint(0, 12)))
+        else:
+            choices = [c for c in mod.MESSAGES if issubclass(c, cls._registry.target(f.target))]
+            if w == "message":
+                v = (
+                    None
+                    if depth > 2 or rng.random() < 0.3
+                    else random_message(mod, rng.choice(choices), rng, depth + 1)
+                )
+            else:
+                v = [
+                    None
+                    if rng.random() < 0.2
+                    else random_message(mod, rng.choice(choices), rng, depth + 1)
+                    for _ in range(0 if depth > 2 else rng.randint(0, 3))
+                ]
+        setattr(msg, f.attr, v)
+    return msg
+
+
+@pytest.mark.parametrize("which", ["imc", "edge", "lsts"])
+def test_round_trips_every_message(which: str, request: pytest.FixtureRequest) -> None:
+    mod: ModuleType = request.getfixturevalue(which)
+    rng = random.Random(which)
+    for cls in mod.MESSAGES:
+        for _ in range(3):
+            msg = random_message(mod, cls, rng)
+            msg.timestamp, msg.src, msg.src_ent, msg.dst, msg.dst_ent = 2.5, 1, 2, 3, 4
+            for order in ("little", "big"):
+                raw = mod.encode(msg, byte_order=order)
+                assert raw[:2] == (b"\x54\xfe" if order == "little" else b"\xfe\x54")
+                back = mod.decode(raw, strict=True)
+                assert back == msg, cls.ABBREV
+                assert mod.encode(back, byte_order=order) == raw
+            data = json.loads(json.dumps(msg.to_json(), allow_nan=False))
+            assert mod.from_json(data) == msg
+            assert cls.from_json(data) == msg
+            assert mod.encode(mod.from_json(data)) == mod.encode(msg)
+            if cls.FIXED_SIZE is not None:
+                assert len(mod.encode(msg)) == 22 + cls.FIXED_SIZE
+
+
+def test_big_endian_layout(imc: ModuleType) -> None:
+    msg = imc.TrexCommand(command=1, goal_id="g", src=0x1234)
+    le, be = imc.encode(msg), imc.encode(msg, byte_order="big")
+    assert le[:6] == bytes.fromhex("54fe8c020600") and be[:6] == bytes.fromhex("fe54028c0006")
+    assert be[-2:] == struct.pack(">H", imc.crc16(be[:-2]))
+    assert le[-2:] == struct.pack("<H", imc.crc16(le[:-2]))
+    assert imc.decode(be) == imc.decode(le) == msg
+    with pytest.raises(imc.BadValue):
+        imc.encode(msg, byte_order="middle")
+
+
+def test_extra_bytes_kept_and_strict(imc: ModuleType) -> None:
+    payload = imc.encode(imc.Event(topic="t", data="a=1;"))[20:-2] + b"\xa1\xb2"
+    raw = packet(imc, imc.Event.ID, payload)
+    msg = imc.decode(raw)
+    assert msg.extra == b"\xa1\xb2" and msg.topic == "t"
+    assert msg.to_json()["extra"] == "a1b2"
+    assert imc.encode(msg) == raw
+    assert imc.encode(imc.from_json(msg.to_json())) == raw
+    assert "extra" not in imc.decode(imc.encode(imc.Event())).to_json()
+    with pytest.raises(imc.IMCError) as e:
+        imc.decode(raw, strict=True)
+    assert kind_of(e) == "bad_payload"
+
+
+def test_plaintext_is_lossless(imc: ModuleType) -> None:
+    for data in (
+        b"",
+        b"plain",
+        "ação".encode(),
+        b"\xff\xfe\x80 bad \xed\xa0\x80",
+        bytes(range(256)),
+    ):
+        raw = packet(imc, imc.Event.ID, struct.pack("<H", len(data)) + data + b"\x00\x00")
+        msg = imc.decode(raw)
+        assert isinstance(msg.topic, str)
+        assert imc.encode(msg) == raw
+        assert msg.to_json()["fields"]["topic"] == data.decode("latin-1")
+        assert imc.encode(imc.from_json(msg.to_json())) == raw
+    assert (
+        imc.decode(imc.encode(imc.Event(topic="ação"))).topic == "ação"
+    )  # valid UTF-8 reads naturally
+    with pytest.raises(imc.BadValue):
+        imc.Event.from_json({"abbrev": "Event", "fields": {"topic": "\u0100"}})  # not a byte
+
+
+def test_float_json(edge: ModuleType) -> None:
+    msg = edge.Floats(f32=0.1, f64=-0.0, bounded=math.nan, step=math.inf)
+    j = msg.to_json()["fields"]
+    f32_of_0_1 = struct.unpack("<f", struct.pack("<f", 0.1))[0]
+    assert j["f32"] == f32_of_0_1 and json.loads(json.dumps(j["f32"])) == f32_of_0_1
+    assert math.copysign(1.0, j["f64"]) == -1.0
+    assert j["bounded"] == "NaN" and j["step"] == "Infinity"
+    back = edge.from_json({"abbrev": "Floats", "fields": j})
+    assert back.bounded != back.bounded and back.step == math.inf
+    assert edge.encode(back) == edge.encode(msg)
+    tiny = edge.decode(edge.encode(edge.Floats(f32=1e-45, f64=5e-324)))
+    assert tiny.f32 == struct.unpack("<f", b"\x01\x00\x00\x00")[0] and tiny.f64 == 5e-324
+
+
+# -- nesting limits -------------------------------------------------------------------------------
+
+
+def nest_chain(edge: ModuleType, messages: int) -> bytes:
+    """A packet of `messages` Nest messages, each inlining the next; the last holds null."""
+    ident = struct.pack("<H", edge.Nest.ID)
+    return packet(edge, edge.Nest.ID, ident * (messages - 1) + b"\xff\xff")
+
+
+def test_too_deep(edge: ModuleType) -> None:
+    assert edge.DEFAULT_MAX_DEPTH == 32
+    assert edge.decode(nest_chain(edge, 32)).child is not None
+    for depth in (33, 40):
+        with pytest.raises(edge.IMCError) as e:
+            edge.decode(nest_chain(edge, depth))
+        assert kind_of(e) == "too_deep"
+    # as deep as the largest packet allows: a clean error, no RecursionError
+    deepest = (65535 - 22) // 2
+    raw = nest_chain(edge, deepest)
+    assert len(raw) == 65534  # the payload of a chain is even: one byte short of the limit
+    with pytest.raises(edge.TooDeep):
+        edge.decode(raw)
+    # encoding and JSON check the depth too, also for a message that holds itself
+    chain = edge.Nest()
+    for _ in range(32):
+        chain = edge.Nest(child=chain)
+    for call in (edge.encode, lambda m: m.to_json()):
+        with pytest.raises(edge.TooDeep):
+            call(chain)
+    loop = edge.Nest()
+    loop.child = loop
+    with pytest.raises(edge.TooDeep):
+        edge.encode(loop)
+    with pytest.raises(edge.TooDeep):
+        loop.to_json()
+    deep_json: Any = None
+    for _ in range(40):
+        deep_json = {"abbrev": "Nest", "fields": {"child": deep_json}}
+    with pytest.raises(edge.TooDeep):
+        edge.from_json(deep_json)
+
+
+# -- errors ---------------------------------------------------------------------------------------
+
+
+def test_every_error_kind(imc: ModuleType, edge: ModuleType) -> None:
+    good = imc.encode(imc.Event(topic="abc", data="x=1;"))
+    cases: list[tuple[str, Any]] = [
+        ("bad_sync", lambda: imc.decode(b"\x00" + good[1:])),
+        ("truncated", lambda: imc.decode(good[:1])),
+        ("truncated", lambda: imc.decode(good[:19])),
+        ("truncated", lambda: imc.decode(good[:-1])),
+        ("bad_crc", lambda: imc.decode(good[:-1] + bytes([good[-1] ^ 1]))),
+        ("bad_crc", lambda: imc.decode(good[:8] + bytes([good[8] ^ 0x10]) + good[9:])),
+        ("unknown_message", lambda: imc.decode(packet(imc, 9999, b""))),
+        ("bad_payload", lambda: imc.decode(packet(imc, imc.Event.ID, b"\x05\x00ab\x00\x00"))),
+        (
+            "bad_payload",
+            lambda: imc.decode(packet(imc, imc.TrexPlan.ID, b"\x00\x00\x09\x00\x91\x02")),
+        ),
+        ("bad_payload", lambda: imc.decode(packet(imc, imc.TrexCommand.ID, b""))),
+        (
+            "bad_inline",
+            lambda: imc.decode(packet(imc, imc.TrexOperation.ID, b"\x01\x00\x00\x94\x02")),
+        ),
+        ("bad_inline", lambda: edge.decode(packet(edge, edge.Nest.ID, b"\x39\x30"))),
+        ("too_deep", lambda: edge.decode(nest_chain(edge, 33))),
+        ("out_of_range", lambda: imc.encode(imc.TrexCommand(command=256))),
+        ("out_of_range", lambda: imc.encode(imc.TrexCommand(command=-1))),
+        ("out_of_range", lambda: edge.encode(edge.AllInts(i64=1 << 63))),
+        ("out_of_range", lambda: imc.encode(imc.Event(src=70000))),
+        ("out_of_range", lambda: edge.encode(edge.Floats(f32=1e39))),
+        (
+            "out_of_range",
+            lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": 300}}),
+        ),
+        ("too_long", lambda: imc.encode(imc.Event(topic="x" * 65536))),
+        ("too_long", lambda: imc.encode(imc.Event(topic="x" * 40000, data="y" * 40000))),
+        ("bad_value", lambda: imc.from_json({"abbrev": "Event", "fields": {"nope": 1}})),
+        ("bad_value", lambda: imc.from_json({"abbrev": "Event", "colour": 1})),
+        ("bad_value", lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": "1"}})),
+        ("bad_value", lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": 1.0}})),
+        (
+            "bad_value",
+            lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": True}}),
+        ),
+        ("bad_value", lambda: imc.from_json([])),
+        ("bad_value", lambda: edge.from_json({"abbrev": "Blobs", "fields": {"data": "abc"}})),
+        ("bad_value", lambda: edge.from_json({"abbrev": "Floats", "fields": {"f32": "nan"}})),
+        ("bad_value", lambda: edge.from_json({"abbrev": "Capitals", "fields": {"camid": 1}})),
+        ("bad_value", lambda: imc.encode(imc.Event(topic=b"bytes"))),
+        ("bad_value", lambda: imc.encode(imc.TrexCommand(command=1.5))),
+        ("bad_value", lambda: imc.decode("54fe")),
+        ("unknown_message", lambda: imc.from_json({"abbrev": "Nope"})),
+        (
+            "bad_inline",
+            lambda: edge.from_json(
+                {"abbrev": "Drawing", "fields": {"main": {"abbrev": "AllInts"}}}
+            ),
+        ),
+        (
+            "bad_inline",
+            lambda: edge.from_json(
+                {"abbrev": "Drawing", "fields": {"anything": [{"abbrev": "Nope"}]}}
+            ),
+        ),
+    ]
+    seen = set()
+    for kind, call in cases:
+        with pytest.raises((imc.IMCError, edge.IMCError)) as e:
+            call()
+        assert kind_of(e) == kind, (kind, e.value)
+        assert e.value.kind in imc.ERROR_KINDS
+        seen.add(kind)
+    assert seen == set(imc.ERROR_KINDS)
+    # the subclasses are the base class of that kind
+    assert issubclass(imc.TooDeep, imc.IMCError) and imc.TooDeep.kind == "too_deep"
+
+
+def test_decoder_check_order(imc: ModuleType) -> None:
+    """sync, length, CRC, id, payload: a bad CRC is reported before a bad id or payload."""
+    unknown = bytearray(packet(imc, 9999, b"\xff" * 4))
+    unknown[-1] ^= 0xFF
+    with pytest.raises(imc.BadCrc):
+        imc.decode(bytes(unknown))
+    bad_payload = bytearray(packet(imc, imc.Event.ID, b"\x09\x00"))
+    bad_payload[-1] ^= 0xFF
+    with pytest.raises(imc.BadCrc):
+        imc.decode(bytes(bad_payload))
+    with pytest.raises(imc.Truncated):
+        imc.decode(packet(imc, 9999, b"ab")[:-3])
+
+
+def test_hostile_input_only_raises_imc_errors(lsts: ModuleType) -> None:
+    rng = random.Random(3)
+    samples = [lsts.encode(random_message(lsts, cls, rng)) for cls in lsts.MESSAGES[::7]]
+    for i in range(3000):
+        if i % 3 == 0:
+            data = bytes(rng.randrange(256) for _ in range(rng.randint(0, 60)))
+        else:
+            base = bytearray(rng.choice(samples))
+            for _ in range(rng.randint(1, 4)):
+                base[rng.randrange(20, len(base))] = rng.randrange(256)
+            size = len(base) - 22
+            base[4:6] = struct.pack("<H", size)
+            base[-2:] = struct.pack("<H", lsts.crc16(bytes(base[:-2])))  # reach the payload checks
+            data = bytes(base)
+        try:
+            msg = lsts.decode(data, strict=rng.random() < 0.5)
+        except lsts.IMCError as e:
+            assert e.kind in lsts.ERROR_KINDS
+            continue
+        assert lsts.decode(lsts.encode(msg)).to_json() == msg.to_json()
+
+
+# -- imcpy agreement (IMC 5.4.30) ----------------------------------------------------------------
+
+
+def test_bytes_agree_with_imcpy(lsts: ModuleType) -> None:
+    import imcpy  # a test dependency (pyproject's [test] extra)
+
+    assert lsts.SPEC_MD5 == imcpy.constants.MD5
+
+    es = imcpy.EstimatedState()
+    values = {
+        "lat": 0.7,
+        "lon": -0.15,
+        "height": 12.5,
+        "x": 1.25,
+        "phi": -0.5,
+        "depth": 3.0,
+        "u": 1.5,
+    }
+    for k, v in values.items():
+        setattr(es, k, v)
+    es.src, es.src_ent, es.timestamp = 0x2001, 7, 1700000000.25
+    mine_es = lsts.EstimatedState(
+        lat=0.7,
+        lon=-0.15,
+        height=12.5,
+        x=1.25,
+        phi=-0.5,
+        depth=3.0,
+        u=1.5,
+        src=0x2001,
+        src_ent=7,
+        timestamp=1700000000.25,
+    )
+
+    ev = imcpy.Event()
+    ev.topic, ev.data = "topic", "a=1;b=two;"
+    mine_ev = lsts.Event(topic="topic", data="a=1;b=two;")
+
+    tp = imcpy.TrexPlan()
+    tp.reactor = "r"
+    mine_tp = lsts.TrexPlan(reactor="r")
+    for i in range(3):
+        tok = imcpy.TrexToken()
+        tok.timeline, tok.predicate = f"tl{i}", "pred"
+        mine_tok = lsts.TrexToken(timeline=f"tl{i}", predicate="pred")
+        for k in range(2):
+            a = imcpy.TrexAttribute()
+            a.name, a.attr_type, a.min, a.max = f"n{k}", 2, "1", "9"
+            tok.attributes.append(a)
+            mine_tok.attributes.append(
+                lsts.TrexAttribute(name=f"n{k}", attr_type=2, min="1", max="9")
+            )
+        tp.tokens.append(tok)
+        mine_tp.tokens.append(mine_tok)
+
+    ps = imcpy.PlanSpecification()
+    ps.plan_id, ps.start_man_id = "plan", "m1"
+    pm = imcpy.PlanManeuver()
+    goto = imcpy.Goto()
+    goto.lat, goto.lon, goto.z, goto.speed, goto.z_units = 0.1, 0.2, 2.0, 1.5, 1
+    pm.maneuver_id, pm.data = "m1", goto
+    ps.maneuvers.append(pm)
+    mine_ps = lsts.PlanSpecification(
+        plan_id="plan",
+        start_man_id="m1",
+        maneuvers=[
+            lsts.PlanManeuver(
+                maneuver_id="m1", data=lsts.Goto(lat=0.1, lon=0.2, z=2.0, speed=1.5, z_units=1)
+            )
+        ],
+    )
+
+    fp = imcpy.FormCtrlParam()  # capitalised field abbrevs, lower-cased by imcpy and here
+    fp.action, fp.longain, fp.bondthick = 1, 0.5, 2
+    mine_fp = lsts.FormCtrlParam(action=1, longain=0.5, bondthick=2)
+
+    for theirs, mine in ((es, mine_es), (ev, mine_ev), (tp, mine_tp), (ps, mine_ps), (fp, mine_fp)):
+        ref = bytes(imcpy.Packet.serialize(theirs))
+        assert lsts.encode(mine) == ref, mine.ABBREV
+        assert lsts.decode(ref) == mine
+        assert lsts.encode(lsts.from_json(lsts.decode(ref).to_json())) == ref
+
+
+# -- the generated code --------------------------------------------------------------------------
+
+
+def test_files_banner_and_layout(built: dict[str, Path]) -> None:
+    root = built["project"] / "imc"
+    files = sorted(
+        str(p.relative_to(root))
+        for p in root.rglob("*")
+        if p.is_file() and "__pycache__" not in p.parts
+    )
+    assert files == [
+        "__init__.py",
+        "_pure/__init__.py",
+        "_pure/messages.py",
+        "_pure/runtime.py",
+        "py.typed",
+    ]
+    for rel in files:
+        assert (root / rel).read_text().startswith("# " + GENERATED_MARK), rel
+    runtime = (root / "_pure" / "runtime.py").read_text()
+    assert "Copied from runtime/python/runtime.py by imcgen: do not edit here" in runtime
+    assert runtime.endswith((ROOT / "runtime" / "python" / "runtime.py").read_text())
+
+
+@pytest.mark.parametrize("which", ["project", "edge", "lsts31"])
+def test_generated_passes_ruff(which: str, built: dict[str, Path]) -> None:
+    folder = built[which]
+    check = subprocess.run(
+        [*RUFF, "check", *backend.RUFF_ARGS, str(folder)],
+        capture_output=True,
+        check=False,
+        text=True,
+    )
+    assert check.returncode == 0, check.stdout + check.stderr
+    fmt = subprocess.run(
+        [*RUFF, "format", "--check", *backend.RUFF_ARGS, str(folder)],
+        capture_output=True,
+        check=False,
+        text=True,
+    )
+    assert fmt.returncode == 0, fmt.stdout + fmt.stderr
+
+
+API_PROGRAM = """
+import imc
+
+def roundtrip(raw: bytes) -> bytes:
+    msg: imc.Message = imc.decode(raw, strict=True)
+    if isinstance(msg, imc.TrexOperation) and msg.token is not None:
+        names: list[str] = [a.name for a in msg.token.attributes if a is not None]
+        print(names, msg.op == imc.TrexOperation.Operation.POST_GOAL)
+    data: dict[str, object] = msg.to_json()
+    again: imc.TrexToken = imc.TrexToken.from_json(data)
+    return imc.encode(again, byte_order="big")
+
+try:
+    roundtrip(imc.encode(imc.TrexToken(timeline="t", attributes=[imc.TrexAttribute(attr_type=1)])))
+except imc.IMCError as e:
+    print(e.kind)
+"""
+
+
+@pytest.mark.parametrize("which", ["project", "edge", "lsts31"])
+def test_generated_passes_mypy_strict(which: str, built: dict[str, Path], tmp_path: Path) -> None:
+    folder = built[which]
+    args = [
+        sys.executable,
+        "-m",
+        "mypy",
+        "--strict",
+        "--no-incremental",
+        "--cache-dir",
+        str(tmp_path / "cache"),
+    ]
+    files = ["imc"]
+    if which == "project":
+        (folder / "api_program.py").write_text(API_PROGRAM)
+        files += [str(folder / "api_program.py")]
+    started = time.monotonic()
+    proc = subprocess.run([*args, *files], cwd=folder, capture_output=True, check=False, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert time.monotonic() - started < 120
+
+
+def test_render_matches_committed_output() -> None:
+    from imcgen.spec import load
+
+    files = backend.render(load(PROJECT_SPEC))
+    for rel, text in files.items():
+        committed = ROOT / "generated" / "python" / rel
+        assert committed.read_text() == text, rel
+
+
+def test_testee_protocol(tmp_path: Path) -> None:
+    requests = [
+        {"op": "info"},
+        "not json",
+        {"op": "decode", "hex": "zz"},
+        {"op": "decode", "hex": "54fe"},
+        {"op": "encode", "message": {"abbrev": "Event", "fields": {"topic": "t"}}},
+        {
+            "op": "encode",
+            "message": {"abbrev": "Event", "fields": {"topic": "t"}},
+            "byte_order": "big",
+        },
+        {"op": "nope"},
+        "[" * 100000,
+    ]
+    lines = "".join((r if isinstance(r, str) else json.dumps(r)) + "\n" for r in requests)
+    env = {**__import__("os").environ, "IMCGEN_CACHE": str(tmp_path / "cache")}
+    proc = subprocess.run(
+        [
+            str(ROOT / "conformance" / "testee"),
+            "--backend",
+            "python-pure",
+            "--spec",
+            str(PROJECT_SPEC),
+        ],
+        input=lines,
+        capture_output=True,
+        check=False,
+        text=True,
+        env=env,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    replies = [json.loads(x) for x in proc.stdout.splitlines()]
+    assert len(replies) == len(requests)
+    assert (
+        replies[0]["ok"] and replies[0]["backend"] == "python-pure" and replies[0]["messages"] == 7
+    )
+    assert [r.get("error") for r in replies[1:4]] == ["bad_value", "bad_value", "truncated"]
+    event_hex = replies[4]["hex"]
+    assert event_hex.startswith("54fe9402") and replies[5]["hex"].startswith("fe540294")
+    assert [r.get("error") for r in replies[6:]] == ["bad_value", "bad_value"]
