@@ -299,88 +299,39 @@ class _Values:
 def _compare_values(
     old: tuple[Value, ...], new: tuple[Value, ...], family: Literal["enum", "bitfield"]
 ) -> _Values:
-    out = _Values(family)
+    """The changes from OLD's values to NEW's, in value order."""
     word = "bit" if family == "bitfield" else "value"
+    events: list[tuple[int, int, str, Impact, Impact, str, bool]] = []
 
-    def add(suffix: str, wire: Impact, api: Impact, detail: str, doc: bool = False) -> None:
-        out.items.append(
-            (f"{family}_value_{suffix}" if not doc else "doc_changed", wire, api, detail, doc)
-        )
+    def event(at: Value, change: str, wire: Impact, api: Impact, detail: str) -> None:
+        doc = change == "doc"
+        kind = "doc_changed" if doc else f"{family}_value_{change}"
+        events.append((at.id, 1 if doc else 0, kind, wire, api, f"{word} {detail}", doc))
 
     match = _match(old, new, lambda v: (v.abbrev, v.id), lambda v: v.abbrev, lambda v: v.id)
-    pairs = [(old[i], new[j]) for i, j in match.items()]
-    removed = [v for i, v in enumerate(old) if i not in match]
-    taken = set(match.values())
-    added = [v for j, v in enumerate(new) if j not in taken]
-
-    events: list[tuple[int, int, str, Impact, Impact, str, bool]] = []  # id, seq, ...
-    for o, n in pairs:
+    for i, j in match.items():
+        o, n = old[i], new[j]
         if o.id != n.id:
-            events.append(
-                (
-                    n.id,
-                    0,
-                    "changed",
-                    "breaking",
-                    "compatible",
-                    f"{word} {n.abbrev} renumbered: {o.id_text} -> {n.id_text}",
-                    False,
-                )
-            )
+            event(n, "changed", "breaking", "compatible",
+                  f"{n.abbrev} renumbered: {o.id_text} -> {n.id_text}")  # fmt: skip
         if o.abbrev != n.abbrev:
-            events.append(
-                (
-                    n.id,
-                    0,
-                    "changed",
-                    "none",
-                    "breaking",
-                    f"{word} {n.id_text} renamed: {o.abbrev} -> {n.abbrev}",
-                    False,
-                )
+            event(
+                n, "changed", "none", "breaking", f"{n.id_text} renamed: {o.abbrev} -> {n.abbrev}"
             )
         if _norm(o.name) != _norm(n.name):
-            events.append(
-                (
-                    n.id,
-                    1,
-                    "",
-                    "none",
-                    "none",
-                    f"{word} {n.abbrev}: name {_q(o.name)} -> {_q(n.name)}",
-                    True,
-                )
-            )
+            event(n, "doc", "none", "none", f"{n.abbrev}: name {_q(o.name)} -> {_q(n.name)}")
         if _norm(o.description) != _norm(n.description):
-            events.append(
-                (n.id, 1, "", "none", "none", f"{word} {n.abbrev}: description changed", True)
-            )
-    for v in removed:
-        events.append(
-            (
-                v.id,
-                0,
-                "removed",
-                "breaking",
-                "breaking",
-                f"{word} {v.id_text} {v.abbrev} removed",
-                False,
-            )
-        )
-    for v in added:
-        events.append(
-            (
-                v.id,
-                0,
-                "added",
-                "compatible",
-                "compatible",
-                f"{word} {v.id_text} {v.abbrev} added",
-                False,
-            )
-        )
-    for _, _, suffix, wire, api, detail, doc in sorted(events, key=lambda e: (e[0], e[1])):
-        add(suffix, wire, api, detail, doc)
+            event(n, "doc", "none", "none", f"{n.abbrev}: description changed")
+    for i, v in enumerate(old):
+        if i not in match:
+            event(v, "removed", "breaking", "breaking", f"{v.id_text} {v.abbrev} removed")
+    taken = set(match.values())
+    for j, v in enumerate(new):
+        if j not in taken:
+            event(v, "added", "compatible", "compatible", f"{v.id_text} {v.abbrev} added")
+    out = _Values(family)
+    for _, _, kind, wire, api, detail, doc in sorted(events, key=lambda e: (e[0], e[1])):
+        out.items.append((kind, wire, api, detail, doc))
     return out
 
 
