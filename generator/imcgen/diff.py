@@ -312,12 +312,11 @@ def _compare_values(
     for i, j in match.items():
         o, n = old[i], new[j]
         if o.id != n.id:
-            event(n, "changed", "breaking", "compatible",
-                  f"{n.abbrev} renumbered: {o.id_text} -> {n.id_text}")  # fmt: skip
+            detail = f"{n.abbrev} renumbered: {o.id_text} -> {n.id_text}"
+            event(n, "changed", "breaking", "compatible", detail)
         if o.abbrev != n.abbrev:
-            event(
-                n, "changed", "none", "breaking", f"{n.id_text} renamed: {o.abbrev} -> {n.abbrev}"
-            )
+            detail = f"{n.id_text} renamed: {o.abbrev} -> {n.abbrev}"
+            event(n, "changed", "none", "breaking", detail)
         if _norm(o.name) != _norm(n.name):
             event(n, "doc", "none", "none", f"{n.abbrev}: name {_q(o.name)} -> {_q(n.name)}")
         if _norm(o.description) != _norm(n.description):
