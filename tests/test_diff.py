@@ -82,6 +82,10 @@ CASES: dict[str, tuple[str, str, int, list[tuple[str, str | None, str | None, st
         ("doc_changed", "Go", "kind", "none", "none"),
         ("enum_value_changed", "Go", "kind", "none", "breaking"),
         ("doc_changed", "Go", "kind", "none", "none")]),
+    "enum_to_bitfield": ("base", "enum_to_bitfield", 2, [
+        NB,
+        ("bitfield_changed", "Go", "kind", "breaking", "breaking"),
+        ("unit_changed", "Go", "kind", "none", "none")]),
     "global_enum_value_added": ("base", "global_enum_value_added", 0, [
         ("enum_value_added", None, None, "compatible", "compatible"),
         ("enum_value_added", "Go", "mode", "compatible", "compatible")]),

@@ -83,8 +83,8 @@ KINDS: dict[str, str] = {
     "enum_added": "a global enumeration added (wire none, api compatible)",
     "enum_removed": "a global enumeration removed (wire none, api breaking)",
     "enum_changed": "an enumeration's prefix, the global definition a field uses, or "
-    "whether a field is enumerated changed (wire none, api breaking; wire breaking when "
-    "a field's values turn from an enumeration into a bitfield or back)",
+    "whether a field has values changed (wire none, api breaking; wire breaking when a "
+    "field's values turn from an enumeration into a bitfield or back)",
     "enum_value_added": "a value added to an enumeration (wire compatible, api compatible)",
     "enum_value_removed": "a value removed from an enumeration (wire breaking, api breaking)",
     "enum_value_changed": "a value renumbered, same abbrev (wire breaking, api compatible), "
@@ -755,12 +755,11 @@ class _Differ:
             return
         family = _family(nv if nv is not None else ov)
         if ov is not None and nv is not None and ov.kind != nv.kind:
+            # enumeration <-> bitfield changes what a number means; special values
+            # (a plain field's named numbers) becoming either, or back, does not
+            meaning: Impact = "breaking" if {ov.kind, nv.kind} == {"enum", "bitfield"} else "none"
             self.emit(
-                f"{family}_changed",
-                "breaking",
-                "breaking",
-                f"values {ov.kind} -> {nv.kind}",
-                **where,
+                f"{family}_changed", meaning, "breaking", f"values {ov.kind} -> {nv.kind}", **where
             )
         oref, nref = o.enum_def or o.bitfield_def, n.enum_def or n.bitfield_def
         if oref != nref or (ov is None) != (nv is None):
