@@ -60,8 +60,8 @@ SAME = [
     "message_renamed", "field_renamed", "doc_changed", "doc_reflowed", "unit_changed",
     "range_changed", "default_changed", "flags_changed", "category_changed", "spec_doc_changed",
     "enum_value_added", "enum_value_renamed", "enum_value_renumbered", "enum_prefix_changed",
-    "enum_ref_changed", "enum_to_bitfield", "global_enum_value_added", "bitfield_value_moved", "enum_added",
-    "bitfield_added", "group_added", "constraint_renamed",
+    "enum_ref_changed", "enum_to_bitfield", "global_enum_value_added", "bitfield_value_moved",
+    "enum_added", "bitfield_added", "group_added", "constraint_renamed",
 ]  # fmt: skip
 
 
