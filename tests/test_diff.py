@@ -188,13 +188,20 @@ def test_header_changed_unchecked(capsys: pytest.CaptureFixture[str]) -> None:
     assert _rows(result.changes) == [NB, ("header_changed", None, None, "breaking", "breaking")]
     assert result.changes[1].scope == "header"
     new = str(PAIRS / "header_changed.xml")
+    # a problem only NEW has stops the diff; --no-check compares anyway
     assert main(["diff", str(PAIRS / "base.xml"), new]) == 1
-    err = capsys.readouterr().err
-    assert f"{new}:47: error: header field 6 is src_ent uint16_t" in err
+    captured = capsys.readouterr()
+    assert f"{new}:47: error: header field 6 is src_ent uint16_t" in captured.err
+    assert captured.out == ""
+    assert main(["diff", new, str(PAIRS / "base.xml")]) == 1  # only OLD has it: the same
+    capsys.readouterr()
     assert main(["diff", "--no-check", str(PAIRS / "base.xml"), new]) == 2
     captured = capsys.readouterr()
     assert f"{new}:47: warning: header field 6" in captured.err
     assert "header_changed" in captured.out
+    # both have it: compared, with a warning
+    assert main(["diff", new, new]) == 0
+    assert "(both specs have them)" in capsys.readouterr().err
 
 
 def test_details_say_what_changed() -> None:
@@ -325,7 +332,7 @@ def test_history_fcec5cb_rpm_op_moved_to_acoustic_release(
 ) -> None:
     # Rpm (250) lost op, which went to a new message AcousticRelease (217).
     # Both files have AcousticStatus UNSUPPORTED = 666 in a uint8_t, which the checker
-    # rejects: diff exits 1 unless --no-check.
+    # rejects: a problem both share is a warning, and the diff goes on (--strict: exit 1).
     before, after, result = _history("fcec5cb", check=False)
     assert _full_rows(result.changes) == [
         ("version_not_bumped", None, None, None, "breaking", "none"),
@@ -333,11 +340,20 @@ def test_history_fcec5cb_rpm_op_moved_to_acoustic_release(
         ("field_removed", "Rpm", 250, "op", "breaking", "breaking"),
     ]
     _cross_check(before, after, result.changes)
-    assert main(["diff", str(before), str(after)]) == 1
-    err = capsys.readouterr().err
-    assert f"{before}:2386: error: field AcousticStatus.status: value UNSUPPORTED (666)" in err
-    assert f"{after}:2386: error: field AcousticStatus.status" in err
+    problem = ":2386: {}: field AcousticStatus.status: value UNSUPPORTED (666) does not fit uint8_t"
+    assert main(["diff", str(before), str(after)]) == 2
+    captured = capsys.readouterr()
+    assert "field_removed  op" in captured.out
+    assert f"{before}{problem.format('warning')}" in captured.err
+    assert f"{after}{problem.format('warning')}" in captured.err
+    assert "2 checker error(s) shown as warnings (both specs have them)" in captured.err
+    assert main(["diff", "--strict", str(before), str(after)]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert f"{before}{problem.format('error')}" in captured.err
+    assert f"{after}{problem.format('error')}" in captured.err
     assert main(["diff", "--no-check", str(before), str(after)]) == 2
+    assert "(--no-check)" in capsys.readouterr().err
 
 
 def test_history_881dc16_typed_entity_parameter_editor(capsys: pytest.CaptureFixture[str]) -> None:

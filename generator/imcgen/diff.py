@@ -29,10 +29,12 @@ under the definition), so that each message shows everything that affects it. A
 change to a message is listed on that message only, not again on the messages that
 may carry it inline (their `fingerprint.message_closure_fingerprint` changes).
 
-Both specs are loaded with `imcgen.spec.load`, so a spec the checker rejects exits 1
-with its diagnostics; `--no-check` compares such specs anyway (old LSTS files often
-fail a rule, such as AcousticStatus UNSUPPORTED = 666 in a uint8_t), printing the
-checker's errors as warnings. A spec the loader cannot read always exits 1.
+Broken specs. A file the loader cannot read exits 1 with its diagnostics. So does
+a spec the checker rejects for a problem the other spec does not have. A problem
+both specs share is an old bug the change did not touch (LSTS's files have such:
+AcousticStatus UNSUPPORTED = 666 in a uint8_t, from 2019 to 2023), so it is printed
+as a warning and the specs are compared; `--strict` exits 1 on it too, and
+`--no-check` compares whatever the checker says.
 
 Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 when a spec is
 broken (its diagnostics are printed as file:line) or on a usage error.
@@ -42,16 +44,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Literal, NoReturn, TypeVar
 
 from .check import check_spec
-from .diagnostics import SpecError
+from .diagnostics import Diagnostic, SpecError
 from .fingerprint import allowed_ids, spec_fingerprint
 from .model import Category, Enumeration, Field, Flag, Group, Message, Spec, Unit, Value
-from .spec import load
+from .spec import parse
 
 T = TypeVar("T")
 Impact = Literal["breaking", "compatible", "none"]
@@ -934,12 +937,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default="text",
         help="text (default; grouped by message), md (Markdown tables) or json",
     )
-    p.add_argument(
+    checks = p.add_mutually_exclusive_group()
+    checks.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit 1 on any error `imcgen check` finds in either spec, even one both share",
+    )
+    checks.add_argument(
         "--no-check",
         action="store_true",
-        help="compare specs the checker rejects (an old LSTS spec with an enumeration "
-        "value too wide for its type, say): its errors are printed as warnings; a spec "
-        "the loader cannot read still exits 1",
+        help="compare specs whatever `imcgen check` says of them (its errors are printed "
+        "as warnings); a file the loader cannot read still exits 1",
     )
     p.add_argument(
         "--list-kinds",
@@ -973,32 +981,55 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.parse_known_args = parse_known_args  # type: ignore[method-assign,assignment]
 
 
-def load_pair(old_path: str, new_path: str, check: bool = True) -> tuple[Spec, Spec]:
-    """Load and check both specs; raise SpecError with the diagnostics of both.
+CheckMode = Literal["strict", "shared", "off"]
 
-    With check=False the checker's errors are printed to stderr as warnings and the
-    specs are compared anyway; the loader's errors still raise."""
+
+def _problem(d: Diagnostic) -> str:
+    """A checker error as it reads in either spec: without its line numbers."""
+    return re.sub(r"\bline \d+", "line N", d.message)
+
+
+def load_pair(old_path: str, new_path: str, check: CheckMode = "shared") -> tuple[Spec, Spec]:
+    """Load and check both specs; raise SpecError with the diagnostics that stop the diff.
+
+    The loader's errors (a file that is not a readable spec) always stop it. The
+    checker's errors stop it with check="strict"; with "shared" (the default) only
+    those that one spec has and the other has not: a problem both specs share (an
+    old bug the change did not touch) is printed as a warning and the specs are
+    compared; with "off" every checker error is printed as a warning."""
     specs: list[Spec] = []
-    diagnostics = []
+    fatal: list[Diagnostic] = []
+    checked: list[list[Diagnostic]] = []
     for path in (old_path, new_path):
-        try:
-            specs.append(load(path))
+        spec, diagnostics = parse(path)
+        errors = [d for d in diagnostics if d.severity == "error"]
+        if spec is None or errors:
+            fatal.extend(errors)
             continue
-        except SpecError as e:
-            if check:
-                diagnostics.extend(e.diagnostics)
-                continue
-        try:
-            spec = load(path, check=False)
-        except SpecError as e:
-            diagnostics.extend(e.diagnostics)
-            continue
-        for d in sorted(check_spec(spec)):
-            if d.severity == "error":
-                print(replace(d, severity="warning"), file=sys.stderr)
         specs.append(spec)
-    if diagnostics:
-        raise SpecError(diagnostics)
+        checked.append([d for d in check_spec(spec) if d.severity == "error"])
+    if fatal:
+        raise SpecError(sorted(fatal))
+    old_problems, new_problems = ({_problem(d) for d in ds} for ds in checked)
+    shared = old_problems & new_problems
+    stop = [
+        d
+        for ds in checked
+        for d in ds
+        if check == "strict" or (check == "shared" and _problem(d) not in shared)
+    ]
+    if stop:
+        raise SpecError(sorted(d for ds in checked for d in ds))
+    warned = [d for ds in checked for d in ds]
+    for d in sorted(warned):
+        print(replace(d, severity="warning"), file=sys.stderr)
+    if warned:
+        why = "both specs have them" if check == "shared" else "--no-check"
+        print(
+            f"imcgen diff: {len(warned)} checker error(s) shown as warnings ({why});"
+            " compared anyway (--strict refuses)",
+            file=sys.stderr,
+        )
     return specs[0], specs[1]
 
 
@@ -1025,7 +1056,8 @@ def run(args: argparse.Namespace) -> int:
     if args.old is None or args.new is None:
         print("imcgen diff: error: OLD and NEW are required (or --list-kinds)", file=sys.stderr)
         return 1
-    old, new = load_pair(args.old, args.new, check=not args.no_check)
+    mode: CheckMode = "strict" if args.strict else "off" if args.no_check else "shared"
+    old, new = load_pair(args.old, args.new, mode)
     result = diff_specs(old, new)
     _write(FORMATS[args.format](result))
     return result.exit_status
@@ -1034,6 +1066,7 @@ def run(args: argparse.Namespace) -> int:
 __all__ = [
     "KINDS",
     "Change",
+    "CheckMode",
     "DiffResult",
     "SpecSummary",
     "add_arguments",
@@ -1041,6 +1074,7 @@ __all__ = [
     "format_json",
     "format_md",
     "format_text",
+    "load_pair",
     "run",
     "status_of",
     "summary_line",
