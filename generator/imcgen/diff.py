@@ -37,7 +37,7 @@ as a warning and the specs are compared; `--strict` exits 1 on it too, and
 `--no-check` compares whatever the checker says.
 
 Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 when a spec is
-broken (its diagnostics are printed as file:line) or on a usage error.
+broken as above (its diagnostics are printed as file:line) or on a usage error.
 """
 
 from __future__ import annotations
@@ -955,8 +955,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="print every kind of change with its wire and API classes, and exit",
     )
     p.epilog = (
-        "Exit status: 0 when nothing is wire-breaking, 2 when something is, "
-        "1 on a broken spec or a usage error."
+        "Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 on a "
+        "broken spec (one the loader cannot read, or a checker error only one of the two "
+        "specs has) or a usage error. `imcgen diff --list-kinds` lists every kind of change."
     )
 
     def usage_error(message: str) -> NoReturn:  # exit 1, not argparse's 2 (2 means breaking)
