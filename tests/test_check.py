@@ -218,7 +218,7 @@ def test_deep_nesting(tmp_path: Path) -> None:
 
 
 def test_deep_inline_chain(tmp_path: Path) -> None:
-    """Thousands of messages each inlining the next: an error, not a RecursionError."""
+    """Thousands of messages each inlining the next: sizes computed, no RecursionError."""
     head = (BROKEN / "duplicate_id.xml").read_text(encoding="utf-8").split("  <message ")[0]
     n = 3000
     body = (
@@ -233,9 +233,10 @@ def test_deep_inline_chain(tmp_path: Path) -> None:
     path.write_text(head + body + "</messages>\n", encoding="utf-8")
     spec, diags = parse(path)
     assert spec is not None
-    assert [str(d) for d in diags] == [
-        f"{path}:3: error: inline message fields nest too deeply to compute message sizes"
-    ]
+    assert diags == []
+    # each level adds its 2-byte id; the innermost message is empty
+    assert spec.by_abbrev["M0"].min_payload_size == 2 * (n - 1)
+    assert spec.by_abbrev[f"M{n - 1}"].min_payload_size == 0
     assert check_spec(spec) == []
 
 

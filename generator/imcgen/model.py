@@ -389,35 +389,55 @@ def parse_number(text: str, integer: bool) -> int | float:
     return float(t)
 
 
-def inline_min_sizes(messages: tuple[Message, ...], min_fields: dict[str, tuple[Field, ...]]) -> dict[str, int]:
+def inline_min_sizes(
+    messages: tuple[Message, ...], min_fields: dict[str, tuple[Field, ...]]
+) -> dict[str, int]:
     """Minimum payload size of each message, counting an inline field that holds
     exactly one message type at that message's minimum (as the IMC docs do) and
-    any other inline field at its 2-byte id (null). Cycles count as null."""
-    sizes: dict[str, int] = {}
-    visiting: set[str] = set()
+    any other inline field at its 2-byte id (null). A cycle counts as null.
+
+    The walk is iterative (an explicit stack), so a hostile spec with a chain of
+    thousands of single-type inline fields cannot exhaust Python's recursion."""
     fields_of = {m.abbrev: min_fields[m.abbrev] for m in messages}
+    sizes: dict[str, int] = {}
 
-    def size(abbrev: str) -> int:
-        if abbrev in sizes:
-            return sizes[abbrev]
-        visiting.add(abbrev)
-        total = 0
-        for f in fields_of[abbrev]:
-            t = f.type
-            if t.size is not None:
-                total += t.size
-            elif t.kind == "message" and f.allowed is not None and len(f.allowed) == 1 and (
-                f.allowed[0] in fields_of and f.allowed[0] not in visiting
-            ):
-                total += VARIABLE_PREFIX_SIZE + size(f.allowed[0])
-            else:
-                total += VARIABLE_PREFIX_SIZE
-        visiting.discard(abbrev)
-        sizes[abbrev] = total
-        return total
+    def single_target(f: Field) -> str | None:
+        if f.type.kind == "message" and f.allowed is not None and len(f.allowed) == 1:
+            target = f.allowed[0]
+            return target if target in fields_of else None
+        return None
 
-    for m in messages:
-        size(m.abbrev)
+    for start in fields_of:
+        if start in sizes:
+            continue
+        stack = [start]
+        visiting = {start}
+        while stack:
+            abbrev = stack[-1]
+            pending = next(
+                (
+                    t
+                    for f in fields_of[abbrev]
+                    if (t := single_target(f)) is not None and t not in sizes and t not in visiting
+                ),
+                None,
+            )
+            if pending is not None:
+                stack.append(pending)
+                visiting.add(pending)
+                continue
+            total = 0
+            for f in fields_of[abbrev]:
+                target = single_target(f)
+                if f.type.size is not None:
+                    total += f.type.size
+                elif target is not None and target in sizes:
+                    total += VARIABLE_PREFIX_SIZE + sizes[target]
+                else:  # variable length, group/any, or a cycle: its 2-byte prefix
+                    total += VARIABLE_PREFIX_SIZE
+            sizes[abbrev] = total
+            stack.pop()
+            visiting.discard(abbrev)
     return sizes
 
 

@@ -434,13 +434,7 @@ class _Loader:
         provisional = tuple(
             Message(id=i, name="", abbrev=a, line=0, fields=fs) for _, i, a, fs in raw_msgs
         )
-        try:
-            mins = inline_min_sizes(provisional, fields_by_abbrev)
-        except RecursionError:
-            # the size walk recurses once per inline level; a hostile chain of
-            # thousands of single-type message fields must not crash the loader
-            self.error(root, "inline message fields nest too deeply to compute message sizes")
-            mins = {}
+        mins = inline_min_sizes(provisional, fields_by_abbrev)
 
         messages = []
         for el, ident, abbrev, fields in raw_msgs:
