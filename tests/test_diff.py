@@ -428,6 +428,8 @@ def test_5_4_30_to_5_4_31(capsys: pytest.CaptureFixture[str]) -> None:
     assert data["old"]["md5"] == "6e8033743562af8755e5e0350f6d63ca"
     assert data["wire_breaking"] is True and data["version_bumped"] is True
     assert len(data["changes"]) == 36
+    assert data["counts"]["wire"] == {"breaking": 1, "compatible": 19, "none": 16}
+    assert data["counts"]["api"]["breaking"] == 1
     assert set(data["changes"][0]) >= {"kind", "message", "id", "field", "wire", "api", "detail"}
 
 

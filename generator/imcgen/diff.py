@@ -60,8 +60,8 @@ T = TypeVar("T")
 Impact = Literal["breaking", "compatible", "none"]
 Scope = Literal["spec", "header", "footer", "enum", "bitfield", "group", "message"]
 
-#: The closed set of change kinds: kind -> what it means. Wire and API impact are
-#: given where fixed; "varies" kinds say in their text how they are classified.
+#: The closed set of change kinds: kind -> what it means and how it is classified
+#: (`imcgen diff --list-kinds` prints this table).
 KINDS: dict[str, str] = {
     "version_not_bumped": "wire-breaking changes exist but the version attribute is the same "
     "(wire breaking, api none)",
@@ -113,8 +113,6 @@ KINDS: dict[str, str] = {
     "doc_changed": "a name, description, note, source or used-by text changed "
     "(wire none, api none)",
 }
-
-_ORDER = {"breaking": 0, "compatible": 1, "none": 2}
 
 
 @dataclass(frozen=True)
@@ -244,6 +242,13 @@ class DiffResult:
             "wire_breaking": self.wire_breaking,
             "api_breaking": self.api_breaking,
             "version_bumped": self.version_bumped,
+            "counts": {
+                axis: {
+                    impact: self.count(axis, impact)
+                    for impact in ("breaking", "compatible", "none")
+                }
+                for axis in ("wire", "api")
+            },
         }
 
 
