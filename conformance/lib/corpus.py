@@ -257,6 +257,7 @@ def build_file(case_file: Path) -> dict[str, bytes]:
     codec = Codec(spec)
     out: dict[str, bytes] = {}
     built: dict[str, bytes] = {}
+    names: set[str] = set()
 
     def expand() -> Iterator[dict[str, Any]]:
         for c in doc["cases"]:
@@ -269,8 +270,9 @@ def build_file(case_file: Path) -> dict[str, bytes]:
         name = case["name"]
         if not _NAME.match(name):
             raise CaseError(f"{name!r}: a case name is letters, digits, '.', '_', '-'")
-        if f"{name}.json" in {Path(p).name for p in out}:
+        if name in names:
             raise CaseError(f"{name}: two cases with one name")
+        names.add(name)
         ident = f"{corpus}/{name}"
         head: dict[str, Any] = {"spec": spec_rel, "case": ident}
         if case.get("notes"):

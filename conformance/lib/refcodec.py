@@ -216,6 +216,10 @@ class Codec:
             return self._inline(r, f, what, depth)
         if kind == "message-list":
             count = r.scalar("uint16_t", what + " count")
+            if 2 * count > r.end - r.pos:  # each element takes at least its 2-byte id
+                raise CodecError(
+                    "bad_payload", f"{what}: {count} elements cannot fit in the {r.end - r.pos} bytes left"
+                )
             return [self._inline(r, f, f"{what}[{i}]", depth) for i in range(count)]
         raise AssertionError(f"unknown wire type {f.type_name}")
 

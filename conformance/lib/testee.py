@@ -33,6 +33,7 @@ class NoReply:
 
 
 class Testee:
+    __test__ = False  # not a pytest test class
     def __init__(
         self,
         backend: str,

@@ -1,0 +1,207 @@
+"""The conformance suite end to end: conformance/run over the four specs for every
+backend in conformance/backends/ (exit 0, full counts), the corpus rebuilt from
+scratch byte-identical, and hostile input through each testee (random bytes,
+truncations of every vector, bit flips, huge counts, 10k-deep nesting, protocol
+garbage): an error reply of a known kind, in time, and the testee stays alive."""
+
+from __future__ import annotations
+
+import json
+import random
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from imcgen.spec import load
+
+from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
+
+sys.path.insert(0, str(ROOT / "conformance" / "lib"))
+
+import corpus  # noqa: E402
+import runner  # noqa: E402
+from refcodec import ERROR_KINDS, Codec, CodecError, crc16  # noqa: E402
+from testee import NoReply, Testee  # noqa: E402
+
+BACKENDS = runner.discover_backends()
+SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
+N_RANDOM = 20
+REPLY_TIMEOUT = 10.0
+
+
+def test_there_is_a_backend() -> None:
+    assert BACKENDS, "no backend plug-in in conformance/backends/"
+
+
+def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
+    out = tmp_path / "conformance.json"
+    t0 = time.monotonic()
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "conformance" / "run"), "--random", str(N_RANDOM), "--seed", "7",
+         "--json", str(out), *[a for s in SPECS for a in ("--spec", str(s))]],
+        cwd=ROOT, capture_output=True, text=True, timeout=3600,
+    )
+    took = time.monotonic() - t0
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
+    doc = json.loads(out.read_text())
+    assert doc["ok"] and doc["misses"] == 0 and not doc["errors"], doc["errors"]
+    for path in SPECS:
+        spec = load(path)
+        label = runner.spec_label(spec, path)
+        vectors = corpus.load_vectors(corpus.corpus_dir_for(path))
+        n_pos = sum("error" not in v for v in vectors)
+        n_neg = len(vectors) - n_pos
+        rows = doc["matrix"][label]
+        for b in BACKENDS:
+            cells = rows[b]
+            expect = {"decode": n_pos, "re-encode": n_pos, "encode": n_pos, "random": N_RANDOM * len(spec.messages)}
+            if n_neg:
+                expect["rejects"] = n_neg
+            for check, total in expect.items():
+                cell = cells[check]
+                assert cell["total"] == total, (label, b, check, cell)
+                assert cell["passed"] + cell["expected_fail"] == total, (label, b, check, cell)
+        # imcpy took part wherever it knows messages, and agreed on all of them
+        if "imcpy" in rows:
+            for cell in rows["imcpy"].values():
+                assert cell["passed"] == cell["total"] > 0, (label, cell)
+    assert "imcpy" in doc["matrix"]["IMC-5.4.30"], "imcpy did not check IMC 5.4.30"
+    print(f"conformance/run over {len(SPECS)} specs x {len(BACKENDS)} backends: {took:.1f} s")
+
+
+def test_corpus_rebuilt_from_scratch_is_identical(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "conformance" / "build_corpus"), "--out", str(tmp_path)],
+        cwd=ROOT, capture_output=True, text=True, timeout=600,
+    )
+    assert proc.returncode == 0, proc.stderr
+    fresh = {str(p.relative_to(tmp_path)): p.read_bytes() for p in sorted(tmp_path.rglob("*")) if p.is_file()}
+    committed = {
+        str(p.relative_to(corpus.CORPUS)): p.read_bytes() for p in sorted(corpus.CORPUS.rglob("*")) if p.is_file()
+    }
+    assert sorted(fresh) == sorted(committed)
+    assert [k for k in fresh if fresh[k] != committed[k]] == []
+
+
+# -- hostile input -----------------------------------------------------------------------
+
+
+def _packet(mgid: int, payload: bytes) -> bytes:
+    body = struct.pack("<HHHdHBHB", 0xFE54, mgid, len(payload), -1.0, 0xFFFF, 0xFF, 0xFFFF, 0xFF) + payload
+    return body + struct.pack("<H", crc16(body))
+
+
+def _hostile_buffers(spec_path: Path) -> list[bytes]:
+    """Bytes a decoder must survive: truncations and bit flips of every vector,
+    random bytes, random payloads in good framing, huge lengths and counts, deep chains."""
+    rng = random.Random(f"hostile:{spec_path.name}")
+    spec = load(spec_path)
+    vectors = [v for v in corpus.load_vectors(corpus.corpus_dir_for(spec_path)) if v["bin"] is not None]
+    out: list[bytes] = []
+    for v in vectors:
+        b = v["bin"]
+        cuts = set(range(min(len(b), 32))) | {len(b) - 1, len(b) - 2, len(b) // 2, max(0, len(b) - 23)}
+        out.extend(b[:n] for n in sorted(cuts) if 0 <= n < len(b))
+        if 0 < len(b) <= 4096:
+            for _ in range(6):
+                flipped = bytearray(b)
+                at = rng.randrange(len(b))
+                flipped[at] ^= 1 << rng.randrange(8)
+                out.append(bytes(flipped))
+    for _ in range(150):
+        out.append(bytes(rng.randrange(256) for _ in range(rng.randrange(64))))
+        out.append(b"\x54\xfe" + bytes(rng.randrange(256) for _ in range(rng.randrange(64))))
+        m = rng.choice(spec.messages)
+        out.append(_packet(m.id, bytes(rng.randrange(256) for _ in range(rng.randrange(48)))))
+    for m in spec.messages:  # each variable-length field claiming 65535 with nothing after it
+        prefix = b""
+        for f in m.fields:
+            if f.type.is_variable:
+                out.append(_packet(m.id, prefix + b"\xff\xff"))
+                out.append(_packet(m.id, prefix + b"\xfe\xff" + b"\x00" * 7))
+            prefix += b"\x00" * (f.type.size or 2) if f.type.kind != "message" else b"\xff\xff"
+    if "Nest" in spec.by_abbrev:
+        nest = struct.pack("<H", spec.by_abbrev["Nest"].id)
+        drawing = struct.pack("<H", spec.by_abbrev["Drawing"].id)
+        out.append(_packet(spec.by_abbrev["Nest"].id, nest * 10000 + b"\xff\xff"))
+        out.append(_packet(spec.by_abbrev["Nest"].id, nest * 10000))
+        out.append(_packet(spec.by_abbrev["Drawing"].id, (b"\xff\xff\x00\x00\xff\xff\x01\x00" + drawing) * 5000))
+    return out
+
+
+def _deep_json(n: int) -> bytes:
+    return ('{"op":"encode","message":' + '{"abbrev":"Nest","fields":{"child":' * n + "null" + "}}" * n + "}").encode()
+
+
+GARBAGE = [
+    b"not json",
+    b"\xff\xfe\x00",
+    b"[]",
+    b'"decode"',
+    b"{}",
+    b'{"op":"frobnicate"}',
+    b'{"op":"decode"}',
+    b'{"op":"decode","hex":"zz"}',
+    b'{"op":"decode","hex":"abc"}',
+    b'{"op":"decode","hex":5}',
+    b'{"op":"decode","hex":"54fe","strict":"yes"}',
+    b'{"op":"encode"}',
+    b'{"op":"encode","message":[]}',
+    b'{"op":"encode","message":{"abbrev":5}}',
+    b'{"op":"encode","message":{"abbrev":"Event"},"byte_order":"middle"}',
+    b"[" * 100000,
+    b'{"a":' * 50000,
+]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("spec_path", [PROJECT_SPEC, EDGE_SPEC], ids=["imc", "edge"])
+def test_testee_survives_hostile_input(backend: str, spec_path: Path) -> None:
+    spec = load(spec_path)
+    codec = Codec(spec)
+    t = Testee(backend, spec_path, reply_timeout=REPLY_TIMEOUT, max_restarts=0)
+    info = t.start()
+    assert isinstance(info, dict) and info["ok"], (info, t.stderr_tail())
+    try:
+        bufs = _hostile_buffers(spec_path)
+        reqs = [{"op": "decode", "hex": b.hex()} for b in bufs]
+        t0 = time.monotonic()
+        replies: list[dict[str, Any] | NoReply] = []
+        for i in range(0, len(reqs), 500):
+            replies.extend(t.request_batch(reqs[i : i + 500], restart=False))
+        took = time.monotonic() - t0
+        wrong = []
+        for b, r in zip(bufs, replies):
+            try:
+                codec.decode(b)
+                want = None
+            except CodecError as e:
+                want = e.kind
+            if isinstance(r, NoReply):
+                wrong.append(f"{b[:24].hex()}...: {r.why}")
+            elif want is None:
+                if not r["ok"]:
+                    wrong.append(f"{b[:24].hex()}...: rejected ({r.get('error')}) but it decodes")
+            elif r["ok"] or r.get("error") != want:
+                wrong.append(f"{b[:24].hex()}...: {r.get('error') if not r['ok'] else 'accepted'}, expected {want}")
+        assert not wrong, f"{len(wrong)} of {len(bufs)} wrong: {wrong[:8]}"
+        assert took < 120, f"{len(bufs)} hostile buffers took {took:.1f} s"
+
+        lines = list(GARBAGE)
+        if "Nest" in spec.by_abbrev:
+            lines.append(_deep_json(10000))
+        garbage = t.request_batch(lines, raw=True, restart=False)
+        for line, r in zip(lines, garbage):
+            assert isinstance(r, dict), (line[:60], r, t.stderr_tail())
+            assert not r["ok"] and r.get("error") in ERROR_KINDS, (line[:60], r)
+
+        assert t.alive() and t.restarts == 0, t.stderr_tail()
+        again = t.request_batch([{"op": "info"}], restart=False)[0]
+        assert isinstance(again, dict) and again["ok"], again
+    finally:
+        t.stop()
