@@ -16,17 +16,15 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-
-from imcgen.spec import load
-
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
+from imcgen.spec import load
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
-import corpus  # noqa: E402
-import runner  # noqa: E402
-from refcodec import ERROR_KINDS, Codec, CodecError, crc16  # noqa: E402
-from testee import NoReply, Testee  # noqa: E402
+import corpus
+import runner
+from refcodec import ERROR_KINDS, Codec, CodecError, crc16
+from testee import NoReply, Testee
 
 BACKENDS = runner.discover_backends()
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
@@ -42,9 +40,22 @@ def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
     out = tmp_path / "conformance.json"
     t0 = time.monotonic()
     proc = subprocess.run(
-        [sys.executable, str(ROOT / "conformance" / "run"), "--random", str(N_RANDOM), "--seed", "7",
-         "--json", str(out), *[a for s in SPECS for a in ("--spec", str(s))]],
-        cwd=ROOT, capture_output=True, text=True, timeout=3600,
+        [
+            sys.executable,
+            str(ROOT / "conformance" / "run"),
+            "--random",
+            str(N_RANDOM),
+            "--seed",
+            "7",
+            "--json",
+            str(out),
+            *[a for s in SPECS for a in ("--spec", str(s))],
+        ],
+        check=False,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=3600,
     )
     took = time.monotonic() - t0
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
@@ -59,7 +70,12 @@ def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
         rows = doc["matrix"][label]
         for b in BACKENDS:
             cells = rows[b]
-            expect = {"decode": n_pos, "re-encode": n_pos, "encode": n_pos, "random": N_RANDOM * len(spec.messages)}
+            expect = {
+                "decode": n_pos,
+                "re-encode": n_pos,
+                "encode": n_pos,
+                "random": N_RANDOM * len(spec.messages),
+            }
             if n_neg:
                 expect["rejects"] = n_neg
             for check, total in expect.items():
@@ -77,12 +93,22 @@ def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
 def test_corpus_rebuilt_from_scratch_is_identical(tmp_path: Path) -> None:
     proc = subprocess.run(
         [sys.executable, str(ROOT / "conformance" / "build_corpus"), "--out", str(tmp_path)],
-        cwd=ROOT, capture_output=True, text=True, timeout=600,
+        check=False,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert proc.returncode == 0, proc.stderr
-    fresh = {str(p.relative_to(tmp_path)): p.read_bytes() for p in sorted(tmp_path.rglob("*")) if p.is_file()}
+    fresh = {
+        str(p.relative_to(tmp_path)): p.read_bytes()
+        for p in sorted(tmp_path.rglob("*"))
+        if p.is_file()
+    }
     committed = {
-        str(p.relative_to(corpus.CORPUS)): p.read_bytes() for p in sorted(corpus.CORPUS.rglob("*")) if p.is_file()
+        str(p.relative_to(corpus.CORPUS)): p.read_bytes()
+        for p in sorted(corpus.CORPUS.rglob("*"))
+        if p.is_file()
     }
     assert sorted(fresh) == sorted(committed)
     assert [k for k in fresh if fresh[k] != committed[k]] == []
@@ -92,7 +118,10 @@ def test_corpus_rebuilt_from_scratch_is_identical(tmp_path: Path) -> None:
 
 
 def _packet(mgid: int, payload: bytes) -> bytes:
-    body = struct.pack("<HHHdHBHB", 0xFE54, mgid, len(payload), -1.0, 0xFFFF, 0xFF, 0xFFFF, 0xFF) + payload
+    body = (
+        struct.pack("<HHHdHBHB", 0xFE54, mgid, len(payload), -1.0, 0xFFFF, 0xFF, 0xFFFF, 0xFF)
+        + payload
+    )
     return body + struct.pack("<H", crc16(body))
 
 
@@ -101,11 +130,18 @@ def _hostile_buffers(spec_path: Path) -> list[bytes]:
     random bytes, random payloads in good framing, huge lengths and counts, deep chains."""
     rng = random.Random(f"hostile:{spec_path.name}")
     spec = load(spec_path)
-    vectors = [v for v in corpus.load_vectors(corpus.corpus_dir_for(spec_path)) if v["bin"] is not None]
+    vectors = [
+        v for v in corpus.load_vectors(corpus.corpus_dir_for(spec_path)) if v["bin"] is not None
+    ]
     out: list[bytes] = []
     for v in vectors:
         b = v["bin"]
-        cuts = set(range(min(len(b), 32))) | {len(b) - 1, len(b) - 2, len(b) // 2, max(0, len(b) - 23)}
+        cuts = set(range(min(len(b), 32))) | {
+            len(b) - 1,
+            len(b) - 2,
+            len(b) // 2,
+            max(0, len(b) - 23),
+        }
         out.extend(b[:n] for n in sorted(cuts) if 0 <= n < len(b))
         if 0 < len(b) <= 4096:
             for _ in range(6):
@@ -130,12 +166,22 @@ def _hostile_buffers(spec_path: Path) -> list[bytes]:
         drawing = struct.pack("<H", spec.by_abbrev["Drawing"].id)
         out.append(_packet(spec.by_abbrev["Nest"].id, nest * 10000 + b"\xff\xff"))
         out.append(_packet(spec.by_abbrev["Nest"].id, nest * 10000))
-        out.append(_packet(spec.by_abbrev["Drawing"].id, (b"\xff\xff\x00\x00\xff\xff\x01\x00" + drawing) * 5000))
+        out.append(
+            _packet(
+                spec.by_abbrev["Drawing"].id, (b"\xff\xff\x00\x00\xff\xff\x01\x00" + drawing) * 5000
+            )
+        )
     return out
 
 
 def _deep_json(n: int) -> bytes:
-    return ('{"op":"encode","message":' + '{"abbrev":"Nest","fields":{"child":' * n + "null" + "}}" * n + "}").encode()
+    return (
+        '{"op":"encode","message":'
+        + '{"abbrev":"Nest","fields":{"child":' * n
+        + "null"
+        + "}}" * n
+        + "}"
+    ).encode()
 
 
 GARBAGE = [
@@ -188,7 +234,9 @@ def test_testee_survives_hostile_input(backend: str, spec_path: Path) -> None:
                 if not r["ok"]:
                     wrong.append(f"{b[:24].hex()}...: rejected ({r.get('error')}) but it decodes")
             elif r["ok"] or r.get("error") != want:
-                wrong.append(f"{b[:24].hex()}...: {r.get('error') if not r['ok'] else 'accepted'}, expected {want}")
+                wrong.append(
+                    f"{b[:24].hex()}...: {r.get('error') if not r['ok'] else 'accepted'}, expected {want}"
+                )
         assert not wrong, f"{len(wrong)} of {len(bufs)} wrong: {wrong[:8]}"
         assert took < 120, f"{len(bufs)} hostile buffers took {took:.1f} s"
 

@@ -10,16 +10,14 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-
-from imcgen.spec import load
-
 from conftest import IMC_5_4_30, ROOT
+from imcgen.spec import load
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
-import corpus  # noqa: E402
-import imcpy_adapter  # noqa: E402
-from refcodec import Codec, CodecError  # noqa: E402
+import corpus
+import imcpy_adapter
+from refcodec import Codec, CodecError
 
 CORPORA = sorted(p for p in corpus.CORPUS.iterdir() if p.is_dir())
 
@@ -40,7 +38,9 @@ def test_rebuild_gives_the_same_bytes() -> None:
         for p in sorted(corpus.CORPUS.rglob("*"))
         if p.is_file()
     }
-    assert sorted(built) == sorted(on_disk), "a vector is missing or stale: run conformance/build_corpus"
+    assert sorted(built) == sorted(on_disk), (
+        "a vector is missing or stale: run conformance/build_corpus"
+    )
     differ = [rel for rel in built if built[rel] != on_disk[rel]]
     assert not differ, f"rebuilt vectors differ: {differ[:5]}"
 
@@ -89,7 +89,9 @@ def test_imcpy_serializes_every_vector_it_can(request: pytest.FixtureRequest) ->
     if not imcpy_adapter.available():
         pytest.fail("imcpy is a test dependency (pip install imcpy==1.1.2)")
     imcpy_spec = load(IMC_5_4_30)
-    assert imcpy_adapter.imcpy_md5() == imcpy_spec.md5, "imcpy is not built from ../shared/imc/IMC-5.4.30.xml"
+    assert imcpy_adapter.imcpy_md5() == imcpy_spec.md5, (
+        "imcpy is not built from ../shared/imc/IMC-5.4.30.xml"
+    )
     checked: Counter[str] = Counter()
     skipped: Counter[str] = Counter()
     mismatches: list[str] = []
@@ -115,9 +117,15 @@ def test_imcpy_serializes_every_vector_it_can(request: pytest.FixtureRequest) ->
                 continue
             checked[d.name] += 1
             if got != want:
-                at = next((i for i, (a, b) in enumerate(zip(got, want)) if a != b), min(len(got), len(want)))
+                at = next(
+                    (i for i, (a, b) in enumerate(zip(got, want)) if a != b),
+                    min(len(got), len(want)),
+                )
                 mismatches.append(f"{v['case']}: imcpy differs at byte {at}")
-    _report(request, f"imcpy agreed on {sum(checked.values())} vectors ({dict(checked)}); skipped: {dict(skipped)}")
+    _report(
+        request,
+        f"imcpy agreed on {sum(checked.values())} vectors ({dict(checked)}); skipped: {dict(skipped)}",
+    )
     assert not mismatches, mismatches[:10]
     assert checked["imc"] >= 60 and checked["IMC-5.4.30"] >= 1400 and checked["IMC-5.4.31"] >= 500
     # skips are only for what imcpy cannot express or does not know

@@ -34,7 +34,9 @@ def _same_float(a: Any, b: Any, type_name: str) -> bool:
     return struct.pack("<d", x) == struct.pack("<d", y)
 
 
-def message_diff(spec: Spec, expected: Any, actual: Any, top: bool = True, path: str = "") -> str | None:
+def message_diff(
+    spec: Spec, expected: Any, actual: Any, top: bool = True, path: str = ""
+) -> str | None:
     """None when the messages are the same; else where and how they first differ."""
     if not isinstance(actual, dict) or not isinstance(expected, dict):
         return f"{path or 'message'}: expected {_short(expected)}, got {_short(actual)}"

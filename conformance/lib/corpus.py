@@ -10,8 +10,9 @@ from __future__ import annotations
 import json
 import re
 import struct
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 from imcgen.model import FOOTER_SIZE, HEADER_SIZE, WIRE_TYPES, Field, Message, Spec
 from imcgen.spec import load
@@ -187,7 +188,7 @@ def _undefined(f: Field) -> int:
                 return 1 << bit
         raise CaseError(f"{f.abbrev}: every bit is defined")
     lo, hi = t.min_value or 0, t.max_value or 0
-    for v in list(range(0, hi + 1)) + list(range(-1, lo - 1, -1)):
+    for v in list(range(hi + 1)) + list(range(-1, lo - 1, -1)):
         if v not in used:
             return v
     raise CaseError(f"{f.abbrev}: every value is defined")
@@ -198,8 +199,12 @@ def sweep(spec: Spec, kind: str, case: dict[str, Any]) -> Iterator[dict[str, Any
     msgs = [m for m in spec.messages if only is None or m.abbrev in only]
     if kind == "defaults":
         for m in msgs:
-            yield {"name": f"defaults-{m.abbrev}", "notes": f"{m.abbrev} ({m.id}) with every field and the "
-                   "header at its default (0, empty, null; DUNE's header defaults)", "message": {"abbrev": m.abbrev}}
+            yield {
+                "name": f"defaults-{m.abbrev}",
+                "notes": f"{m.abbrev} ({m.id}) with every field and the "
+                "header at its default (0, empty, null; DUNE's header defaults)",
+                "message": {"abbrev": m.abbrev},
+            }
     elif kind == "int-limits":
         for m in msgs:
             for end in ("min", "max"):
@@ -209,28 +214,43 @@ def sweep(spec: Spec, kind: str, case: dict[str, Any]) -> Iterator[dict[str, Any
                     fields[f.abbrev] = t.min_value if end == "min" else t.max_value
                 if not fields and m.fields:
                     continue
-                header = {k: (0 if end == "min" else WIRE_TYPES[t].max_value) for k, t, _ in HEADER_FIELDS[1:]}
-                yield {"name": f"int-{end}-{m.abbrev}", "notes": f"every integer field of {m.abbrev} and of the "
-                       f"header at its type's {end}imum", "message": {"abbrev": m.abbrev, **header, "fields": fields}}
+                header = {
+                    k: (0 if end == "min" else WIRE_TYPES[t].max_value)
+                    for k, t, _ in HEADER_FIELDS[1:]
+                }
+                yield {
+                    "name": f"int-{end}-{m.abbrev}",
+                    "notes": f"every integer field of {m.abbrev} and of the "
+                    f"header at its type's {end}imum",
+                    "message": {"abbrev": m.abbrev, **header, "fields": fields},
+                }
     elif kind == "enum-values":
         for m in msgs:
             for f in m.fields:
                 if f.values is None or f.values.kind == "special" or not f.type.is_integer:
                     continue
                 for v in f.values.values:
-                    yield {"name": f"enum-{m.abbrev}-{f.abbrev}-{v.abbrev}", "notes": f"{m.abbrev}.{f.abbrev} = "
-                           f"{v.abbrev} ({v.id_text})", "message": {"abbrev": m.abbrev, "fields": {f.abbrev: v.id}}}
+                    yield {
+                        "name": f"enum-{m.abbrev}-{f.abbrev}-{v.abbrev}",
+                        "notes": f"{m.abbrev}.{f.abbrev} = {v.abbrev} ({v.id_text})",
+                        "message": {"abbrev": m.abbrev, "fields": {f.abbrev: v.id}},
+                    }
                 u = _undefined(f)
-                yield {"name": f"enum-{m.abbrev}-{f.abbrev}-undefined", "notes": f"{m.abbrev}.{f.abbrev} = {u}, "
-                       f"a value its {f.values.kind} does not define (kept as is)",
-                       "message": {"abbrev": m.abbrev, "fields": {f.abbrev: u}}}
+                yield {
+                    "name": f"enum-{m.abbrev}-{f.abbrev}-undefined",
+                    "notes": f"{m.abbrev}.{f.abbrev} = {u}, "
+                    f"a value its {f.values.kind} does not define (kept as is)",
+                    "message": {"abbrev": m.abbrev, "fields": {f.abbrev: u}},
+                }
     elif kind == "imcpy-random":
         yield from _imcpy_random(spec, case, msgs)
     else:
         raise CaseError(f"unknown sweep {kind!r}")
 
 
-def _imcpy_random(spec: Spec, case: dict[str, Any], msgs: list[Message]) -> Iterator[dict[str, Any]]:
+def _imcpy_random(
+    spec: Spec, case: dict[str, Any], msgs: list[Message]
+) -> Iterator[dict[str, Any]]:
     """Random messages serialized by imcpy (DUNE's C++ serializer): the bytes come
     from outside the project; the JSON is what those bytes decode to."""
     import imcpy_adapter
@@ -242,8 +262,12 @@ def _imcpy_random(spec: Spec, case: dict[str, Any], msgs: list[Message]) -> Iter
     for m in msgs:
         for i in range(case.get("count", 1)):
             msg = rm.message(m, i)
-            yield {"name": f"imcpy-{m.abbrev}-{i}", "notes": f"random {m.abbrev} made and serialized by imcpy "
-                   f"(seed {case.get('seed', 0)}, #{i})", "bin": imcpy_adapter.serialize(spec, msg)}
+            yield {
+                "name": f"imcpy-{m.abbrev}-{i}",
+                "notes": f"random {m.abbrev} made and serialized by imcpy "
+                f"(seed {case.get('seed', 0)}, #{i})",
+                "bin": imcpy_adapter.serialize(spec, msg),
+            }
 
 
 # -- building -----------------------------------------------------------------------------
@@ -285,10 +309,18 @@ def build_file(case_file: Path) -> dict[str, bytes]:
                     codec.encode(m, order)
                 except CodecError as e:
                     if e.kind != case["error"]:
-                        raise CaseError(f"{ident}: expected {case['error']}, the reference says {e.kind}") from e
+                        raise CaseError(
+                            f"{ident}: expected {case['error']}, the reference says {e.kind}"
+                        ) from e
                 else:
                     raise CaseError(f"{ident}: the reference encodes it")
-                vec = {**head, "op": "encode", "byte_order": order, "message": m, "error": case["error"]}
+                vec = {
+                    **head,
+                    "op": "encode",
+                    "byte_order": order,
+                    "message": m,
+                    "error": case["error"],
+                }
                 out[f"{corpus}/{name}.json"] = dumps(vec)
                 continue
             if "error" in case:  # bytes the decoder must refuse
@@ -304,7 +336,9 @@ def build_file(case_file: Path) -> dict[str, bytes]:
                     codec.decode(data, strict=strict)
                 except CodecError as e:
                     if e.kind != case["error"]:
-                        raise CaseError(f"{ident}: expected {case['error']}, the reference says {e.kind}") from e
+                        raise CaseError(
+                            f"{ident}: expected {case['error']}, the reference says {e.kind}"
+                        ) from e
                 else:
                     raise CaseError(f"{ident}: the reference decodes it")
                 vec = {**head, "op": "decode", "strict": strict, "error": case["error"]}
@@ -316,7 +350,9 @@ def build_file(case_file: Path) -> dict[str, bytes]:
                     m = complete(spec, _message(spec, case))
                     data = codec.encode(m, order)
                     if codec.decode(data) != m:
-                        raise CaseError(f"{ident}: does not decode to itself (is every float exact?)")
+                        raise CaseError(
+                            f"{ident}: does not decode to itself (is every float exact?)"
+                        )
                 if codec.encode(m, order) != data:
                     raise CaseError(f"{ident}: the reference re-encodes it differently")
                 vec = {**head, "op": "decode", "byte_order": order, "message": m}
@@ -355,7 +391,7 @@ def corpus_dir_for(spec_rel_or_abs: str | Path) -> Path | None:
     for cf in sorted(CASES.glob("*.json")):
         doc = json.loads(cf.read_text(encoding="utf-8"))
         if spec_path(doc["spec"]) == target:
-            return CORPUS / doc["corpus"]
+            return CORPUS / str(doc["corpus"])
     return None
 
 

@@ -23,7 +23,7 @@ class Unsupported(Exception):
 
 def available() -> bool:
     try:
-        import imcpy  # noqa: F401
+        import imcpy  # type: ignore[import-untyped]  # noqa: F401
     except ImportError:
         return False
     return True

@@ -19,7 +19,15 @@ from imcgen.model import WIRE_TYPES, Field, Message, Spec
 from refcodec import float_to_json
 
 FP_SPECIALS = {
-    "fp32_t": (0.0, -0.0, math.nan, math.inf, -math.inf, 1.401298464324817e-45, 3.4028234663852886e38),
+    "fp32_t": (
+        0.0,
+        -0.0,
+        math.nan,
+        math.inf,
+        -math.inf,
+        1.401298464324817e-45,
+        3.4028234663852886e38,
+    ),
     "fp64_t": (0.0, -0.0, math.nan, math.inf, -math.inf, 5e-324, 1.7976931348623157e308),
 }
 

@@ -49,7 +49,15 @@ HEADER_KEYS = tuple(k for k, _, _ in HEADER_FIELDS)
 TOP_KEYS = frozenset(("abbrev", "fields", "extra", *HEADER_KEYS))
 INLINE_KEYS = frozenset(("abbrev", "fields"))
 
-DECODE_KINDS = ("bad_sync", "truncated", "bad_crc", "unknown_message", "bad_payload", "bad_inline", "too_deep")
+DECODE_KINDS = (
+    "bad_sync",
+    "truncated",
+    "bad_crc",
+    "unknown_message",
+    "bad_payload",
+    "bad_inline",
+    "too_deep",
+)
 ENCODE_KINDS = ("out_of_range", "too_long", "bad_inline", "unknown_message", "bad_value")
 ERROR_KINDS = tuple(dict.fromkeys(DECODE_KINDS + ENCODE_KINDS))
 
@@ -134,8 +142,9 @@ class _Reader:
     def take(self, n: int, what: str) -> bytes:
         if self.pos + n > self.end:
             raise CodecError(
-                "bad_payload", f"{what} needs {n} bytes at payload offset {self.pos - HEADER_SIZE}, "
-                f"{self.end - self.pos} left"
+                "bad_payload",
+                f"{what} needs {n} bytes at payload offset {self.pos - HEADER_SIZE}, "
+                f"{self.end - self.pos} left",
             )
         b = self.buf[self.pos : self.pos + n]
         self.pos += n
@@ -166,8 +175,12 @@ class Codec:
         else:
             raise CodecError("bad_sync", f"sync is {buf[:2].hex()}, neither 54fe nor fe54")
         if len(buf) < HEADER_SIZE:
-            raise CodecError("truncated", f"{len(buf)} bytes, shorter than the {HEADER_SIZE}-byte header")
-        mgid, size, timestamp, src, src_ent, dst, dst_ent = struct.unpack(order + "HHdHBHB", buf[2:HEADER_SIZE])
+            raise CodecError(
+                "truncated", f"{len(buf)} bytes, shorter than the {HEADER_SIZE}-byte header"
+            )
+        mgid, size, timestamp, src, src_ent, dst, dst_ent = struct.unpack(
+            order + "HHdHBHB", buf[2:HEADER_SIZE]
+        )
         total = HEADER_SIZE + size + FOOTER_SIZE
         if len(buf) < total:
             raise CodecError("truncated", f"{len(buf)} bytes, the header says {total}")
@@ -191,7 +204,9 @@ class Codec:
         }
         if r.pos < r.end:
             if strict:
-                raise CodecError("bad_payload", f"{r.end - r.pos} bytes left after the last field (strict)")
+                raise CodecError(
+                    "bad_payload", f"{r.end - r.pos} bytes left after the last field (strict)"
+                )
             out["extra"] = buf[r.pos : r.end].hex()
         return out
 
@@ -218,7 +233,8 @@ class Codec:
             count = r.scalar("uint16_t", what + " count")
             if 2 * count > r.end - r.pos:  # each element takes at least its 2-byte id
                 raise CodecError(
-                    "bad_payload", f"{what}: {count} elements cannot fit in the {r.end - r.pos} bytes left"
+                    "bad_payload",
+                    f"{what}: {count} elements cannot fit in the {r.end - r.pos} bytes left",
                 )
             return [self._inline(r, f, f"{what}[{i}]", depth) for i in range(count)]
         raise AssertionError(f"unknown wire type {f.type_name}")
@@ -262,12 +278,16 @@ class Codec:
         parts.append(_hex(extra, "extra"))
         payload = b"".join(parts)
         if HEADER_SIZE + len(payload) + FOOTER_SIZE > MAX_PACKET_SIZE:
-            raise CodecError("too_long", f"the packet would be {HEADER_SIZE + len(payload) + FOOTER_SIZE} bytes")
+            raise CodecError(
+                "too_long", f"the packet would be {HEADER_SIZE + len(payload) + FOOTER_SIZE} bytes"
+            )
         header = struct.pack(order + "HHHdHBHB", SYNC, msg.id, len(payload), *head)
         body = header + payload
         return body + struct.pack(order + "H", crc16(body))
 
-    def _encode_fields(self, parts: list[bytes], order: str, msg: Message, fields: Any, depth: int) -> None:
+    def _encode_fields(
+        self, parts: list[bytes], order: str, msg: Message, fields: Any, depth: int
+    ) -> None:
         if not isinstance(fields, dict):
             raise CodecError("bad_value", f"{msg.abbrev}: 'fields' must be a JSON object")
         known = {f.abbrev for f in msg.fields}
@@ -292,18 +312,24 @@ class Codec:
         if isinstance(v, bool) or not isinstance(v, int):
             raise CodecError("bad_value", f"{what}: {v!r} is not an integer")
         bits = struct.calcsize(t) * 8
-        lo, hi = (-(1 << (bits - 1)), (1 << (bits - 1)) - 1) if t.islower() else (0, (1 << bits) - 1)
+        lo, hi = (
+            (-(1 << (bits - 1)), (1 << (bits - 1)) - 1) if t.islower() else (0, (1 << bits) - 1)
+        )
         if not lo <= v <= hi:
             raise CodecError("out_of_range", f"{what}: {v} is outside {type_name}")
         return v
 
-    def _encode_field(self, parts: list[bytes], order: str, msg: Message, f: Field, v: Any, depth: int) -> None:
+    def _encode_field(
+        self, parts: list[bytes], order: str, msg: Message, f: Field, v: Any, depth: int
+    ) -> None:
         what = f"{msg.abbrev}.{f.abbrev}"
         kind = f.type.kind
         if kind in ("int", "float"):
             if v is None:
                 v = 0
-            parts.append(struct.pack(order + FORMATS[f.type_name], self._scalar_value(v, f.type_name, what)))
+            parts.append(
+                struct.pack(order + FORMATS[f.type_name], self._scalar_value(v, f.type_name, what))
+            )
         elif kind == "plaintext":
             if v is None:
                 v = ""
@@ -338,12 +364,16 @@ class Codec:
             raise CodecError("too_long", f"{what}: {len(data)} bytes")
         return struct.pack(order + "H", len(data)) + data
 
-    def _encode_inline(self, parts: list[bytes], order: str, f: Field, v: Any, what: str, depth: int) -> None:
+    def _encode_inline(
+        self, parts: list[bytes], order: str, f: Field, v: Any, what: str, depth: int
+    ) -> None:
         if v is None:
             parts.append(struct.pack(order + "H", NULL_MESSAGE_ID))
             return
         if not isinstance(v, dict):
-            raise CodecError("bad_value", f"{what}: an inline message must be a JSON object or null")
+            raise CodecError(
+                "bad_value", f"{what}: an inline message must be a JSON object or null"
+            )
         for k in v:
             if k not in INLINE_KEYS:
                 raise CodecError("bad_value", f"{what}: unknown key {k!r} in an inline message")

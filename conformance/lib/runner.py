@@ -9,12 +9,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from imcgen.model import Spec
-from imcgen.spec import load
-
 import corpus
 import imcpy_adapter
 from compare import first_byte_diff, message_diff
+from imcgen.model import Spec
+from imcgen.spec import load
 from randmsg import RandomMessages
 from refcodec import Codec, CodecError, complete
 from testee import NoReply, Testee
@@ -34,7 +33,11 @@ BATCH = 400
 
 
 def discover_backends() -> list[str]:
-    return [p.stem.replace("_", "-") for p in sorted(BACKENDS_DIR.glob("*.py")) if not p.stem.startswith("_")]
+    return [
+        p.stem.replace("_", "-")
+        for p in sorted(BACKENDS_DIR.glob("*.py"))
+        if not p.stem.startswith("_")
+    ]
 
 
 def load_failure_list(backend: str) -> set[str]:
@@ -88,8 +91,10 @@ class Run:
         """spec -> row -> check -> {passed, total, expected_fail, misses}"""
         out: dict[str, dict[str, dict[str, dict[str, int]]]] = {}
         for r in self.results:
-            cell = out.setdefault(r.spec, {}).setdefault(r.row, {}).setdefault(
-                r.check, {"passed": 0, "total": 0, "expected_fail": 0, "misses": 0}
+            cell = (
+                out.setdefault(r.spec, {})
+                .setdefault(r.row, {})
+                .setdefault(r.check, {"passed": 0, "total": 0, "expected_fail": 0, "misses": 0})
             )
             cell["total"] += 1
             cell["passed"] += r.ok
@@ -120,7 +125,7 @@ def _hex_diff(reply: dict[str, Any] | NoReply, want: bytes) -> str:
     if at is None:
         return ""
     return (
-        f"bytes differ at offset {at} (got {got[at:at + 8].hex() or 'end'}, want {want[at:at + 8].hex() or 'end'};"
+        f"bytes differ at offset {at} (got {got[at : at + 8].hex() or 'end'}, want {want[at : at + 8].hex() or 'end'};"
         f" {len(got)} vs {len(want)} bytes)"
     )
 
@@ -132,7 +137,9 @@ def _batched(t: Testee, reqs: list[Any]) -> list[dict[str, Any] | NoReply]:
     return out
 
 
-def check_corpus(run: Run, t: Testee, spec: Spec, label: str, vectors: list[dict[str, Any]], listed: set[str]) -> None:
+def check_corpus(
+    run: Run, t: Testee, spec: Spec, label: str, vectors: list[dict[str, Any]], listed: set[str]
+) -> None:
     row = t.backend
     pos = [v for v in vectors if "error" not in v]
     neg = [v for v in vectors if "error" in v]
@@ -142,9 +149,13 @@ def check_corpus(run: Run, t: Testee, spec: Spec, label: str, vectors: list[dict
     reenc_reqs = []
     for v, r in zip(pos, dec):
         m = r.get("message") if isinstance(r, dict) and r.get("ok") else None
-        reenc_reqs.append({"op": "encode", "message": m if m is not None else {}, "byte_order": v["byte_order"]})
+        reenc_reqs.append(
+            {"op": "encode", "message": m if m is not None else {}, "byte_order": v["byte_order"]}
+        )
     reenc = _batched(t, reenc_reqs)
-    enc = _batched(t, [{"op": "encode", "message": v["message"], "byte_order": v["byte_order"]} for v in pos])
+    enc = _batched(
+        t, [{"op": "encode", "message": v["message"], "byte_order": v["byte_order"]} for v in pos]
+    )
     for v, d, re_, e in zip(pos, dec, reenc, enc):
         case = v["case"]
         err = _reply_error(d)
@@ -203,7 +214,12 @@ def random_messages(spec: Spec, n: int, seed: int) -> list[tuple[str, dict[str, 
 
 
 def check_random(
-    run: Run, t: Testee, spec: Spec, label: str, cases: list[tuple[str, dict[str, Any], str, bytes]], listed: set[str]
+    run: Run,
+    t: Testee,
+    spec: Spec,
+    label: str,
+    cases: list[tuple[str, dict[str, Any], str, bytes]],
+    listed: set[str],
 ) -> dict[str, str]:
     """Each random message encoded by the testee (== the reference bytes) and the
     reference bytes decoded by it (== the message). Returns case -> testee hex."""
@@ -260,7 +276,9 @@ def check_imcpy(
     for cid, m, _, _ in cases:
         one("random", f"random/{label}/{cid}", m)
     if skipped:
-        run.notes.append(f"{label}: imcpy cannot express {sum(skipped.values())} messages: {skipped}")
+        run.notes.append(
+            f"{label}: imcpy cannot express {sum(skipped.values())} messages: {skipped}"
+        )
 
 
 def run_all(
@@ -279,7 +297,9 @@ def run_all(
         if p.exists():
             imcpy_spec = load(p)
             if imcpy_adapter.imcpy_md5() != imcpy_spec.md5:
-                run.errors.append("imcpy is not built from ../shared/imc/IMC-5.4.30.xml; imcpy checks off")
+                run.errors.append(
+                    "imcpy is not built from ../shared/imc/IMC-5.4.30.xml; imcpy checks off"
+                )
                 imcpy_spec = None
     elif use_imcpy:
         run.notes.append("imcpy is not installed: no imcpy checks")
@@ -299,23 +319,31 @@ def run_all(
             info = t.start()
             if isinstance(info, NoReply) or not info.get("ok"):
                 why = info.why if isinstance(info, NoReply) else str(info)
-                run.errors.append(f"{b} on {label}: the testee did not start: {why}\n{t.stderr_tail()}")
+                run.errors.append(
+                    f"{b} on {label}: the testee did not start: {why}\n{t.stderr_tail()}"
+                )
                 t.stop()
                 continue
             if info.get("spec_md5") != spec.md5:
-                run.errors.append(f"{b} on {label}: testee reports spec_md5 {info.get('spec_md5')}, not {spec.md5}")
+                run.errors.append(
+                    f"{b} on {label}: testee reports spec_md5 {info.get('spec_md5')}, not {spec.md5}"
+                )
             try:
                 check_corpus(run, t, spec, label, vectors, listed[b])
                 hexes_by_backend[b] = check_random(run, t, spec, label, cases, listed[b])
                 if t.restarts:
-                    run.errors.append(f"{b} on {label}: the testee was restarted {t.restarts} times")
+                    run.errors.append(
+                        f"{b} on {label}: the testee was restarted {t.restarts} times"
+                    )
             finally:
                 t.stop()
             log(f"  {b}: {time.monotonic() - t0:.1f} s")
         if len(hexes_by_backend) > 1:
             common = set.intersection(*(set(h) for h in hexes_by_backend.values()))
             agree = sum(1 for c in common if len({h[c] for h in hexes_by_backend.values()}) == 1)
-            run.notes.append(f"{label}: backends agree byte-for-byte on {agree}/{len(cases)} random messages")
+            run.notes.append(
+                f"{label}: backends agree byte-for-byte on {agree}/{len(cases)} random messages"
+            )
         if imcpy_spec is not None:
             check_imcpy(run, spec, label, vectors, cases, imcpy_spec)
     return run
@@ -369,7 +397,14 @@ def to_json(run: Run, seconds: float, argv: dict[str, Any]) -> str:
         "matrix": run.matrix(),
         "misses": len(misses),
         "first_misses": [
-            {"row": r.row, "spec": r.spec, "check": r.check, "case": r.case, "passed": r.ok, "detail": r.detail}
+            {
+                "row": r.row,
+                "spec": r.spec,
+                "check": r.check,
+                "case": r.case,
+                "passed": r.ok,
+                "detail": r.detail,
+            }
             for r in misses[:100]
         ],
         "notes": run.notes,

@@ -34,6 +34,7 @@ class NoReply:
 
 class Testee:
     __test__ = False  # not a pytest test class
+
     def __init__(
         self,
         backend: str,
@@ -59,7 +60,10 @@ class Testee:
 
     def start(self) -> Reply | NoReply:
         """Start the testee (building what it needs) and ask for its info."""
-        self.stderr = tempfile.TemporaryFile()
+        if self.stderr is not None:
+            self.stderr.close()
+        # kept open across calls (the testee writes to it); closed by stop()
+        self.stderr = tempfile.TemporaryFile()  # noqa: SIM115
         self.proc = subprocess.Popen(
             self.argv,
             stdin=subprocess.PIPE,
@@ -69,8 +73,12 @@ class Testee:
             env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"},
         )
         self.lines = queue.Queue()
-        threading.Thread(target=self._read, args=(self.proc.stdout, self.lines), daemon=True).start()
-        reply = self.request_batch([{"op": "info"}], first_timeout=self.start_timeout, restart=False)[0]
+        threading.Thread(
+            target=self._read, args=(self.proc.stdout, self.lines), daemon=True
+        ).start()
+        reply = self.request_batch(
+            [{"op": "info"}], first_timeout=self.start_timeout, restart=False
+        )[0]
         if isinstance(reply, dict):
             self.info = reply
         return reply
@@ -107,6 +115,9 @@ class Testee:
             self.proc.kill()
             self.proc.wait()
         self.proc = None
+        if self.stderr is not None:
+            self.stderr.close()
+            self.stderr = None
 
     def _kill(self) -> None:
         if self.proc is not None:
@@ -144,12 +155,16 @@ class Testee:
                 break
         return out
 
-    def _send_and_collect(self, requests: list[Any], first_timeout: float | None, raw: bool) -> list[Reply | NoReply]:
+    def _send_and_collect(
+        self, requests: list[Any], first_timeout: float | None, raw: bool
+    ) -> list[Reply | NoReply]:
         proc = self.proc
         if proc is None or proc.stdin is None:
             return [NoReply("testee not running")]
         payload = [
-            (r if r.endswith(b"\n") else r + b"\n") if raw else (json.dumps(r, allow_nan=False) + "\n").encode()
+            (r if r.endswith(b"\n") else r + b"\n")
+            if raw
+            else (json.dumps(r, allow_nan=False) + "\n").encode()
             for r in requests
         ]
         stdin = proc.stdin
