@@ -76,17 +76,15 @@ RESERVED_MODULE_NAMES = frozenset(
 )
 
 #: the runtime helpers the messages module may import, in import order
-RUNTIME_HELPERS = (
-    "check_inline",
-    "read_inline",
-    "read_list",
-    "read_raw",
-    "read_text",
-    "write_inline",
-    "write_list",
-    "write_raw",
-    "write_text",
-)
+RUNTIME_HELPERS = {
+    "check_inline": ("message",),
+    "read_inline": ("message",),
+    "read_list": ("message-list",),
+    "write_inline": ("message",),
+    "write_list": ("message-list",),
+    "U16_PACK": ("plaintext", "rawdata"),
+    "U16_UNPACK": ("plaintext", "rawdata"),
+}
 
 RUFF_ARGS = ["--isolated", "--line-length", "100", "--target-version", "py311"]
 
@@ -428,12 +426,7 @@ def context(spec: Spec) -> dict[str, object]:
         _enum_ctx(e, names.enums[(e.kind, e.abbrev)]) for e in (*spec.enumerations, *spec.bitfields)
     ]
     used_kinds = {fc.wire for mc in messages for fc in mc.fields}
-    helpers = []
-    for h in RUNTIME_HELPERS:
-        kind = {"text": "plaintext", "raw": "rawdata", "inline": "message", "list": "message-list"}
-        wire = kind[h.split("_")[1]]
-        if wire in used_kinds:
-            helpers.append(h)
+    helpers = [h for h, wires in RUNTIME_HELPERS.items() if used_kinds.intersection(wires)]
     # one dict of allowed ids per message used as a single inline target
     single_targets = sorted(
         {fc.target for mc in messages for fc in mc.fields if fc.target in names.messages},

@@ -13,6 +13,8 @@ from typing import Any
 
 from .runtime import (
     DEFAULT_MAX_DEPTH,
+    U16_PACK,
+    U16_UNPACK,
     FieldInfo,
     Message,
     Registry,
@@ -20,10 +22,8 @@ from .runtime import (
     pair,
     read_inline,
     read_list,
-    read_text,
     write_inline,
     write_list,
-    write_text,
 )
 from .runtime import decode as _decode
 
@@ -86,15 +86,24 @@ class TrexObservation(Message):
         self.attributes = attributes
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.timeline, pos = read_text(p, pos, o)
-        self.predicate, pos = read_text(p, pos, o)
-        self.attributes, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.timeline = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.predicate = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.attributes = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        write_text(out, o, self.timeline)
-        write_text(out, o, self.predicate)
-        write_text(out, o, self.attributes)
+        data = self.timeline.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
+        data = self.predicate.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
+        data = self.attributes.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
 
 
 class TrexCommand(Message):
@@ -160,14 +169,20 @@ class TrexCommand(Message):
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
         (self.command,) = _S_B[o].unpack_from(p, pos)
         pos += 1
-        self.goal_id, pos = read_text(p, pos, o)
-        self.goal_xml, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.goal_id = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.goal_xml = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
         out.append(_S_B[o].pack(self.command))
-        write_text(out, o, self.goal_id)
-        write_text(out, o, self.goal_xml)
+        data = self.goal_id.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
+        data = self.goal_xml.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
 
 
 class TrexOperation(Message):
@@ -237,13 +252,16 @@ class TrexOperation(Message):
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
         (self.op,) = _S_B[o].unpack_from(p, pos)
         pos += 1
-        self.goal_id, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.goal_id = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         self._token, pos = read_inline(p, pos, o, budget, _IDS_TrexToken)
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
         out.append(_S_B[o].pack(self.op))
-        write_text(out, o, self.goal_id)
+        data = self.goal_id.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
         write_inline(out, o, budget, self._token, TrexToken)
 
 
@@ -307,18 +325,27 @@ class TrexAttribute(Message):
         self.max = max
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.name, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.name = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         (self.attr_type,) = _S_B[o].unpack_from(p, pos)
         pos += 1
-        self.min, pos = read_text(p, pos, o)
-        self.max, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.min = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.max = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        write_text(out, o, self.name)
+        data = self.name.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
         out.append(_S_B[o].pack(self.attr_type))
-        write_text(out, o, self.min)
-        write_text(out, o, self.max)
+        data = self.min.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
+        data = self.max.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
 
 
 class TrexToken(Message):
@@ -367,14 +394,20 @@ class TrexToken(Message):
         self.attributes = [] if attributes is None else attributes
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.timeline, pos = read_text(p, pos, o)
-        self.predicate, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.timeline = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.predicate = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         self.attributes, pos = read_list(p, pos, o, budget, _IDS_TrexAttribute)
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        write_text(out, o, self.timeline)
-        write_text(out, o, self.predicate)
+        data = self.timeline.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
+        data = self.predicate.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
         write_list(out, o, budget, self.attributes, TrexAttribute)
 
 
@@ -419,12 +452,15 @@ class TrexPlan(Message):
         self.tokens = [] if tokens is None else tokens
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.reactor, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.reactor = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         self.tokens, pos = read_list(p, pos, o, budget, _IDS_TrexToken)
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        write_text(out, o, self.reactor)
+        data = self.reactor.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
         write_list(out, o, budget, self.tokens, TrexToken)
 
 
@@ -472,13 +508,19 @@ class Event(Message):
         self.data = data
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.topic, pos = read_text(p, pos, o)
-        self.data, pos = read_text(p, pos, o)
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.topic = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
+        end = pos + 2 + U16_UNPACK[o](p, pos)[0]
+        self.data = p[pos + 2 : end].decode("utf-8", "surrogateescape")
+        pos = end
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        write_text(out, o, self.topic)
-        write_text(out, o, self.data)
+        data = self.topic.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
+        data = self.data.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(data)), data)
 
 
 # Messages by id, for decoding inline fields.

@@ -178,8 +178,9 @@ def pair(fmt: str) -> StructPair:
 _HEADER = pair("HHHdHBHB")
 _U16 = pair("H")
 _F32 = struct.Struct("<f")
-_U16_PACK = (_U16[0].pack, _U16[1].pack)
-_U16_UNPACK = (_U16[0].unpack_from, _U16[1].unpack_from)
+#: u16 writer and reader by byte order (lengths, counts and ids)
+U16_PACK = (_U16[0].pack, _U16[1].pack)
+U16_UNPACK = (_U16[0].unpack_from, _U16[1].unpack_from)
 _NULL = (_U16[0].pack(NULL_ID), _U16[1].pack(NULL_ID))
 
 _ORDERS = {"little": 0, "big": 1}
@@ -303,14 +304,6 @@ class Message:
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
         raise NotImplementedError
 
-    def _set_defaults(self) -> None:
-        self.timestamp = -1.0
-        self.src = 0xFFFF
-        self.src_ent = 0xFF
-        self.dst = 0xFFFF
-        self.dst_ent = 0xFF
-        self.extra = b""
-
     def __eq__(self, other: object) -> bool:
         if type(other) is not type(self):
             return NotImplemented
@@ -366,22 +359,10 @@ M = TypeVar("M", bound=Message)
 # -- reading ----------------------------------------------------------------------
 
 
-def read_text(p: bytes, pos: int, o: int) -> tuple[str, int]:
-    """A plaintext field at pos: its value and the position after it."""
-    start = pos + 2
-    end = start + _U16_UNPACK[o](p, pos)[0]
-    if end > len(p):
-        raise BadPayload(f"a text of {end - start} bytes runs past the payload")
-    return p[start:end].decode("utf-8", "surrogateescape"), end
-
-
-def read_raw(p: bytes, pos: int, o: int) -> tuple[bytes, int]:
-    """A rawdata field at pos: its value and the position after it."""
-    start = pos + 2
-    end = start + _U16_UNPACK[o](p, pos)[0]
-    if end > len(p):
-        raise BadPayload(f"rawdata of {end - start} bytes runs past the payload")
-    return p[start:end], end
+# Reading. Generated ``_read`` methods read plaintext and rawdata inline, without
+# checking each length against the payload: a slice past the end is just short, and
+# the position then lies past the payload, so the next read raises struct.error and
+# the decoder checks the final position. Either way the packet is bad_payload.
 
 
 def read_inline(
@@ -389,7 +370,7 @@ def read_inline(
 ) -> tuple[M | None, int]:
     """An inline message at pos (or None for the null id) and the position after it.
     ``budget`` is how many levels may still be nested below the current message."""
-    ident = _U16_UNPACK[o](p, pos)[0]
+    ident = U16_UNPACK[o](p, pos)[0]
     if ident == NULL_ID:
         return None, pos + 2
     cls = allowed.get(ident)
@@ -398,7 +379,13 @@ def read_inline(
     if budget <= 0:
         raise TooDeep("inline messages nested too deep")
     msg = cls.__new__(cls)
-    msg._set_defaults()
+    # the header of an inline message is unused: DUNE's defaults, set inline for speed
+    msg.timestamp = -1.0
+    msg.src = 0xFFFF
+    msg.src_ent = 0xFF
+    msg.dst = 0xFFFF
+    msg.dst_ent = 0xFF
+    msg.extra = b""
     return msg, msg._read(p, pos + 2, o, budget - 1)
 
 
@@ -406,7 +393,7 @@ def read_list(
     p: bytes, pos: int, o: int, budget: int, allowed: dict[int, type[M]]
 ) -> tuple[list[M | None], int]:
     """A message-list at pos and the position after it."""
-    count = _U16_UNPACK[o](p, pos)[0]
+    count = U16_UNPACK[o](p, pos)[0]
     pos += 2
     if 2 * count > len(p) - pos:
         raise BadPayload(f"a list of {count} messages runs past the payload")
@@ -443,7 +430,7 @@ def decode(
     end = HEADER_SIZE + size
     if n < end + FOOTER_SIZE:
         raise Truncated(f"{n} bytes: the header announces {end + FOOTER_SIZE}")
-    expected = _U16_UNPACK[o](buf, end)[0]
+    expected = U16_UNPACK[o](buf, end)[0]
     if crc16(memoryview(buf)[:end]) != expected:
         raise BadCrc(f"CRC mismatch (footer {expected:#06x})")
     cls = by_id.get(ident)
@@ -460,6 +447,8 @@ def decode(
         pos = msg._read(p, 0, o, max_depth - 1)
     except struct.error:
         raise BadPayload(f"{cls.ABBREV}: a field runs past the {size}-byte payload") from None
+    if pos > size:
+        raise BadPayload(f"{cls.ABBREV}: a length runs past the {size}-byte payload")
     if pos < size:
         if strict:
             raise BadPayload(f"{cls.ABBREV}: {size - pos} bytes left after the last field")
@@ -472,21 +461,6 @@ def decode(
 # -- writing -------------------------------------------------------------------------
 
 
-def write_text(out: list[bytes], o: int, value: str) -> None:
-    data = value.encode("utf-8", "surrogateescape")
-    if len(data) > MAX_PAYLOAD_SIZE:
-        raise TooLong(f"a text of {len(data)} bytes")
-    out.append(_U16_PACK[o](len(data)))
-    out.append(data)
-
-
-def write_raw(out: list[bytes], o: int, value: bytes) -> None:
-    if len(value) > MAX_PAYLOAD_SIZE:
-        raise TooLong(f"rawdata of {len(value)} bytes")
-    out.append(_U16_PACK[o](len(value)))
-    out.append(value)
-
-
 def write_inline(
     out: list[bytes], o: int, budget: int, value: Message | None, allowed: type[Message]
 ) -> None:
@@ -497,7 +471,7 @@ def write_inline(
         raise BadInline(f"{type(value).__name__} is not allowed here (expected {allowed.__name__})")
     if budget <= 0:
         raise TooDeep("inline messages nested too deep")
-    out.append(_U16_PACK[o](value.ID))
+    out.append(U16_PACK[o](value.ID))
     value._write(out, o, budget - 1)
 
 
@@ -510,7 +484,7 @@ def write_list(
 ) -> None:
     if len(items) > MAX_PAYLOAD_SIZE // 2:
         raise TooLong(f"a list of {len(items)} messages")
-    out.append(_U16_PACK[o](len(items)))
+    out.append(U16_PACK[o](len(items)))
     for item in items:
         write_inline(out, o, budget, item, allowed)
 
@@ -551,7 +525,7 @@ def encode(msg: Message, byte_order: str = "little", max_depth: int = DEFAULT_MA
         )
     except _ENCODE_ERRORS as e:
         raise _diagnose(msg, e) from None
-    return body + _U16_PACK[o](crc16(body))
+    return body + U16_PACK[o](crc16(body))
 
 
 def _diagnose(msg: Message, error: Exception) -> IMCError:
