@@ -253,3 +253,37 @@ def test_testee_survives_hostile_input(backend: str, spec_path: Path) -> None:
         assert isinstance(again, dict) and again["ok"], again
     finally:
         t.stop()
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_fresh_imcpy_packets_decode_and_reencode(backend: str) -> None:
+    """Packets made now by imcpy (not committed, a seed of their own) for every
+    IMC 5.4.30 message: each testee decodes them to what they mean and re-encodes
+    them byte-for-byte."""
+    import imcpy_adapter
+    from compare import message_diff
+    from randmsg import RandomMessages
+
+    spec = load(IMC_5_4_30)
+    codec = Codec(spec)
+    rm = RandomMessages(spec, "fresh-not-in-the-corpus", imcpy_safe=True)
+    packets = [imcpy_adapter.serialize(spec, rm.message(m, 0)) for m in spec.messages]
+    t = Testee(backend, IMC_5_4_30, reply_timeout=REPLY_TIMEOUT, max_restarts=0)
+    assert isinstance(t.start(), dict), t.stderr_tail()
+    try:
+        dec = t.request_batch([{"op": "decode", "hex": p.hex()} for p in packets], restart=False)
+        bad = []
+        for p, d in zip(packets, dec):
+            if not isinstance(d, dict) or not d["ok"]:
+                bad.append(f"{p[:8].hex()}: {d}")
+                continue
+            diff = message_diff(spec, codec.decode(p), d["message"])
+            if diff:
+                bad.append(f"{d['message']['abbrev']}: {diff}")
+        assert not bad, bad[:5]
+        msgs = [d["message"] for d in dec if isinstance(d, dict)]
+        enc = t.request_batch([{"op": "encode", "message": m} for m in msgs], restart=False)
+        for p, e in zip(packets, enc):
+            assert isinstance(e, dict) and e["ok"] and e["hex"] == p.hex(), (p[:8].hex(), e)
+    finally:
+        t.stop()
