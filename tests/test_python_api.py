@@ -157,6 +157,10 @@ def test_repr_and_eq(imc: ModuleType) -> None:
         tok.not_a_field = 1  # __slots__
     with pytest.raises(TypeError):
         hash(tok)
+    assert "extra=b'\\x01'" in repr(imc.decode(packet(imc, imc.Event.ID, b"\x00\x00\x00\x00\x01")))
+    loop = imc.TrexOperation()
+    loop._token = loop  # bypassing the check: repr still ends
+    assert repr(loop).startswith("TrexOperation(op=0, goal_id='', token=...")
 
 
 # -- enumerations, bitfields, groups --------------------------------------------------------

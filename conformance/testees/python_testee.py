@@ -90,12 +90,19 @@ def main() -> int:
         except Exception as e:  # noqa: BLE001 - a bug in the backend: report it, keep serving
             return error("internal", f"{type(e).__name__}: {e}")
 
-    out = sys.stdout
-    for line in sys.stdin.buffer:
+    out, stdin = sys.stdout, sys.stdin.buffer
+    while True:
+        line = stdin.readline(MAX_LINE + 1)
+        if not line:
+            return 0
+        if len(line) > MAX_LINE and not line.endswith(b"\n"):
+            while True:  # skip the rest of an overlong line, holding at most MAX_LINE bytes
+                rest = stdin.readline(MAX_LINE)
+                if not rest or rest.endswith(b"\n"):
+                    break
         reply = handle(line.strip())
         out.write(json.dumps(reply, allow_nan=False, separators=(",", ":")) + "\n")
         out.flush()
-    return 0
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ as Latin-1 (one code point per byte).
 from __future__ import annotations
 
 import math
+import reprlib
 import struct
 import sys
 from collections.abc import Sequence
@@ -305,12 +306,15 @@ class Message:
         if type(other) is not type(self):
             return NotImplemented
         assert isinstance(other, Message)
-        return all(getattr(self, a) == getattr(other, a) for a in _HEADER_ATTRS) and all(
-            getattr(self, f.attr) == getattr(other, f.attr) for f in self._FIELDS
+        return (
+            self.extra == other.extra
+            and all(getattr(self, a) == getattr(other, a) for a in _HEADER_ATTRS)
+            and all(getattr(self, f.attr) == getattr(other, f.attr) for f in self._FIELDS)
         )
 
     __hash__ = None  # type: ignore[assignment]
 
+    @reprlib.recursive_repr()
     def __repr__(self) -> str:
         parts = [f"{f.attr}={getattr(self, f.attr)!r}" for f in self._FIELDS]
         parts += [
@@ -318,6 +322,8 @@ class Message:
             for a, default in zip(_HEADER_ATTRS, _HEADER_DEFAULTS, strict=True)
             if getattr(self, a) != default
         ]
+        if self.extra:
+            parts.append(f"extra={self.extra!r}")
         return f"{type(self).__name__}({', '.join(parts)})"
 
     def to_json(self) -> dict[str, Any]:

@@ -325,6 +325,14 @@ def _field_ctx(spec: Spec, m: Message, f: Field, names: _Names) -> FieldCtx:
     return ctx
 
 
+def struct_format(chars: str) -> str:
+    """A struct format with repeats counted: "ddffff" -> "2d4f"."""
+    return "".join(
+        (str(len(run)) if len(run) > 1 else "") + run[0]
+        for run in (m.group(0) for m in re.finditer(r"(.)\1*", chars))
+    )
+
+
 def _ops(fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
     ops: list[OpCtx] = []
     for fc in fields:
@@ -338,7 +346,7 @@ def _ops(fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
             ops.append(OpCtx(kind="fixed", fields=[fc]))
     for op in ops:
         if op.kind == "fixed":
-            fmt = "".join(STRUCT_CHARS[fc.wire] for fc in op.fields)
+            fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in op.fields))
             op.struct = structs.setdefault(fmt, f"_S_{fmt}")
             op.size = sum(_SIZES[fc.wire] for fc in op.fields)
     return ops
@@ -415,7 +423,9 @@ def context(spec: Spec) -> dict[str, object]:
                 cls=names.groups[g.abbrev],
                 abbrev=g.abbrev,
                 doc=docstring(
-                    f"Message group {g.name}: the messages a field of this group may hold.",
+                    f"Message group {g.name}: the base class of "
+                    f"{', '.join(cls for _, cls in members)}. A field of this group holds any "
+                    "of them; the group itself is not instantiable.",
                     g.description,
                 ),
                 ids=f"_IDS_{names.groups[g.abbrev]}",
