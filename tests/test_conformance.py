@@ -287,3 +287,96 @@ def test_fresh_imcpy_packets_decode_and_reencode(backend: str) -> None:
             assert isinstance(e, dict) and e["ok"] and e["hex"] == p.hex(), (p[:8].hex(), e)
     finally:
         t.stop()
+
+
+FAULTY_TESTEE = """
+import json, os, sys, time
+sys.path.insert(0, {lib!r})
+from imcgen.spec import load
+from refcodec import Codec, CodecError
+spec = load(sys.argv[1])
+codec = Codec(spec)
+for line in sys.stdin:
+    req = json.loads(line)
+    if req["op"] == "info":
+        reply = {{"ok": True, "backend": "faulty", "spec_md5": spec.md5, "messages": len(spec.messages)}}
+    elif req["op"] == "decode":
+        b = bytes.fromhex(req["hex"])
+        if b == bytes.fromhex({hang!r}):
+            time.sleep(30)  # hangs on this vector
+        if b == bytes.fromhex({die!r}):
+            os._exit(3)  # dies on this one
+        try:
+            m = codec.decode(b, strict=req.get("strict", False))
+            if m["abbrev"] == "Capitals":
+                m["fields"]["camId"] ^= 1  # decodes Capitals.camId wrong
+            reply = {{"ok": True, "message": m}}
+        except CodecError as e:
+            kind = "bad_payload" if e.kind == "too_deep" else e.kind  # wrong kind for too_deep
+            reply = {{"ok": False, "error": kind, "detail": e.detail}}
+    else:
+        try:
+            data = bytearray(codec.encode(req["message"], req.get("byte_order", "little")))
+            if req["message"]["abbrev"] == "Circle":
+                data[22] ^= 0x10  # encodes Circle wrong at offset 22
+            reply = {{"ok": True, "hex": data.hex()}}
+        except CodecError as e:
+            reply = {{"ok": False, "error": e.kind, "detail": e.detail}}
+    print(json.dumps(reply), flush=True)
+"""
+
+
+def test_runner_reports_every_kind_of_miss(tmp_path: Path) -> None:
+    """The runner against a testee with planted faults: wrong decodes, wrong
+    bytes, wrong error kinds, a hang and a death are each reported where they
+    happen, the rest still passes, and the failure list works both ways."""
+    vec = corpus.CORPUS / "edge"
+    hang = (vec / "fp-nan.bin").read_bytes().hex()
+    die = (vec / "nest-empty-message.bin").read_bytes().hex()
+    script = tmp_path / "faulty_testee.py"
+    script.write_text(
+        FAULTY_TESTEE.format(lib=str(ROOT / "conformance" / "lib"), hang=hang, die=die)
+    )
+    listed = {"edge/capitals-typical", "edge/typical-AllInts:decode"}
+    run = runner.run_all(
+        [EDGE_SPEC],
+        ["faulty"],
+        4,
+        3,
+        reply_timeout=2.0,
+        use_imcpy=False,
+        log=lambda s: None,
+        argv_for={"faulty": [sys.executable, str(script)]},
+        failure_lists={"faulty": listed},
+    )
+    misses = {(r.check, r.case): r for r in run.misses}
+    by_check = {c: {case for (ch, case) in misses if ch == c} for c in runner.CHECKS}
+    # wrong decode of Capitals.camId, named by field, in decode and re-encode
+    assert "edge/defaults-Capitals" in by_check["decode"]
+    assert "fields.camId" in misses[("decode", "edge/defaults-Capitals")].detail
+    assert "edge/int-max-Capitals" in by_check["re-encode"]
+    # the listed failing case is an expected failure, not a miss; the listed passing one is a miss
+    assert ("decode", "edge/capitals-typical") not in misses
+    assert misses[("decode", "edge/typical-AllInts")].ok
+    # wrong bytes for Circle, with the offset
+    assert "offset 22" in misses[("encode", "edge/defaults-Circle")].detail
+    assert {f"random/edge/Circle/{i}" for i in range(4)} <= by_check["random"]
+    # wrong error kind
+    assert "error bad_payload, expected too_deep" in misses[("rejects", "edge/too-deep-33")].detail
+    # the hang and the death: a miss each, the testee restarted, the next vectors fine
+    assert "no reply within 2 s" in misses[("decode", "edge/fp-nan")].detail
+    assert "exited" in misses[("decode", "edge/nest-empty-message")].detail
+    assert ("decode", "edge/fp-zero") not in misses and ("decode", "edge/nest-other") not in misses
+    assert any("restarted 2 times" in e for e in run.errors), run.errors
+    # nothing else missed
+    assert by_check["decode"] <= {
+        "edge/defaults-Capitals",
+        "edge/int-min-Capitals",
+        "edge/int-max-Capitals",
+        "edge/typical-AllInts",
+        "edge/fp-nan",
+        "edge/nest-empty-message",
+    }, by_check["decode"]
+    assert not runner.run_ok(run)
+    text = runner.format_matrix(run)
+    assert "faulty" in text and "FAILED" in text and "(1xf)" in text

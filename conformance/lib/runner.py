@@ -289,7 +289,12 @@ def run_all(
     reply_timeout: float = 10.0,
     use_imcpy: bool = True,
     log: Any = print,
+    argv_for: dict[str, list[str]] | None = None,
+    failure_lists: dict[str, set[str]] | None = None,
 ) -> Run:
+    """Run every check; argv_for gives a backend's testee command (default:
+    conformance/testee --backend B --spec PATH, with PATH appended to a given one),
+    failure_lists its known misses (default: conformance/failures/<B>.txt)."""
     run = Run()
     imcpy_spec = None
     if use_imcpy and imcpy_adapter.available():
@@ -303,7 +308,7 @@ def run_all(
                 imcpy_spec = None
     elif use_imcpy:
         run.notes.append("imcpy is not installed: no imcpy checks")
-    listed = {b: load_failure_list(b) for b in backends}
+    listed = {b: (failure_lists or {}).get(b, load_failure_list(b)) for b in backends}
     for path in specs:
         path = path.resolve()
         spec = load(path)
@@ -315,7 +320,10 @@ def run_all(
         hexes_by_backend: dict[str, dict[str, str]] = {}
         for b in backends:
             t0 = time.monotonic()
-            t = Testee(b, path, reply_timeout=reply_timeout)
+            argv = (argv_for or {}).get(b)
+            t = Testee(
+                b, path, reply_timeout=reply_timeout, argv=argv + [str(path)] if argv else None
+            )
             info = t.start()
             if isinstance(info, NoReply) or not info.get("ok"):
                 why = info.why if isinstance(info, NoReply) else str(info)
