@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import PROJECT_SPEC
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -40,7 +39,9 @@ def preview(tmp_path: Path):  # type: ignore[no-untyped-def]
     assert proc.stdout is not None
     line = proc.stdout.readline()
     m = re.search(r"http://127\.0\.0\.1:(\d+)/", line)
-    assert m, f"preview did not say where it serves: {line!r} {proc.stderr.read() if proc.poll() is not None else ''}"
+    assert m, (
+        f"preview did not say where it serves: {line!r} {proc.stderr.read() if proc.poll() is not None else ''}"
+    )
     try:
         yield spec, f"http://127.0.0.1:{m.group(1)}/"
     finally:
@@ -99,7 +100,9 @@ def test_preview_listens_on_loopback_only(preview) -> None:  # type: ignore[no-u
         assert isinstance(__import__("json").loads(r.read())["version"], int)
     port = int(url.rsplit(":", 1)[1].strip("/"))
     # not reachable on another local address of this machine
-    others = {ai[4][0] for ai in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET)} - {"127.0.0.1"}
+    others = {ai[4][0] for ai in socket.getaddrinfo(socket.gethostname(), None, socket.AF_INET)} - {
+        "127.0.0.1"
+    }
     for addr in others:
         with socket.socket() as s:
             s.settimeout(1)
@@ -109,6 +112,51 @@ def test_preview_listens_on_loopback_only(preview) -> None:  # type: ignore[no-u
 def test_preview_rejects_bad_port() -> None:
     r = subprocess.run(
         [sys.executable, "-m", "imcgen", "preview", "--spec", str(PROJECT_SPEC), "--port", "70000"],
-        capture_output=True, text=True, timeout=30,
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=30,
     )
     assert r.returncode == 1 and "not in 0..65535" in r.stderr
+
+
+def test_preview_compare_serves_the_changes_page(tmp_path: Path) -> None:
+    import urllib.request
+
+    old = tmp_path / "old.xml"
+    new = tmp_path / "new.xml"
+    text = PROJECT_SPEC.read_text()
+    old.write_text(text)
+    new.write_text(
+        text.replace('abbrev="goal_xml" type="plaintext"', 'abbrev="goal_xml" type="rawdata"')
+    )
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "imcgen",
+            "preview",
+            "--spec",
+            str(new),
+            "--compare",
+            str(old),
+            "--port",
+            "0",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout is not None
+        m = re.search(r"http://127\.0\.0\.1:(\d+)/", proc.stdout.readline())
+        assert m
+        base = f"http://127.0.0.1:{m.group(1)}/"
+        with urllib.request.urlopen(base + "changes.html", timeout=10) as r:
+            page = r.read().decode()
+        assert "field_type_changed" in page and "goal_xml" in page
+        with urllib.request.urlopen(base + "autonomy.html", timeout=10) as r:
+            assert "wire-breaking" in r.read().decode()
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)

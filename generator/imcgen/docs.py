@@ -28,6 +28,8 @@ import jinja2
 from markupsafe import Markup
 
 from . import __version__
+from .diff import Change, DiffResult, diff_specs
+from .fingerprint import message_fingerprints, spec_fingerprint
 from .model import Enumeration, Field, Message, Spec, Value
 from .render import banner_lines, render_all, templates_root, write_tree
 from .spec import load
@@ -38,6 +40,7 @@ DEFAULT_FORMAT = "md"
 DEFAULT_SPEC = "spec/IMC.xml"
 
 INDEX_PAGE = "index"
+CHANGES_PAGE = "changes"
 ENUMS_PAGE = "enumerations"
 NO_DESCRIPTION = "No description"
 SAME_AS_TYPE = "Same as field type"
@@ -113,6 +116,52 @@ class Pages:
         if e.is_global or owner is None:
             return Ref(label, ENUMS_PAGE, anchor_id(e.kind, e.abbrev))
         return Ref(label, self.page_of(owner), anchor_id(owner.abbrev, e.abbrev))
+
+
+# -- comparing with an older spec ---------------------------------------------------
+
+#: How each message status reads on the page.
+STATUS_LABELS: dict[str, str] = {
+    "added": "added",
+    "removed": "removed",
+    "wire-breaking": "wire-breaking",
+    "compatible": "wire-compatible",
+    "api-only": "API change only",
+    "docs-only": "docs only",
+}
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """What the docs need to mark NEW against OLD: the diff and the old messages."""
+
+    old: Spec
+    result: DiffResult
+
+    @classmethod
+    def of(cls, old: Spec, new: Spec) -> Comparison:
+        return cls(old, diff_specs(old, new))
+
+    def status(self, m: Message) -> str | None:
+        return self.result.message_status(m.id)
+
+    def label(self, status: str) -> str:
+        return STATUS_LABELS.get(status, status)
+
+    def changes(self, m: Message) -> tuple[Change, ...]:
+        return tuple(c for c in self.result.changes if c.scope == "message" and c.id == m.id)
+
+    def old_message(self, m: Message) -> Message | None:
+        old_id = self.result.old_id(m.id)
+        return None if old_id is None else self.old.by_id.get(old_id)
+
+    def removed(self) -> list[Message]:
+        """OLD's messages that NEW no longer has, by id."""
+        ids = {c.id for c in self.result.changes if c.kind == "message_removed"}
+        return sorted((m for m in self.old.messages if m.id in ids), key=lambda m: m.id)
+
+    def sections(self) -> list[tuple[str, tuple[Change, ...]]]:
+        return self.result.sections()
 
 
 # -- how the IMC docs spell things ---------------------------------------------------
@@ -248,7 +297,7 @@ def banner_comment(spec: Spec) -> str:
 # -- rendering ----------------------------------------------------------------------
 
 
-def environment(spec: Spec, fmt: str) -> jinja2.Environment:
+def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinja2.Environment:
     """The Jinja2 environment for one format: the project's settings
     (StrictUndefined, trim_blocks, lstrip_blocks), autoescape for HTML."""
     folder, suffix = FORMATS[fmt]
@@ -271,8 +320,18 @@ def environment(spec: Spec, fmt: str) -> jinja2.Environment:
         return stem + suffix
 
     banner = banner_comment(spec)
+    fingerprints = message_fingerprints(spec)
+    old_fingerprints = message_fingerprints(compare.old) if compare is not None else {}
+    old_pages = Pages(compare.old) if compare is not None else None
     env.globals.update(
         spec=spec,
+        compare=compare,
+        fingerprint=lambda m: fingerprints[m.id],
+        old_fingerprint=lambda m: old_fingerprints[m.id],
+        spec_fingerprint=spec_fingerprint(spec),
+        old_unit_cell=lambda m, f: unit_cell(old_pages or pages, m, f),
+        old_type_cell=lambda f: type_cell(old_pages or pages, f),
+        CHANGES_PAGE=CHANGES_PAGE,
         imcgen_version=__version__,
         banner_comment=Markup(banner) if html else banner,
         pages=pages,
@@ -298,12 +357,19 @@ def render_docs(
     spec: Spec,
     fmt: str = DEFAULT_FORMAT,
     badges: Mapping[str, Sequence[str]] | None = None,
+    compare: Spec | None = None,
 ) -> dict[str, str]:
     """The docs of a spec in one format ("md" or "html"): {relative path: text}.
-    `badges` maps a message abbrev to short labels shown under its heading."""
+    `badges` maps a message abbrev to short labels shown under its heading.
+    `compare` (HTML only) is an older spec: every changed message is then marked,
+    its old and new field tables are shown side by side, and a changes page lists
+    every change, linked."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown docs format {fmt!r} (known: {', '.join(FORMATS)})")
-    env = environment(spec, fmt)
+    if compare is not None and fmt != "html":
+        raise ValueError("comparing two specs is shown in HTML only (--format html)")
+    comparison = Comparison.of(compare, spec) if compare is not None else None
+    env = environment(spec, fmt, comparison)
     pages: Pages = env.globals["pages"]  # type: ignore[assignment]
     suffix = FORMATS[fmt][1]
     by_cat: dict[str, list[Message]] = {c: [] for c in spec.categories_used}
@@ -322,7 +388,14 @@ def render_docs(
             "category" + suffix + ".j2",
             {**common, "here": stem, "category": cat, "messages": messages},
         )
+    if comparison is not None:
+        jobs[CHANGES_PAGE + suffix] = ("changes" + suffix + ".j2", {**common, "here": CHANGES_PAGE})
     return render_all(env, jobs)
+
+
+def render_compare(old: Spec, new: Spec) -> dict[str, str]:
+    """The HTML docs of NEW with every change from OLD marked (see render_docs)."""
+    return render_docs(new, "html", compare=old)
 
 
 # -- command line -------------------------------------------------------------------
@@ -336,8 +409,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--format",
         choices=list(FORMATS),
-        default=DEFAULT_FORMAT,
-        help=f"md: Markdown pages; html: self-contained HTML pages (default: {DEFAULT_FORMAT})",
+        default=None,
+        help=f"md: Markdown pages; html: self-contained HTML pages"
+        f" (default: {DEFAULT_FORMAT}, or html with --compare)",
+    )
+    p.add_argument(
+        "--compare",
+        metavar="OLD",
+        help="an older IMC.xml: mark every message changed since OLD (added, wire-breaking,"
+        " compatible, docs only), show old and new field tables side by side, and add a"
+        " changes page (HTML; implies --format html)",
     )
     p.add_argument(
         "-v", "--verbose", action="store_true", help="list every file written or removed"
@@ -346,7 +427,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     spec = load(args.spec)
-    files = render_docs(spec, args.format)
+    old = load(args.compare) if args.compare else None
+    if old is not None and args.format == "md":
+        print("imcgen docs: --compare is shown in HTML only; use --format html", file=sys.stderr)
+        return 1
+    args.format = args.format or ("html" if old is not None else DEFAULT_FORMAT)
+    files = render_docs(spec, args.format, compare=old)
     log = (lambda s: print(s, file=sys.stderr)) if args.verbose else None
     try:
         changed = write_tree(Path(args.out), files, log=log)

@@ -16,14 +16,16 @@ import html
 import json
 import sys
 import threading
+from collections.abc import Callable
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
-from typing import Callable
 from urllib.parse import unquote, urlsplit
 
 from .check import check_spec
 from .diagnostics import Diagnostic
+from .docs import render_compare, render_docs
+from .model import Spec
 from .spec import parse
 
 HOST = "127.0.0.1"
@@ -51,7 +53,7 @@ RELOAD_SCRIPT = f"""<script>
 Renderer = Callable[[Path, Path | None], dict[str, str]]
 
 
-def _spec_errors(path: Path) -> tuple[object | None, list[Diagnostic]]:
+def _spec_errors(path: Path) -> tuple[Spec | None, list[Diagnostic]]:
     spec, diags = parse(path)
     if spec is not None:
         diags = diags + check_spec(spec)
@@ -69,11 +71,9 @@ def render_html(spec_path: Path, compare: Path | None) -> dict[str, str]:
         errors += old_errors
     if errors or spec is None:
         raise _Broken(errors)
-    from . import docs
-
     if old is not None:
-        return docs.render_compare(old, spec)  # type: ignore[attr-defined,no-any-return]
-    return docs.render_docs(spec, "html")  # type: ignore[no-any-return]
+        return render_compare(old, spec)
+    return render_docs(spec, "html")
 
 
 class _Broken(Exception):
@@ -144,9 +144,13 @@ class Builder:
         while not stop.wait(interval):
             try:
                 if self.refresh():
-                    state = f"{len(self.errors)} error(s)" if self.errors else f"{len(self.pages)} page(s)"
+                    state = (
+                        f"{len(self.errors)} error(s)"
+                        if self.errors
+                        else f"{len(self.pages)} page(s)"
+                    )
                     print(f"imcgen preview: rebuilt ({state})", file=sys.stderr, flush=True)
-            except Exception as e:  # keep serving the last build
+            except Exception as e:  # noqa: BLE001 - whatever fails, keep serving the last build
                 print(f"imcgen preview: rebuild failed: {e}", file=sys.stderr, flush=True)
 
 
@@ -174,19 +178,27 @@ def make_handler(builder: Builder) -> type[BaseHTTPRequestHandler]:
         def do_GET(self) -> None:
             path = unquote(urlsplit(self.path).path)
             if path == VERSION_PATH:
-                self._send(HTTPStatus.OK, json.dumps({"version": builder.version}), "application/json")
+                self._send(
+                    HTTPStatus.OK, json.dumps({"version": builder.version}), "application/json"
+                )
                 return
             rel = path.lstrip("/") or "index.html"
             page = builder.page(rel)
             if page is None:
-                self._send(HTTPStatus.NOT_FOUND, _inject(f"<html><body><p>No page {html.escape(rel)}</p></body></html>"), "text/html; charset=utf-8")
+                self._send(
+                    HTTPStatus.NOT_FOUND,
+                    _inject(f"<html><body><p>No page {html.escape(rel)}</p></body></html>"),
+                    "text/html; charset=utf-8",
+                )
                 return
             self._send(HTTPStatus.OK, _inject(page), "text/html; charset=utf-8")
 
     return Handler
 
 
-def serve(spec: Path, compare: Path | None, port: int, ready: Callable[[int], None] | None = None) -> None:
+def serve(
+    spec: Path, compare: Path | None, port: int, ready: Callable[[int], None] | None = None
+) -> None:
     builder = Builder(spec, compare)
     builder.refresh()
     httpd = ThreadingHTTPServer((HOST, port), make_handler(builder))
@@ -206,9 +218,18 @@ def serve(spec: Path, compare: Path | None, port: int, ready: Callable[[int], No
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--spec", required=True, type=Path, metavar="FILE", help="the IMC.xml to preview and watch")
-    p.add_argument("--compare", type=Path, metavar="OLD", help="mark the changes against this older IMC.xml")
-    p.add_argument("--port", type=int, default=8000, help="port on 127.0.0.1 (default 8000; 0 picks a free one)")
+    p.add_argument(
+        "--spec", required=True, type=Path, metavar="FILE", help="the IMC.xml to preview and watch"
+    )
+    p.add_argument(
+        "--compare", type=Path, metavar="OLD", help="mark the changes against this older IMC.xml"
+    )
+    p.add_argument(
+        "--port",
+        type=int,
+        default=8000,
+        help="port on 127.0.0.1 (default 8000; 0 picks a free one)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
