@@ -104,11 +104,13 @@ def test_lsts_summaries() -> None:
     assert r.stdout.splitlines() == [
         (
             f"{IMC_5_4_30}: ok: IMC 5.4.30, 338 messages (3 deprecated), 3 groups,"
-            " md5 6e8033743562af8755e5e0350f6d63ca"
+            " md5 6e8033743562af8755e5e0350f6d63ca,"
+            f" wire fingerprint {load(IMC_5_4_30).wire_fingerprint}"
         ),
         (
             f"{IMC_5_4_31}: ok: IMC 5.4.31, 349 messages (4 deprecated), 4 groups,"
-            f" md5 {load(IMC_5_4_31).md5}"
+            f" md5 {load(IMC_5_4_31).md5},"
+            f" wire fingerprint {load(IMC_5_4_31).wire_fingerprint}"
         ),
     ]
 
@@ -296,3 +298,26 @@ def test_code_built_model_is_checked() -> None:
     first = dataclasses.replace(spec.messages[0], id=-5)
     broken = dataclasses.replace(spec, messages=(first, *spec.messages[1:]))
     assert [d.message for d in check_spec(broken)] == [f"message {first.abbrev}: id -5 is negative"]
+
+
+def test_fingerprints_listed(tmp_path: Path) -> None:
+    spec = load(PROJECT_SPEC)
+    r = imcgen_check(PROJECT_SPEC, "--fingerprints")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0].endswith(f"wire fingerprint {spec.wire_fingerprint}")
+    assert lines[1:] == [
+        f"  {m.id} {m.abbrev} {spec.wire_fingerprints[m.id]}" for m in spec.messages
+    ]
+    # a layout change shows in the spec's and that message's fingerprint only
+    changed = tmp_path / "changed.xml"
+    changed.write_text(
+        PROJECT_SPEC.read_text().replace(
+            'abbrev="goal_xml" type="plaintext"', 'abbrev="goal_xml" type="rawdata"'
+        )
+    )
+    other = load(changed)
+    assert other.wire_fingerprint != spec.wire_fingerprint
+    assert {
+        i for i in spec.wire_fingerprints if spec.wire_fingerprints[i] != other.wire_fingerprints[i]
+    } == {652}

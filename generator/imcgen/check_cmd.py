@@ -11,6 +11,11 @@ from .spec import parse
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("spec", nargs="+", metavar="SPEC", help="IMC.xml file(s) to check")
+    p.add_argument(
+        "--fingerprints",
+        action="store_true",
+        help="after the ok line, print each message's wire fingerprint: ID ABBREV FINGERPRINT",
+    )
     p.description = (
         "Check IMC.xml specs: the loader's problems (unreadable file, malformed XML,"
         " missing or non-integer attributes) and the checker's consistency rules"
@@ -21,7 +26,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         " FILE:LINE: error: MESSAGE or FILE:LINE: warning: MESSAGE, sorted by line"
         " (line 0: the file itself could not be read), then FILE: N error(s) for a SPEC"
         " with errors. For each SPEC without errors, one line FILE: ok: NAME VERSION,"
-        " counts, MD5 goes to stdout. Exit status 0 when no SPEC has an error (warnings"
+        " counts, MD5 and wire fingerprint"
+        " (a hash of every byte layout: see imcgen.fingerprint) goes to stdout. Exit status 0 when no SPEC has an error (warnings"
         " do not fail a spec), 1 otherwise."
     )
 
@@ -43,6 +49,10 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"{path}: ok: {spec.name} {spec.version}, {len(spec.messages)} messages"
             f" ({len(spec.deprecated)} deprecated), {len(spec.groups)} groups,"
-            f" md5 {spec.md5}" + (f", {warnings} warning(s)" if warnings else "")
+            f" md5 {spec.md5}, wire fingerprint {spec.wire_fingerprint}"
+            + (f", {warnings} warning(s)" if warnings else "")
         )
+        if args.fingerprints:
+            for m in sorted(spec.messages, key=lambda m: m.id):
+                print(f"  {m.id} {m.abbrev} {spec.wire_fingerprints[m.id]}")
     return status
