@@ -125,94 +125,111 @@ fn read_element(r: &mut Reader<'_>, id: u16, allowed: Option<&[u16]>, depth: usi
     }
 }
 
-/// Size of a message-list of one type.
-pub fn size_list<T: MessageType>(v: &[T], depth: usize) -> Result<usize, Error> {
+/// Size of a message-list of one type (a `None` element is a null id).
+pub fn size_list<T: MessageType>(v: &[Option<T>], depth: usize) -> Result<usize, Error> {
     let mut n = ID_SIZE;
-    if !v.is_empty() {
+    for m in v.iter().flatten() {
         check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
+        n += m.size_at(depth + 1)?;
     }
-    for m in v {
-        n += ID_SIZE + m.size_at(depth + 1)?;
-    }
-    Ok(n)
+    Ok(n + ID_SIZE * v.len())
 }
 
 /// Write a message-list of one type.
-pub fn write_list<T: MessageType>(w: &mut Writer<'_>, v: &[T], depth: usize) -> Result<(), Error> {
+pub fn write_list<T: MessageType>(w: &mut Writer<'_>, v: &[Option<T>], depth: usize) -> Result<(), Error> {
     w.count(v.len())?;
-    if !v.is_empty() {
-        check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
-    }
-    for m in v {
-        w.u16(T::ID)?;
-        m.encode_at(w, depth + 1)?;
+    for e in v {
+        match e {
+            None => w.u16(NULL_ID)?,
+            Some(m) => {
+                check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
+                w.u16(T::ID)?;
+                m.encode_at(w, depth + 1)?;
+            }
+        }
     }
     Ok(())
 }
 
-/// Read a message-list of one type. A null element is `bad_inline`.
-pub fn read_list<T: MessageType>(r: &mut Reader<'_>, depth: usize) -> Result<Vec<T>, Error> {
+/// Every element takes at least its 2-byte id: a count the payload cannot
+/// hold fails when it is read, before any element (or allocation).
+fn read_count(r: &mut Reader<'_>) -> Result<usize, Error> {
     let n = usize::from(r.u16()?);
-    // Every element takes at least its 2-byte id: a count the payload cannot
-    // hold fails here, before any allocation.
     if r.rest().len() < n * ID_SIZE {
         return Err(Error::new(ErrorKind::BadPayload, "a list count runs past the payload"));
     }
+    Ok(n)
+}
+
+/// Read a message-list of one type; a null element is `None`.
+pub fn read_list<T: MessageType>(r: &mut Reader<'_>, depth: usize) -> Result<Vec<Option<T>>, Error> {
+    let n = read_count(r)?;
     let mut out = Vec::with_capacity(n.min(64));
     for _ in 0..n {
         let id = r.u16()?;
+        if id == NULL_ID {
+            out.push(None);
+            continue;
+        }
         if id != T::ID {
             return Err(not_allowed());
         }
         check_depth(depth + 1, r.max_depth())?;
-        out.push(T::decode_at(r, depth + 1)?);
+        out.push(Some(T::decode_at(r, depth + 1)?));
     }
     Ok(out)
 }
 
 /// Size of a message-list of a group or of any type.
-pub fn size_list_any(v: &[Message], depth: usize) -> Result<usize, Error> {
+pub fn size_list_any(v: &[Option<Message>], depth: usize) -> Result<usize, Error> {
     let mut n = ID_SIZE;
-    if !v.is_empty() {
+    for m in v.iter().flatten() {
         check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
+        n += m.size_at(depth + 1)?;
     }
-    for m in v {
-        n += ID_SIZE + m.size_at(depth + 1)?;
-    }
-    Ok(n)
+    Ok(n + ID_SIZE * v.len())
 }
 
 /// Write a message-list of a group (`allowed`) or of any type (`None`).
 pub fn write_list_any(
     w: &mut Writer<'_>,
-    v: &[Message],
+    v: &[Option<Message>],
     allowed: Option<&[u16]>,
     depth: usize,
 ) -> Result<(), Error> {
     w.count(v.len())?;
-    if !v.is_empty() {
-        check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
-    }
-    for m in v {
-        if !allows(allowed, m.id()) {
-            return Err(not_allowed());
+    for e in v {
+        match e {
+            None => w.u16(NULL_ID)?,
+            Some(m) => {
+                if !allows(allowed, m.id()) {
+                    return Err(not_allowed());
+                }
+                check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
+                w.u16(m.id())?;
+                m.encode_at(w, depth + 1)?;
+            }
         }
-        w.u16(m.id())?;
-        m.encode_at(w, depth + 1)?;
     }
     Ok(())
 }
 
-/// Read a message-list of a group (`allowed`) or of any type (`None`).
-pub fn read_list_any(r: &mut Reader<'_>, allowed: Option<&[u16]>, depth: usize) -> Result<Vec<Message>, Error> {
-    let n = usize::from(r.u16()?);
-    if r.rest().len() < n * ID_SIZE {
-        return Err(Error::new(ErrorKind::BadPayload, "a list count runs past the payload"));
-    }
+/// Read a message-list of a group (`allowed`) or of any type (`None`); a
+/// null element is `None`.
+pub fn read_list_any(
+    r: &mut Reader<'_>,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<Vec<Option<Message>>, Error> {
+    let n = read_count(r)?;
     let mut out = Vec::with_capacity(n.min(64));
     for _ in 0..n {
         let id = r.u16()?;
-        out.push(read_element(r, id, allowed, depth)?);
+        if id == NULL_ID {
+            out.push(None);
+        } else {
+            out.push(Some(read_element(r, id, allowed, depth)?));
+        }
     }
     Ok(out)
 }

@@ -40,6 +40,12 @@ pub fn int<T: TryFrom<i64> + TryFrom<u64>>(v: &Value) -> Result<T, Error> {
         T::try_from(u).map_err(|_| range())
     } else if let Some(i) = v.as_i64() {
         T::try_from(i).map_err(|_| range())
+    } else if v
+        .as_f64()
+        .is_some_and(|x| x.fract() == 0.0 && x.abs() >= 9.2e18)
+    {
+        // serde_json reads an integer past 64 bits as a float: out of every range
+        Err(range())
     } else {
         Err(bad(format!("{v} is not an integer")))
     }
@@ -252,20 +258,36 @@ fn array(v: &Value) -> Result<&Vec<Value>, Error> {
         .ok_or_else(|| bad(format!("{v} is not an array")))
 }
 
-/// A message-list of one type.
-pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<T>, Error> {
-    array(v)?.iter().map(|x| one(x, depth)).collect()
-}
-
-/// A message-list of a group or of any type.
-pub fn list_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Vec<Message>, Error> {
+/// A message-list of one type; `null` is a null element.
+pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<Option<T>>, Error> {
     array(v)?
         .iter()
         .map(|x| {
+            if x.is_null() {
+                Ok(None)
+            } else {
+                one(x, depth).map(Some)
+            }
+        })
+        .collect()
+}
+
+/// A message-list of a group or of any type; `null` is a null element.
+pub fn list_any(
+    v: &Value,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<Vec<Option<Message>>, Error> {
+    array(v)?
+        .iter()
+        .map(|x| {
+            if x.is_null() {
+                return Ok(None);
+            }
             check_depth(depth + 1)?;
             let m = inline_message(x, depth + 1)?;
             allows(allowed, m.id())?;
-            Ok(m)
+            Ok(Some(m))
         })
         .collect()
 }
@@ -287,17 +309,24 @@ pub fn from_inline_any(v: &Option<Box<Message>>) -> Value {
 }
 
 /// The JSON of a message-list of one type.
-pub fn from_list<T: MessageType>(v: &[T]) -> Value {
+pub fn from_list<T: MessageType>(v: &[Option<T>]) -> Value {
     Value::Array(
         v.iter()
-            .map(|m| inline_json(T::ABBREV, m.to_json_fields()))
+            .map(|e| match e {
+                None => Value::Null,
+                Some(m) => inline_json(T::ABBREV, m.to_json_fields()),
+            })
             .collect(),
     )
 }
 
 /// The JSON of a message-list of a group or any type.
-pub fn from_list_any(v: &[Message]) -> Value {
-    Value::Array(v.iter().map(Message::to_json).collect())
+pub fn from_list_any(v: &[Option<Message>]) -> Value {
+    Value::Array(
+        v.iter()
+            .map(|e| e.as_ref().map_or(Value::Null, Message::to_json))
+            .collect(),
+    )
 }
 
 fn inline_json(abbrev: &str, fields: Map) -> Value {
@@ -320,7 +349,7 @@ impl Message {
 
     /// A message from `{"abbrev":..,"fields":{..}}`.
     pub fn from_json(v: &Value) -> Result<Self, Error> {
-        inline_message(v, 0)
+        inline_message(v, 1)
     }
 }
 
@@ -371,7 +400,7 @@ impl Packet {
         }
         let abbrev = abbrev.ok_or_else(|| bad("a message without abbrev"))?;
         let empty = Map::new();
-        let Some(message) = Message::from_json_fields_at(abbrev, fields.unwrap_or(&empty), 0)?
+        let Some(message) = Message::from_json_fields_at(abbrev, fields.unwrap_or(&empty), 1)?
         else {
             return Err(Error::new(
                 ErrorKind::UnknownMessage,

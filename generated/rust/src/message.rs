@@ -79,7 +79,7 @@ impl Message {
 
     /// The payload's size in bytes, without encoding it.
     pub fn payload_size(&self) -> Result<usize, Error> {
-        self.size_at(0)
+        self.size_at(1)
     }
 
     /// The payload size at nesting `depth`.

@@ -307,7 +307,7 @@ pub struct TrexToken {
     /// Predicate
     pub predicate: Text,
     /// Attributes
-    pub attributes: Vec<TrexAttribute>,
+    pub attributes: Vec<Option<TrexAttribute>>,
 }
 
 impl MessageType for TrexToken {
@@ -373,7 +373,7 @@ pub struct TrexPlan {
     /// Reactor name
     pub reactor: Text,
     /// Tokens
-    pub tokens: Vec<TrexToken>,
+    pub tokens: Vec<Option<TrexToken>>,
 }
 
 impl MessageType for TrexPlan {

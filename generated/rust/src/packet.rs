@@ -25,13 +25,14 @@ pub const MAX_PAYLOAD_SIZE: usize = MAX_PACKET_SIZE - HEADER_SIZE - FOOTER_SIZE;
 pub const SYNC: u16 = 0xFE54;
 /// The id an inline message field carries when it holds nothing.
 pub const NULL_ID: u16 = 0xFFFF;
-/// The default limit of inline nesting.
+/// The default limit of nesting: the top-level message is depth 1, and a
+/// chain of 32 messages decodes while one of 33 is `too_deep`.
 pub const DEFAULT_MAX_DEPTH: usize = 32;
 
 /// What every generated message is: its identity, its size and its codec.
 ///
 /// The `*_at` methods carry the nesting depth of inline messages; a top-level
-/// payload is at depth 0. Use [`decode`] and [`encode`] for whole packets.
+/// payload is at depth 1, an inline message in it at 2, and so on. Use [`decode`] and [`encode`] for whole packets.
 pub trait MessageType:
     Sized + Default + Clone + PartialEq + core::fmt::Debug + Into<Message>
 {
@@ -53,7 +54,7 @@ pub trait MessageType:
 
     /// The payload's size in bytes, without encoding it.
     fn payload_size(&self) -> Result<usize, Error> {
-        self.size_at(0)
+        self.size_at(1)
     }
 
     /// The canonical JSON object of the fields.
@@ -118,7 +119,7 @@ impl Packet {
 
     /// The packet's size on the wire, without encoding it.
     pub fn encoded_size(&self) -> Result<usize, Error> {
-        let size = HEADER_SIZE + self.message.size_at(0)? + self.extra.len() + FOOTER_SIZE;
+        let size = HEADER_SIZE + self.message.size_at(1)? + self.extra.len() + FOOTER_SIZE;
         if size > MAX_PACKET_SIZE {
             return Err(Error::new(
                 ErrorKind::TooLong,
@@ -188,7 +189,7 @@ pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
         return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
     }
     let mut r = Reader::new(&buf[HEADER_SIZE..end], order, opts.max_depth);
-    let Some(message) = Message::decode_id_at(id, &mut r, 0)? else {
+    let Some(message) = Message::decode_id_at(id, &mut r, 1)? else {
         return Err(Error::new(
             ErrorKind::UnknownMessage,
             "no message has this id",
@@ -245,7 +246,7 @@ pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<
     w.u8(h.src_ent)?;
     w.u16(h.dst)?;
     w.u8(h.dst_ent)?;
-    packet.message.encode_at(&mut w, 0)?;
+    packet.message.encode_at(&mut w, 1)?;
     w.raw(&packet.extra)?;
     if w.position() != body.len() {
         return Err(Error::new(

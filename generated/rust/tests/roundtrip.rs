@@ -149,7 +149,7 @@ fn arb_trextoken(s: &mut Src<'_>, depth: usize) -> TrexToken {
         predicate: s.text(),
         attributes: if s.nest(depth) {
             (0..s.len())
-                .map(|_| arb_trexattribute(s, depth + 1))
+                .map(|_| s.nest(depth).then(|| arb_trexattribute(s, depth + 1)))
                 .collect()
         } else {
             Vec::new()
@@ -162,7 +162,9 @@ fn arb_trexplan(s: &mut Src<'_>, depth: usize) -> TrexPlan {
     TrexPlan {
         reactor: s.text(),
         tokens: if s.nest(depth) {
-            (0..s.len()).map(|_| arb_trextoken(s, depth + 1)).collect()
+            (0..s.len())
+                .map(|_| s.nest(depth).then(|| arb_trextoken(s, depth + 1)))
+                .collect()
         } else {
             Vec::new()
         },

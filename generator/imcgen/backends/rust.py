@@ -120,29 +120,51 @@ def rust_float(value: float, width: str) -> str:
     return text if "." in text else text + ".0"
 
 
+_MARKER = re.compile(r"^([-*+]|\d+[.)])$")
+_STARTS_BLOCK = re.compile(r"^([-*+#>|]|\d+[.)])")
+
+
+def _wrap(ws: list[str], width: int, indent: str) -> list[str]:
+    """Greedy wrap; a word markdown would read as a list marker or heading
+    never starts a line."""
+    out: list[str] = []
+    line = ""
+    for w in ws:
+        if line and (len(line) + 1 + len(w) <= width or _STARTS_BLOCK.match(w)):
+            line += " " + w
+        elif line:
+            out.append(line)
+            line = indent + w
+        else:
+            line = w
+    if line:
+        out.append(line)
+    return out
+
+
 def doc_lines(text: str, width: int = 88) -> list[str]:
-    """Collapse a spec description into wrapped doc-comment lines. A line never
-    starts with something markdown would read as a list item or a heading."""
+    """A spec description as wrapped doc-comment lines: paragraphs kept, list
+    items (a source line starting "- " or "1. ") kept as items with their
+    continuation lines indented, as markdown (and clippy) want."""
     out: list[str] = []
     for para in re.split(r"\n\s*\n", text.strip()):
-        ws = para.split()
-        line = ""
-        for w in ws:
-            marker = bool(re.match(r"^([-*+#>|]|\d+[.)])", w))
-            if line and (len(line) + 1 + len(w) <= width or marker):
-                line += " " + w
-            elif line:
-                out.append(line)
-                line = w
+        blocks: list[list[str]] = []
+        for src in para.splitlines():
+            ws = src.split()
+            if not ws:
+                continue
+            if _MARKER.match(ws[0]) or not blocks:
+                blocks.append(ws)
             else:
-                line = w
-        if line:
-            out.append(line)
+                blocks[-1].extend(ws)
+        for ws in blocks:
+            indent = " " * (len(ws[0]) + 1) if _MARKER.match(ws[0]) else ""
+            if not indent and _STARTS_BLOCK.match(ws[0]):
+                ws = ["\\" + ws[0], *ws[1:]]
+            out.extend(_wrap(ws, width, indent))
         out.append("")
     while out and not out[-1]:
         out.pop()
-    if out and re.match(r"^([-*+#>|]|\d+[.)])", out[0]):
-        out[0] = "\\" + out[0]
     return [ln.replace("[", "\\[").replace("]", "\\]") for ln in out]
 
 
@@ -355,7 +377,7 @@ def _field(
     if single:
         inner = msg_ident[allowed[0].abbrev]
         kind = "list" if list_ else "inline"
-        rtype = f"Vec<{inner}>" if list_ else f"Option<Box<{inner}>>"
+        rtype = f"Vec<Option<{inner}>>" if list_ else f"Option<Box<{inner}>>"
         return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, inner=inner)
     if f.allowed is None:
         allowed_expr = "None"
@@ -364,7 +386,7 @@ def _field(
     else:
         allowed_expr = "Some(&[" + ", ".join(str(x.id) for x in allowed) + "])"
     kind = "list_any" if list_ else "inline_any"
-    rtype = "Vec<Message>" if list_ else "Option<Box<Message>>"
+    rtype = "Vec<Option<Message>>" if list_ else "Option<Box<Message>>"
     return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
 
 

@@ -1,0 +1,93 @@
+"""conformance/testee plug-in for rust: the generated `imc` crate.
+
+prepare() generates the crate for the spec into build_dir/imc, copies the
+testee crate (conformance/testees/rust) beside it with its `imc` dependency
+pointed there, and builds it with cargo. Every spec shares one
+CARGO_TARGET_DIR (cache/rust/cargo-target), so the dependencies build once;
+each spec's testee package gets its own name, so specs never overwrite each
+other's binary. Cargo's output goes to stderr only.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import filecmp
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+TESTEE = ROOT / "conformance" / "testees" / "rust"
+#: the dependency line of the testee's Cargo.toml that prepare() repoints
+IMC_DEP = 'imc = { path = "../../../generated/rust", features = ["serde"] }'
+#: cargo profile of the testee: debug builds the 349-message crate in a fraction
+#: of the release time, and the testee's speed does not matter
+PROFILE = os.environ.get("IMCGEN_RUST_PROFILE", "dev")
+
+
+def target_dir(build_dir: Path) -> Path:
+    return Path(os.environ.get("IMCGEN_CARGO_TARGET", build_dir.parent / "cargo-target"))
+
+
+def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
+    if shutil.which("cargo") is None:
+        raise RuntimeError("cargo is not installed")
+    sys.path.insert(0, str(ROOT / "generator"))
+
+    build_dir.mkdir(parents=True, exist_ok=True)
+    # One prepare at a time per build folder (the runner may start several
+    # testees of one spec at once); the lock goes with the process.
+    with open(build_dir / "prepare.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        return _prepare(spec_path, build_dir, log)
+
+
+def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
+    from imcgen.generate import generate
+
+    # Always regenerate (write_tree rewrites only files whose bytes change, so
+    # cargo rebuilds only when the crate or the runtime really changed).
+    generate(spec_path, build_dir / "imc", ["rust"])
+    crate = build_dir / "imc" / "rust"
+
+    testee = build_dir / "testee"
+    (testee / "src").mkdir(parents=True, exist_ok=True)
+    name = f"imc-testee-{build_dir.name[:12]}"
+    manifest = (TESTEE / "Cargo.toml").read_text()
+    if IMC_DEP not in manifest:
+        raise RuntimeError(f"{TESTEE / 'Cargo.toml'} lacks the line {IMC_DEP!r}")
+    manifest = manifest.replace(IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde"] }}')
+    manifest = manifest.replace('name = "imc-testee"\nversion', f'name = "{name}"\nversion')
+    manifest = manifest.replace('[[bin]]\nname = "imc-testee"', f'[[bin]]\nname = "{name}"')
+    _write(testee / "Cargo.toml", manifest)
+    _write(testee / "Cargo.lock", (TESTEE / "Cargo.lock").read_text())
+    for src in sorted((TESTEE / "src").glob("*.rs")):
+        _write(testee / "src" / src.name, src.read_text())
+
+    target = target_dir(build_dir)
+    log(f"cargo build ({PROFILE}) of the testee for {spec_path.name} in {testee}")
+    env = dict(os.environ, CARGO_TARGET_DIR=str(target))
+    cmd = ["cargo", "build", "--quiet", "--bin", name, "--profile", PROFILE, "--manifest-path", str(testee / "Cargo.toml")]
+    done = subprocess.run(cmd, env=env, stdout=sys.stderr, stderr=sys.stderr, stdin=subprocess.DEVNULL, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"cargo build failed (exit {done.returncode})")
+    folder = "debug" if PROFILE == "dev" else PROFILE
+    built = target / folder / name
+    exe = build_dir / "imc-testee"
+    if not (exe.is_file() and filecmp.cmp(built, exe, shallow=False)):
+        # a fresh inode each time: a testee still running the old one is not disturbed
+        tmp = build_dir / f"imc-testee.{os.getpid()}.tmp"
+        shutil.copy2(built, tmp)
+        os.replace(tmp, exe)
+    return [str(exe)]
+
+
+def _write(path: Path, text: str) -> None:
+    if path.is_file() and path.read_text() == text:
+        return
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)

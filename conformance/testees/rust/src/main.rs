@@ -1,0 +1,113 @@
+//! imc-testee: one JSON request per line on stdin, one JSON reply per line on
+//! stdout (see ../shared/ARCHITECTURE.md). A malformed request gets a
+//! `bad_value` reply; nothing a request holds can stop the testee.
+
+use std::io::{self, BufRead, Read, Write};
+
+use imc::json::{from_hex, to_hex, Value};
+use imc::{decode_with, encode, ByteOrder, DecodeOptions, Error, ErrorKind, Packet};
+use serde_json::json;
+
+/// Longer request lines are refused (a 65535-byte packet needs ~131 KB of hex).
+const MAX_LINE: usize = 1 << 22;
+
+fn error(kind: &str, detail: &str) -> Value {
+    json!({"ok": false, "error": kind, "detail": detail})
+}
+
+fn failed(e: &Error) -> Value {
+    error(e.kind().as_str(), e.detail())
+}
+
+fn handle(line: &[u8]) -> Value {
+    if line.len() > MAX_LINE {
+        return error("bad_value", "request line too long");
+    }
+    let req: Value = match serde_json::from_slice(line) {
+        Ok(v) => v,
+        // serde_json stops at 128 levels; only inline messages nest in a
+        // canonical message, so a deeper request is one nested too deep.
+        Err(e) if e.to_string().contains("recursion limit") => return error("too_deep", "nested too deep"),
+        Err(e) => return error("bad_value", &format!("not a JSON request: {e}")),
+    };
+    let Some(req) = req.as_object() else {
+        return error("bad_value", "a request must be a JSON object");
+    };
+    match req.get("op").and_then(Value::as_str) {
+        Some("info") => json!({
+            "ok": true,
+            "backend": "rust",
+            "spec_md5": imc::SPEC_MD5,
+            "messages": imc::MESSAGE_COUNT,
+        }),
+        Some("decode") => {
+            let Some(text) = req.get("hex").and_then(Value::as_str) else {
+                return error("bad_value", "decode needs 'hex' (string)");
+            };
+            let strict = match req.get("strict") {
+                None => false,
+                Some(Value::Bool(b)) => *b,
+                Some(_) => return error("bad_value", "'strict' must be a boolean"),
+            };
+            let bytes = match from_hex(text) {
+                Ok(b) => b,
+                Err(e) => return failed(&e),
+            };
+            let opts = DecodeOptions {
+                strict,
+                ..DecodeOptions::default()
+            };
+            match decode_with(&bytes, &opts) {
+                Ok(p) => json!({"ok": true, "message": p.to_json()}),
+                Err(e) => failed(&e),
+            }
+        }
+        Some("encode") => {
+            let order = match req.get("byte_order").map(|v| v.as_str()) {
+                None | Some(Some("little")) => ByteOrder::Little,
+                Some(Some("big")) => ByteOrder::Big,
+                Some(_) => return error("bad_value", "'byte_order' must be 'little' or 'big'"),
+            };
+            let Some(message) = req.get("message") else {
+                return error("bad_value", "encode needs 'message'");
+            };
+            match Packet::from_json(message).and_then(|p| encode(&p, order)) {
+                Ok(b) => json!({"ok": true, "hex": to_hex(&b)}),
+                Err(e) => failed(&e),
+            }
+        }
+        _ => error(ErrorKind::BadValue.as_str(), "unknown op"),
+    }
+}
+
+fn main() -> io::Result<()> {
+    let stdin = io::stdin();
+    let mut input = stdin.lock();
+    let stdout = io::stdout();
+    let mut out = io::BufWriter::new(stdout.lock());
+    let mut line = Vec::new();
+    loop {
+        line.clear();
+        // Read at most MAX_LINE + 1 bytes of a line; skip the rest of a longer one.
+        let n = (&mut input).take(MAX_LINE as u64 + 1).read_until(b'\n', &mut line)?;
+        if n == 0 {
+            return Ok(());
+        }
+        if line.len() > MAX_LINE && line.last() != Some(&b'\n') {
+            let mut rest = Vec::new();
+            loop {
+                rest.clear();
+                let m = (&mut input).take(MAX_LINE as u64).read_until(b'\n', &mut rest)?;
+                if m == 0 || rest.last() == Some(&b'\n') {
+                    break;
+                }
+            }
+        }
+        let trimmed = line.trim_ascii();
+        let reply = std::panic::catch_unwind(|| handle(trimmed))
+            .unwrap_or_else(|_| error("internal", "the testee panicked (a bug)"));
+        serde_json::to_writer(&mut out, &reply)?;
+        out.write_all(b"\n")?;
+        out.flush()?;
+    }
+}
