@@ -11,22 +11,27 @@ import sys
 from pathlib import Path
 
 import pytest
-
+from conftest import IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen import backends
 from imcgen.cli import COMMANDS
 from imcgen.generate import generate
 from imcgen.render import GENERATED_MARK
 
-from conftest import IMC_5_4_31, PROJECT_SPEC, ROOT
-
 
 def tree(root: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+    return {
+        str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()
+    }
 
 
 def imcgen(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "imcgen", *args], cwd=cwd, capture_output=True, text=True, timeout=600
+        [sys.executable, "-m", "imcgen", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
     )
 
 
@@ -126,7 +131,13 @@ def test_default_generate_runs_from_repo_root(tmp_path: Path) -> None:
     (work / "spec" / "IMC.xml").write_bytes(PROJECT_SPEC.read_bytes())
     env = dict(os.environ)
     r = subprocess.run(
-        [sys.executable, "-m", "imcgen", "generate"], cwd=work, capture_output=True, text=True, env=env, timeout=600
+        [sys.executable, "-m", "imcgen", "generate"],
+        cwd=work,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+        check=False,
     )
     assert r.returncode == 0, r.stderr
     assert (work / "generated").is_dir() and any((work / "generated").rglob("*"))

@@ -12,11 +12,20 @@ from .diagnostics import SpecError
 
 #: subcommand -> (module, one-line help). Each module has add_arguments(p) and run(args) -> int.
 COMMANDS: dict[str, tuple[str, str]] = {
-    "check": ("imcgen.check_cmd", "check an IMC.xml and print every problem as file:line: error: message"),
-    "generate": ("imcgen.generate", "generate code from an IMC.xml (default: spec/IMC.xml into generated/)"),
+    "check": (
+        "imcgen.check_cmd",
+        "check an IMC.xml and print every problem as file:line: error: message",
+    ),
+    "generate": (
+        "imcgen.generate",
+        "generate code from an IMC.xml (default: spec/IMC.xml into generated/)",
+    ),
     "docs": ("imcgen.docs", "write documentation for spec editors (Markdown or HTML)"),
     "diff": ("imcgen.diff", "compare two IMC.xml versions for wire and API compatibility"),
-    "preview": ("imcgen.preview", "serve live HTML docs of a spec on localhost, rebuilt on every change"),
+    "preview": (
+        "imcgen.preview",
+        "serve live HTML docs of a spec on localhost, rebuilt on every change",
+    ),
 }
 
 

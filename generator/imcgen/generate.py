@@ -14,7 +14,9 @@ DEFAULT_SPEC = "spec/IMC.xml"
 DEFAULT_OUT = "generated"
 
 
-def generate(spec_path: str | Path, out: str | Path, names: list[str] | None = None, quiet: bool = True) -> list[str]:
+def generate(
+    spec_path: str | Path, out: str | Path, names: list[str] | None = None, quiet: bool = True
+) -> list[str]:
     """Generate the named backends (all by default) into out/<backend>/.
     Returns the paths written or removed, relative to out."""
     spec = load(spec_path)
@@ -32,22 +34,33 @@ def generate(spec_path: str | Path, out: str | Path, names: list[str] | None = N
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     names = ", ".join(backends.available()) or "none"
-    p.add_argument("--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})")
-    p.add_argument("--out", default=DEFAULT_OUT, help=f"output folder; each backend writes into OUT/NAME/ (default: {DEFAULT_OUT})")
+    p.add_argument(
+        "--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})"
+    )
+    p.add_argument(
+        "--out",
+        default=DEFAULT_OUT,
+        help=f"output folder; each backend writes into OUT/NAME/ (default: {DEFAULT_OUT})",
+    )
     p.add_argument(
         "--backend",
         action="append",
         metavar="NAME",
         help=f"a backend to generate; repeat for several (default: all of {names})",
     )
-    p.add_argument("-v", "--verbose", action="store_true", help="list every file written or removed")
+    p.add_argument(
+        "-v", "--verbose", action="store_true", help="list every file written or removed"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     mods = backends.available()
     for name in args.backend or []:
         if name not in mods:
-            print(f"imcgen generate: unknown backend {name!r} (known: {', '.join(mods)})", file=sys.stderr)
+            print(
+                f"imcgen generate: unknown backend {name!r} (known: {', '.join(mods)})",
+                file=sys.stderr,
+            )
             return 1
     changed = generate(args.spec, args.out, args.backend, quiet=not args.verbose)
     print(f"{len(changed)} file(s) changed under {args.out}")

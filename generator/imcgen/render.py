@@ -55,7 +55,9 @@ def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environm
     return env
 
 
-def render_all(env: jinja2.Environment, jobs: Mapping[str, tuple[str, Mapping[str, object]]]) -> dict[str, str]:
+def render_all(
+    env: jinja2.Environment, jobs: Mapping[str, tuple[str, Mapping[str, object]]]
+) -> dict[str, str]:
     """Render {output path: (template name, context)} into {output path: text}."""
     return {out: env.get_template(tpl).render(**ctx) for out, (tpl, ctx) in jobs.items()}
 

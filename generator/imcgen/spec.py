@@ -25,6 +25,7 @@ import textwrap
 from pathlib import Path
 
 from lxml import etree
+from lxml.etree import _Element
 
 from .diagnostics import Diagnostic, SpecError
 from .model import (
@@ -41,8 +42,6 @@ from .model import (
     ValuesKind,
     inline_min_sizes,
 )
-
-_Element = etree._Element
 
 #: The largest spec file the loader reads (LSTS's IMC.xml is under 1 MiB).
 MAX_SPEC_BYTES = 64 * 1024 * 1024
@@ -168,7 +167,7 @@ class _Loader:
                     self.warning(child, f"unknown element <{child.tag}> in <{el.tag}>")
 
     def req(self, el: _Element, attr: str, what: str) -> str:
-        v = el.get(attr)
+        v: str | None = el.get(attr)
         if v is None:
             self.error(el, f"{what} has no '{attr}' attribute")
             return ""
@@ -178,7 +177,7 @@ class _Loader:
         return v
 
     def boolean(self, el: _Element, attr: str, default: bool, what: str) -> bool:
-        raw = el.get(attr)
+        raw: str | None = el.get(attr)
         if raw is None:
             return default
         word = raw.strip().lower()
@@ -437,7 +436,7 @@ class _Loader:
         mins = inline_min_sizes(provisional, fields_by_abbrev)
 
         messages = []
-        for el, ident, abbrev, fields in raw_msgs:
+        for el, ident, abbrev, msg_fields in raw_msgs:
             flag_text = el.get("flags") or ""
             messages.append(
                 Message(
@@ -445,7 +444,7 @@ class _Loader:
                     name=el.get("name", abbrev),
                     abbrev=abbrev,
                     line=_line(el),
-                    fields=fields,
+                    fields=msg_fields,
                     category=el.get("category"),
                     source=el.get("source"),
                     used_by=el.get("used-by"),
