@@ -98,10 +98,13 @@ def crc_reference(data: bytes) -> int:
 def test_crc16_check_value_and_reference(imc: ModuleType) -> None:
     assert imc.crc16(b"123456789") == 0xBB3D
     rng = random.Random(7)
-    for n in (0, 1, 2, 3, 17, 108, 1001):
-        data = bytes(rng.randrange(256) for _ in range(n))
+    # short inputs go through the table, long ones through the parity masks, and
+    # those longer than the masks' period (4096 bytes) are folded first
+    for n in (0, 1, 2, 3, 17, 108, 255, 256, 257, 1001, 4095, 4096, 4097, 9001, 65533):
+        data = rng.randbytes(n)
         assert imc.crc16(data) == crc_reference(data), n
-        assert imc.crc16(bytearray(data)) == imc.crc16(memoryview(data))
+        assert imc.crc16(bytearray(data)) == imc.crc16(memoryview(data)) == imc.crc16(data)
+        assert imc.crc16(data[n // 2 :], imc.crc16(data[: n // 2])) == imc.crc16(data)
 
 
 def test_defaults_and_header(imc: ModuleType, edge: ModuleType) -> None:

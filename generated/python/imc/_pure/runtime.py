@@ -33,6 +33,7 @@ as Latin-1 (one code point per byte).
 
 from __future__ import annotations
 
+import array
 import math
 import reprlib
 import struct
@@ -219,10 +220,59 @@ _CRC_WORD = [
 _LITTLE_HOST = sys.byteorder == "little"
 
 
+# Long inputs: the CRC is linear, so each of its 16 bits is the parity of the message
+# bits under a mask. With the message as an integer whose bit k is the bit k places
+# from the end (in the order the CRC consumes them: each byte from its lowest bit),
+# CRC bit j = parity(bits & MASK[j]), where bit k of MASK[j] is bit j of the register
+# a single 1 bit leaves after k more bits. The register sequence repeats every 32767
+# bits (x^15 + x + 1, a factor of the polynomial, is primitive), so the masks span one
+# period and longer messages are folded onto it first. A few big-integer operations
+# then replace a Python loop over every word.
+_CRC_PERIOD = 32767
+_CRC_LONG = 256  # bytes from which the masks beat the table
+_CRC_MASKS: list[int] = []
+_BIT_REVERSED = bytes(int(f"{b:08b}"[::-1], 2) for b in range(256))
+
+
+def _crc_masks() -> list[int]:
+    if not _CRC_MASKS:
+        registers = array.array("H")
+        c = 0xA001  # the register after a single 1 bit
+        for _ in range(_CRC_PERIOD):
+            registers.append(c)
+            c = (c >> 1) ^ 0xA001 if c & 1 else c >> 1
+        if sys.byteorder == "big":
+            registers.byteswap()
+        raw = registers.tobytes()
+        low, high = raw[0::2], raw[1::2]
+        for j in range(16):
+            bit = 1 << (j & 7)
+            ascii_bits = bytes(0x31 if b & bit else 0x30 for b in range(256))
+            _CRC_MASKS.append(int((low if j < 8 else high).translate(ascii_bits)[::-1], 2))
+    return _CRC_MASKS
+
+
+def _crc16_long(data: bytes) -> int:
+    bits = int.from_bytes(data.translate(_BIT_REVERSED), "big")
+    if bits >> _CRC_PERIOD:
+        folded, period = 0, (1 << _CRC_PERIOD) - 1
+        while bits:
+            folded ^= bits & period
+            bits >>= _CRC_PERIOD
+        bits = folded
+    crc = 0
+    for j, mask in enumerate(_crc_masks()):
+        crc |= ((bits & mask).bit_count() & 1) << j
+    return crc
+
+
 def crc16(data: bytes | bytearray | memoryview, crc: int = 0) -> int:
-    """CRC-16/ARC (polynomial 0x8005 reflected, initial value 0, no final xor)."""
+    """CRC-16/ARC (polynomial 0x8005 reflected, initial value 0, no final xor);
+    ``crc`` continues an earlier CRC."""
     view = memoryview(data).cast("B")
     n = len(view)
+    if n >= _CRC_LONG and crc == 0:
+        return _crc16_long(data if isinstance(data, bytes) else view.tobytes())
     if _LITTLE_HOST:
         table = _CRC_WORD
         for word in view[: n & ~1].cast("H"):
