@@ -224,6 +224,11 @@ class OpCtx:
     struct: str = ""
     size: int = 0
 
+    @property
+    def is_byte(self) -> bool:
+        """A lone uint8_t, read as ``p[pos]`` (faster than a struct)."""
+        return self.kind == "fixed" and [f.wire for f in self.fields] == ["uint8_t"]
+
 
 @dataclass
 class MessageCtx:

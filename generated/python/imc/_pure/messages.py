@@ -167,7 +167,7 @@ class TrexCommand(Message):
         self.goal_xml = goal_xml
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        (self.command,) = _S_B[o].unpack_from(p, pos)
+        self.command = p[pos]
         pos += 1
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.goal_id = p[pos + 2 : end].decode("utf-8", "surrogateescape")
@@ -250,7 +250,7 @@ class TrexOperation(Message):
         self._token = check_inline(value, TrexToken, "TrexOperation.token")
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        (self.op,) = _S_B[o].unpack_from(p, pos)
+        self.op = p[pos]
         pos += 1
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.goal_id = p[pos + 2 : end].decode("utf-8", "surrogateescape")
@@ -328,7 +328,7 @@ class TrexAttribute(Message):
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.name = p[pos + 2 : end].decode("utf-8", "surrogateescape")
         pos = end
-        (self.attr_type,) = _S_B[o].unpack_from(p, pos)
+        self.attr_type = p[pos]
         pos += 1
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.min = p[pos + 2 : end].decode("utf-8", "surrogateescape")

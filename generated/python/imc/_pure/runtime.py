@@ -417,8 +417,9 @@ M = TypeVar("M", bound=Message)
 
 # Reading. Generated ``_read`` methods read plaintext and rawdata inline, without
 # checking each length against the payload: a slice past the end is just short, and
-# the position then lies past the payload, so the next read raises struct.error and
-# the decoder checks the final position. Either way the packet is bad_payload.
+# the position then lies past the payload, so the next read raises struct.error (or
+# IndexError, for a lone uint8_t read as p[pos]) and the decoder checks the final
+# position. Either way the packet is bad_payload.
 
 
 def read_inline(
@@ -448,15 +449,35 @@ def read_inline(
 def read_list(
     p: bytes, pos: int, o: int, budget: int, allowed: dict[int, type[M]]
 ) -> tuple[list[M | None], int]:
-    """A message-list at pos and the position after it."""
-    count = U16_UNPACK[o](p, pos)[0]
+    """A message-list at pos and the position after it (read_inline's steps, inlined
+    in the loop for speed)."""
+    unpack = U16_UNPACK[o]
+    count = unpack(p, pos)[0]
     pos += 2
     if 2 * count > len(p) - pos:
         raise BadPayload(f"a list of {count} messages runs past the payload")
     items: list[M | None] = []
+    append = items.append
     for _ in range(count):
-        item, pos = read_inline(p, pos, o, budget, allowed)
-        items.append(item)
+        ident = unpack(p, pos)[0]
+        pos += 2
+        if ident == NULL_ID:
+            append(None)
+            continue
+        cls = allowed.get(ident)
+        if cls is None:
+            raise BadInline(f"inline message id {ident} is not allowed here")
+        if budget <= 0:
+            raise TooDeep("inline messages nested too deep")
+        msg = cls.__new__(cls)
+        msg.timestamp = -1.0
+        msg.src = 0xFFFF
+        msg.src_ent = 0xFF
+        msg.dst = 0xFFFF
+        msg.dst_ent = 0xFF
+        msg.extra = b""
+        pos = msg._read(p, pos, o, budget - 1)
+        append(msg)
     return items, pos
 
 
@@ -501,7 +522,7 @@ def decode(
     p = buf[HEADER_SIZE:end]
     try:
         pos = msg._read(p, 0, o, max_depth - 1)
-    except struct.error:
+    except (struct.error, IndexError):
         raise BadPayload(f"{cls.ABBREV}: a field runs past the {size}-byte payload") from None
     if pos > size:
         raise BadPayload(f"{cls.ABBREV}: a length runs past the {size}-byte payload")
