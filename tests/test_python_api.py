@@ -744,3 +744,52 @@ def test_testee_protocol(tmp_path: Path) -> None:
     event_hex = replies[4]["hex"]
     assert event_hex.startswith("54fe9402") and replies[5]["hex"].startswith("fe540294")
     assert [r.get("error") for r in replies[6:]] == ["bad_value", "bad_value"]
+
+
+KEYWORDS_SPEC = """
+  <message id="900" name="Keywords" abbrev="Keywords" category="Autonomy">
+    <field name="Class" abbrev="class" type="uint8_t"/>
+    <field name="List" abbrev="list" type="plaintext"/>
+    <field name="Time stamp" abbrev="timestamp" type="fp64_t"/>
+    <field name="Extra" abbrev="extra" type="rawdata"/>
+    <field name="Value" abbrev="Value" type="int8_t"/>
+    <field name="ID" abbrev="kind" type="uint8_t" unit="Enumerated" prefix="K">
+      <value id="0" name="Three D" abbrev="3DTRACK"/>
+      <value id="1" name="Nothing" abbrev="None"/>
+    </field>
+    <field name="Self" abbrev="self" type="message" message-type="Keywords"/>
+  </message>
+</messages>
+"""
+
+
+def test_identifiers_are_escaped(tmp_path: Path) -> None:
+    """Field abbrevs that are keywords, builtins, header names or `self`, a capitalised
+    one, an enumeration named like a class constant, values that are no identifiers:
+    the package still imports, round-trips and passes ruff and mypy --strict."""
+    project = PROJECT_SPEC.read_text()
+    spec_file = tmp_path / "keywords.xml"
+    spec_file.write_text(project[: project.index("  <message id=")] + KEYWORDS_SPEC)
+    generate(spec_file, tmp_path / "out", ["python"])
+    folder = tmp_path / "out" / "python"
+    mod = _load(folder, "imc_keywords")
+    kw = mod.Keywords
+    assert [f.attr for f in kw._FIELDS] == [
+        "class_", "list_", "timestamp_", "extra_", "value", "kind", "self_"
+    ]  # fmt: skip
+    assert kw.IDEnum._3DTRACK == 0 and kw.IDEnum.None_ == 1 and len(kw.IDEnum) == 2
+    msg = kw(class_=1, list_="l", timestamp_=2.5, extra_=b"x", value=-3, kind=1, timestamp=9.0)
+    msg.self_ = kw(value=4)
+    back = mod.decode(mod.encode(msg))
+    assert back == msg and back.timestamp == 9.0 and back.timestamp_ == 2.5
+    fields = msg.to_json()["fields"]
+    assert list(fields) == ["class", "list", "timestamp", "extra", "Value", "kind", "self"]
+    assert mod.from_json(msg.to_json()) == msg
+    for cmd in (
+        [*RUFF, "check", *backend.RUFF_ARGS, str(folder)],
+        [*RUFF, "format", "--check", *backend.RUFF_ARGS, str(folder)],
+        [sys.executable, "-m", "mypy", "--strict", "--no-incremental", "--cache-dir",
+         str(tmp_path / "cache"), str(folder / "imc")],
+    ):  # fmt: skip
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False, cwd=folder)
+        assert proc.returncode == 0, proc.stdout + proc.stderr

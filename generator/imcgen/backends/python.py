@@ -46,13 +46,20 @@ PY_TYPES = {
 
 #: attributes every message class has; a field whose name would clash gets a "_"
 RESERVED_ATTRS = frozenset(
-    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json"}
+    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json", "self"}
     # builtins the class body's annotations use
     | {"bool", "bytes", "dict", "float", "int", "list", "object", "str", "tuple", "type"}
 )
 #: class attributes of every message class; a nested enumeration that would clash gets "Enum"
 RESERVED_CLASS_ATTRS = frozenset(
     {"ID", "ABBREV", "NAME", "FIXED_SIZE", "MIN_SIZE", "FLAGS", "DEPRECATED"}
+)
+RUNTIME_HELPERS_NAMES = (
+    "check_inline",
+    "read_inline",
+    "read_list",
+    "write_inline",
+    "write_list",
 )
 #: module-level names of the package; a message, group or enumeration may not take them
 RESERVED_MODULE_NAMES = frozenset(
@@ -72,6 +79,12 @@ RESERVED_MODULE_NAMES = frozenset(
         "enum",
         "pair",
         "Any",
+        "DEFAULT_MAX_DEPTH",
+        "ERROR_KINDS",
+        "IMPLEMENTATION",
+        "U16_PACK",
+        "U16_UNPACK",
+        *RUNTIME_HELPERS_NAMES,
     }
 )
 
