@@ -274,8 +274,14 @@ class _Names:
 
     def __init__(self, spec: Spec) -> None:
         self.messages = {m.abbrev: class_name(m.abbrev) for m in spec.messages}
-        self.groups = {g.abbrev: class_name(g.abbrev) for g in spec.groups}
-        taken = set(self.messages.values()) | set(self.groups.values())
+        taken = set(self.messages.values())
+        self.groups: dict[str, str] = {}
+        for g in spec.groups:
+            name = class_name(g.abbrev)
+            while name in taken:
+                name += "Group"
+            taken.add(name)
+            self.groups[g.abbrev] = name
         for n in taken & RESERVED_MODULE_NAMES:
             raise ValueError(f"python backend: {n!r} is a name the package uses itself")
         self.enums: dict[tuple[str, str], str] = {}

@@ -414,8 +414,7 @@ M = TypeVar("M", bound=Message)
 
 # -- reading ----------------------------------------------------------------------
 
-
-# Reading. Generated ``_read`` methods read plaintext and rawdata inline, without
+# Generated ``_read`` methods read plaintext and rawdata inline, without
 # checking each length against the payload: a slice past the end is just short, and
 # the position then lies past the payload, so the next read raises struct.error (or
 # IndexError, for a lone uint8_t read as p[pos]) and the decoder checks the final
