@@ -58,8 +58,13 @@ def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
         timeout=3600,
     )
     took = time.monotonic() - t0
-    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
-    doc = json.loads(out.read_text())
+    doc = json.loads(out.read_text()) if out.exists() else {}
+    assert proc.returncode == 0, (
+        doc.get("errors"),
+        doc.get("first_misses", [])[:10],
+        proc.stdout[-3000:],
+        proc.stderr[-3000:],
+    )
     assert doc["ok"] and doc["misses"] == 0 and not doc["errors"], doc["errors"]
     for path in SPECS:
         spec = load(path)

@@ -64,14 +64,18 @@ class Testee:
             self.stderr.close()
         # kept open across calls (the testee writes to it); closed by stop()
         self.stderr = tempfile.TemporaryFile()  # noqa: SIM115
-        self.proc = subprocess.Popen(
-            self.argv,
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=self.stderr,
-            cwd=ROOT,
-            env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"},
-        )
+        try:
+            self.proc = subprocess.Popen(
+                self.argv,
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=self.stderr,
+                cwd=ROOT,
+                env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"},
+            )
+        except OSError as e:
+            self.proc = None
+            return NoReply(f"cannot start {self.argv[0]}: {e.strerror or e}")
         self.lines = queue.Queue()
         threading.Thread(
             target=self._read, args=(self.proc.stdout, self.lines), daemon=True
