@@ -98,12 +98,12 @@ class TrexObservation(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        data = self.timeline.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
-        data = self.predicate.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
-        data = self.attributes.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.timeline.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
+        encoded = self.predicate.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
+        encoded = self.attributes.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
 
 
 class TrexCommand(Message):
@@ -179,10 +179,10 @@ class TrexCommand(Message):
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
         out.append(_S_B[o].pack(self.command))
-        data = self.goal_id.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
-        data = self.goal_xml.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.goal_id.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
+        encoded = self.goal_xml.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
 
 
 class TrexOperation(Message):
@@ -260,8 +260,8 @@ class TrexOperation(Message):
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
         out.append(_S_B[o].pack(self.op))
-        data = self.goal_id.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.goal_id.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
         write_inline(out, o, budget, self._token, TrexToken)
 
 
@@ -339,13 +339,13 @@ class TrexAttribute(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        data = self.name.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.name.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
         out.append(_S_B[o].pack(self.attr_type))
-        data = self.min.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
-        data = self.max.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.min.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
+        encoded = self.max.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
 
 
 class TrexToken(Message):
@@ -404,10 +404,10 @@ class TrexToken(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        data = self.timeline.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
-        data = self.predicate.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.timeline.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
+        encoded = self.predicate.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
         write_list(out, o, budget, self.attributes, TrexAttribute)
 
 
@@ -459,8 +459,8 @@ class TrexPlan(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        data = self.reactor.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.reactor.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
         write_list(out, o, budget, self.tokens, TrexToken)
 
 
@@ -517,10 +517,10 @@ class Event(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        data = self.topic.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
-        data = self.data.encode("utf-8", "surrogateescape")
-        out += (U16_PACK[o](len(data)), data)
+        encoded = self.topic.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
+        encoded = self.data.encode("utf-8", "surrogateescape")
+        out += (U16_PACK[o](len(encoded)), encoded)
 
 
 # Messages by id, for decoding inline fields.
