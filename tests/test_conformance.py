@@ -36,7 +36,9 @@ def test_there_is_a_backend() -> None:
     assert BACKENDS, "no backend plug-in in conformance/backends/"
 
 
-def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
+def test_runner_passes_every_backend_on_every_spec(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out = tmp_path / "conformance.json"
     t0 = time.monotonic()
     proc = subprocess.run(
@@ -92,7 +94,8 @@ def test_runner_passes_every_backend_on_every_spec(tmp_path: Path) -> None:
             for cell in rows["imcpy"].values():
                 assert cell["passed"] == cell["total"] > 0, (label, cell)
     assert "imcpy" in doc["matrix"]["IMC-5.4.30"], "imcpy did not check IMC 5.4.30"
-    print(f"conformance/run over {len(SPECS)} specs x {len(BACKENDS)} backends: {took:.1f} s")
+    with capsys.disabled():
+        print(f"\nconformance/run over {len(SPECS)} specs x {BACKENDS}: {took:.1f} s")
 
 
 def test_corpus_rebuilt_from_scratch_is_identical(tmp_path: Path) -> None:

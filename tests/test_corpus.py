@@ -22,13 +22,10 @@ from refcodec import Codec, CodecError
 CORPORA = sorted(p for p in corpus.CORPUS.iterdir() if p.is_dir())
 
 
-def _report(request: pytest.FixtureRequest, line: str) -> None:
+def _report(capsys: pytest.CaptureFixture[str], line: str) -> None:
     """A line in pytest's output whatever the capture mode (skips are never silent)."""
-    tr = request.config.pluginmanager.get_plugin("terminalreporter")
-    if tr is not None:
-        tr.write_line(line)
-    else:
-        print(line)
+    with capsys.disabled():
+        print(f"\n{line}")
 
 
 def test_rebuild_gives_the_same_bytes() -> None:
@@ -85,7 +82,7 @@ def test_vectors_agree_with_the_reference(corpus_dir: Path) -> None:
             assert codec.encode(v["message"], v["byte_order"]) == v["bin"], v["case"]
 
 
-def test_imcpy_serializes_every_vector_it_can(request: pytest.FixtureRequest) -> None:
+def test_imcpy_serializes_every_vector_it_can(capsys: pytest.CaptureFixture[str]) -> None:
     if not imcpy_adapter.available():
         pytest.fail("imcpy is a test dependency (pip install imcpy==1.1.2)")
     imcpy_spec = load(IMC_5_4_30)
@@ -123,7 +120,7 @@ def test_imcpy_serializes_every_vector_it_can(request: pytest.FixtureRequest) ->
                 )
                 mismatches.append(f"{v['case']}: imcpy differs at byte {at}")
     _report(
-        request,
+        capsys,
         f"imcpy agreed on {sum(checked.values())} vectors ({dict(checked)}); skipped: {dict(skipped)}",
     )
     assert not mismatches, mismatches[:10]
