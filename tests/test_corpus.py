@@ -131,3 +131,38 @@ def test_imcpy_serializes_every_vector_it_can(capsys: pytest.CaptureFixture[str]
         "plaintext not valid UTF-8",
         "null element in a message-list",
     }, skipped
+
+
+def test_reference_crc_check_value() -> None:
+    from refcodec import crc16
+
+    assert crc16(b"123456789") == 0xBB3D
+
+
+def test_edge_spec_is_valid_and_covers_what_lsts_uses() -> None:
+    from conftest import EDGE_SPEC, SHARED
+    from lxml import etree
+
+    schema = etree.XMLSchema(etree.parse(str(SHARED / "imc" / "IMC.xsd")))
+    assert schema.validate(etree.parse(str(EDGE_SPEC))), schema.error_log
+    spec = load(EDGE_SPEC)
+    fields = [f for m in spec.messages for f in m.fields]
+    types = {f.type_name for f in fields}
+    int_float = {"int8_t", "uint8_t", "int16_t", "uint16_t", "int32_t", "uint32_t", "int64_t"}
+    assert (
+        int_float | {"fp32_t", "fp64_t", "rawdata", "plaintext", "message", "message-list"} <= types
+    )
+    assert any(f.type_name == "message" and f.allowed is None for f in fields), "untyped inline"
+    assert any(f.type_name == "message-list" and f.allowed is None for f in fields)
+    group_names = {g.abbrev for g in spec.groups}
+    assert any(f.message_type in group_names for f in fields), "a field typed by a group"
+    assert any(f.enum_def for f in fields) and any(f.bitfield_def for f in fields)
+    inline_bits = {f.type_name for f in fields if f.is_bitfield and f.bitfield_def is None}
+    assert {"uint8_t", "uint16_t", "uint32_t"} <= inline_bits
+    assert any(f.is_enum and f.enum_def is None for f in fields), "an inline enumeration"
+    assert any(c.isupper() for f in fields for c in f.abbrev), "a capitalised abbrev"
+    assert any(f.value is not None for f in fields) and any(f.min and f.max for f in fields)
+    assert any(m.fixed_payload_size for m in spec.messages) and any(
+        not m.fields for m in spec.messages
+    )
+    assert all(m.id >= 1000 for m in spec.messages)
