@@ -23,7 +23,7 @@ NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
 
 #: Messages per generated translation unit, so a large spec compiles in parallel.
-MESSAGES_PER_SOURCE = 12
+MESSAGES_PER_SOURCE = 40
 
 CPP_KEYWORDS = frozenset(
     """alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t
@@ -52,7 +52,7 @@ MACROS = frozenset(
 #: Names every message type already has (its base class and its own declarations).
 MESSAGE_MEMBERS = frozenset(
     """header extra ID ABBREV IS_FIXED MIN_SIZE for_each_field message_id message_abbrev
-    clone payload_size encode_fields decode_fields visit_fields fields_equal Message Header
+    create clone payload_size encode_fields decode_fields visit_fields fields_equal Message Header
     Writer Reader FieldVisitor ConstFieldVisitor imc std""".split()
 )
 
@@ -84,6 +84,7 @@ RUNTIME_FILES = (
     "include/imc/json.hpp",
     "include/imc/message.hpp",
     "include/imc/wire.hpp",
+    "src/codec.cpp",
     "src/crc16.cpp",
     "src/json.cpp",
     "src/packet.cpp",
@@ -290,12 +291,22 @@ def message_context(
                 "doc": doc,
             }
         )
+    refs = sorted(
+        {type_name(f.message_type) for f in m.fields
+         if f.type.is_inline and f.message_type in spec.by_abbrev and type_name(f.message_type) != struct}
+    )
     doc = f"{one_line(m.name)} ({m.id})."
+    doc_short = f"The message {one_line(m.name)} ({m.abbrev}, {m.id})."
     if m.description:
         doc += " " + sentence(m.description)
     return {
         "name": struct,
+        "file": struct,
         "abbrev": m.abbrev,
+        "doc_short": doc_short,
+        "refs": refs,
+        "uses_enums": any(str(f["type"]).startswith("imc::") for f in fields),
+        "uses_groups": any("groups::" in str(f["type"]) for f in fields),
         "id": m.id,
         "doc": doc,
         "deprecated": m.deprecated,
@@ -381,10 +392,14 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "include/imc/spec.hpp": ("spec.hpp.j2", ctx),
         "include/imc/enums.hpp": ("enums.hpp.j2", ctx),
         "include/imc/messages.hpp": ("messages.hpp.j2", ctx),
+        "include/imc/groups.hpp": ("groups.hpp.j2", ctx),
         "src/factory.cpp": ("factory.cpp.j2", ctx),
     }
+    for m in ctx["messages"]:  # type: ignore[attr-defined]
+        jobs[f"include/imc/messages/{m['file']}.hpp"] = ("message.hpp.j2", {**ctx, "m": m})
     for source, chunk in ctx["chunks"]:  # type: ignore[attr-defined]
-        jobs[source] = ("messages.cpp.j2", {**ctx, "chunk": chunk})
+        headers = sorted({m["file"] for m in chunk} | {r for m in chunk for r in m["refs"]})
+        jobs[source] = ("messages.cpp.j2", {**ctx, "chunk": chunk, "chunk_headers": headers})
     files: dict[str, str] = {
         out: env.get_template(tpl).render(**c) for out, (tpl, c) in jobs.items()
     }

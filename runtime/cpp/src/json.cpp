@@ -439,45 +439,45 @@ namespace {
 
 void write_inline(std::string& out, const Message* m);
 
-class FieldWriter final : public ConstFieldVisitor {
+class FieldWriter final : public FieldVisitor {
  public:
   explicit FieldWriter(std::string& out) : out_(out) {}
 
-  bool field(const char* name, std::int8_t v) override { return integer(name, v); }
-  bool field(const char* name, std::uint8_t v) override { return integer(name, v); }
-  bool field(const char* name, std::int16_t v) override { return integer(name, v); }
-  bool field(const char* name, std::uint16_t v) override { return integer(name, v); }
-  bool field(const char* name, std::int32_t v) override { return integer(name, v); }
-  bool field(const char* name, std::uint32_t v) override { return integer(name, v); }
-  bool field(const char* name, std::int64_t v) override { return integer(name, v); }
-  bool field(const char* name, float v) override {
+  bool field(const char* name, std::int8_t& v) override { return integer(name, v); }
+  bool field(const char* name, std::uint8_t& v) override { return integer(name, v); }
+  bool field(const char* name, std::int16_t& v) override { return integer(name, v); }
+  bool field(const char* name, std::uint16_t& v) override { return integer(name, v); }
+  bool field(const char* name, std::int32_t& v) override { return integer(name, v); }
+  bool field(const char* name, std::uint32_t& v) override { return integer(name, v); }
+  bool field(const char* name, std::int64_t& v) override { return integer(name, v); }
+  bool field(const char* name, float& v) override {
     key(name);
     write_number(out_, v);
     return true;
   }
-  bool field(const char* name, double v) override {
+  bool field(const char* name, double& v) override {
     key(name);
     write_number(out_, v);
     return true;
   }
-  bool field(const char* name, const std::string& v) override {
+  bool field(const char* name, std::string& v) override {
     key(name);
     write_latin1(out_, v);
     return true;
   }
-  bool field(const char* name, const std::vector<std::uint8_t>& v) override {
+  bool field(const char* name, std::vector<std::uint8_t>& v) override {
     key(name);
     out_ += '"';
     write_hex(out_, v.data(), v.size());
     out_ += '"';
     return true;
   }
-  bool field(const char* name, const InlineBase& v) override {
+  bool field(const char* name, InlineRef v) override {
     key(name);
-    write_inline(out_, v.get());
+    write_inline(out_, v.handle.get());
     return true;
   }
-  bool field(const char* name, const ListRef& v) override {
+  bool field(const char* name, ListRef& v) override {
     key(name);
     out_ += '[';
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -509,7 +509,8 @@ class FieldWriter final : public ConstFieldVisitor {
 void write_fields(std::string& out, const Message& m) {
   out += "\"fields\":{";
   FieldWriter w(out);
-  m.visit_fields(w);
+  // The writer only reads the fields; visit_fields serves readers and writers.
+  const_cast<Message&>(m).visit_fields(w);
   out += '}';
 }
 
@@ -669,19 +670,22 @@ class FieldReader final : public FieldVisitor {
   bool field(const char* name, double& v) override { return floating(name, v); }
   bool field(const char* name, std::string& v) override {
     const Value* j = find(name);
-    if (j == nullptr) return true;
+    if (j == nullptr) return missing(v);
     if (!j->is_string() || !latin1_bytes(j->text(), v)) return fail({Errc::bad_value, name});
     return true;
   }
   bool field(const char* name, std::vector<std::uint8_t>& v) override {
     const Value* j = find(name);
-    if (j == nullptr) return true;
+    if (j == nullptr) return missing(v);
     if (!j->is_string() || !read_hex(j->text(), v)) return fail({Errc::bad_value, name});
     return true;
   }
   bool field(const char* name, InlineRef v) override {
     const Value* j = find(name);
-    if (j == nullptr) return true;
+    if (j == nullptr) {
+      v.set(nullptr);
+      return true;
+    }
     std::unique_ptr<Message> m;
     if (Error e = read_inline(*j, v.allows, m, depth_ + 1, max_depth_, name)) return fail(e);
     v.set(std::move(m));
@@ -689,7 +693,10 @@ class FieldReader final : public FieldVisitor {
   }
   bool field(const char* name, ListRef& v) override {
     const Value* j = find(name);
-    if (j == nullptr) return true;
+    if (j == nullptr) {
+      v.resize(0);
+      return true;
+    }
     if (!j->is_array()) return fail({Errc::bad_value, name});
     v.resize(j->items().size());
     std::size_t i = 0;
@@ -709,6 +716,12 @@ class FieldReader final : public FieldVisitor {
     if (j != nullptr) ++used_;
     return j;
   }
+  /// A field the JSON leaves out is 0, empty or null, as in DUNE (not the spec's value).
+  template <class T>
+  static bool missing(T& v) {
+    v = T{};
+    return true;
+  }
   bool fail(Error e) noexcept {
     error_ = e;
     return false;
@@ -716,14 +729,14 @@ class FieldReader final : public FieldVisitor {
   template <class T>
   bool integer(const char* name, T& v) {
     const Value* j = find(name);
-    if (j == nullptr) return true;
+    if (j == nullptr) return missing(v);
     if (Error e = read_integer(*j, v, name)) return fail(e);
     return true;
   }
   template <class T>
   bool floating(const char* name, T& v) {
     const Value* j = find(name);
-    if (j == nullptr) return true;
+    if (j == nullptr) return missing(v);
     if (Error e = read_float(*j, v, name)) return fail(e);
     return true;
   }
@@ -805,7 +818,7 @@ Result<std::unique_ptr<Message>> from_value(const Value& v, unsigned max_depth) 
     }
     if (e) return e;
   }
-  if (Error e = read_fields(fields, *m, 0, max_depth)) return e;
+  if (Error e = read_fields(fields, *m, 1, max_depth)) return e;  // the top level is depth 1
   return m;
 }
 

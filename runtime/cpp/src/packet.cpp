@@ -40,6 +40,13 @@ bool operator==(const Header& a, const Header& b) noexcept {
          a.src_ent == b.src_ent && a.dst == b.dst && a.dst_ent == b.dst_ent;
 }
 
+Message::Message() = default;
+Message::~Message() = default;
+Message::Message(const Message&) = default;
+Message::Message(Message&&) noexcept = default;
+Message& Message::operator=(const Message&) = default;
+Message& Message::operator=(Message&&) noexcept = default;
+
 void InlineRef::set(std::unique_ptr<Message> m) noexcept {
   detail::InlineAccess::ptr(handle) = std::move(m);
 }

@@ -79,18 +79,10 @@ std::size_t payload_size(const M& m) noexcept {
 
 // --- encode -----------------------------------------------------------------
 
-inline bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  const Message* m = h.get();
-  if (m == nullptr) {
-    w.put(null_message_id);
-    return true;
-  }
-  w.put(m->message_id());
-  if (!w.enter(where)) return false;
-  bool ok = m->encode_fields(w);
-  w.leave();
-  return ok;
-}
+// Out of line (src/codec.cpp), so that each message's codec stays small to compile.
+void encode_text(Writer& w, const std::string& v) noexcept;
+void encode_bytes(Writer& w, const std::vector<std::uint8_t>& v) noexcept;
+bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 
 struct EncodeVisitor {
   Writer& w;
@@ -103,17 +95,12 @@ struct EncodeVisitor {
       return true;
     }
   }
-  template <class Bytes>
-  void put_bytes(const Bytes& v) noexcept {
-    w.put(static_cast<std::uint16_t>(v.size()));
-    w.put_bytes(v.data(), v.size());
-  }
   bool operator()(const char*, const std::string& v) noexcept {
-    put_bytes(v);
+    encode_text(w, v);
     return true;
   }
   bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
-    put_bytes(v);
+    encode_bytes(w, v);
     return true;
   }
   template <class H>
@@ -133,53 +120,51 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 
 // --- decode -----------------------------------------------------------------
 
+bool decode_scalar(Reader& r, std::int8_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, std::uint8_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, std::int16_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, std::uint16_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, std::int32_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, std::uint32_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, std::int64_t& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, float& v, const char* where) noexcept;
+bool decode_scalar(Reader& r, double& v, const char* where) noexcept;
+bool decode_text(Reader& r, std::string& v, const char* where);
+bool decode_bytes(Reader& r, std::vector<std::uint8_t>& v, const char* where);
 /// Reads an inline message into h: a u16 id (0xFFFF: nothing), then its fields.
 /// Reuses the message h already holds when it is of the same type.
-template <class H>
-bool decode_inline(Reader& r, H& h, const char* where) {
-  std::uint16_t id = 0;
-  if (!r.get(id, where)) return false;
-  std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
-  if (id == null_message_id) {
-    ptr.reset();
-    return true;
-  }
-  if (!H::allows(id)) return r.fail(Errc::bad_inline, where);
-  if (!ptr || ptr->message_id() != id) {
-    ptr = make_message(id);
-    if (!ptr) return r.fail(Errc::bad_inline, where);
-  }
-  if (!r.enter(where)) return false;
-  bool ok = ptr->decode_fields(r);
-  r.leave();
-  return ok;
-}
+bool decode_inline(Reader& r, InlineBase& h, bool (*allows)(std::uint16_t) noexcept,
+                   const char* where);
+/// Reads a message-list's count, refusing counts the payload can't hold
+/// (every element takes at least its 2-byte id).
+bool decode_count(Reader& r, std::uint16_t& count, const char* where) noexcept;
 
 struct DecodeVisitor {
   Reader& r;
   template <class T>
-  bool operator()(const char* name, T& value) noexcept {
-    return r.get(value, name);
+  bool operator()(const char* name, T& value) {
+    if constexpr (IsInline<T>::value) {
+      return decode_inline(r, value, &T::allows, name);
+    } else if constexpr (std::is_enum_v<T>) {
+      std::underlying_type_t<T> raw{};
+      const bool ok = decode_scalar(r, raw, name);
+      value = static_cast<T>(raw);
+      return ok;
+    } else {
+      return decode_scalar(r, value, name);
+    }
   }
-  bool operator()(const char* name, std::string& v) { return r.get_bytes(v, name); }
-  bool operator()(const char* name, std::vector<std::uint8_t>& v) { return r.get_bytes(v, name); }
-  template <class T>
-  bool operator()(const char* name, Inline<T>& h) {
-    return decode_inline(r, h, name);
-  }
-  template <class G>
-  bool operator()(const char* name, InlineOf<G>& h) {
-    return decode_inline(r, h, name);
+  bool operator()(const char* name, std::string& v) { return decode_text(r, v, name); }
+  bool operator()(const char* name, std::vector<std::uint8_t>& v) {
+    return decode_bytes(r, v, name);
   }
   template <class H>
   bool operator()(const char* name, std::vector<H>& list) {
     std::uint16_t count = 0;
-    if (!r.get(count, name)) return false;
-    // Every element takes at least its 2-byte id: refuse counts the payload can't hold.
-    if (r.remaining() / 2 < count) return r.fail(Errc::bad_payload, name);
+    if (!decode_count(r, count, name)) return false;
     list.resize(count);
     for (H& h : list) {
-      if (!decode_inline(r, h, name)) return false;
+      if (!decode_inline(r, h, &H::allows, name)) return false;
     }
     return true;
   }
@@ -198,7 +183,7 @@ struct DecodeFixedVisitor {
 template <class M>
 bool decode_fields(Reader& r, M& m) {
   if constexpr (M::IS_FIXED) {
-    if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV);
+    if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
     return M::for_each_field(m, DecodeFixedVisitor{r});
   } else {
     return M::for_each_field(m, DecodeVisitor{r});
@@ -234,19 +219,6 @@ class VectorListRef final : public ListRef {
   std::vector<H>& v_;
 };
 
-template <class H>
-class ConstVectorListRef final : public ListRef {
- public:
-  explicit ConstVectorListRef(const std::vector<H>& v) : v_(v) {}
-  std::size_t size() const noexcept override { return v_.size(); }
-  const InlineBase& at(std::size_t i) const noexcept override { return v_[i]; }
-  void resize(std::size_t) override {}
-  void set(std::size_t, std::unique_ptr<Message>) override {}
-  bool allows(std::uint16_t id) const noexcept override { return H::allows(id); }
-
- private:
-  const std::vector<H>& v_;
-};
 
 struct DynamicVisitor {
   FieldVisitor& v;
@@ -273,35 +245,10 @@ struct DynamicVisitor {
   }
 };
 
-struct ConstDynamicVisitor {
-  ConstFieldVisitor& v;
-  template <class T>
-  bool operator()(const char* name, const T& value) {
-    if constexpr (std::is_enum_v<T>) {
-      return v.field(name, static_cast<std::underlying_type_t<T>>(value));
-    } else if constexpr (IsInline<T>::value) {
-      return v.field(name, static_cast<const InlineBase&>(value));
-    } else {
-      return v.field(name, value);
-    }
-  }
-  template <class H>
-  bool operator()(const char* name, const std::vector<H>& list) {
-    ConstVectorListRef<H> ref(list);
-    return v.field(name, static_cast<const ListRef&>(ref));
-  }
-  bool operator()(const char* name, const std::vector<std::uint8_t>& bytes) {
-    return v.field(name, bytes);
-  }
-};
 
 template <class M>
 bool visit_fields(M& m, FieldVisitor& v) {
   return M::for_each_field(m, DynamicVisitor{v});
-}
-template <class M>
-bool visit_fields(const M& m, ConstFieldVisitor& v) {
-  return M::for_each_field(m, ConstDynamicVisitor{v});
 }
 
 }  // namespace imc::detail

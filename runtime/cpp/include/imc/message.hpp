@@ -40,12 +40,11 @@ struct Header {
 };
 
 class FieldVisitor;
-class ConstFieldVisitor;
 
 /// Every message type derives from Message. Its fields are plain public members.
 class Message {
  public:
-  virtual ~Message() = default;
+  virtual ~Message();
 
   Header header;
   /// Payload bytes left after the last field this spec knows (kept, re-emitted).
@@ -63,8 +62,9 @@ class Message {
   virtual bool decode_fields(Reader& r) = 0;
 
   /// Visits every field in spec order with its wire name (JSON and other tools).
+  /// One function serves readers and writers: a visitor that only reads may be
+  /// given a const message through const_cast, as the JSON writer does.
   virtual bool visit_fields(FieldVisitor& v) = 0;
-  virtual bool visit_fields(ConstFieldVisitor& v) const = 0;
 
   /// Same type and same field values (floats compare by their bits, as on the wire).
   virtual bool fields_equal(const Message& other) const noexcept = 0;
@@ -76,11 +76,12 @@ class Message {
   friend bool operator!=(const Message& a, const Message& b) noexcept { return !(a == b); }
 
  protected:
-  Message() = default;
-  Message(const Message&) = default;
-  Message(Message&&) = default;
-  Message& operator=(const Message&) = default;
-  Message& operator=(Message&&) = default;
+  // Out of line, so that every message type's copy does not inline them again.
+  Message();
+  Message(const Message&);
+  Message(Message&&) noexcept;
+  Message& operator=(const Message&);
+  Message& operator=(Message&&) noexcept;
 };
 
 /// A new default message of that id or abbrev, or null when the spec has none.
@@ -230,7 +231,7 @@ struct InlineRef {
 };
 
 /// Sees every field of a message in spec order, with its wire name; returns
-/// false to stop. Enumerations and bitfields are seen as their integer.
+/// false to stop. Enumerations and bitfields are seen as their integer type.
 class FieldVisitor {
  public:
   virtual bool field(const char* name, std::int8_t& v) = 0;
@@ -249,26 +250,6 @@ class FieldVisitor {
 
  protected:
   ~FieldVisitor() = default;
-};
-
-class ConstFieldVisitor {
- public:
-  virtual bool field(const char* name, std::int8_t v) = 0;
-  virtual bool field(const char* name, std::uint8_t v) = 0;
-  virtual bool field(const char* name, std::int16_t v) = 0;
-  virtual bool field(const char* name, std::uint16_t v) = 0;
-  virtual bool field(const char* name, std::int32_t v) = 0;
-  virtual bool field(const char* name, std::uint32_t v) = 0;
-  virtual bool field(const char* name, std::int64_t v) = 0;
-  virtual bool field(const char* name, float v) = 0;
-  virtual bool field(const char* name, double v) = 0;
-  virtual bool field(const char* name, const std::string& v) = 0;
-  virtual bool field(const char* name, const std::vector<std::uint8_t>& v) = 0;
-  virtual bool field(const char* name, const InlineBase& v) = 0;
-  virtual bool field(const char* name, const ListRef& v) = 0;
-
- protected:
-  ~ConstFieldVisitor() = default;
 };
 
 /// Bitfields: enum classes that the spec declares as bitfields get |, &, ^, ~.

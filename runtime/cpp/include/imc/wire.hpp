@@ -4,7 +4,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -116,19 +115,11 @@ class Reader {
     return true;
   }
 
-  /// Reads a u16 length then that many bytes into `out`.
-  template <class Bytes>
-  bool get_bytes(Bytes& out, const char* where) {
-    std::uint16_t n = 0;
-    if (!get(n, where)) return false;
-    if (remaining() < n) return fail(Errc::bad_payload, where);
-    out.assign(reinterpret_cast<const typename Bytes::value_type*>(p_),
-               reinterpret_cast<const typename Bytes::value_type*>(p_ + n));
-    p_ += n;
-    return true;
-  }
+  /// Steps over n bytes the caller checked are there.
+  void skip(std::size_t n) noexcept { p_ += n; }
 
-  /// Steps into an inline message; fails with too_deep past the limit.
+  /// Steps into an inline message; fails with too_deep when it would be
+  /// deeper than max_depth (the top-level message is depth 1).
   bool enter(const char* where) noexcept {
     if (depth_ >= max_depth_) return fail(Errc::too_deep, where);
     ++depth_;
@@ -146,7 +137,7 @@ class Reader {
   const std::uint8_t* p_;
   const std::uint8_t* end_;
   bool swap_;
-  unsigned depth_ = 0;
+  unsigned depth_ = 1;  // the top-level message is depth 1
   unsigned max_depth_;
   Error error_{};
 };
@@ -194,7 +185,7 @@ class Writer {
  private:
   std::uint8_t* p_;
   bool swap_;
-  unsigned depth_ = 0;
+  unsigned depth_ = 1;  // the top-level message is depth 1
   unsigned max_depth_;
   Error error_{};
 };

@@ -1,0 +1,75 @@
+"""conformance/testee plug-in for cpp: the generated C++ library imc::imc.
+
+prepare() generates the CMake project for the spec into build_dir/imc/cpp,
+then configures and builds the testee (conformance/testees/cpp, which pulls
+the library in with add_subdirectory) with CMake and Ninja into
+build_dir/build. Every step regenerates and rebuilds incrementally (files
+whose bytes do not change are not rewritten, so Ninja rebuilds only what
+changed). All build output goes to stderr.
+
+Environment:
+- IMCGEN_CPP_SANITIZE=1: build with AddressSanitizer and UndefinedBehaviorSanitizer
+  (into build_dir/build-asan; any report aborts the testee);
+- CXX: the compiler (CMake's usual variable); the build folder is per compiler.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import os
+import re
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+TESTEE = ROOT / "conformance" / "testees" / "cpp"
+WARNINGS = "-Wall -Wextra -Wpedantic"
+SANITIZERS = "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+
+
+def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
+    for tool in ("cmake", "ninja"):
+        if shutil.which(tool) is None:
+            raise RuntimeError(f"{tool} is not installed")
+    sys.path.insert(0, str(ROOT / "generator"))
+    build_dir.mkdir(parents=True, exist_ok=True)
+    # One prepare at a time per build folder (the runner may start several testees).
+    with open(build_dir / "prepare.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        return _prepare(spec_path, build_dir, log)
+
+
+def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
+    from imcgen.generate import generate
+
+    generate(spec_path, build_dir / "imc", ["cpp"])
+    sanitize = os.environ.get("IMCGEN_CPP_SANITIZE", "") not in ("", "0")
+    cxx = os.environ.get("CXX", "c++")
+    flavour = ("asan-" if sanitize else "") + re.sub(r"[^A-Za-z0-9_.+-]", "_", Path(cxx).name)
+    build = build_dir / f"build-{flavour}"
+    flags = f"-O1 {WARNINGS}" + (f" -g {SANITIZERS}" if sanitize else "")
+    if not (build / "build.ninja").is_file():
+        log(f"configuring the cpp testee for {spec_path.name} in {build}")
+        _run(
+            [
+                "cmake", "-G", "Ninja", "-S", str(TESTEE), "-B", str(build),
+                f"-DIMC_DIR={build_dir / 'imc' / 'cpp'}",
+                "-DCMAKE_BUILD_TYPE=",
+                f"-DCMAKE_CXX_COMPILER={cxx}",
+                f"-DCMAKE_CXX_FLAGS={flags}",
+                f"-DCMAKE_EXE_LINKER_FLAGS={SANITIZERS if sanitize else ''}",
+            ],
+            "cmake configure",
+        )
+    log(f"building the cpp testee ({flavour}) for {spec_path.name}")
+    _run(["ninja", "-C", str(build), "imc-testee"], "ninja")
+    return [str(build / "imc-testee")]
+
+
+def _run(cmd: list[str], what: str) -> None:
+    done = subprocess.run(cmd, stdout=sys.stderr, stderr=sys.stderr, stdin=subprocess.DEVNULL, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"{what} failed (exit {done.returncode})")

@@ -1,0 +1,110 @@
+// The cpp conformance testee: one JSON request per line on stdin, one JSON
+// reply per line on stdout (see ../shared/ARCHITECTURE.md).
+//   {"op":"info"}
+//   {"op":"decode","hex":"54fe...","strict":false}
+//   {"op":"encode","message":M,"byte_order":"little"}
+// Every line gets a reply; a line that is not a request is a bad_value reply.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "imc/imc.hpp"
+#include "imc/json.hpp"
+
+namespace {
+
+namespace json = imc::json;
+
+std::string error_reply(imc::Error e) {
+  std::string out = "{\"ok\":false,\"error\":";
+  json::write_string(out, imc::error_name(e.code));
+  out += ",\"detail\":";
+  json::write_string(out, e.detail);
+  out += '}';
+  return out;
+}
+
+std::string info() {
+  std::string out = "{\"ok\":true,\"backend\":\"cpp\",\"spec_md5\":";
+  json::write_string(out, imc::spec::md5);
+  out += ",\"messages\":" + std::to_string(imc::spec::message_count) + '}';
+  return out;
+}
+
+std::string decode(const json::Value& request) {
+  const json::Value* hex = request.find("hex");
+  const json::Value* strict = request.find("strict");
+  std::vector<std::uint8_t> bytes;
+  if (hex == nullptr || !hex->is_string() || !json::read_hex(hex->text(), bytes)) {
+    return error_reply({imc::Errc::bad_value, "hex: not a string of hex digits"});
+  }
+  imc::DecodeOptions options;
+  if (strict != nullptr) {
+    if (!strict->is_bool()) return error_reply({imc::Errc::bad_value, "strict: not a boolean"});
+    options.strict = strict->boolean();
+  }
+  auto message = imc::decode(bytes, options);
+  if (!message) return error_reply(message.error());
+  std::string out = "{\"ok\":true,\"message\":";
+  json::write_message(out, **message);
+  out += '}';
+  return out;
+}
+
+std::string encode(const json::Value& request) {
+  for (const json::Value::Member& m : request.members()) {
+    if (m.key != "op" && m.key != "message" && m.key != "byte_order") {
+      return error_reply({imc::Errc::bad_value, "unknown key in an encode request"});
+    }
+  }
+  imc::ByteOrder order = imc::ByteOrder::little;
+  if (const json::Value* bo = request.find("byte_order")) {
+    if (bo->is_string() && bo->text() == "big") {
+      order = imc::ByteOrder::big;
+    } else if (!bo->is_string() || bo->text() != "little") {
+      return error_reply({imc::Errc::bad_value, "byte_order: not \"little\" or \"big\""});
+    }
+  }
+  const json::Value* m = request.find("message");
+  if (m == nullptr) return error_reply({imc::Errc::bad_value, "no message"});
+  auto message = json::from_value(*m);
+  if (!message) return error_reply(message.error());
+  auto bytes = imc::encode(**message, order);
+  if (!bytes) return error_reply(bytes.error());
+  std::string out = "{\"ok\":true,\"hex\":\"";
+  json::write_hex(out, bytes->data(), bytes->size());
+  out += "\"}";
+  return out;
+}
+
+std::string reply(const std::string& line) {
+  auto request = json::parse(line);
+  if (!request) return error_reply({imc::Errc::bad_value, "not a JSON request"});
+  const json::Value* op = request->find("op");
+  if (!request->is_object() || op == nullptr || !op->is_string()) {
+    return error_reply({imc::Errc::bad_value, "no op"});
+  }
+  if (op->text() == "info") return info();
+  if (op->text() == "decode") return decode(*request);
+  if (op->text() == "encode") return encode(*request);
+  return error_reply({imc::Errc::bad_value, "unknown op"});
+}
+
+}  // namespace
+
+int main() {
+  std::ios::sync_with_stdio(false);
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::string out;
+    try {
+      out = reply(line);
+    } catch (const std::exception&) {
+      out = error_reply({imc::Errc::bad_value, "request too large"});
+    }
+    std::cout << out << '\n' << std::flush;
+  }
+  return 0;
+}
