@@ -558,11 +558,23 @@ def write_list(
     items: Sequence[Message | None],
     allowed: type[Message],
 ) -> None:
+    """A message-list (write_inline's steps, inlined in the loop for speed)."""
     if len(items) > MAX_PAYLOAD_SIZE // 2:
         raise TooLong(f"a list of {len(items)} messages")
-    out.append(U16_PACK[o](len(items)))
+    pack = U16_PACK[o]
+    out.append(pack(len(items)))
     for item in items:
-        write_inline(out, o, budget, item, allowed)
+        if item is None:
+            out.append(_NULL[o])
+            continue
+        if not isinstance(item, allowed):
+            raise BadInline(
+                f"{type(item).__name__} is not allowed here (expected {allowed.__name__})"
+            )
+        if budget <= 0:
+            raise TooDeep("inline messages nested too deep")
+        out.append(pack(item.ID))
+        item._write(out, o, budget - 1)
 
 
 def check_inline(value: M | None, allowed: type[Message], where: str) -> M | None:
