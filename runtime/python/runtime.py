@@ -671,7 +671,7 @@ def _check_inline_value(
 
 
 def _check_int(value: Any, wire: str, where: str) -> int:
-    if not isinstance(value, int) or isinstance(value, bool):
+    if not isinstance(value, int):  # bool too, as encode takes it: True is 1
         raise BadValue(f"{where}: expected an integer, got {type(value).__name__}")
     lo, hi = _INT_RANGES[wire]
     if not lo <= value <= hi:
@@ -680,7 +680,7 @@ def _check_int(value: Any, wire: str, where: str) -> int:
 
 
 def _check_float(value: Any, wire: str, where: str) -> float:
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
+    if not isinstance(value, (int, float)):
         raise BadValue(f"{where}: expected a number, got {type(value).__name__}")
     try:
         number = float(value)
