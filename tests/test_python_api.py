@@ -142,7 +142,7 @@ def test_deprecated_and_flags(imc: ModuleType) -> None:
     assert [m.ABBREV for m in imc.MESSAGES if m.DEPRECATED] == ["TrexObservation", "TrexCommand"]
 
 
-def test_repr_and_eq(imc: ModuleType) -> None:
+def test_repr_and_eq(imc: ModuleType, edge: ModuleType) -> None:
     tok = imc.TrexToken(timeline="t", predicate="p", attributes=[imc.TrexAttribute(name="a")])
     text = repr(tok)
     assert text.startswith(
@@ -161,9 +161,9 @@ def test_repr_and_eq(imc: ModuleType) -> None:
     with pytest.raises(TypeError):
         hash(tok)
     assert "extra=b'\\x01'" in repr(imc.decode(packet(imc, imc.Event.ID, b"\x00\x00\x00\x00\x01")))
-    loop = imc.TrexOperation()
-    loop._token = loop  # bypassing the check: repr still ends
-    assert repr(loop).startswith("TrexOperation(op=0, goal_id='', token=...")
+    loop = edge.Nest()
+    loop.child = loop  # an untyped inline field may hold its own message
+    assert repr(loop) == "Nest(child=...)"
 
 
 # -- enumerations, bitfields, groups --------------------------------------------------------
