@@ -2,6 +2,7 @@
 //! every imcgen backend, and a detail for people.
 
 use alloc::borrow::Cow;
+use alloc::boxed::Box;
 use core::fmt;
 
 /// What went wrong. The set is closed and the same in every imcgen backend;
@@ -56,35 +57,42 @@ impl fmt::Display for ErrorKind {
 }
 
 /// An error of a known kind with a detail for people.
+///
+/// One pointer wide, so a `Result` of a small value stays in registers on
+/// the decoder's hot path; the box is only made when something fails.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Error {
+pub struct Error(Box<Inner>);
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Inner {
     kind: ErrorKind,
     detail: Cow<'static, str>,
 }
 
 impl Error {
     /// An error of `kind` with a detail.
+    #[cold]
     pub fn new(kind: ErrorKind, detail: impl Into<Cow<'static, str>>) -> Self {
-        Self {
+        Self(Box::new(Inner {
             kind,
             detail: detail.into(),
-        }
+        }))
     }
 
     /// The kind of error.
     pub fn kind(&self) -> ErrorKind {
-        self.kind
+        self.0.kind
     }
 
     /// What happened, for people.
     pub fn detail(&self) -> &str {
-        &self.detail
+        &self.0.detail
     }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.kind, self.detail)
+        write!(f, "{}: {}", self.0.kind, self.0.detail)
     }
 }
 

@@ -25,6 +25,7 @@ fn bad(detail: impl Into<alloc::borrow::Cow<'static, str>>) -> Error {
 }
 
 /// An integer of type `T` from a JSON integer.
+#[inline(never)]
 pub fn int<T: TryFrom<i64> + TryFrom<u64>>(v: &Value) -> Result<T, Error> {
     let range = || Error::new(ErrorKind::OutOfRange, format!("{v} is outside the field's type"));
     if let Some(u) = v.as_u64() {
@@ -53,11 +54,13 @@ fn float(v: &Value) -> Result<f64, Error> {
 }
 
 /// An fp64 from a JSON number or one of "NaN", "Infinity", "-Infinity".
+#[inline(never)]
 pub fn fp64(v: &Value) -> Result<f64, Error> {
     float(v)
 }
 
 /// An fp32 from a JSON number or one of "NaN", "Infinity", "-Infinity".
+#[inline(never)]
 pub fn fp32(v: &Value) -> Result<f32, Error> {
     let x = float(v)?;
     #[allow(clippy::cast_possible_truncation)]
@@ -69,6 +72,7 @@ pub fn fp32(v: &Value) -> Result<f32, Error> {
 }
 
 /// The JSON of an fp64.
+#[inline(never)]
 pub fn from_fp64(x: f64) -> Value {
     if x.is_nan() {
         Value::String("NaN".to_owned())
@@ -81,6 +85,7 @@ pub fn from_fp64(x: f64) -> Value {
 
 /// The JSON of an fp32: the exact value widened to fp64, so it reads back
 /// to the same fp32.
+#[inline(never)]
 pub fn from_fp32(x: f32) -> Value {
     from_fp64(f64::from(x))
 }
@@ -125,6 +130,7 @@ pub fn from_hex(s: &str) -> Result<Vec<u8>, Error> {
 }
 
 /// rawdata from a hex string.
+#[inline(never)]
 pub fn rawdata(v: &Value) -> Result<Vec<u8>, Error> {
     match v {
         Value::String(s) => from_hex(s),
@@ -133,11 +139,13 @@ pub fn rawdata(v: &Value) -> Result<Vec<u8>, Error> {
 }
 
 /// The JSON of rawdata.
+#[inline(never)]
 pub fn from_rawdata(b: &[u8]) -> Value {
     Value::String(to_hex(b))
 }
 
 /// plaintext from a string of code points U+0000..U+00FF (one byte each).
+#[inline(never)]
 pub fn plaintext(v: &Value) -> Result<Text, Error> {
     match v {
         Value::String(s) => s
@@ -150,6 +158,7 @@ pub fn plaintext(v: &Value) -> Result<Text, Error> {
 }
 
 /// The JSON of plaintext.
+#[inline(never)]
 pub fn from_plaintext(t: &Text) -> Value {
     Value::String(t.to_latin1())
 }
@@ -215,6 +224,7 @@ fn one<T: MessageType>(v: &Value, depth: usize) -> Result<T, Error> {
 }
 
 /// An inline message of one type (or null).
+#[inline(never)]
 pub fn inline<T: MessageType>(v: &Value, depth: usize) -> Result<Option<Box<T>>, Error> {
     if v.is_null() {
         return Ok(None);
@@ -223,6 +233,7 @@ pub fn inline<T: MessageType>(v: &Value, depth: usize) -> Result<Option<Box<T>>,
 }
 
 /// An inline message of a group or of any type (or null).
+#[inline(never)]
 pub fn inline_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Option<Box<Message>>, Error> {
     if v.is_null() {
         return Ok(None);
@@ -238,6 +249,7 @@ fn array(v: &Value) -> Result<&Vec<Value>, Error> {
 }
 
 /// A message-list of one type; `null` is a null element.
+#[inline(never)]
 pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<Option<T>>, Error> {
     array(v)?
         .iter()
@@ -246,6 +258,7 @@ pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<Option<T>>, E
 }
 
 /// A message-list of a group or of any type; `null` is a null element.
+#[inline(never)]
 pub fn list_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Vec<Option<Message>>, Error> {
     array(v)?
         .iter()
@@ -262,6 +275,7 @@ pub fn list_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Vec<
 }
 
 /// The JSON of an inline message of one type.
+#[inline(never)]
 pub fn from_inline<T: MessageType>(v: &Option<Box<T>>) -> Value {
     match v {
         None => Value::Null,
@@ -270,6 +284,7 @@ pub fn from_inline<T: MessageType>(v: &Option<Box<T>>) -> Value {
 }
 
 /// The JSON of an inline message of a group or any type.
+#[inline(never)]
 pub fn from_inline_any(v: &Option<Box<Message>>) -> Value {
     match v {
         None => Value::Null,
@@ -278,6 +293,7 @@ pub fn from_inline_any(v: &Option<Box<Message>>) -> Value {
 }
 
 /// The JSON of a message-list of one type.
+#[inline(never)]
 pub fn from_list<T: MessageType>(v: &[Option<T>]) -> Value {
     Value::Array(
         v.iter()
@@ -290,6 +306,7 @@ pub fn from_list<T: MessageType>(v: &[Option<T>]) -> Value {
 }
 
 /// The JSON of a message-list of a group or any type.
+#[inline(never)]
 pub fn from_list_any(v: &[Option<Message>]) -> Value {
     Value::Array(v.iter().map(|e| e.as_ref().map_or(Value::Null, Message::to_json)).collect())
 }
@@ -301,7 +318,15 @@ fn inline_json(abbrev: &str, fields: Map) -> Value {
     Value::Object(o)
 }
 
+/// Insert `key: v` into a fields object (out of line: every message's
+/// `to_json_fields` calls it once per field).
+#[inline(never)]
+pub fn put(o: &mut Map, key: &str, v: Value) {
+    o.insert(key.to_owned(), v);
+}
+
 /// The error for a key a message does not have.
+#[inline(never)]
 pub fn unknown_field(abbrev: &str, key: &str) -> Error {
     bad(format!("{abbrev} has no field {key:?}"))
 }

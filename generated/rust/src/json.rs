@@ -29,6 +29,7 @@ fn bad(detail: impl Into<alloc::borrow::Cow<'static, str>>) -> Error {
 }
 
 /// An integer of type `T` from a JSON integer.
+#[inline(never)]
 pub fn int<T: TryFrom<i64> + TryFrom<u64>>(v: &Value) -> Result<T, Error> {
     let range = || {
         Error::new(
@@ -65,11 +66,13 @@ fn float(v: &Value) -> Result<f64, Error> {
 }
 
 /// An fp64 from a JSON number or one of "NaN", "Infinity", "-Infinity".
+#[inline(never)]
 pub fn fp64(v: &Value) -> Result<f64, Error> {
     float(v)
 }
 
 /// An fp32 from a JSON number or one of "NaN", "Infinity", "-Infinity".
+#[inline(never)]
 pub fn fp32(v: &Value) -> Result<f32, Error> {
     let x = float(v)?;
     #[allow(clippy::cast_possible_truncation)]
@@ -84,6 +87,7 @@ pub fn fp32(v: &Value) -> Result<f32, Error> {
 }
 
 /// The JSON of an fp64.
+#[inline(never)]
 pub fn from_fp64(x: f64) -> Value {
     if x.is_nan() {
         Value::String("NaN".to_owned())
@@ -96,6 +100,7 @@ pub fn from_fp64(x: f64) -> Value {
 
 /// The JSON of an fp32: the exact value widened to fp64, so it reads back
 /// to the same fp32.
+#[inline(never)]
 pub fn from_fp32(x: f32) -> Value {
     from_fp64(f64::from(x))
 }
@@ -140,6 +145,7 @@ pub fn from_hex(s: &str) -> Result<Vec<u8>, Error> {
 }
 
 /// rawdata from a hex string.
+#[inline(never)]
 pub fn rawdata(v: &Value) -> Result<Vec<u8>, Error> {
     match v {
         Value::String(s) => from_hex(s),
@@ -148,11 +154,13 @@ pub fn rawdata(v: &Value) -> Result<Vec<u8>, Error> {
 }
 
 /// The JSON of rawdata.
+#[inline(never)]
 pub fn from_rawdata(b: &[u8]) -> Value {
     Value::String(to_hex(b))
 }
 
 /// plaintext from a string of code points U+0000..U+00FF (one byte each).
+#[inline(never)]
 pub fn plaintext(v: &Value) -> Result<Text, Error> {
     match v {
         Value::String(s) => s
@@ -165,6 +173,7 @@ pub fn plaintext(v: &Value) -> Result<Text, Error> {
 }
 
 /// The JSON of plaintext.
+#[inline(never)]
 pub fn from_plaintext(t: &Text) -> Value {
     Value::String(t.to_latin1())
 }
@@ -231,6 +240,7 @@ fn one<T: MessageType>(v: &Value, depth: usize) -> Result<T, Error> {
 }
 
 /// An inline message of one type (or null).
+#[inline(never)]
 pub fn inline<T: MessageType>(v: &Value, depth: usize) -> Result<Option<Box<T>>, Error> {
     if v.is_null() {
         return Ok(None);
@@ -239,6 +249,7 @@ pub fn inline<T: MessageType>(v: &Value, depth: usize) -> Result<Option<Box<T>>,
 }
 
 /// An inline message of a group or of any type (or null).
+#[inline(never)]
 pub fn inline_any(
     v: &Value,
     allowed: Option<&[u16]>,
@@ -259,6 +270,7 @@ fn array(v: &Value) -> Result<&Vec<Value>, Error> {
 }
 
 /// A message-list of one type; `null` is a null element.
+#[inline(never)]
 pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<Option<T>>, Error> {
     array(v)?
         .iter()
@@ -273,6 +285,7 @@ pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<Option<T>>, E
 }
 
 /// A message-list of a group or of any type; `null` is a null element.
+#[inline(never)]
 pub fn list_any(
     v: &Value,
     allowed: Option<&[u16]>,
@@ -293,6 +306,7 @@ pub fn list_any(
 }
 
 /// The JSON of an inline message of one type.
+#[inline(never)]
 pub fn from_inline<T: MessageType>(v: &Option<Box<T>>) -> Value {
     match v {
         None => Value::Null,
@@ -301,6 +315,7 @@ pub fn from_inline<T: MessageType>(v: &Option<Box<T>>) -> Value {
 }
 
 /// The JSON of an inline message of a group or any type.
+#[inline(never)]
 pub fn from_inline_any(v: &Option<Box<Message>>) -> Value {
     match v {
         None => Value::Null,
@@ -309,6 +324,7 @@ pub fn from_inline_any(v: &Option<Box<Message>>) -> Value {
 }
 
 /// The JSON of a message-list of one type.
+#[inline(never)]
 pub fn from_list<T: MessageType>(v: &[Option<T>]) -> Value {
     Value::Array(
         v.iter()
@@ -321,6 +337,7 @@ pub fn from_list<T: MessageType>(v: &[Option<T>]) -> Value {
 }
 
 /// The JSON of a message-list of a group or any type.
+#[inline(never)]
 pub fn from_list_any(v: &[Option<Message>]) -> Value {
     Value::Array(
         v.iter()
@@ -336,7 +353,15 @@ fn inline_json(abbrev: &str, fields: Map) -> Value {
     Value::Object(o)
 }
 
+/// Insert `key: v` into a fields object (out of line: every message's
+/// `to_json_fields` calls it once per field).
+#[inline(never)]
+pub fn put(o: &mut Map, key: &str, v: Value) {
+    o.insert(key.to_owned(), v);
+}
+
 /// The error for a key a message does not have.
+#[inline(never)]
 pub fn unknown_field(abbrev: &str, key: &str) -> Error {
     bad(format!("{abbrev} has no field {key:?}"))
 }

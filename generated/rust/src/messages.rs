@@ -62,9 +62,9 @@ impl MessageType for TrexObservation {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("timeline".into(), json::from_plaintext(&self.timeline));
-        o.insert("predicate".into(), json::from_plaintext(&self.predicate));
-        o.insert("attributes".into(), json::from_plaintext(&self.attributes));
+        json::put(&mut o, "timeline", json::from_plaintext(&self.timeline));
+        json::put(&mut o, "predicate", json::from_plaintext(&self.predicate));
+        json::put(&mut o, "attributes", json::from_plaintext(&self.attributes));
         o
     }
 
@@ -132,9 +132,9 @@ impl MessageType for TrexCommand {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("command".into(), json::Value::from(self.command.0));
-        o.insert("goal_id".into(), json::from_plaintext(&self.goal_id));
-        o.insert("goal_xml".into(), json::from_plaintext(&self.goal_xml));
+        json::put(&mut o, "command", json::Value::from(self.command.0));
+        json::put(&mut o, "goal_id", json::from_plaintext(&self.goal_id));
+        json::put(&mut o, "goal_xml", json::from_plaintext(&self.goal_xml));
         o
     }
 
@@ -200,9 +200,9 @@ impl MessageType for TrexOperation {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("op".into(), json::Value::from(self.op.0));
-        o.insert("goal_id".into(), json::from_plaintext(&self.goal_id));
-        o.insert("token".into(), json::from_inline(&self.token));
+        json::put(&mut o, "op", json::Value::from(self.op.0));
+        json::put(&mut o, "goal_id", json::from_plaintext(&self.goal_id));
+        json::put(&mut o, "token", json::from_inline(&self.token));
         o
     }
 
@@ -270,10 +270,10 @@ impl MessageType for TrexAttribute {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("name".into(), json::from_plaintext(&self.name));
-        o.insert("attr_type".into(), json::Value::from(self.attr_type.0));
-        o.insert("min".into(), json::from_plaintext(&self.min));
-        o.insert("max".into(), json::from_plaintext(&self.max));
+        json::put(&mut o, "name", json::from_plaintext(&self.name));
+        json::put(&mut o, "attr_type", json::Value::from(self.attr_type.0));
+        json::put(&mut o, "min", json::from_plaintext(&self.min));
+        json::put(&mut o, "max", json::from_plaintext(&self.max));
         o
     }
 
@@ -340,9 +340,9 @@ impl MessageType for TrexToken {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("timeline".into(), json::from_plaintext(&self.timeline));
-        o.insert("predicate".into(), json::from_plaintext(&self.predicate));
-        o.insert("attributes".into(), json::from_list(&self.attributes));
+        json::put(&mut o, "timeline", json::from_plaintext(&self.timeline));
+        json::put(&mut o, "predicate", json::from_plaintext(&self.predicate));
+        json::put(&mut o, "attributes", json::from_list(&self.attributes));
         o
     }
 
@@ -402,8 +402,8 @@ impl MessageType for TrexPlan {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("reactor".into(), json::from_plaintext(&self.reactor));
-        o.insert("tokens".into(), json::from_list(&self.tokens));
+        json::put(&mut o, "reactor", json::from_plaintext(&self.reactor));
+        json::put(&mut o, "tokens", json::from_list(&self.tokens));
         o
     }
 
@@ -466,8 +466,8 @@ impl MessageType for Event {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        o.insert("topic".into(), json::from_plaintext(&self.topic));
-        o.insert("data".into(), json::from_plaintext(&self.data));
+        json::put(&mut o, "topic", json::from_plaintext(&self.topic));
+        json::put(&mut o, "data", json::from_plaintext(&self.data));
         o
     }
 
