@@ -100,7 +100,7 @@ def test_crc16_check_value_and_reference(imc: ModuleType) -> None:
     rng = random.Random(7)
     # short inputs go through the table, long ones through the parity masks, and
     # those longer than the masks' period (4096 bytes) are folded first
-    for n in (0, 1, 2, 3, 17, 108, 255, 256, 257, 1001, 4095, 4096, 4097, 9001, 65533):
+    for n in (0, 1, 2, 3, 17, 108, 127, 128, 129, 1001, 4095, 4096, 4097, 9001, 65533):
         data = rng.randbytes(n)
         assert imc.crc16(data) == crc_reference(data), n
         assert imc.crc16(bytearray(data)) == imc.crc16(memoryview(data)) == imc.crc16(data)

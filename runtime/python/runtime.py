@@ -226,7 +226,7 @@ _LITTLE_HOST = sys.byteorder == "little"
 # period and longer messages are folded onto it first. A few big-integer operations
 # then replace a Python loop over every word.
 _CRC_PERIOD = 32767
-_CRC_LONG = 256  # bytes from which the masks beat the table
+_CRC_LONG = 128  # bytes from which the masks beat the table (measured: even at about 100)
 _CRC_MASKS: list[int] = []
 _BIT_REVERSED = bytes(int(f"{b:08b}"[::-1], 2) for b in range(256))
 
