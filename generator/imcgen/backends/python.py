@@ -8,6 +8,7 @@ in ``runtime/python/`` is copied into the package.
 
 from __future__ import annotations
 
+import json
 import keyword
 import re
 import subprocess
@@ -37,11 +38,23 @@ STRUCT_CHARS = {
 
 #: Python type per wire type (inline types are computed per field)
 PY_TYPES = {
-    **{t: "int" for t in STRUCT_CHARS if t.endswith("_t") and not t.startswith("fp")},
+    **{t: "int" for t in ("int8_t", "uint8_t", "int16_t", "uint16_t", "int32_t", "uint32_t")},
+    "int64_t": "int",
     "fp32_t": "float",
     "fp64_t": "float",
     "plaintext": "str",
     "rawdata": "bytes",
+}
+
+#: the runtime helpers the messages module may import, with the wire types needing them
+RUNTIME_HELPERS = {
+    "check_inline": ("message",),
+    "read_inline": ("message",),
+    "read_list": ("message-list",),
+    "write_inline": ("message",),
+    "write_list": ("message-list",),
+    "U16_PACK": ("plaintext", "rawdata"),
+    "U16_UNPACK": ("plaintext", "rawdata"),
 }
 
 #: attributes every message class has; a field whose name would clash gets a "_"
@@ -54,50 +67,30 @@ RESERVED_ATTRS = frozenset(
 RESERVED_CLASS_ATTRS = frozenset(
     {"ID", "ABBREV", "NAME", "FIXED_SIZE", "MIN_SIZE", "FLAGS", "DEPRECATED"}
 )
-RUNTIME_HELPERS_NAMES = (
-    "check_inline",
-    "read_inline",
-    "read_list",
-    "write_inline",
-    "write_list",
-)
 #: module-level names of the package; a message, group or enumeration may not take them
 RESERVED_MODULE_NAMES = frozenset(
     {
-        "Message",
-        "FieldInfo",
-        "Registry",
-        "IMCError",
-        "MESSAGES",
-        "SPEC_MD5",
-        "SPEC_NAME",
-        "SPEC_VERSION",
-        "decode",
-        "encode",
-        "from_json",
-        "crc16",
-        "enum",
-        "pair",
         "Any",
         "DEFAULT_MAX_DEPTH",
         "ERROR_KINDS",
+        "FieldInfo",
+        "IMCError",
         "IMPLEMENTATION",
-        "U16_PACK",
-        "U16_UNPACK",
-        *RUNTIME_HELPERS_NAMES,
+        "MESSAGES",
+        "Message",
+        "Registry",
+        "SPEC_MD5",
+        "SPEC_NAME",
+        "SPEC_VERSION",
+        "crc16",
+        "decode",
+        "encode",
+        "enum",
+        "from_json",
+        "pair",
+        *RUNTIME_HELPERS,
     }
 )
-
-#: the runtime helpers the messages module may import, in import order
-RUNTIME_HELPERS = {
-    "check_inline": ("message",),
-    "read_inline": ("message",),
-    "read_list": ("message-list",),
-    "write_inline": ("message",),
-    "write_list": ("message-list",),
-    "U16_PACK": ("plaintext", "rawdata"),
-    "U16_UNPACK": ("plaintext", "rawdata"),
-}
 
 RUFF_ARGS = ["--isolated", "--line-length", "100", "--target-version", "py311"]
 
@@ -125,7 +118,7 @@ def attr_name(abbrev: str) -> str:
         name = "_".join(re.split(r"[^0-9a-z_]+", name)).strip("_") or "field"
         if name[0].isdigit():
             name = "f_" + name
-    if keyword.iskeyword(name) or keyword.issoftkeyword(name) or name in RESERVED_ATTRS:
+    if keyword.iskeyword(name) or name in RESERVED_ATTRS:
         name += "_"
     return name
 
@@ -150,8 +143,8 @@ def class_name(abbrev: str) -> str:
 
 
 def py_str(text: str) -> str:
-    """A Python string literal, with double quotes as the formatter prefers."""
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+    """A Python string literal in double quotes (a JSON string is one)."""
+    return json.dumps(text, ensure_ascii=False)
 
 
 def py_tuple(items: list[str]) -> str:
