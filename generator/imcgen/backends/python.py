@@ -60,8 +60,8 @@ RUNTIME_HELPERS = {
 #: attributes every message class has; a field whose name would clash gets a "_"
 RESERVED_ATTRS = frozenset(
     {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json", "self"}
-    # builtins the class body's annotations use
-    | {"bool", "bytes", "dict", "float", "int", "list", "object", "str", "tuple", "type"}
+    # builtins the annotations in a message class's body use
+    | {"bytes", "float", "int", "list", "str"}
 )
 #: class attributes of every message class; a nested enumeration that would clash gets "Enum"
 RESERVED_CLASS_ATTRS = frozenset(
