@@ -198,6 +198,19 @@ class FieldCtx:
     target_cls: str = "Message"  # the class for isinstance
     ids: str = ""  # the module dict of allowed ids
     enum_cls: str | None = None
+    description: str = ""
+
+    @property
+    def comment_lines(self) -> list[str]:
+        """The ``#:`` comment above the attribute: name, unit, description, values."""
+        values = f" Values: {self.enum_cls}." if self.enum_cls else ""
+        text = " ".join(f"{self.doc} {self.description}{values}".split())
+        return textwrap.wrap(text, 84, break_on_hyphens=False)
+
+    @property
+    def docstring(self) -> str:
+        """The property's docstring text (inline message fields)."""
+        return docstring(self.doc, self.description, width=80)
 
     @property
     def slot(self) -> str:
@@ -313,6 +326,7 @@ def _field_ctx(spec: Spec, m: Message, f: Field, names: _Names) -> FieldCtx:
         hint="",
         default="",
         doc=" ".join(f"{f.name}{unit}.".split()),
+        description=f.description,
     )
     if t.kind in ("int", "float"):
         ctx.hint = PY_TYPES[f.type_name]

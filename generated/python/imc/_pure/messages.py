@@ -139,9 +139,9 @@ class TrexCommand(Message):
 
     #: Command (Enumerated). Values: TrexCommand.Command.
     command: int
-    #: Goal Id.
+    #: Goal Id. The id of the goal, if applicable (OP == POST_GOAL || OP == RECALL_GOAL)
     goal_id: str
-    #: Goal XML.
+    #: Goal XML. The goal encoded as XML, if applicable (OP == POST_GOAL)
     goal_xml: str
 
     def __init__(
@@ -215,7 +215,7 @@ class TrexOperation(Message):
 
     #: Operation (Enumerated). Values: TrexOperation.Operation.
     op: int
-    #: Goal Id.
+    #: Goal Id. The id of the goal, if applicable (OP == POST_GOAL || OP == RECALL_GOAL)
     goal_id: str
 
     def __init__(
@@ -242,7 +242,10 @@ class TrexOperation(Message):
 
     @property
     def token(self) -> TrexToken | None:
-        """Token."""
+        """Token.
+
+        Goal / observation to post, if applicable (OP == POST_GOAL || OP == POST_TOKEN)
+        """
         return self._token
 
     @token.setter
@@ -291,13 +294,13 @@ class TrexAttribute(Message):
         STRING = 4
         ENUM = 5
 
-    #: Attribute Name.
+    #: Attribute Name. Name of this attribute.
     name: str
     #: Attribute type (Enumerated). Values: TrexAttribute.AttributeType.
     attr_type: int
-    #: Minimum.
+    #: Minimum. Lower bound of this interval. Empty text means no bound.
     min: str
-    #: Maximum.
+    #: Maximum. Upper bound of this interval. Empty text means no bound.
     max: str
 
     def __init__(
@@ -482,9 +485,9 @@ class Event(Message):
         FieldInfo("data", "data", "plaintext"),
     )
 
-    #: Topic.
+    #: Topic. The name or type of this event
     topic: str
-    #: Data (TupleList).
+    #: Data (TupleList). A map with additional event information.
     data: str
 
     def __init__(
