@@ -24,6 +24,7 @@ use std::cell::RefCell;
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::PyClass;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{
     PyBool, PyByteArray, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMemoryView, PyString, PyTuple,
@@ -350,13 +351,20 @@ pub fn raw_to_py(py: Python<'_>, v: &[u8]) -> Py<PyAny> {
     PyBytes::new(py, v).into_any().unbind()
 }
 
-/// A Python `list` of Rust messages, each made a Python object by `wrap`.
+/// A Python `list` of Rust messages (`None` for a null element), each made a
+/// Python object by `wrap`.
 pub fn list_to_py<T>(
     py: Python<'_>,
-    items: Vec<T>,
+    items: Vec<Option<T>>,
     wrap: fn(Python<'_>, T) -> PyResult<Py<PyAny>>,
 ) -> PyResult<Py<PyAny>> {
-    let objects = items.into_iter().map(|m| wrap(py, m)).collect::<PyResult<Vec<_>>>()?;
+    let objects = items
+        .into_iter()
+        .map(|m| match m {
+            Some(m) => wrap(py, m),
+            None => Ok(py.None()),
+        })
+        .collect::<PyResult<Vec<_>>>()?;
     Ok(PyList::new(py, objects)?.into_any().unbind())
 }
 
@@ -482,12 +490,65 @@ pub fn write_inline_py(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, allowed: Al
         Err(_) => None,
     };
     let Some(info) = info.filter(|i| allowed.allows(i.id)) else {
-        let name = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-        return Err(error(py, ErrorKind::BadInline, format!("{what}: {name} is not allowed here")));
+        return Err(not_allowed(value, what));
     };
     check_depth(py, depth + 1, encode_limit())?;
     w.u16(info.id).map_err(|e| codec_error(py, &e))?;
     (info.write)(value, w, depth + 1)
+}
+
+/// What the generic writers need of a message class.
+pub trait PyMessage: PyClass {
+    /// The message id.
+    const ID: u16;
+    /// Write the payload at nesting `depth` (1 at the top).
+    fn write_fields(&self, py: Python<'_>, w: &mut Writer<'_>, depth: usize) -> PyResult<()>;
+}
+
+fn not_allowed(value: &Bound<'_, PyAny>, what: &str) -> PyErr {
+    let name = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    error(value.py(), ErrorKind::BadInline, format!("{what}: {name} is not allowed here"))
+}
+
+/// Write one inline message Python holds (`None` for null) of the one type
+/// `T` the field allows, inlined in a message at `depth`.
+pub fn write_inline_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, depth: usize, what: &str) -> PyResult<()> {
+    let py = value.py();
+    if value.is_none() {
+        return ok(py, w.u16(rs::NULL_ID));
+    }
+    let Ok(m) = value.cast::<T>() else {
+        return Err(not_allowed(value, what));
+    };
+    check_depth(py, depth + 1, encode_limit())?;
+    ok(py, w.u16(T::ID))?;
+    m.borrow().write_fields(py, w, depth + 1)
+}
+
+/// Write a message-list Python holds (a `list` or `tuple`) of the one type `T`.
+pub fn write_list_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, depth: usize, what: &str) -> PyResult<()> {
+    let py = value.py();
+    if let Ok(l) = value.cast::<PyList>() {
+        ok(py, w.count(list_count(py, l.len(), what)?))?;
+        for item in l.iter() {
+            write_inline_one::<T>(w, &item, depth, what)?;
+        }
+    } else if let Ok(t) = value.cast::<PyTuple>() {
+        ok(py, w.count(list_count(py, t.len(), what)?))?;
+        for item in t.iter() {
+            write_inline_one::<T>(w, &item, depth, what)?;
+        }
+    } else {
+        return Err(error(py, ErrorKind::BadValue, format!("{what}: expected a list")));
+    }
+    Ok(())
+}
+
+fn list_count(py: Python<'_>, n: usize, what: &str) -> PyResult<usize> {
+    if n > rs::MAX_PAYLOAD_SIZE / 2 {
+        return Err(error(py, ErrorKind::TooLong, format!("{what}: a list of {n} messages")));
+    }
+    Ok(n)
 }
 
 /// Refuse, as python-pure does when the attribute is set, an inline message of
@@ -504,72 +565,75 @@ pub fn check_inline(value: &Bound<'_, PyAny>, allowed: Allowed, what: &str) -> P
     Err(error(value.py(), ErrorKind::BadInline, format!("{what}: {name} is not allowed")))
 }
 
-/// Write a message-list Python holds (a `list` or `tuple`).
+/// Write a message-list Python holds (a `list` or `tuple`) of a group or of any type.
 pub fn write_list_py(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, allowed: Allowed, depth: usize, what: &str) -> PyResult<()> {
     let py = value.py();
-    let items: Vec<Bound<'_, PyAny>> = if let Ok(l) = value.cast::<PyList>() {
-        l.iter().collect()
+    if let Ok(l) = value.cast::<PyList>() {
+        ok(py, w.count(list_count(py, l.len(), what)?))?;
+        for item in l.iter() {
+            write_inline_py(w, &item, allowed, depth, what)?;
+        }
     } else if let Ok(t) = value.cast::<PyTuple>() {
-        t.iter().collect()
+        ok(py, w.count(list_count(py, t.len(), what)?))?;
+        for item in t.iter() {
+            write_inline_py(w, &item, allowed, depth, what)?;
+        }
     } else {
         return Err(error(py, ErrorKind::BadValue, format!("{what}: expected a list")));
-    };
-    if items.len() > rs::MAX_PAYLOAD_SIZE / 2 {
-        return Err(error(py, ErrorKind::TooLong, format!("{what}: a list of {} messages", items.len())));
-    }
-    w.count(items.len()).map_err(|e| codec_error(py, &e))?;
-    for item in &items {
-        write_inline_py(w, item, allowed, depth, what)?;
     }
     Ok(())
 }
 
-/// Write an inline message still held in Rust.
+/// Write an inline message still held in Rust, inlined in a message at `depth`.
 pub fn write_inline_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v: &Option<Box<T>>, depth: usize) -> PyResult<()> {
-    let r = match v {
-        None => w.u16(rs::NULL_ID),
-        Some(m) => {
-            check_depth(py, depth + 1, encode_limit())?;
-            w.u16(T::ID).and_then(|()| m.encode_at(w, depth))
-        }
-    };
-    r.map_err(|e| codec_error(py, &e))
+    match v {
+        None => ok(py, w.u16(rs::NULL_ID)),
+        Some(m) => write_element_rs(py, w, T::ID, |w| m.encode_at(w, depth + 1), depth),
+    }
 }
 
 /// Write an inline message of a group or of any type still held in Rust.
 pub fn write_inline_any_rs(py: Python<'_>, w: &mut Writer<'_>, v: &Option<Box<rs::Message>>, depth: usize) -> PyResult<()> {
-    let r = match v {
-        None => w.u16(rs::NULL_ID),
-        Some(m) => {
-            check_depth(py, depth + 1, encode_limit())?;
-            w.u16(m.id()).and_then(|()| m.encode_at(w, depth))
-        }
-    };
-    r.map_err(|e| codec_error(py, &e))
+    match v {
+        None => ok(py, w.u16(rs::NULL_ID)),
+        Some(m) => write_element_rs(py, w, m.id(), |w| m.encode_at(w, depth + 1), depth),
+    }
 }
 
 /// Write a message-list still held in Rust.
-pub fn write_list_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v: &[T], depth: usize) -> PyResult<()> {
-    w.count(v.len()).map_err(|e| codec_error(py, &e))?;
-    if !v.is_empty() {
-        check_depth(py, depth + 1, encode_limit())?;
-    }
-    for m in v {
-        w.u16(T::ID).and_then(|()| m.encode_at(w, depth)).map_err(|e| codec_error(py, &e))?;
+pub fn write_list_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v: &[Option<T>], depth: usize) -> PyResult<()> {
+    ok(py, w.count(v.len()))?;
+    for e in v {
+        match e {
+            None => ok(py, w.u16(rs::NULL_ID))?,
+            Some(m) => write_element_rs(py, w, T::ID, |w| m.encode_at(w, depth + 1), depth)?,
+        }
     }
     Ok(())
 }
 
 /// Write a message-list of a group or of any type still held in Rust.
-pub fn write_list_any_rs(py: Python<'_>, w: &mut Writer<'_>, v: &[rs::Message], depth: usize) -> PyResult<()> {
-    w.count(v.len()).map_err(|e| codec_error(py, &e))?;
-    if !v.is_empty() {
-        check_depth(py, depth + 1, encode_limit())?;
-    }
-    for m in v {
-        w.u16(m.id()).and_then(|()| m.encode_at(w, depth)).map_err(|e| codec_error(py, &e))?;
+pub fn write_list_any_rs(py: Python<'_>, w: &mut Writer<'_>, v: &[Option<rs::Message>], depth: usize) -> PyResult<()> {
+    ok(py, w.count(v.len()))?;
+    for e in v {
+        match e {
+            None => ok(py, w.u16(rs::NULL_ID))?,
+            Some(m) => write_element_rs(py, w, m.id(), |w| m.encode_at(w, depth + 1), depth)?,
+        }
     }
     Ok(())
+}
+
+fn write_element_rs(
+    py: Python<'_>,
+    w: &mut Writer<'_>,
+    id: u16,
+    write: impl FnOnce(&mut Writer<'_>) -> Result<(), rs::Error>,
+    depth: usize,
+) -> PyResult<()> {
+    check_depth(py, depth + 1, encode_limit())?;
+    ok(py, w.u16(id))?;
+    ok(py, write(w))
 }
 
 /// Map a Rust codec result into Python's.
@@ -769,14 +833,8 @@ fn with_buffer<R>(buf: &Bound<'_, PyAny>, f: impl FnOnce(&[u8]) -> R) -> PyResul
 /// Decode one packet into a Rust packet (then made Python by the generated code).
 pub fn decode_packet(buf: &Bound<'_, PyAny>, strict: bool, max_depth: usize) -> PyResult<rs::Packet> {
     let py = buf.py();
-    let opts = rs::DecodeOptions { strict, max_depth: rs_max_depth(max_depth) };
+    let opts = rs::DecodeOptions { strict, max_depth };
     with_buffer(buf, |b| rs::decode_with(b, &opts))?.map_err(|e| codec_error(py, &e))
-}
-
-/// The Rust crate's depth limit for python-pure's: python-pure counts the
-/// top-level message as depth 1, the Rust crate as depth 0.
-fn rs_max_depth(max_depth: usize) -> usize {
-    max_depth.saturating_sub(1)
 }
 
 thread_local! {

@@ -1,0 +1,106 @@
+"""conformance/testee plug-in for python-native: the compiled ``imc._native``.
+
+prepare() generates, for the spec, the Rust crate, the pure package and the PyO3
+crate into build_dir (rust/, python/, pyo3/), builds the extension with cargo in
+release mode and puts it into the package as ``imc/_native``, checks that
+``import imc`` picks it, and returns the argv of the Python testee (the same
+program as python-pure's) over that package.
+
+Cargo's target folder is shared by every spec (``$IMCGEN_CACHE/pyo3-target``),
+so PyO3 and the other dependencies are compiled once; a lock file serialises
+builds, which all produce the same library path.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import importlib.machinery
+import os
+import shutil
+import subprocess
+import sys
+import types
+from collections.abc import Callable
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+TESTEE = ROOT / "conformance" / "testees" / "python_testee.py"
+
+
+def runtime_hash() -> str:
+    """A hash of the hand-written runtimes the build copies in (the testee's
+    cache key covers the templates and the generator, not these)."""
+    h = hashlib.sha256()
+    for p in sorted((ROOT / "runtime").rglob("*")):
+        if p.is_file():
+            h.update(str(p.relative_to(ROOT)).encode() + b"\0" + p.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def cache_dir(spec_path: Path) -> Path:
+    """The build folder conformance/testee gives python-native for this spec."""
+    loader = importlib.machinery.SourceFileLoader("conformance_testee", str(ROOT / "conformance" / "testee"))
+    testee = types.ModuleType(loader.name)
+    testee.__file__ = loader.path
+    loader.exec_module(testee)
+    md5 = hashlib.md5(spec_path.read_bytes()).hexdigest()
+    src = [ROOT / "templates", ROOT / "generator" / "imcgen", ROOT / "conformance" / "backends"]
+    key = f"{md5}-{testee.tree_hash(*[p for p in src if p.exists()])}"
+    return Path(os.environ.get("IMCGEN_CACHE", ROOT / ".cache" / "testee")) / "python-native" / key
+
+
+def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
+    """Generate and build the package for a spec; returns the folder holding ``imc``."""
+    package = build_dir / "python"
+    done = build_dir / "python-native.done"
+    stamp = runtime_hash()
+    if done.is_file() and done.read_text().strip() == stamp:
+        log(f"using the cached build {package}")
+        return package
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen.backends import pyo3
+    from imcgen.generate import generate
+    from imcgen.spec import load
+
+    log(f"generating rust, python and pyo3 for {spec_path} into {build_dir}")
+    generate(spec_path, build_dir, ["rust", "python", "pyo3"])
+    init = package / "imc" / "__init__.py"
+    for rel, text in pyo3.package_files(load(spec_path), init.read_text()).items():
+        (package / rel).write_text(text)
+    shutil.copy(build_dir / "pyo3" / "imc" / "_native.pyi", package / "imc" / "_native.pyi")
+
+    target = Path(os.environ.get("IMCGEN_CACHE", ROOT / ".cache" / "testee")) / "pyo3-target"
+    target.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ, CARGO_TARGET_DIR=str(target), PYO3_BUILD_EXTENSION_MODULE="1")
+    env.setdefault("PYO3_PYTHON", sys.executable)
+    with open(target / "imcgen.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        log("cargo build --release (the first build compiles PyO3 too)")
+        proc = subprocess.run(
+            ["cargo", "build", "--release", "--quiet", "--manifest-path", str(build_dir / "pyo3" / "Cargo.toml")],
+            stdout=sys.stderr,
+            stderr=sys.stderr,
+            env=env,
+            check=False,
+        )
+        if proc.returncode != 0:
+            raise RuntimeError(f"cargo build failed ({proc.returncode})")
+        shutil.copy(target / "release" / "lib_native.so", package / "imc" / "_native.so")
+    check = subprocess.run(
+        [sys.executable, "-c", "import imc, sys; sys.exit(imc.IMPLEMENTATION != 'native')"],
+        cwd=package,
+        env=dict(os.environ, IMC_PURE="0"),
+        stdout=sys.stderr,
+        stderr=sys.stderr,
+        check=False,
+    )
+    if check.returncode != 0:
+        raise RuntimeError(f"import imc from {package} does not give the compiled module")
+    done.write_text(stamp + "\n")
+    return package
+
+
+def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
+    package = build(spec_path, build_dir, log)
+    return [sys.executable, str(TESTEE), "--path", str(package), "--backend", "python-native"]
