@@ -53,6 +53,8 @@ class Result {
   const T& value() const& noexcept { return value_; }
   T&& value() && noexcept { return std::move(value_); }
   T& operator*() & noexcept { return value_; }
+  const T& operator*() const& noexcept { return value_; }
+  T&& operator*() && noexcept { return std::move(value_); }
   T* operator->() noexcept { return &value_; }
   const T* operator->() const noexcept { return &value_; }
 
