@@ -25,9 +25,13 @@ void write_sized(Writer& w, const Bytes& v) noexcept {
 
 }  // namespace
 
-void encode_text(Writer& w, const std::string& v) noexcept { write_sized(w, v); }
+void encode_text(Writer& w, const std::string& v) noexcept {
+  write_sized(w, v);
+}
 
-void encode_bytes(Writer& w, const std::vector<std::uint8_t>& v) noexcept { write_sized(w, v); }
+void encode_bytes(Writer& w, const std::vector<std::uint8_t>& v) noexcept {
+  write_sized(w, v);
+}
 
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
   const Message* m = h.get();
@@ -63,10 +67,16 @@ bool decode_scalar(Reader& r, std::uint32_t& v, const char* where) noexcept {
 bool decode_scalar(Reader& r, std::int64_t& v, const char* where) noexcept {
   return r.get(v, where);
 }
-bool decode_scalar(Reader& r, float& v, const char* where) noexcept { return r.get(v, where); }
-bool decode_scalar(Reader& r, double& v, const char* where) noexcept { return r.get(v, where); }
+bool decode_scalar(Reader& r, float& v, const char* where) noexcept {
+  return r.get(v, where);
+}
+bool decode_scalar(Reader& r, double& v, const char* where) noexcept {
+  return r.get(v, where);
+}
 
-bool decode_text(Reader& r, std::string& v, const char* where) { return read_sized(r, v, where); }
+bool decode_text(Reader& r, std::string& v, const char* where) {
+  return read_sized(r, v, where);
+}
 
 bool decode_bytes(Reader& r, std::vector<std::uint8_t>& v, const char* where) {
   return read_sized(r, v, where);

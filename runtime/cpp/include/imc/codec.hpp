@@ -219,7 +219,6 @@ class VectorListRef final : public ListRef {
   std::vector<H>& v_;
 };
 
-
 struct DynamicVisitor {
   FieldVisitor& v;
   template <class T>
@@ -244,7 +243,6 @@ struct DynamicVisitor {
     return v.field(name, bytes);
   }
 };
-
 
 template <class M>
 bool visit_fields(M& m, FieldVisitor& v) {
