@@ -54,18 +54,8 @@ def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> li
     crate = build_dir / "imc" / "rust"
 
     testee = build_dir / "testee"
-    (testee / "src").mkdir(parents=True, exist_ok=True)
     name = f"imc-testee-{build_dir.name[:12]}"
-    manifest = (TESTEE / "Cargo.toml").read_text()
-    if IMC_DEP not in manifest:
-        raise RuntimeError(f"{TESTEE / 'Cargo.toml'} lacks the line {IMC_DEP!r}")
-    manifest = manifest.replace(IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde"] }}')
-    manifest = manifest.replace('name = "imc-testee"\nversion', f'name = "{name}"\nversion')
-    manifest = manifest.replace('[[bin]]\nname = "imc-testee"', f'[[bin]]\nname = "{name}"')
-    _write(testee / "Cargo.toml", manifest)
-    _write(testee / "Cargo.lock", (TESTEE / "Cargo.lock").read_text())
-    for src in sorted((TESTEE / "src").glob("*.rs")):
-        _write(testee / "src" / src.name, src.read_text())
+    stage(crate, testee, name)
 
     target = target_dir(build_dir)
     log(f"cargo build ({PROFILE}) of the testee for {spec_path.name} in {testee}")
@@ -83,6 +73,22 @@ def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> li
         shutil.copy2(built, tmp)
         os.replace(tmp, exe)
     return [str(exe)]
+
+
+def stage(crate: Path, dest: Path, name: str) -> None:
+    """Copy the testee crate to dest with its `imc` dependency pointed at
+    crate and its package and testee binary named `name`."""
+    (dest / "src").mkdir(parents=True, exist_ok=True)
+    manifest = (TESTEE / "Cargo.toml").read_text()
+    if IMC_DEP not in manifest:
+        raise RuntimeError(f"{TESTEE / 'Cargo.toml'} lacks the line {IMC_DEP!r}")
+    manifest = manifest.replace(IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde"] }}')
+    manifest = manifest.replace('name = "imc-testee"\nversion', f'name = "{name}"\nversion')
+    manifest = manifest.replace('[[bin]]\nname = "imc-testee"', f'[[bin]]\nname = "{name}"')
+    _write(dest / "Cargo.toml", manifest)
+    _write(dest / "Cargo.lock", (TESTEE / "Cargo.lock").read_text())
+    for src in sorted((TESTEE / "src").glob("*.rs")):
+        _write(dest / "src" / src.name, src.read_text())
 
 
 def _write(path: Path, text: str) -> None:

@@ -152,7 +152,7 @@ pub fn plaintext(v: &Value) -> Result<Text, Error> {
             .chars()
             .map(|c| u8::try_from(c).map_err(|_| bad(format!("{c:?} is not a Latin-1 character"))))
             .collect::<Result<Vec<u8>, Error>>()
-            .map(Text),
+            .map(Text::from),
         _ => Err(bad(format!("{v} is not a string"))),
     }
 }

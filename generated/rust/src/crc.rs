@@ -44,29 +44,32 @@ const fn build_tables() -> [[u16; 256]; SLICES] {
 
 static TABLES: [[u16; 256]; SLICES] = build_tables();
 
+/// The table entry of byte `k` (0 = lowest) of `word`.
+#[inline(always)]
+fn at(t: &[u16; 256], word: u64, k: u32) -> u16 {
+    t[((word >> (8 * k)) & 0xFF) as usize]
+}
+
 /// Continue a CRC-16/ARC over `data`, starting from `crc` (0 for a new one).
 pub fn crc16_update(mut crc: u16, data: &[u8]) -> u16 {
     let t = &TABLES;
     let mut chunks = data.chunks_exact(SLICES);
     for c in &mut chunks {
-        let lo = (crc as u8) ^ c[0];
-        let hi = ((crc >> 8) as u8) ^ c[1];
-        crc = t[15][lo as usize]
-            ^ t[14][hi as usize]
-            ^ t[13][c[2] as usize]
-            ^ t[12][c[3] as usize]
-            ^ t[11][c[4] as usize]
-            ^ t[10][c[5] as usize]
-            ^ t[9][c[6] as usize]
-            ^ t[8][c[7] as usize]
-            ^ t[7][c[8] as usize]
-            ^ t[6][c[9] as usize]
-            ^ t[5][c[10] as usize]
-            ^ t[4][c[11] as usize]
-            ^ t[3][c[12] as usize]
-            ^ t[2][c[13] as usize]
-            ^ t[1][c[14] as usize]
-            ^ t[0][c[15] as usize];
+        // Two 8-byte loads instead of sixteen 1-byte ones; the running CRC
+        // folds into the first two bytes.
+        let mut lo = [0u8; 8];
+        let mut hi = [0u8; 8];
+        lo.copy_from_slice(&c[..8]);
+        hi.copy_from_slice(&c[8..]);
+        let a = u64::from_le_bytes(lo) ^ u64::from(crc);
+        let b = u64::from_le_bytes(hi);
+        // The second word does not depend on the CRC: its half of the sum
+        // overlaps with the previous step.
+        let rest = (at(&t[7], b, 0) ^ at(&t[6], b, 1) ^ at(&t[5], b, 2) ^ at(&t[4], b, 3))
+            ^ (at(&t[3], b, 4) ^ at(&t[2], b, 5) ^ at(&t[1], b, 6) ^ at(&t[0], b, 7));
+        let mid = (at(&t[13], a, 2) ^ at(&t[12], a, 3) ^ at(&t[11], a, 4))
+            ^ (at(&t[10], a, 5) ^ at(&t[9], a, 6) ^ at(&t[8], a, 7));
+        crc = (at(&t[15], a, 0) ^ at(&t[14], a, 1)) ^ (mid ^ rest);
     }
     for &b in chunks.remainder() {
         crc = (crc >> 8) ^ t[0][((crc ^ u16::from(b)) & 0xFF) as usize];

@@ -67,7 +67,7 @@ pub use packet::{
     decode, decode_with, encode, encode_into, DecodeOptions, Header, MessageType, Packet,
     DEFAULT_MAX_DEPTH, FOOTER_SIZE, HEADER_SIZE, MAX_PACKET_SIZE, MAX_PAYLOAD_SIZE, NULL_ID, SYNC,
 };
-pub use text::Text;
+pub use text::{SmallBytes, Text};
 pub use wire::{ByteOrder, Reader, Writer};
 
 /// The version of the spec this crate was generated from.

@@ -67,7 +67,7 @@ impl Src<'_> {
     }
 
     fn text(&mut self) -> Text {
-        Text(self.bytes())
+        Text::from(self.bytes())
     }
 
     /// Whether to nest one more level (never past depth 2).

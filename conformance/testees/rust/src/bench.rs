@@ -4,33 +4,53 @@
 //!
 //!     imc-bench [--seconds S]
 //!
+//! Times are CPU time of the benchmarking thread (Linux's schedstat), so
+//! other work on the machine does not count against the codec.
+//!
 //! Cases: EstimatedState (fixed size) and a ~1 KB TrexPlan (10 tokens of 5
 //! attributes); a case whose message the spec lacks is skipped. Messages are
 //! built through canonical JSON, so the bench compiles against any spec.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use imc::{crc16, decode, encode, encode_into, ByteOrder, Packet};
 use serde_json::json;
 
-/// Run `f` repeatedly for about `secs`; returns nanoseconds per call.
+/// The CPU time of this thread in nanoseconds (Linux), so the figures hold
+/// on a machine shared with other work; wall-clock time elsewhere.
+fn clock() -> impl Fn() -> u64 {
+    let start = Instant::now();
+    let cpu = || -> Option<u64> {
+        std::fs::read_to_string("/proc/thread-self/schedstat")
+            .ok()?
+            .split_whitespace()
+            .next()?
+            .parse()
+            .ok()
+    };
+    let use_cpu = cpu().is_some();
+    move || if use_cpu { cpu().unwrap_or(0) } else { start.elapsed().as_nanos() as u64 }
+}
+
+/// Run `f` repeatedly for about `secs` of CPU time; nanoseconds per call.
 fn time(secs: f64, mut f: impl FnMut()) -> f64 {
     for _ in 0..1000 {
         f();
     }
-    let budget = Duration::from_secs_f64(secs);
+    let now = clock();
+    let budget = (secs * 1e9) as u64;
     let mut iters: u64 = 0;
     let mut batch: u64 = 1000;
-    let start = Instant::now();
+    let start = now();
     loop {
         for _ in 0..batch {
             f();
         }
         iters += batch;
-        let spent = start.elapsed();
+        let spent = now() - start;
         if spent >= budget {
-            return spent.as_nanos() as f64 / iters as f64;
+            return spent as f64 / iters as f64;
         }
         batch = batch.saturating_mul(2).min(1 << 20);
     }
@@ -107,7 +127,14 @@ fn main() {
     if let Some(i) = args.iter().position(|a| a == "--seconds") {
         secs = args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(secs);
     }
-    println!("imc {} ({} messages, spec MD5 {})", imc::SPEC_VERSION, imc::MESSAGE_COUNT, imc::SPEC_MD5);
+    println!(
+        "imc {} ({} messages, spec MD5 {}); size_of Message {} bytes, Packet {} bytes",
+        imc::SPEC_VERSION,
+        imc::MESSAGE_COUNT,
+        imc::SPEC_MD5,
+        std::mem::size_of::<imc::Message>(),
+        std::mem::size_of::<Packet>()
+    );
     case("EstimatedState", estimated_state(), secs);
     case("TrexPlan", trex_plan(), secs);
     let data: Vec<u8> = (0..1 << 20).map(|i: u32| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
