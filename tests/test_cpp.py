@@ -18,12 +18,10 @@ import sys
 from pathlib import Path
 
 import pytest
-
+from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen.backends import cpp
 from imcgen.generate import generate
 from imcgen.spec import load
-
-from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
 
 CACHE = ROOT / ".cache" / "cpp-tests"
 STRICT = "-Wall -Wextra -Wpedantic -Werror"

@@ -26,42 +26,22 @@ DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messa
 MESSAGES_PER_SOURCE = 40
 
 CPP_KEYWORDS = frozenset(
-    """alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t
-    char16_t char32_t class compl concept const consteval constexpr constinit const_cast
-    continue co_await co_return co_yield decltype default delete do double dynamic_cast else
-    enum explicit export extern false float for friend goto if inline int long mutable
-    namespace new noexcept not not_eq nullptr operator or or_eq private protected public
-    register reinterpret_cast requires return short signed sizeof static static_assert
-    static_cast struct switch template this thread_local throw true try typedef typeid
-    typename union unsigned using virtual void volatile wchar_t while xor xor_eq final
-    override import module""".split()
+    ["alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char", "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr", "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or", "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq", "final", "override", "import", "module"]
 )
 
 #: Macros that standard or POSIX headers (or GNU mode) may define.
 MACROS = frozenset(
-    """NULL EOF BUFSIZ FILENAME_MAX FOPEN_MAX TMP_MAX L_tmpnam SEEK_SET SEEK_CUR SEEK_END
-    EXIT_SUCCESS EXIT_FAILURE RAND_MAX MB_CUR_MAX CHAR_BIT INFINITY NAN HUGE_VAL HUGE_VALF
-    FP_NAN FP_INFINITE FP_ZERO FP_NORMAL FP_SUBNORMAL DOMAIN SING OVERFLOW UNDERFLOW TLOSS
-    PLOSS EDOM ERANGE EILSEQ EPERM ENOENT ESRCH EINTR EIO ENXIO E2BIG ENOEXEC EBADF ECHILD
-    EAGAIN ENOMEM EACCES EFAULT EBUSY EEXIST EXDEV ENODEV ENOTDIR EISDIR EINVAL ENFILE
-    EMFILE ENOTTY EFBIG ENOSPC ESPIPE EROFS EMLINK EPIPE ETIMEDOUT ECONNREFUSED ENOTSUP
-    ENOSYS EOVERFLOW ECANCELED assert errno stdin stdout stderr linux unix i386 major minor
-    offsetof setjmp va_arg va_start va_end""".split()
+    ["NULL", "EOF", "BUFSIZ", "FILENAME_MAX", "FOPEN_MAX", "TMP_MAX", "L_tmpnam", "SEEK_SET", "SEEK_CUR", "SEEK_END", "EXIT_SUCCESS", "EXIT_FAILURE", "RAND_MAX", "MB_CUR_MAX", "CHAR_BIT", "INFINITY", "NAN", "HUGE_VAL", "HUGE_VALF", "FP_NAN", "FP_INFINITE", "FP_ZERO", "FP_NORMAL", "FP_SUBNORMAL", "DOMAIN", "SING", "OVERFLOW", "UNDERFLOW", "TLOSS", "PLOSS", "EDOM", "ERANGE", "EILSEQ", "EPERM", "ENOENT", "ESRCH", "EINTR", "EIO", "ENXIO", "E2BIG", "ENOEXEC", "EBADF", "ECHILD", "EAGAIN", "ENOMEM", "EACCES", "EFAULT", "EBUSY", "EEXIST", "EXDEV", "ENODEV", "ENOTDIR", "EISDIR", "EINVAL", "ENFILE", "EMFILE", "ENOTTY", "EFBIG", "ENOSPC", "ESPIPE", "EROFS", "EMLINK", "EPIPE", "ETIMEDOUT", "ECONNREFUSED", "ENOTSUP", "ENOSYS", "EOVERFLOW", "ECANCELED", "assert", "errno", "stdin", "stdout", "stderr", "linux", "unix", "i386", "major", "minor", "offsetof", "setjmp", "va_arg", "va_start", "va_end"]
 )
 
 #: Names every message type already has (its base class and its own declarations).
 MESSAGE_MEMBERS = frozenset(
-    """header extra ID ABBREV IS_FIXED MIN_SIZE for_each_field message_id message_abbrev
-    create clone payload_size encode_fields decode_fields visit_fields fields_equal Message Header
-    Writer Reader FieldVisitor ConstFieldVisitor imc std""".split()
+    ["header", "extra", "ID", "ABBREV", "IS_FIXED", "MIN_SIZE", "for_each_field", "message_id", "message_abbrev", "create", "clone", "payload_size", "encode_fields", "decode_fields", "visit_fields", "fields_equal", "Message", "Header", "Writer", "Reader", "FieldVisitor", "ConstFieldVisitor", "imc", "std"]
 )
 
 #: Names in namespace imc that message, enum and group names must not take.
 NAMESPACE_NAMES = frozenset(
-    """Message Header Inline InlineOf InlineAny InlineBase AnyMessage ListRef InlineRef
-    FieldVisitor ConstFieldVisitor Reader Writer ByteOrder ByteView Errc Error Result
-    DecodeOptions is_bitfield any decode encode packet_size crc16 make_message message_id
-    message_abbrev error_name detail groups json spec std""".split()
+    ["Message", "Header", "Inline", "InlineOf", "InlineAny", "InlineBase", "AnyMessage", "ListRef", "InlineRef", "FieldVisitor", "ConstFieldVisitor", "Reader", "Writer", "ByteOrder", "ByteView", "Errc", "Error", "Result", "DecodeOptions", "is_bitfield", "any", "decode", "encode", "packet_size", "crc16", "make_message", "message_id", "message_abbrev", "error_name", "detail", "groups", "json", "spec", "std"]
 )
 
 INT_TYPES = {
@@ -215,6 +195,23 @@ def field_type(spec: Spec, f: Field, globals_: dict[str, dict[str, object]]) -> 
     return f"std::vector<{handle}>" if t.kind == "message-list" else handle
 
 
+def enum_value_name(
+    f: Field, value: int, local: list[dict[str, object]], globals_: dict[str, dict[str, object]]
+) -> str | None:
+    """The C++ name of a field's enumeration value, when the value has one."""
+    if f.values is None or f.values.kind not in ("enum", "bitfield"):
+        return None
+    v = f.values.value_by_id(value)
+    if v is None:
+        return None
+    ctx = globals_.get(f.values.abbrev) if f.values.is_global else (local[-1] if local else None)
+    if ctx is None:
+        return None
+    enumerators = ctx["enumerators"]
+    assert isinstance(enumerators, list)
+    return next((str(e["name"]) for e in enumerators if e["id"] == v.id_text), None)
+
+
 def message_context(
     spec: Spec, m: Message, globals_: dict[str, dict[str, object]]
 ) -> dict[str, object]:
@@ -263,12 +260,9 @@ def message_context(
                 init = (
                     f" = {lit}" if ctype.startswith("std::") else f" = static_cast<{ctype}>({lit})"
                 )
-                if f.values is not None and f.values.kind in ("enum", "bitfield"):
-                    v = f.values.value_by_id(int(default))
-                    ename = next((e for e in enums if e["name"] == ctype), None)
-                    if v is not None and ename is not None:
-                        vname = next(x["name"] for x in ename["values"] if x["id"] == v.id_text)  # type: ignore[index]
-                        init = f" = {ctype}::{vname}"
+                named = enum_value_name(f, int(default), enums, globals_)
+                if named is not None:
+                    init = f" = {ctype}::{named}"
             else:
                 init = "{}" if not ctype.startswith("std::") else " = 0"
         elif f.type.kind == "float":
