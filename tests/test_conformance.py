@@ -74,13 +74,14 @@ def test_runner_passes_every_backend_on_every_spec(
         vectors = corpus.load_vectors(corpus.corpus_dir_for(path))
         n_pos = sum("error" not in v for v in vectors)
         n_neg = len(vectors) - n_pos
+        n_min = sum("error" not in v and "/defaults-" in v["case"] for v in vectors)
         rows = doc["matrix"][label]
         for b in BACKENDS:
             cells = rows[b]
             expect = {
                 "decode": n_pos,
                 "re-encode": n_pos,
-                "encode": n_pos,
+                "encode": n_pos + n_min,
                 "random": N_RANDOM * len(spec.messages),
             }
             if n_neg:

@@ -171,6 +171,14 @@ def check_corpus(
         eerr = _hex_diff(e, v["bin"])
         run.add(Result(row, label, "encode", case, not eerr, eerr), listed)
 
+    # a message with nothing set: missing header values and fields take DUNE's
+    # defaults (0, empty, null, whatever the spec's `value`), as in defaults-*
+    minimal = [v for v in pos if v["case"].split("/", 1)[1].startswith("defaults-")]
+    reqs_min = [{"op": "encode", "message": {"abbrev": v["message"]["abbrev"]}} for v in minimal]
+    for v, e in zip(minimal, _batched(t, reqs_min)):
+        eerr = _hex_diff(e, v["bin"])
+        run.add(Result(row, label, "encode", v["case"] + "/minimal", not eerr, eerr), listed)
+
     reqs: list[Any] = []
     for v in neg:
         if v["op"] == "encode":
@@ -363,20 +371,20 @@ def format_matrix(run: Run, max_failures: int = 10) -> str:
     for spec, rows in mx.items():
         lines.append(f"\n{spec}")
         width = max(len(r) for r in rows) + 2
-        lines.append(" " * width + "".join(f"{c:>14}" for c in CHECKS))
+        lines.append(" " * width + "".join(f"{c:>18}" for c in CHECKS))
         for row, cells in rows.items():
             txt = []
             for c in CHECKS:
                 cell = cells.get(c)
                 if cell is None:
-                    txt.append(f"{'-':>14}")
+                    txt.append(f"{'-':>18}")
                     continue
                 s = f"{cell['passed']}/{cell['total']}"
                 if cell["expected_fail"]:
                     s += f" ({cell['expected_fail']}xf)"
                 if cell["misses"]:
                     s += " !"
-                txt.append(f"{s:>14}")
+                txt.append(f" {s:>17}")
             lines.append(f"{row:<{width}}" + "".join(txt))
     misses = run.misses
     if misses:
