@@ -147,15 +147,74 @@ impl Wire {
 /// nesting `depth` (1 for a top-level message).
 pub type WriteFn = fn(&Bound<'_, PyAny>, &mut Writer<'_>, usize) -> PyResult<()>;
 
-/// One message class: its identity and how to write it.
+/// Reads field `index` of the message `obj` (of this class).
+pub type GetFn = fn(&Bound<'_, PyAny>, u16) -> PyResult<Py<PyAny>>;
+
+/// Sets field `index` of the message `obj` (of this class).
+pub type SetFn = fn(&Bound<'_, PyAny>, u16, &Bound<'_, PyAny>) -> PyResult<()>;
+
+/// One message class: its identity, its attributes and how to read, set and
+/// write them.
 #[derive(Debug)]
 pub struct Info {
     /// The message id.
     pub id: u16,
     /// The abbreviation.
     pub abbrev: &'static str,
+    /// The Python attribute of each field, in field order.
+    pub attrs: &'static [&'static str],
     /// Writes the payload.
     pub write: WriteFn,
+    /// Reads a field.
+    pub get: GetFn,
+    /// Sets a field.
+    pub set: SetFn,
+}
+
+/// The error of a field index a class does not have (a bug, never an input).
+pub fn no_field(index: u16) -> PyErr {
+    pyo3::exceptions::PyAttributeError::new_err(format!("no field {index}"))
+}
+
+/// A field of a message class: a data descriptor on the class that reads and
+/// sets the value in the object's Rust struct.
+#[pyclass(module = "imc", name = "Field", frozen)]
+pub struct Field {
+    info: &'static Info,
+    index: u16,
+}
+
+#[pymethods]
+impl Field {
+    fn __get__(slf: &Bound<'_, Self>, obj: Option<&Bound<'_, PyAny>>, _owner: Option<&Bound<'_, PyAny>>) -> PyResult<Py<PyAny>> {
+        let this = slf.get();
+        match obj {
+            Some(obj) if !obj.is_none() => (this.info.get)(obj, this.index),
+            _ => Ok(slf.clone().into_any().unbind()),
+        }
+    }
+
+    fn __set__(&self, obj: &Bound<'_, PyAny>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        (self.info.set)(obj, self.index, value)
+    }
+
+    fn __delete__(&self, _obj: &Bound<'_, PyAny>) -> PyResult<()> {
+        let attr = self.info.attrs[usize::from(self.index)];
+        Err(pyo3::exceptions::PyAttributeError::new_err(format!("cannot delete {}.{attr}", self.info.abbrev)))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<field {}.{}>", self.info.abbrev, self.info.attrs[usize::from(self.index)])
+    }
+}
+
+/// Put a [`Field`] on the class for every field of the message.
+pub fn add_fields(cls: &Bound<'_, PyType>, info: &'static Info) -> PyResult<()> {
+    for (index, attr) in info.attrs.iter().enumerate() {
+        let index = u16::try_from(index).map_err(|_| no_field(u16::MAX))?;
+        cls.setattr(*attr, Bound::new(cls.py(), Field { info, index })?)?;
+    }
+    Ok(())
 }
 
 /// Which messages an inline field or a message-list accepts.
@@ -486,7 +545,7 @@ pub fn write_inline_py(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, allowed: Al
         return w.u16(rs::NULL_ID).map_err(|e| codec_error(py, &e));
     }
     let info = match value.cast::<Message>() {
-        Ok(m) => m.borrow().info,
+        Ok(m) => m.try_borrow()?.info,
         Err(_) => None,
     };
     let Some(info) = info.filter(|i| allowed.allows(i.id)) else {
@@ -522,7 +581,7 @@ pub fn write_inline_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAn
     };
     check_depth(py, depth + 1, encode_limit())?;
     ok(py, w.u16(T::ID))?;
-    m.borrow().write_fields(py, w, depth + 1)
+    m.try_borrow()?.write_fields(py, w, depth + 1)
 }
 
 /// Write a message-list Python holds (a `list` or `tuple`) of the one type `T`.
@@ -557,7 +616,7 @@ pub fn check_inline(value: &Bound<'_, PyAny>, allowed: Allowed, what: &str) -> P
     if value.is_none() {
         return Ok(());
     }
-    let info = value.cast::<Message>().ok().and_then(|m| m.borrow().info);
+    let info = value.cast::<Message>().ok().and_then(|m| m.try_borrow().ok().and_then(|b| b.info));
     if info.is_some_and(|i| allowed.allows(i.id)) {
         return Ok(());
     }
@@ -687,7 +746,7 @@ impl Message {
     fn __init__(slf: &Bound<'_, Self>, args: &Bound<'_, PyTuple>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
         let cls = slf.get_type();
         let name = cls.name()?;
-        if slf.borrow().info.is_none() {
+        if slf.try_borrow()?.info.is_none() {
             return Err(PyTypeError::new_err(format!("{name} is abstract: instantiate a message class")));
         }
         if !args.is_empty() {
@@ -812,6 +871,47 @@ impl Message {
     }
 }
 
+/// The messages of the spec by id and abbrev, and the groups by abbrev: what
+/// python-pure's generic code (JSON, checks) looks classes up in.
+#[pyclass(module = "imc", name = "Registry", frozen)]
+pub struct Registry {
+    /// Message classes by id.
+    #[pyo3(get)]
+    by_id: Py<PyDict>,
+    /// Message classes by abbrev.
+    #[pyo3(get)]
+    by_abbrev: Py<PyDict>,
+    /// Group classes by abbrev.
+    #[pyo3(get)]
+    groups: Py<PyDict>,
+}
+
+impl Registry {
+    /// A registry of these classes.
+    pub fn new(by_id: Py<PyDict>, by_abbrev: Py<PyDict>, groups: Py<PyDict>) -> Self {
+        Self { by_id, by_abbrev, groups }
+    }
+}
+
+#[pymethods]
+impl Registry {
+    /// The class an inline field of this target (a message or group abbrev,
+    /// or None for any message) holds.
+    #[pyo3(signature = (abbrev))]
+    fn target(&self, py: Python<'_>, abbrev: Option<&str>) -> PyResult<Py<PyAny>> {
+        let Some(abbrev) = abbrev else {
+            return Ok(py.get_type::<Message>().into_any().unbind());
+        };
+        if let Some(cls) = self.by_abbrev.bind(py).get_item(abbrev)? {
+            return Ok(cls.unbind());
+        }
+        match self.groups.bind(py).get_item(abbrev)? {
+            Some(cls) => Ok(cls.unbind()),
+            None => Err(pyo3::exceptions::PyKeyError::new_err(abbrev.to_owned())),
+        }
+    }
+}
+
 // -- decode and encode -------------------------------------------------------------------
 
 /// The bytes of a `bytes`, `bytearray` or `memoryview`, borrowed when possible.
@@ -856,7 +956,7 @@ pub fn encode_packet<'py>(msg: &Bound<'py, PyAny>, byte_order: Option<&Bound<'py
         },
     };
     let base = msg.cast::<Message>().ok().and_then(|m| {
-        let b = m.borrow();
+        let b = m.try_borrow().ok()?;
         b.info.map(|i| (i, b.header, b.over.is_empty()))
     });
     let Some((info, header, plain_header)) = base else {
@@ -893,7 +993,7 @@ fn write_packet<'py>(
         ok(py, w.u16(header.dst))?;
         ok(py, w.u8(header.dst_ent))?;
     } else {
-        let base = msg.cast::<Message>()?.borrow();
+        let base = msg.cast::<Message>()?.try_borrow()?;
         let fields = [(TIMESTAMP, Wire::F64, "timestamp"), (SRC, Wire::U16, "src"), (SRC_ENT, Wire::U8, "src_ent"), (DST, Wire::U16, "dst"), (DST_ENT, Wire::U8, "dst_ent")];
         for (index, wire, attr) in fields {
             match base.over.value(index) {
@@ -910,7 +1010,7 @@ fn write_packet<'py>(
     }
     (info.write)(msg, &mut w, 1)?;
     {
-        let base = msg.cast::<Message>()?.borrow();
+        let base = msg.cast::<Message>()?.try_borrow()?;
         let r = match base.over.value(EXTRA) {
             Some(v) => {
                 let v = v.bind(py);
