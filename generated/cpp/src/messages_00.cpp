@@ -40,13 +40,6 @@ bool TrexObservation::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
 }
 
-bool TrexObservation::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const TrexObservation&>(other);
-  return detail::same(timeline, o.timeline) && detail::same(predicate, o.predicate) &&
-         detail::same(attributes, o.attributes);
-}
-
 // TrexCommand
 
 std::unique_ptr<Message> TrexCommand::create() {
@@ -71,13 +64,6 @@ bool TrexCommand::decode_fields(Reader& r) {
 
 bool TrexCommand::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
-}
-
-bool TrexCommand::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const TrexCommand&>(other);
-  return detail::same(command, o.command) && detail::same(goal_id, o.goal_id) &&
-         detail::same(goal_xml, o.goal_xml);
 }
 
 // TrexOperation
@@ -106,12 +92,6 @@ bool TrexOperation::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
 }
 
-bool TrexOperation::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const TrexOperation&>(other);
-  return detail::same(op, o.op) && detail::same(goal_id, o.goal_id) && detail::same(token, o.token);
-}
-
 // TrexAttribute
 
 std::unique_ptr<Message> TrexAttribute::create() {
@@ -136,13 +116,6 @@ bool TrexAttribute::decode_fields(Reader& r) {
 
 bool TrexAttribute::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
-}
-
-bool TrexAttribute::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const TrexAttribute&>(other);
-  return detail::same(name, o.name) && detail::same(attr_type, o.attr_type) &&
-         detail::same(min, o.min) && detail::same(max, o.max);
 }
 
 // TrexToken
@@ -171,13 +144,6 @@ bool TrexToken::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
 }
 
-bool TrexToken::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const TrexToken&>(other);
-  return detail::same(timeline, o.timeline) && detail::same(predicate, o.predicate) &&
-         detail::same(attributes, o.attributes);
-}
-
 // TrexPlan
 
 std::unique_ptr<Message> TrexPlan::create() {
@@ -204,12 +170,6 @@ bool TrexPlan::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
 }
 
-bool TrexPlan::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const TrexPlan&>(other);
-  return detail::same(reactor, o.reactor) && detail::same(tokens, o.tokens);
-}
-
 // Event
 
 std::unique_ptr<Message> Event::create() {
@@ -234,12 +194,6 @@ bool Event::decode_fields(Reader& r) {
 
 bool Event::visit_fields(FieldVisitor& v) {
   return detail::visit_fields(*this, v);
-}
-
-bool Event::fields_equal(const Message& other) const noexcept {
-  if (other.message_id() != ID) return false;
-  const auto& o = static_cast<const Event&>(other);
-  return detail::same(topic, o.topic) && detail::same(data, o.data);
 }
 
 }  // namespace imc

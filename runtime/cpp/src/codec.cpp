@@ -2,6 +2,8 @@
 // fields and inline messages, shared by every message type.
 #include "imc/codec.hpp"
 
+#include <cstring>
+
 namespace imc::detail {
 
 namespace {
@@ -11,8 +13,10 @@ bool read_sized(Reader& r, Bytes& out, const char* where) {
   std::uint16_t n = 0;
   if (!r.get(n, where)) return false;
   if (r.remaining() < n) return r.fail(Errc::bad_payload, where);
-  const auto* p = reinterpret_cast<const typename Bytes::value_type*>(r.position());
-  out.assign(p, p + n);
+  // resize then copy: no work beyond the copy when the size is what it was
+  // (decoding into a reused message), unlike assign's general path.
+  out.resize(n);
+  if (n != 0) std::memcpy(&out[0], r.position(), n);
   r.skip(n);
   return true;
 }

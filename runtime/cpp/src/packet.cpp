@@ -1,5 +1,7 @@
 // Packets: the header, the CRC, and the top-level decode and encode.
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "imc/codec.hpp"
 #include "imc/crc16.hpp"
@@ -46,6 +48,20 @@ Message::Message(const Message&) = default;
 Message::Message(Message&&) noexcept = default;
 Message& Message::operator=(const Message&) = default;
 Message& Message::operator=(Message&&) noexcept = default;
+
+bool Message::fields_equal(const Message& other) const {
+  if (this == &other) return true;
+  if (message_id() != other.message_id()) return false;
+  const std::size_t size = payload_size();
+  if (size != other.payload_size()) return false;
+  // Encoding is one-to-one, so equal bytes are equal fields; no depth limit here.
+  constexpr unsigned unlimited = std::numeric_limits<unsigned>::max();
+  std::vector<std::uint8_t> a(size);
+  std::vector<std::uint8_t> b(size);
+  Writer wa(a.data(), false, unlimited);
+  Writer wb(b.data(), false, unlimited);
+  return encode_fields(wa) && other.encode_fields(wb) && a == b;
+}
 
 void InlineRef::set(std::unique_ptr<Message> m) noexcept {
   detail::InlineAccess::ptr(handle) = std::move(m);

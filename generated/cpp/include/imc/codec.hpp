@@ -193,17 +193,6 @@ bool decode_fields(Reader& r, M& m) {
   }
 }
 
-// --- equality ---------------------------------------------------------------
-
-template <class T>
-bool same(const T& a, const T& b) noexcept {
-  if constexpr (std::is_floating_point_v<T>) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-  } else {
-    return a == b;
-  }
-}
-
 // --- visitors ---------------------------------------------------------------
 
 template <class H>

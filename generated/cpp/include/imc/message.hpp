@@ -69,14 +69,15 @@ class Message {
   /// given a const message through const_cast, as the JSON writer does.
   virtual bool visit_fields(FieldVisitor& v) = 0;
 
-  /// Same type and same field values (floats compare by their bits, as on the wire).
-  virtual bool fields_equal(const Message& other) const noexcept = 0;
+  /// Same type and same field values: the fields encode to the same bytes (so
+  /// floats compare by their bits, and a NaN equals the same NaN).
+  bool fields_equal(const Message& other) const;
 
   /// Same type, header, fields and extra bytes.
-  friend bool operator==(const Message& a, const Message& b) noexcept {
+  friend bool operator==(const Message& a, const Message& b) {
     return a.header == b.header && a.extra == b.extra && a.fields_equal(b);
   }
-  friend bool operator!=(const Message& a, const Message& b) noexcept { return !(a == b); }
+  friend bool operator!=(const Message& a, const Message& b) { return !(a == b); }
 
  protected:
   // Out of line, so that every message type's copy does not inline them again.
@@ -105,11 +106,11 @@ class InlineBase {
   explicit operator bool() const noexcept { return ptr_ != nullptr; }
   void reset() noexcept { ptr_.reset(); }
 
-  friend bool operator==(const InlineBase& a, const InlineBase& b) noexcept {
+  friend bool operator==(const InlineBase& a, const InlineBase& b) {
     if (!a.ptr_ || !b.ptr_) return !a.ptr_ && !b.ptr_;
     return a.ptr_->fields_equal(*b.ptr_);
   }
-  friend bool operator!=(const InlineBase& a, const InlineBase& b) noexcept { return !(a == b); }
+  friend bool operator!=(const InlineBase& a, const InlineBase& b) { return !(a == b); }
 
  protected:
   InlineBase() = default;

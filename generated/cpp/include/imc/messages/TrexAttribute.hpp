@@ -58,7 +58,6 @@ struct TrexAttribute final : Message {
   bool encode_fields(Writer& w) const noexcept override;
   bool decode_fields(Reader& r) override;
   bool visit_fields(FieldVisitor& v) override;
-  bool fields_equal(const Message& other) const noexcept override;
 };
 
 }  // namespace imc
