@@ -75,11 +75,12 @@ def test_runner_passes_every_backend_on_every_spec(
         n_pos = sum("error" not in v for v in vectors)
         n_neg = len(vectors) - n_pos
         n_min = sum("error" not in v and "/defaults-" in v["case"] for v in vectors)
+        n_exact = sum("error" not in v and "extra" not in v["message"] for v in vectors)
         rows = doc["matrix"][label]
         for b in BACKENDS:
             cells = rows[b]
             expect = {
-                "decode": n_pos,
+                "decode": n_pos + n_exact,
                 "re-encode": n_pos,
                 "encode": n_pos + n_min,
                 "random": N_RANDOM * len(spec.messages),

@@ -171,6 +171,16 @@ def check_corpus(
         eerr = _hex_diff(e, v["bin"])
         run.add(Result(row, label, "encode", case, not eerr, eerr), listed)
 
+    # strict decoding accepts every packet without leftover bytes, and means the same
+    exact = [v for v in pos if "extra" not in v["message"]]
+    reqs_strict = [{"op": "decode", "hex": v["bin"].hex(), "strict": True} for v in exact]
+    for v, d in zip(exact, _batched(t, reqs_strict)):
+        err = _reply_error(d)
+        if not err:
+            assert isinstance(d, dict)
+            err = message_diff(spec, v["message"], d.get("message")) or ""
+        run.add(Result(row, label, "decode", v["case"] + "/strict", not err, err), listed)
+
     # a message with nothing set: missing header values and fields take DUNE's
     # defaults (0, empty, null, whatever the spec's `value`), as in defaults-*
     minimal = [v for v in pos if v["case"].split("/", 1)[1].startswith("defaults-")]
