@@ -7,6 +7,7 @@ garbage): an error reply of a known kind, in time, and the testee stays alive.""
 from __future__ import annotations
 
 import json
+import os
 import random
 import struct
 import subprocess
@@ -61,6 +62,9 @@ def test_runner_passes_every_backend_on_every_spec(
     )
     took = time.monotonic() - t0
     doc = json.loads(out.read_text()) if out.exists() else {}
+    keep = os.environ.get("IMCGEN_CONFORMANCE_JSON")  # CI: keep the results as an artifact
+    if keep and out.exists():
+        Path(keep).write_text(out.read_text())
     assert proc.returncode == 0, (
         doc.get("errors"),
         doc.get("first_misses", [])[:10],
