@@ -60,7 +60,9 @@ class Builds(dict[str, Path]):
 
     def __missing__(self, name: str) -> Path:
         spec = SPECS[name].resolve()
-        folder = PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda msg: print(msg, file=sys.stderr))
+        folder = Path(
+            PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda msg: print(msg, file=sys.stderr))
+        )
         self[name] = folder
         return folder
 
@@ -175,11 +177,16 @@ def test_same_bytes_as_pure_for_every_message(lsts: ModuleType) -> None:
 def test_generated_crate_is_rustfmt_clean(built: Builds) -> None:
     crate = built["project"].parent / "pyo3"
     sources = sorted(str(p) for p in (crate / "src").glob("*.rs"))
-    done = subprocess.run(["rustfmt", "--check", "--edition", "2021", *sources], capture_output=True, text=True)
+    done = subprocess.run(
+        ["rustfmt", "--check", "--edition", "2021", *sources],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout[-2000:]
 
 
-STUB_PROGRAM = '''
+STUB_PROGRAM = """
 from __future__ import annotations
 
 import imc
@@ -202,7 +209,7 @@ cmd = imc.TrexCommand(command=imc.TrexCommand.Command.ENABLE)
 value: int = cmd.command
 again = imc.from_json(plan.to_json())
 print(summary(data), kind, value, again == plan, imc.IMPLEMENTATION)
-'''
+"""
 
 
 def test_stubs_pass_mypy_strict(built: Builds, tmp_path: Path) -> None:
@@ -214,11 +221,18 @@ def test_stubs_pass_mypy_strict(built: Builds, tmp_path: Path) -> None:
         [sys.executable, "-m", "mypy", "--strict", "--no-incremental", str(prog)],
         capture_output=True,
         text=True,
+        check=False,
         cwd=tmp_path,
         env={"MYPYPATH": str(folder), "PATH": "/usr/bin:/bin"},
     )
     assert done.returncode == 0, done.stdout + done.stderr
-    run = subprocess.run([sys.executable, str(prog)], capture_output=True, text=True, env={"PYTHONPATH": str(folder)})
+    run = subprocess.run(
+        [sys.executable, str(prog)],
+        capture_output=True,
+        text=True,
+        check=False,
+        env={"PYTHONPATH": str(folder)},
+    )
     assert run.returncode == 0, run.stderr
     assert run.stdout.split()[-1] == "native"
 
@@ -231,6 +245,7 @@ def test_pure_forced_by_environment(built: Builds) -> None:
             [sys.executable, "-c", code],
             capture_output=True,
             text=True,
+            check=False,
             env={"PYTHONPATH": str(built["project"]), "IMC_PURE": value},
         )
         assert run.returncode == 0, run.stderr

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import importlib
 import importlib.util
 import json
 import sys
@@ -60,7 +61,7 @@ def build(spec_path: Path) -> Path:
     def log(msg: str) -> None:
         print(f"bench: {msg}", file=sys.stderr, flush=True)
 
-    return _plugin().build(spec_path, build_dir, log)
+    return Path(_plugin().build(spec_path, build_dir, log))
 
 
 # -- the messages ---------------------------------------------------------------------
@@ -106,41 +107,36 @@ def trex_plan(m: Any) -> Any:
     for i in range(10):
         token = new(m, "TrexToken", timeline=f"tl{i:02d}", predicate="Goto")
         for j in range(5):
-            token.attributes.append(new(m, "TrexAttribute", name=f"at{j}", attr_type=2, min=f"{j}.0", max=f"{j + 9}.5"))
+            token.attributes.append(
+                new(m, "TrexAttribute", name=f"at{j}", attr_type=2, min=f"{j}.0", max=f"{j + 9}.5")
+            )
         plan.tokens.append(token)
     return plan
 
 
 def event(m: Any) -> Any:
-    pairs, n = [], 0
+    pairs: list[str] = []
+    n = 0
     while len(";".join(pairs)) < 200:
         pairs.append(f"key{n:02d}=value{n:04d}")
         n += 1
     return new(m, "Event", topic="bench", data=";".join(pairs)[:200])
 
 
-def read_es(msg: Any) -> None:
-    msg.lat
-    msg.lon
-    msg.depth
-    msg.psi
+def read_es(msg: Any) -> tuple[Any, ...]:
+    return (msg.lat, msg.lon, msg.depth, msg.psi)
 
 
-def read_plan(msg: Any) -> None:
-    msg.reactor
+def read_plan(msg: Any) -> tuple[Any, ...]:
     tokens = msg.tokens
-    tokens[0].predicate
-    tokens[9].attributes[4].max
+    return (msg.reactor, tokens, tokens[0].predicate, tokens[9].attributes[4].max)
 
 
-def read_event(msg: Any) -> None:
-    msg.topic
-    msg.data
-    msg.src
-    msg.timestamp
+def read_event(msg: Any) -> tuple[Any, ...]:
+    return (msg.topic, msg.data, msg.src, msg.timestamp)
 
 
-CASES: list[tuple[str, Callable[[Any], Any], Callable[[Any], None]]] = [
+CASES: list[tuple[str, Callable[[Any], Any], Callable[[Any], tuple[Any, ...]]]] = [
     ("EstimatedState", estimated_state, read_es),
     ("TrexPlan 10x5", trex_plan, read_plan),
     ("Event 200 B", event, read_event),
@@ -172,17 +168,22 @@ def rate(fn: Callable[[], object], seconds: float, repeat: int) -> float:
 
 
 class Impl:
-    def __init__(self, name: str, classes: Any, decode: Callable[[bytes], Any], encode: Callable[[Any], bytes]):
+    def __init__(
+        self,
+        name: str,
+        classes: Any,
+        decode: Callable[[bytes], Any],
+        encode: Callable[[Any], bytes],
+    ):
         self.name, self.classes, self.decode, self.encode = name, classes, decode, encode
 
 
 def implementations(package: Path) -> list[Impl]:
     sys.path.insert(0, str(package))
-    import imcpy
-
-    import imc._native as native
-    import imc._pure.messages as pure
-    import imc._pure.runtime as pure_runtime
+    native = importlib.import_module("imc._native")
+    pure = importlib.import_module("imc._pure.messages")
+    pure_runtime = importlib.import_module("imc._pure.runtime")
+    imcpy = importlib.import_module("imcpy")
 
     return [
         Impl("python-native", native, native.decode, native.encode),
@@ -201,19 +202,28 @@ def measure(impls: list[Impl], seconds: float, repeat: int) -> list[dict[str, An
             if packets[i.name][:6] != ref[:6] or packets[i.name][20:-2] != ref[20:-2]:
                 raise SystemExit(f"bench: {i.name} encodes {case} differently")
         for i in impls:
-            pkt, msg, dec, enc = packets[i.name], msgs[i.name], i.decode, i.encode
-            read(dec(pkt))
             rows.append(
-                {
-                    "case": case,
-                    "impl": i.name,
-                    "bytes": len(pkt),
-                    "decode": rate(lambda: dec(pkt), seconds, repeat),
-                    "decode+read": rate(lambda: read(dec(pkt)), seconds, repeat),
-                    "encode": rate(lambda: enc(msg), seconds, repeat),
-                }
+                {"case": case, "impl": i.name, "bytes": len(packets[i.name])}
+                | figures(i, packets[i.name], msgs[i.name], read, seconds, repeat)
             )
     return rows
+
+
+def figures(
+    i: Impl,
+    pkt: bytes,
+    msg: Any,
+    read: Callable[[Any], tuple[Any, ...]],
+    seconds: float,
+    repeat: int,
+) -> dict[str, float]:
+    dec, enc = i.decode, i.encode
+    read(dec(pkt))
+    return {
+        "decode": rate(lambda: dec(pkt), seconds, repeat),
+        "decode+read": rate(lambda: read(dec(pkt)), seconds, repeat),
+        "encode": rate(lambda: enc(msg), seconds, repeat),
+    }
 
 
 COLUMNS = ("decode", "decode+read", "encode")
@@ -241,16 +251,27 @@ def targets(rows: list[dict[str, Any]]) -> list[tuple[str, bool]]:
         nat, ref, pure = by[(case, "python-native")], by[(case, "imcpy")], by[(case, "python-pure")]
         for col, want in (("decode", 3.0), ("decode+read", 3.0), ("encode", 1.5)):
             got = nat[col] / ref[col]
-            checks.append((f"python-native {col} {case}: {got:.2f}x imcpy (target >= {want}x)", got >= want))
+            checks.append(
+                (f"python-native {col} {case}: {got:.2f}x imcpy (target >= {want}x)", got >= want)
+            )
         for col in COLUMNS:
             got = pure[col] / ref[col]
-            checks.append((f"python-pure {col} {case}: {got:.2f}x imcpy (target >= 0.5x)", got >= 0.5))
+            checks.append(
+                (f"python-pure {col} {case}: {got:.2f}x imcpy (target >= 0.5x)", got >= 0.5)
+            )
     return checks
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(prog="benches/python/bench.py", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--spec", type=Path, default=DEFAULT_SPEC, help="an LSTS IMC.xml (default: IMC-5.4.30, imcpy's)")
+    ap = argparse.ArgumentParser(
+        prog="benches/python/bench.py", description=__doc__.split("\n\n")[0]
+    )
+    ap.add_argument(
+        "--spec",
+        type=Path,
+        default=DEFAULT_SPEC,
+        help="an LSTS IMC.xml (default: IMC-5.4.30, imcpy's)",
+    )
     ap.add_argument("--time", type=float, default=0.4, help="seconds per run (default 0.4)")
     ap.add_argument("--repeat", type=int, default=5, help="runs per figure, best kept (default 5)")
     ap.add_argument("--json", type=Path, help="also write the figures as JSON here")

@@ -40,7 +40,9 @@ def runtime_hash() -> str:
 
 def cache_dir(spec_path: Path) -> Path:
     """The build folder conformance/testee gives python-native for this spec."""
-    loader = importlib.machinery.SourceFileLoader("conformance_testee", str(ROOT / "conformance" / "testee"))
+    loader = importlib.machinery.SourceFileLoader(
+        "conformance_testee", str(ROOT / "conformance" / "testee")
+    )
     testee = types.ModuleType(loader.name)
     testee.__file__ = loader.path
     loader.exec_module(testee)
@@ -78,7 +80,14 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
         fcntl.flock(lock, fcntl.LOCK_EX)
         log("cargo build --release (the first build compiles PyO3 too)")
         proc = subprocess.run(
-            ["cargo", "build", "--release", "--quiet", "--manifest-path", str(build_dir / "pyo3" / "Cargo.toml")],
+            [
+                "cargo",
+                "build",
+                "--release",
+                "--quiet",
+                "--manifest-path",
+                str(build_dir / "pyo3" / "Cargo.toml"),
+            ],
             stdout=sys.stderr,
             stderr=sys.stderr,
             env=env,

@@ -105,7 +105,9 @@ def context(spec: Spec) -> dict[str, object]:
             "ident": g["ident"],
             "cls": pg.cls,
             "abbrev": pg.abbrev,
-            "doc": rust_backend.doc_lines(f"Message group {g['title']}: the messages a field of this group may hold."),
+            "doc": rust_backend.doc_lines(
+                f"Message group {g['title']}: the messages a field of this group may hold."
+            ),
         }
         for g, pg in zip(rctx["groups"], pctx["groups"], strict=True)  # type: ignore[call-overload]
     ]
@@ -129,9 +131,12 @@ def context(spec: Spec) -> dict[str, object]:
             f = PyField(index=i, attr=pf.attr, key=fm.abbrev, rs=rf.ident, kind=rf.kind, doc=pf.doc)
             if rf.kind in ("int", "float", "enum", "bits", "plaintext", "rawdata"):
                 f.wire, f.write = WIRES[fm.type_name]
-                f.read = {"enum": "{}.0", "bits": "{}.bits()", "plaintext": "{}.as_bytes()", "rawdata": "&{}"}.get(
-                    rf.kind, "{}"
-                )
+                f.read = {
+                    "enum": "{}.0",
+                    "bits": "{}.bits()",
+                    "plaintext": "{}.as_bytes()",
+                    "rawdata": "&{}",
+                }.get(rf.kind, "{}")
                 f.rs_type = rf.rust_type if rf.kind in ("enum", "bits") else ""
             else:
                 f.inner = rf.inner
@@ -163,7 +168,9 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for rel, text in render_all(env, jobs).items():
         out[rel] = rust_backend.rustfmt(text, rel) if rel.endswith(".rs") else text
     body = (RUNTIME_DIR / "runtime.rs").read_text()
-    text = f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
+    text = (
+        f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
+    )
     out["src/runtime.rs"] = rust_backend.rustfmt(text, "runtime.rs")
     return out
 
@@ -177,7 +184,9 @@ def package_files(spec: Spec, pure_init: str) -> dict[str, str]:
     ctx = context(spec)
     init = pure_init
     if "_native" not in pure_init:
-        init = pure_init.rstrip("\n") + "\n" + env.get_template("package/switch.py.j2").render(**ctx)
+        init = (
+            pure_init.rstrip("\n") + "\n" + env.get_template("package/switch.py.j2").render(**ctx)
+        )
     return {
         "pyproject.toml": env.get_template("package/pyproject.toml.j2").render(**ctx),
         "imc/__init__.py": init,
