@@ -71,7 +71,16 @@ pub fn crc16_update(mut crc: u16, data: &[u8]) -> u16 {
             ^ (at(&t[10], a, 5) ^ at(&t[9], a, 6) ^ at(&t[8], a, 7));
         crc = (at(&t[15], a, 0) ^ at(&t[14], a, 1)) ^ (mid ^ rest);
     }
-    for &b in chunks.remainder() {
+    let mut tail = chunks.remainder();
+    if tail.len() >= 8 {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(&tail[..8]);
+        let a = u64::from_le_bytes(w) ^ u64::from(crc);
+        crc = (at(&t[7], a, 0) ^ at(&t[6], a, 1) ^ at(&t[5], a, 2) ^ at(&t[4], a, 3))
+            ^ (at(&t[3], a, 4) ^ at(&t[2], a, 5) ^ at(&t[1], a, 6) ^ at(&t[0], a, 7));
+        tail = &tail[8..];
+    }
+    for &b in tail {
         crc = (crc >> 8) ^ t[0][((crc ^ u16::from(b)) & 0xFF) as usize];
     }
     crc

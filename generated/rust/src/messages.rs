@@ -53,9 +53,9 @@ impl MessageType for TrexObservation {
 
     fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
         Ok(Self {
-            timeline: Text::from(r.bytes()?),
-            predicate: Text::from(r.bytes()?),
-            attributes: Text::from(r.bytes()?),
+            timeline: r.text()?,
+            predicate: r.text()?,
+            attributes: r.text()?,
         })
     }
 
@@ -124,8 +124,8 @@ impl MessageType for TrexCommand {
     fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
         Ok(Self {
             command: TrexCommandCommand(r.u8()?),
-            goal_id: Text::from(r.bytes()?),
-            goal_xml: Text::from(r.bytes()?),
+            goal_id: r.text()?,
+            goal_xml: r.text()?,
         })
     }
 
@@ -192,7 +192,7 @@ impl MessageType for TrexOperation {
     fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
         Ok(Self {
             op: TrexOperationOp(r.u8()?),
-            goal_id: Text::from(r.bytes()?),
+            goal_id: r.text()?,
             token: codec::read_inline(r, depth)?,
         })
     }
@@ -258,12 +258,13 @@ impl MessageType for TrexAttribute {
         Ok(())
     }
 
+    #[inline]
     fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
         Ok(Self {
-            name: Text::from(r.bytes()?),
+            name: r.text()?,
             attr_type: TrexAttributeAttrType(r.u8()?),
-            min: Text::from(r.bytes()?),
-            max: Text::from(r.bytes()?),
+            min: r.text()?,
+            max: r.text()?,
         })
     }
 
@@ -329,10 +330,11 @@ impl MessageType for TrexToken {
         Ok(())
     }
 
+    #[inline]
     fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
         Ok(Self {
-            timeline: Text::from(r.bytes()?),
-            predicate: Text::from(r.bytes()?),
+            timeline: r.text()?,
+            predicate: r.text()?,
             attributes: codec::read_list(r, depth)?,
         })
     }
@@ -394,7 +396,7 @@ impl MessageType for TrexPlan {
 
     fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
         Ok(Self {
-            reactor: Text::from(r.bytes()?),
+            reactor: r.text()?,
             tokens: codec::read_list(r, depth)?,
         })
     }
@@ -458,8 +460,8 @@ impl MessageType for Event {
 
     fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
         Ok(Self {
-            topic: Text::from(r.bytes()?),
-            data: Text::from(r.bytes()?),
+            topic: r.text()?,
+            data: r.text()?,
         })
     }
 

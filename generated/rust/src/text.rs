@@ -44,6 +44,23 @@ impl SmallBytes {
         }
     }
 
+    /// A copy of the first `len` bytes of `src` (`len <= src.len()`). When
+    /// `src` has room, a short string is copied as one fixed-size block, which
+    /// compiles to a few moves instead of a call.
+    #[inline(always)]
+    pub fn from_prefix(src: &[u8], len: usize) -> Self {
+        match src.get(..Self::INLINE) {
+            Some(block) if len <= Self::INLINE => {
+                let mut buf = [0; Self::INLINE];
+                // The bytes past `len` (the rest of the same payload) are
+                // never shown: every view, comparison and hash stops at `len`.
+                buf.copy_from_slice(block);
+                Self(Repr::Inline(len as u8, buf))
+            }
+            _ => Self::from_slice(&src[..len.min(src.len())]),
+        }
+    }
+
     /// The bytes.
     pub fn as_slice(&self) -> &[u8] {
         match &self.0 {

@@ -5,6 +5,7 @@
 //! Byte order and the bounds-checked cursors that read and write a payload.
 
 use crate::error::{Error, ErrorKind};
+use crate::text::{SmallBytes, Text};
 
 /// The byte order of every multi-byte value of a packet, CRC included.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -105,6 +106,22 @@ impl<'a> Reader<'a> {
     }
 }
 
+impl Reader<'_> {
+    /// Read a u16 length, then that many bytes as plaintext. (Always inlined:
+    /// a `Result<Text>` returned through memory costs more than the copy.)
+    #[inline(always)]
+    pub fn text(&mut self) -> Result<Text, Error> {
+        let n = usize::from(self.u16()?);
+        let rest = self.rest();
+        if n > rest.len() {
+            return Err(past_end());
+        }
+        self.pos += n;
+        Ok(Text(SmallBytes::from_prefix(rest, n)))
+    }
+}
+
+#[cold]
 fn past_end() -> Error {
     Error::new(
         ErrorKind::BadPayload,

@@ -208,6 +208,7 @@ class RustMessage:
     has_inline: bool
     groups: list[str]
     deprecated: bool
+    inline_target: bool = False
 
 
 def int_literal(v: int | float) -> str:
@@ -295,6 +296,11 @@ def build_context(spec: Spec) -> dict[str, object]:
                 deprecated=m.deprecated,
             )
         )
+    # messages some field holds as its only type: their decoder may inline
+    # into that field's list/inline reader (no Result through memory)
+    targets = {f.inner for msg in messages for f in msg.fields if f.inner}
+    for msg in messages:
+        msg.inline_target = msg.ident in targets
     by_id = sorted(messages, key=lambda x: x.id)
     groups = [
         {
