@@ -8,13 +8,13 @@ both), so the stubs are python-pure's own annotated classes and functions.
 
 from ._pure.messages import MESSAGES as MESSAGES
 from ._pure.messages import SPEC_MD5 as SPEC_MD5
-from ._pure.messages import TrexObservation as TrexObservation
-from ._pure.messages import TrexCommand as TrexCommand
-from ._pure.messages import TrexOperation as TrexOperation
-from ._pure.messages import TrexAttribute as TrexAttribute
-from ._pure.messages import TrexToken as TrexToken
-from ._pure.messages import TrexPlan as TrexPlan
 from ._pure.messages import Event as Event
+from ._pure.messages import TrexAttribute as TrexAttribute
+from ._pure.messages import TrexCommand as TrexCommand
+from ._pure.messages import TrexObservation as TrexObservation
+from ._pure.messages import TrexOperation as TrexOperation
+from ._pure.messages import TrexPlan as TrexPlan
+from ._pure.messages import TrexToken as TrexToken
 from ._pure.messages import decode as decode
 from ._pure.messages import from_json as from_json
 from ._pure.runtime import Message as Message
@@ -25,15 +25,15 @@ IMPLEMENTATION: str
 __all__ = [
     "IMPLEMENTATION",
     "MESSAGES",
-    "Message",
     "SPEC_MD5",
-    "TrexObservation",
-    "TrexCommand",
-    "TrexOperation",
-    "TrexAttribute",
-    "TrexToken",
-    "TrexPlan",
     "Event",
+    "Message",
+    "TrexAttribute",
+    "TrexCommand",
+    "TrexObservation",
+    "TrexOperation",
+    "TrexPlan",
+    "TrexToken",
     "decode",
     "encode",
     "from_json",

@@ -13,6 +13,8 @@ templates need; the text is in ``templates/pyo3/``, and the hand-written runtime
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -154,6 +156,23 @@ def context(spec: Spec) -> dict[str, object]:
     }
 
 
+def ruff_tidy(text: str, filename: str) -> str:
+    """Python text with imports and ``__all__`` sorted (``ruff check --fix``), then
+    formatted (``ruff format``), with the python backend's settings."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "ruff", "check", "--fix-only", "--exit-zero", *py_backend.RUFF_ARGS]
+        + ["--stdin-filename", filename, "-"],
+        input=text.encode("utf-8"),
+        capture_output=True,
+        check=False,
+    )
+    if proc.returncode != 0:
+        raise RuntimeError(
+            f"ruff check failed on {filename}: {proc.stderr.decode(errors='replace')}"
+        )
+    return py_backend.ruff_format(proc.stdout.decode("utf-8"), filename)
+
+
 def render(spec: Spec) -> dict[str, str | bytes]:
     env = environment("pyo3", spec)
     ctx = context(spec)
@@ -166,7 +185,11 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     banner = env.globals["banner"]
     out: dict[str, str | bytes] = {}
     for rel, text in render_all(env, jobs).items():
-        out[rel] = rust_backend.rustfmt(text, rel) if rel.endswith(".rs") else text
+        if rel.endswith(".rs"):
+            text = rust_backend.rustfmt(text, rel)
+        elif rel.endswith(".pyi"):
+            text = ruff_tidy(text, rel)
+        out[rel] = text
     body = (RUNTIME_DIR / "runtime.rs").read_text()
     text = (
         f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
