@@ -381,16 +381,19 @@ def test_runner_reports_every_kind_of_miss(tmp_path: Path) -> None:
     assert "no reply within 2 s" in misses[("decode", "edge/fp-nan")].detail
     assert "exited" in misses[("decode", "edge/nest-empty-message")].detail
     assert ("decode", "edge/fp-zero") not in misses and ("decode", "edge/nest-other") not in misses
-    assert any("restarted 2 times" in e for e in run.errors), run.errors
+    # (decode and strict decode each meet the hang and the death)
+    assert any("restarted 4 times" in e for e in run.errors), run.errors
     # nothing else missed
-    assert by_check["decode"] <= {
-        "edge/defaults-Capitals",
-        "edge/int-min-Capitals",
-        "edge/int-max-Capitals",
-        "edge/typical-AllInts",
-        "edge/fp-nan",
-        "edge/nest-empty-message",
-    }, by_check["decode"]
+    planted = [
+        "defaults-Capitals",
+        "int-min-Capitals",
+        "int-max-Capitals",
+        "typical-AllInts",
+        "fp-nan",
+        "nest-empty-message",
+    ]
+    allowed = {f"edge/{c}{suffix}" for c in planted for suffix in ("", "/strict")}
+    assert by_check["decode"] <= allowed, by_check["decode"]
     assert not runner.run_ok(run)
     text = runner.format_matrix(run)
     assert "faulty" in text and "FAILED" in text and "(1xf)" in text
