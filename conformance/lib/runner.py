@@ -80,7 +80,9 @@ class Run:
     errors: list[str] = field(default_factory=list)  # a testee that would not start, ...
 
     def add(self, r: Result, listed: set[str]) -> None:
-        r.expected_fail = r.case in listed or f"{r.case}:{r.check}" in listed
+        # a vector's id lists all its checks, its /strict and /minimal ones too
+        base = r.case.rsplit("/", 1)[0] if r.case.endswith(("/strict", "/minimal")) else r.case
+        r.expected_fail = bool({r.case, base, f"{r.case}:{r.check}"} & listed)
         self.results.append(r)
 
     @property
