@@ -17,7 +17,7 @@ macro_rules! reader_methods {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(
             #[doc = concat!("Read one `", stringify!($ty), "`.")]
-            #[inline]
+            #[inline(always)]
             pub fn $name(&mut self) -> Result<$ty, Error> {
                 let b = self.array()?;
                 Ok(if self.big { <$ty>::from_be_bytes(b) } else { <$ty>::from_le_bytes(b) })
@@ -30,7 +30,7 @@ macro_rules! writer_methods {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(
             #[doc = concat!("Write one `", stringify!($ty), "`.")]
-            #[inline]
+            #[inline(always)]
             pub fn $name(&mut self, v: $ty) -> Result<(), Error> {
                 self.array(if self.big { v.to_be_bytes() } else { v.to_le_bytes() })
             }
@@ -69,7 +69,7 @@ impl<'a> Reader<'a> {
         self.buf.get(self.pos..).unwrap_or_default()
     }
 
-    #[inline]
+    #[inline(always)]
     fn array<const N: usize>(&mut self) -> Result<[u8; N], Error> {
         let end = self.pos + N;
         match self.buf.get(self.pos..end) {
@@ -146,7 +146,7 @@ impl<'a> Writer<'a> {
         self.pos
     }
 
-    #[inline]
+    #[inline(always)]
     fn array<const N: usize>(&mut self, b: [u8; N]) -> Result<(), Error> {
         self.raw(&b)
     }

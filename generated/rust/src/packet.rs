@@ -218,9 +218,9 @@ fn truncated() -> Error {
 
 /// Encode a packet into a new buffer of exactly its size.
 pub fn encode(packet: &Packet, order: ByteOrder) -> Result<Vec<u8>, Error> {
-    let mut buf = vec![0u8; packet.encoded_size()?];
-    let n = encode_into(packet, order, &mut buf)?;
-    debug_assert_eq!(n, buf.len());
+    let size = packet.encoded_size()?;
+    let mut buf = vec![0u8; size];
+    write_packet(packet, order, &mut buf)?;
     Ok(buf)
 }
 
@@ -234,6 +234,13 @@ pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<
             "the buffer is too small for the packet",
         ));
     };
+    write_packet(packet, order, out)?;
+    Ok(size)
+}
+
+/// Write the packet into `out`, which is exactly its encoded size.
+fn write_packet(packet: &Packet, order: ByteOrder, out: &mut [u8]) -> Result<(), Error> {
+    let size = out.len();
     let payload = size - HEADER_SIZE - FOOTER_SIZE;
     let h = &packet.header;
     let (body, footer) = out.split_at_mut(size - FOOTER_SIZE);
@@ -254,6 +261,5 @@ pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<
             "the message changed size while encoding",
         ));
     }
-    Writer::new(footer, order).u16(crc16(body))?;
-    Ok(size)
+    Writer::new(footer, order).u16(crc16(body))
 }
