@@ -18,7 +18,7 @@ bool read_sized(Reader& r, Bytes& out, const char* where) {
   if (r.remaining() < n) return r.fail(Errc::bad_payload, where);
   // resize then copy: no work beyond the copy when the size is what it was
   // (decoding into a reused message), unlike assign's general path.
-  out.resize(n);
+  if (out.size() != n) out.resize(n);
   if (n != 0) std::memcpy(&out[0], r.position(), n);
   r.skip(n);
   return true;

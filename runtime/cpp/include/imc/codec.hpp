@@ -113,9 +113,28 @@ struct EncodeVisitor {
   }
 };
 
+/// For messages of fixed size: plain writes through a local cursor.
+struct EncodeFixedVisitor {
+  std::uint8_t* p;
+  bool swap;
+  template <class T>
+  bool operator()(const char*, const T& value) noexcept {
+    store(p, swap, value);
+    p += sizeof(T);
+    return true;
+  }
+};
+
 template <class M>
 bool encode_fields(Writer& w, const M& m) noexcept {
-  return M::for_each_field(m, EncodeVisitor{w});
+  if constexpr (M::IS_FIXED) {
+    EncodeFixedVisitor v{w.position(), w.swaps()};
+    M::for_each_field(m, v);
+    w.skip(M::MIN_SIZE);
+    return true;
+  } else {
+    return M::for_each_field(m, EncodeVisitor{w});
+  }
 }
 
 // --- decode -----------------------------------------------------------------
@@ -170,12 +189,15 @@ struct DecodeVisitor {
   }
 };
 
-/// For messages of fixed size: one bounds check, then plain reads.
+/// For messages of fixed size: one bounds check, then plain reads through a
+/// local cursor (which the compiler keeps in a register).
 struct DecodeFixedVisitor {
-  Reader& r;
+  const std::uint8_t* p;
+  bool swap;
   template <class T>
   bool operator()(const char*, T& value) noexcept {
-    r.get_unchecked(value);
+    load(p, swap, value);
+    p += sizeof(T);
     return true;
   }
 };
@@ -184,7 +206,10 @@ template <class M>
 bool decode_fields(Reader& r, M& m) {
   if constexpr (M::IS_FIXED) {
     if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
-    return M::for_each_field(m, DecodeFixedVisitor{r});
+    DecodeFixedVisitor v{r.position(), r.swaps()};
+    M::for_each_field(m, v);
+    r.skip(M::MIN_SIZE);
+    return true;
   } else {
     return M::for_each_field(m, DecodeVisitor{r});
   }

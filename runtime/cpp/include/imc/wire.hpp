@@ -80,6 +80,34 @@ using UintOf = typename UintOfSize<sizeof(T)>::type;
 template <class T>
 constexpr bool is_scalar_v = std::is_arithmetic_v<T> || std::is_enum_v<T>;
 
+/// Reads a scalar at p, swapping its bytes when asked.
+template <class T>
+void load(const std::uint8_t* p, bool swap, T& value) noexcept {
+  static_assert(is_scalar_v<T>);
+  if constexpr (sizeof(T) == 1) {
+    std::memcpy(&value, p, 1);
+  } else {
+    UintOf<T> bits;
+    std::memcpy(&bits, p, sizeof bits);
+    if (swap) bits = byteswap(bits);
+    std::memcpy(&value, &bits, sizeof bits);
+  }
+}
+
+/// Writes a scalar at p, swapping its bytes when asked.
+template <class T>
+void store(std::uint8_t* p, bool swap, T value) noexcept {
+  static_assert(is_scalar_v<T>);
+  if constexpr (sizeof(T) == 1) {
+    std::memcpy(p, &value, 1);
+  } else {
+    UintOf<T> bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    if (swap) bits = byteswap(bits);
+    std::memcpy(p, &bits, sizeof bits);
+  }
+}
+
 }  // namespace detail
 
 /// Reads values from a payload, never past its end. Every multi-byte value is
@@ -91,19 +119,12 @@ class Reader {
 
   std::size_t remaining() const noexcept { return static_cast<std::size_t>(end_ - p_); }
   const std::uint8_t* position() const noexcept { return p_; }
+  bool swaps() const noexcept { return swap_; }
 
   /// Reads a scalar without a bounds check: the caller checked remaining().
   template <class T>
   void get_unchecked(T& value) noexcept {
-    static_assert(detail::is_scalar_v<T>);
-    if constexpr (sizeof(T) == 1) {
-      std::memcpy(&value, p_, 1);
-    } else {
-      detail::UintOf<T> bits;
-      std::memcpy(&bits, p_, sizeof bits);
-      if (swap_) bits = detail::byteswap(bits);
-      std::memcpy(&value, &bits, sizeof bits);
-    }
+    detail::load(p_, swap_, value);
     p_ += sizeof(T);
   }
 
@@ -151,15 +172,7 @@ class Writer {
 
   template <class T>
   void put(T value) noexcept {
-    static_assert(detail::is_scalar_v<T>);
-    if constexpr (sizeof(T) == 1) {
-      std::memcpy(p_, &value, 1);
-    } else {
-      detail::UintOf<T> bits;
-      std::memcpy(&bits, &value, sizeof bits);
-      if (swap_) bits = detail::byteswap(bits);
-      std::memcpy(p_, &bits, sizeof bits);
-    }
+    detail::store(p_, swap_, value);
     p_ += sizeof(T);
   }
 
@@ -181,6 +194,9 @@ class Writer {
   }
   const Error& error() const noexcept { return error_; }
   std::uint8_t* position() const noexcept { return p_; }
+  bool swaps() const noexcept { return swap_; }
+  /// Steps over n bytes the caller wrote.
+  void skip(std::size_t n) noexcept { p_ += n; }
 
  private:
   std::uint8_t* p_;
