@@ -3,7 +3,7 @@
 
     benches/python/bench.py [--spec ../shared/imc/IMC-5.4.30.xml] [--time 0.4] [--repeat 5] [--json OUT]
 
-Builds (once, cached under .cache/bench/) the imc package for the spec with both
+Builds (once, in conformance/testee's cache) the imc package for the spec with both
 implementations, then measures messages per second for three messages:
 
   (a) EstimatedState, a fixed 88-byte payload;
@@ -22,7 +22,6 @@ targets are met (this is a measurement, not a test); --check makes a miss exit 1
 from __future__ import annotations
 
 import argparse
-import hashlib
 import importlib
 import importlib.util
 import json
@@ -50,18 +49,14 @@ def _plugin() -> ModuleType:
 
 
 def build(spec_path: Path) -> Path:
-    """The folder holding the built ``imc`` package for the spec (built if needed)."""
-    h = hashlib.sha256(spec_path.read_bytes())
-    for root in (ROOT / "templates", ROOT / "runtime", ROOT / "generator" / "imcgen"):
-        for p in sorted(root.rglob("*")):
-            if p.is_file() and "__pycache__" not in p.parts:
-                h.update(str(p.relative_to(ROOT)).encode() + b"\0" + p.read_bytes())
-    build_dir = ROOT / ".cache" / "bench" / h.hexdigest()[:16]
+    """The folder holding the built ``imc`` package for the spec (built if needed,
+    into the cache conformance/testee uses, so either builds it for both)."""
+    plugin = _plugin()
 
     def log(msg: str) -> None:
         print(f"bench: {msg}", file=sys.stderr, flush=True)
 
-    return Path(_plugin().build(spec_path, build_dir, log))
+    return Path(plugin.build(spec_path, plugin.cache_dir(spec_path), log))
 
 
 # -- the messages ---------------------------------------------------------------------
