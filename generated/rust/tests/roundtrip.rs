@@ -222,3 +222,45 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// A damaged payload in a well-framed packet (right size, right CRC, so
+    /// the decoder reaches the payload) is decoded or refused with a payload
+    /// error; it never panics.
+    #[test]
+    fn damaged_payloads_are_refused_not_panics(
+        entropy in proptest::collection::vec(any::<u8>(), 0..256),
+        cut in any::<u16>(),
+        at in any::<u16>(),
+        mask in 1u8..,
+    ) {
+        for (i, &id) in ALL_IDS.iter().enumerate() {
+            let start = (i * 5) % (entropy.len() + 1);
+            let mut s = Src { bytes: &entropy[start..], pos: 0 };
+            let packet = arb_packet(&mut s, id);
+            let mut bytes = encode(&packet, ByteOrder::Little).unwrap();
+            let payload = bytes.len() - HEADER_SIZE - FOOTER_SIZE;
+            bytes.truncate(HEADER_SIZE + payload);
+            if payload > 0 {
+                bytes[HEADER_SIZE + usize::from(at) % payload] ^= mask;
+            }
+            let keep = usize::from(cut) % (payload + 1);
+            bytes.truncate(HEADER_SIZE + keep);
+            let size = u16::try_from(keep).unwrap();
+            bytes[4..6].copy_from_slice(&size.to_le_bytes());
+            let crc = crc16(&bytes);
+            bytes.extend_from_slice(&crc.to_le_bytes());
+            for strict in [false, true] {
+                let opts = DecodeOptions { strict, ..DecodeOptions::default() };
+                if let Err(e) = decode_with(&bytes, &opts) {
+                    prop_assert!(
+                        matches!(e.kind(), ErrorKind::BadPayload | ErrorKind::BadInline | ErrorKind::TooDeep),
+                        "{:?}", e
+                    );
+                }
+            }
+        }
+    }
+}
