@@ -135,6 +135,17 @@ def test_defaults_and_header(imc: ModuleType, edge: ModuleType) -> None:
         imc.TrexToken("positional")
 
 
+def test_json_missing_fields_are_zero_not_the_spec_value(lsts: ModuleType) -> None:
+    # the keyword constructor takes the spec's `value` (Rows.hstep 30); the canonical
+    # JSON's missing field is 0, as in a DUNE message never set, so bytes match imcpy
+    assert lsts.Rows().hstep == 30.0 and lsts.Rows().alternation == 50
+    rows = lsts.Rows.from_json({"abbrev": "Rows"})
+    assert rows.hstep == 0.0 and rows.alternation == 0
+    import imcpy
+
+    assert lsts.encode(rows) == bytes(imcpy.Packet.serialize(imcpy.Rows()))
+
+
 def test_deprecated_and_flags(imc: ModuleType) -> None:
     assert imc.TrexObservation.DEPRECATED and imc.TrexCommand.DEPRECATED
     assert imc.TrexObservation.FLAGS == ("deprecated",)

@@ -767,6 +767,14 @@ _INLINE_KEYS = frozenset(("abbrev", "fields"))
 _SPECIAL_FLOATS = {"NaN": math.nan, "Infinity": math.inf, "-Infinity": -math.inf}
 
 
+#: the JSON default of each numeric wire type
+_ZERO: dict[str, int | float] = {
+    **{wire: 0 for wire in _INT_RANGES},
+    "fp32_t": 0.0,
+    "fp64_t": 0.0,
+}
+
+
 def _message_from_json(data: Any, registry: Registry) -> Message:
     if not isinstance(data, dict):
         raise BadValue(f"a message must be an object, not {type(data).__name__}")
@@ -798,6 +806,11 @@ def _fill(
     if not isinstance(fields, dict):
         raise BadValue(f"{where}: fields must be an object")
     known = {f.key: f for f in cls._FIELDS}
+    # In the canonical JSON a missing field is 0, empty or null, as in a DUNE message
+    # never set, not the spec's `value` that the keyword constructor defaults to.
+    for info in cls._FIELDS:
+        if info.key not in fields and info.wire in _ZERO:
+            setattr(msg, info.attr, _ZERO[info.wire])
     for key, value in fields.items():
         f = known.get(key)
         if f is None:
