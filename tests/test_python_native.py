@@ -149,6 +149,15 @@ def test_values_kept_until_encode_like_pure(imc: ModuleType) -> None:
         imc.encode(m)
 
 
+def test_eq_compares_extra_like_pure(imc: ModuleType) -> None:
+    raw = api.packet(imc, imc.Event.ID, b"\x00\x00\x00\x00\x01")
+    with_extra = imc.decode(raw)
+    without = imc.Event(timestamp=1.0, src=1, src_ent=2, dst=3, dst_ent=4)
+    assert with_extra.extra == b"\x01" and with_extra != without
+    without.extra = b"\x01"
+    assert with_extra == without
+
+
 def test_fp32_reads_back_as_set(edge: ModuleType) -> None:
     cls = next(c for c in edge.MESSAGES if any(f.wire == "fp32_t" for f in c._FIELDS))
     attr = next(f.attr for f in cls._FIELDS if f.wire == "fp32_t")

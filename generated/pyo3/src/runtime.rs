@@ -938,8 +938,8 @@ impl Message {
         Ok(())
     }
 
-    /// Equal when of the same class with equal header values and fields, as
-    /// python-pure compares (`extra` is not compared).
+    /// Equal when of the same class with equal leftover bytes, header values
+    /// and fields, as python-pure compares.
     fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
         let py = slf.py();
         let cls = slf.get_type();
@@ -949,7 +949,7 @@ impl Message {
         let same = |attr: &Bound<'_, PyString>| -> PyResult<bool> {
             slf.getattr(attr)?.eq(other.getattr(attr)?)
         };
-        for attr in ["timestamp", "src", "src_ent", "dst", "dst_ent"] {
+        for attr in ["extra", "timestamp", "src", "src_ent", "dst", "dst_ent"] {
             if !same(&PyString::new(py, attr))? {
                 return Ok(false.into_pyobject(py)?.to_owned().into_any().unbind());
             }
