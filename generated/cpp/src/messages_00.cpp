@@ -20,10 +20,6 @@ std::unique_ptr<Message> TrexObservation::create() {
   return std::unique_ptr<Message>(new TrexObservation());
 }
 
-std::unique_ptr<Message> TrexObservation::clone() const {
-  return std::unique_ptr<Message>(new TrexObservation(*this));
-}
-
 std::size_t TrexObservation::payload_size() const noexcept {
   return detail::payload_size(*this);
 }
@@ -44,10 +40,6 @@ bool TrexObservation::visit_fields(FieldVisitor& v) {
 
 std::unique_ptr<Message> TrexCommand::create() {
   return std::unique_ptr<Message>(new TrexCommand());
-}
-
-std::unique_ptr<Message> TrexCommand::clone() const {
-  return std::unique_ptr<Message>(new TrexCommand(*this));
 }
 
 std::size_t TrexCommand::payload_size() const noexcept {
@@ -72,10 +64,6 @@ std::unique_ptr<Message> TrexOperation::create() {
   return std::unique_ptr<Message>(new TrexOperation());
 }
 
-std::unique_ptr<Message> TrexOperation::clone() const {
-  return std::unique_ptr<Message>(new TrexOperation(*this));
-}
-
 std::size_t TrexOperation::payload_size() const noexcept {
   return detail::payload_size(*this);
 }
@@ -96,10 +84,6 @@ bool TrexOperation::visit_fields(FieldVisitor& v) {
 
 std::unique_ptr<Message> TrexAttribute::create() {
   return std::unique_ptr<Message>(new TrexAttribute());
-}
-
-std::unique_ptr<Message> TrexAttribute::clone() const {
-  return std::unique_ptr<Message>(new TrexAttribute(*this));
 }
 
 std::size_t TrexAttribute::payload_size() const noexcept {
@@ -124,10 +108,6 @@ std::unique_ptr<Message> TrexToken::create() {
   return std::unique_ptr<Message>(new TrexToken());
 }
 
-std::unique_ptr<Message> TrexToken::clone() const {
-  return std::unique_ptr<Message>(new TrexToken(*this));
-}
-
 std::size_t TrexToken::payload_size() const noexcept {
   return detail::payload_size(*this);
 }
@@ -150,10 +130,6 @@ std::unique_ptr<Message> TrexPlan::create() {
   return std::unique_ptr<Message>(new TrexPlan());
 }
 
-std::unique_ptr<Message> TrexPlan::clone() const {
-  return std::unique_ptr<Message>(new TrexPlan(*this));
-}
-
 std::size_t TrexPlan::payload_size() const noexcept {
   return detail::payload_size(*this);
 }
@@ -174,10 +150,6 @@ bool TrexPlan::visit_fields(FieldVisitor& v) {
 
 std::unique_ptr<Message> Event::create() {
   return std::unique_ptr<Message>(new Event());
-}
-
-std::unique_ptr<Message> Event::clone() const {
-  return std::unique_ptr<Message>(new Event(*this));
 }
 
 std::size_t Event::payload_size() const noexcept {

@@ -63,6 +63,19 @@ bool Message::fields_equal(const Message& other) const {
   return encode_fields(wa) && other.encode_fields(wb) && a == b;
 }
 
+std::unique_ptr<Message> Message::clone() const {
+  std::unique_ptr<Message> copy = make_message(message_id());
+  if (!copy) return copy;
+  constexpr unsigned unlimited = std::numeric_limits<unsigned>::max();
+  std::vector<std::uint8_t> bytes(payload_size());
+  Writer w(bytes.data(), false, unlimited);
+  Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
+  if (encode_fields(w)) copy->decode_fields(r);
+  copy->header = header;
+  copy->extra = extra;
+  return copy;
+}
+
 void InlineRef::set(std::unique_ptr<Message> m) noexcept {
   detail::InlineAccess::ptr(handle) = std::move(m);
 }

@@ -55,7 +55,10 @@ class Message {
 
   virtual std::uint16_t message_id() const noexcept = 0;
   virtual std::string_view message_abbrev() const noexcept = 0;
-  virtual std::unique_ptr<Message> clone() const = 0;
+  /// A deep copy of the same type. It goes through the wire form (one routine
+  /// for every type, exact to the bit), so inline handles copy without each
+  /// message type compiling a copy routine of its own.
+  std::unique_ptr<Message> clone() const;
 
   /// Payload bytes of the fields, computed without encoding (extra not counted).
   virtual std::size_t payload_size() const noexcept = 0;

@@ -43,7 +43,6 @@ struct TrexObservation final : Message {
   std::string_view message_abbrev() const noexcept override { return ABBREV; }
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
-  std::unique_ptr<Message> clone() const override;
   std::size_t payload_size() const noexcept override;
   bool encode_fields(Writer& w) const noexcept override;
   bool decode_fields(Reader& r) override;
