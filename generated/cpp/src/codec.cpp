@@ -16,10 +16,14 @@ bool read_sized(Reader& r, Bytes& out, const char* where) {
   std::uint16_t n = 0;
   if (!r.get(n, where)) return false;
   if (r.remaining() < n) return r.fail(Errc::bad_payload, where);
-  // resize then copy: no work beyond the copy when the size is what it was
-  // (decoding into a reused message), unlike assign's general path.
-  if (out.size() != n) out.resize(n);
-  if (n != 0) std::memcpy(&out[0], r.position(), n);
+  // Same size as before (decoding into a reused message): just the copy,
+  // without assign's general path.
+  const auto* p = reinterpret_cast<const typename Bytes::value_type*>(r.position());
+  if (out.size() == n) {
+    if (n != 0) std::memcpy(&out[0], p, n);
+  } else {
+    out.assign(p, p + n);
+  }
   r.skip(n);
   return true;
 }
