@@ -28,21 +28,44 @@ STRICT = "-Wall -Wextra -Wpedantic -Werror"
 COMPILERS = [c for c in ("g++", "clang++") if shutil.which(c)]
 
 pytestmark = pytest.mark.skipif(
-    shutil.which("cmake") is None or shutil.which("ninja") is None or shutil.which("clang-format") is None,
+    shutil.which("cmake") is None
+    or shutil.which("ninja") is None
+    or shutil.which("clang-format") is None,
     reason="cmake, ninja and clang-format are needed",
 )
 
 
-def run(cmd: list[str], cwd: Path | None = None, env: dict[str, str] | None = None, timeout: int = 900) -> str:
-    done = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout, check=False)
-    assert done.returncode == 0, f"{' '.join(cmd)} failed:\n{done.stdout[-4000:]}\n{done.stderr[-6000:]}"
+def run(
+    cmd: list[str], cwd: Path | None = None, env: dict[str, str] | None = None, timeout: int = 900
+) -> str:
+    done = subprocess.run(
+        cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout, check=False
+    )
+    assert done.returncode == 0, (
+        f"{' '.join(cmd)} failed:\n{done.stdout[-4000:]}\n{done.stderr[-6000:]}"
+    )
     return done.stdout
 
 
-def cmake_build(src: Path, build: Path, *defs: str, cxx: str = "g++", flags: str = f"-O1 {STRICT}") -> None:
+def cmake_build(
+    src: Path, build: Path, *defs: str, cxx: str = "g++", flags: str = f"-O1 {STRICT}"
+) -> None:
     if not (build / "build.ninja").is_file():
-        run(["cmake", "-G", "Ninja", "-S", str(src), "-B", str(build), f"-DCMAKE_CXX_COMPILER={cxx}",
-             f"-DCMAKE_CXX_FLAGS={flags}", "-DCMAKE_BUILD_TYPE=", *defs])
+        run(
+            [
+                "cmake",
+                "-G",
+                "Ninja",
+                "-S",
+                str(src),
+                "-B",
+                str(build),
+                f"-DCMAKE_CXX_COMPILER={cxx}",
+                f"-DCMAKE_CXX_FLAGS={flags}",
+                "-DCMAKE_BUILD_TYPE=",
+                *defs,
+            ]
+        )
     run(["ninja", "-C", str(build)])
 
 
@@ -129,8 +152,11 @@ def test_every_file_has_the_banner_and_is_formatted(tmp_path: Path) -> None:
             path.write_text(text)
             run(["clang-format", style, "--dry-run", "-Werror", str(path)])
     # and the hand-written sources, as committed
-    for path in [*(ROOT / "runtime" / "cpp").rglob("*.[ch]pp"), *(ROOT / "conformance" / "testees" / "cpp").glob("*.cpp"),
-                 *(ROOT / "benches" / "cpp").glob("*.cpp")]:
+    for path in [
+        *(ROOT / "runtime" / "cpp").rglob("*.[ch]pp"),
+        *(ROOT / "conformance" / "testees" / "cpp").glob("*.cpp"),
+        *(ROOT / "benches" / "cpp").glob("*.cpp"),
+    ]:
         run(["clang-format", style, "--dry-run", "-Werror", str(path)])
 
 
@@ -194,23 +220,40 @@ def test_lsts_spec_builds_warning_free(generated: dict[str, Path]) -> None:
         "imc::TrexToken t; t.attributes.emplace_back(imc::TrexToken{});",
     ],
 )
-def test_inline_handles_refuse_other_types_at_compile_time(generated: dict[str, Path], tmp_path: Path, body: str) -> None:
+def test_inline_handles_refuse_other_types_at_compile_time(
+    generated: dict[str, Path], tmp_path: Path, body: str
+) -> None:
     src = tmp_path / "bad.cpp"
     src.write_text(f"#include <imc/imc.hpp>\nint main() {{ {body} }}\n")
-    done = subprocess.run(["g++", "-std=c++17", "-fsyntax-only", f"-I{generated['IMC'] / 'include'}", str(src)],
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        ["g++", "-std=c++17", "-fsyntax-only", f"-I{generated['IMC'] / 'include'}", str(src)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode != 0
 
 
-def test_group_handle_refuses_non_members_at_compile_time(generated: dict[str, Path], tmp_path: Path) -> None:
+def test_group_handle_refuses_non_members_at_compile_time(
+    generated: dict[str, Path], tmp_path: Path
+) -> None:
     include = f"-I{generated['edge'] / 'include'}"
     good = tmp_path / "good.cpp"
-    good.write_text("#include <imc/imc.hpp>\nint main() { imc::Drawing d; d.main = imc::Square{}; "
-                    "d.shapes.emplace_back(imc::Circle{}); return d.main ? 0 : 1; }\n")
+    good.write_text(
+        "#include <imc/imc.hpp>\nint main() { imc::Drawing d; d.main = imc::Square{}; "
+        "d.shapes.emplace_back(imc::Circle{}); return d.main ? 0 : 1; }\n"
+    )
     run(["g++", "-std=c++17", "-fsyntax-only", include, str(good)])
     bad = tmp_path / "bad.cpp"
-    bad.write_text("#include <imc/imc.hpp>\nint main() { imc::Drawing d; d.main = imc::AllInts{}; }\n")
-    done = subprocess.run(["g++", "-std=c++17", "-fsyntax-only", include, str(bad)], capture_output=True, text=True, check=False)
+    bad.write_text(
+        "#include <imc/imc.hpp>\nint main() { imc::Drawing d; d.main = imc::AllInts{}; }\n"
+    )
+    done = subprocess.run(
+        ["g++", "-std=c++17", "-fsyntax-only", include, str(bad)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode != 0 and "does not allow that message type" in done.stderr
 
 
@@ -224,10 +267,14 @@ def test_consumer_add_subdirectory(tmp_path: Path) -> None:
 
 def test_consumer_find_package_after_install(tmp_path: Path) -> None:
     prefix = tmp_path / "prefix"
-    cmake_build(ROOT / "generated" / "cpp", tmp_path / "imc-build", f"-DCMAKE_INSTALL_PREFIX={prefix}")
+    cmake_build(
+        ROOT / "generated" / "cpp", tmp_path / "imc-build", f"-DCMAKE_INSTALL_PREFIX={prefix}"
+    )
     run(["cmake", "--install", str(tmp_path / "imc-build")])
     assert (prefix / "include" / "imc" / "json.hpp").is_file()
-    msg = consumer(tmp_path / "app", "find_package(imc CONFIG REQUIRED)", f"-DCMAKE_PREFIX_PATH={prefix}")
+    msg = consumer(
+        tmp_path / "app", "find_package(imc CONFIG REQUIRED)", f"-DCMAKE_PREFIX_PATH={prefix}"
+    )
     check_consumer_output(msg)
 
 
@@ -255,14 +302,30 @@ def test_imc_generate_runs_imcgen_for_a_users_spec(tmp_path: Path) -> None:
 
 
 def sanitized_env() -> dict[str, str]:
-    return dict(os.environ, IMCGEN_CPP_SANITIZE="1", ASAN_OPTIONS="abort_on_error=1:detect_leaks=1",
-                UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1")
+    return dict(
+        os.environ,
+        IMCGEN_CPP_SANITIZE="1",
+        ASAN_OPTIONS="abort_on_error=1:detect_leaks=1",
+        UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1",
+    )
 
 
 @pytest.mark.parametrize("spec", [PROJECT_SPEC, EDGE_SPEC], ids=["imc", "edge"])
 def test_corpus_clean_under_asan_and_ubsan(spec: Path) -> None:
-    out = run([str(ROOT / "conformance" / "run"), "--backend", "cpp", "--spec", str(spec), "--random", "10"],
-              cwd=ROOT, env=sanitized_env(), timeout=1500)
+    out = run(
+        [
+            str(ROOT / "conformance" / "run"),
+            "--backend",
+            "cpp",
+            "--spec",
+            str(spec),
+            "--random",
+            "10",
+        ],
+        cwd=ROOT,
+        env=sanitized_env(),
+        timeout=1500,
+    )
     assert "OK" in out
 
 
@@ -291,7 +354,11 @@ def test_hostile_lines_under_asan_and_ubsan() -> None:
     data = b"".join(line.encode("latin-1" if "\xff" in line else "utf-8") + b"\n" for line in lines)
     done = subprocess.run(
         [str(ROOT / "conformance" / "testee"), "--backend", "cpp", "--spec", str(EDGE_SPEC)],
-        input=data, capture_output=True, env=sanitized_env(), timeout=900, check=False,
+        input=data,
+        capture_output=True,
+        env=sanitized_env(),
+        timeout=900,
+        check=False,
     )
     assert done.returncode == 0, done.stderr[-4000:]
     replies = [json.loads(x) for x in done.stdout.decode().splitlines()]
@@ -299,6 +366,16 @@ def test_hostile_lines_under_asan_and_ubsan() -> None:
     kinds = [r.get("error") for r in replies]
     assert kinds[:4] == ["bad_value"] * 4
     assert kinds[4:6] == ["truncated", "bad_crc"]
-    assert kinds[6:] == ["too_deep", "bad_value", "bad_value", "out_of_range", "out_of_range", "bad_value",
-                         "bad_inline", "bad_value", "bad_value", None]
+    assert kinds[6:] == [
+        "too_deep",
+        "bad_value",
+        "bad_value",
+        "out_of_range",
+        "out_of_range",
+        "bad_value",
+        "bad_inline",
+        "bad_value",
+        "bad_value",
+        None,
+    ]
     assert replies[-1]["ok"] is True and replies[-1]["messages"] == 10

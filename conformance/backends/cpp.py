@@ -55,7 +55,13 @@ def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> li
         log(f"configuring the cpp testee for {spec_path.name} in {build}")
         _run(
             [
-                "cmake", "-G", "Ninja", "-S", str(TESTEE), "-B", str(build),
+                "cmake",
+                "-G",
+                "Ninja",
+                "-S",
+                str(TESTEE),
+                "-B",
+                str(build),
                 f"-DIMC_DIR={build_dir / 'imc' / 'cpp'}",
                 "-DCMAKE_BUILD_TYPE=",
                 f"-DCMAKE_CXX_COMPILER={cxx}",
@@ -70,6 +76,8 @@ def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> li
 
 
 def _run(cmd: list[str], what: str) -> None:
-    done = subprocess.run(cmd, stdout=sys.stderr, stderr=sys.stderr, stdin=subprocess.DEVNULL, check=False)
+    done = subprocess.run(
+        cmd, stdout=sys.stderr, stderr=sys.stderr, stdin=subprocess.DEVNULL, check=False
+    )
     if done.returncode != 0:
         raise RuntimeError(f"{what} failed (exit {done.returncode})")
