@@ -6,7 +6,7 @@
 
 namespace imc {
 
-/// CRC-16 of `size` bytes, continuing from `crc` (0 to start). Slicing-by-8.
+/// CRC-16 of `size` bytes, continuing from `crc` (0 to start). Slicing-by-16.
 /// crc16("123456789") == 0xBB3D.
 std::uint16_t crc16(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0) noexcept;
 
