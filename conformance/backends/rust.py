@@ -60,8 +60,20 @@ def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> li
     target = target_dir(build_dir)
     log(f"cargo build ({PROFILE}) of the testee for {spec_path.name} in {testee}")
     env = dict(os.environ, CARGO_TARGET_DIR=str(target))
-    cmd = ["cargo", "build", "--quiet", "--bin", name, "--profile", PROFILE, "--manifest-path", str(testee / "Cargo.toml")]
-    done = subprocess.run(cmd, env=env, stdout=sys.stderr, stderr=sys.stderr, stdin=subprocess.DEVNULL, check=False)
+    cmd = [
+        "cargo",
+        "build",
+        "--quiet",
+        "--bin",
+        name,
+        "--profile",
+        PROFILE,
+        "--manifest-path",
+        str(testee / "Cargo.toml"),
+    ]
+    done = subprocess.run(
+        cmd, env=env, stdout=sys.stderr, stderr=sys.stderr, stdin=subprocess.DEVNULL, check=False
+    )
     if done.returncode != 0:
         raise RuntimeError(f"cargo build failed (exit {done.returncode})")
     folder = "debug" if PROFILE == "dev" else PROFILE

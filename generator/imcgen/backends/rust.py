@@ -27,17 +27,92 @@ RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text
 
 #: Rust's keywords (strict and reserved, 2021 edition).
 KEYWORDS = frozenset(
-    """as break const continue crate else enum extern false fn for if impl in let loop match mod
-    move mut pub ref return self Self static struct super trait true type unsafe use where while
-    async await dyn abstract become box do final macro override priv typeof unsized virtual yield
-    try gen union""".split()
+    [
+        "as",
+        "break",
+        "const",
+        "continue",
+        "crate",
+        "else",
+        "enum",
+        "extern",
+        "false",
+        "fn",
+        "for",
+        "if",
+        "impl",
+        "in",
+        "let",
+        "loop",
+        "match",
+        "mod",
+        "move",
+        "mut",
+        "pub",
+        "ref",
+        "return",
+        "self",
+        "Self",
+        "static",
+        "struct",
+        "super",
+        "trait",
+        "true",
+        "type",
+        "unsafe",
+        "use",
+        "where",
+        "while",
+        "async",
+        "await",
+        "dyn",
+        "abstract",
+        "become",
+        "box",
+        "do",
+        "final",
+        "macro",
+        "override",
+        "priv",
+        "typeof",
+        "unsized",
+        "virtual",
+        "yield",
+        "try",
+        "gen",
+        "union",
+    ]
 )
 #: Keywords that cannot be raw identifiers.
 NOT_RAW = frozenset({"crate", "self", "Self", "super", "_"})
 #: Type names the crate defines itself or uses unqualified.
 RESERVED_TYPES = frozenset(
-    """Message Packet Header Error ErrorKind Text ByteOrder Reader Writer DecodeOptions MessageType
-    Box Vec Option Result String Some None Ok Err Default Value Map Self""".split()
+    [
+        "Message",
+        "Packet",
+        "Header",
+        "Error",
+        "ErrorKind",
+        "Text",
+        "ByteOrder",
+        "Reader",
+        "Writer",
+        "DecodeOptions",
+        "MessageType",
+        "Box",
+        "Vec",
+        "Option",
+        "Result",
+        "String",
+        "Some",
+        "None",
+        "Ok",
+        "Err",
+        "Default",
+        "Value",
+        "Map",
+        "Self",
+    ]
 )
 
 PRIMS = {
@@ -211,7 +286,7 @@ class RustMessage:
     inline_target: bool = False
 
 
-def int_literal(v: int | float) -> str:
+def int_literal(v: float) -> str:
     return str(int(v))
 
 
@@ -243,7 +318,9 @@ def build_context(spec: Spec) -> dict[str, object]:
                 {
                     "ident": name,
                     "abbrev": v.abbrev,
-                    "lit": v.id_text if e.is_bitfield and v.id_text.lower().startswith("0x") else str(v.id),
+                    "lit": v.id_text
+                    if e.is_bitfield and v.id_text.lower().startswith("0x")
+                    else str(v.id),
                     "id": v.id,
                     "doc": doc_lines(v.name + (". " + v.description if v.description else "")),
                     "first": v.id not in seen_ids,
@@ -275,7 +352,21 @@ def build_context(spec: Spec) -> dict[str, object]:
             while fid in used:
                 fid += "_"
             used.add(fid)
-            fields.append(_field(spec, m, f, fid, ident, msg_ident, group_const, global_ident, taken, values_types, make_values))
+            fields.append(
+                _field(
+                    spec,
+                    m,
+                    f,
+                    fid,
+                    ident,
+                    msg_ident,
+                    group_const,
+                    global_ident,
+                    taken,
+                    values_types,
+                    make_values,
+                )
+            )
         # fixed-size fields plus the u16 length of each plaintext/rawdata
         fixed = sum(f.size or (2 if f.kind in ("plaintext", "rawdata") else 0) for f in fields)
         derive_default = all(f.default is None for f in fields)
@@ -366,10 +457,14 @@ def _field(
         dflt = None
         if default:
             lit = int_literal(default)
-            dflt = f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
+            dflt = (
+                f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
+            )
         return RustField(fid, f.abbrev, kind, vt_ident, prim, dflt, doc, t.size)
     if t.kind == "int":
-        return RustField(fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size)
+        return RustField(
+            fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size
+        )
     if t.kind == "float":
         dflt = rust_float(float(default), prim) if default else None
         return RustField(fid, f.abbrev, "float", prim, prim, dflt, doc, t.size)
@@ -416,7 +511,9 @@ def rustfmt(text: str, name: str) -> str:
     except FileNotFoundError as e:
         raise RuntimeError("rustfmt is not installed (rustup component add rustfmt)") from e
     if done.returncode != 0:
-        raise RuntimeError(f"rustfmt failed on {name}: {done.stderr.decode(errors='replace')[:2000]}")
+        raise RuntimeError(
+            f"rustfmt failed on {name}: {done.stderr.decode(errors='replace')[:2000]}"
+        )
     return done.stdout.decode()
 
 
@@ -439,6 +536,8 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         out[rel] = rustfmt(text, rel) if rel.endswith(".rs") else text
     for name in RUNTIME_FILES:
         body = (RUNTIME_DIR / name).read_text()
-        text = f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
+        text = (
+            f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
+        )
         out[f"src/{name}"] = rustfmt(text, name)
     return out
