@@ -632,6 +632,7 @@ def test_files_banner_and_layout(built: dict[str, Path]) -> None:
     )
     assert files == [
         "__init__.py",
+        "_native.pyi",
         "_pure/__init__.py",
         "_pure/messages.py",
         "_pure/runtime.py",

@@ -84,3 +84,19 @@ __all__ = [
     "encode",
     "from_json",
 ]
+
+# -- python-native --------------------------------------------------------------------
+# The compiled implementation (imc._native, built by maturin from ../pyo3) has this
+# same API; it replaces the pure one unless IMC_PURE is set to anything but "0" or
+# it is not built (or built from another spec).
+import os as _os
+
+if _os.environ.get("IMC_PURE", "0") == "0":
+    try:
+        from . import _native
+    except ImportError:
+        pass
+    else:
+        if _native.SPEC_MD5 == SPEC_MD5:
+            from ._native import *
+del _os

@@ -180,7 +180,6 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "Cargo.toml": ("Cargo.toml.j2", ctx),
         "src/lib.rs": ("lib.rs.j2", ctx),
         "src/messages.rs": ("messages.rs.j2", ctx),
-        "imc/_native.pyi": ("_native.pyi.j2", ctx),
     }
     banner = env.globals["banner"]
     out: dict[str, str | bytes] = {}
@@ -195,7 +194,15 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
     )
     out["src/runtime.rs"] = rust_backend.rustfmt(text, "runtime.rs")
+    out["imc/_native.pyi"] = stub(spec)
     return out
+
+
+def stub(spec: Spec) -> str:
+    """The type stub of the compiled module, ``imc/_native.pyi``."""
+    env = environment("pyo3", spec)
+    text = env.get_template("_native.pyi.j2").render(**context(spec))
+    return ruff_tidy(text, "imc/_native.pyi")
 
 
 def package_files(spec: Spec, pure_init: str) -> dict[str, str]:
@@ -213,4 +220,5 @@ def package_files(spec: Spec, pure_init: str) -> dict[str, str]:
     return {
         "pyproject.toml": env.get_template("package/pyproject.toml.j2").render(**ctx),
         "imc/__init__.py": init,
+        "imc/_native.pyi": stub(spec),
     }

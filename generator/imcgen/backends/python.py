@@ -539,4 +539,11 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         runtime_file(spec, str(banner)), "imc/_pure/runtime.py"
     )
     files["imc/py.typed"] = f"{banner}\n"
+    # one package, two implementations: maturin builds the compiled imc._native from
+    # ../pyo3 into this folder, and `import imc` switches to it when it is there
+    from . import pyo3
+
+    init = files["imc/__init__.py"]
+    assert isinstance(init, str)
+    files.update(pyo3.package_files(spec, init))
     return files
