@@ -10,11 +10,12 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import IMC_5_4_31, PROJECT_SPEC, ROOT
+from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen import backends
 from imcgen.cli import COMMANDS
 from imcgen.generate import generate
 from imcgen.render import GENERATED_MARK
+from imcgen.spec import load
 
 
 def tree(root: Path) -> dict[str, bytes]:
@@ -152,3 +153,33 @@ def test_default_generate_runs_from_repo_root(tmp_path: Path) -> None:
 def test_version(flag: str) -> None:
     r = imcgen(flag)
     assert r.returncode == 0 and r.stdout.startswith("imcgen ")
+
+
+def test_every_code_backend_exposes_the_wire_fingerprints(tmp_path: Path) -> None:
+    spec = load(EDGE_SPEC)
+    out = tmp_path / "edge"
+    generate(EDGE_SPEC, out, ["python", "rust", "cpp"])
+    python = (out / "python" / "imc" / "_pure" / "messages.py").read_text()
+    rust = (out / "rust" / "src" / "lib.rs").read_text()
+    cpp = (out / "cpp" / "include" / "imc" / "spec.hpp").read_text()
+    assert f'WIRE_FINGERPRINT = "{spec.wire_fingerprint}"' in python
+    assert f'pub const WIRE_FINGERPRINT: &str = "{spec.wire_fingerprint}";' in rust
+    assert f'wire_fingerprint = "{spec.wire_fingerprint}";' in cpp
+    for m in spec.messages:
+        fp = spec.wire_fingerprints[m.id]
+        assert f'{m.id}: "{fp}",' in python
+        assert f'({m.id}, "{fp}"),' in rust
+        assert f'{{{m.id}, "{fp}"}},' in cpp
+    # and the Python package answers with them
+    sys.path.insert(0, str(out / "python"))
+    try:
+        for name in [n for n in sys.modules if n == "imc" or n.startswith("imc.")]:
+            del sys.modules[name]
+        import imc
+
+        assert imc.WIRE_FINGERPRINT == spec.wire_fingerprint
+        assert imc.WIRE_FINGERPRINTS == spec.wire_fingerprints
+    finally:
+        sys.path.remove(str(out / "python"))
+        for name in [n for n in sys.modules if n == "imc" or n.startswith("imc.")]:
+            del sys.modules[name]

@@ -74,5 +74,19 @@ pub use wire::{ByteOrder, Reader, Writer};
 pub const SPEC_VERSION: &str = "5.4.31";
 /// The MD5 of the spec this crate was generated from.
 pub const SPEC_MD5: &str = "0d53271181098cf22ac628f4699d78fa";
+/// The wire fingerprint of the whole spec: 16 hex digits of SHA-256 over every byte
+/// layout (header, footer, each message's field types and inline constraints; not
+/// names or descriptions). Two builds with the same one exchange every packet alike.
+pub const WIRE_FINGERPRINT: &str = "13833354fe80e35a";
+/// Each message's wire fingerprint, by id, in id order.
+pub const WIRE_FINGERPRINTS: &[(u16, &str)] = &[
+    (651, "bb5d7faffe775063"),
+    (652, "682bbefac13aa96e"),
+    (655, "03ce321dfc73d702"),
+    (656, "d9f24559e29bfba5"),
+    (657, "664ca4bfc2769e30"),
+    (658, "24d7e3424b45e53f"),
+    (660, "947999378e88eba6"),
+];
 /// The number of messages.
 pub const MESSAGE_COUNT: usize = 7;

@@ -4,7 +4,9 @@
 // Which specification this code was generated from.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 namespace imc::spec {
@@ -12,6 +14,25 @@ namespace imc::spec {
 inline constexpr std::string_view name = "IMC";
 inline constexpr std::string_view version = "5.4.31";
 inline constexpr std::string_view md5 = "0d53271181098cf22ac628f4699d78fa";
+// The wire fingerprint of the whole spec: 16 hex digits of SHA-256 over every byte
+// layout (header, footer, each message's field types and inline constraints; not
+// names or descriptions). Two builds with the same one exchange every packet alike.
+inline constexpr std::string_view wire_fingerprint = "13833354fe80e35a";
 inline constexpr std::size_t message_count = 7;
+
+// Each message's wire fingerprint, by id, in id order.
+struct MessageFingerprint {
+  std::uint16_t id;
+  std::string_view fingerprint;
+};
+inline constexpr std::array<MessageFingerprint, 7> wire_fingerprints = {{
+    {651, "bb5d7faffe775063"},
+    {652, "682bbefac13aa96e"},
+    {655, "03ce321dfc73d702"},
+    {656, "d9f24559e29bfba5"},
+    {657, "664ca4bfc2769e30"},
+    {658, "24d7e3424b45e53f"},
+    {660, "947999378e88eba6"},
+}};
 
 }  // namespace imc::spec

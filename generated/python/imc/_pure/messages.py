@@ -30,6 +30,19 @@ from .runtime import decode as _decode
 SPEC_NAME = "IMC"
 SPEC_VERSION = "5.4.31"
 SPEC_MD5 = "0d53271181098cf22ac628f4699d78fa"
+#: The wire fingerprint of the whole spec (16 hex digits of SHA-256 over every byte
+#: layout; not names or descriptions): two builds with the same one exchange every
+#: packet alike. Each message's own is in WIRE_FINGERPRINTS, by id.
+WIRE_FINGERPRINT = "13833354fe80e35a"
+WIRE_FINGERPRINTS: dict[int, str] = {
+    651: "bb5d7faffe775063",
+    652: "682bbefac13aa96e",
+    655: "03ce321dfc73d702",
+    656: "d9f24559e29bfba5",
+    657: "664ca4bfc2769e30",
+    658: "24d7e3424b45e53f",
+    660: "947999378e88eba6",
+}
 
 # Runs of fixed-size fields, little- and big-endian.
 _S_B = pair("B")
