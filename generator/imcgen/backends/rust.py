@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 import struct
 import subprocess
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -435,7 +436,7 @@ def _field(
     global_ident: dict[tuple[str, str], str],
     taken: set[str],
     values_types: list[ValuesType],
-    make_values,  # type: ignore[no-untyped-def]
+    make_values: Callable[[Enumeration, str, str], ValuesType],
 ) -> RustField:
     t = f.type
     doc = doc_lines(f.name + (". " + f.description if f.description else ""))
