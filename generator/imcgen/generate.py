@@ -62,6 +62,11 @@ def run(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
             return 1
-    changed = generate(args.spec, args.out, args.backend, quiet=not args.verbose)
+    try:
+        changed = generate(args.spec, args.out, args.backend, quiet=not args.verbose)
+    except (RuntimeError, OSError) as e:
+        # a backend's formatter missing or failing, an unwritable --out: say what, no traceback
+        print(f"imcgen generate: {e}", file=sys.stderr)
+        return 1
     print(f"{len(changed)} file(s) changed under {args.out}")
     return 0
