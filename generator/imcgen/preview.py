@@ -218,6 +218,11 @@ def serve(
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.epilog = (
+        "Listens on 127.0.0.1 only. FILE (and OLD) are watched: on every save the docs are"
+        " rebuilt and open pages reload by themselves. While a spec fails `imcgen check`,"
+        " the page shows its diagnostics (file:line) instead of stale docs. Ctrl-C stops."
+    )
     p.add_argument(
         "--spec", required=True, type=Path, metavar="FILE", help="the IMC.xml to preview and watch"
     )
