@@ -22,11 +22,10 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
-from .check import check_spec
-from .diagnostics import Diagnostic
+from .diagnostics import Diagnostic, SpecError
 from .docs import render_compare, render_docs
 from .model import Spec
-from .spec import parse
+from .spec import load
 
 HOST = "127.0.0.1"
 VERSION_PATH = "/__imcgen/version"
@@ -54,11 +53,11 @@ Renderer = Callable[[Path, Path | None], dict[str, str]]
 
 
 def _spec_errors(path: Path) -> tuple[Spec | None, list[Diagnostic]]:
-    spec, diags = parse(path)
-    if spec is not None:
-        diags = diags + check_spec(spec)
-    errors = sorted(d for d in diags if d.severity == "error")
-    return (spec if not errors else None), errors
+    """The checked spec, or None and its errors (the one load-and-check path, spec.load)."""
+    try:
+        return load(path), []
+    except SpecError as e:
+        return None, e.diagnostics
 
 
 def render_html(spec_path: Path, compare: Path | None) -> dict[str, str]:
