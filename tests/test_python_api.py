@@ -98,13 +98,26 @@ def crc_reference(data: bytes) -> int:
 def test_crc16_check_value_and_reference(imc: ModuleType) -> None:
     assert imc.crc16(b"123456789") == 0xBB3D
     rng = random.Random(7)
-    # short inputs go through the table, long ones through the parity masks, and
-    # those longer than the masks' period (4096 bytes) are folded first
-    for n in (0, 1, 2, 3, 17, 108, 127, 128, 129, 1001, 4095, 4096, 4097, 9001, 65533):
+    # short inputs go through the word table, from 100 bytes the polynomial is
+    # folded, and inputs over 32767 bits (4096 bytes) are first folded by the period
+    for n in (0, 1, 2, 3, 17, 99, 100, 101, 108, 127, 1001, 4095, 4096, 4097, 9001, 65533):
         data = rng.randbytes(n)
         assert imc.crc16(data) == crc_reference(data), n
         assert imc.crc16(bytearray(data)) == imc.crc16(memoryview(data)) == imc.crc16(data)
         assert imc.crc16(data[n // 2 :], imc.crc16(data[: n // 2])) == imc.crc16(data)
+
+
+def test_crc16_fold_schedule_covers_every_length(imc: ModuleType) -> None:
+    """Folding must reach 32 bits from every length the CRC can be asked for (longer
+    inputs are first folded onto the 32767-bit period), each fold shortening."""
+    runtime = importlib.import_module(imc.__name__ + "._pure.runtime")
+    for bits in range(33, 32768):
+        left = bits
+        for h, mask, _a, _b, c in runtime._crc_folds(bits):
+            assert mask == (1 << h) - 1 and h < left
+            left, before = max(h, left - h + c + 1), left
+            assert left < before
+        assert left <= 32, bits
 
 
 def test_defaults_and_header(imc: ModuleType, edge: ModuleType) -> None:

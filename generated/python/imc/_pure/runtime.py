@@ -33,7 +33,8 @@ as Latin-1 (one code point per byte).
 
 from __future__ import annotations
 
-import array
+import bisect
+import functools
 import math
 import reprlib
 import struct
@@ -220,50 +221,93 @@ _CRC_WORD = [
 _LITTLE_HOST = sys.byteorder == "little"
 
 
-# Long inputs: the CRC is linear, so each of its 16 bits is the parity of the message
-# bits under a mask. With the message as an integer whose bit k is the bit k places
-# from the end (in the order the CRC consumes them: each byte from its lowest bit),
-# CRC bit j = parity(bits & MASK[j]), where bit k of MASK[j] is bit j of the register
-# a single 1 bit leaves after k more bits. The register sequence repeats every 32767
-# bits (x^15 + x + 1, a factor of the polynomial, is primitive), so the masks span one
-# period and longer messages are folded onto it first. A few big-integer operations
-# then replace a Python loop over every word.
+# Longer inputs: with the bits of each byte reversed, the message is a polynomial M(x)
+# over GF(2) (bit k of the integer is the coefficient of x^k) and the CRC is
+# M(x)·x^16 mod P(x), P = x^16 + x^15 + x^2 + 1, with its 16 bits reversed. A Python
+# loop over the words costs one step per two bytes; instead M is folded with a few
+# big-integer operations. Writing M = H·x^h + L, M ≡ H·r + L (mod P) with
+# r = x^h mod P, and for many h that r has only three terms (x^240 ≡ x^2 + x + 1),
+# so one fold is two shifts, three more shifts and three XORs, and it halves M's
+# length. Folds go on until M has at most 32 bits, which two table lookups finish.
+# x^32767 ≡ 1 (mod P) (x^15 + x + 1, the other factor, is primitive), so a longer M
+# is first folded onto 32767 bits by XOR alone.
+_CRC_POLY = 0x18005
 _CRC_PERIOD = 32767
-_CRC_LONG = 128  # bytes from which the masks beat the table (measured: even at about 100)
-_CRC_MASKS: list[int] = []
+_CRC_FOLD_FROM = 100  # bytes from which folding beats the word loop (measured)
 _BIT_REVERSED = bytes(int(f"{b:08b}"[::-1], 2) for b in range(256))
 
 
-def _crc_masks() -> list[int]:
-    if not _CRC_MASKS:
-        registers = array.array("H")
-        c = 0xA001  # the register after a single 1 bit
-        for _ in range(_CRC_PERIOD):
-            registers.append(c)
-            c = (c >> 1) ^ 0xA001 if c & 1 else c >> 1
-        if sys.byteorder == "big":
-            registers.byteswap()
-        raw = registers.tobytes()
-        low, high = raw[0::2], raw[1::2]
-        for j in range(16):
-            bit = 1 << (j & 7)
-            ascii_bits = bytes(0x31 if b & bit else 0x30 for b in range(256))
-            _CRC_MASKS.append(int((low if j < 8 else high).translate(ascii_bits)[::-1], 2))
-    return _CRC_MASKS
+def _times_x(v: int, k: int) -> int:
+    """v(x)·x^k mod P, for v of degree < 16."""
+    for _ in range(k):
+        v <<= 1
+        if v >> 16:
+            v ^= _CRC_POLY
+    return v
 
 
-def _crc16_long(data: bytes) -> int:
-    bits = int.from_bytes(data.translate(_BIT_REVERSED), "big")
-    if bits >> _CRC_PERIOD:
+def _crc_final_table(k: int) -> list[int]:
+    """Entry v: the reversed bits of v(x)·x^k mod P (linear in v, so built by XOR)."""
+    table = [0]
+    for bit in range(16):
+        image = int(f"{_times_x(1 << bit, k):016b}"[::-1], 2)
+        table += [t ^ image for t in table]
+    return table
+
+
+# m < 2^32, m = H·x^16 + L: CRC = reverse(m·x^16 mod P) = _CRC_HIGH[H] ^ _CRC_LOW[L]
+_CRC_LOW = _crc_final_table(16)
+_CRC_HIGH = _crc_final_table(32)
+# The h in [17, 32767) for which x^h mod P has three terms, and those terms'
+# exponents; found on first use.
+_CRC_SPARSE: list[int] = []
+_CRC_SPARSE_TERMS: list[tuple[int, int, int]] = []
+
+
+@functools.lru_cache(maxsize=512)
+def _crc_folds(bits: int) -> tuple[tuple[int, int, int, int, int], ...]:
+    """The folds (h, mask of h bits, exponents of x^h mod P) that take a polynomial of
+    at most `bits` bits down to 32 bits or fewer, each leaving the fewest bits."""
+    if not _CRC_SPARSE:
+        r = _times_x(1, 16)
+        for h in range(17, _CRC_PERIOD):
+            r <<= 1
+            if r >> 16:
+                r ^= _CRC_POLY
+            if r.bit_count() == 3:
+                a, b, c = (k for k in range(16) if r >> k & 1)
+                _CRC_SPARSE.append(h)
+                _CRC_SPARSE_TERMS.append((a, b, c))
+    folds = []
+    while bits > 32:
+        # the best h is near half of bits: M's two parts are then about equal
+        i = bisect.bisect_left(_CRC_SPARSE, (bits + 16) // 2)
+        left, j = min(
+            (max(_CRC_SPARSE[j], bits - _CRC_SPARSE[j] + _CRC_SPARSE_TERMS[j][2] + 1), j)
+            for j in range(max(0, i - 8), min(i + 8, len(_CRC_SPARSE)))
+            if _CRC_SPARSE[j] < bits
+        )
+        if left >= bits:
+            raise AssertionError(f"no fold shortens {bits} bits")  # not reached: tested
+        h = _CRC_SPARSE[j]
+        folds.append((h, (1 << h) - 1, *_CRC_SPARSE_TERMS[j]))
+        bits = left
+    return tuple(folds)
+
+
+def _crc16_fold(data: bytes) -> int:
+    m = int.from_bytes(data.translate(_BIT_REVERSED), "big")
+    bits = 8 * len(data)
+    if bits > _CRC_PERIOD:
         folded, period = 0, (1 << _CRC_PERIOD) - 1
-        while bits:
-            folded ^= bits & period
-            bits >>= _CRC_PERIOD
-        bits = folded
-    crc = 0
-    for j, mask in enumerate(_crc_masks()):
-        crc |= ((bits & mask).bit_count() & 1) << j
-    return crc
+        while m:
+            folded ^= m & period
+            m >>= _CRC_PERIOD
+        m, bits = folded, _CRC_PERIOD
+    for h, mask, a, b, c in _crc_folds(bits):
+        high = m >> h
+        m = (m & mask) ^ (high << a) ^ (high << b) ^ (high << c)
+    return _CRC_HIGH[m >> 16] ^ _CRC_LOW[m & 0xFFFF]
 
 
 def crc16(data: bytes | bytearray | memoryview, crc: int = 0) -> int:
@@ -271,8 +315,13 @@ def crc16(data: bytes | bytearray | memoryview, crc: int = 0) -> int:
     ``crc`` continues an earlier CRC."""
     view = memoryview(data).cast("B")
     n = len(view)
-    if n >= _CRC_LONG and crc == 0:
-        return _crc16_long(data if isinstance(data, bytes) else view.tobytes())
+    if n >= _CRC_FOLD_FROM:
+        if crc:
+            # a reflected CRC that starts from crc is one that starts from 0 over
+            # the same bytes with crc XORed into the first two
+            head = (view[0] ^ crc & 0xFF, view[1] ^ crc >> 8)
+            return _crc16_fold(bytes(head) + view[2:].tobytes())
+        return _crc16_fold(data if isinstance(data, bytes) else view.tobytes())
     if _LITTLE_HOST:
         table = _CRC_WORD
         for word in view[: n & ~1].cast("H"):
