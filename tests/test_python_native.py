@@ -32,6 +32,7 @@ NOT_API = {
     "test_generated_passes_mypy_strict",
     "test_render_matches_committed_output",
     "test_testee_protocol",
+    "test_crc16_fold_schedule_covers_every_length",
 }
 
 for _name in dir(api):
@@ -193,6 +194,24 @@ def test_generated_crate_is_rustfmt_clean(built: Builds) -> None:
         check=False,
     )
     assert done.returncode == 0, done.stdout[-2000:]
+
+
+@pytest.mark.parametrize("spec", [PROJECT_SPEC, IMC_5_4_30], ids=lambda p: p.stem)
+def test_generated_cargo_lock_matches_the_manifests(spec: Path, tmp_path: Path) -> None:
+    """The generated Cargo.lock pins every crate the extension builds with; --locked
+    makes cargo fail instead of rewriting it if a manifest asks for something else."""
+    from imcgen.generate import generate
+
+    generate(spec, tmp_path, ["pyo3", "rust"])
+    assert (tmp_path / "pyo3" / "Cargo.lock").is_file()
+    done = subprocess.run(
+        ["cargo", "metadata", "--locked", "--format-version", "1"],
+        cwd=tmp_path / "pyo3",
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
 
 
 STUB_PROGRAM = """

@@ -178,6 +178,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     ctx = context(spec)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
+        "Cargo.lock": ("Cargo.lock.j2", ctx),
         "src/lib.rs": ("lib.rs.j2", ctx),
         "src/messages.rs": ("messages.rs.j2", ctx),
     }
