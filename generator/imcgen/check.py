@@ -112,7 +112,7 @@ class _Checker:
         expected = ", ".join(f"{a} {t}" for a, t in IMC_HEADER)
         if not header:
             self.error(
-                self.spec.line,
+                self.spec.header_line,
                 f"the spec has no <header> fields; IMC's 20-byte header is {expected}",
             )
             return
@@ -144,7 +144,7 @@ class _Checker:
         footer = self.spec.footer
         if not footer:
             self.error(
-                self.spec.line,
+                self.spec.footer_line,
                 "the spec has no <footer> field; IMC's footer is one uint16_t (the CRC-16)",
             )
             return

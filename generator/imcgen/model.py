@@ -327,6 +327,9 @@ class Spec:
     messages: tuple[Message, ...]
     header_description: str = ""
     footer_description: str = ""
+    #: where <header> and <footer> are (the root's line when there is none)
+    header_line: int = 0
+    footer_line: int = 0
 
     @cached_property
     def by_id(self) -> dict[int, Message]:

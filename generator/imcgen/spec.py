@@ -481,6 +481,8 @@ class _Loader:
             footer_description=_text(footer_el.find("description"))
             if footer_el is not None
             else "",
+            header_line=_line(header_el if header_el is not None else root),
+            footer_line=_line(footer_el if footer_el is not None else root),
         )
 
 
