@@ -1,5 +1,6 @@
-// The out-of-line parts of the generic codec (imc/codec.hpp): variable-length
-// fields and inline messages, shared by every message type.
+// The out-of-line parts of the generic codec (imc/codec.hpp), shared by every
+// message type: encoding variable-length fields and inline messages, and
+// decoding inline messages of a type known only at run time.
 #include "imc/codec.hpp"
 
 #include <cstring>
@@ -7,23 +8,6 @@
 namespace imc::detail {
 
 namespace {
-
-template <class Bytes>
-bool read_sized(Reader& r, Bytes& out, const char* where) {
-  std::uint16_t n = 0;
-  if (!r.get(n, where)) return false;
-  if (r.remaining() < n) return r.fail(Errc::bad_payload, where);
-  // Same size as before (decoding into a reused message): just the copy,
-  // without assign's general path.
-  const auto* p = reinterpret_cast<const typename Bytes::value_type*>(r.position());
-  if (out.size() == n) {
-    if (n != 0) std::memcpy(&out[0], p, n);
-  } else {
-    out.assign(p, p + n);
-  }
-  r.skip(n);
-  return true;
-}
 
 template <class Bytes>
 void write_sized(Writer& w, const Bytes& v) noexcept {
@@ -54,52 +38,20 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
   return ok;
 }
 
-bool decode_scalar(Reader& r, std::int8_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::uint8_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::int16_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::uint16_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::int32_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::uint32_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::int64_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, float& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, double& v, const char* where) noexcept {
-  return r.get(v, where);
+void assign_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
+  out.assign(reinterpret_cast<const char*>(p), n);
 }
 
-bool decode_text(Reader& r, std::string& v, const char* where) {
-  return read_sized(r, v, where);
+void assign_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n) {
+  out.assign(p, p + n);
 }
 
-bool decode_bytes(Reader& r, std::vector<std::uint8_t>& v, const char* where) {
-  return read_sized(r, v, where);
-}
-
-bool decode_inline(Reader& r, InlineBase& h, bool (*allows)(std::uint16_t) noexcept,
-                   const char* where) {
-  std::uint16_t id = 0;
-  if (!r.get(id, where)) return false;
+bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {
   std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
   if (id == null_message_id) {
     ptr.reset();
     return true;
   }
-  if (!allows(id)) return r.fail(Errc::bad_inline, where);
   if (!ptr || ptr->message_id() != id) {
     ptr = make_message(id);
     if (!ptr) return r.fail(Errc::bad_inline, where);
@@ -108,12 +60,6 @@ bool decode_inline(Reader& r, InlineBase& h, bool (*allows)(std::uint16_t) noexc
   const bool ok = ptr->decode_fields(r);
   r.leave();
   return ok;
-}
-
-bool decode_count(Reader& r, std::uint16_t& count, const char* where) noexcept {
-  if (!r.get(count, where)) return false;
-  if (r.remaining() / 2 < count) return r.fail(Errc::bad_payload, where);
-  return true;
 }
 
 }  // namespace imc::detail

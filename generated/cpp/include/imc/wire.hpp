@@ -12,6 +12,15 @@
 
 #include "imc/error.hpp"
 
+/// Forces the compiler to inline a small function of the codec (the field
+/// list each message hands its visitors, the decoder's reads), where its
+/// heuristics at -O2 would keep a call and with it the cursor in memory.
+#if defined(_MSC_VER) && !defined(__clang__)
+#define IMC_ALWAYS_INLINE __forceinline
+#else
+#define IMC_ALWAYS_INLINE inline __attribute__((always_inline))
+#endif
+
 namespace imc {
 
 /// The order of the bytes of every multi-byte value of a packet, CRC included.
@@ -122,6 +131,10 @@ class Reader {
 
   std::size_t remaining() const noexcept { return static_cast<std::size_t>(end_ - p_); }
   const std::uint8_t* position() const noexcept { return p_; }
+  const std::uint8_t* end() const noexcept { return end_; }
+  /// Moves to p, a position in the payload that a caller reading with a
+  /// cursor of its own has checked and reached.
+  void seek(const std::uint8_t* p) noexcept { p_ = p; }
   bool swaps() const noexcept { return swap_; }
 
   /// Reads a scalar without a bounds check: the caller checked remaining().
