@@ -17,7 +17,8 @@ namespace imc {
 // TrexObservation
 
 std::unique_ptr<Message> TrexObservation::create() {
-  return std::unique_ptr<Message>(new TrexObservation());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexObservation);
 }
 
 std::size_t TrexObservation::payload_size() const noexcept {
@@ -39,7 +40,8 @@ bool TrexObservation::visit_fields(FieldVisitor& v) {
 // TrexCommand
 
 std::unique_ptr<Message> TrexCommand::create() {
-  return std::unique_ptr<Message>(new TrexCommand());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexCommand);
 }
 
 std::size_t TrexCommand::payload_size() const noexcept {
@@ -61,7 +63,8 @@ bool TrexCommand::visit_fields(FieldVisitor& v) {
 // TrexOperation
 
 std::unique_ptr<Message> TrexOperation::create() {
-  return std::unique_ptr<Message>(new TrexOperation());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexOperation);
 }
 
 std::size_t TrexOperation::payload_size() const noexcept {
@@ -83,7 +86,8 @@ bool TrexOperation::visit_fields(FieldVisitor& v) {
 // TrexAttribute
 
 std::unique_ptr<Message> TrexAttribute::create() {
-  return std::unique_ptr<Message>(new TrexAttribute());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexAttribute);
 }
 
 std::size_t TrexAttribute::payload_size() const noexcept {
@@ -105,7 +109,8 @@ bool TrexAttribute::visit_fields(FieldVisitor& v) {
 // TrexToken
 
 std::unique_ptr<Message> TrexToken::create() {
-  return std::unique_ptr<Message>(new TrexToken());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexToken);
 }
 
 std::size_t TrexToken::payload_size() const noexcept {
@@ -127,7 +132,8 @@ bool TrexToken::visit_fields(FieldVisitor& v) {
 // TrexPlan
 
 std::unique_ptr<Message> TrexPlan::create() {
-  return std::unique_ptr<Message>(new TrexPlan());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexPlan);
 }
 
 std::size_t TrexPlan::payload_size() const noexcept {
@@ -149,7 +155,8 @@ bool TrexPlan::visit_fields(FieldVisitor& v) {
 // Event
 
 std::unique_ptr<Message> Event::create() {
-  return std::unique_ptr<Message>(new Event());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new Event);
 }
 
 std::size_t Event::payload_size() const noexcept {

@@ -42,7 +42,6 @@ bool operator==(const Header& a, const Header& b) noexcept {
          a.src_ent == b.src_ent && a.dst == b.dst && a.dst_ent == b.dst_ent;
 }
 
-Message::Message() = default;
 Message::~Message() = default;
 Message::Message(const Message&) = default;
 Message::Message(Message&&) noexcept = default;
@@ -130,7 +129,11 @@ Error read_payload(const Frame& f, Message& m, const DecodeOptions& options) {
   if (!m.decode_fields(r)) return r.error();
   const std::size_t left = r.remaining();
   if (left != 0 && options.strict) return {Errc::bad_payload, "bytes after the last field"};
-  m.extra.assign(r.position(), r.position() + left);
+  if (left == 0) {
+    m.extra.clear();  // what a new message has already: no call to assign
+  } else {
+    m.extra.assign(r.position(), r.position() + left);
+  }
   m.header = f.header;
   return {};
 }

@@ -80,8 +80,8 @@ class Message {
   friend bool operator!=(const Message& a, const Message& b) { return !(a == b); }
 
  protected:
+  Message() = default;  // inline: a new message is made on every decode
   // Out of line, so that every message type's copy does not inline them again.
-  Message();
   Message(const Message&);
   Message(Message&&) noexcept;
   Message& operator=(const Message&);
