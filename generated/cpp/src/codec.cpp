@@ -2,8 +2,9 @@
 // Do not edit: change the spec or the templates and regenerate.
 // (Runtime: copied from runtime/cpp/src/codec.cpp.)
 // The out-of-line parts of the generic codec (imc/codec.hpp), shared by every
-// message type: encoding variable-length fields and inline messages, and
-// decoding inline messages of a type known only at run time.
+// message type: encoding variable-length fields and inline messages; reading
+// plaintext and rawdata bytes, and inline messages of a type known only at
+// run time.
 #include "imc/codec.hpp"
 
 #include <cstring>
@@ -41,12 +42,49 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
   return ok;
 }
 
-void assign_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
-  out.assign(reinterpret_cast<const char*>(p), n);
+namespace {
+
+/// Copies n bytes; up to 16 of them without a call to memcpy (most strings are short).
+inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
+  if (n > 16) {
+    std::memcpy(to, from, n);
+  } else if (n >= 8) {  // two 8-byte moves that overlap in the middle
+    std::uint64_t head;
+    std::uint64_t tail;
+    std::memcpy(&head, from, 8);
+    std::memcpy(&tail, from + n - 8, 8);
+    std::memcpy(to, &head, 8);
+    std::memcpy(to + n - 8, &tail, 8);
+  } else if (n >= 4) {
+    std::uint32_t head;
+    std::uint32_t tail;
+    std::memcpy(&head, from, 4);
+    std::memcpy(&tail, from + n - 4, 4);
+    std::memcpy(to, &head, 4);
+    std::memcpy(to + n - 4, &tail, 4);
+  } else if (n != 0) {
+    to[0] = from[0];
+    to[n / 2] = from[n / 2];
+    to[n - 1] = from[n - 1];
+  }
 }
 
-void assign_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n) {
-  out.assign(p, p + n);
+}  // namespace
+
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
+  if (out.size() == n) {
+    copy_short(reinterpret_cast<std::uint8_t*>(&out[0]), p, n);
+  } else {
+    out.assign(reinterpret_cast<const char*>(p), n);
+  }
+}
+
+void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n) {
+  if (out.size() == n) {
+    copy_short(out.data(), p, n);
+  } else {
+    out.assign(p, p + n);
+  }
 }
 
 bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {

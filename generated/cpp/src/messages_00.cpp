@@ -2,7 +2,8 @@
 // Do not edit: change the spec or the templates and regenerate.
 //
 // The codecs of TrexObservation, TrexCommand, TrexOperation, TrexAttribute, TrexToken, TrexPlan,
-// Event: each function hands the message's field list to the runtime's generic codec.
+// Event: each function hands the message's field list to the runtime's generic codec (a message of
+// variable size lists its fields to the runtime's FieldDecoder).
 #include "imc/codec.hpp"
 #include "imc/messages/Event.hpp"
 #include "imc/messages/TrexAttribute.hpp"
@@ -30,7 +31,9 @@ bool TrexObservation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexObservation::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("timeline", this->timeline) && d("predicate", this->predicate) &&
+         d("attributes", this->attributes) && d.finish();
 }
 
 bool TrexObservation::visit_fields(FieldVisitor& v) {
@@ -53,7 +56,9 @@ bool TrexCommand::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexCommand::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("command", this->command) && d("goal_id", this->goal_id) &&
+         d("goal_xml", this->goal_xml) && d.finish();
 }
 
 bool TrexCommand::visit_fields(FieldVisitor& v) {
@@ -76,7 +81,8 @@ bool TrexOperation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexOperation::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("op", this->op) && d("goal_id", this->goal_id) && d("token", this->token) && d.finish();
 }
 
 bool TrexOperation::visit_fields(FieldVisitor& v) {
@@ -99,7 +105,9 @@ bool TrexAttribute::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexAttribute::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("name", this->name) && d("attr_type", this->attr_type) && d("min", this->min) &&
+         d("max", this->max) && d.finish();
 }
 
 bool TrexAttribute::visit_fields(FieldVisitor& v) {
@@ -122,7 +130,9 @@ bool TrexToken::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexToken::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("timeline", this->timeline) && d("predicate", this->predicate) &&
+         d("attributes", this->attributes) && d.finish();
 }
 
 bool TrexToken::visit_fields(FieldVisitor& v) {
@@ -145,7 +155,8 @@ bool TrexPlan::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexPlan::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("reactor", this->reactor) && d("tokens", this->tokens) && d.finish();
 }
 
 bool TrexPlan::visit_fields(FieldVisitor& v) {
@@ -168,7 +179,8 @@ bool Event::encode_fields(Writer& w) const noexcept {
 }
 
 bool Event::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("topic", this->topic) && d("data", this->data) && d.finish();
 }
 
 bool Event::visit_fields(FieldVisitor& v) {

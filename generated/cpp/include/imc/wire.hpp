@@ -13,8 +13,8 @@
 #include "imc/error.hpp"
 
 /// Forces the compiler to inline a small function of the codec (the field
-/// list each message hands its visitors, the decoder's reads), where its
-/// heuristics at -O2 would keep a call and with it the cursor in memory.
+/// decoder's reads), where its heuristics at -O2 would keep a call and with
+/// it the cursor in memory.
 #if defined(_MSC_VER) && !defined(__clang__)
 #define IMC_ALWAYS_INLINE __forceinline
 #else

@@ -60,7 +60,7 @@ std::size_t wire_size(const std::vector<H>& list) noexcept {
 struct SizeVisitor {
   std::size_t size = 0;
   template <class T>
-  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
+  bool operator()(const char*, const T& value) noexcept {
     size += wire_size(value);
     return true;
   }
@@ -87,7 +87,7 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 struct EncodeVisitor {
   Writer& w;
   template <class T>
-  IMC_ALWAYS_INLINE bool operator()(const char* name, const T& value) noexcept {
+  bool operator()(const char* name, const T& value) noexcept {
     if constexpr (IsInline<T>::value) {
       return encode_inline(w, value, name);
     } else {
@@ -95,16 +95,16 @@ struct EncodeVisitor {
       return true;
     }
   }
-  IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
+  bool operator()(const char*, const std::string& v) noexcept {
     encode_text(w, v);
     return true;
   }
-  IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
+  bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
     encode_bytes(w, v);
     return true;
   }
   template <class H>
-  IMC_ALWAYS_INLINE bool operator()(const char* name, const std::vector<H>& list) noexcept {
+  bool operator()(const char* name, const std::vector<H>& list) noexcept {
     w.put(static_cast<std::uint16_t>(list.size()));
     for (const InlineBase& h : list) {
       if (!encode_inline(w, h, name)) return false;
@@ -118,7 +118,7 @@ struct EncodeFixedVisitor {
   std::uint8_t* p;
   bool swap;
   template <class T>
-  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
+  bool operator()(const char*, const T& value) noexcept {
     store(p, swap, value);
     p += sizeof(T);
     return true;
@@ -139,74 +139,19 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 
 // --- decode -----------------------------------------------------------------
 //
-// Header-only, so that a message's decoder is one function with its fields'
-// reads inlined; a nested message of a known type is a direct call. Bounds: the bytes
-// every field before the first inline message takes at least are checked
-// once, up front (only bad_payload can happen before that field, so checking
-// them early changes no error's kind); a length is then checked together with
-// the fixed bytes after it, and past the first inline message each field
-// checks for itself.
+// A message of fixed size is read by decode_fields below: one bounds check,
+// then plain loads. A message of variable size lists its fields to a
+// FieldDecoder in its own decode_fields (messages.cpp.j2), which reads them
+// inline through a cursor of its own (plaintext and rawdata bytes are one
+// call, read_bytes); a nested message of a known type is a direct call to
+// its decode_fields.
 
-/// The bytes a field of type T takes at least: a scalar its size; a
-/// plaintext, rawdata, inline message or message-list its u16 length, id or count.
-template <class T>
-constexpr std::size_t min_wire_size() noexcept {
-  if constexpr (is_scalar_v<T>) {
-    return sizeof(T);
-  } else {
-    return 2;
-  }
-}
-
-/// Sums min_wire_size over the fields up to the first inline message or
-/// message-list (its id or count included). The compiler folds it to a constant.
-struct PrefixSizeVisitor {
-  std::size_t size = 0;
-  template <class T>
-  IMC_ALWAYS_INLINE bool operator()(const char*, const T&) noexcept {
-    size += min_wire_size<T>();
-    return !IsInline<T>::value;
-  }
-  IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>&) noexcept {
-    size += 2;
-    return true;
-  }
-  template <class H>
-  IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<H>&) noexcept {
-    size += 2;
-    return false;
-  }
-};
-
-/// Copies n bytes; up to 16 of them without a call (most strings are short).
-inline void copy_bytes(void* to, const std::uint8_t* from, std::size_t n) noexcept {
-  auto* d = static_cast<std::uint8_t*>(to);
-  if (n > 16) {
-    std::memcpy(d, from, n);
-  } else if (n >= 8) {  // two 8-byte moves that overlap in the middle
-    std::uint64_t head;
-    std::uint64_t tail;
-    std::memcpy(&head, from, 8);
-    std::memcpy(&tail, from + n - 8, 8);
-    std::memcpy(d, &head, 8);
-    std::memcpy(d + n - 8, &tail, 8);
-  } else if (n >= 4) {
-    std::uint32_t head;
-    std::uint32_t tail;
-    std::memcpy(&head, from, 4);
-    std::memcpy(&tail, from + n - 4, 4);
-    std::memcpy(d, &head, 4);
-    std::memcpy(d + n - 4, &tail, 4);
-  } else if (n != 0) {
-    d[0] = from[0];
-    d[n / 2] = from[n / 2];
-    d[n - 1] = from[n - 1];
-  }
-}
-
-/// Out of line (src/codec.cpp): the bytes into a string or vector of another size.
-void assign_bytes(std::string& out, const std::uint8_t* p, std::size_t n);
-void assign_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n);
+/// Out of line (src/codec.cpp), so that each plaintext or rawdata field is
+/// one call rather than a copy routine of its own: puts the n bytes at p into
+/// out. Into a string or vector of that size already (a reused message), it
+/// is just the copy.
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n);
+void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n);
 
 /// Reads an inline message of any type the field allows (out of line: it
 /// makes the message by id and decodes it through its virtual decode_fields).
@@ -221,9 +166,7 @@ bool decode_inline(Reader& r, InlineOf<G>& h, std::uint16_t id, const char* wher
 }
 
 /// An inline message of the one type T whose id, read already, is `id`,
-/// reusing the T that h holds. T is final, so its decode_fields is a direct
-/// call (not inlined: nested decoders built into every message that holds
-/// them would cost more compile time than the call costs).
+/// reusing the T that h holds. T is final, so its decode_fields is a direct call.
 template <class T>
 bool decode_inline(Reader& r, Inline<T>& h, std::uint16_t id, const char* where) {
   std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
@@ -239,59 +182,43 @@ bool decode_inline(Reader& r, Inline<T>& h, std::uint16_t id, const char* where)
   return ok;
 }
 
-/// Decodes the fields of a message of variable size. It reads through a
-/// cursor of its own, which the compiler keeps in a register (the reader's
-/// would be reloaded after every string copy), and hands it to the reader
-/// for nested messages. Its functions are forced inline, so that a message's
-/// decoder is one function and the visitor lives in registers.
-struct DecodeVisitor {
-  Reader& r;
-  const std::uint8_t* p;    ///< the next field's first byte
-  const std::uint8_t* end;  ///< the payload's end
-  bool swap;                ///< the reader's byte order
-  std::size_t known;        ///< bytes from p checked to be there already
-
-  DecodeVisitor(Reader& reader, std::size_t checked) noexcept
-      : r(reader), p(reader.position()), end(reader.end()), swap(reader.swaps()), known(checked) {}
-
-  IMC_ALWAYS_INLINE std::size_t remaining() const noexcept {
-    return static_cast<std::size_t>(end - p);
+/// The elements of a message-list, reusing the vector's elements.
+template <class H>
+bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const char* where) {
+  list.resize(count);
+  for (H& h : list) {
+    std::uint16_t id = 0;
+    if (!r.get(id, where) || !decode_inline(r, h, id, where)) return false;
   }
+  return true;
+}
 
-  /// Makes sure the next n bytes are there: checked up front, or now.
-  IMC_ALWAYS_INLINE bool need(std::size_t n, const char* where) noexcept {
-    if (known >= n) {
-      known -= n;
-      return true;
-    }
-    known = 0;
-    return remaining() >= n || r.fail(Errc::bad_payload, where);
-  }
-
-  template <class T>
-  IMC_ALWAYS_INLINE void take(T& value) noexcept {
-    load(p, swap, value);
-    p += sizeof(T);
-  }
+/// Reads the fields of a message of variable size, one call per field in
+/// wire order, then finish(). It reads through a cursor of its own, which
+/// the compiler keeps in a register (the reader's would be reloaded after
+/// every string copy), and hands it to the reader for nested messages. Its
+/// functions are forced inline, so that a message's decoder is one function.
+class FieldDecoder {
+ public:
+  explicit FieldDecoder(Reader& r) noexcept
+      : r_(r), p_(r.position()), end_(r.end()), swap_(r.swaps()) {}
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
-    if (!need(min_wire_size<T>(), name)) return false;
     if constexpr (IsInline<T>::value) {
       std::uint16_t id = 0;
-      take(id);
-      r.seek(p);
-      const bool ok = decode_inline(r, value, id, name);
-      p = r.position();
+      if (!take(id, name)) return false;
+      r_.seek(p_);
+      const bool ok = decode_inline(r_, value, id, name);
+      p_ = r_.position();
       return ok;
-    } else if constexpr (std::is_enum_v<T>) {  // read as its integer: fewer instantiations
+    } else if constexpr (std::is_enum_v<T>) {
       std::underlying_type_t<T> raw{};
-      take(raw);
+      if (!take(raw, name)) return false;
       value = static_cast<T>(raw);
       return true;
     } else {
-      take(value);
-      return true;
+      return take(value, name);
     }
   }
   IMC_ALWAYS_INLINE bool operator()(const char* name, std::string& v) { return sized(name, v); }
@@ -300,40 +227,51 @@ struct DecodeVisitor {
   }
   template <class H>
   IMC_ALWAYS_INLINE bool operator()(const char* name, std::vector<H>& list) {
-    if (!need(2, name)) return false;
     std::uint16_t count = 0;
-    take(count);
+    if (!take(count, name)) return false;
     // Every element takes at least its 2-byte id: a count the payload can't
     // hold is refused before any element is read.
-    if (remaining() / 2 < count) return r.fail(Errc::bad_payload, name);
-    list.resize(count);
-    r.seek(p);
-    for (H& h : list) {
-      std::uint16_t id = 0;
-      if (!r.get(id, name) || !decode_inline(r, h, id, name)) return false;
-    }
-    p = r.position();
+    if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
+    r_.seek(p_);
+    const bool ok = decode_list(r_, list, count, name);
+    p_ = r_.position();
+    return ok;
+  }
+
+  /// Hands the position after the last field back to the reader.
+  IMC_ALWAYS_INLINE bool finish() noexcept {
+    r_.seek(p_);
     return true;
   }
 
  private:
-  /// A plaintext or rawdata: its u16 length, then as many bytes, which must
-  /// leave the `known` bytes after them. Into a string or vector of that size
-  /// already (a reused message), it is just the copy.
-  template <class Bytes>
-  IMC_ALWAYS_INLINE bool sized(const char* name, Bytes& out) {
-    if (!need(2, name)) return false;
-    std::uint16_t n = 0;
-    take(n);
-    if (remaining() - known < n) return r.fail(Errc::bad_payload, name);
-    if (out.size() != n) {
-      assign_bytes(out, p, n);
-    } else if (n != 0) {
-      copy_bytes(&out[0], p, n);
-    }
-    p += n;
+  IMC_ALWAYS_INLINE std::size_t remaining() const noexcept {
+    return static_cast<std::size_t>(end_ - p_);
+  }
+
+  template <class T>
+  IMC_ALWAYS_INLINE bool take(T& value, const char* where) noexcept {
+    if (remaining() < sizeof(T)) return r_.fail(Errc::bad_payload, where);
+    load(p_, swap_, value);
+    p_ += sizeof(T);
     return true;
   }
+
+  /// A plaintext or rawdata: its u16 length, then as many bytes.
+  template <class Bytes>
+  IMC_ALWAYS_INLINE bool sized(const char* name, Bytes& out) {
+    std::uint16_t n = 0;
+    if (!take(n, name)) return false;
+    if (remaining() < n) return r_.fail(Errc::bad_payload, name);
+    read_bytes(out, p_, n);
+    p_ += n;
+    return true;
+  }
+
+  Reader& r_;
+  const std::uint8_t* p_;    // the next field's first byte
+  const std::uint8_t* end_;  // the payload's end
+  bool swap_;                // the packet's byte order is not the host's
 };
 
 /// For messages of fixed size: one bounds check, then plain reads through a
@@ -342,30 +280,22 @@ struct DecodeFixedVisitor {
   const std::uint8_t* p;
   bool swap;
   template <class T>
-  IMC_ALWAYS_INLINE bool operator()(const char*, T& value) noexcept {
+  bool operator()(const char*, T& value) noexcept {
     load(p, swap, value);
     p += sizeof(T);
     return true;
   }
 };
 
+/// The decoder of a message of fixed size.
 template <class M>
 bool decode_fields(Reader& r, M& m) {
-  if constexpr (M::IS_FIXED) {
-    if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
-    DecodeFixedVisitor v{r.position(), r.swaps()};
-    M::for_each_field(m, v);
-    r.skip(M::MIN_SIZE);
-    return true;
-  } else {
-    PrefixSizeVisitor prefix;
-    M::for_each_field(m, prefix);
-    if (r.remaining() < prefix.size) return r.fail(Errc::bad_payload, M::ABBREV.data());
-    DecodeVisitor v(r, prefix.size);
-    const bool ok = M::for_each_field(m, v);
-    r.seek(v.p);
-    return ok;
-  }
+  static_assert(M::IS_FIXED, "a message of variable size lists its fields to a FieldDecoder");
+  if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
+  DecodeFixedVisitor v{r.position(), r.swaps()};
+  M::for_each_field(m, v);
+  r.skip(M::MIN_SIZE);
+  return true;
 }
 
 // --- visitors ---------------------------------------------------------------

@@ -32,7 +32,7 @@ struct Event final : Message {
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
   template <class Self, class Visitor>
-  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
+  static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("topic", self.topic) && visit("data", self.data);
   }
 

@@ -44,7 +44,7 @@ struct TrexOperation final : Message {
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
   template <class Self, class Visitor>
-  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
+  static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("op", self.op) && visit("goal_id", self.goal_id) && visit("token", self.token);
   }
 
