@@ -2,7 +2,8 @@
 // Do not edit: change the spec or the templates and regenerate.
 //
 // The codecs of TrexObservation, TrexCommand, TrexOperation, TrexAttribute, TrexToken, TrexPlan,
-// Event: each function hands the message's field list to the runtime's generic codec.
+// Event: each function hands the message's field list to the runtime's generic codec (a message of
+// variable size lists its fields to the runtime's FieldDecoder).
 #include "imc/codec.hpp"
 #include "imc/messages/Event.hpp"
 #include "imc/messages/TrexAttribute.hpp"
@@ -17,7 +18,8 @@ namespace imc {
 // TrexObservation
 
 std::unique_ptr<Message> TrexObservation::create() {
-  return std::unique_ptr<Message>(new TrexObservation());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexObservation);
 }
 
 std::size_t TrexObservation::payload_size() const noexcept {
@@ -29,7 +31,9 @@ bool TrexObservation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexObservation::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("timeline", this->timeline) && d("predicate", this->predicate) &&
+         d("attributes", this->attributes) && d.finish();
 }
 
 bool TrexObservation::visit_fields(FieldVisitor& v) {
@@ -39,7 +43,8 @@ bool TrexObservation::visit_fields(FieldVisitor& v) {
 // TrexCommand
 
 std::unique_ptr<Message> TrexCommand::create() {
-  return std::unique_ptr<Message>(new TrexCommand());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexCommand);
 }
 
 std::size_t TrexCommand::payload_size() const noexcept {
@@ -51,7 +56,9 @@ bool TrexCommand::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexCommand::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("command", this->command) && d("goal_id", this->goal_id) &&
+         d("goal_xml", this->goal_xml) && d.finish();
 }
 
 bool TrexCommand::visit_fields(FieldVisitor& v) {
@@ -61,7 +68,8 @@ bool TrexCommand::visit_fields(FieldVisitor& v) {
 // TrexOperation
 
 std::unique_ptr<Message> TrexOperation::create() {
-  return std::unique_ptr<Message>(new TrexOperation());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexOperation);
 }
 
 std::size_t TrexOperation::payload_size() const noexcept {
@@ -73,7 +81,8 @@ bool TrexOperation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexOperation::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("op", this->op) && d("goal_id", this->goal_id) && d("token", this->token) && d.finish();
 }
 
 bool TrexOperation::visit_fields(FieldVisitor& v) {
@@ -83,7 +92,8 @@ bool TrexOperation::visit_fields(FieldVisitor& v) {
 // TrexAttribute
 
 std::unique_ptr<Message> TrexAttribute::create() {
-  return std::unique_ptr<Message>(new TrexAttribute());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexAttribute);
 }
 
 std::size_t TrexAttribute::payload_size() const noexcept {
@@ -95,7 +105,9 @@ bool TrexAttribute::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexAttribute::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("name", this->name) && d("attr_type", this->attr_type) && d("min", this->min) &&
+         d("max", this->max) && d.finish();
 }
 
 bool TrexAttribute::visit_fields(FieldVisitor& v) {
@@ -105,7 +117,8 @@ bool TrexAttribute::visit_fields(FieldVisitor& v) {
 // TrexToken
 
 std::unique_ptr<Message> TrexToken::create() {
-  return std::unique_ptr<Message>(new TrexToken());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexToken);
 }
 
 std::size_t TrexToken::payload_size() const noexcept {
@@ -117,7 +130,9 @@ bool TrexToken::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexToken::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("timeline", this->timeline) && d("predicate", this->predicate) &&
+         d("attributes", this->attributes) && d.finish();
 }
 
 bool TrexToken::visit_fields(FieldVisitor& v) {
@@ -127,7 +142,8 @@ bool TrexToken::visit_fields(FieldVisitor& v) {
 // TrexPlan
 
 std::unique_ptr<Message> TrexPlan::create() {
-  return std::unique_ptr<Message>(new TrexPlan());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new TrexPlan);
 }
 
 std::size_t TrexPlan::payload_size() const noexcept {
@@ -139,7 +155,8 @@ bool TrexPlan::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexPlan::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("reactor", this->reactor) && d("tokens", this->tokens) && d.finish();
 }
 
 bool TrexPlan::visit_fields(FieldVisitor& v) {
@@ -149,7 +166,8 @@ bool TrexPlan::visit_fields(FieldVisitor& v) {
 // Event
 
 std::unique_ptr<Message> Event::create() {
-  return std::unique_ptr<Message>(new Event());
+  // Default-initialised (every member has an initialiser): `new T()` would zero the object first.
+  return std::unique_ptr<Message>(new Event);
 }
 
 std::size_t Event::payload_size() const noexcept {
@@ -161,7 +179,8 @@ bool Event::encode_fields(Writer& w) const noexcept {
 }
 
 bool Event::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+  detail::FieldDecoder d(r);
+  return d("topic", this->topic) && d("data", this->data) && d.finish();
 }
 
 bool Event::visit_fields(FieldVisitor& v) {

@@ -1,5 +1,7 @@
-// The out-of-line parts of the generic codec (imc/codec.hpp): variable-length
-// fields and inline messages, shared by every message type.
+// The out-of-line parts of the generic codec (imc/codec.hpp), shared by every
+// message type: encoding variable-length fields and inline messages; reading
+// plaintext and rawdata bytes, and inline messages of a type known only at
+// run time.
 #include "imc/codec.hpp"
 
 #include <cstring>
@@ -7,23 +9,6 @@
 namespace imc::detail {
 
 namespace {
-
-template <class Bytes>
-bool read_sized(Reader& r, Bytes& out, const char* where) {
-  std::uint16_t n = 0;
-  if (!r.get(n, where)) return false;
-  if (r.remaining() < n) return r.fail(Errc::bad_payload, where);
-  // Same size as before (decoding into a reused message): just the copy,
-  // without assign's general path.
-  const auto* p = reinterpret_cast<const typename Bytes::value_type*>(r.position());
-  if (out.size() == n) {
-    if (n != 0) std::memcpy(&out[0], p, n);
-  } else {
-    out.assign(p, p + n);
-  }
-  r.skip(n);
-  return true;
-}
 
 template <class Bytes>
 void write_sized(Writer& w, const Bytes& v) noexcept {
@@ -54,52 +39,57 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
   return ok;
 }
 
-bool decode_scalar(Reader& r, std::int8_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::uint8_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::int16_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::uint16_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::int32_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::uint32_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, std::int64_t& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, float& v, const char* where) noexcept {
-  return r.get(v, where);
-}
-bool decode_scalar(Reader& r, double& v, const char* where) noexcept {
-  return r.get(v, where);
+namespace {
+
+/// Copies n bytes; up to 16 of them without a call to memcpy (most strings are short).
+inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
+  if (n > 16) {
+    std::memcpy(to, from, n);
+  } else if (n >= 8) {  // two 8-byte moves that overlap in the middle
+    std::uint64_t head;
+    std::uint64_t tail;
+    std::memcpy(&head, from, 8);
+    std::memcpy(&tail, from + n - 8, 8);
+    std::memcpy(to, &head, 8);
+    std::memcpy(to + n - 8, &tail, 8);
+  } else if (n >= 4) {
+    std::uint32_t head;
+    std::uint32_t tail;
+    std::memcpy(&head, from, 4);
+    std::memcpy(&tail, from + n - 4, 4);
+    std::memcpy(to, &head, 4);
+    std::memcpy(to + n - 4, &tail, 4);
+  } else if (n != 0) {
+    to[0] = from[0];
+    to[n / 2] = from[n / 2];
+    to[n - 1] = from[n - 1];
+  }
 }
 
-bool decode_text(Reader& r, std::string& v, const char* where) {
-  return read_sized(r, v, where);
+}  // namespace
+
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
+  if (out.size() == n) {
+    copy_short(reinterpret_cast<std::uint8_t*>(&out[0]), p, n);
+  } else {
+    out.assign(reinterpret_cast<const char*>(p), n);
+  }
 }
 
-bool decode_bytes(Reader& r, std::vector<std::uint8_t>& v, const char* where) {
-  return read_sized(r, v, where);
+void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n) {
+  if (out.size() == n) {
+    copy_short(out.data(), p, n);
+  } else {
+    out.assign(p, p + n);
+  }
 }
 
-bool decode_inline(Reader& r, InlineBase& h, bool (*allows)(std::uint16_t) noexcept,
-                   const char* where) {
-  std::uint16_t id = 0;
-  if (!r.get(id, where)) return false;
+bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {
   std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
   if (id == null_message_id) {
     ptr.reset();
     return true;
   }
-  if (!allows(id)) return r.fail(Errc::bad_inline, where);
   if (!ptr || ptr->message_id() != id) {
     ptr = make_message(id);
     if (!ptr) return r.fail(Errc::bad_inline, where);
@@ -108,12 +98,6 @@ bool decode_inline(Reader& r, InlineBase& h, bool (*allows)(std::uint16_t) noexc
   const bool ok = ptr->decode_fields(r);
   r.leave();
   return ok;
-}
-
-bool decode_count(Reader& r, std::uint16_t& count, const char* where) noexcept {
-  if (!r.get(count, where)) return false;
-  if (r.remaining() / 2 < count) return r.fail(Errc::bad_payload, where);
-  return true;
 }
 
 }  // namespace imc::detail

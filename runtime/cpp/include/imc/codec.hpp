@@ -138,55 +138,140 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 }
 
 // --- decode -----------------------------------------------------------------
+//
+// A message of fixed size is read by decode_fields below: one bounds check,
+// then plain loads. A message of variable size lists its fields to a
+// FieldDecoder in its own decode_fields (messages.cpp.j2), which reads them
+// inline through a cursor of its own (plaintext and rawdata bytes are one
+// call, read_bytes); a nested message of a known type is a direct call to
+// its decode_fields.
 
-bool decode_scalar(Reader& r, std::int8_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, std::uint8_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, std::int16_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, std::uint16_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, std::int32_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, std::uint32_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, std::int64_t& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, float& v, const char* where) noexcept;
-bool decode_scalar(Reader& r, double& v, const char* where) noexcept;
-bool decode_text(Reader& r, std::string& v, const char* where);
-bool decode_bytes(Reader& r, std::vector<std::uint8_t>& v, const char* where);
-/// Reads an inline message into h: a u16 id (0xFFFF: nothing), then its fields.
-/// Reuses the message h already holds when it is of the same type.
-bool decode_inline(Reader& r, InlineBase& h, bool (*allows)(std::uint16_t) noexcept,
-                   const char* where);
-/// Reads a message-list's count, refusing counts the payload can't hold
-/// (every element takes at least its 2-byte id).
-bool decode_count(Reader& r, std::uint16_t& count, const char* where) noexcept;
+/// Out of line (src/codec.cpp), so that each plaintext or rawdata field is
+/// one call rather than a copy routine of its own: puts the n bytes at p into
+/// out. Into a string or vector of that size already (a reused message), it
+/// is just the copy.
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n);
+void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n);
 
-struct DecodeVisitor {
-  Reader& r;
-  template <class T>
-  bool operator()(const char* name, T& value) {
-    if constexpr (IsInline<T>::value) {
-      return decode_inline(r, value, &T::allows, name);
-    } else if constexpr (std::is_enum_v<T>) {
-      std::underlying_type_t<T> raw{};
-      const bool ok = decode_scalar(r, raw, name);
-      value = static_cast<T>(raw);
-      return ok;
-    } else {
-      return decode_scalar(r, value, name);
-    }
-  }
-  bool operator()(const char* name, std::string& v) { return decode_text(r, v, name); }
-  bool operator()(const char* name, std::vector<std::uint8_t>& v) {
-    return decode_bytes(r, v, name);
-  }
-  template <class H>
-  bool operator()(const char* name, std::vector<H>& list) {
-    std::uint16_t count = 0;
-    if (!decode_count(r, count, name)) return false;
-    list.resize(count);
-    for (H& h : list) {
-      if (!decode_inline(r, h, &H::allows, name)) return false;
-    }
+/// Reads an inline message of any type the field allows (out of line: it
+/// makes the message by id and decodes it through its virtual decode_fields).
+/// Reuses the message h holds when it is of the same type.
+bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where);
+
+/// An inline message of group G (or any message) whose id, read already, is `id`.
+template <class G>
+bool decode_inline(Reader& r, InlineOf<G>& h, std::uint16_t id, const char* where) {
+  if (id != null_message_id && !G::allows(id)) return r.fail(Errc::bad_inline, where);
+  return decode_dynamic_inline(r, h, id, where);
+}
+
+/// An inline message of the one type T whose id, read already, is `id`,
+/// reusing the T that h holds. T is final, so its decode_fields is a direct call.
+template <class T>
+bool decode_inline(Reader& r, Inline<T>& h, std::uint16_t id, const char* where) {
+  std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
+  if (id == null_message_id) {
+    ptr.reset();
     return true;
   }
+  if (id != T::ID) return r.fail(Errc::bad_inline, where);
+  if (!ptr) ptr = T::create();  // an Inline<T> holds a T or nothing
+  if (!r.enter(where)) return false;
+  const bool ok = static_cast<T&>(*ptr).decode_fields(r);
+  r.leave();
+  return ok;
+}
+
+/// The elements of a message-list, reusing the vector's elements.
+template <class H>
+bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const char* where) {
+  list.resize(count);
+  for (H& h : list) {
+    std::uint16_t id = 0;
+    if (!r.get(id, where) || !decode_inline(r, h, id, where)) return false;
+  }
+  return true;
+}
+
+/// Reads the fields of a message of variable size, one call per field in
+/// wire order, then finish(). It reads through a cursor of its own, which
+/// the compiler keeps in a register (the reader's would be reloaded after
+/// every string copy), and hands it to the reader for nested messages. Its
+/// functions are forced inline, so that a message's decoder is one function.
+class FieldDecoder {
+ public:
+  explicit FieldDecoder(Reader& r) noexcept
+      : r_(r), p_(r.position()), end_(r.end()), swap_(r.swaps()) {}
+
+  template <class T>
+  IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
+    if constexpr (IsInline<T>::value) {
+      std::uint16_t id = 0;
+      if (!take(id, name)) return false;
+      r_.seek(p_);
+      const bool ok = decode_inline(r_, value, id, name);
+      p_ = r_.position();
+      return ok;
+    } else if constexpr (std::is_enum_v<T>) {
+      std::underlying_type_t<T> raw{};
+      if (!take(raw, name)) return false;
+      value = static_cast<T>(raw);
+      return true;
+    } else {
+      return take(value, name);
+    }
+  }
+  IMC_ALWAYS_INLINE bool operator()(const char* name, std::string& v) { return sized(name, v); }
+  IMC_ALWAYS_INLINE bool operator()(const char* name, std::vector<std::uint8_t>& v) {
+    return sized(name, v);
+  }
+  template <class H>
+  IMC_ALWAYS_INLINE bool operator()(const char* name, std::vector<H>& list) {
+    std::uint16_t count = 0;
+    if (!take(count, name)) return false;
+    // Every element takes at least its 2-byte id: a count the payload can't
+    // hold is refused before any element is read.
+    if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
+    r_.seek(p_);
+    const bool ok = decode_list(r_, list, count, name);
+    p_ = r_.position();
+    return ok;
+  }
+
+  /// Hands the position after the last field back to the reader.
+  IMC_ALWAYS_INLINE bool finish() noexcept {
+    r_.seek(p_);
+    return true;
+  }
+
+ private:
+  IMC_ALWAYS_INLINE std::size_t remaining() const noexcept {
+    return static_cast<std::size_t>(end_ - p_);
+  }
+
+  template <class T>
+  IMC_ALWAYS_INLINE bool take(T& value, const char* where) noexcept {
+    if (remaining() < sizeof(T)) return r_.fail(Errc::bad_payload, where);
+    load(p_, swap_, value);
+    p_ += sizeof(T);
+    return true;
+  }
+
+  /// A plaintext or rawdata: its u16 length, then as many bytes.
+  template <class Bytes>
+  IMC_ALWAYS_INLINE bool sized(const char* name, Bytes& out) {
+    std::uint16_t n = 0;
+    if (!take(n, name)) return false;
+    if (remaining() < n) return r_.fail(Errc::bad_payload, name);
+    read_bytes(out, p_, n);
+    p_ += n;
+    return true;
+  }
+
+  Reader& r_;
+  const std::uint8_t* p_;    // the next field's first byte
+  const std::uint8_t* end_;  // the payload's end
+  bool swap_;                // the packet's byte order is not the host's
 };
 
 /// For messages of fixed size: one bounds check, then plain reads through a
@@ -202,17 +287,15 @@ struct DecodeFixedVisitor {
   }
 };
 
+/// The decoder of a message of fixed size.
 template <class M>
 bool decode_fields(Reader& r, M& m) {
-  if constexpr (M::IS_FIXED) {
-    if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
-    DecodeFixedVisitor v{r.position(), r.swaps()};
-    M::for_each_field(m, v);
-    r.skip(M::MIN_SIZE);
-    return true;
-  } else {
-    return M::for_each_field(m, DecodeVisitor{r});
-  }
+  static_assert(M::IS_FIXED, "a message of variable size lists its fields to a FieldDecoder");
+  if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
+  DecodeFixedVisitor v{r.position(), r.swaps()};
+  M::for_each_field(m, v);
+  r.skip(M::MIN_SIZE);
+  return true;
 }
 
 // --- visitors ---------------------------------------------------------------
