@@ -59,15 +59,23 @@ pub fn write_inline<T: MessageType>(w: &mut Writer<'_>, v: &Option<Box<T>>, dept
 
 /// Read an inline message of one type.
 pub fn read_inline<T: MessageType>(r: &mut Reader<'_>, depth: usize) -> Result<Option<Box<T>>, Error> {
+    let mut v = None;
+    read_inline_into(r, &mut v, depth)?;
+    Ok(v)
+}
+
+/// Read an inline message of one type into `v`, reusing its box.
+pub fn read_inline_into<T: MessageType>(r: &mut Reader<'_>, v: &mut Option<Box<T>>, depth: usize) -> Result<(), Error> {
     let id = r.u16()?;
     if id == NULL_ID {
-        return Ok(None);
+        *v = None;
+        return Ok(());
     }
     if id != T::ID {
         return Err(not_allowed());
     }
     check_depth(depth + 1, r.max_depth())?;
-    Ok(Some(Box::new(T::decode_at(r, depth + 1)?)))
+    v.get_or_insert_with(Box::default).decode_into_at(r, depth + 1)
 }
 
 /// Size of an inline message of a group or of any type.
@@ -107,21 +115,44 @@ pub fn read_inline_any(
     allowed: Option<&[u16]>,
     depth: usize,
 ) -> Result<Option<Box<Message>>, Error> {
-    let id = r.u16()?;
-    if id == NULL_ID {
-        return Ok(None);
-    }
-    Ok(Some(Box::new(read_element(r, id, allowed, depth)?)))
+    let mut v = None;
+    read_inline_any_into(r, &mut v, allowed, depth)?;
+    Ok(v)
 }
 
-fn read_element(r: &mut Reader<'_>, id: u16, allowed: Option<&[u16]>, depth: usize) -> Result<Message, Error> {
+/// Read an inline message of a group (`allowed`) or of any type (`None`)
+/// into `v`, reusing its box (and the message's storage when it has the same id).
+pub fn read_inline_any_into(
+    r: &mut Reader<'_>,
+    v: &mut Option<Box<Message>>,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<(), Error> {
+    let id = r.u16()?;
+    if id == NULL_ID {
+        *v = None;
+        return Ok(());
+    }
+    check_element(r, id, allowed, depth)?;
+    match v {
+        Some(m) => read_element_into(r, id, m, depth),
+        None => read_element_into(r, id, v.insert(Box::default()), depth),
+    }
+}
+
+/// The checks before an element of a group or of any type: allowed, then not too deep.
+fn check_element(r: &Reader<'_>, id: u16, allowed: Option<&[u16]>, depth: usize) -> Result<(), Error> {
     if !allows(allowed, id) {
         return Err(not_allowed());
     }
-    check_depth(depth + 1, r.max_depth())?;
-    match Message::decode_id_at(id, r, depth + 1)? {
-        Some(m) => Ok(m),
-        None => Err(Error::new(ErrorKind::BadInline, "an inline message of an unknown id")),
+    check_depth(depth + 1, r.max_depth())
+}
+
+fn read_element_into(r: &mut Reader<'_>, id: u16, m: &mut Message, depth: usize) -> Result<(), Error> {
+    if m.decode_id_into_at(id, r, depth + 1)? {
+        Ok(())
+    } else {
+        Err(Error::new(ErrorKind::BadInline, "an inline message of an unknown id"))
     }
 }
 
@@ -163,21 +194,33 @@ fn read_count(r: &mut Reader<'_>) -> Result<usize, Error> {
 
 /// Read a message-list of one type; a null element is `None`.
 pub fn read_list<T: MessageType>(r: &mut Reader<'_>, depth: usize) -> Result<Vec<Option<T>>, Error> {
+    let mut v = Vec::new();
+    read_list_into(r, &mut v, depth)?;
+    Ok(v)
+}
+
+/// Read a message-list of one type into `v`, reusing its elements and capacity.
+pub fn read_list_into<T: MessageType>(r: &mut Reader<'_>, v: &mut Vec<Option<T>>, depth: usize) -> Result<(), Error> {
     let n = read_count(r)?;
-    let mut out = Vec::with_capacity(n.min(64));
-    for _ in 0..n {
+    v.truncate(n);
+    v.reserve(n.min(64).saturating_sub(v.len()));
+    for i in 0..n {
         let id = r.u16()?;
+        if i == v.len() {
+            v.push(None);
+        }
+        let slot = &mut v[i];
         if id == NULL_ID {
-            out.push(None);
+            *slot = None;
             continue;
         }
         if id != T::ID {
             return Err(not_allowed());
         }
         check_depth(depth + 1, r.max_depth())?;
-        out.push(Some(T::decode_at(r, depth + 1)?));
+        slot.get_or_insert_with(T::default).decode_into_at(r, depth + 1)?;
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Size of a message-list of a group or of any type.
@@ -221,15 +264,37 @@ pub fn read_list_any(
     allowed: Option<&[u16]>,
     depth: usize,
 ) -> Result<Vec<Option<Message>>, Error> {
+    let mut v = Vec::new();
+    read_list_any_into(r, &mut v, allowed, depth)?;
+    Ok(v)
+}
+
+/// Read a message-list of a group (`allowed`) or of any type (`None`) into
+/// `v`, reusing its elements (those of the same id keep their storage) and capacity.
+pub fn read_list_any_into(
+    r: &mut Reader<'_>,
+    v: &mut Vec<Option<Message>>,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<(), Error> {
     let n = read_count(r)?;
-    let mut out = Vec::with_capacity(n.min(64));
-    for _ in 0..n {
+    v.truncate(n);
+    v.reserve(n.min(64).saturating_sub(v.len()));
+    for i in 0..n {
         let id = r.u16()?;
+        if i == v.len() {
+            v.push(None);
+        }
+        let slot = &mut v[i];
         if id == NULL_ID {
-            out.push(None);
-        } else {
-            out.push(Some(read_element(r, id, allowed, depth)?));
+            *slot = None;
+            continue;
+        }
+        check_element(r, id, allowed, depth)?;
+        match slot {
+            Some(m) => read_element_into(r, id, m, depth)?,
+            None => read_element_into(r, id, slot.insert(Message::default()), depth)?,
         }
     }
-    Ok(out)
+    Ok(())
 }

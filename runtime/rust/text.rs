@@ -57,6 +57,19 @@ impl SmallBytes {
         }
     }
 
+    /// Replace the bytes with the first `len` of `src` (`len <= src.len()`),
+    /// keeping the heap buffer when there is one and the new bytes need it.
+    #[inline(always)]
+    pub fn assign_prefix(&mut self, src: &[u8], len: usize) {
+        match &mut self.0 {
+            Repr::Heap(v) if len > Self::INLINE => {
+                v.clear();
+                v.extend_from_slice(&src[..len.min(src.len())]);
+            }
+            _ => *self = Self::from_prefix(src, len),
+        }
+    }
+
     /// The bytes.
     pub fn as_slice(&self) -> &[u8] {
         match &self.0 {

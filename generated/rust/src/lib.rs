@@ -64,8 +64,9 @@ pub use error::{Error, ErrorKind};
 pub use message::{abbrev_of, id_of, Message};
 pub use messages::*;
 pub use packet::{
-    decode, decode_with, encode, encode_into, DecodeOptions, Header, MessageType, Packet,
-    DEFAULT_MAX_DEPTH, FOOTER_SIZE, HEADER_SIZE, MAX_PACKET_SIZE, MAX_PAYLOAD_SIZE, NULL_ID, SYNC,
+    decode, decode_into, decode_into_with, decode_with, encode, encode_into, DecodeOptions, Header,
+    MessageType, Packet, DEFAULT_MAX_DEPTH, FOOTER_SIZE, HEADER_SIZE, MAX_PACKET_SIZE,
+    MAX_PAYLOAD_SIZE, NULL_ID, SYNC,
 };
 pub use text::{SmallBytes, Text};
 pub use wire::{ByteOrder, Reader, Writer};

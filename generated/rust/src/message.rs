@@ -111,16 +111,57 @@ impl Message {
     /// Read the payload of message `id` at nesting `depth`; `None` for an id
     /// the spec does not define.
     pub fn decode_id_at(id: u16, r: &mut Reader<'_>, depth: usize) -> Result<Option<Self>, Error> {
-        Ok(Some(match id {
-            651 => Self::TrexObservation(TrexObservation::decode_at(r, depth)?),
-            652 => Self::TrexCommand(TrexCommand::decode_at(r, depth)?),
-            655 => Self::TrexOperation(TrexOperation::decode_at(r, depth)?),
-            656 => Self::TrexAttribute(TrexAttribute::decode_at(r, depth)?),
-            657 => Self::TrexToken(TrexToken::decode_at(r, depth)?),
-            658 => Self::TrexPlan(TrexPlan::decode_at(r, depth)?),
-            660 => Self::Event(Event::decode_at(r, depth)?),
-            _ => return Ok(None),
-        }))
+        let Some(mut m) = Self::default_for_id(id) else {
+            return Ok(None);
+        };
+        m.decode_into_at(r, depth)?;
+        Ok(Some(m))
+    }
+
+    /// Read the payload of message `id` at nesting `depth` into `self`,
+    /// which first becomes that message unless it already is (then its
+    /// storage is reused); `Ok(false)`, `self` unchanged, for an id the spec
+    /// does not define.
+    pub fn decode_id_into_at(
+        &mut self,
+        id: u16,
+        r: &mut Reader<'_>,
+        depth: usize,
+    ) -> Result<bool, Error> {
+        if self.id() != id && !self.reset_to(id) {
+            return Ok(false);
+        }
+        self.decode_into_at(r, depth)?;
+        Ok(true)
+    }
+
+    /// Read the payload of the message `self` is at nesting `depth`, reusing its storage.
+    pub fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+        match self {
+            Self::TrexObservation(m) => m.decode_into_at(r, depth),
+            Self::TrexCommand(m) => m.decode_into_at(r, depth),
+            Self::TrexOperation(m) => m.decode_into_at(r, depth),
+            Self::TrexAttribute(m) => m.decode_into_at(r, depth),
+            Self::TrexToken(m) => m.decode_into_at(r, depth),
+            Self::TrexPlan(m) => m.decode_into_at(r, depth),
+            Self::Event(m) => m.decode_into_at(r, depth),
+        }
+    }
+
+    /// Become the default message of `id`; `false`, `self` unchanged, for an
+    /// id the spec does not define.
+    fn reset_to(&mut self, id: u16) -> bool {
+        match id {
+            651 => *self = Self::TrexObservation(TrexObservation::default()),
+            652 => *self = Self::TrexCommand(TrexCommand::default()),
+            655 => *self = Self::TrexOperation(TrexOperation::default()),
+            656 => *self = Self::TrexAttribute(TrexAttribute::default()),
+            657 => *self = Self::TrexToken(TrexToken::default()),
+            658 => *self = Self::TrexPlan(TrexPlan::default()),
+            660 => *self = Self::Event(Event::default()),
+            _ => return false,
+        }
+        true
     }
 
     /// The default message of this id.

@@ -51,12 +51,11 @@ impl MessageType for TrexObservation {
         Ok(())
     }
 
-    fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            timeline: r.text()?,
-            predicate: r.text()?,
-            attributes: r.text()?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+        r.text_into(&mut self.timeline)?;
+        r.text_into(&mut self.predicate)?;
+        r.text_into(&mut self.attributes)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]
@@ -121,12 +120,11 @@ impl MessageType for TrexCommand {
         Ok(())
     }
 
-    fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            command: TrexCommandCommand(r.u8()?),
-            goal_id: r.text()?,
-            goal_xml: r.text()?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+        self.command = TrexCommandCommand(r.u8()?);
+        r.text_into(&mut self.goal_id)?;
+        r.text_into(&mut self.goal_xml)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]
@@ -189,12 +187,11 @@ impl MessageType for TrexOperation {
         Ok(())
     }
 
-    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            op: TrexOperationOp(r.u8()?),
-            goal_id: r.text()?,
-            token: codec::read_inline(r, depth)?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+        self.op = TrexOperationOp(r.u8()?);
+        r.text_into(&mut self.goal_id)?;
+        codec::read_inline_into(r, &mut self.token, depth)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]
@@ -259,13 +256,12 @@ impl MessageType for TrexAttribute {
     }
 
     #[inline]
-    fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            name: r.text()?,
-            attr_type: TrexAttributeAttrType(r.u8()?),
-            min: r.text()?,
-            max: r.text()?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+        r.text_into(&mut self.name)?;
+        self.attr_type = TrexAttributeAttrType(r.u8()?);
+        r.text_into(&mut self.min)?;
+        r.text_into(&mut self.max)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]
@@ -331,12 +327,11 @@ impl MessageType for TrexToken {
     }
 
     #[inline]
-    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            timeline: r.text()?,
-            predicate: r.text()?,
-            attributes: codec::read_list(r, depth)?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+        r.text_into(&mut self.timeline)?;
+        r.text_into(&mut self.predicate)?;
+        codec::read_list_into(r, &mut self.attributes, depth)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]
@@ -394,11 +389,10 @@ impl MessageType for TrexPlan {
         Ok(())
     }
 
-    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            reactor: r.text()?,
-            tokens: codec::read_list(r, depth)?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+        r.text_into(&mut self.reactor)?;
+        codec::read_list_into(r, &mut self.tokens, depth)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]
@@ -458,11 +452,10 @@ impl MessageType for Event {
         Ok(())
     }
 
-    fn decode_at(r: &mut Reader<'_>, _depth: usize) -> Result<Self, Error> {
-        Ok(Self {
-            topic: r.text()?,
-            data: r.text()?,
-        })
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+        r.text_into(&mut self.topic)?;
+        r.text_into(&mut self.data)?;
+        Ok(())
     }
 
     #[cfg(feature = "serde")]

@@ -50,7 +50,16 @@ pub trait MessageType:
     /// Write the payload (no header, no CRC).
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error>;
     /// Read the payload (no header, no CRC).
-    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error>;
+    #[inline]
+    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
+        let mut m = Self::default();
+        m.decode_into_at(r, depth)?;
+        Ok(m)
+    }
+    /// Read the payload (no header, no CRC) into `self`, reusing its storage:
+    /// the capacity of its lists and byte strings, the boxes of its inline
+    /// messages. After an error `self` is valid but holds a mix of old and new values.
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error>;
 
     /// The payload's size in bytes, without encoding it.
     fn payload_size(&self) -> Result<usize, Error> {
@@ -157,6 +166,26 @@ pub fn decode(buf: &[u8]) -> Result<Packet, Error> {
 /// Decode one packet with options. Checks, in order: sync, length, CRC,
 /// message id, payload. Bytes in `buf` after the packet are ignored.
 pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
+    let mut packet = Packet::default();
+    decode_into_with(buf, opts, &mut packet)?;
+    Ok(packet)
+}
+
+/// Decode one packet into `packet`, reusing its storage: when it already
+/// holds a message of the same id, that message's lists, byte strings and
+/// boxes are refilled in place, so a loop that decodes a stream into one
+/// `Packet` allocates only when a message outgrows the previous one. After
+/// an error `packet` is valid but its contents are unspecified.
+pub fn decode_into(buf: &[u8], packet: &mut Packet) -> Result<(), Error> {
+    decode_into_with(buf, &DecodeOptions::default(), packet)
+}
+
+/// [`decode_into`] with options; the same checks as [`decode_with`].
+pub fn decode_into_with(
+    buf: &[u8],
+    opts: &DecodeOptions,
+    packet: &mut Packet,
+) -> Result<(), Error> {
     let order = match buf.get(..2) {
         Some([0xFE, 0x54]) => ByteOrder::Big,
         Some([0x54, 0xFE]) => ByteOrder::Little,
@@ -189,12 +218,12 @@ pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
         return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
     }
     let mut r = Reader::new(&buf[HEADER_SIZE..end], order, opts.max_depth);
-    let Some(message) = Message::decode_id_at(id, &mut r, 1)? else {
+    if !packet.message.decode_id_into_at(id, &mut r, 1)? {
         return Err(Error::new(
             ErrorKind::UnknownMessage,
             "no message has this id",
         ));
-    };
+    }
     let extra = r.rest();
     if opts.strict && !extra.is_empty() {
         return Err(Error::new(
@@ -202,11 +231,10 @@ pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
             "bytes left after the last field",
         ));
     }
-    Ok(Packet {
-        header,
-        message,
-        extra: extra.to_vec(),
-    })
+    packet.header = header;
+    packet.extra.clear();
+    packet.extra.extend_from_slice(extra);
+    Ok(())
 }
 
 fn truncated() -> Error {

@@ -4,6 +4,8 @@
 
 //! Byte order and the bounds-checked cursors that read and write a payload.
 
+use alloc::vec::Vec;
+
 use crate::error::{Error, ErrorKind};
 use crate::text::{SmallBytes, Text};
 
@@ -118,6 +120,29 @@ impl Reader<'_> {
         }
         self.pos += n;
         Ok(Text(SmallBytes::from_prefix(rest, n)))
+    }
+
+    /// Read a u16 length, then that many bytes as plaintext into `t`,
+    /// reusing its heap buffer when it has one.
+    #[inline(always)]
+    pub fn text_into(&mut self, t: &mut Text) -> Result<(), Error> {
+        let n = usize::from(self.u16()?);
+        let rest = self.rest();
+        if n > rest.len() {
+            return Err(past_end());
+        }
+        self.pos += n;
+        t.0.assign_prefix(rest, n);
+        Ok(())
+    }
+
+    /// Read a u16 length, then that many bytes into `v` (rawdata), reusing its capacity.
+    #[inline]
+    pub fn bytes_into(&mut self, v: &mut Vec<u8>) -> Result<(), Error> {
+        let b = self.bytes()?;
+        v.clear();
+        v.extend_from_slice(b);
+        Ok(())
     }
 }
 
