@@ -33,7 +33,7 @@ fn wrap_message(
         rs::Message::TrexObservation(inner) => TrexObservation::wrap_with(py, inner, header, extra),
         rs::Message::TrexCommand(inner) => TrexCommand::wrap_with(py, inner, header, extra),
         rs::Message::TrexOperation(inner) => TrexOperation::wrap_with(py, inner, header, extra),
-        rs::Message::TrexAttribute(inner) => TrexAttribute::wrap_with(py, inner, header, extra),
+        rs::Message::TrexAttribute(inner) => TrexAttribute::wrap_with(py, *inner, header, extra),
         rs::Message::TrexToken(inner) => TrexToken::wrap_with(py, inner, header, extra),
         rs::Message::TrexPlan(inner) => TrexPlan::wrap_with(py, inner, header, extra),
         rs::Message::Event(inner) => Event::wrap_with(py, inner, header, extra),

@@ -3,6 +3,8 @@
 
 //! [`Message`], the enum over every message, and lookups by id and abbrev.
 
+use alloc::boxed::Box;
+
 use crate::error::Error;
 #[cfg(feature = "serde")]
 use crate::json;
@@ -11,8 +13,11 @@ use crate::packet::MessageType;
 use crate::wire::{Reader, Writer};
 
 /// Any message of the spec.
+///
+/// A message is held by value, except the few largest (over 96 bytes),
+/// which are boxed: the enum stays the size of a common message, so a
+/// `Packet` is cheap to move and to return.
 #[derive(Debug, Clone, PartialEq)]
-#[allow(clippy::large_enum_variant)] // a message is a value; boxing each would cost every decode
 pub enum Message {
     /// TREX Observation (id 651).
     TrexObservation(TrexObservation),
@@ -21,7 +26,7 @@ pub enum Message {
     /// TREX Operation (id 655).
     TrexOperation(TrexOperation),
     /// TREX Attribute (id 656).
-    TrexAttribute(TrexAttribute),
+    TrexAttribute(Box<TrexAttribute>),
     /// TREX Token (id 657).
     TrexToken(TrexToken),
     /// TREX Plan (id 658).
@@ -33,7 +38,7 @@ pub enum Message {
 impl Default for Message {
     /// The default of the message with the lowest id.
     fn default() -> Self {
-        Self::TrexObservation(TrexObservation::default())
+        Self::TrexObservation(Default::default())
     }
 }
 
@@ -152,13 +157,13 @@ impl Message {
     /// id the spec does not define.
     fn reset_to(&mut self, id: u16) -> bool {
         match id {
-            651 => *self = Self::TrexObservation(TrexObservation::default()),
-            652 => *self = Self::TrexCommand(TrexCommand::default()),
-            655 => *self = Self::TrexOperation(TrexOperation::default()),
-            656 => *self = Self::TrexAttribute(TrexAttribute::default()),
-            657 => *self = Self::TrexToken(TrexToken::default()),
-            658 => *self = Self::TrexPlan(TrexPlan::default()),
-            660 => *self = Self::Event(Event::default()),
+            651 => *self = Self::TrexObservation(Default::default()),
+            652 => *self = Self::TrexCommand(Default::default()),
+            655 => *self = Self::TrexOperation(Default::default()),
+            656 => *self = Self::TrexAttribute(Default::default()),
+            657 => *self = Self::TrexToken(Default::default()),
+            658 => *self = Self::TrexPlan(Default::default()),
+            660 => *self = Self::Event(Default::default()),
             _ => return false,
         }
         true
@@ -167,13 +172,13 @@ impl Message {
     /// The default message of this id.
     pub fn default_for_id(id: u16) -> Option<Self> {
         Some(match id {
-            651 => Self::TrexObservation(TrexObservation::default()),
-            652 => Self::TrexCommand(TrexCommand::default()),
-            655 => Self::TrexOperation(TrexOperation::default()),
-            656 => Self::TrexAttribute(TrexAttribute::default()),
-            657 => Self::TrexToken(TrexToken::default()),
-            658 => Self::TrexPlan(TrexPlan::default()),
-            660 => Self::Event(Event::default()),
+            651 => Self::TrexObservation(Default::default()),
+            652 => Self::TrexCommand(Default::default()),
+            655 => Self::TrexOperation(Default::default()),
+            656 => Self::TrexAttribute(Default::default()),
+            657 => Self::TrexToken(Default::default()),
+            658 => Self::TrexPlan(Default::default()),
+            660 => Self::Event(Default::default()),
             _ => return None,
         })
     }
@@ -211,7 +216,9 @@ impl Message {
             }
             "TrexCommand" => Self::TrexCommand(TrexCommand::from_json_fields(fields, depth)?),
             "TrexOperation" => Self::TrexOperation(TrexOperation::from_json_fields(fields, depth)?),
-            "TrexAttribute" => Self::TrexAttribute(TrexAttribute::from_json_fields(fields, depth)?),
+            "TrexAttribute" => {
+                Self::TrexAttribute(Box::new(TrexAttribute::from_json_fields(fields, depth)?))
+            }
             "TrexToken" => Self::TrexToken(TrexToken::from_json_fields(fields, depth)?),
             "TrexPlan" => Self::TrexPlan(TrexPlan::from_json_fields(fields, depth)?),
             "Event" => Self::Event(Event::from_json_fields(fields, depth)?),

@@ -292,7 +292,7 @@ impl MessageType for TrexAttribute {
 
 impl From<TrexAttribute> for Message {
     fn from(m: TrexAttribute) -> Self {
-        Self::TrexAttribute(m)
+        Self::TrexAttribute(Box::new(m))
     }
 }
 

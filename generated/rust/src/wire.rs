@@ -7,7 +7,7 @@
 use alloc::vec::Vec;
 
 use crate::error::{Error, ErrorKind};
-use crate::text::{SmallBytes, Text};
+use crate::text::Text;
 
 /// The byte order of every multi-byte value of a packet, CRC included.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -75,6 +75,27 @@ impl<'a> Reader<'a> {
         self.buf.get(self.pos..).unwrap_or_default()
     }
 
+    /// A reader over the next `N` bytes, taken off this one with a single
+    /// bounds check. The generated decoders read a run of fixed-size fields
+    /// through it: its length is a constant, so the compiler drops the checks
+    /// of the reads that follow.
+    #[inline(always)]
+    pub fn take<const N: usize>(&mut self) -> Result<Self, Error> {
+        let end = self.pos + N;
+        match self.buf.get(self.pos..end) {
+            Some(s) => {
+                self.pos = end;
+                Ok(Self {
+                    buf: s,
+                    pos: 0,
+                    big: self.big,
+                    max_depth: self.max_depth,
+                })
+            }
+            None => Err(past_end()),
+        }
+    }
+
     #[inline(always)]
     fn array<const N: usize>(&mut self) -> Result<[u8; N], Error> {
         let end = self.pos + N;
@@ -106,20 +127,14 @@ impl<'a> Reader<'a> {
             None => Err(past_end()),
         }
     }
-}
 
-impl Reader<'_> {
     /// Read a u16 length, then that many bytes as plaintext. (Always inlined:
     /// a `Result<Text>` returned through memory costs more than the copy.)
     #[inline(always)]
     pub fn text(&mut self) -> Result<Text, Error> {
-        let n = usize::from(self.u16()?);
-        let rest = self.rest();
-        if n > rest.len() {
-            return Err(past_end());
-        }
-        self.pos += n;
-        Ok(Text(SmallBytes::from_prefix(rest, n)))
+        let mut t = Text::new();
+        self.text_into(&mut t)?;
+        Ok(t)
     }
 
     /// Read a u16 length, then that many bytes as plaintext into `t`,

@@ -80,6 +80,7 @@ class PyMessage:
     base: str  # the Rust type of the Python base class
     chain: list[str]  # group structs between Message and this class
     info: str  # the static Info
+    boxed: bool  # boxed in the Rust Message enum
     fields: list[PyField] = field(default_factory=list)
 
     @property
@@ -128,6 +129,7 @@ def context(spec: Spec) -> dict[str, object]:
             base=chain[-1] if chain else "Message",
             chain=chain,
             info=rust_backend.const_ident(rm.ident) + "_INFO",
+            boxed=rm.boxed,
         )
         for i, (fm, rf, pf) in enumerate(zip(m.fields, rm.fields, pm.fields, strict=True)):
             f = PyField(index=i, attr=pf.attr, key=fm.abbrev, rs=rf.ident, kind=rf.kind, doc=pf.doc)

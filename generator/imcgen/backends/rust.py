@@ -129,6 +129,24 @@ PRIMS = {
 }
 
 
+#: Bytes (size = alignment) of each field kind's Rust type on a 64-bit target:
+#: a primitive its width, `Text` 32, a `Vec` 24, an `Option<Box<_>>` 8.
+VAR_SIZES = {"plaintext": 32, "rawdata": 24, "list": 24, "list_any": 24, "inline": 8, "inline_any": 8}
+#: A message struct larger than this is boxed in the `Message` enum, so the
+#: enum (and every `Packet`, `Result<Packet>`) stays the size of a common
+#: telemetry message instead of the largest plan; the few large messages pay
+#: one allocation each.
+BOX_OVER = 96
+
+
+def rust_size(fields: list[RustField]) -> int:
+    """The size of a message struct: rustc orders fields by alignment, so
+    padding is only at the end."""
+    sizes = [f.size or VAR_SIZES[f.kind] for f in fields]
+    align = min(max(sizes, default=1), 8)
+    return -(-sum(sizes) // align) * align
+
+
 def words(text: str) -> list[str]:
     """Split an abbrev into words: `camId` -> cam, Id; `TCPRequest` -> TCP, Request."""
     parts = re.findall(r"[A-Z]+[0-9]*(?=[A-Z][a-z])|[A-Z]?[a-z]+[0-9]*|[A-Z]+[0-9]*|[0-9]+", text)
@@ -271,6 +289,34 @@ class RustField:
 
 
 @dataclass
+class FieldRun:
+    """Consecutive fields a decoder reads together: `size` is the bytes of a
+    run of two or more fixed-size fields (one bounds check for all of them),
+    None for fields read one by one."""
+
+    size: int | None
+    fields: list[RustField]
+
+
+def field_runs(fields: list[RustField]) -> list[FieldRun]:
+    runs: list[FieldRun] = []
+    for f in fields:
+        fixed = f.kind in ("int", "float", "enum", "bits")
+        last = runs[-1] if runs else None
+        if last is not None and (last.size is not None) == fixed:
+            last.fields.append(f)
+            if fixed:
+                last.size = (last.size or 0) + (f.size or 0)
+        else:
+            runs.append(FieldRun(f.size if fixed else None, [f]))
+    # a lone fixed-size field gains nothing from a run of its own
+    for run in runs:
+        if run.size is not None and len(run.fields) < 2:
+            run.size = None
+    return runs
+
+
+@dataclass
 class RustMessage:
     ident: str
     abbrev: str
@@ -284,6 +330,8 @@ class RustMessage:
     has_inline: bool
     groups: list[str]
     deprecated: bool
+    runs: list[FieldRun]
+    boxed: bool  # boxed in the Message enum
     inline_target: bool = False
 
 
@@ -386,6 +434,8 @@ def build_context(spec: Spec) -> dict[str, object]:
                 has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
                 groups=[group_ident[g] for g in m.groups if g in group_ident],
                 deprecated=m.deprecated,
+                runs=field_runs(fields),
+                boxed=rust_size(fields) > BOX_OVER,
             )
         )
     # messages some field holds as its only type: their decoder may inline
@@ -413,9 +463,11 @@ def build_context(spec: Spec) -> dict[str, object]:
         "groups": any(msg.groups for msg in messages)
         or any("groups::" in f.allowed for msg in messages for f in msg.fields),
         "text": "plaintext" in kinds,
+        "boxed": any(msg.boxed for msg in messages),
     }
     return {
         "uses": uses,
+        "box_over": BOX_OVER,
         "messages": messages,
         "by_id": by_id,
         "values_types": values_types,

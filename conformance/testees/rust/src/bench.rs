@@ -7,6 +7,9 @@
 //! Times are CPU time of the benchmarking thread (Linux's schedstat), so
 //! other work on the machine does not count against the codec.
 //!
+//! Decode is measured twice: `decode` (a new `Packet` each time) and
+//! `decode_into` (one `Packet` reused, as a receive loop would).
+//!
 //! Cases: EstimatedState (fixed size) and a ~1 KB TrexPlan (10 tokens of 5
 //! attributes); a case whose message the spec lacks is skipped. Messages are
 //! built through canonical JSON, so the bench compiles against any spec.
@@ -14,7 +17,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use imc::{crc16, decode, encode, encode_into, ByteOrder, Packet};
+use imc::{crc16, decode, decode_into, encode, encode_into, ByteOrder, Packet};
 use serde_json::json;
 
 /// The CPU time of this thread in nanoseconds (Linux), so the figures hold
@@ -99,6 +102,12 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     let dec = time(secs, || {
         black_box(decode(black_box(&bytes)).expect("decodes"));
     });
+    // A stream decoded into one packet: its storage (lists, boxes) is reused.
+    let mut reused = Packet::default();
+    let dec_into = time(secs, || {
+        decode_into(black_box(&bytes), &mut reused).expect("decodes");
+        black_box(&reused);
+    });
     let mut buf = vec![0u8; n];
     let enc = time(secs, || {
         black_box(encode_into(black_box(&packet), ByteOrder::Little, &mut buf).expect("encodes"));
@@ -117,6 +126,7 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     println!("{name}: {n} bytes");
     report("floor (copy+CRC)", floor);
     report("decode", dec);
+    report("decode_into (reused)", dec_into);
     report("encode_into", enc);
     report("encode (Vec)", enc_vec);
 }
