@@ -171,16 +171,8 @@ impl Message {
 
     /// The default message of this id.
     pub fn default_for_id(id: u16) -> Option<Self> {
-        Some(match id {
-            651 => Self::TrexObservation(Default::default()),
-            652 => Self::TrexCommand(Default::default()),
-            655 => Self::TrexOperation(Default::default()),
-            656 => Self::TrexAttribute(Default::default()),
-            657 => Self::TrexToken(Default::default()),
-            658 => Self::TrexPlan(Default::default()),
-            660 => Self::Event(Default::default()),
-            _ => return None,
-        })
+        let mut m = Self::default();
+        m.reset_to(id).then_some(m)
     }
 
     /// The default message of this abbreviation.

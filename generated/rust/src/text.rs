@@ -65,8 +65,13 @@ impl SmallBytes {
     /// keeping the heap buffer when there is one and the new bytes need it.
     #[inline(always)]
     pub fn assign_prefix(&mut self, src: &[u8], len: usize) {
-        match &mut self.0 {
-            Repr::Heap(v) if len > Self::INLINE => {
+        match (&mut self.0, src.get(..Self::INLINE)) {
+            // Inline stays inline: one fixed-size block copy, as in `from_prefix`.
+            (Repr::Inline(n, buf), Some(block)) if len <= Self::INLINE => {
+                buf.copy_from_slice(block);
+                *n = len as u8;
+            }
+            (Repr::Heap(v), _) if len > Self::INLINE => {
                 v.clear();
                 v.extend_from_slice(&src[..len.min(src.len())]);
             }
