@@ -9,9 +9,10 @@
 //!
 //! Every message is a struct (`Debug`, `Clone`, `PartialEq`, `Default` with
 //! the spec's defaults) implementing [`MessageType`]; [`Message`] is the enum
-//! over all of them. [`decode`] reads a packet in either byte order,
-//! [`encode`] writes one into a new buffer and [`encode_into`] into yours,
-//! without allocating.
+//! over all of them. [`decode`] reads a packet in either byte order and
+//! [`decode_into`] reads one into an existing [`Packet`], reusing its
+//! storage; [`encode`] writes one into a new buffer and [`encode_into`] into
+//! yours, without allocating.
 //!
 //! ```
 //! use imc::{decode, encode, ByteOrder, Message, Packet};

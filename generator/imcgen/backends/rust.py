@@ -131,7 +131,14 @@ PRIMS = {
 
 #: Bytes (size = alignment) of each field kind's Rust type on a 64-bit target:
 #: a primitive its width, `Text` 32, a `Vec` 24, an `Option<Box<_>>` 8.
-VAR_SIZES = {"plaintext": 32, "rawdata": 24, "list": 24, "list_any": 24, "inline": 8, "inline_any": 8}
+VAR_SIZES = {
+    "plaintext": 32,
+    "rawdata": 24,
+    "list": 24,
+    "list_any": 24,
+    "inline": 8,
+    "inline_any": 8,
+}
 #: A message struct larger than this is boxed in the `Message` enum, so the
 #: enum (and every `Packet`, `Result<Packet>`) stays the size of a common
 #: telemetry message instead of the largest plan; the few large messages pay
