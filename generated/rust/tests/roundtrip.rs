@@ -203,6 +203,7 @@ proptest! {
     fn encode_then_decode_is_the_identity(entropy in proptest::collection::vec(any::<u8>(), 0..256), big in any::<bool>()) {
         let order = if big { ByteOrder::Big } else { ByteOrder::Little };
         let mut buf = vec![0u8; MAX_PACKET_SIZE];
+        let mut reused = Packet::default();
         for (i, &id) in ALL_IDS.iter().enumerate() {
             let start = (i * 7) % (entropy.len() + 1);
             let mut s = Src { bytes: &entropy[start..], pos: 0 };
@@ -213,6 +214,15 @@ proptest! {
             prop_assert_eq!(&buf[..n], &bytes[..]);
             let back = decode(&bytes).unwrap();
             prop_assert_eq!(&back, &packet);
+            // Into a packet that held the previous id, then another message of
+            // this id (other lists, texts and nulls): its storage is reused.
+            decode_into(&bytes, &mut reused).unwrap();
+            prop_assert_eq!(&reused, &packet);
+            let other = arb_packet(&mut Src { bytes: &entropy[start / 2..], pos: 1 }, id);
+            decode_into(&encode(&other, order).unwrap(), &mut reused).unwrap();
+            prop_assert_eq!(&reused, &other);
+            decode_into(&bytes, &mut reused).unwrap();
+            prop_assert_eq!(&reused, &packet);
             #[cfg(feature = "serde")]
             {
                 let text = serde_json::to_string(&packet).unwrap();
