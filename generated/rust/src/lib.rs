@@ -9,9 +9,10 @@
 //!
 //! Every message is a struct (`Debug`, `Clone`, `PartialEq`, `Default` with
 //! the spec's defaults) implementing [`MessageType`]; [`Message`] is the enum
-//! over all of them. [`decode`] reads a packet in either byte order,
-//! [`encode`] writes one into a new buffer and [`encode_into`] into yours,
-//! without allocating.
+//! over all of them. [`decode`] reads a packet in either byte order and
+//! [`decode_into`] reads one into an existing [`Packet`], reusing its
+//! storage; [`encode`] writes one into a new buffer and [`encode_into`] into
+//! yours, without allocating.
 //!
 //! ```
 //! use imc::{decode, encode, ByteOrder, Message, Packet};
@@ -64,8 +65,9 @@ pub use error::{Error, ErrorKind};
 pub use message::{abbrev_of, id_of, Message};
 pub use messages::*;
 pub use packet::{
-    decode, decode_with, encode, encode_into, DecodeOptions, Header, MessageType, Packet,
-    DEFAULT_MAX_DEPTH, FOOTER_SIZE, HEADER_SIZE, MAX_PACKET_SIZE, MAX_PAYLOAD_SIZE, NULL_ID, SYNC,
+    decode, decode_into, decode_into_with, decode_with, encode, encode_into, DecodeOptions, Header,
+    MessageType, Packet, DEFAULT_MAX_DEPTH, FOOTER_SIZE, HEADER_SIZE, MAX_PACKET_SIZE,
+    MAX_PAYLOAD_SIZE, NULL_ID, SYNC,
 };
 pub use text::{SmallBytes, Text};
 pub use wire::{ByteOrder, Reader, Writer};

@@ -3,6 +3,8 @@
 
 //! [`Message`], the enum over every message, and lookups by id and abbrev.
 
+use alloc::boxed::Box;
+
 use crate::error::Error;
 #[cfg(feature = "serde")]
 use crate::json;
@@ -11,8 +13,11 @@ use crate::packet::MessageType;
 use crate::wire::{Reader, Writer};
 
 /// Any message of the spec.
+///
+/// A message is held by value, except the few largest (over 96 bytes),
+/// which are boxed: the enum stays the size of a common message, so a
+/// `Packet` is cheap to move and to return.
 #[derive(Debug, Clone, PartialEq)]
-#[allow(clippy::large_enum_variant)] // a message is a value; boxing each would cost every decode
 pub enum Message {
     /// TREX Observation (id 651).
     TrexObservation(TrexObservation),
@@ -21,7 +26,7 @@ pub enum Message {
     /// TREX Operation (id 655).
     TrexOperation(TrexOperation),
     /// TREX Attribute (id 656).
-    TrexAttribute(TrexAttribute),
+    TrexAttribute(Box<TrexAttribute>),
     /// TREX Token (id 657).
     TrexToken(TrexToken),
     /// TREX Plan (id 658).
@@ -33,7 +38,7 @@ pub enum Message {
 impl Default for Message {
     /// The default of the message with the lowest id.
     fn default() -> Self {
-        Self::TrexObservation(TrexObservation::default())
+        Self::TrexObservation(Default::default())
     }
 }
 
@@ -111,30 +116,63 @@ impl Message {
     /// Read the payload of message `id` at nesting `depth`; `None` for an id
     /// the spec does not define.
     pub fn decode_id_at(id: u16, r: &mut Reader<'_>, depth: usize) -> Result<Option<Self>, Error> {
-        Ok(Some(match id {
-            651 => Self::TrexObservation(TrexObservation::decode_at(r, depth)?),
-            652 => Self::TrexCommand(TrexCommand::decode_at(r, depth)?),
-            655 => Self::TrexOperation(TrexOperation::decode_at(r, depth)?),
-            656 => Self::TrexAttribute(TrexAttribute::decode_at(r, depth)?),
-            657 => Self::TrexToken(TrexToken::decode_at(r, depth)?),
-            658 => Self::TrexPlan(TrexPlan::decode_at(r, depth)?),
-            660 => Self::Event(Event::decode_at(r, depth)?),
-            _ => return Ok(None),
-        }))
+        let Some(mut m) = Self::default_for_id(id) else {
+            return Ok(None);
+        };
+        m.decode_into_at(r, depth)?;
+        Ok(Some(m))
+    }
+
+    /// Read the payload of message `id` at nesting `depth` into `self`,
+    /// which first becomes that message unless it already is (then its
+    /// storage is reused); `Ok(false)`, `self` unchanged, for an id the spec
+    /// does not define.
+    pub fn decode_id_into_at(
+        &mut self,
+        id: u16,
+        r: &mut Reader<'_>,
+        depth: usize,
+    ) -> Result<bool, Error> {
+        if self.id() != id && !self.reset_to(id) {
+            return Ok(false);
+        }
+        self.decode_into_at(r, depth)?;
+        Ok(true)
+    }
+
+    /// Read the payload of the message `self` is at nesting `depth`, reusing its storage.
+    pub fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+        match self {
+            Self::TrexObservation(m) => m.decode_into_at(r, depth),
+            Self::TrexCommand(m) => m.decode_into_at(r, depth),
+            Self::TrexOperation(m) => m.decode_into_at(r, depth),
+            Self::TrexAttribute(m) => m.decode_into_at(r, depth),
+            Self::TrexToken(m) => m.decode_into_at(r, depth),
+            Self::TrexPlan(m) => m.decode_into_at(r, depth),
+            Self::Event(m) => m.decode_into_at(r, depth),
+        }
+    }
+
+    /// Become the default message of `id`; `false`, `self` unchanged, for an
+    /// id the spec does not define.
+    fn reset_to(&mut self, id: u16) -> bool {
+        match id {
+            651 => *self = Self::TrexObservation(Default::default()),
+            652 => *self = Self::TrexCommand(Default::default()),
+            655 => *self = Self::TrexOperation(Default::default()),
+            656 => *self = Self::TrexAttribute(Default::default()),
+            657 => *self = Self::TrexToken(Default::default()),
+            658 => *self = Self::TrexPlan(Default::default()),
+            660 => *self = Self::Event(Default::default()),
+            _ => return false,
+        }
+        true
     }
 
     /// The default message of this id.
     pub fn default_for_id(id: u16) -> Option<Self> {
-        Some(match id {
-            651 => Self::TrexObservation(TrexObservation::default()),
-            652 => Self::TrexCommand(TrexCommand::default()),
-            655 => Self::TrexOperation(TrexOperation::default()),
-            656 => Self::TrexAttribute(TrexAttribute::default()),
-            657 => Self::TrexToken(TrexToken::default()),
-            658 => Self::TrexPlan(TrexPlan::default()),
-            660 => Self::Event(Event::default()),
-            _ => return None,
-        })
+        let mut m = Self::default();
+        m.reset_to(id).then_some(m)
     }
 
     /// The default message of this abbreviation.
@@ -170,7 +208,9 @@ impl Message {
             }
             "TrexCommand" => Self::TrexCommand(TrexCommand::from_json_fields(fields, depth)?),
             "TrexOperation" => Self::TrexOperation(TrexOperation::from_json_fields(fields, depth)?),
-            "TrexAttribute" => Self::TrexAttribute(TrexAttribute::from_json_fields(fields, depth)?),
+            "TrexAttribute" => {
+                Self::TrexAttribute(Box::new(TrexAttribute::from_json_fields(fields, depth)?))
+            }
             "TrexToken" => Self::TrexToken(TrexToken::from_json_fields(fields, depth)?),
             "TrexPlan" => Self::TrexPlan(TrexPlan::from_json_fields(fields, depth)?),
             "Event" => Self::Event(Event::from_json_fields(fields, depth)?),
