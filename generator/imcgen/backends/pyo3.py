@@ -152,7 +152,7 @@ def context(spec: Spec) -> dict[str, object]:
         "messages": messages,
         "by_id": by_id,
         "groups": groups,
-        "crate_version": rust_backend.crate_version(spec.version),
+        "crate_version": rust_backend.crate_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
         "uses_any": any(f.kind in ("inline_any", "list_any") for m in messages for f in m.fields),
     }

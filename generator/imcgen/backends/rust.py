@@ -479,7 +479,7 @@ def build_context(spec: Spec) -> dict[str, object]:
         "by_id": by_id,
         "values_types": values_types,
         "groups": groups,
-        "crate_version": crate_version(spec.version),
+        "crate_version": crate_version(spec.version, spec.md5),
         "spec_doc": doc_lines(spec.description) if spec.description else [],
     }
 
@@ -551,11 +551,14 @@ def _field(
     return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
 
 
-def crate_version(version: str) -> str:
+def crate_version(version: str, md5: str) -> str:
+    """The spec's version as semver, with the spec's MD5 (16 digits) as build metadata:
+    crates made from two specs of one version are then two packages to cargo, which
+    otherwise mixes up their builds in a shared target folder."""
     nums = re.findall(r"\d+", version)[:3]
     while len(nums) < 3:
         nums.append("0")
-    return ".".join(str(int(n)) for n in nums)
+    return ".".join(str(int(n)) for n in nums) + f"+{md5[:16]}"
 
 
 def rustfmt(text: str, name: str) -> str:
