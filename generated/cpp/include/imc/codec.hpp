@@ -241,6 +241,17 @@ class FieldDecoder {
     return ok;
   }
 
+  /// Consecutive fields of fixed size: one bounds check for all of them, then
+  /// plain loads (`name` is the first one's, for the error).
+  template <class... T>
+  IMC_ALWAYS_INLINE bool fixed(const char* name, T&... values) noexcept {
+    static_assert((is_scalar_v<T> && ...));
+    constexpr std::size_t size = (sizeof(T) + ...);
+    if (remaining() < size) return r_.fail(Errc::bad_payload, name);
+    (load_next(values), ...);
+    return true;
+  }
+
   /// Hands the position after the last field back to the reader.
   IMC_ALWAYS_INLINE bool finish() noexcept {
     r_.seek(p_);
@@ -250,6 +261,12 @@ class FieldDecoder {
  private:
   IMC_ALWAYS_INLINE std::size_t remaining() const noexcept {
     return static_cast<std::size_t>(end_ - p_);
+  }
+
+  template <class T>
+  IMC_ALWAYS_INLINE void load_next(T& value) noexcept {
+    load(p_, swap_, value);
+    p_ += sizeof(T);
   }
 
   template <class T>
