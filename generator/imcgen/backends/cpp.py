@@ -656,7 +656,6 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     return out
 
 
-
 def decode_runs(fields: list[dict[str, object]]) -> list[list[dict[str, object]]]:
     """The fields in wire order, consecutive fixed-size ones together: a variable-size
     message's decoder checks the bounds of each such run once."""
