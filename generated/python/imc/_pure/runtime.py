@@ -255,42 +255,51 @@ def _crc_final_table(k: int) -> list[int]:
     return table
 
 
-# m < 2^32, m = H·x^16 + L: CRC = reverse(m·x^16 mod P) = _CRC_HIGH[H] ^ _CRC_LOW[L]
-_CRC_LOW = _crc_final_table(16)
-_CRC_HIGH = _crc_final_table(32)
-# The h in [17, 32767) for which x^h mod P has three terms, and those terms'
-# exponents; found on first use.
-_CRC_SPARSE: list[int] = []
-_CRC_SPARSE_TERMS: list[tuple[int, int, int]] = []
+class _FoldTables(NamedTuple):
+    #: the h in [17, 32767) for which x^h mod P has three terms, ascending
+    sparse: list[int]
+    #: the exponents of those three terms, lowest first
+    terms: list[tuple[int, int, int]]
+    #: m < 2^32, m = H·x^16 + L: CRC = reverse(m·x^16 mod P) = high[H] ^ low[L]
+    low: list[int]
+    high: list[int]
+
+
+@functools.cache
+def _fold_tables() -> _FoldTables:
+    """Built on first use (a few milliseconds; the tables take about 5 MB), complete
+    before any caller sees them."""
+    sparse, terms = [], []
+    r = _times_x(1, 16)
+    for h in range(17, _CRC_PERIOD):
+        r <<= 1
+        if r >> 16:
+            r ^= _CRC_POLY
+        if r.bit_count() == 3:
+            a, b, c = (k for k in range(16) if r >> k & 1)
+            sparse.append(h)
+            terms.append((a, b, c))
+    return _FoldTables(sparse, terms, _crc_final_table(16), _crc_final_table(32))
 
 
 @functools.lru_cache(maxsize=512)
 def _crc_folds(bits: int) -> tuple[tuple[int, int, int, int, int], ...]:
     """The folds (h, mask of h bits, exponents of x^h mod P) that take a polynomial of
     at most `bits` bits down to 32 bits or fewer, each leaving the fewest bits."""
-    if not _CRC_SPARSE:
-        r = _times_x(1, 16)
-        for h in range(17, _CRC_PERIOD):
-            r <<= 1
-            if r >> 16:
-                r ^= _CRC_POLY
-            if r.bit_count() == 3:
-                a, b, c = (k for k in range(16) if r >> k & 1)
-                _CRC_SPARSE.append(h)
-                _CRC_SPARSE_TERMS.append((a, b, c))
+    sparse, terms = _fold_tables()[:2]
     folds = []
     while bits > 32:
         # the best h is near half of bits: M's two parts are then about equal
-        i = bisect.bisect_left(_CRC_SPARSE, (bits + 16) // 2)
+        i = bisect.bisect_left(sparse, (bits + 16) // 2)
         left, j = min(
-            (max(_CRC_SPARSE[j], bits - _CRC_SPARSE[j] + _CRC_SPARSE_TERMS[j][2] + 1), j)
-            for j in range(max(0, i - 8), min(i + 8, len(_CRC_SPARSE)))
-            if _CRC_SPARSE[j] < bits
+            (max(sparse[j], bits - sparse[j] + terms[j][2] + 1), j)
+            for j in range(max(0, i - 8), min(i + 8, len(sparse)))
+            if sparse[j] < bits
         )
         if left >= bits:
             raise AssertionError(f"no fold shortens {bits} bits")  # not reached: tested
-        h = _CRC_SPARSE[j]
-        folds.append((h, (1 << h) - 1, *_CRC_SPARSE_TERMS[j]))
+        h = sparse[j]
+        folds.append((h, (1 << h) - 1, *terms[j]))
         bits = left
     return tuple(folds)
 
@@ -307,7 +316,8 @@ def _crc16_fold(data: bytes) -> int:
     for h, mask, a, b, c in _crc_folds(bits):
         high = m >> h
         m = (m & mask) ^ (high << a) ^ (high << b) ^ (high << c)
-    return _CRC_HIGH[m >> 16] ^ _CRC_LOW[m & 0xFFFF]
+    tables = _fold_tables()
+    return tables.high[m >> 16] ^ tables.low[m & 0xFFFF]
 
 
 def crc16(data: bytes | bytearray | memoryview, crc: int = 0) -> int:
