@@ -279,6 +279,19 @@ class Message:
         return any(f.is_variable for f in self.fields)
 
     @property
+    def field_runs(self) -> list[list[int]]:
+        """The fields' indexes in wire order, each run of consecutive fixed-size
+        fields together and every other field alone: a decoder can check the bounds
+        of a run once."""
+        runs: list[list[int]] = []
+        for i, f in enumerate(self.fields):
+            if runs and not f.is_variable and not self.fields[runs[-1][-1]].is_variable:
+                runs[-1].append(i)
+            else:
+                runs.append([i])
+        return runs
+
+    @property
     def fixed_payload_size(self) -> int | None:
         """Payload bytes when every field has a fixed size; None otherwise."""
         if self.is_variable:

@@ -525,7 +525,6 @@ def message_context(
                 "type": ctype,
                 "init": init,
                 "doc": doc,
-                "fixed_size": f.type.size is not None,
             }
         )
     refs = sorted(
@@ -557,7 +556,7 @@ def message_context(
         "enums": enums,
         "specials": specials,
         "fields": fields,
-        "decode_runs": decode_runs(fields),
+        "decode_runs": [[fields[i] for i in run] for run in m.field_runs],
     }
 
 
@@ -654,15 +653,3 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         files[rel] = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
     out: dict[str, str | bytes] = dict(sorted(clang_format(files).items()))
     return out
-
-
-def decode_runs(fields: list[dict[str, object]]) -> list[list[dict[str, object]]]:
-    """The fields in wire order, consecutive fixed-size ones together: a variable-size
-    message's decoder checks the bounds of each such run once."""
-    runs: list[list[dict[str, object]]] = []
-    for f in fields:
-        if runs and f["fixed_size"] and runs[-1][-1]["fixed_size"]:
-            runs[-1].append(f)
-        else:
-            runs.append([f])
-    return runs

@@ -297,29 +297,21 @@ class RustField:
 
 @dataclass
 class FieldRun:
-    """Consecutive fields a decoder reads together: `size` is the bytes of a
-    run of two or more fixed-size fields (one bounds check for all of them),
-    None for fields read one by one."""
+    """Fields a decoder reads together (`Message.field_runs`): `size` is the
+    bytes of a run of two or more fixed-size fields (one bounds check for all
+    of them), None for a field read by itself."""
 
     size: int | None
     fields: list[RustField]
 
 
-def field_runs(fields: list[RustField]) -> list[FieldRun]:
-    runs: list[FieldRun] = []
-    for f in fields:
-        fixed = f.kind in ("int", "float", "enum", "bits")
-        last = runs[-1] if runs else None
-        if last is not None and (last.size is not None) == fixed:
-            last.fields.append(f)
-            if fixed:
-                last.size = (last.size or 0) + (f.size or 0)
-        else:
-            runs.append(FieldRun(f.size if fixed else None, [f]))
-    # a lone fixed-size field gains nothing from a run of its own
-    for run in runs:
-        if run.size is not None and len(run.fields) < 2:
-            run.size = None
+def field_runs(m: Message, fields: list[RustField]) -> list[FieldRun]:
+    runs = []
+    for run in m.field_runs:
+        group = [fields[i] for i in run]
+        # a lone field is read by itself (a fixed-size one gains nothing from a run)
+        size = sum(f.size or 0 for f in group) if len(group) > 1 else None
+        runs.append(FieldRun(size, group))
     return runs
 
 
@@ -441,7 +433,7 @@ def build_context(spec: Spec) -> dict[str, object]:
                 has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
                 groups=[group_ident[g] for g in m.groups if g in group_ident],
                 deprecated=m.deprecated,
-                runs=field_runs(fields),
+                runs=field_runs(m, fields),
                 boxed=rust_size(fields) > BOX_OVER,
             )
         )
