@@ -42,6 +42,11 @@ bool operator==(const Header& a, const Header& b) noexcept {
          a.src_ent == b.src_ent && a.dst == b.dst && a.dst_ent == b.dst_ent;
 }
 
+namespace {
+/// The nesting limit of the in-memory round trips below: none.
+constexpr unsigned unlimited = std::numeric_limits<unsigned>::max();
+}  // namespace
+
 Message::~Message() = default;
 Message::Message(const Message&) = default;
 Message::Message(Message&&) noexcept = default;
@@ -53,8 +58,7 @@ bool Message::fields_equal(const Message& other) const {
   if (message_id() != other.message_id()) return false;
   const std::size_t size = payload_size();
   if (size != other.payload_size()) return false;
-  // Encoding is one-to-one, so equal bytes are equal fields; no depth limit here.
-  constexpr unsigned unlimited = std::numeric_limits<unsigned>::max();
+  // Encoding is one-to-one, so equal bytes are equal fields.
   std::vector<std::uint8_t> a(size);
   std::vector<std::uint8_t> b(size);
   Writer wa(a.data(), false, unlimited);
@@ -65,7 +69,6 @@ bool Message::fields_equal(const Message& other) const {
 std::unique_ptr<Message> Message::clone() const {
   std::unique_ptr<Message> copy = make_message(message_id());
   if (!copy) return copy;
-  constexpr unsigned unlimited = std::numeric_limits<unsigned>::max();
   std::vector<std::uint8_t> bytes(payload_size());
   Writer w(bytes.data(), false, unlimited);
   Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);

@@ -272,8 +272,7 @@ class FieldDecoder {
   template <class T>
   IMC_ALWAYS_INLINE bool take(T& value, const char* where) noexcept {
     if (remaining() < sizeof(T)) return r_.fail(Errc::bad_payload, where);
-    load(p_, swap_, value);
-    p_ += sizeof(T);
+    load_next(value);
     return true;
   }
 
