@@ -77,16 +77,22 @@ impl<'a> Reader<'a> {
     /// of the reads that follow.
     #[inline(always)]
     pub fn take<const N: usize>(&mut self) -> Result<Self, Error> {
-        let end = self.pos + N;
+        Ok(Self {
+            buf: self.advance(N)?,
+            pos: 0,
+            big: self.big,
+            max_depth: self.max_depth,
+        })
+    }
+
+    /// The next `n` bytes, stepped over, or an error when the payload ends first.
+    #[inline(always)]
+    fn advance(&mut self, n: usize) -> Result<&'a [u8], Error> {
+        let end = self.pos + n;
         match self.buf.get(self.pos..end) {
             Some(s) => {
                 self.pos = end;
-                Ok(Self {
-                    buf: s,
-                    pos: 0,
-                    big: self.big,
-                    max_depth: self.max_depth,
-                })
+                Ok(s)
             }
             None => Err(past_end()),
         }
@@ -94,16 +100,9 @@ impl<'a> Reader<'a> {
 
     #[inline(always)]
     fn array<const N: usize>(&mut self) -> Result<[u8; N], Error> {
-        let end = self.pos + N;
-        match self.buf.get(self.pos..end) {
-            Some(s) => {
-                self.pos = end;
-                let mut b = [0u8; N];
-                b.copy_from_slice(s);
-                Ok(b)
-            }
-            None => Err(past_end()),
-        }
+        let mut b = [0u8; N];
+        b.copy_from_slice(self.advance(N)?);
+        Ok(b)
     }
 
     reader_methods!(
@@ -114,14 +113,7 @@ impl<'a> Reader<'a> {
     #[inline]
     pub fn bytes(&mut self) -> Result<&'a [u8], Error> {
         let n = usize::from(self.u16()?);
-        let end = self.pos + n;
-        match self.buf.get(self.pos..end) {
-            Some(s) => {
-                self.pos = end;
-                Ok(s)
-            }
-            None => Err(past_end()),
-        }
+        self.advance(n)
     }
 
     /// Read a u16 length, then that many bytes as plaintext. (Always inlined:
