@@ -153,10 +153,7 @@ pub fn read_inline_any_into(
         return Ok(());
     }
     check_element(r, id, allowed, depth)?;
-    match v {
-        Some(m) => read_element_into(r, id, m, depth),
-        None => read_element_into(r, id, v.insert(Box::default()), depth),
-    }
+    read_element_into(r, id, v.get_or_insert_with(Box::default), depth)
 }
 
 /// The checks before an element of a group or of any type: allowed, then not too deep.
@@ -338,10 +335,7 @@ pub fn read_list_any_into(
             continue;
         }
         check_element(r, id, allowed, depth)?;
-        match slot {
-            Some(m) => read_element_into(r, id, m, depth)?,
-            None => read_element_into(r, id, slot.insert(Message::default()), depth)?,
-        }
+        read_element_into(r, id, slot.get_or_insert_with(Message::default), depth)?;
     }
     Ok(())
 }
