@@ -298,6 +298,103 @@ def test_imc_generate_runs_imcgen_for_a_users_spec(tmp_path: Path) -> None:
     run([str(tmp_path / "build" / "user")])
 
 
+# --- the message cache ------------------------------------------------------------
+
+# Messages are allocated through a per-thread cache of freed blocks
+# (runtime/cpp/src/message_alloc.cpp). This program checks that freed blocks
+# are kept up to the cache's bound and handed out again, and stresses it across
+# threads: four threads decode a TrexPlan (60 nested messages) over and over;
+# the messages they keep are freed by the main thread, into its own cache, and
+# each thread's cache is released when it ends. Built with ThreadSanitizer and
+# with LeakSanitizer (neither turns the cache off, as AddressSanitizer does).
+CACHE_MAIN = r"""
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+#include <imc/imc.hpp>
+
+int main() {
+  {
+    // Freed blocks are kept, up to a bound per size, and handed out again.
+    std::vector<std::unique_ptr<imc::TrexAttribute>> many(5000);
+    for (auto& m : many) m = std::make_unique<imc::TrexAttribute>();
+    if (imc::detail::cached_message_bytes() != 0) return 10;
+    many.resize(50);
+    const std::size_t held = imc::detail::cached_message_bytes();
+    if (held < 32 * 1024 || held > 64 * 1024) {  // the bound is 64 KiB per size
+      std::printf("the cache holds %zu bytes\n", held);
+      return 11;
+    }
+    auto again = std::make_unique<imc::TrexAttribute>();
+    if (imc::detail::cached_message_bytes() >= held) return 12;
+  }
+  imc::TrexPlan plan;
+  plan.reactor = "navigator";
+  for (int t = 0; t < 10; ++t) {
+    auto& token = plan.tokens.emplace_back().emplace();
+    token.predicate = "At_" + std::to_string(t);
+    for (int a = 0; a < 5; ++a) {
+      auto& attr = token.attributes.emplace_back().emplace();
+      attr.name = "attribute name longer than a short string " + std::to_string(a);
+      attr.max = std::to_string(100 + a);
+    }
+  }
+  const std::vector<std::uint8_t> packet = *imc::encode(plan);
+  std::mutex lock;
+  std::vector<std::unique_ptr<imc::Message>> kept;
+  bool all_equal = true;
+  std::vector<std::thread> threads;
+  for (int n = 0; n < 4; ++n) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < 300; ++i) {
+        auto m = imc::decode(packet);
+        const bool equal = m.ok() && **m == plan;
+        std::lock_guard<std::mutex> guard(lock);
+        all_equal = all_equal && equal;
+        if (m.ok() && i % 3 == 0) kept.push_back(std::move(*m));
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  if (!all_equal || kept.size() != 400) {
+    std::puts("a decoded TrexPlan differs");
+    return 2;
+  }
+  kept.clear();  // 400 x 61 messages made by other threads, freed here
+  for (int i = 0; i < 100; ++i) {
+    auto m = imc::decode(packet);
+    if (!m.ok() || !(**m == plan)) return 3;
+  }
+  std::puts("ok");
+  return 0;
+}
+"""
+
+
+@pytest.mark.parametrize("sanitizer", ["thread", "leak"])
+def test_message_cache_across_threads(sanitizer: str) -> None:
+    src = CACHE / f"cache-{sanitizer}-src"
+    src.mkdir(parents=True, exist_ok=True)
+    (src / "CMakeLists.txt").write_text(
+        CONSUMER_CMAKE.format(how=f"add_subdirectory({ROOT / 'generated' / 'cpp'} imc)")
+        + "find_package(Threads REQUIRED)\n"
+        + "target_link_libraries(consumer PRIVATE Threads::Threads)\n"
+    )
+    if not (src / "main.cpp").is_file() or (src / "main.cpp").read_text() != CACHE_MAIN:
+        (src / "main.cpp").write_text(CACHE_MAIN)
+    flags = f"-O1 -g {STRICT} -fsanitize={sanitizer}"
+    cmake_build(
+        src,
+        CACHE / f"cache-{sanitizer}-build",
+        f"-DCMAKE_EXE_LINKER_FLAGS=-fsanitize={sanitizer}",
+        flags=flags,
+    )
+    env = dict(os.environ, TSAN_OPTIONS="halt_on_error=1", LSAN_OPTIONS="exitcode=23")
+    assert run([str(CACHE / f"cache-{sanitizer}-build" / "consumer")], env=env).strip() == "ok"
+
+
 # --- sanitizers -------------------------------------------------------------------
 
 

@@ -15,6 +15,7 @@ add_library(imc
   src/codec.cpp
   src/crc16.cpp
   src/json.cpp
+  src/message_alloc.cpp
   src/packet.cpp
   src/factory.cpp
   src/messages_00.cpp

@@ -309,6 +309,7 @@ RUNTIME_FILES = (
     "src/codec.cpp",
     "src/crc16.cpp",
     "src/json.cpp",
+    "src/message_alloc.cpp",
     "src/packet.cpp",
 )
 

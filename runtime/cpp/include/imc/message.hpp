@@ -46,6 +46,12 @@ class Message {
  public:
   virtual ~Message();
 
+  /// Messages live on the heap through these: freed blocks are kept in a small
+  /// per-thread cache (src/message_alloc.cpp) and handed to the next message
+  /// of the same size, since decoding a message makes one per nested message.
+  static void* operator new(std::size_t size);
+  static void operator delete(void* block, std::size_t size) noexcept;
+
   Header header;
   /// Payload bytes left after the last field this spec knows (kept, re-emitted).
   std::vector<std::uint8_t> extra;
@@ -87,6 +93,11 @@ class Message {
   Message& operator=(const Message&);
   Message& operator=(Message&&) noexcept;
 };
+
+namespace detail {
+/// The bytes of freed message blocks the calling thread's cache holds (for tests).
+std::size_t cached_message_bytes() noexcept;
+}  // namespace detail
 
 /// A new default message of that id or abbrev, or null when the spec has none.
 std::unique_ptr<Message> make_message(std::uint16_t id);

@@ -1,0 +1,145 @@
+// Message::operator new and delete: a small per-thread cache of freed blocks.
+//
+// Decoding a message makes one heap object per nested message: a TrexPlan of
+// 10 tokens of 5 attributes makes 60, of two sizes, and an application that
+// decodes one packet after another frees as many before the next decode.
+// General-purpose allocators keep only a few freed blocks of one size at hand
+// (glibc's per-thread cache holds 7 of each), so most of those 60 went to
+// malloc's slower paths. Here each thread keeps the blocks it frees in a list
+// per size class, up to a bound per class; past it, and when the thread ends,
+// blocks go back to ::operator delete. A block may be freed by another thread
+// than the one that made it: every block comes from ::operator new.
+//
+// Built with AddressSanitizer, or with IMC_MESSAGE_CACHE defined to 0, the
+// cache is left out, so that the sanitizer sees every message freed.
+#include <cstddef>
+#include <cstdint>
+#include <new>
+
+#include "imc/message.hpp"
+
+#ifndef IMC_MESSAGE_CACHE
+#if defined(__SANITIZE_ADDRESS__)
+#define IMC_MESSAGE_CACHE 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define IMC_MESSAGE_CACHE 0
+#endif
+#endif
+#endif
+#ifndef IMC_MESSAGE_CACHE
+#define IMC_MESSAGE_CACHE 1
+#endif
+
+namespace imc {
+
+#if IMC_MESSAGE_CACHE
+
+namespace {
+
+/// Block sizes are rounded up to a multiple of this.
+constexpr std::size_t granule = 16;
+/// Size classes cached: blocks of 16 to 1024 bytes. Larger ones are not.
+constexpr std::size_t class_count = 64;
+/// The most bytes of free blocks a thread keeps in one class.
+constexpr std::size_t bytes_per_class = 64 * 1024;
+
+struct FreeBlock {
+  FreeBlock* next;
+};
+
+/// One thread's cache. Zero-initialised and trivially destructible, so that
+/// reaching it costs no initialisation check; the lists are released at the
+/// thread's end by a Releaser, made on the first block the thread keeps.
+struct Cache {
+  FreeBlock* head[class_count];
+  std::uint32_t count[class_count];
+  bool releaser_made;
+  bool closed;  // the thread is ending: blocks are no longer kept
+};
+
+thread_local Cache cache;
+
+struct Releaser {
+  Releaser() = default;
+  Releaser(const Releaser&) = delete;
+  Releaser& operator=(const Releaser&) = delete;
+  ~Releaser() {
+    cache.closed = true;
+    for (std::size_t c = 0; c < class_count; ++c) {
+      while (FreeBlock* b = cache.head[c]) {
+        cache.head[c] = b->next;
+        ::operator delete(b);
+      }
+      cache.count[c] = 0;
+    }
+  }
+};
+
+void make_releaser() {
+  thread_local Releaser releaser;
+  cache.releaser_made = true;
+}
+
+/// The class of a block of `size` bytes (class c holds blocks of (c + 1) * granule).
+constexpr std::size_t class_of(std::size_t size) noexcept {
+  return (size - 1) / granule;
+}
+
+}  // namespace
+
+void* Message::operator new(std::size_t size) {
+  const std::size_t c = class_of(size);
+  if (c < class_count) {
+    if (FreeBlock* b = cache.head[c]) {
+      cache.head[c] = b->next;
+      --cache.count[c];
+      return b;
+    }
+    return ::operator new((c + 1) * granule);
+  }
+  return ::operator new(size);
+}
+
+void Message::operator delete(void* block, std::size_t size) noexcept {
+  if (block == nullptr) return;
+  const std::size_t c = class_of(size);
+  if (c < class_count && !cache.closed &&
+      (cache.count[c] + 1) * ((c + 1) * granule) <= bytes_per_class) {
+    if (!cache.releaser_made) make_releaser();
+    auto* b = static_cast<FreeBlock*>(block);
+    b->next = cache.head[c];
+    cache.head[c] = b;
+    ++cache.count[c];
+    return;
+  }
+  ::operator delete(block);
+}
+
+namespace detail {
+std::size_t cached_message_bytes() noexcept {
+  std::size_t bytes = 0;
+  for (std::size_t c = 0; c < class_count; ++c)
+    bytes += cache.count[c] * (c + 1) * granule;
+  return bytes;
+}
+}  // namespace detail
+
+#else  // IMC_MESSAGE_CACHE
+
+namespace detail {
+std::size_t cached_message_bytes() noexcept {
+  return 0;
+}
+}  // namespace detail
+
+void* Message::operator new(std::size_t size) {
+  return ::operator new(size);
+}
+void Message::operator delete(void* block, std::size_t) noexcept {
+  ::operator delete(block);
+}
+
+#endif  // IMC_MESSAGE_CACHE
+
+}  // namespace imc
