@@ -5,9 +5,15 @@
 // imc-bench [seconds per figure]
 //
 // Times are this thread's CPU time (CLOCK_THREAD_CPUTIME_ID), so that other
-// work on a shared machine does not count; wall time would.
+// work on a shared machine does not count; wall time would. The figures of a
+// message are measured interleaved: rounds of one short batch of each (floor,
+// decode, ...), so that the machine's speed, which drifts, is the same for
+// the floor and for what is compared with it. A figure is the median over the
+// rounds, and a ratio the median of the rounds' own ratios, given with the
+// spread of the middle half of them.
 #include <time.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -26,22 +32,59 @@ double cpu_seconds() {
 
 volatile std::uint32_t sink;  // keeps results alive
 
-/// Runs f in batches until `seconds` have passed; returns nanoseconds per call.
+/// How many calls of f take about `seconds` (after a warm-up).
 template <class F>
-double time_per_call(double seconds, F&& f) {
+std::size_t calls_for(double seconds, F& f) {
   for (int i = 0; i < 1000; ++i)
-    f();  // warm up
-  std::size_t calls = 0;
-  std::size_t batch = 1000;
-  const double start = cpu_seconds();
-  double elapsed = 0;
-  while (elapsed < seconds) {
-    for (std::size_t i = 0; i < batch; ++i)
+    f();
+  std::size_t calls = 1000;
+  for (;;) {
+    const double start = cpu_seconds();
+    for (std::size_t i = 0; i < calls; ++i)
       f();
-    calls += batch;
-    elapsed = cpu_seconds() - start;
+    const double spent = cpu_seconds() - start;
+    if (spent >= seconds / 4)
+      return std::max<std::size_t>(
+          1, static_cast<std::size_t>(static_cast<double>(calls) * seconds / spent));
+    calls *= 2;
   }
-  return elapsed * 1e9 / static_cast<double>(calls);
+}
+
+/// Nanoseconds per call of f over one batch of `calls`.
+template <class F>
+double batch_ns(F& f, std::size_t calls) {
+  const double start = cpu_seconds();
+  for (std::size_t i = 0; i < calls; ++i)
+    f();
+  return (cpu_seconds() - start) * 1e9 / static_cast<double>(calls);
+}
+
+/// The value at fraction q (0 to 1) of the sorted values.
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+/// One figure: nanoseconds per call in each round.
+struct Series {
+  const char* what;
+  std::vector<double> ns;
+};
+
+/// Runs the figures interleaved for about `seconds` each; the first is the floor.
+template <class... F>
+std::vector<Series> interleaved(double seconds, std::vector<const char*> names, F&... fs) {
+  constexpr double batch = 0.02;  // seconds per batch
+  const int rounds = std::max(5, static_cast<int>(seconds / batch));
+  const std::size_t calls[] = {calls_for(batch, fs)...};
+  std::vector<Series> out;
+  for (const char* name : names)
+    out.push_back({name, {}});
+  for (int r = 0; r < rounds; ++r) {
+    std::size_t i = 0;
+    ((out[i].ns.push_back(batch_ns(fs, calls[i])), ++i), ...);
+  }
+  return out;
 }
 
 imc::EstimatedState estimated_state() {
@@ -96,48 +139,45 @@ imc::TrexPlan trex_plan() {
   return plan;
 }
 
-struct Figures {
-  double floor_ns, decode_ns, decode_reuse_ns, encode_ns;
-};
-
 template <class M>
-Figures measure(const M& message, double seconds, std::size_t& size) {
+std::vector<Series> measure(const M& message, double seconds, std::size_t& size) {
   std::vector<std::uint8_t> packet = *imc::encode(message);
   size = packet.size();
   std::vector<std::uint8_t> copy(packet.size());
-  Figures f{};
-  f.floor_ns = time_per_call(seconds, [&] {
+  auto floor = [&] {
     std::memcpy(copy.data(), packet.data(), packet.size());
     sink = imc::crc16(copy.data(), copy.size() - 2);
-  });
-  f.decode_ns = time_per_call(seconds, [&] {
+  };
+  auto decode = [&] {
     auto m = imc::decode(packet);
     sink = m.ok() ? (*m)->message_id() : 0;
-  });
+  };
   M into;
-  f.decode_reuse_ns = time_per_call(
-      seconds, [&] { sink = static_cast<std::uint32_t>(imc::decode(packet, into).code); });
+  auto decode_reused = [&] { sink = static_cast<std::uint32_t>(imc::decode(packet, into).code); };
+  std::vector<std::uint8_t> out;
+  auto encode = [&] { sink = static_cast<std::uint32_t>(imc::encode(message, out).code); };
+  auto series =
+      interleaved(seconds, {"floor (copy + CRC-16)", "decode", "decode (reused msg)", "encode"},
+                  floor, decode, decode_reused, encode);
   if (!(into == message)) {
     std::fprintf(stderr, "imc-bench: %s does not round-trip\n", M::ABBREV.data());
     std::exit(1);
   }
-  std::vector<std::uint8_t> out;
-  f.encode_ns = time_per_call(
-      seconds, [&] { sink = static_cast<std::uint32_t>(imc::encode(message, out).code); });
-  return f;
+  return series;
 }
 
-void report(const char* name, std::size_t size, const Figures& f) {
-  auto line = [&](const char* what, double ns) {
+void report(const char* name, std::size_t size, const std::vector<Series>& series) {
+  std::printf("%s (%zu-byte packet; %zu rounds)\n", name, size, series[0].ns.size());
+  for (const Series& s : series) {
+    std::vector<double> ratio;
+    for (std::size_t r = 0; r < s.ns.size(); ++r)
+      ratio.push_back(s.ns[r] / series[0].ns[r]);
+    const double ns = quantile(s.ns, 0.5);
     const double per_s = 1e9 / ns;
-    std::printf("  %-22s %9.1f ns  %12.0f /s  %8.1f MB/s  %5.2fx floor\n", what, ns, per_s,
-                per_s * static_cast<double>(size) / 1e6, ns / f.floor_ns);
-  };
-  std::printf("%s (%zu-byte packet)\n", name, size);
-  line("floor (copy + CRC-16)", f.floor_ns);
-  line("decode", f.decode_ns);
-  line("decode (reused msg)", f.decode_reuse_ns);
-  line("encode", f.encode_ns);
+    std::printf("  %-22s %9.1f ns  %12.0f /s  %8.1f MB/s  %5.2fx floor (middle half %.2f-%.2f)\n",
+                s.what, ns, per_s, per_s * static_cast<double>(size) / 1e6, quantile(ratio, 0.5),
+                quantile(ratio, 0.25), quantile(ratio, 0.75));
+  }
 }
 
 }  // namespace
@@ -147,16 +187,16 @@ int main(int argc, char** argv) {
 
   std::size_t es_size = 0;
   std::size_t tp_size = 0;
-  const Figures es = measure(estimated_state(), seconds, es_size);
-  const Figures tp = measure(trex_plan(), seconds, tp_size);
+  const auto es = measure(estimated_state(), seconds, es_size);
+  const auto tp = measure(trex_plan(), seconds, tp_size);
   report("EstimatedState", es_size, es);
   report("TrexPlan", tp_size, tp);
 
   std::vector<std::uint8_t> block(64 * 1024);
   for (std::size_t i = 0; i < block.size(); ++i)
     block[i] = static_cast<std::uint8_t>(i * 131 + 7);
-  const double crc_ns =
-      time_per_call(seconds, [&] { sink = imc::crc16(block.data(), block.size()); });
+  auto crc = [&] { sink = imc::crc16(block.data(), block.size()); };
+  const double crc_ns = quantile(interleaved(seconds, {"crc"}, crc)[0].ns, 0.5);
   const char check[] = "123456789";
   std::printf("CRC-16: %.2f GB/s (check value 0x%04X)\n",
               static_cast<double>(block.size()) / crc_ns,
