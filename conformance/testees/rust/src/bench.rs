@@ -4,11 +4,11 @@
 //!
 //!     imc-bench [--seconds S]
 //!
-//! Times are CPU time of the benchmarking thread (Linux's schedstat), so
-//! other work on the machine does not count against the codec.
-//!
 //! Decode is measured twice: `decode` (a new `Packet` each time) and
-//! `decode_into` (one `Packet` reused, as a receive loop would).
+//! `decode_into` (one `Packet` reused, as a receive loop would). The figures
+//! of a message are measured interleaved, in rounds of one short batch each;
+//! a figure is the median over the rounds and a ratio the median of the
+//! rounds' own ratios, with the spread of the middle half of them.
 //!
 //! Cases: EstimatedState (fixed size) and a ~1 KB TrexPlan (10 tokens of 5
 //! attributes); a case whose message the spec lacks is skipped. Messages are
@@ -20,43 +20,72 @@ use std::time::Instant;
 use imc::{crc16, decode, decode_into, encode, encode_into, ByteOrder, Packet};
 use serde_json::json;
 
-/// The CPU time of this thread in nanoseconds (Linux), so the figures hold
-/// on a machine shared with other work; wall-clock time elsewhere.
+/// Nanoseconds since the bench started, by the monotonic wall clock. (The
+/// thread CPU time Linux shows in /proc/thread-self/schedstat, used before,
+/// moves in scheduler ticks: too coarse for 20 ms batches. A round slowed by
+/// other work is one of many, and the median leaves it out.)
 fn clock() -> impl Fn() -> u64 {
     let start = Instant::now();
-    let cpu = || -> Option<u64> {
-        std::fs::read_to_string("/proc/thread-self/schedstat")
-            .ok()?
-            .split_whitespace()
-            .next()?
-            .parse()
-            .ok()
-    };
-    let use_cpu = cpu().is_some();
-    move || if use_cpu { cpu().unwrap_or(0) } else { start.elapsed().as_nanos() as u64 }
+    move || start.elapsed().as_nanos() as u64
 }
 
-/// Run `f` repeatedly for about `secs` of CPU time; nanoseconds per call.
-fn time(secs: f64, mut f: impl FnMut()) -> f64 {
+/// How many calls of `f` take about `secs` of CPU time (after a warm-up).
+fn calls_for(secs: f64, f: &mut impl FnMut(), now: &impl Fn() -> u64) -> u64 {
     for _ in 0..1000 {
         f();
     }
-    let now = clock();
-    let budget = (secs * 1e9) as u64;
-    let mut iters: u64 = 0;
-    let mut batch: u64 = 1000;
-    let start = now();
+    let mut calls: u64 = 1000;
     loop {
-        for _ in 0..batch {
+        let start = now();
+        for _ in 0..calls {
             f();
         }
-        iters += batch;
-        let spent = now() - start;
-        if spent >= budget {
-            return spent as f64 / iters as f64;
+        let spent = (now() - start).max(1) as f64;
+        if spent >= secs * 1e9 / 4.0 {
+            return ((calls as f64 * secs * 1e9 / spent) as u64).max(1);
         }
-        batch = batch.saturating_mul(2).min(1 << 20);
+        calls = calls.saturating_mul(2);
     }
+}
+
+/// Nanoseconds per call of `f` over one batch of `calls`.
+fn batch_ns(f: &mut impl FnMut(), calls: u64, now: &impl Fn() -> u64) -> f64 {
+    let start = now();
+    for _ in 0..calls {
+        f();
+    }
+    (now() - start) as f64 / calls as f64
+}
+
+/// The value at fraction `q` (0 to 1) of the values.
+fn quantile(v: &[f64], q: f64) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[(q * (v.len() - 1) as f64).round() as usize]
+}
+
+/// Seconds per batch: the figures of a message are measured in rounds of one
+/// batch each, interleaved, so that the machine's speed (which drifts) is the
+/// same for the floor and for what is compared with it.
+const BATCH_SECS: f64 = 0.02;
+
+/// Calls one batch of `$f` in each of `$rounds` rounds, in turn: nanoseconds
+/// per call, per figure and round. (A macro, so that every closure keeps its
+/// own type and its calls stay direct.)
+macro_rules! interleaved {
+    ($rounds:expr, $now:expr, $($f:ident),+) => {{
+        let calls = [$(calls_for(BATCH_SECS, &mut $f, &$now)),+];
+        let mut ns: Vec<Vec<f64>> = vec![Vec::new(); calls.len()];
+        for _ in 0..$rounds {
+            let mut i = 0;
+            $(
+                ns[i].push(batch_ns(&mut $f, calls[i], &$now));
+                i += 1;
+            )+
+            let _ = i;
+        }
+        ns
+    }};
 }
 
 fn estimated_state() -> serde_json::Value {
@@ -72,9 +101,11 @@ fn trex_plan() -> serde_json::Value {
     let tokens: Vec<_> = (0..10)
         .map(|t| {
             let attrs: Vec<_> = (0..5)
-                .map(|a| json!({"abbrev": "TrexAttribute", "fields": {
+                .map(|a| {
+                    json!({"abbrev": "TrexAttribute", "fields": {
                     "name": format!("attr{a}"), "attr_type": 1,
-                    "min": format!("{}", t * 10 + a), "max": format!("{}", t * 10 + a + 5)}}))
+                    "min": format!("{}", t * 10 + a), "max": format!("{}", t * 10 + a + 5)}})
+                })
                 .collect();
             json!({"abbrev": "TrexToken", "fields": {
                 "timeline": format!("timeline{t}"), "predicate": "At", "attributes": attrs}})
@@ -95,40 +126,49 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     let bytes = encode(&packet, ByteOrder::Little).expect("encodes");
     let n = bytes.len();
     let mut copy = vec![0u8; n];
-    let floor = time(secs, || {
+    let mut floor = || {
         copy.copy_from_slice(black_box(&bytes));
         black_box(crc16(&copy));
-    });
-    let dec = time(secs, || {
+    };
+    let mut dec = || {
         black_box(decode(black_box(&bytes)).expect("decodes"));
-    });
+    };
     // A stream decoded into one packet: its storage (lists, boxes) is reused.
     let mut reused = Packet::default();
-    let dec_into = time(secs, || {
+    let mut dec_into = || {
         decode_into(black_box(&bytes), &mut reused).expect("decodes");
         black_box(&reused);
-    });
-    let mut buf = vec![0u8; n];
-    let enc = time(secs, || {
-        black_box(encode_into(black_box(&packet), ByteOrder::Little, &mut buf).expect("encodes"));
-    });
-    let enc_vec = time(secs, || {
-        black_box(encode(black_box(&packet), ByteOrder::Little).expect("encodes"));
-    });
-    let report = |what: &str, ns: f64| {
-        println!(
-            "{name:<15} {what:<22} {ns:>9.1} ns  {:>12.0} /s  {:>8.1} MB/s  {:>5.2}x floor",
-            1e9 / ns,
-            n as f64 * 1e3 / ns,
-            ns / floor
-        );
     };
-    println!("{name}: {n} bytes");
-    report("floor (copy+CRC)", floor);
-    report("decode", dec);
-    report("decode_into (reused)", dec_into);
-    report("encode_into", enc);
-    report("encode (Vec)", enc_vec);
+    let mut buf = vec![0u8; n];
+    let mut enc = || {
+        black_box(encode_into(black_box(&packet), ByteOrder::Little, &mut buf).expect("encodes"));
+    };
+    let mut enc_vec = || {
+        black_box(encode(black_box(&packet), ByteOrder::Little).expect("encodes"));
+    };
+    let rounds = ((secs / BATCH_SECS) as usize).max(5);
+    let now = clock();
+    let ns = interleaved!(rounds, now, floor, dec, dec_into, enc, enc_vec);
+    let names = [
+        "floor (copy+CRC)",
+        "decode",
+        "decode_into (reused)",
+        "encode_into",
+        "encode (Vec)",
+    ];
+    println!("{name}: {n} bytes; {rounds} rounds");
+    for (what, series) in names.iter().zip(&ns) {
+        let ratio: Vec<f64> = series.iter().zip(&ns[0]).map(|(a, b)| a / b).collect();
+        let median = quantile(series, 0.5);
+        println!(
+            "{name:<15} {what:<22} {median:>9.1} ns  {:>12.0} /s  {:>8.1} MB/s  {:>5.2}x floor (middle half {:.2}-{:.2})",
+            1e9 / median,
+            n as f64 * 1e3 / median,
+            quantile(&ratio, 0.5),
+            quantile(&ratio, 0.25),
+            quantile(&ratio, 0.75),
+        );
+    }
 }
 
 fn main() {
@@ -147,9 +187,16 @@ fn main() {
     );
     case("EstimatedState", estimated_state(), secs);
     case("TrexPlan", trex_plan(), secs);
-    let data: Vec<u8> = (0..1 << 20).map(|i: u32| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
-    let ns = time(secs, || {
+    let data: Vec<u8> = (0..1 << 20)
+        .map(|i: u32| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
+    let mut crc = || {
         black_box(crc16(black_box(&data)));
-    });
-    println!("CRC-16/ARC over 1 MiB: {:.2} GB/s", data.len() as f64 / ns);
+    };
+    let now = clock();
+    let ns = interleaved!(((secs / BATCH_SECS) as usize).max(5), now, crc);
+    println!(
+        "CRC-16/ARC over 1 MiB: {:.2} GB/s",
+        data.len() as f64 / quantile(&ns[0], 0.5)
+    );
 }
