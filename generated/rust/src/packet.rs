@@ -159,12 +159,17 @@ impl Default for DecodeOptions {
 }
 
 /// Decode one packet from the start of `buf`, in either byte order.
+// `decode` and `decode_with` are inline so that the packet is built where the
+// caller keeps it: out of line, the 144-byte `Packet` was copied on return
+// (a tenth of an EstimatedState's decode).
+#[inline]
 pub fn decode(buf: &[u8]) -> Result<Packet, Error> {
     decode_with(buf, &DecodeOptions::default())
 }
 
 /// Decode one packet with options. Checks, in order: sync, length, CRC,
 /// message id, payload. Bytes in `buf` after the packet are ignored.
+#[inline]
 pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
     let mut packet = Packet::default();
     decode_into_with(buf, opts, &mut packet)?;
