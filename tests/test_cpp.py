@@ -311,11 +311,13 @@ CACHE_MAIN = r"""
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 #include <imc/imc.hpp>
 
-int main() {
+int main(int argc, char** argv) {
+  const bool off = argc > 1 && std::string(argv[1]) == "off";  // built without the cache
   {
     // Freed blocks are kept, up to a bound per size, and handed out again.
     std::vector<std::unique_ptr<imc::TrexAttribute>> many(5000);
@@ -323,12 +325,12 @@ int main() {
     if (imc::detail::cached_message_bytes() != 0) return 10;
     many.resize(50);
     const std::size_t held = imc::detail::cached_message_bytes();
-    if (held < 32 * 1024 || held > 64 * 1024) {  // the bound is 64 KiB per size
+    if (off ? held != 0 : held < 32 * 1024 || held > 64 * 1024) {  // the bound: 64 KiB a size
       std::printf("the cache holds %zu bytes\n", held);
       return 11;
     }
     auto again = std::make_unique<imc::TrexAttribute>();
-    if (imc::detail::cached_message_bytes() >= held) return 12;
+    if (!off && imc::detail::cached_message_bytes() >= held) return 12;
   }
   imc::TrexPlan plan;
   plan.reactor = "navigator";
@@ -373,9 +375,11 @@ int main() {
 """
 
 
-@pytest.mark.parametrize("sanitizer", ["thread", "leak"])
-def test_message_cache_across_threads(sanitizer: str) -> None:
-    src = CACHE / f"cache-{sanitizer}-src"
+@pytest.mark.parametrize("sanitizer,cache", [("thread", "ON"), ("leak", "ON"), ("leak", "OFF")])
+def test_message_cache_across_threads(sanitizer: str, cache: str) -> None:
+    """With the cache (and, once, built without it: -DIMC_MESSAGE_CACHE=OFF)."""
+    name = f"cache-{sanitizer}-{cache}"
+    src = CACHE / f"{name}-src"
     src.mkdir(parents=True, exist_ok=True)
     (src / "CMakeLists.txt").write_text(
         CONSUMER_CMAKE.format(how=f"add_subdirectory({ROOT / 'generated' / 'cpp'} imc)")
@@ -385,14 +389,17 @@ def test_message_cache_across_threads(sanitizer: str) -> None:
     if not (src / "main.cpp").is_file() or (src / "main.cpp").read_text() != CACHE_MAIN:
         (src / "main.cpp").write_text(CACHE_MAIN)
     flags = f"-O1 -g {STRICT} -fsanitize={sanitizer}"
+    build = CACHE / f"{name}-build"
     cmake_build(
         src,
-        CACHE / f"cache-{sanitizer}-build",
+        build,
         f"-DCMAKE_EXE_LINKER_FLAGS=-fsanitize={sanitizer}",
+        f"-DIMC_MESSAGE_CACHE={cache}",
         flags=flags,
     )
     env = dict(os.environ, TSAN_OPTIONS="halt_on_error=1", LSAN_OPTIONS="exitcode=23")
-    assert run([str(CACHE / f"cache-{sanitizer}-build" / "consumer")], env=env).strip() == "ok"
+    args = [] if cache == "ON" else ["off"]
+    assert run([str(build / "consumer"), *args], env=env).strip() == "ok"
 
 
 # --- sanitizers -------------------------------------------------------------------

@@ -30,6 +30,13 @@ target_include_directories(imc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
+# Freed messages are kept in a bounded per-thread cache for the next ones
+# (src/message_alloc.cpp; it is always off under AddressSanitizer).
+option(IMC_MESSAGE_CACHE "keep freed message blocks in a per-thread cache" ON)
+if(NOT IMC_MESSAGE_CACHE)
+  target_compile_definitions(imc PRIVATE IMC_MESSAGE_CACHE=0)
+endif()
+
 # imc_generate(): run imcgen on your own IMC.xml as part of the build.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/ImcGenerate.cmake)
 

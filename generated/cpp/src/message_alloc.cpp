@@ -13,8 +13,9 @@
 // blocks go back to ::operator delete. A block may be freed by another thread
 // than the one that made it: every block comes from ::operator new.
 //
-// Built with AddressSanitizer, or with IMC_MESSAGE_CACHE defined to 0, the
-// cache is left out, so that the sanitizer sees every message freed.
+// Built with AddressSanitizer the cache is left out, so that the sanitizer
+// sees every message freed; and with IMC_MESSAGE_CACHE defined to 0 (the
+// CMake option IMC_MESSAGE_CACHE=OFF).
 #include <cstddef>
 #include <cstdint>
 #include <new>
