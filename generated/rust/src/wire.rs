@@ -185,6 +185,36 @@ impl<'a> Writer<'a> {
         self.pos
     }
 
+    /// A writer into the next `N` bytes, taken off this one with a single
+    /// bounds check: the encoders' counterpart of [`Reader::take`]. The
+    /// generated encoders write a run of fixed-size fields through it; its
+    /// length is a constant, so the compiler drops the checks of the writes.
+    #[inline(always)]
+    pub fn take<const N: usize>(&mut self) -> Result<Writer<'_>, Error> {
+        let big = self.big;
+        Ok(Writer {
+            buf: self.advance(N)?,
+            pos: 0,
+            big,
+        })
+    }
+
+    /// The next `n` bytes of the buffer, stepped over, or an error when it ends first.
+    #[inline(always)]
+    fn advance(&mut self, n: usize) -> Result<&mut [u8], Error> {
+        let end = self.pos + n;
+        match self.buf.get_mut(self.pos..end) {
+            Some(s) => {
+                self.pos = end;
+                Ok(s)
+            }
+            None => Err(Error::new(
+                ErrorKind::TooLong,
+                "the buffer is too small for the packet",
+            )),
+        }
+    }
+
     #[inline(always)]
     fn array<const N: usize>(&mut self, b: [u8; N]) -> Result<(), Error> {
         self.raw(&b)
@@ -193,18 +223,8 @@ impl<'a> Writer<'a> {
     /// Write bytes as they are.
     #[inline]
     pub fn raw(&mut self, b: &[u8]) -> Result<(), Error> {
-        let end = self.pos + b.len();
-        match self.buf.get_mut(self.pos..end) {
-            Some(s) => {
-                s.copy_from_slice(b);
-                self.pos = end;
-                Ok(())
-            }
-            None => Err(Error::new(
-                ErrorKind::TooLong,
-                "the buffer is too small for the packet",
-            )),
-        }
+        self.advance(b.len())?.copy_from_slice(b);
+        Ok(())
     }
 
     writer_methods!(
