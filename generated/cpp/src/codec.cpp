@@ -13,37 +13,6 @@ namespace imc::detail {
 
 namespace {
 
-template <class Bytes>
-void write_sized(Writer& w, const Bytes& v) noexcept {
-  w.put(static_cast<std::uint16_t>(v.size()));
-  w.put_bytes(v.data(), v.size());
-}
-
-}  // namespace
-
-void encode_text(Writer& w, const std::string& v) noexcept {
-  write_sized(w, v);
-}
-
-void encode_bytes(Writer& w, const std::vector<std::uint8_t>& v) noexcept {
-  write_sized(w, v);
-}
-
-bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  const Message* m = h.get();
-  if (m == nullptr) {
-    w.put(null_message_id);
-    return true;
-  }
-  w.put(m->message_id());
-  if (!w.enter(where)) return false;
-  const bool ok = m->encode_fields(w);
-  w.leave();
-  return ok;
-}
-
-namespace {
-
 /// Copies n bytes; up to 16 of them without a call to memcpy (most strings are short).
 inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
   if (n > 16) {
@@ -69,7 +38,36 @@ inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n
   }
 }
 
+template <class Bytes>
+std::uint8_t* write_sized(std::uint8_t* p, bool swap, const Bytes& v) noexcept {
+  store(p, swap, static_cast<std::uint16_t>(v.size()));
+  copy_short(p + 2, reinterpret_cast<const std::uint8_t*>(v.data()), v.size());
+  return p + 2 + v.size();
+}
+
 }  // namespace
+
+std::uint8_t* encode_text(std::uint8_t* p, bool swap, const std::string& v) noexcept {
+  return write_sized(p, swap, v);
+}
+
+std::uint8_t* encode_bytes(std::uint8_t* p, bool swap,
+                           const std::vector<std::uint8_t>& v) noexcept {
+  return write_sized(p, swap, v);
+}
+
+bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
+  const Message* m = h.get();
+  if (m == nullptr) {
+    w.put(null_message_id);
+    return true;
+  }
+  w.put(m->message_id());
+  if (!w.enter(where)) return false;
+  const bool ok = m->encode_fields(w);
+  w.leave();
+  return ok;
+}
 
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
   if (out.size() == n) {

@@ -80,35 +80,66 @@ std::size_t payload_size(const M& m) noexcept {
 // --- encode -----------------------------------------------------------------
 
 // Out of line (src/codec.cpp), so that each message's codec stays small to compile.
-void encode_text(Writer& w, const std::string& v) noexcept;
-void encode_bytes(Writer& w, const std::vector<std::uint8_t>& v) noexcept;
+/// Writes the 2-byte length and the bytes at p; returns the end.
+std::uint8_t* encode_text(std::uint8_t* p, bool swap, const std::string& v) noexcept;
+std::uint8_t* encode_bytes(std::uint8_t* p, bool swap, const std::vector<std::uint8_t>& v) noexcept;
+/// An inline message of a type known only at run time (a group or any).
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 
+/// An inline message of the one type T: its id is a constant and, T being
+/// final, its encode_fields a direct call.
+template <class T>
+bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
+  const T* m = h.get();
+  if (m == nullptr) {
+    w.put(null_message_id);
+    return true;
+  }
+  w.put(T::ID);
+  if (!w.enter(where)) return false;
+  const bool ok = m->encode_fields(w);
+  w.leave();
+  return ok;
+}
+
+/// Writes the fields of a message of variable size through a cursor of its
+/// own, which the compiler keeps in a register (the writer's would go
+/// through memory after every field), and hands it to the writer around
+/// nested messages.
 struct EncodeVisitor {
   Writer& w;
+  std::uint8_t* p;
+  bool swap;
+
   template <class T>
   bool operator()(const char* name, const T& value) noexcept {
     if constexpr (IsInline<T>::value) {
-      return encode_inline(w, value, name);
+      w.seek(p);
+      const bool ok = encode_inline(w, value, name);
+      p = w.position();
+      return ok;
     } else {
-      w.put(value);
+      store(p, swap, value);
+      p += sizeof(T);
       return true;
     }
   }
   bool operator()(const char*, const std::string& v) noexcept {
-    encode_text(w, v);
+    p = encode_text(p, swap, v);
     return true;
   }
   bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
-    encode_bytes(w, v);
+    p = encode_bytes(p, swap, v);
     return true;
   }
   template <class H>
   bool operator()(const char* name, const std::vector<H>& list) noexcept {
-    w.put(static_cast<std::uint16_t>(list.size()));
-    for (const InlineBase& h : list) {
+    store(p, swap, static_cast<std::uint16_t>(list.size()));
+    w.seek(p + sizeof(std::uint16_t));
+    for (const H& h : list) {
       if (!encode_inline(w, h, name)) return false;
     }
+    p = w.position();
     return true;
   }
 };
@@ -133,7 +164,10 @@ bool encode_fields(Writer& w, const M& m) noexcept {
     w.skip(M::MIN_SIZE);
     return true;
   } else {
-    return M::for_each_field(m, EncodeVisitor{w});
+    EncodeVisitor v{w, w.position(), w.swaps()};
+    const bool ok = M::for_each_field(m, v);
+    w.seek(v.p);
+    return ok;
   }
 }
 

@@ -210,6 +210,8 @@ class Writer {
   bool swaps() const noexcept { return swap_; }
   /// Steps over n bytes the caller wrote.
   void skip(std::size_t n) noexcept { p_ += n; }
+  /// Moves on to p, where a caller writing through a cursor of its own stopped.
+  void seek(std::uint8_t* p) noexcept { p_ = p; }
 
  private:
   std::uint8_t* p_;
