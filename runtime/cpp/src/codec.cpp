@@ -10,24 +10,26 @@ namespace imc::detail {
 
 namespace {
 
+/// Copies n bytes, sizeof(Word) <= n <= 2 * sizeof(Word), as two Word moves
+/// that overlap in the middle.
+template <class Word>
+inline void copy_two_words(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
+  Word head;
+  Word tail;
+  std::memcpy(&head, from, sizeof(Word));
+  std::memcpy(&tail, from + n - sizeof(Word), sizeof(Word));
+  std::memcpy(to, &head, sizeof(Word));
+  std::memcpy(to + n - sizeof(Word), &tail, sizeof(Word));
+}
+
 /// Copies n bytes; up to 16 of them without a call to memcpy (most strings are short).
 inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
   if (n > 16) {
     std::memcpy(to, from, n);
-  } else if (n >= 8) {  // two 8-byte moves that overlap in the middle
-    std::uint64_t head;
-    std::uint64_t tail;
-    std::memcpy(&head, from, 8);
-    std::memcpy(&tail, from + n - 8, 8);
-    std::memcpy(to, &head, 8);
-    std::memcpy(to + n - 8, &tail, 8);
+  } else if (n >= 8) {
+    copy_two_words<std::uint64_t>(to, from, n);
   } else if (n >= 4) {
-    std::uint32_t head;
-    std::uint32_t tail;
-    std::memcpy(&head, from, 4);
-    std::memcpy(&tail, from + n - 4, 4);
-    std::memcpy(to, &head, 4);
-    std::memcpy(to + n - 4, &tail, 4);
+    copy_two_words<std::uint32_t>(to, from, n);
   } else if (n != 0) {
     to[0] = from[0];
     to[n / 2] = from[n / 2];
@@ -54,16 +56,7 @@ std::uint8_t* encode_bytes(std::uint8_t* p, bool swap,
 }
 
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  const Message* m = h.get();
-  if (m == nullptr) {
-    w.put(null_message_id);
-    return true;
-  }
-  w.put(m->message_id());
-  if (!w.enter(where)) return false;
-  const bool ok = m->encode_fields(w);
-  w.leave();
-  return ok;
+  return encode_nested(w, h.get(), where);
 }
 
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {

@@ -89,20 +89,27 @@ std::uint8_t* encode_bytes(std::uint8_t* p, bool swap, const std::vector<std::ui
 /// An inline message of a type known only at run time (a group or any).
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 
-/// An inline message of the one type T: its id is a constant and, T being
-/// final, its encode_fields a direct call.
-template <class T>
-bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
-  const T* m = h.get();
+/// An inline message: its id (or the null id), then its fields one level
+/// deeper. M is Message for a field of a group or of any type, whose calls
+/// are virtual, or the field's one final type, whose id is then a constant
+/// and its encode_fields a direct call.
+template <class M>
+bool encode_nested(Writer& w, const M* m, const char* where) noexcept {
   if (m == nullptr) {
     w.put(null_message_id);
     return true;
   }
-  w.put(T::ID);
+  w.put(m->message_id());
   if (!w.enter(where)) return false;
   const bool ok = m->encode_fields(w);
   w.leave();
   return ok;
+}
+
+/// An inline message of the one type T.
+template <class T>
+bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
+  return encode_nested(w, h.get(), where);
 }
 
 /// Writes the fields of a message of variable size through a cursor of its
