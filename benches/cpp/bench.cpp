@@ -17,10 +17,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "imc/imc.hpp"
+#include "imc/json.hpp"
 
 namespace {
 
@@ -87,56 +90,25 @@ std::vector<Series> interleaved(double seconds, std::vector<const char*> names, 
   return out;
 }
 
-imc::EstimatedState estimated_state() {
-  imc::EstimatedState m;
-  m.header.timestamp = 1700000000.25;
-  m.header.src = 0x1234;
-  m.header.src_ent = 7;
-  m.header.dst = 0x5678;
-  m.header.dst_ent = 9;
-  m.lat = 0.7188;
-  m.lon = -0.1525;
-  m.height = 12.5;
-  m.x = 10.25f;
-  m.y = -3.5f;
-  m.z = 1.75f;
-  m.phi = 0.01f;
-  m.theta = -0.02f;
-  m.psi = 1.57f;
-  m.u = 1.2f;
-  m.v = 0.1f;
-  m.w = -0.05f;
-  m.vx = 1.1f;
-  m.vy = 0.2f;
-  m.vz = -0.04f;
-  m.p = 0.001f;
-  m.q = 0.002f;
-  m.r = 0.003f;
-  m.depth = 5.5f;
-  m.alt = 20.25f;
-  return m;
-}
-
-/// A TrexPlan of 10 tokens with 5 attributes each: a 1015-byte packet.
-imc::TrexPlan trex_plan() {
-  imc::TrexPlan plan;
-  plan.header.timestamp = 1700000000.5;
-  plan.reactor = "navigator";
-  for (int t = 0; t < 10; ++t) {
-    imc::TrexToken token;
-    token.timeline = "estate";
-    token.predicate = "At_" + std::to_string(t);
-    for (int a = 0; a < 5; ++a) {
-      imc::TrexAttribute attr;
-      attr.name = "a" + std::to_string(a);
-      attr.attr_type = imc::TrexAttribute::AttrType::FLOAT;
-      attr.min = "-1";
-      attr.max = std::to_string(100 + a);
-      token.attributes.emplace_back(std::move(attr));
-    }
-    plan.tokens.emplace_back(std::move(token));
+/// A message of the bench's cases (benches/cases/NAME.json, canonical JSON
+/// shared with the Rust and Python benches, so that their figures compare).
+template <class M>
+M load_case(const char* name) {
+  const std::string path = std::string(IMC_BENCH_CASES) + "/" + name + ".json";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto message = imc::json::from_json(text.str());
+  if (!in || !message.ok()) {
+    std::fprintf(stderr, "imc-bench: cannot read %s\n", path.c_str());
+    std::exit(1);
   }
-  return plan;
+  const M* typed = dynamic_cast<const M*>(message->get());
+  if (typed == nullptr) {
+    std::fprintf(stderr, "imc-bench: %s is not a %s\n", path.c_str(), M::ABBREV.data());
+    std::exit(1);
+  }
+  return *typed;
 }
 
 template <class M>
@@ -187,8 +159,8 @@ int main(int argc, char** argv) {
 
   std::size_t es_size = 0;
   std::size_t tp_size = 0;
-  const auto es = measure(estimated_state(), seconds, es_size);
-  const auto tp = measure(trex_plan(), seconds, tp_size);
+  const auto es = measure(load_case<imc::EstimatedState>("estimated_state"), seconds, es_size);
+  const auto tp = measure(load_case<imc::TrexPlan>("trex_plan"), seconds, tp_size);
   report("EstimatedState", es_size, es);
   report("TrexPlan", tp_size, tp);
 

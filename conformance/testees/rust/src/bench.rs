@@ -2,7 +2,7 @@
 //! floor measured in the same run (copy the packet's bytes and CRC-16 them
 //! with the runtime's CRC), and the CRC's own speed.
 //!
-//!     imc-bench [--seconds S]
+//!     imc-bench --cases DIR [--seconds S]
 //!
 //! Decode is measured twice: `decode` (a new `Packet` each time) and
 //! `decode_into` (one `Packet` reused, as a receive loop would). The figures
@@ -10,15 +10,15 @@
 //! a figure is the median over the rounds and a ratio the median of the
 //! rounds' own ratios, with the spread of the middle half of them.
 //!
-//! Cases: EstimatedState (fixed size) and a ~1 KB TrexPlan (10 tokens of 5
-//! attributes); a case whose message the spec lacks is skipped. Messages are
-//! built through canonical JSON, so the bench compiles against any spec.
+//! Cases (benches/cases/*.json, the C++ bench's too): EstimatedState (fixed
+//! size) and a 1015-byte TrexPlan (10 tokens of 5 attributes); a case whose
+//! message the spec lacks is skipped. Messages are built through canonical
+//! JSON, so the bench compiles against any spec.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use imc::{crc16, decode, decode_into, encode, encode_into, ByteOrder, Packet};
-use serde_json::json;
 
 /// Nanoseconds since the bench started, by the monotonic wall clock. (The
 /// thread CPU time Linux shows in /proc/thread-self/schedstat, used before,
@@ -88,32 +88,13 @@ macro_rules! interleaved {
     }};
 }
 
-fn estimated_state() -> serde_json::Value {
-    json!({"abbrev": "EstimatedState", "timestamp": 1700000000.25, "src": 30, "src_ent": 12,
-        "dst": 65535, "dst_ent": 255, "fields": {
-        "lat": 0.7188, "lon": -0.1525, "height": 12.5, "x": 10.0, "y": -3.5, "z": 1.25,
-        "phi": 0.01, "theta": -0.02, "psi": 1.57, "u": 1.2, "v": 0.1, "w": -0.05,
-        "vx": 1.1, "vy": 0.2, "vz": 0.0, "p": 0.001, "q": 0.002, "r": 0.003,
-        "depth": 1.25, "alt": 20.5}})
-}
-
-fn trex_plan() -> serde_json::Value {
-    let tokens: Vec<_> = (0..10)
-        .map(|t| {
-            let attrs: Vec<_> = (0..5)
-                .map(|a| {
-                    json!({"abbrev": "TrexAttribute", "fields": {
-                    "name": format!("attr{a}"), "attr_type": 1,
-                    "min": format!("{}", t * 10 + a), "max": format!("{}", t * 10 + a + 5)}})
-                })
-                .collect();
-            json!({"abbrev": "TrexToken", "fields": {
-                "timeline": format!("timeline{t}"), "predicate": "At", "attributes": attrs}})
-        })
-        .collect();
-    json!({"abbrev": "TrexPlan", "timestamp": 1700000000.5, "src": 30, "src_ent": 12,
-        "dst": 40, "dst_ent": 1, "fields": {"reactor": "navigator", "tokens": tokens}})
-}
+/// The bench's cases: canonical JSON files in the folder --cases names
+/// (benches/cases/, shared with the C++ and Python benches, so that their
+/// figures compare).
+const CASES: [(&str, &str); 2] = [
+    ("EstimatedState", "estimated_state.json"),
+    ("TrexPlan", "trex_plan.json"),
+];
 
 fn case(name: &str, message: serde_json::Value, secs: f64) {
     let packet = match Packet::from_json(&message) {
@@ -172,11 +153,18 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
 }
 
 fn main() {
-    let mut secs = 1.0;
     let args: Vec<String> = std::env::args().collect();
-    if let Some(i) = args.iter().position(|a| a == "--seconds") {
-        secs = args.get(i + 1).and_then(|s| s.parse().ok()).unwrap_or(secs);
-    }
+    let value = |flag: &str| {
+        let i = args.iter().position(|a| a == flag)?;
+        args.get(i + 1).cloned()
+    };
+    let secs = value("--seconds")
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0);
+    let Some(cases) = value("--cases") else {
+        eprintln!("usage: imc-bench --cases DIR [--seconds S]");
+        std::process::exit(2);
+    };
     println!(
         "imc {} ({} messages, spec MD5 {}); size_of Message {} bytes, Packet {} bytes",
         imc::SPEC_VERSION,
@@ -185,8 +173,14 @@ fn main() {
         std::mem::size_of::<imc::Message>(),
         std::mem::size_of::<Packet>()
     );
-    case("EstimatedState", estimated_state(), secs);
-    case("TrexPlan", trex_plan(), secs);
+    for (name, file) in CASES {
+        let path = std::path::Path::new(&cases).join(file);
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let message = serde_json::from_str(&text)
+            .unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()));
+        case(name, message, secs);
+    }
     let data: Vec<u8> = (0..1 << 20)
         .map(|i: u32| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
         .collect();

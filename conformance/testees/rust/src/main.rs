@@ -27,7 +27,9 @@ fn handle(line: &[u8]) -> Value {
         Ok(v) => v,
         // serde_json stops at 128 levels; only inline messages nest in a
         // canonical message, so a deeper request is one nested too deep.
-        Err(e) if e.to_string().contains("recursion limit") => return error("too_deep", "nested too deep"),
+        Err(e) if e.to_string().contains("recursion limit") => {
+            return error("too_deep", "nested too deep")
+        }
         Err(e) => return error("bad_value", &format!("not a JSON request: {e}")),
     };
     let Some(req) = req.as_object() else {
@@ -89,7 +91,9 @@ fn main() -> io::Result<()> {
     loop {
         line.clear();
         // Read at most MAX_LINE + 1 bytes of a line; skip the rest of a longer one.
-        let n = (&mut input).take(MAX_LINE as u64 + 1).read_until(b'\n', &mut line)?;
+        let n = (&mut input)
+            .take(MAX_LINE as u64 + 1)
+            .read_until(b'\n', &mut line)?;
         if n == 0 {
             return Ok(());
         }
@@ -97,7 +101,9 @@ fn main() -> io::Result<()> {
             let mut rest = Vec::new();
             loop {
                 rest.clear();
-                let m = (&mut input).take(MAX_LINE as u64).read_until(b'\n', &mut rest)?;
+                let m = (&mut input)
+                    .take(MAX_LINE as u64)
+                    .read_until(b'\n', &mut rest)?;
                 if m == 0 || rest.last() == Some(&b'\n') {
                     break;
                 }
