@@ -1,19 +1,23 @@
 #!/usr/bin/env python3
 """Python benchmark: python-native, python-pure and imcpy side by side, in one process.
 
-    benches/python/bench.py [--spec ../shared/imc/IMC-5.4.30.xml] [--time 0.4] [--repeat 5] [--json OUT]
+    benches/python/bench.py [--spec ../shared/imc/IMC-5.4.30.xml] [--time 1] [--json OUT] [--check]
 
 Builds (once, in conformance/testee's cache) the imc package for the spec with both
-implementations, then measures messages per second for three messages:
+implementations, then measures messages per second for three messages, read from the canonical
+JSON in benches/cases/ (the C++ and Rust benches read the same):
 
   (a) EstimatedState, a fixed 88-byte payload;
-  (b) TrexPlan, 10 tokens of 5 attributes each (about 1 KB);
+  (b) TrexPlan, 10 tokens of 5 attributes each (a 1015-byte packet);
   (c) Event whose data is a 200-byte TupleList;
 
-each as: decode; decode then read four fields; encode (of a message built with
-the keyword constructors, as an application would). Every figure is the best
-of --repeat runs of about --time seconds. Ratios are to imcpy (DUNE's C++
-serializer through pybind11); the issue's targets are printed after the table:
+each as: decode; decode then read four fields; encode (of a message built
+attribute by attribute, as an application would). The three implementations
+are measured interleaved, in rounds of one 20 ms batch of each in turn, for
+about --time seconds each, so that they see the same machine speed (which
+drifts). A rate is the median over the rounds; a ratio to imcpy (DUNE's C++
+serializer through pybind11) is the median of the rounds' own ratios, printed
+with the spread of the middle half of them. The issue's targets are printed after the table:
 python-native decodes >= 3x and encodes >= 1.5x imcpy on (a) and (b), and
 python-pure is within 2x of imcpy. The exit status is 0 whether or not the
 targets are met (this is a measurement, not a test); --check makes a miss exit 1.
@@ -25,6 +29,7 @@ import argparse
 import importlib
 import importlib.util
 import json
+import statistics
 import sys
 import time
 from collections.abc import Callable
@@ -62,60 +67,33 @@ def build(spec_path: Path) -> Path:
 # -- the messages ---------------------------------------------------------------------
 
 
-def new(m: Any, cls: str, **values: Any) -> Any:
-    """A message set attribute by attribute (imcpy has no keyword constructor)."""
-    msg = getattr(m, cls)()
-    for key, value in values.items():
-        setattr(msg, key, value)
+CASE_DIR = ROOT / "benches" / "cases"
+HEADER = ("timestamp", "src", "src_ent", "dst", "dst_ent")
+
+
+def build_message(m: Any, obj: dict[str, Any]) -> Any:
+    """The message of a canonical JSON object, set attribute by attribute and built
+    up list by list, as an application would (imcpy has no from_json)."""
+    msg = getattr(m, obj["abbrev"])()
+    for key in HEADER:
+        if key in obj:
+            setattr(msg, key, obj[key])
+    for key, value in obj["fields"].items():
+        if isinstance(value, list):
+            items = getattr(msg, key)
+            for item in value:
+                items.append(build_message(m, item))
+        elif isinstance(value, dict):
+            setattr(msg, key, build_message(m, value))
+        else:
+            setattr(msg, key, value)
     return msg
 
 
-def estimated_state(m: Any) -> Any:
-    return new(
-        m,
-        "EstimatedState",
-        lat=0.7188002,
-        lon=-0.1532334,
-        height=12.5,
-        x=102.5,
-        y=-33.25,
-        z=1.5,
-        phi=0.25,
-        theta=-0.125,
-        psi=1.5,
-        u=1.25,
-        v=0.0625,
-        w=-0.5,
-        vx=1.0,
-        vy=0.375,
-        vz=-0.25,
-        p=0.001953125,
-        q=0.00390625,
-        r=0.0078125,
-        depth=3.75,
-        alt=12.0,
-    )
-
-
-def trex_plan(m: Any) -> Any:
-    plan = new(m, "TrexPlan", reactor="navigator")
-    for i in range(10):
-        token = new(m, "TrexToken", timeline=f"tl{i:02d}", predicate="Goto")
-        for j in range(5):
-            token.attributes.append(
-                new(m, "TrexAttribute", name=f"at{j}", attr_type=2, min=f"{j}.0", max=f"{j + 9}.5")
-            )
-        plan.tokens.append(token)
-    return plan
-
-
-def event(m: Any) -> Any:
-    pairs: list[str] = []
-    n = 0
-    while len(";".join(pairs)) < 200:
-        pairs.append(f"key{n:02d}=value{n:04d}")
-        n += 1
-    return new(m, "Event", topic="bench", data=";".join(pairs)[:200])
+def case(name: str) -> Callable[[Any], Any]:
+    """A builder of the message in benches/cases/<name>.json."""
+    obj = json.loads((CASE_DIR / f"{name}.json").read_text())
+    return lambda m: build_message(m, obj)
 
 
 def read_es(msg: Any) -> tuple[Any, ...]:
@@ -132,34 +110,48 @@ def read_event(msg: Any) -> tuple[Any, ...]:
 
 
 CASES: list[tuple[str, Callable[[Any], Any], Callable[[Any], tuple[Any, ...]]]] = [
-    ("EstimatedState", estimated_state, read_es),
-    ("TrexPlan 10x5", trex_plan, read_plan),
-    ("Event 200 B", event, read_event),
+    ("EstimatedState", case("estimated_state"), read_es),
+    ("TrexPlan 10x5", case("trex_plan"), read_plan),
+    ("Event 200 B", case("event"), read_event),
 ]
 
 
 # -- measuring ------------------------------------------------------------------------
 
 
-def rate(fn: Callable[[], object], seconds: float, repeat: int) -> float:
-    """Calls per second of fn: the best of `repeat` runs of about `seconds`."""
+BATCH = 0.02  # seconds per batch
+
+
+def calls_for(fn: Callable[[], object], seconds: float) -> int:
+    """How many calls of fn take about `seconds` (after a warm-up)."""
     n = 1
     while True:
         t0 = time.perf_counter()
         for _ in range(n):
             fn()
         dt = time.perf_counter() - t0
-        if dt > seconds / 10:
-            break
-        n *= 4
-    n = max(1, int(n * seconds / dt))
-    best = 0.0
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(n):
-            fn()
-        best = max(best, n / (time.perf_counter() - t0))
-    return best
+        if dt > seconds / 4:
+            return max(1, int(n * seconds / dt))
+        n *= 2
+
+
+def batch_rate(fn: Callable[[], object], calls: int) -> float:
+    """Calls per second of fn over one batch of `calls`."""
+    t0 = time.perf_counter()
+    for _ in range(calls):
+        fn()
+    return calls / (time.perf_counter() - t0)
+
+
+def interleaved(fns: list[Callable[[], object]], seconds: float) -> list[list[float]]:
+    """Calls per second of each fn, in rounds of one short batch of each in turn (so
+    that all of them see the same machine speed, which drifts): per fn, per round."""
+    calls = [calls_for(fn, BATCH) for fn in fns]
+    rates: list[list[float]] = [[] for _ in fns]
+    for _ in range(max(5, round(seconds / BATCH))):
+        for fn, n, out in zip(fns, calls, rates):
+            out.append(batch_rate(fn, n))
+    return rates
 
 
 class Impl:
@@ -187,45 +179,55 @@ def implementations(package: Path) -> list[Impl]:
     ]
 
 
-def measure(impls: list[Impl], seconds: float, repeat: int) -> list[dict[str, Any]]:
-    rows = []
-    for case, make, read in CASES:
-        msgs = {i.name: make(i.classes) for i in impls}
-        packets = {i.name: i.encode(msgs[i.name]) for i in impls}
-        ref = packets["python-pure"]
-        for i in impls:  # the same bytes from every implementation (imcpy's timestamp aside)
-            if packets[i.name][:6] != ref[:6] or packets[i.name][20:-2] != ref[20:-2]:
-                raise SystemExit(f"bench: {i.name} encodes {case} differently")
-        for i in impls:
-            rows.append(
-                {"case": case, "impl": i.name, "bytes": len(packets[i.name])}
-                | figures(i, packets[i.name], msgs[i.name], read, seconds, repeat)
-            )
-    return rows
-
-
-def figures(
-    i: Impl,
-    pkt: bytes,
-    msg: Any,
-    read: Callable[[Any], tuple[Any, ...]],
-    seconds: float,
-    repeat: int,
-) -> dict[str, float]:
-    dec, enc = i.decode, i.encode
-    read(dec(pkt))
-    return {
-        "decode": rate(lambda: dec(pkt), seconds, repeat),
-        "decode+read": rate(lambda: read(dec(pkt)), seconds, repeat),
-        "encode": rate(lambda: enc(msg), seconds, repeat),
-    }
-
-
 COLUMNS = ("decode", "decode+read", "encode")
 
 
+def measure(impls: list[Impl], seconds: float) -> list[dict[str, Any]]:
+    """Per case and implementation: each column's median rate over the rounds, and
+    its ratio to imcpy, the median of the rounds' own ratios with the spread of the
+    middle half of them."""
+    rows = []
+    ref = [i.name for i in impls].index("imcpy")
+    for case, make, read in CASES:
+        msgs = {i.name: make(i.classes) for i in impls}
+        packets = {i.name: i.encode(msgs[i.name]) for i in impls}
+        first = packets["python-pure"]
+        for i in impls:  # the same bytes from every implementation (imcpy's timestamp aside)
+            if packets[i.name][:6] != first[:6] or packets[i.name][20:-2] != first[20:-2]:
+                raise SystemExit(f"bench: {i.name} encodes {case} differently")
+        case_rows: list[dict[str, Any]] = [
+            {"case": case, "impl": i.name, "bytes": len(packets[i.name])} for i in impls
+        ]
+        for col in COLUMNS:
+            fns = [task(i, col, packets[i.name], msgs[i.name], read) for i in impls]
+            rates = interleaved(fns, seconds)
+            for row, own in zip(case_rows, rates):
+                ratios = [r / b for r, b in zip(own, rates[ref])]
+                row[col] = statistics.median(own)
+                row[col + " ratio"] = [quantile(ratios, q) for q in (0.5, 0.25, 0.75)]
+        rows += case_rows
+    return rows
+
+
+def task(
+    i: Impl, col: str, pkt: bytes, msg: Any, read: Callable[[Any], tuple[Any, ...]]
+) -> Callable[[], object]:
+    dec, enc = i.decode, i.encode
+    read(dec(pkt))
+    if col == "decode":
+        return lambda: dec(pkt)
+    if col == "decode+read":
+        return lambda: read(dec(pkt))
+    return lambda: enc(msg)
+
+
+def quantile(values: list[float], q: float) -> float:
+    """The value at fraction q (0 to 1) of the sorted values."""
+    ordered = sorted(values)
+    return ordered[round(q * (len(ordered) - 1))]
+
+
 def table(rows: list[dict[str, Any]]) -> str:
-    base = {(r["case"], c): r[c] for r in rows if r["impl"] == "imcpy" for c in COLUMNS}
     out = [
         "| message | implementation | decode/s | decode + read 4 fields/s | encode/s |",
         "| --- | --- | ---: | ---: | ---: |",
@@ -233,8 +235,11 @@ def table(rows: list[dict[str, Any]]) -> str:
     for r in rows:
         cells = []
         for c in COLUMNS:
-            ratio = r[c] / base[(r["case"], c)]
-            cells.append(f"{r[c]:,.0f} ({ratio:.2f}x)")
+            if r["impl"] == "imcpy":
+                cells.append(f"{r[c]:,.0f}")
+            else:
+                mid, low, high = r[c + " ratio"]
+                cells.append(f"{r[c]:,.0f} ({mid:.2f}x; {low:.2f}-{high:.2f})")
         out.append(f"| {r['case']} ({r['bytes']} B) | {r['impl']} | " + " | ".join(cells) + " |")
     return "\n".join(out)
 
@@ -243,14 +248,14 @@ def targets(rows: list[dict[str, Any]]) -> list[tuple[str, bool]]:
     by = {(r["case"], r["impl"]): r for r in rows}
     checks = []
     for case in ("EstimatedState", "TrexPlan 10x5"):
-        nat, ref, pure = by[(case, "python-native")], by[(case, "imcpy")], by[(case, "python-pure")]
+        nat, pure = by[(case, "python-native")], by[(case, "python-pure")]
         for col, want in (("decode", 3.0), ("decode+read", 3.0), ("encode", 1.5)):
-            got = nat[col] / ref[col]
+            got = nat[col + " ratio"][0]
             checks.append(
                 (f"python-native {col} {case}: {got:.2f}x imcpy (target >= {want}x)", got >= want)
             )
         for col in COLUMNS:
-            got = pure[col] / ref[col]
+            got = pure[col + " ratio"][0]
             checks.append(
                 (f"python-pure {col} {case}: {got:.2f}x imcpy (target >= 0.5x)", got >= 0.5)
             )
@@ -267,14 +272,18 @@ def main() -> int:
         default=DEFAULT_SPEC,
         help="an LSTS IMC.xml (default: IMC-5.4.30, imcpy's)",
     )
-    ap.add_argument("--time", type=float, default=0.4, help="seconds per run (default 0.4)")
-    ap.add_argument("--repeat", type=int, default=5, help="runs per figure, best kept (default 5)")
+    ap.add_argument(
+        "--time",
+        type=float,
+        default=1.0,
+        help="seconds per figure of each implementation, in 20 ms batches (default 1)",
+    )
     ap.add_argument("--json", type=Path, help="also write the figures as JSON here")
     ap.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
     args = ap.parse_args()
 
     package = build(args.spec.resolve())
-    rows = measure(implementations(package), args.time, args.repeat)
+    rows = measure(implementations(package), args.time)
     print(table(rows))
     print()
     checks = targets(rows)
