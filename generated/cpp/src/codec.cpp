@@ -7,7 +7,11 @@
 // run time.
 #include "imc/codec.hpp"
 
+#include <array>
 #include <cstring>
+#include <new>
+#include <string>
+#include <utility>
 
 namespace imc::detail {
 
@@ -40,6 +44,30 @@ inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n
   }
 }
 
+/// The longest string a std::string holds without a heap block: 15 in
+/// libstdc++ and in MSVC's library, 22 in libc++. (Zero until this file's
+/// static initialisers have run: a string read before then takes assign.)
+const std::size_t local_string_capacity = std::string().capacity();
+
+/// Replaces s, which holds no heap block, by the N bytes at p (N no more
+/// than local_string_capacity, so the constructor allocates nothing). With
+/// N a constant, the constructor's copy is a few moves; assign would be a
+/// call into the library and from there one to memcpy.
+template <std::size_t N>
+void construct_short(std::string& s, const std::uint8_t* p) noexcept {
+  s.~basic_string();
+  new (&s) std::string(reinterpret_cast<const char*>(p), N);
+}
+
+template <std::size_t... N>
+constexpr std::array<void (*)(std::string&, const std::uint8_t*) noexcept, sizeof...(N)>
+construct_short_table(std::index_sequence<N...>) noexcept {
+  return {&construct_short<N>...};
+}
+
+/// construct_short<n> by n, for n < 16.
+constexpr auto construct_short_by_size = construct_short_table(std::make_index_sequence<16>{});
+
 template <class Bytes>
 std::uint8_t* write_sized(std::uint8_t* p, bool swap, const Bytes& v) noexcept {
   store(p, swap, static_cast<std::uint16_t>(v.size()));
@@ -65,6 +93,9 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
   if (out.size() == n) {
     copy_short(reinterpret_cast<std::uint8_t*>(&out[0]), p, n);
+  } else if (n < construct_short_by_size.size() && n <= local_string_capacity &&
+             out.capacity() <= local_string_capacity) {
+    construct_short_by_size[n](out, p);  // out has no heap block to keep
   } else {
     out.assign(reinterpret_cast<const char*>(p), n);
   }
