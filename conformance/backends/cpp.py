@@ -15,7 +15,6 @@ Environment:
 
 from __future__ import annotations
 
-import fcntl
 import os
 import re
 import shutil
@@ -35,14 +34,6 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
         if shutil.which(tool) is None:
             raise RuntimeError(f"{tool} is not installed")
     sys.path.insert(0, str(ROOT / "generator"))
-    build_dir.mkdir(parents=True, exist_ok=True)
-    # One prepare at a time per build folder (the runner may start several testees).
-    with open(build_dir / "prepare.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        return _prepare(spec_path, build_dir, log)
-
-
-def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
     from imcgen.generate import generate
 
     generate(spec_path, build_dir / "imc", ["cpp"])

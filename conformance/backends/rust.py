@@ -10,7 +10,6 @@ other's binary. Cargo's output goes to stderr only.
 
 from __future__ import annotations
 
-import fcntl
 import filecmp
 import os
 import shutil
@@ -36,16 +35,6 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     if shutil.which("cargo") is None:
         raise RuntimeError("cargo is not installed")
     sys.path.insert(0, str(ROOT / "generator"))
-
-    build_dir.mkdir(parents=True, exist_ok=True)
-    # One prepare at a time per build folder (the runner may start several
-    # testees of one spec at once); the lock goes with the process.
-    with open(build_dir / "prepare.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        return _prepare(spec_path, build_dir, log)
-
-
-def _prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
     from imcgen.generate import generate
 
     # Always regenerate (write_tree rewrites only files whose bytes change, so

@@ -269,7 +269,7 @@ def _fold_tables() -> _FoldTables:
     sparse, terms = [], []
     r = _times_x(1, 16)
     for h in range(17, _CRC_PERIOD):
-        r <<= 1
+        r <<= 1  # r = x^h mod P: _times_x(r, 1), inline over these 32,750 steps
         if r >> 16:
             r ^= _CRC_POLY
         if r.bit_count() == 3:

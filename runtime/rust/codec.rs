@@ -57,13 +57,6 @@ pub fn write_inline<T: MessageType>(w: &mut Writer<'_>, v: &Option<Box<T>>, dept
     }
 }
 
-/// Read an inline message of one type.
-pub fn read_inline<T: MessageType>(r: &mut Reader<'_>, depth: usize) -> Result<Option<Box<T>>, Error> {
-    let mut v = None;
-    read_inline_into(r, &mut v, depth)?;
-    Ok(v)
-}
-
 /// Read an inline message of one type into `v`, reusing its box.
 pub fn read_inline_into<T: MessageType>(r: &mut Reader<'_>, v: &mut Option<Box<T>>, depth: usize) -> Result<(), Error> {
     let id = r.u16()?;
@@ -107,17 +100,6 @@ pub fn write_inline_any(
             m.encode_at(w, depth + 1)
         }
     }
-}
-
-/// Read an inline message of a group (`allowed`) or of any type (`None`).
-pub fn read_inline_any(
-    r: &mut Reader<'_>,
-    allowed: Option<&[u16]>,
-    depth: usize,
-) -> Result<Option<Box<Message>>, Error> {
-    let mut v = None;
-    read_inline_any_into(r, &mut v, allowed, depth)?;
-    Ok(v)
 }
 
 /// Read an inline message of a group (`allowed`) or of any type (`None`)
@@ -189,13 +171,6 @@ fn read_count(r: &mut Reader<'_>) -> Result<usize, Error> {
     Ok(n)
 }
 
-/// Read a message-list of one type; a null element is `None`.
-pub fn read_list<T: MessageType>(r: &mut Reader<'_>, depth: usize) -> Result<Vec<Option<T>>, Error> {
-    let mut v = Vec::new();
-    read_list_into(r, &mut v, depth)?;
-    Ok(v)
-}
-
 /// Read a message-list of one type into `v`, reusing its elements and capacity.
 pub fn read_list_into<T: MessageType>(r: &mut Reader<'_>, v: &mut Vec<Option<T>>, depth: usize) -> Result<(), Error> {
     let n = read_count(r)?;
@@ -252,18 +227,6 @@ pub fn write_list_any(
         }
     }
     Ok(())
-}
-
-/// Read a message-list of a group (`allowed`) or of any type (`None`); a
-/// null element is `None`.
-pub fn read_list_any(
-    r: &mut Reader<'_>,
-    allowed: Option<&[u16]>,
-    depth: usize,
-) -> Result<Vec<Option<Message>>, Error> {
-    let mut v = Vec::new();
-    read_list_any_into(r, &mut v, allowed, depth)?;
-    Ok(v)
 }
 
 /// Read a message-list of a group (`allowed`) or of any type (`None`) into

@@ -119,10 +119,7 @@ bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const cha
     ptr = make_message(id);
     if (!ptr) return r.fail(Errc::bad_inline, where);
   }
-  if (!r.enter(where)) return false;
-  const bool ok = ptr->decode_fields(r);
-  r.leave();
-  return ok;
+  return decode_nested(r, *ptr, where);
 }
 
 }  // namespace imc::detail

@@ -197,6 +197,17 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n);
 void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n);
 
+/// The fields of an inline message, one level deeper. M is Message for a
+/// field of a group or of any type, whose decode_fields is virtual, or the
+/// field's one final type, whose decode_fields is then a direct call.
+template <class M>
+bool decode_nested(Reader& r, M& m, const char* where) {
+  if (!r.enter(where)) return false;
+  const bool ok = m.decode_fields(r);
+  r.leave();
+  return ok;
+}
+
 /// Reads an inline message of any type the field allows (out of line: it
 /// makes the message by id and decodes it through its virtual decode_fields).
 /// Reuses the message h holds when it is of the same type.
@@ -220,10 +231,7 @@ bool decode_inline(Reader& r, Inline<T>& h, std::uint16_t id, const char* where)
   }
   if (id != T::ID) return r.fail(Errc::bad_inline, where);
   if (!ptr) ptr = T::create();  // an Inline<T> holds a T or nothing
-  if (!r.enter(where)) return false;
-  const bool ok = static_cast<T&>(*ptr).decode_fields(r);
-  r.leave();
-  return ok;
+  return decode_nested(r, static_cast<T&>(*ptr), where);
 }
 
 /// The elements of a message-list, reusing the vector's elements.
