@@ -279,6 +279,11 @@ class Message:
         return any(f.is_variable for f in self.fields)
 
     @property
+    def nests_messages(self) -> bool:
+        """Whether a field holds an inline message or a message-list."""
+        return any(f.type.is_inline for f in self.fields)
+
+    @property
     def field_runs(self) -> list[list[int]]:
         """The fields' indexes in wire order, each run of consecutive fixed-size
         fields together and every other field alone: a decoder can check the bounds

@@ -3,7 +3,7 @@
 //
 // The codecs of TrexObservation, TrexCommand, TrexOperation, TrexAttribute, TrexToken, TrexPlan,
 // Event: each function hands the message's field list to the runtime's generic codec (a message of
-// variable size lists its fields to the runtime's FieldDecoder).
+// variable size reads its fields through the runtime's FieldDecoder).
 #include "imc/codec.hpp"
 #include "imc/messages/Event.hpp"
 #include "imc/messages/TrexAttribute.hpp"
@@ -32,8 +32,7 @@ bool TrexObservation::encode_fields(Writer& w) const noexcept {
 
 bool TrexObservation::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("timeline", this->timeline) && d("predicate", this->predicate) &&
-         d("attributes", this->attributes) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool TrexObservation::visit_fields(FieldVisitor& v) {
@@ -57,8 +56,7 @@ bool TrexCommand::encode_fields(Writer& w) const noexcept {
 
 bool TrexCommand::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("command", this->command) && d("goal_id", this->goal_id) &&
-         d("goal_xml", this->goal_xml) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool TrexCommand::visit_fields(FieldVisitor& v) {
@@ -82,7 +80,7 @@ bool TrexOperation::encode_fields(Writer& w) const noexcept {
 
 bool TrexOperation::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("op", this->op) && d("goal_id", this->goal_id) && d("token", this->token) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool TrexOperation::visit_fields(FieldVisitor& v) {
@@ -106,8 +104,7 @@ bool TrexAttribute::encode_fields(Writer& w) const noexcept {
 
 bool TrexAttribute::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("name", this->name) && d("attr_type", this->attr_type) && d("min", this->min) &&
-         d("max", this->max) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool TrexAttribute::visit_fields(FieldVisitor& v) {
@@ -131,8 +128,7 @@ bool TrexToken::encode_fields(Writer& w) const noexcept {
 
 bool TrexToken::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("timeline", this->timeline) && d("predicate", this->predicate) &&
-         d("attributes", this->attributes) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool TrexToken::visit_fields(FieldVisitor& v) {
@@ -156,7 +152,7 @@ bool TrexPlan::encode_fields(Writer& w) const noexcept {
 
 bool TrexPlan::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("reactor", this->reactor) && d("tokens", this->tokens) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool TrexPlan::visit_fields(FieldVisitor& v) {
@@ -180,7 +176,7 @@ bool Event::encode_fields(Writer& w) const noexcept {
 
 bool Event::decode_fields(Reader& r) {
   detail::FieldDecoder d(r);
-  return d("topic", this->topic) && d("data", this->data) && d.finish();
+  return decode_with(d) && d.finish();
 }
 
 bool Event::visit_fields(FieldVisitor& v) {

@@ -31,6 +31,13 @@ struct IsInline<Inline<T>> : std::true_type {};
 template <class G>
 struct IsInline<InlineOf<G>> : std::true_type {};
 
+/// An Inline<T> whose T holds no inline message itself: a field decoder
+/// reads its fields in line, through the decoder's own cursor.
+template <class H>
+struct IsLeafInline : std::false_type {};
+template <class T>
+struct IsLeafInline<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES> {};
+
 // --- size -------------------------------------------------------------------
 
 inline std::size_t inline_size(const InlineBase& v) noexcept {
@@ -63,7 +70,7 @@ std::size_t wire_size(const std::vector<H>& list) noexcept {
 struct SizeVisitor {
   std::size_t size = 0;
   template <class T>
-  bool operator()(const char*, const T& value) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
     size += wire_size(value);
     return true;
   }
@@ -122,7 +129,7 @@ struct EncodeVisitor {
   bool swap;
 
   template <class T>
-  bool operator()(const char* name, const T& value) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char* name, const T& value) noexcept {
     if constexpr (IsInline<T>::value) {
       w.seek(p);
       const bool ok = encode_inline(w, value, name);
@@ -134,16 +141,16 @@ struct EncodeVisitor {
       return true;
     }
   }
-  bool operator()(const char*, const std::string& v) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
     p = encode_text(p, swap, v);
     return true;
   }
-  bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
     p = encode_bytes(p, swap, v);
     return true;
   }
   template <class H>
-  bool operator()(const char* name, const std::vector<H>& list) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char* name, const std::vector<H>& list) noexcept {
     store(p, swap, static_cast<std::uint16_t>(list.size()));
     w.seek(p + sizeof(std::uint16_t));
     for (const H& h : list) {
@@ -159,7 +166,7 @@ struct EncodeFixedVisitor {
   std::uint8_t* p;
   bool swap;
   template <class T>
-  bool operator()(const char*, const T& value) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
     store(p, swap, value);
     p += sizeof(T);
     return true;
@@ -187,8 +194,9 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 // then plain loads. A message of variable size lists its fields to a
 // FieldDecoder in its own decode_fields (messages.cpp.j2), which reads them
 // inline through a cursor of its own (plaintext and rawdata bytes are one
-// call, read_bytes); a nested message of a known type is a direct call to
-// its decode_fields.
+// call, read_bytes). A nested message of a known type that holds no inline
+// message itself has its fields read by the same decoder, in line; one that
+// does is a direct call to its decode_fields.
 
 /// Out of line (src/codec.cpp), so that each plaintext or rawdata field is
 /// one call rather than a copy routine of its own: puts the n bytes at p into
@@ -257,7 +265,14 @@ class FieldDecoder {
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
-    if constexpr (IsInline<T>::value) {
+    if constexpr (IsLeafInline<T>::value) {
+      std::uint16_t id = 0;
+      bool entered = false;
+      if (!take(id, name)) return false;
+      const bool ok = leaf(value, id, name, entered);
+      if (entered) r_.leave();
+      return ok;
+    } else if constexpr (IsInline<T>::value) {
       std::uint16_t id = 0;
       if (!take(id, name)) return false;
       r_.seek(p_);
@@ -284,10 +299,23 @@ class FieldDecoder {
     // Every element takes at least its 2-byte id: a count the payload can't
     // hold is refused before any element is read.
     if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
-    r_.seek(p_);
-    const bool ok = decode_list(r_, list, count, name);
-    p_ = r_.position();
-    return ok;
+    if constexpr (IsLeafInline<H>::value) {
+      // Every element is one level deeper and nests nothing: one depth check,
+      // at the first that is not null.
+      list.resize(count);
+      bool entered = false;
+      for (H& h : list) {
+        std::uint16_t id = 0;
+        if (!take(id, name) || !leaf(h, id, name, entered)) return false;
+      }
+      if (entered) r_.leave();
+      return true;
+    } else {
+      r_.seek(p_);
+      const bool ok = decode_list(r_, list, count, name);
+      p_ = r_.position();
+      return ok;
+    }
   }
 
   /// Consecutive fields of fixed size: one bounds check for all of them, then
@@ -308,6 +336,26 @@ class FieldDecoder {
   }
 
  private:
+  /// An inline message of the one type T, which holds none itself, whose id
+  /// (read already) is `id`, reusing the T that h holds: its fields are read
+  /// by this decoder, in line (T::decode_with lists them). Steps into the
+  /// next level unless `entered` says it has already; the caller leaves it.
+  template <class T>
+  IMC_ALWAYS_INLINE bool leaf(Inline<T>& h, std::uint16_t id, const char* name, bool& entered) {
+    std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
+    if (id == null_message_id) {
+      ptr.reset();
+      return true;
+    }
+    if (id != T::ID) return r_.fail(Errc::bad_inline, name);
+    if (!entered) {
+      if (!r_.enter(name)) return false;
+      entered = true;
+    }
+    if (!ptr) ptr = T::create();  // an Inline<T> holds a T or nothing
+    return static_cast<T&>(*ptr).decode_with(*this);
+  }
+
   IMC_ALWAYS_INLINE std::size_t remaining() const noexcept {
     return static_cast<std::size_t>(end_ - p_);
   }
@@ -348,7 +396,7 @@ struct DecodeFixedVisitor {
   const std::uint8_t* p;
   bool swap;
   template <class T>
-  bool operator()(const char*, T& value) noexcept {
+  IMC_ALWAYS_INLINE bool operator()(const char*, T& value) noexcept {
     load(p, swap, value);
     p += sizeof(T);
     return true;

@@ -94,7 +94,7 @@ constexpr bool is_scalar_v = std::is_arithmetic_v<T> || std::is_enum_v<T>;
 
 /// Reads a scalar at p, swapping its bytes when asked.
 template <class T>
-void load(const std::uint8_t* p, bool swap, T& value) noexcept {
+IMC_ALWAYS_INLINE void load(const std::uint8_t* p, bool swap, T& value) noexcept {
   static_assert(is_scalar_v<T>);
   if constexpr (sizeof(T) == 1) {
     std::memcpy(&value, p, 1);
@@ -108,7 +108,7 @@ void load(const std::uint8_t* p, bool swap, T& value) noexcept {
 
 /// Writes a scalar at p, swapping its bytes when asked.
 template <class T>
-void store(std::uint8_t* p, bool swap, T value) noexcept {
+IMC_ALWAYS_INLINE void store(std::uint8_t* p, bool swap, T value) noexcept {
   static_assert(is_scalar_v<T>);
   if constexpr (sizeof(T) == 1) {
     std::memcpy(p, &value, 1);

@@ -23,6 +23,8 @@ struct Event final : Message {
   static constexpr std::string_view ABBREV = "Event";
   /// Whether every field has a fixed size; the payload is then MIN_SIZE bytes.
   static constexpr bool IS_FIXED = false;
+  /// Whether a field holds an inline message or a message-list.
+  static constexpr bool NESTS_MESSAGES = false;
   static constexpr std::size_t MIN_SIZE = 4;
 
   /// Topic. The name or type of this event.
@@ -34,6 +36,14 @@ struct Event final : Message {
   template <class Self, class Visitor>
   static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("topic", self.topic) && visit("data", self.data);
+  }
+
+  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// each run of fixed-size fields behind one bounds check. Always inlined, so
+  /// that a message holding this one reads it in line, with its own decoder.
+  template <class Decoder>
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
+    return d("topic", this->topic) && d("data", this->data);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }

@@ -22,6 +22,8 @@ struct TrexAttribute final : Message {
   static constexpr std::string_view ABBREV = "TrexAttribute";
   /// Whether every field has a fixed size; the payload is then MIN_SIZE bytes.
   static constexpr bool IS_FIXED = false;
+  /// Whether a field holds an inline message or a message-list.
+  static constexpr bool NESTS_MESSAGES = false;
   static constexpr std::size_t MIN_SIZE = 7;
 
   /// Attribute type
@@ -47,6 +49,15 @@ struct TrexAttribute final : Message {
   static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("name", self.name) && visit("attr_type", self.attr_type) &&
            visit("min", self.min) && visit("max", self.max);
+  }
+
+  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// each run of fixed-size fields behind one bounds check. Always inlined, so
+  /// that a message holding this one reads it in line, with its own decoder.
+  template <class Decoder>
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
+    return d("name", this->name) && d("attr_type", this->attr_type) && d("min", this->min) &&
+           d("max", this->max);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }

@@ -23,6 +23,8 @@ struct TrexCommand final : Message {
   static constexpr std::string_view ABBREV = "TrexCommand";
   /// Whether every field has a fixed size; the payload is then MIN_SIZE bytes.
   static constexpr bool IS_FIXED = false;
+  /// Whether a field holds an inline message or a message-list.
+  static constexpr bool NESTS_MESSAGES = false;
   static constexpr std::size_t MIN_SIZE = 5;
 
   /// Command
@@ -47,6 +49,15 @@ struct TrexCommand final : Message {
   static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("command", self.command) && visit("goal_id", self.goal_id) &&
            visit("goal_xml", self.goal_xml);
+  }
+
+  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// each run of fixed-size fields behind one bounds check. Always inlined, so
+  /// that a message holding this one reads it in line, with its own decoder.
+  template <class Decoder>
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
+    return d("command", this->command) && d("goal_id", this->goal_id) &&
+           d("goal_xml", this->goal_xml);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }

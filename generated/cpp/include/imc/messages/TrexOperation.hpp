@@ -24,6 +24,8 @@ struct TrexOperation final : Message {
   static constexpr std::string_view ABBREV = "TrexOperation";
   /// Whether every field has a fixed size; the payload is then MIN_SIZE bytes.
   static constexpr bool IS_FIXED = false;
+  /// Whether a field holds an inline message or a message-list.
+  static constexpr bool NESTS_MESSAGES = true;
   static constexpr std::size_t MIN_SIZE = 5;
 
   /// Operation
@@ -46,6 +48,14 @@ struct TrexOperation final : Message {
   template <class Self, class Visitor>
   static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("op", self.op) && visit("goal_id", self.goal_id) && visit("token", self.token);
+  }
+
+  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// each run of fixed-size fields behind one bounds check. Always inlined, so
+  /// that a message holding this one reads it in line, with its own decoder.
+  template <class Decoder>
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
+    return d("op", this->op) && d("goal_id", this->goal_id) && d("token", this->token);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }

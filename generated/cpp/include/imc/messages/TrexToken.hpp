@@ -24,6 +24,8 @@ struct TrexToken final : Message {
   static constexpr std::string_view ABBREV = "TrexToken";
   /// Whether every field has a fixed size; the payload is then MIN_SIZE bytes.
   static constexpr bool IS_FIXED = false;
+  /// Whether a field holds an inline message or a message-list.
+  static constexpr bool NESTS_MESSAGES = true;
   static constexpr std::size_t MIN_SIZE = 6;
 
   /// Timeline
@@ -38,6 +40,15 @@ struct TrexToken final : Message {
   static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("timeline", self.timeline) && visit("predicate", self.predicate) &&
            visit("attributes", self.attributes);
+  }
+
+  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// each run of fixed-size fields behind one bounds check. Always inlined, so
+  /// that a message holding this one reads it in line, with its own decoder.
+  template <class Decoder>
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
+    return d("timeline", this->timeline) && d("predicate", this->predicate) &&
+           d("attributes", this->attributes);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
