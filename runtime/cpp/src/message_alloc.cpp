@@ -55,8 +55,12 @@ struct FreeBlock {
 struct Cache {
   FreeBlock* head[class_count];
   std::uint32_t count[class_count];
-  bool releaser_made;
-  bool closed;  // the thread is ending: blocks are no longer kept
+  /// What the thread's cache does with a freed block.
+  enum class State : unsigned char {
+    unused,  // no block kept yet: the first one makes the Releaser
+    open,    // blocks are kept
+    closed,  // the thread is ending: blocks are no longer kept
+  } state;
 };
 
 thread_local Cache cache;
@@ -66,7 +70,7 @@ struct Releaser {
   Releaser(const Releaser&) = delete;
   Releaser& operator=(const Releaser&) = delete;
   ~Releaser() {
-    cache.closed = true;
+    cache.state = Cache::State::closed;
     for (std::size_t c = 0; c < class_count; ++c) {
       while (FreeBlock* b = cache.head[c]) {
         cache.head[c] = b->next;
@@ -79,12 +83,43 @@ struct Releaser {
 
 void make_releaser() {
   thread_local Releaser releaser;
-  cache.releaser_made = true;
+  cache.state = Cache::State::open;
 }
 
 /// The class of a block of `size` bytes (class c holds blocks of (c + 1) * granule).
 constexpr std::size_t class_of(std::size_t size) noexcept {
   return (size - 1) / granule;
+}
+
+/// The most blocks of each class a thread keeps.
+struct MostKept {
+  std::uint32_t count[class_count];
+  constexpr MostKept() noexcept : count{} {
+    for (std::size_t c = 0; c < class_count; ++c)
+      count[c] = static_cast<std::uint32_t>(bytes_per_class / ((c + 1) * granule));
+  }
+};
+constexpr MostKept most_kept;
+
+void keep(FreeBlock* b, std::size_t c) noexcept {
+  b->next = cache.head[c];
+  cache.head[c] = b;
+  ++cache.count[c];
+}
+
+/// Operator delete's other cases, out of line so that the common one (a
+/// block kept) is a few loads and stores with one bound from a table: a null
+/// block, a large one, a full class, the thread's first block (which makes
+/// its Releaser) and a thread that is ending.
+[[gnu::noinline]] void free_slow(void* block, std::size_t size) noexcept {
+  if (block == nullptr) return;
+  const std::size_t c = class_of(size);
+  if (c < class_count && cache.state == Cache::State::unused) {
+    make_releaser();
+    keep(static_cast<FreeBlock*>(block), c);
+    return;
+  }
+  ::operator delete(block);
 }
 
 }  // namespace
@@ -103,18 +138,13 @@ void* Message::operator new(std::size_t size) {
 }
 
 void Message::operator delete(void* block, std::size_t size) noexcept {
-  if (block == nullptr) return;
   const std::size_t c = class_of(size);
-  if (c < class_count && !cache.closed &&
-      (cache.count[c] + 1) * ((c + 1) * granule) <= bytes_per_class) {
-    if (!cache.releaser_made) make_releaser();
-    auto* b = static_cast<FreeBlock*>(block);
-    b->next = cache.head[c];
-    cache.head[c] = b;
-    ++cache.count[c];
+  if (block != nullptr && c < class_count && cache.state == Cache::State::open &&
+      cache.count[c] < most_kept.count[c]) {
+    keep(static_cast<FreeBlock*>(block), c);
     return;
   }
-  ::operator delete(block);
+  free_slow(block, size);
 }
 
 namespace detail {
