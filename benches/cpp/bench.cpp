@@ -10,7 +10,8 @@
 // decode, ...), so that the machine's speed, which drifts, is the same for
 // the floor and for what is compared with it. A figure is the median over the
 // rounds, and a ratio the median of the rounds' own ratios, given with the
-// spread of the middle half of them.
+// spread of the middle half of them. For TrexPlan, a last row decodes it with
+// a decoder written by hand for that one message (by_hand below), for scale.
 #include <time.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "imc/imc.hpp"
@@ -111,6 +113,100 @@ M load_case(const char* name) {
   return *typed;
 }
 
+/// For scale, not a codec: TrexPlan decoded into a reused message by a
+/// decoder written by hand for that one message, the cheapest shape we know:
+/// the CRC, then one function with every field in line, strings of the same
+/// size copied in place without a call. It reads little-endian packets only, has no depth
+/// limit and no error detail, all of which the generated decoder must have.
+namespace by_hand {
+
+struct Cursor {
+  const std::uint8_t* p;
+  const std::uint8_t* end;
+};
+
+IMC_ALWAYS_INLINE bool u16(Cursor& c, std::uint16_t& v) {
+  if (c.end - c.p < 2) return false;
+  std::memcpy(&v, c.p, 2);
+  c.p += 2;
+  return true;
+}
+
+/// n bytes, n <= 16, as two overlapping moves of 8, 4 or 1 bytes (no call).
+IMC_ALWAYS_INLINE void copy_short(char* to, const std::uint8_t* from, std::size_t n) {
+  if (n >= 8) {
+    std::uint64_t head = 0;
+    std::uint64_t tail = 0;
+    std::memcpy(&head, from, 8);
+    std::memcpy(&tail, from + n - 8, 8);
+    std::memcpy(to, &head, 8);
+    std::memcpy(to + n - 8, &tail, 8);
+  } else if (n >= 4) {
+    std::uint32_t head = 0;
+    std::uint32_t tail = 0;
+    std::memcpy(&head, from, 4);
+    std::memcpy(&tail, from + n - 4, 4);
+    std::memcpy(to, &head, 4);
+    std::memcpy(to + n - 4, &tail, 4);
+  } else if (n != 0) {
+    to[0] = static_cast<char>(from[0]);
+    to[n / 2] = static_cast<char>(from[n / 2]);
+    to[n - 1] = static_cast<char>(from[n - 1]);
+  }
+}
+
+IMC_ALWAYS_INLINE bool text(Cursor& c, std::string& s) {
+  std::uint16_t n = 0;
+  if (!u16(c, n) || static_cast<std::size_t>(c.end - c.p) < n) return false;
+  if (s.size() == n && n <= 16)
+    copy_short(&s[0], c.p, n);
+  else
+    s.assign(reinterpret_cast<const char*>(c.p), n);
+  c.p += n;
+  return true;
+}
+
+bool decode(const std::vector<std::uint8_t>& packet, imc::TrexPlan& m) {
+  const std::uint8_t* b = packet.data();
+  std::uint16_t sync = 0;
+  std::uint16_t id = 0;
+  std::uint16_t size = 0;
+  std::uint16_t crc = 0;
+  if (packet.size() < 22) return false;
+  std::memcpy(&sync, b, 2);
+  std::memcpy(&id, b + 2, 2);
+  std::memcpy(&size, b + 4, 2);
+  if (sync != 0xFE54 || id != imc::TrexPlan::ID || packet.size() < 22u + size) return false;
+  std::memcpy(&crc, b + 20 + size, 2);
+  if (imc::crc16(b, 20u + size) != crc) return false;
+  std::memcpy(&m.header.timestamp, b + 6, 8);
+  std::memcpy(&m.header.src, b + 14, 2);
+  m.header.src_ent = b[16];
+  std::memcpy(&m.header.dst, b + 17, 2);
+  m.header.dst_ent = b[19];
+  Cursor c{b + 20, b + 20 + size};
+  std::uint16_t tokens = 0;
+  if (!text(c, m.reactor) || !u16(c, tokens)) return false;
+  m.tokens.resize(tokens);
+  for (auto& t : m.tokens) {
+    std::uint16_t attributes = 0;
+    if (!u16(c, id) || id != imc::TrexToken::ID) return false;
+    imc::TrexToken& token = t ? *t : t.emplace();
+    if (!text(c, token.timeline) || !text(c, token.predicate) || !u16(c, attributes)) return false;
+    token.attributes.resize(attributes);
+    for (auto& a : token.attributes) {
+      if (!u16(c, id) || id != imc::TrexAttribute::ID) return false;
+      imc::TrexAttribute& attribute = a ? *a : a.emplace();
+      if (!text(c, attribute.name) || c.p == c.end) return false;
+      attribute.attr_type = static_cast<imc::TrexAttribute::AttrType>(*c.p++);
+      if (!text(c, attribute.min) || !text(c, attribute.max)) return false;
+    }
+  }
+  return c.p == c.end;
+}
+
+}  // namespace by_hand
+
 template <class M>
 std::vector<Series> measure(const M& message, double seconds, std::size_t& size) {
   std::vector<std::uint8_t> packet = *imc::encode(message);
@@ -128,10 +224,19 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   auto decode_reused = [&] { sink = static_cast<std::uint32_t>(imc::decode(packet, into).code); };
   std::vector<std::uint8_t> out;
   auto encode = [&] { sink = static_cast<std::uint32_t>(imc::encode(message, out).code); };
-  auto series =
-      interleaved(seconds, {"floor (copy + CRC-16)", "decode", "decode (reused msg)", "encode"},
-                  floor, decode, decode_reused, encode);
-  if (!(into == message)) {
+  std::vector<const char*> names = {"floor (copy + CRC-16)", "decode", "decode (reused msg)",
+                                    "encode"};
+  std::vector<Series> series;
+  M by_hand_into;
+  if constexpr (std::is_same_v<M, imc::TrexPlan>) {
+    auto decode_by_hand = [&] { sink = by_hand::decode(packet, by_hand_into); };
+    names.push_back("by hand, for scale");
+    series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_by_hand);
+  } else {
+    by_hand_into = message;
+    series = interleaved(seconds, names, floor, decode, decode_reused, encode);
+  }
+  if (!(into == message) || !(by_hand_into == message)) {
     std::fprintf(stderr, "imc-bench: %s does not round-trip\n", M::ABBREV.data());
     std::exit(1);
   }
