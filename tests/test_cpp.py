@@ -292,7 +292,8 @@ def test_imc_generate_runs_imcgen_for_a_users_spec(tmp_path: Path) -> None:
     (src / "main.cpp").write_text(
         "#include <imc/imc.hpp>\nint main() { imc::Flagged f; f.b8 = imc::Flagged::B8::FIRST | imc::Flagged::B8::LAST;\n"
         "  auto b = imc::encode(f); auto d = imc::decode(*b);\n"
-        "  return d && **d == f && imc::spec::message_count == 10 ? 0 : 1; }\n"
+        f"  return d && **d == f && imc::spec::message_count == {len(load(EDGE_SPEC).messages)}"
+        " ? 0 : 1; }\n"
     )
     cmake_build(src, tmp_path / "build")
     run([str(tmp_path / "build" / "user")])
@@ -482,4 +483,5 @@ def test_hostile_lines_under_asan_and_ubsan() -> None:
         "bad_value",
         None,
     ]
-    assert replies[-1]["ok"] is True and replies[-1]["messages"] == 10
+    assert replies[-1]["ok"] is True
+    assert replies[-1]["messages"] == len(load(EDGE_SPEC).messages)

@@ -275,4 +275,11 @@
     <field name="Ints" abbrev="ints" type="message" message-type="AllInts"/>
     <field name="Anything" abbrev="anything" type="message-list"/>
   </message>
+
+  <message id="1010" name="Shelf" abbrev="Shelf" category="Edge">
+    <description>Fields typed by one message that holds no inline message itself, inline and as lists: one with no fields, one of variable size.</description>
+    <field name="Box" abbrev="box" type="message" message-type="Empty"/>
+    <field name="Boxes" abbrev="boxes" type="message-list" message-type="Empty"/>
+    <field name="Squares" abbrev="squares" type="message-list" message-type="Square"/>
+  </message>
 </messages>
