@@ -132,22 +132,23 @@ IMC_ALWAYS_INLINE bool u16(Cursor& c, std::uint16_t& v) {
   return true;
 }
 
-/// n bytes, n <= 16, as two overlapping moves of 8, 4 or 1 bytes (no call).
+/// n bytes, sizeof(Word) <= n <= 2 * sizeof(Word), as two overlapping moves.
+template <class Word>
+IMC_ALWAYS_INLINE void copy_two_words(char* to, const std::uint8_t* from, std::size_t n) {
+  Word head = 0;
+  Word tail = 0;
+  std::memcpy(&head, from, sizeof(Word));
+  std::memcpy(&tail, from + n - sizeof(Word), sizeof(Word));
+  std::memcpy(to, &head, sizeof(Word));
+  std::memcpy(to + n - sizeof(Word), &tail, sizeof(Word));
+}
+
+/// n bytes, n <= 16, without a call.
 IMC_ALWAYS_INLINE void copy_short(char* to, const std::uint8_t* from, std::size_t n) {
   if (n >= 8) {
-    std::uint64_t head = 0;
-    std::uint64_t tail = 0;
-    std::memcpy(&head, from, 8);
-    std::memcpy(&tail, from + n - 8, 8);
-    std::memcpy(to, &head, 8);
-    std::memcpy(to + n - 8, &tail, 8);
+    copy_two_words<std::uint64_t>(to, from, n);
   } else if (n >= 4) {
-    std::uint32_t head = 0;
-    std::uint32_t tail = 0;
-    std::memcpy(&head, from, 4);
-    std::memcpy(&tail, from + n - 4, 4);
-    std::memcpy(to, &head, 4);
-    std::memcpy(to + n - 4, &tail, 4);
+    copy_two_words<std::uint32_t>(to, from, n);
   } else if (n != 0) {
     to[0] = static_cast<char>(from[0]);
     to[n / 2] = static_cast<char>(from[n / 2]);
