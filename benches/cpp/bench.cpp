@@ -132,35 +132,11 @@ IMC_ALWAYS_INLINE bool u16(Cursor& c, std::uint16_t& v) {
   return true;
 }
 
-/// n bytes, sizeof(Word) <= n <= 2 * sizeof(Word), as two overlapping moves.
-template <class Word>
-IMC_ALWAYS_INLINE void copy_two_words(char* to, const std::uint8_t* from, std::size_t n) {
-  Word head = 0;
-  Word tail = 0;
-  std::memcpy(&head, from, sizeof(Word));
-  std::memcpy(&tail, from + n - sizeof(Word), sizeof(Word));
-  std::memcpy(to, &head, sizeof(Word));
-  std::memcpy(to + n - sizeof(Word), &tail, sizeof(Word));
-}
-
-/// n bytes, n <= 16, without a call.
-IMC_ALWAYS_INLINE void copy_short(char* to, const std::uint8_t* from, std::size_t n) {
-  if (n >= 8) {
-    copy_two_words<std::uint64_t>(to, from, n);
-  } else if (n >= 4) {
-    copy_two_words<std::uint32_t>(to, from, n);
-  } else if (n != 0) {
-    to[0] = static_cast<char>(from[0]);
-    to[n / 2] = static_cast<char>(from[n / 2]);
-    to[n - 1] = static_cast<char>(from[n - 1]);
-  }
-}
-
 IMC_ALWAYS_INLINE bool text(Cursor& c, std::string& s) {
   std::uint16_t n = 0;
   if (!u16(c, n) || static_cast<std::size_t>(c.end - c.p) < n) return false;
-  if (s.size() == n && n <= 16)
-    copy_short(&s[0], c.p, n);
+  if (s.size() == n && n <= 16)  // the bound drops copy_short's memcpy branch (2.7x -> 2.4x)
+    imc::detail::copy_short(reinterpret_cast<std::uint8_t*>(&s[0]), c.p, n);
   else
     s.assign(reinterpret_cast<const char*>(c.p), n);
   c.p += n;

@@ -14,33 +14,6 @@ namespace imc::detail {
 
 namespace {
 
-/// Copies n bytes, sizeof(Word) <= n <= 2 * sizeof(Word), as two Word moves
-/// that overlap in the middle.
-template <class Word>
-inline void copy_two_words(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
-  Word head;
-  Word tail;
-  std::memcpy(&head, from, sizeof(Word));
-  std::memcpy(&tail, from + n - sizeof(Word), sizeof(Word));
-  std::memcpy(to, &head, sizeof(Word));
-  std::memcpy(to + n - sizeof(Word), &tail, sizeof(Word));
-}
-
-/// Copies n bytes; up to 16 of them without a call to memcpy (most strings are short).
-inline void copy_short(std::uint8_t* to, const std::uint8_t* from, std::size_t n) noexcept {
-  if (n > 16) {
-    std::memcpy(to, from, n);
-  } else if (n >= 8) {
-    copy_two_words<std::uint64_t>(to, from, n);
-  } else if (n >= 4) {
-    copy_two_words<std::uint32_t>(to, from, n);
-  } else if (n != 0) {
-    to[0] = from[0];
-    to[n / 2] = from[n / 2];
-    to[n - 1] = from[n - 1];
-  }
-}
-
 /// The longest string a std::string holds without a heap block: 15 in
 /// libstdc++ and in MSVC's library, 22 in libc++. (Zero until this file's
 /// static initialisers have run: a string read before then takes assign.)

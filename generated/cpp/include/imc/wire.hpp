@@ -120,6 +120,35 @@ IMC_ALWAYS_INLINE void store(std::uint8_t* p, bool swap, T value) noexcept {
   }
 }
 
+/// Copies n bytes, sizeof(Word) <= n <= 2 * sizeof(Word), as two Word moves
+/// that overlap in the middle.
+template <class Word>
+IMC_ALWAYS_INLINE void copy_two_words(std::uint8_t* to, const std::uint8_t* from,
+                                      std::size_t n) noexcept {
+  Word head;
+  Word tail;
+  std::memcpy(&head, from, sizeof(Word));
+  std::memcpy(&tail, from + n - sizeof(Word), sizeof(Word));
+  std::memcpy(to, &head, sizeof(Word));
+  std::memcpy(to + n - sizeof(Word), &tail, sizeof(Word));
+}
+
+/// Copies n bytes; up to 16 of them without a call to memcpy (most strings are short).
+IMC_ALWAYS_INLINE void copy_short(std::uint8_t* to, const std::uint8_t* from,
+                                  std::size_t n) noexcept {
+  if (n > 16) {
+    std::memcpy(to, from, n);
+  } else if (n >= 8) {
+    copy_two_words<std::uint64_t>(to, from, n);
+  } else if (n >= 4) {
+    copy_two_words<std::uint32_t>(to, from, n);
+  } else if (n != 0) {
+    to[0] = from[0];
+    to[n / 2] = from[n / 2];
+    to[n - 1] = from[n - 1];
+  }
+}
+
 }  // namespace detail
 
 /// Reads values from a payload, never past its end. Every multi-byte value is
