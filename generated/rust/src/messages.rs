@@ -14,7 +14,7 @@ use crate::error::Error;
 use crate::json;
 use crate::packet::MessageType;
 use crate::text::Text;
-use crate::wire::{Reader, Writer};
+use crate::wire::{Order, Reader, Writer};
 use crate::Message;
 
 /// TREX Observation (`TrexObservation`, id 651).
@@ -51,7 +51,11 @@ impl MessageType for TrexObservation {
         Ok(())
     }
 
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        _depth: usize,
+    ) -> Result<(), Error> {
         r.text_into(&mut self.timeline)?;
         r.text_into(&mut self.predicate)?;
         r.text_into(&mut self.attributes)?;
@@ -120,7 +124,11 @@ impl MessageType for TrexCommand {
         Ok(())
     }
 
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        _depth: usize,
+    ) -> Result<(), Error> {
         self.command = TrexCommandCommand(r.u8()?);
         r.text_into(&mut self.goal_id)?;
         r.text_into(&mut self.goal_xml)?;
@@ -187,7 +195,11 @@ impl MessageType for TrexOperation {
         Ok(())
     }
 
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        depth: usize,
+    ) -> Result<(), Error> {
         self.op = TrexOperationOp(r.u8()?);
         r.text_into(&mut self.goal_id)?;
         codec::read_inline_into(r, &mut self.token, depth)?;
@@ -256,7 +268,11 @@ impl MessageType for TrexAttribute {
     }
 
     #[inline]
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        _depth: usize,
+    ) -> Result<(), Error> {
         r.text_into(&mut self.name)?;
         self.attr_type = TrexAttributeAttrType(r.u8()?);
         r.text_into(&mut self.min)?;
@@ -327,7 +343,11 @@ impl MessageType for TrexToken {
     }
 
     #[inline]
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        depth: usize,
+    ) -> Result<(), Error> {
         r.text_into(&mut self.timeline)?;
         r.text_into(&mut self.predicate)?;
         codec::read_list_into(r, &mut self.attributes, depth)?;
@@ -389,7 +409,11 @@ impl MessageType for TrexPlan {
         Ok(())
     }
 
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        depth: usize,
+    ) -> Result<(), Error> {
         r.text_into(&mut self.reactor)?;
         codec::read_list_into(r, &mut self.tokens, depth)?;
         Ok(())
@@ -452,7 +476,11 @@ impl MessageType for Event {
         Ok(())
     }
 
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        _depth: usize,
+    ) -> Result<(), Error> {
         r.text_into(&mut self.topic)?;
         r.text_into(&mut self.data)?;
         Ok(())

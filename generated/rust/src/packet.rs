@@ -10,7 +10,7 @@ use alloc::vec::Vec;
 
 use crate::crc::crc16;
 use crate::error::{Error, ErrorKind};
-use crate::wire::{ByteOrder, Reader, Writer};
+use crate::wire::{BigEndian, ByteOrder, LittleEndian, Order, Reader, Writer};
 use crate::Message;
 
 /// Bytes before the payload.
@@ -51,7 +51,7 @@ pub trait MessageType:
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error>;
     /// Read the payload (no header, no CRC).
     #[inline]
-    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
+    fn decode_at<O: Order>(r: &mut Reader<'_, O>, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
         m.decode_into_at(r, depth)?;
         Ok(m)
@@ -59,7 +59,11 @@ pub trait MessageType:
     /// Read the payload (no header, no CRC) into `self`, reusing its storage:
     /// the capacity of its lists and byte strings, the boxes of its inline
     /// messages. After an error `self` is valid but holds a mix of old and new values.
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error>;
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        depth: usize,
+    ) -> Result<(), Error>;
 
     /// The payload's size in bytes, without encoding it.
     fn payload_size(&self) -> Result<usize, Error> {
@@ -191,16 +195,24 @@ pub fn decode_into_with(
     opts: &DecodeOptions,
     packet: &mut Packet,
 ) -> Result<(), Error> {
-    let order = match buf.get(..2) {
-        Some([0xFE, 0x54]) => ByteOrder::Big,
-        Some([0x54, 0xFE]) => ByteOrder::Little,
-        Some(_) => return Err(Error::new(ErrorKind::BadSync, "not an IMC 5 sync number")),
-        None => return Err(truncated()),
-    };
+    match buf.get(..2) {
+        Some([0x54, 0xFE]) => decode_ordered::<LittleEndian>(buf, opts, packet),
+        Some([0xFE, 0x54]) => decode_ordered::<BigEndian>(buf, opts, packet),
+        Some(_) => Err(Error::new(ErrorKind::BadSync, "not an IMC 5 sync number")),
+        None => Err(truncated()),
+    }
+}
+
+/// [`decode_into_with`] for a packet in byte order `O` (its sync number read).
+fn decode_ordered<O: Order>(
+    buf: &[u8],
+    opts: &DecodeOptions,
+    packet: &mut Packet,
+) -> Result<(), Error> {
     if buf.len() < HEADER_SIZE {
         return Err(truncated());
     }
-    let mut r = Reader::new(&buf[2..HEADER_SIZE], order, opts.max_depth);
+    let mut r = Reader::<O>::new(&buf[2..HEADER_SIZE], opts.max_depth);
     let id = r.u16()?;
     let size = usize::from(r.u16()?);
     let header = Header {
@@ -214,15 +226,11 @@ pub fn decode_into_with(
     let Some(crc_bytes) = buf.get(end..end + FOOTER_SIZE) else {
         return Err(truncated());
     };
-    let crc_bytes = [crc_bytes[0], crc_bytes[1]];
-    let crc = match order {
-        ByteOrder::Little => u16::from_le_bytes(crc_bytes),
-        ByteOrder::Big => u16::from_be_bytes(crc_bytes),
-    };
+    let crc = Reader::<O>::new(crc_bytes, 0).u16()?;
     if crc16(&buf[..end]) != crc {
         return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
     }
-    let mut r = Reader::new(&buf[HEADER_SIZE..end], order, opts.max_depth);
+    let mut r = Reader::<O>::new(&buf[HEADER_SIZE..end], opts.max_depth);
     if !packet.message.decode_id_into_at(id, &mut r, 1)? {
         return Err(Error::new(
             ErrorKind::UnknownMessage,

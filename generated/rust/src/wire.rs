@@ -5,6 +5,7 @@
 //! Byte order and the bounds-checked cursors that read and write a payload.
 
 use alloc::vec::Vec;
+use core::marker::PhantomData;
 
 use crate::error::{Error, ErrorKind};
 use crate::text::Text;
@@ -19,6 +20,36 @@ pub enum ByteOrder {
     Big,
 }
 
+/// A byte order known when the code is compiled. Every decoder is built
+/// once for each order, so no read tests which order it is in: the packet's
+/// sync number picks the decoder once.
+pub trait Order: Copy + core::fmt::Debug + sealed::Sealed {
+    /// The run-time value of this order.
+    const ORDER: ByteOrder;
+}
+
+/// [`ByteOrder::Little`] as a type, for a [`Reader`].
+#[derive(Debug, Clone, Copy)]
+pub struct LittleEndian;
+
+/// [`ByteOrder::Big`] as a type, for a [`Reader`].
+#[derive(Debug, Clone, Copy)]
+pub struct BigEndian;
+
+impl Order for LittleEndian {
+    const ORDER: ByteOrder = ByteOrder::Little;
+}
+
+impl Order for BigEndian {
+    const ORDER: ByteOrder = ByteOrder::Big;
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::LittleEndian {}
+    impl Sealed for super::BigEndian {}
+}
+
 macro_rules! reader_methods {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(
@@ -26,7 +57,10 @@ macro_rules! reader_methods {
             #[inline(always)]
             pub fn $name(&mut self) -> Result<$ty, Error> {
                 let b = self.array()?;
-                Ok(if self.big { <$ty>::from_be_bytes(b) } else { <$ty>::from_le_bytes(b) })
+                Ok(match O::ORDER {
+                    ByteOrder::Little => <$ty>::from_le_bytes(b),
+                    ByteOrder::Big => <$ty>::from_be_bytes(b),
+                })
             }
         )*
     };
@@ -44,24 +78,24 @@ macro_rules! writer_methods {
     };
 }
 
-/// A cursor over a payload being decoded. Every read checks the bounds and
-/// fails with `bad_payload` past the end.
-#[derive(Debug)]
-pub struct Reader<'a> {
+/// A cursor over a payload being decoded in byte order `O`. Every read
+/// checks the bounds and fails with `bad_payload` past the end.
+#[derive(Debug, Clone)]
+pub struct Reader<'a, O: Order> {
     buf: &'a [u8],
     pos: usize,
-    big: bool,
     max_depth: usize,
+    order: PhantomData<O>,
 }
 
-impl<'a> Reader<'a> {
-    /// A reader over `buf` in `order`, refusing inline nesting past `max_depth`.
-    pub fn new(buf: &'a [u8], order: ByteOrder, max_depth: usize) -> Self {
+impl<'a, O: Order> Reader<'a, O> {
+    /// A reader over `buf`, refusing inline nesting past `max_depth`.
+    pub fn new(buf: &'a [u8], max_depth: usize) -> Self {
         Self {
             buf,
             pos: 0,
-            big: order == ByteOrder::Big,
             max_depth,
+            order: PhantomData,
         }
     }
 
@@ -84,8 +118,8 @@ impl<'a> Reader<'a> {
         Ok(Self {
             buf: self.advance(N)?,
             pos: 0,
-            big: self.big,
             max_depth: self.max_depth,
+            order: PhantomData,
         })
     }
 
