@@ -78,8 +78,8 @@ macro_rules! writer_methods {
 /// checks the bounds and fails with `bad_payload` past the end.
 #[derive(Debug, Clone)]
 pub struct Reader<'a, O: Order> {
-    buf: &'a [u8],
-    pos: usize,
+    /// The bytes not read yet: a read is one length check, then a split.
+    rest: &'a [u8],
     max_depth: usize,
     order: PhantomData<O>,
 }
@@ -88,8 +88,7 @@ impl<'a, O: Order> Reader<'a, O> {
     /// A reader over `buf`, refusing inline nesting past `max_depth`.
     pub fn new(buf: &'a [u8], max_depth: usize) -> Self {
         Self {
-            buf,
-            pos: 0,
+            rest: buf,
             max_depth,
             order: PhantomData,
         }
@@ -102,7 +101,7 @@ impl<'a, O: Order> Reader<'a, O> {
 
     /// The bytes not read yet.
     pub fn rest(&self) -> &'a [u8] {
-        self.buf.get(self.pos..).unwrap_or_default()
+        self.rest
     }
 
     /// A reader over the next `N` bytes, taken off this one with a single
@@ -112,8 +111,7 @@ impl<'a, O: Order> Reader<'a, O> {
     #[inline(always)]
     pub fn take<const N: usize>(&mut self) -> Result<Self, Error> {
         Ok(Self {
-            buf: self.advance(N)?,
-            pos: 0,
+            rest: self.advance(N)?,
             max_depth: self.max_depth,
             order: PhantomData,
         })
@@ -122,11 +120,10 @@ impl<'a, O: Order> Reader<'a, O> {
     /// The next `n` bytes, stepped over, or an error when the payload ends first.
     #[inline(always)]
     fn advance(&mut self, n: usize) -> Result<&'a [u8], Error> {
-        let end = self.pos + n;
-        match self.buf.get(self.pos..end) {
-            Some(s) => {
-                self.pos = end;
-                Ok(s)
+        match self.rest.split_at_checked(n) {
+            Some((head, tail)) => {
+                self.rest = tail;
+                Ok(head)
             }
             None => Err(past_end()),
         }
@@ -134,9 +131,13 @@ impl<'a, O: Order> Reader<'a, O> {
 
     #[inline(always)]
     fn array<const N: usize>(&mut self) -> Result<[u8; N], Error> {
-        let mut b = [0u8; N];
-        b.copy_from_slice(self.advance(N)?);
-        Ok(b)
+        match self.rest.split_first_chunk::<N>() {
+            Some((head, tail)) => {
+                self.rest = tail;
+                Ok(*head)
+            }
+            None => Err(past_end()),
+        }
     }
 
     reader_methods!(
@@ -164,11 +165,11 @@ impl<'a, O: Order> Reader<'a, O> {
     #[inline(always)]
     pub fn text_into(&mut self, t: &mut Text) -> Result<(), Error> {
         let n = usize::from(self.u16()?);
-        let rest = self.rest();
-        if n > rest.len() {
+        let rest = self.rest;
+        let Some(tail) = rest.get(n..) else {
             return Err(past_end());
-        }
-        self.pos += n;
+        };
+        self.rest = tail;
         t.0.assign_prefix(rest, n);
         Ok(())
     }
