@@ -95,4 +95,73 @@ bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const cha
   return decode_nested(r, *ptr, where);
 }
 
+namespace {
+
+/// Reads each field through the reader, which swaps every multi-byte value:
+/// the decoder of a packet not in the host's byte order. Its checks come in
+/// the order of the generated decoders' (a list's count before its elements;
+/// an inline id's type, then the depth), so both fail with the same errors.
+class SwappedDecoder final : public FieldVisitor {
+ public:
+  explicit SwappedDecoder(Reader& r) noexcept : r_(r) {}
+
+  bool field(const char* name, std::int8_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::uint8_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::int16_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::uint16_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::int32_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::uint32_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::int64_t& v) override { return r_.get(v, name); }
+  bool field(const char* name, float& v) override { return r_.get(v, name); }
+  bool field(const char* name, double& v) override { return r_.get(v, name); }
+  bool field(const char* name, std::string& v) override { return sized(name, v); }
+  bool field(const char* name, std::vector<std::uint8_t>& v) override { return sized(name, v); }
+
+  bool field(const char* name, InlineRef v) override {
+    std::uint16_t id = 0;
+    if (!r_.get(id, name)) return false;
+    if (id != null_message_id && !v.allows(id)) return r_.fail(Errc::bad_inline, name);
+    // The nested message's decode_fields comes back here: the reader swaps.
+    return decode_dynamic_inline(r_, v.handle, id, name);
+  }
+
+  bool field(const char* name, ListRef& list) override {
+    std::uint16_t count = 0;
+    if (!r_.get(count, name)) return false;
+    if (r_.remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
+    list.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      std::uint16_t id = 0;
+      if (!r_.get(id, name)) return false;
+      std::unique_ptr<Message> m;
+      if (id != null_message_id) {
+        if (!list.allows(id) || !(m = make_message(id))) return r_.fail(Errc::bad_inline, name);
+        if (!decode_nested(r_, *m, name)) return false;
+      }
+      list.set(i, std::move(m));
+    }
+    return true;
+  }
+
+ private:
+  template <class Bytes>
+  bool sized(const char* name, Bytes& out) {
+    std::uint16_t n = 0;
+    if (!r_.get(n, name)) return false;
+    if (r_.remaining() < n) return r_.fail(Errc::bad_payload, name);
+    read_bytes(out, r_.position(), n);
+    r_.skip(n);
+    return true;
+  }
+
+  Reader& r_;
+};
+
+}  // namespace
+
+bool decode_swapped(Reader& r, Message& m) {
+  SwappedDecoder d(r);
+  return m.visit_fields(d);
+}
+
 }  // namespace imc::detail

@@ -31,6 +31,7 @@ bool TrexObservation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexObservation::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }
@@ -55,6 +56,7 @@ bool TrexCommand::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexCommand::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }
@@ -79,6 +81,7 @@ bool TrexOperation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexOperation::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }
@@ -103,6 +106,7 @@ bool TrexAttribute::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexAttribute::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }
@@ -127,6 +131,7 @@ bool TrexToken::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexToken::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }
@@ -151,6 +156,7 @@ bool TrexPlan::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexPlan::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }
@@ -175,6 +181,7 @@ bool Event::encode_fields(Writer& w) const noexcept {
 }
 
 bool Event::decode_fields(Reader& r) {
+  if (r.swaps()) return detail::decode_swapped(r, *this);
   detail::FieldDecoder d(r);
   return decode_with(d) && d.finish();
 }

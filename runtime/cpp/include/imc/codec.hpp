@@ -194,6 +194,16 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 // call, read_bytes). A nested message of a known type that holds no inline
 // message itself has its fields read by the same decoder, in line; one that
 // does is a direct call to its decode_fields.
+//
+// Those decoders read the host's byte order only, so no load tests the order.
+// A packet in the other order (rare: IMC senders write their host's order,
+// and nearly every host is little-endian) is read by decode_swapped instead,
+// one routine for every message type, through the message's visit_fields.
+
+/// Reads the fields of m from a reader whose packet is not in the host's
+/// byte order (out of line, src/codec.cpp): the same checks and errors as the
+/// message's own decoder, one virtual call per field.
+bool decode_swapped(Reader& r, Message& m);
 
 /// Out of line (src/codec.cpp), so that each plaintext or rawdata field is
 /// one call rather than a copy routine of its own: puts the n bytes at p into
@@ -257,8 +267,8 @@ bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const cha
 /// functions are forced inline, so that a message's decoder is one function.
 class FieldDecoder {
  public:
-  explicit FieldDecoder(Reader& r) noexcept
-      : r_(r), p_(r.position()), end_(r.end()), swap_(r.swaps()) {}
+  /// r reads a packet in the host's byte order.
+  explicit FieldDecoder(Reader& r) noexcept : r_(r), p_(r.position()), end_(r.end()) {}
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
@@ -359,7 +369,7 @@ class FieldDecoder {
 
   template <class T>
   IMC_ALWAYS_INLINE void load_next(T& value) noexcept {
-    load(p_, swap_, value);
+    load(p_, false, value);
     p_ += sizeof(T);
   }
 
@@ -376,7 +386,13 @@ class FieldDecoder {
     std::uint16_t n = 0;
     if (!take(n, name)) return false;
     if (remaining() < n) return r_.fail(Errc::bad_payload, name);
-    read_bytes(out, p_, n);
+    if (out.size() == n && n <= 16) {
+      // Into a reused message, most strings are as long as before: the copy
+      // in line, where each field's branches are predicted on their own.
+      copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);
+    } else {
+      read_bytes(out, p_, n);
+    }
     p_ += n;
     return true;
   }
@@ -384,17 +400,15 @@ class FieldDecoder {
   Reader& r_;
   const std::uint8_t* p_;    // the next field's first byte
   const std::uint8_t* end_;  // the payload's end
-  bool swap_;                // the packet's byte order is not the host's
 };
 
-/// For messages of fixed size: one bounds check, then plain reads through a
-/// local cursor (which the compiler keeps in a register).
+/// For messages of fixed size: one bounds check, then plain reads in the
+/// host's byte order through a local cursor (which the compiler keeps in a register).
 struct DecodeFixedVisitor {
   const std::uint8_t* p;
-  bool swap;
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char*, T& value) noexcept {
-    load(p, swap, value);
+    load(p, false, value);
     p += sizeof(T);
     return true;
   }
@@ -404,8 +418,9 @@ struct DecodeFixedVisitor {
 template <class M>
 bool decode_fields(Reader& r, M& m) {
   static_assert(M::IS_FIXED, "a message of variable size lists its fields to a FieldDecoder");
+  if (r.swaps()) return decode_swapped(r, m);
   if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
-  DecodeFixedVisitor v{r.position(), r.swaps()};
+  DecodeFixedVisitor v{r.position()};
   M::for_each_field(m, v);
   r.skip(M::MIN_SIZE);
   return true;
