@@ -175,7 +175,7 @@ fn read_count<O: Order>(r: &mut Reader<'_, O>) -> Result<usize, Error> {
 pub fn read_list_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut Vec<Option<T>>, depth: usize) -> Result<(), Error> {
     // The elements are read through a copy of the cursor, which the compiler
     // keeps in registers across the elements' reads decoded in line; read
-    // through `r`, its position went back to memory after every field.
+    // through `r`, the cursor went back to memory after every field.
     let mut local = r.clone();
     let res = read_elements_into(&mut local, v, depth);
     *r = local;

@@ -215,7 +215,7 @@ pub fn read_list_into<T: MessageType, O: Order>(
 ) -> Result<(), Error> {
     // The elements are read through a copy of the cursor, which the compiler
     // keeps in registers across the elements' reads decoded in line; read
-    // through `r`, its position went back to memory after every field.
+    // through `r`, the cursor went back to memory after every field.
     let mut local = r.clone();
     let res = read_elements_into(&mut local, v, depth);
     *r = local;
