@@ -32,7 +32,7 @@ bool TrexObservation::encode_fields(Writer& w) const noexcept {
 
 bool TrexObservation::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 
@@ -57,7 +57,7 @@ bool TrexCommand::encode_fields(Writer& w) const noexcept {
 
 bool TrexCommand::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 
@@ -82,7 +82,7 @@ bool TrexOperation::encode_fields(Writer& w) const noexcept {
 
 bool TrexOperation::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 
@@ -107,7 +107,7 @@ bool TrexAttribute::encode_fields(Writer& w) const noexcept {
 
 bool TrexAttribute::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 
@@ -132,7 +132,7 @@ bool TrexToken::encode_fields(Writer& w) const noexcept {
 
 bool TrexToken::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 
@@ -157,7 +157,7 @@ bool TrexPlan::encode_fields(Writer& w) const noexcept {
 
 bool TrexPlan::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 
@@ -182,7 +182,7 @@ bool Event::encode_fields(Writer& w) const noexcept {
 
 bool Event::decode_fields(Reader& r) {
   if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder d(r);
+  detail::FieldDecoder<> d(r);
   return decode_with(d) && d.finish();
 }
 

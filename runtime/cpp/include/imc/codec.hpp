@@ -265,6 +265,12 @@ bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const cha
 /// the compiler keeps in a register (the reader's would be reloaded after
 /// every string copy), and hands it to the reader for nested messages. Its
 /// functions are forced inline, so that a message's decoder is one function.
+///
+/// Leaf is true for the decoder of a nested message read in line (leaf()
+/// below). There, as in a message-list's elements, a string as long as the
+/// one it replaces is copied in line, where each field's branches are
+/// predicted on their own; elsewhere a string is one call (less code to compile).
+template <bool Leaf = false>
 class FieldDecoder {
  public:
   /// r reads a packet in the host's byte order.
@@ -360,8 +366,18 @@ class FieldDecoder {
       entered = true;
     }
     if (!ptr) ptr = T::create();  // an Inline<T> holds a T or nothing
-    return static_cast<T&>(*ptr).decode_with(*this);
+    FieldDecoder<true> fields(r_, p_, end_);
+    const bool ok = static_cast<T&>(*ptr).decode_with(fields);
+    p_ = fields.p_;
+    return ok;
   }
+
+  template <bool>
+  friend class FieldDecoder;
+
+  /// The decoder of a nested message read in line, at p (the cursor of the enclosing one).
+  FieldDecoder(Reader& r, const std::uint8_t* p, const std::uint8_t* end) noexcept
+      : r_(r), p_(p), end_(end) {}
 
   IMC_ALWAYS_INLINE std::size_t remaining() const noexcept {
     return static_cast<std::size_t>(end_ - p_);
@@ -386,9 +402,7 @@ class FieldDecoder {
     std::uint16_t n = 0;
     if (!take(n, name)) return false;
     if (remaining() < n) return r_.fail(Errc::bad_payload, name);
-    if (out.size() == n && n <= 16) {
-      // Into a reused message, most strings are as long as before: the copy
-      // in line, where each field's branches are predicted on their own.
+    if (Leaf && out.size() == n && n <= 16) {
       copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);
     } else {
       read_bytes(out, p_, n);
