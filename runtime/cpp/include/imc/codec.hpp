@@ -192,8 +192,9 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 // FieldDecoder in its own decode_fields (messages.cpp.j2), which reads them
 // inline through a cursor of its own (plaintext and rawdata bytes are one
 // call, read_bytes). A nested message of a known type that holds no inline
-// message itself has its fields read by the same decoder, in line; one that
-// does is a direct call to its decode_fields.
+// message itself has its fields read in line by a decoder of the same kind,
+// on the same cursor, which copies short strings in line; one that does is a
+// direct call to its decode_fields.
 //
 // Those decoders read the host's byte order only, so no load tests the order.
 // A packet in the other order (rare: IMC senders write their host's order,
@@ -266,10 +267,11 @@ bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const cha
 /// every string copy), and hands it to the reader for nested messages. Its
 /// functions are forced inline, so that a message's decoder is one function.
 ///
-/// Leaf is true for the decoder of a nested message read in line (leaf()
-/// below). There, as in a message-list's elements, a string as long as the
-/// one it replaces is copied in line, where each field's branches are
-/// predicted on their own; elsewhere a string is one call (less code to compile).
+/// Leaf is true for the decoder that leaf() below hands a nested message read
+/// in line (an inline field's or a list element's). There a string as long as
+/// the one it replaces (in a reused message) is copied in line, where each
+/// field's branches are predicted on their own; elsewhere a string is one
+/// call, which is less code to compile.
 template <bool Leaf = false>
 class FieldDecoder {
  public:
