@@ -4,9 +4,13 @@
 //   {"op":"decode","hex":"54fe...","strict":false}
 //   {"op":"encode","message":M,"byte_order":"little"}
 // Every line gets a reply; a line that is not a request is a bad_value reply.
+// Each packet that decodes is also decoded into a message kept from the last
+// packet of the same id (storage reused); a difference is a bad_value reply.
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "imc/imc.hpp"
@@ -32,6 +36,9 @@ std::string info() {
   return out;
 }
 
+/// A message per id, decoded into again by every decode of that id.
+std::unordered_map<std::uint16_t, std::unique_ptr<imc::Message>> reused;
+
 std::string decode(const json::Value& request) {
   const json::Value* hex = request.find("hex");
   const json::Value* strict = request.find("strict");
@@ -46,6 +53,14 @@ std::string decode(const json::Value& request) {
   }
   auto message = imc::decode(bytes, options);
   if (!message) return error_reply(message.error());
+  // The same packet decoded into a message kept from the last decode of this
+  // id (other lengths, list sizes and nulls), whose storage is reused, must
+  // come out equal: that path is not the new message's.
+  std::unique_ptr<imc::Message>& kept = reused[(*message)->message_id()];
+  if (!kept) kept = imc::make_message((*message)->message_id());
+  if (imc::Error e = imc::decode(bytes, *kept, options); e || !(*kept == **message)) {
+    return error_reply({imc::Errc::bad_value, "testee: decoding into a reused message differs"});
+  }
   std::string out = "{\"ok\":true,\"message\":";
   json::write_message(out, **message);
   out += '}';
