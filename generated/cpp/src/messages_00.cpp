@@ -31,9 +31,7 @@ bool TrexObservation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexObservation::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool TrexObservation::visit_fields(FieldVisitor& v) {
@@ -56,9 +54,7 @@ bool TrexCommand::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexCommand::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool TrexCommand::visit_fields(FieldVisitor& v) {
@@ -81,9 +77,7 @@ bool TrexOperation::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexOperation::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool TrexOperation::visit_fields(FieldVisitor& v) {
@@ -106,9 +100,7 @@ bool TrexAttribute::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexAttribute::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool TrexAttribute::visit_fields(FieldVisitor& v) {
@@ -131,9 +123,7 @@ bool TrexToken::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexToken::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool TrexToken::visit_fields(FieldVisitor& v) {
@@ -156,9 +146,7 @@ bool TrexPlan::encode_fields(Writer& w) const noexcept {
 }
 
 bool TrexPlan::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool TrexPlan::visit_fields(FieldVisitor& v) {
@@ -181,9 +169,7 @@ bool Event::encode_fields(Writer& w) const noexcept {
 }
 
 bool Event::decode_fields(Reader& r) {
-  if (r.swaps()) return detail::decode_swapped(r, *this);
-  detail::FieldDecoder<> d(r);
-  return decode_with(d) && d.finish();
+  return detail::decode_fields(r, *this);
 }
 
 bool Event::visit_fields(FieldVisitor& v) {

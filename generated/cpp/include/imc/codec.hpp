@@ -190,9 +190,9 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 
 // --- decode -----------------------------------------------------------------
 //
-// A message of fixed size is read by decode_fields below: one bounds check,
-// then plain loads. A message of variable size lists its fields to a
-// FieldDecoder in its own decode_fields (messages.cpp.j2), which reads them
+// Every message's decode_fields calls decode_fields below. A message of fixed
+// size is one bounds check, then plain loads. A message of variable size
+// lists its fields (its decode_with) to a FieldDecoder, which reads them
 // inline through a cursor of its own (plaintext and rawdata bytes are one
 // call, read_bytes). A nested message of a known type that holds no inline
 // message itself has its fields read in line by a decoder of the same kind,
@@ -433,16 +433,22 @@ struct DecodeFixedVisitor {
   }
 };
 
-/// The decoder of a message of fixed size.
+/// The decoder of every message: a packet in the other byte order goes to
+/// decode_swapped; a message of fixed size is one bounds check and plain
+/// loads; one of variable size lists its fields to a FieldDecoder.
 template <class M>
 bool decode_fields(Reader& r, M& m) {
-  static_assert(M::IS_FIXED, "a message of variable size lists its fields to a FieldDecoder");
   if (r.swaps()) return decode_swapped(r, m);
-  if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
-  DecodeFixedVisitor v{r.position()};
-  M::for_each_field(m, v);
-  r.skip(M::MIN_SIZE);
-  return true;
+  if constexpr (M::IS_FIXED) {
+    if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
+    DecodeFixedVisitor v{r.position()};
+    M::for_each_field(m, v);
+    r.skip(M::MIN_SIZE);
+    return true;
+  } else {
+    FieldDecoder<> d(r);
+    return m.decode_with(d) && d.finish();
+  }
 }
 
 // --- visitors ---------------------------------------------------------------
