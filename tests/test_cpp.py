@@ -172,6 +172,27 @@ def test_identifiers() -> None:
     assert cpp.type_name("Message") == "Message_"
 
 
+def test_message_sources_are_split_evenly_by_compile_cost() -> None:
+    """IMC 5.4.31's messages go to consecutive sources of about the same cost:
+    every message once, in id order, no source further from the mean than
+    its costliest message."""
+    spec = load(IMC_5_4_31)
+    ordered = sorted(spec.messages, key=lambda m: m.id)
+    costs = {m.id: cpp.compile_cost(spec, m) for m in ordered}
+    chunks = [chunk for _, chunk in cpp.context(spec)["chunks"]]  # type: ignore[union-attr]
+    assert len(chunks) == round(sum(costs.values()) / cpp.COST_PER_SOURCE) >= 8
+    assert [m["id"] for chunk in chunks for m in chunk] == [m.id for m in ordered]
+    mean = sum(costs.values()) / len(chunks)
+    for chunk in chunks:
+        total = sum(costs[int(m["id"])] for m in chunk)
+        assert abs(total - mean) <= max(costs[int(m["id"])] for m in chunk)
+    # A list costs more than a plaintext, which costs more than a number.
+    by_abbrev = {m.abbrev: costs[m.id] for m in ordered}
+    assert by_abbrev["TrexToken"] > by_abbrev["TrexAttribute"] > by_abbrev["Heartbeat"]
+    # A small spec is one source.
+    assert len(cpp.context(load(PROJECT_SPEC))["chunks"]) == 1  # type: ignore[arg-type]
+
+
 def test_edge_names_and_types() -> None:
     files = cpp.render(load(EDGE_SPEC))
     drawing = files["include/imc/messages/Drawing.hpp"]
@@ -205,7 +226,10 @@ def generated() -> dict[str, Path]:
 @pytest.mark.parametrize("cxx", COMPILERS)
 @pytest.mark.parametrize("spec", ["IMC", "edge"])
 def test_builds_warning_free(generated: dict[str, Path], spec: str, cxx: str) -> None:
-    cmake_build(generated[spec], CACHE / f"build-{spec}-{cxx}", cxx=cxx)
+    # The edge spec's builds without the precompiled header: each source then
+    # compiles with its own includes only.
+    defs = ["-DIMC_PRECOMPILE_HEADERS=OFF"] if spec == "edge" else []
+    cmake_build(generated[spec], CACHE / f"build-{spec}-{cxx}", *defs, cxx=cxx)
 
 
 def test_lsts_spec_builds_warning_free(generated: dict[str, Path]) -> None:
@@ -297,6 +321,54 @@ def test_imc_generate_runs_imcgen_for_a_users_spec(tmp_path: Path) -> None:
     )
     cmake_build(src, tmp_path / "build")
     run([str(tmp_path / "build" / "user")])
+
+
+# Encoding a chain of messages (Nests, then a Flagged; edge spec) deeper than the limit fails
+# with too_deep in both byte orders, at the same place: the other byte order
+# has an encoder of its own (detail::encode_swapped). One as deep as the limit
+# encodes in both, to the same message.
+DEPTH_MAIN = r"""
+#include <cstring>
+#include <imc/imc.hpp>
+
+int main() {
+  for (unsigned depth : {imc::default_max_depth, imc::default_max_depth + 1}) {
+    imc::Nest top;
+    imc::Nest* last = &top;
+    for (unsigned i = 2; i < depth; ++i) last = &last->child.emplace<imc::Nest>();
+    last->child.emplace<imc::Flagged>().mode = imc::Mode::FAILED;  // the depth-th message
+    const imc::Nest& chain = top;
+    auto little = imc::encode(chain, imc::ByteOrder::little);
+    auto big = imc::encode(chain, imc::ByteOrder::big);
+    if (depth == imc::default_max_depth + 1) {
+      if (little || big) return 1;
+      if (little.error().code != imc::Errc::too_deep || big.error().code != imc::Errc::too_deep)
+        return 2;
+      if (std::strcmp(little.error().detail, big.error().detail) != 0) return 3;
+      continue;
+    }
+    if (!little || !big || little->size() != big->size() || *little == *big) return 4;
+    for (const auto* bytes : {&*little, &*big}) {
+      auto back = imc::decode(*bytes);
+      if (!back || !(**back == top)) return 5;
+    }
+  }
+  return 0;
+}
+"""
+
+
+def test_encode_depth_limit_in_both_byte_orders(generated: dict[str, Path], tmp_path: Path) -> None:
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.16)\nproject(depth LANGUAGES CXX)\n"
+        f"add_subdirectory({generated['edge']} imc)\n"
+        "add_executable(depth main.cpp)\ntarget_link_libraries(depth PRIVATE imc::imc)\n"
+    )
+    (src / "main.cpp").write_text(DEPTH_MAIN)
+    cmake_build(src, tmp_path / "build")
+    run([str(tmp_path / "build" / "depth")])
 
 
 # --- the message cache ------------------------------------------------------------

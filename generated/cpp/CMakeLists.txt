@@ -11,14 +11,16 @@ project(imc VERSION 5.4.31 LANGUAGES CXX)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# The longest to compile first (ninja starts them in this order), so that no
+# long one is left running alone at the end.
 add_library(imc
+  src/messages_00.cpp
+  src/json.cpp
+  src/factory.cpp
   src/codec.cpp
   src/crc16.cpp
-  src/json.cpp
   src/message_alloc.cpp
   src/packet.cpp
-  src/factory.cpp
-  src/messages_00.cpp
 )
 add_library(imc::imc ALIAS imc)
 target_compile_features(imc PUBLIC cxx_std_17)
@@ -35,6 +37,25 @@ target_include_directories(imc PUBLIC
 option(IMC_MESSAGE_CACHE "keep freed message blocks in a per-thread cache" ON)
 if(NOT IMC_MESSAGE_CACHE)
   target_compile_definitions(imc PRIVATE IMC_MESSAGE_CACHE=0)
+endif()
+
+# Precompiled headers: the standard headers and the runtime's codec.hpp, which
+# nearly every source includes, are parsed once rather than once per source.
+# Off by default under a compiler launcher such as ccache, which without its
+# pch_defines,time_macros sloppiness caches no source that uses one.
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(imc_pch_default OFF)
+else()
+  set(imc_pch_default ON)
+endif()
+option(IMC_PRECOMPILE_HEADERS "precompile the headers every source of the library includes" ${imc_pch_default})
+if(IMC_PRECOMPILE_HEADERS)
+  target_precompile_headers(imc PRIVATE
+    <cstddef> <cstdint> <cstring> <memory> <string> <string_view> <type_traits> <vector>
+    ${CMAKE_CURRENT_SOURCE_DIR}/include/imc/codec.hpp)
+  # Small sources that need little of it, compiled while the header is.
+  set_source_files_properties(src/crc16.cpp src/message_alloc.cpp
+    PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
 
 # imc_generate(): run imcgen on your own IMC.xml as part of the build.

@@ -22,8 +22,10 @@ from ..render import environment, templates_root
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
 
-#: Messages per generated translation unit, so a large spec compiles in parallel.
-MESSAGES_PER_SOURCE = 40
+#: The messages are split into translation units of about this compile cost
+#: each (see compile_cost), so that a large spec compiles in parallel, in
+#: sources of even size: IMC 5.4.31 makes 10.
+COST_PER_SOURCE = 120.0
 
 CPP_KEYWORDS = frozenset(
     [
@@ -525,6 +527,7 @@ def message_context(
             {
                 "abbrev": f.abbrev,
                 "member": members[f.abbrev],
+                "variable": f.is_variable,
                 "type": ctype,
                 "init": init,
                 "doc": doc,
@@ -564,6 +567,46 @@ def message_context(
     }
 
 
+def compile_cost(spec: Spec, m: Message) -> float:
+    """An estimate of the compiler's work for a message's code, in MB of g++
+    12's memory at -O2 (fitted to the 349 messages of IMC 5.4.31 compiled one
+    per source; it explains 95% of their spread): a message-list's field
+    instantiates a vector, its list visitor and its loops, and a list or inline
+    field of a type that nests nothing has that type's fields read in line."""
+    cost = 2.0
+    for f in m.fields:
+        kind = f.type.kind
+        if kind in ("int", "float"):
+            cost += 0.13
+        elif f.type_name == "message-list":
+            cost += 5.1
+        elif f.type_name == "message":
+            one = f.allowed is not None and len(f.allowed) == 1
+            cost += 1.35 if one else 0.77
+        else:
+            cost += 0.5
+        target = spec.by_abbrev.get(f.message_type or "")
+        if f.type.is_inline and target is not None and not target.nests_messages:
+            cost += 0.14 * len(target.fields)
+    return cost
+
+
+def split_evenly(
+    items: list[dict[str, object]], costs: list[float]
+) -> list[list[dict[str, object]]]:
+    """Consecutive runs of items of about COST_PER_SOURCE each: a run ends at
+    the item nearest each multiple of total / count."""
+    total = sum(costs)
+    count = max(1, round(total / COST_PER_SOURCE))
+    chunks: list[list[dict[str, object]]] = [[] for _ in range(count)]
+    done = 0.0
+    for item, cost in zip(items, costs):
+        index = min(count - 1, int((done + cost / 2) * count / total)) if total else 0
+        chunks[index].append(item)
+        done += cost
+    return [c for c in chunks if c]
+
+
 def context(spec: Spec) -> dict[str, object]:
     enums = global_enums(spec)
     by_abbrev = {str(e["name"]): e for e in enums}
@@ -571,18 +614,15 @@ def context(spec: Spec) -> dict[str, object]:
         e.abbrev: by_abbrev[type_name(e.abbrev)]
         for e in list(spec.enumerations) + list(spec.bitfields)
     }
-    messages = [
-        message_context(spec, m, globals_) for m in sorted(spec.messages, key=lambda m: m.id)
-    ]
+    ordered = sorted(spec.messages, key=lambda m: m.id)
+    messages = [message_context(spec, m, globals_) for m in ordered]
     groups = []
     for g in spec.groups:
         ids = sorted(spec.by_abbrev[a].id for a in g.members if a in spec.by_abbrev)
         groups.append(
             {"name": type_name(g.abbrev), "abbrev": g.abbrev, "doc": one_line(g.name), "ids": ids}
         )
-    chunks = [
-        messages[i : i + MESSAGES_PER_SOURCE] for i in range(0, len(messages), MESSAGES_PER_SOURCE)
-    ]
+    chunks = split_evenly(messages, [compile_cost(spec, m) for m in ordered])
     sources = [f"src/messages_{i:02d}.cpp" for i in range(len(chunks))]
     version = re.match(r"\d+(\.\d+){0,3}", spec.version or "")
     return {

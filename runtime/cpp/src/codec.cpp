@@ -1,7 +1,8 @@
 // The out-of-line parts of the generic codec (imc/codec.hpp), shared by every
 // message type: encoding variable-length fields and inline messages; reading
 // plaintext and rawdata bytes, and inline messages of a type known only at
-// run time.
+// run time; and the one encoder and one decoder of packets not in the host's
+// byte order.
 #include "imc/codec.hpp"
 
 #include <array>
@@ -38,22 +39,22 @@ construct_short_table(std::index_sequence<N...>) noexcept {
 /// construct_short<n> by n, for n < 16.
 constexpr auto construct_short_by_size = construct_short_table(std::make_index_sequence<16>{});
 
-template <class Bytes>
-std::uint8_t* write_sized(std::uint8_t* p, bool swap, const Bytes& v) noexcept {
-  store(p, swap, static_cast<std::uint16_t>(v.size()));
+/// Writes v's 2-byte length (swapped when Swap) and its bytes at p; returns the end.
+template <bool Swap, class Bytes>
+std::uint8_t* write_sized(std::uint8_t* p, const Bytes& v) noexcept {
+  store(p, Swap, static_cast<std::uint16_t>(v.size()));
   copy_short(p + 2, reinterpret_cast<const std::uint8_t*>(v.data()), v.size());
   return p + 2 + v.size();
 }
 
 }  // namespace
 
-std::uint8_t* encode_text(std::uint8_t* p, bool swap, const std::string& v) noexcept {
-  return write_sized(p, swap, v);
+std::uint8_t* encode_text(std::uint8_t* p, const std::string& v) noexcept {
+  return write_sized<false>(p, v);
 }
 
-std::uint8_t* encode_bytes(std::uint8_t* p, bool swap,
-                           const std::vector<std::uint8_t>& v) noexcept {
-  return write_sized(p, swap, v);
+std::uint8_t* encode_bytes(std::uint8_t* p, const std::vector<std::uint8_t>& v) noexcept {
+  return write_sized<false>(p, v);
 }
 
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
@@ -159,6 +160,64 @@ class SwappedDecoder final : public FieldVisitor {
 bool decode_swapped(Reader& r, Message& m) {
   SwappedDecoder d(r);
   return m.visit_fields(d);
+}
+
+namespace {
+
+/// Writes each field through the writer, which swaps every multi-byte value:
+/// the encoder of a packet not in the host's byte order. It only reads the
+/// fields.
+class SwappedEncoder final : public FieldVisitor {
+ public:
+  explicit SwappedEncoder(Writer& w) noexcept : w_(w) {}
+
+  bool field(const char*, std::int8_t& v) override { return put(v); }
+  bool field(const char*, std::uint8_t& v) override { return put(v); }
+  bool field(const char*, std::int16_t& v) override { return put(v); }
+  bool field(const char*, std::uint16_t& v) override { return put(v); }
+  bool field(const char*, std::int32_t& v) override { return put(v); }
+  bool field(const char*, std::uint32_t& v) override { return put(v); }
+  bool field(const char*, std::int64_t& v) override { return put(v); }
+  bool field(const char*, float& v) override { return put(v); }
+  bool field(const char*, double& v) override { return put(v); }
+  bool field(const char*, std::string& v) override { return sized(v); }
+  bool field(const char*, std::vector<std::uint8_t>& v) override { return sized(v); }
+
+  bool field(const char* name, InlineRef v) override {
+    // The nested message's encode_fields comes back here: the writer swaps.
+    return encode_inline(w_, v.handle, name);
+  }
+
+  bool field(const char* name, ListRef& list) override {
+    w_.put(static_cast<std::uint16_t>(list.size()));
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (!encode_inline(w_, list.at(i), name)) return false;
+    }
+    return true;
+  }
+
+ private:
+  template <class T>
+  bool put(T v) noexcept {
+    w_.put(v);
+    return true;
+  }
+
+  template <class Bytes>
+  bool sized(const Bytes& v) noexcept {
+    w_.seek(write_sized<true>(w_.position(), v));
+    return true;
+  }
+
+  Writer& w_;
+};
+
+}  // namespace
+
+bool encode_swapped(Writer& w, const Message& m) noexcept {
+  SwappedEncoder e(w);
+  // The encoder only reads the fields (see Message::visit_fields).
+  return const_cast<Message&>(m).visit_fields(e);
 }
 
 }  // namespace imc::detail

@@ -36,69 +36,64 @@ template <class T>
 struct IsLeafInline<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES> {};
 
 // --- size -------------------------------------------------------------------
+//
+// A message's MIN_SIZE counts each fixed-size field and the 2-byte length,
+// count or id that starts each variable-size one; its payload_size adds what
+// follows those 2 bytes in each variable-size field (the generated function
+// names only those fields).
 
+/// An inline message's bytes: its id, then its fields (none when null).
 inline std::size_t inline_size(const InlineBase& v) noexcept {
   return 2 + (v ? v.get()->payload_size() : 0);
 }
 
-template <class T>
-std::size_t wire_size(const T& value) noexcept {
-  if constexpr (IsInline<T>::value) {
-    return inline_size(value);
-  } else {
-    static_assert(is_scalar_v<T>);
-    return sizeof(T);
-  }
+/// The bytes of a variable-size field after its first 2.
+inline std::size_t size_after_prefix(const std::string& v) noexcept {
+  return v.size();
 }
-inline std::size_t wire_size(const std::string& v) noexcept {
-  return 2 + v.size();
+inline std::size_t size_after_prefix(const std::vector<std::uint8_t>& v) noexcept {
+  return v.size();
 }
-inline std::size_t wire_size(const std::vector<std::uint8_t>& v) noexcept {
-  return 2 + v.size();
+inline std::size_t size_after_prefix(const InlineBase& v) noexcept {
+  return v ? v.get()->payload_size() : 0;
 }
 template <class H>
-std::size_t wire_size(const std::vector<H>& list) noexcept {
-  std::size_t n = 2;
+std::size_t size_after_prefix(const std::vector<H>& list) noexcept {
+  std::size_t n = 0;
   for (const InlineBase& h : list)
     n += inline_size(h);
   return n;
 }
 
-struct SizeVisitor {
-  std::size_t size = 0;
-  template <class T>
-  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
-    size += wire_size(value);
-    return true;
-  }
-};
-
-template <class M>
-std::size_t payload_size(const M& m) noexcept {
-  if constexpr (M::IS_FIXED) {
-    return M::MIN_SIZE;
-  } else {
-    SizeVisitor v;
-    M::for_each_field(m, v);
-    return v.size;
-  }
+/// The payload size of a message of variable size: min_size (its MIN_SIZE)
+/// and the rest of each of its variable-size fields.
+template <class... Variable>
+std::size_t payload_size(std::size_t min_size, const Variable&... fields) noexcept {
+  return (min_size + ... + size_after_prefix(fields));
 }
 
 // --- encode -----------------------------------------------------------------
+//
+// The encoders below write the host's byte order only, so no store tests the
+// order. A packet asked for in the other order is written by encode_swapped
+// instead, one routine for every message type, through the message's
+// visit_fields (as decode_swapped reads one).
+
+/// Writes the fields of m in the byte order that is not the host's (out of
+/// line, src/codec.cpp): the same bytes and errors as the message's own
+/// encoder with every multi-byte value swapped, one virtual call per field.
+bool encode_swapped(Writer& w, const Message& m) noexcept;
 
 // Out of line (src/codec.cpp), so that each message's codec stays small to compile.
 /// Writes the 2-byte length and the bytes at p; returns the end.
-std::uint8_t* encode_text(std::uint8_t* p, bool swap, const std::string& v) noexcept;
-std::uint8_t* encode_bytes(std::uint8_t* p, bool swap, const std::vector<std::uint8_t>& v) noexcept;
+std::uint8_t* encode_text(std::uint8_t* p, const std::string& v) noexcept;
+std::uint8_t* encode_bytes(std::uint8_t* p, const std::vector<std::uint8_t>& v) noexcept;
 /// An inline message of a type known only at run time (a group or any).
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 
-/// An inline message: its id (or the null id), then its fields one level
-/// deeper. M is Message for a field of a group or of any type, whose calls
-/// are virtual, or the field's one final type, whose id is then a constant
-/// and its encode_fields a direct call.
-template <class M>
-bool encode_nested(Writer& w, const M* m, const char* where) noexcept {
+/// An inline message of a type known only at run time: its id (or the null
+/// id), then its fields one level deeper, through its virtual encode_fields.
+inline bool encode_nested(Writer& w, const Message* m, const char* where) noexcept {
   if (m == nullptr) {
     w.put(null_message_id);
     return true;
@@ -110,10 +105,31 @@ bool encode_nested(Writer& w, const M* m, const char* where) noexcept {
   return ok;
 }
 
-/// An inline message of the one type T.
+template <class M>
+bool encode_host_order(Writer& w, const M& m) noexcept;
+
+/// An inline message of the one type T, written by the host-order encoders
+/// below. When T holds no inline message itself, its fields are written by
+/// encode_host_order<T>, which the compiler may inline here, whatever source
+/// T's own functions are in; otherwise by T's encode_fields (a direct call:
+/// T is final).
 template <class T>
 bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
-  return encode_nested(w, h.get(), where);
+  const T* m = h.get();
+  if (m == nullptr) {
+    w.put(null_message_id);
+    return true;
+  }
+  w.put(T::ID);
+  if (!w.enter(where)) return false;
+  bool ok = false;
+  if constexpr (T::NESTS_MESSAGES) {
+    ok = m->encode_fields(w);
+  } else {
+    ok = encode_host_order(w, *m);
+  }
+  w.leave();
+  return ok;
 }
 
 /// Writes the fields of a message of variable size through a cursor of its
@@ -123,7 +139,6 @@ bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
 struct EncodeVisitor {
   Writer& w;
   std::uint8_t* p;
-  bool swap;
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, const T& value) noexcept {
@@ -133,22 +148,22 @@ struct EncodeVisitor {
       p = w.position();
       return ok;
     } else {
-      store(p, swap, value);
+      store(p, false, value);
       p += sizeof(T);
       return true;
     }
   }
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
-    p = encode_text(p, swap, v);
+    p = encode_text(p, v);
     return true;
   }
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
-    p = encode_bytes(p, swap, v);
+    p = encode_bytes(p, v);
     return true;
   }
   template <class H>
   IMC_ALWAYS_INLINE bool operator()(const char* name, const std::vector<H>& list) noexcept {
-    store(p, swap, static_cast<std::uint16_t>(list.size()));
+    store(p, false, static_cast<std::uint16_t>(list.size()));
     w.seek(p + sizeof(std::uint16_t));
     for (const H& h : list) {
       if (!encode_inline(w, h, name)) return false;
@@ -161,28 +176,35 @@ struct EncodeVisitor {
 /// For messages of fixed size: plain writes through a local cursor.
 struct EncodeFixedVisitor {
   std::uint8_t* p;
-  bool swap;
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
-    store(p, swap, value);
+    store(p, false, value);
     p += sizeof(T);
     return true;
   }
 };
 
+/// Writes the fields of m in the host's byte order.
 template <class M>
-bool encode_fields(Writer& w, const M& m) noexcept {
+bool encode_host_order(Writer& w, const M& m) noexcept {
   if constexpr (M::IS_FIXED) {
-    EncodeFixedVisitor v{w.position(), w.swaps()};
+    EncodeFixedVisitor v{w.position()};
     M::for_each_field(m, v);
     w.skip(M::MIN_SIZE);
     return true;
   } else {
-    EncodeVisitor v{w, w.position(), w.swaps()};
+    EncodeVisitor v{w, w.position()};
     const bool ok = M::for_each_field(m, v);
     w.seek(v.p);
     return ok;
   }
+}
+
+/// The encoder of every message, in the writer's byte order.
+template <class M>
+bool encode_fields(Writer& w, const M& m) noexcept {
+  if (w.swaps()) return encode_swapped(w, m);
+  return encode_host_order(w, m);
 }
 
 // --- decode -----------------------------------------------------------------
@@ -471,9 +493,12 @@ struct DynamicVisitor {
   template <class T>
   bool operator()(const char* name, T& value) {
     if constexpr (std::is_enum_v<T>) {
-      auto raw = static_cast<std::underlying_type_t<T>>(value);
-      bool ok = v.field(name, raw);
-      value = static_cast<T>(raw);
+      const auto before = static_cast<std::underlying_type_t<T>>(value);
+      auto raw = before;
+      const bool ok = v.field(name, raw);
+      // Written back only when changed: a visitor that only reads may be
+      // given a const message (see Message::visit_fields).
+      if (raw != before) value = static_cast<T>(raw);
       return ok;
     } else if constexpr (IsInline<T>::value) {
       return v.field(name, InlineRef{value, &T::allows});
