@@ -165,3 +165,15 @@ def test_testee_answers_and_survives_hostile_lines(tmp_path: Path) -> None:
     encoded = bytes.fromhex(replies[7]["hex"])
     assert encoded[:2] == b"\x54\xfe" and b"g\xff" in encoded
     assert replies[8]["ok"] is False
+
+
+def test_messages_are_split_into_modules() -> None:
+    """IMC 5.4.31's messages go to several modules (codegen units compiled in
+    parallel), each message once, in the spec's order; a small spec is one."""
+    parts = rust.build_context(load(IMC_5_4_31))["parts"]
+    assert isinstance(parts, list) and len(parts) >= 8
+    names = [m.abbrev for part in parts for m in part["messages"]]
+    assert names == [m.abbrev for m in load(IMC_5_4_31).messages]
+    sizes = [sum(4 + len(m.fields) for m in part["messages"]) for part in parts]
+    assert max(sizes) < 2 * min(sizes)
+    assert len(rust.build_context(load(PROJECT_SPEC))["parts"]) == 1  # type: ignore[arg-type]

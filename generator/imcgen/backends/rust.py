@@ -453,8 +453,54 @@ def build_context(spec: Spec) -> dict[str, object]:
         }
         for g in spec.groups
     ]
+    parts = []
+    for i, chunk in enumerate(split_messages(messages)):
+        here = {msg.ident for msg in chunk}
+        parts.append(
+            {
+                "name": f"part_{i:02d}",
+                "messages": chunk,
+                "uses": uses_of(chunk),
+                # message types its fields hold from the other parts
+                "imports": sorted({f.inner for msg in chunk for f in msg.fields if f.inner} - here),
+            }
+        )
+    return {
+        "uses": uses_of(messages),
+        "parts": parts,
+        "box_over": BOX_OVER,
+        "messages": messages,
+        "by_id": by_id,
+        "values_types": values_types,
+        "groups": groups,
+        "crate_version": crate_version(spec.version, spec.md5),
+        "spec_doc": doc_lines(spec.description) if spec.description else [],
+    }
+
+
+#: The messages are split into modules of about this many fields (a message
+#: counting as 4 more), since rustc makes a codegen unit of each module and
+#: LLVM compiles codegen units in parallel: IMC 5.4.31 makes 9.
+FIELDS_PER_PART = 330
+
+
+def split_messages(messages: list[RustMessage]) -> list[list[RustMessage]]:
+    """Consecutive runs of messages of about FIELDS_PER_PART fields each."""
+    weights = [4 + len(msg.fields) for msg in messages]
+    total = sum(weights)
+    count = max(1, round(total / FIELDS_PER_PART))
+    parts: list[list[RustMessage]] = [[] for _ in range(count)]
+    done = 0
+    for msg, weight in zip(messages, weights):
+        parts[min(count - 1, (2 * done + weight) * count // (2 * total))].append(msg)
+        done += weight
+    return [p for p in parts if p]
+
+
+def uses_of(messages: list[RustMessage]) -> dict[str, bool]:
+    """What the source of these messages imports."""
     kinds = {f.kind for msg in messages for f in msg.fields}
-    uses = {
+    return {
         "box": bool(kinds & {"inline", "inline_any"}),
         "vec": bool(kinds & {"rawdata", "list", "list_any"}),
         "codec": bool(kinds & {"inline", "inline_any", "list", "list_any"}),
@@ -463,16 +509,6 @@ def build_context(spec: Spec) -> dict[str, object]:
         or any("groups::" in f.allowed for msg in messages for f in msg.fields),
         "text": "plaintext" in kinds,
         "boxed": any(msg.boxed for msg in messages),
-    }
-    return {
-        "uses": uses,
-        "box_over": BOX_OVER,
-        "messages": messages,
-        "by_id": by_id,
-        "values_types": values_types,
-        "groups": groups,
-        "crate_version": crate_version(spec.version, spec.md5),
-        "spec_doc": doc_lines(spec.description) if spec.description else [],
     }
 
 
@@ -581,6 +617,10 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "src/lib.rs": ("lib.rs.j2", ctx),
         "src/enums.rs": ("enums.rs.j2", ctx),
         "src/messages.rs": ("messages.rs.j2", ctx),
+        **{
+            f"src/messages/{part['name']}.rs": ("messages_part.rs.j2", {**ctx, "part": part})
+            for part in ctx["parts"]  # type: ignore[attr-defined]
+        },
         "src/message.rs": ("message.rs.j2", ctx),
         "src/groups.rs": ("groups.rs.j2", ctx),
         "tests/roundtrip.rs": ("roundtrip.rs.j2", ctx),
