@@ -10,8 +10,10 @@
 // decode, ...), so that the machine's speed, which drifts, is the same for
 // the floor and for what is compared with it. A figure is the median over the
 // rounds, and a ratio the median of the rounds' own ratios, given with the
-// spread of the middle half of them. For TrexPlan, a last row decodes it with
-// a decoder written by hand for that one message (by_hand below), for scale.
+// spread of the middle half of them. Two rows decode and encode the packet in
+// the byte order that is not the host's, which goes through one routine for
+// every type. For TrexPlan, a last row decodes it with a decoder written by
+// hand for that one message (by_hand below), for scale.
 #include <time.h>
 
 #include <algorithm>
@@ -201,19 +203,38 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   auto decode_reused = [&] { sink = static_cast<std::uint32_t>(imc::decode(packet, into).code); };
   std::vector<std::uint8_t> out;
   auto encode = [&] { sink = static_cast<std::uint32_t>(imc::encode(message, out).code); };
-  std::vector<const char*> names = {"floor (copy + CRC-16)", "decode", "decode (reused msg)",
-                                    "encode"};
+  // The byte order that is not the host's: one routine for every type
+  // (detail::decode_swapped and encode_swapped).
+  const imc::ByteOrder other = imc::host_byte_order() == imc::ByteOrder::little
+                                   ? imc::ByteOrder::big
+                                   : imc::ByteOrder::little;
+  const std::vector<std::uint8_t> swapped = *imc::encode(message, other);
+  M into_swapped;
+  auto decode_swapped = [&] {
+    sink = static_cast<std::uint32_t>(imc::decode(swapped, into_swapped).code);
+  };
+  auto encode_swapped = [&] {
+    sink = static_cast<std::uint32_t>(imc::encode(message, out, other).code);
+  };
+  std::vector<const char*> names = {"floor (copy + CRC-16)",
+                                    "decode",
+                                    "decode (reused msg)",
+                                    "encode",
+                                    "other byte order: decode (reused)",
+                                    "other byte order: encode"};
   std::vector<Series> series;
   M by_hand_into;
   if constexpr (std::is_same_v<M, imc::TrexPlan>) {
     auto decode_by_hand = [&] { sink = by_hand::decode(packet, by_hand_into); };
     names.push_back("by hand, for scale");
-    series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_by_hand);
+    series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
+                         encode_swapped, decode_by_hand);
   } else {
     by_hand_into = message;
-    series = interleaved(seconds, names, floor, decode, decode_reused, encode);
+    series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
+                         encode_swapped);
   }
-  if (!(into == message) || !(by_hand_into == message)) {
+  if (!(into == message) || !(into_swapped == message) || !(by_hand_into == message)) {
     std::fprintf(stderr, "imc-bench: %s does not round-trip\n", M::ABBREV.data());
     std::exit(1);
   }
@@ -228,7 +249,7 @@ void report(const char* name, std::size_t size, const std::vector<Series>& serie
       ratio.push_back(s.ns[r] / series[0].ns[r]);
     const double ns = quantile(s.ns, 0.5);
     const double per_s = 1e9 / ns;
-    std::printf("  %-22s %9.1f ns  %12.0f /s  %8.1f MB/s  %5.2fx floor (middle half %.2f-%.2f)\n",
+    std::printf("  %-34s %9.1f ns  %12.0f /s  %8.1f MB/s  %5.2fx floor (middle half %.2f-%.2f)\n",
                 s.what, ns, per_s, per_s * static_cast<double>(size) / 1e6, quantile(ratio, 0.5),
                 quantile(ratio, 0.25), quantile(ratio, 0.75));
   }
