@@ -134,12 +134,9 @@ class SwappedDecoder final : public FieldVisitor {
     for (std::size_t i = 0; i < count; ++i) {
       std::uint16_t id = 0;
       if (!r_.get(id, name)) return false;
-      std::unique_ptr<Message> m;
-      if (id != null_message_id) {
-        if (!list.allows(id) || !(m = make_message(id))) return r_.fail(Errc::bad_inline, name);
-        if (!decode_nested(r_, *m, name)) return false;
-      }
-      list.set(i, std::move(m));
+      if (id != null_message_id && !list.allows(id)) return r_.fail(Errc::bad_inline, name);
+      // Into the element's message when it is of that type already (a reused message).
+      if (!decode_dynamic_inline(r_, list.at(i), id, name)) return false;
     }
     return true;
   }

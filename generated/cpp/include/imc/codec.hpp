@@ -481,6 +481,7 @@ class VectorListRef final : public ListRef {
   explicit VectorListRef(std::vector<H>& v) : v_(v) {}
   std::size_t size() const noexcept override { return v_.size(); }
   const InlineBase& at(std::size_t i) const noexcept override { return v_[i]; }
+  InlineBase& at(std::size_t i) noexcept override { return v_[i]; }
   void resize(std::size_t n) override { v_.resize(n); }
   void set(std::size_t i, std::unique_ptr<Message> m) override {
     InlineAccess::ptr(v_[i]) = std::move(m);

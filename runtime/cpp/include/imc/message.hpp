@@ -229,6 +229,8 @@ class ListRef {
  public:
   virtual std::size_t size() const noexcept = 0;
   virtual const InlineBase& at(std::size_t i) const noexcept = 0;
+  /// The element at i < size(), to decode into (it keeps the list's type).
+  virtual InlineBase& at(std::size_t i) noexcept = 0;
   virtual void resize(std::size_t n) = 0;
   /// Puts a message (of an allowed type, or null) at i < size().
   virtual void set(std::size_t i, std::unique_ptr<Message> m) = 0;
