@@ -11,8 +11,8 @@ project(imc VERSION 5.4.31 LANGUAGES CXX)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# The longest to compile first (ninja starts them in this order), so that no
-# long one is left running alone at the end.
+# The longest to compile first (Ninja and Make start them in this order), so
+# that no long one is left running alone at the end.
 add_library(imc
   src/messages_00.cpp
   src/json.cpp
@@ -48,7 +48,7 @@ if(CMAKE_CXX_COMPILER_LAUNCHER)
 else()
   set(imc_pch_default ON)
 endif()
-option(IMC_PRECOMPILE_HEADERS "precompile the headers every source of the library includes" ${imc_pch_default})
+option(IMC_PRECOMPILE_HEADERS "precompile the standard headers and codec.hpp for the library's sources" ${imc_pch_default})
 if(IMC_PRECOMPILE_HEADERS)
   target_precompile_headers(imc PRIVATE
     <cstddef> <cstdint> <cstring> <memory> <string> <string_view> <type_traits> <vector>
