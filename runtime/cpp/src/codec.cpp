@@ -58,7 +58,7 @@ std::uint8_t* encode_bytes(std::uint8_t* p, const std::vector<std::uint8_t>& v) 
 }
 
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  return encode_nested(w, h.get(), where);
+  return encode_nested(w, h, where);
 }
 
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
@@ -115,30 +115,32 @@ class SwappedDecoder final : public FieldVisitor {
   bool field(const char* name, std::string& v) override { return sized(name, v); }
   bool field(const char* name, std::vector<std::uint8_t>& v) override { return sized(name, v); }
 
-  bool field(const char* name, InlineRef v) override {
-    std::uint16_t id = 0;
-    if (!r_.get(id, name)) return false;
-    if (id != null_message_id && !v.allows(id)) return r_.fail(Errc::bad_inline, name);
-    // The nested message's decode_fields comes back here: the reader swaps.
-    return decode_dynamic_inline(r_, v.handle, id, name);
-  }
+  bool field(const char* name, InlineRef v) override { return nested(name, v.handle, v.allows); }
 
   bool field(const char* name, ListRef& list) override {
     std::uint16_t count = 0;
     if (!r_.get(count, name)) return false;
     if (r_.remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
     list.resize(count);
+    const auto allows = [&list](std::uint16_t id) { return list.allows(id); };
     for (std::size_t i = 0; i < count; ++i) {
-      std::uint16_t id = 0;
-      if (!r_.get(id, name)) return false;
-      if (id != null_message_id && !list.allows(id)) return r_.fail(Errc::bad_inline, name);
-      // Into the element's message when it is of that type already (a reused message).
-      if (!decode_dynamic_inline(r_, list.at(i), id, name)) return false;
+      if (!nested(name, list.at(i), allows)) return false;
     }
     return true;
   }
 
  private:
+  /// An inline message's id, then its fields, into the message h holds when
+  /// it is of that type already (a reused message). The nested message's
+  /// decode_fields comes back here: the reader swaps.
+  template <class Allows>
+  bool nested(const char* name, InlineBase& h, Allows allows) {
+    std::uint16_t id = 0;
+    if (!r_.get(id, name)) return false;
+    if (id != null_message_id && !allows(id)) return r_.fail(Errc::bad_inline, name);
+    return decode_dynamic_inline(r_, h, id, name);
+  }
+
   template <class Bytes>
   bool sized(const char* name, Bytes& out) {
     std::uint16_t n = 0;
@@ -186,8 +188,9 @@ class SwappedEncoder final : public FieldVisitor {
   }
 
   bool field(const char* name, ListRef& list) override {
-    w_.put(static_cast<std::uint16_t>(list.size()));
-    for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::size_t count = list.size();
+    w_.put(static_cast<std::uint16_t>(count));
+    for (std::size_t i = 0; i < count; ++i) {
       if (!encode_inline(w_, list.at(i), name)) return false;
     }
     return true;

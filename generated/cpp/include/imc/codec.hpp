@@ -94,45 +94,40 @@ std::uint8_t* encode_bytes(std::uint8_t* p, const std::vector<std::uint8_t>& v) 
 /// An inline message of a type known only at run time (a group or any).
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 
-/// An inline message of a type known only at run time: its id (or the null
-/// id), then its fields one level deeper, through its virtual encode_fields.
-inline bool encode_nested(Writer& w, const Message* m, const char* where) noexcept {
+template <class M>
+bool encode_host_order(Writer& w, const M& m) noexcept;
+
+/// An inline message: its id (or the null id), then its fields one level
+/// deeper. H is InlineBase for a field of a group or of any type, whose
+/// message's calls are virtual (and follow the writer's byte order), or
+/// Inline<T> for a field of the one final type T, whose id is then a constant;
+/// only the host-order encoders below nest those. When T holds no inline
+/// message itself, its fields are written by encode_host_order<T>, which the
+/// compiler may inline here, whatever source T's own functions are in;
+/// otherwise by T's encode_fields (a direct call: T is final).
+template <class H>
+bool encode_nested(Writer& w, const H& h, const char* where) noexcept {
+  const auto* m = h.get();
   if (m == nullptr) {
     w.put(null_message_id);
     return true;
   }
   w.put(m->message_id());
   if (!w.enter(where)) return false;
-  const bool ok = m->encode_fields(w);
+  bool ok = false;
+  if constexpr (IsLeafInline<H>::value) {
+    ok = encode_host_order(w, *m);
+  } else {
+    ok = m->encode_fields(w);
+  }
   w.leave();
   return ok;
 }
 
-template <class M>
-bool encode_host_order(Writer& w, const M& m) noexcept;
-
-/// An inline message of the one type T, written by the host-order encoders
-/// below. When T holds no inline message itself, its fields are written by
-/// encode_host_order<T>, which the compiler may inline here, whatever source
-/// T's own functions are in; otherwise by T's encode_fields (a direct call:
-/// T is final).
+/// An inline message of the one type T (from the host-order encoders below).
 template <class T>
 bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
-  const T* m = h.get();
-  if (m == nullptr) {
-    w.put(null_message_id);
-    return true;
-  }
-  w.put(T::ID);
-  if (!w.enter(where)) return false;
-  bool ok = false;
-  if constexpr (T::NESTS_MESSAGES) {
-    ok = m->encode_fields(w);
-  } else {
-    ok = encode_host_order(w, *m);
-  }
-  w.leave();
-  return ok;
+  return encode_nested(w, h, where);
 }
 
 /// Writes the fields of a message of variable size through a cursor of its
