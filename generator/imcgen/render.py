@@ -8,8 +8,9 @@ writes files deterministically, touching only those whose bytes changed.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 import jinja2
 
@@ -53,6 +54,25 @@ def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environm
     env.globals.update(spec=spec, banner=banner, imcgen_version=__version__)
     env.globals.update(globals_)
     return env
+
+
+Item = TypeVar("Item")
+
+
+def split_evenly(
+    items: Sequence[Item], weights: Sequence[float], per_part: float
+) -> list[list[Item]]:
+    """Consecutive runs of the items, about per_part of weight each (so that a
+    large spec's generated code compiles in parallel, in even parts): a run
+    ends at the item nearest each multiple of total / count."""
+    total = sum(weights)
+    count = max(1, round(total / per_part))
+    parts: list[list[Item]] = [[] for _ in range(count)]
+    done = 0.0
+    for item, weight in zip(items, weights):
+        parts[min(count - 1, int((done + weight / 2) * count / total))].append(item)
+        done += weight
+    return [p for p in parts if p]
 
 
 def render_all(

@@ -17,7 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..model import WIRE_TYPES, Enumeration, Field, Message, Spec
-from ..render import environment, templates_root
+from ..render import environment, split_evenly, templates_root
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
@@ -591,22 +591,6 @@ def compile_cost(spec: Spec, m: Message) -> float:
     return cost
 
 
-def split_evenly(
-    items: list[dict[str, object]], costs: list[float]
-) -> list[list[dict[str, object]]]:
-    """Consecutive runs of items of about COST_PER_SOURCE each: a run ends at
-    the item nearest each multiple of total / count."""
-    total = sum(costs)
-    count = max(1, round(total / COST_PER_SOURCE))
-    chunks: list[list[dict[str, object]]] = [[] for _ in range(count)]
-    done = 0.0
-    for item, cost in zip(items, costs):
-        index = min(count - 1, int((done + cost / 2) * count / total)) if total else 0
-        chunks[index].append(item)
-        done += cost
-    return [c for c in chunks if c]
-
-
 def context(spec: Spec) -> dict[str, object]:
     enums = global_enums(spec)
     by_abbrev = {str(e["name"]): e for e in enums}
@@ -622,7 +606,7 @@ def context(spec: Spec) -> dict[str, object]:
         groups.append(
             {"name": type_name(g.abbrev), "abbrev": g.abbrev, "doc": one_line(g.name), "ids": ids}
         )
-    chunks = split_evenly(messages, [compile_cost(spec, m) for m in ordered])
+    chunks = split_evenly(messages, [compile_cost(spec, m) for m in ordered], COST_PER_SOURCE)
     sources = [f"src/messages_{i:02d}.cpp" for i in range(len(chunks))]
     version = re.match(r"\d+(\.\d+){0,3}", spec.version or "")
     return {

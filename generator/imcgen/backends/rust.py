@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..model import Enumeration, Field, Message, Spec
-from ..render import environment, render_all
+from ..render import environment, render_all, split_evenly
 
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
@@ -25,6 +25,11 @@ DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 RUNTIME_DIR = Path(__file__).resolve().parents[3] / "runtime" / "rust"
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
+
+#: The messages are split into modules of about this many fields (a message
+#: counting as 4 more), since rustc makes a codegen unit of each module and
+#: LLVM compiles codegen units in parallel: IMC 5.4.31 makes 9.
+FIELDS_PER_PART = 330
 
 #: Rust's keywords (strict and reserved, 2021 edition).
 KEYWORDS = frozenset(
@@ -454,7 +459,8 @@ def build_context(spec: Spec) -> dict[str, object]:
         for g in spec.groups
     ]
     parts = []
-    for i, chunk in enumerate(split_messages(messages)):
+    weights = [4 + len(msg.fields) for msg in messages]
+    for i, chunk in enumerate(split_evenly(messages, weights, FIELDS_PER_PART)):
         here = {msg.ident for msg in chunk}
         parts.append(
             {
@@ -476,25 +482,6 @@ def build_context(spec: Spec) -> dict[str, object]:
         "crate_version": crate_version(spec.version, spec.md5),
         "spec_doc": doc_lines(spec.description) if spec.description else [],
     }
-
-
-#: The messages are split into modules of about this many fields (a message
-#: counting as 4 more), since rustc makes a codegen unit of each module and
-#: LLVM compiles codegen units in parallel: IMC 5.4.31 makes 9.
-FIELDS_PER_PART = 330
-
-
-def split_messages(messages: list[RustMessage]) -> list[list[RustMessage]]:
-    """Consecutive runs of messages of about FIELDS_PER_PART fields each."""
-    weights = [4 + len(msg.fields) for msg in messages]
-    total = sum(weights)
-    count = max(1, round(total / FIELDS_PER_PART))
-    parts: list[list[RustMessage]] = [[] for _ in range(count)]
-    done = 0
-    for msg, weight in zip(messages, weights):
-        parts[min(count - 1, (2 * done + weight) * count // (2 * total))].append(msg)
-        done += weight
-    return [p for p in parts if p]
 
 
 def uses_of(messages: list[RustMessage]) -> dict[str, bool]:
