@@ -557,3 +557,43 @@ def test_hostile_lines_under_asan_and_ubsan() -> None:
     ]
     assert replies[-1]["ok"] is True
     assert replies[-1]["messages"] == len(load(EDGE_SPEC).messages)
+
+
+@pytest.mark.skipif(shutil.which("clang++") is None, reason="libFuzzer needs clang++")
+def test_fuzz_target_runs_clean(tmp_path: Path) -> None:
+    """The libFuzzer target (conformance/testees/cpp/fuzz.cpp), built for the edge
+    spec with ASan and UBSan, runs 20,000 inputs mutated from the spec's corpus
+    vectors: no crash, no sanitizer report, no broken round trip (each aborts)."""
+    out = CACHE / "fuzz-edge"
+    generate(EDGE_SPEC, out / "imc", ["cpp"])
+    build = out / "build"
+    cmake_build(
+        ROOT / "conformance" / "testees" / "cpp",
+        build,
+        f"-DIMC_DIR={out / 'imc' / 'cpp'}",
+        "-DIMC_TESTEE_FUZZ=ON",
+        cxx="clang++",
+        flags=f"-O1 -g {STRICT}",
+    )
+    # Seeds: the spec's vectors, as packets and as the message id and payload
+    # that the target frames itself (little-endian ones)
+    corpus = tmp_path / "corpus"
+    corpus.mkdir()
+    seeds = sorted((ROOT / "conformance" / "corpus" / "edge").glob("*.bin"))
+    assert len(seeds) > 50
+    for seed in seeds:
+        packet = seed.read_bytes()
+        (corpus / seed.name).write_bytes(packet)
+        size = int.from_bytes(packet[4:6], "little")
+        if packet[:2] == b"\x54\xfe" and 22 + size <= len(packet):
+            (corpus / f"payload-{seed.name}").write_bytes(packet[2:4] + packet[20 : 20 + size])
+    done = subprocess.run(
+        [str(build / "imc-fuzz"), "-runs=20000", "-seed=1", "-max_len=4096", str(corpus)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-6000:]
+    assert "Done 20000 runs" in done.stderr

@@ -13,3 +13,18 @@ add_subdirectory(${IMC_DIR} imc)
 add_executable(imc-testee testee.cpp)
 target_link_libraries(imc-testee PRIVATE imc::imc)
 set_target_properties(imc-testee PROPERTIES CXX_EXTENSIONS OFF)
+
+# The libFuzzer target (clang only): -DIMC_TESTEE_FUZZ=ON builds imc-fuzz;
+# the library (and so imc-testee too) is then built with AddressSanitizer,
+# UndefinedBehaviorSanitizer and the fuzzer's coverage instrumentation.
+option(IMC_TESTEE_FUZZ "build imc-fuzz, the libFuzzer target (clang)" OFF)
+if(IMC_TESTEE_FUZZ)
+  set(instrument -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all)
+  target_compile_options(imc PRIVATE ${instrument})
+  target_link_options(imc INTERFACE ${instrument})
+  add_executable(imc-fuzz fuzz.cpp)
+  target_link_libraries(imc-fuzz PRIVATE imc::imc)
+  target_compile_options(imc-fuzz PRIVATE ${instrument})
+  target_link_options(imc-fuzz PRIVATE -fsanitize=fuzzer)
+  set_target_properties(imc-fuzz PROPERTIES CXX_EXTENSIONS OFF)
+endif()

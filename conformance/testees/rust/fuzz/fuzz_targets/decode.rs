@@ -1,38 +1,106 @@
-//! Any bytes, as a packet and framed as a payload (the first two bytes the
-//! message id, so the decoder gets past the CRC): decoding never panics; what
-//! decodes re-encodes to bytes that decode to the same bytes, and its
-//! canonical JSON reads back to itself.
+//! Any bytes, as a packet; as that packet with its CRC made right (so that a
+//! mutated packet, the corpus's vectors being good seeds, gets past the CRC);
+//! and framed as a payload in both byte orders (the first two bytes the
+//! message id). Decoding never panics; what decodes re-encodes to bytes that
+//! decode to the same bytes, decodes the same way into the packet before it
+//! in the same input (storage reused), and its canonical JSON reads back to
+//! itself.
 
 #![no_main]
 
-use imc::{crc16, decode_with, encode, ByteOrder, DecodeOptions, Packet};
+use imc::{crc16, decode_into_with, decode_with, encode, ByteOrder, DecodeOptions, Packet};
 use libfuzzer_sys::fuzz_target;
 
-fn check(bytes: &[u8]) {
+/// The checks above; `previous` is the last packet of this input that
+/// decoded, reused and then replaced by this one's.
+fn check(bytes: &[u8], previous: &mut Option<Packet>) {
+    let mut next = None;
     for strict in [false, true] {
-        let opts = DecodeOptions { strict, ..DecodeOptions::default() };
-        let Ok(packet) = decode_with(bytes, &opts) else { continue };
-        let out = encode(&packet, ByteOrder::Big).expect("a decoded packet encodes");
-        let again = decode_with(&out, &opts).expect("what was encoded decodes");
-        assert_eq!(encode(&again, ByteOrder::Big).unwrap(), out);
+        let opts = DecodeOptions {
+            strict,
+            ..DecodeOptions::default()
+        };
+        let Ok(packet) = decode_with(bytes, &opts) else {
+            continue;
+        };
+        let little = encode(&packet, ByteOrder::Little).expect("a decoded packet encodes");
+        for order in [ByteOrder::Little, ByteOrder::Big] {
+            let out = encode(&packet, order).expect("a decoded packet encodes");
+            let again = decode_with(&out, &opts).expect("what was encoded decodes");
+            assert_eq!(encode(&again, ByteOrder::Little).unwrap(), little);
+        }
+        if let Some(reused) = previous.as_mut() {
+            decode_into_with(bytes, &opts, reused).expect("decodes into a reused packet");
+            assert_eq!(encode(reused, ByteOrder::Little).unwrap(), little);
+        }
         // (JSON writes every NaN as the quiet NaN, so compare JSON, not bytes)
         let json = packet.to_json();
         let back = Packet::from_json(&json).expect("canonical JSON reads back");
         assert_eq!(back.to_json(), json);
+        next.get_or_insert(packet);
+    }
+    if next.is_some() {
+        *previous = next;
     }
 }
 
+/// `data` with the CRC that the size in its header calls for, if it has such
+/// a header and is long enough for that size.
+fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
+    let big = match data.get(..2)? {
+        [0x54, 0xFE] => false,
+        [0xFE, 0x54] => true,
+        _ => return None,
+    };
+    let size = data.get(4..6)?;
+    let size = usize::from(if big {
+        u16::from_be_bytes([size[0], size[1]])
+    } else {
+        u16::from_le_bytes([size[0], size[1]])
+    });
+    let end = 20 + size;
+    data.get(end..end + 2)?;
+    let mut out = data.to_vec();
+    let crc = crc16(&data[..end]);
+    out[end..end + 2].copy_from_slice(&if big {
+        crc.to_be_bytes()
+    } else {
+        crc.to_le_bytes()
+    });
+    Some(out)
+}
+
+/// `payload` behind a header of message `id` in the given byte order, and its CRC.
+fn frame(id: u16, payload: &[u8], big: bool) -> Vec<u8> {
+    let put = |v: u16| {
+        if big {
+            v.to_be_bytes()
+        } else {
+            v.to_le_bytes()
+        }
+    };
+    let mut framed = Vec::with_capacity(payload.len() + 22);
+    framed.extend_from_slice(&put(0xFE54));
+    framed.extend_from_slice(&put(id));
+    framed.extend_from_slice(&put(payload.len() as u16));
+    framed.extend_from_slice(&[0; 14]);
+    framed.extend_from_slice(payload);
+    let crc = crc16(&framed);
+    framed.extend_from_slice(&put(crc));
+    framed
+}
+
 fuzz_target!(|data: &[u8]| {
-    check(data);
+    let mut previous = None;
+    check(data, &mut previous);
+    if let Some(packet) = with_good_crc(data) {
+        check(&packet, &mut previous);
+    }
     if data.len() >= 2 && data.len() <= 65535 - 22 + 2 {
-        let payload = &data[2..];
-        let mut framed = Vec::with_capacity(payload.len() + 22);
-        framed.extend_from_slice(&[0x54, 0xFE, data[0], data[1]]);
-        framed.extend_from_slice(&(payload.len() as u16).to_le_bytes());
-        framed.extend_from_slice(&[0; 14]);
-        framed.extend_from_slice(payload);
-        let crc = crc16(&framed);
-        framed.extend_from_slice(&crc.to_le_bytes());
-        check(&framed);
+        let id = u16::from_le_bytes([data[0], data[1]]);
+        // big-endian first: the little-endian packet is then decoded into it,
+        // whose values (the same bytes swapped) and sizes differ
+        check(&frame(id, &data[2..], true), &mut previous);
+        check(&frame(id, &data[2..], false), &mut previous);
     }
 });
