@@ -371,6 +371,57 @@ def test_encode_depth_limit_in_both_byte_orders(generated: dict[str, Path], tmp_
     run([str(tmp_path / "build" / "depth")])
 
 
+# The decode depth limit where messages are read in line two levels deep (a
+# TrexPlan's tokens, each with its list of attributes): a token is at depth 2,
+# an attribute at 3. Into a new message (a new token is read by its own
+# decoder) and into one that holds the elements already (read in line), in
+# both byte orders (the other order is one routine for every type).
+DEPTH2_MAIN = r"""
+#include <cstdio>
+#include <imc/imc.hpp>
+
+int main() {
+  imc::TrexPlan plan;
+  plan.tokens.emplace_back().emplace().attributes.emplace_back().emplace().name = "a";
+  plan.tokens.emplace_back();  // a null token
+  const imc::Errc expected[] = {imc::Errc::too_deep, imc::Errc::too_deep, imc::Errc::ok};
+  for (const imc::ByteOrder order : {imc::ByteOrder::little, imc::ByteOrder::big}) {
+    const auto packet = *imc::encode(plan, order);
+    for (unsigned depth = 1; depth <= 3; ++depth) {
+      imc::DecodeOptions options;
+      options.max_depth = depth;
+      auto fresh = imc::decode(packet, options);
+      imc::TrexPlan reused = plan;
+      imc::TrexPlan empty;
+      const imc::Errc got[] = {fresh.error().code, imc::decode(packet, reused, options).code,
+                               imc::decode(packet, empty, options).code};
+      for (const imc::Errc code : got) {
+        if (code != expected[depth - 1]) {
+          std::printf("max_depth %u: %s\n", depth, imc::error_name(code).data());
+          return 1;
+        }
+      }
+      if (depth == 3 && !(**fresh == plan && reused == plan && empty == plan)) return 2;
+    }
+  }
+  return 0;
+}
+"""
+
+
+def test_decode_depth_limit_two_levels_in_line(generated: dict[str, Path], tmp_path: Path) -> None:
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.16)\nproject(depth2 LANGUAGES CXX)\n"
+        f"add_subdirectory({generated['IMC']} imc)\n"
+        "add_executable(depth2 main.cpp)\ntarget_link_libraries(depth2 PRIVATE imc::imc)\n"
+    )
+    (src / "main.cpp").write_text(DEPTH2_MAIN)
+    cmake_build(src, tmp_path / "build")
+    run([str(tmp_path / "build" / "depth2")])
+
+
 # --- the message cache ------------------------------------------------------------
 
 # Messages are allocated through a per-thread cache of freed blocks

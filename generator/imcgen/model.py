@@ -376,6 +376,12 @@ class Spec:
     def message(self, key: int | str) -> Message:
         return self.by_id[key] if isinstance(key, int) else self.by_abbrev[key]
 
+    def nests_only_leaves(self, m: Message) -> bool:
+        """Whether m holds inline messages, each field of one message type
+        (`message_type` a message of the spec) that holds none itself."""
+        targets = [self.by_abbrev.get(f.message_type or "") for f in m.fields if f.type.is_inline]
+        return bool(targets) and all(t is not None and not t.nests_messages for t in targets)
+
     def allowed_messages(self, f: Field) -> tuple[Message, ...]:
         """The messages an inline field may hold, in id order."""
         if f.allowed is None:

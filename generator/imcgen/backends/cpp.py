@@ -227,6 +227,7 @@ MESSAGE_MEMBERS = frozenset(
         "ABBREV",
         "IS_FIXED",
         "NESTS_MESSAGES",
+        "NESTS_ONLY_LEAVES",
         "MIN_SIZE",
         "for_each_field",
         "message_id",
@@ -559,6 +560,7 @@ def message_context(
         "deprecated": m.deprecated,
         "fixed": not m.is_variable,
         "nests_messages": m.nests_messages,
+        "nests_only_leaves": spec.nests_only_leaves(m),
         "min_size": fixed,
         "enums": enums,
         "specials": specials,
@@ -572,7 +574,8 @@ def compile_cost(spec: Spec, m: Message) -> float:
     12's memory at -O2 (fitted to the 349 messages of IMC 5.4.31 compiled one
     per source; it explains 95% of their spread): a message-list's field
     instantiates a vector, its list visitor and its loops, and a list or inline
-    field of a type that nests nothing has that type's fields read in line."""
+    field of a type read in line (one that nests nothing, or only messages
+    that nest nothing) has that type's fields, and theirs, read in line."""
     cost = 2.0
     for f in m.fields:
         kind = f.type.kind
@@ -586,8 +589,14 @@ def compile_cost(spec: Spec, m: Message) -> float:
         else:
             cost += 0.5
         target = spec.by_abbrev.get(f.message_type or "")
-        if f.type.is_inline and target is not None and not target.nests_messages:
-            cost += 0.14 * len(target.fields)
+        if f.type.is_inline and target is not None:
+            if not target.nests_messages:
+                cost += 0.14 * len(target.fields)
+            elif spec.nests_only_leaves(target):
+                inner = [
+                    spec.by_abbrev[g.message_type or ""] for g in target.fields if g.type.is_inline
+                ]
+                cost += 0.14 * (len(target.fields) + sum(len(t.fields) for t in inner))
     return cost
 
 

@@ -31,12 +31,14 @@ struct IsInline<Inline<T>> : std::true_type {};
 template <class G>
 struct IsInline<InlineOf<G>> : std::true_type {};
 
-/// An Inline<T> whose T holds no inline message itself: a field decoder
-/// reads its fields in line, through the decoder's own cursor.
+/// An Inline<T> whose T a field decoder reads in line, through the decoder's
+/// own cursor (and encode_nested writes through encode_host_order<T>): T
+/// holds no inline message, or only ones of one type each that hold none.
+/// Two levels at most, so that no message's decoder grows without bound.
 template <class H>
-struct IsLeafInline : std::false_type {};
+struct IsReadInLine : std::false_type {};
 template <class T>
-struct IsLeafInline<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES> {};
+struct IsReadInLine<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES || T::NESTS_ONLY_LEAVES> {};
 
 // --- size -------------------------------------------------------------------
 //
@@ -101,8 +103,8 @@ bool encode_host_order(Writer& w, const M& m) noexcept;
 /// deeper. H is InlineBase for a field of a group or of any type, whose
 /// message's calls are virtual (and follow the writer's byte order), or
 /// Inline<T> for a field of the one final type T, whose id is then a constant;
-/// only the host-order encoders below nest those. When T holds no inline
-/// message itself, its fields are written by encode_host_order<T>, which the
+/// only the host-order encoders below nest those. When T is read in line
+/// (IsReadInLine), its fields are written by encode_host_order<T>, which the
 /// compiler may inline here, whatever source T's own functions are in;
 /// otherwise by T's encode_fields (a direct call: T is final).
 template <class H>
@@ -115,7 +117,7 @@ bool encode_nested(Writer& w, const H& h, const char* where) noexcept {
   w.put(m->message_id());
   if (!w.enter(where)) return false;
   bool ok = false;
-  if constexpr (IsLeafInline<H>::value) {
+  if constexpr (IsReadInLine<H>::value) {
     ok = encode_host_order(w, *m);
   } else {
     ok = m->encode_fields(w);
@@ -212,9 +214,10 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 // lists its fields (its decode_with) to a FieldDecoder, which reads them
 // inline through a cursor of its own (plaintext and rawdata bytes are one
 // call, read_bytes). A nested message of a known type that holds no inline
-// message itself has its fields read in line by a decoder of the same kind,
-// on the same cursor, which copies short strings in line; one that does is a
-// direct call to its decode_fields.
+// message itself, or only ones that hold none (IsReadInLine), has its fields
+// read in line by a decoder of the same kind, on the same cursor, which
+// copies short strings in line; any other is a direct call to its
+// decode_fields.
 //
 // Those decoders read the host's byte order only, so no load tests the order.
 // A packet in the other order (rare: IMC senders write their host's order,
@@ -300,7 +303,7 @@ class FieldDecoder {
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
-    if constexpr (IsLeafInline<T>::value) {
+    if constexpr (IsReadInLine<T>::value) {
       std::uint16_t id = 0;
       bool entered = false;
       if (!take(id, name)) return false;
@@ -334,9 +337,9 @@ class FieldDecoder {
     // Every element takes at least its 2-byte id: a count the payload can't
     // hold is refused before any element is read.
     if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
-    if constexpr (IsLeafInline<H>::value) {
-      // Every element is one level deeper and nests nothing: one depth check,
-      // at the first that is not null.
+    if constexpr (IsReadInLine<H>::value) {
+      // Every element is one level deeper: one depth check, at the first that
+      // is not null (the lists an element holds check their own level).
       list.resize(count);
       bool entered = false;
       for (H& h : list) {
@@ -371,10 +374,11 @@ class FieldDecoder {
   }
 
  private:
-  /// An inline message of the one type T, which holds none itself, whose id
-  /// (read already) is `id`, reusing the T that h holds: its fields are read
-  /// by this decoder, in line (T::decode_with lists them). Steps into the
-  /// next level unless `entered` says it has already; the caller leaves it.
+  /// An inline message of the one type T, read in line (IsReadInLine), whose
+  /// id (read already) is `id`, reusing the T that h holds: its fields are
+  /// read by a decoder of this kind on this cursor (T::decode_with lists
+  /// them). Steps into the next level unless `entered` says it has already;
+  /// the caller leaves it.
   template <class T>
   IMC_ALWAYS_INLINE bool leaf(Inline<T>& h, std::uint16_t id, const char* name, bool& entered) {
     std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
@@ -387,7 +391,18 @@ class FieldDecoder {
       if (!r_.enter(name)) return false;
       entered = true;
     }
-    if (!ptr) ptr = T::create();  // an Inline<T> holds a T or nothing
+    if (!ptr) {
+      ptr = T::create();  // an Inline<T> holds a T or nothing
+      if constexpr (T::NESTS_MESSAGES) {
+        // A new T that holds messages itself is read by its own decoder (a
+        // direct call): in line, its lists' new elements made this decoder
+        // slower, a TrexPlan's into a new message by 9%.
+        r_.seek(p_);
+        const bool ok = static_cast<T&>(*ptr).decode_fields(r_);
+        p_ = r_.position();
+        return ok;
+      }
+    }
     FieldDecoder<true> fields(r_, p_, end_);
     const bool ok = static_cast<T&>(*ptr).decode_with(fields);
     p_ = fields.p_;

@@ -26,6 +26,8 @@ struct TrexPlan final : Message {
   static constexpr bool IS_FIXED = false;
   /// Whether a field holds an inline message or a message-list.
   static constexpr bool NESTS_MESSAGES = true;
+  /// Whether it does, each field of one message type that holds none itself.
+  static constexpr bool NESTS_ONLY_LEAVES = false;
   static constexpr std::size_t MIN_SIZE = 4;
 
   /// Reactor name
