@@ -358,17 +358,23 @@ int main() {
 """
 
 
-def test_encode_depth_limit_in_both_byte_orders(generated: dict[str, Path], tmp_path: Path) -> None:
+def build_and_run(project: Path, source: str, tmp_path: Path) -> None:
+    """Builds `source` as main.cpp of a program over the generated `project`
+    (add_subdirectory) and runs it: it must exit 0."""
     src = tmp_path / "src"
     src.mkdir()
     (src / "CMakeLists.txt").write_text(
-        "cmake_minimum_required(VERSION 3.16)\nproject(depth LANGUAGES CXX)\n"
-        f"add_subdirectory({generated['edge']} imc)\n"
-        "add_executable(depth main.cpp)\ntarget_link_libraries(depth PRIVATE imc::imc)\n"
+        "cmake_minimum_required(VERSION 3.16)\nproject(check LANGUAGES CXX)\n"
+        f"add_subdirectory({project} imc)\n"
+        "add_executable(check main.cpp)\ntarget_link_libraries(check PRIVATE imc::imc)\n"
     )
-    (src / "main.cpp").write_text(DEPTH_MAIN)
+    (src / "main.cpp").write_text(source)
     cmake_build(src, tmp_path / "build")
-    run([str(tmp_path / "build" / "depth")])
+    run([str(tmp_path / "build" / "check")])
+
+
+def test_encode_depth_limit_in_both_byte_orders(generated: dict[str, Path], tmp_path: Path) -> None:
+    build_and_run(generated["edge"], DEPTH_MAIN, tmp_path)
 
 
 # The decode depth limit where messages are read in line two levels deep (a
@@ -410,16 +416,7 @@ int main() {
 
 
 def test_decode_depth_limit_two_levels_in_line(generated: dict[str, Path], tmp_path: Path) -> None:
-    src = tmp_path / "src"
-    src.mkdir()
-    (src / "CMakeLists.txt").write_text(
-        "cmake_minimum_required(VERSION 3.16)\nproject(depth2 LANGUAGES CXX)\n"
-        f"add_subdirectory({generated['IMC']} imc)\n"
-        "add_executable(depth2 main.cpp)\ntarget_link_libraries(depth2 PRIVATE imc::imc)\n"
-    )
-    (src / "main.cpp").write_text(DEPTH2_MAIN)
-    cmake_build(src, tmp_path / "build")
-    run([str(tmp_path / "build" / "depth2")])
+    build_and_run(generated["IMC"], DEPTH2_MAIN, tmp_path)
 
 
 # --- the message cache ------------------------------------------------------------
