@@ -1,8 +1,10 @@
 """The C++ backend: the generated CMake project builds warning-free (-Wall -Wextra
 -Wpedantic -Werror) with g++ and clang++, is clang-format clean, is consumed by a
 fresh CMake project through add_subdirectory, find_package after install, and
-imc_generate(); the inline handles refuse disallowed types at compile time; and
-the conformance corpus runs clean through the testee built with ASan and UBSan.
+imc_generate(); the inline handles refuse disallowed types at compile time; the
+depth limits hold in both byte orders; the message cache holds across threads;
+the conformance corpus runs clean through the testee built with ASan and UBSan;
+and the libFuzzer target runs clean for 20,000 inputs.
 
 Builds are cached under .cache/cpp-tests/ (Ninja rebuilds only what changed);
 IMC-5.4.31 is built once per session, with g++ only.
