@@ -73,19 +73,17 @@ void check(const std::vector<std::uint8_t>& packet, std::unique_ptr<imc::Message
   if (next) previous = std::move(next);
 }
 
-/// `payload` behind a header of message `id` in the given byte order, and its CRC.
+/// `payload` behind a header of message `id`, and its CRC, in the byte order
+/// the host's is swapped to when `swap`.
 std::vector<std::uint8_t> frame(std::uint16_t id, const std::uint8_t* payload, std::size_t size,
-                                bool big) {
+                                bool swap) {
   std::vector<std::uint8_t> p(imc::header_size + size + imc::footer_size, 0);
-  auto put16 = [&](std::size_t at, std::uint16_t v) {
-    p[at + (big ? 1 : 0)] = static_cast<std::uint8_t>(v & 0xFF);
-    p[at + (big ? 0 : 1)] = static_cast<std::uint8_t>(v >> 8);
-  };
-  put16(0, imc::sync_number);
-  put16(2, id);
-  put16(4, static_cast<std::uint16_t>(size));
+  imc::detail::store(p.data(), swap, imc::sync_number);
+  imc::detail::store(p.data() + 2, swap, id);
+  imc::detail::store(p.data() + 4, swap, static_cast<std::uint16_t>(size));
   if (size != 0) std::memcpy(p.data() + imc::header_size, payload, size);
-  put16(imc::header_size + size, imc::crc16(p.data(), imc::header_size + size));
+  imc::detail::store(p.data() + imc::header_size + size, swap,
+                     imc::crc16(p.data(), imc::header_size + size));
   return p;
 }
 
@@ -93,16 +91,16 @@ std::vector<std::uint8_t> frame(std::uint16_t id, const std::uint8_t* payload, s
 /// nothing when it has no such header or is too short for that size.
 bool with_good_crc(const std::uint8_t* data, std::size_t size, std::vector<std::uint8_t>& out) {
   if (size < imc::header_size + imc::footer_size) return false;
-  const bool big = data[0] == (imc::sync_number >> 8) && data[1] == (imc::sync_number & 0xFF);
-  const bool little = data[0] == (imc::sync_number & 0xFF) && data[1] == (imc::sync_number >> 8);
-  if (!big && !little) return false;
-  const std::size_t payload = big ? (data[4] << 8 | data[5]) : (data[5] << 8 | data[4]);
+  std::uint16_t sync = 0;
+  imc::detail::load(data, false, sync);
+  const bool swap = sync != imc::sync_number;
+  if (swap && sync != imc::detail::byteswap(imc::sync_number)) return false;
+  std::uint16_t payload = 0;
+  imc::detail::load(data + 4, swap, payload);
   const std::size_t end = imc::header_size + payload;
   if (end + imc::footer_size > size) return false;
   out.assign(data, data + size);
-  const std::uint16_t crc = imc::crc16(data, end);
-  out[end + (big ? 1 : 0)] = static_cast<std::uint8_t>(crc & 0xFF);
-  out[end + (big ? 0 : 1)] = static_cast<std::uint8_t>(crc >> 8);
+  imc::detail::store(out.data() + end, swap, imc::crc16(data, end));
   return true;
 }
 
@@ -115,7 +113,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (with_good_crc(data, size, packet)) check(packet, previous);
   if (size >= 2 && size - 2 <= imc::max_packet_size - imc::header_size - imc::footer_size) {
     const auto id = static_cast<std::uint16_t>(data[0] | (data[1] << 8));
-    // big-endian first: the little-endian packet is then decoded into its
+    // the other byte order first: the host's is then decoded into its
     // message, whose values (the same bytes swapped) and sizes differ
     check(frame(id, data + 2, size - 2, true), previous);
     check(frame(id, data + 2, size - 2, false), previous);

@@ -44,6 +44,15 @@ fn check(bytes: &[u8], previous: &mut Option<Packet>) {
     }
 }
 
+/// `v` in the byte order `big` says.
+fn u16_bytes(v: u16, big: bool) -> [u8; 2] {
+    if big {
+        v.to_be_bytes()
+    } else {
+        v.to_le_bytes()
+    }
+}
+
 /// `data` with the CRC that the size in its header calls for, if it has such
 /// a header and is long enough for that size.
 fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
@@ -52,41 +61,29 @@ fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
         [0xFE, 0x54] => true,
         _ => return None,
     };
-    let size = data.get(4..6)?;
-    let size = usize::from(if big {
-        u16::from_be_bytes([size[0], size[1]])
-    } else {
-        u16::from_le_bytes([size[0], size[1]])
-    });
-    let end = 20 + size;
+    let size: [u8; 2] = data.get(4..6)?.try_into().ok()?;
+    let end = 20
+        + usize::from(if big {
+            u16::from_be_bytes(size)
+        } else {
+            u16::from_le_bytes(size)
+        });
     data.get(end..end + 2)?;
     let mut out = data.to_vec();
-    let crc = crc16(&data[..end]);
-    out[end..end + 2].copy_from_slice(&if big {
-        crc.to_be_bytes()
-    } else {
-        crc.to_le_bytes()
-    });
+    out[end..end + 2].copy_from_slice(&u16_bytes(crc16(&data[..end]), big));
     Some(out)
 }
 
 /// `payload` behind a header of message `id` in the given byte order, and its CRC.
 fn frame(id: u16, payload: &[u8], big: bool) -> Vec<u8> {
-    let put = |v: u16| {
-        if big {
-            v.to_be_bytes()
-        } else {
-            v.to_le_bytes()
-        }
-    };
     let mut framed = Vec::with_capacity(payload.len() + 22);
-    framed.extend_from_slice(&put(0xFE54));
-    framed.extend_from_slice(&put(id));
-    framed.extend_from_slice(&put(payload.len() as u16));
+    framed.extend_from_slice(&u16_bytes(0xFE54, big));
+    framed.extend_from_slice(&u16_bytes(id, big));
+    framed.extend_from_slice(&u16_bytes(payload.len() as u16, big));
     framed.extend_from_slice(&[0; 14]);
     framed.extend_from_slice(payload);
     let crc = crc16(&framed);
-    framed.extend_from_slice(&put(crc));
+    framed.extend_from_slice(&u16_bytes(crc, big));
     framed
 }
 
