@@ -589,14 +589,17 @@ def compile_cost(spec: Spec, m: Message) -> float:
         else:
             cost += 0.5
         target = spec.by_abbrev.get(f.message_type or "")
-        if f.type.is_inline and target is not None:
-            if not target.nests_messages:
-                cost += 0.14 * len(target.fields)
-            elif spec.nests_only_leaves(target):
-                inner = [
-                    spec.by_abbrev[g.message_type or ""] for g in target.fields if g.type.is_inline
-                ]
-                cost += 0.14 * (len(target.fields) + sum(len(t.fields) for t in inner))
+        # a type read in line (the runtime's IsReadInLine) adds its fields and
+        # those of the messages it nests (none when it nests nothing)
+        if (
+            f.type.is_inline
+            and target is not None
+            and (not target.nests_messages or spec.nests_only_leaves(target))
+        ):
+            inner = [
+                spec.by_abbrev[g.message_type or ""] for g in target.fields if g.type.is_inline
+            ]
+            cost += 0.14 * (len(target.fields) + sum(len(t.fields) for t in inner))
     return cost
 
 
