@@ -110,13 +110,18 @@ target_link_libraries(consumer PRIVATE imc::imc)
 """
 
 
-def consumer(tmp: Path, how: str, *defs: str) -> dict[str, object]:
+def build_consumer(tmp: Path, how: str, source: str, *defs: str) -> Path:
+    """Builds `source` as main.cpp of a CMake project that gets imc::imc by
+    `how` (add_subdirectory, find_package, ...); returns the program."""
     (tmp / "src").mkdir(parents=True)
     (tmp / "src" / "CMakeLists.txt").write_text(CONSUMER_CMAKE.format(how=how))
-    (tmp / "src" / "main.cpp").write_text(CONSUMER_MAIN)
+    (tmp / "src" / "main.cpp").write_text(source)
     cmake_build(tmp / "src", tmp / "build", *defs)
-    out = run([str(tmp / "build" / "consumer")])
-    return json.loads(out)
+    return tmp / "build" / "consumer"
+
+
+def consumer(tmp: Path, how: str, *defs: str) -> dict[str, object]:
+    return json.loads(run([str(build_consumer(tmp, how, CONSUMER_MAIN, *defs))]))
 
 
 def check_consumer_output(msg: dict[str, object]) -> None:
@@ -360,23 +365,8 @@ int main() {
 """
 
 
-def build_and_run(project: Path, source: str, tmp_path: Path) -> None:
-    """Builds `source` as main.cpp of a program over the generated `project`
-    (add_subdirectory) and runs it: it must exit 0."""
-    src = tmp_path / "src"
-    src.mkdir()
-    (src / "CMakeLists.txt").write_text(
-        "cmake_minimum_required(VERSION 3.16)\nproject(check LANGUAGES CXX)\n"
-        f"add_subdirectory({project} imc)\n"
-        "add_executable(check main.cpp)\ntarget_link_libraries(check PRIVATE imc::imc)\n"
-    )
-    (src / "main.cpp").write_text(source)
-    cmake_build(src, tmp_path / "build")
-    run([str(tmp_path / "build" / "check")])
-
-
 def test_encode_depth_limit_in_both_byte_orders(generated: dict[str, Path], tmp_path: Path) -> None:
-    build_and_run(generated["edge"], DEPTH_MAIN, tmp_path)
+    run([str(build_consumer(tmp_path, f"add_subdirectory({generated['edge']} imc)", DEPTH_MAIN))])
 
 
 # The decode depth limit where messages are read in line two levels deep (a
@@ -418,7 +408,7 @@ int main() {
 
 
 def test_decode_depth_limit_two_levels_in_line(generated: dict[str, Path], tmp_path: Path) -> None:
-    build_and_run(generated["IMC"], DEPTH2_MAIN, tmp_path)
+    run([str(build_consumer(tmp_path, f"add_subdirectory({generated['IMC']} imc)", DEPTH2_MAIN))])
 
 
 # --- the message cache ------------------------------------------------------------
