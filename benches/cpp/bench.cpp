@@ -12,8 +12,9 @@
 // rounds, and a ratio the median of the rounds' own ratios, given with the
 // spread of the middle half of them. Two rows decode and encode the packet in
 // the byte order that is not the host's, which goes through one routine for
-// every type. For TrexPlan, a last row decodes it with a decoder written by
-// hand for that one message (by_hand below), for scale.
+// every type. For TrexPlan, two last rows, for scale: a decoder written by
+// hand for that one message (by_hand below), and the making and freeing of a
+// new message's objects alone, with no decoding (objects_alone).
 #include <time.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -186,6 +188,25 @@ bool decode(const std::vector<std::uint8_t>& packet, imc::TrexPlan& m) {
 
 }  // namespace by_hand
 
+/// For scale, not a codec: what decoding into a new TrexPlan must do besides
+/// decoding. It makes the message, its nested messages and its vectors, in the
+/// shape of `shape` but with every string empty, and frees them: as `new`, the
+/// handles' `emplace` and the vectors' `resize` do, so through the runtime's
+/// message cache.
+std::uint32_t objects_alone(const imc::TrexPlan& shape) {
+  std::unique_ptr<imc::TrexPlan> m(new imc::TrexPlan);
+  m->tokens.resize(shape.tokens.size());
+  for (std::size_t i = 0; i < shape.tokens.size(); ++i) {
+    if (!shape.tokens[i]) continue;
+    const auto& attributes = shape.tokens[i]->attributes;
+    imc::TrexToken& token = m->tokens[i].emplace();
+    token.attributes.resize(attributes.size());
+    for (std::size_t j = 0; j < attributes.size(); ++j)
+      if (attributes[j]) token.attributes[j].emplace();
+  }
+  return static_cast<std::uint32_t>(m->tokens.size());
+}
+
 template <class M>
 std::vector<Series> measure(const M& message, double seconds, std::size_t& size) {
   std::vector<std::uint8_t> packet = *imc::encode(message);
@@ -226,9 +247,11 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   M by_hand_into;
   if constexpr (std::is_same_v<M, imc::TrexPlan>) {
     auto decode_by_hand = [&] { sink = by_hand::decode(packet, by_hand_into); };
+    auto make_objects = [&] { sink = objects_alone(message); };
     names.push_back("by hand, for scale");
+    names.push_back("new msg's objects alone, no decode");
     series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
-                         encode_swapped, decode_by_hand);
+                         encode_swapped, decode_by_hand, make_objects);
   } else {
     by_hand_into = message;
     series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
