@@ -5,7 +5,9 @@
 //!     imc-bench --cases DIR [--seconds S]
 //!
 //! Decode is measured twice: `decode` (a new `Packet` each time) and
-//! `decode_into` (one `Packet` reused, as a receive loop would). The figures
+//! `decode_into` (one `Packet` reused, as a receive loop would). For TrexPlan,
+//! a last row makes and drops a new packet of the same shape without decoding
+//! (`objects_alone`): what `decode` pays besides decoding. The figures
 //! of a message are measured interleaved, in rounds of one short batch each;
 //! a figure is the median over the rounds and a ratio the median of the
 //! rounds' own ratios, with the spread of the middle half of them.
@@ -88,6 +90,58 @@ macro_rules! interleaved {
     }};
 }
 
+/// For scale, not a codec: what `decode` of a TrexPlan must do besides
+/// decoding. It makes a packet of the same shape (as many tokens, each with as
+/// many attributes) with every field at its default, and drops it. Its types
+/// are named, so it is built only with the feature `trex-plan-objects`, which
+/// benches/rust/run turns on for a spec that has them; elsewhere, `None`.
+#[cfg(feature = "trex-plan-objects")]
+fn objects_alone(packet: &Packet) -> Option<impl FnMut()> {
+    let imc::Message::TrexPlan(plan) = &packet.message else {
+        return None;
+    };
+    let shape: Vec<Option<Vec<bool>>> = plan
+        .tokens
+        .iter()
+        .map(|t| {
+            t.as_ref()
+                .map(|t| t.attributes.iter().map(Option::is_some).collect())
+        })
+        .collect();
+    // Made as `decode` makes them: each element pushed empty, then filled in
+    // place (a value built first and pushed costs more: it is moved in).
+    Some(move || {
+        let mut packet = Packet {
+            message: imc::Message::TrexPlan(imc::TrexPlan::default()),
+            ..Default::default()
+        };
+        let imc::Message::TrexPlan(plan) = &mut packet.message else {
+            return;
+        };
+        plan.tokens.reserve_exact(shape.len());
+        for attributes in &shape {
+            plan.tokens.push(None);
+            let (Some(slot), Some(attributes)) = (plan.tokens.last_mut(), attributes) else {
+                continue;
+            };
+            let token = slot.get_or_insert_with(imc::TrexToken::default);
+            token.attributes.reserve_exact(attributes.len());
+            for &some in attributes {
+                token.attributes.push(None);
+                if let (Some(slot), true) = (token.attributes.last_mut(), some) {
+                    slot.get_or_insert_with(imc::TrexAttribute::default);
+                }
+            }
+        }
+        black_box(packet);
+    })
+}
+
+#[cfg(not(feature = "trex-plan-objects"))]
+fn objects_alone(_: &Packet) -> Option<fn()> {
+    None
+}
+
 /// The bench's cases: canonical JSON files in the folder --cases names
 /// (benches/cases/, shared with the C++ and Python benches, so that their
 /// figures compare).
@@ -129,13 +183,17 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     };
     let rounds = ((secs / BATCH_SECS) as usize).max(5);
     let now = clock();
-    let ns = interleaved!(rounds, now, floor, dec, dec_into, enc, enc_vec);
+    let ns = match objects_alone(&packet) {
+        Some(mut objects) => interleaved!(rounds, now, floor, dec, dec_into, enc, enc_vec, objects),
+        None => interleaved!(rounds, now, floor, dec, dec_into, enc, enc_vec),
+    };
     let names = [
         "floor (copy+CRC)",
         "decode",
         "decode_into (reused)",
         "encode_into",
         "encode (Vec)",
+        "new packet, no decode",
     ];
     println!("{name}: {n} bytes; {rounds} rounds");
     for (what, series) in names.iter().zip(&ns) {
