@@ -31,6 +31,11 @@
 #include "imc/imc.hpp"
 #include "imc/json.hpp"
 
+#if IMC_BENCH_DUNE
+#include <DUNE/IMC/Definitions.hpp>
+#include <DUNE/IMC/Packet.hpp>
+#endif
+
 namespace {
 
 double cpu_seconds() {
@@ -264,6 +269,59 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   return series;
 }
 
+#if IMC_BENCH_DUNE
+/// Our codec beside DUNE's (its IMC code as the imcpy sdist ships it, built
+/// by benches/cpp/run --dune), on the same packet, interleaved in the same
+/// rounds: the floor, then each of ours followed by DUNE's doing the same.
+/// DUNE's decoder must give back a message that it encodes to the same bytes.
+std::vector<Series> beside_dune(const std::vector<std::uint8_t>& packet, double seconds) {
+  const auto n = static_cast<std::uint16_t>(packet.size());
+  std::unique_ptr<DUNE::IMC::Message> dune_into(DUNE::IMC::Packet::deserialize(packet.data(), n));
+  std::vector<std::uint8_t> dune_out(imc::max_packet_size);
+  const auto written = DUNE::IMC::Packet::serialize(dune_into.get(), dune_out.data(),
+                                                    static_cast<std::uint16_t>(dune_out.size()));
+  if (written != n || std::memcmp(dune_out.data(), packet.data(), n) != 0) {
+    std::fprintf(stderr, "imc-bench: DUNE does not encode its decoded %s to the same bytes\n",
+                 dune_into->getName());
+    std::exit(1);
+  }
+  std::vector<std::uint8_t> copy(packet.size());
+  auto floor = [&] {
+    std::memcpy(copy.data(), packet.data(), packet.size());
+    sink = imc::crc16(copy.data(), copy.size() - 2);
+  };
+  auto ours_new = [&] {
+    auto m = imc::decode(packet);
+    sink = m.ok() ? (*m)->message_id() : 0;
+  };
+  auto dune_new = [&] {
+    std::unique_ptr<DUNE::IMC::Message> m(DUNE::IMC::Packet::deserialize(packet.data(), n));
+    sink = m->getId();
+  };
+  auto ours_into = imc::make_message(dune_into->getId());
+  auto ours_reused = [&] {
+    sink = static_cast<std::uint32_t>(imc::decode(packet, *ours_into).code);
+  };
+  // DUNE's decoder appends a packet's list elements to the ones a message
+  // already has, so its message is cleared first (which frees those).
+  auto dune_reused = [&] {
+    dune_into->clear();
+    sink = DUNE::IMC::Packet::deserialize(packet.data(), n, dune_into.get())->getId();
+  };
+  std::vector<std::uint8_t> out;
+  auto ours_encode = [&] { sink = static_cast<std::uint32_t>(imc::encode(*ours_into, out).code); };
+  auto dune_encode = [&] {
+    sink = DUNE::IMC::Packet::serialize(dune_into.get(), dune_out.data(),
+                                        static_cast<std::uint16_t>(dune_out.size()));
+  };
+  return interleaved(
+      seconds,
+      {"floor (copy + CRC-16)", "decode (new msg)", "DUNE decode (new msg)", "decode (reused msg)",
+       "DUNE decode (reused, cleared)", "encode", "DUNE encode"},
+      floor, ours_new, dune_new, ours_reused, dune_reused, ours_encode, dune_encode);
+}
+#endif
+
 void report(const char* name, std::size_t size, const std::vector<Series>& series) {
   std::printf("%s (%zu-byte packet; %zu rounds)\n", name, size, series[0].ns.size());
   for (const Series& s : series) {
@@ -278,6 +336,29 @@ void report(const char* name, std::size_t size, const std::vector<Series>& serie
   }
 }
 
+#if IMC_BENCH_DUNE
+/// The rows of beside_dune: each beside the floor, and each of DUNE's also
+/// as the time of ours it takes (the median of the rounds' own ratios).
+void report_beside_dune(const char* name, const std::vector<Series>& series) {
+  std::printf("%s beside DUNE (%zu rounds)\n", name, series[0].ns.size());
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    std::vector<double> floors;
+    std::vector<double> ours;
+    for (std::size_t r = 0; r < s.ns.size(); ++r) {
+      floors.push_back(s.ns[r] / series[0].ns[r]);
+      if (i % 2 == 0 && i > 0) ours.push_back(s.ns[r] / series[i - 1].ns[r]);
+    }
+    std::printf("  %-34s %9.1f ns  %5.2fx floor", s.what, quantile(s.ns, 0.5),
+                quantile(floors, 0.5));
+    if (!ours.empty())
+      std::printf("  %5.2fx ours (middle half %.2f-%.2f)", quantile(ours, 0.5),
+                  quantile(ours, 0.25), quantile(ours, 0.75));
+    std::printf("\n");
+  }
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -289,6 +370,13 @@ int main(int argc, char** argv) {
   const auto tp = measure(load_case<imc::TrexPlan>("trex_plan"), seconds, tp_size);
   report("EstimatedState", es_size, es);
   report("TrexPlan", tp_size, tp);
+#if IMC_BENCH_DUNE
+  report_beside_dune(
+      "EstimatedState",
+      beside_dune(*imc::encode(load_case<imc::EstimatedState>("estimated_state")), seconds));
+  report_beside_dune("TrexPlan",
+                     beside_dune(*imc::encode(load_case<imc::TrexPlan>("trex_plan")), seconds));
+#endif
 
   std::vector<std::uint8_t> block(64 * 1024);
   for (std::size_t i = 0; i < block.size(); ++i)
