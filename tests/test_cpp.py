@@ -1,5 +1,6 @@
 """The C++ backend: the generated CMake project builds warning-free (-Wall -Wextra
--Wpedantic -Werror) with g++ and clang++, is clang-format clean, is consumed by a
+-Wpedantic -Werror, and -Wshadow, -Wconversion, -Wsign-conversion and
+-Wold-style-cast) with g++ and clang++, is clang-format clean, is consumed by a
 fresh CMake project through add_subdirectory, find_package after install, and
 imc_generate(); the inline handles refuse disallowed types at compile time; the
 depth limits hold in both byte orders; the message cache holds across threads;
@@ -26,7 +27,10 @@ from imcgen.generate import generate
 from imcgen.spec import load
 
 CACHE = ROOT / ".cache" / "cpp-tests"
-STRICT = "-Wall -Wextra -Wpedantic -Werror"
+# The issue's flags, and the stricter ones a user's build may turn on for
+# everything it compiles, the generated headers included: a field named like a
+# parameter (EstimatedState's v and w) once tripped -Wshadow.
+STRICT = "-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wold-style-cast -Werror"
 COMPILERS = [c for c in ("g++", "clang++") if shutil.which(c)]
 
 pytestmark = pytest.mark.skipif(

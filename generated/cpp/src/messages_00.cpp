@@ -26,16 +26,16 @@ std::size_t TrexObservation::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, timeline, predicate, attributes);
 }
 
-bool TrexObservation::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool TrexObservation::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool TrexObservation::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool TrexObservation::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool TrexObservation::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool TrexObservation::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 // TrexCommand
@@ -49,16 +49,16 @@ std::size_t TrexCommand::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, goal_id, goal_xml);
 }
 
-bool TrexCommand::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool TrexCommand::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool TrexCommand::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool TrexCommand::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool TrexCommand::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool TrexCommand::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 // TrexOperation
@@ -72,16 +72,16 @@ std::size_t TrexOperation::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, goal_id, token);
 }
 
-bool TrexOperation::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool TrexOperation::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool TrexOperation::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool TrexOperation::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool TrexOperation::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool TrexOperation::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 // TrexAttribute
@@ -95,16 +95,16 @@ std::size_t TrexAttribute::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, name, min, max);
 }
 
-bool TrexAttribute::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool TrexAttribute::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool TrexAttribute::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool TrexAttribute::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool TrexAttribute::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool TrexAttribute::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 // TrexToken
@@ -118,16 +118,16 @@ std::size_t TrexToken::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, timeline, predicate, attributes);
 }
 
-bool TrexToken::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool TrexToken::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool TrexToken::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool TrexToken::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool TrexToken::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool TrexToken::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 // TrexPlan
@@ -141,16 +141,16 @@ std::size_t TrexPlan::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, reactor, tokens);
 }
 
-bool TrexPlan::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool TrexPlan::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool TrexPlan::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool TrexPlan::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool TrexPlan::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool TrexPlan::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 // Event
@@ -164,16 +164,16 @@ std::size_t Event::payload_size() const noexcept {
   return detail::payload_size(MIN_SIZE, topic, data);
 }
 
-bool Event::encode_fields(Writer& w) const noexcept {
-  return detail::encode_fields(w, *this);
+bool Event::encode_fields(Writer& writer) const noexcept {
+  return detail::encode_fields(writer, *this);
 }
 
-bool Event::decode_fields(Reader& r) {
-  return detail::decode_fields(r, *this);
+bool Event::decode_fields(Reader& reader) {
+  return detail::decode_fields(reader, *this);
 }
 
-bool Event::visit_fields(FieldVisitor& v) {
-  return detail::visit_fields(*this, v);
+bool Event::visit_fields(FieldVisitor& visitor) {
+  return detail::visit_fields(*this, visitor);
 }
 
 }  // namespace imc

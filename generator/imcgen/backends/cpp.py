@@ -248,6 +248,14 @@ MESSAGE_MEMBERS = frozenset(
         "ConstFieldVisitor",
         "imc",
         "std",
+        # the parameters of the generated member functions, which a field of
+        # the same name would shadow (-Wshadow)
+        "self",
+        "visit",
+        "decoder",
+        "writer",
+        "reader",
+        "visitor",
     ]
 )
 

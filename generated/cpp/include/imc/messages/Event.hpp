@@ -40,12 +40,12 @@ struct Event final : Message {
     return visit("topic", self.topic) && visit("data", self.data);
   }
 
-  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// Reads the fields through the runtime's field decoder (detail::FieldDecoder):
   /// each run of fixed-size fields behind one bounds check. Always inlined, so
   /// that a message holding this one reads it in line, with its own decoder.
   template <class Decoder>
-  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
-    return d("topic", this->topic) && d("data", this->data);
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& decoder) {
+    return decoder("topic", this->topic) && decoder("data", this->data);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
@@ -53,9 +53,9 @@ struct Event final : Message {
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
   std::size_t payload_size() const noexcept override;
-  bool encode_fields(Writer& w) const noexcept override;
-  bool decode_fields(Reader& r) override;
-  bool visit_fields(FieldVisitor& v) override;
+  bool encode_fields(Writer& writer) const noexcept override;
+  bool decode_fields(Reader& reader) override;
+  bool visit_fields(FieldVisitor& visitor) override;
 };
 
 }  // namespace imc

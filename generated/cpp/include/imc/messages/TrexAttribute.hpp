@@ -53,13 +53,13 @@ struct TrexAttribute final : Message {
            visit("min", self.min) && visit("max", self.max);
   }
 
-  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// Reads the fields through the runtime's field decoder (detail::FieldDecoder):
   /// each run of fixed-size fields behind one bounds check. Always inlined, so
   /// that a message holding this one reads it in line, with its own decoder.
   template <class Decoder>
-  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
-    return d("name", this->name) && d("attr_type", this->attr_type) && d("min", this->min) &&
-           d("max", this->max);
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& decoder) {
+    return decoder("name", this->name) && decoder("attr_type", this->attr_type) &&
+           decoder("min", this->min) && decoder("max", this->max);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
@@ -67,9 +67,9 @@ struct TrexAttribute final : Message {
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
   std::size_t payload_size() const noexcept override;
-  bool encode_fields(Writer& w) const noexcept override;
-  bool decode_fields(Reader& r) override;
-  bool visit_fields(FieldVisitor& v) override;
+  bool encode_fields(Writer& writer) const noexcept override;
+  bool decode_fields(Reader& reader) override;
+  bool visit_fields(FieldVisitor& visitor) override;
 };
 
 }  // namespace imc

@@ -53,13 +53,13 @@ struct TrexCommand final : Message {
            visit("goal_xml", self.goal_xml);
   }
 
-  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// Reads the fields through the runtime's field decoder (detail::FieldDecoder):
   /// each run of fixed-size fields behind one bounds check. Always inlined, so
   /// that a message holding this one reads it in line, with its own decoder.
   template <class Decoder>
-  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
-    return d("command", this->command) && d("goal_id", this->goal_id) &&
-           d("goal_xml", this->goal_xml);
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& decoder) {
+    return decoder("command", this->command) && decoder("goal_id", this->goal_id) &&
+           decoder("goal_xml", this->goal_xml);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
@@ -67,9 +67,9 @@ struct TrexCommand final : Message {
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
   std::size_t payload_size() const noexcept override;
-  bool encode_fields(Writer& w) const noexcept override;
-  bool decode_fields(Reader& r) override;
-  bool visit_fields(FieldVisitor& v) override;
+  bool encode_fields(Writer& writer) const noexcept override;
+  bool decode_fields(Reader& reader) override;
+  bool visit_fields(FieldVisitor& visitor) override;
 };
 
 }  // namespace imc

@@ -52,12 +52,13 @@ struct TrexOperation final : Message {
     return visit("op", self.op) && visit("goal_id", self.goal_id) && visit("token", self.token);
   }
 
-  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// Reads the fields through the runtime's field decoder (detail::FieldDecoder):
   /// each run of fixed-size fields behind one bounds check. Always inlined, so
   /// that a message holding this one reads it in line, with its own decoder.
   template <class Decoder>
-  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
-    return d("op", this->op) && d("goal_id", this->goal_id) && d("token", this->token);
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& decoder) {
+    return decoder("op", this->op) && decoder("goal_id", this->goal_id) &&
+           decoder("token", this->token);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
@@ -65,9 +66,9 @@ struct TrexOperation final : Message {
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
   std::size_t payload_size() const noexcept override;
-  bool encode_fields(Writer& w) const noexcept override;
-  bool decode_fields(Reader& r) override;
-  bool visit_fields(FieldVisitor& v) override;
+  bool encode_fields(Writer& writer) const noexcept override;
+  bool decode_fields(Reader& reader) override;
+  bool visit_fields(FieldVisitor& visitor) override;
 };
 
 }  // namespace imc

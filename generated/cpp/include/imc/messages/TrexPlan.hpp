@@ -41,12 +41,12 @@ struct TrexPlan final : Message {
     return visit("reactor", self.reactor) && visit("tokens", self.tokens);
   }
 
-  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// Reads the fields through the runtime's field decoder (detail::FieldDecoder):
   /// each run of fixed-size fields behind one bounds check. Always inlined, so
   /// that a message holding this one reads it in line, with its own decoder.
   template <class Decoder>
-  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
-    return d("reactor", this->reactor) && d("tokens", this->tokens);
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& decoder) {
+    return decoder("reactor", this->reactor) && decoder("tokens", this->tokens);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
@@ -54,9 +54,9 @@ struct TrexPlan final : Message {
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
   std::size_t payload_size() const noexcept override;
-  bool encode_fields(Writer& w) const noexcept override;
-  bool decode_fields(Reader& r) override;
-  bool visit_fields(FieldVisitor& v) override;
+  bool encode_fields(Writer& writer) const noexcept override;
+  bool decode_fields(Reader& reader) override;
+  bool visit_fields(FieldVisitor& visitor) override;
 };
 
 }  // namespace imc

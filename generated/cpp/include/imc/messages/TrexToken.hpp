@@ -44,13 +44,13 @@ struct TrexToken final : Message {
            visit("attributes", self.attributes);
   }
 
-  /// Reads the fields through d, the runtime's field decoder (detail::FieldDecoder):
+  /// Reads the fields through the runtime's field decoder (detail::FieldDecoder):
   /// each run of fixed-size fields behind one bounds check. Always inlined, so
   /// that a message holding this one reads it in line, with its own decoder.
   template <class Decoder>
-  IMC_ALWAYS_INLINE bool decode_with(Decoder& d) {
-    return d("timeline", this->timeline) && d("predicate", this->predicate) &&
-           d("attributes", this->attributes);
+  IMC_ALWAYS_INLINE bool decode_with(Decoder& decoder) {
+    return decoder("timeline", this->timeline) && decoder("predicate", this->predicate) &&
+           decoder("attributes", this->attributes);
   }
 
   std::uint16_t message_id() const noexcept override { return ID; }
@@ -58,9 +58,9 @@ struct TrexToken final : Message {
   /// A new default-valued message of this type (the factory's entry).
   static std::unique_ptr<Message> create();
   std::size_t payload_size() const noexcept override;
-  bool encode_fields(Writer& w) const noexcept override;
-  bool decode_fields(Reader& r) override;
-  bool visit_fields(FieldVisitor& v) override;
+  bool encode_fields(Writer& writer) const noexcept override;
+  bool decode_fields(Reader& reader) override;
+  bool visit_fields(FieldVisitor& visitor) override;
 };
 
 }  // namespace imc
