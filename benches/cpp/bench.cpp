@@ -212,19 +212,30 @@ std::uint32_t objects_alone(const imc::TrexPlan& shape) {
   return static_cast<std::uint32_t>(m->tokens.size());
 }
 
+/// The floor: copy the packet's bytes into `copy` and CRC-16 them, what any
+/// decoder must at least do.
+auto floor_of(const std::vector<std::uint8_t>& packet, std::vector<std::uint8_t>& copy) {
+  return [&packet, &copy] {
+    std::memcpy(copy.data(), packet.data(), packet.size());
+    sink = imc::crc16(copy.data(), copy.size() - 2);
+  };
+}
+
+/// Our decoder into a new message, which it frees.
+auto decode_new_of(const std::vector<std::uint8_t>& packet) {
+  return [&packet] {
+    auto m = imc::decode(packet);
+    sink = m.ok() ? (*m)->message_id() : 0;
+  };
+}
+
 template <class M>
 std::vector<Series> measure(const M& message, double seconds, std::size_t& size) {
   std::vector<std::uint8_t> packet = *imc::encode(message);
   size = packet.size();
   std::vector<std::uint8_t> copy(packet.size());
-  auto floor = [&] {
-    std::memcpy(copy.data(), packet.data(), packet.size());
-    sink = imc::crc16(copy.data(), copy.size() - 2);
-  };
-  auto decode = [&] {
-    auto m = imc::decode(packet);
-    sink = m.ok() ? (*m)->message_id() : 0;
-  };
+  auto floor = floor_of(packet, copy);
+  auto decode = decode_new_of(packet);
   M into;
   auto decode_reused = [&] { sink = static_cast<std::uint32_t>(imc::decode(packet, into).code); };
   std::vector<std::uint8_t> out;
@@ -286,14 +297,8 @@ std::vector<Series> beside_dune(const std::vector<std::uint8_t>& packet, double 
     std::exit(1);
   }
   std::vector<std::uint8_t> copy(packet.size());
-  auto floor = [&] {
-    std::memcpy(copy.data(), packet.data(), packet.size());
-    sink = imc::crc16(copy.data(), copy.size() - 2);
-  };
-  auto ours_new = [&] {
-    auto m = imc::decode(packet);
-    sink = m.ok() ? (*m)->message_id() : 0;
-  };
+  auto floor = floor_of(packet, copy);
+  auto ours_new = decode_new_of(packet);
   auto dune_new = [&] {
     std::unique_ptr<DUNE::IMC::Message> m(DUNE::IMC::Packet::deserialize(packet.data(), n));
     sink = m->getId();
