@@ -303,7 +303,12 @@ std::vector<Series> beside_dune(const std::vector<std::uint8_t>& packet, double 
     std::unique_ptr<DUNE::IMC::Message> m(DUNE::IMC::Packet::deserialize(packet.data(), n));
     sink = m->getId();
   };
+  // Decoded once first, so that the encode rows encode the same message.
   auto ours_into = imc::make_message(dune_into->getId());
+  if (!ours_into || imc::decode(packet, *ours_into).code != imc::Errc::ok) {
+    std::fprintf(stderr, "imc-bench: the packet does not decode\n");
+    std::exit(1);
+  }
   auto ours_reused = [&] {
     sink = static_cast<std::uint32_t>(imc::decode(packet, *ours_into).code);
   };
