@@ -289,9 +289,11 @@ std::vector<Series> beside_dune(const std::vector<std::uint8_t>& packet, double 
   const auto n = static_cast<std::uint16_t>(packet.size());
   std::unique_ptr<DUNE::IMC::Message> dune_into(DUNE::IMC::Packet::deserialize(packet.data(), n));
   std::vector<std::uint8_t> dune_out(imc::max_packet_size);
-  const auto written = DUNE::IMC::Packet::serialize(dune_into.get(), dune_out.data(),
-                                                    static_cast<std::uint16_t>(dune_out.size()));
-  if (written != n || std::memcmp(dune_out.data(), packet.data(), n) != 0) {
+  auto dune_serialize = [&] {
+    return DUNE::IMC::Packet::serialize(dune_into.get(), dune_out.data(),
+                                        static_cast<std::uint16_t>(dune_out.size()));
+  };
+  if (dune_serialize() != n || std::memcmp(dune_out.data(), packet.data(), n) != 0) {
     std::fprintf(stderr, "imc-bench: DUNE does not encode its decoded %s to the same bytes\n",
                  dune_into->getName());
     std::exit(1);
@@ -320,10 +322,7 @@ std::vector<Series> beside_dune(const std::vector<std::uint8_t>& packet, double 
   };
   std::vector<std::uint8_t> out;
   auto ours_encode = [&] { sink = static_cast<std::uint32_t>(imc::encode(*ours_into, out).code); };
-  auto dune_encode = [&] {
-    sink = DUNE::IMC::Packet::serialize(dune_into.get(), dune_out.data(),
-                                        static_cast<std::uint16_t>(dune_out.size()));
-  };
+  auto dune_encode = [&] { sink = dune_serialize(); };
   return interleaved(
       seconds,
       {"floor (copy + CRC-16)", "decode (new msg)", "DUNE decode (new msg)", "decode (reused msg)",
