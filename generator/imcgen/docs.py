@@ -31,7 +31,8 @@ from . import __version__
 from .diff import Change, DiffResult, diff_specs
 from .fingerprint import message_fingerprints, spec_fingerprint
 from .model import Enumeration, Field, Message, Spec, Value
-from .render import banner_lines, render_all, templates_root, write_tree
+from .render import banner_lines, render_all, write_tree
+from .resources import templates_root
 from .spec import load
 
 #: The formats `imcgen docs` writes, by --format value: (template folder, file suffix).

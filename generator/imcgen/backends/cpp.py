@@ -16,8 +16,9 @@ import subprocess
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from .. import resources
 from ..model import WIRE_TYPES, Enumeration, Field, Message, Spec
-from ..render import environment, split_evenly, templates_root
+from ..render import environment, split_evenly
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
@@ -330,7 +331,7 @@ CPP_SUFFIXES = (".hpp", ".cpp", ".h", ".cc")
 
 
 def runtime_root() -> Path:
-    return templates_root().parent / "runtime" / "cpp"
+    return resources.runtime_root("cpp")
 
 
 # --- identifiers ----------------------------------------------------------------

@@ -16,17 +16,17 @@ from __future__ import annotations
 import subprocess
 import sys
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from ..model import Spec
 from ..render import environment, render_all
+from ..resources import runtime_root
 from . import python as py_backend
 from . import rust as rust_backend
 
 NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
 
-RUNTIME_DIR = Path(__file__).resolve().parents[3] / "runtime" / "pyo3"
+RUNTIME_DIR = runtime_root("pyo3")
 #: The pinned PyO3.
 PYO3_VERSION = "=0.30.1"
 

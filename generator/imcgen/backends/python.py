@@ -17,8 +17,9 @@ import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .. import resources
 from ..model import Enumeration, Field, Message, Spec
-from ..render import environment, templates_root
+from ..render import environment
 
 NAME = "python"
 DESCRIPTION = "pure-Python package imc: message classes, codec, canonical JSON (python-pure)"
@@ -96,7 +97,7 @@ RUFF_ARGS = ["--isolated", "--line-length", "100", "--target-version", "py311"]
 
 
 def runtime_root() -> Path:
-    return templates_root().parent / "runtime" / "python"
+    return resources.runtime_root("python")
 
 
 # -- identifiers ----------------------------------------------------------------------

@@ -14,15 +14,15 @@ import struct
 import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from ..model import Enumeration, Field, Message, Spec
 from ..render import environment, render_all, split_evenly
+from ..resources import runtime_root
 
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 
-RUNTIME_DIR = Path(__file__).resolve().parents[3] / "runtime" / "rust"
+RUNTIME_DIR = runtime_root("rust")
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
 

@@ -1,0 +1,48 @@
+"""Where imcgen's data lives: the templates, the hand-written runtimes and the
+conformance suite.
+
+In a checkout they are the top-level folders `templates/`, `runtime/` and
+`conformance/` beside `generator/`. In an installed distribution (wheel or sdist)
+the same folders are packaged inside imcgen as `imcgen/_data/<name>/`. The
+environment variable IMCGEN_TEMPLATES overrides the templates folder.
+"""
+
+from __future__ import annotations
+
+import os
+from functools import cache
+from pathlib import Path
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+@cache
+def data_root(name: str) -> Path:
+    """The folder `name` (templates, runtime or conformance): packaged data of an
+    installed imcgen first, else the checkout's top-level folder."""
+    packaged = _PACKAGE / "_data" / name
+    if packaged.is_dir():
+        return packaged
+    checkout = _PACKAGE.parents[1] / name
+    if checkout.is_dir():
+        return checkout
+    raise RuntimeError(
+        f"imcgen's {name}/ folder is missing (looked in {packaged} and {checkout}): "
+        "reinstall imcgen"
+    )
+
+
+def templates_root() -> Path:
+    """The `templates/` folder: $IMCGEN_TEMPLATES, or imcgen's own."""
+    env = os.environ.get("IMCGEN_TEMPLATES")
+    return Path(env) if env else data_root("templates")
+
+
+def runtime_root(lang: str) -> Path:
+    """The hand-written runtime of one language: runtime/<lang>/."""
+    return data_root("runtime") / lang
+
+
+def conformance_root() -> Path:
+    """The conformance suite: corpus, cases, testees, runner."""
+    return data_root("conformance")
