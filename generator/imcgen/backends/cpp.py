@@ -17,7 +17,8 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from .. import resources
-from ..model import WIRE_TYPES, Enumeration, Field, Message, Spec
+from ..layout import FieldLayout, Layout, MessageLayout, free_name, layout, unique_names
+from ..model import Enumeration, Field, Message, Spec
 from ..render import environment, split_evenly
 
 NAME = "cpp"
@@ -230,6 +231,8 @@ MESSAGE_MEMBERS = frozenset(
         "NESTS_MESSAGES",
         "NESTS_ONLY_LEAVES",
         "MIN_SIZE",
+        "DEPRECATED",
+        "FLAGS",
         "for_each_field",
         "message_id",
         "message_abbrev",
@@ -337,15 +340,17 @@ def runtime_root() -> Path:
 # --- identifiers ----------------------------------------------------------------
 
 
-def escape(name: str, taken: frozenset[str] = frozenset()) -> str:
-    """A C++ identifier for a spec name: keywords, macros and taken names get a
-    trailing underscore, a leading digit a leading underscore."""
+def spell(name: str) -> str:
+    """A spec name as a C++ identifier: other characters as underscores, a leading
+    digit behind an underscore."""
     ident = re.sub(r"[^A-Za-z0-9_]", "_", name)
-    if ident[:1].isdigit():
-        ident = "_" + ident
-    while ident in CPP_KEYWORDS or ident in MACROS or ident in taken:
-        ident += "_"
-    return ident
+    return "_" + ident if ident[:1].isdigit() else ident
+
+
+def escape(name: str, taken: frozenset[str] = frozenset()) -> str:
+    """A C++ identifier for a spec name, by the layout's one policy: keywords,
+    macros and taken names get a trailing underscore."""
+    return free_name(spell(name), CPP_KEYWORDS | MACROS | taken)
 
 
 def camel(name: str) -> str:
@@ -410,53 +415,46 @@ def enum_context(e: Enumeration, name: str, underlying: str) -> dict[str, object
     }
 
 
-def global_enums(spec: Spec) -> list[dict[str, object]]:
-    """Global enumerations and bitfields, with the integer type the fields using
-    them have (the widest, when fields differ)."""
-    width: dict[str, str] = {}
-    for m in spec.messages:
-        for f in m.fields:
-            if f.values is not None and f.values.is_global and f.type_name in INT_TYPES:
-                prev = width.get(f.values.abbrev)
-                if prev is None or f.type.bits > WIRE_TYPES[prev].bits:
-                    width[f.values.abbrev] = f.type_name
-    out = []
-    for e in list(spec.enumerations) + list(spec.bitfields):
-        wire = width.get(e.abbrev, "uint32_t" if e.is_bitfield else "uint8_t")
-        out.append(enum_context(e, type_name(e.abbrev), INT_TYPES[wire]))
-    return out
+def global_enums(lay: Layout) -> list[dict[str, object]]:
+    """Global enumerations and bitfields, each of the integer type the layout gives it."""
+    spec = lay.spec
+    return [
+        enum_context(e, type_name(e.abbrev), INT_TYPES[lay.enum_width(e).name])
+        for e in list(spec.enumerations) + list(spec.bitfields)
+    ]
 
 
-def field_type(spec: Spec, f: Field, globals_: dict[str, dict[str, object]]) -> str:
+def field_type(f: FieldLayout, globals_: dict[str, dict[str, object]]) -> str:
     """The member type: integer, float, enum class, string, bytes, inline handle or list."""
-    t = f.type
-    if t.kind == "int":
-        base = INT_TYPES[f.type_name]
-        if f.values is not None and f.values.is_global and f.values.kind in ("enum", "bitfield"):
-            g = globals_.get(f.values.abbrev)
-            if g is not None and g["underlying"] == base:
-                return f"imc::{g['name']}"
-        return base
-    if t.kind == "float":
-        return FLOAT_TYPES[f.type_name]
-    if t.kind == "plaintext":
+    shape = f.shape
+    if shape in ("int", "enum", "bitfield"):
+        if f.values is not None and f.values.is_global:
+            return f"imc::{globals_[f.values.abbrev]['name']}"
+        return INT_TYPES[f.wire.name]
+    if shape == "float":
+        return FLOAT_TYPES[f.wire.name]
+    if shape == "plaintext":
         return "std::string"
-    if t.kind == "rawdata":
+    if shape == "rawdata":
         return "std::vector<std::uint8_t>"
-    if f.message_type is not None and f.message_type in spec.by_abbrev:
-        handle = f"Inline<{type_name(f.message_type)}>"
-    elif f.message_type is not None and f.message_type in spec.group_by_abbrev:
-        handle = f"InlineOf<groups::{type_name(f.message_type)}>"
+    if f.target is not None:
+        handle = f"Inline<{type_name(f.target.abbrev)}>"
+    elif f.group is not None:
+        handle = f"InlineOf<groups::{type_name(f.group.abbrev)}>"
     else:
         handle = "InlineAny"
-    return f"std::vector<{handle}>" if t.kind == "message-list" else handle
+    return f"std::vector<{handle}>" if f.is_list else handle
 
 
 def enum_value_name(
-    f: Field, value: int, local: list[dict[str, object]], globals_: dict[str, dict[str, object]]
+    f: FieldLayout,
+    value: int,
+    local: list[dict[str, object]],
+    globals_: dict[str, dict[str, object]],
 ) -> str | None:
-    """The C++ name of a field's enumeration value, when the value has one."""
-    if f.values is None or f.values.kind not in ("enum", "bitfield"):
+    """The C++ name of a field's enumeration value, when the field is typed by an
+    enumeration or bitfield and the value has a name."""
+    if f.values is None:
         return None
     v = f.values.value_by_id(value)
     if v is None:
@@ -469,38 +467,29 @@ def enum_value_name(
     return next((str(e["name"]) for e in enumerators if e["id"] == v.id_text), None)
 
 
-def message_context(
-    spec: Spec, m: Message, globals_: dict[str, dict[str, object]]
-) -> dict[str, object]:
+def message_context(ml: MessageLayout, globals_: dict[str, dict[str, object]]) -> dict[str, object]:
+    m = ml.message
     struct = type_name(m.abbrev)
-    members: dict[str, str] = {}
-    for f in m.fields:
-        members[f.abbrev] = escape(
-            f.abbrev, MESSAGE_MEMBERS | {struct} | frozenset(members.values())
-        )
+    idents = unique_names(
+        (f.abbrev for f in m.fields), spell, CPP_KEYWORDS | MACROS | MESSAGE_MEMBERS | {struct}
+    )
+    members = dict(zip((f.abbrev for f in m.fields), idents))
     taken = set(members.values()) | MESSAGE_MEMBERS | {struct}
     enums = []
     specials = []
     fields = []
-    fixed = 0
-    for f in m.fields:
-        ctype = field_type(spec, f, globals_)
+    for fl in ml.fields:
+        f = fl.field
+        ctype = field_type(fl, globals_)
         default = f.default
         init = ""
-        if (
-            f.values is not None
-            and not f.values.is_global
-            and f.values.kind in ("enum", "bitfield")
-        ):
-            suffix = "Bits" if f.values.is_bitfield else "Enum"
-            name = camel(f.abbrev)
-            while name in taken or name in CPP_KEYWORDS or name in MACROS:
-                name += suffix
+        if fl.values is not None and not fl.values.is_global:
+            name = free_name(camel(f.abbrev), taken | CPP_KEYWORDS | MACROS)
             taken.add(name)
-            enums.append(enum_context(f.values, name, INT_TYPES[f.type_name]))
+            enums.append(enum_context(fl.values, name, INT_TYPES[f.type_name]))
             ctype = name
-        if f.values is not None and f.values.kind == "special":
-            for v in f.values.values:
+        if fl.specials is not None:
+            for v in fl.specials.values:
                 ident = escape(f"{f.abbrev.upper()}_{v.abbrev}", frozenset(taken))
                 taken.add(ident)
                 specials.append(
@@ -517,17 +506,13 @@ def message_context(
                 init = (
                     f" = {lit}" if ctype.startswith("std::") else f" = static_cast<{ctype}>({lit})"
                 )
-                named = enum_value_name(f, int(default), enums, globals_)
+                named = enum_value_name(fl, int(default), enums, globals_)
                 if named is not None:
                     init = f" = {ctype}::{named}"
             else:
                 init = "{}" if not ctype.startswith("std::") else " = 0"
         elif f.type.kind == "float":
             init = " = " + float_literal(float(default or 0.0), f.type_name)
-        if f.type.size is not None:
-            fixed += f.type.size
-        else:
-            fixed += 2
         doc = one_line(f.name)
         if f.unit and f.unit not in ("Enumerated", "Bitfield"):
             doc += f" ({f.unit})"
@@ -545,11 +530,9 @@ def message_context(
         )
     refs = sorted(
         {
-            type_name(f.message_type)
-            for f in m.fields
-            if f.type.is_inline
-            and f.message_type in spec.by_abbrev
-            and type_name(f.message_type) != struct
+            type_name(f.target.abbrev)
+            for f in ml.fields
+            if f.target is not None and type_name(f.target.abbrev) != struct
         }
     )
     doc = f"{one_line(m.name)} ({m.id})."
@@ -567,14 +550,16 @@ def message_context(
         "id": m.id,
         "doc": doc,
         "deprecated": m.deprecated,
-        "fixed": not m.is_variable,
-        "nests_messages": m.nests_messages,
-        "nests_only_leaves": spec.nests_only_leaves(m),
-        "min_size": fixed,
+        "flags": list(m.flags),
+        "fixed": ml.is_fixed,
+        "nests_messages": ml.nests_messages,
+        "nests_only_leaves": ml.nests_only_leaves,
+        "min_size": ml.min_size,
+        "base_size": ml.base_size,
         "enums": enums,
         "specials": specials,
         "fields": fields,
-        "decode_runs": [[fields[i] for i in run] for run in m.field_runs],
+        "decode_runs": [[fields[i] for i in run.indexes] for run in ml.runs],
     }
 
 
@@ -613,20 +598,24 @@ def compile_cost(spec: Spec, m: Message) -> float:
 
 
 def context(spec: Spec) -> dict[str, object]:
-    enums = global_enums(spec)
+    lay = layout(spec)
+    enums = global_enums(lay)
     by_abbrev = {str(e["name"]): e for e in enums}
     globals_ = {
         e.abbrev: by_abbrev[type_name(e.abbrev)]
         for e in list(spec.enumerations) + list(spec.bitfields)
     }
-    ordered = sorted(spec.messages, key=lambda m: m.id)
-    messages = [message_context(spec, m, globals_) for m in ordered]
-    groups = []
-    for g in spec.groups:
-        ids = sorted(spec.by_abbrev[a].id for a in g.members if a in spec.by_abbrev)
-        groups.append(
-            {"name": type_name(g.abbrev), "abbrev": g.abbrev, "doc": one_line(g.name), "ids": ids}
-        )
+    messages = [message_context(ml, globals_) for ml in lay.by_id]
+    groups = [
+        {
+            "name": type_name(g.group.abbrev),
+            "abbrev": g.group.abbrev,
+            "doc": one_line(g.group.name),
+            "ids": list(g.ids),
+        }
+        for g in lay.groups
+    ]
+    ordered = [ml.message for ml in lay.by_id]
     chunks = split_evenly(messages, [compile_cost(spec, m) for m in ordered], COST_PER_SOURCE)
     sources = [f"src/messages_{i:02d}.cpp" for i in range(len(chunks))]
     version = re.match(r"\d+(\.\d+){0,3}", spec.version or "")
