@@ -82,9 +82,9 @@ def test_identifiers() -> None:
     assert rust.field_ident("self") == "self_"
     assert rust.type_ident("RPM", set()) == "Rpm"
     taken: set[str] = set()
-    assert rust.type_ident("Message", taken) == "Message2"
+    assert rust.type_ident("Message", taken) == "Message_"
     assert rust.type_ident("TrexCommand", taken) == "TrexCommand"
-    assert rust.type_ident("TrexCommand", taken) == "TrexCommand2"
+    assert rust.type_ident("TrexCommand", taken) == "TrexCommand_"
 
 
 def test_inline_enums_are_scoped_per_message() -> None:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .. import resources
 from ..layout import FieldLayout, Layout, MessageLayout, free_name, layout, unique_names
-from ..model import Enumeration, Field, Message, Spec
+from ..model import Enumeration, Message, Spec
 from ..render import environment, split_evenly
 
 NAME = "cpp"

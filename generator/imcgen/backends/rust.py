@@ -15,7 +15,8 @@ import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ..model import Enumeration, Field, Message, Spec
+from ..layout import FieldLayout, MessageLayout, free_name, layout, unique_names
+from ..model import Enumeration, Spec
 from ..render import environment, render_all, split_evenly
 from ..resources import runtime_root
 
@@ -191,18 +192,20 @@ def const_ident(abbrev: str) -> str:
     return name
 
 
-def type_ident(text: str, taken: set[str]) -> str:
-    """A CamelCase type name for `text`, unique among `taken` (then added)."""
+def type_spelling(text: str) -> str:
+    """`text` as a CamelCase type name."""
     base = camel(text)
     if base[0].isdigit():
         base = "M" + base
     if len(base) > 1 and base.isupper():
         base = base[0] + base[1:].lower()  # RPM -> Rpm (clippy::upper_case_acronyms)
-    name = base
-    n = 2
-    while name in taken or name in RESERVED_TYPES or name in KEYWORDS:
-        name = f"{base}{n}"
-        n += 1
+    return base
+
+
+def type_ident(text: str, taken: set[str]) -> str:
+    """A CamelCase type name for `text`, unique among `taken` (then added), by the
+    layout's one policy: a reserved or taken name gets a trailing underscore."""
+    name = free_name(type_spelling(text), taken | RESERVED_TYPES | KEYWORDS)
     taken.add(name)
     return name
 
@@ -310,14 +313,9 @@ class FieldRun:
     fields: list[RustField]
 
 
-def field_runs(m: Message, fields: list[RustField]) -> list[FieldRun]:
-    runs = []
-    for run in m.field_runs:
-        group = [fields[i] for i in run]
-        # a lone field is read by itself (a fixed-size one gains nothing from a run)
-        size = sum(f.size or 0 for f in group) if len(group) > 1 else None
-        runs.append(FieldRun(size, group))
-    return runs
+def field_runs(ml: MessageLayout, fields: list[RustField]) -> list[FieldRun]:
+    # a lone field is read by itself (a fixed-size one gains nothing from a run)
+    return [FieldRun(run.size, [fields[i] for i in run.indexes]) for run in ml.runs]
 
 
 @dataclass
@@ -329,6 +327,8 @@ class RustMessage:
     doc: list[str]
     fields: list[RustField]
     fixed_size: int
+    min_size: int
+    flags: list[str]
     is_fixed: bool
     derive_default: bool
     has_inline: bool
@@ -383,33 +383,29 @@ def build_context(spec: Spec) -> dict[str, object]:
         kind = "bits" if e.is_bitfield else "enum"
         return ValuesType(ident, kind, prim, e.name, _values_doc(e), vals)
 
-    # global enumerations and bitfields: the width of the first field using each
-    for m in spec.messages:
-        for f in m.fields:
-            e = f.values
-            if e is None or not e.is_global or e.kind == "special":
+    # global enumerations and bitfields that type a field, in the order of first use,
+    # of the width the layout gives them
+    lay = layout(spec)
+    for ml in lay.messages:
+        for fl in ml.fields:
+            e = fl.values
+            if e is None or not e.is_global:
                 continue
             key = (e.kind, e.abbrev)
             if key not in global_ident:
                 ident = type_ident(e.abbrev, taken)
                 global_ident[key] = ident
-                values_types.append(make_values(e, ident, PRIMS[f.type_name]))
+                values_types.append(make_values(e, ident, PRIMS[lay.enum_width(e).name]))
 
     messages: list[RustMessage] = []
-    for m in spec.messages:
+    for ml in lay.messages:
+        m = ml.message
         ident = msg_ident[m.abbrev]
-        used: set[str] = set()
         fields: list[RustField] = []
-        for f in m.fields:
-            fid = field_ident(f.abbrev)
-            while fid in used:
-                fid += "_"
-            used.add(fid)
+        for fl, fid in zip(ml.fields, unique_names((f.abbrev for f in m.fields), field_ident)):
             fields.append(
                 _field(
-                    spec,
-                    m,
-                    f,
+                    fl,
                     fid,
                     ident,
                     msg_ident,
@@ -433,12 +429,14 @@ def build_context(spec: Spec) -> dict[str, object]:
                 doc=doc,
                 fields=fields,
                 fixed_size=fixed,
-                is_fixed=not m.is_variable,
+                min_size=ml.min_size,
+                flags=list(m.flags),
+                is_fixed=ml.is_fixed,
                 derive_default=derive_default,
                 has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
                 groups=[group_ident[g] for g in m.groups if g in group_ident],
                 deprecated=m.deprecated,
-                runs=field_runs(m, fields),
+                runs=field_runs(ml, fields),
                 boxed=rust_size(fields) > BOX_OVER,
             )
         )
@@ -500,9 +498,7 @@ def uses_of(messages: list[RustMessage]) -> dict[str, bool]:
 
 
 def _field(
-    spec: Spec,
-    m: Message,
-    f: Field,
+    fl: FieldLayout,
     fid: str,
     msg_ident_: str,
     msg_ident: dict[str, str],
@@ -512,23 +508,24 @@ def _field(
     values_types: list[ValuesType],
     make_values: Callable[[Enumeration, str, str], ValuesType],
 ) -> RustField:
+    f = fl.field
     t = f.type
     doc = doc_lines(f.name + (". " + f.description if f.description else ""))
     if f.unit and f.unit not in ("Enumerated", "Bitfield"):
         doc += ["", f"Unit: {f.unit}."]
-    e = f.values
-    if e is not None and e.kind == "special":
-        specials = ", ".join(f"{v.id_text} ({v.name})" for v in e.values)
+    if fl.specials is not None:
+        specials = ", ".join(f"{v.id_text} ({v.name})" for v in fl.specials.values)
         doc += ["", f"Special values: {specials}."]
     prim = PRIMS.get(f.type_name, "")
     default = f.default
-    if t.kind == "int" and e is not None and e.kind in ("enum", "bitfield"):
+    e = fl.values
+    if e is not None:
         if e.is_global:
             vt_ident = global_ident[(e.kind, e.abbrev)]
         else:
             vt_ident = type_ident(msg_ident_ + camel(f.abbrev), taken)
             values_types.append(make_values(e, vt_ident, prim))
-        kind = "bits" if e.is_bitfield else "enum"
+        kind = "bits" if fl.shape == "bitfield" else "enum"
         dflt = None
         if default:
             lit = int_literal(default)
@@ -536,33 +533,30 @@ def _field(
                 f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
             )
         return RustField(fid, f.abbrev, kind, vt_ident, prim, dflt, doc, t.size)
-    if t.kind == "int":
+    if fl.shape == "int":
         return RustField(
             fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size
         )
-    if t.kind == "float":
+    if fl.shape == "float":
         dflt = rust_float(float(default), prim) if default else None
         return RustField(fid, f.abbrev, "float", prim, prim, dflt, doc, t.size)
-    if t.kind == "plaintext":
+    if fl.shape == "plaintext":
         return RustField(fid, f.abbrev, "plaintext", "Text", "", None, doc, None)
-    if t.kind == "rawdata":
+    if fl.shape == "rawdata":
         return RustField(fid, f.abbrev, "rawdata", "Vec<u8>", "", None, doc, None)
-    allowed = spec.allowed_messages(f)
-    single = f.allowed is not None and len(f.allowed) == 1 and len(allowed) == 1
-    list_ = t.kind == "message-list"
-    if single:
-        inner = msg_ident[allowed[0].abbrev]
-        kind = "list" if list_ else "inline"
-        rtype = f"Vec<Option<{inner}>>" if list_ else f"Option<Box<{inner}>>"
+    if fl.target is not None:
+        inner = msg_ident[fl.target.abbrev]
+        kind = "list" if fl.is_list else "inline"
+        rtype = f"Vec<Option<{inner}>>" if fl.is_list else f"Option<Box<{inner}>>"
         return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, inner=inner)
-    if f.allowed is None:
+    if fl.allowed_ids is None:
         allowed_expr = "None"
-    elif f.message_type in group_const and f.message_type not in spec.by_abbrev:
-        allowed_expr = f"Some(groups::{group_const[f.message_type]})"
+    elif fl.group is not None:
+        allowed_expr = f"Some(groups::{group_const[fl.group.abbrev]})"
     else:
-        allowed_expr = "Some(&[" + ", ".join(str(x.id) for x in allowed) + "])"
-    kind = "list_any" if list_ else "inline_any"
-    rtype = "Vec<Option<Message>>" if list_ else "Option<Box<Message>>"
+        allowed_expr = "Some(&[" + ", ".join(str(x) for x in fl.allowed_ids) + "])"
+    kind = "list_any" if fl.is_list else "inline_any"
+    rtype = "Vec<Option<Message>>" if fl.is_list else "Option<Box<Message>>"
     return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
 
 
