@@ -18,6 +18,7 @@ from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen import spec as spec_module
 from imcgen.check import check_spec
 from imcgen.diagnostics import Diagnostic, SpecError
+from imcgen.layout import layout
 from imcgen.spec import load, parse
 
 BROKEN = ROOT / "spec" / "tests" / "broken"
@@ -105,12 +106,12 @@ def test_lsts_summaries() -> None:
         (
             f"{IMC_5_4_30}: ok: IMC 5.4.30, 338 messages (3 deprecated), 3 groups,"
             " md5 6e8033743562af8755e5e0350f6d63ca,"
-            f" wire fingerprint {load(IMC_5_4_30).wire_fingerprint}"
+            f" wire fingerprint {layout(load(IMC_5_4_30)).wire_fingerprint}"
         ),
         (
             f"{IMC_5_4_31}: ok: IMC 5.4.31, 349 messages (4 deprecated), 4 groups,"
             f" md5 {load(IMC_5_4_31).md5},"
-            f" wire fingerprint {load(IMC_5_4_31).wire_fingerprint}"
+            f" wire fingerprint {layout(load(IMC_5_4_31)).wire_fingerprint}"
         ),
     ]
 
@@ -305,9 +306,9 @@ def test_fingerprints_listed(tmp_path: Path) -> None:
     r = imcgen_check(PROJECT_SPEC, "--fingerprints")
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
-    assert lines[0].endswith(f"wire fingerprint {spec.wire_fingerprint}")
+    assert lines[0].endswith(f"wire fingerprint {layout(spec).wire_fingerprint}")
     assert lines[1:] == [
-        f"  {m.id} {m.abbrev} {spec.wire_fingerprints[m.id]}" for m in spec.messages
+        f"  {m.id} {m.abbrev} {layout(spec).wire_fingerprints[m.id]}" for m in spec.messages
     ]
     # a layout change shows in the spec's and that message's fingerprint only
     changed = tmp_path / "changed.xml"
@@ -317,7 +318,9 @@ def test_fingerprints_listed(tmp_path: Path) -> None:
         )
     )
     other = load(changed)
-    assert other.wire_fingerprint != spec.wire_fingerprint
+    assert layout(other).wire_fingerprint != layout(spec).wire_fingerprint
     assert {
-        i for i in spec.wire_fingerprints if spec.wire_fingerprints[i] != other.wire_fingerprints[i]
+        i
+        for i in layout(spec).wire_fingerprints
+        if layout(spec).wire_fingerprints[i] != layout(other).wire_fingerprints[i]
     } == {652}

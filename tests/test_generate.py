@@ -14,6 +14,7 @@ from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen import backends
 from imcgen.cli import COMMANDS
 from imcgen.generate import generate
+from imcgen.layout import layout
 from imcgen.render import GENERATED_MARK
 from imcgen.spec import load
 
@@ -162,11 +163,11 @@ def test_every_code_backend_exposes_the_wire_fingerprints(tmp_path: Path) -> Non
     python = (out / "python" / "imc" / "_pure" / "messages.py").read_text()
     rust = (out / "rust" / "src" / "lib.rs").read_text()
     cpp = (out / "cpp" / "include" / "imc" / "spec.hpp").read_text()
-    assert f'WIRE_FINGERPRINT = "{spec.wire_fingerprint}"' in python
-    assert f'pub const WIRE_FINGERPRINT: &str = "{spec.wire_fingerprint}";' in rust
-    assert f'wire_fingerprint = "{spec.wire_fingerprint}";' in cpp
+    assert f'WIRE_FINGERPRINT = "{layout(spec).wire_fingerprint}"' in python
+    assert f'pub const WIRE_FINGERPRINT: &str = "{layout(spec).wire_fingerprint}";' in rust
+    assert f'wire_fingerprint = "{layout(spec).wire_fingerprint}";' in cpp
     for m in spec.messages:
-        fp = spec.wire_fingerprints[m.id]
+        fp = layout(spec).wire_fingerprints[m.id]
         assert f'{m.id}: "{fp}",' in python
         assert f'({m.id}, "{fp}"),' in rust
         assert f'{{{m.id}, "{fp}"}},' in cpp
@@ -177,8 +178,8 @@ def test_every_code_backend_exposes_the_wire_fingerprints(tmp_path: Path) -> Non
             del sys.modules[name]
         import imc
 
-        assert imc.WIRE_FINGERPRINT == spec.wire_fingerprint
-        assert imc.WIRE_FINGERPRINTS == spec.wire_fingerprints
+        assert imc.WIRE_FINGERPRINT == layout(spec).wire_fingerprint
+        assert imc.WIRE_FINGERPRINTS == layout(spec).wire_fingerprints
     finally:
         sys.path.remove(str(out / "python"))
         for name in [n for n in sys.modules if n == "imc" or n.startswith("imc.")]:

@@ -15,7 +15,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 from conftest import IMC_5_4_31, PROJECT_SPEC, ROOT
 
 
@@ -39,9 +38,7 @@ def tree_differences(a: Path, b: Path) -> list[str]:
 
     def walk(cmp: filecmp.dircmp[str], rel: str) -> None:
         found.extend(f"{rel}{n}" for n in cmp.left_only + cmp.right_only)
-        _, mismatch, errors = filecmp.cmpfiles(
-            cmp.left, cmp.right, cmp.common_files, shallow=False
-        )
+        _, mismatch, errors = filecmp.cmpfiles(cmp.left, cmp.right, cmp.common_files, shallow=False)
         found.extend(f"{rel}{n}" for n in mismatch + errors)
         for name, sub in cmp.subdirs.items():
             walk(sub, f"{rel}{name}/")
@@ -91,5 +88,14 @@ def test_installed_imcgen_generates_every_backend(
     assert (out / "rust" / "src" / "lib.rs").is_file()
     assert (out / "python" / "imc" / "_pure" / "messages.py").is_file()
     mine = work / "mine"
-    run(venv / "bin" / "imcgen", "generate", "--spec", PROJECT_SPEC, "--out", mine, cwd=work, env=env)
+    run(
+        venv / "bin" / "imcgen",
+        "generate",
+        "--spec",
+        PROJECT_SPEC,
+        "--out",
+        mine,
+        cwd=work,
+        env=env,
+    )
     assert tree_differences(ROOT / "generated", mine) == []

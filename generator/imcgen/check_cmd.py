@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from .check import check_spec
+from .layout import layout
 from .spec import parse
 
 
@@ -46,13 +47,14 @@ def run(args: argparse.Namespace) -> int:
             status = 1
             continue
         warnings = len(diags) - errors
+        lay = layout(spec)
         print(
             f"{path}: ok: {spec.name} {spec.version}, {len(spec.messages)} messages"
             f" ({len(spec.deprecated)} deprecated), {len(spec.groups)} groups,"
-            f" md5 {spec.md5}, wire fingerprint {spec.wire_fingerprint}"
+            f" md5 {spec.md5}, wire fingerprint {lay.wire_fingerprint}"
             + (f", {warnings} warning(s)" if warnings else "")
         )
         if args.fingerprints:
             for m in sorted(spec.messages, key=lambda m: m.id):
-                print(f"  {m.id} {m.abbrev} {spec.wire_fingerprints[m.id]}")
+                print(f"  {m.id} {m.abbrev} {lay.wire_fingerprints[m.id]}")
     return status

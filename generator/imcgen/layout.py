@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Literal
 
+from . import fingerprint
 from .model import (
     VARIABLE_PREFIX_SIZE,
     WIRE_TYPES,
@@ -192,6 +193,16 @@ class Layout:
         return frozenset(
             f.target.abbrev for m in self.messages for f in m.fields if f.target is not None
         )
+
+    @cached_property
+    def wire_fingerprint(self) -> str:
+        """The fingerprint of every byte layout of the spec (see imcgen.fingerprint)."""
+        return fingerprint.spec_fingerprint(self.spec)
+
+    @cached_property
+    def wire_fingerprints(self) -> dict[int, str]:
+        """Each message's layout fingerprint, by id (see imcgen.fingerprint)."""
+        return fingerprint.message_fingerprints(self.spec)
 
     @cached_property
     def uses_any(self) -> bool:

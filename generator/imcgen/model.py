@@ -390,20 +390,6 @@ class Spec:
         return tuple(sorted(found, key=lambda m: m.id))
 
     @cached_property
-    def wire_fingerprint(self) -> str:
-        """The fingerprint of every byte layout of the spec (see imcgen.fingerprint)."""
-        from .fingerprint import spec_fingerprint
-
-        return spec_fingerprint(self)
-
-    @cached_property
-    def wire_fingerprints(self) -> dict[int, str]:
-        """Each message's layout fingerprint, by id (see imcgen.fingerprint)."""
-        from .fingerprint import message_fingerprints
-
-        return message_fingerprints(self)
-
-    @cached_property
     def categories_used(self) -> tuple[str, ...]:
         """Categories in the order the spec lists them, then any used but not listed."""
         used = [m.category or "Uncategorized" for m in self.messages]

@@ -15,6 +15,7 @@ from typing import TypeVar
 import jinja2
 
 from . import __version__
+from .layout import layout
 from .model import Spec
 from .resources import templates_root
 
@@ -30,8 +31,8 @@ def banner_lines(spec: Spec) -> list[str]:
 
 
 def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
-    """A Jinja2 environment for one backend's templates, with `spec` and
-    `banner(prefix)` available to every template."""
+    """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
+    and `banner(prefix)` available to every template."""
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_root() / backend)),
         undefined=jinja2.StrictUndefined,
@@ -44,7 +45,7 @@ def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environm
     def banner(prefix: str, suffix: str = "") -> str:
         return "\n".join(f"{prefix} {line}{suffix}".rstrip() for line in banner_lines(spec))
 
-    env.globals.update(spec=spec, banner=banner, imcgen_version=__version__)
+    env.globals.update(spec=spec, layout=layout(spec), banner=banner, imcgen_version=__version__)
     env.globals.update(globals_)
     return env
 
