@@ -31,7 +31,7 @@ from . import __version__
 from .diff import Change, DiffResult, diff_specs
 from .fingerprint import message_fingerprints, spec_fingerprint
 from .model import Enumeration, Field, Message, Spec, Value
-from .render import banner_lines, render_all, write_tree
+from .render import banner_lines, bytecode_cache, render_all, write_tree
 from .resources import templates_root
 from .spec import load
 
@@ -310,6 +310,7 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
         lstrip_blocks=True,
         keep_trailing_newline=True,
         autoescape=html,
+        bytecode_cache=bytecode_cache(),
     )
     pages = Pages(spec)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping, Sequence
+from functools import cache
 from pathlib import Path
 from typing import TypeVar
 
@@ -30,6 +31,27 @@ def banner_lines(spec: Spec) -> list[str]:
     ]
 
 
+@cache
+def bytecode_cache() -> jinja2.BytecodeCache | None:
+    """Where Jinja2 keeps the templates it compiled, so that a build step that
+    regenerates on every spec edit compiles each template once: $IMCGEN_CACHE_DIR,
+    else $XDG_CACHE_HOME/imcgen or ~/.cache/imcgen (a folder per imcgen version; an
+    entry is keyed by the template's source, so an edited template is compiled anew).
+    None, and no caching, where no such folder can be made."""
+    base = os.environ.get("IMCGEN_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+        "imcgen",
+    )
+    folder = Path(base) / f"jinja-{__version__}"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    if not os.access(folder, os.W_OK):
+        return None
+    return jinja2.FileSystemBytecodeCache(str(folder))
+
+
 def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
     """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
     and `banner(prefix)` available to every template."""
@@ -40,6 +62,7 @@ def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environm
         lstrip_blocks=True,
         keep_trailing_newline=True,
         autoescape=False,
+        bytecode_cache=bytecode_cache(),
     )
 
     def banner(prefix: str, suffix: str = "") -> str:
