@@ -1,6 +1,6 @@
 """conformance/testee plug-in for python-native: the compiled ``imc._native``.
 
-prepare() generates, for the spec, the Rust crate, the pure package and the PyO3
+prepare() generates, for the spec, the Rust crate, the package folder and the PyO3
 crate into build_dir (rust/, python/, pyo3/), builds the extension with cargo in
 release mode and puts it into the package as ``imc/_native``, checks that
 ``import imc`` picks it, and returns the argv of the Python testee (the same
@@ -61,16 +61,12 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
         log(f"using the cached build {package}")
         return package
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen.backends import pyo3
     from imcgen.generate import generate
-    from imcgen.spec import load
 
+    # python/ is the whole package folder (both implementations' Python side, the
+    # stub of the compiled one); pyo3/ and rust/ are the crates it is built from
     log(f"generating rust, python and pyo3 for {spec_path} into {build_dir}")
     generate(spec_path, build_dir, ["rust", "python", "pyo3"])
-    init = package / "imc" / "__init__.py"
-    for rel, text in pyo3.package_files(load(spec_path), init.read_text()).items():
-        (package / rel).write_text(text)
-    shutil.copy(build_dir / "pyo3" / "imc" / "_native.pyi", package / "imc" / "_native.pyi")
 
     target = Path(os.environ.get("IMCGEN_CACHE", ROOT / ".cache" / "testee")) / "pyo3-target"
     target.mkdir(parents=True, exist_ok=True)

@@ -2,10 +2,12 @@
 ``imc._native``, over the Rust backend's crate, with python-pure's API.
 
 The crate lands in ``OUT/pyo3/`` beside the Rust crate in ``OUT/rust/`` (it
-depends on it by the path ``../rust``) and the pure package in ``OUT/python/``,
-whose ``imc`` package it is built into (``imc/_native``). Names come from the
-two backends it stands on, so they can never drift: Python attribute and class
-names from ``imcgen.backends.python``, Rust identifiers and field kinds from
+depends on it by the path ``../rust``) and the package folder ``OUT/python/``
+(the python backend's), whose pyproject has maturin build it into the package
+as ``imc._native``; the package's type stub of it is the python backend's too.
+Names come from what both Python implementations and the Rust crate spell, so
+they can never drift: Python attribute and class names from
+``imcgen.backends._pynames``, Rust identifiers and field kinds from
 ``imcgen.backends.rust``. This module holds only the map from those to what the
 templates need; the text is in ``templates/pyo3/``, and the hand-written runtime
 (base class, conversions, packet encode/decode) in ``runtime/pyo3/``.
@@ -13,15 +15,14 @@ templates need; the text is in ``templates/pyo3/``, and the hand-written runtime
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from dataclasses import dataclass, field
 
 from ..model import Spec
 from ..render import environment, render_all
 from ..resources import runtime_root
-from . import python as py_backend
 from . import rust as rust_backend
+from ._pynames import Names, field_attrs, field_doc
+from ._shared import package_version
 
 NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
@@ -100,28 +101,27 @@ def _allowed(spec: Spec, f_model: object) -> str:
 
 def context(spec: Spec) -> dict[str, object]:
     rctx = rust_backend.build_context(spec)
-    pctx = py_backend.context(spec)
+    names = Names(spec)
     rmsgs = {m.abbrev: m for m in rctx["messages"]}  # type: ignore[attr-defined]
-    pmsgs = {m.abbrev: m for m in pctx["messages"]}  # type: ignore[attr-defined]
     groups = [
         {
             "ident": g["ident"],
-            "cls": pg.cls,
+            "cls": names.groups[pg.abbrev],
             "abbrev": pg.abbrev,
             "doc": rust_backend.doc_lines(
                 f"Message group {g['title']}: the messages a field of this group may hold."
             ),
         }
-        for g, pg in zip(rctx["groups"], pctx["groups"], strict=True)  # type: ignore[call-overload]
+        for g, pg in zip(rctx["groups"], spec.groups, strict=True)  # type: ignore[call-overload]
     ]
     group_ident = {g.abbrev: grp["ident"] for g, grp in zip(spec.groups, groups, strict=True)}
     messages: list[PyMessage] = []
     for m in spec.messages:
-        rm, pm = rmsgs[m.abbrev], pmsgs[m.abbrev]
+        rm = rmsgs[m.abbrev]
         chain = [group_ident[g] for g in m.groups if g in group_ident]
         pmsg = PyMessage(
             ident=rm.ident,
-            cls=pm.cls,
+            cls=names.messages[m.abbrev],
             abbrev=m.abbrev,
             id=m.id,
             doc=rust_backend.doc_lines(f"{m.name} ({m.abbrev}, {m.id}).")
@@ -131,8 +131,11 @@ def context(spec: Spec) -> dict[str, object]:
             info=rust_backend.const_ident(rm.ident) + "_INFO",
             boxed=rm.boxed,
         )
-        for i, (fm, rf, pf) in enumerate(zip(m.fields, rm.fields, pm.fields, strict=True)):
-            f = PyField(index=i, attr=pf.attr, key=fm.abbrev, rs=rf.ident, kind=rf.kind, doc=pf.doc)
+        attrs = field_attrs(m)
+        for i, (fm, rf, attr) in enumerate(zip(m.fields, rm.fields, attrs, strict=True)):
+            f = PyField(
+                index=i, attr=attr, key=fm.abbrev, rs=rf.ident, kind=rf.kind, doc=field_doc(fm)
+            )
             if rf.kind in ("int", "float", "enum", "bits", "plaintext", "rawdata"):
                 f.wire, f.write = WIRES[fm.type_name]
                 f.read = {
@@ -152,27 +155,10 @@ def context(spec: Spec) -> dict[str, object]:
         "messages": messages,
         "by_id": by_id,
         "groups": groups,
-        "crate_version": rust_backend.crate_version(spec.version, spec.md5),
+        "crate_version": package_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
         "uses_any": any(f.kind in ("inline_any", "list_any") for m in messages for f in m.fields),
     }
-
-
-def ruff_tidy(text: str, filename: str) -> str:
-    """Python text with imports and ``__all__`` sorted (``ruff check --fix``), then
-    formatted (``ruff format``), with the python backend's settings."""
-    proc = subprocess.run(
-        [sys.executable, "-m", "ruff", "check", "--fix-only", "--exit-zero", *py_backend.RUFF_ARGS]
-        + ["--stdin-filename", filename, "-"],
-        input=text.encode("utf-8"),
-        capture_output=True,
-        check=False,
-    )
-    if proc.returncode != 0:
-        raise RuntimeError(
-            f"ruff check failed on {filename}: {proc.stderr.decode(errors='replace')}"
-        )
-    return py_backend.ruff_format(proc.stdout.decode("utf-8"), filename)
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
@@ -189,39 +175,10 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for rel, text in render_all(env, jobs).items():
         if rel.endswith(".rs"):
             text = rust_backend.rustfmt(text, rel)
-        elif rel.endswith(".pyi"):
-            text = ruff_tidy(text, rel)
         out[rel] = text
     body = (RUNTIME_DIR / "runtime.rs").read_text()
     text = (
         f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
     )
     out["src/runtime.rs"] = rust_backend.rustfmt(text, "runtime.rs")
-    out["imc/_native.pyi"] = stub(spec)
     return out
-
-
-def stub(spec: Spec) -> str:
-    """The type stub of the compiled module, ``imc/_native.pyi``."""
-    env = environment("pyo3", spec)
-    text = env.get_template("_native.pyi.j2").render(**context(spec))
-    return ruff_tidy(text, "imc/_native.pyi")
-
-
-def package_files(spec: Spec, pure_init: str) -> dict[str, str]:
-    """What the Python package folder (``OUT/python/``) needs on top of
-    python-pure's files to hold both implementations: the pyproject that has
-    maturin build this crate into it, and python-pure's ``imc/__init__.py``
-    with the switch to the compiled module appended (once)."""
-    env = environment("pyo3", spec)
-    ctx = context(spec)
-    init = pure_init
-    if "_native" not in pure_init:
-        init = (
-            pure_init.rstrip("\n") + "\n" + env.get_template("package/switch.py.j2").render(**ctx)
-        )
-    return {
-        "pyproject.toml": env.get_template("package/pyproject.toml.j2").render(**ctx),
-        "imc/__init__.py": init,
-        "imc/_native.pyi": stub(spec),
-    }

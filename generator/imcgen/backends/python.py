@@ -1,18 +1,22 @@
-"""The pure-Python backend: a package ``imc`` (``python/imc/``) for any spec.
+"""The Python backend: the package folder ``python/`` for any spec. It holds the
+package ``imc`` with its pure-Python implementation (``imc/_pure``, python-pure),
+the type stub of the compiled one (``imc/_native.pyi``; ``imc._native`` is the
+pyo3 backend's crate, python-native) and the pyproject that has maturin build
+that crate into the package.
 
-This module holds the naming rules (Python identifiers from the spec's names),
-the type map (wire types to Python types and ``struct`` format characters) and
-the list of files. The text is in ``templates/python/``; the hand-written runtime
-in ``runtime/python/`` is copied into the package.
+This module holds the type map (wire types to Python types and ``struct`` format
+characters) and the list of files. The Python identifiers are
+``imcgen.backends._pynames``'s (the pyo3 backend spells the same), and how a long
+line is wrapped ``imcgen.backends._pyformat``'s. The text is in
+``templates/python/``; the hand-written runtime in ``runtime/python/`` is copied
+into the package as it is. Generating runs no process: the templates write
+ruff's format.
 """
 
 from __future__ import annotations
 
 import json
-import keyword
 import re
-import subprocess
-import sys
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,9 +24,25 @@ from pathlib import Path
 from .. import resources
 from ..model import Enumeration, Field, Message, Spec
 from ..render import environment
+from . import _pyformat
+from ._pynames import (
+    RESERVED_CLASS_ATTRS,
+    RUNTIME_HELPERS,
+    Names,
+    attr_name,
+    camel,
+    class_name,
+    field_attrs,
+    field_doc,
+    member_name,
+)
+from ._shared import package_version
 
 NAME = "python"
-DESCRIPTION = "pure-Python package imc: message classes, codec, canonical JSON (python-pure)"
+DESCRIPTION = (
+    "package imc: message classes, codec, canonical JSON in pure Python (python-pure), "
+    "with the stub and pyproject of the compiled module"
+)
 
 #: struct format character per fixed-size wire type
 STRUCT_CHARS = {
@@ -47,100 +67,22 @@ PY_TYPES = {
     "rawdata": "bytes",
 }
 
-#: the runtime helpers the messages module may import, with the wire types needing them
-RUNTIME_HELPERS = {
-    "check_inline": ("message",),
-    "read_inline": ("message",),
-    "read_list": ("message-list",),
-    "write_inline": ("message",),
-    "write_list": ("message-list",),
-    "U16_PACK": ("plaintext", "rawdata"),
-    "U16_UNPACK": ("plaintext", "rawdata"),
-}
-
-#: attributes every message class has; a field whose name would clash gets a "_"
-RESERVED_ATTRS = frozenset(
-    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json", "self"}
-    # builtins the annotations in a message class's body use
-    | {"bytes", "float", "int", "list", "str"}
-)
-#: class attributes of every message class; a nested enumeration that would clash gets "Enum"
-RESERVED_CLASS_ATTRS = frozenset(
-    {"ID", "ABBREV", "NAME", "FIXED_SIZE", "MIN_SIZE", "FLAGS", "DEPRECATED"}
-)
-#: module-level names of the package; a message, group or enumeration may not take them
-RESERVED_MODULE_NAMES = frozenset(
-    {
-        "Any",
-        "DEFAULT_MAX_DEPTH",
-        "ERROR_KINDS",
-        "FieldInfo",
-        "IMCError",
-        "IMPLEMENTATION",
-        "MESSAGES",
-        "Message",
-        "Registry",
-        "SPEC_MD5",
-        "SPEC_NAME",
-        "SPEC_VERSION",
-        "crc16",
-        "decode",
-        "encode",
-        "enum",
-        "from_json",
-        "pair",
-        *RUNTIME_HELPERS,
-    }
-)
-
-RUFF_ARGS = ["--isolated", "--line-length", "100", "--target-version", "py311"]
+#: the ruff settings the generated Python is already formatted for (``ruff check`` and
+#: ``ruff format --check`` with these accept it; generating runs neither)
+RUFF_ARGS = [
+    "--isolated",
+    "--line-length",
+    str(_pyformat.LINE_LENGTH),
+    "--target-version",
+    "py311",
+]
 
 
 def runtime_root() -> Path:
     return resources.runtime_root("python")
 
 
-# -- identifiers ----------------------------------------------------------------------
-
-
-def camel(text: str) -> str:
-    """'Attribute type' -> 'AttributeType'."""
-    words = [w for w in re.split(r"[^0-9A-Za-z]+", text) if w]
-    name = "".join(w[:1].upper() + w[1:] for w in words)
-    if not name or name[0].isdigit():
-        name = "E" + name
-    return name
-
-
-def attr_name(abbrev: str) -> str:
-    """The Python attribute of a field: the abbrev in lower case (as imcpy does)."""
-    name = abbrev.lower()
-    if not name.isidentifier():
-        name = "_".join(re.split(r"[^0-9a-z_]+", name)).strip("_") or "field"
-        if name[0].isdigit():
-            name = "f_" + name
-    if keyword.iskeyword(name) or name in RESERVED_ATTRS:
-        name += "_"
-    return name
-
-
-def member_name(abbrev: str) -> str:
-    """An enumeration member: the value's abbrev; one starting with a digit gets "_"."""
-    name = re.sub(r"[^0-9A-Za-z_]", "_", abbrev)
-    if not name or name[0].isdigit():
-        name = "_" + name
-    if keyword.iskeyword(name) or name in ("name", "value"):
-        name += "_"
-    return name
-
-
-def class_name(abbrev: str) -> str:
-    name = re.sub(r"[^0-9A-Za-z_]", "_", abbrev)
-    if not name or name[0].isdigit():
-        name = "M" + name
-    if keyword.iskeyword(name):
-        name += "_"
-    return name
+# -- literals ---------------------------------------------------------------------------
 
 
 def py_str(text: str) -> str:
@@ -218,6 +160,12 @@ class FieldCtx:
         return "_" + self.attr if self.wire == "message" else self.attr
 
     @property
+    def info_args(self) -> list[str]:
+        """The arguments of the field's ``FieldInfo``, as literals."""
+        args = [self.attr, self.key, self.wire] + ([self.target] if self.target else [])
+        return [py_str(a) for a in args]
+
+    @property
     def target_expr(self) -> str:
         """The expression a payload step reads into or writes from."""
         return f"self.{self.slot}"
@@ -257,7 +205,7 @@ class MessageCtx:
     id: int
     name: str
     doc: str
-    bases: str
+    bases: list[str]
     fixed: str
     min_size: int
     flags: str
@@ -276,31 +224,6 @@ class GroupCtx:
     members: list[tuple[int, str]]
 
 
-class _Names:
-    """Module-level class names: messages, groups, global enumerations."""
-
-    def __init__(self, spec: Spec) -> None:
-        self.messages = {m.abbrev: class_name(m.abbrev) for m in spec.messages}
-        taken = set(self.messages.values())
-        self.groups: dict[str, str] = {}
-        for g in spec.groups:
-            name = class_name(g.abbrev)
-            while name in taken:
-                name += "Group"
-            taken.add(name)
-            self.groups[g.abbrev] = name
-        for n in taken & RESERVED_MODULE_NAMES:
-            raise ValueError(f"python backend: {n!r} is a name the package uses itself")
-        self.enums: dict[tuple[str, str], str] = {}
-        for kind, defs in (("enum", spec.enumerations), ("bitfield", spec.bitfields)):
-            for e in defs:
-                name = class_name(e.abbrev)
-                while name in taken or name in RESERVED_MODULE_NAMES:
-                    name += "Enum" if kind == "enum" else "Flags"
-                taken.add(name)
-                self.enums[(kind, e.abbrev)] = name
-
-
 def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     bitfield = e.kind == "bitfield"
     members = []
@@ -317,16 +240,15 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     )
 
 
-def _field_ctx(spec: Spec, m: Message, f: Field, names: _Names) -> FieldCtx:
+def _field_ctx(spec: Spec, m: Message, f: Field, names: Names) -> FieldCtx:
     t = f.type
-    unit = f" ({f.unit})" if f.unit else ""
     ctx = FieldCtx(
         attr=attr_name(f.abbrev),
         key=f.abbrev,
         wire=f.type_name,
         hint="",
         default="",
-        doc=" ".join(f"{f.name}{unit}.".split()),
+        doc=field_doc(f),
         description=f.description,
     )
     if t.kind in ("int", "float"):
@@ -397,16 +319,9 @@ _SIZES = {
 }
 
 
-def _message_ctx(spec: Spec, m: Message, names: _Names, structs: dict[str, str]) -> MessageCtx:
+def _message_ctx(spec: Spec, m: Message, names: Names, structs: dict[str, str]) -> MessageCtx:
+    field_attrs(m)  # two fields that would take one attribute are an error
     fields = [_field_ctx(spec, m, f, names) for f in m.fields]
-    seen: dict[str, str] = {}
-    for fc in fields:
-        if fc.attr in seen:
-            raise ValueError(
-                f"python backend: {m.abbrev} fields {seen[fc.attr]!r} and {fc.key!r} "
-                f"both map to the attribute {fc.attr!r}"
-            )
-        seen[fc.attr] = fc.key
     enums: list[EnumCtx] = []
     taken = set(RESERVED_CLASS_ATTRS)
     for f, fc in zip(m.fields, fields, strict=True):
@@ -430,7 +345,7 @@ def _message_ctx(spec: Spec, m: Message, names: _Names, structs: dict[str, str])
         id=m.id,
         name=m.name,
         doc=docstring(f"{m.name} ({m.abbrev}, {m.id}).", m.description),
-        bases=", ".join(bases),
+        bases=bases,
         fixed=str(size),
         min_size=m.min_payload_size,
         flags=py_tuple([py_str(x) for x in m.flags]) if m.flags else "",
@@ -442,7 +357,7 @@ def _message_ctx(spec: Spec, m: Message, names: _Names, structs: dict[str, str])
 
 
 def context(spec: Spec) -> dict[str, object]:
-    names = _Names(spec)
+    names = Names(spec)
     structs: dict[str, str] = {}
     messages = [_message_ctx(spec, m, names, structs) for m in spec.messages]
     groups = []
@@ -487,7 +402,11 @@ def context(spec: Spec) -> dict[str, object]:
         "has_enums": bool(global_enums) or any(mc.enums for mc in messages),
         "single_targets": targets,
         "all_ids": sorted((mc.id, mc.cls) for mc in messages),
+        "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
         "uses_any": any(fc.ids == "_IDS_ANY" for mc in messages for fc in mc.fields),
+        "package_version": package_version(spec.version, spec.md5),
+        "package_from_messages": PACKAGE_FROM_MESSAGES,
+        "package_from_runtime": PACKAGE_FROM_RUNTIME,
         "py_str": py_str,
         "py_tuple": py_tuple,
         "py_doc": py_doc,
@@ -495,56 +414,70 @@ def context(spec: Spec) -> dict[str, object]:
     }
 
 
+#: what ``imc`` takes from ``imc._pure.messages`` besides the classes, and from the runtime
+PACKAGE_FROM_MESSAGES = [
+    "MESSAGES",
+    "SPEC_MD5",
+    "SPEC_NAME",
+    "SPEC_VERSION",
+    "WIRE_FINGERPRINT",
+    "WIRE_FINGERPRINTS",
+    "decode",
+    "from_json",
+]
+PACKAGE_FROM_RUNTIME = [
+    "DEFAULT_MAX_DEPTH",
+    "ERROR_KINDS",
+    "BadCrc",
+    "BadInline",
+    "BadPayload",
+    "BadSync",
+    "BadValue",
+    "IMCError",
+    "Message",
+    "OutOfRange",
+    "TooDeep",
+    "TooLong",
+    "Truncated",
+    "UnknownMessage",
+    "crc16",
+    "encode",
+]
+
+
 # -- output ------------------------------------------------------------------------------
 
-
-def _ruff(args: list[str], text: str, filename: str) -> str:
-    proc = subprocess.run(
-        [sys.executable, "-m", "ruff", *args, *RUFF_ARGS, "--stdin-filename", filename, "-"],
-        input=text.encode("utf-8"),
-        capture_output=True,
-        check=False,
-    )
-    if proc.returncode != 0:
-        detail = (proc.stderr or proc.stdout).decode(errors="replace")
-        raise RuntimeError(f"ruff {args[0]} failed on {filename}: {detail}")
-    return proc.stdout.decode("utf-8")
-
-
-def ruff_format(text: str, filename: str) -> str:
-    """The text as the project's ruff settings want it: lint fixes applied (import
-    and ``__slots__``/``__all__`` order), then formatted."""
-    fixed = _ruff(["check", "--fix", "--quiet"], text, filename)
-    return _ruff(["format"], fixed, filename)
+#: the package's files rendered from templates/python/, by output path
+TEMPLATES = {
+    "imc/__init__.py": "__init__.py.j2",
+    "imc/_pure/__init__.py": "_pure__init__.py.j2",
+    "imc/_pure/messages.py": "messages.py.j2",
+    "imc/_native.pyi": "_native.pyi.j2",
+    "pyproject.toml": "pyproject.toml.j2",
+}
 
 
 def runtime_file(spec: Spec, banner: str) -> str:
+    """The hand-written runtime, verbatim under the banner (it is ruff-clean as it is
+    in the repository, and stays so with the banner's comment lines on top)."""
     source = (runtime_root() / "runtime.py").read_text(encoding="utf-8")
     note = "# Copied from runtime/python/runtime.py by imcgen: do not edit here, edit that file."
     return f"{banner}\n{note}\n{source}"
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("python", spec)
+    """The package folder ``python/``: the package ``imc`` with the pure-Python
+    implementation (``imc/_pure``), the type stub of the compiled one (``imc._native``,
+    which maturin builds from the pyo3 backend's crate into this folder) and the
+    pyproject that has maturin do so. The templates write every file already in
+    ruff's format (``RUFF_ARGS``); generating runs no other process."""
+    env = environment("python", spec, **_pyformat.TEMPLATE_GLOBALS)
+    env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
     ctx = context(spec)
     banner = env.globals["banner"]("#")  # type: ignore[operator]
-    files: dict[str, str | bytes] = {}
-    for out, tpl in (
-        ("imc/__init__.py", "__init__.py.j2"),
-        ("imc/_pure/__init__.py", "_pure__init__.py.j2"),
-        ("imc/_pure/messages.py", "messages.py.j2"),
-    ):
-        text = env.get_template(tpl).render(**ctx)
-        files[out] = ruff_format(text, out)
-    files["imc/_pure/runtime.py"] = ruff_format(
-        runtime_file(spec, str(banner)), "imc/_pure/runtime.py"
-    )
+    files: dict[str, str | bytes] = {
+        out: env.get_template(tpl).render(**ctx) for out, tpl in TEMPLATES.items()
+    }
+    files["imc/_pure/runtime.py"] = runtime_file(spec, str(banner))
     files["imc/py.typed"] = f"{banner}\n"
-    # one package, two implementations: maturin builds the compiled imc._native from
-    # ../pyo3 into this folder, and `import imc` switches to it when it is there
-    from . import pyo3
-
-    init = files["imc/__init__.py"]
-    assert isinstance(init, str)
-    files.update(pyo3.package_files(spec, init))
     return files

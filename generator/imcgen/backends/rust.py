@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from ..model import Enumeration, Field, Message, Spec
 from ..render import environment, render_all, split_evenly
 from ..resources import runtime_root
+from ._shared import package_version as crate_version
+from ._shared import per_spec
 
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
@@ -347,6 +349,7 @@ def _values_doc(e: Enumeration) -> list[str]:
     return doc_lines(e.description) if e.description else []
 
 
+@per_spec
 def build_context(spec: Spec) -> dict[str, object]:
     taken: set[str] = set()
     msg_ident: dict[str, str] = {}
@@ -564,16 +567,6 @@ def _field(
     kind = "list_any" if list_ else "inline_any"
     rtype = "Vec<Option<Message>>" if list_ else "Option<Box<Message>>"
     return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
-
-
-def crate_version(version: str, md5: str) -> str:
-    """The spec's version as semver, with the spec's MD5 (16 digits) as build metadata:
-    crates made from two specs of one version are then two packages to cargo, which
-    otherwise mixes up their builds in a shared target folder."""
-    nums = re.findall(r"\d+", version)[:3]
-    while len(nums) < 3:
-        nums.append("0")
-    return ".".join(str(int(n)) for n in nums) + f"+{md5[:16]}"
 
 
 def rustfmt(text: str, name: str) -> str:
