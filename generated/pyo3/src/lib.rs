@@ -6,7 +6,7 @@
 //!
 //! It has python-pure's API and shares python-pure's enumeration and error
 //! classes and its JSON code: `import imc` picks this module when it is
-//! built (and `IMC_PURE` is not set).
+//! built from the same spec (and `IMC_PURE` is unset or 0).
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;

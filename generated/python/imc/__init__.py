@@ -13,7 +13,10 @@ Every error is an ``imc.IMCError`` whose ``kind`` is one of ``imc.ERROR_KINDS``.
 Plaintext fields are ``str`` decoded from UTF-8 with ``surrogateescape``, so any
 byte string survives a round trip.
 
-This is the pure-Python implementation (``imc._pure``).
+Two implementations have this API: the compiled module ``imc._native`` (built by
+maturin, see pyproject.toml) and the pure-Python ``imc._pure``. ``import imc`` picks
+the compiled one when it is built from this same spec, and the pure one otherwise;
+IMC_PURE=1 forces the pure one. ``imc.IMPLEMENTATION`` says which ("native" or "pure").
 """
 
 from ._pure.messages import (
