@@ -180,23 +180,98 @@ def assign_default(target: str, value: str, test: str, other: str, indent: int) 
     return _join(indent, [(0, f"{target} = ("), *lines, (0, ")")])
 
 
+def _chain(
+    lhs: str, obj: str, index: str, method: str, args: str, indent: int
+) -> list[tuple[int, str]] | None:
+    """``lhs = obj[index].method(args)`` as ruff splits it when it is too long: the
+    call's arguments if the line up to them fits, else the subscript if the line up
+    to it fits; None if neither does."""
+    if _fits(indent, f"{lhs} = {obj}[{index}].{method}("):
+        return [(0, f"{lhs} = {obj}[{index}].{method}("), (_STEP, args), (0, ")")]
+    if _fits(indent, f"{lhs} = {obj}["):
+        return [(0, f"{lhs} = {obj}["), (_STEP, index), (0, f"].{method}({args})")]
+    return None
+
+
 def unpack(targets: Sequence[str], struct: str, indent: int) -> str:
     """``(targets) = struct[o].unpack_from(p, pos)``: a run of fixed-size fields read.
     ruff splits, in this order of preference, the call's arguments, the subscript,
     the whole right side in parentheses, then the targets one a line."""
     lhs = tuple_literal(targets)
-    call_ = f"{struct}[o].unpack_from"
-    rhs = f"{call_}(p, pos)"
+    rhs = f"{struct}[o].unpack_from(p, pos)"
     if _fits(indent, f"{lhs} = {rhs}"):
         return f"{lhs} = {rhs}"
-    if _fits(indent, f"{lhs} = {call_}("):
-        return _join(indent, [(0, f"{lhs} = {call_}("), (_STEP, "p, pos"), (0, ")")])
-    if _fits(indent, f"{lhs} = {struct}["):
-        lines = [(0, f"{lhs} = {struct}["), (_STEP, "o"), (0, "].unpack_from(p, pos)")]
-        return _join(indent, lines)
+    split = _chain(lhs, struct, "o", "unpack_from", "p, pos", indent)
+    if split:
+        return _join(indent, split)
     if _fits(indent, f"{lhs} = (") and _fits(indent + _STEP, rhs):
         return _join(indent, [(0, f"{lhs} = ("), (_STEP, rhs), (0, ")")])
     return _join(indent, [(0, "("), *((_STEP, t + ",") for t in targets), (0, f") = {rhs}")])
+
+
+def read_text(target: str, indent: int) -> str:
+    """``target = p[pos + 2 : end].decode("utf-8", "surrogateescape")``: a plaintext
+    field read."""
+    args = '"utf-8", "surrogateescape"'
+    flat = f"{target} = p[pos + 2 : end].decode({args})"
+    if _fits(indent, flat):
+        return flat
+    split = _chain(target, "p", "pos + 2 : end", "decode", args, indent)
+    return _join(indent, split) if split else flat
+
+
+def _top_level_union(hint: str) -> list[str]:
+    """The members of a hint's outermost ``|`` (``list[A | None] | None`` -> the list
+    and None)."""
+    parts, depth, start = [], 0, 0
+    for i, c in enumerate(hint):
+        depth += (c == "[") - (c == "]")
+        if depth == 0 and hint.startswith(" | ", i):
+            parts.append(hint[start:i])
+            start = i + 3
+    return [*parts, hint[start:]]
+
+
+def _subscripted(head: str, hint: str, tail: str, indent: int) -> list[tuple[int, str]]:
+    """``head + hint + tail`` with a hint ``X[inner]`` split inside its brackets if
+    the whole is too long."""
+    if _fits(indent, head + hint + tail) or not hint.endswith("]") or "[" not in hint:
+        return [(0, head + hint + tail)]
+    outer, inner = hint[:-1].split("[", 1)
+    return [(0, f"{head}{outer}["), (_STEP, inner), (0, "]" + tail)]
+
+
+def annotation(name: str, hint: str, indent: int) -> str:
+    """``name: hint``, a class body's annotation of an attribute."""
+    return _join(indent, _subscripted(f"{name}: ", hint, "", indent))
+
+
+def parameter(name: str, hint: str, default: str, indent: int) -> str:
+    """``name: hint = default,``: one parameter of a signature written one a line.
+    A hint ``T | None`` too long is split before ``| None``; ``T`` then, if it is
+    still too long and has brackets, inside them."""
+    flat = f"{name}: {hint} = {default},"
+    first, *rest = _top_level_union(hint)
+    if _fits(indent, flat) or not rest:
+        return flat
+    lines = _subscripted(f"{name}: ", first, "", indent)
+    lines += [(0, f"| {part}") for part in rest]
+    last = lines.pop()
+    return _join(indent, [*lines, (last[0], f"{last[1]} = {default},")])
+
+
+def annotated_literal(
+    target: str, hint: str, head: str, items: Sequence[str], indent: int, *, magic: bool = False
+) -> str:
+    """``target: hint = {items}`` (``head`` is the literal's opening bracket): as
+    ``literal``, with a hint ``X[inner]`` split inside its brackets first when the
+    line up to the literal's bracket is too long."""
+    start = f"{target}: {hint} = {head}"
+    if _fits(indent, start) or not hint.endswith("]"):
+        return literal(start, items, indent, magic=magic)
+    outer, inner = hint[:-1].split("[", 1)
+    rest = literal(f"] = {head}", items, indent, magic=magic)
+    return _join(indent, [(0, f"{target}: {outer}["), (_STEP, inner), (0, rest)])
 
 
 def append_packed(struct: str, args: Sequence[str], indent: int) -> str:
@@ -229,6 +304,10 @@ TEMPLATE_GLOBALS = {
     "py_assign": assign,
     "py_assign_default": assign_default,
     "py_unpack": unpack,
+    "py_read_text": read_text,
+    "py_annotation": annotation,
+    "py_parameter": parameter,
+    "py_annotated_literal": annotated_literal,
     "py_append_packed": append_packed,
     "py_import_as": import_as,
 }
