@@ -177,6 +177,46 @@ def test_pyo3_backend_runs_no_python_formatter(
     assert all(a.split()[0].endswith("rustfmt") for a in argvs), argvs
 
 
+# -- the python and pyo3 backends stand apart --------------------------------------------------
+
+
+def test_backends_import_neither_the_other() -> None:
+    for name, other in (("python", "pyo3"), ("pyo3", "python")):
+        source = (ROOT / "generator" / "imcgen" / "backends" / f"{name}.py").read_text()
+        tree = ast.parse(source)
+        imported = {
+            alias.name
+            for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom)
+            for alias in node.names
+        } | {node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+        assert other not in imported and f"imcgen.backends.{other}" not in imported, name
+
+
+def test_each_context_is_built_once_per_run(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from imcgen.backends import _shared, pyo3, rust
+
+    built: list[str] = []
+
+    def counted(name: str, build: Any) -> Any:
+        def wrapper(spec: Any) -> Any:
+            built.append(name)
+            return build(spec)
+
+        return wrapper
+
+    monkeypatch.setattr(backend, "context", counted("python", backend.context))
+    monkeypatch.setattr(pyo3, "context", counted("pyo3", pyo3.context))
+    inner = rust.build_context.__wrapped__  # type: ignore[attr-defined]
+    monkeypatch.setattr(rust, "build_context", _shared.per_spec(counted("rust", inner)))
+    generate(PROJECT_SPEC, tmp_path, ["rust", "python", "pyo3"])
+    assert sorted(built) == ["pyo3", "python", "rust"]
+    stubs = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*.pyi"))
+    assert stubs == ["python/imc/_native.pyi"]
+
+
 # -- the orders ------------------------------------------------------------------------------
 
 
