@@ -9,6 +9,7 @@ from __future__ import annotations
 import keyword
 import re
 
+from ..layout import free_name, unique_names
 from ..model import Field, Message, Spec
 
 #: the runtime helpers the messages module may import, with the wire types needing them
@@ -28,7 +29,7 @@ RESERVED_ATTRS = frozenset(
     # builtins the annotations in a message class's body use
     | {"bytes", "float", "int", "list", "str"}
 )
-#: class attributes of every message class; a nested enumeration that would clash gets "Enum"
+#: class attributes of every message class; a nested enumeration that would clash gets "_"
 RESERVED_CLASS_ATTRS = frozenset(
     {"ID", "ABBREV", "NAME", "FIXED_SIZE", "MIN_SIZE", "FLAGS", "DEPRECATED"}
 )
@@ -67,16 +68,24 @@ def camel(text: str) -> str:
     return name
 
 
-def attr_name(abbrev: str) -> str:
-    """The Python attribute of a field: the abbrev in lower case (as imcpy does)."""
+def attr_spelling(abbrev: str) -> str:
+    """A field's abbrev as a Python attribute: in lower case (as imcpy has it), other
+    characters as underscores, a leading digit behind "f_"."""
     name = abbrev.lower()
     if not name.isidentifier():
         name = "_".join(re.split(r"[^0-9a-z_]+", name)).strip("_") or "field"
         if name[0].isdigit():
             name = "f_" + name
-    if keyword.iskeyword(name) or name in RESERVED_ATTRS:
-        name += "_"
     return name
+
+
+#: what no attribute may be: the keywords and the attributes every message has
+RESERVED_ATTR_NAMES = frozenset(keyword.kwlist) | RESERVED_ATTRS
+
+
+def attr_name(abbrev: str) -> str:
+    """The Python attribute of a field alone (keywords and reserved names get "_")."""
+    return free_name(attr_spelling(abbrev), RESERVED_ATTR_NAMES)
 
 
 def member_name(abbrev: str) -> str:
@@ -89,28 +98,23 @@ def member_name(abbrev: str) -> str:
     return name
 
 
-def class_name(abbrev: str) -> str:
+def class_spelling(abbrev: str) -> str:
+    """A spec name as a Python class name (other characters as underscores, a leading
+    digit behind "M")."""
     name = re.sub(r"[^0-9A-Za-z_]", "_", abbrev)
     if not name or name[0].isdigit():
         name = "M" + name
-    if keyword.iskeyword(name):
-        name += "_"
     return name
 
 
+def class_name(abbrev: str) -> str:
+    return free_name(class_spelling(abbrev), frozenset(keyword.kwlist))
+
+
 def field_attrs(m: Message) -> list[str]:
-    """The Python attributes of a message's fields, in order; two fields that would
-    take one attribute are an error."""
-    seen: dict[str, str] = {}
-    for f in m.fields:
-        attr = attr_name(f.abbrev)
-        if attr in seen:
-            raise ValueError(
-                f"python backend: {m.abbrev} fields {seen[attr]!r} and {f.abbrev!r} "
-                f"both map to the attribute {attr!r}"
-            )
-        seen[attr] = f.abbrev
-    return list(seen)
+    """The Python attributes of a message's fields, in order, by the layout's one name
+    policy: a keyword, a reserved attribute or one an earlier field took gets "_"."""
+    return unique_names((f.abbrev for f in m.fields), attr_spelling, RESERVED_ATTR_NAMES)
 
 
 def field_doc(f: Field) -> str:
@@ -120,25 +124,18 @@ def field_doc(f: Field) -> str:
 
 
 class Names:
-    """Module-level class names: messages, groups, global enumerations."""
+    """Module-level class names: messages, groups, global enumerations, by the layout's
+    one name policy (a keyword, a name the package uses itself or one taken before gets
+    "_")."""
 
     def __init__(self, spec: Spec) -> None:
-        self.messages = {m.abbrev: class_name(m.abbrev) for m in spec.messages}
-        taken = set(self.messages.values())
-        self.groups: dict[str, str] = {}
-        for g in spec.groups:
-            name = class_name(g.abbrev)
-            while name in taken:
-                name += "Group"
-            taken.add(name)
-            self.groups[g.abbrev] = name
-        for n in taken & RESERVED_MODULE_NAMES:
-            raise ValueError(f"python backend: {n!r} is a name the package uses itself")
-        self.enums: dict[tuple[str, str], str] = {}
-        for kind, defs in (("enum", spec.enumerations), ("bitfield", spec.bitfields)):
-            for e in defs:
-                name = class_name(e.abbrev)
-                while name in taken or name in RESERVED_MODULE_NAMES:
-                    name += "Enum" if kind == "enum" else "Flags"
-                taken.add(name)
-                self.enums[(kind, e.abbrev)] = name
+        reserved = frozenset(keyword.kwlist) | RESERVED_MODULE_NAMES
+        abbrevs = [m.abbrev for m in spec.messages]
+        abbrevs += [g.abbrev for g in spec.groups]
+        kinds = [("enum", e.abbrev) for e in spec.enumerations]
+        kinds += [("bitfield", e.abbrev) for e in spec.bitfields]
+        names = unique_names([*abbrevs, *(a for _, a in kinds)], class_spelling, reserved)
+        n = len(spec.messages)
+        self.messages = dict(zip((m.abbrev for m in spec.messages), names[:n]))
+        self.groups = dict(zip((g.abbrev for g in spec.groups), names[n : len(abbrevs)]))
+        self.enums: dict[tuple[str, str], str] = dict(zip(kinds, names[len(abbrevs) :]))

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ..layout import FieldLayout, layout
 from ..model import Spec
 from ..render import environment, render_all
 from ..resources import runtime_root
@@ -89,14 +90,11 @@ class PyMessage:
         return [f for f in self.fields if f.lazy]
 
 
-def _allowed(spec: Spec, f_model: object) -> str:
-    from ..model import Field
-
-    assert isinstance(f_model, Field)
-    if f_model.allowed is None:
+def _allowed(fl: FieldLayout) -> str:
+    """The runtime's `Allowed` for a field that holds messages."""
+    if fl.allowed_ids is None:
         return "Allowed::Any"
-    ids = ", ".join(str(m.id) for m in spec.allowed_messages(f_model))
-    return f"Allowed::Ids(&[{ids}])"
+    return f"Allowed::Ids(&[{', '.join(str(i) for i in fl.allowed_ids)}])"
 
 
 def context(spec: Spec) -> dict[str, object]:
@@ -116,7 +114,9 @@ def context(spec: Spec) -> dict[str, object]:
     ]
     group_ident = {g.abbrev: grp["ident"] for g, grp in zip(spec.groups, groups, strict=True)}
     messages: list[PyMessage] = []
-    for m in spec.messages:
+    lay = layout(spec)
+    for ml in lay.messages:
+        m = ml.message
         rm = rmsgs[m.abbrev]
         chain = [group_ident[g] for g in m.groups if g in group_ident]
         pmsg = PyMessage(
@@ -132,7 +132,8 @@ def context(spec: Spec) -> dict[str, object]:
             boxed=rm.boxed,
         )
         attrs = field_attrs(m)
-        for i, (fm, rf, attr) in enumerate(zip(m.fields, rm.fields, attrs, strict=True)):
+        for i, (fl, rf, attr) in enumerate(zip(ml.fields, rm.fields, attrs, strict=True)):
+            fm = fl.field
             f = PyField(
                 index=i, attr=attr, key=fm.abbrev, rs=rf.ident, kind=rf.kind, doc=field_doc(fm)
             )
@@ -147,7 +148,7 @@ def context(spec: Spec) -> dict[str, object]:
                 f.rs_type = rf.rust_type if rf.kind in ("enum", "bits") else ""
             else:
                 f.inner = rf.inner
-                f.allowed = _allowed(spec, fm)
+                f.allowed = _allowed(fl)
             pmsg.fields.append(f)
         messages.append(pmsg)
     by_id = sorted(messages, key=lambda x: x.id)
@@ -157,7 +158,10 @@ def context(spec: Spec) -> dict[str, object]:
         "groups": groups,
         "crate_version": package_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
-        "uses_any": any(f.kind in ("inline_any", "list_any") for m in messages for f in m.fields),
+        # a field of a group or of any type: wrapped as any message
+        "uses_any": any(
+            f.holds_messages and not f.one_type for ml in lay.messages for f in ml.fields
+        ),
     }
 
 

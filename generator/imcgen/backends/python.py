@@ -22,14 +22,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import resources
-from ..model import Enumeration, Field, Message, Spec
+from ..layout import FieldLayout, MessageLayout, free_name, layout
+from ..model import Enumeration, Spec
 from ..render import environment
 from . import _pyformat
 from ._pynames import (
     RESERVED_CLASS_ATTRS,
     RUNTIME_HELPERS,
     Names,
-    attr_name,
     camel,
     class_name,
     field_attrs,
@@ -240,10 +240,10 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     )
 
 
-def _field_ctx(spec: Spec, m: Message, f: Field, names: Names) -> FieldCtx:
-    t = f.type
+def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
+    f = fl.field
     ctx = FieldCtx(
-        attr=attr_name(f.abbrev),
+        attr=attr,
         key=f.abbrev,
         wire=f.type_name,
         hint="",
@@ -251,28 +251,27 @@ def _field_ctx(spec: Spec, m: Message, f: Field, names: Names) -> FieldCtx:
         doc=field_doc(f),
         description=f.description,
     )
-    if t.kind in ("int", "float"):
+    if fl.shape in ("int", "enum", "bitfield", "float"):
         ctx.hint = PY_TYPES[f.type_name]
         number = f.default
-        if t.kind == "int":
-            ctx.default = str(int(number or 0))
-        else:
+        if fl.shape == "float":
             ctx.default = repr(float(number or 0.0))
-    elif t.kind == "plaintext":
+        else:
+            ctx.default = str(int(number or 0))
+    elif fl.shape == "plaintext":
         ctx.hint, ctx.default = "str", '""'
-    elif t.kind == "rawdata":
+    elif fl.shape == "rawdata":
         ctx.hint, ctx.default = "bytes", 'b""'
     else:
-        mt = f.message_type
-        if mt is None:
-            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
-        elif mt in names.messages:
-            ctx.target, ctx.target_cls = mt, names.messages[mt]
+        if fl.target is not None:
+            ctx.target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
+            ctx.ids = f"_IDS_{ctx.target_cls}"
+        elif fl.group is not None:
+            ctx.target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
             ctx.ids = f"_IDS_{ctx.target_cls}"
         else:
-            ctx.target, ctx.target_cls = mt, names.groups[mt]
-            ctx.ids = f"_IDS_{ctx.target_cls}"
-        if t.kind == "message":
+            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
+        if fl.is_inline:
             ctx.hint, ctx.default = f"{ctx.target_cls} | None", "None"
         else:
             ctx.hint, ctx.default = f"list[{ctx.target_cls} | None]", "[]"
@@ -287,58 +286,43 @@ def struct_format(chars: str) -> str:
     )
 
 
-def _ops(fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
+def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
+    """The layout's runs as the codec's operations: a run of fixed-size fields (a lone
+    one included) is one struct, a variable-size field an operation of its kind."""
     ops: list[OpCtx] = []
-    for fc in fields:
-        char = STRUCT_CHARS.get(fc.wire)
-        if char is None:
-            ops.append(OpCtx(kind=fc.wire, fields=[fc]))
+    for run in ml.runs:
+        group = [fields[i] for i in run.indexes]
+        lone = ml.fields[run.indexes[0]]
+        if run.size is None and lone.is_variable:
+            ops.append(OpCtx(kind=group[0].wire, fields=group))
             continue
-        if ops and ops[-1].kind == "fixed":
-            ops[-1].fields.append(fc)
-        else:
-            ops.append(OpCtx(kind="fixed", fields=[fc]))
-    for op in ops:
-        if op.kind == "fixed":
-            fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in op.fields))
-            op.struct = structs.setdefault(fmt, f"_S_{fmt}")
-            op.size = sum(_SIZES[fc.wire] for fc in op.fields)
+        fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in group))
+        op = OpCtx(kind="fixed", fields=group)
+        op.struct = structs.setdefault(fmt, f"_S_{fmt}")
+        op.size = run.size if run.size is not None else (lone.size or 0)
+        ops.append(op)
     return ops
 
 
-_SIZES = {
-    "int8_t": 1,
-    "uint8_t": 1,
-    "int16_t": 2,
-    "uint16_t": 2,
-    "int32_t": 4,
-    "uint32_t": 4,
-    "int64_t": 8,
-    "fp32_t": 4,
-    "fp64_t": 8,
-}
-
-
-def _message_ctx(spec: Spec, m: Message, names: Names, structs: dict[str, str]) -> MessageCtx:
-    field_attrs(m)  # two fields that would take one attribute are an error
-    fields = [_field_ctx(spec, m, f, names) for f in m.fields]
+def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> MessageCtx:
+    m = ml.message
+    fields = [
+        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, field_attrs(m), strict=True)
+    ]
     enums: list[EnumCtx] = []
     taken = set(RESERVED_CLASS_ATTRS)
-    for f, fc in zip(m.fields, fields, strict=True):
-        e = f.values
-        if e is None or e.kind == "special":
+    for fl, fc in zip(ml.fields, fields, strict=True):
+        e = fl.values
+        if e is None:
             continue
         if e.is_global:
             fc.enum_cls = names.enums[(e.kind, e.abbrev)]
             continue
-        cls = camel(f.name)
-        while cls in taken:
-            cls += "Enum" if e.kind == "enum" else "Flags"
+        cls = free_name(camel(fl.field.name), taken)
         taken.add(cls)
         fc.enum_cls = f"{class_name(m.abbrev)}.{cls}"
         enums.append(_enum_ctx(e, cls))
     bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
-    size = m.fixed_payload_size
     return MessageCtx(
         cls=names.messages[m.abbrev],
         abbrev=m.abbrev,
@@ -346,25 +330,25 @@ def _message_ctx(spec: Spec, m: Message, names: Names, structs: dict[str, str]) 
         name=m.name,
         doc=docstring(f"{m.name} ({m.abbrev}, {m.id}).", m.description),
         bases=bases,
-        fixed=str(size),
-        min_size=m.min_payload_size,
+        fixed=str(ml.fixed_size),
+        min_size=ml.min_size,
         flags=py_tuple([py_str(x) for x in m.flags]) if m.flags else "",
         deprecated=m.deprecated,
         fields=fields,
-        ops=_ops(fields, structs),
+        ops=_ops(ml, fields, structs),
         enums=enums,
     )
 
 
 def context(spec: Spec) -> dict[str, object]:
     names = Names(spec)
+    lay = layout(spec)
     structs: dict[str, str] = {}
-    messages = [_message_ctx(spec, m, names, structs) for m in spec.messages]
+    messages = [_message_ctx(ml, names, structs) for ml in lay.messages]
     groups = []
-    for g in spec.groups:
-        members = sorted(
-            (spec.by_abbrev[a].id, names.messages[a]) for a in g.members if a in spec.by_abbrev
-        )
+    for gl in lay.groups:
+        g = gl.group
+        members = [(i, names.messages[spec.by_id[i].abbrev]) for i in gl.ids]
         groups.append(
             GroupCtx(
                 cls=names.groups[g.abbrev],
@@ -385,10 +369,7 @@ def context(spec: Spec) -> dict[str, object]:
     used_kinds = {fc.wire for mc in messages for fc in mc.fields}
     helpers = [h for h, wires in RUNTIME_HELPERS.items() if used_kinds.intersection(wires)]
     # one dict of allowed ids per message used as a single inline target
-    single_targets = sorted(
-        {fc.target for mc in messages for fc in mc.fields if fc.target in names.messages},
-        key=lambda a: spec.by_abbrev[a].id,
-    )
+    single_targets = sorted(lay.targets, key=lambda a: spec.by_abbrev[a].id)
     targets = [
         (f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
         for a in single_targets
@@ -403,7 +384,7 @@ def context(spec: Spec) -> dict[str, object]:
         "single_targets": targets,
         "all_ids": sorted((mc.id, mc.cls) for mc in messages),
         "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
-        "uses_any": any(fc.ids == "_IDS_ANY" for mc in messages for fc in mc.fields),
+        "uses_any": lay.uses_any,
         "package_version": package_version(spec.version, spec.md5),
         "package_from_messages": PACKAGE_FROM_MESSAGES,
         "package_from_runtime": PACKAGE_FROM_RUNTIME,
