@@ -19,6 +19,7 @@ from pathlib import Path
 from .. import resources
 from ..model import WIRE_TYPES, Enumeration, Field, Message, Spec
 from ..render import environment, split_evenly
+from . import cpp_layout
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
@@ -674,7 +675,8 @@ def clang_format(files: dict[str, str]) -> dict[str, str]:
 
 def render(spec: Spec) -> dict[str, str | bytes]:
     ctx = context(spec)
-    env = environment(NAME, spec)
+    env = environment(NAME, spec, **cpp_layout.globals_())
+    env.filters.update(cpp_layout.filters())
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),

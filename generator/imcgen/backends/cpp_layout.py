@@ -1,0 +1,191 @@
+"""Line layout for the C++ templates: the few places where a line's wrapping
+depends on its length, decided as the generated tree's ``.clang-format``
+(Google based, 100 columns) would decide them, so that the rendered text is
+already formatted and generation runs no formatter.
+
+Each helper lays out one construct the templates write (a comment, a block of
+lines with trailing comments, a braced list, a ``return`` of calls joined by
+``&&``); everything else the templates write is already in that style.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Sequence
+
+#: The column limit of runtime/cpp/.clang-format.
+COLUMNS = 100
+
+#: A word a comment line must not start with: it would read as a numbered list.
+_NUMBERED = re.compile(r"[1-9][0-9]?\.")
+
+
+def reflow(text: str, prefix: str) -> str:
+    """A comment written after `prefix` (its indent and ``//`` or ``///``, with
+    the space), its lines separated by newlines, each of words with single
+    spaces: the lines as they are while they fit in COLUMNS; from the first
+    that does not, the rest of the comment filled greedily into lines that do,
+    each continued with the same prefix. A break never leaves a line ending in
+    a backslash nor starts one with ``1.``; a word longer than a line stays
+    whole."""
+    lines = text.split("\n")
+    width = COLUMNS - len(prefix)
+    over = next((i for i, line in enumerate(lines) if len(line) > width), len(lines))
+    out = lines[:over]
+    rest = " ".join(lines[over:])
+    while len(rest) > width:
+        cut = rest.rfind(" ", 0, width + 1)
+        while cut > 0 and (rest[cut - 1] == "\\" or _NUMBERED.match(rest, cut + 1)):
+            cut = rest.rfind(" ", 0, cut)
+        if cut <= 0:
+            cut = rest.find(" ", width)
+            if cut < 0:
+                break
+        out.append(rest[:cut])
+        rest = rest[cut + 1 :]
+    if rest:
+        out.append(rest)
+    return ("\n" + prefix).join(out)
+
+
+def align_comments(block: str) -> str:
+    """A block of lines, some with a trailing comment after two spaces
+    (``code;  ///< text``): the comments of consecutive lines start in one
+    column, the first past the longest code, as long as they all still fit in
+    COLUMNS; a comment that would not starts a new run."""
+    out: list[str] = []
+    run: list[tuple[str, str]] = []
+    low, high = 0, COLUMNS
+
+    def flush() -> None:
+        out.extend(f"{code.ljust(low - 2)}  {comment}" for code, comment in run)
+        run.clear()
+
+    for line in block.split("\n"):
+        code, sep, comment = line.partition("  //")
+        if not sep or not code.strip():
+            flush()
+            out.append(line)
+            continue
+        comment = "//" + comment
+        start, end = len(code) + 2, COLUMNS - len(comment)
+        if run and (start > high or end < low):
+            flush()
+        if not run:
+            low, high = start, end
+        else:
+            low, high = max(low, start), min(high, end)
+        run.append((code, comment))
+    flush()
+    return "\n".join(out)
+
+
+def braced_list(block: str, indent: int, nested: bool = False) -> str:
+    """The items of a braced initializer list that ends in a comma, one per
+    line of `block` (each with its comma), as lines at `indent`: in as few columns as give the
+    fewest rows, when clang-format would lay them out in columns (at least 5
+    items, or 19 in a nested list; the items of a column within 10 columns of
+    each other in length; a row within the line), else one per line."""
+    items = [line.strip() for line in block.split("\n") if line.strip()]
+    pad = " " * indent
+    best: list[int] | None = None
+    best_rows = 0
+    if len(items) >= (19 if nested else 5):
+        for count in range(1, COLUMNS // 3 + 1):
+            if count > len(items):
+                break
+            sizes = [max(len(s) for s in items[c::count]) for c in range(count)]
+            smallest = [min(len(s) for s in items[c::count]) for c in range(count)]
+            if any(sizes[c] - smallest[c] > 10 for c in range(count - 1)):
+                continue
+            total = sum(sizes) + count - 1
+            if total > COLUMNS - indent and count > 1:
+                continue
+            rows = -(-len(items) // count)
+            if best is None or rows < best_rows:
+                best, best_rows = sizes, rows
+    if best is None or len(best) == 1:
+        return "".join(f"{pad}{s}\n" for s in items)
+    lines = []
+    for row in range(0, len(items), len(best)):
+        cells = items[row : row + len(best)]
+        text = " ".join(s.ljust(best[c]) for c, s in enumerate(cells[:-1]))
+        lines.append(pad + (text + " " if text else "") + cells[-1])
+    return "".join(line + "\n" for line in lines)
+
+
+class Call:
+    """A call ``callee(args...)`` as one operand of `chain`."""
+
+    def __init__(self, callee: str, *args: str) -> None:
+        self.callee = callee
+        self.args = list(args)
+
+    def __str__(self) -> str:
+        return f"{self.callee}({', '.join(self.args)})"
+
+    def broken(self, column: int, indent: int, end: str) -> list[str]:
+        """The call starting at `column` (the first line's text has no indent),
+        its arguments packed greedily after the parenthesis, or, when that
+        takes more lines, from the next line at `indent`, followed by `end`."""
+
+        aligned = [f"{self.callee}("]
+        open_col = column + len(aligned[0])
+        for i, arg in enumerate(self.args):
+            piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
+            last = aligned[-1]
+            last_col = column if len(aligned) == 1 else 0
+            if last.endswith("(") or last_col + len(last) + 1 + len(piece) <= COLUMNS:
+                aligned[-1] = last + ("" if last.endswith("(") else " ") + piece
+            else:
+                aligned.append(" " * open_col + piece)
+        after = [f"{self.callee}("]
+        for i, arg in enumerate(self.args):
+            piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
+            last = after[-1]
+            if len(after) > 1 and len(last) + 1 + len(piece) <= COLUMNS:
+                after[-1] = last + " " + piece
+            else:
+                after.append(" " * indent + piece)
+        return after if len(after) < len(aligned) else aligned
+
+
+def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
+    """``lead`` followed by the calls joined by `op` and a semicolon, written at
+    `indent`: as many operands on a line as fit, the others on lines aligned
+    with the first; an operand that fits on no line is broken in its argument
+    list and the next one starts a new line."""
+    first = " " * indent + lead
+    column = len(first)
+    lines = [first]
+    fresh = True  # nothing on the last line yet but its indent or the lead
+    broke = False
+    for i, call in enumerate(calls):
+        end = f" {op}" if i + 1 < len(calls) else ";"
+        text = str(call) + end
+        if not fresh and not broke and len(lines[-1]) + 1 + len(text) <= COLUMNS:
+            lines[-1] += " " + text
+            continue
+        if not fresh:
+            lines.append(" " * column)
+        if len(lines[-1]) + len(text) <= COLUMNS:
+            lines[-1] += text
+            broke = False
+        else:
+            at = len(lines[-1])
+            parts = call.broken(at, indent + 4 if i == 0 else column + 4, end)
+            lines[-1] += parts[0]
+            lines.extend(parts[1:])
+            broke = True
+        fresh = False
+    return "\n".join(lines)
+
+
+def filters() -> dict[str, Callable[..., str]]:
+    """The Jinja2 filters the C++ templates use."""
+    return {"reflow": reflow, "align_comments": align_comments, "braced_list": braced_list}
+
+
+def globals_() -> dict[str, object]:
+    """The Jinja2 globals the C++ templates use."""
+    return {"call": Call, "chain": chain}
