@@ -4,16 +4,16 @@ This module holds only what a template can't express: C++ identifier rules
 (keyword and macro escaping, nested type names), the wire-type to C++ type map,
 and the list of files to render. The text is in ``templates/cpp/``; the
 hand-written runtime (CRC-16, reader/writer, packet codec, JSON) is in
-``runtime/cpp/`` and is copied into the output. Every C++ file is run through
-clang-format (the runtime's ``.clang-format``) before it is returned.
+``runtime/cpp/`` and is copied into the output. Nothing runs but Python and
+Jinja2: the templates write the style of the runtime's ``.clang-format``
+(copied into the output) themselves, with ``cpp_layout`` deciding the lines
+whose wrapping depends on their length, and the runtime is kept formatted in
+the repository.
 """
 
 from __future__ import annotations
 
 import re
-import shutil
-import subprocess
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from .. import resources
@@ -647,32 +647,6 @@ def context(spec: Spec) -> dict[str, object]:
 # --- output ---------------------------------------------------------------------
 
 
-def clang_format(files: dict[str, str]) -> dict[str, str]:
-    """Formats every C++ file with the runtime's .clang-format, in memory."""
-    exe = shutil.which("clang-format")
-    if exe is None:
-        raise RuntimeError("the cpp backend needs clang-format (Debian package clang-format)")
-    style = f"file:{runtime_root() / '.clang-format'}"
-
-    def run(item: tuple[str, str]) -> tuple[str, str]:
-        rel, text = item
-        if not rel.endswith(CPP_SUFFIXES):
-            return rel, text
-        done = subprocess.run(
-            [exe, f"--style={style}", f"--assume-filename={rel}"],
-            input=text,
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        if done.returncode != 0:
-            raise RuntimeError(f"clang-format failed on {rel}: {done.stderr.strip()}")
-        return rel, done.stdout
-
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        return dict(pool.map(run, files.items()))
-
-
 def render(spec: Spec) -> dict[str, str | bytes]:
     ctx = context(spec)
     env = environment(NAME, spec, **cpp_layout.globals_())
@@ -702,5 +676,5 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         text = (root / rel).read_text(encoding="utf-8")
         prefix = "#" if rel == ".clang-format" else "//"
         files[rel] = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
-    out: dict[str, str | bytes] = dict(sorted(clang_format(files).items()))
+    out: dict[str, str | bytes] = dict(sorted(files.items()))
     return out
