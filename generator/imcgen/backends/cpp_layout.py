@@ -4,8 +4,8 @@ depends on its length, decided as the generated tree's ``.clang-format``
 already formatted and generation runs no formatter.
 
 Each helper lays out one construct the templates write (a comment, a block of
-lines with trailing comments, a braced list, a ``return`` of calls joined by
-``&&``); everything else the templates write is already in that style.
+lines with trailing comments, a braced list, a member declaration, a
+``return`` of calls joined by ``&&``); everything else the templates write is already in that style.
 """
 
 from __future__ import annotations
@@ -52,7 +52,9 @@ def align_comments(block: str) -> str:
     """A block of lines, some with a trailing comment after two spaces
     (``code;  ///< text``): the comments of consecutive lines start in one
     column, the first past the longest code, as long as they all still fit in
-    COLUMNS; a comment that would not starts a new run."""
+    COLUMNS; a comment that would not starts a new run. A comment that does not
+    fit even after its own code goes before it, on lines of its own (``///<``
+    becomes ``///``), rather than be broken the way clang-format would."""
     out: list[str] = []
     run: list[tuple[str, str]] = []
     low, high = 0, COLUMNS
@@ -69,6 +71,15 @@ def align_comments(block: str) -> str:
             continue
         comment = "//" + comment
         start, end = len(code) + 2, COLUMNS - len(comment)
+        if start > end:
+            # too long even for its own code: a documentation comment before it
+            flush()
+            indent = code[: len(code) - len(code.lstrip())]
+            prefix, text = comment.split(" ", 1)
+            prefix = indent + prefix.replace("///<", "///").replace("//!<", "//!") + " "
+            out.append(prefix + reflow(text, prefix))
+            out.append(code)
+            continue
         if run and (start > high or end < low):
             flush()
         if not run:
@@ -112,6 +123,23 @@ def braced_list(block: str, indent: int, nested: bool = False) -> str:
         text = " ".join(s.ljust(best[c]) for c, s in enumerate(cells[:-1]))
         lines.append(pad + (text + " " if text else "") + cells[-1])
     return "".join(line + "\n" for line in lines)
+
+
+def declaration(indent: int, ctype: str, name: str, init: str) -> str:
+    """A member declaration ``ctype name init;`` (`init` empty, ``{}`` or
+    `` = value``) at `indent`: on one line when it fits, else broken after the
+    ``=``, and when the type and name alone do not fit, after the type too,
+    each continuation 4 columns further in."""
+    pad, more = " " * indent, " " * (indent + 4)
+    line = f"{pad}{ctype} {name}{init};"
+    if len(line) <= COLUMNS:
+        return line
+    value = init[3:] if init.startswith(" = ") else None
+    if value is not None and len(f"{pad}{ctype} {name} =") <= COLUMNS:
+        return f"{pad}{ctype} {name} =\n{more}{value};"
+    if value is None or len(f"{more}{name}{init};") <= COLUMNS:
+        return f"{pad}{ctype}\n{more}{name}{init};"
+    return f"{pad}{ctype}\n{more}{name} =\n{more}    {value};"
 
 
 class Call:
@@ -173,7 +201,8 @@ def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
             broke = False
         else:
             at = len(lines[-1])
-            parts = call.broken(at, indent + 4 if i == 0 else column + 4, end)
+            # (after the parenthesis, relative to the statement when the call is all of it)
+            parts = call.broken(at, indent + 4 if len(calls) == 1 else column + 4, end)
             lines[-1] += parts[0]
             lines.extend(parts[1:])
             broke = True
@@ -188,4 +217,4 @@ def filters() -> dict[str, Callable[..., str]]:
 
 def globals_() -> dict[str, object]:
     """The Jinja2 globals the C++ templates use."""
-    return {"call": Call, "chain": chain}
+    return {"call": Call, "chain": chain, "declaration": declaration}
