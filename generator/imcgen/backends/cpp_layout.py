@@ -152,27 +152,26 @@ class Call:
     def __str__(self) -> str:
         return f"{self.callee}({', '.join(self.args)})"
 
-    def broken(self, column: int, indent: int, end: str) -> list[str]:
-        """The call starting at `column` (the first line's text has no indent),
-        its arguments packed greedily after the parenthesis, or, when that
-        takes more lines, from the next line at `indent`, followed by `end`."""
-
+    def broken(self, column: int, indent: int | None, end: str) -> list[str]:
+        """The call starting at `column` and followed by `end`, its arguments
+        packed greedily after the parenthesis; or, when `indent` is given and
+        that takes fewer lines, packed from the next line at `indent`. The
+        first line's text has no indent."""
         aligned = [f"{self.callee}("]
-        open_col = column + len(aligned[0])
         for i, arg in enumerate(self.args):
             piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
-            last = aligned[-1]
-            last_col = column if len(aligned) == 1 else 0
-            if last.endswith("(") or last_col + len(last) + 1 + len(piece) <= COLUMNS:
-                aligned[-1] = last + ("" if last.endswith("(") else " ") + piece
+            start = column if len(aligned) == 1 else 0
+            if i == 0 or start + len(aligned[-1]) + 1 + len(piece) <= COLUMNS:
+                aligned[-1] += piece if i == 0 else " " + piece
             else:
-                aligned.append(" " * open_col + piece)
+                aligned.append(" " * (column + len(self.callee) + 1) + piece)
+        if indent is None:
+            return aligned
         after = [f"{self.callee}("]
         for i, arg in enumerate(self.args):
             piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
-            last = after[-1]
-            if len(after) > 1 and len(last) + 1 + len(piece) <= COLUMNS:
-                after[-1] = last + " " + piece
+            if i > 0 and len(after[-1]) + 1 + len(piece) <= COLUMNS:
+                after[-1] += " " + piece
             else:
                 after.append(" " * indent + piece)
         return after if len(after) < len(aligned) else aligned
@@ -181,32 +180,39 @@ class Call:
 def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
     """``lead`` followed by the calls joined by `op` and a semicolon, written at
     `indent`: as many operands on a line as fit, the others on lines aligned
-    with the first; an operand that fits on no line is broken in its argument
-    list and the next one starts a new line."""
+    with the first. An operand that fits on no line is broken in its argument
+    list: where it would start a line, unless it is the last and broken where
+    the last line ends it takes no more lines; the operand after one broken
+    starts a new line."""
     first = " " * indent + lead
     column = len(first)
+    # the parenthesis of a call broken after it indents relative to the
+    # statement when the call is all of it, else to the operands
+    paren_indent = indent + 4 if len(calls) == 1 else column + 4
     lines = [first]
-    fresh = True  # nothing on the last line yet but its indent or the lead
     broke = False
     for i, call in enumerate(calls):
         end = f" {op}" if i + 1 < len(calls) else ";"
         text = str(call) + end
-        if not fresh and not broke and len(lines[-1]) + 1 + len(text) <= COLUMNS:
-            lines[-1] += " " + text
-            continue
-        if not fresh:
-            lines.append(" " * column)
-        if len(lines[-1]) + len(text) <= COLUMNS:
-            lines[-1] += text
-            broke = False
+        if i == 0:
+            parts = (
+                [text] if column + len(text) <= COLUMNS else call.broken(column, paren_indent, end)
+            )
+        elif not broke and len(lines[-1]) + 1 + len(text) <= COLUMNS:
+            parts = [" " + text]
+        elif column + len(text) <= COLUMNS:
+            parts = ["", " " * column + text]
         else:
-            at = len(lines[-1])
-            # (after the parenthesis, relative to the statement when the call is all of it)
-            parts = call.broken(at, indent + 4 if len(calls) == 1 else column + 4, end)
-            lines[-1] += parts[0]
-            lines.extend(parts[1:])
-            broke = True
-        fresh = False
+            own = call.broken(column, paren_indent, end)
+            here = call.broken(len(lines[-1]) + 1, None, end)
+            fits_here = len(lines[-1]) + 1 + len(here[0]) <= COLUMNS
+            if i + 1 == len(calls) and len(lines) == 1 and fits_here and len(here) <= len(own):
+                parts = [" " + here[0], *here[1:]]
+            else:
+                parts = ["", " " * column + own[0], *own[1:]]
+        lines[-1] += parts[0]
+        lines.extend(parts[1:])
+        broke = len(parts) > (1 if parts[0] else 2)
     return "\n".join(lines)
 
 
