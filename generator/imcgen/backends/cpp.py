@@ -675,6 +675,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for rel in RUNTIME_FILES:
         text = (root / rel).read_text(encoding="utf-8")
         prefix = "#" if rel == ".clang-format" else "//"
-        files[rel] = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
+        text = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
+        files[rel] = text if prefix == "#" else cpp_layout.fit_opening_comment(text)
     out: dict[str, str | bytes] = dict(sorted(files.items()))
     return out

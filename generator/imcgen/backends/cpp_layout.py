@@ -48,6 +48,58 @@ def reflow(text: str, prefix: str) -> str:
     return ("\n" + prefix).join(out)
 
 
+def _continues(content: str) -> bool:
+    """Whether clang-format would reflow a comment line's content into the line
+    before it: not a list item, tag or note, nor two punctuation characters."""
+    text = content.strip()
+    marks = ("@", "TODO", "FIXME", "XXX", "-# ", "- ", "+ ", "* ")
+    return (
+        len(text) >= 2
+        and not text.startswith(marks)
+        and not re.match(r"[1-9][0-9]?\. ", text)
+        and not text.endswith("\\")
+        and not (_punctuation(text[0]) and _punctuation(text[1]))
+    )
+
+
+def _punctuation(char: str) -> bool:
+    return char.isascii() and not char.isalnum() and not char.isspace()
+
+
+def fit_comment(block: str, prefix: str = "// ") -> str:
+    """Lines of ``//`` comments (a file's opening comment) as clang-format
+    leaves them: each paragraph (a line and those after it that it would
+    reflow into it, up to an empty comment line or a line of code) as `reflow`
+    lays it out."""
+    out: list[str] = []
+    para: list[str] = []
+
+    def flush() -> None:
+        if para:
+            out.append(prefix + reflow("\n".join(para), prefix))
+            para.clear()
+
+    for line in block.split("\n"):
+        content = line[len(prefix) :] if line.startswith(prefix) else None
+        if content is None or not content.strip():
+            flush()
+            out.append(line)
+            continue
+        if not _continues(content):
+            flush()
+        para.append(content)
+    flush()
+    return "\n".join(out)
+
+
+def fit_opening_comment(text: str) -> str:
+    """A file's text with its opening ``//`` comment (the lines up to the first
+    that is not one) laid out by `fit_comment`."""
+    lines = text.split("\n")
+    count = next((i for i, line in enumerate(lines) if not line.startswith("//")), len(lines))
+    return "\n".join([fit_comment("\n".join(lines[:count])), *lines[count:]])
+
+
 def align_comments(block: str) -> str:
     """A block of lines, some with a trailing comment after two spaces
     (``code;  ///< text``): the comments of consecutive lines start in one
@@ -218,7 +270,12 @@ def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
 
 def filters() -> dict[str, Callable[..., str]]:
     """The Jinja2 filters the C++ templates use."""
-    return {"reflow": reflow, "align_comments": align_comments, "braced_list": braced_list}
+    return {
+        "reflow": reflow,
+        "fit_comment": fit_comment,
+        "align_comments": align_comments,
+        "braced_list": braced_list,
+    }
 
 
 def globals_() -> dict[str, object]:
