@@ -6,6 +6,8 @@ the runtime's copies alike; and generation works with no program to run."""
 from __future__ import annotations
 
 import os
+import random
+import re
 import shutil
 import subprocess
 import sys
@@ -13,7 +15,7 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.backends import cpp
+from imcgen.backends import cpp, cpp_layout
 from imcgen.generate import generate
 
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
@@ -101,3 +103,120 @@ def test_generation_needs_no_program_on_path(tmp_path: Path) -> None:
     for rel in bare:
         if (tmp_path / "full" / rel).is_file():
             assert (tmp_path / "bare" / rel).read_bytes() == (tmp_path / "full" / rel).read_bytes()
+
+
+# --- the layout helpers, against clang-format itself -------------------------------
+
+
+def clang_formatted(code: str) -> str:
+    done = subprocess.run(
+        ["clang-format", f"--style=file:{ROOT / 'runtime' / 'cpp' / '.clang-format'}"]
+        + ["--assume-filename=case.hpp"],
+        input=code,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=True,
+    )
+    return done.stdout
+
+
+def word(rng: random.Random, low: int, high: int) -> str:
+    return "k" + "".join(rng.choice("abcdefghij_") for _ in range(rng.randint(low, high)))
+
+
+def layout_cases(rng: random.Random) -> tuple[list[str], list[str]]:
+    """C++ written flat (as clang-format's input) and as the helpers lay it out,
+    case by case: && chains of calls, enumerators with trailing comments,
+    braced lists and comment paragraphs of random lengths."""
+    flat: list[str] = []
+    mine: list[str] = []
+    for _ in range(60):
+        calls = []
+        for _ in range(rng.randint(1, 6)):
+            count, size = rng.choice([(1, 9), (2, 12), (3, 20), (7, 12), (15, 18), (30, 10)])
+            args = [f"this->{word(rng, 1, size)}" for _ in range(count)]
+            callee = rng.choice(["decoder", "decoder.fixed", "visit"])
+            calls.append(cpp_layout.Call(callee, f'"{word(rng, 1, size)}"', *args))
+        head = "struct S {\n  template <class D>\n  bool f(D& decoder) {\n"
+        flat.append(head + "    return " + " && ".join(map(str, calls)) + ";\n  }\n};\n")
+        mine.append(head + cpp_layout.chain("return ", calls, indent=4) + "\n  }\n};\n")
+    for _ in range(60):
+        rows = [
+            f"    {word(rng, 1, 28).upper()} = {rng.randint(0, 10 ** rng.randint(1, 9))},"
+            f"  ///< {' '.join(word(rng, 0, 9) for _ in range(rng.randint(1, 7)))}"
+            for _ in range(rng.randint(1, 8))
+        ]
+        # (a comment too long for its line goes before it instead: clean, not alike)
+        rows = [row for row in rows if len(row) <= cpp_layout.COLUMNS] or ["    A = 1,  ///< a"]
+        body = "\n".join(rows) + "\n"
+        head = "struct S {\n  enum class E : int {\n"
+        flat.append(head + body + "  };\n};\n")
+        mine.append(head + cpp_layout.align_comments(body) + "  };\n};\n")
+    for _ in range(40):
+        low = rng.randint(1, 18)
+        items = [
+            f"{{{word(rng, low, low + 12)}::ABBREV, {word(rng, low, low + 12)}::ID}},"
+            for _ in range(rng.randint(1, 40))
+        ]
+        nested = rng.random() < 0.5
+        head, tail = ("std::array<E, 9> x = {{\n", "}};\n") if nested else ("E x[] = {\n", "};\n")
+        flat.append(head + "".join(f"    {item}\n" for item in items) + tail)
+        block = "".join(f"{item}\n" for item in items)
+        mine.append(head + cpp_layout.braced_list(block, 4, nested=nested) + tail)
+    for _ in range(60):
+        lines = []
+        for _ in range(rng.randint(1, 5)):
+            lead = rng.choice(["", "", "", "- ", "@param ", "1. ", "(sub) ", "e.g. "])
+            text = " ".join(word(rng, 0, 8) for _ in range(rng.randint(1, 22)))
+            lines.append("//" if rng.random() < 0.15 else f"// {lead}{text}")
+        block = "\n".join(lines)
+        flat.append(block + "\nint x;\n")
+        mine.append(cpp_layout.fit_comment(block) + "\nint x;\n")
+    return flat, mine
+
+
+@needs_clang_format
+def test_layout_helpers_lay_out_as_clang_format_does() -> None:
+    flat, mine = layout_cases(random.Random(20261217))
+    separator = "\n// ----\n\n"
+    want = clang_formatted(separator.join(flat)).split(separator)
+    assert len(want) == len(mine)
+    for expected, got in zip(want, mine):
+        assert got == expected
+
+
+@needs_clang_format
+def test_long_names_and_texts_stay_clean(tmp_path: Path) -> None:
+    """IMC 5.4.31 with a long name and version, and long descriptions, value
+    names and field names: trailing comments too long for their line, calls
+    broken in their arguments, reflowed paragraphs and banners."""
+    rng = random.Random(5)
+    words = ["alpha", "beta", "1.", "gamma", "(sub)", "delta", "*0xFFFF*", "epsilon", "-", "eta"]
+
+    def more(low: int, high: int) -> str:
+        return " ".join(rng.choice(words) for _ in range(rng.randint(low, high)))
+
+    xml = IMC_5_4_31.read_text(encoding="utf-8")
+    xml = re.sub(r'(<messages[^>]*?) name="IMC"', r'\1 name="IMC-Fork-Of-A-Lab"', xml, count=1)
+    xml = re.sub(r'(<messages[^>]*?) version="5.4.31"', r'\1 version="5.4.31-rc7"', xml, count=1)
+    xml = re.sub(r'(<value id="[^"]*" name="[^"]*)"', lambda m: f'{m.group(1)} {more(0, 20)}"', xml)
+    xml = re.sub(
+        r"(<description>)(.*?)(</description>)",
+        lambda m: f"{m.group(1)}{m.group(2)} {more(0, 50)}{m.group(3)}",
+        xml,
+        flags=re.DOTALL,
+    )
+    head, body = xml.split("</footer>", 1)
+    body = re.sub(
+        r'(<field name="[^"]*" abbrev="[a-z_0-9]+)"',
+        lambda m: m.group(1) + ("_" + "x" * rng.randint(1, 25) if rng.random() < 0.5 else "") + '"',
+        body,
+    )
+    spec = tmp_path / "long.xml"
+    spec.write_text(head + "</footer>" + body, encoding="utf-8")
+    generate(spec, tmp_path / "out", ["cpp"])
+    out = tmp_path / "out" / "cpp"
+    assert "IMC-Fork-Of-A-Lab 5.4.31-rc7" in (out / "src" / "factory.cpp").read_text()
+    files = sorted(p for p in out.rglob("*") if p.suffix in cpp.CPP_SUFFIXES)
+    assert unformatted(files, out / ".clang-format") == ""
