@@ -5,7 +5,9 @@ already formatted and generation runs no formatter.
 
 Each helper lays out one construct the templates write (a comment, a block of
 lines with trailing comments, a braced list, a member declaration, a
-``return`` of calls joined by ``&&``); everything else the templates write is already in that style.
+``return`` of calls joined by ``&&``); everything else the templates write is
+already in that style. tests/test_format_cpp.py checks the helpers against
+clang-format itself, and the output of every spec it generates.
 """
 
 from __future__ import annotations
@@ -145,10 +147,11 @@ def align_comments(block: str) -> str:
 
 def braced_list(block: str, indent: int, nested: bool = False) -> str:
     """The items of a braced initializer list that ends in a comma, one per
-    line of `block` (each with its comma), as lines at `indent`: in as few columns as give the
-    fewest rows, when clang-format would lay them out in columns (at least 5
-    items, or 19 in a nested list; the items of a column within 10 columns of
-    each other in length; a row within the line), else one per line."""
+    line of `block` (each with its comma), as lines at `indent`: in as few
+    columns as give the fewest rows, when clang-format would lay them out in
+    columns (at least 5 items, or 19 in a nested list; the items of a column
+    within 10 columns of each other in length; a row within the line), else
+    one per line."""
     items = [line.strip() for line in block.split("\n") if line.strip()]
     pad = " " * indent
     best: list[int] | None = None
