@@ -4,22 +4,23 @@ This module holds only what a template can't express: C++ identifier rules
 (keyword and macro escaping, nested type names), the wire-type to C++ type map,
 and the list of files to render. The text is in ``templates/cpp/``; the
 hand-written runtime (CRC-16, reader/writer, packet codec, JSON) is in
-``runtime/cpp/`` and is copied into the output. Every C++ file is run through
-clang-format (the runtime's ``.clang-format``) before it is returned.
+``runtime/cpp/`` and is copied into the output. Nothing runs but Python and
+Jinja2: the templates write the style of the runtime's ``.clang-format``
+(copied into the output) themselves, with ``cpp_layout`` deciding the lines
+whose wrapping depends on their length, and the runtime is kept formatted in
+the repository.
 """
 
 from __future__ import annotations
 
 import re
-import shutil
-import subprocess
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from .. import resources
 from ..layout import FieldLayout, Layout, MessageLayout, free_name, layout, unique_names
 from ..model import Enumeration, Message, Spec
 from ..render import environment, split_evenly
+from . import cpp_layout
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
@@ -635,35 +636,10 @@ def context(spec: Spec) -> dict[str, object]:
 # --- output ---------------------------------------------------------------------
 
 
-def clang_format(files: dict[str, str]) -> dict[str, str]:
-    """Formats every C++ file with the runtime's .clang-format, in memory."""
-    exe = shutil.which("clang-format")
-    if exe is None:
-        raise RuntimeError("the cpp backend needs clang-format (Debian package clang-format)")
-    style = f"file:{runtime_root() / '.clang-format'}"
-
-    def run(item: tuple[str, str]) -> tuple[str, str]:
-        rel, text = item
-        if not rel.endswith(CPP_SUFFIXES):
-            return rel, text
-        done = subprocess.run(
-            [exe, f"--style={style}", f"--assume-filename={rel}"],
-            input=text,
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        if done.returncode != 0:
-            raise RuntimeError(f"clang-format failed on {rel}: {done.stderr.strip()}")
-        return rel, done.stdout
-
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        return dict(pool.map(run, files.items()))
-
-
 def render(spec: Spec) -> dict[str, str | bytes]:
     ctx = context(spec)
-    env = environment(NAME, spec)
+    env = environment(NAME, spec, **cpp_layout.globals_())
+    env.filters.update(cpp_layout.filters())
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),
@@ -688,6 +664,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for rel in RUNTIME_FILES:
         text = (root / rel).read_text(encoding="utf-8")
         prefix = "#" if rel == ".clang-format" else "//"
-        files[rel] = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
-    out: dict[str, str | bytes] = dict(sorted(clang_format(files).items()))
+        text = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
+        files[rel] = text if prefix == "#" else cpp_layout.fit_opening_comment(text)
+    out: dict[str, str | bytes] = dict(sorted(files.items()))
     return out
