@@ -24,12 +24,12 @@ use std::cell::RefCell;
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::PyClass;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{
     PyBool, PyByteArray, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMemoryView, PyString, PyTuple,
     PyType,
 };
+use pyo3::PyClass;
 
 use imc as rs;
 use rs::{ByteOrder, ErrorKind, Writer};
@@ -84,7 +84,9 @@ pub fn init_errors(py: Python<'_>, runtime: &Bound<'_, PyModule>) -> PyResult<()
 /// The `imc.IMCError` subclass of `kind`, raised with `detail`.
 pub fn error(py: Python<'_>, kind: ErrorKind, detail: impl Into<String>) -> PyErr {
     match ERRORS.get(py) {
-        Some(classes) => PyErr::from_type(classes[kind_index(kind)].bind(py).clone(), (detail.into(),)),
+        Some(classes) => {
+            PyErr::from_type(classes[kind_index(kind)].bind(py).clone(), (detail.into(),))
+        }
         None => PyTypeError::new_err(format!("{}: {}", kind.as_str(), detail.into())),
     }
 }
@@ -186,7 +188,11 @@ pub struct Field {
 
 #[pymethods]
 impl Field {
-    fn __get__(slf: &Bound<'_, Self>, obj: Option<&Bound<'_, PyAny>>, _owner: Option<&Bound<'_, PyAny>>) -> PyResult<Py<PyAny>> {
+    fn __get__(
+        slf: &Bound<'_, Self>,
+        obj: Option<&Bound<'_, PyAny>>,
+        _owner: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
         let this = slf.get();
         match obj {
             Some(obj) if !obj.is_none() => (this.info.get)(obj, this.index),
@@ -200,11 +206,18 @@ impl Field {
 
     fn __delete__(&self, _obj: &Bound<'_, PyAny>) -> PyResult<()> {
         let attr = self.info.attrs[usize::from(self.index)];
-        Err(pyo3::exceptions::PyAttributeError::new_err(format!("cannot delete {}.{attr}", self.info.abbrev)))
+        Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+            "cannot delete {}.{attr}",
+            self.info.abbrev
+        )))
     }
 
     fn __repr__(&self) -> String {
-        format!("<field {}.{}>", self.info.abbrev, self.info.attrs[usize::from(self.index)])
+        format!(
+            "<field {}.{}>",
+            self.info.abbrev,
+            self.info.attrs[usize::from(self.index)]
+        )
     }
 }
 
@@ -254,7 +267,9 @@ impl Overrides {
     #[inline]
     pub fn get(&self, py: Python<'_>, index: u16) -> Option<Py<PyAny>> {
         let kept = self.0.as_ref()?;
-        kept.iter().find(|(i, _)| *i == index).map(|(_, v)| v.clone_ref(py))
+        kept.iter()
+            .find(|(i, _)| *i == index)
+            .map(|(_, v)| v.clone_ref(py))
     }
 
     /// The value kept for field `index`, borrowed.
@@ -290,9 +305,18 @@ impl Overrides {
 /// Set an integer field: a plain `int` in range goes into the Rust field; any
 /// other value is kept as given (an `int` subclass in range goes into both,
 /// so reading it back gives the very object).
-pub fn set_int<T: TryFrom<i64>>(dst: &mut T, over: &mut Overrides, index: u16, value: &Bound<'_, PyAny>) {
+pub fn set_int<T: TryFrom<i64>>(
+    dst: &mut T,
+    over: &mut Overrides,
+    index: u16,
+    value: &Bound<'_, PyAny>,
+) {
     if value.is_instance_of::<PyInt>() && !value.is_instance_of::<PyBool>() {
-        if let Some(v) = value.extract::<i64>().ok().and_then(|v| T::try_from(v).ok()) {
+        if let Some(v) = value
+            .extract::<i64>()
+            .ok()
+            .and_then(|v| T::try_from(v).ok())
+        {
             *dst = v;
             if value.is_exact_instance_of::<PyInt>() {
                 over.clear(index);
@@ -370,9 +394,13 @@ pub fn text_to_py(py: Python<'_>, bytes: &[u8]) -> PyResult<Py<PyAny>> {
         Ok(s) => Ok(PyString::new(py, s).into_any().unbind()),
         Err(_) => {
             let raw = PyBytes::new(py, bytes);
-            Ok(PyString::from_encoded_object(raw.as_any(), Some(c"utf-8"), Some(c"surrogateescape"))?
-                .into_any()
-                .unbind())
+            Ok(PyString::from_encoded_object(
+                raw.as_any(),
+                Some(c"utf-8"),
+                Some(c"surrogateescape"),
+            )?
+            .into_any()
+            .unbind())
         }
     }
 }
@@ -446,9 +474,21 @@ fn where_(abbrev: &str, attr: &str) -> String {
 }
 
 /// Write a value Python set (python-pure's checks, python-pure's errors).
-pub fn write_kept(w: &mut Writer<'_>, wire: Wire, value: &Bound<'_, PyAny>, abbrev: &str, attr: &str) -> PyResult<()> {
+pub fn write_kept(
+    w: &mut Writer<'_>,
+    wire: Wire,
+    value: &Bound<'_, PyAny>,
+    abbrev: &str,
+    attr: &str,
+) -> PyResult<()> {
     let py = value.py();
-    let bad = |what: &str| error(py, ErrorKind::BadValue, format!("{}: expected {what}", where_(abbrev, attr)));
+    let bad = |what: &str| {
+        error(
+            py,
+            ErrorKind::BadValue,
+            format!("{}: expected {what}", where_(abbrev, attr)),
+        )
+    };
     if let Some((lo, hi)) = wire.int_range() {
         if !value.is_instance_of::<PyInt>() || value.is_instance_of::<PyBool>() {
             return Err(bad("an integer"));
@@ -459,7 +499,11 @@ pub fn write_kept(w: &mut Writer<'_>, wire: Wire, value: &Bound<'_, PyAny>, abbr
                 return Err(error(
                     py,
                     ErrorKind::OutOfRange,
-                    format!("{}: {value} is outside {}", where_(abbrev, attr), wire.name()),
+                    format!(
+                        "{}: {value} is outside {}",
+                        where_(abbrev, attr),
+                        wire.name()
+                    ),
                 ))
             }
         };
@@ -477,12 +521,21 @@ pub fn write_kept(w: &mut Writer<'_>, wire: Wire, value: &Bound<'_, PyAny>, abbr
     }
     let r = match wire {
         Wire::F32 | Wire::F64 => {
-            if !(value.is_instance_of::<PyInt>() || value.is_instance_of::<PyFloat>()) || value.is_instance_of::<PyBool>()
+            if !(value.is_instance_of::<PyInt>() || value.is_instance_of::<PyFloat>())
+                || value.is_instance_of::<PyBool>()
             {
                 return Err(bad("a number"));
             }
             let out_of_range = || {
-                error(py, ErrorKind::OutOfRange, format!("{}: {value} is outside {}", where_(abbrev, attr), wire.name()))
+                error(
+                    py,
+                    ErrorKind::OutOfRange,
+                    format!(
+                        "{}: {value} is outside {}",
+                        where_(abbrev, attr),
+                        wire.name()
+                    ),
+                )
             };
             let v: f64 = value.extract().map_err(|_| out_of_range())?;
             if wire == Wire::F64 {
@@ -501,7 +554,11 @@ pub fn write_kept(w: &mut Writer<'_>, wire: Wire, value: &Bound<'_, PyAny>, abbr
                 return Err(bad("str"));
             }
             let bytes = text_bytes(value).map_err(|_| {
-                error(py, ErrorKind::BadValue, format!("{}: text that no byte string maps to", where_(abbrev, attr)))
+                error(
+                    py,
+                    ErrorKind::BadValue,
+                    format!("{}: text that no byte string maps to", where_(abbrev, attr)),
+                )
             })?;
             w.bytes(&bytes)
         }
@@ -522,7 +579,11 @@ pub fn write_kept(w: &mut Writer<'_>, wire: Wire, value: &Bound<'_, PyAny>, abbr
 #[inline]
 pub fn check_depth(py: Python<'_>, depth: usize, max: usize) -> PyResult<()> {
     if depth > max {
-        Err(error(py, ErrorKind::TooDeep, "inline messages nested too deep"))
+        Err(error(
+            py,
+            ErrorKind::TooDeep,
+            "inline messages nested too deep",
+        ))
     } else {
         Ok(())
     }
@@ -539,7 +600,13 @@ fn encode_limit() -> usize {
 
 /// Write one inline message Python holds (`None` for null), of a type `allowed`
 /// accepts, inlined in a message at `depth`.
-pub fn write_inline_py(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, allowed: Allowed, depth: usize, what: &str) -> PyResult<()> {
+pub fn write_inline_py(
+    w: &mut Writer<'_>,
+    value: &Bound<'_, PyAny>,
+    allowed: Allowed,
+    depth: usize,
+    what: &str,
+) -> PyResult<()> {
     let py = value.py();
     if value.is_none() {
         return w.u16(rs::NULL_ID).map_err(|e| codec_error(py, &e));
@@ -565,13 +632,26 @@ pub trait PyMessage: PyClass {
 }
 
 fn not_allowed(value: &Bound<'_, PyAny>, what: &str) -> PyErr {
-    let name = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-    error(value.py(), ErrorKind::BadInline, format!("{what}: {name} is not allowed here"))
+    let name = value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
+    error(
+        value.py(),
+        ErrorKind::BadInline,
+        format!("{what}: {name} is not allowed here"),
+    )
 }
 
 /// Write one inline message Python holds (`None` for null) of the one type
 /// `T` the field allows, inlined in a message at `depth`.
-pub fn write_inline_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, depth: usize, what: &str) -> PyResult<()> {
+pub fn write_inline_one<T: PyMessage>(
+    w: &mut Writer<'_>,
+    value: &Bound<'_, PyAny>,
+    depth: usize,
+    what: &str,
+) -> PyResult<()> {
     let py = value.py();
     if value.is_none() {
         return ok(py, w.u16(rs::NULL_ID));
@@ -585,7 +665,12 @@ pub fn write_inline_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAn
 }
 
 /// Write a message-list Python holds (a `list` or `tuple`) of the one type `T`.
-pub fn write_list_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, depth: usize, what: &str) -> PyResult<()> {
+pub fn write_list_one<T: PyMessage>(
+    w: &mut Writer<'_>,
+    value: &Bound<'_, PyAny>,
+    depth: usize,
+    what: &str,
+) -> PyResult<()> {
     let py = value.py();
     if let Ok(l) = value.cast::<PyList>() {
         ok(py, w.count(list_count(py, l.len(), what)?))?;
@@ -598,14 +683,22 @@ pub fn write_list_one<T: PyMessage>(w: &mut Writer<'_>, value: &Bound<'_, PyAny>
             write_inline_one::<T>(w, &item, depth, what)?;
         }
     } else {
-        return Err(error(py, ErrorKind::BadValue, format!("{what}: expected a list")));
+        return Err(error(
+            py,
+            ErrorKind::BadValue,
+            format!("{what}: expected a list"),
+        ));
     }
     Ok(())
 }
 
 fn list_count(py: Python<'_>, n: usize, what: &str) -> PyResult<usize> {
     if n > rs::MAX_PAYLOAD_SIZE / 2 {
-        return Err(error(py, ErrorKind::TooLong, format!("{what}: a list of {n} messages")));
+        return Err(error(
+            py,
+            ErrorKind::TooLong,
+            format!("{what}: a list of {n} messages"),
+        ));
     }
     Ok(n)
 }
@@ -616,16 +709,33 @@ pub fn check_inline(value: &Bound<'_, PyAny>, allowed: Allowed, what: &str) -> P
     if value.is_none() {
         return Ok(());
     }
-    let info = value.cast::<Message>().ok().and_then(|m| m.try_borrow().ok().and_then(|b| b.info));
+    let info = value
+        .cast::<Message>()
+        .ok()
+        .and_then(|m| m.try_borrow().ok().and_then(|b| b.info));
     if info.is_some_and(|i| allowed.allows(i.id)) {
         return Ok(());
     }
-    let name = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-    Err(error(value.py(), ErrorKind::BadInline, format!("{what}: {name} is not allowed")))
+    let name = value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
+    Err(error(
+        value.py(),
+        ErrorKind::BadInline,
+        format!("{what}: {name} is not allowed"),
+    ))
 }
 
 /// Write a message-list Python holds (a `list` or `tuple`) of a group or of any type.
-pub fn write_list_py(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, allowed: Allowed, depth: usize, what: &str) -> PyResult<()> {
+pub fn write_list_py(
+    w: &mut Writer<'_>,
+    value: &Bound<'_, PyAny>,
+    allowed: Allowed,
+    depth: usize,
+    what: &str,
+) -> PyResult<()> {
     let py = value.py();
     if let Ok(l) = value.cast::<PyList>() {
         ok(py, w.count(list_count(py, l.len(), what)?))?;
@@ -638,13 +748,22 @@ pub fn write_list_py(w: &mut Writer<'_>, value: &Bound<'_, PyAny>, allowed: Allo
             write_inline_py(w, &item, allowed, depth, what)?;
         }
     } else {
-        return Err(error(py, ErrorKind::BadValue, format!("{what}: expected a list")));
+        return Err(error(
+            py,
+            ErrorKind::BadValue,
+            format!("{what}: expected a list"),
+        ));
     }
     Ok(())
 }
 
 /// Write an inline message still held in Rust, inlined in a message at `depth`.
-pub fn write_inline_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v: &Option<Box<T>>, depth: usize) -> PyResult<()> {
+pub fn write_inline_rs<T: rs::MessageType>(
+    py: Python<'_>,
+    w: &mut Writer<'_>,
+    v: &Option<Box<T>>,
+    depth: usize,
+) -> PyResult<()> {
     match v {
         None => ok(py, w.u16(rs::NULL_ID)),
         Some(m) => write_element_rs(py, w, T::ID, |w| m.encode_at(w, depth + 1), depth),
@@ -652,7 +771,12 @@ pub fn write_inline_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v
 }
 
 /// Write an inline message of a group or of any type still held in Rust.
-pub fn write_inline_any_rs(py: Python<'_>, w: &mut Writer<'_>, v: &Option<Box<rs::Message>>, depth: usize) -> PyResult<()> {
+pub fn write_inline_any_rs(
+    py: Python<'_>,
+    w: &mut Writer<'_>,
+    v: &Option<Box<rs::Message>>,
+    depth: usize,
+) -> PyResult<()> {
     match v {
         None => ok(py, w.u16(rs::NULL_ID)),
         Some(m) => write_element_rs(py, w, m.id(), |w| m.encode_at(w, depth + 1), depth),
@@ -660,7 +784,12 @@ pub fn write_inline_any_rs(py: Python<'_>, w: &mut Writer<'_>, v: &Option<Box<rs
 }
 
 /// Write a message-list still held in Rust.
-pub fn write_list_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v: &[Option<T>], depth: usize) -> PyResult<()> {
+pub fn write_list_rs<T: rs::MessageType>(
+    py: Python<'_>,
+    w: &mut Writer<'_>,
+    v: &[Option<T>],
+    depth: usize,
+) -> PyResult<()> {
     ok(py, w.count(v.len()))?;
     for e in v {
         match e {
@@ -672,7 +801,12 @@ pub fn write_list_rs<T: rs::MessageType>(py: Python<'_>, w: &mut Writer<'_>, v: 
 }
 
 /// Write a message-list of a group or of any type still held in Rust.
-pub fn write_list_any_rs(py: Python<'_>, w: &mut Writer<'_>, v: &[Option<rs::Message>], depth: usize) -> PyResult<()> {
+pub fn write_list_any_rs(
+    py: Python<'_>,
+    w: &mut Writer<'_>,
+    v: &[Option<rs::Message>],
+    depth: usize,
+) -> PyResult<()> {
     ok(py, w.count(v.len()))?;
     for e in v {
         match e {
@@ -729,12 +863,20 @@ pub struct Message {
 impl Message {
     /// A message base with the default header.
     pub fn new(info: &'static Info) -> Self {
-        Self { info: Some(info), ..Self::default() }
+        Self {
+            info: Some(info),
+            ..Self::default()
+        }
     }
 
     /// A message base with a decoded header and leftover bytes.
     pub fn with_header(info: &'static Info, header: rs::Header, extra: Vec<u8>) -> Self {
-        Self { info: Some(info), header, extra, over: Overrides::default() }
+        Self {
+            info: Some(info),
+            header,
+            extra,
+            over: Overrides::default(),
+        }
     }
 }
 
@@ -743,14 +885,22 @@ impl Message {
     /// Keyword arguments set the attributes of the same names; a message-list
     /// given as None is an empty list.
     #[pyo3(signature = (*args, **kwargs))]
-    fn __init__(slf: &Bound<'_, Self>, args: &Bound<'_, PyTuple>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    fn __init__(
+        slf: &Bound<'_, Self>,
+        args: &Bound<'_, PyTuple>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<()> {
         let cls = slf.get_type();
         let name = cls.name()?;
         if slf.try_borrow()?.info.is_none() {
-            return Err(PyTypeError::new_err(format!("{name} is abstract: instantiate a message class")));
+            return Err(PyTypeError::new_err(format!(
+                "{name} is abstract: instantiate a message class"
+            )));
         }
         if !args.is_empty() {
-            return Err(PyTypeError::new_err(format!("{name}() takes keyword arguments only")));
+            return Err(PyTypeError::new_err(format!(
+                "{name}() takes keyword arguments only"
+            )));
         }
         let Some(kwargs) = kwargs else { return Ok(()) };
         let fields = cls.getattr("_FIELDS")?;
@@ -771,7 +921,9 @@ impl Message {
             }
             match wire {
                 None => {
-                    return Err(PyTypeError::new_err(format!("{name}() got an unexpected keyword argument '{k}'")));
+                    return Err(PyTypeError::new_err(format!(
+                        "{name}() got an unexpected keyword argument '{k}'"
+                    )));
                 }
                 Some(w) if w == "message-list" && value.is_none() => {
                     slf.setattr(&key, PyList::empty(slf.py()))?;
@@ -790,7 +942,9 @@ impl Message {
         if !other.get_type().is(&cls) {
             return Ok(py.NotImplemented());
         }
-        let same = |attr: &Bound<'_, PyString>| -> PyResult<bool> { slf.getattr(attr)?.eq(other.getattr(attr)?) };
+        let same = |attr: &Bound<'_, PyString>| -> PyResult<bool> {
+            slf.getattr(attr)?.eq(other.getattr(attr)?)
+        };
         for attr in ["extra", "timestamp", "src", "src_ent", "dst", "dst_ent"] {
             if !same(&PyString::new(py, attr))? {
                 return Ok(false.into_pyobject(py)?.to_owned().into_any().unbind());
@@ -807,7 +961,9 @@ impl Message {
     /// Seconds since the Unix epoch (header).
     #[getter]
     fn timestamp(&self, py: Python<'_>) -> Py<PyAny> {
-        self.over.get(py, TIMESTAMP).unwrap_or_else(|| float_to_py(py, self.header.timestamp))
+        self.over
+            .get(py, TIMESTAMP)
+            .unwrap_or_else(|| float_to_py(py, self.header.timestamp))
     }
 
     #[setter]
@@ -818,7 +974,9 @@ impl Message {
     /// Source system (header).
     #[getter]
     fn src(&self, py: Python<'_>) -> Py<PyAny> {
-        self.over.get(py, SRC).unwrap_or_else(|| int_to_py(py, self.header.src.into()))
+        self.over
+            .get(py, SRC)
+            .unwrap_or_else(|| int_to_py(py, self.header.src.into()))
     }
 
     #[setter]
@@ -829,7 +987,9 @@ impl Message {
     /// Source entity (header).
     #[getter]
     fn src_ent(&self, py: Python<'_>) -> Py<PyAny> {
-        self.over.get(py, SRC_ENT).unwrap_or_else(|| int_to_py(py, self.header.src_ent.into()))
+        self.over
+            .get(py, SRC_ENT)
+            .unwrap_or_else(|| int_to_py(py, self.header.src_ent.into()))
     }
 
     #[setter]
@@ -840,7 +1000,9 @@ impl Message {
     /// Destination system (header).
     #[getter]
     fn dst(&self, py: Python<'_>) -> Py<PyAny> {
-        self.over.get(py, DST).unwrap_or_else(|| int_to_py(py, self.header.dst.into()))
+        self.over
+            .get(py, DST)
+            .unwrap_or_else(|| int_to_py(py, self.header.dst.into()))
     }
 
     #[setter]
@@ -851,7 +1013,9 @@ impl Message {
     /// Destination entity (header).
     #[getter]
     fn dst_ent(&self, py: Python<'_>) -> Py<PyAny> {
-        self.over.get(py, DST_ENT).unwrap_or_else(|| int_to_py(py, self.header.dst_ent.into()))
+        self.over
+            .get(py, DST_ENT)
+            .unwrap_or_else(|| int_to_py(py, self.header.dst_ent.into()))
     }
 
     #[setter]
@@ -862,7 +1026,9 @@ impl Message {
     /// Payload bytes after the last field, as read; written back after the fields.
     #[getter]
     fn extra(&self, py: Python<'_>) -> Py<PyAny> {
-        self.over.get(py, EXTRA).unwrap_or_else(|| raw_to_py(py, &self.extra))
+        self.over
+            .get(py, EXTRA)
+            .unwrap_or_else(|| raw_to_py(py, &self.extra))
     }
 
     #[setter]
@@ -889,7 +1055,11 @@ pub struct Registry {
 impl Registry {
     /// A registry of these classes.
     pub fn new(by_id: Py<PyDict>, by_abbrev: Py<PyDict>, groups: Py<PyDict>) -> Self {
-        Self { by_id, by_abbrev, groups }
+        Self {
+            by_id,
+            by_abbrev,
+            groups,
+        }
     }
 }
 
@@ -927,11 +1097,19 @@ fn with_buffer<R>(buf: &Bound<'_, PyAny>, f: impl FnOnce(&[u8]) -> R) -> PyResul
         return Ok(f(b.cast::<PyBytes>()?.as_bytes()));
     }
     let name = buf.get_type().name()?;
-    Err(error(buf.py(), ErrorKind::BadValue, format!("expected bytes, got {name}")))
+    Err(error(
+        buf.py(),
+        ErrorKind::BadValue,
+        format!("expected bytes, got {name}"),
+    ))
 }
 
 /// Decode one packet into a Rust packet (then made Python by the generated code).
-pub fn decode_packet(buf: &Bound<'_, PyAny>, strict: bool, max_depth: usize) -> PyResult<rs::Packet> {
+pub fn decode_packet(
+    buf: &Bound<'_, PyAny>,
+    strict: bool,
+    max_depth: usize,
+) -> PyResult<rs::Packet> {
     let py = buf.py();
     let opts = rs::DecodeOptions { strict, max_depth };
     with_buffer(buf, |b| rs::decode_with(b, &opts))?.map_err(|e| codec_error(py, &e))
@@ -943,7 +1121,11 @@ thread_local! {
 }
 
 /// Encode the top-level message `msg` into a `bytes`.
-pub fn encode_packet<'py>(msg: &Bound<'py, PyAny>, byte_order: Option<&Bound<'py, PyAny>>, max_depth: usize) -> PyResult<Bound<'py, PyBytes>> {
+pub fn encode_packet<'py>(
+    msg: &Bound<'py, PyAny>,
+    byte_order: Option<&Bound<'py, PyAny>>,
+    max_depth: usize,
+) -> PyResult<Bound<'py, PyBytes>> {
     let py = msg.py();
     let order = match byte_order {
         None => ByteOrder::Little,
@@ -951,7 +1133,11 @@ pub fn encode_packet<'py>(msg: &Bound<'py, PyAny>, byte_order: Option<&Bound<'py
             Some("little") => ByteOrder::Little,
             Some("big") => ByteOrder::Big,
             _ => {
-                return Err(error(py, ErrorKind::BadValue, format!("byte_order must be 'little' or 'big', not {}", o.repr()?)));
+                return Err(error(
+                    py,
+                    ErrorKind::BadValue,
+                    format!("byte_order must be 'little' or 'big', not {}", o.repr()?),
+                ));
             }
         },
     };
@@ -961,12 +1147,24 @@ pub fn encode_packet<'py>(msg: &Bound<'py, PyAny>, byte_order: Option<&Bound<'py
     });
     let Some((info, header, plain_header)) = base else {
         let name = msg.get_type().name()?;
-        return Err(error(py, ErrorKind::BadValue, format!("expected a message, got {name}")));
+        return Err(error(
+            py,
+            ErrorKind::BadValue,
+            format!("expected a message, got {name}"),
+        ));
     };
     let previous = ENCODE_LIMIT.with(|l| l.replace(max_depth));
     let result = SCRATCH.with(|cell| match cell.try_borrow_mut() {
         Ok(mut buf) => write_packet(msg, info, header, plain_header, order, &mut buf, py),
-        Err(_) => write_packet(msg, info, header, plain_header, order, &mut vec![0; rs::MAX_PACKET_SIZE], py),
+        Err(_) => write_packet(
+            msg,
+            info,
+            header,
+            plain_header,
+            order,
+            &mut vec![0; rs::MAX_PACKET_SIZE],
+            py,
+        ),
     });
     ENCODE_LIMIT.with(|l| l.set(previous));
     result
@@ -981,7 +1179,13 @@ fn write_packet<'py>(
     buf: &mut [u8],
     py: Python<'py>,
 ) -> PyResult<Bound<'py, PyBytes>> {
-    let too_long = || error(py, ErrorKind::TooLong, format!("a {} packet longer than 65535 bytes", info.abbrev));
+    let too_long = || {
+        error(
+            py,
+            ErrorKind::TooLong,
+            format!("a {} packet longer than 65535 bytes", info.abbrev),
+        )
+    };
     let mut w = Writer::new(buf, order);
     ok(py, w.u16(rs::SYNC))?;
     ok(py, w.u16(info.id))?;
@@ -994,17 +1198,26 @@ fn write_packet<'py>(
         ok(py, w.u8(header.dst_ent))?;
     } else {
         let base = msg.cast::<Message>()?.try_borrow()?;
-        let fields = [(TIMESTAMP, Wire::F64, "timestamp"), (SRC, Wire::U16, "src"), (SRC_ENT, Wire::U8, "src_ent"), (DST, Wire::U16, "dst"), (DST_ENT, Wire::U8, "dst_ent")];
+        let fields = [
+            (TIMESTAMP, Wire::F64, "timestamp"),
+            (SRC, Wire::U16, "src"),
+            (SRC_ENT, Wire::U8, "src_ent"),
+            (DST, Wire::U16, "dst"),
+            (DST_ENT, Wire::U8, "dst_ent"),
+        ];
         for (index, wire, attr) in fields {
             match base.over.value(index) {
                 Some(v) => write_kept(&mut w, wire, v.bind(py), info.abbrev, attr)?,
-                None => ok(py, match index {
-                    TIMESTAMP => w.f64(header.timestamp),
-                    SRC => w.u16(header.src),
-                    SRC_ENT => w.u8(header.src_ent),
-                    DST => w.u16(header.dst),
-                    _ => w.u8(header.dst_ent),
-                })?,
+                None => ok(
+                    py,
+                    match index {
+                        TIMESTAMP => w.f64(header.timestamp),
+                        SRC => w.u16(header.src),
+                        SRC_ENT => w.u8(header.src_ent),
+                        DST => w.u16(header.dst),
+                        _ => w.u8(header.dst_ent),
+                    },
+                )?,
             }
         }
     }
@@ -1019,7 +1232,11 @@ fn write_packet<'py>(
                 } else if let Ok(b) = v.cast::<PyByteArray>() {
                     w.raw(&b.to_vec())
                 } else {
-                    return Err(error(py, ErrorKind::BadValue, format!("{}.extra: expected bytes", info.abbrev)));
+                    return Err(error(
+                        py,
+                        ErrorKind::BadValue,
+                        format!("{}.extra: expected bytes", info.abbrev),
+                    ));
                 }
             }
             None => w.raw(&base.extra),

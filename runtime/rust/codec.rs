@@ -17,7 +17,10 @@ fn too_deep() -> Error {
 }
 
 fn not_allowed() -> Error {
-    Error::new(ErrorKind::BadInline, "an inline message of a type the field does not allow")
+    Error::new(
+        ErrorKind::BadInline,
+        "an inline message of a type the field does not allow",
+    )
 }
 
 /// Fail with `too_deep` when an inline message at `depth` passes `max`.
@@ -46,7 +49,11 @@ pub fn size_inline<T: MessageType>(v: &Option<Box<T>>, depth: usize) -> Result<u
 }
 
 /// Write an inline message of one type.
-pub fn write_inline<T: MessageType>(w: &mut Writer<'_>, v: &Option<Box<T>>, depth: usize) -> Result<(), Error> {
+pub fn write_inline<T: MessageType>(
+    w: &mut Writer<'_>,
+    v: &Option<Box<T>>,
+    depth: usize,
+) -> Result<(), Error> {
     match v {
         None => w.u16(NULL_ID),
         Some(m) => {
@@ -58,7 +65,11 @@ pub fn write_inline<T: MessageType>(w: &mut Writer<'_>, v: &Option<Box<T>>, dept
 }
 
 /// Read an inline message of one type into `v`, reusing its box.
-pub fn read_inline_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut Option<Box<T>>, depth: usize) -> Result<(), Error> {
+pub fn read_inline_into<T: MessageType, O: Order>(
+    r: &mut Reader<'_, O>,
+    v: &mut Option<Box<T>>,
+    depth: usize,
+) -> Result<(), Error> {
     let id = r.u16()?;
     if id == NULL_ID {
         *v = None;
@@ -68,7 +79,8 @@ pub fn read_inline_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut
         return Err(not_allowed());
     }
     check_depth(depth + 1, r.max_depth())?;
-    v.get_or_insert_with(Box::default).decode_into_at(r, depth + 1)
+    v.get_or_insert_with(Box::default)
+        .decode_into_at(r, depth + 1)
 }
 
 /// Size of an inline message of a group or of any type.
@@ -120,18 +132,31 @@ pub fn read_inline_any_into<O: Order>(
 }
 
 /// The checks before an element of a group or of any type: allowed, then not too deep.
-fn check_element<O: Order>(r: &Reader<'_, O>, id: u16, allowed: Option<&[u16]>, depth: usize) -> Result<(), Error> {
+fn check_element<O: Order>(
+    r: &Reader<'_, O>,
+    id: u16,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<(), Error> {
     if !allows(allowed, id) {
         return Err(not_allowed());
     }
     check_depth(depth + 1, r.max_depth())
 }
 
-fn read_element_into<O: Order>(r: &mut Reader<'_, O>, id: u16, m: &mut Message, depth: usize) -> Result<(), Error> {
+fn read_element_into<O: Order>(
+    r: &mut Reader<'_, O>,
+    id: u16,
+    m: &mut Message,
+    depth: usize,
+) -> Result<(), Error> {
     if m.decode_id_into_at(id, r, depth + 1)? {
         Ok(())
     } else {
-        Err(Error::new(ErrorKind::BadInline, "an inline message of an unknown id"))
+        Err(Error::new(
+            ErrorKind::BadInline,
+            "an inline message of an unknown id",
+        ))
     }
 }
 
@@ -146,7 +171,11 @@ pub fn size_list<T: MessageType>(v: &[Option<T>], depth: usize) -> Result<usize,
 }
 
 /// Write a message-list of one type.
-pub fn write_list<T: MessageType>(w: &mut Writer<'_>, v: &[Option<T>], depth: usize) -> Result<(), Error> {
+pub fn write_list<T: MessageType>(
+    w: &mut Writer<'_>,
+    v: &[Option<T>],
+    depth: usize,
+) -> Result<(), Error> {
     w.count(v.len())?;
     for e in v {
         match e {
@@ -166,13 +195,20 @@ pub fn write_list<T: MessageType>(w: &mut Writer<'_>, v: &[Option<T>], depth: us
 fn read_count<O: Order>(r: &mut Reader<'_, O>) -> Result<usize, Error> {
     let n = usize::from(r.u16()?);
     if r.rest().len() < n * ID_SIZE {
-        return Err(Error::new(ErrorKind::BadPayload, "a list count runs past the payload"));
+        return Err(Error::new(
+            ErrorKind::BadPayload,
+            "a list count runs past the payload",
+        ));
     }
     Ok(n)
 }
 
 /// Read a message-list of one type into `v`, reusing its elements and capacity.
-pub fn read_list_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut Vec<Option<T>>, depth: usize) -> Result<(), Error> {
+pub fn read_list_into<T: MessageType, O: Order>(
+    r: &mut Reader<'_, O>,
+    v: &mut Vec<Option<T>>,
+    depth: usize,
+) -> Result<(), Error> {
     // The elements are read through a copy of the cursor, which the compiler
     // keeps in registers across the elements' reads decoded in line; read
     // through `r`, the cursor went back to memory after every field.
@@ -183,7 +219,11 @@ pub fn read_list_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut V
 }
 
 #[inline(always)]
-fn read_elements_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut Vec<Option<T>>, depth: usize) -> Result<(), Error> {
+fn read_elements_into<T: MessageType, O: Order>(
+    r: &mut Reader<'_, O>,
+    v: &mut Vec<Option<T>>,
+    depth: usize,
+) -> Result<(), Error> {
     let n = read_count(r)?;
     v.truncate(n);
     v.reserve(n.min(64).saturating_sub(v.len()));
@@ -201,7 +241,8 @@ fn read_elements_into<T: MessageType, O: Order>(r: &mut Reader<'_, O>, v: &mut V
             return Err(not_allowed());
         }
         check_depth(depth + 1, r.max_depth())?;
-        slot.get_or_insert_with(T::default).decode_into_at(r, depth + 1)?;
+        slot.get_or_insert_with(T::default)
+            .decode_into_at(r, depth + 1)?;
     }
     Ok(())
 }

@@ -15,7 +15,11 @@ const fn build_tables() -> [[u16; 256]; SLICES] {
         let mut crc = i as u16;
         let mut bit = 0;
         while bit < 8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ POLY } else { crc >> 1 };
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ POLY
+            } else {
+                crc >> 1
+            };
             bit += 1;
         }
         t[0][i] = crc;
@@ -100,7 +104,11 @@ mod tests {
             for &b in &data[..len] {
                 slow ^= u16::from(b);
                 for _ in 0..8 {
-                    slow = if slow & 1 != 0 { (slow >> 1) ^ POLY } else { slow >> 1 };
+                    slow = if slow & 1 != 0 {
+                        (slow >> 1) ^ POLY
+                    } else {
+                        slow >> 1
+                    };
                 }
             }
             assert_eq!(crc16(&data[..len]), slow, "length {len}");

@@ -27,12 +27,20 @@ fn bad(detail: impl Into<alloc::borrow::Cow<'static, str>>) -> Error {
 /// An integer of type `T` from a JSON integer.
 #[inline(never)]
 pub fn int<T: TryFrom<i64> + TryFrom<u64>>(v: &Value) -> Result<T, Error> {
-    let range = || Error::new(ErrorKind::OutOfRange, format!("{v} is outside the field's type"));
+    let range = || {
+        Error::new(
+            ErrorKind::OutOfRange,
+            format!("{v} is outside the field's type"),
+        )
+    };
     if let Some(u) = v.as_u64() {
         T::try_from(u).map_err(|_| range())
     } else if let Some(i) = v.as_i64() {
         T::try_from(i).map_err(|_| range())
-    } else if v.as_f64().is_some_and(|x| x.fract() == 0.0 && x.abs() >= 9.2e18) {
+    } else if v
+        .as_f64()
+        .is_some_and(|x| x.fract() == 0.0 && x.abs() >= 9.2e18)
+    {
         // serde_json reads an integer past 64 bits as a float: out of every range
         Err(range())
     } else {
@@ -66,7 +74,10 @@ pub fn fp32(v: &Value) -> Result<f32, Error> {
     #[allow(clippy::cast_possible_truncation)]
     let y = x as f32;
     if x.is_finite() && !y.is_finite() {
-        return Err(Error::new(ErrorKind::OutOfRange, format!("{v} is outside fp32")));
+        return Err(Error::new(
+            ErrorKind::OutOfRange,
+            format!("{v} is outside fp32"),
+        ));
     }
     Ok(y)
 }
@@ -164,7 +175,8 @@ pub fn from_plaintext(t: &Text) -> Value {
 }
 
 fn object(v: &Value) -> Result<&Map, Error> {
-    v.as_object().ok_or_else(|| bad(format!("{v} is not an object")))
+    v.as_object()
+        .ok_or_else(|| bad(format!("{v} is not an object")))
 }
 
 fn check_depth(depth: usize) -> Result<(), Error> {
@@ -234,7 +246,11 @@ pub fn inline<T: MessageType>(v: &Value, depth: usize) -> Result<Option<Box<T>>,
 
 /// An inline message of a group or of any type (or null).
 #[inline(never)]
-pub fn inline_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Option<Box<Message>>, Error> {
+pub fn inline_any(
+    v: &Value,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<Option<Box<Message>>, Error> {
     if v.is_null() {
         return Ok(None);
     }
@@ -245,7 +261,8 @@ pub fn inline_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Op
 }
 
 fn array(v: &Value) -> Result<&Vec<Value>, Error> {
-    v.as_array().ok_or_else(|| bad(format!("{v} is not an array")))
+    v.as_array()
+        .ok_or_else(|| bad(format!("{v} is not an array")))
 }
 
 /// A message-list of one type; `null` is a null element.
@@ -253,13 +270,23 @@ fn array(v: &Value) -> Result<&Vec<Value>, Error> {
 pub fn list<T: MessageType>(v: &Value, depth: usize) -> Result<Vec<Option<T>>, Error> {
     array(v)?
         .iter()
-        .map(|x| if x.is_null() { Ok(None) } else { one(x, depth).map(Some) })
+        .map(|x| {
+            if x.is_null() {
+                Ok(None)
+            } else {
+                one(x, depth).map(Some)
+            }
+        })
         .collect()
 }
 
 /// A message-list of a group or of any type; `null` is a null element.
 #[inline(never)]
-pub fn list_any(v: &Value, allowed: Option<&[u16]>, depth: usize) -> Result<Vec<Option<Message>>, Error> {
+pub fn list_any(
+    v: &Value,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<Vec<Option<Message>>, Error> {
     array(v)?
         .iter()
         .map(|x| {
@@ -308,7 +335,11 @@ pub fn from_list<T: MessageType>(v: &[Option<T>]) -> Value {
 /// The JSON of a message-list of a group or any type.
 #[inline(never)]
 pub fn from_list_any(v: &[Option<Message>]) -> Value {
-    Value::Array(v.iter().map(|e| e.as_ref().map_or(Value::Null, Message::to_json)).collect())
+    Value::Array(
+        v.iter()
+            .map(|e| e.as_ref().map_or(Value::Null, Message::to_json))
+            .collect(),
+    )
 }
 
 fn inline_json(abbrev: &str, fields: Map) -> Value {
@@ -348,13 +379,19 @@ impl Packet {
     pub fn to_json(&self) -> Value {
         let h = &self.header;
         let mut o = Map::new();
-        o.insert("abbrev".to_owned(), Value::String(self.message.abbrev().to_owned()));
+        o.insert(
+            "abbrev".to_owned(),
+            Value::String(self.message.abbrev().to_owned()),
+        );
         o.insert("timestamp".to_owned(), from_fp64(h.timestamp));
         o.insert("src".to_owned(), Value::from(h.src));
         o.insert("src_ent".to_owned(), Value::from(h.src_ent));
         o.insert("dst".to_owned(), Value::from(h.dst));
         o.insert("dst_ent".to_owned(), Value::from(h.dst_ent));
-        o.insert("fields".to_owned(), Value::Object(self.message.to_json_fields()));
+        o.insert(
+            "fields".to_owned(),
+            Value::Object(self.message.to_json_fields()),
+        );
         if !self.extra.is_empty() {
             o.insert("extra".to_owned(), Value::String(to_hex(&self.extra)));
         }
@@ -384,7 +421,8 @@ impl Packet {
         }
         let abbrev = abbrev.ok_or_else(|| bad("a message without abbrev"))?;
         let empty = Map::new();
-        let Some(message) = Message::from_json_fields_at(abbrev, fields.unwrap_or(&empty), 1)? else {
+        let Some(message) = Message::from_json_fields_at(abbrev, fields.unwrap_or(&empty), 1)?
+        else {
             return Err(Error::new(
                 ErrorKind::UnknownMessage,
                 format!("{abbrev:?} is not a message of this spec"),

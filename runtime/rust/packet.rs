@@ -29,7 +29,9 @@ pub const DEFAULT_MAX_DEPTH: usize = 32;
 ///
 /// The `*_at` methods carry the nesting depth of inline messages; a top-level
 /// payload is at depth 1, an inline message in it at 2, and so on. Use [`decode`] and [`encode`] for whole packets.
-pub trait MessageType: Sized + Default + Clone + PartialEq + core::fmt::Debug + Into<Message> {
+pub trait MessageType:
+    Sized + Default + Clone + PartialEq + core::fmt::Debug + Into<Message>
+{
     /// The message id.
     const ID: u16;
     /// The abbreviation (the wire and JSON name).
@@ -53,7 +55,11 @@ pub trait MessageType: Sized + Default + Clone + PartialEq + core::fmt::Debug + 
     /// Read the payload (no header, no CRC) into `self`, reusing its storage:
     /// the capacity of its lists and byte strings, the boxes of its inline
     /// messages. After an error `self` is valid but holds a mix of old and new values.
-    fn decode_into_at<O: Order>(&mut self, r: &mut Reader<'_, O>, depth: usize) -> Result<(), Error>;
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        depth: usize,
+    ) -> Result<(), Error>;
 
     /// The payload's size in bytes, without encoding it.
     fn payload_size(&self) -> Result<usize, Error> {
@@ -124,7 +130,10 @@ impl Packet {
     pub fn encoded_size(&self) -> Result<usize, Error> {
         let size = HEADER_SIZE + self.message.size_at(1)? + self.extra.len() + FOOTER_SIZE;
         if size > MAX_PACKET_SIZE {
-            return Err(Error::new(ErrorKind::TooLong, "the packet passes 65535 bytes"));
+            return Err(Error::new(
+                ErrorKind::TooLong,
+                "the packet passes 65535 bytes",
+            ));
         }
         Ok(size)
     }
@@ -177,7 +186,11 @@ pub fn decode_into(buf: &[u8], packet: &mut Packet) -> Result<(), Error> {
 }
 
 /// [`decode_into`] with options; the same checks as [`decode_with`].
-pub fn decode_into_with(buf: &[u8], opts: &DecodeOptions, packet: &mut Packet) -> Result<(), Error> {
+pub fn decode_into_with(
+    buf: &[u8],
+    opts: &DecodeOptions,
+    packet: &mut Packet,
+) -> Result<(), Error> {
     match buf.get(..2) {
         Some([0x54, 0xFE]) => decode_ordered::<LittleEndian>(buf, opts, packet),
         Some([0xFE, 0x54]) => decode_ordered::<BigEndian>(buf, opts, packet),
@@ -187,7 +200,11 @@ pub fn decode_into_with(buf: &[u8], opts: &DecodeOptions, packet: &mut Packet) -
 }
 
 /// [`decode_into_with`] for a packet in byte order `O` (its sync number read).
-fn decode_ordered<O: Order>(buf: &[u8], opts: &DecodeOptions, packet: &mut Packet) -> Result<(), Error> {
+fn decode_ordered<O: Order>(
+    buf: &[u8],
+    opts: &DecodeOptions,
+    packet: &mut Packet,
+) -> Result<(), Error> {
     if buf.len() < HEADER_SIZE {
         return Err(truncated());
     }
@@ -211,11 +228,17 @@ fn decode_ordered<O: Order>(buf: &[u8], opts: &DecodeOptions, packet: &mut Packe
     }
     let mut r = Reader::<O>::new(&buf[HEADER_SIZE..end], opts.max_depth);
     if !packet.message.decode_id_into_at(id, &mut r, 1)? {
-        return Err(Error::new(ErrorKind::UnknownMessage, "no message has this id"));
+        return Err(Error::new(
+            ErrorKind::UnknownMessage,
+            "no message has this id",
+        ));
     }
     let extra = r.rest();
     if opts.strict && !extra.is_empty() {
-        return Err(Error::new(ErrorKind::BadPayload, "bytes left after the last field"));
+        return Err(Error::new(
+            ErrorKind::BadPayload,
+            "bytes left after the last field",
+        ));
     }
     packet.header = header;
     packet.extra.clear();
@@ -224,7 +247,10 @@ fn decode_ordered<O: Order>(buf: &[u8], opts: &DecodeOptions, packet: &mut Packe
 }
 
 fn truncated() -> Error {
-    Error::new(ErrorKind::Truncated, "the buffer is shorter than the packet")
+    Error::new(
+        ErrorKind::Truncated,
+        "the buffer is shorter than the packet",
+    )
 }
 
 /// Encode a packet into a new buffer of exactly its size.
@@ -240,7 +266,10 @@ pub fn encode(packet: &Packet, order: ByteOrder) -> Result<Vec<u8>, Error> {
 pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<usize, Error> {
     let size = packet.encoded_size()?;
     let Some(out) = buf.get_mut(..size) else {
-        return Err(Error::new(ErrorKind::TooLong, "the buffer is too small for the packet"));
+        return Err(Error::new(
+            ErrorKind::TooLong,
+            "the buffer is too small for the packet",
+        ));
     };
     write_packet(packet, order, out)?;
     Ok(size)
@@ -264,7 +293,10 @@ fn write_packet(packet: &Packet, order: ByteOrder, out: &mut [u8]) -> Result<(),
     packet.message.encode_at(&mut w, 1)?;
     w.raw(&packet.extra)?;
     if w.position() != body.len() {
-        return Err(Error::new(ErrorKind::BadValue, "the message changed size while encoding"));
+        return Err(Error::new(
+            ErrorKind::BadValue,
+            "the message changed size while encoding",
+        ));
     }
     Writer::new(footer, order).u16(crc16(body))
 }

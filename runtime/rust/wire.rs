@@ -186,7 +186,10 @@ impl<'a, O: Order> Reader<'a, O> {
 
 #[cold]
 fn past_end() -> Error {
-    Error::new(ErrorKind::BadPayload, "a field runs past the end of the payload")
+    Error::new(
+        ErrorKind::BadPayload,
+        "a field runs past the end of the payload",
+    )
 }
 
 /// A cursor over a caller's buffer being encoded into. Every write checks the
@@ -236,7 +239,10 @@ impl<'a> Writer<'a> {
                 self.pos = end;
                 Ok(s)
             }
-            None => Err(Error::new(ErrorKind::TooLong, "the buffer is too small for the packet")),
+            None => Err(Error::new(
+                ErrorKind::TooLong,
+                "the buffer is too small for the packet",
+            )),
         }
     }
 
@@ -261,7 +267,10 @@ impl<'a> Writer<'a> {
     pub fn count(&mut self, n: usize) -> Result<(), Error> {
         match u16::try_from(n) {
             Ok(n) => self.u16(n),
-            Err(_) => Err(Error::new(ErrorKind::TooLong, "a length or count passes 65535")),
+            Err(_) => Err(Error::new(
+                ErrorKind::TooLong,
+                "a length or count passes 65535",
+            )),
         }
     }
 
