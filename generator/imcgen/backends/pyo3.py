@@ -22,6 +22,7 @@ from ..render import environment, render_all
 from ..resources import runtime_root
 from . import python as py_backend
 from . import rust as rust_backend
+from ._rust_layout import GLOBALS as LAYOUT
 
 NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
@@ -176,7 +177,7 @@ def ruff_tidy(text: str, filename: str) -> str:
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("pyo3", spec)
+    env = environment("pyo3", spec, **LAYOUT)
     ctx = context(spec)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
@@ -187,16 +188,14 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     banner = env.globals["banner"]
     out: dict[str, str | bytes] = {}
     for rel, text in render_all(env, jobs).items():
-        if rel.endswith(".rs"):
-            text = rust_backend.rustfmt(text, rel)
-        elif rel.endswith(".pyi"):
+        if rel.endswith(".pyi"):
             text = ruff_tidy(text, rel)
         out[rel] = text
     body = (RUNTIME_DIR / "runtime.rs").read_text()
     text = (
         f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
     )
-    out["src/runtime.rs"] = rust_backend.rustfmt(text, "runtime.rs")
+    out["src/runtime.rs"] = text
     out["imc/_native.pyi"] = stub(spec)
     return out
 

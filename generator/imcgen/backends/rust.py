@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import re
 import struct
-import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..model import Enumeration, Field, Message, Spec
 from ..render import environment, render_all, split_evenly
 from ..resources import runtime_root
+from ._rust_layout import GLOBALS as LAYOUT
 
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
@@ -576,27 +576,8 @@ def crate_version(version: str, md5: str) -> str:
     return ".".join(str(int(n)) for n in nums) + f"+{md5[:16]}"
 
 
-def rustfmt(text: str, name: str) -> str:
-    """Format Rust source with rustfmt (edition 2021), in memory."""
-    try:
-        done = subprocess.run(
-            ["rustfmt", "--edition", "2021", "--emit", "stdout", "--quiet"],
-            input=text.encode(),
-            capture_output=True,
-            check=False,
-            timeout=300,
-        )
-    except FileNotFoundError as e:
-        raise RuntimeError("rustfmt is not installed (rustup component add rustfmt)") from e
-    if done.returncode != 0:
-        raise RuntimeError(
-            f"rustfmt failed on {name}: {done.stderr.decode(errors='replace')[:2000]}"
-        )
-    return done.stdout.decode()
-
-
 def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("rust", spec)
+    env = environment("rust", spec, **LAYOUT)
     ctx = build_context(spec)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
@@ -614,12 +595,11 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     }
     out: dict[str, str | bytes] = {}
     banner = env.globals["banner"]
-    for rel, text in render_all(env, jobs).items():
-        out[rel] = rustfmt(text, rel) if rel.endswith(".rs") else text
+    out.update(render_all(env, jobs))
     for name in RUNTIME_FILES:
         body = (RUNTIME_DIR / name).read_text()
         text = (
             f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
         )
-        out[f"src/{name}"] = rustfmt(text, name)
+        out[f"src/{name}"] = text
     return out

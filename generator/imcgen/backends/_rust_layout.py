@@ -1,0 +1,262 @@
+"""Line layout for the Rust templates, by rustfmt's rules (edition 2021, default
+config), so the rendered text is already what rustfmt would make of it and no
+formatter runs at generation time.
+
+Most of the templates' text has one layout whatever the spec; the helpers here
+decide the rest, the constructs whose wrapping depends on how long the spec's
+names are: a function signature, a call or a match arm, a struct literal, an
+array, a `use` list, an assignment, a sum. Each measures the one-line form
+against rustfmt's `max_width` (100) and its "small heuristics" (a call's
+arguments at most 60 wide, a struct literal's fields 18, an array's items 60)
+and otherwise lays the construct out the way rustfmt breaks it. A template
+builds the expression from `call(...)` and friends and asks for it laid out at
+its indent; the helpers return the text without the first line's indent.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+MAX_WIDTH = 100
+TAB = 4
+#: rustfmt's small heuristics (`use_small_heuristics = "Default"` at max_width 100)
+FN_CALL_WIDTH = 60
+STRUCT_LIT_WIDTH = 18
+ARRAY_WIDTH = 60
+#: an array whose items are all at most this wide is filled line by line
+SHORT_ITEM = 10
+
+
+@dataclass(frozen=True)
+class Call:
+    """`head(args...)tail`: a call (or tuple struct) whose arguments rustfmt may
+    put one per line; `tail` follows the closing parenthesis (`?`, `.0`)."""
+
+    head: str
+    args: tuple[Expr, ...]
+    tail: str = ""
+
+
+@dataclass(frozen=True)
+class Assign:
+    """`lhs = rhs`, an assignment expression (a match arm's body)."""
+
+    lhs: str
+    rhs: Expr
+
+
+@dataclass(frozen=True)
+class Sum:
+    """`a + b + ...`: a sum that rustfmt breaks before each `+`."""
+
+    terms: tuple[Expr, ...]
+
+
+Expr = str | Call | Assign | Sum
+
+
+def call(head: str, *args: Expr, tail: str = "") -> Call:
+    return Call(head, tuple(args), tail)
+
+
+def assign(lhs: str, rhs: Expr) -> Assign:
+    return Assign(lhs, rhs)
+
+
+def plus(*terms: Expr) -> Expr:
+    return terms[0] if len(terms) == 1 else Sum(tuple(terms))
+
+
+def flat(e: Expr) -> str:
+    """The expression on one line."""
+    if isinstance(e, str):
+        return e
+    if isinstance(e, Call):
+        return f"{e.head}({', '.join(flat(a) for a in e.args)}){e.tail}"
+    if isinstance(e, Assign):
+        return f"{e.lhs} = {flat(e.rhs)}"
+    return " + ".join(flat(t) for t in e.terms)
+
+
+def _narrow(e: Expr) -> bool:
+    """Whether every call in `e` keeps its arguments within the call width on
+    one line (rustfmt puts wider ones one per line even where the line fits)."""
+    if isinstance(e, str):
+        return True
+    if isinstance(e, Call):
+        if len(e.args) == 1 and isinstance(e.args[0], Sum):
+            return _narrow(e.args[0])  # a lone sum overflows: the width is the line's
+        width = len(", ".join(flat(a) for a in e.args))
+        return width <= FN_CALL_WIDTH and all(_narrow(a) for a in e.args)
+    if isinstance(e, Assign):
+        return _narrow(e.rhs)
+    return all(_narrow(t) for t in e.terms)
+
+
+def _one_line(e: Expr, col: int, suffix: str) -> str | None:
+    text = flat(e)
+    if col + len(text) + len(suffix) <= MAX_WIDTH and _narrow(e):
+        return text
+    return None
+
+
+def lay(e: Expr, col: int, indent: int, suffix: str = "") -> str:
+    """`e` laid out starting at column `col` of a line whose block indent is
+    `indent`, followed by `suffix` (which the caller writes): the text from
+    `col` on, later lines with their indent."""
+    one = _one_line(e, col, suffix)
+    if one is not None:
+        return one
+    if isinstance(e, str):
+        return e
+    if isinstance(e, Call):
+        return _lay_call(e, col, indent)
+    if isinstance(e, Assign):
+        return _lay_assign(e, col, indent, suffix)
+    return _lay_sum(e, col, indent)
+
+
+def _lay_call(e: Call, col: int, indent: int) -> str:
+    # a lone argument that is itself a call "overflows": it keeps the line and
+    # breaks inside itself
+    if len(e.args) == 1 and isinstance(e.args[0], Call | Sum):
+        inner = lay(e.args[0], col + len(e.head) + 1, indent, ")" + e.tail)
+        return f"{e.head}({inner}){e.tail}"
+    pad = " " * (indent + TAB)
+    lines = [e.head + "("]
+    for a in e.args:
+        lines.append(pad + lay(a, indent + TAB, indent + TAB, ",") + ",")
+    lines.append(" " * indent + ")" + e.tail)
+    return "\n".join(lines)
+
+
+def _lay_assign(e: Assign, col: int, indent: int, suffix: str) -> str:
+    rhs_col = col + len(e.lhs) + 3
+    same = _one_line(e.rhs, rhs_col, suffix)
+    if same is not None:
+        return f"{e.lhs} = {same}"
+    nxt = _one_line(e.rhs, indent + TAB, suffix)
+    if nxt is not None:
+        return f"{e.lhs} =\n{' ' * (indent + TAB)}{nxt}"
+    return f"{e.lhs} = {lay(e.rhs, rhs_col, indent, suffix)}"
+
+
+def _lay_sum(e: Sum, col: int, indent: int) -> str:
+    cont = indent + TAB
+    first = lay(e.terms[0], col, cont)
+    lines = [first]
+    for t in e.terms[1:]:
+        # a first term no wider than the continuation's indent keeps the second
+        # term beside it (rustfmt leaves no orphan)
+        if len(lines) == 1 and "\n" not in lines[0] and col + len(lines[0]) <= cont:
+            lines[0] += " + " + lay(t, col + len(lines[0]) + 3, cont)
+            continue
+        lines.append(" " * cont + "+ " + lay(t, cont + 2, cont))
+    return "\n".join(lines)
+
+
+# -- what the templates call -------------------------------------------------
+
+
+def stmt(indent: int, e: Expr, end: str = ";") -> str:
+    """A statement or tail expression at `indent` (without the first line's indent)."""
+    return lay(e, indent, indent, end) + end
+
+
+def let(indent: int, head: str, e: Expr) -> str:
+    """`head = e;` (head: `let x` or a place), the right side kept on the line
+    or moved under it as rustfmt does."""
+    return lay(Assign(head, e), indent, indent, ";") + ";"
+
+
+def arm(indent: int, pat: str, body: Expr) -> str:
+    """A match arm `pat => body,`: on one line if it fits, else the body in a
+    block of its own, or (a call that fits neither way) broken after `pat =>`."""
+    col = indent + len(pat) + 4
+    one = _one_line(body, col, ",")
+    if one is not None:
+        return f"{pat} => {one},"
+    inner = indent + TAB
+    nxt = lay(body, inner, inner)
+    if "\n" not in nxt or not isinstance(body, Call):
+        return f"{pat} => {{\n{' ' * inner}{nxt}\n{' ' * indent}}}"
+    return f"{pat} => {lay(body, col, indent, ',')},"
+
+
+def sig(indent: int, head: str, params: list[str], ret: str = "", end: str = " {") -> str:
+    """A function signature `head(params) -> ret {`: on one line if it fits,
+    else a parameter per line."""
+    arrow = f" -> {ret}" if ret else ""
+    one = f"{head}({', '.join(params)}){arrow}{end}"
+    if indent + len(one) <= MAX_WIDTH:
+        return one
+    pad = " " * (indent + TAB)
+    body = "".join(f"{pad}{p},\n" for p in params)
+    return f"{head}(\n{body}{' ' * indent}){arrow}{end}"
+
+
+def struct_lit(indent: int, name: str, fields: list[str], end: str = "") -> str:
+    """A struct literal or definition `name { a: x, b: y }`: on one line while
+    the fields are short, else a field per line."""
+    if not fields:
+        return f"{name} {{}}{end}"
+    inside = ", ".join(fields)
+    one = f"{name} {{ {inside} }}{end}"
+    if len(inside) <= STRUCT_LIT_WIDTH and indent + len(one) <= MAX_WIDTH:
+        return one
+    pad = " " * (indent + TAB)
+    body = "".join(f"{pad}{f},\n" for f in fields)
+    return f"{name} {{\n{body}{' ' * indent}}}{end}"
+
+
+def array(indent: int, head: str, items: list[str], end: str = "];") -> str:
+    """`head` (ending in `[`), the items, `end`: on one line if short, else
+    filled line by line (short items) or an item per line."""
+    inside = ", ".join(items)
+    if len(inside) <= ARRAY_WIDTH and indent + len(head) + len(inside) + len(end) <= MAX_WIDTH:
+        return f"{head}{inside}{end}"
+    pad = " " * (indent + TAB)
+    if all(len(i) <= SHORT_ITEM for i in items):
+        return f"{head}\n{_fill(pad, items)}\n{' ' * indent}{end}"
+    body = "".join(f"{pad}{i},\n" for i in items)
+    return f"{head}\n{body}{' ' * indent}{end}"
+
+
+def _fill(pad: str, items: list[str]) -> str:
+    lines: list[str] = []
+    line = ""
+    for item in items:
+        if line and len(line) + 1 + len(item) + 1 <= MAX_WIDTH:
+            line += " " + item + ","
+        else:
+            if line:
+                lines.append(line)
+            line = pad + item + ","
+    lines.append(line)
+    return "\n".join(lines)
+
+
+def use(indent: int, path: str, items: list[str]) -> str:
+    """`use path::{items};` (items in rustfmt's order already): one item without
+    braces; a list that does not fit filled line by line."""
+    if len(items) == 1:
+        return f"use {path}::{items[0]};"
+    one = f"use {path}::{{{', '.join(items)}}};"
+    if indent + len(one) <= MAX_WIDTH:
+        return one
+    return f"use {path}::{{\n{_fill(' ' * (indent + TAB), items)}\n{' ' * indent}}};"
+
+
+#: the Jinja globals the Rust templates use
+GLOBALS: dict[str, object] = {
+    "call": call,
+    "assign": assign,
+    "plus": plus,
+    "rs_stmt": stmt,
+    "rs_let": let,
+    "rs_arm": arm,
+    "rs_sig": sig,
+    "rs_struct": struct_lit,
+    "rs_array": array,
+    "rs_use": use,
+}
