@@ -117,10 +117,13 @@ def lay(e: Expr, col: int, indent: int, suffix: str = "") -> str:
 
 
 def _lay_call(e: Call, col: int, indent: int) -> str:
-    # a lone argument that is itself a call "overflows": it keeps the line and
-    # breaks inside itself
-    if len(e.args) == 1 and isinstance(e.args[0], Call | Sum):
-        inner = lay(e.args[0], col + len(e.head) + 1, indent, ")" + e.tail)
+    # a lone argument that is itself a call or a sum "overflows": it keeps the
+    # line and breaks inside itself (never onto one line: the whole would have been)
+    if len(e.args) == 1 and isinstance(e.args[0], Call):
+        inner = _lay_call(e.args[0], col + len(e.head) + 1, indent)
+        return f"{e.head}({inner}){e.tail}"
+    if len(e.args) == 1 and isinstance(e.args[0], Sum):
+        inner = _lay_sum(e.args[0], col + len(e.head) + 1, indent)
         return f"{e.head}({inner}){e.tail}"
     pad = " " * (indent + TAB)
     lines = [e.head + "("]
@@ -226,7 +229,8 @@ def _fill(pad: str, items: list[str]) -> str:
     lines: list[str] = []
     line = ""
     for item in items:
-        if line and len(line) + 1 + len(item) + 1 <= MAX_WIDTH:
+        # rustfmt fills to one short of the width
+        if line and len(line) + 1 + len(item) + 1 < MAX_WIDTH:
             line += " " + item + ","
         else:
             if line:
@@ -250,6 +254,7 @@ def use(indent: int, path: str, items: list[str]) -> str:
 #: the Jinja globals the Rust templates use
 GLOBALS: dict[str, object] = {
     "call": call,
+    "rs_flat": flat,
     "assign": assign,
     "plus": plus,
     "rs_stmt": stmt,
