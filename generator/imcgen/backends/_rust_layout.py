@@ -15,6 +15,7 @@ its indent; the helpers return the text without the first line's indent.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 MAX_WIDTH = 100
@@ -23,6 +24,7 @@ TAB = 4
 FN_CALL_WIDTH = 60
 STRUCT_LIT_WIDTH = 18
 ARRAY_WIDTH = 60
+CHAIN_WIDTH = 60
 #: an array whose items are all at most this wide is filled line by line
 SHORT_ITEM = 10
 
@@ -52,7 +54,29 @@ class Sum:
     terms: tuple[Expr, ...]
 
 
-Expr = str | Call | Assign | Sum
+@dataclass(frozen=True)
+class Array:
+    """`head items close`, an array literal (`&[` ... `]`, or `X(&[` ... `])`)."""
+
+    head: str
+    items: tuple[str, ...]
+    close: str
+
+
+Expr = str | Call | Assign | Sum | Array
+
+_IDS = re.compile(r"^([\w:]+\(&\[|&\[)([^\[\]]*)(\]\)?)$")
+
+
+def expr(text: str) -> Expr:
+    """A generated expression that may be an array of ids (`Some(&[1, 2])`,
+    `Allowed::Ids(&[1, 2])`) as an `Array`, which rustfmt fills line by line."""
+    m = _IDS.match(text)
+    if m is None:
+        return text
+    return Array(
+        m.group(1), tuple(i.strip() for i in m.group(2).split(",") if i.strip()), m.group(3)
+    )
 
 
 def call(head: str, *args: Expr, tail: str = "") -> Call:
@@ -75,6 +99,8 @@ def flat(e: Expr) -> str:
         return f"{e.head}({', '.join(flat(a) for a in e.args)}){e.tail}"
     if isinstance(e, Assign):
         return f"{e.lhs} = {flat(e.rhs)}"
+    if isinstance(e, Array):
+        return e.head + ", ".join(e.items) + e.close
     return " + ".join(flat(t) for t in e.terms)
 
 
@@ -84,12 +110,20 @@ def _narrow(e: Expr) -> bool:
     if isinstance(e, str):
         return True
     if isinstance(e, Call):
-        if len(e.args) == 1 and isinstance(e.args[0], Sum):
-            return _narrow(e.args[0])  # a lone sum overflows: the width is the line's
+        if len(e.args) == 1:
+            lone = e.args[0]
+            # a lone word, sum or method chain is not held to the call width
+            # (only the calls inside it are); a lone call is
+            if isinstance(lone, str):
+                return True
+            if isinstance(lone, Sum) or (isinstance(lone, Call) and "." in lone.tail):
+                return _narrow(lone)
         width = len(", ".join(flat(a) for a in e.args))
         return width <= FN_CALL_WIDTH and all(_narrow(a) for a in e.args)
     if isinstance(e, Assign):
         return _narrow(e.rhs)
+    if isinstance(e, Array):
+        return len(", ".join(e.items)) <= ARRAY_WIDTH
     return all(_narrow(t) for t in e.terms)
 
 
@@ -113,6 +147,8 @@ def lay(e: Expr, col: int, indent: int, suffix: str = "") -> str:
         return _lay_call(e, col, indent)
     if isinstance(e, Assign):
         return _lay_assign(e, col, indent, suffix)
+    if isinstance(e, Array):
+        return array(indent, e.head, list(e.items), e.close)
     return _lay_sum(e, col, indent)
 
 
@@ -129,7 +165,13 @@ def _lay_call(e: Call, col: int, indent: int) -> str:
     lines = [e.head + "("]
     for a in e.args:
         lines.append(pad + lay(a, indent + TAB, indent + TAB, ",") + ",")
-    lines.append(" " * indent + ")" + e.tail)
+    # a method chained after a call broken over lines starts a line of its own
+    dot = e.tail.find(".")
+    if dot >= 0:
+        lines.append(" " * indent + ")" + e.tail[:dot])
+        lines.append(" " * indent + e.tail[dot:])
+    else:
+        lines.append(" " * indent + ")" + e.tail)
     return "\n".join(lines)
 
 
@@ -184,6 +226,26 @@ def arm(indent: int, pat: str, body: Expr) -> str:
     if "\n" not in nxt or not isinstance(body, Call):
         return f"{pat} => {{\n{' ' * inner}{nxt}\n{' ' * indent}}}"
     return f"{pat} => {lay(body, col, indent, ',')},"
+
+
+def chain(indent: int, root: str, links: list[str], end: str = "") -> str:
+    """A method chain `root.a().b()`: on one line while it is at most 60 wide,
+    else a link per line under the root (a root longer than the indent)."""
+    one = root + "".join(links)
+    if len(one) <= CHAIN_WIDTH and indent + len(one) + len(end) <= MAX_WIDTH:
+        return one + end
+    pad = "\n" + " " * (indent + TAB)
+    return root + "".join(pad + link for link in links) + end
+
+
+def cond(indent: int, head: str, terms: list[str]) -> str:
+    """`head a && b {` (head: `if`, `while`): on one line if it fits, else a
+    term per line and the brace on a line of its own."""
+    one = f"{head} {' && '.join(terms)} {{"
+    if indent + len(one) <= MAX_WIDTH:
+        return one
+    pad = "\n" + " " * (indent + TAB) + "&& "
+    return f"{head} {terms[0]}{pad}{pad.join(terms[1:])}\n{' ' * indent}{{"
 
 
 def sig(indent: int, head: str, params: list[str], ret: str = "", end: str = " {") -> str:
@@ -254,6 +316,7 @@ def use(indent: int, path: str, items: list[str]) -> str:
 #: the Jinja globals the Rust templates use
 GLOBALS: dict[str, object] = {
     "call": call,
+    "rs_expr": expr,
     "rs_flat": flat,
     "assign": assign,
     "plus": plus,
@@ -264,4 +327,6 @@ GLOBALS: dict[str, object] = {
     "rs_struct": struct_lit,
     "rs_array": array,
     "rs_use": use,
+    "rs_chain": chain,
+    "rs_cond": cond,
 }
