@@ -41,10 +41,12 @@ class Call:
 
 @dataclass(frozen=True)
 class Assign:
-    """`lhs = rhs`, an assignment expression (a match arm's body)."""
+    """`lhs = rhs`, an assignment expression (a match arm's body), or with `op`
+    ": " a struct literal's field."""
 
     lhs: str
     rhs: Expr
+    op: str = " = "
 
 
 @dataclass(frozen=True)
@@ -98,7 +100,7 @@ def flat(e: Expr) -> str:
     if isinstance(e, Call):
         return f"{e.head}({', '.join(flat(a) for a in e.args)}){e.tail}"
     if isinstance(e, Assign):
-        return f"{e.lhs} = {flat(e.rhs)}"
+        return f"{e.lhs}{e.op}{flat(e.rhs)}"
     if isinstance(e, Array):
         return e.head + ", ".join(e.items) + e.close
     return " + ".join(flat(t) for t in e.terms)
@@ -154,13 +156,17 @@ def lay(e: Expr, col: int, indent: int, suffix: str = "") -> str:
 
 def _lay_call(e: Call, col: int, indent: int) -> str:
     # a lone argument that is itself a call or a sum "overflows": it keeps the
-    # line and breaks inside itself (never onto one line: the whole would have been)
-    if len(e.args) == 1 and isinstance(e.args[0], Call):
-        inner = _lay_call(e.args[0], col + len(e.head) + 1, indent)
-        return f"{e.head}({inner}){e.tail}"
-    if len(e.args) == 1 and isinstance(e.args[0], Sum):
-        inner = _lay_sum(e.args[0], col + len(e.head) + 1, indent)
-        return f"{e.head}({inner}){e.tail}"
+    # line and breaks inside itself (never onto one line: the whole would have
+    # been), while what it leaves on the line is within the call width
+    if len(e.args) == 1 and isinstance(e.args[0], Call | Sum):
+        lone = e.args[0]
+        at = col + len(e.head) + 1
+        inner = (
+            _lay_call(lone, at, indent) if isinstance(lone, Call) else _lay_sum(lone, at, indent)
+        )
+        first = len(inner.split("\n", 1)[0])
+        if first <= FN_CALL_WIDTH and at + first < MAX_WIDTH:
+            return f"{e.head}({inner}){e.tail}"
     pad = " " * (indent + TAB)
     lines = [e.head + "("]
     for a in e.args:
@@ -176,14 +182,21 @@ def _lay_call(e: Call, col: int, indent: int) -> str:
 
 
 def _lay_assign(e: Assign, col: int, indent: int, suffix: str) -> str:
-    rhs_col = col + len(e.lhs) + 3
+    rhs_col = col + len(e.lhs) + len(e.op)
     same = _one_line(e.rhs, rhs_col, suffix)
     if same is not None:
-        return f"{e.lhs} = {same}"
+        return f"{e.lhs}{e.op}{same}"
+    op = e.op.rstrip()
+    pad = " " * (indent + TAB)
+    # an assignment moves a right side that then fits on a line under it; a
+    # struct field keeps its value beside it, broken, while the first line fits
     nxt = _one_line(e.rhs, indent + TAB, suffix)
-    if nxt is not None:
-        return f"{e.lhs} =\n{' ' * (indent + TAB)}{nxt}"
-    return f"{e.lhs} = {lay(e.rhs, rhs_col, indent, suffix)}"
+    if nxt is not None and op == " =":
+        return f"{e.lhs}{op}\n{pad}{nxt}"
+    broken = lay(e.rhs, rhs_col, indent, suffix)
+    if rhs_col + len(broken.split("\n", 1)[0]) <= MAX_WIDTH:
+        return f"{e.lhs}{e.op}{broken}"
+    return f"{e.lhs}{op}\n{pad}{nxt or lay(e.rhs, indent + TAB, indent + TAB, suffix)}"
 
 
 def _lay_sum(e: Sum, col: int, indent: int) -> str:
@@ -260,17 +273,22 @@ def sig(indent: int, head: str, params: list[str], ret: str = "", end: str = " {
     return f"{head}(\n{body}{' ' * indent}){arrow}{end}"
 
 
-def struct_lit(indent: int, name: str, fields: list[str], end: str = "") -> str:
+def field(name: str, value: Expr) -> Assign:
+    """A struct literal's field `name: value`."""
+    return Assign(name, value, ": ")
+
+
+def struct_lit(indent: int, name: str, fields: list[Expr], end: str = "") -> str:
     """A struct literal or definition `name { a: x, b: y }`: on one line while
     the fields are short, else a field per line."""
     if not fields:
         return f"{name} {{}}{end}"
-    inside = ", ".join(fields)
+    inside = ", ".join(flat(f) for f in fields)
     one = f"{name} {{ {inside} }}{end}"
     if len(inside) <= STRUCT_LIT_WIDTH and indent + len(one) <= MAX_WIDTH:
         return one
-    pad = " " * (indent + TAB)
-    body = "".join(f"{pad}{f},\n" for f in fields)
+    inner = indent + TAB
+    body = "".join(f"{' ' * inner}{lay(f, inner, inner, ',')},\n" for f in fields)
     return f"{name} {{\n{body}{' ' * indent}}}{end}"
 
 
@@ -319,6 +337,7 @@ GLOBALS: dict[str, object] = {
     "rs_expr": expr,
     "rs_flat": flat,
     "assign": assign,
+    "field": field,
     "plus": plus,
     "rs_stmt": stmt,
     "rs_let": let,
