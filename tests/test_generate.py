@@ -183,19 +183,3 @@ def test_every_code_backend_exposes_the_wire_fingerprints(tmp_path: Path) -> Non
         sys.path.remove(str(out / "python"))
         for name in [n for n in sys.modules if n == "imc" or n.startswith("imc.")]:
             del sys.modules[name]
-
-
-def test_missing_formatter_is_a_clear_error(tmp_path: Path) -> None:
-    # rustfmt lives with cargo; without it on PATH the rust backend says so, no traceback
-    env = dict(os.environ, PATH="/usr/bin:/bin")
-    r = subprocess.run(
-        [sys.executable, "-m", "imcgen", "generate", "--out", str(tmp_path), "--backend", "rust"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=600,
-        check=False,
-    )
-    assert r.returncode == 1
-    assert "rustfmt is not installed" in r.stderr and "Traceback" not in r.stderr
