@@ -8,9 +8,12 @@ name of its own (imc_project, imc_edge, ...), so several specs live side by side
 
 from __future__ import annotations
 
+import copy
 import importlib.util
 import json
 import math
+import os
+import pickle
 import random
 import struct
 import subprocess
@@ -188,6 +191,131 @@ def test_repr_and_eq(imc: ModuleType, edge: ModuleType) -> None:
     loop = edge.Nest()
     loop.child = loop  # an untyped inline field may hold its own message
     assert repr(loop) == "Nest(child=...)"
+
+
+# -- copy and pickle ------------------------------------------------------------------------
+
+
+def copy_samples(imc: ModuleType, edge: ModuleType) -> list[Any]:
+    """Messages with a header, leftover bytes, a message-list of messages that
+    hold lists themselves (with a null), inline messages of a group and of any
+    type, enumerations and bitfields (one a value the enumeration lacks)."""
+    plan = imc.TrexPlan(
+        reactor="r",
+        tokens=[
+            imc.TrexToken(timeline="a", attributes=[imc.TrexAttribute(name="x", attr_type=2)]),
+            None,
+            imc.TrexToken(predicate="p"),
+        ],
+        src=7,
+        dst_ent=3,
+        timestamp=1.5,
+    )
+    plan.extra = b"\x01\x02"
+    flagged = edge.Flagged(
+        mode=edge.Mode.RUNNING,
+        health=edge.HealthFlags.POWER | edge.HealthFlags.FAULT,
+        level=edge.Flagged.Level.HIGH,
+        b8=edge.Flagged.Bits8.LAST,
+        b32=edge.Flagged.Bits32.FIRST | edge.Flagged.Bits32.LAST,
+        other_mode=5,  # a value the enumeration does not define
+    )
+    drawing = edge.Drawing(
+        main=edge.Circle(radius=2.5),
+        shapes=[edge.Square(side=1.0), None],
+        anything=[flagged, edge.Nest(child=edge.Empty())],
+    )
+    return [plan, flagged, drawing, edge.Empty(), edge.decode(edge.encode(drawing))]
+
+
+def test_copy_and_deepcopy(imc: ModuleType, edge: ModuleType) -> None:
+    for m in copy_samples(imc, edge):
+        owner = imc if m.ABBREV == "TrexPlan" else edge
+        for dup in (copy.copy(m), copy.deepcopy(m)):
+            assert type(dup) is type(m) and dup is not m
+            assert dup == m, (m, dup)
+            assert owner.encode(dup) == owner.encode(m)
+    plan, flagged, drawing = copy_samples(imc, edge)[:3]
+    # a shallow copy shares the nested objects, a deep copy has its own
+    shallow, deep = copy.copy(plan), copy.deepcopy(plan)
+    assert shallow.tokens is plan.tokens
+    assert deep.tokens is not plan.tokens and deep.tokens[0] is not plan.tokens[0]
+    assert deep.tokens[0].attributes[0] is not plan.tokens[0].attributes[0]
+    deep.tokens[0].attributes[0].name = "y"
+    deep.tokens.append(None)
+    assert plan.tokens[0].attributes[0].name == "x" and len(plan.tokens) == 3
+    assert deep != plan and imc.decode(imc.encode(deep)) == deep
+    inner = copy.deepcopy(drawing)
+    assert inner.main == drawing.main and inner.main is not drawing.main
+    inner.main.radius = 9.0
+    assert drawing.main.radius == 2.5
+    assert copy.copy(drawing).main is drawing.main
+    # enumerations and bitfields read back as they read in the original (of
+    # the same class), and values outside them stay
+    for dup in (copy.copy(flagged), copy.deepcopy(flagged), pickle.loads(pickle.dumps(flagged))):
+        for attr in ("mode", "health", "level", "b8", "b16", "b32", "other_mode"):
+            assert type(getattr(dup, attr)) is type(getattr(flagged, attr)), attr
+            assert getattr(dup, attr) == getattr(flagged, attr), attr
+        assert dup.mode == edge.Mode.RUNNING and dup.other_mode == 5
+        assert dup.health == edge.HealthFlags.POWER | edge.HealthFlags.FAULT
+
+
+@pytest.mark.parametrize("protocol", range(2, pickle.HIGHEST_PROTOCOL + 1))
+def test_pickle_round_trip(imc: ModuleType, edge: ModuleType, protocol: int) -> None:
+    samples = copy_samples(imc, edge)
+    for m in samples:
+        back = pickle.loads(pickle.dumps(m, protocol))
+        assert type(back) is type(m) and back == m, (m, back)
+    # a list of messages pickles as one, nested messages and all
+    back = pickle.loads(pickle.dumps(samples, protocol))
+    assert back == samples
+    assert back[2].anything[0] == samples[1] and back[2].anything[0].mode == edge.Mode.RUNNING
+
+
+_UNPICKLE = """
+import importlib.util, pickle, sys
+for folder, name in zip(sys.argv[1::2], sys.argv[2::2]):
+    spec = importlib.util.spec_from_file_location(
+        name, folder + "/imc/__init__.py", submodule_search_locations=[folder + "/imc"]
+    )
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+msgs = pickle.loads(sys.stdin.buffer.read())
+for m in msgs:  # the classes of this process's package, not look-alikes
+    mod = sys.modules[type(m).__module__.split(".")[0]]
+    assert type(m) is getattr(mod, type(m).__name__), type(m)
+answers = []
+for m in msgs:
+    mod = sys.modules[type(m).__module__.split(".")[0]]
+    answers.append((mod.IMPLEMENTATION, mod.encode(m), m))
+sys.stdout.buffer.write(pickle.dumps(answers))
+"""
+
+
+def test_pickle_in_another_process(imc: ModuleType, edge: ModuleType) -> None:
+    """A pickled message unpickles equal in a fresh interpreter that has the
+    same package, which encodes it to the same bytes and pickles it back."""
+    samples = copy_samples(imc, edge)
+    args = []
+    for mod in (imc, edge):
+        args += [str(Path(mod.__file__).parent.parent), mod.__name__]
+    done = subprocess.run(
+        [sys.executable, "-c", _UNPICKLE, *args],
+        input=pickle.dumps(samples),
+        capture_output=True,
+        env=dict(os.environ),
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr.decode(errors="replace")
+    answers = pickle.loads(done.stdout)
+    assert len(answers) == len(samples)
+    for m, (implementation, encoded, back) in zip(samples, answers, strict=True):
+        assert implementation == imc.IMPLEMENTATION
+        owner = imc if m.ABBREV == "TrexPlan" else edge
+        assert encoded == owner.encode(m)
+        assert type(back) is type(m) and back == m
 
 
 # -- enumerations, bitfields, groups --------------------------------------------------------
