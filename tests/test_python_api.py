@@ -274,20 +274,18 @@ def test_pickle_round_trip(imc: ModuleType, edge: ModuleType, protocol: int) -> 
 
 _UNPICKLE = """
 import importlib.util, pickle, sys
-for folder, name in zip(sys.argv[1::2], sys.argv[2::2]):
+names = sys.argv[2::2]
+for folder, name in zip(sys.argv[1::2], names):
     spec = importlib.util.spec_from_file_location(
         name, folder + "/imc/__init__.py", submodule_search_locations=[folder + "/imc"]
     )
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
     spec.loader.exec_module(mod)
-msgs = pickle.loads(sys.stdin.buffer.read())
-for m in msgs:  # the classes of this process's package, not look-alikes
-    mod = sys.modules[type(m).__module__.split(".")[0]]
-    assert type(m) is getattr(mod, type(m).__name__), type(m)
 answers = []
-for m in msgs:
-    mod = sys.modules[type(m).__module__.split(".")[0]]
+for m in pickle.loads(sys.stdin.buffer.read()):
+    # a class of a package this process loaded, not a look-alike
+    mod = next(m_ for m_ in map(sys.modules.get, names) if getattr(m_, type(m).__name__, 0) is type(m))
     answers.append((mod.IMPLEMENTATION, mod.encode(m), m))
 sys.stdout.buffer.write(pickle.dumps(answers))
 """

@@ -159,6 +159,19 @@ def test_eq_compares_extra_like_pure(imc: ModuleType) -> None:
     assert with_extra == without
 
 
+def test_unpickling_refuses_what_the_spec_lacks(imc: ModuleType) -> None:
+    """Pickled state naming a message or an attribute this spec does not have
+    (pickled from another spec's package) is a clear IMC error."""
+    native = sys.modules["imcn_project._native"]
+    restore, (abbrev, state) = imc.TrexToken(timeline="t").__reduce__()
+    assert restore is native._restore and abbrev == "TrexToken" and state["timeline"] == "t"
+    assert restore(abbrev, state) == imc.TrexToken(timeline="t")
+    with pytest.raises(imc.UnknownMessage):
+        restore("NoSuchMessage", {})
+    with pytest.raises(imc.BadValue):
+        restore("TrexToken", {"no_such_field": 1})
+
+
 def test_fp32_reads_back_as_set(edge: ModuleType) -> None:
     cls = next(c for c in edge.MESSAGES if any(f.wire == "fp32_t" for f in c._FIELDS))
     attr = next(f.attr for f in cls._FIELDS if f.wire == "fp32_t")
