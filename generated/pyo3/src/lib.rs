@@ -113,6 +113,8 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         base.setattr(name, methods.get_item(name)?)?;
     }
     base.setattr("__hash__", py.None())?;
+    m.add_function(wrap_pyfunction!(runtime::restore, m)?)?;
+    base.setattr("_restore", m.getattr("_restore")?)?;
 
     let groups = PyDict::new(py);
     let by_id = PyDict::new(py);

@@ -848,6 +848,43 @@ const DST: u16 = 3;
 const DST_ENT: u16 = 4;
 const EXTRA: u16 = 5;
 
+/// The attributes of a message's state besides its fields (`Message.__reduce__`).
+const STATE_HEADER: &[&str] = &["timestamp", "src", "src_ent", "dst", "dst_ent", "extra"];
+
+/// The message `Message.__reduce__` describes: an object of the class of that
+/// abbrev with the attributes of the state set (as keyword arguments would).
+/// What pickle and `copy` call; an abbrev this spec does not define is
+/// unknown_message, an attribute the class lacks bad_value.
+#[pyfunction]
+#[pyo3(name = "_restore")]
+pub fn restore(py: Python<'_>, abbrev: &str, state: &Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
+    let registry = py.get_type::<Message>().getattr("_registry")?;
+    let Some(cls) = registry
+        .getattr("by_abbrev")?
+        .cast_into::<PyDict>()?
+        .get_item(abbrev)?
+    else {
+        return Err(error(
+            py,
+            ErrorKind::UnknownMessage,
+            format!("no message {abbrev:?} in this spec"),
+        ));
+    };
+    let obj = cls.call0()?;
+    for (key, value) in state.iter() {
+        let key = key.cast_into::<PyString>()?;
+        if !obj.hasattr(&key)? {
+            return Err(error(
+                py,
+                ErrorKind::BadValue,
+                format!("{abbrev} has no attribute {key}"),
+            ));
+        }
+        obj.setattr(&key, value)?;
+    }
+    Ok(obj.unbind())
+}
+
 /// Base of every message class: the header fields of a top-level message
 /// (unused when the message is inlined) and the payload bytes after the last
 /// field. Instantiate a message class, not this one.
@@ -960,6 +997,27 @@ impl Message {
             }
         }
         Ok(true.into_pyobject(py)?.to_owned().into_any().unbind())
+    }
+
+    /// Pickling, `copy.copy` and `copy.deepcopy`: the message's class, by
+    /// abbrev, and its state (the header values, `extra` and every field, as
+    /// the Python objects the attributes give), which the module's `_restore`
+    /// sets again. A deep copy copies the state first, nested messages too.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, (&'static str, Py<PyDict>))> {
+        let py = slf.py();
+        let Some(info) = slf.try_borrow()?.info else {
+            let name = slf.get_type().name()?;
+            return Err(PyTypeError::new_err(format!(
+                "cannot pickle {name}: not a message class"
+            )));
+        };
+        let state = PyDict::new(py);
+        for attr in STATE_HEADER.iter().chain(info.attrs) {
+            state.set_item(*attr, slf.getattr(*attr)?)?;
+        }
+        let restore = py.get_type::<Message>().getattr("_restore")?;
+        Ok((restore.unbind(), (info.abbrev, state.unbind())))
     }
 
     /// Seconds since the Unix epoch (header).
