@@ -32,7 +32,9 @@ SHORT_ITEM = 10
 @dataclass(frozen=True)
 class Call:
     """`head(args...)tail`: a call (or tuple struct) whose arguments rustfmt may
-    put one per line; `tail` follows the closing parenthesis (`?`, `.0`)."""
+    put one per line; `tail` follows the closing parenthesis: `?`, or a method
+    chained on (`?.into_any()`), which goes on a line of its own when the call
+    is broken."""
 
     head: str
     args: tuple[Expr, ...]
