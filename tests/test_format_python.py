@@ -166,15 +166,10 @@ def test_python_backend_runs_no_process(
     assert spawns == []
 
 
-def test_pyo3_backend_runs_no_python_formatter(
-    tmp_path: Path, spawns: list[tuple[str, Any]]
-) -> None:
-    """The pyo3 backend writes no Python; a process it starts is rustfmt's (for its
-    Rust files) and never ruff."""
+def test_pyo3_backend_runs_no_process(tmp_path: Path, spawns: list[tuple[str, Any]]) -> None:
+    """The pyo3 backend writes Rust laid out by its templates: no rustfmt, no ruff."""
     generate(PROJECT_SPEC, tmp_path, ["pyo3"])
-    argvs = [" ".join(map(str, args[1])) for event, args in spawns if event == "subprocess.Popen"]
-    assert len(argvs) == len(spawns)
-    assert all(a.split()[0].endswith("rustfmt") for a in argvs), argvs
+    assert spawns == []
 
 
 # -- the python and pyo3 backends stand apart --------------------------------------------------

@@ -23,6 +23,7 @@ from ..render import environment, render_all
 from ..resources import runtime_root
 from . import rust as rust_backend
 from ._pynames import Names, field_attrs, field_doc
+from ._rust_layout import GLOBALS as LAYOUT
 from ._shared import package_version
 
 NAME = "pyo3"
@@ -166,7 +167,7 @@ def context(spec: Spec) -> dict[str, object]:
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("pyo3", spec)
+    env = environment("pyo3", spec, **LAYOUT)
     ctx = context(spec)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
@@ -177,12 +178,10 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     banner = env.globals["banner"]
     out: dict[str, str | bytes] = {}
     for rel, text in render_all(env, jobs).items():
-        if rel.endswith(".rs"):
-            text = rust_backend.rustfmt(text, rel)
         out[rel] = text
     body = (RUNTIME_DIR / "runtime.rs").read_text()
     text = (
         f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
     )
-    out["src/runtime.rs"] = rust_backend.rustfmt(text, "runtime.rs")
+    out["src/runtime.rs"] = text
     return out

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import re
 import struct
-import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -19,6 +18,7 @@ from ..layout import FieldLayout, MessageLayout, free_name, layout, unique_names
 from ..model import Enumeration, Spec
 from ..render import environment, render_all, split_evenly
 from ..resources import runtime_root
+from ._rust_layout import GLOBALS as LAYOUT
 from ._shared import package_version as crate_version
 from ._shared import per_spec
 
@@ -563,27 +563,8 @@ def _field(
     return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
 
 
-def rustfmt(text: str, name: str) -> str:
-    """Format Rust source with rustfmt (edition 2021), in memory."""
-    try:
-        done = subprocess.run(
-            ["rustfmt", "--edition", "2021", "--emit", "stdout", "--quiet"],
-            input=text.encode(),
-            capture_output=True,
-            check=False,
-            timeout=300,
-        )
-    except FileNotFoundError as e:
-        raise RuntimeError("rustfmt is not installed (rustup component add rustfmt)") from e
-    if done.returncode != 0:
-        raise RuntimeError(
-            f"rustfmt failed on {name}: {done.stderr.decode(errors='replace')[:2000]}"
-        )
-    return done.stdout.decode()
-
-
 def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("rust", spec)
+    env = environment("rust", spec, **LAYOUT)
     ctx = build_context(spec)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
@@ -601,12 +582,11 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     }
     out: dict[str, str | bytes] = {}
     banner = env.globals["banner"]
-    for rel, text in render_all(env, jobs).items():
-        out[rel] = rustfmt(text, rel) if rel.endswith(".rs") else text
+    out.update(render_all(env, jobs))
     for name in RUNTIME_FILES:
         body = (RUNTIME_DIR / name).read_text()
         text = (
             f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
         )
-        out[f"src/{name}"] = rustfmt(text, name)
+        out[f"src/{name}"] = text
     return out
