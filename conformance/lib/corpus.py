@@ -7,6 +7,7 @@ files and spec give the same bytes, file for file.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 import struct
@@ -278,6 +279,8 @@ def build_file(case_file: Path) -> dict[str, bytes]:
     doc = json.loads(case_file.read_text(encoding="utf-8"))
     spec_rel, corpus = doc["spec"], doc["corpus"]
     spec = load(spec_path(spec_rel))
+    if doc.get("spec_md5", spec.md5) != spec.md5:
+        raise CaseError(f"{case_file.name}: spec_md5 {doc['spec_md5']} is not {spec_rel}'s {spec.md5}")
     codec = Codec(spec)
     out: dict[str, bytes] = {}
     built: dict[str, bytes] = {}
@@ -385,14 +388,37 @@ def load_vectors(corpus_dir: Path) -> list[dict[str, Any]]:
     return out
 
 
+def corpus_version(corpus_dir: Path) -> str:
+    """16 hex digits of SHA-256 over every file of a corpus directory (names and
+    bytes): two runs with the same one ran the same vectors."""
+    h = hashlib.sha256()
+    for p in sorted(corpus_dir.glob("*")):
+        if p.is_file():
+            h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
 def corpus_dir_for(spec_rel_or_abs: str | Path) -> Path | None:
-    """The corpus directory whose vectors name this spec (by resolved path)."""
+    """The corpus directory whose vectors name this spec: by resolved path, else
+    by the spec's MD5 (the case files record it), so a copy of the spec kept
+    anywhere (an implementer's checkout, an installed imcgen) finds its corpus."""
     target = Path(spec_rel_or_abs).resolve()
-    for cf in sorted(CASES.glob("*.json")):
-        doc = json.loads(cf.read_text(encoding="utf-8"))
+    docs = [json.loads(cf.read_text(encoding="utf-8")) for cf in sorted(CASES.glob("*.json"))]
+    for doc in docs:
         if spec_path(doc["spec"]) == target:
+            return CORPUS / str(doc["corpus"])
+    try:
+        md5 = hashlib.md5(target.read_bytes()).hexdigest()
+    except OSError:
+        return None
+    for doc in docs:
+        if doc.get("spec_md5") == md5:
             return CORPUS / str(doc["corpus"])
     return None
 
 
-__all__ = ["build_all", "build_file", "corpus_dir_for", "dumps", "float_to_json", "load_vectors"]
+__all__ = [
+    "build_all",
+    "build_file",
+    "corpus_dir_for",
+    "corpus_version", "dumps", "float_to_json", "load_vectors"]

@@ -3,7 +3,9 @@ testee, the matrix, the failure lists. conformance/run is its command line."""
 
 from __future__ import annotations
 
+import fnmatch
 import json
+import shlex
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +22,7 @@ from testee import NoReply, Testee
 
 ROOT = Path(__file__).resolve().parents[2]
 BACKENDS_DIR = ROOT / "conformance" / "backends"
+PEERS_DIR = ROOT / "conformance" / "peers"
 FAILURES_DIR = ROOT / "conformance" / "failures"
 SHARED = ROOT.parent / "shared" / "imc"
 DEFAULT_SPECS = [
@@ -30,6 +33,12 @@ DEFAULT_SPECS = [
 ]
 CHECKS = ("decode", "re-encode", "encode", "rejects", "random")
 BATCH = 400
+#: the reply of a testee that cannot express a request (an API its implementation
+#: lacks): the check is counted as not applicable, never as a pass
+UNSUPPORTED = "unsupported"
+#: the row of imcpy's serializer called in-process, on every spec where a message
+#: has the layout it has in 5.4.30 (the `imcpy` row is its testee, on 5.4.30 only)
+IMCPY_SERIALIZER = "imcpy-serializer"
 
 
 def discover_backends() -> list[str]:
@@ -40,16 +49,73 @@ def discover_backends() -> list[str]:
     ]
 
 
-def load_failure_list(backend: str) -> set[str]:
-    p = FAILURES_DIR / f"{backend}.txt"
-    if not p.exists():
-        return set()
-    out = set()
-    for line in p.read_text(encoding="utf-8").splitlines():
-        line = line.split("#", 1)[0].strip()
-        if line:
-            out.add(line)
-    return out
+def discover_peers() -> list[str]:
+    """Outside implementations with a testee adapter: conformance/peers/<name>.py."""
+    return [
+        p.stem.replace("_", "-")
+        for p in sorted(PEERS_DIR.glob("*.py"))
+        if not p.stem.startswith("_")
+    ]
+
+
+def peer_module(name: str) -> Any:
+    """conformance/peers/<name>.py: applies(spec) -> bool, argv(spec_path) -> testee
+    command, DESCRIPTION."""
+    import importlib.util
+
+    path = PEERS_DIR / f"{name.replace('-', '_')}.py"
+    specmod = importlib.util.spec_from_file_location(f"conformance_peer_{path.stem}", path)
+    assert specmod and specmod.loader
+    mod = importlib.util.module_from_spec(specmod)
+    specmod.loader.exec_module(mod)
+    return mod
+
+
+class FailureList:
+    """A row's known failures: one case id (all its checks), `case:check`, or a
+    pattern of either with `*` (fnmatch), per line; `# reason` after it. A listed
+    case that passes is a miss; a pattern that matches no failure is stale (an
+    error), so the list cannot go stale either way."""
+
+    def __init__(self, entries: dict[str, str] | None = None, path: Path | None = None) -> None:
+        self.entries: dict[str, str] = dict(entries or {})  # line -> reason
+        self.path = path
+        self.hits: dict[str, int] = {}  # pattern -> failures it matched
+
+    @classmethod
+    def load(cls, path: Path) -> FailureList:
+        entries: dict[str, str] = {}
+        if path.exists():
+            for line in path.read_text(encoding="utf-8").splitlines():
+                entry, _, reason = line.partition("#")
+                entry = entry.strip()
+                if entry:
+                    entries[entry] = reason.strip()
+        return cls(entries, path)
+
+    @classmethod
+    def of(cls, listed: FailureList | set[str] | None) -> FailureList:
+        if isinstance(listed, FailureList):
+            return listed
+        return cls(dict.fromkeys(listed or (), ""))
+
+    @property
+    def patterns(self) -> list[str]:
+        return [e for e in self.entries if "*" in e]
+
+    def match(self, keys: set[str]) -> str | None:
+        """The entry that lists a result known by these keys, or None."""
+        for k in keys:
+            if k in self.entries:
+                return k
+        for p in self.patterns:
+            if any(fnmatch.fnmatchcase(k, p) for k in keys):
+                return p
+        return None
+
+
+def load_failure_list(backend: str) -> FailureList:
+    return FailureList.load(FAILURES_DIR / f"{backend}.txt")
 
 
 def spec_label(spec: Spec, path: Path) -> str:
@@ -59,18 +125,19 @@ def spec_label(spec: Spec, path: Path) -> str:
 
 @dataclass
 class Result:
-    row: str  # backend, or "imcpy"
+    row: str  # a backend, a peer, a testee command, or imcpy's serializer
     spec: str
     check: str
     case: str
     ok: bool
     detail: str = ""
     expected_fail: bool = False  # listed in the failure list
+    na: bool = False  # the testee cannot express it: neither a pass nor a failure
 
     @property
     def miss(self) -> bool:
         """A failure not listed, or a listed case that passes."""
-        return self.ok == self.expected_fail
+        return not self.na and self.ok == self.expected_fail
 
 
 @dataclass
@@ -79,10 +146,24 @@ class Run:
     notes: list[str] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)  # a testee that would not start, ...
 
-    def add(self, r: Result, listed: set[str]) -> None:
+    #: row -> what it is (a backend, an outside implementation, a command)
+    rows: dict[str, str] = field(default_factory=dict)
+    #: row -> its failure list
+    failure_lists: dict[str, FailureList] = field(default_factory=dict)
+    #: spec label -> {path, name, version, md5, wire_fingerprint, messages, corpus, corpus_version, vectors}
+    specs: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def add(self, r: Result, listed: FailureList | set[str]) -> None:
         # a vector's id lists all its checks, its /strict and /minimal ones too
         base = r.case.rsplit("/", 1)[0] if r.case.endswith(("/strict", "/minimal")) else r.case
-        r.expected_fail = bool({r.case, base, f"{r.case}:{r.check}"} & listed)
+        if r.na:
+            self.results.append(r)
+            return
+        fl = FailureList.of(listed) if isinstance(listed, set) else listed
+        entry = fl.match({r.case, base, f"{r.case}:{r.check}", f"{base}:{r.check}"})
+        r.expected_fail = entry is not None
+        if entry is not None and "*" in entry and not r.ok:
+            fl.hits[entry] = fl.hits.get(entry, 0) + 1
         self.results.append(r)
 
     @property
@@ -96,13 +177,26 @@ class Run:
             cell = (
                 out.setdefault(r.spec, {})
                 .setdefault(r.row, {})
-                .setdefault(r.check, {"passed": 0, "total": 0, "expected_fail": 0, "misses": 0})
+                .setdefault(
+                    r.check, {"passed": 0, "total": 0, "expected_fail": 0, "misses": 0, "na": 0}
+                )
             )
+            if r.na:
+                cell["na"] += 1
+                continue
             cell["total"] += 1
             cell["passed"] += r.ok
             cell["expected_fail"] += r.expected_fail and not r.ok
             cell["misses"] += r.miss
         return out
+
+
+def _unsupported(*replies: dict[str, Any] | NoReply) -> str:
+    """Why the testee cannot express one of these requests ('' if it can)."""
+    for r in replies:
+        if isinstance(r, dict) and not r.get("ok") and r.get("error") == UNSUPPORTED:
+            return f"not applicable: {str(r.get('detail', ''))[:100]}"
+    return ""
 
 
 def _reply_error(reply: dict[str, Any] | NoReply) -> str:
@@ -132,6 +226,13 @@ def _hex_diff(reply: dict[str, Any] | NoReply, want: bytes) -> str:
     )
 
 
+def _result(row: str, spec: str, check: str, case: str, err: str, na: str = "") -> Result:
+    """A check's result: passed when err is '', not applicable when na says why."""
+    if na:
+        return Result(row, spec, check, case, False, na, na=True)
+    return Result(row, spec, check, case, not err, err)
+
+
 def _batched(t: Testee, reqs: list[Any]) -> list[dict[str, Any] | NoReply]:
     out: list[dict[str, Any] | NoReply] = []
     for i in range(0, len(reqs), BATCH):
@@ -140,7 +241,7 @@ def _batched(t: Testee, reqs: list[Any]) -> list[dict[str, Any] | NoReply]:
 
 
 def check_corpus(
-    run: Run, t: Testee, spec: Spec, label: str, vectors: list[dict[str, Any]], listed: set[str]
+    run: Run, t: Testee, spec: Spec, label: str, vectors: list[dict[str, Any]], listed: FailureList
 ) -> None:
     row = t.backend
     pos = [v for v in vectors if "error" not in v]
@@ -164,14 +265,14 @@ def check_corpus(
         if not err:
             assert isinstance(d, dict)
             err = message_diff(spec, v["message"], d.get("message")) or ""
-        run.add(Result(row, label, "decode", case, not err, err), listed)
+        run.add(_result(row, label, "decode", case, err, _unsupported(d)), listed)
         if isinstance(d, dict) and d.get("ok"):
             rerr = _hex_diff(re_, v["bin"])
         else:
             rerr = "decode failed"
-        run.add(Result(row, label, "re-encode", case, not rerr, rerr), listed)
+        run.add(_result(row, label, "re-encode", case, rerr, _unsupported(d, re_)), listed)
         eerr = _hex_diff(e, v["bin"])
-        run.add(Result(row, label, "encode", case, not eerr, eerr), listed)
+        run.add(_result(row, label, "encode", case, eerr, _unsupported(e)), listed)
 
     # strict decoding accepts every packet without leftover bytes, and means the same
     exact = [v for v in pos if "extra" not in v["message"]]
@@ -181,7 +282,7 @@ def check_corpus(
         if not err:
             assert isinstance(d, dict)
             err = message_diff(spec, v["message"], d.get("message")) or ""
-        run.add(Result(row, label, "decode", v["case"] + "/strict", not err, err), listed)
+        run.add(_result(row, label, "decode", v["case"] + "/strict", err, _unsupported(d)), listed)
 
     # a message with nothing set: missing header values and fields take DUNE's
     # defaults (0, empty, null, whatever the spec's `value`), as in defaults-*
@@ -189,7 +290,9 @@ def check_corpus(
     reqs_min = [{"op": "encode", "message": {"abbrev": v["message"]["abbrev"]}} for v in minimal]
     for v, e in zip(minimal, _batched(t, reqs_min)):
         eerr = _hex_diff(e, v["bin"])
-        run.add(Result(row, label, "encode", v["case"] + "/minimal", not eerr, eerr), listed)
+        run.add(
+            _result(row, label, "encode", v["case"] + "/minimal", eerr, _unsupported(e)), listed
+        )
 
     reqs: list[Any] = []
     for v in neg:
@@ -209,7 +312,7 @@ def check_corpus(
             err = f"error {r.get('error')}, expected {v['error']}"
         else:
             err = ""
-        run.add(Result(row, label, "rejects", v["case"], not err, err), listed)
+        run.add(_result(row, label, "rejects", v["case"], err, _unsupported(r)), listed)
 
 
 def random_messages(spec: Spec, n: int, seed: int) -> list[tuple[str, dict[str, Any], str, bytes]]:
@@ -239,7 +342,7 @@ def check_random(
     spec: Spec,
     label: str,
     cases: list[tuple[str, dict[str, Any], str, bytes]],
-    listed: set[str],
+    listed: FailureList,
 ) -> dict[str, str]:
     """Each random message encoded by the testee (== the reference bytes) and the
     reference bytes decoded by it (== the message). Returns case -> testee hex."""
@@ -259,7 +362,7 @@ def check_random(
                 assert isinstance(d, dict)
                 derr = message_diff(spec, m, d.get("message")) or ""
             err = "decode: " + derr if derr else ""
-        run.add(Result(t.backend, label, "random", case, not err, err), listed)
+        run.add(_result(t.backend, label, "random", case, err, _unsupported(e, d)), listed)
     return hexes
 
 
@@ -288,7 +391,7 @@ def check_imcpy(
         want = codec.encode(m, "little")
         at = first_byte_diff(got, want)
         detail = "" if at is None else f"imcpy's bytes differ at offset {at}"
-        run.add(Result("imcpy", label, check, case, at is None, detail), set())
+        run.add(Result(IMCPY_SERIALIZER, label, check, case, at is None, detail), set())
 
     for v in vectors:
         if "error" not in v:
@@ -301,6 +404,65 @@ def check_imcpy(
         )
 
 
+@dataclass
+class RowSpec:
+    """One row of the matrix: a name, what it is, how to start its testee for a
+    spec, and its failure list."""
+
+    name: str
+    what: str
+    #: the testee's command; `{spec}` is replaced by the spec's path (and IMC_SPEC
+    #: is set to it). None: conformance/testee --backend NAME --spec PATH.
+    command: list[str] | None = None
+    failures: FailureList = field(default_factory=FailureList)
+    #: only for specs where this says yes (a peer built for one spec)
+    applies: Any = None
+    #: the testee's working folder (None: the runner's own)
+    cwd: Path | None = ROOT
+
+    def argv(self, spec_path: Path) -> list[str] | None:
+        if self.command is None:
+            return None
+        return [a.replace("{spec}", str(spec_path)) for a in self.command]
+
+
+def backend_row(b: str, failures: FailureList | set[str] | None = None) -> RowSpec:
+    fl = FailureList.of(failures) if failures is not None else load_failure_list(b)
+    return RowSpec(b, "imcgen backend", None, fl)
+
+
+def peer_row(name: str, failures: Path | None = None) -> RowSpec:
+    mod = peer_module(name)
+    return RowSpec(
+        name,
+        str(mod.DESCRIPTION),
+        list(mod.command()),
+        FailureList.load(failures or FAILURES_DIR / f"{name}.txt"),
+        mod.applies,
+    )
+
+
+def command_row(name: str, command: str, failures: Path | None = None) -> RowSpec:
+    fl = FailureList.load(failures) if failures else FailureList()
+    return RowSpec(name, f"testee command: {command}", shlex.split(command), fl, cwd=None)
+
+
+def spec_info(spec: Spec, path: Path) -> dict[str, Any]:
+    from imcgen.fingerprint import spec_fingerprint
+
+    d = corpus.corpus_dir_for(path)
+    return {
+        "path": str(path),
+        "name": spec.name,
+        "version": spec.version,
+        "md5": spec.md5,
+        "wire_fingerprint": spec_fingerprint(spec),
+        "messages": len(spec.messages),
+        "corpus": d.name if d is not None else None,
+        "corpus_version": corpus.corpus_version(d) if d is not None and d.is_dir() else None,
+    }
+
+
 def run_all(
     specs: list[Path],
     backends: list[str],
@@ -311,10 +473,33 @@ def run_all(
     log: Any = print,
     argv_for: dict[str, list[str]] | None = None,
     failure_lists: dict[str, set[str]] | None = None,
+    extra_rows: list[RowSpec] | None = None,
 ) -> Run:
     """Run every check; argv_for gives a backend's testee command (default:
     conformance/testee --backend B --spec PATH, with PATH appended to a given one),
-    failure_lists its known misses (default: conformance/failures/<B>.txt)."""
+    failure_lists its known misses (default: conformance/failures/<B>.txt);
+    extra_rows are more testees (outside implementations, testee commands), each
+    run on the specs it applies to."""
+    rows = []
+    for b in backends:
+        row = backend_row(b, (failure_lists or {}).get(b))
+        if argv_for and b in argv_for:
+            row.command = [*argv_for[b], "{spec}"]
+        rows.append(row)
+    rows += extra_rows or []
+    return run_rows(specs, rows, n_random, seed, reply_timeout, use_imcpy, log)
+
+
+def run_rows(
+    specs: list[Path],
+    rows: list[RowSpec],
+    n_random: int,
+    seed: int,
+    reply_timeout: float = 10.0,
+    use_imcpy: bool = True,
+    log: Any = print,
+) -> Run:
+    """Every row's testee over every spec it applies to: corpus and random checks."""
     run = Run()
     imcpy_spec = None
     if use_imcpy and imcpy_adapter.available():
@@ -328,21 +513,37 @@ def run_all(
                 imcpy_spec = None
     elif use_imcpy:
         run.notes.append("imcpy is not installed: no imcpy checks")
-    listed = {b: (failure_lists or {}).get(b, load_failure_list(b)) for b in backends}
+    ran: dict[str, set[str]] = {}  # row -> spec labels it ran on
+    for row in rows:
+        run.rows[row.name] = row.what
+        run.failure_lists[row.name] = row.failures
     for path in specs:
         path = path.resolve()
         spec = load(path)
         label = spec_label(spec, path)
+        run.specs[label] = spec_info(spec, path)
         d = corpus.corpus_dir_for(path)
         vectors = corpus.load_vectors(d) if d is not None and d.is_dir() else []
+        run.specs[label]["vectors"] = len(vectors)
+        if not vectors:
+            run.notes.append(f"{label}: no corpus for this spec (MD5 {spec.md5}): random checks only")
         cases = random_messages(spec, n_random, seed)
         log(f"{label}: {len(vectors)} vectors, {len(cases)} random messages")
         hexes_by_backend: dict[str, dict[str, str]] = {}
-        for b in backends:
+        for row in rows:
+            if row.applies is not None and not row.applies(spec):
+                continue
+            ran.setdefault(row.name, set()).add(label)
+            b = row.name
             t0 = time.monotonic()
-            argv = (argv_for or {}).get(b)
+            argv = row.argv(path)
             t = Testee(
-                b, path, reply_timeout=reply_timeout, argv=argv + [str(path)] if argv else None
+                b,
+                path,
+                reply_timeout=reply_timeout,
+                argv=argv,
+                env={"IMC_SPEC": str(path)},
+                cwd=row.cwd,
             )
             info = t.start()
             if isinstance(info, NoReply) or not info.get("ok"):
@@ -357,8 +558,8 @@ def run_all(
                     f"{b} on {label}: testee reports spec_md5 {info.get('spec_md5')}, not {spec.md5}"
                 )
             try:
-                check_corpus(run, t, spec, label, vectors, listed[b])
-                hexes_by_backend[b] = check_random(run, t, spec, label, cases, listed[b])
+                check_corpus(run, t, spec, label, vectors, row.failures)
+                hexes_by_backend[b] = check_random(run, t, spec, label, cases, row.failures)
                 if t.restarts:
                     run.errors.append(
                         f"{b} on {label}: the testee was restarted {t.restarts} times"
@@ -370,10 +571,16 @@ def run_all(
             common = set.intersection(*(set(h) for h in hexes_by_backend.values()))
             agree = sum(1 for c in common if len({h[c] for h in hexes_by_backend.values()}) == 1)
             run.notes.append(
-                f"{label}: backends agree byte-for-byte on {agree}/{len(cases)} random messages"
+                f"{label}: testees agree byte-for-byte on {agree}/{len(cases)} random messages"
             )
         if imcpy_spec is not None:
             check_imcpy(run, spec, label, vectors, cases, imcpy_spec)
+    for row in rows:
+        for p in row.failures.patterns:
+            if not any(f"{label}/" in p for label in ran.get(row.name, ())):
+                continue  # about a spec this run left out
+            if not row.failures.hits.get(p):
+                run.errors.append(f"{row.name}: failure list pattern {p!r} matched no failure")
     return run
 
 
@@ -383,20 +590,22 @@ def format_matrix(run: Run, max_failures: int = 10) -> str:
     for spec, rows in mx.items():
         lines.append(f"\n{spec}")
         width = max(len(r) for r in rows) + 2
-        lines.append(" " * width + "".join(f"{c:>18}" for c in CHECKS))
+        lines.append(" " * width + "".join(f"{c:>24}" for c in CHECKS))
         for row, cells in rows.items():
             txt = []
             for c in CHECKS:
                 cell = cells.get(c)
                 if cell is None:
-                    txt.append(f"{'-':>18}")
+                    txt.append(f"{'-':>24}")
                     continue
                 s = f"{cell['passed']}/{cell['total']}"
                 if cell["expected_fail"]:
                     s += f" ({cell['expected_fail']}xf)"
+                if cell["na"]:
+                    s += f" ({cell['na']}na)"
                 if cell["misses"]:
                     s += " !"
-                txt.append(f" {s:>17}")
+                txt.append(f" {s:>23}")
             lines.append(f"{row:<{width}}" + "".join(txt))
     misses = run.misses
     if misses:

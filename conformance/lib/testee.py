@@ -43,6 +43,8 @@ class Testee:
         start_timeout: float = 1200.0,
         max_restarts: int = 5,
         argv: list[str] | None = None,
+        env: dict[str, str] | None = None,
+        cwd: Path | None = ROOT,
     ) -> None:
         self.backend = backend
         self.spec = spec
@@ -50,6 +52,8 @@ class Testee:
         self.start_timeout = start_timeout
         self.max_restarts = max_restarts
         self.argv = argv or [str(TESTEE), "--backend", backend, "--spec", str(spec)]
+        self.env = env or {}
+        self.cwd = cwd
         self.restarts = 0
         self.proc: subprocess.Popen[bytes] | None = None
         self.lines: queue.Queue[bytes | None] = queue.Queue()
@@ -70,8 +74,8 @@ class Testee:
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,
                 stderr=self.stderr,
-                cwd=ROOT,
-                env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"},
+                cwd=self.cwd,
+                env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1", **self.env},
             )
         except OSError as e:
             self.proc = None
