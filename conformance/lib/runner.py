@@ -72,10 +72,16 @@ def peer_module(name: str) -> Any:
 
 
 class FailureList:
-    """A row's known failures: one case id (all its checks), `case:check`, or a
-    pattern of either with `*` (fnmatch), per line; `# reason` after it. A listed
-    case that passes is a miss; a pattern that matches no failure is stale (an
-    error), so the list cannot go stale either way."""
+    """A row's known failures, one per line with `# reason` after it:
+
+    - a case id (all its checks) or `case:check`: that result must fail; if it
+      passes, that is a miss (the list cannot go stale);
+    - a pattern of either with `*` (fnmatch), optionally followed by `~ TEXT`: every
+      failing result it matches (and whose detail holds TEXT) is expected; passing
+      results it matches are plain passes; a pattern that matches no failure of a
+      spec the run covered is stale (an error). `~ TEXT` pins a pattern to one
+      cause (`random/IMC-5.4.30/*:random ~ DUNE::IMC::Boolean`).
+    """
 
     def __init__(self, entries: dict[str, str] | None = None, path: Path | None = None) -> None:
         self.entries: dict[str, str] = dict(entries or {})  # line -> reason
@@ -99,17 +105,28 @@ class FailureList:
             return listed
         return cls(dict.fromkeys(listed or (), ""))
 
+    @staticmethod
+    def is_pattern(entry: str) -> bool:
+        return "*" in entry or "~" in entry
+
     @property
     def patterns(self) -> list[str]:
-        return [e for e in self.entries if "*" in e]
+        return [e for e in self.entries if self.is_pattern(e)]
 
-    def match(self, keys: set[str]) -> str | None:
-        """The entry that lists a result known by these keys, or None."""
+    def match(self, keys: set[str], failure: str | None) -> str | None:
+        """The entry that lists a result known by these keys (failure: its detail,
+        None when it passed), or None. Patterns list failures only."""
         for k in keys:
             if k in self.entries:
                 return k
+        if failure is None:
+            return None
         for p in self.patterns:
-            if any(fnmatch.fnmatchcase(k, p) for k in keys):
+            where, _, text = p.partition("~")
+            where, text = where.strip(), text.strip()
+            if text and text not in failure:
+                continue
+            if any(fnmatch.fnmatchcase(k, where) for k in keys):
                 return p
         return None
 
@@ -160,9 +177,10 @@ class Run:
             self.results.append(r)
             return
         fl = FailureList.of(listed) if isinstance(listed, set) else listed
-        entry = fl.match({r.case, base, f"{r.case}:{r.check}", f"{base}:{r.check}"})
+        keys = {r.case, base, f"{r.case}:{r.check}", f"{base}:{r.check}"}
+        entry = fl.match(keys, None if r.ok else r.detail)
         r.expected_fail = entry is not None
-        if entry is not None and "*" in entry and not r.ok:
+        if entry is not None and fl.is_pattern(entry):
             fl.hits[entry] = fl.hits.get(entry, 0) + 1
         self.results.append(r)
 
@@ -269,7 +287,7 @@ def check_corpus(
         if isinstance(d, dict) and d.get("ok"):
             rerr = _hex_diff(re_, v["bin"])
         else:
-            rerr = "decode failed"
+            rerr = f"decode failed: {_reply_error(d)}"
         run.add(_result(row, label, "re-encode", case, rerr, _unsupported(d, re_)), listed)
         eerr = _hex_diff(e, v["bin"])
         run.add(_result(row, label, "encode", case, eerr, _unsupported(e)), listed)
