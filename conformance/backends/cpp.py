@@ -37,6 +37,8 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     from imcgen.generate import generate
 
     generate(spec_path, build_dir / "imc", ["cpp"])
+    describe_dir = build_dir / "describe"
+    write_describe_table(build_dir / "imc" / "cpp", describe_dir)
     sanitize = os.environ.get("IMCGEN_CPP_SANITIZE", "") not in ("", "0")
     cxx = os.environ.get("CXX", "c++")
     flavour = ("asan-" if sanitize else "") + re.sub(r"[^A-Za-z0-9_.+-]", "_", Path(cxx).name)
@@ -54,6 +56,7 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
                 "-B",
                 str(build),
                 f"-DIMC_DIR={build_dir / 'imc' / 'cpp'}",
+                f"-DIMC_TESTEE_DESCRIBE_DIR={describe_dir}",
                 "-DCMAKE_BUILD_TYPE=",
                 f"-DCMAKE_CXX_COMPILER={cxx}",
                 f"-DCMAKE_CXX_FLAGS={flags}",
@@ -64,6 +67,25 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     log(f"building the cpp testee ({flavour}) for {spec_path.name}")
     _run(["ninja", "-C", str(build), "imc-testee"], "ninja")
     return [str(build / "imc-testee")]
+
+
+def write_describe_table(project: Path, out_dir: Path) -> None:
+    """imc_describe_table.hpp: IMC_TESTEE_MESSAGE_TYPES(X), X(T) for every message
+    struct the generated headers declare (the testee's describe request reads
+    each one's constants). Rewritten only when it changes."""
+    names = []
+    for header in sorted((project / "include" / "imc" / "messages").glob("*.hpp")):
+        names += re.findall(r"^struct (\w+) final : Message \{", header.read_text(), re.M)
+    text = (
+        "// Written by conformance/backends/cpp.py from the generated headers.\n"
+        "#pragma once\n#define IMC_TESTEE_MESSAGE_TYPES(X)"
+        + "".join(f" X({n})" for n in names)
+        + "\n"
+    )
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / "imc_describe_table.hpp"
+    if not path.is_file() or path.read_text() != text:
+        path.write_text(text)
 
 
 def _run(cmd: list[str], what: str) -> None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import filecmp
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -90,6 +91,29 @@ def stage(crate: Path, dest: Path, name: str) -> None:
     _write(dest / "Cargo.lock", (TESTEE / "Cargo.lock").read_text())
     for src in sorted((TESTEE / "src").glob("*.rs")):
         _write(dest / "src" / src.name, src.read_text())
+    _write(dest / "src" / "describe_table.rs", describe_table(crate))
+
+
+def describe_table(crate: Path) -> str:
+    """src/describe_table.rs of the testee: (ID, ABBREV, FIXED_SIZE) of every type
+    the generated crate implements MessageType for, read from its constants."""
+    names = []
+    for src in sorted((crate / "src" / "messages").glob("*.rs")):
+        names += re.findall(r"^impl MessageType for (\w+) \{", src.read_text(), re.M)
+    rows = "".join(f"        row!({n}),\n" for n in names)
+    return (
+        "// Written by conformance/backends/rust.py from the generated crate: every\n"
+        "// message type's constants, for the testee's describe request.\n"
+        "use imc::MessageType;\n\n"
+        "macro_rules! row {\n"
+        "    ($t:ident) => {\n"
+        "        (imc::$t::ID, imc::$t::ABBREV, imc::$t::FIXED_SIZE)\n"
+        "    };\n"
+        "}\n\n"
+        "/// (id, abbrev, fixed payload size) of every message type.\n"
+        "pub fn describe_rows() -> Vec<(u16, &'static str, Option<usize>)> {\n"
+        f"    vec![\n{rows}    ]\n}}\n"
+    )
 
 
 def _write(path: Path, text: str) -> None:

@@ -55,10 +55,10 @@ def cache_root() -> Path:
     env = os.environ.get("IMCGEN_CACHE")
     if env:
         return Path(env) / "pyimclsts"
-    checkout = HERE.parents[1] / ".cache"
-    if os.access(HERE.parents[1], os.W_OK):
-        return checkout / "pyimclsts"
-    return Path.home() / ".cache" / "imcgen" / "pyimclsts"
+    repo = HERE.parents[1]
+    if (repo / "generator").is_dir():  # a checkout: beside the testees' own cache
+        return repo / ".cache" / "pyimclsts"
+    return Path.home() / ".cache" / "imcgen" / "pyimclsts"  # an installed imcgen
 
 
 def generate(spec_path: Path, cache: Path) -> Path:

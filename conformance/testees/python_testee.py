@@ -26,6 +26,27 @@ def _no_constants(name: str) -> Any:
     raise ValueError(f"{name} is not JSON")
 
 
+def describe(imc: Any) -> dict[str, Any]:
+    """The describe reply: each message's public constants, as the generated
+    package states them (not the spec's model)."""
+    prints = imc.WIRE_FINGERPRINTS
+    return {
+        "ok": True,
+        "messages": [
+            {
+                "id": m.ID,
+                "abbrev": m.ABBREV,
+                "fixed_size": m.FIXED_SIZE,
+                "min_size": m.MIN_SIZE,
+                "flags": list(m.FLAGS),
+                "deprecated": bool(m.DEPRECATED),
+                "fingerprint": prints.get(m.ID),
+            }
+            for m in imc.MESSAGES
+        ],
+    }
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--path", required=True, help="folder holding the imc package")
@@ -61,6 +82,8 @@ def main() -> int:
                     "spec_md5": imc.SPEC_MD5,
                     "messages": len(imc.MESSAGES),
                 }
+            if op == "describe":
+                return describe(imc)
             if op == "decode":
                 text = req.get("hex")
                 strict = req.get("strict", False)

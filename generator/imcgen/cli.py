@@ -26,6 +26,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "imcgen.preview",
         "serve live HTML docs of a spec on localhost, rebuilt on every change",
     ),
+    "conformance": (
+        "imcgen.conformance_cmd",
+        "run the conformance corpus against any implementation (--testee-command)",
+    ),
 }
 
 

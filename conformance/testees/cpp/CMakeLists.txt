@@ -12,6 +12,12 @@ add_subdirectory(${IMC_DIR} imc)
 
 add_executable(imc-testee testee.cpp)
 target_link_libraries(imc-testee PRIVATE imc::imc)
+# imc_describe_table.hpp, the list of message types the describe request walks
+# (conformance/backends/cpp.py writes it); without it describe is refused.
+set(IMC_TESTEE_DESCRIBE_DIR "" CACHE PATH "folder holding imc_describe_table.hpp")
+if(IMC_TESTEE_DESCRIBE_DIR)
+  target_include_directories(imc-testee PRIVATE ${IMC_TESTEE_DESCRIBE_DIR})
+endif()
 set_target_properties(imc-testee PROPERTIES CXX_EXTENSIONS OFF)
 
 # The libFuzzer target (clang only): -DIMC_TESTEE_FUZZ=ON builds imc-fuzz;

@@ -1,6 +1,7 @@
 // The cpp conformance testee: one JSON request per line on stdin, one JSON
 // reply per line on stdout (see ../shared/ARCHITECTURE.md).
 //   {"op":"info"}
+//   {"op":"describe"}
 //   {"op":"decode","hex":"54fe...","strict":false}
 //   {"op":"encode","message":M,"byte_order":"little"}
 // Every line gets a reply; a line that is not a request is a bad_value reply.
@@ -15,6 +16,12 @@
 
 #include "imc/imc.hpp"
 #include "imc/json.hpp"
+#include "imc/spec.hpp"
+#if __has_include("imc_describe_table.hpp")
+// IMC_TESTEE_MESSAGE_TYPES(X): every message type of the generated library,
+// written by conformance/backends/cpp.py from the generated headers.
+#include "imc_describe_table.hpp"
+#endif
 
 namespace {
 
@@ -67,6 +74,38 @@ std::string decode(const json::Value& request) {
   return out;
 }
 
+#ifdef IMC_TESTEE_MESSAGE_TYPES
+/// One entry of the describe reply, from the type's own constants. The
+/// generated C++ has no constants for flags or deprecation: those keys are left out.
+template <class T>
+void describe_one(std::string& out) {
+  if (out.back() != '[') out += ',';
+  out += "{\"id\":" + std::to_string(T::ID) + ",\"abbrev\":";
+  json::write_string(out, T::ABBREV);
+  out += ",\"fixed_size\":" + (T::IS_FIXED ? std::to_string(T::MIN_SIZE) : std::string("null"));
+  out += ",\"min_size\":" + std::to_string(T::MIN_SIZE) + ",\"fingerprint\":";
+  std::string_view print;
+  for (const auto& e : imc::spec::wire_fingerprints) {
+    if (e.id == T::ID) print = e.fingerprint;
+  }
+  json::write_string(out, print);
+  out += '}';
+}
+#endif
+
+std::string describe() {
+#ifdef IMC_TESTEE_MESSAGE_TYPES
+  std::string out = "{\"ok\":true,\"messages\":[";
+#define IMC_TESTEE_DESCRIBE(T) describe_one<imc::T>(out);
+  IMC_TESTEE_MESSAGE_TYPES(IMC_TESTEE_DESCRIBE)
+#undef IMC_TESTEE_DESCRIBE
+  out += "]}";
+  return out;
+#else
+  return error_reply({imc::Errc::bad_value, "describe: built without imc_describe_table.hpp"});
+#endif
+}
+
 std::string encode(const json::Value& request) {
   for (const json::Value::Member& m : request.members()) {
     if (m.key != "op" && m.key != "message" && m.key != "byte_order") {
@@ -101,6 +140,7 @@ std::string reply(const std::string& line) {
     return error_reply({imc::Errc::bad_value, "no op"});
   }
   if (op->text() == "info") return info();
+  if (op->text() == "describe") return describe();
   if (op->text() == "decode") return decode(*request);
   if (op->text() == "encode") return encode(*request);
   return error_reply({imc::Errc::bad_value, "unknown op"});

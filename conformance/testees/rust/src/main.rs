@@ -8,6 +8,11 @@ use imc::json::{from_hex, to_hex, Value};
 use imc::{decode_with, encode, ByteOrder, DecodeOptions, Error, ErrorKind, Packet};
 use serde_json::json;
 
+/// `describe_rows()`: every message type's constants (written by
+/// conformance/backends/rust.py for the crate the testee is built with; the copy
+/// here is for generated/rust).
+mod describe_table;
+
 /// Longer request lines are refused (a 65535-byte packet needs ~131 KB of hex).
 const MAX_LINE: usize = 1 << 22;
 
@@ -42,6 +47,7 @@ fn handle(line: &[u8]) -> Value {
             "spec_md5": imc::SPEC_MD5,
             "messages": imc::MESSAGE_COUNT,
         }),
+        Some("describe") => describe(),
         Some("decode") => {
             let Some(text) = req.get("hex").and_then(Value::as_str) else {
                 return error("bad_value", "decode needs 'hex' (string)");
@@ -80,6 +86,23 @@ fn handle(line: &[u8]) -> Value {
         }
         _ => error(ErrorKind::BadValue.as_str(), "unknown op"),
     }
+}
+
+/// The describe reply, from each message type's own constants. The generated
+/// crate has no constants for the minimum size, the flags or deprecation: those
+/// keys are left out.
+fn describe() -> Value {
+    let messages: Vec<Value> = describe_table::describe_rows()
+        .into_iter()
+        .map(|(id, abbrev, fixed)| {
+            let print = imc::WIRE_FINGERPRINTS
+                .iter()
+                .find(|(i, _)| *i == id)
+                .map(|(_, f)| *f);
+            json!({"id": id, "abbrev": abbrev, "fixed_size": fixed, "fingerprint": print})
+        })
+        .collect();
+    json!({"ok": true, "messages": messages})
 }
 
 fn main() -> io::Result<()> {
