@@ -95,11 +95,20 @@ def test_runner_passes_every_backend_on_every_spec(
                 cell = cells[check]
                 assert cell["total"] == total, (label, b, check, cell)
                 assert cell["passed"] + cell["expected_fail"] == total, (label, b, check, cell)
-        # imcpy took part wherever it knows messages, and agreed on all of them
-        if "imcpy" in rows:
-            for cell in rows["imcpy"].values():
+        # imcpy's serializer took part wherever it knows messages, and agreed on all of them
+        if runner.IMCPY_SERIALIZER in rows:
+            for cell in rows[runner.IMCPY_SERIALIZER].values():
                 assert cell["passed"] == cell["total"] > 0, (label, cell)
-    assert "imcpy" in doc["matrix"]["IMC-5.4.30"], "imcpy did not check IMC 5.4.30"
+    assert runner.IMCPY_SERIALIZER in doc["matrix"]["IMC-5.4.30"], "imcpy did not check IMC 5.4.30"
+    # the peers ran on 5.4.30 as testees: every check passed, or failed as their
+    # failure list says (the run's exit 0 says none changed), some not applicable
+    rows = doc["matrix"]["IMC-5.4.30"]
+    for peer in runner.discover_peers():
+        assert peer in rows, f"{peer} did not run on IMC 5.4.30"
+        for check, cell in rows[peer].items():
+            assert cell["misses"] == 0 and cell["passed"] + cell["expected_fail"] == cell["total"]
+        assert rows[peer]["decode"]["na"] > 0  # strict decoding: an API neither has
+        assert sum(c["expected_fail"] for c in rows[peer].values()) > 0
     with capsys.disabled():
         print(f"\nconformance/run over {len(SPECS)} specs x {BACKENDS}: {took:.1f} s")
 

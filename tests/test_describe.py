@@ -47,8 +47,13 @@ def differences(spec: Spec, reply: dict[str, Any]) -> list[str]:
     got = {e.get("id"): e for e in reply.get("messages", []) if isinstance(e, dict)}
     out = [f"{i}: not described" for i in sorted(set(want) - set(got))]
     out += [f"{i}: described but not in the spec" for i in sorted(set(got) - set(want))]
-    for i in sorted(set(want) & set(got)):
+    both = sorted(set(want) & set(got))
+    absent = [k for k in KEYS if both and all(k not in got[i] for i in both)]
+    out += [f"no message has {k} (the generated code states no such constant)" for k in absent]
+    for i in both:
         for k in KEYS:
+            if k in absent:
+                continue
             if k not in got[i]:
                 out.append(f"{want[i]['abbrev']} ({i}): no {k}")
             elif got[i][k] != want[i][k] or type(got[i][k]) is not type(want[i][k]):
@@ -75,10 +80,13 @@ def test_differences_are_found() -> None:
     bad = {"ok": True, "messages": [dict(m) for m in good["messages"][1:]]}
     bad["messages"][0]["min_size"] += 1
     del bad["messages"][1]["flags"]
+    for m in bad["messages"]:
+        del m["deprecated"]
     found = differences(spec, bad)
-    assert len(found) == 3, found
+    assert len(found) == 4, found
     assert any("not described" in d for d in found)
-    assert any("no flags" in d for d in found)
+    assert any(d.endswith("): no flags") for d in found)
+    assert "no message has deprecated (the generated code states no such constant)" in found
 
 
 @pytest.mark.parametrize("backend", runner.discover_backends())
