@@ -120,7 +120,9 @@ def test_imcgen_conformance_installed_outside_the_repo(tmp_path: Path) -> None:
     cells = doc["matrix"]["IMC-5.4.30"]["ref"]
     assert cells["decode"]["passed"] == cells["decode"]["total"] > 1400
     assert cells["rejects"]["passed"] == cells["rejects"]["total"] >= 15
-    assert cells["random"]["passed"] == cells["random"]["total"] == 2 * len(load(IMC_5_4_30).messages)
+    assert (
+        cells["random"]["passed"] == cells["random"]["total"] == 2 * len(load(IMC_5_4_30).messages)
+    )
     md = (tmp_path / "report" / "report.md").read_text()
     page = (tmp_path / "report" / "report.html").read_text()
     assert "| ref |" in md and "6e8033743562af8755e5e0350f6d63ca" in md and "IMC-5.4.30" in page

@@ -57,7 +57,9 @@ def differences(spec: Spec, reply: dict[str, Any]) -> list[str]:
             if k not in got[i]:
                 out.append(f"{want[i]['abbrev']} ({i}): no {k}")
             elif got[i][k] != want[i][k] or type(got[i][k]) is not type(want[i][k]):
-                out.append(f"{want[i]['abbrev']} ({i}): {k} {got[i][k]!r}, the model says {want[i][k]!r}")
+                out.append(
+                    f"{want[i]['abbrev']} ({i}): {k} {got[i][k]!r}, the model says {want[i][k]!r}"
+                )
     return out
 
 

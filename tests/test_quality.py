@@ -11,6 +11,7 @@ PYTHON_SOURCES = [
     "generator",
     "conformance/lib",
     "conformance/backends",
+    "conformance/peers",
     "conformance/testees",
     "tests",
     "benches/python",

@@ -75,7 +75,7 @@ def write_describe_table(project: Path, out_dir: Path) -> None:
     each one's constants). Rewritten only when it changes."""
     names = []
     for header in sorted((project / "include" / "imc" / "messages").glob("*.hpp")):
-        names += re.findall(r"^struct (\w+) final : Message \{", header.read_text(), re.M)
+        names += re.findall(r"^struct (\w+) final : Message \{", header.read_text(), re.MULTILINE)
     text = (
         "// Written by conformance/backends/cpp.py from the generated headers.\n"
         "#pragma once\n#define IMC_TESTEE_MESSAGE_TYPES(X)"

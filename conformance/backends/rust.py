@@ -99,7 +99,7 @@ def describe_table(crate: Path) -> str:
     the generated crate implements MessageType for, read from its constants."""
     names = []
     for src in sorted((crate / "src" / "messages").glob("*.rs")):
-        names += re.findall(r"^impl MessageType for (\w+) \{", src.read_text(), re.M)
+        names += re.findall(r"^impl MessageType for (\w+) \{", src.read_text(), re.MULTILINE)
     rows = "".join(f"        row!({n}),\n" for n in names)
     return (
         "// Written by conformance/backends/rust.py from the generated crate: every\n"

@@ -280,7 +280,9 @@ def build_file(case_file: Path) -> dict[str, bytes]:
     spec_rel, corpus = doc["spec"], doc["corpus"]
     spec = load(spec_path(spec_rel))
     if doc.get("spec_md5", spec.md5) != spec.md5:
-        raise CaseError(f"{case_file.name}: spec_md5 {doc['spec_md5']} is not {spec_rel}'s {spec.md5}")
+        raise CaseError(
+            f"{case_file.name}: spec_md5 {doc['spec_md5']} is not {spec_rel}'s {spec.md5}"
+        )
     codec = Codec(spec)
     out: dict[str, bytes] = {}
     built: dict[str, bytes] = {}
@@ -421,4 +423,8 @@ __all__ = [
     "build_all",
     "build_file",
     "corpus_dir_for",
-    "corpus_version", "dumps", "float_to_json", "load_vectors"]
+    "corpus_version",
+    "dumps",
+    "float_to_json",
+    "load_vectors",
+]

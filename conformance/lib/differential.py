@@ -315,7 +315,9 @@ def run(
 ) -> Result:
     cases = make_cases(spec, n, seed)
     reqs = [
-        {"op": "decode", "hex": b.hex(), "strict": strict} for _, b in cases for strict in (False, True)
+        {"op": "decode", "hex": b.hex(), "strict": strict}
+        for _, b in cases
+        for strict in (False, True)
     ]
     decoded: dict[str, list[dict[str, Any] | NoReply]] = {}
     reencoded: dict[str, dict[int, str | None]] = {}

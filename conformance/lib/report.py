@@ -44,19 +44,25 @@ def markdown(run: Run, argv: dict[str, Any]) -> str:
     out = [
         "# IMC conformance report",
         "",
-        f"Result: **{'OK' if run_ok(run) else 'FAILED'}** "
-        f"({len(run.misses)} misses, {len(run.errors)} errors). "
-        f"imcgen {_imcgen_version()}; random messages: {argv.get('random')} per message, "
-        f"seed {argv.get('seed')}.",
+        (
+            f"Result: **{'OK' if run_ok(run) else 'FAILED'}** "
+            f"({len(run.misses)} misses, {len(run.errors)} errors). "
+            f"imcgen {_imcgen_version()}; random messages: {argv.get('random')} per message, "
+            f"seed {argv.get('seed')}."
+        ),
         "",
-        "A cell is passed/total checks; *xf* counts failures the row's failure list names "
-        "(expected), *n/a* checks the implementation cannot express (an API it lacks; never "
-        "counted as passes), *MISSED* failures not listed or listed cases that pass.",
+        (
+            "A cell is passed/total checks; *xf* counts failures the row's failure list names "
+            "(expected), *n/a* checks the implementation cannot express (an API it lacks; never "
+            "counted as passes), *MISSED* failures not listed or listed cases that pass."
+        ),
         "",
         "## Specs and corpora",
         "",
-        "| spec | name, version | MD5 | wire fingerprint | messages | corpus | corpus version |"
-        " vectors |",
+        (
+            "| spec | name, version | MD5 | wire fingerprint | messages | corpus "
+            "| corpus version | vectors |"
+        ),
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for label, s in run.specs.items():
@@ -125,16 +131,23 @@ def page(run: Run, argv: dict[str, Any]) -> str:
     ok = run_ok(run)
     body = [
         "<h1>IMC conformance report</h1>",
-        f"<p>Result: <strong class='{'ok-badge' if ok else 'bad-badge'}'>"
-        f"{'OK' if ok else 'FAILED'}</strong> ({len(run.misses)} misses, {len(run.errors)} "
-        f"errors). imcgen {e(_imcgen_version())}; random messages: {e(str(argv.get('random')))} "
-        f"per message, seed {e(str(argv.get('seed')))}.</p>",
-        "<p>A cell is passed/total checks; <em>xf</em> counts failures the row's failure list "
-        "names (expected), <em>n/a</em> checks the implementation cannot express (never counted "
-        "as passes), <em>MISSED</em> failures not listed or listed cases that pass.</p>",
-        "<h2>Specs and corpora</h2><table><tr><th>spec</th><th>name, version</th><th>MD5</th>"
-        "<th>wire fingerprint</th><th>messages</th><th>corpus</th><th>corpus version</th>"
-        "<th>vectors</th></tr>",
+        (
+            f"<p>Result: <strong class='{'ok-badge' if ok else 'bad-badge'}'>"
+            f"{'OK' if ok else 'FAILED'}</strong> ({len(run.misses)} misses, "
+            f"{len(run.errors)} errors). imcgen {e(_imcgen_version())}; random messages: "
+            f"{e(str(argv.get('random')))} per message, seed {e(str(argv.get('seed')))}.</p>"
+        ),
+        (
+            "<p>A cell is passed/total checks; <em>xf</em> counts failures the row's failure "
+            "list names (expected), <em>n/a</em> checks the implementation cannot express "
+            "(never counted as passes), <em>MISSED</em> failures not listed or listed cases "
+            "that pass.</p>"
+        ),
+        (
+            "<h2>Specs and corpora</h2><table><tr><th>spec</th><th>name, version</th>"
+            "<th>MD5</th><th>wire fingerprint</th><th>messages</th><th>corpus</th>"
+            "<th>corpus version</th><th>vectors</th></tr>"
+        ),
     ]
     for label, s in run.specs.items():
         body.append(

@@ -89,14 +89,18 @@ def run(args: argparse.Namespace, prog: str) -> int:
     backends = args.backend if args.backend is not None else ([] if outside else known)
     unknown = [b for b in backends if b not in known]
     if unknown:
-        print(f"{prog}: unknown backend {', '.join(unknown)} (known: {', '.join(known)})",
-              file=sys.stderr)
+        print(
+            f"{prog}: unknown backend {', '.join(unknown)} (known: {', '.join(known)})",
+            file=sys.stderr,
+        )
         return 2
     peers = args.peer if args.peer else ([] if args.no_peers or outside else peers_known)
     unknown = [p for p in peers if p not in peers_known]
     if unknown:
-        print(f"{prog}: unknown peer {', '.join(unknown)} (known: {', '.join(peers_known)})",
-              file=sys.stderr)
+        print(
+            f"{prog}: unknown peer {', '.join(unknown)} (known: {', '.join(peers_known)})",
+            file=sys.stderr,
+        )
         return 2
     if args.failures is not None and args.testee_command is None:
         print(f"{prog}: --failures goes with --testee-command", file=sys.stderr)

@@ -544,7 +544,9 @@ def run_rows(
         vectors = corpus.load_vectors(d) if d is not None and d.is_dir() else []
         run.specs[label]["vectors"] = len(vectors)
         if not vectors:
-            run.notes.append(f"{label}: no corpus for this spec (MD5 {spec.md5}): random checks only")
+            run.notes.append(
+                f"{label}: no corpus for this spec (MD5 {spec.md5}): random checks only"
+            )
         cases = random_messages(spec, n_random, seed)
         log(f"{label}: {len(vectors)} vectors, {len(cases)} random messages")
         hexes_by_backend: dict[str, dict[str, str]] = {}

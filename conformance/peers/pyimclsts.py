@@ -32,4 +32,9 @@ def applies(spec: Any) -> bool:
 
 
 def command() -> list[str]:
-    return [sys.executable, str(HERE.parent / "testees" / "pyimclsts_testee.py"), "--spec", "{spec}"]
+    return [
+        sys.executable,
+        str(HERE.parent / "testees" / "pyimclsts_testee.py"),
+        "--spec",
+        "{spec}",
+    ]

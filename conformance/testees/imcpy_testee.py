@@ -137,9 +137,12 @@ def _has_null_element(spec: Spec, m: Any) -> bool:
         v = m.get("fields", {}).get(f.abbrev) if isinstance(m.get("fields"), dict) else None
         if f.type.kind == "message" and _has_null_element(spec, v):
             return True
-        if f.type.kind == "message-list" and isinstance(v, list):
-            if any(e is None or _has_null_element(spec, e) for e in v):
-                return True
+        if (
+            f.type.kind == "message-list"
+            and isinstance(v, list)
+            and any(e is None or _has_null_element(spec, e) for e in v)
+        ):
+            return True
     return False
 
 
@@ -148,7 +151,9 @@ def _unknown_key(spec: Spec, m: Any, top: bool) -> str:
     imcpy would take `camid` for `camId` (its attributes are lower-cased)."""
     if not isinstance(m, dict):
         return ""
-    allowed = {"abbrev", "fields"} | ({"extra", "timestamp", "src", "src_ent", "dst", "dst_ent"} if top else set())
+    allowed = {"abbrev", "fields"} | (
+        {"extra", "timestamp", "src", "src_ent", "dst", "dst_ent"} if top else set()
+    )
     for k in m:
         if k not in allowed:
             return f"unknown key {k!r}"
@@ -160,7 +165,13 @@ def _unknown_key(spec: Spec, m: Any, top: bool) -> str:
     for k, v in fields.items():
         if k not in names:
             return f"{msg.abbrev} has no field {k!r}"
-        inner = [v] if names[k].type.kind == "message" else v if names[k].type.kind == "message-list" else []
+        inner = (
+            [v]
+            if names[k].type.kind == "message"
+            else v
+            if names[k].type.kind == "message-list"
+            else []
+        )
         for e in inner if isinstance(inner, list) else []:
             why = _unknown_key(spec, e, False)
             if why:

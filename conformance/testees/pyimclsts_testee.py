@@ -93,8 +93,10 @@ def generate(spec_path: Path, cache: Path) -> Path:
 
 class Adapter:
     def __init__(self, spec: Spec) -> None:
-        import pyimclsts.core as core  # type: ignore[import-untyped]
-        import pyimclsts.network as network  # type: ignore[import-untyped]
+        from pyimclsts import (
+            core,  # type: ignore[import-untyped]
+            network,  # type: ignore[import-untyped]
+        )
 
         self.spec = spec
         self.core = core
@@ -174,7 +176,11 @@ class Adapter:
             if k not in ("abbrev", "fields", "extra", *HEADER_DEFAULTS):
                 return _error("bad_value", f"unknown key {k!r}")
         if extra is not None:
-            return {"ok": False, "error": "unsupported", "detail": "pyimclsts cannot write leftover payload bytes"}
+            return {
+                "ok": False,
+                "error": "unsupported",
+                "detail": "pyimclsts cannot write leftover payload bytes",
+            }
         try:
             obj = self._object(m)
             header = []
@@ -314,7 +320,11 @@ def handle(adapter: Adapter, spec: Spec, req: Any) -> dict[str, Any]:
         }
     if op == "decode":
         if req.get("strict"):
-            return {"ok": False, "error": "unsupported", "detail": "pyimclsts has no strict decoding"}
+            return {
+                "ok": False,
+                "error": "unsupported",
+                "detail": "pyimclsts has no strict decoding",
+            }
         try:
             buf = bytes.fromhex(req["hex"])
         except (KeyError, TypeError, ValueError):

@@ -1,0 +1,117 @@
+"""conformance/differential: 10,000 hostile packets (mutated corpus vectors and
+random messages, half with size and CRC made right) through every backend,
+normal and strict, and every backend agrees on every one; a backend planted with
+a fault is caught, and the disagreement comes out as a corpus case."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import EDGE_SPEC, ROOT
+from imcgen.spec import load
+
+sys.path.insert(0, str(ROOT / "conformance" / "lib"))
+
+import differential
+import runner
+from refcodec import Codec, CodecError
+
+CASES = 10000
+
+
+def test_cases_reach_the_payload_checks() -> None:
+    """The mutations make every kind of packet: some decode, and (with the CRC
+    made right) every payload error kind comes up, not only bad_crc."""
+    spec = load(EDGE_SPEC)
+    codec = Codec(spec)
+    kinds: dict[str, int] = {}
+    for _, b in differential.make_cases(spec, 3000, 1):
+        try:
+            codec.decode(b)
+            k = "ok"
+        except CodecError as e:
+            k = e.kind
+        kinds[k] = kinds.get(k, 0) + 1
+    for k in ("ok", "bad_crc", "truncated", "bad_payload", "bad_inline"):
+        assert kinds.get(k, 0) > 10, kinds
+    assert kinds.get("unknown_message", 0) > 0 and kinds.get("too_deep", 0) > 0, kinds
+    assert differential.make_cases(spec, 50, 4) == differential.make_cases(spec, 50, 4)
+
+
+def test_every_backend_agrees_on_hostile_packets(capsys: pytest.CaptureFixture[str]) -> None:
+    t0 = time.monotonic()
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "conformance" / "differential"),
+            "--spec",
+            str(EDGE_SPEC),
+            "--cases",
+            str(CASES),
+            "--seed",
+            "1",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=3000,
+        check=False,
+    )
+    last = proc.stdout.strip().splitlines()[-1] if proc.stdout.strip() else ""
+    with capsys.disabled():
+        print(f"\nconformance/differential: {last} ({time.monotonic() - t0:.0f} s with builds)")
+    assert proc.returncode == 0, (proc.stdout[-4000:], proc.stderr[-2000:])
+    assert f"{CASES} cases" in last and "0 disagreements" in last
+    assert f"by {len(runner.discover_backends())} backends" in last
+
+
+FAULTY = """
+import json, sys
+sys.path.insert(0, {lib!r})
+from imcgen.spec import load
+from refcodec import Codec, CodecError
+spec = load(sys.argv[1])
+codec = Codec(spec)
+for line in sys.stdin:
+    req = json.loads(line)
+    if req["op"] == "info":
+        reply = {{"ok": True, "backend": "faulty", "spec_md5": spec.md5, "messages": 1}}
+    elif req["op"] == "decode":
+        try:
+            m = codec.decode(bytes.fromhex(req["hex"]), strict=req.get("strict", False))
+            reply = {{"ok": True, "message": m}}
+        except CodecError as e:
+            # a reader that calls a bad inline id a payload error
+            reply = {{"ok": False, "error": "bad_payload" if e.kind == "bad_inline" else e.kind}}
+    else:
+        reply = {{"ok": True, "hex": codec.encode(req["message"], req.get("byte_order", "little")).hex()}}
+    print(json.dumps(reply), flush=True)
+"""
+
+
+def test_a_disagreement_becomes_a_corpus_case(tmp_path: Path) -> None:
+    script = tmp_path / "faulty.py"
+    script.write_text(FAULTY.format(lib=str(ROOT / "conformance" / "lib")))
+    spec = load(EDGE_SPEC)
+    result = differential.run(
+        spec,
+        EDGE_SPEC,
+        ["python-pure", "faulty"],
+        600,
+        2,
+        log=lambda s: None,
+        argv_for={"faulty": [sys.executable, str(script), str(EDGE_SPEC)]},
+    )
+    assert not result.errors, result.errors
+    assert result.disagreements, "the planted fault was not found"
+    for d in result.disagreements:
+        assert d.outcomes["faulty"] == "error bad_payload", d.outcomes
+        assert d.outcomes["python-pure"] == "error bad_inline", d.outcomes
+        case = d.case(spec, "differential-x")
+        assert case["error"] == "bad_inline" and bytes.fromhex(case["hex"]) == d.packet
+        json.dumps(case)  # ready to paste into cases/edge.json
