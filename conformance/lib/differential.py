@@ -322,7 +322,7 @@ def run(
     decoded: dict[str, list[dict[str, Any] | NoReply]] = {}
     reencoded: dict[str, dict[int, str | None]] = {}
     errors: list[str] = []
-    t0 = time.monotonic()
+    seconds = 0.0  # in requests (testee builds and starts left out)
     for b in backends:
         t = Testee(b, spec_path, argv=(argv_for or {}).get(b))
         info = t.start()
@@ -361,8 +361,9 @@ def run(
                 errors.append(f"{b}: the testee was restarted {t.restarts} times")
         finally:
             t.stop()
-        log(f"  {b}: {len(reqs)} decodes in {time.monotonic() - t1:.1f} s")
-    seconds = time.monotonic() - t0
+        took = time.monotonic() - t1
+        seconds += took
+        log(f"  {b}: {len(reqs)} decodes and {len(enc_reqs)} re-encodes in {took:.1f} s")
     codec = Codec(spec)
     found: list[Disagreement] = []
     names = list(decoded)
