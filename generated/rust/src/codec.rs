@@ -135,7 +135,8 @@ pub fn read_inline_any_into<O: Order>(
     read_element_into(r, id, v.get_or_insert_with(Box::default), depth)
 }
 
-/// The checks before an element of a group or of any type: allowed, then not too deep.
+/// The checks before an element of a group or of any type: allowed (for any
+/// type: an id the spec has), then not too deep.
 fn check_element<O: Order>(
     r: &Reader<'_, O>,
     id: u16,
@@ -145,7 +146,14 @@ fn check_element<O: Order>(
     if !allows(allowed, id) {
         return Err(not_allowed());
     }
+    if allowed.is_none() && crate::abbrev_of(id).is_none() {
+        return Err(unknown_id());
+    }
     check_depth(depth + 1, r.max_depth())
+}
+
+fn unknown_id() -> Error {
+    Error::new(ErrorKind::BadInline, "an inline message of an unknown id")
 }
 
 fn read_element_into<O: Order>(
@@ -157,10 +165,7 @@ fn read_element_into<O: Order>(
     if m.decode_id_into_at(id, r, depth + 1)? {
         Ok(())
     } else {
-        Err(Error::new(
-            ErrorKind::BadInline,
-            "an inline message of an unknown id",
-        ))
+        Err(unknown_id())
     }
 }
 
