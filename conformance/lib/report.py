@@ -39,6 +39,11 @@ def _imcgen_version() -> str:
         return "?"
 
 
+def _ran(run: Run, row: str) -> str:
+    labels = run.ran.get(row)
+    return ", ".join(labels) if labels else "none of these specs (it applies to others)"
+
+
 def markdown(run: Run, argv: dict[str, Any]) -> str:
     mx = run.matrix()
     out = [
@@ -71,9 +76,9 @@ def markdown(run: Run, argv: dict[str, Any]) -> str:
             f"| {s['messages']} | {s['corpus'] or '-'} | `{s['corpus_version'] or '-'}` "
             f"| {s.get('vectors', 0)} |"
         )
-    out += ["", "## Implementations", "", "| row | what |", "| --- | --- |"]
+    out += ["", "## Implementations", "", "| row | what | ran on |", "| --- | --- | --- |"]
     for row, what in run.rows.items():
-        out.append(f"| {row} | {what} |")
+        out.append(f"| {row} | {what} | {_ran(run, row)} |")
     for label, rows in mx.items():
         out += ["", f"## {label}", "", "| row | " + " | ".join(CHECKS) + " | passed |"]
         out.append("| --- |" + " --- |" * (len(CHECKS) + 1))
@@ -157,9 +162,11 @@ def page(run: Run, argv: dict[str, Any]) -> str:
             f"<td><code>{e(s['corpus_version'] or '-')}</code></td>"
             f"<td class='num'>{s.get('vectors', 0)}</td></tr>"
         )
-    body.append("</table><h2>Implementations</h2><table><tr><th>row</th><th>what</th></tr>")
+    body.append(
+        "</table><h2>Implementations</h2><table><tr><th>row</th><th>what</th><th>ran on</th></tr>"
+    )
     for row, what in run.rows.items():
-        body.append(f"<tr><td>{e(row)}</td><td>{e(what)}</td></tr>")
+        body.append(f"<tr><td>{e(row)}</td><td>{e(what)}</td><td>{e(_ran(run, row))}</td></tr>")
     body.append("</table>")
     for label, rows in mx.items():
         body.append(f"<h2>{e(label)}</h2><table><tr><th>row</th>")

@@ -167,6 +167,8 @@ class Run:
     rows: dict[str, str] = field(default_factory=dict)
     #: row -> its failure list
     failure_lists: dict[str, FailureList] = field(default_factory=dict)
+    #: row -> the spec labels it ran on
+    ran: dict[str, list[str]] = field(default_factory=dict)
     #: spec label -> {path, name, version, md5, wire_fingerprint, messages, corpus, corpus_version, vectors}
     specs: dict[str, dict[str, Any]] = field(default_factory=dict)
 
@@ -554,6 +556,7 @@ def run_rows(
             if row.applies is not None and not row.applies(spec):
                 continue
             ran.setdefault(row.name, set()).add(label)
+            run.ran.setdefault(row.name, []).append(label)
             b = row.name
             t0 = time.monotonic()
             argv = row.argv(path)
@@ -594,6 +597,10 @@ def run_rows(
                 f"{label}: testees agree byte-for-byte on {agree}/{len(cases)} random messages"
             )
         if imcpy_spec is not None:
+            run.rows.setdefault(
+                IMCPY_SERIALIZER, "DUNE's serializer through imcpy, called in-process (encode only)"
+            )
+            run.ran.setdefault(IMCPY_SERIALIZER, []).append(label)
             check_imcpy(run, spec, label, vectors, cases, imcpy_spec)
     for row in rows:
         for p in row.failures.patterns:
