@@ -95,8 +95,8 @@ def stage(crate: Path, dest: Path, name: str) -> None:
 
 
 def describe_table(crate: Path) -> str:
-    """src/describe_table.rs of the testee: (ID, ABBREV, FIXED_SIZE) of every type
-    the generated crate implements MessageType for, read from its constants."""
+    """src/describe_table.rs of the testee: the public constants of every type the
+    generated crate implements MessageType for, read from the type itself."""
     names = []
     for src in sorted((crate / "src" / "messages").glob("*.rs")):
         names += re.findall(r"^impl MessageType for (\w+) \{", src.read_text(), re.MULTILINE)
@@ -105,13 +105,29 @@ def describe_table(crate: Path) -> str:
         "// Written by conformance/backends/rust.py from the generated crate: every\n"
         "// message type's constants, for the testee's describe request.\n"
         "use imc::MessageType;\n\n"
+        "/// One message type's public constants.\n"
+        "pub struct Row {\n"
+        "    pub id: u16,\n"
+        "    pub abbrev: &'static str,\n"
+        "    pub fixed_size: Option<usize>,\n"
+        "    pub min_size: usize,\n"
+        "    pub flags: &'static [&'static str],\n"
+        "    pub deprecated: bool,\n"
+        "}\n\n"
         "macro_rules! row {\n"
         "    ($t:ident) => {\n"
-        "        (imc::$t::ID, imc::$t::ABBREV, imc::$t::FIXED_SIZE)\n"
+        "        Row {\n"
+        "            id: imc::$t::ID,\n"
+        "            abbrev: imc::$t::ABBREV,\n"
+        "            fixed_size: imc::$t::FIXED_SIZE,\n"
+        "            min_size: imc::$t::MIN_SIZE,\n"
+        "            flags: imc::$t::FLAGS,\n"
+        "            deprecated: imc::$t::DEPRECATED,\n"
+        "        }\n"
         "    };\n"
         "}\n\n"
-        "/// (id, abbrev, fixed payload size) of every message type.\n"
-        "pub fn describe_rows() -> Vec<(u16, &'static str, Option<usize>)> {\n"
+        "/// The constants of every message type.\n"
+        "pub fn describe_rows() -> Vec<Row> {\n"
         f"    vec![\n{rows}    ]\n}}\n"
     )
 

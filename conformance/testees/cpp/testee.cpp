@@ -75,15 +75,21 @@ std::string decode(const json::Value& request) {
 }
 
 #ifdef IMC_TESTEE_MESSAGE_TYPES
-/// One entry of the describe reply, from the type's own constants. The
-/// generated C++ has no constants for flags or deprecation: those keys are left out.
+/// One entry of the describe reply, from the type's own constants.
 template <class T>
 void describe_one(std::string& out) {
   if (out.back() != '[') out += ',';
   out += "{\"id\":" + std::to_string(T::ID) + ",\"abbrev\":";
   json::write_string(out, T::ABBREV);
   out += ",\"fixed_size\":" + (T::IS_FIXED ? std::to_string(T::MIN_SIZE) : std::string("null"));
-  out += ",\"min_size\":" + std::to_string(T::MIN_SIZE) + ",\"fingerprint\":";
+  out += ",\"min_size\":" + std::to_string(T::MIN_SIZE) + ",\"flags\":[";
+  for (std::size_t i = 0; i < T::FLAGS.size(); ++i) {
+    if (i > 0) out += ',';
+    json::write_string(out, T::FLAGS[i]);
+  }
+  out += "],\"deprecated\":";
+  out += T::DEPRECATED ? "true" : "false";
+  out += ",\"fingerprint\":";
   std::string_view print;
   for (const auto& e : imc::spec::wire_fingerprints) {
     if (e.id == T::ID) print = e.fingerprint;

@@ -94,12 +94,20 @@ fn handle(line: &[u8]) -> Value {
 fn describe() -> Value {
     let messages: Vec<Value> = describe_table::describe_rows()
         .into_iter()
-        .map(|(id, abbrev, fixed)| {
+        .map(|row| {
             let print = imc::WIRE_FINGERPRINTS
                 .iter()
-                .find(|(i, _)| *i == id)
+                .find(|(i, _)| *i == row.id)
                 .map(|(_, f)| *f);
-            json!({"id": id, "abbrev": abbrev, "fixed_size": fixed, "fingerprint": print})
+            json!({
+                "id": row.id,
+                "abbrev": row.abbrev,
+                "fixed_size": row.fixed_size,
+                "min_size": row.min_size,
+                "flags": row.flags,
+                "deprecated": row.deprecated,
+                "fingerprint": print,
+            })
         })
         .collect();
     json!({"ok": true, "messages": messages})
