@@ -3,15 +3,65 @@
 from __future__ import annotations
 
 import argparse
+import multiprocessing
+import os
 import sys
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from . import backends
+from .model import Spec
 from .render import write_tree
 from .spec import load
 
 DEFAULT_SPEC = "spec/IMC.xml"
 DEFAULT_OUT = "generated"
+
+
+#: backends rendered together in one worker: they read one context (the PyO3 crate
+#: wraps the Rust crate), which each process would otherwise build again
+TOGETHER = (("rust", "pyo3"),)
+
+_SPEC: Spec | None = None  # the spec a forked worker renders (set before the fork)
+
+
+def _render(names: tuple[str, ...]) -> dict[str, dict[str, str | bytes]]:
+    assert _SPEC is not None
+    mods = backends.available()
+    return {name: mods[name].render(_SPEC) for name in names}
+
+
+def _batches(selected: list[str]) -> list[tuple[str, ...]]:
+    """The selected backends in the groups a worker renders together."""
+    batches: list[tuple[str, ...]] = []
+    left = list(selected)
+    for group in TOGETHER:
+        both = tuple(n for n in group if n in left)
+        if len(both) > 1:
+            batches.append(both)
+            left = [n for n in left if n not in both]
+    return batches + [(n,) for n in left]
+
+
+def render_backends(spec: Spec, names: list[str]) -> dict[str, dict[str, str | bytes]]:
+    """Each named backend's files, rendered in parallel over the machine's cores
+    (forked workers that share the loaded spec) when there are several, in this
+    process otherwise. Rendering is deterministic either way."""
+    global _SPEC
+    batches = _batches(names)
+    workers = min(len(batches), os.cpu_count() or 1)
+    if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return {name: backends.available()[name].render(spec) for name in names}
+    _SPEC = spec
+    try:
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            done: dict[str, dict[str, str | bytes]] = {}
+            for part in pool.map(_render, batches):
+                done.update(part)
+    finally:
+        _SPEC = None
+    return {name: done[name] for name in names}
 
 
 def generate(
@@ -20,14 +70,12 @@ def generate(
     """Generate the named backends (all by default) into out/<backend>/.
     Returns the paths written or removed, relative to out."""
     spec = load(spec_path)
-    mods = backends.available()
-    selected = names or list(mods)
+    selected = names or list(backends.available())
+    rendered = render_backends(spec, selected)
     changed: list[str] = []
+    log = None if quiet else (lambda s: print(s, file=sys.stderr))
     for name in selected:
-        mod = mods[name]
-        files = mod.render(spec)
-        log = None if quiet else (lambda s: print(s, file=sys.stderr))
-        for rel in write_tree(Path(out) / name, files, log=log):
+        for rel in write_tree(Path(out) / name, rendered[name], log=log):
             changed.append(f"{name}/{rel}")
     return changed
 
