@@ -75,6 +75,8 @@ RESERVED_MODULE_NAMES = frozenset(
         "DEFAULT_MAX_DEPTH",
         "ERROR_KINDS",
         "FieldInfo",
+        "Frame",
+        "Framer",
         "IMCError",
         "IMPLEMENTATION",
         "MESSAGES",
@@ -83,10 +85,12 @@ RESERVED_MODULE_NAMES = frozenset(
         "SPEC_MD5",
         "SPEC_NAME",
         "SPEC_VERSION",
+        "Skipped",
         "crc16",
         "decode",
         "encode",
         "enum",
+        "frames",
         "from_json",
         "pair",
         *RUNTIME_HELPERS,
@@ -518,9 +522,13 @@ def ruff_format(text: str, filename: str) -> str:
     return _ruff(["format"], fixed, filename)
 
 
-def runtime_file(spec: Spec, banner: str) -> str:
-    source = (runtime_root() / "runtime.py").read_text(encoding="utf-8")
-    note = "# Copied from runtime/python/runtime.py by imcgen: do not edit here, edit that file."
+#: the hand-written runtime modules copied into imc/_pure/
+RUNTIME_FILES = ("runtime.py", "framer.py")
+
+
+def runtime_file(spec: Spec, banner: str, name: str = "runtime.py") -> str:
+    source = (runtime_root() / name).read_text(encoding="utf-8")
+    note = f"# Copied from runtime/python/{name} by imcgen: do not edit here, edit that file."
     return f"{banner}\n{note}\n{source}"
 
 
@@ -536,9 +544,9 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     ):
         text = env.get_template(tpl).render(**ctx)
         files[out] = ruff_format(text, out)
-    files["imc/_pure/runtime.py"] = ruff_format(
-        runtime_file(spec, str(banner)), "imc/_pure/runtime.py"
-    )
+    for name in RUNTIME_FILES:
+        rel = f"imc/_pure/{name}"
+        files[rel] = ruff_format(runtime_file(spec, str(banner), name), rel)
     files["imc/py.typed"] = f"{banner}\n"
     # one package, two implementations: maturin builds the compiled imc._native from
     # ../pyo3 into this folder, and `import imc` switches to it when it is there
