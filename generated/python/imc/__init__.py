@@ -16,6 +16,7 @@ byte string survives a round trip.
 This is the pure-Python implementation (``imc._pure``).
 """
 
+from ._pure.framer import Frame, Framer, Skipped, frames
 from ._pure.messages import (
     MESSAGES,
     SPEC_MD5,
@@ -70,9 +71,12 @@ __all__ = [
     "BadSync",
     "BadValue",
     "Event",
+    "Frame",
+    "Framer",
     "IMCError",
     "Message",
     "OutOfRange",
+    "Skipped",
     "TooDeep",
     "TooLong",
     "TrexAttribute",
@@ -86,6 +90,7 @@ __all__ = [
     "crc16",
     "decode",
     "encode",
+    "frames",
     "from_json",
 ]
 
