@@ -1,0 +1,1521 @@
+"""LSF logs: DUNE's log files, read and written.
+
+DUNE logs into a folder ``log/<system>/<date>/<time>[_<label>]/`` holding
+``Data.lsf.gz`` (the packets back to back, no file header; the gzip stream is made of
+many members), ``IMC.xml.gz`` (the spec DUNE was built with), ``Config.ini`` and
+``Output.txt``. This module opens such a folder or a data file (``.lsf``, ``.lsf.gz``
+with any number of members, ``.lsf.bz2``; the compression is told by the first bytes,
+not the name) and gives its packets, raw or decoded, and tables of one message::
+
+    from imc import lsf
+    with lsf.open("log/lauv-xplore-1/20261217/082435_rows") as log:
+        for msg in log.messages("EstimatedState", src_ent=None, start=t0, end=t1):
+            ...
+        table = log.table("EstimatedState", fields=["x", "y", "depth"])  # numpy columns
+    lsf.read_table(path, "EstimatedState").to_pandas()
+
+Nothing is lost silently:
+
+- Bytes that are not packets (garbage, a bad CRC, a packet cut short) are skipped
+  with the rules of ``imc.Framer`` and counted in ``log.stats.skipped``.
+- A gzip stream cut short yields every packet before the cut and a ``LogWarning``
+  (``log.problems`` keeps it); a corrupt one raises ``LogError`` after every packet
+  before the damage has been yielded.
+- A packet whose id this package does not know, or whose layout differs between
+  the log's own spec and this package (compared through the wire fingerprints), is
+  given as a raw ``Packet`` and counted in ``log.stats.raw``; one warning names the
+  messages of the log's spec that this package will not decode.
+
+This module is the same in both implementations of the package (pure Python and
+compiled): it uses only the package's public API. Reading is fastest with numpy
+installed (packets are then found and checked vectorised, and fixed-size messages
+become columns without one Python object per message); without numpy it uses
+``imc.Framer``. ``Table.to_arrow()`` needs pyarrow and ``Table.to_pandas()`` pandas.
+"""
+
+from __future__ import annotations
+
+import builtins
+import bz2
+import gzip
+import hashlib
+import os
+import struct
+import warnings
+import zlib
+from collections import Counter
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, BinaryIO, NamedTuple, Self
+from xml.etree import ElementTree
+
+from . import (
+    MESSAGES,
+    SPEC_MD5,
+    SPEC_VERSION,
+    WIRE_FINGERPRINTS,
+    Frame,
+    Framer,
+    IMCError,
+    Message,
+    Skipped,
+    crc16,
+    decode,
+    encode,
+)
+
+try:
+    import numpy as _np
+except ImportError:  # numpy is optional: reading falls back to imc.Framer
+    _np = None
+
+__all__ = [
+    "LogError",
+    "LogReader",
+    "LogSpec",
+    "LogStats",
+    "LogWarning",
+    "LogWriter",
+    "Packet",
+    "Table",
+    "open",
+    "read_table",
+]
+
+HEADER_SIZE = 20
+FOOTER_SIZE = 2
+MAX_PACKET_SIZE = 65535
+#: names of a log folder's data file, in the order they are looked for
+DATA_NAMES = ("Data.lsf.gz", "Data.lsf", "Data.lsf.bz2")
+SPEC_NAMES = ("IMC.xml.gz", "IMC.xml")
+#: decompressed bytes indexed at once (a block); a packet may span two blocks
+BLOCK_SIZE = 8 << 20
+_READ_SIZE = 1 << 20
+_HEADER = (struct.Struct("<HHHdHBHB"), struct.Struct(">HHHdHBHB"))
+
+
+class LogError(Exception):
+    """A log that cannot be read on: not a log, corrupt compression, unreadable spec."""
+
+
+class LogWarning(UserWarning):
+    """Something in a log that was read around: a cut gzip stream, messages of the
+    log's spec this package does not decode."""
+
+
+class Packet(NamedTuple):
+    """One packet of a log, not decoded: its header fields and its bytes."""
+
+    #: offset of the packet in the (decompressed) data
+    offset: int
+    mgid: int
+    timestamp: float
+    src: int
+    src_ent: int
+    dst: int
+    dst_ent: int
+    #: the whole packet, header to CRC
+    data: bytes
+
+    @property
+    def payload(self) -> bytes:
+        return self.data[HEADER_SIZE:-FOOTER_SIZE]
+
+    @property
+    def big_endian(self) -> bool:
+        return self.data[0] == 0xFE
+
+
+# -- the log's own spec ----------------------------------------------------------------
+
+
+@dataclass
+class LogSpec:
+    """What this module reads of an IMC.xml (a log's own spec): message names, field
+    types, enumeration names, and each message's wire fingerprint (the format of
+    ``imcgen.fingerprint``, computed here with the standard library)."""
+
+    version: str
+    md5: str
+    #: id -> abbrev
+    names: dict[int, str]
+    #: id -> wire fingerprint
+    fingerprints: dict[int, str]
+    #: abbrev -> field abbrev -> {value: name} for enumerated and bitfield fields
+    enums: dict[str, dict[str, dict[int, str]]]
+    #: the XML itself
+    xml: bytes = b""
+
+    @classmethod
+    def parse(cls, xml: bytes) -> LogSpec:
+        if b"<!DOCTYPE" in xml[:4096] or b"<!ENTITY" in xml:
+            raise LogError("the spec holds a DTD or entity declaration")
+        try:
+            root = ElementTree.fromstring(xml)
+        except ElementTree.ParseError as e:
+            raise LogError(f"the spec is not well-formed XML ({e})") from None
+        if root.tag != "messages":
+            raise LogError(f"the spec's root element is <{root.tag}>, not <messages>")
+        ids: dict[str, int] = {}
+        for m in root.findall("message"):
+            try:
+                ids[m.get("abbrev", "")] = int(m.get("id", ""), 0)
+            except ValueError:
+                raise LogError(f"message {m.get('abbrev')!r} has no numeric id") from None
+        groups = {
+            g.get("abbrev", ""): [t.get("abbrev", "") for t in g.findall("message-type")]
+            for g in root.findall("message-groups/message-group")
+        }
+        defs: dict[str, dict[int, str]] = {}
+        for kind in ("enumerations", "bitfields"):
+            for d in root.findall(f"{kind}/def"):
+                defs[f"{kind}:{d.get('abbrev')}"] = _values(d)
+        names: dict[int, str] = {}
+        prints: dict[int, str] = {}
+        enums: dict[str, dict[str, dict[int, str]]] = {}
+        for m in root.findall("message"):
+            abbrev = m.get("abbrev", "")
+            ident = ids[abbrev]
+            names[ident] = abbrev
+            lines = ["imc-layout/1", f"message {ident}"]
+            for f in m.findall("field"):
+                wire = f.get("type", "")
+                if wire in ("message", "message-list"):
+                    lines.append(f"field {wire} {_constraint(f.get('message-type'), ids, groups)}")
+                else:
+                    lines.append(f"field {wire}")
+                values = _values(f)
+                if f.get("enum-def"):
+                    values = defs.get(f"enumerations:{f.get('enum-def')}", {})
+                elif f.get("bitfield-def"):
+                    values = defs.get(f"bitfields:{f.get('bitfield-def')}", {})
+                if values:
+                    enums.setdefault(abbrev, {})[f.get("abbrev", "")] = values
+            text = "".join(line + "\n" for line in lines)
+            prints[ident] = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+        return cls(
+            version=root.get("version", "?"),
+            md5=hashlib.md5(xml).hexdigest(),
+            names=names,
+            fingerprints=prints,
+            enums=enums,
+            xml=xml,
+        )
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> LogSpec:
+        data = Path(path).read_bytes()
+        if data[:2] == b"\x1f\x8b":
+            try:
+                data = gzip.decompress(data)
+            except (OSError, EOFError, zlib.error) as e:
+                raise LogError(f"{path}: corrupt gzip ({e})") from None
+        return cls.parse(data)
+
+
+def _values(el: ElementTree.Element) -> dict[int, str]:
+    out: dict[int, str] = {}
+    for v in el.findall("value"):
+        try:
+            out[int(v.get("id", ""), 0)] = v.get("abbrev", "")
+        except ValueError:
+            continue
+    return out
+
+
+def _constraint(target: str | None, ids: dict[str, int], groups: dict[str, list[str]]) -> str:
+    if target is None:
+        return "*"
+    if target in groups and target not in ids:
+        members = sorted({ids[a] for a in groups[target] if a in ids})
+    elif target in ids:
+        members = [ids[target]]
+    else:
+        members = []
+    return "{" + ",".join(str(i) for i in members) + "}"
+
+
+# -- bytes: files, gzip members, bz2 streams ------------------------------------------------
+
+
+def _chunks(path: Path, problems: list[str]) -> Iterator[bytes]:
+    """The decompressed bytes of a data file, in pieces. A cut compressed stream
+    ends the data with a problem noted; a corrupt one raises LogError (after the
+    bytes before it were given)."""
+    with builtins.open(path, "rb") as f:
+        head = f.read(3)
+        f.seek(0)
+        if head[:2] == b"\x1f\x8b":
+            yield from _gzip_chunks(f, path, problems)
+        elif head == b"BZh":
+            yield from _bz2_chunks(f, path, problems)
+        else:
+            while chunk := f.read(_READ_SIZE * 8):
+                yield chunk
+
+
+def _gzip_chunks(f: BinaryIO, path: Path, problems: list[str]) -> Iterator[bytes]:
+    """Every member of a gzip stream, one after the other (DUNE starts a new member
+    about every 128 KiB and at each flush)."""
+    d = zlib.decompressobj(31)
+    member, fed, consumed = 1, False, 0
+    while data := f.read(_READ_SIZE):
+        while data:
+            try:
+                out = d.decompress(data)
+            except zlib.error as e:
+                raise LogError(
+                    f"{path}: corrupt gzip in member {member} near compressed byte "
+                    f"{consumed}: {e}"
+                ) from None
+            fed = True
+            if out:
+                yield out
+            if not d.eof:
+                consumed += len(data)
+                break
+            rest = d.unused_data
+            consumed += len(data) - len(rest)
+            data = rest
+            d = zlib.decompressobj(31)
+            member += 1
+            fed = False
+            if data and not b"\x1f\x8b".startswith(data[:2]):
+                problems.append(
+                    f"{path}: {len(data) + len(f.read())} bytes after the last gzip "
+                    "member are not gzip: ignored"
+                )
+                return
+    if fed and not d.eof:
+        tail = d.flush()
+        if tail:
+            yield tail
+        problems.append(
+            f"{path}: the gzip stream is cut short in member {member}: "
+            "every packet before the cut was read"
+        )
+
+
+def _bz2_chunks(f: BinaryIO, path: Path, problems: list[str]) -> Iterator[bytes]:
+    d = bz2.BZ2Decompressor()
+    started = False
+    while True:
+        data = f.read(_READ_SIZE)
+        if not data:
+            break
+        while data:
+            try:
+                out = d.decompress(data)
+            except OSError as e:
+                raise LogError(f"{path}: corrupt bz2 ({e})") from None
+            started = True
+            if out:
+                yield out
+            if not d.eof:
+                break
+            data = d.unused_data
+            d = bz2.BZ2Decompressor()
+            started = bool(data)
+    if started and not d.eof:
+        problems.append(f"{path}: the bz2 stream is cut short: every packet before it was read")
+
+
+# -- finding packets --------------------------------------------------------------------------
+
+
+class _Block(NamedTuple):
+    """The packets found in one block of decompressed bytes: packet i is
+    ``buf[offsets[i] : offsets[i] + lengths[i]]``, at stream offset
+    ``positions[i]`` (``base + offsets[i]`` when positions is None)."""
+
+    base: int
+    buf: bytes
+    offsets: Any  # numpy int64 array, or a list of ints
+    lengths: Any
+    positions: list[int] | None = None
+
+
+class _Scanner:
+    """Turns decompressed bytes into blocks of packets, with ``imc.Framer``'s rules.
+
+    With numpy, a block is checked vectorised: the chain of packets that follow each
+    other back to back from where the last one ended (each next one starting with the
+    synchronisation number), and their CRCs, in batches. Where that chain breaks (no
+    sync where the next packet should start, a bad CRC, a candidate longer than the
+    data) an ``imc.Framer`` takes over until it finds the next good packet, so every
+    packet and skipped range is what the framer alone would give. Without numpy the
+    framer does all of it."""
+
+    def __init__(self, use_numpy: bool | None = None) -> None:
+        self.np = _np is not None if use_numpy is None else use_numpy and _np is not None
+        self.skipped: list[Skipped] = []
+        self._carry = b""
+        self._base = 0  # stream offset of the carry's first byte
+        self._framer: Framer | None = None  # set while the framer has the stream
+        self._fed = 0  # bytes of the carry the framer holds already
+
+    def feed(self, data: bytes, final: bool) -> _Block:
+        if not self.np:
+            return self._framer_block(data, final)
+        np = _np
+        assert np is not None
+        buf = self._carry + data if self._carry else data
+        base = self._base
+        n = len(buf)
+        offs: list[Any] = []
+        lens: list[Any] = []
+        pos = 0
+        fpos = self._fed
+        while True:
+            if self._framer is not None:
+                pos = self._with_framer(base, buf, fpos, final, offs, lens)
+                if self._framer is not None:
+                    break
+            o, ln, stop, broken = _fast_chain(buf, pos, final)
+            offs.append(o)
+            lens.append(ln)
+            pos = stop
+            if not broken:
+                break
+            self._framer = Framer()
+            # the framer counts stream offsets from where it starts
+            self._framer_start = base + pos
+            fpos = pos
+        if self._framer is not None:
+            held = self._framer.buffered
+            self._carry = buf[n - held :] if held else b""
+            self._fed = held
+            self._base = base + n - held
+        else:
+            self._carry = buf[pos:]
+            self._fed = 0
+            self._base = base + pos
+        return _Block(
+            base,
+            buf,
+            np.concatenate([np.asarray(x, np.int64) for x in offs]) if offs else np.zeros(0, np.int64),
+            np.concatenate([np.asarray(x, np.int64) for x in lens]) if lens else np.zeros(0, np.int64),
+        )
+
+    _framer_start = 0
+
+    def _with_framer(
+        self, base: int, buf: bytes, fpos: int, final: bool, offs: list[Any], lens: list[Any]
+    ) -> int:
+        """Feeds the framer from buf[fpos:] until it yields a packet; returns where the
+        fast path goes on (after that packet), or len(buf) if it found none."""
+        framer = self._framer
+        assert framer is not None
+        n = len(buf)
+        step = 1 << 16
+        shift = self._framer_start - base  # buffer index of the framer's offset 0
+        events: list[Frame | Skipped] = []
+        while fpos < n or final:
+            if fpos < n:
+                events = framer.feed(buf[fpos : fpos + step])
+                fpos = min(n, fpos + step)
+            else:
+                events = framer.finish()
+                final = False  # finish once
+            for ev in events:
+                if isinstance(ev, Skipped):
+                    self.skipped.append(Skipped(ev.offset + self._framer_start, ev.length, ev.reason))
+                    continue
+                o = ev.offset + shift
+                offs.append([o])
+                lens.append([len(ev.data)])
+                self._framer = None
+                return o + len(ev.data)
+            if fpos >= n and not final:
+                break
+        return n
+
+    def _framer_block(self, data: bytes, final: bool) -> _Block:
+        if self._framer is None:
+            self._framer = Framer()
+        events = self._framer.feed(data)
+        if final:
+            events += self._framer.finish()
+        frames_: list[Frame] = []
+        for ev in events:
+            if isinstance(ev, Skipped):
+                self.skipped.append(ev)
+            else:
+                frames_.append(ev)
+        offs: list[int] = []
+        lens: list[int] = []
+        pos = 0
+        for f in frames_:
+            offs.append(pos)
+            lens.append(len(f.data))
+            pos += len(f.data)
+        return _Block(0, b"".join(f.data for f in frames_), offs, lens, [f.offset for f in frames_])
+
+
+# CRC-16/ARC tables for the vectorised check: _ZTAB[k][v] is the CRC of byte v followed
+# by k zero bytes (the CRC is linear, init 0 and no final xor: a packet's CRC is the
+# XOR over its bytes of each one's entry).
+_ZTAB: Any = None
+
+
+def _ztab(rows: int) -> Any:
+    global _ZTAB
+    assert _np is not None
+    if _ZTAB is None or len(_ZTAB) < rows:
+        have = 0 if _ZTAB is None else len(_ZTAB)
+        size = max(rows, 2 * have, 256)
+        table = _np.zeros((size, 256), _np.uint16)
+        if have:
+            table[:have] = _ZTAB
+        else:
+            base = []
+            for i in range(256):
+                c = i
+                for _ in range(8):
+                    c = (c >> 1) ^ 0xA001 if c & 1 else c >> 1
+                base.append(c)
+            table[0] = base
+            have = 1
+        first = table[0].astype(_np.uint32)
+        for k in range(have, size):
+            prev = table[k - 1].astype(_np.uint32)
+            table[k] = (prev >> 8) ^ first[prev & 0xFF]
+        _ZTAB = table
+    return _ZTAB
+
+
+_BATCH = 64
+
+
+def _crc_ok(b: Any, offs: Any, length: int) -> Any:
+    """Whether each packet of one length at offsets ``offs`` in the byte array ``b``
+    has a good CRC (numpy; both byte orders).
+
+    Packets are checked 64 at a time: packet r of a batch is XORed into a buffer at
+    byte r, and the CRC of that buffer is compared with the XOR of each footer moved
+    by the zero bytes behind it (the CRC is linear). A batch with one bad packet
+    always fails, and one with several fails but for a chance of 2^-16 (the CRC's
+    own odds against random damage); the packets of a failing batch are then
+    checked one by one."""
+    np = _np
+    assert np is not None
+    n = len(offs)
+    ok = np.ones(n, bool)
+    if n == 0:
+        return ok
+    body = length - FOOTER_SIZE
+    contiguous = n > 1 and bool(np.all(np.diff(offs) == length))
+    if contiguous:
+        rows = np.ndarray(
+            (n, length), np.uint8, buffer=b, offset=int(offs[0]), strides=(length, 1)
+        )
+    else:
+        rows = b[offs[:, None] + np.arange(length)]
+    big = rows[:, 0] == 0xFE
+    foot = np.where(
+        big,
+        rows[:, body].astype(np.uint16) << 8 | rows[:, body + 1],
+        rows[:, body + 1].astype(np.uint16) << 8 | rows[:, body],
+    )
+    full = n - n % _BATCH
+    if full:
+        nb = full // _BATCH
+        width = body + _BATCH - 1
+        acc = np.zeros((nb, width), np.uint8)
+        batches = rows[:full].reshape(nb, _BATCH, length)
+        for r in range(_BATCH):
+            acc[:, r : r + body] ^= batches[:, r, :body]
+        tab = _ztab(width)
+        crc = np.zeros(nb, np.uint16)
+        for i in range(width):
+            crc ^= tab[width - 1 - i][acc[:, i]]
+        feet = foot[:full].reshape(nb, _BATCH)
+        expect = np.zeros(nb, np.uint16)
+        for r in range(_BATCH):
+            # footer r is followed by _BATCH - 1 - r zero bytes in the buffer
+            k = _BATCH - 1 - r
+            f = feet[:, r]
+            if k == 0:
+                expect ^= f
+            else:
+                # advancing a CRC register c over k zero bytes: linear in c
+                expect ^= _advance(f, k)
+        bad = np.flatnonzero(crc != expect)
+    else:
+        bad = np.zeros(0, np.int64)
+    suspects = [int(i) for j in bad for i in range(j * _BATCH, (j + 1) * _BATCH)]
+    suspects += range(full, n)
+    for i in suspects:
+        row = rows[i]
+        if crc16(row[:body].tobytes()) != int(foot[i]):
+            ok[i] = False
+    return ok
+
+
+def _advance(c: Any, k: int) -> Any:
+    """CRC registers c (uint16 array) advanced over k zero bytes."""
+    np = _np
+    assert np is not None
+    tab = _ztab(k + 1)
+    # one byte of register, b, advanced over one zero byte becomes table[0][b]...: the
+    # register's low byte is the CRC of that byte, high byte carried: c over k zeros =
+    # ztab[k-1][c & 0xFF] ^ ztab[k-2][c >> 8] (k >= 2), ^ (c >> 8) >> 8... computed as
+    # the CRC of the two bytes (lo, hi) followed by k - 2 zeros, less the bytes' own
+    # positions: c = crc of "lo hi" from state 0 shifted; see _crc_ok.
+    lo = (c & 0xFF).astype(np.intp)
+    hi = (c >> 8).astype(np.intp)
+    if k == 1:
+        return (c >> 8) ^ tab[0][lo]
+    return tab[k - 1][lo] ^ tab[k - 2][hi]
+
+
+def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, bool]:
+    """The packets back to back from ``start``, checked: (offsets, lengths, where the
+    chain stops, whether it stopped at a break rather than at the data's end)."""
+    np = _np
+    assert np is not None
+    b = np.frombuffer(buf, np.uint8)
+    n = len(b)
+    offs, lens, stop = _probe_chain(b, start, n)
+    broken = stop < n
+    if broken and n - stop >= 6 and _is_sync(b, stop):
+        length = _length_at(b, stop)
+        if stop + length > n and not final and length <= MAX_PACKET_SIZE:
+            broken = False  # the rest of this packet is in the next block
+    elif broken and n - stop < 6 and not final and _maybe_sync(b, stop):
+        broken = False
+    if len(offs):
+        # CRCs, by length
+        ok = np.ones(len(offs), bool)
+        for length in np.unique(lens):
+            sel = np.flatnonzero(lens == length)
+            ok[sel] = _crc_ok(b, offs[sel], int(length))
+        if not ok.all():
+            first = int(np.argmin(ok))
+            stop = int(offs[first])
+            offs, lens = offs[:first], lens[:first]
+            broken = True
+    return offs, lens, stop, broken
+
+
+def _is_sync(b: Any, i: int) -> bool:
+    return bool((b[i] == 0x54 and b[i + 1] == 0xFE) or (b[i] == 0xFE and b[i + 1] == 0x54))
+
+
+def _maybe_sync(b: Any, i: int) -> bool:
+    n = len(b)
+    if i >= n:
+        return False
+    if n - i == 1:
+        return bool(b[i] in (0x54, 0xFE))
+    return _is_sync(b, i)
+
+
+def _length_at(b: Any, i: int) -> int:
+    if b[i] == 0x54:
+        size = int(b[i + 4]) | int(b[i + 5]) << 8
+    else:
+        size = int(b[i + 4]) << 8 | int(b[i + 5])
+    return HEADER_SIZE + size + FOOTER_SIZE
+
+
+def _probe_chain(b: Any, start: int, n: int) -> tuple[Any, Any, int]:
+    """Offsets and lengths of the packets that follow each other from ``start``,
+    each starting with a sync and ending within the data (CRCs not checked)."""
+    np = _np
+    assert np is not None
+    if n - start < 6 or not _is_sync(b, start):
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), start
+    # a run of packets of one length, probed at its stride
+    length = _length_at(b, start)
+    if length > MAX_PACKET_SIZE:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), start
+    count = (n - start) // length
+    if count >= 64:
+        pos = start + length * np.arange(count, dtype=np.int64)
+        same = (b[pos + 4] == b[start + 4]) & (b[pos + 5] == b[start + 5])
+        same &= ((b[pos] == 0x54) & (b[pos + 1] == 0xFE)) | ((b[pos] == 0xFE) & (b[pos + 1] == 0x54))
+        same &= b[pos] == b[start]
+        run = count if bool(same.all()) else int(np.argmin(same))
+        if run >= 64:
+            offs = pos[:run]
+            rest_o, rest_l, stop = _probe_chain(b, start + run * length, n)
+            return (
+                np.concatenate([offs, rest_o]),
+                np.concatenate([np.full(run, length, np.int64), rest_l]),
+                stop,
+            )
+    # any lengths: every sync candidate, each one's successor, and the path from start
+    # found by pointer doubling
+    view = b[start:]
+    lo = np.flatnonzero((view[:-1] == 0x54) & (view[1:] == 0xFE))
+    hi = np.flatnonzero((view[:-1] == 0xFE) & (view[1:] == 0x54))
+    cand = np.union1d(lo, hi).astype(np.int64) + start
+    cand = cand[cand <= n - 6]
+    little = b[cand] == 0x54
+    s4 = b[cand + 4].astype(np.int64)
+    s5 = b[cand + 5].astype(np.int64)
+    size = np.where(little, s4 | s5 << 8, s4 << 8 | s5)
+    length_a = size + HEADER_SIZE + FOOTER_SIZE
+    nxt = cand + length_a
+    m = len(cand)
+    k = np.searchsorted(cand, nxt)
+    k_clipped = np.minimum(k, m - 1)
+    linked = (k < m) & (cand[k_clipped] == nxt) & (length_a <= MAX_PACKET_SIZE)
+    sink = m
+    succ = np.where(linked, k, sink)
+    # a candidate that ends exactly at the data's end ends the chain well
+    ends = (nxt == n) & (length_a <= MAX_PACKET_SIZE)
+    succ = np.append(succ, sink)
+    on = np.zeros(m + 1, bool)
+    on[0] = True
+    jump = succ.copy()
+    count_on = 1
+    while True:
+        idx = np.flatnonzero(on)
+        on[jump[idx]] = True
+        new = int(on.sum())
+        if new == count_on:
+            break
+        count_on = new
+        jump = jump[jump]
+    path = np.flatnonzero(on[:m])
+    last = int(path[-1])
+    if succ[last] == sink and not ends[last]:
+        # the last one's successor is not a sync: the chain breaks after it (or at
+        # it, when it runs past the data or is too long)
+        if nxt[last] > n or length_a[last] > MAX_PACKET_SIZE:
+            path = path[:-1]
+            stop = int(cand[last])
+        else:
+            stop = int(nxt[last])
+    else:
+        stop = int(nxt[last])
+    return cand[path], length_a[path], stop
+
+
+# -- reading -----------------------------------------------------------------------------------
+
+
+@dataclass
+class LogStats:
+    """What reading a log found (filled in as it is read)."""
+
+    packets: int = 0
+    #: packets by message id
+    counts: Counter[int] = field(default_factory=Counter)
+    #: packets given raw (not decoded), by message id
+    raw: Counter[int] = field(default_factory=Counter)
+    #: skipped byte ranges (garbage, bad CRC, cut packets)
+    skipped: list[Skipped] = field(default_factory=list)
+    first_time: float | None = None
+    last_time: float | None = None
+    min_time: float | None = None
+    max_time: float | None = None
+
+    @property
+    def skipped_bytes(self) -> int:
+        return sum(s.length for s in self.skipped)
+
+
+_BY_ID: dict[int, type[Message]] = {cls.ID: cls for cls in MESSAGES}
+_BY_ABBREV: dict[str, type[Message]] = {cls.ABBREV: cls for cls in MESSAGES}
+
+
+class LogReader:
+    """An LSF log: a folder (with its own spec) or a data file.
+
+    ``packets()``, ``messages()`` and ``table()`` read the log from its start each
+    time they are called; each takes the same filters, applied to the header
+    before anything is decoded: ``message`` (an abbrev, id or class, or several),
+    ``src``, ``src_ent`` (one or several), ``start`` and ``end`` (timestamps,
+    inclusive, exclusive)."""
+
+    def __init__(
+        self,
+        source: str | os.PathLike[str] | bytes,
+        *,
+        spec: str | os.PathLike[str] | LogSpec | None = None,
+        use_numpy: bool | None = None,
+        fingerprints: dict[int, str] | None = None,
+    ) -> None:
+        self._spec_problems: list[str] = []
+        self._read_problems: list[str] = []
+        self.stats = LogStats()
+        self._use_numpy = use_numpy
+        self._bytes: bytes | None = None
+        self.folder: Path | None = None
+        self.data_path: Path | None = None
+        self.spec_path: Path | None = None
+        if isinstance(source, (bytes, bytearray, memoryview)):
+            self._bytes = bytes(source)
+            self.name = "<bytes>"
+        else:
+            path = Path(source)
+            self.name = str(path)
+            if path.is_dir():
+                self.folder = path
+                found = [path / n for n in DATA_NAMES if (path / n).is_file()]
+                if not found:
+                    raise LogError(f"{path}: not a log folder (no {' or '.join(DATA_NAMES)})")
+                self.data_path = found[0]
+                specs = [path / n for n in SPEC_NAMES if (path / n).is_file()]
+                self.spec_path = specs[0] if specs else None
+            elif path.is_file():
+                self.data_path = path
+                for n in SPEC_NAMES:
+                    if (path.parent / n).is_file():
+                        self.spec_path = path.parent / n
+                        break
+            else:
+                raise LogError(f"{path}: no such file or folder")
+        self.log_spec: LogSpec | None = None
+        if isinstance(spec, LogSpec):
+            self.log_spec = spec
+        elif spec is not None:
+            self.log_spec = LogSpec.load(spec)
+        elif self.spec_path is not None:
+            try:
+                self.log_spec = LogSpec.load(self.spec_path)
+            except (LogError, OSError) as e:
+                raise LogError(f"{self.spec_path}: unreadable spec: {e}") from None
+        self.package_fingerprints = WIRE_FINGERPRINTS if fingerprints is None else fingerprints
+        #: ids this package decodes in this log
+        self.decodable: frozenset[int]
+        #: message names of the log's spec whose layout differs from this package's
+        self.differ: list[str] = []
+        #: message names of the log's spec this package does not have
+        self.missing: list[str] = []
+        self._compare()
+
+    # -- the log's spec against this package --
+
+    def _compare(self) -> None:
+        mine = self.package_fingerprints
+        ls = self.log_spec
+        if ls is None:
+            self.decodable = frozenset(i for i in _BY_ID if i in mine or not mine)
+            return
+        ok = set()
+        for ident, fp in sorted(ls.fingerprints.items()):
+            theirs = mine.get(ident)
+            if ident not in _BY_ID or theirs is None:
+                self.missing.append(ls.names[ident])
+            elif theirs != fp:
+                self.differ.append(ls.names[ident])
+            else:
+                ok.add(ident)
+        self.decodable = frozenset(ok)
+        if self.differ or self.missing:
+            parts = []
+            if self.differ:
+                parts.append(f"laid out differently: {', '.join(self.differ)}")
+            if self.missing:
+                parts.append(f"not in this package: {', '.join(self.missing)}")
+            text = (
+                f"{self.name}: the log's spec (IMC {ls.version}, MD5 {ls.md5}) and this "
+                f"package (IMC {SPEC_VERSION}, MD5 {SPEC_MD5}) differ; these messages come "
+                f"out raw: {'; '.join(parts)}"
+            )
+            self._spec_problems.append(text)
+            warnings.warn(text, LogWarning, stacklevel=3)
+
+    @property
+    def problems(self) -> list[str]:
+        """What was read around: the spec comparison's warning, and those of the last
+        read (a cut gzip stream, ...)."""
+        return self._spec_problems + self._read_problems
+
+    @property
+    def compatible(self) -> bool:
+        """Whether every message of the log's spec decodes with this package."""
+        return not self.differ and not self.missing
+
+    def name_of(self, mgid: int) -> str:
+        """The message's abbrev (the log's spec first), or its id as text."""
+        if self.log_spec is not None and mgid in self.log_spec.names:
+            return self.log_spec.names[mgid]
+        cls = _BY_ID.get(mgid)
+        return cls.ABBREV if cls is not None else str(mgid)
+
+    def id_of(self, message: str | int | type[Message]) -> int:
+        if isinstance(message, int):
+            return message
+        if isinstance(message, type):
+            return int(message.ID)
+        if self.log_spec is not None:
+            for i, a in self.log_spec.names.items():
+                if a == message:
+                    return i
+        cls = _BY_ABBREV.get(message)
+        if cls is None:
+            if message.isdigit():
+                return int(message)
+            raise LogError(f"no message {message!r} in the log's spec or this package")
+        return int(cls.ID)
+
+    # -- blocks --
+
+    def _raw_chunks(self) -> Iterator[bytes]:
+        if self._bytes is not None:
+            yield self._bytes
+            return
+        assert self.data_path is not None
+        yield from _chunks(self.data_path, self._read_problems)
+
+    def _blocks(self) -> Iterator[_Block]:
+        """Blocks of found packets; resets and fills ``stats``."""
+        self.stats = LogStats()
+        self._read_problems.clear()
+        scanner = _Scanner(self._use_numpy)
+        pending: list[bytes] = []
+        size = 0
+        chunks = self._raw_chunks()
+        done = False
+        while not done:
+            try:
+                chunk = next(chunks)
+            except StopIteration:
+                done = True
+                chunk = b""
+            except LogError:
+                # what came before the damage is still given, then the error
+                yield self._count(scanner, scanner.feed(b"".join(pending), True))
+                self.stats.skipped = scanner.skipped
+                raise
+            if chunk:
+                pending.append(chunk)
+                size += len(chunk)
+            if size >= BLOCK_SIZE or done:
+                data = pending[0] if len(pending) == 1 else b"".join(pending)
+                pending, size = [], 0
+                yield self._count(scanner, scanner.feed(data, done))
+        self.stats.skipped = scanner.skipped
+        for text in self._read_problems:
+            warnings.warn(text, LogWarning, stacklevel=4)
+
+    def _count(self, scanner: _Scanner, block: _Block) -> _Block:
+        st = self.stats
+        st.skipped = scanner.skipped
+        n = len(block.offsets)
+        if not n:
+            return block
+        st.packets += n
+        h = _headers(block)
+        if _np is not None and not isinstance(h["mgid"], list):
+            ids, counts = _np.unique(h["mgid"], return_counts=True)
+            st.counts.update({int(i): int(c) for i, c in zip(ids, counts, strict=True)})
+            t = h["timestamp"]
+            tmin, tmax = float(t.min()), float(t.max())
+            first, last = float(t[0]), float(t[-1])
+        else:
+            st.counts.update(h["mgid"])
+            t = h["timestamp"]
+            tmin, tmax, first, last = min(t), max(t), t[0], t[-1]
+        if st.first_time is None:
+            st.first_time = first
+        st.last_time = last
+        st.min_time = tmin if st.min_time is None else min(st.min_time, tmin)
+        st.max_time = tmax if st.max_time is None else max(st.max_time, tmax)
+        return block
+
+    def _selected(self, block: _Block, h: dict[str, Any], f: _Filter) -> Any:
+        """Indices of the block's packets that pass the filter."""
+        n = len(block.offsets)
+        if _np is not None and not isinstance(h["mgid"], list):
+            keep = _np.ones(n, bool)
+            if f.ids is not None:
+                keep &= _np.isin(h["mgid"], list(f.ids))
+            if f.src is not None:
+                keep &= _np.isin(h["src"], list(f.src))
+            if f.src_ent is not None:
+                keep &= _np.isin(h["src_ent"], list(f.src_ent))
+            if f.start is not None:
+                keep &= h["timestamp"] >= f.start
+            if f.end is not None:
+                keep &= h["timestamp"] < f.end
+            return _np.flatnonzero(keep)
+        return [
+            i
+            for i in range(n)
+            if (f.ids is None or h["mgid"][i] in f.ids)
+            and (f.src is None or h["src"][i] in f.src)
+            and (f.src_ent is None or h["src_ent"][i] in f.src_ent)
+            and (f.start is None or h["timestamp"][i] >= f.start)
+            and (f.end is None or h["timestamp"][i] < f.end)
+        ]
+
+    def _filter(
+        self,
+        message: Any,
+        src: int | Iterable[int] | None,
+        src_ent: int | Iterable[int] | None,
+        start: float | None,
+        end: float | None,
+    ) -> _Filter:
+        ids = None
+        if message is not None:
+            items = [message] if isinstance(message, (str, int, type)) else list(message)
+            ids = frozenset(self.id_of(m) for m in items)
+        return _Filter(ids, _set(src), _set(src_ent), start, end)
+
+    # -- the public readers --
+
+    def packets(
+        self,
+        message: Any = None,
+        *,
+        src: int | Iterable[int] | None = None,
+        src_ent: int | Iterable[int] | None = None,
+        start: float | None = None,
+        end: float | None = None,
+    ) -> Iterator[Packet]:
+        """The packets that pass the filters, raw, in log order."""
+        f = self._filter(message, src, src_ent, start, end)
+        for block in self._blocks():
+            h = _headers(block)
+            sel = self._selected(block, h, f)
+            buf, base = block.buf, block.base
+            offs, lens = block.offsets, block.lengths
+            mg, ts, sr, se, ds, de = (
+                h["mgid"],
+                h["timestamp"],
+                h["src"],
+                h["src_ent"],
+                h["dst"],
+                h["dst_ent"],
+            )
+            if _np is not None and not isinstance(mg, list):
+                sel = sel.tolist()
+                offs, lens = offs.tolist(), lens.tolist()
+                mg, ts, sr, se, ds, de = (
+                    mg.tolist(),
+                    ts.tolist(),
+                    sr.tolist(),
+                    se.tolist(),
+                    ds.tolist(),
+                    de.tolist(),
+                )
+            where = block.positions
+            for i in sel:
+                o = offs[i]
+                yield Packet(
+                    base + o if where is None else where[i],
+                    mg[i],
+                    ts[i],
+                    sr[i],
+                    se[i],
+                    ds[i],
+                    de[i],
+                    buf[o : o + lens[i]],
+                )
+
+    def messages(
+        self,
+        message: Any = None,
+        *,
+        src: int | Iterable[int] | None = None,
+        src_ent: int | Iterable[int] | None = None,
+        start: float | None = None,
+        end: float | None = None,
+    ) -> Iterator[Message | Packet]:
+        """The messages that pass the filters, decoded; a packet this package does
+        not decode (unknown id, a layout that differs from the log's spec, or a
+        payload that does not decode) is given as a raw ``Packet`` and counted in
+        ``stats.raw``."""
+        ok = self.decodable
+        for p in self.packets(message, src=src, src_ent=src_ent, start=start, end=end):
+            if p.mgid in ok:
+                try:
+                    yield decode(p.data)
+                    continue
+                except IMCError:
+                    pass
+            self.stats.raw[p.mgid] += 1
+            yield p
+
+    def table(
+        self,
+        message: str | int | type[Message],
+        fields: Sequence[str] | None = None,
+        *,
+        src: int | Iterable[int] | None = None,
+        src_ent: int | Iterable[int] | None = None,
+        start: float | None = None,
+        end: float | None = None,
+        header: bool = True,
+    ) -> Table:
+        """The packets of one message as columns (see ``read_table``)."""
+        return _table(self, message, fields, src, src_ent, start, end, header)
+
+    def __iter__(self) -> Iterator[Message | Packet]:
+        return self.messages()
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def close(self) -> None:
+        return None
+
+
+class _Filter(NamedTuple):
+    ids: frozenset[int] | None
+    src: frozenset[int] | None
+    src_ent: frozenset[int] | None
+    start: float | None
+    end: float | None
+
+
+def _set(v: int | Iterable[int] | None) -> frozenset[int] | None:
+    if v is None:
+        return None
+    if isinstance(v, int):
+        return frozenset((v,))
+    return frozenset(v)
+
+
+_HEADER_DTYPES: dict[bool, Any] = {}
+
+
+def _header_dtype(big: bool) -> Any:
+    assert _np is not None
+    if big not in _HEADER_DTYPES:
+        e = ">" if big else "<"
+        _HEADER_DTYPES[big] = _np.dtype(
+            {
+                "names": ["sync", "mgid", "size", "timestamp", "src", "src_ent", "dst", "dst_ent"],
+                "formats": [e + "u2", e + "u2", e + "u2", e + "f8", e + "u2", "u1", e + "u2", "u1"],
+                "offsets": [0, 2, 4, 6, 14, 16, 17, 19],
+                "itemsize": 20,
+            }
+        )
+    return _HEADER_DTYPES[big]
+
+
+HEADER_COLUMNS = ("timestamp", "src", "src_ent", "dst", "dst_ent")
+
+
+def _headers(block: _Block) -> dict[str, Any]:
+    """Header columns of a block's packets (numpy arrays, or lists without numpy)."""
+    offs = block.offsets
+    if _np is None or isinstance(offs, list):
+        cols: dict[str, list[Any]] = {k: [] for k in ("mgid", *HEADER_COLUMNS)}
+        for o in offs:
+            big = block.buf[o] == 0xFE
+            _, mgid, _, ts, src, se, dst, de = _HEADER[big].unpack_from(block.buf, o)
+            for k, v in zip(("mgid", *HEADER_COLUMNS), (mgid, ts, src, se, dst, de), strict=True):
+                cols[k].append(v)
+        return cols
+    return _gather_headers(block.buf, offs)
+
+
+def _gather_headers(buf: bytes, offs: Any) -> dict[str, Any]:
+    np = _np
+    assert np is not None
+    b = np.frombuffer(buf, np.uint8)
+    n = len(offs)
+    if n == 0:
+        rec = np.zeros(0, _header_dtype(False))
+    elif n > 1 and bool(np.all(np.diff(offs) == offs[1] - offs[0])) and offs[1] > offs[0]:
+        rec = np.ndarray(
+            (n,),
+            _header_dtype(False),
+            buffer=buf,
+            offset=int(offs[0]),
+            strides=(int(offs[1] - offs[0]),),
+        )
+    else:
+        rec = b[offs[:, None] + np.arange(HEADER_SIZE)].view(_header_dtype(False)).reshape(n)
+    big = np.flatnonzero(b[offs] == 0xFE) if n else np.zeros(0, np.int64)
+    out = {k: rec[k] for k in ("mgid", *HEADER_COLUMNS)}
+    if len(big):
+        out = {k: v.copy() for k, v in out.items()}
+        swapped = b[offs[big][:, None] + np.arange(HEADER_SIZE)].view(_header_dtype(True))
+        for k in out:
+            out[k][big] = swapped[k].reshape(len(big))
+    return out
+
+
+# -- tables ------------------------------------------------------------------------------------
+
+_NUMPY_TYPES = {
+    "int8_t": "i1",
+    "uint8_t": "u1",
+    "int16_t": "i2",
+    "uint16_t": "u2",
+    "int32_t": "i4",
+    "uint32_t": "u4",
+    "int64_t": "i8",
+    "fp32_t": "f4",
+    "fp64_t": "f8",
+}
+_SIZES = {"i1": 1, "u1": 1, "i2": 2, "u2": 2, "i4": 4, "u4": 4, "i8": 8, "f4": 4, "f8": 8}
+
+
+class Table:
+    """The packets of one message as columns: ``table["x"]`` is a numpy array, one
+    value per packet; the header columns (timestamp, src, src_ent, dst, dst_ent) come
+    first. Enumerated and bitfield fields are integers; ``enums[field]`` maps their
+    values to names (from the log's spec, when it has one)."""
+
+    def __init__(
+        self, message: str, columns: dict[str, Any], enums: dict[str, dict[int, str]]
+    ) -> None:
+        self.message = message
+        self.columns = columns
+        self.enums = enums
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.columns)
+
+    def __len__(self) -> int:
+        for v in self.columns.values():
+            return len(v)
+        return 0
+
+    def __getitem__(self, name: str) -> Any:
+        return self.columns[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.columns
+
+    def __repr__(self) -> str:
+        return f"Table({self.message!r}, {len(self)} rows, columns {self.names})"
+
+    def names_of(self, field_: str) -> list[str | None]:
+        """The enumeration names of a column's values (None where a value has none)."""
+        names = self.enums.get(field_, {})
+        return [names.get(int(v)) for v in self.columns[field_]]
+
+    def to_arrow(self) -> Any:
+        """A pyarrow Table (enumerated columns stay integers; their names are in the
+        schema's metadata as JSON)."""
+        try:
+            import pyarrow as pa
+        except ImportError:
+            raise ImportError(
+                "Table.to_arrow needs pyarrow: pip install pyarrow (or imcgen[parquet])"
+            ) from None
+        import json
+
+        arrays = {}
+        for k, v in self.columns.items():
+            if getattr(v, "dtype", None) is not None and v.dtype.kind in "iuf":
+                arrays[k] = pa.array(_native(v))
+            else:
+                arrays[k] = pa.array([_plain(x) for x in v])
+        meta = {"imc.message": self.message}
+        if self.enums:
+            meta["imc.enums"] = json.dumps(
+                {f: {str(i): n for i, n in vals.items()} for f, vals in self.enums.items()}
+            )
+        return pa.table(arrays, metadata=meta)
+
+    def to_pandas(self) -> Any:
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("Table.to_pandas needs pandas: pip install pandas") from None
+        return pd.DataFrame(
+            {
+                k: (_native(v) if getattr(v, "dtype", None) is not None else v)
+                for k, v in self.columns.items()
+            }
+        )
+
+
+def _native(a: Any) -> Any:
+    """An array in the machine's byte order (arrow and pandas want it)."""
+    if a.dtype.byteorder not in ("=", "|") and a.dtype.byteorder != (
+        "<" if __import__("sys").byteorder == "little" else ">"
+    ):
+        return a.astype(a.dtype.newbyteorder("="))
+    return a
+
+
+def _plain(v: Any) -> Any:
+    """A table cell as arrow takes it: inline messages as their JSON text."""
+    if isinstance(v, Message):
+        import json
+
+        return json.dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
+    if isinstance(v, list):
+        import json
+
+        return json.dumps(
+            [None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]} for x in v]
+        )
+    return v
+
+
+def _table(
+    log: LogReader,
+    message: str | int | type[Message],
+    fields: Sequence[str] | None,
+    src: Any,
+    src_ent: Any,
+    start: float | None,
+    end: float | None,
+    header: bool,
+) -> Table:
+    if _np is None:
+        raise ImportError("read_table needs numpy: pip install numpy")
+    np = _np
+    ident = log.id_of(message)
+    abbrev = log.name_of(ident)
+    cls = _BY_ID.get(ident)
+    if cls is None or ident not in log.decodable:
+        raise LogError(
+            f"{abbrev}: this package does not decode it in this log "
+            f"({'not in the package' if cls is None else 'its layout differs from the log spec'})"
+        )
+    infos = list(cls._FIELDS)
+    keys = [fi.key for fi in infos]
+    if fields is None:
+        wanted = keys
+    else:
+        wanted = list(fields)
+        unknown = [f for f in wanted if f not in keys and f not in HEADER_COLUMNS]
+        if unknown:
+            raise LogError(f"{abbrev} has no field {unknown[0]!r} (fields: {', '.join(keys)})")
+        wanted = [f for f in wanted if f not in HEADER_COLUMNS]
+    hdr = list(HEADER_COLUMNS) if header else []
+    if fields is not None and header:
+        hdr = list(HEADER_COLUMNS)
+    enums = {}
+    if log.log_spec is not None:
+        enums = {k: v for k, v in log.log_spec.enums.get(abbrev, {}).items() if k in wanted}
+    f = log._filter(ident, src, src_ent, start, end)
+    fixed = cls.FIXED_SIZE
+    pieces: dict[str, list[Any]] = {k: [] for k in (*hdr, *wanted)}
+    if fixed is not None:
+        layout = []
+        pos = HEADER_SIZE
+        for fi in infos:
+            t = _NUMPY_TYPES[fi.wire]
+            layout.append((fi.key, t, pos))
+            pos += _SIZES[t]
+        for block in log._blocks():
+            h = _headers(block)
+            sel = log._selected(block, h, f)
+            if not len(sel):
+                continue
+            offs = block.offsets[sel]
+            lens = block.lengths[sel]
+            good = lens >= HEADER_SIZE + fixed + FOOTER_SIZE
+            if not good.all():
+                log.stats.raw[ident] += int((~good).sum())
+                sel, offs = sel[good], offs[good]
+            if not len(offs):
+                continue
+            cols = _fixed_columns(block.buf, offs, layout, HEADER_SIZE + fixed, wanted)
+            for k in wanted:
+                pieces[k].append(cols[k])
+            for k in hdr:
+                pieces[k].append(h[k][sel])
+    else:
+        for p in log.packets(ident, src=src, src_ent=src_ent, start=start, end=end):
+            try:
+                msg = decode(p.data)
+            except IMCError:
+                log.stats.raw[ident] += 1
+                continue
+            for k in hdr:
+                pieces[k].append(getattr(p, k))
+            for fi in infos:
+                if fi.key in pieces:
+                    pieces[fi.key].append(getattr(msg, fi.attr))
+        numeric = {fi.key: _NUMPY_TYPES.get(fi.wire) for fi in infos}
+        types = {"timestamp": "f8", "src": "u2", "src_ent": "u1", "dst": "u2", "dst_ent": "u1"}
+        columns: dict[str, Any] = {}
+        for k, v in pieces.items():
+            t = types.get(k) or numeric.get(k)
+            if t is not None:
+                columns[k] = np.array(v, dtype=t)
+            else:
+                arr = np.empty(len(v), dtype=object)
+                arr[:] = v
+                columns[k] = arr
+        return Table(abbrev, columns, enums)
+    types = {"timestamp": "f8", "src": "u2", "src_ent": "u1", "dst": "u2", "dst_ent": "u1"}
+    for fi in infos:
+        types[fi.key] = _NUMPY_TYPES[fi.wire]
+    columns = {}
+    for k, v in pieces.items():
+        if len(v) == 1:
+            columns[k] = v[0]
+        elif v:
+            columns[k] = np.concatenate([_native(x) for x in v])
+        else:
+            columns[k] = np.zeros(0, types[k])
+    return Table(abbrev, columns, enums)
+
+
+def _fixed_columns(
+    buf: bytes, offs: Any, layout: list[tuple[str, str, int]], itemsize: int, wanted: list[str]
+) -> dict[str, Any]:
+    """Columns of fixed-size packets at ``offs``: a structured dtype over their bytes
+    (a strided view when the packets are evenly spaced, else their bytes gathered),
+    one per byte order."""
+    np = _np
+    assert np is not None
+    b = np.frombuffer(buf, np.uint8)
+    n = len(offs)
+    want = [x for x in layout if x[0] in wanted]
+
+    def dtype(e: str) -> Any:
+        return np.dtype(
+            {
+                "names": [k for k, _, _ in want],
+                "formats": [e + t if _SIZES[t] > 1 else t for _, t, _ in want],
+                "offsets": [o for _, _, o in want],
+                "itemsize": itemsize,
+            }
+        )
+
+    big = b[offs] == 0xFE
+    out: dict[str, Any] = {}
+    if not big.any() or big.all():
+        e = ">" if big.any() else "<"
+        step = int(offs[1] - offs[0]) if n > 1 else 0
+        if n > 1 and step >= itemsize and bool(np.all(np.diff(offs) == step)):
+            rec = np.ndarray((n,), dtype(e), buffer=buf, offset=int(offs[0]), strides=(step,))
+        else:
+            rec = b[offs[:, None] + np.arange(itemsize)].view(dtype(e)).reshape(n)
+        for k, _, _ in want:
+            out[k] = rec[k]
+        return out
+    raw = b[offs[:, None] + np.arange(itemsize)]
+    little = raw[~big].view(dtype("<")).reshape(-1)
+    swapped = raw[big].view(dtype(">")).reshape(-1)
+    for k, t, _ in want:
+        col = np.empty(n, np.dtype(t))
+        col[~big] = little[k]
+        col[big] = swapped[k]
+        out[k] = col
+    return out
+
+
+def read_table(
+    log: str | os.PathLike[str] | bytes | LogReader,
+    message: str | int | type[Message],
+    fields: Sequence[str] | None = None,
+    **filters: Any,
+) -> Table:
+    """The packets of one message in a log as columns (numpy arrays): the header
+    columns (timestamp, src, src_ent, dst, dst_ent) and the message's fields (all,
+    or ``fields``); filters as ``LogReader.packets``. Fixed-size messages are read
+    vectorised from the packets' bytes; others are decoded one by one."""
+    reader = log if isinstance(log, LogReader) else LogReader(log)
+    return reader.table(message, fields, **filters)
+
+
+def open(
+    source: str | os.PathLike[str] | bytes, **kwargs: Any
+) -> LogReader:
+    """A log folder or data file (``Data.lsf``, ``.lsf.gz``, ``.lsf.bz2``), or the bytes
+    of an uncompressed log."""
+    return LogReader(source, **kwargs)
+
+
+# -- writing -----------------------------------------------------------------------------------
+
+
+class LogWriter:
+    """Writes an LSF data file: messages (encoded), packets or packet bytes, back to
+    back. ``compress``: "gzip", "bz2" or None; by default from the name's suffix.
+    ``folder=True`` treats the path as a log folder: ``Data.lsf.gz`` inside it, and
+    ``spec`` (the XML bytes of the spec) as its ``IMC.xml.gz``. A gzip file gets a new
+    member every ``member_size`` bytes of data, as DUNE's do."""
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str] | BinaryIO,
+        *,
+        compress: str | None = "auto",
+        byte_order: str = "little",
+        folder: bool = False,
+        spec: bytes | None = None,
+        member_size: int = 128 << 10,
+    ) -> None:
+        self._own = False
+        self.byte_order = byte_order
+        self.packets = 0
+        self._member_size = member_size
+        self._member = 0
+        if isinstance(path, (str, os.PathLike)):
+            p = Path(path)
+            if folder:
+                p.mkdir(parents=True, exist_ok=True)
+                if spec is not None:
+                    (p / "IMC.xml.gz").write_bytes(gzip.compress(spec, mtime=0))
+                p = p / ("Data.lsf.gz" if compress in ("auto", "gzip") else "Data.lsf")
+                compress = "gzip" if compress in ("auto", "gzip") else compress
+            if compress == "auto":
+                compress = (
+                    "gzip" if p.suffix == ".gz" else "bz2" if p.suffix == ".bz2" else None
+                )
+            self.path: Path | None = p
+            self._raw: BinaryIO = builtins.open(p, "wb")  # noqa: SIM115 - closed by close()
+            self._own = True
+        else:
+            self.path = None
+            self._raw = path
+            if compress == "auto":
+                compress = None
+        self.compress = compress
+        self._out: Any
+        if compress == "gzip":
+            self._out = gzip.GzipFile(fileobj=self._raw, mode="wb", mtime=0)
+        elif compress == "bz2":
+            self._out = bz2.BZ2File(self._raw, "wb")
+        elif compress is None:
+            self._out = self._raw
+        else:
+            raise ValueError(f"compress must be 'gzip', 'bz2' or None, not {compress!r}")
+
+    def write(self, item: Message | Packet | bytes | Frame) -> None:
+        if isinstance(item, (Packet, Frame)):
+            data = item.data
+        elif isinstance(item, (bytes, bytearray, memoryview)):
+            data = bytes(item)
+        else:
+            data = encode(item, byte_order=self.byte_order)
+        self._out.write(data)
+        self.packets += 1
+        if self.compress == "gzip":
+            self._member += len(data)
+            if self._member >= self._member_size:
+                self._new_member()
+
+    def _new_member(self) -> None:
+        self._out.close()
+        self._out = gzip.GzipFile(fileobj=self._raw, mode="wb", mtime=0)
+        self._member = 0
+
+    def write_all(self, items: Iterable[Message | Packet | bytes | Frame]) -> int:
+        n = 0
+        for item in items:
+            self.write(item)
+            n += 1
+        return n
+
+    def close(self) -> None:
+        if self._out is not self._raw:
+            self._out.close()
+        if self._own:
+            self._raw.close()
+        else:
+            self._raw.flush()
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
