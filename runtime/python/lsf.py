@@ -266,8 +266,7 @@ def _gzip_chunks(f: BinaryIO, path: Path, problems: list[str]) -> Iterator[bytes
                 out = d.decompress(data)
             except zlib.error as e:
                 raise LogError(
-                    f"{path}: corrupt gzip in member {member} near compressed byte "
-                    f"{consumed}: {e}"
+                    f"{path}: corrupt gzip in member {member} near compressed byte {consumed}: {e}"
                 ) from None
             fed = True
             if out:
@@ -394,8 +393,12 @@ class _Scanner:
         return _Block(
             base,
             buf,
-            np.concatenate([np.asarray(x, np.int64) for x in offs]) if offs else np.zeros(0, np.int64),
-            np.concatenate([np.asarray(x, np.int64) for x in lens]) if lens else np.zeros(0, np.int64),
+            np.concatenate([np.asarray(x, np.int64) for x in offs])
+            if offs
+            else np.zeros(0, np.int64),
+            np.concatenate([np.asarray(x, np.int64) for x in lens])
+            if lens
+            else np.zeros(0, np.int64),
         )
 
     _framer_start = 0
@@ -420,7 +423,9 @@ class _Scanner:
                 final = False  # finish once
             for ev in events:
                 if isinstance(ev, Skipped):
-                    self.skipped.append(Skipped(ev.offset + self._framer_start, ev.length, ev.reason))
+                    self.skipped.append(
+                        Skipped(ev.offset + self._framer_start, ev.length, ev.reason)
+                    )
                     continue
                 o = ev.offset + shift
                 offs.append([o])
@@ -1243,7 +1248,10 @@ def _plain(v: Any) -> Any:
         import json
 
         return json.dumps(
-            [None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]} for x in v]
+            [
+                None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]}
+                for x in v
+            ]
         )
     return v
 
@@ -1406,9 +1414,7 @@ def read_table(
     return reader.table(message, fields, **filters)
 
 
-def open(
-    source: str | os.PathLike[str] | bytes, **kwargs: Any
-) -> LogReader:
+def open(source: str | os.PathLike[str] | bytes, **kwargs: Any) -> LogReader:
     """A log folder or data file (``Data.lsf``, ``.lsf.gz``, ``.lsf.bz2``), or the bytes
     of an uncompressed log."""
     return LogReader(source, **kwargs)
@@ -1448,9 +1454,7 @@ class LogWriter:
                 p = p / ("Data.lsf.gz" if compress in ("auto", "gzip") else "Data.lsf")
                 compress = "gzip" if compress in ("auto", "gzip") else compress
             if compress == "auto":
-                compress = (
-                    "gzip" if p.suffix == ".gz" else "bz2" if p.suffix == ".bz2" else None
-                )
+                compress = "gzip" if p.suffix == ".gz" else "bz2" if p.suffix == ".bz2" else None
             self.path: Path | None = p
             self._raw: BinaryIO = builtins.open(p, "wb")  # noqa: SIM115 - closed by close()
             self._own = True
@@ -1509,4 +1513,3 @@ class LogWriter:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-

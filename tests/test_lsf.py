@@ -1,0 +1,417 @@
+"""imc.lsf: LSF logs read and written by the generated Python package.
+
+The genuine DUNE logs of ../shared/logs are read completely and their counts checked
+against counts.json (an independent count). Logs made here with the encoders cover
+garbage, bad CRCs, truncation, both byte orders, several systems, gzip members cut
+or damaged, a log of zeros and a packet of 65535 bytes; the reader's packets and
+skipped ranges are compared with imc.Framer's over the same bytes, with numpy and
+without, across block boundaries.
+"""
+
+from __future__ import annotations
+
+import bz2
+import gzip
+import importlib
+import importlib.util
+import json
+import random
+import struct
+import sys
+import warnings
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import pytest
+from conftest import IMC_5_4_30, IMC_5_4_31, SHARED
+from imcgen.generate import generate
+from imcgen.spec import load
+
+LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
+LOG_FOLDERS = sorted(p for p in LOGS.iterdir() if p.is_dir())
+
+np = pytest.importorskip("numpy")
+
+
+def _load(folder: Path, name: str) -> ModuleType:
+    init = folder / "imc" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        name, init, submodule_search_locations=[str(folder / "imc")]
+    )
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def imc(tmp_path_factory: pytest.TempPathFactory) -> ModuleType:
+    """The pure package of IMC 5.4.31 (the logs' version)."""
+    base = tmp_path_factory.mktemp("lsts31")
+    generate(IMC_5_4_31, base, ["python"])
+    return _load(base / "python", "imc_lsf31")
+
+
+@pytest.fixture(scope="module")
+def lsf(imc: ModuleType) -> ModuleType:
+    return importlib.import_module("imc_lsf31.lsf")
+
+
+def _quiet(fn: Any, *args: Any, **kw: Any) -> Any:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return fn(*args, **kw)
+
+
+# -- the genuine logs ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("folder", LOG_FOLDERS, ids=lambda p: p.name)
+@pytest.mark.parametrize("use_numpy", [True, False], ids=["numpy", "framer"])
+def test_genuine_log_read_completely(lsf: ModuleType, folder: Path, use_numpy: bool) -> None:
+    counts = json.loads((folder / "counts.json").read_text())
+    with pytest.warns(lsf.LogWarning, match="not in this package: AckMsg"):
+        log = lsf.open(folder, use_numpy=use_numpy)
+    packets = list(log.packets())
+    assert len(packets) == counts["packets"]
+    assert log.stats.packets == counts["packets"]
+    assert {log.name_of(i): c for i, c in log.stats.counts.items()} == counts["counts"]
+    assert log.stats.skipped == []
+    assert log.stats.first_time == counts["ts_first"]
+    assert log.stats.last_time == counts["ts_last"]
+    assert log.stats.min_time == counts["ts_min"]
+    assert log.stats.max_time == counts["ts_max"]
+    decreases = sum(b.timestamp < a.timestamp for a, b in zip(packets, packets[1:], strict=False))
+    assert decreases == counts["ts_decreases"]
+    sources = {f"0x{p.src:04X}" for p in packets}
+    assert sources == set(counts["sources"])
+    # every packet is back to back and carries its own bytes
+    assert sum(len(p.data) for p in packets) == counts["decompressed_bytes"]
+    assert log.log_spec.version == "5.4.31" and len(log.log_spec.names) == 350
+    assert log.missing == ["AckMsg"] and log.differ == []
+
+
+def test_genuine_log_members(lsf: ModuleType) -> None:
+    """The data is many gzip members: all of them are read (a reader stopping after
+    the first would see a small part)."""
+    for folder in LOG_FOLDERS:
+        counts = json.loads((folder / "counts.json").read_text())
+        raw = (folder / "Data.lsf.gz").read_bytes()
+        first = gzip.GzipFile(fileobj=__import__("io").BytesIO(raw))
+        one_member = len(__import__("zlib").decompressobj(31).decompress(raw))
+        assert one_member < counts["decompressed_bytes"]
+        assert len(first.read()) == counts["decompressed_bytes"]
+        log = _quiet(lsf.open, folder / "Data.lsf.gz")
+        assert sum(1 for _ in log.packets()) == counts["packets"]
+
+
+@pytest.mark.parametrize("folder", LOG_FOLDERS[:1], ids=lambda p: p.name)
+def test_genuine_log_decodes_and_tables_agree(
+    lsf: ModuleType, imc: ModuleType, folder: Path
+) -> None:
+    log = _quiet(lsf.open, folder)
+    msgs = list(log.messages())
+    assert not [m for m in msgs if isinstance(m, lsf.Packet)]
+    assert sum(log.stats.raw.values()) == 0
+    states = [m for m in msgs if isinstance(m, imc.EstimatedState)]
+    table = log.table("EstimatedState")
+    assert len(table) == len(states) == 838
+    for key in ("timestamp", "src", "src_ent", "dst", "dst_ent"):
+        assert table[key].tolist() == [getattr(m, key) for m in states]
+    for info in imc.EstimatedState._FIELDS:
+        want = np.array([getattr(m, info.attr) for m in states], dtype=table[info.key].dtype)
+        assert np.array_equal(table[info.key], want, equal_nan=True), info.key
+    # a variable-size message, decoded one by one, and enumeration names from the log's spec
+    ent = log.table("EntityState", fields=["state", "description"])
+    es = [m for m in msgs if isinstance(m, imc.EntityState)]
+    assert ent["state"].tolist() == [m.state for m in es]
+    assert list(ent["description"]) == [m.description for m in es]
+    assert ent.enums["state"][1] == "NORMAL"
+    assert set(ent.names_of("state")) <= {"BOOT", "NORMAL", "FAULT", "ERROR", "FAILURE"}
+    # filters on the header, without decoding the rest
+    t0 = float(table["timestamp"][100])
+    t1 = float(table["timestamp"][200])
+    part = log.table("EstimatedState", ["x"], start=t0, end=t1)
+    want_t = [m.timestamp for m in states if t0 <= m.timestamp < t1]
+    assert part["timestamp"].tolist() == want_t
+    assert [m.src for m in log.messages(src=0xFFEF)] and all(
+        m.src == 0xFFEF for m in log.messages(src=0xFFEF)
+    )
+
+
+def test_fingerprints_match_imcgen(lsf: ModuleType) -> None:
+    """The package computes a log spec's wire fingerprints without imcgen, the same."""
+    for path in (IMC_5_4_30, IMC_5_4_31, LOG_FOLDERS[0] / "IMC.xml.gz"):
+        mine = lsf.LogSpec.load(path)
+        data = path.read_bytes()
+        if path.suffix == ".gz":
+            tmp = Path(__import__("tempfile").mkdtemp()) / "IMC.xml"
+            tmp.write_bytes(gzip.decompress(data))
+            path = tmp
+        assert mine.fingerprints == load(path).wire_fingerprints
+
+
+# -- logs made here --------------------------------------------------------------------------------
+
+
+def _messages(imc: ModuleType, n: int, seed: int) -> list[Any]:
+    rnd = random.Random(seed)
+    out: list[Any] = []
+    for i in range(n):
+        kind = rnd.randrange(4)
+        src = rnd.choice([0x1E, 0x2A, 0xFFEF])
+        if kind == 0:
+            m = imc.EstimatedState(x=rnd.random(), depth=rnd.random() * 5)
+        elif kind == 1:
+            m = imc.EntityState(state=rnd.randrange(5), description="x" * rnd.randrange(40))
+        elif kind == 2:
+            m = imc.Heartbeat()
+        else:
+            m = imc.LogBookEntry(text="t" * rnd.randrange(300), context="c")
+        m.timestamp = 1000.0 + i * 0.1 - rnd.random() * 0.3
+        m.src, m.src_ent, m.dst, m.dst_ent = src, rnd.randrange(256), 0xFFFF, 0xFF
+        out.append(imc.decode(imc.encode(m)))  # fp32 values as the wire holds them
+    return out
+
+
+def _framer_view(imc: ModuleType, data: bytes) -> tuple[list[tuple[int, bytes]], list[Any]]:
+    frames = list(imc.frames([data]))
+    packets = [(f.offset, f.data) for f in frames if isinstance(f, imc.Frame)]
+    skipped = [(s.offset, s.length, s.reason) for s in frames if isinstance(s, imc.Skipped)]
+    return packets, skipped
+
+
+def _reader_view(
+    lsf: ModuleType, source: Any, **kw: Any
+) -> tuple[list[tuple[int, bytes]], list[Any]]:
+    log = _quiet(lsf.open, source, **kw)
+    packets = [(p.offset, p.data) for p in log.packets()]
+    skipped = [(s.offset, s.length, s.reason) for s in log.stats.skipped]
+    return packets, skipped
+
+
+def _damaged(imc: ModuleType, seed: int) -> bytes:
+    rnd = random.Random(seed)
+    parts = []
+    for m in _messages(imc, 300, seed):
+        p = bytearray(imc.encode(m, byte_order=rnd.choice(["little", "big"])))
+        r = rnd.random()
+        if r < 0.05:
+            p[rnd.randrange(len(p))] ^= 1 << rnd.randrange(8)  # bad CRC (or a bad size)
+        elif r < 0.08:
+            p = p[: rnd.randrange(1, len(p))]  # cut short
+        elif r < 0.12:
+            parts.append(bytes(rnd.randrange(256) for _ in range(rnd.randrange(1, 50))))
+        elif r < 0.14:
+            parts.append(b"\x54\xfe" + bytes(rnd.randrange(256) for _ in range(30)))
+        parts.append(bytes(p))
+    return b"".join(parts)
+
+
+@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("block", [1 << 23, 4096, 777])
+def test_damaged_logs_as_the_framer_reads_them(
+    lsf: ModuleType, imc: ModuleType, seed: int, block: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = _damaged(imc, seed)
+    want = _framer_view(imc, data)
+    assert want[1], "the damage made no skipped range"
+    monkeypatch.setattr(lsf, "BLOCK_SIZE", block)
+    monkeypatch.setattr(lsf, "_READ_SIZE", 1000)
+    for use_numpy in (True, False):
+        assert _reader_view(lsf, data, use_numpy=use_numpy) == want
+    # and from a file, gzipped in several members (blocks are then cut by the chunks)
+    assert _reader_view(lsf, data) == want
+
+
+def test_special_logs(lsf: ModuleType, imc: ModuleType, tmp_path: Path) -> None:
+    big = imc.encode(imc.LogBookEntry(text="a" * (65535 - 22 - 13), context=""))
+    assert len(big) == 65535
+    cases = {
+        "zeros": bytes(100_000),
+        "empty": b"",
+        "one_byte_sync": b"\x54",
+        "biggest": big + imc.encode(imc.Heartbeat()) + big,
+        "garbage_then": bytes(range(256)) * 3
+        + b"".join(imc.encode(m) for m in _messages(imc, 50, 3)),
+        "cut_last": b"".join(imc.encode(m) for m in _messages(imc, 20, 4))[:-7],
+        "same_length_run": b"".join(imc.encode(imc.EstimatedState(x=i)) for i in range(5000)),
+    }
+    for name, data in cases.items():
+        want = _framer_view(imc, data)
+        for use_numpy in (True, False):
+            assert _reader_view(lsf, data, use_numpy=use_numpy) == want, name
+    zeros = _quiet(lsf.open, cases["zeros"])
+    assert list(zeros.packets()) == [] and zeros.stats.skipped_bytes == 100_000
+
+
+def test_run_with_a_bad_packet_and_equal_errors(lsf: ModuleType, imc: ModuleType) -> None:
+    """A long run of one length, as the vectorised check batches it: a bad packet is
+    found, and so are two with the same damage (which a plain XOR would cancel)."""
+    packets = [
+        bytearray(imc.encode(imc.EstimatedState(x=float(i), timestamp=i))) for i in range(9000)
+    ]
+    for i in (5, 70, 4200, 4201, 8999):
+        packets[i][30] ^= 0x10
+    data = b"".join(packets)
+    want = _framer_view(imc, data)
+    assert len(want[0]) == 9000 - 5
+    assert _reader_view(lsf, data) == want
+    table = _quiet(lsf.read_table, data, "EstimatedState", ["x"])
+    assert len(table) == 8995 and 5.0 not in table["x"].tolist()
+
+
+def test_both_byte_orders_in_a_table(lsf: ModuleType, imc: ModuleType) -> None:
+    msgs = [
+        imc.EstimatedState(x=float(i), lat=i * 0.5, timestamp=i, src=7 + i % 2) for i in range(200)
+    ]
+    data = b"".join(
+        imc.encode(m, byte_order="big" if i % 3 else "little") for i, m in enumerate(msgs)
+    )
+    t = _quiet(lsf.read_table, data, "EstimatedState")
+    assert t["x"].tolist() == [float(i) for i in range(200)]
+    assert t["lat"].tolist() == [i * 0.5 for i in range(200)]
+    assert t["src"].tolist() == [7 + i % 2 for i in range(200)]
+    only = _quiet(lsf.read_table, data, "EstimatedState", src=8)
+    assert only["x"].tolist() == [float(i) for i in range(1, 200, 2)]
+    big = b"".join(imc.encode(m, byte_order="big") for m in msgs)
+    assert _quiet(lsf.read_table, big, "EstimatedState")["x"].tolist() == t["x"].tolist()
+    pd = pytest.importorskip("pandas")
+    frame = t.to_pandas()
+    assert isinstance(frame, pd.DataFrame) and list(frame["x"]) == t["x"].tolist()
+    pytest.importorskip("pyarrow")
+    assert t.to_arrow().column("lat").to_pylist() == t["lat"].tolist()
+
+
+def test_writer_and_compressions(lsf: ModuleType, imc: ModuleType, tmp_path: Path) -> None:
+    msgs = _messages(imc, 3000, 9)
+    for name in ("Data.lsf", "Data.lsf.gz", "Data.lsf.bz2"):
+        path = tmp_path / name
+        with lsf.LogWriter(path, member_size=4096) as w:
+            for m in msgs:
+                w.write(m)
+        back = list(_quiet(lsf.open, path).messages())
+        assert back == msgs, name
+    raw = (tmp_path / "Data.lsf").read_bytes()
+    assert gzip.decompress((tmp_path / "Data.lsf.gz").read_bytes()) == raw
+    assert bz2.decompress((tmp_path / "Data.lsf.bz2").read_bytes()) == raw
+    # a folder with its spec
+    spec_xml = gzip.decompress((LOG_FOLDERS[0] / "IMC.xml.gz").read_bytes())
+    with lsf.LogWriter(tmp_path / "folder", folder=True, spec=spec_xml) as w:
+        w.write_all(msgs[:10])
+    log = _quiet(lsf.open, tmp_path / "folder")
+    assert log.log_spec.md5 == "22407368013bd2a0edb929a3c736d20d"
+    assert list(log.messages()) == msgs[:10]
+
+
+def test_truncated_gzip_yields_everything_before(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path
+) -> None:
+    msgs = _messages(imc, 3000, 11)
+    path = tmp_path / "Data.lsf.gz"
+    with lsf.LogWriter(path, member_size=8192) as w:
+        w.write_all(msgs)
+    whole = path.read_bytes()
+    cut = tmp_path / "cut" / "Data.lsf.gz"
+    cut.parent.mkdir()
+    cut.write_bytes(whole[: len(whole) * 2 // 3])
+    plain = gzip.GzipFile(fileobj=__import__("io").BytesIO(cut.read_bytes()))
+    got = b""
+    try:
+        while chunk := plain.read(1):
+            got += chunk
+    except EOFError:
+        pass
+    expect = _framer_view(imc, got)[0]
+    log = lsf.open(cut)
+    with pytest.warns(lsf.LogWarning, match="cut short"):
+        packets = list(log.packets())
+    assert [(p.offset, p.data) for p in packets] == [e for e in expect]
+    assert len(packets) > 1500
+    assert any("cut short" in p for p in log.problems)
+
+
+def test_corrupt_gzip_raises_after_what_it_read(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path
+) -> None:
+    msgs = _messages(imc, 3000, 12)
+    path = tmp_path / "Data.lsf.gz"
+    with lsf.LogWriter(path, member_size=8192) as w:
+        w.write_all(msgs)
+    data = bytearray(path.read_bytes())
+    mid = len(data) // 2
+    data[mid : mid + 64] = bytes(64)
+    path.write_bytes(bytes(data))
+    log = lsf.open(path)
+    got = []
+    with pytest.raises(lsf.LogError, match="corrupt gzip"):
+        for m in log.messages():
+            got.append(m)
+    assert len(got) > 500
+    assert got == msgs[: len(got)]
+
+
+def test_not_a_log(lsf: ModuleType, tmp_path: Path) -> None:
+    with pytest.raises(lsf.LogError, match="not a log folder"):
+        lsf.open(tmp_path)
+    with pytest.raises(lsf.LogError, match="no such file"):
+        lsf.open(tmp_path / "nothing")
+    (tmp_path / "Data.lsf").write_bytes(b"")
+    (tmp_path / "IMC.xml").write_text("<messages><message")
+    with pytest.raises(lsf.LogError, match="unreadable spec"):
+        lsf.open(tmp_path)
+
+
+def test_log_spec_that_differs(lsf: ModuleType, imc: ModuleType, tmp_path: Path) -> None:
+    """A log whose spec lays out some messages differently: those come out raw and
+    one warning names them; the rest decode."""
+    xml = gzip.decompress((LOG_FOLDERS[0] / "IMC.xml.gz").read_bytes()).decode()
+    # EntityState's flags become a uint16_t; Heartbeat gains a field
+    start = xml.index('abbrev="EntityState"')
+    i = xml.index('abbrev="flags" type="uint8_t"', start)
+    xml = (
+        xml[:i] + 'abbrev="flags" type="uint16_t"' + xml[i + len('abbrev="flags" type="uint8_t"') :]
+    )
+    hb = xml.index('abbrev="Heartbeat"')
+    close = xml.index("</message>", hb)
+    xml = xml[:close] + '<field name="N" abbrev="n" type="uint8_t"/>\n' + xml[close:]
+    msgs = _messages(imc, 400, 13)
+    folder = tmp_path / "log"
+    with lsf.LogWriter(folder, folder=True, spec=xml.encode()) as w:
+        w.write_all(msgs)
+    with pytest.warns(lsf.LogWarning) as record:
+        log = lsf.open(folder)
+    texts = [str(r.message) for r in record if "differ" in str(r.message)]
+    assert len(texts) == 1
+    assert "laid out differently: EntityState, Heartbeat" in texts[0]
+    assert "AckMsg" in texts[0]
+    out = list(log.messages())
+    raw = [m for m in out if isinstance(m, lsf.Packet)]
+    assert {r.mgid for r in raw} == {imc.EntityState.ID, imc.Heartbeat.ID}
+    assert len(out) == len(msgs)
+    decoded = [m for m in out if not isinstance(m, lsf.Packet)]
+    assert decoded == [m for m in msgs if m.ID not in (imc.EntityState.ID, imc.Heartbeat.ID)]
+    assert log.stats.raw[imc.EntityState.ID] == sum(isinstance(m, imc.EntityState) for m in msgs)
+    with pytest.raises(lsf.LogError, match="layout differs"):
+        log.table("EntityState")
+
+
+def test_unknown_ids_are_raw_and_counted(lsf: ModuleType, imc: ModuleType) -> None:
+    def packet(mgid: int, payload: bytes) -> bytes:
+        body = struct.pack("<HHHdHBHB", 0xFE54, mgid, len(payload), 1.0, 1, 2, 3, 4) + payload
+        return body + struct.pack("<H", imc.crc16(body))
+
+    data = (
+        imc.encode(imc.Heartbeat())
+        + packet(4000, b"abc")
+        + packet(4000, b"")
+        + imc.encode(imc.Heartbeat())
+    )
+    log = _quiet(lsf.open, data)
+    out = list(log.messages())
+    assert [type(m).__name__ for m in out] == ["Heartbeat", "Packet", "Packet", "Heartbeat"]
+    assert out[1].payload == b"abc" and out[1].src_ent == 2
+    assert log.stats.raw == {4000: 2}
+    assert log.stats.counts[4000] == 2
