@@ -22,6 +22,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "docs": ("imcgen.docs", "write documentation for spec editors (Markdown or HTML)"),
     "diff": ("imcgen.diff", "compare two IMC.xml versions for wire and API compatibility"),
+    "log": (
+        "imcgen.log_cmd",
+        "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode",
+    ),
     "preview": (
         "imcgen.preview",
         "serve live HTML docs of a spec on localhost, rebuilt on every change",

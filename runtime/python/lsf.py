@@ -854,8 +854,33 @@ class LogReader:
         assert self.data_path is not None
         yield from _chunks(self.data_path, self._read_problems)
 
+    def load(self) -> Self:
+        """Reads the log once and keeps its packets in memory: later reads do not
+        read or decompress the file again."""
+        if self._kept is None:
+            blocks = list(self._blocks())
+            self._kept = (blocks, self.stats, list(self._read_problems))
+        return self
+
+    _kept: tuple[list[_Block], LogStats, list[str]] | None = None
+
     def _blocks(self) -> Iterator[_Block]:
         """Blocks of found packets; resets and fills ``stats``."""
+        if self._kept is not None:
+            blocks, st, problems = self._kept
+            self.stats = LogStats(
+                st.packets,
+                Counter(st.counts),
+                Counter(),
+                list(st.skipped),
+                st.first_time,
+                st.last_time,
+                st.min_time,
+                st.max_time,
+            )
+            self._read_problems[:] = problems
+            yield from blocks
+            return
         self.stats = LogStats()
         self._read_problems.clear()
         scanner = _Scanner(self._use_numpy)
