@@ -14,6 +14,7 @@ import bz2
 import gzip
 import importlib
 import importlib.util
+import itertools
 import json
 import random
 import struct
@@ -83,7 +84,7 @@ def test_genuine_log_read_completely(lsf: ModuleType, folder: Path, use_numpy: b
     assert log.stats.last_time == counts["ts_last"]
     assert log.stats.min_time == counts["ts_min"]
     assert log.stats.max_time == counts["ts_max"]
-    decreases = sum(b.timestamp < a.timestamp for a, b in zip(packets, packets[1:], strict=False))
+    decreases = sum(b.timestamp < a.timestamp for a, b in itertools.pairwise(packets))
     assert decreases == counts["ts_decreases"]
     sources = {f"0x{p.src:04X}" for p in packets}
     assert sources == set(counts["sources"])
@@ -345,10 +346,9 @@ def test_corrupt_gzip_raises_after_what_it_read(
     data[mid : mid + 64] = bytes(64)
     path.write_bytes(bytes(data))
     log = lsf.open(path)
-    got = []
+    got: list[Any] = []
     with pytest.raises(lsf.LogError, match="corrupt gzip"):
-        for m in log.messages():
-            got.append(m)
+        got.extend(log.messages())
     assert len(got) > 500
     assert got == msgs[: len(got)]
 

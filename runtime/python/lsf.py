@@ -39,6 +39,7 @@ import builtins
 import bz2
 import gzip
 import hashlib
+import importlib
 import os
 import struct
 import warnings
@@ -65,10 +66,17 @@ from . import (
     encode,
 )
 
-try:
-    import numpy as _np
-except ImportError:  # numpy is optional: reading falls back to imc.Framer
-    _np = None
+
+def _optional(name: str) -> Any:
+    """An optional module, or None when it is not installed."""
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        return None
+
+
+#: numpy is optional: without it reading falls back to imc.Framer, and tables fail
+_np: Any = _optional("numpy")
 
 __all__ = [
     "LogError",
@@ -1114,6 +1122,7 @@ def _header_dtype(big: bool) -> Any:
 
 
 HEADER_COLUMNS = ("timestamp", "src", "src_ent", "dst", "dst_ent")
+_HEADER_TYPES = {"timestamp": "f8", "src": "u2", "src_ent": "u1", "dst": "u2", "dst_ent": "u1"}
 #: the header columns' numpy types and offsets in the packet
 _HEADER_LAYOUT = (
     ("timestamp", "f8", 6),
@@ -1220,12 +1229,11 @@ class Table:
     def to_arrow(self) -> Any:
         """A pyarrow Table (enumerated columns stay integers; their names are in the
         schema's metadata as JSON)."""
-        try:
-            import pyarrow as pa
-        except ImportError:
+        pa = _optional("pyarrow")
+        if pa is None:
             raise ImportError(
                 "Table.to_arrow needs pyarrow: pip install pyarrow (or imcgen[parquet])"
-            ) from None
+            )
         import json
 
         arrays = {}
@@ -1242,10 +1250,9 @@ class Table:
         return pa.table(arrays, metadata=meta)
 
     def to_pandas(self) -> Any:
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ImportError("Table.to_pandas needs pandas: pip install pandas") from None
+        pd = _optional("pandas")
+        if pd is None:
+            raise ImportError("Table.to_pandas needs pandas: pip install pandas")
         return pd.DataFrame(
             {
                 k: (_native(v) if getattr(v, "dtype", None) is not None else v)
@@ -1354,19 +1361,19 @@ def _table(
             for fi in infos:
                 if fi.key in pieces:
                     pieces[fi.key].append(getattr(msg, fi.attr))
-        numeric = {fi.key: _NUMPY_TYPES.get(fi.wire) for fi in infos}
-        types = {"timestamp": "f8", "src": "u2", "src_ent": "u1", "dst": "u2", "dst_ent": "u1"}
+        numeric: dict[str, str | None] = {fi.key: _NUMPY_TYPES.get(fi.wire) for fi in infos}
+        numeric.update(_HEADER_TYPES)
         columns: dict[str, Any] = {}
         for k, v in pieces.items():
-            t = types.get(k) or numeric.get(k)
-            if t is not None:
-                columns[k] = np.array(v, dtype=t)
+            kind = numeric.get(k)
+            if kind:
+                columns[k] = np.array(v, dtype=kind)
             else:
                 arr = np.empty(len(v), dtype=object)
                 arr[:] = v
                 columns[k] = arr
         return Table(abbrev, columns, enums)
-    types = {"timestamp": "f8", "src": "u2", "src_ent": "u1", "dst": "u2", "dst_ent": "u1"}
+    types = dict(_HEADER_TYPES)
     for fi in infos:
         types[fi.key] = _NUMPY_TYPES[fi.wire]
     columns = {}
