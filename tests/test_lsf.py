@@ -223,6 +223,10 @@ def test_damaged_logs_as_the_framer_reads_them(
     monkeypatch.setattr(lsf, "_READ_SIZE", 1000)
     for use_numpy in (True, False):
         assert _reader_view(lsf, data, use_numpy=use_numpy) == want
+    # CRCs checked by XOR groups only (not by spans of little-endian packets)
+    monkeypatch.setattr(lsf, "_USE_SPANS", False)
+    assert _reader_view(lsf, data) == want
+    monkeypatch.setattr(lsf, "_USE_SPANS", True)
     # and from a file, gzipped in several members (blocks are then cut by the chunks)
     assert _reader_view(lsf, data) == want
 
