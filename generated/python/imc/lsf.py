@@ -344,6 +344,8 @@ class _Block(NamedTuple):
     offsets: Any  # numpy int64 array, or a list of ints
     lengths: Any
     positions: list[int] | None = None
+    #: the header columns, once computed
+    cache: dict[str, Any] | None = None
 
 
 class _Scanner:
@@ -410,6 +412,8 @@ class _Scanner:
             np.concatenate([np.asarray(x, np.int64) for x in lens])
             if lens
             else np.zeros(0, np.int64),
+            None,
+            {},
         )
 
     _framer_start = 0
@@ -466,7 +470,8 @@ class _Scanner:
             offs.append(pos)
             lens.append(len(f.data))
             pos += len(f.data)
-        return _Block(0, b"".join(f.data for f in frames_), offs, lens, [f.offset for f in frames_])
+        data = b"".join(f.data for f in frames_)
+        return _Block(0, data, offs, lens, [f.offset for f in frames_], {})
 
 
 # CRC-16/ARC tables for the vectorised check: _ZTAB[k][v] is the CRC of byte v followed
@@ -501,10 +506,6 @@ def _ztab(rows: int) -> Any:
     return _ZTAB
 
 
-_BATCH = 64
-_SUPER = _BATCH * _BATCH
-
-
 def _crc_ok(b: Any, offs: Any, length: int) -> Any:
     """Whether each packet of one length at offsets ``offs`` in the byte array ``b``
     has a good CRC (numpy; both byte orders).
@@ -512,8 +513,8 @@ def _crc_ok(b: Any, offs: Any, length: int) -> Any:
     The CRC is linear (initial value 0, no final xor), so the CRC of the XOR of
     several packets of one length is the XOR of their CRCs: packets are checked in
     groups, each group's XOR against the XOR of its footers. Each packet is in two
-    groups: the 64 consecutive packets around it, and the 64 packets at its index
-    modulo 64 among 4,096 consecutive ones. A bad packet makes both its groups fail,
+    groups: the B consecutive packets around it, and the B packets at its index
+    modulo B among B*B consecutive ones (B is 64, or less for fewer packets). A bad packet makes both its groups fail,
     unless the other errors of a group cancel its own; two packets share at most
     one group, so equal errors in two packets (a stuck bit) cannot hide. A group
     of several bad packets passes with a chance of 2^-16, the CRC-16's own odds
@@ -530,37 +531,116 @@ def _crc_ok(b: Any, offs: Any, length: int) -> Any:
     if contiguous and bool(np.all(np.diff(offs) == length)):
         rows = np.ndarray((n, length), np.uint8, buffer=b, offset=int(offs[0]), strides=(length, 1))
     else:
-        rows = b[offs[:, None] + np.arange(length)]
+        rows = _rows(b, offs, length)
     big = rows[:, 0] == 0xFE
     lo = rows[:, body].astype(np.uint16)
     hi = rows[:, body + 1].astype(np.uint16)
     foot = np.where(big, lo << 8 | hi, hi << 8 | lo)
-    full = n - n % _SUPER
-    suspects: list[Any] = [np.arange(full, n)]
+    batch = next((k for k in (64, 32, 16, 8, 4) if k * k <= n), 1)
+    square = batch * batch
+    full = n - n % square if batch > 1 else 0
+    tab = _ztab(body)
+    suspects = np.zeros(n, bool)
+    suspects[full:] = True
     if full:
-        tab = _ztab(body)
-        sb = full // _SUPER
-        grid = rows[:full].reshape(sb, _BATCH, _BATCH, length)
-        feet = foot[:full].reshape(sb, _BATCH, _BATCH)
+        sb = full // square
+        grid = rows[:full].reshape(sb, batch, batch, length)
+        feet = foot[:full].reshape(sb, batch, batch)
         # consecutive groups: (super block, batch); residue groups: (super block, residue)
         for axis in (2, 1):
             x = np.bitwise_xor.reduce(grid, axis=axis).reshape(-1, length)
-            crc = np.zeros(len(x), np.uint16)
-            for i in range(body):
-                crc ^= tab[body - 1 - i][x[:, i]]
             expect = np.bitwise_xor.reduce(feet, axis=axis).reshape(-1)
-            bad = np.flatnonzero(crc != expect)
+            bad = np.flatnonzero(_crc_rows(x, body, tab) != expect)
             if len(bad):
-                s_, g = bad // _BATCH, bad % _BATCH
-                if axis == 2:  # batch g of super block s_: rows s_*4096 + g*64 + j
-                    idx = (s_ * _SUPER + g * _BATCH)[:, None] + np.arange(_BATCH)
-                else:  # residue g: rows s_*4096 + j*64 + g
-                    idx = (s_ * _SUPER + g)[:, None] + _BATCH * np.arange(_BATCH)
-                suspects.append(idx.reshape(-1))
-    for i in np.unique(np.concatenate(suspects)).tolist():
-        if crc16(rows[i, :body].tobytes()) != int(foot[i]):
-            ok[i] = False
+                s_, g = bad // batch, bad % batch
+                if axis == 2:  # batch g of square s_: rows s_*B*B + g*B + j
+                    idx = (s_ * square + g * batch)[:, None] + np.arange(batch)
+                else:  # residue g: rows s_*B*B + j*B + g
+                    idx = (s_ * square + g)[:, None] + batch * np.arange(batch)
+                suspects[idx.reshape(-1)] = True
+    check = np.flatnonzero(suspects)
+    if len(check) * body < 4096:
+        for i in check.tolist():
+            ok[i] = crc16(rows[i, :body].tobytes()) == int(foot[i])
+    elif len(check):
+        ok[check] = _crc_rows(rows[check], body, tab) == foot[check]
     return ok
+
+
+#: bytes of a span given to the runtime's CRC at once (its fastest size, measured)
+_SPAN_CHUNK = 16384
+#: whether _chain_ok checks by spans (else by XOR groups, by length)
+_USE_SPANS = True
+
+
+def _chain_ok(b: Any, buf: bytes, offs: Any, lens: Any) -> Any:
+    """Whether each packet of a chain has a good CRC.
+
+    A long run of one length is checked in XOR groups (``_crc_ok``). Otherwise the
+    little-endian packets are checked by spans of packets that follow each other:
+    a packet followed by its CRC written little-endian has a CRC-16/ARC of 0, and so
+    has a span of such packets (the CRC is linear, with initial value 0), so one
+    CRC over a span's bytes (the runtime's, a few KiB at a time) checks every packet
+    in it; a span whose CRC is not 0 is halved until the bad packets are found. A
+    span hides its bad packets only if their errors cancel, a chance of 2^-16 for
+    two or more (the CRC-16's own odds); one bad packet is always found.
+    Big-endian packets are checked in XOR groups, by length."""
+    np = _np
+    n = len(offs)
+    if n >= 4096 and lens[0] == lens[-1] and bool((lens == lens[0]).all()):
+        return _crc_ok(b, offs, int(lens[0]))
+    ok = np.ones(n, bool)
+    big = b[offs] == 0xFE
+    if _USE_SPANS:
+        parts = ((np.flatnonzero(big), "groups"), (np.flatnonzero(~big), "spans"))
+    else:
+        parts = ((np.arange(n), "groups"),)
+    for which, check in parts:
+        if not len(which):
+            continue
+        o, ln = offs[which], lens[which]
+        if check == "groups":
+            order = np.argsort(ln, kind="stable")
+            cuts = np.flatnonzero(np.diff(ln[order])) + 1
+            for sel in np.split(order, cuts):
+                ok[which[sel]] = _crc_ok(b, o[sel], int(ln[sel[0]]))
+            continue
+        view = memoryview(buf)
+        ends = o + ln
+        cuts = (np.flatnonzero(o[1:] != ends[:-1]) + 1).tolist()
+        starts, stops = o.tolist(), ends.tolist()
+        todo = list(zip([0, *cuts], [*cuts, len(o)], strict=True))
+        while todo:
+            lo, hi = todo.pop()
+            start, stop = starts[lo], stops[hi - 1]
+            crc = 0
+            for at in range(start, stop, _SPAN_CHUNK):
+                crc = crc16(view[at : min(stop, at + _SPAN_CHUNK)], crc)
+            if crc == 0:
+                continue
+            if hi - lo == 1:
+                ok[which[lo]] = False
+                continue
+            mid = (lo + hi) // 2
+            todo += [(lo, mid), (mid, hi)]
+    return ok
+
+
+def _rows(b: Any, offs: Any, width: int) -> Any:
+    """The ``width`` bytes at each offset, as the rows of a new array."""
+    np = _np
+    if not len(offs):
+        return np.zeros((0, width), np.uint8)
+    return np.lib.stride_tricks.sliding_window_view(b, width)[offs]
+
+
+def _crc_rows(rows: Any, body: int, tab: Any) -> Any:
+    """The CRC-16 of the first ``body`` bytes of each row, a column at a time."""
+    np = _np
+    crc = np.zeros(len(rows), np.uint16)
+    for i in range(body):
+        crc ^= tab[body - 1 - i][rows[:, i]]
+    return crc
 
 
 def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, bool]:
@@ -580,13 +660,7 @@ def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, boo
         broken = False
     if len(offs):
         # CRCs, by length
-        if lens[0] == lens[-1] and bool((lens == lens[0]).all()):
-            ok = _crc_ok(b, offs, int(lens[0]))
-        else:
-            ok = np.ones(len(offs), bool)
-            for length in np.unique(lens):
-                sel = np.flatnonzero(lens == length)
-                ok[sel] = _crc_ok(b, offs[sel], int(length))
+        ok = _chain_ok(b, buf, offs, lens)
         if not ok.all():
             first = int(np.argmin(ok))
             stop = int(offs[first])
@@ -652,7 +726,7 @@ def _probe_chain(b: Any, start: int, n: int) -> tuple[Any, Any, int]:
     view = b[start:]
     lo = np.flatnonzero((view[:-1] == 0x54) & (view[1:] == 0xFE))
     hi = np.flatnonzero((view[:-1] == 0xFE) & (view[1:] == 0x54))
-    cand = np.union1d(lo, hi).astype(np.int64) + start
+    cand = (lo if not len(hi) else np.sort(np.concatenate([lo, hi]))).astype(np.int64) + start
     cand = cand[cand <= n - 6]
     little = b[cand] == 0x54
     s4 = b[cand + 4].astype(np.int64)
@@ -1138,6 +1212,15 @@ _HEADER_LAYOUT = (
 
 def _headers(block: _Block) -> dict[str, Any]:
     """Header columns of a block's packets (numpy arrays, or lists without numpy)."""
+    if block.cache is not None and "mgid" in block.cache:
+        return block.cache
+    found = _headers_of(block)
+    if block.cache is not None:
+        block.cache.update(found)
+    return found
+
+
+def _headers_of(block: _Block) -> dict[str, Any]:
     offs = block.offsets
     if _np is None or isinstance(offs, list):
         cols: dict[str, list[Any]] = {k: [] for k in ("mgid", *HEADER_COLUMNS)}
@@ -1166,12 +1249,12 @@ def _gather_headers(buf: bytes, offs: Any) -> dict[str, Any]:
             strides=(int(offs[1] - offs[0]),),
         )
     else:
-        rec = b[offs[:, None] + np.arange(HEADER_SIZE)].view(_header_dtype(False)).reshape(n)
+        rec = _rows(b, offs, HEADER_SIZE).view(_header_dtype(False)).reshape(n)
     big = np.flatnonzero(b[offs] == 0xFE) if n else np.zeros(0, np.int64)
     out = {k: rec[k] for k in ("mgid", *HEADER_COLUMNS)}
     if len(big):
         out = {k: v.copy() for k, v in out.items()}
-        swapped = b[offs[big][:, None] + np.arange(HEADER_SIZE)].view(_header_dtype(True))
+        swapped = _rows(b, offs[big], HEADER_SIZE).view(_header_dtype(True))
         for k in out:
             out[k][big] = swapped[k].reshape(len(big))
     return out
@@ -1420,11 +1503,11 @@ def _fixed_columns(
         if n > 1 and step >= itemsize and bool(np.all(np.diff(offs) == step)):
             rec = np.ndarray((n,), dtype(e), buffer=buf, offset=int(offs[0]), strides=(step,))
         else:
-            rec = b[offs[:, None] + np.arange(itemsize)].view(dtype(e)).reshape(n)
+            rec = _rows(b, offs, itemsize).view(dtype(e)).reshape(n)
         for k, _, _ in want:
             out[k] = rec[k]
         return out
-    raw = b[offs[:, None] + np.arange(itemsize)]
+    raw = _rows(b, offs, itemsize)
     little = raw[~big].view(dtype("<")).reshape(-1)
     swapped = raw[big].view(dtype(">")).reshape(-1)
     for k, t, _ in want:
