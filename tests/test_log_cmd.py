@@ -56,7 +56,11 @@ def test_info_and_the_cache(env: dict[str, str]) -> None:
     assert info["spec"]["compatible"] is True
     assert info["skipped"] == {}
     # the package was generated from the log's own spec, once
-    cache = Path(env["XDG_CACHE_HOME"]) / "imcgen" / "log" / "22407368013bd2a0edb929a3c736d20d"
+    found = list(
+        (Path(env["XDG_CACHE_HOME"]) / "imcgen" / "log").glob("22407368013bd2a0edb929a3c736d20d-*")
+    )
+    assert len(found) == 1, found
+    cache = found[0]
     assert (cache / "python" / "imc" / "lsf.py").is_file()
     stamp = (cache / "python" / "imc" / "lsf.py").stat().st_mtime_ns
     text = log(env, "info", str(IDLE))

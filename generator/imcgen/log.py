@@ -41,6 +41,21 @@ def cache_root() -> Path:
     return Path(base) / "imcgen" / "log"
 
 
+def generator_stamp() -> str:
+    """What the generated package depends on besides the spec: imcgen's version and
+    the Python backend's templates and runtime (a cached package made by another
+    imcgen is not reused)."""
+    from . import __version__, resources
+
+    h = hashlib.sha256(__version__.encode())
+    for root in (resources.templates_root() / "python", resources.runtime_root("python")):
+        for f in sorted(root.rglob("*")):
+            if f.is_file() and "__pycache__" not in f.parts:
+                h.update(f.name.encode() + b"\0" + f.read_bytes())
+    h.update((Path(__file__).parent / "backends" / "python.py").read_bytes())
+    return h.hexdigest()[:12]
+
+
 def spec_bytes(path: Path) -> bytes:
     data = path.read_bytes()
     if data[:2] == b"\x1f\x8b":
@@ -122,13 +137,14 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
         cached.write_text(json.dumps(prints))
     if mine is not None and all(mine.WIRE_FINGERPRINTS.get(i) == fp for i, fp in prints.items()):
         return Package(mine, importlib.import_module("imc.lsf"), "installed")
-    folder = cache_root() / md5
-    name = f"imc_log_{md5}"
+    key = f"{md5}-{generator_stamp()}"
+    folder = cache_root() / key
+    name = f"imc_log_{md5}_{generator_stamp()}"
     if not (folder / "python" / "imc" / "lsf.py").exists():
         from .generate import generate
 
         spec_path = cache_root() / "specs" / f"{md5}.xml"
-        tmp = folder.with_name(md5 + f".tmp{os.getpid()}")
+        tmp = folder.with_name(key + f".tmp{os.getpid()}")
         generate(spec_path, tmp, ["python"])
         try:
             tmp.rename(folder)
