@@ -359,7 +359,8 @@ class _Scanner:
     packet and skipped range is what the framer alone would give. Without numpy the
     framer does all of it."""
 
-    def __init__(self, use_numpy: bool | None = None) -> None:
+    def __init__(self, use_numpy: bool | None = None, verify_crc: bool = True) -> None:
+        self.verify_crc = verify_crc
         self.np = _np is not None if use_numpy is None else use_numpy and _np is not None
         self.skipped: list[Skipped] = []
         self._carry = b""
@@ -384,7 +385,7 @@ class _Scanner:
                 pos = self._with_framer(base, buf, fpos, final, offs, lens)
                 if self._framer is not None:
                     break
-            o, ln, stop, broken = _fast_chain(buf, pos, final)
+            o, ln, stop, broken = _fast_chain(buf, pos, final, self.verify_crc)
             offs.append(o)
             lens.append(ln)
             pos = stop
@@ -643,7 +644,9 @@ def _crc_rows(rows: Any, body: int, tab: Any) -> Any:
     return crc
 
 
-def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, bool]:
+def _fast_chain(
+    buf: bytes, start: int, final: bool, verify_crc: bool = True
+) -> tuple[Any, Any, int, bool]:
     """The packets back to back from ``start``, checked: (offsets, lengths, where the
     chain stops, whether it stopped at a break rather than at the data's end)."""
     np = _np
@@ -660,8 +663,8 @@ def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, boo
         broken = False
     if len(offs):
         # CRCs, by length
-        ok = _chain_ok(b, buf, offs, lens)
-        if not ok.all():
+        ok = _chain_ok(b, buf, offs, lens) if verify_crc else None
+        if ok is not None and not ok.all():
             first = int(np.argmin(ok))
             stop = int(offs[first])
             offs, lens = offs[:first], lens[:first]
@@ -805,7 +808,15 @@ class LogReader:
     time they are called; each takes the same filters, applied to the header
     before anything is decoded: ``message`` (an abbrev, id or class, or several),
     ``src``, ``src_ent`` (one or several), ``start`` and ``end`` (timestamps,
-    inclusive, exclusive)."""
+    inclusive, exclusive).
+
+    ``spec``: the log's spec (a path or a ``LogSpec``) when it is not beside the data.
+    ``use_numpy``: False reads with ``imc.Framer`` alone (the default uses numpy when
+    it is installed). ``verify_crc=False`` trusts the log: with numpy, packets that
+    follow each other back to back are taken without checking their CRCs (a packet
+    that does not start where the last one ended is still found by the framer, CRC
+    checked). ``fingerprints``: the wire fingerprints to compare the log's spec with
+    (default this package's ``WIRE_FINGERPRINTS``)."""
 
     def __init__(
         self,
@@ -813,12 +824,14 @@ class LogReader:
         *,
         spec: str | os.PathLike[str] | LogSpec | None = None,
         use_numpy: bool | None = None,
+        verify_crc: bool = True,
         fingerprints: dict[int, str] | None = None,
     ) -> None:
         self._spec_problems: list[str] = []
         self._read_problems: list[str] = []
         self.stats = LogStats()
         self._use_numpy = use_numpy
+        self._verify_crc = verify_crc
         self._bytes: bytes | None = None
         self.folder: Path | None = None
         self.data_path: Path | None = None
@@ -968,7 +981,7 @@ class LogReader:
             return
         self.stats = LogStats()
         self._read_problems.clear()
-        scanner = _Scanner(self._use_numpy)
+        scanner = _Scanner(self._use_numpy, self._verify_crc)
         pending: list[bytes] = []
         size = 0
         chunks = self._raw_chunks()
@@ -1241,6 +1254,7 @@ def _gather_headers(buf: bytes, offs: Any) -> dict[str, Any]:
     if n == 0:
         rec = np.zeros(0, _header_dtype(False))
     elif n > 1 and bool(np.all(np.diff(offs) == offs[1] - offs[0])) and offs[1] > offs[0]:
+        # evenly spaced: a strided view over the packets, no copy
         rec = np.ndarray(
             (n,),
             _header_dtype(False),
@@ -1424,8 +1438,9 @@ def _table(
             sel = log._selected(block, h, f)
             if not len(sel):
                 continue
-            offs = block.offsets[sel]
-            lens = block.lengths[sel]
+            every = len(sel) == len(block.offsets)
+            offs = block.offsets if every else block.offsets[sel]
+            lens = block.lengths if every else block.lengths[sel]
             good = lens >= HEADER_SIZE + fixed + FOOTER_SIZE
             if not good.all():
                 log.stats.raw[ident] += int((~good).sum())
