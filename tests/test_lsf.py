@@ -25,7 +25,7 @@ from types import ModuleType
 from typing import Any
 
 import pytest
-from conftest import IMC_5_4_30, IMC_5_4_31, SHARED
+from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
 from imcgen.generate import generate
 from imcgen.spec import load
 
@@ -419,3 +419,54 @@ def test_unknown_ids_are_raw_and_counted(lsf: ModuleType, imc: ModuleType) -> No
     assert out[1].payload == b"abc" and out[1].src_ent == 2
     assert log.stats.raw == {4000: 2}
     assert log.stats.counts[4000] == 2
+
+
+def test_native_implementation_reads_the_same(tmp_path: Path) -> None:
+    """imc.lsf is one module for both implementations: with the compiled imc._native
+    (the installed build of spec/IMC.xml) it reads what the pure one reads."""
+    import shutil
+
+    try:
+        installed = importlib.import_module("imc")
+    except ImportError:
+        pytest.skip("no imc package installed (scripts/setup installs it)")
+    natives = sorted(Path(installed.__file__).parent.glob("_native*.so"))
+    if not natives:
+        pytest.skip("the installed imc has no compiled module")
+    folder = tmp_path / "pkg"
+    shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
+    shutil.copy(natives[0], folder / "imc" / natives[0].name)
+    native = _load(folder, "imc_lsf_native")
+    if native.IMPLEMENTATION != "native":
+        pytest.skip("the installed compiled module is of another spec")
+    pure = _load(_pure_copy(tmp_path), "imc_lsf_pure_project")
+    assert pure.IMPLEMENTATION == "pure"
+    msgs = [
+        native.TrexCommand(command=1, goal_id=f"g{i}", goal_xml="<x/>" * (i % 5), timestamp=i)
+        for i in range(500)
+    ] + [native.Event(topic="t", data=f"d{i}", timestamp=500 + i) for i in range(300)]
+    data = (
+        b"".join(
+            native.encode(m, byte_order="big" if i % 4 == 0 else "little")
+            for i, m in enumerate(msgs)
+        )
+        + b"\x54\xfe tail"
+    )
+    nl = importlib.import_module("imc_lsf_native.lsf")
+    pl = importlib.import_module("imc_lsf_pure_project.lsf")
+    got_native = [m.to_json() for m in nl.open(data).messages()]
+    got_pure = [m.to_json() for m in pl.open(data).messages()]
+    assert got_native == got_pure == [native.decode(native.encode(m)).to_json() for m in msgs]
+    tn = nl.read_table(data, "TrexCommand")
+    tp = pl.read_table(data, "TrexCommand")
+    assert tn.names == tp.names and len(tn) == 500
+    for k in tn.names:
+        assert list(tn[k]) == list(tp[k]), k
+
+
+def _pure_copy(tmp_path: Path) -> Path:
+    import shutil
+
+    folder = tmp_path / "purepkg"
+    shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
+    return folder
