@@ -11,6 +11,7 @@ from typing import Any
 
 import corpus
 import imcpy_adapter
+import streams
 from compare import first_byte_diff, message_diff
 from imcgen.model import Spec
 from imcgen.spec import load
@@ -28,7 +29,7 @@ DEFAULT_SPECS = [
     SHARED / "IMC-5.4.30.xml",
     SHARED / "IMC-5.4.31.xml",
 ]
-CHECKS = ("decode", "re-encode", "encode", "rejects", "random")
+CHECKS = ("decode", "re-encode", "encode", "rejects", "random", "stream")
 BATCH = 400
 
 
@@ -359,6 +360,7 @@ def run_all(
             try:
                 check_corpus(run, t, spec, label, vectors, listed[b])
                 hexes_by_backend[b] = check_random(run, t, spec, label, cases, listed[b])
+                streams.check_streams(run, t, label, listed[b])  # the "stream" column
                 if t.restarts:
                     run.errors.append(
                         f"{b} on {label}: the testee was restarted {t.restarts} times"

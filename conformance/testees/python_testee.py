@@ -43,6 +43,38 @@ def main() -> int:
     def error(kind: str, detail: str) -> dict[str, Any]:
         return {"ok": False, "error": kind, "detail": detail}
 
+    def frame(req: dict[str, Any]) -> dict[str, Any]:
+        """The events of imc.Framer for the stream ``hex`` fed ``chunk`` bytes at a time."""
+        text, chunk = req.get("hex"), req.get("chunk")
+        if not isinstance(text, str) or not (chunk is None or type(chunk) is int and chunk > 0):
+            return error("bad_value", "frame needs 'hex' (string) and optional 'chunk' (int > 0)")
+        try:
+            data = bytes.fromhex(text)
+        except ValueError:
+            return error("bad_value", "'hex' is not a hex string")
+        step = chunk or max(len(data), 1)
+        framer = imc.Framer()
+        found = []
+        for at in range(0, len(data), step):
+            found += framer.feed(data[at : at + step])
+        found += framer.finish()
+        events: list[dict[str, Any]] = []
+        for e in found:
+            if isinstance(e, imc.Frame):
+                events.append(
+                    {
+                        "offset": e.offset,
+                        "length": len(e.data),
+                        "kind": "packet",
+                        "hex": e.data.hex(),
+                    }
+                )
+            else:
+                events.append(
+                    {"offset": e.offset, "length": e.length, "kind": "skipped", "reason": e.reason}
+                )
+        return {"ok": True, "events": events}
+
     def handle(line: bytes) -> dict[str, Any]:
         if len(line) > MAX_LINE:
             return error("bad_value", f"request line of {len(line)} bytes")
@@ -82,6 +114,8 @@ def main() -> int:
                     return error("bad_value", "encode needs 'message'")
                 msg = imc.from_json(req["message"])
                 return {"ok": True, "hex": imc.encode(msg, byte_order=order).hex()}
+            if op == "frame":
+                return frame(req)
             return error("bad_value", f"unknown op {op!r}")
         except imc.IMCError as e:
             return error(e.kind, str(getattr(e, "detail", e)))

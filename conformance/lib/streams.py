@@ -1,0 +1,185 @@
+"""Stream vectors: byte streams made of corpus packets, garbage, cut packets and bad
+CRCs, with the events every backend's framer must report for them.
+
+The readable cases are in conformance/streams/cases.json; build() turns them into
+conformance/streams/<corpus>/<name>.bin (the stream) + <name>.json (its events, from
+the reference framer, refframer.py). check_streams() is the runner's "stream"
+column: each stream is sent to the testee in one ``frame`` request per chunk size,
+and the events it reports must be the expected ones. The format is in
+conformance/README.md ("Streams").
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import re
+from pathlib import Path
+from typing import Any
+
+import refframer
+from corpus import CORPUS, CaseError, _message, dumps, mutate, spec_path
+from imcgen.spec import load
+from refcodec import Codec, complete
+
+ROOT = Path(__file__).resolve().parents[2]
+STREAMS = ROOT / "conformance" / "streams"
+CASES = STREAMS / "cases.json"
+#: the chunk sizes the runner feeds every stream in (0: the whole stream at once)
+CHUNKS = (0, 1, 3, 64, 4096)
+
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+
+
+def _part_bytes(part: dict[str, Any], corpus: str, codecs: dict[str, Codec]) -> bytes:
+    if "vector" in part:
+        data = (CORPUS / corpus / f"{part['vector']}.bin").read_bytes()
+    elif "message" in part:
+        doc = json.loads((ROOT / "conformance" / "cases" / f"{corpus}.json").read_text())
+        if corpus not in codecs:
+            codecs[corpus] = Codec(load(spec_path(doc["spec"])))
+        codec = codecs[corpus]
+        m = complete(codec.spec, _message(codec.spec, part))
+        data = codec.encode(m, part.get("byte_order", "little"))
+    elif "hex" in part:
+        data = bytes.fromhex(part["hex"])
+    elif "random" in part:
+        data = random.Random(part["seed"]).randbytes(part["random"])
+    elif "zeros" in part:
+        data = bytes(part["zeros"])
+    elif "repeat" in part:
+        data = bytes.fromhex(part["repeat"]) * part["times"]
+    else:
+        raise CaseError(f"unknown stream part {part}")
+    return mutate(data, part.get("mutate", []))
+
+
+def build_case(case: dict[str, Any], codecs: dict[str, Codec]) -> tuple[bytes, dict[str, Any]]:
+    """The stream of one case and its vector JSON; checks the case does what it says."""
+    corpus, name = case["corpus"], case["name"]
+    ident = f"stream/{corpus}/{name}"
+    if not _NAME.match(name):
+        raise CaseError(f"{ident}: a case name is letters, digits, '.', '_', '-'")
+    stream = b""
+    wanted: list[tuple[int, int]] = []  # packets that must be found: (offset, length)
+    for part in case["parts"]:
+        data = _part_bytes(part, corpus, codecs)
+        intact = "message" in part or (
+            "vector" in part
+            and "error" not in json.loads((CORPUS / corpus / f"{part['vector']}.json").read_text())
+        )
+        intact = intact and "mutate" not in part
+        if part.get("expect", "packet" if intact else None) == "packet":
+            wanted.append((len(stream), len(data)))
+        stream += data
+    sync = int(case.get("sync", "0xfe54"), 16)
+    events = refframer.frame(stream, sync)
+    packets = {(e["offset"], e["length"]) for e in events if e["kind"] == "packet"}
+    for at, length in wanted:
+        if (at, length) not in packets:
+            raise CaseError(f"{ident}: the reference framer loses the packet at {at}")
+    reasons = {e["reason"] for e in events if e["kind"] == "skipped"}
+    missing = set(case.get("reasons", [])) - reasons
+    if missing:
+        raise CaseError(
+            f"{ident}: no {sorted(missing)} range; the reference gives {sorted(reasons)}"
+        )
+    if "reasons" in case and reasons - set(case["reasons"]):
+        raise CaseError(f"{ident}: unexpected {sorted(reasons - set(case['reasons']))} ranges")
+    covered = sum(e["length"] for e in events)
+    if covered != len(stream):
+        raise CaseError(f"{ident}: the events cover {covered} of {len(stream)} bytes")
+    vec: dict[str, Any] = {"case": ident, "notes": case.get("notes", ""), "sync": f"{sync:#06x}"}
+    vec["length"] = len(stream)
+    vec["events"] = events
+    return stream, vec
+
+
+def build(cases_file: Path = CASES) -> dict[str, bytes]:
+    """relative path (under conformance/streams/) -> file bytes."""
+    doc = json.loads(cases_file.read_text(encoding="utf-8"))
+    out: dict[str, bytes] = {}
+    codecs: dict[str, Codec] = {}
+    for case in doc["cases"]:
+        rel = f"{case['corpus']}/{case['name']}"
+        if f"{rel}.bin" in out:
+            raise CaseError(f"stream/{rel}: two cases with one name")
+        stream, vec = build_case(case, codecs)
+        out[f"{rel}.bin"] = stream
+        out[f"{rel}.json"] = dumps(vec)
+    return out
+
+
+def load_streams(label: str) -> list[dict[str, Any]]:
+    """The committed stream vectors of a corpus: their JSON plus "bin"."""
+    out = []
+    for j in sorted((STREAMS / label).glob("*.json")):
+        v = json.loads(j.read_text(encoding="ascii"))
+        v["bin"] = j.with_suffix(".bin").read_bytes()
+        out.append(v)
+    return out
+
+
+def frame_request(data: bytes, chunk: int) -> dict[str, Any]:
+    req: dict[str, Any] = {"op": "frame", "hex": data.hex()}
+    if chunk:
+        req["chunk"] = chunk
+    return req
+
+
+def events_diff(reply: Any, data: bytes, want: list[dict[str, Any]]) -> str:
+    """'' when the reply's events are ``want`` (and each packet's hex is its bytes)."""
+    if not isinstance(reply, dict):
+        return str(getattr(reply, "why", reply))
+    if not reply.get("ok"):
+        return f"error {reply.get('error')}: {str(reply.get('detail', ''))[:100]}"
+    got = reply.get("events")
+    if not isinstance(got, list):
+        return "reply has no 'events' list"
+    for k, w in enumerate(want):
+        if k >= len(got):
+            return f"event {k}: missing (want {_show(w)}); {len(got)} events, want {len(want)}"
+        g = got[k]
+        if not isinstance(g, dict):
+            return f"event {k}: not an object: {str(g)[:60]}"
+        fields = ("offset", "length", "kind", "reason") if w["kind"] == "skipped" else None
+        fields = fields or ("offset", "length", "kind")
+        if any(g.get(f) != w.get(f) for f in fields) or (w["kind"] == "packet" and "reason" in g):
+            return f"event {k}: got {_show(g)}, want {_show(w)}"
+        if w["kind"] == "packet":
+            packet = data[w["offset"] : w["offset"] + w["length"]]
+            if g.get("hex") != packet.hex():
+                return f"event {k}: the packet's bytes are not the stream's at {w['offset']}"
+    if len(got) > len(want):
+        return f"event {len(want)}: unexpected {_show(got[len(want)])}"
+    return ""
+
+
+def _show(e: Any) -> str:
+    if not isinstance(e, dict):
+        return str(e)[:60]
+    s = f"{e.get('kind')} {e.get('offset')}+{e.get('length')}"
+    return s + (f" {e['reason']}" if "reason" in e else "")
+
+
+def check_streams(run: Any, t: Any, label: str, listed: set[str]) -> None:
+    """The runner's "stream" column for one testee: every stream of the corpus, in
+    every chunk size of CHUNKS. Case ids: stream/<corpus>/<name>/chunk-<N>."""
+    from runner import Result  # the runner imports this module: import it late
+
+    vectors = load_streams(label)
+    reqs, keys = [], []
+    for v in vectors:
+        for chunk in CHUNKS:
+            reqs.append(frame_request(v["bin"], chunk))
+            keys.append((v, chunk))
+    replies = []
+    for req in reqs:  # one at a time: a 65535-byte stream's request is 131 KB
+        replies.extend(t.request_batch([req]))
+    for (v, chunk), reply in zip(keys, replies):
+        err = events_diff(reply, v["bin"], v["events"])
+        case = f"{v['case']}/chunk-{chunk or 'all'}"
+        run.add(Result(t.backend, label, "stream", case, not err, err), listed)
+
+
+__all__ = ["CHUNKS", "build", "check_streams", "events_diff", "frame_request", "load_streams"]
