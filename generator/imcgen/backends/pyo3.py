@@ -27,6 +27,8 @@ NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
 
 RUNTIME_DIR = runtime_root("pyo3")
+#: runtime files copied into src/ beside runtime.rs
+FRAMER_FILES = ("framer.rs",)
 #: The pinned PyO3.
 PYO3_VERSION = "=0.30.1"
 
@@ -197,6 +199,12 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
     )
     out["src/runtime.rs"] = rust_backend.rustfmt(text, "runtime.rs")
+    for name in FRAMER_FILES:  # the framer: runtime/pyo3/framer.rs over the crate's
+        body = (RUNTIME_DIR / name).read_text()
+        text = (
+            f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/{name})\n\n{body}"  # type: ignore[operator]
+        )
+        out[f"src/{name}"] = rust_backend.rustfmt(text, name)
     out["imc/_native.pyi"] = stub(spec)
     return out
 

@@ -25,6 +25,7 @@ DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 RUNTIME_DIR = runtime_root("rust")
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
+FRAMER_FILES = ("framer.rs",)  # packets out of a byte stream, copied the same way
 
 #: The messages are split into modules of about this many fields (a message
 #: counting as 4 more), since rustc makes a codegen unit of each module and
@@ -616,7 +617,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     banner = env.globals["banner"]
     for rel, text in render_all(env, jobs).items():
         out[rel] = rustfmt(text, rel) if rel.endswith(".rs") else text
-    for name in RUNTIME_FILES:
+    for name in RUNTIME_FILES + FRAMER_FILES:
         body = (RUNTIME_DIR / name).read_text()
         text = (
             f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]

@@ -4,6 +4,7 @@
 
 use std::io::{self, BufRead, Read, Write};
 
+use imc::framer::{Event, Framer};
 use imc::json::{from_hex, to_hex, Value};
 use imc::{decode_with, encode, ByteOrder, DecodeOptions, Error, ErrorKind, Packet};
 use serde_json::json;
@@ -17,6 +18,47 @@ fn error(kind: &str, detail: &str) -> Value {
 
 fn failed(e: &Error) -> Value {
     error(e.kind().as_str(), e.detail())
+}
+
+/// The events of `imc::framer::Framer` for the stream `hex`, fed `chunk`
+/// bytes at a time (all at once without `chunk`).
+fn frame(req: &serde_json::Map<String, Value>) -> Value {
+    let Some(text) = req.get("hex").and_then(Value::as_str) else {
+        return error("bad_value", "frame needs 'hex' (string)");
+    };
+    let chunk = match req.get("chunk") {
+        None => None,
+        Some(v) => match v.as_u64() {
+            Some(n) if n > 0 => Some(usize::try_from(n).unwrap_or(usize::MAX)),
+            _ => return error("bad_value", "'chunk' must be an integer > 0"),
+        },
+    };
+    let bytes = match from_hex(text) {
+        Ok(b) => b,
+        Err(e) => return failed(&e),
+    };
+    let mut framer = Framer::new();
+    let mut found = Vec::new();
+    for part in bytes.chunks(chunk.unwrap_or(bytes.len()).max(1)) {
+        framer.feed(part, &mut found);
+    }
+    framer.finish(&mut found);
+    let events: Vec<Value> = found
+        .iter()
+        .map(|e| match e {
+            Event::Packet { offset, data } => json!({
+                "offset": offset, "length": data.len(), "kind": "packet", "hex": to_hex(data),
+            }),
+            Event::Skipped {
+                offset,
+                length,
+                reason,
+            } => json!({
+                "offset": offset, "length": length, "kind": "skipped", "reason": reason.as_str(),
+            }),
+        })
+        .collect();
+    json!({"ok": true, "events": events})
 }
 
 fn handle(line: &[u8]) -> Value {
@@ -78,6 +120,7 @@ fn handle(line: &[u8]) -> Value {
                 Err(e) => failed(&e),
             }
         }
+        Some("frame") => frame(req),
         _ => error(ErrorKind::BadValue.as_str(), "unknown op"),
     }
 }
