@@ -19,6 +19,7 @@ add_library(imc
   src/factory.cpp
   src/codec.cpp
   src/crc16.cpp
+  src/framer.cpp
   src/message_alloc.cpp
   src/packet.cpp
 )

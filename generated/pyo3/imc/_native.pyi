@@ -6,6 +6,10 @@ Its API is python-pure's, name for name (one set of API tests runs against
 both), so the stubs are python-pure's own annotated classes and functions.
 """
 
+from ._pure.framer import Frame as Frame
+from ._pure.framer import Framer as Framer
+from ._pure.framer import Skipped as Skipped
+from ._pure.framer import frames as frames
 from ._pure.messages import MESSAGES as MESSAGES
 from ._pure.messages import SPEC_MD5 as SPEC_MD5
 from ._pure.messages import Event as Event
@@ -27,7 +31,10 @@ __all__ = [
     "MESSAGES",
     "SPEC_MD5",
     "Event",
+    "Frame",
+    "Framer",
     "Message",
+    "Skipped",
     "TrexAttribute",
     "TrexCommand",
     "TrexObservation",
@@ -36,5 +43,6 @@ __all__ = [
     "TrexToken",
     "decode",
     "encode",
+    "frames",
     "from_json",
 ]

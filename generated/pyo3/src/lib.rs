@@ -11,6 +11,7 @@
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+mod framer;
 mod messages;
 #[allow(dead_code)] // the runtime serves every spec; a spec uses only some of it
 mod runtime;
@@ -179,6 +180,8 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     names.push("TrexToken");
     names.push("TrexPlan");
     names.push("Event");
+    framer::register(m)?;
+    names.extend(framer::NAMES);
     m.add("__all__", names)?;
     Ok(())
 }

@@ -49,6 +49,7 @@ pub mod codec;
 mod crc;
 mod enums;
 mod error;
+pub mod framer;
 pub mod groups;
 #[cfg(feature = "serde")]
 pub mod json;

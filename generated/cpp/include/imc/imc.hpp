@@ -7,6 +7,7 @@
 #include "imc/crc16.hpp"
 #include "imc/enums.hpp"
 #include "imc/error.hpp"
+#include "imc/framer.hpp"
 #include "imc/message.hpp"
 #include "imc/messages.hpp"
 #include "imc/spec.hpp"
