@@ -14,7 +14,7 @@ add_executable(imc-testee testee.cpp)
 target_link_libraries(imc-testee PRIVATE imc::imc)
 set_target_properties(imc-testee PROPERTIES CXX_EXTENSIONS OFF)
 
-# The libFuzzer target (clang only): -DIMC_TESTEE_FUZZ=ON builds imc-fuzz;
+# The libFuzzer targets (clang only): -DIMC_TESTEE_FUZZ=ON builds imc-fuzz and imc-fuzz-framer;
 # the library (and so imc-testee too) is then built with AddressSanitizer,
 # UndefinedBehaviorSanitizer and the fuzzer's coverage instrumentation.
 option(IMC_TESTEE_FUZZ "build imc-fuzz, the libFuzzer target (clang)" OFF)
@@ -27,4 +27,10 @@ if(IMC_TESTEE_FUZZ)
   target_compile_options(imc-fuzz PRIVATE ${instrument})
   target_link_options(imc-fuzz PRIVATE -fsanitize=fuzzer)
   set_target_properties(imc-fuzz PROPERTIES CXX_EXTENSIONS OFF)
+  # imc-fuzz-framer: the framer (fuzz_framer.cpp), any bytes as a stream
+  add_executable(imc-fuzz-framer fuzz_framer.cpp)
+  target_link_libraries(imc-fuzz-framer PRIVATE imc::imc)
+  target_compile_options(imc-fuzz-framer PRIVATE ${instrument})
+  target_link_options(imc-fuzz-framer PRIVATE -fsanitize=fuzzer)
+  set_target_properties(imc-fuzz-framer PROPERTIES CXX_EXTENSIONS OFF)
 endif()

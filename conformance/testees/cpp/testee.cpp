@@ -3,9 +3,11 @@
 //   {"op":"info"}
 //   {"op":"decode","hex":"54fe...","strict":false}
 //   {"op":"encode","message":M,"byte_order":"little"}
+//   {"op":"frame","hex":"...","chunk":N}   (imc::framing::Framer, N bytes at a time)
 // Every line gets a reply; a line that is not a request is a bad_value reply.
 // Each packet that decodes is also decoded into a message kept from the last
 // packet of the same id (storage reused); a difference is a bad_value reply.
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -93,6 +95,48 @@ std::string encode(const json::Value& request) {
   return out;
 }
 
+/// The events of imc::framing::Framer for the stream hex, fed chunk bytes at a
+/// time (all at once without chunk).
+std::string frame(const json::Value& request) {
+  const json::Value* hex = request.find("hex");
+  std::vector<std::uint8_t> bytes;
+  if (hex == nullptr || !hex->is_string() || !json::read_hex(hex->text(), bytes)) {
+    return error_reply({imc::Errc::bad_value, "hex: not a string of hex digits"});
+  }
+  std::size_t chunk = bytes.empty() ? 1 : bytes.size();
+  if (const json::Value* c = request.find("chunk")) {
+    const std::string& digits = c->text();
+    const bool integer =
+        c->is_number() && !digits.empty() && digits.size() <= 15 && digits[0] != '0' &&
+        std::all_of(digits.begin(), digits.end(), [](char d) { return d >= '0' && d <= '9'; });
+    if (!integer) return error_reply({imc::Errc::bad_value, "chunk: not an integer > 0"});
+    chunk = static_cast<std::size_t>(std::stoull(digits));
+  }
+  imc::framing::Framer framer;
+  std::vector<imc::framing::Event> events;
+  for (std::size_t at = 0; at < bytes.size(); at += chunk) {
+    framer.feed(bytes.data() + at, std::min(chunk, bytes.size() - at), events);
+  }
+  framer.finish(events);
+  std::string out = "{\"ok\":true,\"events\":[";
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const imc::framing::Event& e = events[k];
+    if (k > 0) out += ',';
+    out += "{\"offset\":" + std::to_string(e.offset) + ",\"length\":" + std::to_string(e.length);
+    if (e.is_packet()) {
+      out += ",\"kind\":\"packet\",\"hex\":\"";
+      json::write_hex(out, e.data.data(), e.data.size());
+      out += "\"}";
+    } else {
+      out += ",\"kind\":\"skipped\",\"reason\":";
+      json::write_string(out, imc::framing::skip_reason_name(e.reason));
+      out += '}';
+    }
+  }
+  out += "]}";
+  return out;
+}
+
 std::string reply(const std::string& line) {
   auto request = json::parse(line);
   if (!request) return error_reply({imc::Errc::bad_value, "not a JSON request"});
@@ -103,6 +147,7 @@ std::string reply(const std::string& line) {
   if (op->text() == "info") return info();
   if (op->text() == "decode") return decode(*request);
   if (op->text() == "encode") return encode(*request);
+  if (op->text() == "frame") return frame(*request);
   return error_reply({imc::Errc::bad_value, "unknown op"});
 }
 
