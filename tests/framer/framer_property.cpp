@@ -176,7 +176,7 @@ void hostile(std::mt19937_64& rng) {
   Event e;
   while (reader.next(e))
     read.push_back(e);
-  if (!(read == events)) fail("StreamReader differs from Framer", read.size());
+  if (!(read == frame(s, 4096))) fail("StreamReader differs from Framer", read.size());
 }
 
 }  // namespace
