@@ -14,8 +14,9 @@
   and imc-fuzz-framer (conformance/testees/cpp/fuzz_framer.cpp), the libFuzzer
   target, run for 20,000 inputs.
 - Rust: the crate's own tests of src/framer.rs (property included) run in
-  tests/test_rust.py's ``cargo test``; the stream column of the conformance run
-  covers every testee.
+  tests/test_rust.py's ``cargo test``; the cargo-fuzz target ``frame`` is built
+  with cargo-fuzz's instrumentation and run for 10,000 inputs.
+The stream column of the conformance run covers every testee.
 """
 
 from __future__ import annotations
@@ -344,6 +345,56 @@ def test_cpp_framer_fuzz_target_runs_clean(tmp_path: Path) -> None:
     )
     assert done.returncode == 0, done.stderr[-6000:]
     assert "Done 20000 runs" in done.stderr
+
+
+# -- Rust ------------------------------------------------------------------------------------
+
+#: cargo-fuzz's instrumentation (coverage for libFuzzer), on the stable toolchain
+FUZZ_RUSTFLAGS = (
+    "-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4"
+    " -Cllvm-args=-sanitizer-coverage-inline-8bit-counters"
+    " -Cllvm-args=-sanitizer-coverage-pc-table -Cllvm-args=-sanitizer-coverage-trace-compares"
+    " --cfg fuzzing -Cdebug-assertions -Coverflow-checks"
+)
+
+
+@pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
+def test_rust_framer_fuzz_target_runs_clean(tmp_path: Path) -> None:
+    """The cargo-fuzz target `frame` (conformance/testees/rust/fuzz/fuzz_targets/
+    frame.rs), built with cargo-fuzz's coverage instrumentation, overflow checks and
+    debug assertions over generated/rust, runs 10,000 inputs mutated from the stream
+    vectors: no panic, no broken property."""
+    import os
+
+    fuzz = ROOT / "conformance" / "testees" / "rust" / "fuzz"
+    target = ROOT / ".cache" / "rust-fuzz-target"
+    triple = "x86_64-unknown-linux-gnu"
+    env = dict(os.environ, CARGO_TARGET_DIR=str(target), RUSTFLAGS=FUZZ_RUSTFLAGS)
+    build = subprocess.run(
+        ["cargo", "build", "--quiet", "--release", "--target", triple, "--bin", "frame"],
+        cwd=fuzz,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1500,
+        check=False,
+    )
+    assert build.returncode == 0, build.stderr[-6000:]
+    corpus = tmp_path / "corpus"
+    corpus.mkdir()
+    for k, p in enumerate(STREAM_VECTORS):
+        (corpus / f"{k}").write_bytes(bytes([k]) + p.with_suffix(".bin").read_bytes()[:4096])
+    done = subprocess.run(
+        [str(target / triple / "release" / "frame"), "-runs=10000", "-seed=1", "-max_len=4096"]
+        + [str(corpus)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-6000:]
+    assert "Done 10000 runs" in done.stderr
 
 
 # -- the runner's stream column --------------------------------------------------------------

@@ -19,6 +19,7 @@ from typing import Any
 
 import refframer
 from corpus import CORPUS, CaseError, _message, dumps, mutate, spec_path
+from imcgen.model import SYNC, Spec
 from imcgen.spec import load
 from refcodec import Codec, complete
 
@@ -31,14 +32,27 @@ CHUNKS = (0, 1, 3, 64, 4096)
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 
+def _codec(corpus: str, codecs: dict[str, Codec]) -> Codec:
+    """The reference codec of a corpus's spec (the one its case file names)."""
+    if corpus not in codecs:
+        doc = json.loads((ROOT / "conformance" / "cases" / f"{corpus}.json").read_text())
+        codecs[corpus] = Codec(load(spec_path(doc["spec"])))
+    return codecs[corpus]
+
+
+def spec_sync(spec: Spec) -> int:
+    """The spec's synchronisation number: the value of its header's sync field."""
+    for f in spec.header:
+        if f.abbrev == "sync" and f.value is not None:
+            return int(str(f.value), 0)
+    return SYNC
+
+
 def _part_bytes(part: dict[str, Any], corpus: str, codecs: dict[str, Codec]) -> bytes:
     if "vector" in part:
         data = (CORPUS / corpus / f"{part['vector']}.bin").read_bytes()
     elif "message" in part:
-        doc = json.loads((ROOT / "conformance" / "cases" / f"{corpus}.json").read_text())
-        if corpus not in codecs:
-            codecs[corpus] = Codec(load(spec_path(doc["spec"])))
-        codec = codecs[corpus]
+        codec = _codec(corpus, codecs)
         m = complete(codec.spec, _message(codec.spec, part))
         data = codec.encode(m, part.get("byte_order", "little"))
     elif "hex" in part:
@@ -72,7 +86,7 @@ def build_case(case: dict[str, Any], codecs: dict[str, Codec]) -> tuple[bytes, d
         if part.get("expect", "packet" if intact else None) == "packet":
             wanted.append((len(stream), len(data)))
         stream += data
-    sync = int(case.get("sync", "0xfe54"), 16)
+    sync = spec_sync(_codec(corpus, codecs).spec)
     events = refframer.frame(stream, sync)
     packets = {(e["offset"], e["length"]) for e in events if e["kind"] == "packet"}
     for at, length in wanted:
