@@ -360,7 +360,7 @@ def run_all(
             try:
                 check_corpus(run, t, spec, label, vectors, listed[b])
                 hexes_by_backend[b] = check_random(run, t, spec, label, cases, listed[b])
-                streams.check_streams(run, t, label, listed[b])  # the "stream" column
+                streams.check_streams(run, t, spec, label, listed[b])  # the "stream" column
                 if t.restarts:
                     run.errors.append(
                         f"{b} on {label}: the testee was restarted {t.restarts} times"

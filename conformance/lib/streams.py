@@ -17,6 +17,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+import corpus
 import refframer
 from corpus import CORPUS, CaseError, _message, dumps, mutate, spec_path
 from imcgen.model import SYNC, Spec
@@ -28,6 +29,8 @@ STREAMS = ROOT / "conformance" / "streams"
 CASES = STREAMS / "cases.json"
 #: the chunk sizes the runner feeds every stream in (0: the whole stream at once)
 CHUNKS = (0, 1, 3, 64, 4096)
+#: seeded random streams per corpus the runner sends besides the vectors
+RANDOM = 40
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
@@ -176,24 +179,70 @@ def _show(e: Any) -> str:
     return s + (f" {e['reason']}" if "reason" in e else "")
 
 
-def check_streams(run: Any, t: Any, label: str, listed: set[str]) -> None:
+def random_streams(spec: Spec, label: str, n: int) -> list[tuple[str, bytes, int, list[Any]]]:
+    """n seeded random streams of the corpus's good packets (up to 4 KiB) with
+    garbage, lone sync bytes, cut packets, flipped bits and runs of sync numbers
+    between them: (case id, stream, chunk size, the reference framer's events)."""
+    sync = spec_sync(spec)
+    good = [
+        v["bin"]
+        for v in corpus.load_vectors(CORPUS / label)
+        if "error" not in v and v["bin"] is not None and len(v["bin"]) <= 4096
+    ]
+    if not good or not (CORPUS / label).is_dir():
+        return []
+    syncs = [sync.to_bytes(2, "little"), sync.to_bytes(2, "big")]
+    out = []
+    for i in range(n):
+        rng = random.Random(f"stream/random/{label}/{i}")
+        data = b""
+        for _ in range(rng.randrange(1, 9)):
+            pick = rng.randrange(7)
+            p = rng.choice(good)
+            if pick == 0:
+                data += rng.randbytes(rng.randrange(1, 60))
+            elif pick == 1:
+                data += rng.choice(syncs)[: rng.randrange(1, 3)]
+            elif pick == 2:
+                data += p[: rng.randrange(1, len(p))]
+            elif pick == 3:
+                k = rng.randrange(len(p))
+                data += p[:k] + bytes([p[k] ^ 1 << rng.randrange(8)]) + p[k + 1 :]
+            elif pick == 4:
+                data += rng.choice(syncs) * rng.randrange(1, 6)
+            else:
+                data += p
+        chunk = rng.choice((1, 2, 3, 5, 17, 64, 1000))
+        out.append((f"stream/random/{label}/{i}", data, chunk, refframer.frame(data, sync)))
+    return out
+
+
+def check_streams(run: Any, t: Any, spec: Spec, label: str, listed: set[str]) -> None:
     """The runner's "stream" column for one testee: every stream of the corpus, in
-    every chunk size of CHUNKS. Case ids: stream/<corpus>/<name>/chunk-<N>."""
+    every chunk size of CHUNKS (case ids stream/<corpus>/<name>/chunk-<N>), and
+    RANDOM seeded random streams, each in one chunk size (stream/random/<corpus>/<i>)."""
     from runner import Result  # the runner imports this module: import it late
 
-    vectors = load_streams(label)
-    reqs, keys = [], []
-    for v in vectors:
-        for chunk in CHUNKS:
-            reqs.append(frame_request(v["bin"], chunk))
-            keys.append((v, chunk))
-    replies = []
-    for req in reqs:  # one at a time: a 65535-byte stream's request is 131 KB
-        replies.extend(t.request_batch([req]))
-    for (v, chunk), reply in zip(keys, replies):
-        err = events_diff(reply, v["bin"], v["events"])
-        case = f"{v['case']}/chunk-{chunk or 'all'}"
+    cases = [
+        (f"{v['case']}/chunk-{chunk or 'all'}", v["bin"], chunk, v["events"])
+        for v in load_streams(label)
+        for chunk in CHUNKS
+    ]
+    cases += random_streams(spec, label, RANDOM)
+    for case, data, chunk, events in cases:
+        # one request at a time: a 65535-byte stream's request is 131 KB
+        reply = t.request_batch([frame_request(data, chunk)])[0]
+        err = events_diff(reply, data, events)
         run.add(Result(t.backend, label, "stream", case, not err, err), listed)
 
 
-__all__ = ["CHUNKS", "build", "check_streams", "events_diff", "frame_request", "load_streams"]
+__all__ = [
+    "CHUNKS",
+    "RANDOM",
+    "build",
+    "check_streams",
+    "events_diff",
+    "frame_request",
+    "load_streams",
+    "random_streams",
+]
