@@ -158,6 +158,17 @@ def test_stream_vectors(imc: ModuleType) -> None:
         assert as_dicts(imc, list(imc.frames(iter(parts)))) == want, path.name
 
 
+def test_agrees_with_the_reference_framer(imc: ModuleType) -> None:
+    """Seeded random streams of the corpus's packets with garbage, lone syncs, cut
+    packets, flipped bits and sync runs between them: the events are the reference
+    framer's, in the stream's own chunk size and a byte at a time."""
+    from imcgen.spec import load
+
+    for case, data, chunk, want in streams.random_streams(load(PROJECT_SPEC), "imc", 300):
+        for size in (chunk, 1):
+            assert as_dicts(imc, feed_all(imc, data, size)[0]) == want, (case, size)
+
+
 def _messages(imc: ModuleType, rng: random.Random) -> list[Any]:
     out = []
     for cls in (imc.Event, imc.TrexToken, imc.TrexCommand, imc.TrexObservation):
