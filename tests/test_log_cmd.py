@@ -251,3 +251,27 @@ def test_bad_input(env: dict[str, str], tmp_path: Path) -> None:
     r = log(env, "dump", str(cut))
     assert r.returncode == 0 and b"cut short" in r.stderr
     assert 10000 < len(r.stdout.splitlines()) < 43561
+
+
+def test_progress_only_on_a_terminal_after_a_second(monkeypatch: pytest.MonkeyPatch) -> None:
+    import io
+
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen import log as lib
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    clock = [100.0]
+    monkeypatch.setattr(lib.time, "monotonic", lambda: clock[0])
+    tty, pipe = Tty(), io.StringIO()
+    shown, hidden = lib.Progress("export", total=10, stream=tty), lib.Progress("x", stream=pipe)
+    shown.update(1)
+    assert tty.getvalue() == ""  # under a second: nothing
+    clock[0] += 1.5
+    shown.update(5)
+    hidden.update(5)
+    shown.done()
+    assert tty.getvalue() == "\rexport [###############...............] 5/10\n"
+    assert pipe.getvalue() == ""

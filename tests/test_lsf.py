@@ -14,12 +14,15 @@ import bz2
 import gzip
 import importlib
 import importlib.util
+import io
 import itertools
 import json
 import random
 import struct
 import sys
+import tempfile
 import warnings
+import zlib
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -100,8 +103,8 @@ def test_genuine_log_members(lsf: ModuleType) -> None:
     for folder in LOG_FOLDERS:
         counts = json.loads((folder / "counts.json").read_text())
         raw = (folder / "Data.lsf.gz").read_bytes()
-        first = gzip.GzipFile(fileobj=__import__("io").BytesIO(raw))
-        one_member = len(__import__("zlib").decompressobj(31).decompress(raw))
+        first = gzip.GzipFile(fileobj=io.BytesIO(raw))
+        one_member = len(zlib.decompressobj(31).decompress(raw))
         assert one_member < counts["decompressed_bytes"]
         assert len(first.read()) == counts["decompressed_bytes"]
         log = _quiet(lsf.open, folder / "Data.lsf.gz")
@@ -148,7 +151,7 @@ def test_fingerprints_match_imcgen(lsf: ModuleType) -> None:
         mine = lsf.LogSpec.load(path)
         data = path.read_bytes()
         if path.suffix == ".gz":
-            tmp = Path(__import__("tempfile").mkdtemp()) / "IMC.xml"
+            tmp = Path(tempfile.mkdtemp()) / "IMC.xml"
             tmp.write_bytes(gzip.decompress(data))
             path = tmp
         assert mine.fingerprints == load(path).wire_fingerprints
@@ -322,7 +325,7 @@ def test_truncated_gzip_yields_everything_before(
     cut = tmp_path / "cut" / "Data.lsf.gz"
     cut.parent.mkdir()
     cut.write_bytes(whole[: len(whole) * 2 // 3])
-    plain = gzip.GzipFile(fileobj=__import__("io").BytesIO(cut.read_bytes()))
+    plain = gzip.GzipFile(fileobj=io.BytesIO(cut.read_bytes()))
     got = b""
     try:
         while chunk := plain.read(1):
@@ -470,3 +473,21 @@ def _pure_copy(tmp_path: Path) -> Path:
     folder = tmp_path / "purepkg"
     shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
     return folder
+
+
+def test_table_over_several_blocks(
+    lsf: ModuleType, imc: ModuleType, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A table built over several blocks holds copies, and the same values."""
+    msgs = [imc.EstimatedState(x=float(i), timestamp=i) for i in range(3000)]
+    data = b"".join(imc.encode(m) for m in msgs)
+    whole = _quiet(lsf.read_table, data, "EstimatedState", ["x"])
+    monkeypatch.setattr(lsf, "BLOCK_SIZE", 10_000)
+    path = Path(tempfile.mkdtemp()) / "Data.lsf"
+    path.write_bytes(data)
+    monkeypatch.setattr(lsf, "_READ_SIZE", 1000)
+    parts = _quiet(lsf.read_table, path, "EstimatedState", ["x"])
+    assert parts["x"].tolist() == whole["x"].tolist() == [float(i) for i in range(3000)]
+    assert (
+        parts["x"].flags["OWNDATA"] or parts["x"].base is None or parts["x"].base.flags["OWNDATA"]
+    )
