@@ -45,6 +45,7 @@ import hashlib
 import importlib
 import os
 import struct
+import sys
 import warnings
 import zlib
 from collections import Counter
@@ -1364,7 +1365,7 @@ class Table:
 def _native(a: Any) -> Any:
     """An array in the machine's byte order (arrow and pandas want it)."""
     if a.dtype.byteorder not in ("=", "|") and a.dtype.byteorder != (
-        "<" if __import__("sys").byteorder == "little" else ">"
+        "<" if sys.byteorder == "little" else ">"
     ):
         return a.astype(a.dtype.newbyteorder("="))
     return a
@@ -1449,7 +1450,13 @@ def _table(
                 continue
             cols = _fixed_columns(block.buf, offs, layout, HEADER_SIZE + fixed, [*hdr, *wanted])
             for k, piece in pieces.items():
-                piece.append(cols[k])
+                col = cols[k]
+                if piece:
+                    # more than one block: copies, not views that keep whole blocks alive
+                    if len(piece) == 1:
+                        piece[0] = _native(piece[0]).copy()
+                    col = _native(col).copy()
+                piece.append(col)
     else:
         for p in log.packets(ident, src=src, src_ent=src_ent, start=start, end=end):
             try:
