@@ -593,10 +593,9 @@ def _chain_ok(b: Any, buf: bytes, offs: Any, lens: Any) -> Any:
         return _crc_ok(b, offs, int(lens[0]))
     ok = np.ones(n, bool)
     big = b[offs] == 0xFE
+    parts: list[tuple[Any, str]] = [(np.arange(n), "groups")]
     if _USE_SPANS:
-        parts = ((np.flatnonzero(big), "groups"), (np.flatnonzero(~big), "spans"))
-    else:
-        parts = ((np.arange(n), "groups"),)
+        parts = [(np.flatnonzero(big), "groups"), (np.flatnonzero(~big), "spans")]
     for which, check in parts:
         if not len(which):
             continue
