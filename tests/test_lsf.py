@@ -280,6 +280,8 @@ def test_both_byte_orders_in_a_table(lsf: ModuleType, imc: ModuleType) -> None:
     )
     t = _quiet(lsf.read_table, data, "EstimatedState")
     assert t["x"].tolist() == [float(i) for i in range(200)]
+    framed = _quiet(lsf.open, data, use_numpy=False).table("EstimatedState")
+    assert all(framed[k].tolist() == t[k].tolist() for k in t.names)
     assert t["lat"].tolist() == [i * 0.5 for i in range(200)]
     assert t["src"].tolist() == [7 + i % 2 for i in range(200)]
     only = _quiet(lsf.read_table, data, "EstimatedState", src=8)
