@@ -1433,7 +1433,14 @@ def _table(
             t = _NUMPY_TYPES[fi.wire]
             layout.append((fi.key, t, pos))
             pos += _SIZES[t]
-        for block in log._blocks():
+        for found in log._blocks():
+            block = found
+            if isinstance(found.offsets, list):  # read by the framer alone
+                block = found._replace(
+                    offsets=np.asarray(found.offsets, np.int64),
+                    lengths=np.asarray(found.lengths, np.int64),
+                    cache={},
+                )
             h = _headers(block)
             sel = log._selected(block, h, f)
             if not len(sel):
