@@ -493,3 +493,13 @@ def test_table_over_several_blocks(
     assert (
         parts["x"].flags["OWNDATA"] or parts["x"].base is None or parts["x"].base.flags["OWNDATA"]
     )
+
+
+def test_text_that_is_not_utf8_in_a_table(lsf: ModuleType, imc: ModuleType) -> None:
+    pytest.importorskip("pyarrow")
+    texts = ["plain", "caf\u00e9", b"\xff\xfe raw".decode("utf-8", "surrogateescape")]
+    data = b"".join(imc.encode(imc.EntityState(state=1, description=t)) for t in texts)
+    table = _quiet(lsf.read_table, data, "EntityState")
+    assert list(table["description"]) == texts
+    arrow = table.to_arrow().column("description").to_pylist()
+    assert arrow == ["plain", "caf\u00e9", "\u00ff\u00fe raw"]

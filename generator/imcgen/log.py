@@ -19,6 +19,7 @@ import io
 import json
 import math
 import os
+import shutil
 import sys
 import time
 from collections.abc import Iterable, Iterator, Sequence
@@ -149,7 +150,7 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
         try:
             tmp.rename(folder)
         except OSError:  # made meanwhile by another process
-            pass
+            shutil.rmtree(tmp, ignore_errors=True)
     module = _load_package(folder / "python", name)
     return Package(module, importlib.import_module(f"{name}.lsf"), "generated", folder, name)
 
@@ -436,6 +437,17 @@ def decode_lines(imc: ModuleType, chunks: Iterable[bytes]) -> Iterator[tuple[boo
 # -- export ----------------------------------------------------------------------------------------
 
 
+def text_cell(v: str) -> str:
+    """A plaintext value for a table: the text itself when it is UTF-8, else (some byte
+    is not) its bytes read as Latin-1, one character per byte, as the canonical JSON
+    writes every text, so that no byte is lost."""
+    try:
+        v.encode("utf-8")
+    except UnicodeEncodeError:
+        return v.encode("utf-8", "surrogateescape").decode("latin-1")
+    return v
+
+
 def _cell(v: Any, imc: ModuleType) -> Any:
     if isinstance(v, imc.Message):
         return _dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
@@ -449,7 +461,7 @@ def _cell(v: Any, imc: ModuleType) -> Any:
     if isinstance(v, bytes):
         return v.hex()
     if isinstance(v, str):
-        return v.encode("utf-8", "surrogateescape").decode("latin-1")
+        return text_cell(v)
     if isinstance(v, float) and not math.isfinite(v):
         return "NaN" if math.isnan(v) else ("Infinity" if v > 0 else "-Infinity")
     return v
