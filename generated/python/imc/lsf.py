@@ -43,6 +43,7 @@ import bz2
 import gzip
 import hashlib
 import importlib
+import json
 import os
 import struct
 import sys
@@ -1334,8 +1335,6 @@ class Table:
             raise ImportError(
                 "Table.to_arrow needs pyarrow: pip install pyarrow (or imcgen[parquet])"
             )
-        import json
-
         arrays = {}
         for k, v in self.columns.items():
             if getattr(v, "dtype", None) is not None and v.dtype.kind in "iuf":
@@ -1371,14 +1370,18 @@ def _native(a: Any) -> Any:
 
 
 def _plain(v: Any) -> Any:
-    """A table cell as arrow takes it: inline messages as their JSON text."""
+    """A table cell as arrow takes it: inline messages as their JSON text; a text that
+    is not UTF-8 as its bytes read as Latin-1 (one character per byte, as the
+    canonical JSON writes texts), so that no byte is lost."""
+    if isinstance(v, str):
+        try:
+            v.encode("utf-8")
+        except UnicodeEncodeError:
+            return v.encode("utf-8", "surrogateescape").decode("latin-1")
+        return v
     if isinstance(v, Message):
-        import json
-
         return json.dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
     if isinstance(v, list):
-        import json
-
         return json.dumps(
             [
                 None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]}
