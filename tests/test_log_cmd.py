@@ -275,3 +275,38 @@ def test_progress_only_on_a_terminal_after_a_second(monkeypatch: pytest.MonkeyPa
     shown.done()
     assert tty.getvalue() == "\rexport [###############...............] 5/10\n"
     assert pipe.getvalue() == ""
+
+
+def test_installed_package_used_when_its_fingerprints_match(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """package_for takes the installed imc when it lays out every message of the
+    log's spec the same way, and generates one from the spec otherwise."""
+    import importlib
+    import importlib.util
+
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen import log as lib
+    from imcgen.generate import generate
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    generate(SHARED / "imc" / "IMC-5.4.31.xml", tmp_path / "pkg", ["python"])
+    init = tmp_path / "pkg" / "python" / "imc" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        "imc_installed_31", init, submodule_search_locations=[str(init.parent)]
+    )
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["imc_installed_31"] = mod
+    spec.loader.exec_module(mod)
+    importlib.import_module("imc_installed_31.lsf")
+    monkeypatch.setattr(lib, "installed_package", lambda: mod)
+    xml = gzip.decompress((IDLE / "IMC.xml.gz").read_bytes())
+    # the log's spec has AckMsg, which 5.4.31's package lacks: generated
+    assert lib.package_for(xml).origin == "generated"
+    # a spec of only the messages both hold: the installed package
+    start = xml.index(b'<message id="2040"')
+    end = xml.index(b"</message>", start) + len(b"</message>")
+    both = xml[:start] + xml[end:]
+    chosen = lib.package_for(both)
+    assert chosen.origin == "installed" and chosen.module is mod

@@ -128,7 +128,7 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
                 f"{where}: the log has no spec (IMC.xml) and no imc package is installed: "
                 "pass --spec"
             )
-        return Package(mine, importlib.import_module("imc.lsf"), "installed")
+        return Package(mine, importlib.import_module(f"{mine.__name__}.lsf"), "installed")
     md5 = hashlib.md5(xml).hexdigest()
     cached = cache_root() / "specs" / f"{md5}.fingerprints.json"
     if cached.is_file():
@@ -137,7 +137,7 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
         prints = _fingerprints(xml, where)
         cached.write_text(json.dumps(prints))
     if mine is not None and all(mine.WIRE_FINGERPRINTS.get(i) == fp for i, fp in prints.items()):
-        return Package(mine, importlib.import_module("imc.lsf"), "installed")
+        return Package(mine, importlib.import_module(f"{mine.__name__}.lsf"), "installed")
     key = f"{md5}-{generator_stamp()}"
     folder = cache_root() / key
     name = f"imc_log_{md5}_{generator_stamp()}"
