@@ -12,7 +12,7 @@ not the name) and gives its packets, raw or decoded, and tables of one message::
 
     from imc import lsf
     with lsf.open("log/lauv-xplore-1/20261217/082435_rows") as log:
-        for msg in log.messages("EstimatedState", src_ent=None, start=t0, end=t1):
+        for msg in log.messages("EstimatedState", src=0x1E, start=t0, end=t1):
             ...
         table = log.table("EstimatedState", fields=["x", "y", "depth"])  # numpy columns
     lsf.read_table(path, "EstimatedState").to_pandas()
@@ -30,7 +30,8 @@ Nothing is lost silently:
   messages of the log's spec that this package will not decode.
 
 This module is the same in both implementations of the package (pure Python and
-compiled): it uses only the package's public API. Reading is fastest with numpy
+compiled): it uses the package's API (decode, encode, the message classes and their
+``_FIELDS``, the framer, the wire fingerprints), which both have. Reading is fastest with numpy
 installed (packets are then found and checked vectorised, and fixed-size messages
 become columns without one Python object per message); without numpy it uses
 ``imc.Framer``. ``Table.to_arrow()`` needs pyarrow and ``Table.to_pandas()`` pandas.
