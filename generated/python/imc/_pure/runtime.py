@@ -46,6 +46,7 @@ __all__ = [
     "DEFAULT_MAX_DEPTH",
     "ERROR_KINDS",
     "MAX_PACKET_SIZE",
+    "SYNC",
     "BadCrc",
     "BadInline",
     "BadPayload",
