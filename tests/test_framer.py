@@ -408,6 +408,43 @@ def test_rust_framer_fuzz_target_runs_clean(tmp_path: Path) -> None:
     assert "Done 10000 runs" in done.stderr
 
 
+# -- the testees ----------------------------------------------------------------------------
+
+FRAME_LINES = [
+    '{"op":"frame","hex":"zz"}',
+    '{"op":"frame"}',
+    '{"op":"frame","hex":"54fe","chunk":0}',
+    '{"op":"frame","hex":"54fe","chunk":"2"}',
+    '{"op":"frame","hex":"54fe","chunk":1.5}',
+    '{"op":"frame","hex":""}',
+    '{"op":"frame","hex":"0054fe","chunk":1}',
+]
+
+
+@pytest.mark.parametrize("backend", ["python-pure", "rust", "cpp"])
+def test_testee_frame_requests(backend: str) -> None:
+    """Each testee refuses a malformed frame request with bad_value and frames the
+    rest (its builds are conformance/testee's, cached)."""
+    if backend != "python-pure" and shutil.which("cargo" if backend == "rust" else "cmake") is None:
+        pytest.skip(f"{backend} needs its toolchain")
+    done = subprocess.run(
+        [str(ROOT / "conformance" / "testee"), "--backend", backend, "--spec", str(PROJECT_SPEC)],
+        input="\n".join(FRAME_LINES) + "\n",
+        capture_output=True,
+        text=True,
+        timeout=1800,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    replies = [json.loads(x) for x in done.stdout.splitlines()]
+    assert [r.get("error") for r in replies] == ["bad_value"] * 5 + [None, None]
+    assert replies[5] == {"ok": True, "events": []}
+    assert replies[6] == {
+        "ok": True,
+        "events": [_ev("skipped", 0, 1, "garbage"), _ev("skipped", 1, 2, "truncated")],
+    }
+
+
 # -- the runner's stream column --------------------------------------------------------------
 
 
