@@ -14,6 +14,7 @@ status 1; what could be read before it is still written.
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import sys
 from pathlib import Path
@@ -234,8 +235,15 @@ def _cat(args: argparse.Namespace) -> int:
 
 
 def _decode(args: argparse.Namespace) -> int:
-    xml = lib.spec_bytes(args.spec) if args.spec else None
-    imc = lib.package_for(xml, str(args.spec or "decode")).module
+    if args.spec:
+        imc = lib.package_for(lib.spec_bytes(args.spec), str(args.spec)).module
+    else:
+        try:
+            imc = importlib.import_module("imc")
+        except ImportError:
+            return _fail("decode: no imc package is installed: pass --spec")
+        if not args.hex and not hasattr(imc, "frames"):
+            return _fail("decode: the installed imc has no framer (imc.frames): pass --spec")
     status = 0
     if args.hex:
         for text in args.hex:
