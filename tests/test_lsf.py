@@ -396,6 +396,12 @@ def test_log_spec_that_differs(lsf: ModuleType, imc: ModuleType, tmp_path: Path)
     assert len(texts) == 1
     assert "laid out differently: EntityState, Heartbeat" in texts[0]
     assert "AckMsg" in texts[0]
+    # a message that may hold one of those inline is not decoded either (MsgList holds
+    # any message): its packets would be misread, not rejected
+    assert "holding those inline: " in texts[0] and "MsgList" in log.differ
+    held = imc.encode(imc.MsgList(msgs=[imc.EstimatedState(x=1.0)]))
+    listed = _quiet(lsf.open, held, spec=log.log_spec)
+    assert [type(m).__name__ for m in listed.messages()] == ["Packet"]
     out = list(log.messages())
     raw = [m for m in out if isinstance(m, lsf.Packet)]
     assert {r.mgid for r in raw} == {imc.EntityState.ID, imc.Heartbeat.ID}
