@@ -160,6 +160,8 @@ class LogSpec:
     enums: dict[str, dict[str, dict[int, str]]]
     #: the XML itself
     xml: bytes = b""
+    #: id -> the ids its inline fields may hold (None: any message), for those with any
+    inline: dict[int, frozenset[int] | None] = field(default_factory=dict)
 
     @classmethod
     def parse(cls, xml: bytes) -> LogSpec:
@@ -187,6 +189,7 @@ class LogSpec:
                 defs[f"{kind}:{d.get('abbrev')}"] = _values(d)
         names: dict[int, str] = {}
         prints: dict[int, str] = {}
+        inline: dict[int, frozenset[int] | None] = {}
         enums: dict[str, dict[str, dict[int, str]]] = {}
         for m in root.findall("message"):
             abbrev = m.get("abbrev", "")
@@ -196,7 +199,11 @@ class LogSpec:
             for f in m.findall("field"):
                 wire = f.get("type", "")
                 if wire in ("message", "message-list"):
-                    lines.append(f"field {wire} {_constraint(f.get('message-type'), ids, groups)}")
+                    c = _constraint(f.get("message-type"), ids, groups)
+                    lines.append(f"field {wire} {c}")
+                    held = None if c == "*" else frozenset(int(i) for i in c[1:-1].split(",") if i)
+                    before = inline.get(ident, frozenset())
+                    inline[ident] = None if held is None or before is None else before | held
                 else:
                     lines.append(f"field {wire}")
                 values = _values(f)
@@ -213,6 +220,7 @@ class LogSpec:
             md5=hashlib.md5(xml).hexdigest(),
             names=names,
             fingerprints=prints,
+            inline=inline,
             enums=enums,
             xml=xml,
         )
@@ -226,6 +234,11 @@ class LogSpec:
             except (OSError, EOFError, zlib.error) as e:
                 raise LogError(f"{path}: corrupt gzip ({e})") from None
         return cls.parse(data)
+
+
+def _holds(targets: frozenset[int] | None, ids: set[int]) -> bool:
+    """Whether an inline field of these targets (None: any message) may hold one of ids."""
+    return targets is None or bool(targets & ids)
 
 
 def _values(el: ElementTree.Element) -> dict[int, str]:
@@ -896,11 +909,25 @@ class LogReader:
                 self.differ.append(ls.names[ident])
             else:
                 ok.add(ident)
+        # a message that may hold one laid out differently inline is not decoded either
+        # (a message this package lacks inline fails to decode: that packet comes out raw)
+        through: list[str] = []
+        bad = {i for i in ls.fingerprints if i not in ok and ls.names[i] in self.differ}
+        while bad:
+            more = {i for i in ok if i in ls.inline and _holds(ls.inline[i], bad)}
+            ok -= more
+            through += [ls.names[i] for i in sorted(more)]
+            bad = more
+        self.differ += through
         self.decodable = frozenset(ok)
         if self.differ or self.missing:
             parts = []
             if self.differ:
-                parts.append(f"laid out differently: {', '.join(self.differ)}")
+                direct = self.differ[: len(self.differ) - len(through)]
+                text = f"laid out differently: {', '.join(direct)}"
+                if through:
+                    text += f" (and, holding those inline: {', '.join(through)})"
+                parts.append(text)
             if self.missing:
                 parts.append(f"not in this package: {', '.join(self.missing)}")
             text = (
