@@ -13,6 +13,7 @@ from typing import Any
 
 import corpus
 import imcpy_adapter
+import streams
 from compare import first_byte_diff, message_diff
 from imcgen.model import Spec
 from imcgen.spec import load
@@ -31,7 +32,7 @@ DEFAULT_SPECS = [
     SHARED / "IMC-5.4.30.xml",
     SHARED / "IMC-5.4.31.xml",
 ]
-CHECKS = ("decode", "re-encode", "encode", "rejects", "random")
+CHECKS = ("decode", "re-encode", "encode", "rejects", "random", "stream")
 BATCH = 400
 #: the reply of a testee that cannot express a request (an API its implementation
 #: lacks): the check is counted as not applicable, never as a pass
@@ -583,6 +584,7 @@ def run_rows(
             try:
                 check_corpus(run, t, spec, label, vectors, row.failures)
                 hexes_by_backend[b] = check_random(run, t, spec, label, cases, row.failures)
+                streams.check_streams(run, t, spec, label, row.failures)  # the "stream" column
                 if t.restarts:
                     run.errors.append(
                         f"{b} on {label}: the testee was restarted {t.restarts} times"

@@ -237,6 +237,10 @@ def handle(spec: Spec, req: Any) -> dict[str, Any]:
             return _error("bad_value", f"{type(e).__name__}: {e}")
         except Exception as e:  # noqa: BLE001
             return _error("internal", f"{type(e).__name__}: {e}")
+    if op == "frame":
+        return _unsupported("imcpy has no framer over a byte stream in chunks")
+    if op == "describe":
+        return _unsupported("imcpy exposes no per-message constants to describe")
     return _error("bad_value", f"unknown op {op!r}")
 
 

@@ -335,6 +335,10 @@ def handle(adapter: Adapter, spec: Spec, req: Any) -> dict[str, Any]:
         if order not in ("little", "big"):
             return _error("bad_value", "'byte_order' must be 'little' or 'big'")
         return adapter.encode(req.get("message"), order)
+    if op == "frame":
+        return _error("unsupported", "pyimclsts has no framer over a byte stream in chunks")
+    if op == "describe":
+        return _error("unsupported", "pyimclsts exposes no per-message constants to describe")
     return _error("bad_value", f"unknown op {op!r}")
 
 

@@ -19,6 +19,7 @@ the compiled one when it is built from this same spec, and the pure one otherwis
 IMC_PURE=1 forces the pure one. ``imc.IMPLEMENTATION`` says which ("native" or "pure").
 """
 
+from ._pure.framer import Frame, Framer, Skipped, frames
 from ._pure.messages import (
     MESSAGES,
     SPEC_MD5,
@@ -73,9 +74,12 @@ __all__ = [
     "BadSync",
     "BadValue",
     "Event",
+    "Frame",
+    "Framer",
     "IMCError",
     "Message",
     "OutOfRange",
+    "Skipped",
     "TooDeep",
     "TooLong",
     "TrexAttribute",
@@ -89,6 +93,7 @@ __all__ = [
     "crc16",
     "decode",
     "encode",
+    "frames",
     "from_json",
 ]
 

@@ -388,6 +388,7 @@ def context(spec: Spec) -> dict[str, object]:
         "package_version": package_version(spec.version, spec.md5),
         "package_from_messages": PACKAGE_FROM_MESSAGES,
         "package_from_runtime": PACKAGE_FROM_RUNTIME,
+        "package_from_framer": PACKAGE_FROM_FRAMER,
         "py_str": py_str,
         "py_tuple": py_tuple,
         "py_doc": py_doc,
@@ -406,6 +407,8 @@ PACKAGE_FROM_MESSAGES = [
     "decode",
     "from_json",
 ]
+#: what ``imc`` takes from the framer (imc._pure.framer; the compiled module has its own)
+PACKAGE_FROM_FRAMER = ["Frame", "Framer", "Skipped", "frames"]
 PACKAGE_FROM_RUNTIME = [
     "DEFAULT_MAX_DEPTH",
     "ERROR_KINDS",
@@ -438,11 +441,17 @@ TEMPLATES = {
 }
 
 
-def runtime_file(spec: Spec, banner: str) -> str:
-    """The hand-written runtime, verbatim under the banner (it is ruff-clean as it is
-    in the repository, and stays so with the banner's comment lines on top)."""
-    source = (runtime_root() / "runtime.py").read_text(encoding="utf-8")
-    note = "# Copied from runtime/python/runtime.py by imcgen: do not edit here, edit that file."
+#: the hand-written runtime modules copied into imc/_pure/
+RUNTIME_FILES = ("runtime.py", "framer.py")
+#: the modules over the package's public API, for both implementations, copied into imc/
+PACKAGE_MODULES = ("lsf.py",)
+
+
+def runtime_file(spec: Spec, banner: str, name: str = "runtime.py") -> str:
+    """A hand-written runtime module, verbatim under the banner (it is ruff-clean as it
+    is in the repository, and stays so with the banner's comment lines on top)."""
+    source = (runtime_root() / name).read_text(encoding="utf-8")
+    note = f"# Copied from runtime/python/{name} by imcgen: do not edit here, edit that file."
     return f"{banner}\n{note}\n{source}"
 
 
@@ -459,6 +468,9 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     files: dict[str, str | bytes] = {
         out: env.get_template(tpl).render(**ctx) for out, tpl in TEMPLATES.items()
     }
-    files["imc/_pure/runtime.py"] = runtime_file(spec, str(banner))
+    for name in RUNTIME_FILES:
+        files[f"imc/_pure/{name}"] = runtime_file(spec, str(banner), name)
+    for name in PACKAGE_MODULES:
+        files[f"imc/{name}"] = runtime_file(spec, str(banner), name)
     files["imc/py.typed"] = f"{banner}\n"
     return files

@@ -28,6 +28,7 @@ DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 RUNTIME_DIR = runtime_root("rust")
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
+FRAMER_FILES = ("framer.rs",)  # packets out of a byte stream, copied the same way
 
 #: The messages are split into modules of about this many fields (a message
 #: counting as 4 more), since rustc makes a codegen unit of each module and
@@ -583,7 +584,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     out: dict[str, str | bytes] = {}
     banner = env.globals["banner"]
     out.update(render_all(env, jobs))
-    for name in RUNTIME_FILES:
+    for name in RUNTIME_FILES + FRAMER_FILES:
         body = (RUNTIME_DIR / name).read_text()
         text = (
             f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
