@@ -206,7 +206,7 @@ def test_each_context_is_built_once_per_run(
     monkeypatch.setattr(pyo3, "context", counted("pyo3", pyo3.context))
     inner = rust.build_context.__wrapped__  # type: ignore[attr-defined]
     monkeypatch.setattr(rust, "build_context", _shared.per_spec(counted("rust", inner)))
-    generate(PROJECT_SPEC, tmp_path, ["rust", "python", "pyo3"])
+    generate(PROJECT_SPEC, tmp_path, ["rust", "python", "pyo3"], jobs=1)
     assert sorted(built) == ["pyo3", "python", "rust"]
     stubs = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*.pyi"))
     assert stubs == ["python/imc/_native.pyi"]

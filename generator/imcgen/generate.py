@@ -43,13 +43,15 @@ def _batches(selected: list[str]) -> list[tuple[str, ...]]:
     return batches + [(n,) for n in left]
 
 
-def render_backends(spec: Spec, names: list[str]) -> dict[str, dict[str, str | bytes]]:
-    """Each named backend's files, rendered in parallel over the machine's cores
-    (forked workers that share the loaded spec) when there are several, in this
-    process otherwise. Rendering is deterministic either way."""
+def render_backends(
+    spec: Spec, names: list[str], jobs: int | None = None
+) -> dict[str, dict[str, str | bytes]]:
+    """Each named backend's files, rendered in parallel by up to `jobs` forked workers
+    that share the loaded spec (default: one per core) when there are several
+    backends, in this process otherwise. Rendering is deterministic either way."""
     global _SPEC
     batches = _batches(names)
-    workers = min(len(batches), os.cpu_count() or 1)
+    workers = min(len(batches), jobs or os.cpu_count() or 1)
     if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
         return {name: backends.available()[name].render(spec) for name in names}
     _SPEC = spec
@@ -65,13 +67,18 @@ def render_backends(spec: Spec, names: list[str]) -> dict[str, dict[str, str | b
 
 
 def generate(
-    spec_path: str | Path, out: str | Path, names: list[str] | None = None, quiet: bool = True
+    spec_path: str | Path,
+    out: str | Path,
+    names: list[str] | None = None,
+    quiet: bool = True,
+    jobs: int | None = None,
 ) -> list[str]:
-    """Generate the named backends (all by default) into out/<backend>/.
+    """Generate the named backends (all by default) into out/<backend>/, rendered by
+    up to `jobs` processes (default: one per core; 1 renders in this process).
     Returns the paths written or removed, relative to out."""
     spec = load(spec_path)
     selected = names or list(backends.available())
-    rendered = render_backends(spec, selected)
+    rendered = render_backends(spec, selected, jobs)
     changed: list[str] = []
     log = None if quiet else (lambda s: print(s, file=sys.stderr))
     for name in selected:
@@ -97,12 +104,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help=f"a backend to generate; repeat for several (default: all of {names})",
     )
     p.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="render backends in up to N processes (default: one per core; 1: in this one)",
+    )
+    p.add_argument(
         "-v", "--verbose", action="store_true", help="list every file written or removed"
     )
 
 
 def run(args: argparse.Namespace) -> int:
     mods = backends.available()
+    if args.jobs is not None and args.jobs < 1:
+        print(f"imcgen generate: --jobs must be at least 1, not {args.jobs}", file=sys.stderr)
+        return 1
     for name in args.backend or []:
         if name not in mods:
             print(
@@ -111,7 +128,9 @@ def run(args: argparse.Namespace) -> int:
             )
             return 1
     try:
-        changed = generate(args.spec, args.out, args.backend, quiet=not args.verbose)
+        changed = generate(
+            args.spec, args.out, args.backend, quiet=not args.verbose, jobs=args.jobs
+        )
     except (RuntimeError, OSError) as e:
         # a backend's formatter missing or failing, an unwritable --out: say what, no traceback
         print(f"imcgen generate: {e}", file=sys.stderr)

@@ -57,11 +57,22 @@ impl Frame {
     }
 
     fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-        PyTuple::new(py, [self.offset.into_pyobject(py)?.into_any(), self.data.bind(py).clone().into_any()])?.hash()
+        PyTuple::new(
+            py,
+            [
+                self.offset.into_pyobject(py)?.into_any(),
+                self.data.bind(py).clone().into_any(),
+            ],
+        )?
+        .hash()
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        Ok(format!("Frame(offset={}, data={})", self.offset, self.data.bind(py).repr()?))
+        Ok(format!(
+            "Frame(offset={}, data={})",
+            self.offset,
+            self.data.bind(py).repr()?
+        ))
     }
 }
 
@@ -87,7 +98,11 @@ impl Skipped {
             .into_iter()
             .find(|r| *r == reason)
             .ok_or_else(|| PyValueError::new_err(format!("unknown reason {reason:?}")))?;
-        Ok(Skipped { offset, length, reason })
+        Ok(Skipped {
+            offset,
+            length,
+            reason,
+        })
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -98,11 +113,16 @@ impl Skipped {
     }
 
     fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-        (self.offset, self.length, self.reason).into_pyobject(py)?.hash()
+        (self.offset, self.length, self.reason)
+            .into_pyobject(py)?
+            .hash()
     }
 
     fn __repr__(&self) -> String {
-        format!("Skipped(offset={}, length={}, reason='{}')", self.offset, self.length, self.reason)
+        format!(
+            "Skipped(offset={}, length={}, reason='{}')",
+            self.offset, self.length, self.reason
+        )
     }
 }
 
@@ -112,7 +132,11 @@ fn to_python(py: Python<'_>, event: Event) -> PyResult<Py<PyAny>> {
             let data = PyBytes::new(py, &data).unbind();
             Bound::new(py, Frame { offset, data })?.into_any().unbind()
         }
-        Event::Skipped { offset, length, reason } => Bound::new(
+        Event::Skipped {
+            offset,
+            length,
+            reason,
+        } => Bound::new(
             py,
             Skipped {
                 offset,
@@ -126,7 +150,11 @@ fn to_python(py: Python<'_>, event: Event) -> PyResult<Py<PyAny>> {
 }
 
 /// Feeds the bytes of a `bytes`, `bytearray` or `memoryview` to the framer.
-fn feed_buffer(framer: &mut RsFramer, data: &Bound<'_, PyAny>, out: &mut Vec<Event>) -> PyResult<()> {
+fn feed_buffer(
+    framer: &mut RsFramer,
+    data: &Bound<'_, PyAny>,
+    out: &mut Vec<Event>,
+) -> PyResult<()> {
     if let Ok(b) = data.cast::<PyBytes>() {
         framer.feed(b.as_bytes(), out);
     } else if let Ok(b) = data.cast::<PyByteArray>() {
@@ -143,7 +171,9 @@ fn feed_buffer(framer: &mut RsFramer, data: &Bound<'_, PyAny>, out: &mut Vec<Eve
 
 fn new_framer(max_packet: usize) -> PyResult<RsFramer> {
     if !(22..=65535).contains(&max_packet) {
-        return Err(PyValueError::new_err(format!("max_packet must be 22..65535, not {max_packet}")));
+        return Err(PyValueError::new_err(format!(
+            "max_packet must be 22..65535, not {max_packet}"
+        )));
     }
     Ok(RsFramer::with_max_packet(max_packet))
 }

@@ -223,7 +223,12 @@ impl Framer {
                     if !last {
                         return end;
                     }
-                    self.reject(base + end as u64, SkipReason::Truncated, base + n as u64, out);
+                    self.reject(
+                        base + end as u64,
+                        SkipReason::Truncated,
+                        base + n as u64,
+                        out,
+                    );
                 } else {
                     self.skip(base + i as u64, base + n as u64, out);
                 }
@@ -408,7 +413,13 @@ mod tests {
 
     /// A packet of `payload` in the given byte order, CRC included.
     fn packet(payload: &[u8], little: bool) -> Vec<u8> {
-        let u16b = |x: u16| if little { x.to_le_bytes() } else { x.to_be_bytes() };
+        let u16b = |x: u16| {
+            if little {
+                x.to_le_bytes()
+            } else {
+                x.to_be_bytes()
+            }
+        };
         let mut p = Vec::new();
         p.extend_from_slice(&u16b(SYNC));
         p.extend_from_slice(&u16b(7));
@@ -467,7 +478,10 @@ mod tests {
                     Event::Skipped { reason, .. } => reason.as_str(),
                 })
                 .collect();
-            assert_eq!(kinds, ["garbage", "packet", "bad_crc", "packet", "truncated"]);
+            assert_eq!(
+                kinds,
+                ["garbage", "packet", "bad_crc", "packet", "truncated"]
+            );
         }
     }
 
@@ -486,7 +500,13 @@ mod tests {
         for chunk in [1, 7, 65535, 1 << 20] {
             let evs = events(&max, chunk);
             assert_eq!(evs.len(), 1);
-            assert_eq!(evs[0], Event::Packet { offset: 0, data: max.clone() });
+            assert_eq!(
+                evs[0],
+                Event::Packet {
+                    offset: 0,
+                    data: max.clone()
+                }
+            );
         }
     }
 
