@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "imcgen.preview",
         "serve live HTML docs of a spec on localhost, rebuilt on every change",
     ),
+    "net": ("imcgen.net_cmd", "talk to IMC systems over UDP and TCP: listen, peers, send"),
 }
 
 

@@ -547,6 +547,8 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for name in RUNTIME_FILES:
         rel = f"imc/_pure/{name}"
         files[rel] = ruff_format(runtime_file(spec, str(banner), name), rel)
+    # imc.net (UDP, TCP, discovery) works over either implementation: beside them
+    files["imc/net.py"] = ruff_format(runtime_file(spec, str(banner), "net.py"), "imc/net.py")
     files["imc/py.typed"] = f"{banner}\n"
     # one package, two implementations: maturin builds the compiled imc._native from
     # ../pyo3 into this folder, and `import imc` switches to it when it is there
