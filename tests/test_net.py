@@ -1,0 +1,518 @@
+"""imc.net and `imcgen net`: discovery, UDP, TCP, bad input, the command line.
+
+No datagram of these tests leaves the machine. Tests that announce with DUNE's
+defaults (multicast 224.0.75.69 and broadcast 255.255.255.255 on ports 30100 to
+30104) run inside a private network namespace each makes itself (`unshare -n`,
+`unshare -rn` when not root), with only `lo` up and routes for multicast and the
+broadcast address on it; the namespace goes with its last process. The tests in
+this process run on 127.0.0.1 with multicast TTL 0 out of the 127.0.0.1 interface,
+broadcast off and discovery ports of their own.
+
+The nodes of the namespace tests are separate processes: this file run as a
+program (``python3 tests/test_net.py node CONFIG``). UDP flow control for the
+10,000-message runs: a sender keeps at most ``window`` messages unacknowledged,
+and the receiver acknowledges (SessionStatus carrying its count) every 50
+messages and every 0.1 s; each node also asks for a 4 MiB receive buffer.
+
+The packages are pure Python, generated for LSTS's IMC 5.4.31 (spec/IMC.xml has
+no Announce or Heartbeat: a node of it is the clear error tested here).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import collections
+import importlib
+import importlib.util
+import json
+import os
+import random
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+HERE = Path(__file__).resolve()
+ROOT = HERE.parents[1]
+SHARED = ROOT.parent / "shared"
+SPEC_31 = SHARED / "imc" / "IMC-5.4.31.xml"
+PROJECT_SPEC = ROOT / "spec" / "IMC.xml"
+
+#: run inside the namespace before the command: lo up, multicast and broadcast on lo
+NS_SETUP = (
+    "ip link set lo up"
+    " && ip route add 224.0.0.0/4 dev lo src 127.0.0.1"
+    " && ip route add broadcast 255.255.255.255 dev lo src 127.0.0.1 table local"
+)
+
+
+# -- the child program (a node in its own process) -------------------------------------
+
+
+def _packet(imc: ModuleType, ident: int, payload: bytes, src: int = 0x5555) -> bytes:
+    """A packet built by hand (little-endian), with a right CRC."""
+    header = struct.pack("<HHHdHBHB", 0xFE54, ident, len(payload), 1.0, src, 0, 0xFFFF, 0xFF)
+    body = header + payload
+    return body + struct.pack("<H", imc.crc16(body))
+
+
+def garbage_datagrams(imc: ModuleType, rng: random.Random, good: bytes) -> list[bytes]:
+    """One datagram of each kind of bad input, derived from a good packet."""
+    sync = (0x54, 0xFE)
+    noise = bytes(rng.choice([b for b in range(256) if b not in sync]) for _ in range(40))
+    flipped = bytearray(good)
+    flipped[rng.randrange(6, len(good))] ^= 0x5A
+    return [
+        noise[: rng.randrange(2, 40)],  # no sync number
+        good[: rng.randrange(2, len(good) - 1)],  # cut short
+        bytes(flipped),  # a byte changed: bad CRC (or a size too large)
+        b"",  # empty
+        _packet(imc, 65000, b"\x01\x02"),  # unknown message id, right CRC
+        _packet(imc, imc.SessionKeepAlive.ID, b"\x01"),  # payload too short, right CRC
+    ]
+
+
+async def child_node(cfg: dict[str, Any]) -> dict[str, Any]:
+    """A node that discovers its peer and exchanges numbered messages with it."""
+    import imc
+    from imc import net
+
+    n_out = int(cfg.get("send", 0))
+    n_in = int(cfg.get("expect", 0))
+    window = int(cfg.get("window", 200))
+    flood = bool(cfg.get("flood", False))
+    use_tcp = bool(cfg.get("tcp", False))
+    node = net.Node(
+        cfg["id"],
+        cfg["name"],
+        port=0,
+        byte_order=cfg.get("order", "little"),
+        announce_period=cfg.get("period", 2.0),
+        heartbeat_period=0.5,
+        tcp_port=0 if cfg.get("server") else None,
+        multicast_group=cfg.get("group", net.MULTICAST_GROUP),
+        broadcast=cfg.get("broadcast", (net.BROADCAST_ADDRESS,)),
+    )
+    seqs: list[int] = []
+    orders: collections.Counter[str] = collections.Counter()
+    transports: collections.Counter[str] = collections.Counter()
+    state = {"acked": 0, "acks_sent": 0}
+    progress = asyncio.Event()
+    result: dict[str, Any] = {"name": cfg["name"]}
+    links: list[Any] = []
+
+    def ack() -> None:
+        peer = node.peer(cfg["peer"])
+        if peer is None or not seqs:
+            return
+        msg = imc.SessionStatus(sessid=len(seqs))
+        if use_tcp:
+            for link in links + list(node._links):
+                if peer.id in link.systems or link in links:
+                    asyncio.ensure_future(link.send(msg))
+                    break
+        else:
+            node.send(msg, peer)
+        state["acks_sent"] = len(seqs)
+
+    def on_data(msg: Any, rec: Any) -> None:
+        seqs.append(msg.sessid)
+        orders[rec.data[:2].hex()] += 1
+        transports[rec.transport] += 1
+        if len(seqs) % 50 == 0 or len(seqs) == n_in:
+            ack()
+        progress.set()
+
+    def on_ack(msg: Any, rec: Any) -> None:
+        state["acked"] = max(state["acked"], msg.sessid)
+        progress.set()
+
+    node.subscribe("SessionKeepAlive", callback=on_data)
+    node.subscribe("SessionStatus", callback=on_ack)
+
+    async def acker() -> None:
+        while True:
+            await asyncio.sleep(0.1)
+            if len(seqs) != state["acks_sent"]:
+                ack()
+
+    async def wait_for(cond: Any, what: str, limit: float) -> bool:
+        deadline = time.monotonic() + limit
+        while not cond():
+            left = deadline - time.monotonic()
+            if left <= 0:
+                result.setdefault("timeouts", []).append(what)
+                return False
+            progress.clear()
+            try:
+                await asyncio.wait_for(progress.wait(), min(left, 0.5))
+            except TimeoutError:
+                pass
+        return True
+
+    await node.start()
+    result["started"] = time.time()
+    result["rcvbuf"] = node.receive_buffer_granted
+    result["discovery_port"] = node.discovery_port
+    acking = asyncio.ensure_future(acker())
+    try:
+        peer = await node.wait_peer(cfg["peer"], timeout=float(cfg.get("discover_within", 20)))
+        result["discovered"] = time.time()
+        result["peer"] = {"id": peer.id, "name": peer.name, "services": peer.services}
+        rng = random.Random(cfg.get("seed", 1))
+        garbage = collections.Counter[str]()
+        garbage_bytes = 0
+        if use_tcp and n_out:
+            link = await node.connect_tcp(*peer.tcp[0])
+            links.append(link)
+            stream = bytearray()
+            for i in range(n_out):
+                good = imc.encode(
+                    imc.SessionKeepAlive(sessid=i, src=node.system_id, dst=peer.id, timestamp=1.0),
+                    byte_order=node.byte_order,
+                )
+                junk = _stream_junk(imc, rng, good) if i % 3 == 0 else b""
+                garbage_bytes += len(junk)
+                stream += junk + good
+            tail = bytes(66000)  # completes any candidate the junk started
+            stream += tail
+            garbage_bytes += len(tail)
+            pos = 0
+            while pos < len(stream):
+                step = rng.randrange(1, 4000)
+                link.write(bytes(stream[pos : pos + step]))
+                pos += step
+                if rng.random() < 0.2:
+                    await link.drain()
+            await link.drain()
+            result["garbage_bytes"] = garbage_bytes
+        elif n_out:
+            plain = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            sent = 0
+            while sent < n_out:
+                while sent < n_out and sent - state["acked"] < window:
+                    data = node.send(imc.SessionKeepAlive(sessid=sent), peer)
+                    sent += 1
+                    if flood:
+                        for j, g in enumerate(garbage_datagrams(imc, rng, data)):
+                            if g:
+                                node.send_bytes(g, peer.udp[0])
+                            else:  # asyncio's sendto drops an empty datagram: a socket
+                                plain.sendto(g, peer.udp[0])
+                            garbage[str(j)] += 1
+                        if sent % 500 == 0:
+                            node.send_bytes(rng.randbytes(60000), peer.udp[0])
+                            garbage["big"] += 1
+                    result.setdefault("sent_order", data[:2].hex())
+                if not await wait_for(lambda s=sent: state["acked"] > s - window, "window", 20):
+                    break
+            result["sent"] = sent
+            result["garbage"] = dict(garbage)
+        await wait_for(lambda: len(seqs) >= n_in, "receive", float(cfg.get("receive_within", 60)))
+        if n_out:
+            await wait_for(lambda: state["acked"] >= n_out, "acked", 20)
+        if cfg.get("wait_eof"):
+            await wait_for(lambda: not node._links, "eof", 20)
+        await asyncio.sleep(float(cfg.get("linger", 1.0)))
+        for link in links:
+            await link.close()
+    finally:
+        acking.cancel()
+        result["received"] = len(seqs)
+        result["distinct"] = len(set(seqs))
+        result["in_range"] = all(0 <= s < n_in for s in seqs)
+        result["in_order"] = seqs == sorted(seqs)
+        result["orders"] = dict(orders)
+        result["transports"] = dict(transports)
+        result["acked"] = state["acked"]
+        result["bad"] = dict(node.stats.bad)
+        result["skipped_bytes"] = node.stats.skipped_bytes
+        result["dropped"] = node.stats.dropped
+        await node.close()
+    return result
+
+
+def _stream_junk(imc: ModuleType, rng: random.Random, good: bytes) -> bytes:
+    """Bytes that are no packet, put before a good packet in a TCP stream."""
+    sync = (0x54, 0xFE)
+    kind = rng.randrange(4)
+    if kind == 0:
+        return bytes(rng.choice([b for b in range(256) if b not in sync]) for _ in range(30))
+    if kind == 1:
+        return good[: rng.randrange(2, len(good) - 1)]  # a packet cut short
+    if kind == 2:
+        bad = bytearray(good)
+        bad[-1] ^= 0xFF  # its CRC wrong
+        return bytes(bad)
+    return b"\x54\xfe\x00\x00\xff\xff"  # a sync whose size is too large for a packet
+
+
+def child_main(argv: list[str]) -> int:
+    cfg = json.loads(argv[1])
+    if argv[0] == "node":
+        result = asyncio.run(asyncio.wait_for(child_node(cfg), float(cfg.get("limit", 150))))
+    elif argv[0] == "sender":
+        result = asyncio.run(asyncio.wait_for(child_sender(cfg), float(cfg.get("limit", 60))))
+    else:
+        raise SystemExit(f"unknown role {argv[0]}")
+    print(json.dumps(result), flush=True)
+    return 0
+
+
+async def child_sender(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Sends numbered messages to each of the systems named, paced; returns the
+    packets sent (hex) per system."""
+    import imc
+    from imc import net
+
+    out: dict[str, Any] = {}
+    async with net.Node(cfg["id"], cfg["name"], port=0, announce_period=1.0) as node:
+        for name in cfg["to"]:
+            peer = await node.wait_peer(name, timeout=20)
+            sent = []
+            for i in range(int(cfg["n"])):
+                sent.append(node.send(imc.SessionKeepAlive(sessid=i), peer).hex())
+                if i % 50 == 49:
+                    await asyncio.sleep(0.02)
+            out[name] = sent
+        await asyncio.sleep(0.2)
+    return out
+
+
+if __name__ == "__main__":
+    sys.exit(child_main(sys.argv[1:]))
+
+
+# -- the tests ------------------------------------------------------------------------
+
+import pytest
+from imcgen.generate import generate
+
+
+def _load(folder: Path, name: str) -> ModuleType:
+    if name in sys.modules:
+        return sys.modules[name]
+    init = folder / "imc" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        name, init, submodule_search_locations=[str(folder / "imc")]
+    )
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="session")
+def pkg_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The pure-Python package of IMC 5.4.31: the folder holding imc/."""
+    base = tmp_path_factory.mktemp("net31")
+    generate(SPEC_31, base, ["python"])
+    return base / "python"
+
+
+@pytest.fixture(scope="session")
+def imc31(pkg_dir: Path) -> ModuleType:
+    return _load(pkg_dir, "imc_net31")
+
+
+@pytest.fixture(scope="session")
+def net31(imc31: ModuleType) -> ModuleType:
+    return importlib.import_module("imc_net31.net")
+
+
+def _env(pkg_dir: Path, cache: Path | None = None) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(pkg_dir), str(ROOT / "generator")])
+    env["IMC_PURE"] = "1"
+    if cache is not None:
+        env["IMCGEN_CACHE"] = str(cache)
+    return env
+
+
+def _unshare() -> list[str]:
+    return ["unshare", "-n"] if os.geteuid() == 0 else ["unshare", "-rn"]
+
+
+@pytest.fixture(scope="session")
+def netns() -> None:
+    """Skips (saying why) where a private network namespace cannot be made."""
+    try:
+        proc = subprocess.run(
+            [*_unshare(), "sh", "-c", NS_SETUP],
+            check=False,
+            capture_output=True,
+            text=True,
+            timeout=30,
+        )
+    except (OSError, subprocess.TimeoutExpired) as e:
+        pytest.skip(f"cannot make a private network namespace: {e}")
+    if proc.returncode != 0:
+        pytest.skip(f"cannot make a private network namespace: {proc.stderr.strip()}")
+
+
+def in_netns(script: str, env: dict[str, str], timeout: float, cwd: Path) -> str:
+    """Runs a shell script inside a new network namespace; returns its stdout.
+    Every process it starts is killed when it is over (they share a session)."""
+    proc = subprocess.Popen(
+        [*_unshare(), "sh", "-c", f"{NS_SETUP} || exit 97\n{script}"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        cwd=cwd,
+        start_new_session=True,
+    )
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, err = proc.communicate()
+        raise AssertionError(f"timed out after {timeout} s\n{out}\n{err}") from None
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    assert proc.returncode == 0, f"exit {proc.returncode}\n{out}\n{err}"
+    return out
+
+
+def _node_cmd(cfg: dict[str, Any], out: Path) -> str:
+    arg = json.dumps(cfg).replace("'", "'\\''")
+    return f"'{sys.executable}' '{HERE}' node '{arg}' > '{out}'"
+
+
+def _pair(
+    a: dict[str, Any], b: dict[str, Any], pkg_dir: Path, tmp: Path, timeout: float = 240
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Runs two nodes in one new namespace; returns their results."""
+    fa, fb = tmp / "a.json", tmp / "b.json"
+    script = (
+        f"{_node_cmd(a, fa)} & A=$!\n{_node_cmd(b, fb)} & B=$!\n"
+        "wait $A; RA=$?; wait $B; RB=$?; exit $((RA | RB))"
+    )
+    in_netns(script, _env(pkg_dir), timeout, tmp)
+    return json.loads(fa.read_text()), json.loads(fb.read_text())
+
+
+N = 10_000
+LITTLE, BIG = "54fe", "fe54"
+
+
+@pytest.mark.parametrize("order_a,order_b", [("little", "big"), ("big", "little")])
+def test_discover_and_exchange_10000_both_ways(
+    netns: None, pkg_dir: Path, tmp_path: Path, order_a: str, order_b: str
+) -> None:
+    """Two processes find each other through Announce (DUNE's multicast group,
+    broadcast and ports) within one announce period, then each sends the other
+    10,000 messages in its own byte order: none lost, none twice."""
+    period = 3.0
+    common = {"period": period, "send": N, "expect": N, "window": 200}
+    a, b = _pair(
+        {**common, "id": 0x4A01, "name": "node-a", "peer": "node-b", "order": order_a},
+        {**common, "id": 0x4A02, "name": "node-b", "peer": "node-a", "order": order_b},
+        pkg_dir,
+        tmp_path,
+    )
+    last_start = max(a["started"], b["started"])
+    for me, other, order in ((a, b, order_b), (b, a, order_a)):
+        assert "timeouts" not in me, me
+        # the later node is heard at once, the earlier one at its next Announce (0.5 s
+        # is for a loaded machine's late timers)
+        assert me["discovered"] - last_start <= period + 0.5, (me, other)
+        assert me["peer"]["name"] == other["name"]
+        assert me["peer"]["services"].startswith("imc+udp://127.0.0.1:")
+        assert me["discovery_port"] in range(30100, 30105)
+        assert me["received"] == N and me["distinct"] == N and me["in_range"], me
+        assert me["orders"] == {LITTLE if order == "little" else BIG: N}
+        assert me["bad"] == {} and me["dropped"] == 0
+        assert other["acked"] == N
+    assert {a["discovery_port"], b["discovery_port"]} == {30100, 30101}
+
+
+def test_discovery_through_broadcast_alone(netns: None, pkg_dir: Path, tmp_path: Path) -> None:
+    """With multicast off, the broadcast Announce is enough."""
+    common = {"period": 2.0, "group": None, "send": 10, "expect": 10, "linger": 0.5}
+    a, b = _pair(
+        {**common, "id": 0x4B01, "name": "bc-a", "peer": "bc-b"},
+        {**common, "id": 0x4B02, "name": "bc-b", "peer": "bc-a"},
+        pkg_dir,
+        tmp_path,
+        timeout=60,
+    )
+    for me in (a, b):
+        assert "timeouts" not in me, me
+        assert me["received"] == 10
+
+
+def test_survives_a_flood_of_garbage(netns: None, pkg_dir: Path, tmp_path: Path) -> None:
+    """A peer that sends garbage, cut, corrupted and unknown datagrams between its
+    good ones: every good one arrives, every bad one is counted, none is fatal."""
+    n = 3000
+    a, b = _pair(
+        {"id": 0x4C01, "name": "victim", "peer": "flooder", "expect": n, "period": 2.0},
+        {
+            "id": 0x4C02,
+            "name": "flooder",
+            "peer": "victim",
+            "send": n,
+            "flood": True,
+            "window": 100,
+            "period": 2.0,
+        },
+        pkg_dir,
+        tmp_path,
+    )
+    assert "timeouts" not in a and "timeouts" not in b, (a, b)
+    assert a["received"] == n and a["distinct"] == n
+    sent_bad = sum(b["garbage"].values())
+    assert sent_bad == 6 * n + n // 500
+    assert sum(a["bad"].values()) == sent_bad, a["bad"]
+    for kind in ("truncated", "bad_crc", "unknown_message", "bad_payload"):
+        assert a["bad"].get(kind, 0) >= n // 2, a["bad"]
+
+
+def test_tcp_stream_with_garbage_between_packets(
+    netns: None, pkg_dir: Path, tmp_path: Path
+) -> None:
+    """A client finds the server's imc+tcp service in its Announce and streams packets
+    with garbage, cut and corrupted packets between them, in chunks of any size: the
+    server gets every packet in order and skips exactly the garbage; its replies
+    come back over the same connection."""
+    n = 2000
+    a, b = _pair(
+        {
+            "id": 0x4D01,
+            "name": "server",
+            "peer": "client",
+            "server": True,
+            "tcp": True,
+            "expect": n,
+            "wait_eof": True,
+            "period": 2.0,
+        },
+        {
+            "id": 0x4D02,
+            "name": "client",
+            "peer": "server",
+            "tcp": True,
+            "send": n,
+            "period": 2.0,
+            "order": "big",
+        },
+        pkg_dir,
+        tmp_path,
+    )
+    assert "timeouts" not in a and "timeouts" not in b, (a, b)
+    assert "imc+tcp://127.0.0.1:" in b["peer"]["services"]
+    assert a["received"] == n and a["in_order"] and a["distinct"] == n
+    assert a["transports"] == {"tcp": n} and a["orders"] == {BIG: n}
+    assert a["skipped_bytes"] == b["garbage_bytes"]
+    assert set(a["bad"]) <= {"garbage", "bad_crc", "truncated"} and a["bad"]
+    assert b["acked"] == n  # the server's acknowledgements came back over TCP
