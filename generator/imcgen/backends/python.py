@@ -547,6 +547,8 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for name in RUNTIME_FILES:
         rel = f"imc/_pure/{name}"
         files[rel] = ruff_format(runtime_file(spec, str(banner), name), rel)
+    # LSF logs: one module over the package's public API, for both implementations
+    files["imc/lsf.py"] = ruff_format(runtime_file(spec, str(banner), "lsf.py"), "imc/lsf.py")
     # imc.net (UDP, TCP, discovery) works over either implementation: beside them
     files["imc/net.py"] = ruff_format(runtime_file(spec, str(banner), "net.py"), "imc/net.py")
     files["imc/py.typed"] = f"{banner}\n"
