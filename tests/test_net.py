@@ -373,14 +373,21 @@ def in_netns(script: str, env: dict[str, str], timeout: float, cwd: Path) -> str
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
         out, err = proc.communicate()
-        raise AssertionError(f"timed out after {timeout} s\n{out}\n{err}") from None
+        raise AssertionError(f"timed out after {timeout} s\n{out}\n{err}{_logs(cwd)}") from None
     finally:
         try:
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
-    assert proc.returncode == 0, f"exit {proc.returncode}\n{out}\n{err}"
+    assert proc.returncode == 0, f"exit {proc.returncode}\n{out}\n{err}{_logs(cwd)}"
     return out
+
+
+def _logs(folder: Path) -> str:
+    """The stderr files the processes of a script left in its folder."""
+    return "".join(
+        f"\n--- {p.name}:\n{p.read_text()[-3000:]}" for p in sorted(folder.glob("*.err"))
+    )
 
 
 def _node_cmd(cfg: dict[str, Any], out: Path) -> str:
@@ -516,3 +523,274 @@ def test_tcp_stream_with_garbage_between_packets(
     assert a["skipped_bytes"] == b["garbage_bytes"]
     assert set(a["bad"]) <= {"garbage", "bad_crc", "truncated"} and a["bad"]
     assert b["acked"] == n  # the server's acknowledgements came back over TCP
+
+
+def _imcgen_net(*args: str) -> str:
+    return " ".join([f"'{sys.executable}'", "-m", "imcgen", "net", *args])
+
+
+def test_cli_listen_record_peers_send(
+    netns: None, pkg_dir: Path, imc31: ModuleType, tmp_path: Path
+) -> None:
+    """`imcgen net` in a namespace: `listen --record` writes an LSF log that reads
+    back (imc.lsf) as exactly the packets sent, `listen` prints them as canonical JSON
+    lines filtered by message and system, `peers --once` lists the nodes announcing,
+    and `send` delivers a message from JSON to a system by name."""
+    from imcgen import netpkg
+
+    cache = tmp_path / "cache"
+    netpkg.generated(SPEC_31, cache / "net")  # once, before the processes that use it
+    n = 300
+    spec = f"--spec '{SPEC_31}' --port 0 --announce-period 1"
+    sender = json.dumps({"id": 0x4E03, "name": "sender", "to": ["rec", "printer"], "n": n})
+    script = "\n".join(
+        [
+            _imcgen_net(
+                "listen",
+                spec,
+                "--name rec --id 0x4e01 --message SessionKeepAlive",
+                f"--count {n + 1} --duration 100 --record '{tmp_path / 'log'}' > rec.out 2> rec.err & R=$!",
+            ),
+            _imcgen_net(
+                "listen",
+                spec,
+                "--name printer --id 0x4e02",
+                "--message Temperature,SessionKeepAlive --system sender --system 0x4e04",
+                f"--count {n} --duration 100 > print.out 2> print.err & P=$!",
+            ),
+            _imcgen_net(
+                "peers", spec, "--once --wait 5 --name watcher > peers.out 2> peers.err & W=$!"
+            ),
+            f"'{sys.executable}' '{HERE}' sender '{sender}' > sender.json 2> sender.err",
+            _imcgen_net(
+                "send",
+                spec,
+                "--name cli --id 0x4e04 --to rec",
+                """'{"abbrev":"SessionKeepAlive","fields":{"sessid":4242}}' > send.out 2> send.err""",
+            ),
+            "wait $R && wait $P && wait $W",
+        ]
+    )
+    in_netns(script, _env(pkg_dir, cache), 180, tmp_path)
+    sent = json.loads((tmp_path / "sender.json").read_text())
+    lsf = importlib.import_module("imc_net31.lsf")
+    with lsf.open(tmp_path / "log") as log:
+        recorded = [p.data for p in log.packets()]
+        assert log.stats.skipped == []
+    assert log.spec_path is not None and log.spec_path.name == "IMC.xml.gz"
+    assert [p.hex() for p in recorded[:n]] == sent["rec"]
+    (cli_sent,) = (tmp_path / "send.out").read_text().splitlines()
+    assert len(recorded) == n + 1
+    assert json.loads(cli_sent) == imc31.decode(recorded[n]).to_json()
+    assert json.loads(cli_sent)["fields"] == {"sessid": 4242}
+    printed = (tmp_path / "print.out").read_text().splitlines()
+    assert printed == [
+        json.dumps(imc31.decode(bytes.fromhex(h)).to_json(), separators=(",", ":"))
+        for h in sent["printer"]
+    ]
+    peers = (tmp_path / "peers.out").read_text()
+    assert peers.splitlines()[0].split() == ["ID", "NAME", "TYPE", "HEARD", "ADDRESS", "SERVICES"]
+    rows = {line.split()[1]: line.split() for line in peers.splitlines()[1:]}
+    assert rows["rec"][0] == "0x4e01" and rows["rec"][2] == "CCU"
+    assert rows["printer"][0] == "0x4e02" and rows["sender"][0] == "0x4e03"
+    assert rows["rec"][-1].startswith("imc+udp://127.0.0.1:")
+
+
+def test_cli_spec_without_announce_is_a_clear_error(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "imcgen", "net", "listen", "--spec", str(PROJECT_SPEC)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+        env=_env(tmp_path, tmp_path / "cache"),
+    )
+    assert proc.returncode == 1
+    assert "error: imc.net needs the messages Announce and Heartbeat" in proc.stderr
+    assert "does not define Announce and Heartbeat" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize(
+    "args,expected",
+    [
+        (["send", "{}", "--to", "x", "--spec", str(SPEC_31)], "not a message of IMC"),
+        (["send", "not json", "--to", "x", "--spec", str(SPEC_31)], "not JSON"),
+        (["listen", "--spec", "/nonexistent/IMC.xml"], "cannot read spec /nonexistent/IMC.xml"),
+        (["listen", "--message", "NoSuchThing", "--spec", str(SPEC_31)], "no message 'NoSuch"),
+    ],
+)
+def test_cli_bad_input_is_a_clear_error(
+    args: list[str], expected: str, pkg_dir: Path, tmp_path: Path
+) -> None:
+    """Errors found before any socket is opened."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "imcgen", "net", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+        env=_env(pkg_dir, tmp_path / "cache"),
+    )
+    assert proc.returncode == 1, proc.stderr
+    assert expected in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_spec_without_announce_is_a_clear_error(tmp_path: Path) -> None:
+    generate(PROJECT_SPEC, tmp_path, ["python"])
+    _load(tmp_path / "python", "imc_net_project")
+    net = importlib.import_module("imc_net_project.net")
+    with pytest.raises(net.SpecUnsupported, match="does not define Announce and Heartbeat"):
+        net.check_spec()
+    with pytest.raises(net.SpecUnsupported):
+        net.Node(0x4001, "x")
+
+
+def test_parse_services(net31: ModuleType) -> None:
+    services = (
+        "imc+udp://10.0.0.5:6002/;dune://0.0.0.0/uid/1294925553839635/;"
+        "imc+tcp://10.0.0.5:7001/;http://10.0.0.5/dune/;imc+udp://127.0.0.1:6002/;imc+udp://bad"
+    )
+    assert net31.parse_services(services) == [
+        ("imc+udp", "10.0.0.5", 6002),
+        ("imc+tcp", "10.0.0.5", 7001),
+        ("imc+udp", "127.0.0.1", 6002),
+    ]
+    peer = net31.Peer(1, services=services, address=("127.0.0.1", 40000))
+    assert peer.udp == [("127.0.0.1", 6002), ("10.0.0.5", 6002)]
+    assert peer.tcp == [("10.0.0.5", 7001)]
+
+
+def _free_udp_ports(count: int) -> list[int]:
+    import socket as s
+
+    socks = [s.socket(s.AF_INET, s.SOCK_DGRAM) for _ in range(count)]
+    for sock in socks:
+        sock.bind(("127.0.0.1", 0))
+    ports = [sock.getsockname()[1] for sock in socks]
+    for sock in socks:
+        sock.close()
+    return ports
+
+
+def _local(net: ModuleType, ports: list[int], **kw: Any) -> Any:
+    """A node that keeps to this host: bound to 127.0.0.1, multicast TTL 0 out of the
+    127.0.0.1 interface, no broadcast, discovery ports of its own."""
+    return net.Node(
+        host="127.0.0.1",
+        port=0,
+        multicast_ttl=0,
+        multicast_interface="127.0.0.1",
+        broadcast=None,
+        discovery_ports=ports,
+        **kw,
+    )
+
+
+def test_node_in_process(net31: ModuleType, imc31: ModuleType) -> None:
+    """Two nodes on 127.0.0.1: discovery within one announce period, the peer table,
+    subscriptions by type and source (async iterator and callback), header values
+    filled in without touching the message, both byte orders, TCP both ways, bad
+    packets counted, clear errors for unknown peers and messages."""
+    net, imc = net31, imc31
+    ports = _free_udp_ports(2)
+    period = 1.0
+
+    async def main() -> None:
+        a = _local(net, ports, system_id=0x4F01, name="a", tcp_port=0, announce_period=period)
+        b = _local(
+            net,
+            ports,
+            system_id=0x4F02,
+            name="b",
+            byte_order="big",
+            announce_period=period,
+            heartbeat_period=0.2,
+        )
+        async with a, b:
+            started = time.monotonic()
+            pb = await a.wait_peer("b", timeout=period + 0.5)
+            pa = await b.wait_peer(0x4F01, timeout=period + 0.5)
+            pa = await b.wait_peer("a", timeout=period + 0.5)
+            assert time.monotonic() - started <= period + 0.5
+            assert {a.discovery_port, b.discovery_port} == set(ports)
+            assert pb.id == 0x4F02 and pb.name == "b" and pb.type == 0
+            assert pb.udp == [("127.0.0.1", b.port)] and pb.tcp == []
+            assert pa.tcp == [("127.0.0.1", a.tcp_port)]
+            assert [p.name for p in a.peers()] == ["b"]
+            assert a.peer(0x4F02) is pb and a.peer("b") is pb and a.peer("zz") is None
+
+            from_b = a.subscribe("SessionKeepAlive", src="b")
+            from_other = a.subscribe(imc.SessionKeepAlive, src=0x1234)
+            everything: list[str] = []
+            a.subscribe(callback=lambda m, r: everything.append(m.ABBREV))
+            msg = imc.SessionKeepAlive(sessid=7)
+            data = b.send(msg, "a")
+            assert msg.src == 0xFFFF and msg.timestamp == -1.0  # left as it was
+            rec = await from_b.get(timeout=5)
+            assert rec.data == data and data[:2] == b"\xfe\x54"  # big-endian, as b writes
+            assert rec.transport == "udp" and rec.address == ("127.0.0.1", b.port)
+            assert rec.message.src == 0x4F02 and rec.message.dst == 0x4F01
+            assert rec.message.sessid == 7 and rec.message.timestamp > 0
+            b.send(imc.Temperature(value=1.5), pa)  # another type: not for from_b
+            b.send(imc.SessionKeepAlive(sessid=8, src=0x1234), ("127.0.0.1", a.port))
+            assert (await from_other.get(timeout=5)).message.sessid == 8
+            with pytest.raises(TimeoutError):
+                await from_b.get(timeout=0.3)
+            assert "Temperature" in everything and "Heartbeat" in everything
+
+            # little-endian out of a, over TCP to b through a's server and back
+            got_b = b.subscribe("SessionKeepAlive")
+            await b.send_tcp(imc.SessionKeepAlive(sessid=9), "a")
+            rec = await from_b.get(timeout=5)
+            assert rec.transport == "tcp" and rec.message.sessid == 9
+            data = await a.send_tcp(imc.SessionKeepAlive(sessid=10), "b")
+            assert data[:2] == b"\x54\xfe"
+            rec = await got_b.get(timeout=5)
+            assert rec.transport == "tcp" and rec.data == data
+
+            async def first(sub: Any) -> Any:
+                async for m in sub:
+                    return m
+                return None
+
+            task = asyncio.ensure_future(first(from_b))
+            b.send(imc.SessionKeepAlive(sessid=11), "a")
+            assert (await asyncio.wait_for(task, 5)).sessid == 11
+            from_b.close()
+            assert await first(from_b) is None  # a closed subscription ends its iteration
+
+            # bad datagrams are counted, never fatal
+            before = a.stats.bad_total
+            good = a.subscribe("SessionKeepAlive")
+            for bad in (b"\x00", data[:-1], data[:-2] + b"\x00\x00", bytes(100)):
+                b.send_bytes(bad, ("127.0.0.1", a.port))
+            b.send(imc.SessionKeepAlive(sessid=12), "a")
+            assert (await good.get(timeout=5)).message.sessid == 12
+            await asyncio.sleep(0.2)
+            assert a.stats.bad_total == before + 4
+            assert a.stats.bad["bad_crc"] >= 1 and a.stats.bad["truncated"] >= 1
+
+            with pytest.raises(net.NetError, match="no peer 'nobody'"):
+                a.send(imc.Heartbeat(), "nobody")
+            with pytest.raises(net.NetError, match="has no imc\\+tcp service"):
+                await a.send_tcp(imc.Heartbeat(), net.Peer(5, name="x"))
+            with pytest.raises(net.NetError, match="no message 'Nope'"):
+                a.subscribe("Nope")
+            with pytest.raises(net.NetError, match="cannot connect"):
+                await a.connect_tcp("127.0.0.1", _free_udp_ports(1)[0])
+        assert a._udp is None and not a._links
+
+    asyncio.run(asyncio.wait_for(main(), 60))
+
+
+def test_announce_message_and_heartbeat_go_to_peers(net31: ModuleType, imc31: ModuleType) -> None:
+    node = net31.Node(0x4001, "console", port=0, addresses=["10.1.2.3"], position=(0.7, -0.15, 3))
+    msg = node.announce_message()
+    assert msg.sys_name == "console" and msg.sys_type == 0 and msg.owner == 0xFFFF
+    assert (msg.lat, msg.lon, msg.height) == (0.7, -0.15, 3)
+    assert msg.services == "imc+udp://10.1.2.3:0/"
+    with pytest.raises(net31.NetError, match="not 'little' or 'big'"):
+        net31.Node(1, "x", byte_order="middle")
+    with pytest.raises(net31.NetError, match="system id 65535"):
+        net31.Node(0xFFFF, "x")

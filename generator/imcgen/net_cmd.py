@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import importlib
 import json
 import logging
 import os
@@ -174,8 +175,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--record",
         type=Path,
         metavar="FOLDER",
-        help="write the messages to an LSF log in FOLDER (Data.lsf, IMC.xml.gz) instead "
-        "of printing them",
+        help="write the packets received, as received, to an LSF log in FOLDER "
+        "(Data.lsf.gz, and IMC.xml.gz with --spec) instead of printing them",
     )
     listen.add_argument("--count", type=int, help="stop after this many messages")
     listen.add_argument("--duration", type=float, help="stop after this many seconds")
@@ -303,50 +304,40 @@ async def _run_for(duration: float | None, done: asyncio.Event) -> None:
 
 
 class _Recorder:
-    """Writes received packets to an LSF log folder."""
+    """Writes the packets received, as they arrived, to an LSF log folder
+    (``Data.lsf.gz``, and ``IMC.xml.gz`` when the spec file is known) with
+    ``imc.lsf.LogWriter``."""
 
     def __init__(self, folder: Path, pkg: ModuleType, spec: Path | None) -> None:
-        self.writer: Any = None
-        lsf = _lsf_module(pkg)
-        folder.mkdir(parents=True, exist_ok=True)
-        if lsf is not None and hasattr(lsf, "LogWriter"):
-            self.writer = _open_lsf_writer(lsf, folder, spec)
-            self._file = None
+        try:
+            lsf = importlib.import_module(pkg.__name__ + ".lsf")
+        except ModuleNotFoundError:
+            raise PackageError(
+                "this imc package has no imc.lsf to record with: pass --spec IMC.xml"
+            ) from None
+        xml = None
+        if spec is not None:
+            try:
+                xml = spec.read_bytes()
+            except OSError as e:
+                raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
         else:
-            # a log of the packets as received, IMC.xml.gz beside when the spec is known
-            self._file = open(folder / "Data.lsf", "wb")  # noqa: SIM115 (closed in close)
-            if spec is not None:
-                import gzip
+            print(
+                f"imcgen net: no --spec: {folder} gets no IMC.xml.gz (the log's spec)",
+                file=sys.stderr,
+            )
+        try:
+            self.writer: Any = lsf.LogWriter(folder, folder=True, spec=xml)
+        except OSError as e:
+            raise PackageError(f"cannot write the log {folder}: {e.strerror}") from None
+        self.count = 0
 
-                with gzip.open(folder / "IMC.xml.gz", "wb") as out:
-                    out.write(spec.read_bytes())
-
-    def write(self, data: bytes, msg: Any) -> None:
-        if self.writer is not None:
-            self.writer.write(data)
-        elif self._file is not None:
-            self._file.write(data)
+    def write(self, data: bytes) -> None:
+        self.writer.write(data)
+        self.count += 1
 
     def close(self) -> None:
-        if self.writer is not None:
-            self.writer.close()
-        if self._file is not None:
-            self._file.close()
-
-
-def _lsf_module(pkg: ModuleType) -> ModuleType | None:
-    import importlib
-
-    try:
-        return importlib.import_module(pkg.__name__ + ".lsf")
-    except ModuleNotFoundError:
-        return None
-
-
-def _open_lsf_writer(lsf: ModuleType, folder: Path, spec: Path | None) -> Any:
-    if spec is not None:
-        return lsf.LogWriter(folder, spec=spec)
-    return lsf.LogWriter(folder)
+        self.writer.close()
 
 
 async def _listen(ctx: _Context) -> int:
@@ -369,7 +360,7 @@ async def _listen(ctx: _Context) -> int:
         if a.count is not None and count >= a.count:
             return
         if recorder is not None:
-            recorder.write(rec.data, msg)
+            recorder.write(rec.data)
         else:
             sys.stdout.write(_json_line(msg) + "\n")
             sys.stdout.flush()
