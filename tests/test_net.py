@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import asyncio
 import collections
+import compileall
 import importlib
 import importlib.util
 import json
@@ -273,7 +274,7 @@ async def child_sender(cfg: dict[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     async with net.Node(cfg["id"], cfg["name"], port=0, announce_period=1.0) as node:
         for name in cfg["to"]:
-            peer = await node.wait_peer(name, timeout=20)
+            peer = await node.wait_peer(name, timeout=60)
             sent = []
             for i in range(int(cfg["n"])):
                 sent.append(node.send(imc.SessionKeepAlive(sessid=i), peer).hex())
@@ -313,6 +314,8 @@ def pkg_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The pure-Python package of IMC 5.4.31: the folder holding imc/."""
     base = tmp_path_factory.mktemp("net31")
     generate(SPEC_31, base, ["python"])
+    # compiled once here, not by each node process at once on a loaded machine
+    compileall.compile_dir(base / "python", quiet=1)
     return base / "python"
 
 
@@ -539,7 +542,8 @@ def test_cli_listen_record_peers_send(
     from imcgen import netpkg
 
     cache = tmp_path / "cache"
-    netpkg.generated(SPEC_31, cache / "net")  # once, before the processes that use it
+    # once, before the processes that use it
+    compileall.compile_dir(netpkg.generated(SPEC_31, cache / "net"), quiet=1)
     n = 300
     spec = f"--spec '{SPEC_31}' --port 0 --announce-period 1"
     sender = json.dumps({"id": 0x4E03, "name": "sender", "to": ["rec", "printer"], "n": n})

@@ -647,8 +647,11 @@ def test_files_banner_and_layout(built: dict[str, Path]) -> None:
         "__init__.py",
         "_native.pyi",
         "_pure/__init__.py",
+        "_pure/framer.py",
         "_pure/messages.py",
         "_pure/runtime.py",
+        "lsf.py",
+        "net.py",
         "py.typed",
     ]
     for rel in files:
