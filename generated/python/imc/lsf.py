@@ -494,18 +494,23 @@ def _ztab(rows: int) -> Any:
 
 
 _BATCH = 64
+_SUPER = _BATCH * _BATCH
 
 
 def _crc_ok(b: Any, offs: Any, length: int) -> Any:
     """Whether each packet of one length at offsets ``offs`` in the byte array ``b``
     has a good CRC (numpy; both byte orders).
 
-    Packets are checked 64 at a time: packet r of a batch is XORed into a buffer at
-    byte r, and the CRC of that buffer is compared with the XOR of each footer moved
-    by the zero bytes behind it (the CRC is linear). A batch with one bad packet
-    always fails, and one with several fails but for a chance of 2^-16 (the CRC's
-    own odds against random damage); the packets of a failing batch are then
-    checked one by one."""
+    The CRC is linear (initial value 0, no final xor), so the CRC of the XOR of
+    several packets of one length is the XOR of their CRCs: packets are checked in
+    groups, each group's XOR against the XOR of its footers. Each packet is in two
+    groups: the 64 consecutive packets around it, and the 64 packets at its index
+    modulo 64 among 4,096 consecutive ones. A bad packet makes both its groups fail,
+    unless the other errors of a group cancel its own; two packets share at most
+    one group, so equal errors in two packets (a stuck bit) cannot hide. A group
+    of several bad packets passes with a chance of 2^-16, the CRC-16's own odds
+    against random damage. The packets of a failing group are checked one by one,
+    and so are those in no whole group."""
     np = _np
     assert np is not None
     n = len(offs)
@@ -513,67 +518,41 @@ def _crc_ok(b: Any, offs: Any, length: int) -> Any:
     if n == 0:
         return ok
     body = length - FOOTER_SIZE
-    contiguous = n > 1 and bool(np.all(np.diff(offs) == length))
-    if contiguous:
+    contiguous = n > 1 and bool(offs[-1] - offs[0] == (n - 1) * length)
+    if contiguous and bool(np.all(np.diff(offs) == length)):
         rows = np.ndarray((n, length), np.uint8, buffer=b, offset=int(offs[0]), strides=(length, 1))
     else:
         rows = b[offs[:, None] + np.arange(length)]
     big = rows[:, 0] == 0xFE
-    foot = np.where(
-        big,
-        rows[:, body].astype(np.uint16) << 8 | rows[:, body + 1],
-        rows[:, body + 1].astype(np.uint16) << 8 | rows[:, body],
-    )
-    full = n - n % _BATCH
+    lo = rows[:, body].astype(np.uint16)
+    hi = rows[:, body + 1].astype(np.uint16)
+    foot = np.where(big, lo << 8 | hi, hi << 8 | lo)
+    full = n - n % _SUPER
+    suspects: list[Any] = [np.arange(full, n)]
     if full:
-        nb = full // _BATCH
-        width = body + _BATCH - 1
-        acc = np.zeros((nb, width), np.uint8)
-        batches = rows[:full].reshape(nb, _BATCH, length)
-        for r in range(_BATCH):
-            acc[:, r : r + body] ^= batches[:, r, :body]
-        tab = _ztab(width)
-        crc = np.zeros(nb, np.uint16)
-        for i in range(width):
-            crc ^= tab[width - 1 - i][acc[:, i]]
-        feet = foot[:full].reshape(nb, _BATCH)
-        expect = np.zeros(nb, np.uint16)
-        for r in range(_BATCH):
-            # footer r is followed by _BATCH - 1 - r zero bytes in the buffer
-            k = _BATCH - 1 - r
-            f = feet[:, r]
-            if k == 0:
-                expect ^= f
-            else:
-                # advancing a CRC register c over k zero bytes: linear in c
-                expect ^= _advance(f, k)
-        bad = np.flatnonzero(crc != expect)
-    else:
-        bad = np.zeros(0, np.int64)
-    suspects = [int(i) for j in bad for i in range(j * _BATCH, (j + 1) * _BATCH)]
-    suspects += range(full, n)
-    for i in suspects:
-        row = rows[i]
-        if crc16(row[:body].tobytes()) != int(foot[i]):
+        tab = _ztab(body)
+        sb = full // _SUPER
+        grid = rows[:full].reshape(sb, _BATCH, _BATCH, length)
+        feet = foot[:full].reshape(sb, _BATCH, _BATCH)
+        # consecutive groups: (super block, batch); residue groups: (super block, residue)
+        for axis in (2, 1):
+            x = np.bitwise_xor.reduce(grid, axis=axis).reshape(-1, length)
+            crc = np.zeros(len(x), np.uint16)
+            for i in range(body):
+                crc ^= tab[body - 1 - i][x[:, i]]
+            expect = np.bitwise_xor.reduce(feet, axis=axis).reshape(-1)
+            bad = np.flatnonzero(crc != expect)
+            if len(bad):
+                s_, g = bad // _BATCH, bad % _BATCH
+                if axis == 2:  # batch g of super block s_: rows s_*4096 + g*64 + j
+                    idx = (s_ * _SUPER + g * _BATCH)[:, None] + np.arange(_BATCH)
+                else:  # residue g: rows s_*4096 + j*64 + g
+                    idx = (s_ * _SUPER + g)[:, None] + _BATCH * np.arange(_BATCH)
+                suspects.append(idx.reshape(-1))
+    for i in np.unique(np.concatenate(suspects)).tolist():
+        if crc16(rows[i, :body].tobytes()) != int(foot[i]):
             ok[i] = False
     return ok
-
-
-def _advance(c: Any, k: int) -> Any:
-    """CRC registers c (uint16 array) advanced over k zero bytes."""
-    np = _np
-    assert np is not None
-    tab = _ztab(k + 1)
-    # one byte of register, b, advanced over one zero byte becomes table[0][b]...: the
-    # register's low byte is the CRC of that byte, high byte carried: c over k zeros =
-    # ztab[k-1][c & 0xFF] ^ ztab[k-2][c >> 8] (k >= 2), ^ (c >> 8) >> 8... computed as
-    # the CRC of the two bytes (lo, hi) followed by k - 2 zeros, less the bytes' own
-    # positions: c = crc of "lo hi" from state 0 shifted; see _crc_ok.
-    lo = (c & 0xFF).astype(np.intp)
-    hi = (c >> 8).astype(np.intp)
-    if k == 1:
-        return (c >> 8) ^ tab[0][lo]
-    return tab[k - 1][lo] ^ tab[k - 2][hi]
 
 
 def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, bool]:
@@ -593,10 +572,13 @@ def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, boo
         broken = False
     if len(offs):
         # CRCs, by length
-        ok = np.ones(len(offs), bool)
-        for length in np.unique(lens):
-            sel = np.flatnonzero(lens == length)
-            ok[sel] = _crc_ok(b, offs[sel], int(length))
+        if lens[0] == lens[-1] and bool((lens == lens[0]).all()):
+            ok = _crc_ok(b, offs, int(lens[0]))
+        else:
+            ok = np.ones(len(offs), bool)
+            for length in np.unique(lens):
+                sel = np.flatnonzero(lens == length)
+                ok[sel] = _crc_ok(b, offs[sel], int(length))
         if not ok.all():
             first = int(np.argmin(ok))
             stop = int(offs[first])
@@ -639,15 +621,18 @@ def _probe_chain(b: Any, start: int, n: int) -> tuple[Any, Any, int]:
         return np.zeros(0, np.int64), np.zeros(0, np.int64), start
     count = (n - start) // length
     if count >= 64:
-        pos = start + length * np.arange(count, dtype=np.int64)
-        same = (b[pos + 4] == b[start + 4]) & (b[pos + 5] == b[start + 5])
-        same &= ((b[pos] == 0x54) & (b[pos + 1] == 0xFE)) | (
-            (b[pos] == 0xFE) & (b[pos + 1] == 0x54)
+        # the sync and size of every packet-length step, read through a strided view
+        probe = _np.ndarray(
+            (count,),
+            _np.dtype({"names": ["sync", "size"], "formats": ["<u2", "<u2"], "offsets": [0, 4]}),
+            buffer=b,
+            offset=start,
+            strides=(length,),
         )
-        same &= b[pos] == b[start]
+        same = (probe["sync"] == probe["sync"][0]) & (probe["size"] == probe["size"][0])
         run = count if bool(same.all()) else int(np.argmin(same))
         if run >= 64:
-            offs = pos[:run]
+            offs = start + length * np.arange(run, dtype=np.int64)
             rest_o, rest_l, stop = _probe_chain(b, start + run * length, n)
             return (
                 np.concatenate([offs, rest_o]),
@@ -912,8 +897,9 @@ class LogReader:
         st.packets += n
         h = _headers(block)
         if _np is not None and not isinstance(h["mgid"], list):
-            ids, counts = _np.unique(h["mgid"], return_counts=True)
-            st.counts.update({int(i): int(c) for i, c in zip(ids, counts, strict=True)})
+            per_id = _np.bincount(h["mgid"], minlength=1)
+            ids = _np.flatnonzero(per_id)
+            st.counts.update({int(i): int(per_id[i]) for i in ids})
             t = h["timestamp"]
             tmin, tmax = float(t.min()), float(t.max())
             first, last = float(t[0]), float(t[-1])
@@ -933,12 +919,13 @@ class LogReader:
         n = len(block.offsets)
         if _np is not None and not isinstance(h["mgid"], list):
             keep = _np.ones(n, bool)
-            if f.ids is not None:
-                keep &= _np.isin(h["mgid"], list(f.ids))
-            if f.src is not None:
-                keep &= _np.isin(h["src"], list(f.src))
-            if f.src_ent is not None:
-                keep &= _np.isin(h["src_ent"], list(f.src_ent))
+            for key, wanted in (("mgid", f.ids), ("src", f.src), ("src_ent", f.src_ent)):
+                if wanted is None:
+                    continue
+                if len(wanted) == 1:
+                    keep &= h[key] == next(iter(wanted))
+                else:
+                    keep &= _np.isin(h[key], list(wanted))
             if f.start is not None:
                 keep &= h["timestamp"] >= f.start
             if f.end is not None:
@@ -1105,6 +1092,14 @@ def _header_dtype(big: bool) -> Any:
 
 
 HEADER_COLUMNS = ("timestamp", "src", "src_ent", "dst", "dst_ent")
+#: the header columns' numpy types and offsets in the packet
+_HEADER_LAYOUT = (
+    ("timestamp", "f8", 6),
+    ("src", "u2", 14),
+    ("src_ent", "u1", 16),
+    ("dst", "u2", 17),
+    ("dst_ent", "u1", 19),
+)
 
 
 def _headers(block: _Block) -> dict[str, Any]:
@@ -1296,8 +1291,6 @@ def _table(
             raise LogError(f"{abbrev} has no field {unknown[0]!r} (fields: {', '.join(keys)})")
         wanted = [f for f in wanted if f not in HEADER_COLUMNS]
     hdr = list(HEADER_COLUMNS) if header else []
-    if fields is not None and header:
-        hdr = list(HEADER_COLUMNS)
     enums = {}
     if log.log_spec is not None:
         enums = {k: v for k, v in log.log_spec.enums.get(abbrev, {}).items() if k in wanted}
@@ -1305,7 +1298,7 @@ def _table(
     fixed = cls.FIXED_SIZE
     pieces: dict[str, list[Any]] = {k: [] for k in (*hdr, *wanted)}
     if fixed is not None:
-        layout = []
+        layout = [(k, t, o) for k, t, o in _HEADER_LAYOUT if k in hdr]
         pos = HEADER_SIZE
         for fi in infos:
             t = _NUMPY_TYPES[fi.wire]
@@ -1324,11 +1317,9 @@ def _table(
                 sel, offs = sel[good], offs[good]
             if not len(offs):
                 continue
-            cols = _fixed_columns(block.buf, offs, layout, HEADER_SIZE + fixed, wanted)
-            for k in wanted:
-                pieces[k].append(cols[k])
-            for k in hdr:
-                pieces[k].append(h[k][sel])
+            cols = _fixed_columns(block.buf, offs, layout, HEADER_SIZE + fixed, [*hdr, *wanted])
+            for k, piece in pieces.items():
+                piece.append(cols[k])
     else:
         for p in log.packets(ident, src=src, src_ent=src_ent, start=start, end=end):
             try:
