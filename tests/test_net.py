@@ -104,7 +104,7 @@ async def child_node(cfg: dict[str, Any]) -> dict[str, Any]:
     transports: collections.Counter[str] = collections.Counter()
     state = {"acked": 0, "acks_sent": 0}
     progress = asyncio.Event()
-    result: dict[str, Any] = {"name": cfg["name"]}
+    result: dict[str, Any] = {"name": cfg["name"], "implementation": imc.IMPLEMENTATION}
     links: list[Any] = []
 
     def ack() -> None:
@@ -394,8 +394,14 @@ def _logs(folder: Path) -> str:
 
 
 def _node_cmd(cfg: dict[str, Any], out: Path) -> str:
+    """The shell command of a node process; ``cfg["package"]`` (a folder holding imc/)
+    and ``cfg["pure"]`` choose its package and implementation."""
     arg = json.dumps(cfg).replace("'", "'\\''")
-    return f"'{sys.executable}' '{HERE}' node '{arg}' > '{out}'"
+    env = ""
+    if "package" in cfg:
+        path = os.pathsep.join([cfg["package"], str(ROOT / "generator")])
+        env = f"PYTHONPATH='{path}' IMC_PURE={'1' if cfg.get('pure', True) else '0'} "
+    return f"{env}'{sys.executable}' '{HERE}' node '{arg}' > '{out}' 2> '{out}.err'"
 
 
 def _pair(
@@ -444,6 +450,23 @@ def test_discover_and_exchange_10000_both_ways(
         assert me["bad"] == {} and me["dropped"] == 0
         assert other["acked"] == N
     assert {a["discovery_port"], b["discovery_port"]} == {30100, 30101}
+
+
+def test_exchange_between_implementations(netns: None, native_dir: Path, tmp_path: Path) -> None:
+    """A python-native node and a python-pure one (IMC 5.4.30) find each other and
+    exchange 10,000 messages each way, in both byte orders."""
+    common = {"period": 3.0, "send": N, "expect": N, "package": str(native_dir)}
+    a, b = _pair(
+        {**common, "id": 0x4E11, "name": "native", "peer": "pure", "pure": False, "order": "big"},
+        {**common, "id": 0x4E12, "name": "pure", "peer": "native", "pure": True},
+        native_dir,
+        tmp_path,
+    )
+    assert (a["implementation"], b["implementation"]) == ("native", "pure")
+    for me, order in ((a, LITTLE), (b, BIG)):
+        assert "timeouts" not in me, me
+        assert me["received"] == N and me["distinct"] == N and me["in_range"], me
+        assert me["orders"] == {order: N} and me["bad"] == {}
 
 
 def test_discovery_through_broadcast_alone(netns: None, pkg_dir: Path, tmp_path: Path) -> None:
@@ -691,12 +714,41 @@ def _local(net: ModuleType, ports: list[int], **kw: Any) -> Any:
     )
 
 
-def test_node_in_process(net31: ModuleType, imc31: ModuleType) -> None:
+def _native_plugin() -> ModuleType:
+    path = ROOT / "conformance" / "backends" / "python_native.py"
+    spec = importlib.util.spec_from_file_location("net_python_native_plugin", path)
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="session")
+def native_dir() -> Path:
+    """The package of IMC 5.4.30 with its compiled module, built as
+    tests/test_python_native.py builds it (into the conformance testee's cache)."""
+    plugin = _native_plugin()
+    spec = SHARED / "imc" / "IMC-5.4.30.xml"
+    return Path(plugin.build(spec, plugin.cache_dir(spec), lambda m: print(m, file=sys.stderr)))
+
+
+@pytest.fixture(params=["pure", "native"])
+def impl(request: pytest.FixtureRequest) -> tuple[ModuleType, ModuleType]:
+    """(imc, imc.net) of python-pure (IMC 5.4.31) or python-native (IMC 5.4.30)."""
+    if request.param == "pure":
+        return request.getfixturevalue("imc31"), request.getfixturevalue("net31")
+    folder = request.getfixturevalue("native_dir")
+    imc = _load(folder, "imc_net30_native")
+    assert imc.IMPLEMENTATION == "native"
+    return imc, importlib.import_module("imc_net30_native.net")
+
+
+def test_node_in_process(impl: tuple[ModuleType, ModuleType], caplog: Any) -> None:
     """Two nodes on 127.0.0.1: discovery within one announce period, the peer table,
     subscriptions by type and source (async iterator and callback), header values
     filled in without touching the message, both byte orders, TCP both ways, bad
-    packets counted, clear errors for unknown peers and messages."""
-    net, imc = net31, imc31
+    packets counted and logged, clear errors for unknown peers and messages."""
+    imc, net = impl
     ports = _free_udp_ports(2)
     period = 1.0
 
@@ -774,6 +826,7 @@ def test_node_in_process(net31: ModuleType, imc31: ModuleType) -> None:
             await asyncio.sleep(0.2)
             assert a.stats.bad_total == before + 4
             assert a.stats.bad["bad_crc"] >= 1 and a.stats.bad["truncated"] >= 1
+            assert any("did not decode" in r.getMessage() for r in caplog.records)
 
             with pytest.raises(net.NetError, match="no peer 'nobody'"):
                 a.send(imc.Heartbeat(), "nobody")
