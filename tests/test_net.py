@@ -112,11 +112,8 @@ async def child_node(cfg: dict[str, Any]) -> dict[str, Any]:
         if peer is None or not seqs:
             return
         msg = imc.SessionStatus(sessid=len(seqs))
-        if use_tcp:
-            for link in links + list(node._links):
-                if peer.id in link.systems or link in links:
-                    asyncio.ensure_future(link.send(msg))
-                    break
+        if use_tcp:  # over the link the peer's messages came in on
+            asyncio.ensure_future(node.send_tcp(msg, peer))
         else:
             node.send(msg, peer)
         state["acks_sent"] = len(seqs)
@@ -218,7 +215,7 @@ async def child_node(cfg: dict[str, Any]) -> dict[str, Any]:
         if n_out:
             await wait_for(lambda: state["acked"] >= n_out, "acked", 20)
         if cfg.get("wait_eof"):
-            await wait_for(lambda: not node._links, "eof", 20)
+            await wait_for(lambda: not node.links, "eof", 20)
         await asyncio.sleep(float(cfg.get("linger", 1.0)))
         for link in links:
             await link.close()
@@ -836,7 +833,7 @@ def test_node_in_process(impl: tuple[ModuleType, ModuleType], caplog: Any) -> No
                 a.subscribe("Nope")
             with pytest.raises(net.NetError, match="cannot connect"):
                 await a.connect_tcp("127.0.0.1", _free_udp_ports(1)[0])
-        assert a._udp is None and not a._links
+        assert a._udp is None and not a.links
 
     asyncio.run(asyncio.wait_for(main(), 60))
 

@@ -108,7 +108,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="byte order of what this node sends (either is read; default: little)",
     )
     g.add_argument(
-        "--announce-period", type=float, default=10.0, help="seconds between Announces (10)"
+        "--announce-period",
+        type=float,
+        default=10.0,
+        help="seconds between Announces (10; 0: none, the node still hears others')",
     )
     g.add_argument(
         "--heartbeat-period",
@@ -278,7 +281,7 @@ class _Context:
 
 
 def _json_line(msg: Any) -> str:
-    return json.dumps(msg.to_json(), separators=(",", ":"), ensure_ascii=False)
+    return json.dumps(msg.to_json(), separators=(",", ":"))
 
 
 def _say(node: Any) -> None:
