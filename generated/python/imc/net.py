@@ -581,7 +581,7 @@ class Node:
             )
             self._udp = transport
             self.port = sock.getsockname()[1]
-            if self.discovery_ports and self.announce_period is not None:
+            if self.discovery_ports:
                 dsock = self._discovery_socket()
                 if dsock is not None:
                     transport, _ = await loop.create_datagram_endpoint(
@@ -589,8 +589,9 @@ class Node:
                     )
                     self._discovery = transport
             if self.tcp_port is not None:
+                # IPv4, as UDP (None would also bind IPv6, on another port when 0)
                 self._server = await asyncio.start_server(
-                    self._accept, None if self.host == "0.0.0.0" else self.host, self.tcp_port
+                    self._accept, self.host or "0.0.0.0", self.tcp_port
                 )
                 self.tcp_port = self._server.sockets[0].getsockname()[1]
         except BaseException:
@@ -709,6 +710,11 @@ class Node:
             ", ".join(map(str, self.discovery_ports)),
         )
         return None
+
+    @property
+    def links(self) -> list[TcpLink]:
+        """The open TCP links, either end."""
+        return [link for link in self._links if not link.closed]
 
     async def _accept(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         self._links.add(TcpLink(self, reader, writer, server_side=True))
