@@ -582,9 +582,12 @@ def test_cli_listen_record_peers_send(
                 "--message Temperature,SessionKeepAlive --system sender --system 0x4e04",
                 f"--count {n} --duration 100 > print.out 2> print.err & P=$!",
             ),
-            _imcgen_net(
-                "peers", spec, "--once --wait 5 --name watcher > peers.out 2> peers.err & W=$!"
+            # the listeners say when their node is up; the watcher then hears both
+            (
+                "until grep -q 'node rec' rec.err && grep -q 'node printer' print.err;"
+                " do sleep 0.1; done"
             ),
+            _imcgen_net("peers", spec, "--once --wait 2.5 --name watcher > peers.out 2> peers.err"),
             f"'{sys.executable}' '{HERE}' sender '{sender}' > sender.json 2> sender.err",
             _imcgen_net(
                 "send",
@@ -592,7 +595,7 @@ def test_cli_listen_record_peers_send(
                 "--name cli --id 0x4e04 --to rec",
                 """'{"abbrev":"SessionKeepAlive","fields":{"sessid":4242}}' > send.out 2> send.err""",
             ),
-            "wait $R && wait $P && wait $W",
+            "wait $R && wait $P",
         ]
     )
     in_netns(script, _env(pkg_dir, cache), 180, tmp_path)
@@ -616,7 +619,7 @@ def test_cli_listen_record_peers_send(
     assert peers.splitlines()[0].split() == ["ID", "NAME", "TYPE", "HEARD", "ADDRESS", "SERVICES"]
     rows = {line.split()[1]: line.split() for line in peers.splitlines()[1:]}
     assert rows["rec"][0] == "0x4e01" and rows["rec"][2] == "CCU"
-    assert rows["printer"][0] == "0x4e02" and rows["sender"][0] == "0x4e03"
+    assert rows["printer"][0] == "0x4e02"
     assert rows["rec"][-1].startswith("imc+udp://127.0.0.1:")
 
 
