@@ -476,9 +476,12 @@ class Node:
     """An IMC node on the network: announces itself, sends Heartbeat to its
     contacts, keeps a table of peers, sends and receives messages.
 
-    ``system_id`` and ``name`` are its IMC address and system name. The defaults are
-    DUNE's (see the module's docstring): UDP on ``port`` (trying the next
-    ``port_tries - 1`` ports when it is taken; 0 picks any free port), Announce every
+    ``system_id`` and ``name`` are its IMC address and system name, ``system_type``
+    a SystemType value or name (CCU, UUV, ...), ``position`` its (lat, lon, height)
+    in radians and metres for the Announce. The defaults are DUNE's (see the
+    module's docstring): UDP on ``port`` (6001, a console's port as in Neptus; trying
+    the next ``port_tries - 1`` ports when it is taken; 0 picks any free port),
+    messages out in ``byte_order`` from entity ``entity``, Announce every
     ``announce_period`` seconds to ``multicast_group`` and ``broadcast`` on each of
     ``discovery_ports`` (None or () turns a destination off), Heartbeat every
     ``heartbeat_period`` seconds (None: never) to every contact (a peer heard
@@ -489,6 +492,9 @@ class Node:
     interface's). ``multicast_ttl``, ``multicast_interface`` and ``multicast_loop``
     set the socket options of that name (the default TTL 1 stays on the local
     network; TTL 0 and interface 127.0.0.1 keep announces inside the host).
+    ``receive_buffer`` is the UDP receive buffer asked for (the kernel may grant
+    less: ``receive_buffer_granted``), ``queue_size`` the messages a subscription
+    keeps unread before it drops new ones (counted in ``stats.dropped``).
 
     Use it as ``async with Node(...) as node:``, or ``await node.start()`` and
     ``await node.close()``.
