@@ -558,7 +558,7 @@ def test_cli_listen_record_peers_send(
     """`imcgen net` in a namespace: `listen --record` writes an LSF log that reads
     back (imc.lsf) as exactly the packets sent, `listen` prints them as canonical JSON
     lines filtered by message and system, `peers --once` lists the nodes announcing,
-    and `send` delivers a message from JSON to a system by name."""
+    and `send` delivers a message from JSON to a system by name, over UDP and TCP."""
     from imcgen import netpkg
 
     cache = tmp_path / "cache"
@@ -578,9 +578,9 @@ def test_cli_listen_record_peers_send(
             _imcgen_net(
                 "listen",
                 spec,
-                "--name printer --id 0x4e02",
+                "--name printer --id 0x4e02 --tcp-port 0",
                 "--message Temperature,SessionKeepAlive --system sender --system 0x4e04",
-                f"--count {n} --duration 100 > print.out 2> print.err & P=$!",
+                f"--count {n + 1} --duration 100 > print.out 2> print.err & P=$!",
             ),
             # the listeners say when their node is up; the watcher then hears both
             (
@@ -594,6 +594,12 @@ def test_cli_listen_record_peers_send(
                 spec,
                 "--name cli --id 0x4e04 --to rec",
                 """'{"abbrev":"SessionKeepAlive","fields":{"sessid":4242}}' > send.out 2> send.err""",
+            ),
+            _imcgen_net(
+                "send",
+                spec,
+                "--name cli --id 0x4e04 --to printer --tcp",
+                """'{"abbrev":"SessionKeepAlive","fields":{"sessid":4343}}' > tcp.out 2> tcp.err""",
             ),
             "wait $R && wait $P",
         ]
@@ -611,6 +617,9 @@ def test_cli_listen_record_peers_send(
     assert json.loads(cli_sent) == imc31.decode(recorded[n]).to_json()
     assert json.loads(cli_sent)["fields"] == {"sessid": 4242}
     printed = (tmp_path / "print.out").read_text().splitlines()
+    (tcp_sent,) = (tmp_path / "tcp.out").read_text().splitlines()
+    assert json.loads(printed.pop()) == json.loads(tcp_sent)  # over TCP, as sent
+    assert json.loads(tcp_sent)["fields"] == {"sessid": 4343}
     assert printed == [
         json.dumps(imc31.decode(bytes.fromhex(h)).to_json(), separators=(",", ":"))
         for h in sent["printer"]
