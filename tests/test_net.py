@@ -860,3 +860,31 @@ def test_announce_message_and_heartbeat_go_to_peers(net31: ModuleType, imc31: Mo
         net31.Node(1, "x", byte_order="middle")
     with pytest.raises(net31.NetError, match="system id 65535"):
         net31.Node(0xFFFF, "x")
+
+
+def test_peers_table(net31: ModuleType, imc31: ModuleType) -> None:
+    from imcgen.net_cmd import default_id, peers_table
+
+    peers = [
+        net31.Peer(
+            0x4001,
+            name="console",
+            type=0,
+            services="imc+udp://10.0.0.2:6001/",
+            address=("10.0.0.2", 6001),
+            last_heard=100.0,
+        ),
+        net31.Peer(0x0C01, type=2, last_heard=90.0),
+    ]
+    lines = peers_table(imc31, peers, now=102.5).splitlines()
+    assert lines[0].split() == ["ID", "NAME", "TYPE", "HEARD", "ADDRESS", "SERVICES"]
+    assert lines[1].split() == [
+        "0x4001",
+        "console",
+        "CCU",
+        "2.5s",
+        "10.0.0.2:6001",
+        "imc+udp://10.0.0.2:6001/",
+    ]
+    assert lines[2].split() == ["0x0c01", "?", "UUV", "12.5s", "-", "-"]
+    assert 0x4000 <= default_id() <= 0x7FFF

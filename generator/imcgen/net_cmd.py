@@ -122,7 +122,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--multicast-group",
         default="224.0.75.69",
-        help="multicast group of Announces ('' to send none there; default 224.0.75.69)",
+        help="multicast group Announces go to and are heard on ('': none; default 224.0.75.69)",
     )
     g.add_argument(
         "--broadcast",
