@@ -56,7 +56,11 @@ def test_info_and_the_cache(env: dict[str, str]) -> None:
     assert info["spec"]["compatible"] is True
     assert info["skipped"] == {}
     # the package was generated from the log's own spec, once
-    cache = Path(env["XDG_CACHE_HOME"]) / "imcgen" / "log" / "22407368013bd2a0edb929a3c736d20d"
+    found = list(
+        (Path(env["XDG_CACHE_HOME"]) / "imcgen" / "log").glob("22407368013bd2a0edb929a3c736d20d-*")
+    )
+    assert len(found) == 1, found
+    cache = found[0]
     assert (cache / "python" / "imc" / "lsf.py").is_file()
     stamp = (cache / "python" / "imc" / "lsf.py").stat().st_mtime_ns
     text = log(env, "info", str(IDLE))
@@ -247,3 +251,62 @@ def test_bad_input(env: dict[str, str], tmp_path: Path) -> None:
     r = log(env, "dump", str(cut))
     assert r.returncode == 0 and b"cut short" in r.stderr
     assert 10000 < len(r.stdout.splitlines()) < 43561
+
+
+def test_progress_only_on_a_terminal_after_a_second(monkeypatch: pytest.MonkeyPatch) -> None:
+    import io
+
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen import log as lib
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    clock = [100.0]
+    monkeypatch.setattr(lib.time, "monotonic", lambda: clock[0])
+    tty, pipe = Tty(), io.StringIO()
+    shown, hidden = lib.Progress("export", total=10, stream=tty), lib.Progress("x", stream=pipe)
+    shown.update(1)
+    assert tty.getvalue() == ""  # under a second: nothing
+    clock[0] += 1.5
+    shown.update(5)
+    hidden.update(5)
+    shown.done()
+    assert tty.getvalue() == "\rexport [###############...............] 5/10\n"
+    assert pipe.getvalue() == ""
+
+
+def test_installed_package_used_when_its_fingerprints_match(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """package_for takes the installed imc when it lays out every message of the
+    log's spec the same way, and generates one from the spec otherwise."""
+    import importlib
+    import importlib.util
+
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen import log as lib
+    from imcgen.generate import generate
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    generate(SHARED / "imc" / "IMC-5.4.31.xml", tmp_path / "pkg", ["python"])
+    init = tmp_path / "pkg" / "python" / "imc" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        "imc_installed_31", init, submodule_search_locations=[str(init.parent)]
+    )
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules["imc_installed_31"] = mod
+    spec.loader.exec_module(mod)
+    importlib.import_module("imc_installed_31.lsf")
+    monkeypatch.setattr(lib, "installed_package", lambda: mod)
+    xml = gzip.decompress((IDLE / "IMC.xml.gz").read_bytes())
+    # the log's spec has AckMsg, which 5.4.31's package lacks: generated
+    assert lib.package_for(xml).origin == "generated"
+    # a spec of only the messages both hold: the installed package
+    start = xml.index(b'<message id="2040"')
+    end = xml.index(b"</message>", start) + len(b"</message>")
+    both = xml[:start] + xml[end:]
+    chosen = lib.package_for(both)
+    assert chosen.origin == "installed" and chosen.module is mod

@@ -14,18 +14,21 @@ import bz2
 import gzip
 import importlib
 import importlib.util
+import io
 import itertools
 import json
 import random
 import struct
 import sys
+import tempfile
 import warnings
+import zlib
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 import pytest
-from conftest import IMC_5_4_30, IMC_5_4_31, SHARED
+from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
 from imcgen.generate import generate
 from imcgen.spec import load
 
@@ -100,8 +103,8 @@ def test_genuine_log_members(lsf: ModuleType) -> None:
     for folder in LOG_FOLDERS:
         counts = json.loads((folder / "counts.json").read_text())
         raw = (folder / "Data.lsf.gz").read_bytes()
-        first = gzip.GzipFile(fileobj=__import__("io").BytesIO(raw))
-        one_member = len(__import__("zlib").decompressobj(31).decompress(raw))
+        first = gzip.GzipFile(fileobj=io.BytesIO(raw))
+        one_member = len(zlib.decompressobj(31).decompress(raw))
         assert one_member < counts["decompressed_bytes"]
         assert len(first.read()) == counts["decompressed_bytes"]
         log = _quiet(lsf.open, folder / "Data.lsf.gz")
@@ -148,7 +151,7 @@ def test_fingerprints_match_imcgen(lsf: ModuleType) -> None:
         mine = lsf.LogSpec.load(path)
         data = path.read_bytes()
         if path.suffix == ".gz":
-            tmp = Path(__import__("tempfile").mkdtemp()) / "IMC.xml"
+            tmp = Path(tempfile.mkdtemp()) / "IMC.xml"
             tmp.write_bytes(gzip.decompress(data))
             path = tmp
         assert mine.fingerprints == load(path).wire_fingerprints
@@ -277,6 +280,8 @@ def test_both_byte_orders_in_a_table(lsf: ModuleType, imc: ModuleType) -> None:
     )
     t = _quiet(lsf.read_table, data, "EstimatedState")
     assert t["x"].tolist() == [float(i) for i in range(200)]
+    framed = _quiet(lsf.open, data, use_numpy=False).table("EstimatedState")
+    assert all(framed[k].tolist() == t[k].tolist() for k in t.names)
     assert t["lat"].tolist() == [i * 0.5 for i in range(200)]
     assert t["src"].tolist() == [7 + i % 2 for i in range(200)]
     only = _quiet(lsf.read_table, data, "EstimatedState", src=8)
@@ -322,7 +327,7 @@ def test_truncated_gzip_yields_everything_before(
     cut = tmp_path / "cut" / "Data.lsf.gz"
     cut.parent.mkdir()
     cut.write_bytes(whole[: len(whole) * 2 // 3])
-    plain = gzip.GzipFile(fileobj=__import__("io").BytesIO(cut.read_bytes()))
+    plain = gzip.GzipFile(fileobj=io.BytesIO(cut.read_bytes()))
     got = b""
     try:
         while chunk := plain.read(1):
@@ -419,3 +424,82 @@ def test_unknown_ids_are_raw_and_counted(lsf: ModuleType, imc: ModuleType) -> No
     assert out[1].payload == b"abc" and out[1].src_ent == 2
     assert log.stats.raw == {4000: 2}
     assert log.stats.counts[4000] == 2
+
+
+def test_native_implementation_reads_the_same(tmp_path: Path) -> None:
+    """imc.lsf is one module for both implementations: with the compiled imc._native
+    (the installed build of spec/IMC.xml) it reads what the pure one reads."""
+    import shutil
+
+    try:
+        installed = importlib.import_module("imc")
+    except ImportError:
+        pytest.skip("no imc package installed (scripts/setup installs it)")
+    natives = sorted(Path(installed.__file__).parent.glob("_native*.so"))
+    if not natives:
+        pytest.skip("the installed imc has no compiled module")
+    folder = tmp_path / "pkg"
+    shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
+    shutil.copy(natives[0], folder / "imc" / natives[0].name)
+    native = _load(folder, "imc_lsf_native")
+    if native.IMPLEMENTATION != "native":
+        pytest.skip("the installed compiled module is of another spec")
+    pure = _load(_pure_copy(tmp_path), "imc_lsf_pure_project")
+    assert pure.IMPLEMENTATION == "pure"
+    msgs = [
+        native.TrexCommand(command=1, goal_id=f"g{i}", goal_xml="<x/>" * (i % 5), timestamp=i)
+        for i in range(500)
+    ] + [native.Event(topic="t", data=f"d{i}", timestamp=500 + i) for i in range(300)]
+    data = (
+        b"".join(
+            native.encode(m, byte_order="big" if i % 4 == 0 else "little")
+            for i, m in enumerate(msgs)
+        )
+        + b"\x54\xfe tail"
+    )
+    nl = importlib.import_module("imc_lsf_native.lsf")
+    pl = importlib.import_module("imc_lsf_pure_project.lsf")
+    got_native = [m.to_json() for m in nl.open(data).messages()]
+    got_pure = [m.to_json() for m in pl.open(data).messages()]
+    assert got_native == got_pure == [native.decode(native.encode(m)).to_json() for m in msgs]
+    tn = nl.read_table(data, "TrexCommand")
+    tp = pl.read_table(data, "TrexCommand")
+    assert tn.names == tp.names and len(tn) == 500
+    for k in tn.names:
+        assert list(tn[k]) == list(tp[k]), k
+
+
+def _pure_copy(tmp_path: Path) -> Path:
+    import shutil
+
+    folder = tmp_path / "purepkg"
+    shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
+    return folder
+
+
+def test_table_over_several_blocks(
+    lsf: ModuleType, imc: ModuleType, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A table built over several blocks holds copies, and the same values."""
+    msgs = [imc.EstimatedState(x=float(i), timestamp=i) for i in range(3000)]
+    data = b"".join(imc.encode(m) for m in msgs)
+    whole = _quiet(lsf.read_table, data, "EstimatedState", ["x"])
+    monkeypatch.setattr(lsf, "BLOCK_SIZE", 10_000)
+    path = Path(tempfile.mkdtemp()) / "Data.lsf"
+    path.write_bytes(data)
+    monkeypatch.setattr(lsf, "_READ_SIZE", 1000)
+    parts = _quiet(lsf.read_table, path, "EstimatedState", ["x"])
+    assert parts["x"].tolist() == whole["x"].tolist() == [float(i) for i in range(3000)]
+    assert (
+        parts["x"].flags["OWNDATA"] or parts["x"].base is None or parts["x"].base.flags["OWNDATA"]
+    )
+
+
+def test_text_that_is_not_utf8_in_a_table(lsf: ModuleType, imc: ModuleType) -> None:
+    pytest.importorskip("pyarrow")
+    texts = ["plain", "caf\u00e9", b"\xff\xfe raw".decode("utf-8", "surrogateescape")]
+    data = b"".join(imc.encode(imc.EntityState(state=1, description=t)) for t in texts)
+    table = _quiet(lsf.read_table, data, "EntityState")
+    assert list(table["description"]) == texts
+    arrow = table.to_arrow().column("description").to_pylist()
+    assert arrow == ["plain", "caf\u00e9", "\u00ff\u00fe raw"]

@@ -19,6 +19,7 @@ import io
 import json
 import math
 import os
+import shutil
 import sys
 import time
 from collections.abc import Iterable, Iterator, Sequence
@@ -39,6 +40,21 @@ class LogCommandError(Exception):
 def cache_root() -> Path:
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "imcgen" / "log"
+
+
+def generator_stamp() -> str:
+    """What the generated package depends on besides the spec: imcgen's version and
+    the Python backend's templates and runtime (a cached package made by another
+    imcgen is not reused)."""
+    from . import __version__, resources
+
+    h = hashlib.sha256(__version__.encode())
+    for root in (resources.templates_root() / "python", resources.runtime_root("python")):
+        for f in sorted(root.rglob("*")):
+            if f.is_file() and "__pycache__" not in f.parts:
+                h.update(f.name.encode() + b"\0" + f.read_bytes())
+    h.update((Path(__file__).parent / "backends" / "python.py").read_bytes())
+    return h.hexdigest()[:12]
 
 
 def spec_bytes(path: Path) -> bytes:
@@ -112,7 +128,7 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
                 f"{where}: the log has no spec (IMC.xml) and no imc package is installed: "
                 "pass --spec"
             )
-        return Package(mine, importlib.import_module("imc.lsf"), "installed")
+        return Package(mine, importlib.import_module(f"{mine.__name__}.lsf"), "installed")
     md5 = hashlib.md5(xml).hexdigest()
     cached = cache_root() / "specs" / f"{md5}.fingerprints.json"
     if cached.is_file():
@@ -121,19 +137,20 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
         prints = _fingerprints(xml, where)
         cached.write_text(json.dumps(prints))
     if mine is not None and all(mine.WIRE_FINGERPRINTS.get(i) == fp for i, fp in prints.items()):
-        return Package(mine, importlib.import_module("imc.lsf"), "installed")
-    folder = cache_root() / md5
-    name = f"imc_log_{md5}"
+        return Package(mine, importlib.import_module(f"{mine.__name__}.lsf"), "installed")
+    key = f"{md5}-{generator_stamp()}"
+    folder = cache_root() / key
+    name = f"imc_log_{md5}_{generator_stamp()}"
     if not (folder / "python" / "imc" / "lsf.py").exists():
         from .generate import generate
 
         spec_path = cache_root() / "specs" / f"{md5}.xml"
-        tmp = folder.with_name(md5 + f".tmp{os.getpid()}")
+        tmp = folder.with_name(key + f".tmp{os.getpid()}")
         generate(spec_path, tmp, ["python"])
         try:
             tmp.rename(folder)
         except OSError:  # made meanwhile by another process
-            pass
+            shutil.rmtree(tmp, ignore_errors=True)
     module = _load_package(folder / "python", name)
     return Package(module, importlib.import_module(f"{name}.lsf"), "generated", folder, name)
 
@@ -420,6 +437,17 @@ def decode_lines(imc: ModuleType, chunks: Iterable[bytes]) -> Iterator[tuple[boo
 # -- export ----------------------------------------------------------------------------------------
 
 
+def text_cell(v: str) -> str:
+    """A plaintext value for a table: the text itself when it is UTF-8, else (some byte
+    is not) its bytes read as Latin-1, one character per byte, as the canonical JSON
+    writes every text, so that no byte is lost."""
+    try:
+        v.encode("utf-8")
+    except UnicodeEncodeError:
+        return v.encode("utf-8", "surrogateescape").decode("latin-1")
+    return v
+
+
 def _cell(v: Any, imc: ModuleType) -> Any:
     if isinstance(v, imc.Message):
         return _dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
@@ -433,7 +461,7 @@ def _cell(v: Any, imc: ModuleType) -> Any:
     if isinstance(v, bytes):
         return v.hex()
     if isinstance(v, str):
-        return v.encode("utf-8", "surrogateescape").decode("latin-1")
+        return text_cell(v)
     if isinstance(v, float) and not math.isfinite(v):
         return "NaN" if math.isnan(v) else ("Infinity" if v > 0 else "-Infinity")
     return v

@@ -9,7 +9,7 @@ not the name) and gives its packets, raw or decoded, and tables of one message::
 
     from imc import lsf
     with lsf.open("log/lauv-xplore-1/20261217/082435_rows") as log:
-        for msg in log.messages("EstimatedState", src_ent=None, start=t0, end=t1):
+        for msg in log.messages("EstimatedState", src=0x1E, start=t0, end=t1):
             ...
         table = log.table("EstimatedState", fields=["x", "y", "depth"])  # numpy columns
     lsf.read_table(path, "EstimatedState").to_pandas()
@@ -27,7 +27,8 @@ Nothing is lost silently:
   messages of the log's spec that this package will not decode.
 
 This module is the same in both implementations of the package (pure Python and
-compiled): it uses only the package's public API. Reading is fastest with numpy
+compiled): it uses the package's API (decode, encode, the message classes and their
+``_FIELDS``, the framer, the wire fingerprints), which both have. Reading is fastest with numpy
 installed (packets are then found and checked vectorised, and fixed-size messages
 become columns without one Python object per message); without numpy it uses
 ``imc.Framer``. ``Table.to_arrow()`` needs pyarrow and ``Table.to_pandas()`` pandas.
@@ -40,8 +41,10 @@ import bz2
 import gzip
 import hashlib
 import importlib
+import json
 import os
 import struct
+import sys
 import warnings
 import zlib
 from collections import Counter
@@ -356,7 +359,8 @@ class _Scanner:
     packet and skipped range is what the framer alone would give. Without numpy the
     framer does all of it."""
 
-    def __init__(self, use_numpy: bool | None = None) -> None:
+    def __init__(self, use_numpy: bool | None = None, verify_crc: bool = True) -> None:
+        self.verify_crc = verify_crc
         self.np = _np is not None if use_numpy is None else use_numpy and _np is not None
         self.skipped: list[Skipped] = []
         self._carry = b""
@@ -381,7 +385,7 @@ class _Scanner:
                 pos = self._with_framer(base, buf, fpos, final, offs, lens)
                 if self._framer is not None:
                     break
-            o, ln, stop, broken = _fast_chain(buf, pos, final)
+            o, ln, stop, broken = _fast_chain(buf, pos, final, self.verify_crc)
             offs.append(o)
             lens.append(ln)
             pos = stop
@@ -588,10 +592,9 @@ def _chain_ok(b: Any, buf: bytes, offs: Any, lens: Any) -> Any:
         return _crc_ok(b, offs, int(lens[0]))
     ok = np.ones(n, bool)
     big = b[offs] == 0xFE
+    parts: list[tuple[Any, str]] = [(np.arange(n), "groups")]
     if _USE_SPANS:
-        parts = ((np.flatnonzero(big), "groups"), (np.flatnonzero(~big), "spans"))
-    else:
-        parts = ((np.arange(n), "groups"),)
+        parts = [(np.flatnonzero(big), "groups"), (np.flatnonzero(~big), "spans")]
     for which, check in parts:
         if not len(which):
             continue
@@ -640,7 +643,9 @@ def _crc_rows(rows: Any, body: int, tab: Any) -> Any:
     return crc
 
 
-def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, bool]:
+def _fast_chain(
+    buf: bytes, start: int, final: bool, verify_crc: bool = True
+) -> tuple[Any, Any, int, bool]:
     """The packets back to back from ``start``, checked: (offsets, lengths, where the
     chain stops, whether it stopped at a break rather than at the data's end)."""
     np = _np
@@ -657,8 +662,8 @@ def _fast_chain(buf: bytes, start: int, final: bool) -> tuple[Any, Any, int, boo
         broken = False
     if len(offs):
         # CRCs, by length
-        ok = _chain_ok(b, buf, offs, lens)
-        if not ok.all():
+        ok = _chain_ok(b, buf, offs, lens) if verify_crc else None
+        if ok is not None and not ok.all():
             first = int(np.argmin(ok))
             stop = int(offs[first])
             offs, lens = offs[:first], lens[:first]
@@ -802,7 +807,15 @@ class LogReader:
     time they are called; each takes the same filters, applied to the header
     before anything is decoded: ``message`` (an abbrev, id or class, or several),
     ``src``, ``src_ent`` (one or several), ``start`` and ``end`` (timestamps,
-    inclusive, exclusive)."""
+    inclusive, exclusive).
+
+    ``spec``: the log's spec (a path or a ``LogSpec``) when it is not beside the data.
+    ``use_numpy``: False reads with ``imc.Framer`` alone (the default uses numpy when
+    it is installed). ``verify_crc=False`` trusts the log: with numpy, packets that
+    follow each other back to back are taken without checking their CRCs (a packet
+    that does not start where the last one ended is still found by the framer, CRC
+    checked). ``fingerprints``: the wire fingerprints to compare the log's spec with
+    (default this package's ``WIRE_FINGERPRINTS``)."""
 
     def __init__(
         self,
@@ -810,12 +823,14 @@ class LogReader:
         *,
         spec: str | os.PathLike[str] | LogSpec | None = None,
         use_numpy: bool | None = None,
+        verify_crc: bool = True,
         fingerprints: dict[int, str] | None = None,
     ) -> None:
         self._spec_problems: list[str] = []
         self._read_problems: list[str] = []
         self.stats = LogStats()
         self._use_numpy = use_numpy
+        self._verify_crc = verify_crc
         self._bytes: bytes | None = None
         self.folder: Path | None = None
         self.data_path: Path | None = None
@@ -965,7 +980,7 @@ class LogReader:
             return
         self.stats = LogStats()
         self._read_problems.clear()
-        scanner = _Scanner(self._use_numpy)
+        scanner = _Scanner(self._use_numpy, self._verify_crc)
         pending: list[bytes] = []
         size = 0
         chunks = self._raw_chunks()
@@ -1238,6 +1253,7 @@ def _gather_headers(buf: bytes, offs: Any) -> dict[str, Any]:
     if n == 0:
         rec = np.zeros(0, _header_dtype(False))
     elif n > 1 and bool(np.all(np.diff(offs) == offs[1] - offs[0])) and offs[1] > offs[0]:
+        # evenly spaced: a strided view over the packets, no copy
         rec = np.ndarray(
             (n,),
             _header_dtype(False),
@@ -1317,8 +1333,6 @@ class Table:
             raise ImportError(
                 "Table.to_arrow needs pyarrow: pip install pyarrow (or imcgen[parquet])"
             )
-        import json
-
         arrays = {}
         for k, v in self.columns.items():
             if getattr(v, "dtype", None) is not None and v.dtype.kind in "iuf":
@@ -1347,21 +1361,25 @@ class Table:
 def _native(a: Any) -> Any:
     """An array in the machine's byte order (arrow and pandas want it)."""
     if a.dtype.byteorder not in ("=", "|") and a.dtype.byteorder != (
-        "<" if __import__("sys").byteorder == "little" else ">"
+        "<" if sys.byteorder == "little" else ">"
     ):
         return a.astype(a.dtype.newbyteorder("="))
     return a
 
 
 def _plain(v: Any) -> Any:
-    """A table cell as arrow takes it: inline messages as their JSON text."""
+    """A table cell as arrow takes it: inline messages as their JSON text; a text that
+    is not UTF-8 as its bytes read as Latin-1 (one character per byte, as the
+    canonical JSON writes texts), so that no byte is lost."""
+    if isinstance(v, str):
+        try:
+            v.encode("utf-8")
+        except UnicodeEncodeError:
+            return v.encode("utf-8", "surrogateescape").decode("latin-1")
+        return v
     if isinstance(v, Message):
-        import json
-
         return json.dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
     if isinstance(v, list):
-        import json
-
         return json.dumps(
             [
                 None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]}
@@ -1416,13 +1434,21 @@ def _table(
             t = _NUMPY_TYPES[fi.wire]
             layout.append((fi.key, t, pos))
             pos += _SIZES[t]
-        for block in log._blocks():
+        for found in log._blocks():
+            block = found
+            if isinstance(found.offsets, list):  # read by the framer alone
+                block = found._replace(
+                    offsets=np.asarray(found.offsets, np.int64),
+                    lengths=np.asarray(found.lengths, np.int64),
+                    cache={},
+                )
             h = _headers(block)
             sel = log._selected(block, h, f)
             if not len(sel):
                 continue
-            offs = block.offsets[sel]
-            lens = block.lengths[sel]
+            every = len(sel) == len(block.offsets)
+            offs = block.offsets if every else block.offsets[sel]
+            lens = block.lengths if every else block.lengths[sel]
             good = lens >= HEADER_SIZE + fixed + FOOTER_SIZE
             if not good.all():
                 log.stats.raw[ident] += int((~good).sum())
@@ -1431,7 +1457,13 @@ def _table(
                 continue
             cols = _fixed_columns(block.buf, offs, layout, HEADER_SIZE + fixed, [*hdr, *wanted])
             for k, piece in pieces.items():
-                piece.append(cols[k])
+                col = cols[k]
+                if piece:
+                    # more than one block: copies, not views that keep whole blocks alive
+                    if len(piece) == 1:
+                        piece[0] = _native(piece[0]).copy()
+                    col = _native(col).copy()
+                piece.append(col)
     else:
         for p in log.packets(ident, src=src, src_ent=src_ent, start=start, end=end):
             try:
