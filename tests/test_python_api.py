@@ -777,6 +777,7 @@ def test_files_banner_and_layout(built: dict[str, Path]) -> None:
         "_pure/messages.py",
         "_pure/runtime.py",
         "lsf.py",
+        "net.py",
         "py.typed",
     ]
     for rel in files:

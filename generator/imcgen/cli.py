@@ -34,6 +34,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "imcgen.conformance_cmd",
         "run the conformance corpus against any implementation (--testee-command)",
     ),
+    "net": ("imcgen.net_cmd", "talk to IMC systems over UDP and TCP: listen, peers, send"),
 }
 
 

@@ -444,7 +444,7 @@ TEMPLATES = {
 #: the hand-written runtime modules copied into imc/_pure/
 RUNTIME_FILES = ("runtime.py", "framer.py")
 #: the modules over the package's public API, for both implementations, copied into imc/
-PACKAGE_MODULES = ("lsf.py",)
+PACKAGE_MODULES = ("lsf.py", "net.py")
 
 
 def runtime_file(spec: Spec, banner: str, name: str = "runtime.py") -> str:
