@@ -57,7 +57,9 @@ def test_info_and_the_cache(env: dict[str, str]) -> None:
     assert info["skipped"] == {}
     # the package was generated from the log's own spec, once
     found = list(
-        (Path(env["XDG_CACHE_HOME"]) / "imcgen" / "log").glob("22407368013bd2a0edb929a3c736d20d-*")
+        (Path(env["XDG_CACHE_HOME"]) / "imcgen" / "packages").glob(
+            "22407368013bd2a0edb929a3c736d20d-*"
+        )
     )
     assert len(found) == 1, found
     cache = found[0]

@@ -331,7 +331,7 @@ def _env(pkg_dir: Path, cache: Path | None = None) -> dict[str, str]:
     env["PYTHONPATH"] = os.pathsep.join([str(pkg_dir), str(ROOT / "generator")])
     env["IMC_PURE"] = "1"
     if cache is not None:
-        env["IMCGEN_CACHE"] = str(cache)
+        env["IMCGEN_CACHE_DIR"] = str(cache)
     return env
 
 
@@ -563,7 +563,11 @@ def test_cli_listen_record_peers_send(
 
     cache = tmp_path / "cache"
     # once, before the processes that use it
-    compileall.compile_dir(netpkg.generated(SPEC_31, cache / "net"), quiet=1)
+    os.environ["IMCGEN_CACHE_DIR"] = str(cache)  # as the processes below have it
+    try:
+        compileall.compile_dir(netpkg.generated(SPEC_31), quiet=1)
+    finally:
+        del os.environ["IMCGEN_CACHE_DIR"]
     n = 300
     spec = f"--spec '{SPEC_31}' --port 0 --announce-period 1"
     sender = json.dumps({"id": 0x4E03, "name": "sender", "to": ["rec", "printer"], "n": n})

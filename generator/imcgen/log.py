@@ -19,7 +19,6 @@ import io
 import json
 import math
 import os
-import shutil
 import sys
 import time
 from collections.abc import Iterable, Iterator, Sequence
@@ -29,32 +28,14 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, TextIO
 
+from . import pkgcache
+
 DATA_NAMES = ("Data.lsf.gz", "Data.lsf", "Data.lsf.bz2")
 SPEC_NAMES = ("IMC.xml.gz", "IMC.xml")
 
 
 class LogCommandError(Exception):
     """Bad input for a log command: one line for the user."""
-
-
-def cache_root() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "imcgen" / "log"
-
-
-def generator_stamp() -> str:
-    """What the generated package depends on besides the spec: imcgen's version and
-    the Python backend's templates and runtime (a cached package made by another
-    imcgen is not reused)."""
-    from . import __version__, resources
-
-    h = hashlib.sha256(__version__.encode())
-    for root in (resources.templates_root() / "python", resources.runtime_root("python")):
-        for f in sorted(root.rglob("*")):
-            if f.is_file() and "__pycache__" not in f.parts:
-                h.update(f.name.encode() + b"\0" + f.read_bytes())
-    h.update((Path(__file__).parent / "backends" / "python.py").read_bytes())
-    return h.hexdigest()[:12]
 
 
 def spec_bytes(path: Path) -> bytes:
@@ -73,30 +54,11 @@ def _fingerprints(xml: bytes, where: str) -> dict[int, str]:
     from .fingerprint import message_fingerprints
     from .spec import load
 
-    tmp = cache_root() / "specs"
-    tmp.mkdir(parents=True, exist_ok=True)
-    path = tmp / f"{hashlib.md5(xml).hexdigest()}.xml"
-    if not path.exists():
-        path.write_bytes(xml)
     try:
-        return dict(message_fingerprints(load(path)))
+        return dict(message_fingerprints(load(pkgcache.spec_file(xml))))
     except SpecError as e:
         first = e.diagnostics[0] if e.diagnostics else "?"
         raise LogCommandError(f"{where}: unreadable spec: {first}") from None
-
-
-def _load_package(folder: Path, name: str) -> ModuleType:
-    if name in sys.modules:
-        return sys.modules[name]
-    init = folder / "imc" / "__init__.py"
-    spec = importlib.util.spec_from_file_location(
-        name, init, submodule_search_locations=[str(folder / "imc")]
-    )
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
 
 
 @dataclass
@@ -131,7 +93,7 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
             )
         return Package(mine, importlib.import_module(f"{mine.__name__}.lsf"), "installed")
     md5 = hashlib.md5(xml).hexdigest()
-    cached = cache_root() / "specs" / f"{md5}.fingerprints.json"
+    cached = pkgcache.cache_root() / "specs" / f"{md5}.fingerprints.json"
     if cached.is_file():
         prints = {int(k): v for k, v in json.loads(cached.read_text()).items()}
     else:
@@ -139,20 +101,8 @@ def package_for(xml: bytes | None, where: str = "log") -> Package:
         cached.write_text(json.dumps(prints))
     if mine is not None and all(mine.WIRE_FINGERPRINTS.get(i) == fp for i, fp in prints.items()):
         return Package(mine, importlib.import_module(f"{mine.__name__}.lsf"), "installed")
-    key = f"{md5}-{generator_stamp()}"
-    folder = cache_root() / key
-    name = f"imc_log_{md5}_{generator_stamp()}"
-    if not (folder / "python" / "imc" / "lsf.py").exists():
-        from .generate import generate
-
-        spec_path = cache_root() / "specs" / f"{md5}.xml"
-        tmp = folder.with_name(key + f".tmp{os.getpid()}")
-        generate(spec_path, tmp, ["python"])
-        try:
-            tmp.rename(folder)
-        except OSError:  # made meanwhile by another process
-            shutil.rmtree(tmp, ignore_errors=True)
-    module = _load_package(folder / "python", name)
+    folder, name = pkgcache.generated(xml, "imcgen log")
+    module = pkgcache.load(folder, name)
     return Package(module, importlib.import_module(f"{name}.lsf"), "generated", folder, name)
 
 

@@ -24,7 +24,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from .netpkg import PackageError, net_module, package
+from .netpkg import net_module, package
+from .pkgcache import PackageError
 
 #: the CCU range of IMC system ids; a node's default id is in it
 CCU_IDS = range(0x4000, 0x8000)
@@ -73,7 +74,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.epilog = (
         "The package for the spec: with --spec, the installed imc package if it was "
         "generated from that very file, else a pure-Python package generated once into a "
-        "cache folder keyed by the spec's MD5 ($IMCGEN_CACHE/net, else ~/.cache/imcgen/net); "
+        "cache folder keyed by the spec's MD5 ($IMCGEN_CACHE_DIR/packages, else "
+        "~/.cache/imcgen/packages); "
         "without --spec, the installed imc package. The spec must define Announce and "
         "Heartbeat (LSTS's IMC 5.4.x does; spec/IMC.xml, the autonomy messages, does not). "
         "Exit status: 0 done, 1 an error (said on stderr), 130 interrupted."

@@ -1,93 +1,30 @@
 """The generated ``imc`` package that ``imcgen net`` talks with, for a spec.
 
 Without a spec it is the installed ``imc`` package. With one, it is the installed
-package if that was generated from the same file (same MD5), else a pure-Python
-package generated on the fly into a cache folder keyed by the spec's MD5
-(``$IMCGEN_CACHE/net/MD5/``, else ``$XDG_CACHE_HOME/imcgen/net/MD5/``, else
-``~/.cache/imcgen/net/MD5/``) and imported under a name of its own, so it never
-shadows an installed ``imc``. The folder is generated again when the generator's
-Python backend or runtime changed since.
+package if that was generated from the same file (same MD5) and has ``imc.net``,
+else the spec's package generated on the fly (imcgen.pkgcache).
 """
 
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import hashlib
 import importlib
 import importlib.util
-import os
-import sys
 from pathlib import Path
 from types import ModuleType
 
-from . import resources
+from . import pkgcache
+from .pkgcache import PackageError
 
 
-class PackageError(Exception):
-    """No usable package: the message says why and what to do."""
-
-
-def cache_root() -> Path:
-    if os.environ.get("IMCGEN_CACHE"):
-        return Path(os.environ["IMCGEN_CACHE"]) / "net"
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "imcgen" / "net"
-
-
-def _generator_stamp() -> str:
-    """A hash of what the generated Python package is made from."""
-    digest = hashlib.sha256()
-    here = Path(__file__).resolve().parent
-    files = [here / "backends" / "python.py", here / "render.py"]
-    for root in (resources.runtime_root("python"), resources.templates_root() / "python"):
-        files += sorted(p for p in root.rglob("*") if p.is_file() and p.suffix != ".pyc")
-    for path in files:
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
-
-
-def generated(spec: Path, cache: Path | None = None) -> Path:
+def generated(spec: Path) -> Path:
     """The folder holding the generated ``imc/`` of this spec (generated if needed)."""
-    from .generate import generate
-
     try:
-        md5 = hashlib.md5(spec.read_bytes()).hexdigest()
+        xml = spec.read_bytes()
     except OSError as e:
         raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
-    folder = (cache or cache_root()) / md5
-    folder.mkdir(parents=True, exist_ok=True)
-    stamp = _generator_stamp()
-    done = folder / "done"
-    with open(folder / "lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not (done.is_file() and done.read_text() == stamp):
-            print(
-                f"imcgen net: generating the Python package of {spec} in {folder}", file=sys.stderr
-            )
-            generate(spec, folder, ["python"])
-            done.write_text(stamp)
-    return folder / "python"
-
-
-def _load(folder: Path, name: str) -> ModuleType:
-    if name in sys.modules:
-        return sys.modules[name]
-    init = folder / "imc" / "__init__.py"
-    spec = importlib.util.spec_from_file_location(
-        name, init, submodule_search_locations=[str(folder / "imc")]
-    )
-    if spec is None or spec.loader is None:
-        raise PackageError(f"cannot import the package in {folder}")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    try:
-        spec.loader.exec_module(mod)
-    except BaseException:
-        del sys.modules[name]
-        raise
-    return mod
+    return pkgcache.generated(xml, "imcgen net", spec)[0]
 
 
 def _installed() -> ModuleType | None:
@@ -97,7 +34,7 @@ def _installed() -> ModuleType | None:
         return None
 
 
-def package(spec: Path | None, cache: Path | None = None) -> ModuleType:
+def package(spec: Path | None) -> ModuleType:
     """The ``imc`` package for ``spec`` (None: the installed one); the installed one
     stands for a spec of its MD5 only if it has ``imc.net``."""
     installed = _installed()
@@ -115,9 +52,11 @@ def package(spec: Path | None, cache: Path | None = None) -> ModuleType:
             )
             if same and importlib.util.find_spec("imc.net") is not None:
                 return installed
-    folder = generated(spec, cache)
-    md5 = folder.parent.name
-    return _load(folder, f"_imcgen_net_{md5}")
+    try:
+        xml = spec.read_bytes()
+    except OSError as e:
+        raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
+    return pkgcache.package(xml, "imcgen net", spec)
 
 
 def net_module(pkg: ModuleType) -> ModuleType:

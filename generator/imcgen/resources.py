@@ -43,6 +43,16 @@ def runtime_root(lang: str) -> Path:
     return data_root("runtime") / lang
 
 
+def user_cache_dir() -> Path:
+    """imcgen's cache of things made on this machine (compiled templates, packages
+    generated for a spec): $IMCGEN_CACHE_DIR, else $XDG_CACHE_HOME/imcgen, else
+    ~/.cache/imcgen."""
+    if os.environ.get("IMCGEN_CACHE_DIR"):
+        return Path(os.environ["IMCGEN_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "imcgen"
+
+
 def conformance_root() -> Path:
     """The conformance suite: corpus, cases, testees, runner."""
     return data_root("conformance")

@@ -1,0 +1,119 @@
+"""Python packages generated on the fly for a spec, for the commands that talk IMC
+(`imcgen log`, `imcgen net`).
+
+A spec's package is the pure-Python `imc` generated into the user's cache,
+``<cache>/packages/<spec MD5>-<stamp>/python/``, where the stamp hashes what the
+package is made from besides the spec (imcgen's version, the Python backend, its
+templates and runtime), so a newer imcgen makes it anew. It is generated once, under a
+lock, into a temporary folder renamed into place, so concurrent commands neither
+race nor see half a package; it is imported under a name of its own, so it never
+shadows an installed `imc`. The cache is $IMCGEN_CACHE_DIR, else
+$XDG_CACHE_HOME/imcgen, else ~/.cache/imcgen.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import importlib.util
+import shutil
+import sys
+from functools import cache
+from pathlib import Path
+from types import ModuleType
+
+from . import __version__, resources
+
+
+class PackageError(Exception):
+    """No usable package: the message says why."""
+
+
+def cache_root() -> Path:
+    return resources.user_cache_dir() / "packages"
+
+
+@cache
+def generator_stamp() -> str:
+    """What a generated package depends on besides the spec."""
+    digest = hashlib.sha256(__version__.encode())
+    here = Path(__file__).resolve().parent
+    files = [here / "backends" / "python.py", here / "render.py"]
+    for root in (resources.templates_root() / "python", resources.runtime_root("python")):
+        files += sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts)
+    for path in files:
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:12]
+
+
+def spec_file(xml: bytes) -> Path:
+    """The spec's bytes as a file in the cache (named by its MD5)."""
+    path = cache_root() / "specs" / f"{hashlib.md5(xml).hexdigest()}.xml"
+    if not path.is_file():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_bytes(xml)
+        tmp.replace(path)
+    return path
+
+
+def generated(xml: bytes, who: str = "imcgen", path: Path | None = None) -> tuple[Path, str]:
+    """The folder that holds the generated `imc/` of this spec (generated now when
+    it is not in the cache, from `path` when the spec is a file of the user's, so that
+    its diagnostics name that file) and the module name to import it under."""
+    from .generate import generate
+
+    md5 = hashlib.md5(xml).hexdigest()
+    key = f"{md5}-{generator_stamp()}"
+    folder = cache_root() / key
+    root = cache_root()
+    (root / "locks").mkdir(parents=True, exist_ok=True)
+    with open(root / "locks" / key, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (folder / "python" / "imc" / "__init__.py").is_file():
+            print(
+                f"{who}: generating the Python package of spec {md5} in {folder}", file=sys.stderr
+            )
+            tmp = root / "locks" / f"{key}.tmp"
+            shutil.rmtree(tmp, ignore_errors=True)
+            generate(path or spec_file(xml), tmp, ["python"], jobs=1)
+            shutil.rmtree(folder, ignore_errors=True)
+            tmp.rename(folder)
+    return folder / "python", f"_imcgen_pkg_{md5}_{generator_stamp()}"
+
+
+def load(folder: Path, name: str) -> ModuleType:
+    """The package in folder/imc, imported as `name` (once per process)."""
+    if name in sys.modules:
+        return sys.modules[name]
+    init = folder / "imc" / "__init__.py"
+    spec = importlib.util.spec_from_file_location(
+        name, init, submodule_search_locations=[str(folder / "imc")]
+    )
+    if spec is None or spec.loader is None:
+        raise PackageError(f"cannot import the package in {folder}")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    try:
+        spec.loader.exec_module(mod)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    return mod
+
+
+def package(xml: bytes, who: str = "imcgen", path: Path | None = None) -> ModuleType:
+    """The generated package of a spec, imported."""
+    folder, name = generated(xml, who, path)
+    return load(folder, name)
+
+
+__all__ = [
+    "PackageError",
+    "cache_root",
+    "generated",
+    "generator_stamp",
+    "load",
+    "package",
+    "spec_file",
+]
