@@ -5,6 +5,8 @@
     imcgen log export LOG... --format csv|jsonl|parquet --out OUT
     imcgen log cat LOG... --out OUT           merge in time order, cut, filter, write LSF
     imcgen log decode [HEX...]                packets from hex arguments, or stdin as a stream
+    imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
+    imcgen log plot LOG... -o tracks.png      a map of the tracks and depth over time
 
 LOG is a log folder (``Data.lsf.gz`` with its ``IMC.xml.gz``) or a data file; export
 and cat also take a tree of log folders. Bad input gets one line on stderr and exit
@@ -104,6 +106,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     q = sub.add_parser("decode", help="packets from hex arguments, or stdin as a byte stream")
     q.add_argument("hex", nargs="*", help="packets in hex (none: read stdin as a stream)")
     q.add_argument("--spec", type=Path, help="decode with this spec (default: the installed imc)")
+    from . import logusd_cmd
+
+    logusd_cmd.add_arguments(sub, common)
 
 
 def _int(text: str) -> int:
@@ -258,4 +263,18 @@ def _decode(args: argparse.Namespace) -> int:
     return status
 
 
-_COMMANDS = {"info": _info, "dump": _dump, "export": _export, "cat": _cat, "decode": _decode}
+def _usd(args: argparse.Namespace) -> int:
+    from . import logusd_cmd
+
+    return logusd_cmd.run(args)
+
+
+_COMMANDS = {
+    "info": _info,
+    "dump": _dump,
+    "export": _export,
+    "cat": _cat,
+    "decode": _decode,
+    "usd": _usd,
+    "plot": _usd,
+}

@@ -1,0 +1,749 @@
+"""A log's vehicles as a time-sampled OpenUSD stage: the library under ``imcgen log usd``.
+
+What it builds (``build_stage``), from the EstimatedState of one log or several:
+
+- Stage metadata: ``upAxis`` Z, ``metersPerUnit`` 1, ``timeCodesPerSecond`` (and
+  ``framesPerSecond``) the rate, ``startTimeCode`` 0, ``endTimeCode`` the last sample;
+  time code = (t - t0) x rate, t0 the first EstimatedState of all vehicles.
+  ``customLayerData["imc"]`` holds t0, the rate, the origin and the logs.
+- ``/World`` (the default prim) and under it ``/World/NED``, whose constant transform
+  takes IMC's navigation frame (x north, y east, z down) to the stage's Z-up ENU frame
+  (x east, y north, z up). Everything under it is in IMC's own axes and metres,
+  relative to one local origin: the first vehicle's first position, or one given.
+- ``/World/NED/Vehicles/<name>`` per vehicle (header ``src``; ``name`` its Announce
+  ``sys_name`` made a valid prim name): time-sampled ``xformOp:translate`` (the
+  position in the origin's NED frame) and ``xformOp:orient`` (the quaternion of
+  IMC's Z-Y-X Euler angles, R = Rz(psi) Ry(theta) Rx(phi), body to NED), and
+  time-sampled ``imc:depth``, ``imc:altitude`` and ``imc:speedOverGround``
+  (|(u, v, w)|). The raw EstimatedState values are custom array attributes
+  ``imc:EstimatedState:<field>``, one element per time sample in time-sample order
+  (with ``imc:EstimatedState:timestamp`` and ``imc:timeCode``): a time sample per
+  value would cost as much again per field. A child ``Proxy`` (a capsule along the
+  body's x axis and a fin on its top) shows the vehicle in any viewer.
+- ``/World/NED/Tracks/<name>``: the track as linear ``BasisCurves``, one curve per run
+  of samples without a gap longer than ``gap`` seconds.
+- ``/World/NED/Plans/<name>_<plan>``: the waypoints of each plan the vehicle
+  executed (a PlanControlState EXECUTING naming a PlanSpecification the log holds),
+  as ``Points`` and a linear curve in maneuver order.
+
+Positions are exact WGS-84: each sample's own (lat, lon, height) to ECEF, plus its
+(x, y, z) displacement along the NED axes at that (lat, lon), then to the NED frame at
+the origin, so a reference point that moves mid-mission (DUNE may move it) does not
+move the track. The attitude is IMC's (phi, theta, psi) as it is: the tilt between a
+vehicle's own NED frame and the origin's (0.009 degrees a kilometre apart) is left out.
+
+The samples are numpy arrays (``Vehicle``) and the layer is written through the Sdf API
+inside one ``Sdf.ChangeBlock``; usd-core is needed only by ``write_stage``
+(``pip install 'imcgen[usd]'``).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import log as lib
+
+#: WGS-84 semi-major axis (m) and flattening
+WGS84_A = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
+
+#: the EstimatedState fields kept as raw values (the header's timestamp too)
+FIELDS = (
+    "lat",
+    "lon",
+    "height",
+    "x",
+    "y",
+    "z",
+    "phi",
+    "theta",
+    "psi",
+    "u",
+    "v",
+    "w",
+    "vx",
+    "vy",
+    "vz",
+    "p",
+    "q",
+    "r",
+    "depth",
+    "alt",
+)
+
+#: PlanControlState.state EXECUTING; ZUnits
+_EXECUTING = 3
+_Z_DEPTH, _Z_ALTITUDE, _Z_HEIGHT = 1, 2, 3
+
+USD_HINT = "imcgen log usd needs usd-core: pip install 'imcgen[usd]' (or pip install usd-core)"
+
+
+def _np() -> Any:
+    try:
+        import numpy
+    except ImportError:
+        raise lib.LogCommandError(
+            "imcgen log usd and plot need numpy: pip install 'imcgen[usd]'"
+        ) from None
+    return numpy
+
+
+# -- the samples -----------------------------------------------------------------------------------
+
+
+@dataclass
+class Vehicle:
+    """One system's EstimatedState samples, in time order: ``columns`` maps the
+    timestamp and each field of ``FIELDS`` to a numpy array."""
+
+    src: int
+    name: str
+    columns: dict[str, Any]
+
+    def __len__(self) -> int:
+        return len(self.columns["timestamp"])
+
+
+@dataclass
+class Waypoint:
+    maneuver_id: str
+    maneuver: str
+    lat: float
+    lon: float
+    z: float
+    z_units: int
+
+
+@dataclass
+class Plan:
+    src: int
+    plan_id: str
+    waypoints: list[Waypoint]
+
+
+@dataclass
+class Mission:
+    vehicles: list[Vehicle]
+    plans: list[Plan] = field(default_factory=list)
+    logs: list[str] = field(default_factory=list)
+    #: what was dropped or could not be read, one line each
+    warnings: list[str] = field(default_factory=list)
+
+
+def prim_name(text: str) -> str:
+    """A valid USD prim name for a text: letters, digits and underscores, not starting
+    with a digit."""
+    name = re.sub(r"[^A-Za-z0-9_]", "_", text)
+    if not name or name[0].isdigit():
+        name = "_" + name
+    return name
+
+
+def read_mission(paths: Sequence[Path], spec: Path | None = None) -> Mission:
+    """The EstimatedState of every vehicle in the logs (folders, data files or trees of
+    log folders), merged in time order; their Announce names; the executed plans."""
+    np = _np()
+    logs = lib.find_logs(paths)
+    names: dict[int, str] = {}
+    pieces: dict[int, list[dict[str, Any]]] = {}
+    specs: dict[tuple[int, str], list[Waypoint]] = {}
+    executed: list[tuple[int, str]] = []
+    mission = Mission([], logs=[str(p) for p in logs])
+    for path in logs:
+        pkg, reader = lib.open_log(path, spec)
+        imc = pkg.module
+        try:
+            names.update(lib.system_name(reader, imc))
+            if not hasattr(imc, "EstimatedState"):
+                mission.warnings.append(f"{path}: its package has no EstimatedState")
+                continue
+            table = reader.table("EstimatedState", list(FIELDS))
+            _plans(reader, imc, specs, executed)
+        except pkg.lsf.LogError as e:
+            raise lib.LogCommandError(f"{path}: {e}") from None
+        for p in reader.problems:
+            mission.warnings.append(f"{path}: {p}")
+        src = table["src"]
+        for s in sorted(set(src.tolist())):
+            keep = src == s
+            pieces.setdefault(s, []).append(
+                {k: np.asarray(table[k][keep], dtype=np.float64) for k in ("timestamp", *FIELDS)}
+            )
+    for s, parts in sorted(pieces.items()):
+        cols = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+        order = np.argsort(cols["timestamp"], kind="stable")
+        cols = {k: v[order] for k, v in cols.items()}
+        t = cols["timestamp"]
+        dup = np.zeros(len(t), dtype=bool)
+        dup[1:] = t[1:] == t[:-1]
+        if dup.any():
+            mission.warnings.append(
+                f"0x{s:04X}: {int(dup.sum())} EstimatedState stamped like the one before "
+                "dropped (one time sample per time)"
+            )
+            cols = {k: v[~dup] for k, v in cols.items()}
+        mission.vehicles.append(Vehicle(s, names.get(s, f"system_0x{s:04X}"), cols))
+    _unique_names(mission.vehicles)
+    seen: set[tuple[int, str]] = set()
+    for key in executed:
+        if key in seen:
+            continue
+        seen.add(key)
+        if key in specs and specs[key]:
+            mission.plans.append(Plan(key[0], key[1], specs[key]))
+    return mission
+
+
+def _unique_names(vehicles: list[Vehicle]) -> None:
+    used: set[str] = set()
+    for v in vehicles:
+        base = prim_name(v.name)
+        name, n = base, 2
+        while name in used:
+            name, n = f"{base}_{n}", n + 1
+        used.add(name)
+        v.name = name
+
+
+def _plans(
+    reader: Any,
+    imc: Any,
+    specs: dict[tuple[int, str], list[Waypoint]],
+    executed: list[tuple[int, str]],
+) -> None:
+    wanted = [getattr(imc, n) for n in ("PlanSpecification", "PlanControlState") if hasattr(imc, n)]
+    if len(wanted) < 2:
+        return
+    spec_cls, state_cls = wanted
+    for m in reader.messages(wanted):
+        if isinstance(m, spec_cls):
+            specs[(m.src, m.plan_id)] = _waypoints(m)
+        elif isinstance(m, state_cls) and m.state == _EXECUTING and m.plan_id:
+            executed.append((m.src, m.plan_id))
+
+
+def _waypoints(spec: Any) -> list[Waypoint]:
+    """The plan's maneuvers that have a position, from the start maneuver along the
+    transitions, then any others in the plan's order."""
+    mans = {pm.maneuver_id: pm for pm in spec.maneuvers}
+    nexts: dict[str, str] = {}
+    for t in getattr(spec, "transitions", []):
+        nexts.setdefault(t.source_man, t.dest_man)
+    order: list[str] = []
+    cur: str | None = spec.start_man_id
+    while cur in mans and cur not in order:
+        order.append(cur)
+        cur = nexts.get(cur)
+    order += [k for k in mans if k not in order]
+    out: list[Waypoint] = []
+    for k in order:
+        data = mans[k].data
+        if data is None or not all(hasattr(data, a) for a in ("lat", "lon")):
+            continue
+        out.append(
+            Waypoint(
+                k,
+                data.ABBREV,
+                float(data.lat),
+                float(data.lon),
+                float(getattr(data, "z", 0.0)),
+                int(getattr(data, "z_units", 0)),
+            )
+        )
+    return out
+
+
+# -- WGS-84 and the local frame --------------------------------------------------------------------
+
+
+def ecef(lat: Any, lon: Any, height: Any) -> Any:
+    """Geodetic (rad, rad, m) to ECEF (m), rows of (X, Y, Z)."""
+    np = _np()
+    lat, lon, height = np.asarray(lat), np.asarray(lon), np.asarray(height)
+    s, c = np.sin(lat), np.cos(lat)
+    n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * s * s)
+    return np.stack(
+        [
+            (n + height) * c * np.cos(lon),
+            (n + height) * c * np.sin(lon),
+            (n * (1.0 - WGS84_E2) + height) * s,
+        ],
+        axis=-1,
+    )
+
+
+def ned_axes(lat: Any, lon: Any) -> Any:
+    """The NED axes at (lat, lon) in ECEF: shape (..., 3 axes, 3), rows north, east, down."""
+    np = _np()
+    sl, cl = np.sin(lat), np.cos(lat)
+    so, co = np.sin(lon), np.cos(lon)
+    zero = np.zeros_like(sl)
+    return np.stack(
+        [
+            np.stack([-sl * co, -sl * so, cl], axis=-1),
+            np.stack([-so, co, zero], axis=-1),
+            np.stack([-cl * co, -cl * so, -sl], axis=-1),
+        ],
+        axis=-2,
+    )
+
+
+def geodetic(p: Any) -> tuple[float, float, float]:
+    """ECEF (m) to geodetic (rad, rad, m), by fixed-point iteration on the latitude."""
+    x, y, z = (float(v) for v in p)
+    lon = math.atan2(y, x)
+    r = math.hypot(x, y)
+    lat = math.atan2(z, r * (1.0 - WGS84_E2))
+    h = 0.0
+    for _ in range(10):
+        n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * math.sin(lat) ** 2)
+        h = (
+            r / math.cos(lat) - n
+            if abs(lat) < math.pi / 4
+            else z / math.sin(lat) - n * (1 - WGS84_E2)
+        )
+        lat = math.atan2(z, r * (1.0 - WGS84_E2 * n / (n + h)))
+    return lat, lon, h
+
+
+@dataclass
+class Origin:
+    """The stage's local origin: geodetic (rad, rad, m), its ECEF point and NED axes."""
+
+    lat: float
+    lon: float
+    height: float
+
+    def __post_init__(self) -> None:
+        self.point = ecef(self.lat, self.lon, self.height)
+        self.axes = ned_axes(self.lat, self.lon)
+
+    @classmethod
+    def parse(cls, text: str) -> Origin:
+        """``LAT,LON,HEIGHT`` in degrees, degrees and metres."""
+        try:
+            lat, lon, h = (float(v) for v in text.split(","))
+        except ValueError:
+            raise lib.LogCommandError(
+                f"--origin {text!r}: expected LAT,LON,HEIGHT (degrees, degrees, metres)"
+            ) from None
+        if not (abs(lat) <= 90 and abs(lon) <= 360 and math.isfinite(h)):
+            raise lib.LogCommandError(f"--origin {text!r}: latitude or longitude out of range")
+        return cls(math.radians(lat), math.radians(lon), h)
+
+
+def ecef_positions(cols: dict[str, Any]) -> Any:
+    """Each sample's position in ECEF: its (lat, lon, height) displaced by (x, y, z)
+    along the NED axes there."""
+    np = _np()
+    base = ecef(cols["lat"], cols["lon"], cols["height"])
+    axes = ned_axes(cols["lat"], cols["lon"])
+    d = np.stack([cols["x"], cols["y"], cols["z"]], axis=-1)
+    return base + np.einsum("ni,nij->nj", d, axes)
+
+
+def first_origin(vehicles: Sequence[Vehicle]) -> Origin:
+    """The first position of the vehicle sampled first."""
+    first = min(vehicles, key=lambda v: (float(v.columns["timestamp"][0]), v.src))
+    one = {k: v[:1] for k, v in first.columns.items()}
+    lat, lon, h = geodetic(ecef_positions(one)[0])
+    return Origin(lat, lon, h)
+
+
+def local_ned(cols: dict[str, Any], origin: Origin) -> Any:
+    """Positions (n, 3) in the origin's NED frame, metres."""
+    np = _np()
+    return np.asarray((ecef_positions(cols) - origin.point) @ origin.axes.T)
+
+
+def quaternions(phi: Any, theta: Any, psi: Any) -> Any:
+    """(w, x, y, z) of R = Rz(psi) Ry(theta) Rx(phi), rows, signs kept continuous so
+    that interpolation between samples takes the short way."""
+    np = _np()
+    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
+    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
+    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
+    q = np.stack(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ],
+        axis=-1,
+    )
+    if len(q) > 1:
+        flip = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+        sign = np.concatenate([[1.0], np.where(np.cumsum(flip) % 2 == 1, -1.0, 1.0)])
+        q = q * sign[:, None]
+    return q
+
+
+def segments(t: Any, gap: float) -> list[int]:
+    """The lengths of the runs of samples with no step longer than ``gap`` seconds."""
+    np = _np()
+    if not len(t):
+        return []
+    cuts = np.flatnonzero(np.diff(t) > gap) + 1
+    edges = np.concatenate([[0], cuts, [len(t)]])
+    return [int(n) for n in np.diff(edges)]
+
+
+def densest_rate(vehicles: Sequence[Vehicle]) -> float:
+    """Samples per second of the densest EstimatedState stream (from its median step),
+    rounded to three significant digits; 1 for a single sample."""
+    np = _np()
+    best = 0.0
+    for v in vehicles:
+        t = v.columns["timestamp"]
+        if len(t) > 1:
+            step = float(np.median(np.diff(t)))
+            if step > 0:
+                best = max(best, 1.0 / step)
+    if best <= 0:
+        return 1.0
+    digits = 2 - int(math.floor(math.log10(best)))
+    return float(round(best, digits))
+
+
+def waypoint_ned(plan: Plan, surface: float, origin: Origin) -> Any:
+    """Waypoints in the origin's NED frame. A depth is taken below ``surface`` (the
+    vehicle's first reference height), a height as it is; an altitude (the bottom is
+    not known) or no z puts the point at the surface."""
+    np = _np()
+    lat = np.array([w.lat for w in plan.waypoints])
+    lon = np.array([w.lon for w in plan.waypoints])
+    h = np.array(
+        [
+            surface - w.z if w.z_units == _Z_DEPTH else (w.z if w.z_units == _Z_HEIGHT else surface)
+            for w in plan.waypoints
+        ]
+    )
+    return np.asarray((ecef(lat, lon, h) - origin.point) @ origin.axes.T)
+
+
+# -- the stage -------------------------------------------------------------------------------------
+
+
+@dataclass
+class StageInfo:
+    path: Path
+    vehicles: dict[str, int]
+    rate: float
+    t0: float
+    end: float
+    origin: tuple[float, float, float]
+    plans: int
+
+
+#: row-vector (USD) matrix taking NED (x north, y east, z down) to ENU (x east, y north, z up)
+NED_TO_ENU = (
+    (0.0, 1.0, 0.0, 0.0),
+    (1.0, 0.0, 0.0, 0.0),
+    (0.0, 0.0, -1.0, 0.0),
+    (0.0,) * 3 + (1.0,),
+)
+
+_COLOURS = (
+    (0.12, 0.47, 0.71),
+    (1.0, 0.5, 0.05),
+    (0.17, 0.63, 0.17),
+    (0.84, 0.15, 0.16),
+    (0.58, 0.4, 0.74),
+    (0.55, 0.34, 0.29),
+    (0.89, 0.47, 0.76),
+    (0.5, 0.5, 0.5),
+)
+
+
+def colour(i: int) -> tuple[float, float, float]:
+    return _COLOURS[i % len(_COLOURS)]
+
+
+def _pxr() -> Any:
+    try:
+        from pxr import Gf, Sdf, Vt
+    except ImportError:
+        raise lib.LogCommandError(USD_HINT) from None
+    return Gf, Sdf, Vt
+
+
+def write_stage(
+    mission: Mission,
+    out: Path,
+    *,
+    rate: float | None = None,
+    origin: Origin | None = None,
+    gap: float = 30.0,
+) -> StageInfo:
+    """The mission as a stage in ``out`` (``.usda``, ``.usdc`` or ``.usd``, crate)."""
+    np = _np()
+    Gf, Sdf, Vt = _pxr()
+    vehicles = [v for v in mission.vehicles if len(v)]
+    if not vehicles:
+        where = ", ".join(mission.logs) or "the logs"
+        raise lib.LogCommandError(f"{where}: no EstimatedState in it: no vehicle to place")
+    if not out.name.endswith((".usda", ".usdc", ".usd")):
+        raise lib.LogCommandError(f"{out}: the stage's name ends in .usda, .usdc or .usd")
+    if rate is not None and not (rate > 0 and math.isfinite(rate)):
+        raise lib.LogCommandError(f"--rate {rate}: expected a positive number")
+    if not (gap > 0):
+        raise lib.LogCommandError(f"--gap {gap}: expected a positive number of seconds")
+    rate = rate or densest_rate(vehicles)
+    origin = origin or first_origin(vehicles)
+    t0 = min(float(v.columns["timestamp"][0]) for v in vehicles)
+    end = max(float(v.columns["timestamp"][-1]) - t0 for v in vehicles) * rate
+
+    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}{out.suffix}")
+    layer = Sdf.Layer.CreateNew(str(tmp))
+    if layer is None:
+        raise lib.LogCommandError(f"{out}: cannot write it")
+    names = Sdf.ValueTypeNames
+    counts: dict[str, int] = {}
+
+    def prim(parent: Any, name: str, type_name: str) -> Any:
+        spec = Sdf.PrimSpec(parent, name, Sdf.SpecifierDef, type_name)
+        return spec
+
+    def attr(
+        spec: Any,
+        name: str,
+        type_: Any,
+        value: Any = None,
+        *,
+        custom: bool = False,
+        uniform: bool = False,
+    ) -> Any:
+        a = Sdf.AttributeSpec(
+            spec,
+            name,
+            type_,
+            Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying,
+            custom,
+        )
+        if value is not None:
+            a.default = value
+        return a
+
+    def ops(spec: Any, order: Sequence[str]) -> None:
+        attr(spec, "xformOpOrder", names.TokenArray, Vt.TokenArray(list(order)), uniform=True)
+
+    try:
+        with Sdf.ChangeBlock():
+            layer.defaultPrim = "World"
+            world = Sdf.PrimSpec(layer, "World", Sdf.SpecifierDef, "Xform")
+            ned = prim(world, "NED", "Xform")
+            attr(ned, "xformOp:transform", names.Matrix4d, Gf.Matrix4d(*NED_TO_ENU))
+            ops(ned, ["xformOp:transform"])
+            ned.customData = {"imc": {"frame": "NED (x north, y east, z down) at the origin"}}
+            groups = {n: prim(ned, n, "Scope") for n in ("Vehicles", "Tracks")}
+            surface: dict[int, float] = {}
+            for i, v in enumerate(vehicles):
+                cols = v.columns
+                t = cols["timestamp"]
+                tc = ((t - t0) * rate).tolist()
+                pos = local_ned(cols, origin)
+                quat = quaternions(cols["phi"], cols["theta"], cols["psi"])
+                surface[v.src] = float(cols["height"][0])
+                vp = prim(groups["Vehicles"], v.name, "Xform")
+                vp.customData = {"imc": {"src": v.src, "samples": len(v)}}
+                tr = attr(vp, "xformOp:translate", names.Double3)
+                orient = attr(vp, "xformOp:orient", names.Quatd)
+                ops(vp, ["xformOp:translate", "xformOp:orient"])
+                depth = attr(vp, "imc:depth", names.Float, custom=True)
+                alt = attr(vp, "imc:altitude", names.Float, custom=True)
+                sog = attr(vp, "imc:speedOverGround", names.Float, custom=True)
+                speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
+                st = layer.SetTimeSample
+                for path, values in (
+                    (tr.path, Vt.Vec3dArray.FromNumpy(np.ascontiguousarray(pos))),
+                    (
+                        orient.path,
+                        Vt.QuatdArray.FromNumpy(np.ascontiguousarray(quat[:, [1, 2, 3, 0]])),
+                    ),
+                    (depth.path, cols["depth"].tolist()),
+                    (alt.path, cols["alt"].tolist()),
+                    (sog.path, speed.tolist()),
+                ):
+                    for c, x in zip(tc, values, strict=True):
+                        st(path, c, x)
+                attr(
+                    vp,
+                    "imc:timeCode",
+                    names.DoubleArray,
+                    Vt.DoubleArray.FromNumpy(np.asarray(tc)),
+                    custom=True,
+                )
+                for k in ("timestamp", *FIELDS):
+                    typ, arr = (
+                        (names.DoubleArray, Vt.DoubleArray)
+                        if k in ("timestamp", "lat", "lon")
+                        else (names.FloatArray, Vt.FloatArray)
+                    )
+                    data = np.ascontiguousarray(
+                        cols[k], dtype=np.float64 if arr is Vt.DoubleArray else np.float32
+                    )
+                    attr(vp, f"imc:EstimatedState:{k}", typ, arr.FromNumpy(data), custom=True)
+                _proxy(prim, attr, names, Vt, Gf, vp, colour(i))
+                # the track
+                counts_ = segments(t, gap)
+                tk = prim(groups["Tracks"], v.name, "BasisCurves")
+                attr(tk, "type", names.Token, "linear", uniform=True)
+                attr(tk, "curveVertexCounts", names.IntArray, Vt.IntArray(counts_))
+                pts = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(pos, dtype=np.float32))
+                attr(tk, "points", names.Point3fArray, pts)
+                attr(tk, "widths", names.FloatArray, Vt.FloatArray([0.2]))
+                tk.customData = {"imc": {"src": v.src}}
+                w = tk.attributes["widths"]
+                w.SetInfo("interpolation", "constant")
+                dc = attr(
+                    tk,
+                    "primvars:displayColor",
+                    names.Color3fArray,
+                    Vt.Vec3fArray([Gf.Vec3f(*colour(i))]),
+                )
+                dc.SetInfo("interpolation", "constant")
+                lo, hi = pos.min(axis=0), pos.max(axis=0)
+                attr(
+                    tk,
+                    "extent",
+                    names.Float3Array,
+                    Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())]),
+                )
+                counts[v.name] = len(v)
+            by_src = {v.src: (i, v) for i, v in enumerate(vehicles)}
+            plans = [p for p in mission.plans if p.src in by_src]
+            if plans:
+                pg = prim(ned, "Plans", "Scope")
+                used: set[str] = set()
+                for p in plans:
+                    i, v = by_src[p.src]
+                    name = prim_name(f"{v.name}_{p.plan_id}")
+                    while name in used:
+                        name += "_"
+                    used.add(name)
+                    wp = waypoint_ned(p, surface[p.src], origin)
+                    pp = prim(pg, name, "Xform")
+                    pp.customData = {"imc": {"src": p.src, "plan_id": p.plan_id}}
+                    pts3 = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(wp, dtype=np.float32))
+                    lo, hi = wp.min(axis=0), wp.max(axis=0)
+                    ext = Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())])
+                    colr = Vt.Vec3fArray([Gf.Vec3f(*colour(i))])
+                    ps = prim(pp, "Waypoints", "Points")
+                    attr(ps, "points", names.Point3fArray, pts3)
+                    attr(ps, "widths", names.FloatArray, Vt.FloatArray([1.0])).SetInfo(
+                        "interpolation", "constant"
+                    )
+                    attr(ps, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
+                        "interpolation", "constant"
+                    )
+                    attr(ps, "extent", names.Float3Array, ext)
+                    attr(
+                        ps,
+                        "imc:maneuverId",
+                        names.StringArray,
+                        Vt.StringArray([w.maneuver_id for w in p.waypoints]),
+                        custom=True,
+                    )
+                    attr(
+                        ps,
+                        "imc:maneuver",
+                        names.StringArray,
+                        Vt.StringArray([w.maneuver for w in p.waypoints]),
+                        custom=True,
+                    )
+                    pc = prim(pp, "Path", "BasisCurves")
+                    attr(pc, "type", names.Token, "linear", uniform=True)
+                    attr(pc, "curveVertexCounts", names.IntArray, Vt.IntArray([len(p.waypoints)]))
+                    attr(pc, "points", names.Point3fArray, pts3)
+                    attr(pc, "widths", names.FloatArray, Vt.FloatArray([0.1])).SetInfo(
+                        "interpolation", "constant"
+                    )
+                    attr(pc, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
+                        "interpolation", "constant"
+                    )
+                    attr(pc, "extent", names.Float3Array, ext)
+            root = layer.pseudoRoot
+            root.SetInfo("upAxis", "Z")
+            root.SetInfo("metersPerUnit", 1.0)
+            layer.timeCodesPerSecond = rate
+            layer.framesPerSecond = rate
+            layer.startTimeCode = 0.0
+            layer.endTimeCode = end
+            layer.customLayerData = {
+                "imc": {
+                    "t0": t0,
+                    "rate": rate,
+                    "origin": {
+                        "lat": math.degrees(origin.lat),
+                        "lon": math.degrees(origin.lon),
+                        "height": origin.height,
+                    },
+                    "logs": Vt.StringArray(mission.logs),
+                    "gap": gap,
+                }
+            }
+        if not layer.Save():
+            raise lib.LogCommandError(f"{out}: cannot write it")
+        del layer
+        os.replace(tmp, out)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return StageInfo(
+        out,
+        counts,
+        rate,
+        t0,
+        end,
+        (math.degrees(origin.lat), math.degrees(origin.lon), origin.height),
+        len(plans),
+    )
+
+
+def _proxy(
+    prim: Any, attr: Any, names: Any, Vt: Any, Gf: Any, parent: Any, rgb: tuple[float, float, float]
+) -> None:
+    """A capsule 1.6 m long along the body's x axis and a fin on its top (body -z)."""
+    colr = Vt.Vec3fArray([Gf.Vec3f(*rgb)])
+    proxy = prim(parent, "Proxy", "Xform")
+    body = prim(proxy, "Body", "Capsule")
+    attr(body, "axis", names.Token, "X", uniform=True)
+    attr(body, "height", names.Double, 1.4)
+    attr(body, "radius", names.Double, 0.1)
+    attr(
+        body,
+        "extent",
+        names.Float3Array,
+        Vt.Vec3fArray([Gf.Vec3f(-0.8, -0.1, -0.1), Gf.Vec3f(0.8, 0.1, 0.1)]),
+    )
+    attr(body, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
+        "interpolation", "constant"
+    )
+    fin = prim(proxy, "Fin", "Cube")
+    attr(fin, "size", names.Double, 1.0)
+    attr(fin, "xformOp:translate", names.Double3, Gf.Vec3d(-0.5, 0.0, -0.17))
+    attr(fin, "xformOp:scale", names.Float3, Gf.Vec3f(0.2, 0.02, 0.15))
+    attr(
+        fin,
+        "xformOpOrder",
+        names.TokenArray,
+        Vt.TokenArray(["xformOp:translate", "xformOp:scale"]),
+        uniform=True,
+    )
+    attr(
+        fin,
+        "extent",
+        names.Float3Array,
+        Vt.Vec3fArray([Gf.Vec3f(-0.5, -0.5, -0.5), Gf.Vec3f(0.5, 0.5, 0.5)]),
+    )
+    attr(fin, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
+        "interpolation", "constant"
+    )
