@@ -1,0 +1,390 @@
+"""`imcgen log usd` and `imcgen log plot`: a log's vehicles as an OpenUSD stage and a picture.
+
+The stage is opened with pxr.Usd and every vehicle's world transform at its sampled
+times is compared with the pose computed here, with this file's own WGS-84 and
+rotation code, from each EstimatedState's lat/lon/height, x/y/z and phi/theta/psi.
+Logs: the genuine DUNE logs of ../shared/logs (a Goto and a YoYo), and a log of three
+vehicles made with the encoders (a reference point moved mid-log, a gap, attitudes
+over the whole circle, names that are not prim names)."""
+
+from __future__ import annotations
+
+import gzip
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from conftest import ROOT, SHARED
+
+np = pytest.importorskip("numpy")
+Usd = pytest.importorskip("pxr.Usd")
+from pxr import UsdGeom  # noqa: E402
+
+LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
+IDLE = LOGS / "082353"
+ROWS = LOGS / "082435_rows"
+
+# -- this test's own geodesy and rotations ---------------------------------------------------------
+
+A = 6378137.0
+F = 1 / 298.257223563
+E2 = F * (2 - F)
+
+
+def to_ecef(lat: float, lon: float, h: float) -> np.ndarray:
+    n = A / math.sqrt(1 - E2 * math.sin(lat) ** 2)
+    return np.array(
+        [
+            (n + h) * math.cos(lat) * math.cos(lon),
+            (n + h) * math.cos(lat) * math.sin(lon),
+            (n * (1 - E2) + h) * math.sin(lat),
+        ]
+    )
+
+
+def ned_to_ecef(lat: float, lon: float) -> np.ndarray:
+    """Columns: north, east, down at (lat, lon), in ECEF."""
+    sl, cl, so, co = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
+    return np.array([[-sl * co, -so, -cl * co], [-sl * so, co, -cl * so], [cl, 0.0, -sl]])
+
+
+def to_geodetic(p: np.ndarray) -> tuple[float, float, float]:
+    """ECEF to geodetic by Newton's method on the latitude (not the code's iteration)."""
+    x, y, z = p
+    lon = math.atan2(y, x)
+    r = math.hypot(x, y)
+    lat = math.atan2(z, r)
+    for _ in range(50):
+        n = A / math.sqrt(1 - E2 * math.sin(lat) ** 2)
+        h = r / math.cos(lat) - n
+        new = math.atan2(z, r * (1 - E2 * n / (n + h)))
+        if abs(new - lat) < 1e-15:
+            break
+        lat = new
+    n = A / math.sqrt(1 - E2 * math.sin(lat) ** 2)
+    return lat, lon, r / math.cos(lat) - n
+
+
+def rot_zyx(phi: float, theta: float, psi: float) -> np.ndarray:
+    def rx(a: float) -> np.ndarray:
+        return np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+
+    def ry(a: float) -> np.ndarray:
+        return np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+
+    def rz(a: float) -> np.ndarray:
+        return np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+
+    return rz(psi) @ ry(theta) @ rx(phi)
+
+
+T_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])  # NED to ENU
+
+
+class Frame:
+    def __init__(self, lat: float, lon: float, h: float) -> None:
+        self.p0 = to_ecef(lat, lon, h)
+        self.r0 = ned_to_ecef(lat, lon)
+
+    @classmethod
+    def first(cls, s: dict[str, float]) -> Frame:
+        p = to_ecef(s["lat"], s["lon"], s["height"]) + ned_to_ecef(s["lat"], s["lon"]) @ [
+            s["x"],
+            s["y"],
+            s["z"],
+        ]
+        return cls(*to_geodetic(p))
+
+    def pose(self, s: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        """(position, rotation) in the stage's ENU world frame."""
+        p = to_ecef(s["lat"], s["lon"], s["height"]) + ned_to_ecef(s["lat"], s["lon"]) @ [
+            s["x"],
+            s["y"],
+            s["z"],
+        ]
+        ned = self.r0.T @ (p - self.p0)
+        return T_ENU @ ned, T_ENU @ rot_zyx(s["phi"], s["theta"], s["psi"])
+
+
+def check_poses(
+    prim: Any, samples: list[dict[str, float]], frame: Frame, t0: float, rate: float
+) -> None:
+    xf = UsdGeom.Xformable(prim)
+    times = xf.GetTimeSamples()
+    assert len(times) == len(samples)
+    worst_p = worst_r = 0.0
+    for s in samples[:: max(1, len(samples) // 300)] + samples[-1:]:
+        tc = (s["timestamp"] - t0) * rate
+        m = np.array(xf.ComputeLocalToWorldTransform(Usd.TimeCode(tc)))
+        pos, rot = frame.pose(s)
+        worst_p = max(worst_p, float(np.abs(m[3, :3] - pos).max()))
+        worst_r = max(worst_r, float(np.abs(m[:3, :3].T - rot).max()))
+    assert worst_p < 1e-3, worst_p
+    assert worst_r < 1e-6, worst_r
+
+
+# -- running the command ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def env(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
+    e = dict(os.environ)
+    e["PYTHONPATH"] = str(ROOT / "generator")
+    e["XDG_CACHE_HOME"] = str(tmp_path_factory.mktemp("cache"))
+    return e
+
+
+def run(env: dict[str, str], *args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "imcgen", "log", *args],
+        capture_output=True,
+        env=env,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+
+
+@pytest.fixture(scope="module")
+def pkg(env: dict[str, str]) -> Any:
+    """The package of the genuine logs' spec, generated into the test's cache."""
+    old = os.environ.get("XDG_CACHE_HOME")
+    os.environ["XDG_CACHE_HOME"] = env["XDG_CACHE_HOME"]
+    try:
+        from imcgen import log as lib
+
+        return lib.package_for(gzip.decompress((ROWS / "IMC.xml.gz").read_bytes()), "test")
+    finally:
+        if old is None:
+            del os.environ["XDG_CACHE_HOME"]
+        else:
+            os.environ["XDG_CACHE_HOME"] = old
+
+
+def samples_of(pkg: Any, *logs: Path) -> dict[int, list[dict[str, float]]]:
+    """Every EstimatedState per source, decoded one by one, in time order."""
+    out: dict[int, list[dict[str, float]]] = {}
+    for log in logs:
+        for m in pkg.lsf.open(log).messages("EstimatedState"):
+            f = m.to_json()["fields"]
+            out.setdefault(m.src, []).append({**f, "timestamp": m.timestamp})
+    for v in out.values():
+        v.sort(key=lambda s: s["timestamp"])
+    return out
+
+
+def gaps(samples: list[dict[str, float]], gap: float) -> list[int]:
+    counts, n = [], 1
+    for a, b in zip(samples, samples[1:], strict=False):
+        if b["timestamp"] - a["timestamp"] > gap:
+            counts.append(n)
+            n = 0
+        n += 1
+    return counts + [n]
+
+
+# -- the genuine logs ------------------------------------------------------------------------------
+
+
+def test_genuine_logs(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    out = tmp_path / "mission.usdc"
+    r = run(env, "usd", str(ROWS), str(IDLE), "-o", str(out), "--gap", "0.052")
+    assert r.returncode == 0, r.stderr
+    stage = Usd.Stage.Open(str(out))
+    assert UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.z
+    assert UsdGeom.GetStageMetersPerUnit(stage) == 1.0
+    assert stage.GetTimeCodesPerSecond() == 20.0  # DUNE's EstimatedState here: 20 Hz
+    assert stage.GetDefaultPrim().GetPath() == "/World"
+    samples = samples_of(pkg, IDLE, ROWS)
+    counts = [
+        json.loads((d / "counts.json").read_text())["counts"]["EstimatedState"]
+        for d in (IDLE, ROWS)
+    ]
+    assert list(samples) == [0x1E] and len(samples[0x1E]) == sum(counts) == 2289
+    s = samples[0x1E]
+    t0 = s[0]["timestamp"]
+    assert stage.GetStartTimeCode() == 0
+    assert stage.GetEndTimeCode() == pytest.approx((s[-1]["timestamp"] - t0) * 20)
+    prim = stage.GetPrimAtPath("/World/NED/Vehicles/lauv_xplore_1")
+    assert prim.IsValid()
+    check_poses(prim, s, Frame.first(s[0]), t0, 20.0)
+    # depth, altitude and speed at a sampled time; the raw values as arrays
+    k = 1500
+    tc = (s[k]["timestamp"] - t0) * 20
+    assert prim.GetAttribute("imc:depth").Get(tc) == pytest.approx(s[k]["depth"], abs=1e-6)
+    assert prim.GetAttribute("imc:altitude").Get(tc) == pytest.approx(s[k]["alt"], abs=1e-6)
+    speed = math.sqrt(s[k]["u"] ** 2 + s[k]["v"] ** 2 + s[k]["w"] ** 2)
+    assert prim.GetAttribute("imc:speedOverGround").Get(tc) == pytest.approx(speed, rel=1e-6)
+    assert prim.GetAttribute("imc:depth").GetNumTimeSamples() == 2289
+    assert list(prim.GetAttribute("imc:EstimatedState:psi").Get())[k] == pytest.approx(s[k]["psi"])
+    assert max(prim.GetAttribute("imc:EstimatedState:depth").Get()) > 2.5  # the YoYo to 3 m
+    # the track split where EstimatedState stops longer than 0.052 s (DUNE: 20 Hz)
+    curve = UsdGeom.BasisCurves(stage.GetPrimAtPath("/World/NED/Tracks/lauv_xplore_1"))
+    got = list(curve.GetCurveVertexCountsAttr().Get())
+    assert got == gaps(s, 0.052) and len(got) >= 2 and sum(got) == 2289
+    assert curve.GetTypeAttr().Get() == "linear"
+    # the executed plan's waypoints: a Goto, ten YoYos and a PopUp
+    pts = UsdGeom.Points(stage.GetPrimAtPath("/World/NED/Plans/lauv_xplore_1_rows/Waypoints"))
+    assert len(pts.GetPointsAttr().Get()) == 12
+    assert list(pts.GetPrim().GetAttribute("imc:maneuver").Get())[:2] == ["Goto", "YoYo"]
+    # the default gap (30 s) keeps one curve; a .usda stage too
+    out2 = tmp_path / "mission.usda"
+    r = run(env, "usd", str(LOGS), "-o", str(out2))
+    assert r.returncode == 0, r.stderr
+    st2 = Usd.Stage.Open(str(out2))
+    c2 = UsdGeom.BasisCurves(st2.GetPrimAtPath("/World/NED/Tracks/lauv_xplore_1"))
+    assert list(c2.GetCurveVertexCountsAttr().Get()) == [2289]
+
+
+# -- a log of several vehicles made with the encoders ----------------------------------------------
+
+
+def make_fleet(pkg: Any, folder: Path) -> None:
+    imc = pkg.module
+    xml = gzip.decompress((ROWS / "IMC.xml.gz").read_bytes())
+    rnd = np.random.default_rng(19)
+    msgs = []
+    names = {0x10: "auv-1", 0x11: "2nd boat", 0x12: "auv-1"}  # invalid names, one twice
+    t_start = 1.8e9
+    for src, name in names.items():
+        msgs.append(imc.Announce(sys_name=name, timestamp=t_start - 1, src=src))
+    base = {0x10: (41.18, -8.70, 0.0), 0x11: (41.19, -8.69, 2.0), 0x12: (-33.9, 151.2, -1.0)}
+    rate = {0x10: 5.0, 0x11: 2.0, 0x12: 10.0}
+    for src in names:
+        lat, lon, h = (math.radians(base[src][0]), math.radians(base[src][1]), base[src][2])
+        n = 400
+        ts = t_start + np.arange(n) / rate[src]
+        if src == 0x11:
+            ts[200:] += 60.0  # a gap of a minute
+        x = np.cumsum(rnd.normal(1.0, 0.3, n))
+        y = np.cumsum(rnd.normal(0.5, 0.3, n))
+        z = np.abs(np.cumsum(rnd.normal(0, 0.1, n)))
+        ref = [lat, lon, h]
+        for i in range(n):
+            xi, yi, zi = float(x[i]), float(y[i]), float(z[i])
+            if src == 0x10 and i >= 250:
+                # DUNE moved the reference point to where the vehicle was at sample 250
+                if i == 250:
+                    p = to_ecef(lat, lon, h) + ned_to_ecef(lat, lon) @ [x[250], y[250], z[250]]
+                    ref = list(to_geodetic(p))
+                xi, yi, zi = xi - float(x[250]), yi - float(y[250]), zi - float(z[250])
+            msgs.append(
+                imc.EstimatedState(
+                    lat=ref[0],
+                    lon=ref[1],
+                    height=ref[2],
+                    x=xi,
+                    y=yi,
+                    z=zi,
+                    phi=float(rnd.uniform(-math.pi, math.pi)),
+                    theta=float(rnd.uniform(-1.5, 1.5)),
+                    psi=float(rnd.uniform(-math.pi, math.pi)),
+                    u=1.0,
+                    v=0.1,
+                    w=-0.2,
+                    depth=zi,
+                    alt=5.0,
+                    timestamp=float(ts[i]),
+                    src=src,
+                )
+            )
+    msgs.sort(key=lambda m: m.timestamp)
+    with pkg.lsf.LogWriter(folder, folder=True, spec=xml) as w:
+        w.write_all(msgs)
+
+
+def test_fleet(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    log = tmp_path / "fleet"
+    make_fleet(pkg, log)
+    out = tmp_path / "fleet.usd"
+    r = run(env, "usd", str(log), "-o", str(out), "--rate", "10")
+    assert r.returncode == 0, r.stderr
+    stage = Usd.Stage.Open(str(out))
+    assert UsdGeom.GetStageUpAxis(stage) == "Z" and stage.GetTimeCodesPerSecond() == 10
+    samples = samples_of(pkg, log)
+    t0 = min(v[0]["timestamp"] for v in samples.values())
+    first = min(samples.values(), key=lambda v: v[0]["timestamp"])[0]
+    frame = Frame.first(first)
+    paths = {0x10: "auv_1", 0x11: "_2nd_boat", 0x12: "auv_1_2"}
+    for src, name in paths.items():
+        prim = stage.GetPrimAtPath(f"/World/NED/Vehicles/{name}")
+        assert prim.IsValid(), name
+        assert prim.GetCustomDataByKey("imc")["src"] == src
+        check_poses(prim, samples[src], frame, t0, 10.0)
+        curve = UsdGeom.BasisCurves(stage.GetPrimAtPath(f"/World/NED/Tracks/{name}"))
+        assert list(curve.GetCurveVertexCountsAttr().Get()) == gaps(samples[src], 30.0)
+    c = UsdGeom.BasisCurves(stage.GetPrimAtPath("/World/NED/Tracks/_2nd_boat"))
+    assert list(c.GetCurveVertexCountsAttr().Get()) == [200, 200]
+    # the reference point moved, the track did not jump
+    pts = np.array(
+        UsdGeom.BasisCurves(stage.GetPrimAtPath("/World/NED/Tracks/auv_1")).GetPointsAttr().Get()
+    )
+    steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    assert steps[249] < 3.0 and steps.max() < 5.0, steps[245:255]
+    # an origin given: the first sample of vehicle 0x12 (Sydney) at the origin
+    s = samples[0x12][0]
+    out2 = tmp_path / "sydney.usda"
+    origin = f"{math.degrees(s['lat'])!r},{math.degrees(s['lon'])!r},{s['height']!r}"
+    r = run(env, "usd", str(log), "-o", str(out2), f"--origin={origin}", "--rate", "10")
+    assert r.returncode == 0, r.stderr
+    st2 = Usd.Stage.Open(str(out2))
+    prim = st2.GetPrimAtPath("/World/NED/Vehicles/auv_1_2")
+    check_poses(prim, samples[0x12], Frame(s["lat"], s["lon"], s["height"]), t0, 10.0)
+
+
+def test_plot(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    from matplotlib import image
+
+    log = tmp_path / "fleet"
+    make_fleet(pkg, log)
+    out = tmp_path / "tracks.png"
+    r = run(env, "plot", str(log), "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    img = image.imread(str(out))[:, :, :3]
+    from imcgen.logusd import colour
+
+    for i in range(3):  # each vehicle's colour is drawn
+        hit = np.all(np.abs(img - np.array(colour(i))) < 0.02, axis=-1)
+        assert hit.sum() > 200, (i, hit.sum())
+    svg = tmp_path / "rows.svg"
+    r = run(env, "plot", str(ROWS), "-o", str(svg))
+    assert r.returncode == 0, r.stderr
+    assert svg.read_text().count("<path") > 10
+
+
+def test_no_estimated_state_and_bad_input(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    imc = pkg.module
+    xml = gzip.decompress((ROWS / "IMC.xml.gz").read_bytes())
+    log = tmp_path / "quiet"
+    with pkg.lsf.LogWriter(log, folder=True, spec=xml) as w:
+        w.write(imc.Announce(sys_name="idle", timestamp=1.0, src=5))
+    for cmd, name in (("usd", "m.usdc"), ("plot", "t.png")):
+        r = run(env, cmd, str(log), "-o", str(tmp_path / name))
+        assert r.returncode == 1
+        assert "no EstimatedState" in r.stderr and "Traceback" not in r.stderr
+        assert not (tmp_path / name).exists()
+    r = run(env, "usd", str(ROWS), "-o", str(tmp_path / "m.txt"))
+    assert r.returncode == 1 and ".usda, .usdc or .usd" in r.stderr
+    r = run(env, "usd", str(ROWS), "-o", str(tmp_path / "m.usda"), "--origin", "1,2")
+    assert r.returncode == 1 and "LAT,LON,HEIGHT" in r.stderr
+    # without usd-core (or matplotlib): how to get it
+    for cmd, name, hint in (("usd", "m.usda", "imcgen[usd]"), ("plot", "t.png", "imcgen[plot]")):
+        code = (
+            "import sys; sys.modules['pxr'] = None; sys.modules['matplotlib'] = None; "
+            "from imcgen.cli import main; sys.exit(main())"
+        )
+        r = subprocess.run(
+            [sys.executable, "-c", code, "log", cmd, str(ROWS), "-o", str(tmp_path / name)],
+            capture_output=True,
+            env=env,
+            text=True,
+            timeout=600,
+            check=False,
+        )
+        assert r.returncode == 1, r.stderr
+        assert hint in r.stderr and "Traceback" not in r.stderr
