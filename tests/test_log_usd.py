@@ -23,7 +23,9 @@ from conftest import ROOT, SHARED
 
 np = pytest.importorskip("numpy")
 Usd = pytest.importorskip("pxr.Usd")
-from pxr import UsdGeom  # noqa: E402
+import itertools
+
+from pxr import UsdGeom
 
 LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
 IDLE = LOGS / "082353"
@@ -180,7 +182,7 @@ def samples_of(pkg: Any, *logs: Path) -> dict[int, list[dict[str, float]]]:
 
 def gaps(samples: list[dict[str, float]], gap: float) -> list[int]:
     counts, n = [], 1
-    for a, b in zip(samples, samples[1:], strict=False):
+    for a, b in itertools.pairwise(samples):
         if b["timestamp"] - a["timestamp"] > gap:
             counts.append(n)
             n = 0

@@ -196,7 +196,7 @@ def read_mission(paths: Sequence[Path], spec: Path | None = None) -> Mission:
         if key in seen:
             continue
         seen.add(key)
-        if key in specs and specs[key]:
+        if specs.get(key):
             mission.plans.append(Plan(key[0], key[1], specs[key]))
     return mission
 
@@ -237,10 +237,10 @@ def _waypoints(spec: Any) -> list[Waypoint]:
     for t in getattr(spec, "transitions", []):
         nexts.setdefault(t.source_man, t.dest_man)
     order: list[str] = []
-    cur: str | None = spec.start_man_id
+    cur = str(spec.start_man_id)
     while cur in mans and cur not in order:
         order.append(cur)
-        cur = nexts.get(cur)
+        cur = nexts.get(cur, "")
     order += [k for k in mans if k not in order]
     out: list[Waypoint] = []
     for k in order:
@@ -409,7 +409,7 @@ def densest_rate(vehicles: Sequence[Vehicle]) -> float:
                 best = max(best, 1.0 / step)
     if best <= 0:
         return 1.0
-    digits = 2 - int(math.floor(math.log10(best)))
+    digits = 2 - math.floor(math.log10(best))
     return float(round(best, digits))
 
 
