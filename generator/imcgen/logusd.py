@@ -42,8 +42,10 @@ from __future__ import annotations
 import math
 import os
 import re
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from itertools import repeat
 from pathlib import Path
 from typing import Any
 
@@ -482,8 +484,14 @@ def write_stage(
     rate: float | None = None,
     origin: Origin | None = None,
     gap: float = 30.0,
+    timings: dict[str, float] | None = None,
 ) -> StageInfo:
-    """The mission as a stage in ``out`` (``.usda``, ``.usdc`` or ``.usd``, crate)."""
+    """The mission as a stage in ``out`` (``.usda``, ``.usdc`` or ``.usd``, crate).
+    ``timings``, when given, gets the seconds spent computing the samples
+    (``compute``), authoring them (``author``) and saving the layer (``save``)."""
+    import time
+
+    clock = {"compute": 0.0, "author": 0.0, "save": 0.0}
     np = _np()
     Gf, Sdf, Vt = _pxr()
     vehicles = [v for v in mission.vehicles if len(v)]
@@ -549,8 +557,12 @@ def write_stage(
                 cols = v.columns
                 t = cols["timestamp"]
                 tc = ((t - t0) * rate).tolist()
+                mark = time.perf_counter()
                 pos = local_ned(cols, origin)
                 quat = quaternions(cols["phi"], cols["theta"], cols["psi"])
+                speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
+                clock["compute"] += time.perf_counter() - mark
+                mark = time.perf_counter()
                 surface[v.src] = float(cols["height"][0])
                 vp = prim(groups["Vehicles"], v.name, "Xform")
                 vp.customData = {"imc": {"src": v.src, "samples": len(v)}}
@@ -560,7 +572,6 @@ def write_stage(
                 depth = attr(vp, "imc:depth", names.Float, custom=True)
                 alt = attr(vp, "imc:altitude", names.Float, custom=True)
                 sog = attr(vp, "imc:speedOverGround", names.Float, custom=True)
-                speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
                 st = layer.SetTimeSample
                 for path, values in (
                     (tr.path, Vt.Vec3dArray.FromNumpy(np.ascontiguousarray(pos))),
@@ -572,8 +583,8 @@ def write_stage(
                     (alt.path, cols["alt"].tolist()),
                     (sog.path, speed.tolist()),
                 ):
-                    for c, x in zip(tc, values, strict=True):
-                        st(path, c, x)
+                    # one Sdf call per sample, driven from C (map), not a Python loop
+                    deque(map(st, repeat(path, len(tc)), tc, values), maxlen=0)
                 attr(
                     vp,
                     "imc:timeCode",
@@ -592,6 +603,7 @@ def write_stage(
                     )
                     attr(vp, f"imc:EstimatedState:{k}", typ, arr.FromNumpy(data), custom=True)
                 _proxy(prim, attr, names, Vt, Gf, vp, colour(i))
+                clock["author"] += time.perf_counter() - mark
                 # the track
                 counts_ = segments(t, gap)
                 tk = prim(groups["Tracks"], v.name, "BasisCurves")
@@ -690,9 +702,13 @@ def write_stage(
                     "gap": gap,
                 }
             }
+        mark = time.perf_counter()
         if not layer.Save():
             raise lib.LogCommandError(f"{out}: cannot write it")
         del layer
+        clock["save"] = time.perf_counter() - mark
+        if timings is not None:
+            timings.update(clock)
         os.replace(tmp, out)
     finally:
         if tmp.exists():
