@@ -510,7 +510,11 @@ def write_stage(
     end = max(float(v.columns["timestamp"][-1]) - t0 for v in vehicles) * rate
 
     tmp = out.with_name(f".{out.name}.tmp{os.getpid()}{out.suffix}")
-    layer = Sdf.Layer.CreateNew(str(tmp))
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        layer = Sdf.Layer.CreateNew(str(tmp))
+    except (OSError, RuntimeError) as e:  # Tf.ErrorException is a RuntimeError
+        raise lib.LogCommandError(f"{out}: cannot write it ({str(e).strip()[:200]})") from None
     if layer is None:
         raise lib.LogCommandError(f"{out}: cannot write it")
     names = Sdf.ValueTypeNames
