@@ -246,7 +246,8 @@ def test_genuine_logs(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
 # -- a log of several vehicles made with the encoders ----------------------------------------------
 
 
-def make_fleet(pkg: Any, folder: Path) -> None:
+def make_fleet(pkg: Any, folder: Path, far: bool = True) -> None:
+    """Three vehicles; with ``far`` the third off Sydney, else beside the others."""
     imc = pkg.module
     xml = gzip.decompress((ROWS / "IMC.xml.gz").read_bytes())
     rnd = np.random.default_rng(19)
@@ -256,6 +257,8 @@ def make_fleet(pkg: Any, folder: Path) -> None:
     for src, name in names.items():
         msgs.append(imc.Announce(sys_name=name, timestamp=t_start - 1, src=src))
     base = {0x10: (41.18, -8.70, 0.0), 0x11: (41.19, -8.69, 2.0), 0x12: (-33.9, 151.2, -1.0)}
+    if not far:
+        base[0x12] = (41.185, -8.705, 0.0)
     rate = {0x10: 5.0, 0x11: 2.0, 0x12: 10.0}
     for src in names:
         lat, lon, h = (math.radians(base[src][0]), math.radians(base[src][1]), base[src][2])
@@ -289,7 +292,7 @@ def make_fleet(pkg: Any, folder: Path) -> None:
                     u=1.0,
                     v=0.1,
                     w=-0.2,
-                    depth=zi,
+                    depth=float(z[i]),
                     alt=5.0,
                     timestamp=float(ts[i]),
                     src=src,
@@ -343,7 +346,7 @@ def test_plot(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     from matplotlib import image
 
     log = tmp_path / "fleet"
-    make_fleet(pkg, log)
+    make_fleet(pkg, log, far=False)
     out = tmp_path / "tracks.png"
     r = run(env, "plot", str(log), "-o", str(out))
     assert r.returncode == 0, r.stderr

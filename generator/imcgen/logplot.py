@@ -50,21 +50,21 @@ def plot(
     try:
         for i, v in enumerate(vehicles):
             rgb = logusd.colour(i)
+            # the name as announced and the id (matplotlib hides labels that start with "_")
+            label = f"{v.label or v.name} (0x{v.src:04X})"
             pos = logusd.local_ned(v.columns, origin)
             t = v.columns["timestamp"]
             north, east = pos[:, 0], pos[:, 1]
             start = 0
             for k, n in enumerate(logusd.segments(t, gap)):
                 sl = slice(start, start + n)
-                ax_map.plot(
-                    east[sl], north[sl], color=rgb, lw=1.2, label=v.name if k == 0 else None
-                )
+                ax_map.plot(east[sl], north[sl], color=rgb, lw=1.2, label=label if k == 0 else None)
                 ax_depth.plot(
                     t[sl] - t0,
                     v.columns["depth"][sl],
                     color=rgb,
                     lw=1.0,
-                    label=v.name if k == 0 else None,
+                    label=label if k == 0 else None,
                 )
                 start += n
             ax_map.plot(east[0], north[0], "o", color=rgb, ms=8, mfc="white", mew=2)
@@ -80,7 +80,7 @@ def plot(
                         lw=0.6,
                         ms=6,
                         alpha=0.7,
-                        label=f"{v.name}: plan {p.plan_id}",
+                        label=f"{label}: plan {p.plan_id}",
                     )
         ax_map.plot([], [], "o", color="k", mfc="white", mew=2, label="start")
         ax_map.plot([], [], "s", color="k", label="end")

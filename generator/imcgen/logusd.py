@@ -108,6 +108,8 @@ class Vehicle:
     src: int
     name: str
     columns: dict[str, Any]
+    #: the name as announced (``name`` is made a valid prim name from it)
+    label: str = ""
 
     def __len__(self) -> int:
         return len(self.columns["timestamp"])
@@ -191,7 +193,8 @@ def read_mission(paths: Sequence[Path], spec: Path | None = None) -> Mission:
                 "dropped (one time sample per time)"
             )
             cols = {k: v[~dup] for k, v in cols.items()}
-        mission.vehicles.append(Vehicle(s, names.get(s, f"system_0x{s:04X}"), cols))
+        label = names.get(s, f"0x{s:04X}")
+        mission.vehicles.append(Vehicle(s, names.get(s, f"system_0x{s:04X}"), cols, label))
     _unique_names(mission.vehicles)
     seen: set[tuple[int, str]] = set()
     for key in executed:
@@ -569,7 +572,9 @@ def write_stage(
                 mark = time.perf_counter()
                 surface[v.src] = float(cols["height"][0])
                 vp = prim(groups["Vehicles"], v.name, "Xform")
-                vp.customData = {"imc": {"src": v.src, "samples": len(v)}}
+                vp.customData = {
+                    "imc": {"src": v.src, "sys_name": v.label or v.name, "samples": len(v)}
+                }
                 tr = attr(vp, "xformOp:translate", names.Double3)
                 orient = attr(vp, "xformOp:orient", names.Quatd)
                 ops(vp, ["xformOp:translate", "xformOp:orient"])
