@@ -343,7 +343,7 @@ def test_fleet(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
 
 
 def test_plot(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
-    from matplotlib import image
+    image = pytest.importorskip("matplotlib.image")
 
     log = tmp_path / "fleet"
     make_fleet(pkg, log, far=False)
