@@ -23,7 +23,7 @@ std::unique_ptr<Message> TrexObservation::create() {
 }
 
 std::size_t TrexObservation::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, timeline, predicate, attributes);
+  return detail::payload_size(6, timeline, predicate, attributes);
 }
 
 bool TrexObservation::encode_fields(Writer& writer) const noexcept {
@@ -46,7 +46,7 @@ std::unique_ptr<Message> TrexCommand::create() {
 }
 
 std::size_t TrexCommand::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, goal_id, goal_xml);
+  return detail::payload_size(5, goal_id, goal_xml);
 }
 
 bool TrexCommand::encode_fields(Writer& writer) const noexcept {
@@ -69,7 +69,7 @@ std::unique_ptr<Message> TrexOperation::create() {
 }
 
 std::size_t TrexOperation::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, goal_id, token);
+  return detail::payload_size(5, goal_id, token);
 }
 
 bool TrexOperation::encode_fields(Writer& writer) const noexcept {
@@ -92,7 +92,7 @@ std::unique_ptr<Message> TrexAttribute::create() {
 }
 
 std::size_t TrexAttribute::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, name, min, max);
+  return detail::payload_size(7, name, min, max);
 }
 
 bool TrexAttribute::encode_fields(Writer& writer) const noexcept {
@@ -115,7 +115,7 @@ std::unique_ptr<Message> TrexToken::create() {
 }
 
 std::size_t TrexToken::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, timeline, predicate, attributes);
+  return detail::payload_size(6, timeline, predicate, attributes);
 }
 
 bool TrexToken::encode_fields(Writer& writer) const noexcept {
@@ -138,7 +138,7 @@ std::unique_ptr<Message> TrexPlan::create() {
 }
 
 std::size_t TrexPlan::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, reactor, tokens);
+  return detail::payload_size(4, reactor, tokens);
 }
 
 bool TrexPlan::encode_fields(Writer& writer) const noexcept {
@@ -161,7 +161,7 @@ std::unique_ptr<Message> Event::create() {
 }
 
 std::size_t Event::payload_size() const noexcept {
-  return detail::payload_size(MIN_SIZE, topic, data);
+  return detail::payload_size(4, topic, data);
 }
 
 bool Event::encode_fields(Writer& writer) const noexcept {

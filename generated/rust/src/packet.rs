@@ -44,6 +44,13 @@ pub trait MessageType:
     const NAME: &'static str;
     /// The payload size when every field has a fixed size.
     const FIXED_SIZE: Option<usize>;
+    /// The least payload size, as the IMC docs count it (an inline message of
+    /// one type at its own minimum).
+    const MIN_SIZE: usize;
+    /// The spec's flags for the message, as it writes them.
+    const FLAGS: &'static [&'static str];
+    /// Whether the spec marks the message deprecated.
+    const DEPRECATED: bool;
 
     /// The payload size of the message at nesting `depth`.
     fn size_at(&self, depth: usize) -> Result<usize, Error>;

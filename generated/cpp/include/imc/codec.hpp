@@ -70,11 +70,12 @@ std::size_t size_after_prefix(const std::vector<H>& list) noexcept {
   return n;
 }
 
-/// The payload size of a message of variable size: min_size (its MIN_SIZE)
-/// and the rest of each of its variable-size fields.
+/// The payload size of a message of variable size: base (the bytes of its
+/// fixed-size fields and the 2-byte prefix of each variable-size one) and the
+/// rest of each of its variable-size fields.
 template <class... Variable>
-std::size_t payload_size(std::size_t min_size, const Variable&... fields) noexcept {
-  return (min_size + ... + size_after_prefix(fields));
+std::size_t payload_size(std::size_t base, const Variable&... fields) noexcept {
+  return (base + ... + size_after_prefix(fields));
 }
 
 // --- encode -----------------------------------------------------------------

@@ -38,6 +38,9 @@ impl MessageType for TrexObservation {
     const ABBREV: &'static str = "TrexObservation";
     const NAME: &'static str = "TREX Observation";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 6;
+    const FLAGS: &'static [&'static str] = &["deprecated"];
+    const DEPRECATED: bool = true;
 
     fn size_at(&self, _depth: usize) -> Result<usize, Error> {
         Ok(6 + self.timeline.len() + self.predicate.len() + self.attributes.len())
@@ -111,6 +114,9 @@ impl MessageType for TrexCommand {
     const ABBREV: &'static str = "TrexCommand";
     const NAME: &'static str = "TREX Command";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 5;
+    const FLAGS: &'static [&'static str] = &["deprecated"];
+    const DEPRECATED: bool = true;
 
     fn size_at(&self, _depth: usize) -> Result<usize, Error> {
         Ok(5 + self.goal_id.len() + self.goal_xml.len())
@@ -182,6 +188,9 @@ impl MessageType for TrexOperation {
     const ABBREV: &'static str = "TrexOperation";
     const NAME: &'static str = "TREX Operation";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 11;
+    const FLAGS: &'static [&'static str] = &[];
+    const DEPRECATED: bool = false;
 
     fn size_at(&self, depth: usize) -> Result<usize, Error> {
         Ok(3 + self.goal_id.len() + codec::size_inline(&self.token, depth)?)
@@ -253,6 +262,9 @@ impl MessageType for TrexAttribute {
     const ABBREV: &'static str = "TrexAttribute";
     const NAME: &'static str = "TREX Attribute";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 7;
+    const FLAGS: &'static [&'static str] = &[];
+    const DEPRECATED: bool = false;
 
     fn size_at(&self, _depth: usize) -> Result<usize, Error> {
         Ok(7 + self.name.len() + self.min.len() + self.max.len())
@@ -327,6 +339,9 @@ impl MessageType for TrexToken {
     const ABBREV: &'static str = "TrexToken";
     const NAME: &'static str = "TREX Token";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 6;
+    const FLAGS: &'static [&'static str] = &[];
+    const DEPRECATED: bool = false;
 
     fn size_at(&self, depth: usize) -> Result<usize, Error> {
         Ok(4 + self.timeline.len()
@@ -397,6 +412,9 @@ impl MessageType for TrexPlan {
     const ABBREV: &'static str = "TrexPlan";
     const NAME: &'static str = "TREX Plan";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 4;
+    const FLAGS: &'static [&'static str] = &[];
+    const DEPRECATED: bool = false;
 
     fn size_at(&self, depth: usize) -> Result<usize, Error> {
         Ok(2 + self.reactor.len() + codec::size_list(&self.tokens, depth)?)
@@ -464,6 +482,9 @@ impl MessageType for Event {
     const ABBREV: &'static str = "Event";
     const NAME: &'static str = "Event";
     const FIXED_SIZE: Option<usize> = None;
+    const MIN_SIZE: usize = 4;
+    const FLAGS: &'static [&'static str] = &[];
+    const DEPRECATED: bool = false;
 
     fn size_at(&self, _depth: usize) -> Result<usize, Error> {
         Ok(4 + self.topic.len() + self.data.len())

@@ -4,6 +4,7 @@
 // The message Event (Event, 660).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -27,7 +28,12 @@ struct Event final : Message {
   static constexpr bool NESTS_MESSAGES = false;
   /// Whether it does, each field of one message type that holds none itself.
   static constexpr bool NESTS_ONLY_LEAVES = false;
+  /// The least payload bytes, as the IMC docs count them (an inline message of one
+  /// type at its own minimum).
   static constexpr std::size_t MIN_SIZE = 4;
+  static constexpr bool DEPRECATED = false;
+  /// The spec's flags for the message, as it writes them.
+  static constexpr std::array<std::string_view, 0> FLAGS{};
 
   /// Topic. The name or type of this event.
   std::string topic;

@@ -4,6 +4,7 @@
 // The message TREX Operation (TrexOperation, 655).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -28,7 +29,12 @@ struct TrexOperation final : Message {
   static constexpr bool NESTS_MESSAGES = true;
   /// Whether it does, each field of one message type that holds none itself.
   static constexpr bool NESTS_ONLY_LEAVES = false;
-  static constexpr std::size_t MIN_SIZE = 5;
+  /// The least payload bytes, as the IMC docs count them (an inline message of one
+  /// type at its own minimum).
+  static constexpr std::size_t MIN_SIZE = 11;
+  static constexpr bool DEPRECATED = false;
+  /// The spec's flags for the message, as it writes them.
+  static constexpr std::array<std::string_view, 0> FLAGS{};
 
   /// Operation
   enum class Op : std::uint8_t {

@@ -4,6 +4,7 @@
 // The message TREX Token (TrexToken, 657).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -28,7 +29,12 @@ struct TrexToken final : Message {
   static constexpr bool NESTS_MESSAGES = true;
   /// Whether it does, each field of one message type that holds none itself.
   static constexpr bool NESTS_ONLY_LEAVES = true;
+  /// The least payload bytes, as the IMC docs count them (an inline message of one
+  /// type at its own minimum).
   static constexpr std::size_t MIN_SIZE = 6;
+  static constexpr bool DEPRECATED = false;
+  /// The spec's flags for the message, as it writes them.
+  static constexpr std::array<std::string_view, 0> FLAGS{};
 
   /// Timeline
   std::string timeline;
