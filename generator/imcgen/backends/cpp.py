@@ -14,12 +14,10 @@ the repository.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
-from .. import resources
 from ..layout import FieldLayout, Layout, MessageLayout, free_name, layout, unique_names
 from ..model import Enumeration, Message, Spec
-from ..render import environment, split_evenly
+from ..render import RuntimeCopy, environment, render_backend, split_evenly
 from . import cpp_layout
 
 NAME = "cpp"
@@ -336,9 +334,14 @@ RUNTIME_FILES = (
 
 CPP_SUFFIXES = (".hpp", ".cpp", ".h", ".cc")
 
-
-def runtime_root() -> Path:
-    return resources.runtime_root("cpp")
+#: the runtime as the generated project carries it
+RUNTIME = RuntimeCopy(
+    "cpp",
+    RUNTIME_FILES,
+    note="(Runtime: copied from {path}.)",
+    comments={".clang-format": "#"},
+    finish=cpp_layout.fit_opening_comment,
+)
 
 
 # --- identifiers ----------------------------------------------------------------
@@ -659,15 +662,4 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     for source, chunk in ctx["chunks"]:  # type: ignore[attr-defined]
         headers = sorted({m["file"] for m in chunk} | {r for m in chunk for r in m["refs"]})
         jobs[source] = ("messages.cpp.j2", {**ctx, "chunk": chunk, "chunk_headers": headers})
-    files: dict[str, str] = {
-        out: env.get_template(tpl).render(**c) for out, (tpl, c) in jobs.items()
-    }
-    banner = env.globals["banner"]
-    root = runtime_root()
-    for rel in RUNTIME_FILES:
-        text = (root / rel).read_text(encoding="utf-8")
-        prefix = "#" if rel == ".clang-format" else "//"
-        text = f"{banner(prefix)}\n{prefix} (Runtime: copied from runtime/cpp/{rel}.)\n{text}"  # type: ignore[operator]
-        files[rel] = text if prefix == "#" else cpp_layout.fit_opening_comment(text)
-    out: dict[str, str | bytes] = dict(sorted(files.items()))
-    return out
+    return render_backend(env, jobs, RUNTIME)

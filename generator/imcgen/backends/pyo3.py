@@ -19,8 +19,7 @@ from dataclasses import dataclass, field
 
 from ..layout import FieldLayout, layout
 from ..model import Spec
-from ..render import environment, render_all
-from ..resources import runtime_root
+from ..render import RuntimeCopy, environment, render_backend
 from . import rust as rust_backend
 from ._pynames import Names, field_attrs, field_doc
 from ._rust_layout import GLOBALS as LAYOUT
@@ -29,9 +28,14 @@ from ._shared import package_version
 NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
 
-RUNTIME_DIR = runtime_root("pyo3")
-#: runtime files copied into src/ beside runtime.rs
-FRAMER_FILES = ("framer.rs",)
+#: the hand-written runtime (the module's base class, codec glue, the framer), in src/
+RUNTIME = RuntimeCopy(
+    "pyo3",
+    ("runtime.rs", "framer.rs"),
+    note="(hand-written runtime, copied from {path})",
+    dest="src/",
+    gap=True,
+)
 #: The pinned PyO3.
 PYO3_VERSION = "=0.30.1"
 
@@ -177,18 +181,4 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "src/lib.rs": ("lib.rs.j2", ctx),
         "src/messages.rs": ("messages.rs.j2", ctx),
     }
-    banner = env.globals["banner"]
-    out: dict[str, str | bytes] = {}
-    for rel, text in render_all(env, jobs).items():
-        out[rel] = text
-    body = (RUNTIME_DIR / "runtime.rs").read_text()
-    text = (
-        f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/runtime.rs)\n\n{body}"  # type: ignore[operator]
-    )
-    out["src/runtime.rs"] = text
-    for name in FRAMER_FILES:  # the framer: runtime/pyo3/framer.rs over the crate's
-        body = (RUNTIME_DIR / name).read_text()
-        out[f"src/{name}"] = (
-            f"{banner('//')}\n// (hand-written runtime, copied from runtime/pyo3/{name})\n\n{body}"  # type: ignore[operator]
-        )
-    return out
+    return render_backend(env, jobs, RUNTIME)

@@ -19,12 +19,10 @@ import json
 import re
 import textwrap
 from dataclasses import dataclass, field
-from pathlib import Path
 
-from .. import resources
 from ..layout import FieldLayout, MessageLayout, free_name, layout
 from ..model import Enumeration, Spec
-from ..render import environment
+from ..render import RuntimeCopy, environment, render_backend
 from . import _pyformat
 from ._pynames import (
     RESERVED_CLASS_ATTRS,
@@ -76,10 +74,6 @@ RUFF_ARGS = [
     "--target-version",
     "py311",
 ]
-
-
-def runtime_root() -> Path:
-    return resources.runtime_root("python")
 
 
 # -- literals ---------------------------------------------------------------------------
@@ -445,14 +439,15 @@ TEMPLATES = {
 RUNTIME_FILES = ("runtime.py", "framer.py")
 #: the modules over the package's public API, for both implementations, copied into imc/
 PACKAGE_MODULES = ("lsf.py", "net.py")
+_NOTE = "Copied from {path} by imcgen: do not edit here, edit that file."
 
 
-def runtime_file(spec: Spec, banner: str, name: str = "runtime.py") -> str:
-    """A hand-written runtime module, verbatim under the banner (it is ruff-clean as it
-    is in the repository, and stays so with the banner's comment lines on top)."""
-    source = (runtime_root() / name).read_text(encoding="utf-8")
-    note = f"# Copied from runtime/python/{name} by imcgen: do not edit here, edit that file."
-    return f"{banner}\n{note}\n{source}"
+#: the runtime, and the modules over the package's public API, verbatim under the banner
+#: (ruff-clean as they are in the repository, and so with the banner's comments on top)
+RUNTIME = (
+    RuntimeCopy("python", RUNTIME_FILES, note=_NOTE, dest="imc/_pure/", comment="#"),
+    RuntimeCopy("python", PACKAGE_MODULES, note=_NOTE, dest="imc/", comment="#"),
+)
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
@@ -464,13 +459,8 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     env = environment("python", spec, **_pyformat.TEMPLATE_GLOBALS)
     env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
     ctx = context(spec)
-    banner = env.globals["banner"]("#")  # type: ignore[operator]
-    files: dict[str, str | bytes] = {
-        out: env.get_template(tpl).render(**ctx) for out, tpl in TEMPLATES.items()
-    }
-    for name in RUNTIME_FILES:
-        files[f"imc/_pure/{name}"] = runtime_file(spec, str(banner), name)
-    for name in PACKAGE_MODULES:
-        files[f"imc/{name}"] = runtime_file(spec, str(banner), name)
-    files["imc/py.typed"] = f"{banner}\n"
+    files = render_backend(env, {out: (tpl, ctx) for out, tpl in TEMPLATES.items()}, *RUNTIME)
+    banner = env.globals["banner"]
+    assert callable(banner)
+    files["imc/py.typed"] = f"{banner('#')}\n"
     return files

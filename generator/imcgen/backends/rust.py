@@ -16,8 +16,7 @@ from dataclasses import dataclass, field
 
 from ..layout import FieldLayout, MessageLayout, free_name, layout, unique_names
 from ..model import Enumeration, Spec
-from ..render import environment, render_all, split_evenly
-from ..resources import runtime_root
+from ..render import RuntimeCopy, environment, render_backend, split_evenly
 from ._rust_layout import GLOBALS as LAYOUT
 from ._shared import package_version as crate_version
 from ._shared import per_spec
@@ -25,10 +24,16 @@ from ._shared import per_spec
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 
-RUNTIME_DIR = runtime_root("rust")
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
 FRAMER_FILES = ("framer.rs",)  # packets out of a byte stream, copied the same way
+RUNTIME = RuntimeCopy(
+    "rust",
+    RUNTIME_FILES + FRAMER_FILES,
+    note="(hand-written runtime, copied from {path})",
+    dest="src/",
+    gap=True,
+)
 
 #: The messages are split into modules of about this many fields (a message
 #: counting as 4 more), since rustc makes a codegen unit of each module and
@@ -581,13 +586,4 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "src/groups.rs": ("groups.rs.j2", ctx),
         "tests/roundtrip.rs": ("roundtrip.rs.j2", ctx),
     }
-    out: dict[str, str | bytes] = {}
-    banner = env.globals["banner"]
-    out.update(render_all(env, jobs))
-    for name in RUNTIME_FILES + FRAMER_FILES:
-        body = (RUNTIME_DIR / name).read_text()
-        text = (
-            f"{banner('//')}\n// (hand-written runtime, copied from runtime/rust/{name})\n\n{body}"  # type: ignore[operator]
-        )
-        out[f"src/{name}"] = text
-    return out
+    return render_backend(env, jobs, RUNTIME)
