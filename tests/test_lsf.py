@@ -19,7 +19,6 @@ import itertools
 import json
 import random
 import struct
-import sys
 import tempfile
 import warnings
 import zlib
@@ -31,24 +30,13 @@ import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
 from imcgen.fingerprint import message_fingerprints
 from imcgen.generate import generate
+from imcgen.pkgcache import load as _load
 from imcgen.spec import load
 
 LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
 LOG_FOLDERS = sorted(p for p in LOGS.iterdir() if p.is_dir())
 
 np = pytest.importorskip("numpy")
-
-
-def _load(folder: Path, name: str) -> ModuleType:
-    init = folder / "imc" / "__init__.py"
-    spec = importlib.util.spec_from_file_location(
-        name, init, submodule_search_locations=[str(folder / "imc")]
-    )
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
 
 
 @pytest.fixture(scope="module")

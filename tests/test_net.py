@@ -290,20 +290,7 @@ if __name__ == "__main__":
 
 import pytest
 from imcgen.generate import generate
-
-
-def _load(folder: Path, name: str) -> ModuleType:
-    if name in sys.modules:
-        return sys.modules[name]
-    init = folder / "imc" / "__init__.py"
-    spec = importlib.util.spec_from_file_location(
-        name, init, submodule_search_locations=[str(folder / "imc")]
-    )
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
+from imcgen.pkgcache import load as _load
 
 
 @pytest.fixture(scope="session")

@@ -27,21 +27,10 @@ import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen.backends import python as backend
 from imcgen.generate import generate
+from imcgen.pkgcache import load as _load
 from imcgen.render import GENERATED_MARK
 
 RUFF = [sys.executable, "-m", "ruff"]
-
-
-def _load(folder: Path, name: str) -> ModuleType:
-    init = folder / "imc" / "__init__.py"
-    spec = importlib.util.spec_from_file_location(
-        name, init, submodule_search_locations=[str(folder / "imc")]
-    )
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
 
 
 @pytest.fixture(scope="session")
