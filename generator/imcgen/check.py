@@ -4,14 +4,16 @@
 line of the element at fault; it never stops at the first. The loader's own
 diagnostics (unreadable files, malformed XML, missing or non-integer attributes)
 are separate and do not overlap with these: a message whose id the loader could
-not read (`spec.UNREAD_ID`) is not reported again here.
+not read (`model.UNREAD_ID`) is not reported again here.
 
 Errors (a spec with any of them produces no code):
 
 - header: not IMC's 20-byte header, i.e. exactly the fields sync uint16_t
-  (value 0xFE54, fixed="true"), mgid uint16_t, size uint16_t, timestamp fp64_t,
-  src uint16_t, src_ent uint8_t, dst uint16_t, dst_ent uint8_t, in that order;
-  footer: not exactly one uint16_t field (the CRC-16).
+  (fixed="true" with a value: the spec's synchronisation number, 0xFE54 for IMC
+  5.4.x, 0xFE55 for 5.5.x, any 16-bit value whose two bytes differ, so that a
+  reader can tell the writer's byte order from it), mgid uint16_t, size uint16_t,
+  timestamp fp64_t, src uint16_t, src_ent uint8_t, dst uint16_t, dst_ent uint8_t,
+  in that order; footer: not exactly one uint16_t field (the CRC-16).
 - messages: id 65535 (the null inline id), above 65535 or negative; a duplicate id
   or abbrev; an abbrev that is not an identifier; a flag not declared in `<flags>`
   (an error, not a warning: a misspelt "deprecated" would silently change what the
@@ -60,16 +62,16 @@ from .diagnostics import Diagnostic
 from .model import (
     MAX_PACKET_SIZE,
     NULL_MESSAGE_ID,
-    SYNC,
+    UNREAD_ID,
     WIRE_TYPES,
     Enumeration,
     Field,
     Message,
     Spec,
     WireType,
+    byteswap16,
     parse_number,
 )
-from .spec import UNREAD_ID
 
 #: IMC's 20-byte header: (abbrev, type) in wire order.
 IMC_HEADER: tuple[tuple[str, str], ...] = (
@@ -135,10 +137,29 @@ class _Checker:
                 header[-1].line,
                 f"the header ends before IMC's 20-byte header does: missing {missing}",
             )
-        sync = header[0]
-        is_sync = sync.abbrev == "sync" and sync.type_name == "uint16_t"
-        if is_sync and (not sync.fixed or sync.value is None or _int_or_none(sync.value) != SYNC):
-            self.error(sync.line, f'header field sync must have value="0x{SYNC:04X}" fixed="true"')
+        self.sync(header[0])
+
+    def sync(self, sync: Field) -> None:
+        """The synchronisation number: fixed, and readable in one byte order only.
+        A value that is not a uint16_t number is reported by numbers()."""
+        if sync.abbrev != "sync" or sync.type_name != "uint16_t":
+            return
+        if not sync.fixed or sync.value is None:
+            self.error(
+                sync.line,
+                'header field sync must be fixed="true" with a value (the spec\'s'
+                ' synchronisation number, e.g. value="0xFE54" for IMC 5.4, "0xFE55" for 5.5)',
+            )
+            return
+        value = _int_or_none(sync.value)
+        if value is None or not 0 <= value <= 0xFFFF:
+            return
+        if byteswap16(value) == value:
+            self.error(
+                sync.line,
+                f"header field sync {sync.value.strip()} reads the same in both byte orders;"
+                " its two bytes must differ, so that a reader can tell the writer's byte order",
+            )
 
     def footer(self) -> None:
         footer = self.spec.footer

@@ -22,8 +22,12 @@ MAX_PACKET_SIZE = 65535
 MAX_PAYLOAD_SIZE = MAX_PACKET_SIZE - HEADER_SIZE - FOOTER_SIZE
 #: The id an inline message field carries when it holds nothing.
 NULL_MESSAGE_ID = 0xFFFF
-#: The synchronisation number written by IMC 5.x.
-SYNC = 0xFE54
+#: The synchronisation number of IMC 5.4.x: what `Spec.sync` is for a spec whose
+#: header does not say (the checker rejects such a spec; IMC 5.5.x has 0xFE55).
+IMC54_SYNC = 0xFE54
+#: The id of a message whose `id` attribute is missing, not an integer or negative;
+#: the loader (imcgen.spec) has reported it, so the checker does not again.
+UNREAD_ID = -1
 #: Default nesting limit for inline messages.
 DEFAULT_MAX_DEPTH = 32
 
@@ -350,6 +354,26 @@ class Spec:
     footer_line: int = 0
 
     @cached_property
+    def sync(self) -> int:
+        """The synchronisation number the spec's header declares: the `value` of its
+        first field when that is `sync` (0xFE54 for IMC 5.4.x, 0xFE55 for 5.5.x).
+        Every packet of the spec starts with it; read byte-swapped, it says the
+        writer used the other byte order. IMC54_SYNC when the header does not say."""
+        if self.header and self.header[0].abbrev == "sync" and self.header[0].value is not None:
+            try:
+                value = int(self.header[0].value.strip(), 0)
+            except ValueError:
+                return IMC54_SYNC
+            if 0 <= value <= 0xFFFF:
+                return value
+        return IMC54_SYNC
+
+    @property
+    def sync_swapped(self) -> int:
+        """`sync` as read when the writer used the other byte order."""
+        return byteswap16(self.sync)
+
+    @cached_property
     def by_id(self) -> dict[int, Message]:
         return {m.id: m for m in self.messages}
 
@@ -412,6 +436,11 @@ class Spec:
             if c not in order:
                 order.append(c)
         return tuple(order)
+
+
+def byteswap16(value: int) -> int:
+    """A 16-bit value with its two bytes swapped."""
+    return ((value & 0xFF) << 8) | (value >> 8)
 
 
 def parse_number(text: str, integer: bool) -> int | float:
@@ -486,10 +515,11 @@ __all__ = [
     "DEFAULT_MAX_DEPTH",
     "FOOTER_SIZE",
     "HEADER_SIZE",
+    "IMC54_SYNC",
     "MAX_PACKET_SIZE",
     "MAX_PAYLOAD_SIZE",
     "NULL_MESSAGE_ID",
-    "SYNC",
+    "UNREAD_ID",
     "WIRE_TYPES",
     "Category",
     "Enumeration",
@@ -502,4 +532,5 @@ __all__ = [
     "Unit",
     "Value",
     "WireType",
+    "byteswap16",
 ]

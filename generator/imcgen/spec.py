@@ -35,6 +35,7 @@ from .model import (
     Flag,
     Group,
     Message,
+    UNREAD_ID,
     Spec,
     TypeDecl,
     Unit,
@@ -45,9 +46,6 @@ from .model import (
 
 #: The largest spec file the loader reads (LSTS's IMC.xml is under 1 MiB).
 MAX_SPEC_BYTES = 64 * 1024 * 1024
-#: The id of a message whose `id` attribute is missing, not an integer or negative;
-#: the loader has reported it.
-UNREAD_ID = -1
 
 #: The attributes IMC.xml gives each element; anything else gets a warning.
 _KNOWN_ATTRIBUTES: dict[str, frozenset[str]] = {
