@@ -647,6 +647,7 @@ def test_files_banner_and_layout(built: dict[str, Path]) -> None:
         "__init__.py",
         "_native.pyi",
         "_pure/__init__.py",
+        "_pure/_spec.py",
         "_pure/messages.py",
         "_pure/runtime.py",
         "py.typed",

@@ -131,17 +131,18 @@ def _payload(parts: Any) -> bytes:
     return out
 
 
-def raw_packet(p: dict[str, Any]) -> bytes:
-    """A well-framed packet (right size and CRC) around any payload bytes."""
+def raw_packet(spec: Spec, p: dict[str, Any]) -> bytes:
+    """A well-framed packet (the spec's sync, right size and CRC) around any payload
+    bytes."""
     order = "<" if p.get("byte_order", "little") == "little" else ">"
     payload = _payload(p.get("payload", ""))
     head = [p.get(k, d) for k, _, d in HEADER_FIELDS]
     head[0] = json_to_float(head[0])
-    body = struct.pack(order + "HHHdHBHB", 0xFE54, p["mgid"], len(payload), *head) + payload
+    body = struct.pack(order + "HHHdHBHB", spec.sync, p["mgid"], len(payload), *head) + payload
     return body + struct.pack(order + "H", crc16(body))
 
 
-def mutate(buf: bytes, ops: list[dict[str, Any]]) -> bytes:
+def mutate(spec: Spec, buf: bytes, ops: list[dict[str, Any]]) -> bytes:
     b = bytearray(buf)
     for op in ops:
         if "truncate" in op:
@@ -157,7 +158,7 @@ def mutate(buf: bytes, ops: list[dict[str, Any]]) -> bytes:
         elif "append" in op:
             b += bytes.fromhex(op["append"])
         elif "fix_crc" in op:
-            order = "<" if b[:2] == b"\x54\xfe" else ">"
+            order = "<" if b[:2] == spec.sync.to_bytes(2, "little") else ">"
             size = struct.unpack(order + "H", b[4:6])[0]
             end = HEADER_SIZE + size
             b[end : end + FOOTER_SIZE] = struct.pack(order + "H", crc16(bytes(b[:end])))
@@ -325,12 +326,12 @@ def build_file(case_file: Path) -> dict[str, bytes]:
                 continue
             if "error" in case:  # bytes the decoder must refuse
                 if "packet" in case:
-                    data = raw_packet(case["packet"])
+                    data = raw_packet(spec, case["packet"])
                 elif "hex" in case:
                     data = bytes.fromhex(case["hex"])
                 else:
                     data = built[case["from"]]
-                data = mutate(data, case.get("mutate", []))
+                data = mutate(spec, data, case.get("mutate", []))
                 strict = bool(case.get("strict", False))
                 try:
                     codec.decode(data, strict=strict)

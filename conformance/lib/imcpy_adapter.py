@@ -96,7 +96,10 @@ def _layout(spec: Spec, abbrev: str) -> tuple[object, ...] | None:
 
 def same_layout(spec: Spec, imcpy_spec: Spec, m: dict[str, Any]) -> bool:
     """Whether m, a message of `spec`, means the same bytes in imcpy's spec
-    (IMC 5.4.30): it and every message inside it have the same id and fields there."""
+    (IMC 5.4.30): the specs have one sync number, and it and every message inside it
+    have the same id and fields there."""
+    if spec.sync != imcpy_spec.sync:
+        return False
     if _layout(spec, m["abbrev"]) != _layout(imcpy_spec, m["abbrev"]):
         return False
     msg = spec.by_abbrev[m["abbrev"]]

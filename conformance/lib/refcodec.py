@@ -18,7 +18,6 @@ from imcgen.model import (
     HEADER_SIZE,
     MAX_PACKET_SIZE,
     NULL_MESSAGE_ID,
-    SYNC,
     Field,
     Message,
     Spec,
@@ -168,12 +167,15 @@ class Codec:
         if len(buf) < 2:
             raise CodecError("truncated", f"{len(buf)} bytes, shorter than the sync number")
         sync = struct.unpack("<H", buf[:2])[0]
-        if sync == SYNC:
+        if sync == self.spec.sync:  # the spec's sync number, written little-endian
             order = "<"
-        elif sync == 0x54FE:
+        elif sync == self.spec.sync_swapped:
             order = ">"
         else:
-            raise CodecError("bad_sync", f"sync is {buf[:2].hex()}, neither 54fe nor fe54")
+            raise CodecError(
+                "bad_sync",
+                f"sync is {buf[:2].hex()}, the spec's is 0x{self.spec.sync:04X} in either order",
+            )
         if len(buf) < HEADER_SIZE:
             raise CodecError(
                 "truncated", f"{len(buf)} bytes, shorter than the {HEADER_SIZE}-byte header"
@@ -281,7 +283,7 @@ class Codec:
             raise CodecError(
                 "too_long", f"the packet would be {HEADER_SIZE + len(payload) + FOOTER_SIZE} bytes"
             )
-        header = struct.pack(order + "HHHdHBHB", SYNC, msg.id, len(payload), *head)
+        header = struct.pack(order + "HHHdHBHB", self.spec.sync, msg.id, len(payload), *head)
         body = header + payload
         return body + struct.pack(order + "H", crc16(body))
 

@@ -25,7 +25,8 @@ while adding a message to a group does (the field then accepts another id).
 
 For the whole spec:
 
-    imc-spec/1
+    imc-spec/2
+    sync <0xHHHH>                          the header's sync number (uppercase hex)
     header <type> <type> ...               the header's field types, in order
     footer <type> ...
     <id> <message fingerprint>             one line per message, ascending id
@@ -59,7 +60,7 @@ from .model import Field, Message, Spec
 #: hex digits kept from the SHA-256
 FINGERPRINT_LENGTH = 16
 LAYOUT_TAG = "imc-layout/1"
-SPEC_TAG = "imc-spec/1"
+SPEC_TAG = "imc-spec/2"
 CLOSURE_TAG = "imc-closure/1"
 
 
@@ -135,9 +136,11 @@ def message_closure_fingerprint(spec: Spec, msg: Message) -> str:
 
 
 def spec_fingerprint(spec: Spec) -> str:
-    """The fingerprint of the whole spec: header, footer and every message's layout."""
+    """The fingerprint of the whole spec: sync number, header, footer and every
+    message's layout."""
     lines = [
         SPEC_TAG,
+        f"sync 0x{spec.sync:04X}",
         " ".join(["header"] + [f.type_name for f in spec.header]),
         " ".join(["footer"] + [f.type_name for f in spec.footer]),
     ]

@@ -533,6 +533,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         ("imc/__init__.py", "__init__.py.j2"),
         ("imc/_pure/__init__.py", "_pure__init__.py.j2"),
         ("imc/_pure/messages.py", "messages.py.j2"),
+        ("imc/_pure/_spec.py", "_spec.py.j2"),
     ):
         text = env.get_template(tpl).render(**ctx)
         files[out] = ruff_format(text, out)
