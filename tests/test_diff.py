@@ -5,6 +5,8 @@ edits, output formats and exit statuses."""
 from __future__ import annotations
 
 import json
+import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -140,6 +142,8 @@ CASES: dict[str, tuple[str, str, int, list[tuple[str, str | None, str | None, st
         ("spec_doc_changed", None, None, "none", "none")]),
     "version_bumped": ("base", "version_bumped", 2, [
         ("field_removed", "Data", "count", "breaking", "breaking")]),
+    "sync_changed": ("base", "sync_changed", 2, [
+        NB, ("sync_changed", None, "sync", "breaking", "compatible")]),
     "identical": ("base", "base", 0, []),
 }  # fmt: skip
 
@@ -179,22 +183,42 @@ def test_hand_made_pair(case: str, capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_every_kind_has_a_pair() -> None:
     seen = {row[0] for _, _, _, rows in CASES.values() for row in rows}
-    # header_changed needs a spec the checker rejects: test_header_changed_unchecked
+    # header_changed needs a spec the checker rejects: test_header_changed_unchecked and
+    # test_header_field_changes
     assert seen | {"header_changed"} == set(KINDS)
 
 
 def test_header_changed_unchecked(capsys: pytest.CaptureFixture[str]) -> None:
     result = diff_specs(_load("base"), _load("header_changed", check=False))
-    assert _rows(result.changes) == [NB, ("header_changed", None, None, "breaking", "breaking")]
+    assert _rows(result.changes) == [
+        NB,
+        ("header_changed", None, "src_ent", "breaking", "breaking"),
+    ]
     assert result.changes[1].scope == "header"
+    assert result.changes[1].detail == "header field src_ent: type uint8_t -> uint16_t"
+    assert (result.changes[1].old, result.changes[1].new) == (
+        {"abbrev": "src_ent", "type": "uint8_t"},
+        {"abbrev": "src_ent", "type": "uint16_t"},
+    )
     new = str(PAIRS / "header_changed.xml")
-    # a problem only NEW has stops the diff; --no-check compares anyway
+    # a problem only NEW has stops the diff, saying so and how to compare anyway
     assert main(["diff", str(PAIRS / "base.xml"), new]) == 1
     captured = capsys.readouterr()
-    assert f"{new}:47: error: header field 6 is src_ent uint16_t" in captured.err
+    err = captured.err.splitlines()
+    assert err[0].startswith(f"{new}:47: error: header field 6 is src_ent uint16_t")
+    assert all(re.match(rf"{re.escape(new)}:\d+: error: ", line) for line in err[:-1])
+    assert "--no-check compares anyway" in err[-1] and "NEW" in err[-1]
     assert captured.out == ""
-    assert main(["diff", new, str(PAIRS / "base.xml")]) == 1  # only OLD has it: the same
-    capsys.readouterr()
+    # a problem only OLD has is what the change may fix: a warning, and the diff goes on
+    assert main(["diff", new, str(PAIRS / "base.xml")]) == 2
+    captured = capsys.readouterr()
+    assert f"{new}:47: warning: header field 6" in captured.err
+    assert "(only OLD has them)" in captured.err
+    assert "header_changed  src_ent" in captured.out
+    # --strict refuses it, with the same hint
+    assert main(["diff", "--strict", new, str(PAIRS / "base.xml")]) == 1
+    err = capsys.readouterr().err
+    assert f"{new}:47: error: header field 6" in err and "--no-check compares anyway" in err
     assert main(["diff", "--no-check", str(PAIRS / "base.xml"), new]) == 2
     captured = capsys.readouterr()
     assert f"{new}:47: warning: header field 6" in captured.err
@@ -590,3 +614,260 @@ def test_pairs_tell_the_docs_what_to_put_side_by_side() -> None:
     assert r.old_id(40) == 4 and r.old_id(4) is None
     r = diff_specs(_load("base"), _load("message_added"))
     assert r.old_id(5) is None
+
+
+# -- the header: sync numbers and header/footer fields ----------------------------------
+
+
+def _with_sync(tmp_path: Path, source: Path, sync: str, name: str) -> Path:
+    """`source` with only its header's sync value changed."""
+    text = source.read_text(encoding="utf-8")
+    out = re.sub(
+        r'(<field name="Synchronization Number" abbrev="sync" type="uint16_t" value=")0x[0-9A-Fa-f]+"',
+        rf'\g<1>{sync}"',
+        text,
+        count=1,
+    )
+    assert out != text or sync == "0xFE54"
+    path = tmp_path / name
+    path.write_text(out, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("old_sync", "new_sync"), [("0xFE54", "0xFE55"), ("0xFE53", "0xFE54"), ("0xF511", "0xF531")]
+)
+def test_a_sync_change_alone_is_wire_breaking_in_every_format(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], old_sync: str, new_sync: str
+) -> None:
+    old = _with_sync(tmp_path, PAIRS / "base.xml", old_sync, "old.xml")
+    new = _with_sync(tmp_path, PAIRS / "base.xml", new_sync, "new.xml")
+    result = diff_specs(load(old), load(new))
+    assert _rows(result.changes) == [NB, ("sync_changed", None, "sync", "breaking", "compatible")]
+    change = result.changes[1]
+    assert change.scope == "header"
+    assert (change.old, change.new) == (
+        {"abbrev": "sync", "value": old_sync},
+        {"abbrev": "sync", "value": new_sync},
+    )
+    assert change.detail.startswith(f"sync {old_sync} -> {new_sync}")
+    assert result.old.fingerprint != result.new.fingerprint  # the sync is in the layout
+    outs = {}
+    for fmt in ("text", "md", "json"):
+        assert main(["diff", str(old), str(new), "--format", fmt]) == 2
+        outs[fmt] = capsys.readouterr().out
+    assert outs["text"].startswith("WIRE-BREAKING: ")
+    assert "\nHeader\n  sync_changed " in outs["text"]
+    assert (
+        "## Header" in outs["md"]
+        and "| sync_changed | `sync` | breaking | compatible |" in outs["md"]
+    )
+    assert f"| sync | `{old_sync}` | `{new_sync}` |" in outs["md"]
+    data = json.loads(outs["json"])
+    assert [c["kind"] for c in data["changes"]] == ["version_not_bumped", "sync_changed"]
+    assert data["changes"][1]["old"] == {"abbrev": "sync", "value": old_sync}
+    assert data["changes"][1]["new"] == {"abbrev": "sync", "value": new_sync}
+    assert (data["old"]["sync"], data["new"]["sync"]) == (old_sync, new_sync)
+
+
+def test_5_4_31_with_the_5_5_sync(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bumped = _with_sync(tmp_path, IMC_5_4_31, "0xFE55", "IMC-5.4.31-fe55.xml")
+    result = diff_specs(load(IMC_5_4_31), load(bumped))
+    assert [c.kind for c in result.changes] == ["version_not_bumped", "sync_changed"]
+    assert main(["diff", str(IMC_5_4_31), str(bumped)]) == 2
+    assert "sync 0xFE54 -> 0xFE55" in capsys.readouterr().out
+
+
+def test_header_field_changes(tmp_path: Path) -> None:
+    """Type, order, fixed value, removal and addition of header and footer fields: each
+    a header_changed of its own (the checker rejects all of them: diffed unchecked)."""
+    base = (PAIRS / "base.xml").read_text(encoding="utf-8")
+
+    def edited(name: str, text: str) -> list[tuple[str, str | None, str, str]]:
+        assert text != base, name
+        path = tmp_path / f"{name}.xml"
+        path.write_text(text, encoding="utf-8")
+        r = diff_specs(_load("base"), load(path, check=False))
+        return [(c.kind, c.field, c.scope, c.detail) for c in r.changes if c.kind != NB[0]]
+
+    src = '<field name="Source Address" abbrev="src" type="uint16_t"/>'
+    src_ent = '<field name="Source Entity" abbrev="src_ent" type="uint8_t"/>'
+    crc = '<field name="Check Sum (CRC-16-IBM)" abbrev="crc16" type="uint16_t"/>'
+    swapped = base.replace(src, "@").replace(src_ent, src).replace("@", src_ent)
+    assert edited("order", swapped) == [
+        (
+            "header_changed",
+            None,
+            "header",
+            "header order sync, mgid, size, timestamp, src, src_ent, dst, dst_ent"
+            " -> sync, mgid, size, timestamp, src_ent, src, dst, dst_ent",
+        )
+    ]
+    fixed = base.replace(src, src.replace("/>", ' value="7" fixed="true"/>'))
+    assert edited("fixed", fixed) == [
+        ("header_changed", "src", "header", "header field src: fixed value (none) -> '7'")
+    ]
+    assert edited("removed", base.replace(src_ent, "")) == [
+        (
+            "header_changed",
+            "src_ent",
+            "header",
+            "header field src_ent (uint8_t) removed from position 6",
+        )
+    ]
+    footer = base.replace(crc, crc + '\n    <field name="Pad" abbrev="pad" type="uint8_t"/>')
+    assert edited("footer", footer) == [
+        ("header_changed", "pad", "footer", "footer field pad (uint8_t) added at position 2")
+    ]
+    renamed = base.replace('abbrev="src_ent"', 'abbrev="source_entity"')
+    assert edited("renamed", renamed) == [
+        (
+            "doc_changed",
+            "source_entity",
+            "header",
+            "header field 6 renamed: src_ent -> source_entity",
+        )
+    ]
+
+
+# -- refusals, output details -------------------------------------------------------------
+
+
+def test_json_changes_carry_old_and_new(capsys: pytest.CaptureFixture[str]) -> None:
+    before, after = HISTORY / "9dee697-before.xml", HISTORY / "9dee697-after.xml"
+    assert main(["diff", str(before), str(after), "--format", "json"]) == 2
+    data = json.loads(capsys.readouterr().out)
+    by_kind = {}
+    for c in data["changes"]:
+        assert set(c) >= {"old", "new"}
+        by_kind.setdefault(c["kind"], []).append(c)
+    renamed = by_kind["message_renamed"][0]
+    assert renamed["old"] == {"abbrev": "KeepSafe", "id": 495}
+    assert renamed["new"] == {"abbrev": "StationKeepingExtended", "id": 495}
+    removed = by_kind["field_removed"][0]
+    assert removed["old"] == {"abbrev": "popup_period", "type": "uint16_t", "position": 9}
+    assert removed["new"] is None
+    added = by_kind["field_added"][0]
+    assert added["old"] is None and added["new"]["abbrev"] == "flags"
+    assert by_kind["version_not_bumped"][0]["old"] == {"version": "5.4.11"}
+    # enumeration values, renumbered and renamed, name both sides
+    r = diff_specs(_load("base"), _load("enum_value_renumbered"))
+    value = r.changes[1]
+    assert (value.old, value.new) == (
+        {"abbrev": "B", "id": 1, "name": "Beta"},
+        {"abbrev": "B", "id": 5, "name": "Beta"},
+    )
+    r = diff_specs(_load("base"), _load("field_type_changed"))
+    assert (r.changes[1].old, r.changes[1].new) == ({"type": "uint16_t"}, {"type": "uint32_t"})
+
+
+def test_every_format_says_what_a_fingerprint_covers_once(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    for fmt in ("text", "md", "json"):
+        main(["diff", str(PAIRS / "base.xml"), str(PAIRS / "field_removed.xml"), "--format", fmt])
+        out = capsys.readouterr().out
+        assert out.count("cover the layout only") == 1, fmt
+        assert out.count("enumeration and bitfield values are not in them") == 1, fmt
+
+
+def test_the_text_header_mentions_the_version_only_when_something_changed(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["diff", str(PAIRS / "base.xml"), str(PAIRS / "base.xml")]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.startswith("no changes: IMC 1.0 -> IMC 1.0; fingerprint ")
+    assert "version" not in first
+    assert main(["diff", str(PAIRS / "base.xml"), str(PAIRS / "version_bumped.xml")]) == 2
+    assert "; version bumped; " in capsys.readouterr().out.splitlines()[0]
+    assert main(["diff", str(PAIRS / "base.xml"), str(PAIRS / "field_removed.xml")]) == 2
+    assert "; version not bumped; " in capsys.readouterr().out.splitlines()[0]
+
+
+# -- from git ------------------------------------------------------------------------------
+
+
+def _git(cwd: Path, *args: str) -> str:
+    done = subprocess.run(
+        ["git", "-c", "user.name=t", "-c", "user.email=t@example.org", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=60,
+    )
+    return done.stdout
+
+
+@pytest.fixture
+def repo(tmp_path: Path) -> Path:
+    """A git repository with two commits of spec/IMC.xml: base.xml, then a field removed."""
+    root = tmp_path / "repo"
+    (root / "spec").mkdir(parents=True)
+    _git(root, "init", "-q", "-b", "main")
+    (root / "spec" / "IMC.xml").write_text((PAIRS / "base.xml").read_text())
+    _git(root, "add", "spec/IMC.xml")
+    _git(root, "commit", "-q", "-m", "base")
+    (root / "spec" / "IMC.xml").write_text((PAIRS / "field_removed.xml").read_text())
+    _git(root, "commit", "-q", "-am", "remove Data.count")
+    return root
+
+
+def test_diff_from_git(
+    repo: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(repo)
+    assert main(["diff", "HEAD~1:spec/IMC.xml", "spec/IMC.xml"]) == 2
+    out = capsys.readouterr().out
+    assert "field_removed  count" in out
+    assert main(["diff", "--git", "HEAD~1", "spec/IMC.xml", "--format", "json"]) == 2
+    data = json.loads(capsys.readouterr().out)
+    assert data["old"]["path"] == "HEAD~1:spec/IMC.xml"
+    assert (
+        data["old"]["md5"]
+        == __import__("hashlib").md5((PAIRS / "base.xml").read_bytes()).hexdigest()
+    )
+    assert [c["kind"] for c in data["changes"]] == ["version_not_bumped", "field_removed"]
+    assert main(["diff", "--git", "HEAD", "spec/IMC.xml"]) == 0  # nothing since the last commit
+    capsys.readouterr()
+    # from a subfolder, --git names the file as the command line does
+    monkeypatch.chdir(repo / "spec")
+    assert main(["diff", "--git", "HEAD~1", "IMC.xml"]) == 2
+    assert main(["diff", "HEAD~1:./IMC.xml", "IMC.xml"]) == 2
+    capsys.readouterr()
+
+
+def test_diff_from_git_errors(
+    repo: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(repo)
+    assert main(["diff", "HEAD:spec/missing.xml", "spec/IMC.xml"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("HEAD:spec/missing.xml:0: error: cannot read spec from git: no file")
+    assert main(["diff", "--git", "v9.9", "spec/IMC.xml"]) == 1
+    assert "v9.9:spec/IMC.xml:0: error: cannot read spec from git: no revision 'v9.9'" in (
+        capsys.readouterr().err
+    )
+    assert main(["diff", "HEAD:spec", "spec/IMC.xml"]) == 1
+    assert "is a tree, not a file" in capsys.readouterr().err
+    assert main(["diff", "--git", "HEAD", "a.xml", "b.xml"]) == 1
+    assert "--git REV takes one spec" in capsys.readouterr().err
+    # a broken spec in git: its diagnostics name it REV:PATH:line
+    (repo / "spec" / "IMC.xml").write_text(
+        (PAIRS / "base.xml").read_text().replace('id="2" name="Stop"', 'id="1" name="Stop"')
+    )
+    _git(repo, "commit", "-q", "-am", "break it")
+    (repo / "spec" / "IMC.xml").write_text((PAIRS / "base.xml").read_text())
+    assert main(["diff", "HEAD~1:spec/IMC.xml", "HEAD:spec/IMC.xml"]) == 1
+    err = capsys.readouterr().err
+    assert re.search(
+        r"^HEAD:spec/IMC\.xml:\d+: error: message Stop: id 1 is already used", err, re.M
+    )
+    assert "--no-check compares anyway" in err
+    # outside any repository
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    monkeypatch.chdir(outside)
+    monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path))
+    assert main(["diff", "HEAD:IMC.xml", str(PAIRS / "base.xml")]) == 1
+    assert "cannot read spec from git: not in a git repository" in capsys.readouterr().err

@@ -21,7 +21,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "generate code from an IMC.xml (default: spec/IMC.xml into generated/)",
     ),
     "docs": ("imcgen.docs", "write documentation for spec editors (Markdown or HTML)"),
-    "diff": ("imcgen.diff", "compare two IMC.xml versions for wire and API compatibility"),
+    "diff": ("imcgen.diff_cmd", "compare two IMC.xml versions for wire and API compatibility"),
     "preview": (
         "imcgen.preview",
         "serve live HTML docs of a spec on localhost, rebuilt on every change",

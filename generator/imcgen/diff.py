@@ -1,10 +1,15 @@
-"""`imcgen diff OLD NEW`: every change between two IMC.xml versions, classified.
+"""`imcgen diff`'s engine: every change between two IMC.xml versions, classified.
+
+`diff_specs(old, new)` returns a `DiffResult` (the change model is
+`imcgen.diff_model`, re-exported here; the formats are `imcgen.diff_format`, the
+command line `imcgen.diff_cmd`).
 
 Each change has a `kind` from the closed set in KINDS and two classifications:
 
 - `wire`: `breaking` when bytes change meaning between builds of OLD and NEW (a
   field's type, order, removal or addition, a message removed or moved, an inline
-  constraint narrowed, an enumeration or bitfield value removed or renumbered),
+  constraint narrowed, an enumeration or bitfield value removed or renumbered, the
+  header's sync number or another header or footer field changed),
   `compatible` when NEW understands everything OLD sends and adds to it (a message
   added, a value added, a constraint widened), `none` when no byte changes meaning
   (names, units, min/max, defaults, descriptions, categories, flags).
@@ -22,268 +27,50 @@ addition. Within a message, fields match by abbrev; an unmatched new field at th
 same position and of the same wire type as an unmatched old field is
 `field_renamed`; the rest are removed or added. Values of an enumeration or bitfield
 match by abbrev (a new id is a renumbering), then by id (a new abbrev is a rename).
+Header and footer fields match by abbrev, then by position and type (a rename,
+reported as documentation).
 
 A global enumeration's or bitfield's changes are listed once under the definition
 and again on every field that uses it in both specs (the documentation changes only
 under the definition), so that each message shows everything that affects it. A
 change to a message is listed on that message only, not again on the messages that
 may carry it inline (their `fingerprint.message_closure_fingerprint` changes).
-
-Broken specs. A file the loader cannot read exits 1 with its diagnostics. So does
-a spec the checker rejects for a problem the other spec does not have. A problem
-both specs share is an old bug the change did not touch (LSTS's files have such:
-AcousticStatus UNSUPPORTED = 666 in a uint8_t, from 2019 to 2023), so it is printed
-as a warning and the specs are compared; `--strict` exits 1 on it too, and
-`--no-check` compares whatever the checker says.
-
-Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 when a spec is
-broken as above (its diagnostics are printed as file:line) or on a usage error.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
-import re
-import sys
-from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field, replace
-from typing import Literal, NoReturn, TypeVar
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Literal, TypeVar
 
-from .check import check_spec
-from .diagnostics import Diagnostic, SpecError
-from .fingerprint import allowed_ids, spec_fingerprint
-from .model import Category, Enumeration, Field, Flag, Group, Message, Spec, Unit, Value
-from .spec import parse
+from .diff_model import (
+    FINGERPRINT_NOTE,
+    KINDS,
+    Change,
+    DiffResult,
+    Impact,
+    MessageStatus,
+    Scope,
+    Side,
+    SpecSummary,
+    section_title,
+    status_of,
+)
+from .fingerprint import allowed_ids
+from .model import (
+    Category,
+    Enumeration,
+    Field,
+    Flag,
+    Group,
+    Message,
+    Spec,
+    Unit,
+    Value,
+    parse_number,
+)
 
 T = TypeVar("T")
-Impact = Literal["breaking", "compatible", "none"]
-Scope = Literal["spec", "header", "footer", "enum", "bitfield", "group", "message"]
-
-#: The closed set of change kinds: kind -> what it means and how it is classified
-#: (`imcgen diff --list-kinds` prints this table).
-KINDS: dict[str, str] = {
-    "version_not_bumped": "wire-breaking changes exist but the version attribute is the same "
-    "(wire breaking, api none)",
-    "spec_doc_changed": "the spec's name, long name or description, or its lists of units, "
-    "flags or categories changed (wire none, api none)",
-    "header_changed": "the packet header or footer layout changed (wire breaking, api breaking)",
-    "message_added": "a message id new in NEW (wire compatible, api compatible; "
-    "wire breaking when the id belonged to another message in OLD)",
-    "message_removed": "a message of OLD is gone (wire breaking, api breaking)",
-    "message_renamed": "same id, new abbrev (wire none, api breaking)",
-    "message_id_changed": "same abbrev, new id (wire breaking, api compatible)",
-    "field_added": "a field inserted or appended (wire breaking: new decoders reject "
-    "old packets; api compatible)",
-    "field_removed": "a field removed (wire breaking, api breaking)",
-    "field_renamed": "same position and wire type, new abbrev (wire none, api breaking)",
-    "field_type_changed": "a field's wire type changed (wire breaking, api breaking)",
-    "fields_reordered": "fields present in both specs are in another order "
-    "(wire breaking, api none)",
-    "inline_constraint_changed": "the messages an inline field may hold changed: narrowed "
-    "(wire breaking, api breaking), widened (wire compatible, api compatible), or "
-    "named differently with the same messages (wire none, api breaking)",
-    "enum_added": "a global enumeration added (wire none, api compatible)",
-    "enum_removed": "a global enumeration removed (wire none, api breaking)",
-    "enum_changed": "an enumeration's prefix, the global definition a field uses, or "
-    "whether a field has values changed (wire none, api breaking; wire breaking when a "
-    "field's values turn from an enumeration into a bitfield or back)",
-    "enum_value_added": "a value added to an enumeration (wire compatible, api compatible)",
-    "enum_value_removed": "a value removed from an enumeration (wire breaking, api breaking)",
-    "enum_value_changed": "a value renumbered, same abbrev (wire breaking, api compatible), "
-    "or renamed, same id (wire none, api breaking)",
-    "bitfield_added": "a global bitfield added (wire none, api compatible)",
-    "bitfield_removed": "a global bitfield removed (wire none, api breaking)",
-    "bitfield_changed": "as enum_changed, for a bitfield",
-    "bitfield_value_added": "a bit added to a bitfield (wire compatible, api compatible)",
-    "bitfield_value_removed": "a bit removed from a bitfield (wire breaking, api breaking)",
-    "bitfield_value_changed": "a bit moved, same abbrev (wire breaking, api compatible), "
-    "or renamed, same bit (wire none, api breaking)",
-    "group_added": "a message group added (wire none, api compatible)",
-    "group_removed": "a message group removed (wire none, api breaking)",
-    "group_changed": "a message group's members changed (wire none here: each field that "
-    "uses the group reports inline_constraint_changed; api compatible when members were "
-    "only added, breaking otherwise)",
-    "unit_changed": "a field's unit changed (wire none, api none)",
-    "range_changed": "a field's min or max changed (wire none, api none)",
-    "default_changed": "a field's default value changed (wire none, api compatible)",
-    "flags_changed": "a message's flags (deprecated, periodic), its stable attribute or a "
-    "field's fixed attribute changed (wire none, api compatible)",
-    "category_changed": "a message's category changed (wire none, api none)",
-    "doc_changed": "a name, description, note, source or used-by text changed "
-    "(wire none, api none)",
-}
-
-
-@dataclass(frozen=True)
-class Change:
-    """One change between OLD and NEW.
-
-    `message`/`id` are NEW's abbrev and id (OLD's for a removed message); `field` is
-    NEW's field abbrev (OLD's for a removed field); `definition` names the global
-    enumeration, bitfield or group a change concerns, if any."""
-
-    kind: str
-    wire: Impact
-    api: Impact
-    detail: str
-    scope: Scope = "message"
-    message: str | None = None
-    id: int | None = None
-    field: str | None = None
-    definition: str | None = None
-
-    def to_json(self) -> dict[str, object]:
-        return {
-            "kind": self.kind,
-            "scope": self.scope,
-            "message": self.message,
-            "id": self.id,
-            "field": self.field,
-            "definition": self.definition,
-            "wire": self.wire,
-            "api": self.api,
-            "detail": self.detail,
-        }
-
-
-@dataclass(frozen=True)
-class SpecSummary:
-    path: str
-    name: str
-    version: str
-    md5: str
-    fingerprint: str
-    messages: int
-
-    @classmethod
-    def of(cls, spec: Spec) -> SpecSummary:
-        return cls(
-            spec.path, spec.name, spec.version, spec.md5, spec_fingerprint(spec), len(spec.messages)
-        )
-
-    def to_json(self) -> dict[str, object]:
-        return {
-            "path": self.path,
-            "name": self.name,
-            "version": self.version,
-            "md5": self.md5,
-            "fingerprint": self.fingerprint,
-            "messages": self.messages,
-        }
-
-
-#: What `DiffResult.message_status` says about one message.
-MessageStatus = Literal["added", "removed", "wire-breaking", "compatible", "api-only", "docs-only"]
-
-
-@dataclass(frozen=True)
-class DiffResult:
-    old: SpecSummary
-    new: SpecSummary
-    changes: tuple[Change, ...]
-    #: (OLD id, NEW id) of every message present in both, by NEW id: what the docs
-    #: put side by side (a renamed or moved message included)
-    pairs: tuple[tuple[int, int], ...] = ()
-
-    def old_id(self, new_id: int) -> int | None:
-        """The id in OLD of NEW's message `new_id`; None for an added message."""
-        for o, n in self.pairs:
-            if n == new_id:
-                return o
-        return None
-
-    @property
-    def wire_breaking(self) -> bool:
-        return any(c.wire == "breaking" for c in self.changes)
-
-    @property
-    def api_breaking(self) -> bool:
-        return any(c.api == "breaking" for c in self.changes)
-
-    @property
-    def version_bumped(self) -> bool:
-        return self.old.version != self.new.version
-
-    @property
-    def exit_status(self) -> int:
-        return 2 if self.wire_breaking else 0
-
-    def count(self, axis: Literal["wire", "api"], impact: Impact) -> int:
-        return sum(1 for c in self.changes if getattr(c, axis) == impact)
-
-    def sections(self) -> list[tuple[str, tuple[Change, ...]]]:
-        """Changes grouped for display, in order: the spec, the header, global
-        definitions, then messages by id. Titles like "Message 461 StationKeeping"."""
-        out: dict[str, list[Change]] = {}
-        for c in self.changes:
-            out.setdefault(_section_title(c), []).append(c)
-        return [(k, tuple(v)) for k, v in out.items()]
-
-    def messages(self) -> dict[tuple[int, str], tuple[Change, ...]]:
-        """Changes of each message that has any, by (id, abbrev), in id order."""
-        out: dict[tuple[int, str], list[Change]] = {}
-        for c in self.changes:
-            if c.scope == "message" and c.id is not None and c.message is not None:
-                out.setdefault((c.id, c.message), []).append(c)
-        return {k: tuple(v) for k, v in out.items()}
-
-    def message_status(self, ident: int) -> MessageStatus | None:
-        """How a message (NEW's id; OLD's for a removed one) changed, for the docs:
-        None when it did not change at all."""
-        changes = [c for c in self.changes if c.scope == "message" and c.id == ident]
-        return status_of(changes)
-
-    def to_json(self) -> dict[str, object]:
-        return {
-            "old": self.old.to_json(),
-            "new": self.new.to_json(),
-            "changes": [c.to_json() for c in self.changes],
-            "wire_breaking": self.wire_breaking,
-            "api_breaking": self.api_breaking,
-            "version_bumped": self.version_bumped,
-            "counts": {
-                axis: {
-                    impact: self.count(axis, impact)
-                    for impact in ("breaking", "compatible", "none")
-                }
-                for axis in ("wire", "api")
-            },
-        }
-
-
-def status_of(changes: Sequence[Change]) -> MessageStatus | None:
-    kinds = {c.kind for c in changes}
-    if not changes:
-        return None
-    if "message_added" in kinds:
-        return "added"
-    if "message_removed" in kinds:
-        return "removed"
-    if any(c.wire == "breaking" for c in changes):
-        return "wire-breaking"
-    if any(c.wire == "compatible" for c in changes):
-        return "compatible"
-    if any(c.api != "none" for c in changes):
-        return "api-only"
-    return "docs-only"
-
-
-def _section_title(c: Change) -> str:
-    if c.scope == "spec":
-        return "Spec"
-    if c.scope in ("header", "footer"):
-        return c.scope.capitalize()
-    if c.scope == "enum":
-        return f"Enumeration {c.definition}"
-    if c.scope == "bitfield":
-        return f"Bitfield {c.definition}"
-    if c.scope == "group":
-        return f"Message group {c.definition}"
-    return f"Message {c.id} {c.message}"
-
-
-# -- comparing ---------------------------------------------------------------------
 
 
 def _norm(text: str | None) -> str:
@@ -300,8 +87,18 @@ class _Values:
     """A list of value changes of one enumeration or bitfield, before placement."""
 
     family: Literal["enum", "bitfield"]
-    #: (kind, wire, api, detail, whether it is documentation only)
-    items: list[tuple[str, Impact, Impact, str, bool]] = field(default_factory=list)
+    items: list[_ValueChange] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class _ValueChange:
+    kind: str
+    wire: Impact
+    api: Impact
+    detail: str
+    doc: bool  # documentation only (listed under the definition, not on its fields)
+    old: Side | None
+    new: Side | None
 
 
 def _compare_values(
@@ -309,37 +106,61 @@ def _compare_values(
 ) -> _Values:
     """The changes from OLD's values to NEW's, in value order."""
     word = "bit" if family == "bitfield" else "value"
-    events: list[tuple[int, int, str, Impact, Impact, str, bool]] = []
+    events: list[tuple[int, int, int, _ValueChange]] = []
 
-    def event(at: Value, change: str, wire: Impact, api: Impact, detail: str) -> None:
+    def event(
+        at: Value,
+        change: str,
+        wire: Impact,
+        api: Impact,
+        detail: str,
+        old: Side | None,
+        new: Side | None,
+    ) -> None:
         doc = change == "doc"
         kind = "doc_changed" if doc else f"{family}_value_{change}"
-        events.append((at.id, 1 if doc else 0, kind, wire, api, f"{word} {detail}", doc))
+        item = _ValueChange(kind, wire, api, f"{word} {detail}", doc, old, new)
+        events.append((at.id, 1 if doc else 0, len(events), item))
 
     match = _match(old, new, lambda v: (v.abbrev, v.id), lambda v: v.abbrev, lambda v: v.id)
     for i, j in match.items():
         o, n = old[i], new[j]
         if o.id != n.id:
             detail = f"{n.abbrev} renumbered: {o.id_text} -> {n.id_text}"
-            event(n, "changed", "breaking", "compatible", detail)
+            event(n, "changed", "breaking", "compatible", detail, _value(o), _value(n))
         if o.abbrev != n.abbrev:
             detail = f"{n.id_text} renamed: {o.abbrev} -> {n.abbrev}"
-            event(n, "changed", "none", "breaking", detail)
+            event(n, "changed", "none", "breaking", detail, _value(o), _value(n))
         if _norm(o.name) != _norm(n.name):
-            event(n, "doc", "none", "none", f"{n.abbrev}: name {_q(o.name)} -> {_q(n.name)}")
+            detail = f"{n.abbrev}: name {_q(o.name)} -> {_q(n.name)}"
+            event(n, "doc", "none", "none", detail, {"name": o.name}, {"name": n.name})
         if _norm(o.description) != _norm(n.description):
-            event(n, "doc", "none", "none", f"{n.abbrev}: description changed")
+            detail = f"{n.abbrev}: description changed"
+            event(
+                n,
+                "doc",
+                "none",
+                "none",
+                detail,
+                {"description": o.description},
+                {"description": n.description},
+            )
     for i, v in enumerate(old):
         if i not in match:
-            event(v, "removed", "breaking", "breaking", f"{v.id_text} {v.abbrev} removed")
+            detail = f"{v.id_text} {v.abbrev} removed"
+            event(v, "removed", "breaking", "breaking", detail, _value(v), None)
     taken = set(match.values())
     for j, v in enumerate(new):
         if j not in taken:
-            event(v, "added", "compatible", "compatible", f"{v.id_text} {v.abbrev} added")
+            detail = f"{v.id_text} {v.abbrev} added"
+            event(v, "added", "compatible", "compatible", detail, None, _value(v))
     out = _Values(family)
-    for _, _, kind, wire, api, detail, doc in sorted(events, key=lambda e: (e[0], e[1])):
-        out.items.append((kind, wire, api, detail, doc))
+    out.items.extend(item for *_, item in sorted(events, key=lambda e: e[:3]))
     return out
+
+
+def _value(v: Value) -> Side:
+    return {"abbrev": v.abbrev, "id": v.id, "name": v.name}
 
 
 def _family(e: Enumeration | None) -> Literal["enum", "bitfield"]:
@@ -357,9 +178,43 @@ class _Differ:
 
     # -- helpers -------------------------------------------------------------------
 
-    def emit(self, kind: str, wire: Impact, api: Impact, detail: str, **where: object) -> None:
+    def emit(
+        self,
+        kind: str,
+        wire: Impact,
+        api: Impact,
+        detail: str,
+        old: Side | None = None,
+        new: Side | None = None,
+        /,
+        **where: object,
+    ) -> None:
         assert kind in KINDS, kind
-        self.changes.append(Change(kind, wire, api, detail, **where))  # type: ignore[arg-type]
+        change = Change(kind, wire, api, detail, old=old, new=new, **where)  # type: ignore[arg-type]
+        self.changes.append(change)
+
+    def docs(
+        self,
+        o: Enumeration | Group | Message | Field,
+        n: Enumeration | Group | Message | Field,
+        where: Mapping[str, object],
+    ) -> None:
+        """doc_changed for a new name or description (whitespace does not count)."""
+        if _norm(o.name) != _norm(n.name):
+            detail = f"name {_q(o.name)} -> {_q(n.name)}"
+            self.emit(
+                "doc_changed", "none", "none", detail, {"name": o.name}, {"name": n.name}, **where
+            )
+        if _norm(o.description) != _norm(n.description):
+            self.emit(
+                "doc_changed",
+                "none",
+                "none",
+                "description changed",
+                {"description": o.description},
+                {"description": n.description},
+                **where,
+            )
 
     # -- the whole spec -----------------------------------------------------------
 
@@ -375,7 +230,9 @@ class _Differ:
                 text = (
                     f"{label} changed" if attr == "description" else f"{label} {_q(a)} -> {_q(b)}"
                 )
-                self.emit("spec_doc_changed", "none", "none", text, scope="spec")
+                self.emit(
+                    "spec_doc_changed", "none", "none", text, {attr: a}, {attr: b}, scope="spec"
+                )
         for label, ot, nt in (
             ("units", old.units, new.units),
             ("flags", old.flags, new.flags),
@@ -388,7 +245,13 @@ class _Differ:
                     [f"removed {', '.join(gone)}"] if gone else []
                 )
                 self.emit(
-                    "spec_doc_changed", "none", "none", f"{label} {'; '.join(parts)}", scope="spec"
+                    "spec_doc_changed",
+                    "none",
+                    "none",
+                    f"{label} {'; '.join(parts)}",
+                    {label: oa},
+                    {label: na},
+                    scope="spec",
                 )
         self.header("header", old.header, new.header)
         self.header("footer", old.footer, new.footer)
@@ -407,30 +270,105 @@ class _Differ:
                     "none",
                     f"wire-breaking changes, but the version stays {new.version or '(none)'}",
                     scope="spec",
+                    old={"version": old.version},
+                    new={"version": new.version},
                 ),
                 *changes,
             ]
         return DiffResult(SpecSummary.of(old), SpecSummary.of(new), tuple(changes), matched)
 
     def header(self, scope: Scope, old: tuple[Field, ...], new: tuple[Field, ...]) -> None:
-        ot, nt = [f.type_name for f in old], [f.type_name for f in new]
-        if ot != nt:
+        """The header's (or footer's) fields: the sync number, then each field's
+        type, fixed value and place; names only as documentation."""
+        if scope == "header" and self.old.sync != self.new.sync:
+            was, now = f"0x{self.old.sync:04X}", f"0x{self.new.sync:04X}"
+            self.emit(
+                "sync_changed",
+                "breaking",
+                "compatible",
+                f"sync {was} -> {now}: neither spec reads the other's packets",
+                {"abbrev": "sync", "value": was},
+                {"abbrev": "sync", "value": now},
+                scope=scope,
+                field="sync",
+            )
+        match = _match(
+            list(enumerate(old)),
+            list(enumerate(new)),
+            lambda p: p[1].abbrev,
+            lambda p: (p[0], p[1].type_name),  # same place and type: a rename
+        )
+        kept = sorted(match, key=lambda i: match[i])
+        if kept != sorted(kept):
             self.emit(
                 "header_changed",
                 "breaking",
                 "breaking",
-                f"{scope} types {' '.join(ot)} -> {' '.join(nt)}",
+                f"{scope} order {', '.join(old[i].abbrev for i in sorted(kept))} -> "
+                f"{', '.join(new[match[i]].abbrev for i in kept)}",
+                {"fields": [old[i].abbrev for i in sorted(kept)]},
+                {"fields": [new[match[i]].abbrev for i in kept]},
                 scope=scope,
             )
-        elif [f.abbrev for f in old] != [f.abbrev for f in new]:
-            self.emit(
-                "doc_changed",
-                "none",
-                "none",
-                f"{scope} field names {', '.join(f.abbrev for f in old)} -> "
-                f"{', '.join(f.abbrev for f in new)}",
-                scope=scope,
-            )
+        for i, j in match.items():
+            o, n = old[i], new[j]
+            where: dict[str, object] = {"scope": scope, "field": n.abbrev}
+            if o.abbrev != n.abbrev:
+                self.emit(
+                    "doc_changed",
+                    "none",
+                    "none",
+                    f"{scope} field {j + 1} renamed: {o.abbrev} -> {n.abbrev}",
+                    {"abbrev": o.abbrev},
+                    {"abbrev": n.abbrev},
+                    **where,
+                )
+            if o.type_name != n.type_name:
+                self.emit(
+                    "header_changed",
+                    "breaking",
+                    "breaking",
+                    f"{scope} field {n.abbrev}: type {o.type_name} -> {n.type_name}",
+                    {"abbrev": o.abbrev, "type": o.type_name},
+                    {"abbrev": n.abbrev, "type": n.type_name},
+                    **where,
+                )
+            is_sync = scope == "header" and j == 0 and n.abbrev == "sync"
+            ov, nv = (o.value if o.fixed else None), (n.value if n.fixed else None)
+            if not is_sync and not _same_number(ov, nv, n.type.is_integer):
+                self.emit(
+                    "header_changed",
+                    "breaking",
+                    "breaking",
+                    f"{scope} field {n.abbrev}: fixed value {_q(ov)} -> {_q(nv)}",
+                    {"abbrev": o.abbrev, "value": ov},
+                    {"abbrev": n.abbrev, "value": nv},
+                    **where,
+                )
+        for i, f in enumerate(old):
+            if i not in match:
+                self.emit(
+                    "header_changed",
+                    "breaking",
+                    "breaking",
+                    f"{scope} field {f.abbrev} ({f.type_name}) removed from position {i + 1}",
+                    {"abbrev": f.abbrev, "type": f.type_name, "position": i + 1},
+                    scope=scope,
+                    field=f.abbrev,
+                )
+        taken = set(match.values())
+        for j, f in enumerate(new):
+            if j not in taken:
+                self.emit(
+                    "header_changed",
+                    "breaking",
+                    "breaking",
+                    f"{scope} field {f.abbrev} ({f.type_name}) added at position {j + 1}",
+                    None,
+                    {"abbrev": f.abbrev, "type": f.type_name, "position": j + 1},
+                    scope=scope,
+                    field=f.abbrev,
+                )
 
     # -- global enumerations and bitfields ------------------------------------------
 
@@ -451,12 +389,20 @@ class _Differ:
                     "none",
                     "compatible",
                     f"{word} {abbrev} added ({len(n.values)} value{'' if len(n.values) == 1 else 's'})",
+                    None,
+                    _definition(n),
                     **where,
                 )
                 continue
             if n is None and o is not None:
                 self.emit(
-                    f"{family}_removed", "none", "breaking", f"{word} {abbrev} removed", **where
+                    f"{family}_removed",
+                    "none",
+                    "breaking",
+                    f"{word} {abbrev} removed",
+                    _definition(o),
+                    None,
+                    **where,
                 )
                 continue
             assert o is not None and n is not None
@@ -466,18 +412,15 @@ class _Differ:
                     "none",
                     "breaking",
                     f"prefix {_q(o.prefix)} -> {_q(n.prefix)}",
+                    {"prefix": o.prefix},
+                    {"prefix": n.prefix},
                     **where,
                 )
-            if _norm(o.name) != _norm(n.name):
-                self.emit(
-                    "doc_changed", "none", "none", f"name {_q(o.name)} -> {_q(n.name)}", **where
-                )
-            if _norm(o.description) != _norm(n.description):
-                self.emit("doc_changed", "none", "none", "description changed", **where)
+            self.docs(o, n, where)
             values = _compare_values(o.values, n.values, family)
             self.global_values[(family, abbrev)] = values
-            for kind, wire, api, detail, _doc in values.items:
-                self.emit(kind, wire, api, detail, **where)
+            for v in values.items:
+                self.emit(v.kind, v.wire, v.api, v.detail, v.old, v.new, **where)
 
     # -- groups ----------------------------------------------------------------------
 
@@ -495,11 +438,21 @@ class _Differ:
                     "none",
                     "compatible",
                     f"group {abbrev} added: {', '.join(n.members)}",
+                    None,
+                    _group(n),
                     **where,
                 )
                 continue
             if n is None and o is not None:
-                self.emit("group_removed", "none", "breaking", f"group {abbrev} removed", **where)
+                self.emit(
+                    "group_removed",
+                    "none",
+                    "breaking",
+                    f"group {abbrev} removed",
+                    _group(o),
+                    None,
+                    **where,
+                )
                 continue
             assert o is not None and n is not None
             oi, ni = self.group_ids(self.old, o), self.group_ids(self.new, n)
@@ -514,14 +467,11 @@ class _Differ:
                     "none",
                     "breaking" if gone else "compatible",
                     "; ".join(parts),
+                    _group(o),
+                    _group(n),
                     **where,
                 )
-            if _norm(o.name) != _norm(n.name):
-                self.emit(
-                    "doc_changed", "none", "none", f"name {_q(o.name)} -> {_q(n.name)}", **where
-                )
-            if _norm(o.description) != _norm(n.description):
-                self.emit("doc_changed", "none", "none", "description changed", **where)
+            self.docs(o, n, where)
 
     # -- messages ----------------------------------------------------------------------
 
@@ -554,6 +504,8 @@ class _Differ:
                     "breaking",
                     "breaking",
                     f"message {m.id} {m.abbrev} removed ({_fields(m)})",
+                    _message(m),
+                    None,
                     message=m.abbrev,
                     id=m.id,
                 )
@@ -565,38 +517,63 @@ class _Differ:
                 else:
                     wire = "compatible"
                     detail = f"message {m.id} {m.abbrev} added ({_fields(m)})"
-                self.emit("message_added", wire, "compatible", detail, message=m.abbrev, id=m.id)
+                old = _message(previous) if previous is not None else None
+                self.emit(
+                    "message_added",
+                    wire,
+                    "compatible",
+                    detail,
+                    old,
+                    _message(m),
+                    message=m.abbrev,
+                    id=m.id,
+                )
 
     def message(self, o: Message, n: Message) -> None:
         where: dict[str, object] = {"message": n.abbrev, "id": n.id}
+        ids = {"abbrev": o.abbrev, "id": o.id}, {"abbrev": n.abbrev, "id": n.id}
         if o.abbrev != n.abbrev:
-            self.emit("message_renamed", "none", "breaking", f"{o.abbrev} -> {n.abbrev}", **where)
+            detail = f"{o.abbrev} -> {n.abbrev}"
+            self.emit("message_renamed", "none", "breaking", detail, *ids, **where)
         if o.id != n.id:
-            self.emit(
-                "message_id_changed", "breaking", "compatible", f"id {o.id} -> {n.id}", **where
-            )
-        if _norm(o.name) != _norm(n.name):
-            self.emit("doc_changed", "none", "none", f"name {_q(o.name)} -> {_q(n.name)}", **where)
-        if _norm(o.description) != _norm(n.description):
-            self.emit("doc_changed", "none", "none", "description changed", **where)
+            detail = f"id {o.id} -> {n.id}"
+            self.emit("message_id_changed", "breaking", "compatible", detail, *ids, **where)
+        self.docs(o, n, where)
         for attr, label in (("source", "source"), ("used_by", "used-by")):
             a, b = getattr(o, attr), getattr(n, attr)
             if (a or "") != (b or ""):
-                self.emit("doc_changed", "none", "none", f"{label} {_q(a)} -> {_q(b)}", **where)
+                detail = f"{label} {_q(a)} -> {_q(b)}"
+                self.emit("doc_changed", "none", "none", detail, {attr: a}, {attr: b}, **where)
         if (o.category or "") != (n.category or ""):
             self.emit(
-                "category_changed", "none", "none", f"{_q(o.category)} -> {_q(n.category)}", **where
+                "category_changed",
+                "none",
+                "none",
+                f"{_q(o.category)} -> {_q(n.category)}",
+                {"category": o.category},
+                {"category": n.category},
+                **where,
             )
         gone, came = sorted(set(o.flags) - set(n.flags)), sorted(set(n.flags) - set(o.flags))
         if gone or came:
             parts = [f"+{x}" for x in came] + [f"-{x}" for x in gone]
-            self.emit("flags_changed", "none", "compatible", f"flags {' '.join(parts)}", **where)
+            self.emit(
+                "flags_changed",
+                "none",
+                "compatible",
+                f"flags {' '.join(parts)}",
+                {"flags": list(o.flags)},
+                {"flags": list(n.flags)},
+                **where,
+            )
         if o.stable != n.stable:
             self.emit(
                 "flags_changed",
                 "none",
                 "compatible",
                 f"stable {str(o.stable).lower()} -> {str(n.stable).lower()}",
+                {"stable": o.stable},
+                {"stable": n.stable},
                 **where,
             )
         self.fields(o, n, where)
@@ -620,7 +597,15 @@ class _Differ:
         if new_positions != sorted(new_positions):
             before = ", ".join(new[match[i]].abbrev for i in order)
             after = ", ".join(new[j].abbrev for j in sorted(new_positions))
-            self.emit("fields_reordered", "breaking", "none", f"order {before} -> {after}", **where)
+            self.emit(
+                "fields_reordered",
+                "breaking",
+                "none",
+                f"order {before} -> {after}",
+                {"fields": [old[i].abbrev for i in order]},
+                {"fields": [new[j].abbrev for j in sorted(new_positions)]},
+                **where,
+            )
 
         # in NEW's field order; a removed field where it was, before what holds its place now
         events: list[tuple[int, int, int]] = []  # position, 0 removed / 1 kept / 2 added, index
@@ -637,6 +622,8 @@ class _Differ:
                     "breaking",
                     "breaking",
                     f"{f.type_name} field {f.abbrev} removed from position {k + 1} of {len(old)}",
+                    _field(f, k),
+                    None,
                     field=f.abbrev,
                     **where,
                 )
@@ -653,6 +640,8 @@ class _Differ:
                     "breaking",
                     "compatible",
                     f"{f.type_name} field {f.abbrev} {place}",
+                    None,
+                    _field(f, k),
                     field=f.abbrev,
                     **where,
                 )
@@ -665,6 +654,8 @@ class _Differ:
                 "none",
                 "breaking",
                 f"{o.abbrev} -> {n.abbrev} ({n.type_name} at position {j + 1})",
+                {"abbrev": o.abbrev, "type": o.type_name},
+                {"abbrev": n.abbrev, "type": n.type_name},
                 **where,
             )
         if o.type_name != n.type_name:
@@ -673,26 +664,41 @@ class _Differ:
                 "breaking",
                 "breaking",
                 f"{o.type_name} -> {n.type_name}",
+                {"type": o.type_name},
+                {"type": n.type_name},
                 **where,
             )
         elif n.type.is_inline:
             self.constraint(o, n, where)
         self.values(o, n, where)
         if (o.unit or "") != (n.unit or ""):
-            self.emit("unit_changed", "none", "none", f"unit {_q(o.unit)} -> {_q(n.unit)}", **where)
+            detail = f"unit {_q(o.unit)} -> {_q(n.unit)}"
+            self.emit(
+                "unit_changed", "none", "none", detail, {"unit": o.unit}, {"unit": n.unit}, **where
+            )
         ranges = [
-            f"{label} {_q(a)} -> {_q(b)}"
+            (label, a, b)
             for label, a, b in (("min", o.min, n.min), ("max", o.max, n.max))
             if not _same_number(a, b, n.type.is_integer)
         ]
         if ranges:
-            self.emit("range_changed", "none", "none", "; ".join(ranges), **where)
+            self.emit(
+                "range_changed",
+                "none",
+                "none",
+                "; ".join(f"{label} {_q(a)} -> {_q(b)}" for label, a, b in ranges),
+                {label: a for label, a, _ in ranges},
+                {label: b for label, _, b in ranges},
+                **where,
+            )
         if not _same_number(o.value, n.value, n.type.is_integer):
             self.emit(
                 "default_changed",
                 "none",
                 "compatible",
                 f"default {_q(o.value)} -> {_q(n.value)}",
+                {"value": o.value},
+                {"value": n.value},
                 **where,
             )
         if o.fixed != n.fixed:
@@ -701,13 +707,24 @@ class _Differ:
                 "none",
                 "compatible",
                 f"fixed {str(o.fixed).lower()} -> {str(n.fixed).lower()}",
+                {"fixed": o.fixed},
+                {"fixed": n.fixed},
                 **where,
             )
         for label, a, b in (("name", o.name, n.name), ("note", o.note, n.note)):
             if _norm(a) != _norm(b):
-                self.emit("doc_changed", "none", "none", f"{label} {_q(a)} -> {_q(b)}", **where)
+                detail = f"{label} {_q(a)} -> {_q(b)}"
+                self.emit("doc_changed", "none", "none", detail, {label: a}, {label: b}, **where)
         if _norm(o.description) != _norm(n.description):
-            self.emit("doc_changed", "none", "none", "description changed", **where)
+            self.emit(
+                "doc_changed",
+                "none",
+                "none",
+                "description changed",
+                {"description": o.description},
+                {"description": n.description},
+                **where,
+            )
 
     def constraint(self, o: Field, n: Field, where: dict[str, object]) -> None:
         oi, ni = allowed_ids(self.old, o), allowed_ids(self.new, n)
@@ -716,6 +733,11 @@ class _Differ:
         def names(spec: Spec, ids: Iterable[int]) -> str:
             return ", ".join(f"{spec.by_id[i].abbrev} ({i})" for i in ids)
 
+        def side(f: Field, ids: tuple[int, ...] | None) -> Side:
+            return {"message_type": f.message_type, "ids": None if ids is None else list(ids)}
+
+        sides = side(o, oi), side(n, ni)
+
         if oi == ni:
             if ot != nt and self.renamed.get(ot) != nt:
                 self.emit(
@@ -723,6 +745,7 @@ class _Differ:
                     "none",
                     "breaking",
                     f"message-type {ot} -> {nt}, the same messages",
+                    *sides,
                     **where,
                 )
             return
@@ -734,6 +757,7 @@ class _Differ:
                 "breaking",
                 "breaking",
                 f"{head}: narrowed from any message to {names(self.new, ni)}",
+                *sides,
                 **where,
             )
             return
@@ -743,6 +767,7 @@ class _Differ:
                 "compatible",
                 "compatible",
                 f"{head}: widened to any message",
+                *sides,
                 **where,
             )
             return
@@ -755,7 +780,8 @@ class _Differ:
             api: Impact = "breaking"
         else:
             wire, api = "compatible", "compatible"
-        self.emit("inline_constraint_changed", wire, api, f"{head}: {'; '.join(parts)}", **where)
+        detail = f"{head}: {'; '.join(parts)}"
+        self.emit("inline_constraint_changed", wire, api, detail, *sides, **where)
 
     def values(self, o: Field, n: Field, where: dict[str, object]) -> None:
         ov, nv = o.values, n.values
@@ -767,7 +793,13 @@ class _Differ:
             # (a plain field's named numbers) becoming either, or back, does not
             meaning: Impact = "breaking" if {ov.kind, nv.kind} == {"enum", "bitfield"} else "none"
             self.emit(
-                f"{family}_changed", meaning, "breaking", f"values {ov.kind} -> {nv.kind}", **where
+                f"{family}_changed",
+                meaning,
+                "breaking",
+                f"values {ov.kind} -> {nv.kind}",
+                {"values": ov.kind},
+                {"values": nv.kind},
+                **where,
             )
         oref, nref = o.enum_def or o.bitfield_def, n.enum_def or n.bitfield_def
         if oref != nref or (ov is None) != (nv is None):
@@ -776,6 +808,8 @@ class _Differ:
                 "none",
                 "breaking",
                 f"values {_values_label(o)} -> {_values_label(n)}",
+                {"values": _values_label(o)},
+                {"values": _values_label(n)},
                 **where,
             )
         elif oref is None and (o.prefix or "") != (n.prefix or ""):
@@ -784,20 +818,23 @@ class _Differ:
                 "none",
                 "breaking",
                 f"prefix {_q(o.prefix)} -> {_q(n.prefix)}",
+                {"prefix": o.prefix},
+                {"prefix": n.prefix},
                 **where,
             )
         if oref is not None and oref == nref and ov is not None and nv is not None and ov.is_global:
             shared = self.global_values.get((_family(ov), oref))
             if shared is not None:
-                for kind, wire, api, detail, doc in shared.items:
-                    if not doc:
+                for v in shared.items:
+                    if not v.doc:
+                        detail = f"{v.detail} (global {oref})"
                         self.emit(
-                            kind, wire, api, f"{detail} (global {oref})", definition=oref, **where
+                            v.kind, v.wire, v.api, detail, v.old, v.new, definition=oref, **where
                         )
                 return
         values = _compare_values(ov.values if ov else (), nv.values if nv else (), family)
-        for kind, wire, api, detail, _doc in values.items:
-            self.emit(kind, wire, api, detail, **where)
+        for v in values.items:
+            self.emit(v.kind, v.wire, v.api, v.detail, v.old, v.new, **where)
 
 
 def _match(old: Sequence[T], new: Sequence[T], *keys: Callable[[T], object]) -> dict[int, int]:
@@ -817,6 +854,22 @@ def _match(old: Sequence[T], new: Sequence[T], *keys: Callable[[T], object]) -> 
                 match[i] = j
                 taken.add(j)
     return dict(sorted(match.items()))
+
+
+def _message(m: Message) -> Side:
+    return {"abbrev": m.abbrev, "id": m.id, "name": m.name}
+
+
+def _field(f: Field, position: int) -> Side:
+    return {"abbrev": f.abbrev, "type": f.type_name, "position": position + 1}
+
+
+def _definition(e: Enumeration) -> Side:
+    return {"abbrev": e.abbrev, "name": e.name, "values": len(e.values)}
+
+
+def _group(g: Group) -> Side:
+    return {"abbrev": g.abbrev, "name": g.name, "members": list(g.members)}
 
 
 def _names(items: Iterable[Unit | Flag | Category]) -> list[str]:
@@ -842,8 +895,6 @@ def _same_number(a: str | None, b: str | None, integer: bool) -> bool:
         return a is None and b is None
     if a.strip() == b.strip():
         return True
-    from .model import parse_number
-
     try:
         return parse_number(a, integer) == parse_number(b, integer)
     except ValueError:
@@ -855,233 +906,17 @@ def diff_specs(old: Spec, new: Spec) -> DiffResult:
     return _Differ(old, new).run()
 
 
-# -- output ------------------------------------------------------------------------
-
-
-def summary_line(r: DiffResult) -> str:
-    n = len(r.changes)
-    verdict = "WIRE-BREAKING" if r.wire_breaking else "wire-compatible" if n else "no changes"
-    old = f"{r.old.name} {r.old.version}".strip()
-    new = f"{r.new.name} {r.new.version}".strip()
-    counts = (
-        f"{n} change{'s' if n != 1 else ''}: {r.count('wire', 'breaking')} wire-breaking, "
-        f"{r.count('wire', 'compatible')} wire-compatible, {r.count('api', 'breaking')} API-breaking"
-    )
-    version = "version bumped" if r.version_bumped else "version not bumped"
-    return (
-        f"{verdict}: {old} -> {new}: {counts}; {version}; "
-        f"fingerprint {r.old.fingerprint} -> {r.new.fingerprint}"
-    )
-
-
-def format_text(r: DiffResult) -> str:
-    lines = [summary_line(r)]
-    for title, changes in r.sections():
-        lines.append("")
-        status = status_of(changes) if changes[0].scope == "message" else None
-        lines.append(f"{title}" + (f"  [{status}]" if status else ""))
-        rows = [
-            (c.kind, c.field or "", f"wire {c.wire}", f"api {c.api}", c.detail) for c in changes
-        ]
-        widths = [max(len(row[k]) for row in rows) for k in range(4)]
-        for row in rows:
-            cells = [row[k].ljust(widths[k]) for k in range(4)] + [row[4]]
-            lines.append("  " + "  ".join(cells).rstrip())
-    return "\n".join(lines) + "\n"
-
-
-def _md_cell(text: str) -> str:
-    return text.replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
-
-
-def format_md(r: DiffResult) -> str:
-    old, new = r.old, r.new
-    lines = [
-        f"# {old.name} {old.version} -> {new.name} {new.version}",
-        "",
-        f"**{_md_cell(summary_line(r))}**",
-        "",
-        "| | old | new |",
-        "| --- | --- | --- |",
-        f"| file | `{_md_cell(old.path)}` | `{_md_cell(new.path)}` |",
-        f"| version | {_md_cell(old.version)} | {_md_cell(new.version)} |",
-        f"| md5 | `{old.md5}` | `{new.md5}` |",
-        f"| wire fingerprint | `{old.fingerprint}` | `{new.fingerprint}` |",
-        f"| messages | {old.messages} | {new.messages} |",
-    ]
-    for title, changes in r.sections():
-        status = status_of(changes) if changes[0].scope == "message" else None
-        lines += ["", f"## {title}" + (f" ({status})" if status else ""), ""]
-        lines += ["| kind | field | wire | api | detail |", "| --- | --- | --- | --- | --- |"]
-        for c in changes:
-            field_cell = f"`{_md_cell(c.field)}`" if c.field else ""
-            lines.append(f"| {c.kind} | {field_cell} | {c.wire} | {c.api} | {_md_cell(c.detail)} |")
-    return "\n".join(lines) + "\n"
-
-
-def format_json(r: DiffResult) -> str:
-    return json.dumps(r.to_json(), indent=2, ensure_ascii=False) + "\n"
-
-
-FORMATS: dict[str, Callable[[DiffResult], str]] = {
-    "text": format_text,
-    "md": format_md,
-    "json": format_json,
-}
-
-
-# -- command line ------------------------------------------------------------------
-
-
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("old", metavar="OLD", nargs="?", help="the IMC.xml before the change")
-    p.add_argument("new", metavar="NEW", nargs="?", help="the IMC.xml after the change")
-    p.add_argument(
-        "--format",
-        choices=sorted(FORMATS),
-        default="text",
-        help="text (default; grouped by message), md (Markdown tables) or json",
-    )
-    checks = p.add_mutually_exclusive_group()
-    checks.add_argument(
-        "--strict",
-        action="store_true",
-        help="exit 1 on any error `imcgen check` finds in either spec, even one both share",
-    )
-    checks.add_argument(
-        "--no-check",
-        action="store_true",
-        help="compare specs whatever `imcgen check` says of them (its errors are printed "
-        "as warnings); a file the loader cannot read still exits 1",
-    )
-    p.add_argument(
-        "--list-kinds",
-        action="store_true",
-        help="print every kind of change with its wire and API classes, and exit",
-    )
-    p.epilog = (
-        "Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 on a "
-        "broken spec (one the loader cannot read, or a checker error only one of the two "
-        "specs has) or a usage error. `imcgen diff --list-kinds` lists every kind of change."
-    )
-
-    def usage_error(message: str) -> NoReturn:  # exit 1, not argparse's 2 (2 means breaking)
-        p.print_usage(sys.stderr)
-        print(f"{p.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(1)
-
-    p.error = usage_error  # type: ignore[method-assign]
-
-    # argparse hands arguments a subcommand does not know to the top-level parser,
-    # which exits 2; claim them here so that they too exit 1
-    parse_known = p.parse_known_args
-
-    def parse_known_args(
-        args: Sequence[str] | None = None, namespace: argparse.Namespace | None = None
-    ) -> tuple[argparse.Namespace, list[str]]:
-        ns, extras = parse_known(args, namespace)
-        if extras:
-            usage_error(f"unrecognized arguments: {' '.join(extras)}")
-        return ns, extras
-
-    p.parse_known_args = parse_known_args  # type: ignore[method-assign,assignment]
-
-
-CheckMode = Literal["strict", "shared", "off"]
-
-
-def _problem(d: Diagnostic) -> str:
-    """A checker error as it reads in either spec: without its line numbers."""
-    return re.sub(r"\bline \d+", "line N", d.message)
-
-
-def load_pair(old_path: str, new_path: str, check: CheckMode = "shared") -> tuple[Spec, Spec]:
-    """Load and check both specs; raise SpecError with the diagnostics that stop the diff.
-
-    The loader's errors (a file that is not a readable spec) always stop it. The
-    checker's errors stop it with check="strict"; with "shared" (the default) only
-    those that one spec has and the other has not: a problem both specs share (an
-    old bug the change did not touch) is printed as a warning and the specs are
-    compared; with "off" every checker error is printed as a warning."""
-    specs: list[Spec] = []
-    fatal: list[Diagnostic] = []
-    checked: list[list[Diagnostic]] = []
-    for path in (old_path, new_path):
-        spec, diagnostics = parse(path)
-        errors = [d for d in diagnostics if d.severity == "error"]
-        if spec is None or errors:
-            fatal.extend(errors)
-            continue
-        specs.append(spec)
-        checked.append([d for d in check_spec(spec) if d.severity == "error"])
-    if fatal:
-        raise SpecError(sorted(fatal))
-    old_problems, new_problems = ({_problem(d) for d in ds} for ds in checked)
-    shared = old_problems & new_problems
-    stop = [
-        d
-        for ds in checked
-        for d in ds
-        if check == "strict" or (check == "shared" and _problem(d) not in shared)
-    ]
-    if stop:
-        raise SpecError(sorted(d for ds in checked for d in ds))
-    warned = [d for ds in checked for d in ds]
-    for d in sorted(warned):
-        print(replace(d, severity="warning"), file=sys.stderr)
-    if warned:
-        why = "both specs have them" if check == "shared" else "--no-check"
-        print(
-            f"imcgen diff: {len(warned)} checker error(s) shown as warnings ({why});"
-            " compared anyway (--strict refuses)",
-            file=sys.stderr,
-        )
-    return specs[0], specs[1]
-
-
-def _write(text: str) -> None:
-    """UTF-8 on stdout whatever the locale says (names and details may be non-ASCII)."""
-    buffer = getattr(sys.stdout, "buffer", None)
-    if buffer is None:
-        sys.stdout.write(text)
-        return
-    sys.stdout.flush()
-    buffer.write(text.encode("utf-8"))
-    buffer.flush()
-
-
-def format_kinds() -> str:
-    width = max(len(k) for k in KINDS)
-    return "".join(f"{kind.ljust(width)}  {text}\n" for kind, text in KINDS.items())
-
-
-def run(args: argparse.Namespace) -> int:
-    if args.list_kinds:
-        _write(format_kinds())
-        return 0
-    if args.old is None or args.new is None:
-        print("imcgen diff: error: OLD and NEW are required (or --list-kinds)", file=sys.stderr)
-        return 1
-    mode: CheckMode = "strict" if args.strict else "off" if args.no_check else "shared"
-    old, new = load_pair(args.old, args.new, mode)
-    result = diff_specs(old, new)
-    _write(FORMATS[args.format](result))
-    return result.exit_status
-
-
 __all__ = [
+    "FINGERPRINT_NOTE",
     "KINDS",
     "Change",
-    "CheckMode",
     "DiffResult",
+    "Impact",
+    "MessageStatus",
+    "Scope",
+    "Side",
     "SpecSummary",
-    "add_arguments",
     "diff_specs",
-    "format_json",
-    "format_md",
-    "format_text",
-    "load_pair",
-    "run",
+    "section_title",
     "status_of",
-    "summary_line",
 ]

@@ -29,13 +29,13 @@ from lxml.etree import _Element
 
 from .diagnostics import Diagnostic, SpecError
 from .model import (
+    UNREAD_ID,
     Category,
     Enumeration,
     Field,
     Flag,
     Group,
     Message,
-    UNREAD_ID,
     Spec,
     TypeDecl,
     Unit,
@@ -521,7 +521,15 @@ def parse(path: str | Path) -> tuple[Spec | None, list[Diagnostic]]:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e.strerror or e}")]
     except _Unreadable as e:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e}")]
-    loader = _Loader(p)
+    return parse_bytes(data, p)
+
+
+def parse_bytes(data: bytes, path: str) -> tuple[Spec | None, list[Diagnostic]]:
+    """`parse` for a spec already read (e.g. from git): `path` names it in the model
+    and in every diagnostic."""
+    if len(data) > MAX_SPEC_BYTES:
+        return None, [Diagnostic(path, 0, f"cannot read spec: larger than {MAX_SPEC_BYTES} bytes")]
+    loader = _Loader(path)
     spec = loader.load(data)
     if spec is not None:
         from dataclasses import replace
