@@ -4,6 +4,7 @@ edits, output formats and exit statuses."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 import subprocess
@@ -699,8 +700,10 @@ def test_header_field_changes(tmp_path: Path) -> None:
             "header_changed",
             None,
             "header",
-            "header order sync, mgid, size, timestamp, src, src_ent, dst, dst_ent"
-            " -> sync, mgid, size, timestamp, src_ent, src, dst, dst_ent",
+            (
+                "header order sync, mgid, size, timestamp, src, src_ent, dst, dst_ent"
+                " -> sync, mgid, size, timestamp, src_ent, src, dst, dst_ent"
+            ),
         )
     ]
     fixed = base.replace(src, src.replace("/>", ' value="7" fixed="true"/>'))
@@ -861,7 +864,7 @@ def test_diff_from_git_errors(
     assert main(["diff", "HEAD~1:spec/IMC.xml", "HEAD:spec/IMC.xml"]) == 1
     err = capsys.readouterr().err
     assert re.search(
-        r"^HEAD:spec/IMC\.xml:\d+: error: message Stop: id 1 is already used", err, re.M
+        r"^HEAD:spec/IMC\.xml:\d+: error: message Stop: id 1 is already used", err, re.MULTILINE
     )
     assert "--no-check compares anyway" in err
     # outside any repository
