@@ -826,10 +826,7 @@ def test_diff_from_git(
     assert main(["diff", "--git", "HEAD~1", "spec/IMC.xml", "--format", "json"]) == 2
     data = json.loads(capsys.readouterr().out)
     assert data["old"]["path"] == "HEAD~1:spec/IMC.xml"
-    assert (
-        data["old"]["md5"]
-        == __import__("hashlib").md5((PAIRS / "base.xml").read_bytes()).hexdigest()
-    )
+    assert data["old"]["md5"] == hashlib.md5((PAIRS / "base.xml").read_bytes()).hexdigest()
     assert [c["kind"] for c in data["changes"]] == ["version_not_bumped", "field_removed"]
     assert main(["diff", "--git", "HEAD", "spec/IMC.xml"]) == 0  # nothing since the last commit
     capsys.readouterr()
