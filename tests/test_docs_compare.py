@@ -166,3 +166,22 @@ def test_cli_compare(tmp_path: Path) -> None:
         timeout=120,
     )
     assert r.returncode == 1 and "HTML only" in r.stderr
+
+
+def test_a_sync_change_is_shown_on_the_index_page() -> None:
+    old, new = load(DIFF / "base.xml"), load(DIFF / "sync_changed.xml")
+    doc = pages(render_compare(old, new))
+    index = doc["index.html"]
+    box = index.xpath('//section[@id="header-changes"]')
+    assert len(box) == 1
+    text = " ".join(box[0].text_content().split())
+    assert "sync_changed" in text and "sync 0xFE54 -> 0xFE55" in text
+    assert box[0].xpath(".//span[contains(@class,'status')]/text()") == ["wire-breaking"]
+    assert "Synchronization Number: 0xFE55" in " ".join(index.text_content().split())
+    # the changes page has it too, under Header
+    assert "sync_changed" in doc["changes.html"].text_content()
+    check_links(doc)
+    # no header change, no box; the plain docs have none either
+    same = pages(render_compare(old, load(DIFF / "field_removed.xml")))
+    assert not same["index.html"].xpath('//section[@id="header-changes"]')
+    assert 'id="header-changes"' not in render_docs(new, "html")["index.html"]

@@ -164,6 +164,11 @@ class Comparison:
     def sections(self) -> list[tuple[str, tuple[Change, ...]]]:
         return self.result.sections()
 
+    def header_changes(self) -> tuple[Change, ...]:
+        """The changes of the packet header and footer (the sync number included),
+        which the index shows: they concern every message."""
+        return self.result.header_changes()
+
 
 # -- how the IMC docs spell things ---------------------------------------------------
 
