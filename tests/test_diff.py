@@ -871,3 +871,114 @@ def test_diff_from_git_errors(
     monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path))
     assert main(["diff", "HEAD:IMC.xml", str(PAIRS / "base.xml")]) == 1
     assert "cannot read spec from git: not in a git repository" in capsys.readouterr().err
+
+
+# -- the pre-commit hook and the CI job of docs/spec-editors.md ---------------------------
+
+
+def _imcgen_shim(tmp_path: Path) -> dict[str, str]:
+    """An environment whose `imcgen` is this checkout's generator."""
+    import os
+    import sys
+
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    shim = bin_dir / "imcgen"
+    shim.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m imcgen "$@"\n')
+    shim.chmod(0o755)
+    env = dict(os.environ)
+    env["PATH"] = f"{bin_dir}{os.pathsep}{env.get('PATH', '')}"
+    env["PYTHONPATH"] = str(ROOT / "generator")
+    return env
+
+
+def test_pre_commit_hook_refuses_an_unbumped_wire_break(repo: Path, tmp_path: Path) -> None:
+    env = _imcgen_shim(tmp_path)
+    env["IMC_SPEC"] = "spec/IMC.xml"
+    hook = repo / ".git" / "hooks" / "pre-commit"
+    hook.write_bytes((ROOT / "scripts" / "imc-pre-commit").read_bytes())
+    hook.chmod(0o755)
+    spec = repo / "spec" / "IMC.xml"
+
+    def commit(message: str, stage: str = "-a") -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [
+                "git",
+                "-c",
+                "user.name=t",
+                "-c",
+                "user.email=t@example.org",
+                "commit",
+                "-q",
+                stage,
+                "-m",
+                message,
+            ],
+            cwd=repo,
+            env=env,
+            capture_output=True,
+            text=True,
+            check=False,
+            timeout=120,
+        )
+
+    head = _git(repo, "rev-parse", "HEAD")
+    # HEAD has Data without count; putting a field back in is wire-breaking, version 1.0 kept
+    spec.write_text((PAIRS / "base.xml").read_text())
+    refused = commit("add count back")
+    assert refused.returncode != 0
+    # git shows a hook's output on stderr
+    assert "version_not_bumped" in refused.stderr and "field_added" in refused.stderr
+    assert "breaks the wire but keeps the version" in refused.stderr
+    assert _git(repo, "rev-parse", "HEAD") == head
+    # the same change with the version bumped goes in
+    spec.write_text((PAIRS / "base.xml").read_text().replace('version="1.0"', 'version="1.1"'))
+    done = commit("add count back, version 1.1")
+    assert done.returncode == 0, done.stderr
+    assert "field_added" in done.stderr
+    # a documentation-only edit goes in; so does a commit that does not touch the spec
+    spec.write_text(spec.read_text().replace("A small spec for diff tests.", "A small spec."))
+    assert commit("reword").returncode == 0
+    (repo / "notes.txt").write_text("x\n")
+    _git(repo, "add", "notes.txt")
+    assert commit("notes").returncode == 0
+    # what is checked is the staged file, not the working tree
+    spec.write_text(
+        (PAIRS / "field_removed.xml").read_text().replace('version="1.0"', 'version="1.1"')
+    )
+    _git(repo, "add", "spec/IMC.xml")
+    spec.write_text((PAIRS / "base.xml").read_text().replace('version="1.0"', 'version="1.1"'))
+    staged = commit("remove count again, version kept", stage="--quiet")
+    assert staged.returncode != 0 and "field_removed" in staged.stderr
+    assert commit("keep count").returncode == 0  # -a stages the working tree's good file
+    # a broken staged spec is refused with its diagnostics
+    spec.write_text(spec.read_text().replace('id="2" name="Stop"', 'id="1" name="Stop"'))
+    broken = commit("broken")
+    assert broken.returncode != 0
+    assert ":spec/IMC.xml:" in broken.stderr and "--no-check compares anyway" in broken.stderr
+
+
+def test_ci_job_of_the_spec_editors_doc(repo: Path, tmp_path: Path) -> None:
+    """The `run:` script of the GitHub Actions job, as docs/spec-editors.md gives it:
+    it fails on an unbumped wire break and writes the Markdown report to the summary."""
+    doc = (ROOT / "docs" / "spec-editors.md").read_text(encoding="utf-8")
+    job = re.search(r"```yaml\n(.*?)```", doc, re.DOTALL)
+    assert job is not None
+    script = job.group(1).split("        run: |\n", 1)[1]
+    script = "\n".join(line[10:] for line in script.splitlines())
+    env = _imcgen_shim(tmp_path)
+    summary = tmp_path / "summary.md"
+
+    def job_run(base: str) -> int:
+        summary.write_text("")
+        env.update(BASE=base, IMC_SPEC="spec/IMC.xml", GITHUB_STEP_SUMMARY=str(summary))
+        done = subprocess.run(
+            ["bash", "-e", "-c", script], cwd=repo, env=env, capture_output=True, check=False
+        )
+        return done.returncode
+
+    assert job_run("HEAD~1") == 2  # field removed, version 1.0 kept
+    text = summary.read_text()
+    assert text.startswith("# IMC 1.0 -> IMC 1.0") and "| field_removed | `count` |" in text
+    assert job_run("HEAD") == 0
+    assert summary.read_text().startswith("# IMC 1.0 -> IMC 1.0")

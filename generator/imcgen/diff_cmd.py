@@ -3,9 +3,13 @@
 
 OLD (or NEW) is a file, or `REV:PATH`, a spec as git has it at revision REV (read
 with `git cat-file`, as `git show REV:PATH` shows it, in the repository the command
-runs in; PATH is relative to the repository's top unless it starts with `./`).
-`--git REV NEW` compares NEW with the same file at REV. Diagnostics name a spec
-from git as `REV:PATH:line`.
+runs in; PATH is relative to the repository's top unless it starts with `./`), or
+`:PATH`, the spec as it is staged for the next commit. `--git REV NEW` compares
+NEW with the same file at REV. Diagnostics name a spec from git as `REV:PATH:line`.
+
+`--fail-on unbumped` (for a pre-commit hook or a CI gate) exits 2 only when a
+wire-breaking change keeps the old version; the default, `--fail-on wire-breaking`,
+on any wire-breaking change.
 
 Broken specs. A file the loader cannot read exits 1 with its diagnostics. A
 checker error only in OLD is what the change may be fixing: it is printed as a
@@ -16,7 +20,8 @@ is printed as `file:line: error: ...`, then a line saying that `--no-check`
 compares anyway. `--strict` exits 1 on any checker error of either spec; `--no-check`
 compares whatever the checker says.
 
-Exit status: 0 when nothing is wire-breaking, 2 when something is, 1 when a spec is
+Exit status: 0 when nothing is wire-breaking (with `--fail-on unbumped`: nothing is
+wire-breaking under an unchanged version), 2 when something is, 1 when a spec is
 refused as above or on a usage error.
 """
 
@@ -65,9 +70,9 @@ class Source:
         """A command-line argument: an existing file as it is; otherwise REV:PATH when
         it has a colon (not a Windows drive); otherwise a file (that will not read)."""
         rev, colon, path = text.partition(":")
-        if Path(text).exists() or not colon or not rev or not path or len(rev) == 1:
+        if Path(text).exists() or not colon or not path or len(rev) == 1:
             return cls(text)
-        return cls(path, rev)
+        return cls(path, rev)  # rev "" is git's index: the staged file
 
 
 class Refused(Exception):
@@ -110,6 +115,8 @@ def git_blob(rev: str, path: str, cwd: str | None = None) -> bytes:
         raise ValueError(f"{rev!r} is not a revision")
     obj = f"{rev}:{path}"
     kind = git("cat-file", "-t", obj)
+    if kind.returncode != 0 and not rev:
+        raise ValueError(f"{path!r} is not staged ({said(kind)})")
     if kind.returncode != 0:
         exists = git("rev-parse", "--verify", "--quiet", f"{rev}^{{commit}}")
         if exists.returncode != 0:
@@ -220,6 +227,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "as warnings); a file the loader cannot read still exits 1",
     )
     p.add_argument(
+        "--fail-on",
+        choices=("wire-breaking", "unbumped"),
+        default="wire-breaking",
+        help="exit 2 on any wire-breaking change (default), or only on one that keeps "
+        "the old version (unbumped: for a pre-commit hook or a CI gate)",
+    )
+    p.add_argument(
         "--list-kinds",
         action="store_true",
         help="print every kind of change with its wire and API classes, and exit",
@@ -306,6 +320,8 @@ def run(args: argparse.Namespace) -> int:
         )
     result = diff_specs(old, new)
     _write(FORMATS[args.format](result))
+    if args.fail_on == "unbumped":
+        return 2 if result.wire_breaking and not result.version_bumped else 0
     return result.exit_status
 
 
