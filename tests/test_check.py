@@ -22,7 +22,8 @@ from imcgen.spec import load, parse
 
 BROKEN = ROOT / "spec" / "tests" / "broken"
 CASES = sorted(p.stem for p in BROKEN.glob("*.xml"))
-CLEAN = [IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, EDGE_SPEC]
+IMC_55 = ROOT / "spec" / "tests" / "imc55.xml"
+CLEAN = [IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, EDGE_SPEC, IMC_55]
 
 
 def imcgen_check(*paths: Path | str) -> subprocess.CompletedProcess[str]:
@@ -96,6 +97,54 @@ def test_clean_specs(path: Path) -> None:
     assert r.stderr == ""  # not even a warning
     assert r.stdout.startswith(f"{path}: ok: IMC ")
     assert diagnostics(path) == []
+
+
+@pytest.mark.parametrize(
+    ("value", "sync"),
+    [("0xFE55", 0xFE55), ("0xFE53", 0xFE53), ("0xF531", 0xF531), ("65109", 0xFE55), ("0x0001", 1)],
+)
+def test_any_sync_whose_bytes_differ_is_the_spec_s(tmp_path: Path, value: str, sync: int) -> None:
+    """The sync number is the spec's: 5.4.31 with only its sync changed checks clean
+    and the model carries it."""
+    text = IMC_5_4_31.read_text(encoding="utf-8")
+    edited = text.replace('value="0xFE54" fixed="true"', f'value="{value}" fixed="true"', 1)
+    assert edited != text
+    path = tmp_path / "IMC.xml"
+    path.write_text(edited, encoding="utf-8")
+    r = imcgen_check(path)
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    spec = load(path)
+    assert spec.sync == sync
+    assert spec.sync_swapped == ((sync & 0xFF) << 8) | (sync >> 8) != sync
+    assert load(IMC_5_4_31).sync == 0xFE54 and load(IMC_55).sync == 0xFE55
+
+
+@pytest.mark.parametrize(
+    ("attrs", "message"),
+    [
+        (
+            'value="0x5454" fixed="true"',
+            "header field sync 0x5454 reads the same in both byte orders",
+        ),
+        (
+            'value="0xFFFF" fixed="true"',
+            "header field sync 0xFFFF reads the same in both byte orders",
+        ),
+        ('value="0xFE54"', 'header field sync must be fixed="true" with a value'),
+        ('fixed="true"', 'field header.sync: fixed="true" without a value'),
+        ('value="sync" fixed="true"', "field header.sync: value 'sync' is not an integer"),
+        ('value="0x10000" fixed="true"', "field header.sync: value 0x10000 is outside uint16_t"),
+    ],
+)
+def test_a_sync_that_cannot_be_is_an_error(tmp_path: Path, attrs: str, message: str) -> None:
+    text = IMC_5_4_31.read_text(encoding="utf-8")
+    edited = text.replace('value="0xFE54" fixed="true"', attrs, 1)
+    path = tmp_path / "IMC.xml"
+    path.write_text(edited, encoding="utf-8")
+    r = imcgen_check(path)
+    assert r.returncode == 1
+    line = text[: text.index('value="0xFE54" fixed="true"')].count("\n") + 1
+    assert f"{path}:{line}: error: {message}" in r.stderr, r.stderr
 
 
 def test_lsts_summaries() -> None:

@@ -144,6 +144,8 @@ class _Checker:
         A value that is not a uint16_t number is reported by numbers()."""
         if sync.abbrev != "sync" or sync.type_name != "uint16_t":
             return
+        if sync.fixed and sync.value is None:
+            return  # numbers() reports a fixed field without a value
         if not sync.fixed or sync.value is None:
             self.error(
                 sync.line,
