@@ -18,7 +18,8 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.spec import load
+from imcgen.check import check_spec
+from imcgen.spec import load, parse
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
@@ -28,7 +29,9 @@ from refcodec import ERROR_KINDS, Codec, CodecError, crc16
 from testee import NoReply, Testee
 
 BACKENDS = runner.discover_backends()
-SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
+#: IMC 5.5's sync number (0xFE55) on a few messages: every backend takes the spec's sync
+IMC_55 = ROOT / "spec" / "tests" / "imc55.xml"
+SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, IMC_55]
 N_RANDOM = 20
 REPLY_TIMEOUT = 10.0
 
@@ -102,6 +105,64 @@ def test_runner_passes_every_backend_on_every_spec(
     assert "imcpy" in doc["matrix"]["IMC-5.4.30"], "imcpy did not check IMC 5.4.30"
     with capsys.disabled():
         print(f"\nconformance/run over {len(SPECS)} specs x {BACKENDS}: {took:.1f} s")
+
+
+def test_the_5_5_corpus_is_framed_with_its_sync() -> None:
+    """imc55's vectors start with 0xFE55 in the order they were written; the 5.4 sync
+    is among what a 5.5 decoder rejects."""
+    vectors = corpus.load_vectors(corpus.corpus_dir_for(IMC_55))
+    good = [v for v in vectors if "error" not in v]
+    assert len(good) > 50
+    for v in good:
+        head = v["bin"][:2]
+        assert head == (b"\x55\xfe" if v["byte_order"] == "little" else b"\xfe\x55"), v["case"]
+    assert {"big"} <= {v["byte_order"] for v in good}
+    rejected = {v["case"]: v["error"] for v in vectors if "error" in v}
+    assert rejected["imc55/bad-sync-5-4"] == rejected["imc55/bad-sync-5-4-big-endian"] == "bad_sync"
+
+
+#: the backends that run the whole of IMC 5.4.31 under the 5.5 sync (all four run the
+#: small imc55 spec in test_runner_passes_every_backend_on_every_spec)
+BIG_SYNC_BACKENDS = ["python-pure", "rust"]
+
+
+def test_5_4_31_with_only_its_sync_changed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """IMC 5.4.31 with its sync number 0xFE55: it checks clean, and python-pure and
+    the Rust crate generated from it pass its corpus (5.4.31's cases, rebuilt for this
+    spec) and random messages of every message; imcpy (DUNE, 0xFE54) takes no part."""
+    text = IMC_5_4_31.read_text(encoding="utf-8")
+    spec_path = tmp_path / "IMC-5.4.31-fe55.xml"
+    spec_path.write_text(
+        text.replace('value="0xFE54" fixed="true"', 'value="0xFE55" fixed="true"', 1)
+    )
+    spec, diags = parse(spec_path)
+    assert spec is not None and spec.sync == 0xFE55
+    assert [d for d in diags + check_spec(spec) if d.severity == "error"] == []
+    # its corpus: 5.4.31's cases, built for this spec, where the runner finds them
+    cases = json.loads((corpus.CASES / "IMC-5.4.31.json").read_text(encoding="utf-8"))
+    cases.update(spec=str(spec_path), corpus="IMC-5.4.31-fe55")
+    case_dir, corpus_root = tmp_path / "cases", tmp_path / "corpus"
+    case_dir.mkdir()
+    (case_dir / "IMC-5.4.31-fe55.json").write_text(json.dumps(cases), encoding="utf-8")
+    for rel, data in corpus.build_file(case_dir / "IMC-5.4.31-fe55.json").items():
+        (corpus_root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (corpus_root / rel).write_bytes(data)
+    monkeypatch.setattr(corpus, "CASES", case_dir)
+    monkeypatch.setattr(corpus, "CORPUS", corpus_root)
+    vectors = corpus.load_vectors(corpus_root / "IMC-5.4.31-fe55")
+    assert all(v["bin"][:2] == b"\x55\xfe" for v in vectors if "error" not in v)
+    n_pos = sum("error" not in v for v in vectors)
+    with capsys.disabled():
+        run = runner.run_all([spec_path], BIG_SYNC_BACKENDS, n_random=3, seed=7, log=print)
+    assert not run.errors, run.errors
+    assert not run.misses, [(r.row, r.case, r.detail) for r in run.misses[:10]]
+    rows = run.matrix()["IMC-5.4.31-fe55"]
+    assert "imcpy" not in rows  # DUNE's serializer writes 0xFE54: not this spec's packets
+    for b in BIG_SYNC_BACKENDS:
+        assert rows[b]["re-encode"]["total"] == n_pos
+        assert rows[b]["random"]["passed"] == 3 * len(spec.messages)
 
 
 def test_corpus_rebuilt_from_scratch_is_identical(tmp_path: Path) -> None:
