@@ -240,7 +240,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.epilog = (
         "OLD or NEW may be REV:PATH, a spec as git has it at revision REV in the repository "
-        "the command runs in. Exit status: 0 when nothing is wire-breaking, 2 when something "
+        "the command runs in, or :PATH, the spec staged for the next commit. Exit status: 0 when nothing is wire-breaking, 2 when something "
         "is, 1 on a broken spec (one the loader cannot read, or a checker error in NEW that "
         "OLD has not; one only in OLD is a warning) or a usage error. "
         "`imcgen diff --list-kinds` lists every kind of change."

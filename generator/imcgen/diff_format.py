@@ -32,7 +32,7 @@ def summary_line(r: DiffResult) -> str:
 
 
 def format_text(r: DiffResult) -> str:
-    lines = [summary_line(r), f"({FINGERPRINT_NOTE})"]
+    lines = [summary_line(r), f"note: {FINGERPRINT_NOTE}"]
     for title, changes in r.sections():
         lines.append("")
         status = status_of(changes) if changes[0].scope == "message" else None

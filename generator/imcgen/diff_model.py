@@ -79,9 +79,9 @@ KINDS: dict[str, str] = {
 
 #: What a wire fingerprint covers, said once in every format.
 FINGERPRINT_NOTE = (
-    "wire fingerprints cover the layout only (sync number, header, and each message's id,"
-    " field order, wire types and inline constraints); enumeration and bitfield values are"
-    " not in them and are compared and reported apart"
+    "wire fingerprints cover the layout only: the sync number, the header, and each"
+    " message's id, field order, wire types and inline constraints; enumeration and"
+    " bitfield values are not in them and are compared and reported apart"
 )
 
 
