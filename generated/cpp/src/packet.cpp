@@ -106,7 +106,7 @@ Error read_frame(ByteView packet, Frame& f) noexcept {
   } else if (sync == detail::byteswap(sync_number)) {
     f.swap = true;
   } else {
-    return {Errc::bad_sync, "not an IMC 5 sync number"};
+    return {Errc::bad_sync, "not the sync number of this spec"};
   }
   if (packet.size() < header_size) return {Errc::truncated, "shorter than the header"};
   Reader r(p + 2, p + header_size, f.swap, 0);

@@ -76,10 +76,12 @@ pub use wire::{BigEndian, ByteOrder, LittleEndian, Order, Reader, Writer};
 pub const SPEC_VERSION: &str = "5.4.31";
 /// The MD5 of the spec this crate was generated from.
 pub const SPEC_MD5: &str = "0d53271181098cf22ac628f4699d78fa";
+/// The synchronisation number of the spec's header ([`SYNC`] is this).
+pub const SPEC_SYNC: u16 = 0xFE54;
 /// The wire fingerprint of the whole spec: 16 hex digits of SHA-256 over every byte
 /// layout (header, footer, each message's field types and inline constraints; not
 /// names or descriptions). Two builds with the same one exchange every packet alike.
-pub const WIRE_FINGERPRINT: &str = "13833354fe80e35a";
+pub const WIRE_FINGERPRINT: &str = "16c4e073fcf83e20";
 /// Each message's wire fingerprint, by id, in id order.
 pub const WIRE_FINGERPRINTS: &[(u16, &str)] = &[
     (651, "bb5d7faffe775063"),

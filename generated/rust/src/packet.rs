@@ -21,8 +21,13 @@ pub const FOOTER_SIZE: usize = 2;
 pub const MAX_PACKET_SIZE: usize = 65535;
 /// The largest payload a packet can carry.
 pub const MAX_PAYLOAD_SIZE: usize = MAX_PACKET_SIZE - HEADER_SIZE - FOOTER_SIZE;
-/// The synchronisation number of IMC 5.x.
-pub const SYNC: u16 = 0xFE54;
+/// The synchronisation number of the spec's header (0xFE54 for IMC 5.4.x,
+/// 0xFE55 for 5.5.x): a packet starts with it, in the writer's byte order.
+pub const SYNC: u16 = crate::SPEC_SYNC;
+/// The first two bytes of a little-endian packet.
+const SYNC_LE: [u8; 2] = SYNC.to_le_bytes();
+/// The first two bytes of a big-endian packet.
+const SYNC_BE: [u8; 2] = SYNC.to_be_bytes();
 /// The id an inline message field carries when it holds nothing.
 pub const NULL_ID: u16 = 0xFFFF;
 /// The default limit of nesting: the top-level message is depth 1, and a
@@ -196,9 +201,12 @@ pub fn decode_into_with(
     packet: &mut Packet,
 ) -> Result<(), Error> {
     match buf.get(..2) {
-        Some([0x54, 0xFE]) => decode_ordered::<LittleEndian>(buf, opts, packet),
-        Some([0xFE, 0x54]) => decode_ordered::<BigEndian>(buf, opts, packet),
-        Some(_) => Err(Error::new(ErrorKind::BadSync, "not an IMC 5 sync number")),
+        Some(head) if head == SYNC_LE => decode_ordered::<LittleEndian>(buf, opts, packet),
+        Some(head) if head == SYNC_BE => decode_ordered::<BigEndian>(buf, opts, packet),
+        Some(_) => Err(Error::new(
+            ErrorKind::BadSync,
+            "not the sync number of this spec",
+        )),
         None => Err(truncated()),
     }
 }

@@ -13,7 +13,7 @@ namespace imc {
 enum class Errc : unsigned char {
   ok = 0,
   // decode
-  bad_sync,         ///< the first two bytes are not 0xFE54 in either byte order
+  bad_sync,         ///< the first two bytes are not the sync number in either byte order
   truncated,        ///< the buffer is shorter than the header, or than 20 + size + 2
   bad_crc,          ///< the CRC-16 does not match
   unknown_message,  ///< the packet's message id is not in the spec

@@ -14,10 +14,12 @@ namespace imc::spec {
 inline constexpr std::string_view name = "IMC";
 inline constexpr std::string_view version = "5.4.31";
 inline constexpr std::string_view md5 = "0d53271181098cf22ac628f4699d78fa";
+// The synchronisation number of the spec's header, first in every packet.
+inline constexpr std::uint16_t sync = 0xFE54;
 // The wire fingerprint of the whole spec: 16 hex digits of SHA-256 over every byte
 // layout (header, footer, each message's field types and inline constraints; not
 // names or descriptions). Two builds with the same one exchange every packet alike.
-inline constexpr std::string_view wire_fingerprint = "13833354fe80e35a";
+inline constexpr std::string_view wire_fingerprint = "16c4e073fcf83e20";
 inline constexpr std::size_t message_count = 7;
 
 // Each message's wire fingerprint, by id, in id order.

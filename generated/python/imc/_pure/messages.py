@@ -33,7 +33,7 @@ SPEC_MD5 = "0d53271181098cf22ac628f4699d78fa"
 #: The wire fingerprint of the whole spec (16 hex digits of SHA-256 over every byte
 #: layout; not names or descriptions): two builds with the same one exchange every
 #: packet alike. Each message's own is in WIRE_FINGERPRINTS, by id.
-WIRE_FINGERPRINT = "13833354fe80e35a"
+WIRE_FINGERPRINT = "16c4e073fcf83e20"
 WIRE_FINGERPRINTS: dict[int, str] = {
     651: "bb5d7faffe775063",
     652: "682bbefac13aa96e",

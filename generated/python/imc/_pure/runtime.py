@@ -42,6 +42,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any, ClassVar, NamedTuple, Self, TypeVar
 
+from ._spec import SYNC
+
 __all__ = [
     "DEFAULT_MAX_DEPTH",
     "ERROR_KINDS",
@@ -64,10 +66,12 @@ __all__ = [
     "encode",
 ]
 
-#: The synchronisation number of IMC 5.x, as written by the packet's writer.
-SYNC = 0xFE54
+# SYNC, the synchronisation number of the spec's header (0xFE54 for IMC 5.4.x,
+# 0xFE55 for 5.5.x), comes from the generated _spec module.
 #: The synchronisation number as read when the writer used the other byte order.
-SYNC_SWAPPED = 0x54FE
+SYNC_SWAPPED = ((SYNC & 0xFF) << 8) | (SYNC >> 8)
+#: The first and second byte of a little-endian packet (a big-endian one swaps them).
+_SYNC_LOW, _SYNC_HIGH = SYNC & 0xFF, SYNC >> 8
 HEADER_SIZE = 20
 FOOTER_SIZE = 2
 MAX_PACKET_SIZE = 65535
@@ -553,9 +557,9 @@ def decode(
     n = len(buf)
     if n < 2:
         raise Truncated(f"{n} bytes: shorter than the synchronisation number")
-    if buf[0] == 0x54 and buf[1] == 0xFE:
+    if buf[0] == _SYNC_LOW and buf[1] == _SYNC_HIGH:
         o = 0
-    elif buf[0] == 0xFE and buf[1] == 0x54:
+    elif buf[0] == _SYNC_HIGH and buf[1] == _SYNC_LOW:
         o = 1
     else:
         raise BadSync(f"synchronisation number {buf[0]:02x}{buf[1]:02x}")
