@@ -77,7 +77,7 @@ fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
 /// `payload` behind a header of message `id` in the given byte order, and its CRC.
 fn frame(id: u16, payload: &[u8], big: bool) -> Vec<u8> {
     let mut framed = Vec::with_capacity(payload.len() + 22);
-    framed.extend_from_slice(&u16_bytes(0xFE54, big));
+    framed.extend_from_slice(&u16_bytes(imc::SYNC, big));
     framed.extend_from_slice(&u16_bytes(id, big));
     framed.extend_from_slice(&u16_bytes(payload.len() as u16, big));
     framed.extend_from_slice(&[0; 14]);
