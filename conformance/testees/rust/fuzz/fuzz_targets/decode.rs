@@ -56,10 +56,13 @@ fn u16_bytes(v: u16, big: bool) -> [u8; 2] {
 /// `data` with the CRC that the size in its header calls for, if it has such
 /// a header and is long enough for that size.
 fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
-    let big = match data.get(..2)? {
-        [0x54, 0xFE] => false,
-        [0xFE, 0x54] => true,
-        _ => return None,
+    let head = data.get(..2)?;
+    let big = if head == imc::SYNC.to_le_bytes() {
+        false
+    } else if head == imc::SYNC.to_be_bytes() {
+        true
+    } else {
+        return None;
     };
     let size: [u8; 2] = data.get(4..6)?.try_into().ok()?;
     let end = 20
