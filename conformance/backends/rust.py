@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import filecmp
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -90,6 +91,45 @@ def stage(crate: Path, dest: Path, name: str) -> None:
     _write(dest / "Cargo.lock", (TESTEE / "Cargo.lock").read_text())
     for src in sorted((TESTEE / "src").glob("*.rs")):
         _write(dest / "src" / src.name, src.read_text())
+    _write(dest / "src" / "describe_table.rs", describe_table(crate))
+
+
+def describe_table(crate: Path) -> str:
+    """src/describe_table.rs of the testee: the public constants of every type the
+    generated crate implements MessageType for, read from the type itself."""
+    names = []
+    for src in sorted((crate / "src" / "messages").glob("*.rs")):
+        names += re.findall(r"^impl MessageType for (\w+) \{", src.read_text(), re.MULTILINE)
+    rows = "".join(f"        row!({n}),\n" for n in names)
+    return (
+        "// Written by conformance/backends/rust.py from the generated crate: every\n"
+        "// message type's constants, for the testee's describe request.\n"
+        "use imc::MessageType;\n\n"
+        "/// One message type's public constants.\n"
+        "pub struct Row {\n"
+        "    pub id: u16,\n"
+        "    pub abbrev: &'static str,\n"
+        "    pub fixed_size: Option<usize>,\n"
+        "    pub min_size: usize,\n"
+        "    pub flags: &'static [&'static str],\n"
+        "    pub deprecated: bool,\n"
+        "}\n\n"
+        "macro_rules! row {\n"
+        "    ($t:ident) => {\n"
+        "        Row {\n"
+        "            id: imc::$t::ID,\n"
+        "            abbrev: imc::$t::ABBREV,\n"
+        "            fixed_size: imc::$t::FIXED_SIZE,\n"
+        "            min_size: imc::$t::MIN_SIZE,\n"
+        "            flags: imc::$t::FLAGS,\n"
+        "            deprecated: imc::$t::DEPRECATED,\n"
+        "        }\n"
+        "    };\n"
+        "}\n\n"
+        "/// The constants of every message type.\n"
+        "pub fn describe_rows() -> Vec<Row> {\n"
+        f"    vec![\n{rows}    ]\n}}\n"
+    )
 
 
 def _write(path: Path, text: str) -> None:

@@ -6,7 +6,7 @@
 //!
 //! It has python-pure's API and shares python-pure's enumeration and error
 //! classes and its JSON code: `import imc` picks this module when it is
-//! built (and `IMC_PURE` is not set).
+//! built from the same spec (and `IMC_PURE` is unset or 0).
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -113,6 +113,8 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         base.setattr(name, methods.get_item(name)?)?;
     }
     base.setattr("__hash__", py.None())?;
+    m.add_function(wrap_pyfunction!(runtime::restore, m)?)?;
+    base.setattr("_restore", m.getattr("_restore")?)?;
 
     let groups = PyDict::new(py);
     let by_id = PyDict::new(py);

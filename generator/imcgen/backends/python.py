@@ -1,28 +1,48 @@
-"""The pure-Python backend: a package ``imc`` (``python/imc/``) for any spec.
+"""The Python backend: the package folder ``python/`` for any spec. It holds the
+package ``imc`` with its pure-Python implementation (``imc/_pure``, python-pure),
+the type stub of the compiled one (``imc/_native.pyi``; ``imc._native`` is the
+pyo3 backend's crate, python-native) and the pyproject that has maturin build
+that crate into the package.
 
-This module holds the naming rules (Python identifiers from the spec's names),
-the type map (wire types to Python types and ``struct`` format characters) and
-the list of files. The text is in ``templates/python/``; the hand-written runtime
-in ``runtime/python/`` is copied into the package.
+This module holds the type map (wire types to Python types and ``struct`` format
+characters) and the list of files. The Python identifiers are
+``imcgen.backends._pynames``'s (the pyo3 backend spells the same), and how a long
+line is wrapped ``imcgen.backends._pyformat``'s. The text is in
+``templates/python/``; the hand-written runtime in ``runtime/python/`` is copied
+into the package as it is. Generating runs no process: the templates write
+ruff's format.
 """
 
 from __future__ import annotations
 
 import json
-import keyword
 import re
-import subprocess
-import sys
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import resources
-from ..model import Enumeration, Field, Message, Spec
+from ..layout import FieldLayout, MessageLayout, free_name, layout
+from ..model import Enumeration, Spec
 from ..render import environment
+from . import _pyformat
+from ._pynames import (
+    RESERVED_CLASS_ATTRS,
+    RUNTIME_HELPERS,
+    Names,
+    camel,
+    class_name,
+    field_attrs,
+    field_doc,
+    member_name,
+)
+from ._shared import package_version
 
 NAME = "python"
-DESCRIPTION = "pure-Python package imc: message classes, codec, canonical JSON (python-pure)"
+DESCRIPTION = (
+    "package imc: message classes, codec, canonical JSON in pure Python (python-pure), "
+    "with the stub and pyproject of the compiled module"
+)
 
 #: struct format character per fixed-size wire type
 STRUCT_CHARS = {
@@ -47,100 +67,22 @@ PY_TYPES = {
     "rawdata": "bytes",
 }
 
-#: the runtime helpers the messages module may import, with the wire types needing them
-RUNTIME_HELPERS = {
-    "check_inline": ("message",),
-    "read_inline": ("message",),
-    "read_list": ("message-list",),
-    "write_inline": ("message",),
-    "write_list": ("message-list",),
-    "U16_PACK": ("plaintext", "rawdata"),
-    "U16_UNPACK": ("plaintext", "rawdata"),
-}
-
-#: attributes every message class has; a field whose name would clash gets a "_"
-RESERVED_ATTRS = frozenset(
-    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json", "self"}
-    # builtins the annotations in a message class's body use
-    | {"bytes", "float", "int", "list", "str"}
-)
-#: class attributes of every message class; a nested enumeration that would clash gets "Enum"
-RESERVED_CLASS_ATTRS = frozenset(
-    {"ID", "ABBREV", "NAME", "FIXED_SIZE", "MIN_SIZE", "FLAGS", "DEPRECATED"}
-)
-#: module-level names of the package; a message, group or enumeration may not take them
-RESERVED_MODULE_NAMES = frozenset(
-    {
-        "Any",
-        "DEFAULT_MAX_DEPTH",
-        "ERROR_KINDS",
-        "FieldInfo",
-        "IMCError",
-        "IMPLEMENTATION",
-        "MESSAGES",
-        "Message",
-        "Registry",
-        "SPEC_MD5",
-        "SPEC_NAME",
-        "SPEC_VERSION",
-        "crc16",
-        "decode",
-        "encode",
-        "enum",
-        "from_json",
-        "pair",
-        *RUNTIME_HELPERS,
-    }
-)
-
-RUFF_ARGS = ["--isolated", "--line-length", "100", "--target-version", "py311"]
+#: the ruff settings the generated Python is already formatted for (``ruff check`` and
+#: ``ruff format --check`` with these accept it; generating runs neither)
+RUFF_ARGS = [
+    "--isolated",
+    "--line-length",
+    str(_pyformat.LINE_LENGTH),
+    "--target-version",
+    "py311",
+]
 
 
 def runtime_root() -> Path:
     return resources.runtime_root("python")
 
 
-# -- identifiers ----------------------------------------------------------------------
-
-
-def camel(text: str) -> str:
-    """'Attribute type' -> 'AttributeType'."""
-    words = [w for w in re.split(r"[^0-9A-Za-z]+", text) if w]
-    name = "".join(w[:1].upper() + w[1:] for w in words)
-    if not name or name[0].isdigit():
-        name = "E" + name
-    return name
-
-
-def attr_name(abbrev: str) -> str:
-    """The Python attribute of a field: the abbrev in lower case (as imcpy does)."""
-    name = abbrev.lower()
-    if not name.isidentifier():
-        name = "_".join(re.split(r"[^0-9a-z_]+", name)).strip("_") or "field"
-        if name[0].isdigit():
-            name = "f_" + name
-    if keyword.iskeyword(name) or name in RESERVED_ATTRS:
-        name += "_"
-    return name
-
-
-def member_name(abbrev: str) -> str:
-    """An enumeration member: the value's abbrev; one starting with a digit gets "_"."""
-    name = re.sub(r"[^0-9A-Za-z_]", "_", abbrev)
-    if not name or name[0].isdigit():
-        name = "_" + name
-    if keyword.iskeyword(name) or name in ("name", "value"):
-        name += "_"
-    return name
-
-
-def class_name(abbrev: str) -> str:
-    name = re.sub(r"[^0-9A-Za-z_]", "_", abbrev)
-    if not name or name[0].isdigit():
-        name = "M" + name
-    if keyword.iskeyword(name):
-        name += "_"
-    return name
+# -- literals ---------------------------------------------------------------------------
 
 
 def py_str(text: str) -> str:
@@ -218,6 +160,12 @@ class FieldCtx:
         return "_" + self.attr if self.wire == "message" else self.attr
 
     @property
+    def info_args(self) -> list[str]:
+        """The arguments of the field's ``FieldInfo``, as literals."""
+        args = [self.attr, self.key, self.wire] + ([self.target] if self.target else [])
+        return [py_str(a) for a in args]
+
+    @property
     def target_expr(self) -> str:
         """The expression a payload step reads into or writes from."""
         return f"self.{self.slot}"
@@ -257,7 +205,7 @@ class MessageCtx:
     id: int
     name: str
     doc: str
-    bases: str
+    bases: list[str]
     fixed: str
     min_size: int
     flags: str
@@ -276,31 +224,6 @@ class GroupCtx:
     members: list[tuple[int, str]]
 
 
-class _Names:
-    """Module-level class names: messages, groups, global enumerations."""
-
-    def __init__(self, spec: Spec) -> None:
-        self.messages = {m.abbrev: class_name(m.abbrev) for m in spec.messages}
-        taken = set(self.messages.values())
-        self.groups: dict[str, str] = {}
-        for g in spec.groups:
-            name = class_name(g.abbrev)
-            while name in taken:
-                name += "Group"
-            taken.add(name)
-            self.groups[g.abbrev] = name
-        for n in taken & RESERVED_MODULE_NAMES:
-            raise ValueError(f"python backend: {n!r} is a name the package uses itself")
-        self.enums: dict[tuple[str, str], str] = {}
-        for kind, defs in (("enum", spec.enumerations), ("bitfield", spec.bitfields)):
-            for e in defs:
-                name = class_name(e.abbrev)
-                while name in taken or name in RESERVED_MODULE_NAMES:
-                    name += "Enum" if kind == "enum" else "Flags"
-                taken.add(name)
-                self.enums[(kind, e.abbrev)] = name
-
-
 def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     bitfield = e.kind == "bitfield"
     members = []
@@ -317,40 +240,38 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     )
 
 
-def _field_ctx(spec: Spec, m: Message, f: Field, names: _Names) -> FieldCtx:
-    t = f.type
-    unit = f" ({f.unit})" if f.unit else ""
+def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
+    f = fl.field
     ctx = FieldCtx(
-        attr=attr_name(f.abbrev),
+        attr=attr,
         key=f.abbrev,
         wire=f.type_name,
         hint="",
         default="",
-        doc=" ".join(f"{f.name}{unit}.".split()),
+        doc=field_doc(f),
         description=f.description,
     )
-    if t.kind in ("int", "float"):
+    if fl.shape in ("int", "enum", "bitfield", "float"):
         ctx.hint = PY_TYPES[f.type_name]
         number = f.default
-        if t.kind == "int":
-            ctx.default = str(int(number or 0))
-        else:
+        if fl.shape == "float":
             ctx.default = repr(float(number or 0.0))
-    elif t.kind == "plaintext":
+        else:
+            ctx.default = str(int(number or 0))
+    elif fl.shape == "plaintext":
         ctx.hint, ctx.default = "str", '""'
-    elif t.kind == "rawdata":
+    elif fl.shape == "rawdata":
         ctx.hint, ctx.default = "bytes", 'b""'
     else:
-        mt = f.message_type
-        if mt is None:
-            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
-        elif mt in names.messages:
-            ctx.target, ctx.target_cls = mt, names.messages[mt]
+        if fl.target is not None:
+            ctx.target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
+            ctx.ids = f"_IDS_{ctx.target_cls}"
+        elif fl.group is not None:
+            ctx.target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
             ctx.ids = f"_IDS_{ctx.target_cls}"
         else:
-            ctx.target, ctx.target_cls = mt, names.groups[mt]
-            ctx.ids = f"_IDS_{ctx.target_cls}"
-        if t.kind == "message":
+            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
+        if fl.is_inline:
             ctx.hint, ctx.default = f"{ctx.target_cls} | None", "None"
         else:
             ctx.hint, ctx.default = f"list[{ctx.target_cls} | None]", "[]"
@@ -365,91 +286,69 @@ def struct_format(chars: str) -> str:
     )
 
 
-def _ops(fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
+def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
+    """The layout's runs as the codec's operations: a run of fixed-size fields (a lone
+    one included) is one struct, a variable-size field an operation of its kind."""
     ops: list[OpCtx] = []
-    for fc in fields:
-        char = STRUCT_CHARS.get(fc.wire)
-        if char is None:
-            ops.append(OpCtx(kind=fc.wire, fields=[fc]))
+    for run in ml.runs:
+        group = [fields[i] for i in run.indexes]
+        lone = ml.fields[run.indexes[0]]
+        if run.size is None and lone.is_variable:
+            ops.append(OpCtx(kind=group[0].wire, fields=group))
             continue
-        if ops and ops[-1].kind == "fixed":
-            ops[-1].fields.append(fc)
-        else:
-            ops.append(OpCtx(kind="fixed", fields=[fc]))
-    for op in ops:
-        if op.kind == "fixed":
-            fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in op.fields))
-            op.struct = structs.setdefault(fmt, f"_S_{fmt}")
-            op.size = sum(_SIZES[fc.wire] for fc in op.fields)
+        fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in group))
+        op = OpCtx(kind="fixed", fields=group)
+        op.struct = structs.setdefault(fmt, f"_S_{fmt}")
+        op.size = run.size if run.size is not None else (lone.size or 0)
+        ops.append(op)
     return ops
 
 
-_SIZES = {
-    "int8_t": 1,
-    "uint8_t": 1,
-    "int16_t": 2,
-    "uint16_t": 2,
-    "int32_t": 4,
-    "uint32_t": 4,
-    "int64_t": 8,
-    "fp32_t": 4,
-    "fp64_t": 8,
-}
-
-
-def _message_ctx(spec: Spec, m: Message, names: _Names, structs: dict[str, str]) -> MessageCtx:
-    fields = [_field_ctx(spec, m, f, names) for f in m.fields]
-    seen: dict[str, str] = {}
-    for fc in fields:
-        if fc.attr in seen:
-            raise ValueError(
-                f"python backend: {m.abbrev} fields {seen[fc.attr]!r} and {fc.key!r} "
-                f"both map to the attribute {fc.attr!r}"
-            )
-        seen[fc.attr] = fc.key
+def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> MessageCtx:
+    m = ml.message
+    fields = [
+        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, field_attrs(m), strict=True)
+    ]
     enums: list[EnumCtx] = []
     taken = set(RESERVED_CLASS_ATTRS)
-    for f, fc in zip(m.fields, fields, strict=True):
-        e = f.values
-        if e is None or e.kind == "special":
+    for fl, fc in zip(ml.fields, fields, strict=True):
+        e = fl.values
+        if e is None:
             continue
         if e.is_global:
             fc.enum_cls = names.enums[(e.kind, e.abbrev)]
             continue
-        cls = camel(f.name)
-        while cls in taken:
-            cls += "Enum" if e.kind == "enum" else "Flags"
+        cls = free_name(camel(fl.field.name), taken)
         taken.add(cls)
         fc.enum_cls = f"{class_name(m.abbrev)}.{cls}"
         enums.append(_enum_ctx(e, cls))
     bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
-    size = m.fixed_payload_size
     return MessageCtx(
         cls=names.messages[m.abbrev],
         abbrev=m.abbrev,
         id=m.id,
         name=m.name,
         doc=docstring(f"{m.name} ({m.abbrev}, {m.id}).", m.description),
-        bases=", ".join(bases),
-        fixed=str(size),
-        min_size=m.min_payload_size,
+        bases=bases,
+        fixed=str(ml.fixed_size),
+        min_size=ml.min_size,
         flags=py_tuple([py_str(x) for x in m.flags]) if m.flags else "",
         deprecated=m.deprecated,
         fields=fields,
-        ops=_ops(fields, structs),
+        ops=_ops(ml, fields, structs),
         enums=enums,
     )
 
 
 def context(spec: Spec) -> dict[str, object]:
-    names = _Names(spec)
+    names = Names(spec)
+    lay = layout(spec)
     structs: dict[str, str] = {}
-    messages = [_message_ctx(spec, m, names, structs) for m in spec.messages]
+    messages = [_message_ctx(ml, names, structs) for ml in lay.messages]
     groups = []
-    for g in spec.groups:
-        members = sorted(
-            (spec.by_abbrev[a].id, names.messages[a]) for a in g.members if a in spec.by_abbrev
-        )
+    for gl in lay.groups:
+        g = gl.group
+        members = [(i, names.messages[spec.by_id[i].abbrev]) for i in gl.ids]
         groups.append(
             GroupCtx(
                 cls=names.groups[g.abbrev],
@@ -470,10 +369,7 @@ def context(spec: Spec) -> dict[str, object]:
     used_kinds = {fc.wire for mc in messages for fc in mc.fields}
     helpers = [h for h, wires in RUNTIME_HELPERS.items() if used_kinds.intersection(wires)]
     # one dict of allowed ids per message used as a single inline target
-    single_targets = sorted(
-        {fc.target for mc in messages for fc in mc.fields if fc.target in names.messages},
-        key=lambda a: spec.by_abbrev[a].id,
-    )
+    single_targets = sorted(lay.targets, key=lambda a: spec.by_abbrev[a].id)
     targets = [
         (f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
         for a in single_targets
@@ -487,7 +383,11 @@ def context(spec: Spec) -> dict[str, object]:
         "has_enums": bool(global_enums) or any(mc.enums for mc in messages),
         "single_targets": targets,
         "all_ids": sorted((mc.id, mc.cls) for mc in messages),
-        "uses_any": any(fc.ids == "_IDS_ANY" for mc in messages for fc in mc.fields),
+        "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
+        "uses_any": lay.uses_any,
+        "package_version": package_version(spec.version, spec.md5),
+        "package_from_messages": PACKAGE_FROM_MESSAGES,
+        "package_from_runtime": PACKAGE_FROM_RUNTIME,
         "py_str": py_str,
         "py_tuple": py_tuple,
         "py_doc": py_doc,
@@ -495,57 +395,71 @@ def context(spec: Spec) -> dict[str, object]:
     }
 
 
+#: what ``imc`` takes from ``imc._pure.messages`` besides the classes, and from the runtime
+PACKAGE_FROM_MESSAGES = [
+    "MESSAGES",
+    "SPEC_MD5",
+    "SPEC_NAME",
+    "SPEC_VERSION",
+    "WIRE_FINGERPRINT",
+    "WIRE_FINGERPRINTS",
+    "decode",
+    "from_json",
+]
+PACKAGE_FROM_RUNTIME = [
+    "DEFAULT_MAX_DEPTH",
+    "ERROR_KINDS",
+    "BadCrc",
+    "BadInline",
+    "BadPayload",
+    "BadSync",
+    "BadValue",
+    "IMCError",
+    "Message",
+    "OutOfRange",
+    "TooDeep",
+    "TooLong",
+    "Truncated",
+    "UnknownMessage",
+    "crc16",
+    "encode",
+]
+
+
 # -- output ------------------------------------------------------------------------------
 
-
-def _ruff(args: list[str], text: str, filename: str) -> str:
-    proc = subprocess.run(
-        [sys.executable, "-m", "ruff", *args, *RUFF_ARGS, "--stdin-filename", filename, "-"],
-        input=text.encode("utf-8"),
-        capture_output=True,
-        check=False,
-    )
-    if proc.returncode != 0:
-        detail = (proc.stderr or proc.stdout).decode(errors="replace")
-        raise RuntimeError(f"ruff {args[0]} failed on {filename}: {detail}")
-    return proc.stdout.decode("utf-8")
-
-
-def ruff_format(text: str, filename: str) -> str:
-    """The text as the project's ruff settings want it: lint fixes applied (import
-    and ``__slots__``/``__all__`` order), then formatted."""
-    fixed = _ruff(["check", "--fix", "--quiet"], text, filename)
-    return _ruff(["format"], fixed, filename)
+#: the package's files rendered from templates/python/, by output path
+TEMPLATES = {
+    "imc/__init__.py": "__init__.py.j2",
+    "imc/_pure/__init__.py": "_pure__init__.py.j2",
+    "imc/_pure/messages.py": "messages.py.j2",
+    "imc/_pure/_spec.py": "_spec.py.j2",
+    "imc/_native.pyi": "_native.pyi.j2",
+    "pyproject.toml": "pyproject.toml.j2",
+}
 
 
 def runtime_file(spec: Spec, banner: str) -> str:
+    """The hand-written runtime, verbatim under the banner (it is ruff-clean as it is
+    in the repository, and stays so with the banner's comment lines on top)."""
     source = (runtime_root() / "runtime.py").read_text(encoding="utf-8")
     note = "# Copied from runtime/python/runtime.py by imcgen: do not edit here, edit that file."
     return f"{banner}\n{note}\n{source}"
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("python", spec)
+    """The package folder ``python/``: the package ``imc`` with the pure-Python
+    implementation (``imc/_pure``), the type stub of the compiled one (``imc._native``,
+    which maturin builds from the pyo3 backend's crate into this folder) and the
+    pyproject that has maturin do so. The templates write every file already in
+    ruff's format (``RUFF_ARGS``); generating runs no other process."""
+    env = environment("python", spec, **_pyformat.TEMPLATE_GLOBALS)
+    env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
     ctx = context(spec)
     banner = env.globals["banner"]("#")  # type: ignore[operator]
-    files: dict[str, str | bytes] = {}
-    for out, tpl in (
-        ("imc/__init__.py", "__init__.py.j2"),
-        ("imc/_pure/__init__.py", "_pure__init__.py.j2"),
-        ("imc/_pure/messages.py", "messages.py.j2"),
-        ("imc/_pure/_spec.py", "_spec.py.j2"),
-    ):
-        text = env.get_template(tpl).render(**ctx)
-        files[out] = ruff_format(text, out)
-    files["imc/_pure/runtime.py"] = ruff_format(
-        runtime_file(spec, str(banner)), "imc/_pure/runtime.py"
-    )
+    files: dict[str, str | bytes] = {
+        out: env.get_template(tpl).render(**ctx) for out, tpl in TEMPLATES.items()
+    }
+    files["imc/_pure/runtime.py"] = runtime_file(spec, str(banner))
     files["imc/py.typed"] = f"{banner}\n"
-    # one package, two implementations: maturin builds the compiled imc._native from
-    # ../pyo3 into this folder, and `import imc` switches to it when it is there
-    from . import pyo3
-
-    init = files["imc/__init__.py"]
-    assert isinstance(init, str)
-    files.update(pyo3.package_files(spec, init))
     return files
