@@ -151,7 +151,7 @@ def test_5_4_31_with_only_its_sync_changed(
     assert [d for d in diags + check_spec(spec) if d.severity == "error"] == []
     # its corpus: 5.4.31's cases, built for this spec, where the runner finds them
     cases = json.loads((corpus.CASES / "IMC-5.4.31.json").read_text(encoding="utf-8"))
-    cases.update(spec=str(spec_path), corpus="IMC-5.4.31-fe55")
+    cases.update(spec=str(spec_path), corpus="IMC-5.4.31-fe55", spec_md5=spec.md5)
     case_dir, corpus_root = tmp_path / "cases", tmp_path / "corpus"
     case_dir.mkdir()
     (case_dir / "IMC-5.4.31-fe55.json").write_text(json.dumps(cases), encoding="utf-8")
