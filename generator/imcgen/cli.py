@@ -21,7 +21,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "generate code from an IMC.xml (default: spec/IMC.xml into generated/)",
     ),
     "docs": ("imcgen.docs", "write documentation for spec editors (Markdown or HTML)"),
-    "diff": ("imcgen.diff", "compare two IMC.xml versions for wire and API compatibility"),
+    "diff": ("imcgen.diff_cmd", "compare two IMC.xml versions for wire and API compatibility"),
     "log": (
         "imcgen.log_cmd",
         "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode",

@@ -29,6 +29,7 @@ from lxml.etree import _Element
 
 from .diagnostics import Diagnostic, SpecError
 from .model import (
+    UNREAD_ID,
     Category,
     Enumeration,
     Field,
@@ -45,9 +46,6 @@ from .model import (
 
 #: The largest spec file the loader reads (LSTS's IMC.xml is under 1 MiB).
 MAX_SPEC_BYTES = 64 * 1024 * 1024
-#: The id of a message whose `id` attribute is missing, not an integer or negative;
-#: the loader has reported it.
-UNREAD_ID = -1
 
 #: The attributes IMC.xml gives each element; anything else gets a warning.
 _KNOWN_ATTRIBUTES: dict[str, frozenset[str]] = {
@@ -523,7 +521,15 @@ def parse(path: str | Path) -> tuple[Spec | None, list[Diagnostic]]:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e.strerror or e}")]
     except _Unreadable as e:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e}")]
-    loader = _Loader(p)
+    return parse_bytes(data, p)
+
+
+def parse_bytes(data: bytes, path: str) -> tuple[Spec | None, list[Diagnostic]]:
+    """`parse` for a spec already read (e.g. from git): `path` names it in the model
+    and in every diagnostic."""
+    if len(data) > MAX_SPEC_BYTES:
+        return None, [Diagnostic(path, 0, f"cannot read spec: larger than {MAX_SPEC_BYTES} bytes")]
+    loader = _Loader(path)
     spec = loader.load(data)
     if spec is not None:
         from dataclasses import replace

@@ -430,6 +430,7 @@ TEMPLATES = {
     "imc/__init__.py": "__init__.py.j2",
     "imc/_pure/__init__.py": "_pure__init__.py.j2",
     "imc/_pure/messages.py": "messages.py.j2",
+    "imc/_pure/_spec.py": "_spec.py.j2",
     "imc/_native.pyi": "_native.pyi.j2",
     "pyproject.toml": "pyproject.toml.j2",
 }

@@ -56,10 +56,13 @@ fn u16_bytes(v: u16, big: bool) -> [u8; 2] {
 /// `data` with the CRC that the size in its header calls for, if it has such
 /// a header and is long enough for that size.
 fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
-    let big = match data.get(..2)? {
-        [0x54, 0xFE] => false,
-        [0xFE, 0x54] => true,
-        _ => return None,
+    let head = data.get(..2)?;
+    let big = if head == imc::SYNC.to_le_bytes() {
+        false
+    } else if head == imc::SYNC.to_be_bytes() {
+        true
+    } else {
+        return None;
     };
     let size: [u8; 2] = data.get(4..6)?.try_into().ok()?;
     let end = 20
@@ -77,7 +80,7 @@ fn with_good_crc(data: &[u8]) -> Option<Vec<u8>> {
 /// `payload` behind a header of message `id` in the given byte order, and its CRC.
 fn frame(id: u16, payload: &[u8], big: bool) -> Vec<u8> {
     let mut framed = Vec::with_capacity(payload.len() + 22);
-    framed.extend_from_slice(&u16_bytes(0xFE54, big));
+    framed.extend_from_slice(&u16_bytes(imc::SYNC, big));
     framed.extend_from_slice(&u16_bytes(id, big));
     framed.extend_from_slice(&u16_bytes(payload.len() as u16, big));
     framed.extend_from_slice(&[0; 14]);
