@@ -921,7 +921,8 @@ def test_identifiers_are_escaped(tmp_path: Path) -> None:
     assert [f.attr for f in kw._FIELDS] == [
         "class_", "list_", "timestamp_", "extra_", "value", "kind", "self_"
     ]  # fmt: skip
-    assert kw.IDEnum._3DTRACK == 0 and kw.IDEnum.None_ == 1 and len(kw.IDEnum) == 2
+    # the enumeration named like the class constant ID takes the one name policy's "_"
+    assert kw.ID_._3DTRACK == 0 and kw.ID_.None_ == 1 and len(kw.ID_) == 2
     msg = kw(class_=1, list_="l", timestamp_=2.5, extra_=b"x", value=-3, kind=1, timestamp=9.0)
     msg.self_ = kw(value=4)
     back = mod.decode(mod.encode(msg))
