@@ -19,6 +19,7 @@ from imcgen.model import Spec
 from imcgen.spec import load
 from randmsg import RandomMessages
 from refcodec import Codec, CodecError, complete
+from results import Result, unsupported
 from testee import NoReply, Testee
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -34,9 +35,6 @@ DEFAULT_SPECS = [
 ]
 CHECKS = ("decode", "re-encode", "encode", "rejects", "random", "stream")
 BATCH = 400
-#: the reply of a testee that cannot express a request (an API its implementation
-#: lacks): the check is counted as not applicable, never as a pass
-UNSUPPORTED = "unsupported"
 #: the row of imcpy's serializer called in-process, on every spec where a message
 #: has the layout it has in 5.4.30 (the `imcpy` row is its testee, on 5.4.30 only)
 IMCPY_SERIALIZER = "imcpy-serializer"
@@ -142,23 +140,6 @@ def spec_label(spec: Spec, path: Path) -> str:
 
 
 @dataclass
-class Result:
-    row: str  # a backend, a peer, a testee command, or imcpy's serializer
-    spec: str
-    check: str
-    case: str
-    ok: bool
-    detail: str = ""
-    expected_fail: bool = False  # listed in the failure list
-    na: bool = False  # the testee cannot express it: neither a pass nor a failure
-
-    @property
-    def miss(self) -> bool:
-        """A failure not listed, or a listed case that passes."""
-        return not self.na and self.ok == self.expected_fail
-
-
-@dataclass
 class Run:
     results: list[Result] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
@@ -210,14 +191,6 @@ class Run:
             cell["expected_fail"] += r.expected_fail and not r.ok
             cell["misses"] += r.miss
         return out
-
-
-def _unsupported(*replies: dict[str, Any] | NoReply) -> str:
-    """Why the testee cannot express one of these requests ('' if it can)."""
-    for r in replies:
-        if isinstance(r, dict) and not r.get("ok") and r.get("error") == UNSUPPORTED:
-            return f"not applicable: {str(r.get('detail', ''))[:100]}"
-    return ""
 
 
 def _reply_error(reply: dict[str, Any] | NoReply) -> str:
@@ -286,14 +259,14 @@ def check_corpus(
         if not err:
             assert isinstance(d, dict)
             err = message_diff(spec, v["message"], d.get("message")) or ""
-        run.add(_result(row, label, "decode", case, err, _unsupported(d)), listed)
+        run.add(_result(row, label, "decode", case, err, unsupported(d)), listed)
         if isinstance(d, dict) and d.get("ok"):
             rerr = _hex_diff(re_, v["bin"])
         else:
             rerr = f"decode failed: {_reply_error(d)}"
-        run.add(_result(row, label, "re-encode", case, rerr, _unsupported(d, re_)), listed)
+        run.add(_result(row, label, "re-encode", case, rerr, unsupported(d, re_)), listed)
         eerr = _hex_diff(e, v["bin"])
-        run.add(_result(row, label, "encode", case, eerr, _unsupported(e)), listed)
+        run.add(_result(row, label, "encode", case, eerr, unsupported(e)), listed)
 
     # strict decoding accepts every packet without leftover bytes, and means the same
     exact = [v for v in pos if "extra" not in v["message"]]
@@ -303,7 +276,7 @@ def check_corpus(
         if not err:
             assert isinstance(d, dict)
             err = message_diff(spec, v["message"], d.get("message")) or ""
-        run.add(_result(row, label, "decode", v["case"] + "/strict", err, _unsupported(d)), listed)
+        run.add(_result(row, label, "decode", v["case"] + "/strict", err, unsupported(d)), listed)
 
     # a message with nothing set: missing header values and fields take DUNE's
     # defaults (0, empty, null, whatever the spec's `value`), as in defaults-*
@@ -311,9 +284,7 @@ def check_corpus(
     reqs_min = [{"op": "encode", "message": {"abbrev": v["message"]["abbrev"]}} for v in minimal]
     for v, e in zip(minimal, _batched(t, reqs_min)):
         eerr = _hex_diff(e, v["bin"])
-        run.add(
-            _result(row, label, "encode", v["case"] + "/minimal", eerr, _unsupported(e)), listed
-        )
+        run.add(_result(row, label, "encode", v["case"] + "/minimal", eerr, unsupported(e)), listed)
 
     reqs: list[Any] = []
     for v in neg:
@@ -333,7 +304,7 @@ def check_corpus(
             err = f"error {r.get('error')}, expected {v['error']}"
         else:
             err = ""
-        run.add(_result(row, label, "rejects", v["case"], err, _unsupported(r)), listed)
+        run.add(_result(row, label, "rejects", v["case"], err, unsupported(r)), listed)
 
 
 def random_messages(spec: Spec, n: int, seed: int) -> list[tuple[str, dict[str, Any], str, bytes]]:
@@ -383,7 +354,7 @@ def check_random(
                 assert isinstance(d, dict)
                 derr = message_diff(spec, m, d.get("message")) or ""
             err = "decode: " + derr if derr else ""
-        run.add(_result(t.backend, label, "random", case, err, _unsupported(e, d)), listed)
+        run.add(_result(t.backend, label, "random", case, err, unsupported(e, d)), listed)
     return hexes
 
 

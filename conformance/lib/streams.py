@@ -23,6 +23,7 @@ from corpus import CORPUS, CaseError, _message, dumps, spec_path
 from imcgen.model import Spec
 from imcgen.spec import load
 from refcodec import Codec, complete, crc16
+from results import Result, unsupported
 
 ROOT = Path(__file__).resolve().parents[2]
 STREAMS = ROOT / "conformance" / "streams"
@@ -248,7 +249,6 @@ def check_streams(run: Any, t: Any, spec: Spec, label: str, listed: Any) -> None
     every chunk size of CHUNKS (case ids stream/<corpus>/<name>/chunk-<N>), and
     RANDOM seeded random streams, each in one chunk size (stream/random/<corpus>/<i>).
     A testee without a framer answers `unsupported`: not applicable, never a pass."""
-    from runner import Result, _unsupported  # the runner imports this module: import it late
 
     cases = [
         (f"{v['case']}/chunk-{chunk or 'all'}", v["bin"], chunk, v["events"])
@@ -259,7 +259,7 @@ def check_streams(run: Any, t: Any, spec: Spec, label: str, listed: Any) -> None
     for case, data, chunk, events in cases:
         # one request at a time: a 65535-byte stream's request is 131 KB
         reply = t.request_batch([frame_request(data, chunk)])[0]
-        na = _unsupported(reply)
+        na = unsupported(reply)
         if na:
             run.add(Result(t.backend, label, "stream", case, False, na, na=True), listed)
             continue
