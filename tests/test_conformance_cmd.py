@@ -48,6 +48,14 @@ for line in sys.stdin:
             except CodecError as e:
                 kind = "bad_payload" if e.kind == "bad_inline" and "inlinekind" in faults else e.kind
                 reply = {{"ok": False, "error": kind, "detail": e.detail}}
+    elif req["op"] == "frame":
+        from refframer import frame
+        data = bytes.fromhex(req["hex"])
+        events = frame(data, spec.sync)
+        for e in events:
+            if e["kind"] == "packet":
+                e["hex"] = data[e["offset"]:e["offset"] + e["length"]].hex()
+        reply = {{"ok": True, "events": events}}
     else:
         try:
             reply = {{"ok": True, "hex": codec.encode(req["message"], req.get("byte_order", "little")).hex()}}
