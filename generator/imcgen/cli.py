@@ -38,7 +38,11 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The command line. Every command is listed; a command's module (and what it
+    imports) is loaded only for `only`, the command being run, so that a build step's
+    `imcgen generate` does not pay for the log, network and preview commands (None:
+    every command's module, for a full parser)."""
     parser = argparse.ArgumentParser(
         prog="imcgen",
         description="Code generator for the IMC (Inter-Module Communication) protocol: "
@@ -47,21 +51,27 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"imcgen {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (modname, help_) in COMMANDS.items():
-        try:
-            mod = importlib.import_module(modname)
-        except ModuleNotFoundError as e:
-            if e.name != modname:
-                raise
-            continue
         p = sub.add_parser(name, help=help_, description=help_[0].upper() + help_[1:] + ".")
+        if only is not None and name != only:
+            continue
+        mod = importlib.import_module(modname)
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
     return parser
 
 
+def command_of(argv: Sequence[str]) -> str:
+    """The command an argument list runs ('' when it names none)."""
+    for arg in argv:
+        if not arg.startswith("-"):
+            return arg if arg in COMMANDS else ""
+    return ""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(command_of(args_list))
+    args = parser.parse_args(args_list)
     if not getattr(args, "_run", None):
         parser.print_help()
         return 1

@@ -27,8 +27,7 @@ _SPEC: Spec | None = None  # the spec a forked worker renders (set before the fo
 
 def _render(names: tuple[str, ...]) -> dict[str, dict[str, str | bytes]]:
     assert _SPEC is not None
-    mods = backends.available()
-    return {name: mods[name].render(_SPEC) for name in names}
+    return {name: backends.get(name).render(_SPEC) for name in names}
 
 
 def _batches(selected: list[str]) -> list[tuple[str, ...]]:
@@ -53,7 +52,7 @@ def render_backends(
     batches = _batches(names)
     workers = min(len(batches), jobs or os.cpu_count() or 1)
     if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
-        return {name: backends.available()[name].render(spec) for name in names}
+        return {name: backends.get(name).render(spec) for name in names}
     _SPEC = spec
     try:
         ctx = multiprocessing.get_context("fork")
@@ -77,7 +76,7 @@ def generate(
     up to `jobs` processes (default: one per core; 1 renders in this process).
     Returns the paths written or removed, relative to out."""
     spec = load(spec_path)
-    selected = names or list(backends.available())
+    selected = names or backends.names()
     rendered = render_backends(spec, selected, jobs)
     changed: list[str] = []
     log = None if quiet else (lambda s: print(s, file=sys.stderr))
@@ -88,7 +87,7 @@ def generate(
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    names = ", ".join(backends.available()) or "none"
+    names = ", ".join(backends.names()) or "none"
     p.add_argument(
         "--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})"
     )
@@ -116,7 +115,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    mods = backends.available()
+    mods = backends.names()
     if args.jobs is not None and args.jobs < 1:
         print(f"imcgen generate: --jobs must be at least 1, not {args.jobs}", file=sys.stderr)
         return 1

@@ -14,14 +14,22 @@ import pkgutil
 from types import ModuleType
 
 
+def names() -> list[str]:
+    """The backends' names, in name order, without importing them (a backend's
+    module is named as the backend)."""
+    return sorted(
+        info.name for info in pkgutil.iter_modules(__path__) if not info.name.startswith("_")
+    )
+
+
+def get(name: str) -> ModuleType:
+    """One backend's module, imported now (and only it)."""
+    mod = importlib.import_module(f"{__name__}.{name}")
+    if getattr(mod, "NAME", None) != name or not callable(getattr(mod, "render", None)):
+        raise ImportError(f"imcgen.backends.{name} is not a backend (NAME and render)")
+    return mod
+
+
 def available() -> dict[str, ModuleType]:
     """All backend modules in this package, by NAME, in name order."""
-    found: dict[str, ModuleType] = {}
-    for info in pkgutil.iter_modules(__path__):
-        if info.name.startswith("_"):
-            continue
-        mod = importlib.import_module(f"{__name__}.{info.name}")
-        name = getattr(mod, "NAME", None)
-        if isinstance(name, str) and callable(getattr(mod, "render", None)):
-            found[name] = mod
-    return dict(sorted(found.items()))
+    return {name: get(name) for name in names()}

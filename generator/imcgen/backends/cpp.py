@@ -6,7 +6,7 @@ and the list of files to render. The text is in ``templates/cpp/``; the
 hand-written runtime (CRC-16, reader/writer, packet codec, JSON) is in
 ``runtime/cpp/`` and is copied into the output. Nothing runs but Python and
 Jinja2: the templates write the style of the runtime's ``.clang-format``
-(copied into the output) themselves, with ``cpp_layout`` deciding the lines
+(copied into the output) themselves, with ``_cpp_layout`` deciding the lines
 whose wrapping depends on their length, and the runtime is kept formatted in
 the repository.
 """
@@ -18,7 +18,7 @@ import re
 from ..layout import FieldLayout, Layout, MessageLayout, free_name, layout, unique_names
 from ..model import Enumeration, Message, Spec
 from ..render import RuntimeCopy, environment, render_backend, split_evenly
-from . import cpp_layout
+from . import _cpp_layout
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
@@ -340,7 +340,7 @@ RUNTIME = RuntimeCopy(
     RUNTIME_FILES,
     note="(Runtime: copied from {path}.)",
     comments={".clang-format": "#"},
-    finish=cpp_layout.fit_opening_comment,
+    finish=_cpp_layout.fit_opening_comment,
 )
 
 
@@ -644,8 +644,8 @@ def context(spec: Spec) -> dict[str, object]:
 
 def render(spec: Spec) -> dict[str, str | bytes]:
     ctx = context(spec)
-    env = environment(NAME, spec, **cpp_layout.globals_())
-    env.filters.update(cpp_layout.filters())
+    env = environment(NAME, spec, **_cpp_layout.globals_())
+    env.filters.update(_cpp_layout.filters())
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),
