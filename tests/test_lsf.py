@@ -28,15 +28,21 @@ from typing import Any
 
 import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
+from imcgen import pkgcache
 from imcgen.fingerprint import message_fingerprints
 from imcgen.generate import generate
-from imcgen.pkgcache import load as _load
 from imcgen.spec import load
 
 LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
 LOG_FOLDERS = sorted(p for p in LOGS.iterdir() if p.is_dir())
 
 np = pytest.importorskip("numpy")
+
+
+def _load(folder: Path, name: str) -> ModuleType:
+    """The package in folder/imc, imported anew as `name` (a test may load another
+    implementation or spec under a name used before)."""
+    return pkgcache.load(folder, name, fresh=True)
 
 
 @pytest.fixture(scope="module")

@@ -25,12 +25,18 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
+from imcgen import pkgcache
 from imcgen.backends import python as backend
 from imcgen.generate import generate
-from imcgen.pkgcache import load as _load
 from imcgen.render import GENERATED_MARK
 
 RUFF = [sys.executable, "-m", "ruff"]
+
+
+def _load(folder: Path, name: str) -> ModuleType:
+    """The package in folder/imc, imported anew as `name` (a test may load another
+    implementation or spec under a name used before)."""
+    return pkgcache.load(folder, name, fresh=True)
 
 
 @pytest.fixture(scope="session")

@@ -82,9 +82,10 @@ def generated(xml: bytes, who: str = "imcgen", path: Path | None = None) -> tupl
     return folder / "python", f"_imcgen_pkg_{md5}_{generator_stamp()}"
 
 
-def load(folder: Path, name: str) -> ModuleType:
-    """The package in folder/imc, imported as `name` (once per process)."""
-    if name in sys.modules:
+def load(folder: Path, name: str, fresh: bool = False) -> ModuleType:
+    """The package in folder/imc, imported as `name`: once per process, or anew with
+    `fresh` (replacing a module of that name imported before)."""
+    if name in sys.modules and not fresh:
         return sys.modules[name]
     init = folder / "imc" / "__init__.py"
     spec = importlib.util.spec_from_file_location(
