@@ -106,9 +106,11 @@ def imc(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
         return mod
     import test_python_native as native
 
+    # under the name test_python_native gives this build: a compiled module is
+    # initialised once per process, so one build has one package name
     folder = native.Builds()["project"]
-    mod = native._load(folder, "imc_framer_native")
-    assert mod.Framer is sys.modules["imc_framer_native._native"].Framer
+    mod = native._load(folder, "imcn_project")
+    assert mod.Framer is sys.modules["imcn_project._native"].Framer
     return mod
 
 

@@ -738,9 +738,11 @@ def impl(request: pytest.FixtureRequest) -> tuple[ModuleType, ModuleType]:
     if request.param == "pure":
         return request.getfixturevalue("imc31"), request.getfixturevalue("net31")
     folder = request.getfixturevalue("native_dir")
-    imc = _load(folder, "imc_net30_native")
+    # under the name tests/test_python_native.py gives this build: a compiled module is
+    # initialised once per process, so one build has one package name
+    imc = _load(folder, "imcn_lsts30")
     assert imc.IMPLEMENTATION == "native"
-    return imc, importlib.import_module("imc_net30_native.net")
+    return imc, importlib.import_module("imcn_lsts30.net")
 
 
 def test_node_in_process(impl: tuple[ModuleType, ModuleType], caplog: Any) -> None:
