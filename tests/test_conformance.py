@@ -132,15 +132,15 @@ def test_the_5_5_corpus_is_framed_with_its_sync() -> None:
 
 #: the backends that run the whole of IMC 5.4.31 under the 5.5 sync (all four run the
 #: small imc55 spec in test_runner_passes_every_backend_on_every_spec)
-BIG_SYNC_BACKENDS = ["python-pure", "rust"]
+BIG_SYNC_BACKENDS = ["cpp", "python-native", "python-pure", "rust"]
 
 
 def test_5_4_31_with_only_its_sync_changed(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """IMC 5.4.31 with its sync number 0xFE55: it checks clean, and python-pure and
-    the Rust crate generated from it pass its corpus (5.4.31's cases, rebuilt for this
-    spec) and random messages of every message; imcpy (DUNE, 0xFE54) takes no part."""
+    """IMC 5.4.31 with its sync number 0xFE55: it checks clean, and every backend
+    generated from it passes its corpus (5.4.31's cases, rebuilt for this spec) and
+    random messages of every message; imcpy (DUNE, 0xFE54) takes no part."""
     text = IMC_5_4_31.read_text(encoding="utf-8")
     spec_path = tmp_path / "IMC-5.4.31-fe55.xml"
     spec_path.write_text(
