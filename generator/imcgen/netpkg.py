@@ -7,7 +7,6 @@ else the spec's package generated on the fly (imcgen.pkgcache).
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import importlib
 import importlib.util
@@ -18,13 +17,16 @@ from . import pkgcache
 from .pkgcache import PackageError
 
 
-def generated(spec: Path) -> Path:
-    """The folder holding the generated ``imc/`` of this spec (generated if needed)."""
+def _read(spec: Path) -> bytes:
     try:
-        xml = spec.read_bytes()
+        return spec.read_bytes()
     except OSError as e:
         raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
-    return pkgcache.generated(xml, "imcgen net", spec)[0]
+
+
+def generated(spec: Path) -> Path:
+    """The folder holding the generated ``imc/`` of this spec (generated if needed)."""
+    return pkgcache.generated(_read(spec), "imcgen net", spec)[0]
 
 
 def _installed() -> ModuleType | None:
@@ -45,17 +47,10 @@ def package(spec: Path | None) -> ModuleType:
                 "generated for it), or install one (pip install ./generated/python)"
             )
         return installed
-    if installed is not None:
-        with contextlib.suppress(OSError):
-            same = (
-                getattr(installed, "SPEC_MD5", None) == hashlib.md5(spec.read_bytes()).hexdigest()
-            )
-            if same and importlib.util.find_spec("imc.net") is not None:
-                return installed
-    try:
-        xml = spec.read_bytes()
-    except OSError as e:
-        raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
+    xml = _read(spec)
+    same = getattr(installed, "SPEC_MD5", None) == hashlib.md5(xml).hexdigest()
+    if installed is not None and same and importlib.util.find_spec("imc.net") is not None:
+        return installed
     return pkgcache.package(xml, "imcgen net", spec)
 
 
