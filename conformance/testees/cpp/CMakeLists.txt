@@ -25,7 +25,10 @@ set_target_properties(imc-testee PROPERTIES CXX_EXTENSIONS OFF)
 # UndefinedBehaviorSanitizer and the fuzzer's coverage instrumentation.
 option(IMC_TESTEE_FUZZ "build imc-fuzz, the libFuzzer target (clang)" OFF)
 if(IMC_TESTEE_FUZZ)
-  set(instrument -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all)
+  # the sanitizers besides the fuzzer's own instrumentation; a long run may drop
+  # address (about 3x the executions per second), keeping undefined
+  set(IMC_FUZZ_SANITIZERS "address,undefined" CACHE STRING "sanitizers of the fuzz build")
+  set(instrument -fsanitize=${IMC_FUZZ_SANITIZERS},fuzzer-no-link -fno-sanitize-recover=all)
   target_compile_options(imc PRIVATE ${instrument})
   target_link_options(imc INTERFACE ${instrument})
   add_executable(imc-fuzz fuzz.cpp)
