@@ -115,3 +115,30 @@ def test_a_disagreement_becomes_a_corpus_case(tmp_path: Path) -> None:
         case = d.case(spec, "differential-x")
         assert case["error"] == "bad_inline" and bytes.fromhex(case["hex"]) == d.packet
         json.dumps(case)  # ready to paste into cases/edge.json
+
+
+def test_chunks_change_nothing_but_memory(tmp_path: Path) -> None:
+    """A run made in small chunks (cases made, run and compared 100 at a time) finds
+    the same disagreements on the same packets as one made in a single chunk."""
+    script = tmp_path / "faulty.py"
+    script.write_text(FAULTY.format(lib=str(ROOT / "conformance" / "lib")))
+    spec = load(EDGE_SPEC)
+
+    def packets(chunk: int) -> tuple[int, list[bytes]]:
+        result = differential.run(
+            spec,
+            EDGE_SPEC,
+            ["python-pure", "faulty"],
+            600,
+            2,
+            log=lambda s: None,
+            argv_for={"faulty": [sys.executable, str(script), str(EDGE_SPEC)]},
+            chunk=chunk,
+        )
+        assert result.cases == 600 and not result.errors
+        return result.disagreement_count, [d.packet for d in result.disagreements]
+
+    whole = packets(600)
+    assert whole[0] > 0
+    assert packets(100) == whole
+    assert differential.make_cases(spec, 301, 2) == list(differential.iter_cases(spec, 301, 2))

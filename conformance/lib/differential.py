@@ -15,8 +15,10 @@ from __future__ import annotations
 import random
 import struct
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from itertools import islice
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +30,10 @@ from refcodec import Codec, CodecError, crc16
 from testee import NoReply, Testee
 
 BATCH = 500
+#: cases held at once: made, sent to every testee, compared, then dropped
+CHUNK = 20000
+#: disagreements kept in full (all are counted)
+KEEP = 200
 MAX_PACKET = 65535
 
 
@@ -220,9 +226,7 @@ class Mutator:
         return b[:cut_a] + other[cut_b:]
 
 
-def make_cases(spec: Spec, n: int, seed: int) -> list[tuple[str, bytes]]:
-    """n hostile packets (what was done, bytes): mutated corpus vectors and random
-    messages; every other one has its size and CRC made right."""
+def _mutator(spec: Spec, seed: int) -> Mutator:
     rng = random.Random(f"differential:{seed}:{spec.md5}")
     codec = Codec(spec)
     seeds: list[bytes] = []
@@ -237,14 +241,27 @@ def make_cases(spec: Spec, n: int, seed: int) -> list[tuple[str, bytes]]:
             except CodecError:
                 pass
     seeds = [s for s in seeds if len(s) <= 4096] or seeds
-    mut = Mutator(spec, seeds, rng)
-    out = []
-    while len(out) < n:
+    return Mutator(spec, seeds, rng)
+
+
+def iter_cases(spec: Spec, n: int, seed: int) -> Iterator[tuple[str, bytes]]:
+    """n hostile packets (what was done, bytes), made as they are taken: mutated
+    corpus vectors and random messages; every other one has its size and CRC made
+    right."""
+    mut = _mutator(spec, seed)
+    made = 0
+    while made < n:
         what, b = mut.one()
-        out.append((what, b))
-        if len(out) < n:
-            out.append((what + "+fixed", fix_framing(b)))
-    return out
+        yield what, b
+        made += 1
+        if made < n:
+            yield what + "+fixed", fix_framing(b)
+            made += 1
+
+
+def make_cases(spec: Spec, n: int, seed: int) -> list[tuple[str, bytes]]:
+    """The first n cases of ``iter_cases`` as a list."""
+    return list(iter_cases(spec, n, seed))
 
 
 # -- running ------------------------------------------------------------------------
@@ -291,9 +308,10 @@ class Disagreement:
 class Result:
     cases: int
     decodes: int
-    seconds: float
-    disagreements: list[Disagreement]
+    seconds: float  # wall, from the first case made to the last compared
+    disagreements: list[Disagreement]  # the first KEEP in full
     errors: list[str]
+    disagreement_count: int = 0
 
 
 def _short(kind: str, v: Any) -> str:
@@ -304,71 +322,48 @@ def _short(kind: str, v: Any) -> str:
     return f"no reply ({v})"
 
 
-def run(
-    spec: Spec,
-    spec_path: Path,
-    backends: list[str],
-    n: int,
-    seed: int,
-    log: Callable[[str], None] = print,
-    argv_for: dict[str, list[str]] | None = None,
-) -> Result:
-    cases = make_cases(spec, n, seed)
+def _decode_and_reencode(
+    t: Testee, cases: list[tuple[str, bytes]]
+) -> tuple[list[dict[str, Any] | NoReply], dict[int, str | None]]:
+    """One testee's replies to decoding every case (normal, then strict), and the
+    bytes it re-encodes each decoded message to, in the packet's byte order."""
     reqs = [
         {"op": "decode", "hex": b.hex(), "strict": strict}
         for _, b in cases
         for strict in (False, True)
     ]
-    decoded: dict[str, list[dict[str, Any] | NoReply]] = {}
-    reencoded: dict[str, dict[int, str | None]] = {}
-    errors: list[str] = []
-    seconds = 0.0  # in requests (testee builds and starts left out)
-    for b in backends:
-        t = Testee(b, spec_path, argv=(argv_for or {}).get(b))
-        info = t.start()
-        if isinstance(info, NoReply) or not info.get("ok"):
-            errors.append(f"{b}: the testee did not start: {info}\n{t.stderr_tail()}")
-            t.stop()
-            continue
-        t1 = time.monotonic()
-        try:
-            replies: list[dict[str, Any] | NoReply] = []
-            for i in range(0, len(reqs), BATCH):
-                replies.extend(t.request_batch(reqs[i : i + BATCH]))
-            # re-encode every message it decoded, in the packet's byte order
-            todo = [
-                (i, r["message"])
-                for i, r in enumerate(replies)
-                if isinstance(r, dict) and r.get("ok")
-            ]
-            enc_reqs = [
-                {
-                    "op": "encode",
-                    "message": m,
-                    "byte_order": "big" if cases[i // 2][1][:2] == b"\xfe\x54" else "little",
-                }
-                for i, m in todo
-            ]
-            enc: list[dict[str, Any] | NoReply] = []
-            for j in range(0, len(enc_reqs), BATCH):
-                enc.extend(t.request_batch(enc_reqs[j : j + BATCH]))
-            reencoded[b] = {
-                i: (e.get("hex") if isinstance(e, dict) and e.get("ok") else None)
-                for (i, _), e in zip(todo, enc)
-            }
-            decoded[b] = replies
-            if t.restarts:
-                errors.append(f"{b}: the testee was restarted {t.restarts} times")
-        finally:
-            t.stop()
-        took = time.monotonic() - t1
-        seconds += took
-        log(f"  {b}: {len(reqs)} decodes and {len(enc_reqs)} re-encodes in {took:.1f} s")
-    codec = Codec(spec)
-    found: list[Disagreement] = []
+    replies: list[dict[str, Any] | NoReply] = []
+    for i in range(0, len(reqs), BATCH):
+        replies.extend(t.request_batch(reqs[i : i + BATCH]))
+    todo = [(i, r["message"]) for i, r in enumerate(replies) if isinstance(r, dict) and r.get("ok")]
+    enc_reqs = [
+        {
+            "op": "encode",
+            "message": m,
+            "byte_order": "big" if cases[i // 2][1][:2] == b"\xfe\x54" else "little",
+        }
+        for i, m in todo
+    ]
+    enc: list[dict[str, Any] | NoReply] = []
+    for j in range(0, len(enc_reqs), BATCH):
+        enc.extend(t.request_batch(enc_reqs[j : j + BATCH]))
+    return replies, {
+        i: (e.get("hex") if isinstance(e, dict) and e.get("ok") else None)
+        for (i, _), e in zip(todo, enc)
+    }
+
+
+def _compare(
+    spec: Spec,
+    codec: Codec,
+    cases: list[tuple[str, bytes]],
+    decoded: dict[str, list[dict[str, Any] | NoReply]],
+    reencoded: dict[str, dict[int, str | None]],
+) -> Iterator[Disagreement]:
     names = list(decoded)
-    for i, req in enumerate(reqs):
+    for i in range(2 * len(cases)):
         what, packet = cases[i // 2]
+        strict = bool(i % 2)
         outs = {b: _outcome(decoded[b][i]) for b in names}
         kinds = {o[0] for o in outs.values()}
         agree = True
@@ -377,8 +372,7 @@ def run(
         elif kinds == {"error"}:
             agree = len({o[1] for o in outs.values()}) == 1
         else:
-            first = names[0]
-            m0 = outs[first][1]
+            m0 = outs[names[0]][1]
             for b in names[1:]:
                 if message_diff(spec, m0, outs[b][1]) is not None:
                     agree = False
@@ -387,7 +381,7 @@ def run(
         if agree:
             continue
         try:
-            ref_m = codec.decode(packet, strict=req["strict"])
+            ref_m = codec.decode(packet, strict=strict)
             ref = f"decodes ({ref_m['abbrev']})"
         except CodecError as e:
             ref = f"error {e.kind}"
@@ -402,5 +396,66 @@ def run(
                 elif reencoded[b].get(i) != reencoded[names[0]].get(i):
                     s += f", re-encodes to {str(reencoded[b].get(i))[:24]}..."
             desc[b] = s
-        found.append(Disagreement(what, packet, bool(req["strict"]), desc, ref))
-    return Result(len(cases), len(reqs) * len(names), seconds, found, errors)
+        yield Disagreement(what, packet, strict, desc, ref)
+
+
+def run(
+    spec: Spec,
+    spec_path: Path,
+    backends: list[str],
+    n: int,
+    seed: int,
+    log: Callable[[str], None] = print,
+    argv_for: dict[str, list[str]] | None = None,
+    chunk: int = CHUNK,
+) -> Result:
+    """Run n cases through every backend, ``chunk`` cases at a time (all testees
+    at once, each in its own process), comparing as it goes: memory stays bounded
+    whatever n is. ``log`` gets one progress line per chunk."""
+    errors: list[str] = []
+    testees: dict[str, Testee] = {}
+    for b in backends:
+        t = Testee(b, spec_path, argv=(argv_for or {}).get(b))
+        info = t.start()
+        if isinstance(info, NoReply) or not info.get("ok"):
+            errors.append(f"{b}: the testee did not start: {info}\n{t.stderr_tail()}")
+            t.stop()
+            continue
+        testees[b] = t
+    codec = Codec(spec)
+    found: list[Disagreement] = []
+    count = done = 0
+    busy = {b: 0.0 for b in testees}
+    t0 = time.monotonic()
+    source = iter_cases(spec, n, seed)
+    try:
+        with ThreadPoolExecutor(max_workers=max(1, len(testees))) as pool:
+            while cases := list(islice(source, chunk)):
+
+                def one(b: str, cases: list[tuple[str, bytes]] = cases) -> Any:
+                    t1 = time.monotonic()
+                    out = _decode_and_reencode(testees[b], cases)
+                    busy[b] += time.monotonic() - t1
+                    return out
+
+                got = dict(zip(testees, pool.map(one, testees)))
+                decoded = {b: g[0] for b, g in got.items()}
+                reencoded = {b: g[1] for b, g in got.items()}
+                for d in _compare(spec, codec, cases, decoded, reencoded):
+                    count += 1
+                    if len(found) < KEEP:
+                        found.append(d)
+                done += len(cases)
+                wall = time.monotonic() - t0
+                log(
+                    f"  {done}/{n} cases, {done / wall:.0f} cases/s, "
+                    f"{count} disagreements, about {(n - done) * wall / done:.0f} s left"
+                )
+    finally:
+        for b, t in testees.items():
+            if t.restarts:
+                errors.append(f"{b}: the testee was restarted {t.restarts} times")
+            t.stop()
+    for b, s in busy.items():
+        log(f"  {b}: {2 * done} decodes and their re-encodes in {s:.1f} s")
+    return Result(done, 2 * done * len(testees), time.monotonic() - t0, found, errors, count)
