@@ -119,6 +119,14 @@ def check_poses(
     xf = UsdGeom.Xformable(prim)
     times = xf.GetTimeSamples()
     assert len(times) == len(samples)
+    # the pose is one time-sampled matrix op: a rigid transform at every sample
+    ops = xf.GetOrderedXformOps()
+    assert [op.GetOpName() for op in ops] == ["xformOp:transform"]
+    assert ops[0].GetNumTimeSamples() == len(samples)
+    for tc in times[:: max(1, len(times) // 50)]:
+        r = np.array(ops[0].Get(tc))[:3, :3]
+        assert np.abs(r @ r.T - np.eye(3)).max() < 1e-12
+        assert np.linalg.det(r) == pytest.approx(1.0, abs=1e-12)
     worst_p = worst_r = 0.0
     for s in samples[:: max(1, len(samples) // 300)] + samples[-1:]:
         tc = (s["timestamp"] - t0) * rate
@@ -128,6 +136,30 @@ def check_poses(
         worst_r = max(worst_r, float(np.abs(m[:3, :3].T - rot).max()))
     assert worst_p < 1e-3, worst_p
     assert worst_r < 1e-6, worst_r
+
+
+def test_rotations_and_transforms() -> None:
+    """The matrices the stage holds, against this file's own Rz(psi) Ry(theta) Rx(phi):
+    over the whole circle and at the poles of the pitch (theta = +-pi/2)."""
+    from imcgen import logusd
+
+    rnd = np.random.default_rng(7)
+    n = 500
+    phi = rnd.uniform(-math.pi, math.pi, n)
+    theta = np.concatenate(
+        [rnd.uniform(-math.pi / 2, math.pi / 2, n - 2), [math.pi / 2, -math.pi / 2]]
+    )
+    psi = rnd.uniform(-math.pi, math.pi, n)
+    pos = rnd.normal(0, 1000, (n, 3))
+    rot = logusd.rotations(phi, theta, psi)
+    m = logusd.transforms(pos, rot)
+    for i in range(n):
+        want = rot_zyx(phi[i], theta[i], psi[i])
+        assert np.abs(rot[i] - want).max() < 1e-15
+        # USD's row vectors: p' = p M, the rotation transposed, the translation last
+        p = np.array([1.0, -2.0, 3.0])
+        got = np.append(p, 1.0) @ m[i]
+        assert np.abs(got[:3] - (want @ p + pos[i])).max() < 1e-9 and got[3] == 1.0
 
 
 # -- running the command ---------------------------------------------------------------------------

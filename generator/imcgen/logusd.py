@@ -11,9 +11,10 @@ What it builds (``build_stage``), from the EstimatedState of one log or several:
   (x east, y north, z up). Everything under it is in IMC's own axes and metres,
   relative to one local origin: the first vehicle's first position, or one given.
 - ``/World/NED/Vehicles/<name>`` per vehicle (header ``src``; ``name`` its Announce
-  ``sys_name`` made a valid prim name): time-sampled ``xformOp:translate`` (the
-  position in the origin's NED frame) and ``xformOp:orient`` (the quaternion of
-  IMC's Z-Y-X Euler angles, R = Rz(psi) Ry(theta) Rx(phi), body to NED), and
+  ``sys_name`` made a valid prim name): one time-sampled ``xformOp:transform`` (a 4x4
+  matrix a sample: the rotation of IMC's Z-Y-X Euler angles, R = Rz(psi) Ry(theta)
+  Rx(phi), body to NED, and the position in the origin's NED frame; one matrix rather
+  than a translate and an orient halves the time samples, the cost of a stage), and
   time-sampled ``imc:depth``, ``imc:altitude`` and ``imc:speedOverGround``
   (|(u, v, w)|). The raw EstimatedState values are custom array attributes
   ``imc:EstimatedState:<field>``, one element per time sample in time-sample order
@@ -368,27 +369,36 @@ def local_ned(cols: dict[str, Any], origin: Origin) -> Any:
     return np.asarray((ecef_positions(cols) - origin.point) @ origin.axes.T)
 
 
-def quaternions(phi: Any, theta: Any, psi: Any) -> Any:
-    """(w, x, y, z) of R = Rz(psi) Ry(theta) Rx(phi), rows, signs kept continuous so
-    that interpolation between samples takes the short way."""
+def rotations(phi: Any, theta: Any, psi: Any) -> Any:
+    """R = Rz(psi) Ry(theta) Rx(phi) (body to NED, column vectors), shape (n, 3, 3): IMC's
+    Z-Y-X Euler angles."""
     np = _np()
-    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
-    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
-    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
-    q = np.stack(
-        [
-            cr * cp * cy + sr * sp * sy,
-            sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy,
-        ],
-        axis=-1,
-    )
-    if len(q) > 1:
-        flip = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
-        sign = np.concatenate([[1.0], np.where(np.cumsum(flip) % 2 == 1, -1.0, 1.0)])
-        q = q * sign[:, None]
-    return q
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    r = np.empty((len(cf), 3, 3))
+    r[:, 0, 0] = cp * ct
+    r[:, 0, 1] = cp * st * sf - sp * cf
+    r[:, 0, 2] = cp * st * cf + sp * sf
+    r[:, 1, 0] = sp * ct
+    r[:, 1, 1] = sp * st * sf + cp * cf
+    r[:, 1, 2] = sp * st * cf - cp * sf
+    r[:, 2, 0] = -st
+    r[:, 2, 1] = ct * sf
+    r[:, 2, 2] = ct * cf
+    return r
+
+
+def transforms(pos: Any, rot: Any) -> Any:
+    """USD's row-vector 4x4 matrices (n, 4, 4) of rotations ``rot`` (column-vector, as
+    ``rotations`` gives them) then translations ``pos``: the rotation transposed in the
+    upper 3x3, the translation in the last row."""
+    np = _np()
+    m = np.zeros((len(pos), 4, 4))
+    m[:, :3, :3] = rot.transpose(0, 2, 1)
+    m[:, 3, :3] = pos
+    m[:, 3, 3] = 1.0
+    return m
 
 
 def segments(t: Any, gap: float) -> list[int]:
@@ -494,7 +504,7 @@ def write_stage(
     (``compute``), authoring them (``author``) and saving the layer (``save``)."""
     import time
 
-    clock = {"compute": 0.0, "author": 0.0, "save": 0.0}
+    clock = {"compute": 0.0, "samples": 0.0, "author": 0.0, "save": 0.0}
     np = _np()
     Gf, Sdf, Vt = _pxr()
     vehicles = [v for v in mission.vehicles if len(v)]
@@ -566,7 +576,7 @@ def write_stage(
                 tc = ((t - t0) * rate).tolist()
                 mark = time.perf_counter()
                 pos = local_ned(cols, origin)
-                quat = quaternions(cols["phi"], cols["theta"], cols["psi"])
+                mats = transforms(pos, rotations(cols["phi"], cols["theta"], cols["psi"]))
                 speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
                 clock["compute"] += time.perf_counter() - mark
                 mark = time.perf_counter()
@@ -575,25 +585,23 @@ def write_stage(
                 vp.customData = {
                     "imc": {"src": v.src, "sys_name": v.label or v.name, "samples": len(v)}
                 }
-                tr = attr(vp, "xformOp:translate", names.Double3)
-                orient = attr(vp, "xformOp:orient", names.Quatd)
-                ops(vp, ["xformOp:translate", "xformOp:orient"])
+                pose = attr(vp, "xformOp:transform", names.Matrix4d)
+                ops(vp, ["xformOp:transform"])
                 depth = attr(vp, "imc:depth", names.Float, custom=True)
                 alt = attr(vp, "imc:altitude", names.Float, custom=True)
                 sog = attr(vp, "imc:speedOverGround", names.Float, custom=True)
                 st = layer.SetTimeSample
                 for path, values in (
-                    (tr.path, Vt.Vec3dArray.FromNumpy(np.ascontiguousarray(pos))),
-                    (
-                        orient.path,
-                        Vt.QuatdArray.FromNumpy(np.ascontiguousarray(quat[:, [1, 2, 3, 0]])),
-                    ),
+                    (pose.path, Vt.Matrix4dArray.FromNumpy(mats)),
                     (depth.path, cols["depth"].tolist()),
                     (alt.path, cols["alt"].tolist()),
                     (sog.path, speed.tolist()),
                 ):
-                    # one Sdf call per sample, driven from C (map), not a Python loop
+                    # one Sdf call per sample, driven from C (map), not a Python loop:
+                    # usd-core's Python API has no bulk setter of time samples
                     deque(map(st, repeat(path, len(tc)), tc, values), maxlen=0)
+                clock["samples"] += time.perf_counter() - mark
+                mark = time.perf_counter()
                 attr(
                     vp,
                     "imc:timeCode",
