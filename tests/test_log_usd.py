@@ -162,6 +162,49 @@ def test_rotations_and_transforms() -> None:
         assert np.abs(got[:3] - (want @ p + pos[i])).max() < 1e-9 and got[3] == 1.0
 
 
+def test_write_stage_from_arrays(tmp_path: Path) -> None:
+    """``write_stage`` on columns made as arrays (what the bench gives it): one
+    time-sampled pose and three time-sampled values a sample, the raw fields as arrays
+    in time-sample order, and the timings of each phase."""
+    from imcgen import logusd
+
+    rnd = np.random.default_rng(3)
+    vehicles = []
+    for i, k in enumerate((301, 157)):
+        cols = {f: rnd.normal(0, 0.5, k) for f in logusd.FIELDS}
+        cols["timestamp"] = 1.8e9 + i * 0.01 + np.arange(k) * 0.05
+        cols["lat"] = np.full(k, math.radians(41.18 + 0.001 * i))
+        cols["lon"] = np.full(k, math.radians(-8.7))
+        cols["depth"] = np.abs(cols["z"]).astype(np.float32).astype(np.float64)
+        vehicles.append(logusd.Vehicle(0x20 + i, f"v{i}", cols))
+    timings: dict[str, float] = {}
+    out = tmp_path / "arrays.usdc"
+    logusd.write_stage(logusd.Mission(vehicles, logs=["arrays"]), out, rate=20.0, timings=timings)
+    assert set(timings) == {
+        f"{p}{c}" for p in ("compute", "samples", "author", "save") for c in ("", " cpu")
+    }
+    assert all(v >= 0 for v in timings.values()) and timings["samples"] > 0
+    stage = Usd.Stage.Open(str(out))
+    for v in vehicles:
+        prim = stage.GetPrimAtPath(f"/World/NED/Vehicles/{v.name}")
+        sampled = sorted(a.GetName() for a in prim.GetAttributes() if a.GetNumTimeSamples())
+        assert sampled == [
+            "imc:altitude",
+            "imc:depth",
+            "imc:speedOverGround",
+            "xformOp:transform",
+        ]
+        assert all(prim.GetAttribute(a).GetNumTimeSamples() == len(v) for a in sampled)
+        tcs = list(prim.GetAttribute("imc:timeCode").Get())
+        assert tcs == prim.GetAttribute("imc:depth").GetTimeSamples()
+        depth = prim.GetAttribute("imc:depth")
+        raw = list(prim.GetAttribute("imc:EstimatedState:depth").Get())
+        assert [depth.Get(t) for t in tcs[::37]] == raw[::37]
+        assert list(prim.GetAttribute("imc:EstimatedState:timestamp").Get()) == list(
+            v.columns["timestamp"]
+        )
+
+
 # -- running the command ---------------------------------------------------------------------------
 
 

@@ -500,11 +500,24 @@ def write_stage(
     timings: dict[str, float] | None = None,
 ) -> StageInfo:
     """The mission as a stage in ``out`` (``.usda``, ``.usdc`` or ``.usd``, crate).
-    ``timings``, when given, gets the seconds spent computing the samples
-    (``compute``), authoring them (``author``) and saving the layer (``save``)."""
+    ``timings``, when given, gets the seconds (wall clock, and this process's CPU as
+    ``"<phase> cpu"``) spent computing the samples (``compute``), authoring their time
+    samples (``samples``), authoring the rest (``author``) and saving the layer
+    (``save``)."""
     import time
 
-    clock = {"compute": 0.0, "samples": 0.0, "author": 0.0, "save": 0.0}
+    clock = dict.fromkeys(("compute", "samples", "author", "save"), 0.0)
+    cpu = dict.fromkeys(clock, 0.0)
+    mark = [time.perf_counter(), time.process_time()]
+
+    def lap(phase: str | None) -> None:
+        """The time since the last lap to ``phase`` (None: to none)."""
+        now = [time.perf_counter(), time.process_time()]
+        if phase:
+            clock[phase] += now[0] - mark[0]
+            cpu[phase] += now[1] - mark[1]
+        mark[:] = now
+
     np = _np()
     Gf, Sdf, Vt = _pxr()
     vehicles = [v for v in mission.vehicles if len(v)]
@@ -574,12 +587,11 @@ def write_stage(
                 cols = v.columns
                 t = cols["timestamp"]
                 tc = ((t - t0) * rate).tolist()
-                mark = time.perf_counter()
+                lap(None)
                 pos = local_ned(cols, origin)
                 mats = transforms(pos, rotations(cols["phi"], cols["theta"], cols["psi"]))
                 speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
-                clock["compute"] += time.perf_counter() - mark
-                mark = time.perf_counter()
+                lap("compute")
                 surface[v.src] = float(cols["height"][0])
                 vp = prim(groups["Vehicles"], v.name, "Xform")
                 vp.customData = {
@@ -600,8 +612,7 @@ def write_stage(
                     # one Sdf call per sample, driven from C (map), not a Python loop:
                     # usd-core's Python API has no bulk setter of time samples
                     deque(map(st, repeat(path, len(tc)), tc, values), maxlen=0)
-                clock["samples"] += time.perf_counter() - mark
-                mark = time.perf_counter()
+                lap("samples")
                 attr(
                     vp,
                     "imc:timeCode",
@@ -620,7 +631,7 @@ def write_stage(
                     )
                     attr(vp, f"imc:EstimatedState:{k}", typ, arr.FromNumpy(data), custom=True)
                 _proxy(prim, attr, names, Vt, Gf, vp, colour(i))
-                clock["author"] += time.perf_counter() - mark
+                lap("author")
                 # the track
                 counts_ = segments(t, gap)
                 tk = prim(groups["Tracks"], v.name, "BasisCurves")
@@ -719,13 +730,14 @@ def write_stage(
                     "gap": gap,
                 }
             }
-        mark = time.perf_counter()
+        lap(None)
         if not layer.Save():
             raise lib.LogCommandError(f"{out}: cannot write it")
         del layer
-        clock["save"] = time.perf_counter() - mark
+        lap("save")
         if timings is not None:
             timings.update(clock)
+            timings.update({f"{k} cpu": v for k, v in cpu.items()})
         os.replace(tmp, out)
     finally:
         if tmp.exists():
