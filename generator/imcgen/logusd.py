@@ -1,6 +1,6 @@
 """A log's vehicles as a time-sampled OpenUSD stage: the library under ``imcgen log usd``.
 
-What it builds (``build_stage``), from the EstimatedState of one log or several:
+What it builds (``write_stage``), from the EstimatedState of one log or several:
 
 - Stage metadata: ``upAxis`` Z, ``metersPerUnit`` 1, ``timeCodesPerSecond`` (and
   ``framesPerSecond``) the rate, ``startTimeCode`` 0, ``endTimeCode`` the last sample;
@@ -13,8 +13,9 @@ What it builds (``build_stage``), from the EstimatedState of one log or several:
 - ``/World/NED/Vehicles/<name>`` per vehicle (header ``src``; ``name`` its Announce
   ``sys_name`` made a valid prim name): one time-sampled ``xformOp:transform`` (a 4x4
   matrix a sample: the rotation of IMC's Z-Y-X Euler angles, R = Rz(psi) Ry(theta)
-  Rx(phi), body to NED, and the position in the origin's NED frame; one matrix rather
-  than a translate and an orient halves the time samples, the cost of a stage), and
+  Rx(phi), body to NED, and the position in the origin's NED frame: one time sample a
+  sample for the pose rather than a translate's and an orient's, time samples being
+  what a stage costs to write), and
   time-sampled ``imc:depth``, ``imc:altitude`` and ``imc:speedOverGround``
   (|(u, v, w)|). The raw EstimatedState values are custom array attributes
   ``imc:EstimatedState:<field>``, one element per time sample in time-sample order
@@ -34,8 +35,10 @@ move the track. The attitude is IMC's (phi, theta, psi) as it is: the tilt betwe
 vehicle's own NED frame and the origin's (0.009 degrees a kilometre apart) is left out.
 
 The samples are numpy arrays (``Vehicle``) and the layer is written through the Sdf API
-inside one ``Sdf.ChangeBlock``; usd-core is needed only by ``write_stage``
-(``pip install 'imcgen[usd]'``).
+inside one ``Sdf.ChangeBlock``: arrays in one call each, time samples in one
+``Sdf.Layer.SetTimeSample`` call each (driven by ``map``, not a Python loop), since
+usd-core's Python API has no bulk setter of time samples (docs/logs.md has the
+measurements). usd-core is needed only by ``write_stage`` (``pip install 'imcgen[usd]'``).
 """
 
 from __future__ import annotations
