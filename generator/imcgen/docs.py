@@ -316,6 +316,9 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
         keep_trailing_newline=True,
         autoescape=html,
         bytecode_cache=bytecode_cache(),
+        # a run renders each template from one source: no up-to-date check (a stat)
+        # per include or import
+        auto_reload=False,
     )
     pages = Pages(spec)
 

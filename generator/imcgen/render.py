@@ -60,6 +60,9 @@ def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environm
         keep_trailing_newline=True,
         autoescape=False,
         bytecode_cache=bytecode_cache(),
+        # a run renders each template from one source: no up-to-date check (a stat)
+        # per include or import
+        auto_reload=False,
     )
 
     def banner(prefix: str, suffix: str = "") -> str:

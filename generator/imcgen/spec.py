@@ -23,9 +23,7 @@ from __future__ import annotations
 import hashlib
 import textwrap
 from pathlib import Path
-
-from lxml import etree
-from lxml.etree import _Element
+from typing import TYPE_CHECKING
 
 from .diagnostics import Diagnostic, SpecError
 from .model import (
@@ -43,6 +41,9 @@ from .model import (
     ValuesKind,
     inline_min_sizes,
 )
+
+if TYPE_CHECKING:
+    from lxml.etree import _Element
 
 #: The largest spec file the loader reads (LSTS's IMC.xml is under 1 MiB).
 MAX_SPEC_BYTES = 64 * 1024 * 1024
@@ -317,6 +318,8 @@ class _Loader:
                     "a DTD or entity declaration is not allowed in an IMC spec",
                 )
                 return None
+        from lxml import etree  # here: a model from the cache of loaded specs needs no lxml
+
         parser = etree.XMLParser(
             resolve_entities=False,
             no_network=True,
@@ -539,8 +542,23 @@ def parse_bytes(data: bytes, path: str) -> tuple[Spec | None, list[Diagnostic]]:
 
 
 def load(path: str | Path, check: bool = True) -> Spec:
-    """Load and check a spec; raise SpecError with every error if it is broken."""
-    spec, diags = parse(path)
+    """Load and check a spec; raise SpecError with every error if it is broken.
+    A spec loaded before, unchanged, comes from the cache of loaded specs (see
+    imcgen.speccache)."""
+    from . import speccache
+
+    p = str(path)
+    try:
+        data = _read(Path(p))
+    except (OSError, _Unreadable):
+        spec, diags = parse(p)  # says why it cannot be read
+        entry = None
+    else:
+        entry = speccache.key(p, data, check)
+        hit = speccache.get(entry, p, hashlib.md5(data).hexdigest())
+        if hit is not None:
+            return hit
+        spec, diags = parse_bytes(data, p)
     if check:
         from .check import check_spec
 
@@ -548,4 +566,6 @@ def load(path: str | Path, check: bool = True) -> Spec:
     errors = [d for d in diags if d.severity == "error"]
     if errors or spec is None:
         raise SpecError(sorted(errors))
+    if entry is not None:
+        speccache.put(entry, spec)
     return spec
