@@ -31,7 +31,7 @@ from . import __version__
 from .diff import Change, DiffResult, diff_specs
 from .fingerprint import message_fingerprints, spec_fingerprint
 from .model import Enumeration, Field, Message, Spec, Value
-from .render import banner_lines, bytecode_cache, render_all, write_tree
+from .render import banner_lines, make_environment, render_all, write_tree
 from .resources import templates_root
 from .spec import load
 
@@ -308,17 +308,8 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
     (StrictUndefined, trim_blocks, lstrip_blocks), autoescape for HTML."""
     folder, suffix = FORMATS[fmt]
     html = fmt == "html"
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_root() / "docs" / folder)),
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-        autoescape=html,
-        bytecode_cache=bytecode_cache(),
-        # a run renders each template from one source: no up-to-date check (a stat)
-        # per include or import
-        auto_reload=False,
+    env = make_environment(
+        jinja2.FileSystemLoader(str(templates_root() / "docs" / folder)), autoescape=html
     )
     pages = Pages(spec)
 

@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from . import backends
@@ -51,7 +49,12 @@ def render_backends(
     global _SPEC
     batches = _batches(names)
     workers = min(len(batches), jobs or os.cpu_count() or 1)
-    if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
+    if workers < 2:
+        return {name: backends.get(name).render(spec) for name in names}
+    import multiprocessing  # here: one backend, or --jobs 1, forks nothing
+    from concurrent.futures import ProcessPoolExecutor
+
+    if "fork" not in multiprocessing.get_all_start_methods():
         return {name: backends.get(name).render(spec) for name in names}
     _SPEC = spec
     try:

@@ -8,13 +8,15 @@ writes files deterministically, touching only those whose bytes changed.
 from __future__ import annotations
 
 import os
+import types
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import jinja2
+import jinja2.runtime
 
 from . import __version__
 from .layout import layout
@@ -49,21 +51,57 @@ def bytecode_cache() -> jinja2.BytecodeCache | None:
     return jinja2.FileSystemBytecodeCache(str(folder))
 
 
-def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
-    """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
-    and `banner(prefix)` available to every template."""
+#: what a template calls most (the backends' helpers, bound methods, macros): callables
+#: that take the template's context only when marked so (`jinja_pass_arg`)
+_PLAIN_CALLABLES = frozenset(
+    {types.FunctionType, types.BuiltinFunctionType, types.MethodType, jinja2.runtime.Macro}
+)
+
+
+class FastContext(jinja2.runtime.Context):
+    """Jinja2's template context with a shorter way through `call`, which every
+    `f(...)` in a template takes: a plain function, method or macro that is not marked
+    to receive the context (`pass_context` and friends) is called at once, without
+    Jinja2's general checks for callable objects. The result is Jinja2's own: every
+    other callable, and every marked one, goes the general way."""
+
+    def call(self, obj: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any:
+        if type(obj) in _PLAIN_CALLABLES and getattr(obj, "jinja_pass_arg", None) is None:
+            if kwargs:
+                kwargs.pop("_loop_vars", None)
+                kwargs.pop("_block_vars", None)
+            try:
+                return obj(*args, **kwargs)
+            except StopIteration:
+                return self.environment.undefined(
+                    "value was undefined because a callable raised a StopIteration exception"
+                )
+        return super().call(obj, *args, **kwargs)
+
+
+def make_environment(loader: jinja2.BaseLoader, autoescape: bool = False) -> jinja2.Environment:
+    """A Jinja2 environment with the project's settings (StrictUndefined, trim_blocks,
+    lstrip_blocks, the trailing newline kept), the bytecode cache and FastContext."""
     env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_root() / backend)),
+        loader=loader,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
         keep_trailing_newline=True,
-        autoescape=False,
+        autoescape=autoescape,
         bytecode_cache=bytecode_cache(),
         # a run renders each template from one source: no up-to-date check (a stat)
         # per include or import
         auto_reload=False,
     )
+    env.context_class = FastContext
+    return env
+
+
+def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
+    """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
+    and `banner(prefix)` available to every template."""
+    env = make_environment(jinja2.FileSystemLoader(str(templates_root() / backend)))
 
     def banner(prefix: str, suffix: str = "") -> str:
         return "\n".join(f"{prefix} {line}{suffix}".rstrip() for line in banner_lines(spec))
