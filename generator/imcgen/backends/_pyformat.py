@@ -67,21 +67,60 @@ def _kind(name: str) -> int:
     return 1 if name[:1].isupper() else 2
 
 
+def _has_digits(names: list[str]) -> bool:
+    return any(not _DIGITS.isdisjoint(n) for n in names)
+
+
+# Without digits natural order is code-point order (natural_compare then compares
+# character by character, a prefix first), so plain strings sort the same, faster.
+
+
 def sort_all(names: Iterable[str]) -> list[str]:
     """The order ruff's fix (RUF022) gives an ``__all__``: constants, then classes,
     then the rest, each in natural order."""
-    return sorted(names, key=lambda n: (_kind(n), _natural(n)))
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n)))
 
 
 def sort_slots(names: Iterable[str]) -> list[str]:
     """The order ruff's fix (RUF023) gives a ``__slots__``: natural order."""
-    return sorted(names, key=_natural)
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items)
+    return sorted(items, key=_natural)
 
 
 def sort_members(names: Iterable[str]) -> list[str]:
     """The order of the names of a ``from``-import (ruff's isort, I001): constants,
     then classes, then the rest, each in natural order ignoring case."""
-    return sorted(names, key=lambda n: (_kind(n), _natural(n.lower()), _natural(n)))
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n.lower(), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n.lower()), _natural(n)))
+
+
+def wrap_words(text: str, width: int) -> list[str]:
+    """``textwrap.wrap(text, width, break_on_hyphens=False)`` for a text whose words
+    are single-space separated with none around (``" ".join(text.split())``), the
+    same lines, faster: each line takes words while they fit. A word wider than the
+    line, which textwrap breaks, goes to textwrap."""
+    words = text.split(" ")
+    if not text or any(len(w) > width or not w for w in words):
+        import textwrap
+
+        return textwrap.wrap(text, width, break_on_hyphens=False)
+    lines: list[str] = []
+    line = words[0]
+    for w in words[1:]:
+        if len(line) + 1 + len(w) <= width:
+            line += " " + w
+        else:
+            lines.append(line)
+            line = w
+    lines.append(line)
+    return lines
 
 
 # -- layouts --------------------------------------------------------------------------

@@ -16,7 +16,6 @@ its indent; the helpers return the text without the first line's indent.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
 MAX_WIDTH = 100
 TAB = 4
@@ -29,42 +28,84 @@ CHAIN_WIDTH = 60
 SHORT_ITEM = 10
 
 
-@dataclass(frozen=True)
+# The expressions are built once by a template and measured several times while they
+# are laid out, so each works out its one-line text and whether it is narrow (see
+# _narrow) when it is made.
+
+
 class Call:
     """`head(args...)tail`: a call (or tuple struct) whose arguments rustfmt may
     put one per line; `tail` follows the closing parenthesis: `?`, or a method
     chained on (`?.into_any()`), which goes on a line of its own when the call
     is broken."""
 
-    head: str
-    args: tuple[Expr, ...]
-    tail: str = ""
+    __slots__ = ("args", "head", "narrow", "tail", "text")
+    text: str
+    narrow: bool
+
+    def __init__(self, head: str, args: tuple[Expr, ...], tail: str = "") -> None:
+        self.head = head
+        self.args = args
+        self.tail = tail
+        inside = ", ".join(a if isinstance(a, str) else a.text for a in args)
+        self.text = f"{head}({inside}){tail}"
+        lone = args[0] if len(args) == 1 else None
+        # a lone word, sum or method chain is not held to the call width (only the
+        # calls inside it are); a lone call is
+        if isinstance(lone, str):
+            narrow = True
+        elif isinstance(lone, Sum) or (isinstance(lone, Call) and "." in lone.tail):
+            narrow = lone.narrow
+        else:
+            narrow = len(inside) <= FN_CALL_WIDTH and all(
+                isinstance(a, str) or a.narrow for a in args
+            )
+        self.narrow = narrow
 
 
-@dataclass(frozen=True)
 class Assign:
     """`lhs = rhs`, an assignment expression (a match arm's body), or with `op`
     ": " a struct literal's field."""
 
-    lhs: str
-    rhs: Expr
-    op: str = " = "
+    __slots__ = ("lhs", "narrow", "op", "rhs", "text")
+    text: str
+    narrow: bool
+
+    def __init__(self, lhs: str, rhs: Expr, op: str = " = ") -> None:
+        self.lhs = lhs
+        self.rhs = rhs
+        self.op = op
+        self.text = f"{lhs}{op}{flat(rhs)}"
+        self.narrow = _narrow(rhs)
 
 
-@dataclass(frozen=True)
 class Sum:
     """`a + b + ...`: a sum that rustfmt breaks before each `+`."""
 
-    terms: tuple[Expr, ...]
+    __slots__ = ("narrow", "terms", "text")
+    text: str
+    narrow: bool
+
+    def __init__(self, terms: tuple[Expr, ...]) -> None:
+        self.terms = terms
+        self.text = " + ".join(flat(t) for t in terms)
+        self.narrow = all(_narrow(t) for t in terms)
 
 
-@dataclass(frozen=True)
 class Array:
     """`head items close`, an array literal (`&[` ... `]`, or `X(&[` ... `])`)."""
 
-    head: str
-    items: tuple[str, ...]
-    close: str
+    __slots__ = ("close", "head", "items", "narrow", "text")
+    text: str
+    narrow: bool
+
+    def __init__(self, head: str, items: tuple[str, ...], close: str) -> None:
+        self.head = head
+        self.items = items
+        self.close = close
+        inside = ", ".join(items)
+        self.text = head + inside + close
+        self.narrow = len(inside) <= ARRAY_WIDTH
 
 
 Expr = str | Call | Assign | Sum | Array
@@ -97,38 +138,13 @@ def plus(*terms: Expr) -> Expr:
 
 def flat(e: Expr) -> str:
     """The expression on one line."""
-    if isinstance(e, str):
-        return e
-    if isinstance(e, Call):
-        return f"{e.head}({', '.join(flat(a) for a in e.args)}){e.tail}"
-    if isinstance(e, Assign):
-        return f"{e.lhs}{e.op}{flat(e.rhs)}"
-    if isinstance(e, Array):
-        return e.head + ", ".join(e.items) + e.close
-    return " + ".join(flat(t) for t in e.terms)
+    return e if isinstance(e, str) else e.text
 
 
 def _narrow(e: Expr) -> bool:
     """Whether every call in `e` keeps its arguments within the call width on
     one line (rustfmt puts wider ones one per line even where the line fits)."""
-    if isinstance(e, str):
-        return True
-    if isinstance(e, Call):
-        if len(e.args) == 1:
-            lone = e.args[0]
-            # a lone word, sum or method chain is not held to the call width
-            # (only the calls inside it are); a lone call is
-            if isinstance(lone, str):
-                return True
-            if isinstance(lone, Sum) or (isinstance(lone, Call) and "." in lone.tail):
-                return _narrow(lone)
-        width = len(", ".join(flat(a) for a in e.args))
-        return width <= FN_CALL_WIDTH and all(_narrow(a) for a in e.args)
-    if isinstance(e, Assign):
-        return _narrow(e.rhs)
-    if isinstance(e, Array):
-        return len(", ".join(e.items)) <= ARRAY_WIDTH
-    return all(_narrow(t) for t in e.terms)
+    return True if isinstance(e, str) else e.narrow
 
 
 def _one_line(e: Expr, col: int, suffix: str) -> str | None:

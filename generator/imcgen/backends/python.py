@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import re
-import textwrap
 from dataclasses import dataclass, field
 
 from ..layout import FieldLayout, MessageLayout, free_name, layout
@@ -105,7 +104,7 @@ def docstring(*paragraphs: str, width: int = 88) -> str:
     for para in paragraphs:
         text = " ".join(para.split())
         if text:
-            out.append("\n".join(textwrap.wrap(text, width, break_on_hyphens=False)))
+            out.append("\n".join(_pyformat.wrap_words(text, width)))
     body = "\n\n".join(out).replace("\\", "\\\\").replace('"""', '\\"\\"\\"')
     if body.endswith('"'):
         body += " "
@@ -142,7 +141,7 @@ class FieldCtx:
         """The ``#:`` comment above the attribute: name, unit, description, values."""
         values = f" Values: {self.enum_cls}." if self.enum_cls else ""
         text = " ".join(f"{self.doc} {self.description}{values}".split())
-        return textwrap.wrap(text, 84, break_on_hyphens=False)
+        return _pyformat.wrap_words(text, 84)
 
     @property
     def docstring(self) -> str:
