@@ -16,20 +16,18 @@ DEFAULT_SPEC = "spec/IMC.xml"
 DEFAULT_OUT = "generated"
 
 
-#: backends rendered together in one worker: they read one context (the PyO3 crate
+#: backends rendered together in one process: they read one context (the PyO3 crate
 #: wraps the Rust crate), which each process would otherwise build again
 TOGETHER = (("rust", "pyo3"),)
 
-_SPEC: Spec | None = None  # the spec a forked worker renders (set before the fork)
-
-
-def _render(names: tuple[str, ...]) -> dict[str, dict[str, str | bytes]]:
-    assert _SPEC is not None
-    return {name: backends.get(name).render(_SPEC) for name in names}
+#: about how long each backend takes to render a large spec (IMC 5.4.31), relative:
+#: the processes get shares of about equal time (longest first). Only the split
+#: depends on it, never the output.
+COST: dict[str, float] = {"rust": 2.6, "pyo3": 1.5, "docs": 2.9, "python": 2.1, "cpp": 2.3}
 
 
 def _batches(selected: list[str]) -> list[tuple[str, ...]]:
-    """The selected backends in the groups a worker renders together."""
+    """The selected backends in the groups one process renders together."""
     batches: list[tuple[str, ...]] = []
     left = list(selected)
     for group in TOGETHER:
@@ -40,32 +38,116 @@ def _batches(selected: list[str]) -> list[tuple[str, ...]]:
     return batches + [(n,) for n in left]
 
 
-def render_backends(
-    spec: Spec, names: list[str], jobs: int | None = None
-) -> dict[str, dict[str, str | bytes]]:
-    """Each named backend's files, rendered in parallel by up to `jobs` forked workers
-    that share the loaded spec (default: one per core) when there are several
-    backends, in this process otherwise. Rendering is deterministic either way."""
-    global _SPEC
-    batches = _batches(names)
-    workers = min(len(batches), jobs or os.cpu_count() or 1)
-    if workers < 2:
-        return {name: backends.get(name).render(spec) for name in names}
-    import multiprocessing  # here: one backend, or --jobs 1, forks nothing
-    from concurrent.futures import ProcessPoolExecutor
+def _shares(batches: list[tuple[str, ...]], count: int) -> list[list[str]]:
+    """The batches dealt to `count` processes, the longest first to the least loaded."""
+    shares: list[list[str]] = [[] for _ in range(count)]
+    load = [0.0] * count
+    cost = {b: sum(COST.get(n, 2.0) for n in b) for b in batches}
+    for batch in sorted(batches, key=lambda b: -cost[b]):
+        i = load.index(min(load))
+        shares[i].extend(batch)
+        load[i] += cost[batch]
+    return [s for s in shares if s]
 
-    if "fork" not in multiprocessing.get_all_start_methods():
-        return {name: backends.get(name).render(spec) for name in names}
-    _SPEC = spec
+
+#: what one process made of its backends: each one's paths written or removed, and
+#: its log lines (for --verbose)
+Done = dict[str, tuple[list[str], list[str]]]
+
+
+def _render_write(spec: Spec, names: list[str], out: Path) -> Done:
+    done: Done = {}
+    for name in names:
+        files = backends.get(name).render(spec)
+        lines: list[str] = []
+        changed = write_tree(out / name, files, log=lines.append)
+        done[name] = (changed, lines)
+    return done
+
+
+def _forked(spec: Spec, names: list[str], out: Path) -> tuple[int, int]:
+    """A child process that renders and writes `names`, and sends back what it did
+    (or the exception it raised) through a pipe: (pid, read end)."""
+    import pickle
+
+    r, w = os.pipe()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:  # the child: never returns
+        code = 0
+        try:
+            os.close(r)
+            try:
+                result: object = _render_write(spec, names, out)
+            except BaseException as e:  # noqa: BLE001 - the parent raises it
+                result = e
+                code = 1
+            try:
+                data = pickle.dumps(result)
+            except Exception:  # noqa: BLE001 - an exception that does not pickle
+                data = pickle.dumps(RuntimeError(f"rendering {', '.join(names)}: {result!r}"))
+            with os.fdopen(w, "wb") as f:
+                f.write(data)
+        finally:
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
+def _collect(pid: int, r: int, names: list[str]) -> Done:
+    import pickle
+
+    with os.fdopen(r, "rb") as f:
+        data = f.read()
+    _, status = os.waitpid(pid, 0)
+    if not data:
+        raise RuntimeError(
+            f"the process rendering {', '.join(names)} ended without a result"
+            f" (wait status {status})"
+        )
+    result = pickle.loads(data)
+    if isinstance(result, BaseException):
+        raise result
+    assert isinstance(result, dict)
+    return result
+
+
+def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None = None) -> Done:
+    """Render each named backend into out/<name>/ in up to `jobs` processes (default:
+    one per core): this one and forked children that share the loaded spec, each
+    writing its own backends' files. Rendering is deterministic either way."""
+    batches = _batches(names)
+    count = min(len(batches), jobs or os.cpu_count() or 1)
+    if count < 2 or not hasattr(os, "fork"):
+        return _render_write(spec, names, out)
+    # what every backend reads, made once before the fork
+    from .layout import layout
+
+    layout(spec)
+    import gc
+
+    shares = _shares(batches, count)
+    # in the children the model is never scanned by the garbage collector, so its
+    # pages stay shared with this process
+    gc.freeze()
     try:
-        ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            done: dict[str, dict[str, str | bytes]] = {}
-            for part in pool.map(_render, batches):
-                done.update(part)
+        children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
     finally:
-        _SPEC = None
-    return {name: done[name] for name in names}
+        gc.unfreeze()
+    done: Done = {}
+    try:
+        done.update(_render_write(spec, shares[0], out))
+    finally:
+        errors: list[BaseException] = []
+        for share, pid, r in children:
+            try:
+                done.update(_collect(pid, r, share))
+            except BaseException as e:  # noqa: BLE001 - raised below, after every child
+                errors.append(e)
+    if errors:
+        raise errors[0]
+    return done
 
 
 def generate(
@@ -80,12 +162,14 @@ def generate(
     Returns the paths written or removed, relative to out."""
     spec = load(spec_path)
     selected = names or backends.names()
-    rendered = render_backends(spec, selected, jobs)
+    done = render_and_write(spec, selected, Path(out), jobs)
     changed: list[str] = []
-    log = None if quiet else (lambda s: print(s, file=sys.stderr))
     for name in selected:
-        for rel in write_tree(Path(out) / name, rendered[name], log=log):
-            changed.append(f"{name}/{rel}")
+        paths, lines = done[name]
+        changed.extend(f"{name}/{rel}" for rel in paths)
+        if not quiet:
+            for line in lines:
+                print(line, file=sys.stderr)
     return changed
 
 
