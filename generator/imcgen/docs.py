@@ -20,7 +20,7 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -257,6 +257,23 @@ def global_users(spec: Spec, e: Enumeration) -> list[tuple[Message, Field]]:
     return out
 
 
+def global_users_of(spec: Spec) -> Callable[[Enumeration], list[tuple[Message, Field]]]:
+    """global_users for every definition from one pass over the fields (the
+    enumerations page asks for each)."""
+    index: dict[tuple[str, str], list[tuple[Message, Field]]] = {}
+    for m in sorted(spec.messages, key=lambda m: m.id):
+        for f in m.fields:
+            if f.enum_def is not None:
+                index.setdefault(("enum", f.enum_def), []).append((m, f))
+            if f.bitfield_def is not None:
+                index.setdefault(("bitfield", f.bitfield_def), []).append((m, f))
+
+    def users(e: Enumeration) -> list[tuple[Message, Field]]:
+        return index.get(("enum" if e.kind == "enum" else "bitfield", e.abbrev), [])
+
+    return users
+
+
 # -- escaping -----------------------------------------------------------------------
 
 _MD_SPECIAL = re.compile(r"[\\`*\[\]<&|]|^[#>]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])", re.MULTILINE)
@@ -265,6 +282,8 @@ _MD_SPECIAL = re.compile(r"[\\`*\[\]<&|]|^[#>]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9]
 def md_escape(text: str) -> str:
     """Escape Markdown's inline syntax (CommonMark backslash escapes), keeping
     line breaks."""
+    if _MD_SPECIAL.search(text) is None:  # most names and sentences: nothing to escape
+        return text
     return _MD_SPECIAL.sub(lambda mo: "\\" + mo.group(0), text)
 
 
@@ -321,6 +340,7 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
         return stem + suffix
 
     banner = banner_comment(spec)
+    users = global_users_of(spec)
     fingerprints = message_fingerprints(spec)
     old_fingerprints = message_fingerprints(compare.old) if compare is not None else {}
     old_pages = Pages(compare.old) if compare is not None else None
@@ -344,7 +364,7 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
         value_id_text=value_id_text,
         values_title=values_title,
         inline_values=inline_values,
-        global_users=lambda e: global_users(spec, e),
+        global_users=users,
         description=description,
         flags_text=flags_text,
         INDEX_PAGE=INDEX_PAGE,

@@ -351,10 +351,10 @@ def unique_names(
     return out
 
 
-def free_name(ident: str, taken: Iterable[str] | set[str], mark: str = "_") -> str:
+def free_name(ident: str, taken: Iterable[str] | set[str] | frozenset[str], mark: str = "_") -> str:
     """`ident`, with `mark` appended until it is not in `taken` (the same policy as
     unique_names, for one name)."""
-    pool = taken if isinstance(taken, set) else set(taken)
+    pool = taken if isinstance(taken, set | frozenset) else set(taken)
     while ident in pool:
         ident += mark
     return ident

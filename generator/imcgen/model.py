@@ -406,10 +406,14 @@ class Spec:
         targets = [self.by_abbrev.get(f.message_type or "") for f in m.fields if f.type.is_inline]
         return bool(targets) and all(t is not None and not t.nests_messages for t in targets)
 
+    @cached_property
+    def messages_in_id_order(self) -> tuple[Message, ...]:
+        return tuple(sorted(self.messages, key=lambda m: m.id))
+
     def allowed_messages(self, f: Field) -> tuple[Message, ...]:
         """The messages an inline field may hold, in id order."""
         if f.allowed is None:
-            return tuple(sorted(self.messages, key=lambda m: m.id))
+            return self.messages_in_id_order
         found = [self.by_abbrev[a] for a in f.allowed if a in self.by_abbrev]
         return tuple(sorted(found, key=lambda m: m.id))
 

@@ -51,10 +51,11 @@ def bytecode_cache() -> jinja2.BytecodeCache | None:
     return jinja2.FileSystemBytecodeCache(str(folder))
 
 
-#: what a template calls most (the backends' helpers, bound methods, macros): callables
-#: that take the template's context only when marked so (`jinja_pass_arg`)
+#: what a template calls (the backends' helpers, bound methods, macros, classes of
+#: no metaclass of their own): callables that take the template's context only when
+#: marked so (`jinja_pass_arg`)
 _PLAIN_CALLABLES = frozenset(
-    {types.FunctionType, types.BuiltinFunctionType, types.MethodType, jinja2.runtime.Macro}
+    {types.FunctionType, types.BuiltinFunctionType, types.MethodType, jinja2.runtime.Macro, type}
 )
 
 

@@ -13,6 +13,7 @@ the repository.
 
 from __future__ import annotations
 
+import functools
 import re
 
 from ..layout import FieldLayout, Layout, MessageLayout, free_name, layout, unique_names
@@ -344,31 +345,41 @@ RUNTIME = RuntimeCopy(
 )
 
 
+#: names no identifier of the generated code may take
+_RESERVED = CPP_KEYWORDS | MACROS
+_TYPE_RESERVED = _RESERVED | NAMESPACE_NAMES
+_MEMBER_RESERVED = _RESERVED | MESSAGE_MEMBERS
+
+
 # --- identifiers ----------------------------------------------------------------
+
+_NOT_IDENT = re.compile(r"[^A-Za-z0-9_]")
+_NOT_ALNUM = re.compile(r"[^A-Za-z0-9]+")
 
 
 def spell(name: str) -> str:
     """A spec name as a C++ identifier: other characters as underscores, a leading
     digit behind an underscore."""
-    ident = re.sub(r"[^A-Za-z0-9_]", "_", name)
+    ident = _NOT_IDENT.sub("_", name)
     return "_" + ident if ident[:1].isdigit() else ident
 
 
 def escape(name: str, taken: frozenset[str] = frozenset()) -> str:
     """A C++ identifier for a spec name, by the layout's one policy: keywords,
     macros and taken names get a trailing underscore."""
-    return free_name(spell(name), CPP_KEYWORDS | MACROS | taken)
+    return free_name(spell(name), _RESERVED | taken if taken else _RESERVED)
 
 
 def camel(name: str) -> str:
     """z_units -> ZUnits, camId -> CamId."""
-    parts = [p for p in re.split(r"[^A-Za-z0-9]+", name) if p]
+    parts = [p for p in _NOT_ALNUM.split(name) if p]
     return "".join(p[:1].upper() + p[1:] for p in parts) or "Value"
 
 
+@functools.cache
 def type_name(name: str) -> str:
     """A message, group or global enumeration name in namespace imc."""
-    return escape(name, NAMESPACE_NAMES)
+    return free_name(spell(name), _TYPE_RESERVED)
 
 
 # --- values ---------------------------------------------------------------------
@@ -477,9 +488,7 @@ def enum_value_name(
 def message_context(ml: MessageLayout, globals_: dict[str, dict[str, object]]) -> dict[str, object]:
     m = ml.message
     struct = type_name(m.abbrev)
-    idents = unique_names(
-        (f.abbrev for f in m.fields), spell, CPP_KEYWORDS | MACROS | MESSAGE_MEMBERS | {struct}
-    )
+    idents = unique_names((f.abbrev for f in m.fields), spell, _MEMBER_RESERVED | {struct})
     members = dict(zip((f.abbrev for f in m.fields), idents))
     taken = set(members.values()) | MESSAGE_MEMBERS | {struct}
     enums = []
@@ -491,7 +500,7 @@ def message_context(ml: MessageLayout, globals_: dict[str, dict[str, object]]) -
         default = f.default
         init = ""
         if fl.values is not None and not fl.values.is_global:
-            name = free_name(camel(f.abbrev), taken | CPP_KEYWORDS | MACROS)
+            name = free_name(camel(f.abbrev), taken | _RESERVED)
             taken.add(name)
             enums.append(enum_context(fl.values, name, INT_TYPES[f.type_name]))
             ctype = name
