@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import sys
 from pathlib import Path
@@ -125,16 +126,8 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
     from .layout import layout
 
     layout(spec)
-    import gc
-
     shares = _shares(batches, count)
-    # in the children the model is never scanned by the garbage collector, so its
-    # pages stay shared with this process
-    gc.freeze()
-    try:
-        children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
-    finally:
-        gc.unfreeze()
+    children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
     done: Done = {}
     try:
         done.update(_render_write(spec, shares[0], out))
@@ -162,7 +155,14 @@ def generate(
     Returns the paths written or removed, relative to out."""
     spec = load(spec_path)
     selected = names or backends.names()
-    done = render_and_write(spec, selected, Path(out), jobs)
+    # What is loaded by now (the model, the modules) stays: the garbage collector need
+    # not scan it again and again while the backends render (and in a forked child its
+    # pages then stay shared with this process).
+    gc.freeze()
+    try:
+        done = render_and_write(spec, selected, Path(out), jobs)
+    finally:
+        gc.unfreeze()
     changed: list[str] = []
     for name in selected:
         paths, lines = done[name]
