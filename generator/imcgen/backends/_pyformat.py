@@ -20,7 +20,7 @@ template line supplies that indentation) and its other lines indented for
 
 from __future__ import annotations
 
-import functools
+import re
 from collections.abc import Iterable, Sequence
 
 #: ruff's line length for the generated Python (the backend's ``--line-length``)
@@ -56,7 +56,20 @@ def natural_compare(a: str, b: str) -> int:
 
 
 _DIGITS = frozenset("0123456789")
-_natural = functools.cmp_to_key(natural_compare)
+_TOKENS = re.compile(r"[0-9]+|[^0-9]")
+_NaturalKey = tuple[tuple[int, ...] | tuple[int, int, str] | tuple[int, int, int, str], ...]
+
+
+def _natural(name: str) -> _NaturalKey:
+    """A sort key for natural_compare's order (the same order, without a comparison
+    function per pair): a character counts by its code point; a run of digits sits
+    where the digits' code points are (no other character is there) and among runs a
+    run starting with 0 goes by its digits, before any other, which go by length,
+    then digits (by value)."""
+    return tuple(
+        (0x30, 0, t) if t[0] == "0" else (0x30, 1, len(t), t) if t[0] in _DIGITS else (ord(t),)
+        for t in _TOKENS.findall(name)
+    )
 
 
 def _kind(name: str) -> int:
