@@ -47,19 +47,23 @@ class Call:
         self.head = head
         self.args = args
         self.tail = tail
-        inside = ", ".join(a if isinstance(a, str) else a.text for a in args)
+        narrow = True
+        parts = []
+        for a in args:
+            if isinstance(a, str):
+                parts.append(a)
+            else:
+                parts.append(a.text)
+                narrow = narrow and a.narrow
+        inside = ", ".join(parts)
         self.text = f"{head}({inside}){tail}"
         lone = args[0] if len(args) == 1 else None
         # a lone word, sum or method chain is not held to the call width (only the
         # calls inside it are); a lone call is
         if isinstance(lone, str):
             narrow = True
-        elif isinstance(lone, Sum) or (isinstance(lone, Call) and "." in lone.tail):
-            narrow = lone.narrow
-        else:
-            narrow = len(inside) <= FN_CALL_WIDTH and all(
-                isinstance(a, str) or a.narrow for a in args
-            )
+        elif not (isinstance(lone, Sum) or (isinstance(lone, Call) and "." in lone.tail)):
+            narrow = narrow and len(inside) <= FN_CALL_WIDTH
         self.narrow = narrow
 
 
