@@ -24,7 +24,7 @@ TOGETHER = (("rust", "pyo3"),)
 #: about how long each backend takes to render a large spec (IMC 5.4.31), relative:
 #: the processes get shares of about equal time (longest first). Only the split
 #: depends on it, never the output.
-COST: dict[str, float] = {"rust": 2.6, "pyo3": 1.5, "docs": 2.9, "python": 2.1, "cpp": 2.3}
+COST: dict[str, float] = {"rust": 2.5, "pyo3": 1.5, "docs": 2.6, "python": 2.0, "cpp": 2.0}
 
 
 def _batches(selected: list[str]) -> list[tuple[str, ...]]:

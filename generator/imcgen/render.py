@@ -8,6 +8,7 @@ writes files deterministically, touching only those whose bytes changed.
 from __future__ import annotations
 
 import os
+import stat
 import types
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -198,32 +199,57 @@ def write_tree(
     Returns the relative paths written or removed."""
     changed: list[str] = []
     root.mkdir(parents=True, exist_ok=True)
+    top = str(root)
+    made = {top}
     for rel in sorted(files):
         content = files[rel]
         data = content.encode("utf-8") if isinstance(content, str) else content
-        path = root / rel
-        if path.is_file() and path.read_bytes() == data:
+        path = os.path.join(top, rel)
+        if _holds(path, data):
             continue
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".imcgen-tmp")
-        tmp.write_bytes(data)
+        folder = os.path.dirname(path)
+        if folder not in made:
+            os.makedirs(folder, exist_ok=True)
+            made.add(folder)
+        tmp = path + ".imcgen-tmp"
+        with open(tmp, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
         changed.append(rel)
         if log:
-            log(f"wrote {path}")
+            log(f"wrote {Path(path)}")
     if prune:
         wanted = {str(Path(r)) for r in files}
-        for path in sorted(root.rglob("*")):
-            rel = str(path.relative_to(root))
-            if not path.is_file() or rel in wanted:
+        found: list[str] = []
+        for folder, _dirs, names in os.walk(top):
+            base = os.path.relpath(folder, top)
+            found.extend(name if base == "." else os.path.join(base, name) for name in names)
+        # in the order of the paths' parts, as sorted Path objects are
+        for rel in sorted(found, key=lambda r: r.split(os.sep)):
+            path = os.path.join(top, rel)
+            if rel in wanted or not os.path.isfile(path):
                 continue
             try:
-                head = path.read_bytes()[:4096]
+                with open(path, "rb") as f:
+                    head = f.read(4096)
             except OSError:
                 continue
             if GENERATED_MARK.encode() in head:
-                path.unlink()
+                os.unlink(path)
                 changed.append(rel)
                 if log:
-                    log(f"removed {path}")
+                    log(f"removed {Path(path)}")
     return changed
+
+
+def _holds(path: str, data: bytes) -> bool:
+    """Whether the regular file at path holds exactly data."""
+    try:
+        with open(path, "rb") as f:
+            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+                return False
+            if os.fstat(f.fileno()).st_size != len(data):
+                return False
+            return f.read() == data
+    except OSError:
+        return False
