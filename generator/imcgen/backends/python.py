@@ -78,9 +78,12 @@ RUFF_ARGS = [
 # -- literals ---------------------------------------------------------------------------
 
 
+_JSON = json.JSONEncoder(ensure_ascii=False)
+
+
 def py_str(text: str) -> str:
     """A Python string literal in double quotes (a JSON string is one)."""
-    return json.dumps(text, ensure_ascii=False)
+    return _JSON.encode(text)
 
 
 def py_tuple(items: list[str]) -> str:
