@@ -56,20 +56,24 @@ def natural_compare(a: str, b: str) -> int:
 
 
 _DIGITS = frozenset("0123456789")
-_TOKENS = re.compile(r"[0-9]+|[^0-9]")
-_NaturalKey = tuple[tuple[int, ...] | tuple[int, int, str] | tuple[int, int, int, str], ...]
+_RUN = re.compile(r"[0-9]+")
 
 
-def _natural(name: str) -> _NaturalKey:
-    """A sort key for natural_compare's order (the same order, without a comparison
-    function per pair): a character counts by its code point; a run of digits sits
-    where the digits' code points are (no other character is there) and among runs a
-    run starting with 0 goes by its digits, before any other, which go by length,
-    then digits (by value)."""
-    return tuple(
-        (0x30, 0, t) if t[0] == "0" else (0x30, 1, len(t), t) if t[0] in _DIGITS else (ord(t),)
-        for t in _TOKENS.findall(name)
-    )
+def _run_key(mo: re.Match[str]) -> str:
+    run = mo.group(0)
+    if run[0] == "0":
+        return "0\x00" + run + "\x00"
+    return "0\x01" + chr(len(run)) + run + "\x00"
+
+
+def _natural(name: str) -> bytes:
+    """A sort key for natural_compare's order (the same order, checked on random
+    names, without a comparison function per pair): the name's UTF-8 bytes (whose
+    order is the code points'), each run of digits written as "0" (where the digits'
+    code points are; no other character is there), then a run starting with 0 as its
+    digits, before any other, which go by length, then digits (by value), and an end
+    below every digit."""
+    return _RUN.sub(_run_key, name).encode("utf-8", "surrogatepass")
 
 
 def _kind(name: str) -> int:
