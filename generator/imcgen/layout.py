@@ -351,11 +351,18 @@ def unique_names(
     return out
 
 
-def free_name(ident: str, taken: Iterable[str] | set[str] | frozenset[str], mark: str = "_") -> str:
+def free_name(
+    ident: str,
+    taken: Iterable[str] | set[str] | frozenset[str],
+    mark: str = "_",
+    also: Iterable[set[str] | frozenset[str]] = (),
+) -> str:
     """`ident`, with `mark` appended until it is not in `taken` (the same policy as
-    unique_names, for one name)."""
+    unique_names, for one name) nor in any set of `also` (names reserved besides, so
+    that a caller need not make the union of a growing `taken` and them each time)."""
     pool = taken if isinstance(taken, set | frozenset) else set(taken)
-    while ident in pool:
+    others = tuple(also)
+    while ident in pool or any(ident in p for p in others):
         ident += mark
     return ident
 

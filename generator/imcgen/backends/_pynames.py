@@ -85,6 +85,7 @@ def attr_spelling(abbrev: str) -> str:
 
 #: what no attribute may be: the keywords and the attributes every message has
 RESERVED_ATTR_NAMES = frozenset(keyword.kwlist) | RESERVED_ATTRS
+_KEYWORDS = frozenset(keyword.kwlist)
 
 
 def attr_name(abbrev: str) -> str:
@@ -112,7 +113,7 @@ def class_spelling(abbrev: str) -> str:
 
 
 def class_name(abbrev: str) -> str:
-    return free_name(class_spelling(abbrev), frozenset(keyword.kwlist))
+    return free_name(class_spelling(abbrev), _KEYWORDS)
 
 
 def field_attrs(m: Message) -> list[str]:

@@ -210,10 +210,13 @@ def type_spelling(text: str) -> str:
     return base
 
 
+_RESERVED_TYPE_NAMES = RESERVED_TYPES | KEYWORDS
+
+
 def type_ident(text: str, taken: set[str]) -> str:
     """A CamelCase type name for `text`, unique among `taken` (then added), by the
     layout's one policy: a reserved or taken name gets a trailing underscore."""
-    name = free_name(type_spelling(text), taken | RESERVED_TYPES | KEYWORDS)
+    name = free_name(type_spelling(text), taken, also=(_RESERVED_TYPE_NAMES,))
     taken.add(name)
     return name
 
