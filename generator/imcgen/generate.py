@@ -39,11 +39,28 @@ def _batches(selected: list[str]) -> list[tuple[str, ...]]:
     return batches + [(n,) for n in left]
 
 
+def _split(batches: list[tuple[str, ...]]) -> list[tuple[str, ...]]:
+    """The batches with each backend that renders in parts (its PARTS: folders of its
+    own, such as the docs' markdown/ and html/) alone as one batch per part,
+    "name/part", so that the processes get shares of more even time."""
+    out: list[tuple[str, ...]] = []
+    for batch in batches:
+        parts = getattr(backends.get(batch[0]), "PARTS", ()) if len(batch) == 1 else ()
+        out.extend([(f"{batch[0]}/{part}",) for part in parts] if parts else [batch])
+    return out
+
+
+def _cost(unit: str) -> float:
+    name, _, part = unit.partition("/")
+    whole = COST.get(name, 2.0)
+    return whole / len(backends.get(name).PARTS) if part else whole
+
+
 def _shares(batches: list[tuple[str, ...]], count: int) -> list[list[str]]:
     """The batches dealt to `count` processes, the longest first to the least loaded."""
     shares: list[list[str]] = [[] for _ in range(count)]
     load = [0.0] * count
-    cost = {b: sum(COST.get(n, 2.0) for n in b) for b in batches}
+    cost = {b: sum(_cost(n) for n in b) for b in batches}
     for batch in sorted(batches, key=lambda b: -cost[b]):
         i = load.index(min(load))
         shares[i].extend(batch)
@@ -56,14 +73,38 @@ def _shares(batches: list[tuple[str, ...]], count: int) -> list[list[str]]:
 Done = dict[str, tuple[list[str], list[str]]]
 
 
-def _render_write(spec: Spec, names: list[str], out: Path) -> Done:
+def _render_write(spec: Spec, units: list[str], out: Path) -> Done:
+    """Render and write each backend, or part of one ("name/part": the files of the
+    backend's folder `part`, written and pruned there)."""
     done: Done = {}
-    for name in names:
-        files = backends.get(name).render(spec)
+    for unit in units:
+        name, _, part = unit.partition("/")
+        mod = backends.get(name)
         lines: list[str] = []
-        changed = write_tree(out / name, files, log=lines.append)
-        done[name] = (changed, lines)
+        if part:
+            prefix = part + "/"
+            files = mod.render_part(spec, part)
+            assert all(rel.startswith(prefix) for rel in files), unit
+            inside = {rel[len(prefix) :]: data for rel, data in files.items()}
+            changed = [
+                prefix + rel for rel in write_tree(out / name / part, inside, log=lines.append)
+            ]
+        else:
+            changed = write_tree(out / name, mod.render(spec), log=lines.append)
+        paths, logs = done.setdefault(name, ([], []))
+        paths.extend(changed)
+        logs.extend(lines)
     return done
+
+
+def _prune_beside_parts(names: list[str], out: Path, done: Done) -> None:
+    """For a backend rendered in parts, what its parts' folders do not hold: the
+    stale generated files beside them."""
+    for name in names:
+        parts = getattr(backends.get(name), "PARTS", ())
+        if parts and name in done:
+            paths, logs = done[name]
+            paths.extend(write_tree(out / name, {}, log=logs.append, keep=parts))
 
 
 def _forked(spec: Spec, names: list[str], out: Path) -> tuple[int, int]:
@@ -126,20 +167,28 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
     from .layout import layout
 
     layout(spec)
-    shares = _shares(batches, count)
+    shares = _shares(_split(batches), count)
     children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
     done: Done = {}
+
+    def merge(part: Done) -> None:  # a backend rendered in parts has several
+        for name, (paths, lines) in part.items():
+            have = done.setdefault(name, ([], []))
+            have[0].extend(paths)
+            have[1].extend(lines)
+
     try:
-        done.update(_render_write(spec, shares[0], out))
+        merge(_render_write(spec, shares[0], out))
     finally:
         errors: list[BaseException] = []
         for share, pid, r in children:
             try:
-                done.update(_collect(pid, r, share))
+                merge(_collect(pid, r, share))
             except BaseException as e:  # noqa: BLE001 - raised below, after every child
                 errors.append(e)
     if errors:
         raise errors[0]
+    _prune_beside_parts(names, out, done)
     return done
 
 
@@ -152,7 +201,7 @@ def generate(
 ) -> list[str]:
     """Generate the named backends (all by default) into out/<backend>/, rendered by
     up to `jobs` processes (default: one per core; 1 renders in this process).
-    Returns the paths written or removed, relative to out."""
+    Returns the paths written or removed, relative to out, each backend's in order."""
     spec = load(spec_path)
     selected = names or backends.names()
     # What is loaded by now (the model, the modules) stays: the garbage collector need
@@ -166,7 +215,7 @@ def generate(
     changed: list[str] = []
     for name in selected:
         paths, lines = done[name]
-        changed.extend(f"{name}/{rel}" for rel in paths)
+        changed.extend(f"{name}/{rel}" for rel in sorted(paths))
         if not quiet:
             for line in lines:
                 print(line, file=sys.stderr)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 import stat
 import types
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -193,9 +193,11 @@ def write_tree(
     files: Mapping[str, str | bytes],
     prune: bool = True,
     log: Callable[[str], None] | None = None,
+    keep: Collection[str] = (),
 ) -> list[str]:
     """Write files under root, only those whose bytes differ; with prune, remove
-    files under root that carry the generated mark but are no longer produced.
+    files under root that carry the generated mark but are no longer produced, but
+    for the folders `keep` directly under root (written by another call).
     Returns the relative paths written or removed."""
     changed: list[str] = []
     root.mkdir(parents=True, exist_ok=True)
@@ -221,7 +223,9 @@ def write_tree(
     if prune:
         wanted = {str(Path(r)) for r in files}
         found: list[str] = []
-        for folder, _dirs, names in os.walk(top):
+        for folder, dirs, names in os.walk(top):
+            if keep and folder == top:
+                dirs[:] = [d for d in dirs if d not in keep]
             base = os.path.relpath(folder, top)
             found.extend(name if base == "." else os.path.join(base, name) for name in names)
         # in the order of the paths' parts, as sorted Path objects are

@@ -14,9 +14,19 @@ DESCRIPTION = "documentation for spec editors: Markdown pages and self-contained
 FOLDERS = {"md": "markdown", "html": "html"}
 
 
+#: the folders `render_part` renders one by one (imcgen generate may render them in
+#: two processes)
+PARTS = tuple(FOLDERS.values())
+
+
+def render_part(spec: Spec, part: str) -> dict[str, str | bytes]:
+    """The files of one folder of PARTS (their paths start with it)."""
+    fmt = next(f for f, folder in FOLDERS.items() if folder == part)
+    return {f"{part}/{rel}": text for rel, text in render_docs(spec, fmt).items()}
+
+
 def render(spec: Spec) -> dict[str, str | bytes]:
     files: dict[str, str | bytes] = {}
-    for fmt, folder in FOLDERS.items():
-        for rel, text in render_docs(spec, fmt).items():
-            files[f"{folder}/{rel}"] = text
+    for part in PARTS:
+        files.update(render_part(spec, part))
     return files
