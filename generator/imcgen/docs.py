@@ -23,17 +23,20 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import jinja2
 from markupsafe import Markup
 
 from . import __version__
-from .diff import Change, DiffResult, diff_specs
 from .fingerprint import message_fingerprints, spec_fingerprint
 from .model import Enumeration, Field, Message, Spec, Value
 from .render import banner_lines, make_environment, render_all, write_tree
 from .resources import templates_root
 from .spec import load
+
+if TYPE_CHECKING:
+    from .diff import Change, DiffResult
 
 #: The formats `imcgen docs` writes, by --format value: (template folder, file suffix).
 FORMATS: dict[str, tuple[str, str]] = {"md": ("md", ".md"), "html": ("html", ".html")}
@@ -141,6 +144,8 @@ class Comparison:
 
     @classmethod
     def of(cls, old: Spec, new: Spec) -> Comparison:
+        from .diff import diff_specs  # here: only a comparison needs the diff engine
+
         return cls(old, diff_specs(old, new))
 
     def status(self, m: Message) -> str | None:
