@@ -74,3 +74,12 @@ def test_a_failing_backend_fails_the_run(
     monkeypatch.setattr(mod, "render_part" if failing == "docs" else "render", boom)
     with pytest.raises(RuntimeError, match=f"{failing} exploded"):
         gen.generate(PROJECT_SPEC, tmp_path / "out", ["cpp", "docs"], jobs=2)
+
+
+def test_one_backend_in_parts_forks(tmp_path: Path) -> None:
+    """The docs alone are rendered in two processes too, with the same files."""
+    assert len(gen._split(gen._batches(["docs"]))) == 2
+    one = gen.generate(PROJECT_SPEC, tmp_path / "one", ["docs"], jobs=1)
+    two = gen.generate(PROJECT_SPEC, tmp_path / "two", ["docs"], jobs=2)
+    assert one == two
+    assert tree(tmp_path / "one") == tree(tmp_path / "two")

@@ -159,15 +159,21 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
     """Render each named backend into out/<name>/ in up to `jobs` processes (default:
     one per core): this one and forked children that share the loaded spec, each
     writing its own backends' files. Rendering is deterministic either way."""
-    batches = _batches(names)
-    count = min(len(batches), jobs or os.cpu_count() or 1)
-    if count < 2 or not hasattr(os, "fork"):
+    most = jobs or os.cpu_count() or 1
+    if most < 2 or not hasattr(os, "fork"):
         return _render_write(spec, names, out)
-    # what every backend reads, made once before the fork
-    from .layout import layout
+    units = _split(_batches(names))
+    count = min(len(units), most)
+    if count < 2:
+        return _render_write(spec, names, out)
+    if any(
+        getattr(backends.get(u.partition("/")[0]), "USES_LAYOUT", True) for b in units for u in b
+    ):
+        # what (nearly) every backend reads, made once before the fork
+        from .layout import layout
 
-    layout(spec)
-    shares = _shares(_split(batches), count)
+        layout(spec)
+    shares = _shares(units, count)
     children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
     done: Done = {}
 

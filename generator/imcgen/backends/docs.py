@@ -10,6 +10,9 @@ from ..model import Spec
 NAME = "docs"
 DESCRIPTION = "documentation for spec editors: Markdown pages and self-contained HTML pages"
 
+#: the docs read the model, not the layout (imcgen generate need not make it for them)
+USES_LAYOUT = False
+
 #: output folder for each docs format
 FOLDERS = {"md": "markdown", "html": "html"}
 
