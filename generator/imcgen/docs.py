@@ -20,20 +20,23 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import jinja2
 from markupsafe import Markup
 
 from . import __version__
-from .diff import Change, DiffResult, diff_specs
 from .fingerprint import message_fingerprints, spec_fingerprint
 from .model import Enumeration, Field, Message, Spec, Value
-from .render import banner_lines, bytecode_cache, render_all, write_tree
+from .render import banner_lines, make_environment, render_all, write_tree
 from .resources import templates_root
 from .spec import load
+
+if TYPE_CHECKING:
+    from .diff import Change, DiffResult
 
 #: The formats `imcgen docs` writes, by --format value: (template folder, file suffix).
 FORMATS: dict[str, tuple[str, str]] = {"md": ("md", ".md"), "html": ("html", ".html")}
@@ -141,6 +144,8 @@ class Comparison:
 
     @classmethod
     def of(cls, old: Spec, new: Spec) -> Comparison:
+        from .diff import diff_specs  # here: only a comparison needs the diff engine
+
         return cls(old, diff_specs(old, new))
 
     def status(self, m: Message) -> str | None:
@@ -257,6 +262,23 @@ def global_users(spec: Spec, e: Enumeration) -> list[tuple[Message, Field]]:
     return out
 
 
+def global_users_of(spec: Spec) -> Callable[[Enumeration], list[tuple[Message, Field]]]:
+    """global_users for every definition from one pass over the fields (the
+    enumerations page asks for each)."""
+    index: dict[tuple[str, str], list[tuple[Message, Field]]] = {}
+    for m in sorted(spec.messages, key=lambda m: m.id):
+        for f in m.fields:
+            if f.enum_def is not None:
+                index.setdefault(("enum", f.enum_def), []).append((m, f))
+            if f.bitfield_def is not None:
+                index.setdefault(("bitfield", f.bitfield_def), []).append((m, f))
+
+    def users(e: Enumeration) -> list[tuple[Message, Field]]:
+        return index.get(("enum" if e.kind == "enum" else "bitfield", e.abbrev), [])
+
+    return users
+
+
 # -- escaping -----------------------------------------------------------------------
 
 _MD_SPECIAL = re.compile(r"[\\`*\[\]<&|]|^[#>]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])", re.MULTILINE)
@@ -265,6 +287,8 @@ _MD_SPECIAL = re.compile(r"[\\`*\[\]<&|]|^[#>]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9]
 def md_escape(text: str) -> str:
     """Escape Markdown's inline syntax (CommonMark backslash escapes), keeping
     line breaks."""
+    if _MD_SPECIAL.search(text) is None:  # most names and sentences: nothing to escape
+        return text
     return _MD_SPECIAL.sub(lambda mo: "\\" + mo.group(0), text)
 
 
@@ -308,14 +332,8 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
     (StrictUndefined, trim_blocks, lstrip_blocks), autoescape for HTML."""
     folder, suffix = FORMATS[fmt]
     html = fmt == "html"
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_root() / "docs" / folder)),
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-        autoescape=html,
-        bytecode_cache=bytecode_cache(),
+    env = make_environment(
+        jinja2.FileSystemLoader(str(templates_root() / "docs" / folder)), autoescape=html
     )
     pages = Pages(spec)
 
@@ -327,6 +345,7 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
         return stem + suffix
 
     banner = banner_comment(spec)
+    users = global_users_of(spec)
     fingerprints = message_fingerprints(spec)
     old_fingerprints = message_fingerprints(compare.old) if compare is not None else {}
     old_pages = Pages(compare.old) if compare is not None else None
@@ -350,7 +369,7 @@ def environment(spec: Spec, fmt: str, compare: Comparison | None = None) -> jinj
         value_id_text=value_id_text,
         values_title=values_title,
         inline_values=inline_values,
-        global_users=lambda e: global_users(spec, e),
+        global_users=users,
         description=description,
         flags_text=flags_text,
         INDEX_PAGE=INDEX_PAGE,

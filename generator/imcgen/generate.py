@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import multiprocessing
+import gc
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from . import backends
@@ -18,20 +17,18 @@ DEFAULT_SPEC = "spec/IMC.xml"
 DEFAULT_OUT = "generated"
 
 
-#: backends rendered together in one worker: they read one context (the PyO3 crate
+#: backends rendered together in one process: they read one context (the PyO3 crate
 #: wraps the Rust crate), which each process would otherwise build again
 TOGETHER = (("rust", "pyo3"),)
 
-_SPEC: Spec | None = None  # the spec a forked worker renders (set before the fork)
-
-
-def _render(names: tuple[str, ...]) -> dict[str, dict[str, str | bytes]]:
-    assert _SPEC is not None
-    return {name: backends.get(name).render(_SPEC) for name in names}
+#: about how long each backend takes to render a large spec (IMC 5.4.31), relative:
+#: the processes get shares of about equal time (longest first). Only the split
+#: depends on it, never the output.
+COST: dict[str, float] = {"rust": 2.5, "pyo3": 1.5, "docs": 2.6, "python": 2.0, "cpp": 2.0}
 
 
 def _batches(selected: list[str]) -> list[tuple[str, ...]]:
-    """The selected backends in the groups a worker renders together."""
+    """The selected backends in the groups one process renders together."""
     batches: list[tuple[str, ...]] = []
     left = list(selected)
     for group in TOGETHER:
@@ -42,27 +39,163 @@ def _batches(selected: list[str]) -> list[tuple[str, ...]]:
     return batches + [(n,) for n in left]
 
 
-def render_backends(
-    spec: Spec, names: list[str], jobs: int | None = None
-) -> dict[str, dict[str, str | bytes]]:
-    """Each named backend's files, rendered in parallel by up to `jobs` forked workers
-    that share the loaded spec (default: one per core) when there are several
-    backends, in this process otherwise. Rendering is deterministic either way."""
-    global _SPEC
-    batches = _batches(names)
-    workers = min(len(batches), jobs or os.cpu_count() or 1)
-    if workers < 2 or "fork" not in multiprocessing.get_all_start_methods():
-        return {name: backends.get(name).render(spec) for name in names}
-    _SPEC = spec
+def _split(batches: list[tuple[str, ...]]) -> list[tuple[str, ...]]:
+    """The batches with each backend that renders in parts (its PARTS: folders of its
+    own, such as the docs' markdown/ and html/) alone as one batch per part,
+    "name/part", so that the processes get shares of more even time."""
+    out: list[tuple[str, ...]] = []
+    for batch in batches:
+        parts = getattr(backends.get(batch[0]), "PARTS", ()) if len(batch) == 1 else ()
+        out.extend([(f"{batch[0]}/{part}",) for part in parts] if parts else [batch])
+    return out
+
+
+def _cost(unit: str) -> float:
+    name, _, part = unit.partition("/")
+    whole = COST.get(name, 2.0)
+    return whole / len(backends.get(name).PARTS) if part else whole
+
+
+def _shares(batches: list[tuple[str, ...]], count: int) -> list[list[str]]:
+    """The batches dealt to `count` processes, the longest first to the least loaded."""
+    shares: list[list[str]] = [[] for _ in range(count)]
+    load = [0.0] * count
+    cost = {b: sum(_cost(n) for n in b) for b in batches}
+    for batch in sorted(batches, key=lambda b: -cost[b]):
+        i = load.index(min(load))
+        shares[i].extend(batch)
+        load[i] += cost[batch]
+    return [s for s in shares if s]
+
+
+#: what one process made of its backends: each one's paths written or removed, and
+#: its log lines (for --verbose)
+Done = dict[str, tuple[list[str], list[str]]]
+
+
+def _render_write(spec: Spec, units: list[str], out: Path) -> Done:
+    """Render and write each backend, or part of one ("name/part": the files of the
+    backend's folder `part`, written and pruned there)."""
+    done: Done = {}
+    for unit in units:
+        name, _, part = unit.partition("/")
+        mod = backends.get(name)
+        lines: list[str] = []
+        if part:
+            prefix = part + "/"
+            files = mod.render_part(spec, part)
+            assert all(rel.startswith(prefix) for rel in files), unit
+            inside = {rel[len(prefix) :]: data for rel, data in files.items()}
+            changed = [
+                prefix + rel for rel in write_tree(out / name / part, inside, log=lines.append)
+            ]
+        else:
+            changed = write_tree(out / name, mod.render(spec), log=lines.append)
+        paths, logs = done.setdefault(name, ([], []))
+        paths.extend(changed)
+        logs.extend(lines)
+    return done
+
+
+def _prune_beside_parts(names: list[str], out: Path, done: Done) -> None:
+    """For a backend rendered in parts, what its parts' folders do not hold: the
+    stale generated files beside them."""
+    for name in names:
+        parts = getattr(backends.get(name), "PARTS", ())
+        if parts and name in done:
+            paths, logs = done[name]
+            paths.extend(write_tree(out / name, {}, log=logs.append, keep=parts))
+
+
+def _forked(spec: Spec, names: list[str], out: Path) -> tuple[int, int]:
+    """A child process that renders and writes `names`, and sends back what it did
+    (or the exception it raised) through a pipe: (pid, read end)."""
+    import pickle
+
+    r, w = os.pipe()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:  # the child: never returns
+        code = 0
+        try:
+            os.close(r)
+            try:
+                result: object = _render_write(spec, names, out)
+            except BaseException as e:  # noqa: BLE001 - the parent raises it
+                result = e
+                code = 1
+            try:
+                data = pickle.dumps(result)
+            except Exception:  # noqa: BLE001 - an exception that does not pickle
+                data = pickle.dumps(RuntimeError(f"rendering {', '.join(names)}: {result!r}"))
+            with os.fdopen(w, "wb") as f:
+                f.write(data)
+        finally:
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
+def _collect(pid: int, r: int, names: list[str]) -> Done:
+    import pickle
+
+    with os.fdopen(r, "rb") as f:
+        data = f.read()
+    _, status = os.waitpid(pid, 0)
+    if not data:
+        raise RuntimeError(
+            f"the process rendering {', '.join(names)} ended without a result"
+            f" (wait status {status})"
+        )
+    result = pickle.loads(data)
+    if isinstance(result, BaseException):
+        raise result
+    assert isinstance(result, dict)
+    return result
+
+
+def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None = None) -> Done:
+    """Render each named backend into out/<name>/ in up to `jobs` processes (default:
+    one per core): this one and forked children that share the loaded spec, each
+    writing its own backends' files. Rendering is deterministic either way."""
+    most = jobs or os.cpu_count() or 1
+    if most < 2 or not hasattr(os, "fork"):
+        return _render_write(spec, names, out)
+    units = _split(_batches(names))
+    count = min(len(units), most)
+    if count < 2:
+        return _render_write(spec, names, out)
+    if any(
+        getattr(backends.get(u.partition("/")[0]), "USES_LAYOUT", True) for b in units for u in b
+    ):
+        # what (nearly) every backend reads, made once before the fork
+        from .layout import layout
+
+        layout(spec)
+    shares = _shares(units, count)
+    children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
+    done: Done = {}
+
+    def merge(part: Done) -> None:  # a backend rendered in parts has several
+        for name, (paths, lines) in part.items():
+            have = done.setdefault(name, ([], []))
+            have[0].extend(paths)
+            have[1].extend(lines)
+
     try:
-        ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            done: dict[str, dict[str, str | bytes]] = {}
-            for part in pool.map(_render, batches):
-                done.update(part)
+        merge(_render_write(spec, shares[0], out))
     finally:
-        _SPEC = None
-    return {name: done[name] for name in names}
+        errors: list[BaseException] = []
+        for share, pid, r in children:
+            try:
+                merge(_collect(pid, r, share))
+            except BaseException as e:  # noqa: BLE001 - raised below, after every child
+                errors.append(e)
+    if errors:
+        raise errors[0]
+    _prune_beside_parts(names, out, done)
+    return done
 
 
 def generate(
@@ -74,15 +207,24 @@ def generate(
 ) -> list[str]:
     """Generate the named backends (all by default) into out/<backend>/, rendered by
     up to `jobs` processes (default: one per core; 1 renders in this process).
-    Returns the paths written or removed, relative to out."""
+    Returns the paths written or removed, relative to out, each backend's in order."""
     spec = load(spec_path)
     selected = names or backends.names()
-    rendered = render_backends(spec, selected, jobs)
+    # What is loaded by now (the model, the modules) stays: the garbage collector need
+    # not scan it again and again while the backends render (and in a forked child its
+    # pages then stay shared with this process).
+    gc.freeze()
+    try:
+        done = render_and_write(spec, selected, Path(out), jobs)
+    finally:
+        gc.unfreeze()
     changed: list[str] = []
-    log = None if quiet else (lambda s: print(s, file=sys.stderr))
     for name in selected:
-        for rel in write_tree(Path(out) / name, rendered[name], log=log):
-            changed.append(f"{name}/{rel}")
+        paths, lines = done[name]
+        changed.extend(f"{name}/{rel}" for rel in sorted(paths))
+        if not quiet:
+            for line in lines:
+                print(line, file=sys.stderr)
     return changed
 
 

@@ -8,13 +8,16 @@ writes files deterministically, touching only those whose bytes changed.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+import stat
+import types
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import jinja2
+import jinja2.runtime
 
 from . import __version__
 from .layout import layout
@@ -49,18 +52,58 @@ def bytecode_cache() -> jinja2.BytecodeCache | None:
     return jinja2.FileSystemBytecodeCache(str(folder))
 
 
-def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
-    """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
-    and `banner(prefix)` available to every template."""
+#: what a template calls (the backends' helpers, bound methods, macros, classes of
+#: no metaclass of their own): callables that take the template's context only when
+#: marked so (`jinja_pass_arg`)
+_PLAIN_CALLABLES = frozenset(
+    {types.FunctionType, types.BuiltinFunctionType, types.MethodType, jinja2.runtime.Macro, type}
+)
+
+
+class FastContext(jinja2.runtime.Context):
+    """Jinja2's template context with a shorter way through `call`, which every
+    `f(...)` in a template takes: a plain function, method or macro that is not marked
+    to receive the context (`pass_context` and friends) is called at once, without
+    Jinja2's general checks for callable objects. The result is Jinja2's own: every
+    other callable, and every marked one, goes the general way."""
+
+    def call(self, obj: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any:
+        if type(obj) in _PLAIN_CALLABLES and getattr(obj, "jinja_pass_arg", None) is None:
+            if kwargs:
+                kwargs.pop("_loop_vars", None)
+                kwargs.pop("_block_vars", None)
+            try:
+                return obj(*args, **kwargs)
+            except StopIteration:
+                return self.environment.undefined(
+                    "value was undefined because a callable raised a StopIteration exception"
+                )
+        return super().call(obj, *args, **kwargs)
+
+
+def make_environment(loader: jinja2.BaseLoader, autoescape: bool = False) -> jinja2.Environment:
+    """A Jinja2 environment with the project's settings (StrictUndefined, trim_blocks,
+    lstrip_blocks, the trailing newline kept), the bytecode cache and FastContext."""
     env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_root() / backend)),
+        loader=loader,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
         keep_trailing_newline=True,
-        autoescape=False,
+        autoescape=autoescape,
         bytecode_cache=bytecode_cache(),
+        # a run renders each template from one source: no up-to-date check (a stat)
+        # per include or import
+        auto_reload=False,
     )
+    env.context_class = FastContext
+    return env
+
+
+def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
+    """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
+    and `banner(prefix)` available to every template."""
+    env = make_environment(jinja2.FileSystemLoader(str(templates_root() / backend)))
 
     def banner(prefix: str, suffix: str = "") -> str:
         return "\n".join(f"{prefix} {line}{suffix}".rstrip() for line in banner_lines(spec))
@@ -150,38 +193,67 @@ def write_tree(
     files: Mapping[str, str | bytes],
     prune: bool = True,
     log: Callable[[str], None] | None = None,
+    keep: Collection[str] = (),
 ) -> list[str]:
     """Write files under root, only those whose bytes differ; with prune, remove
-    files under root that carry the generated mark but are no longer produced.
+    files under root that carry the generated mark but are no longer produced, but
+    for the folders `keep` directly under root (written by another call).
     Returns the relative paths written or removed."""
     changed: list[str] = []
     root.mkdir(parents=True, exist_ok=True)
+    top = str(root)
+    made = {top}
     for rel in sorted(files):
         content = files[rel]
         data = content.encode("utf-8") if isinstance(content, str) else content
-        path = root / rel
-        if path.is_file() and path.read_bytes() == data:
+        path = os.path.join(top, rel)
+        if _holds(path, data):
             continue
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".imcgen-tmp")
-        tmp.write_bytes(data)
+        folder = os.path.dirname(path)
+        if folder not in made:
+            os.makedirs(folder, exist_ok=True)
+            made.add(folder)
+        tmp = path + ".imcgen-tmp"
+        with open(tmp, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
         changed.append(rel)
         if log:
-            log(f"wrote {path}")
+            log(f"wrote {Path(path)}")
     if prune:
         wanted = {str(Path(r)) for r in files}
-        for path in sorted(root.rglob("*")):
-            rel = str(path.relative_to(root))
-            if not path.is_file() or rel in wanted:
+        found: list[str] = []
+        for folder, dirs, names in os.walk(top):
+            if keep and folder == top:
+                dirs[:] = [d for d in dirs if d not in keep]
+            base = os.path.relpath(folder, top)
+            found.extend(name if base == "." else os.path.join(base, name) for name in names)
+        # in the order of the paths' parts, as sorted Path objects are
+        for rel in sorted(found, key=lambda r: r.split(os.sep)):
+            path = os.path.join(top, rel)
+            if rel in wanted or not os.path.isfile(path):
                 continue
             try:
-                head = path.read_bytes()[:4096]
+                with open(path, "rb") as f:
+                    head = f.read(4096)
             except OSError:
                 continue
             if GENERATED_MARK.encode() in head:
-                path.unlink()
+                os.unlink(path)
                 changed.append(rel)
                 if log:
-                    log(f"removed {path}")
+                    log(f"removed {Path(path)}")
     return changed
+
+
+def _holds(path: str, data: bytes) -> bool:
+    """Whether the regular file at path holds exactly data."""
+    try:
+        with open(path, "rb") as f:
+            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+                return False
+            if os.fstat(f.fileno()).st_size != len(data):
+                return False
+            return f.read() == data
+    except OSError:
+        return False

@@ -20,7 +20,7 @@ template line supplies that indentation) and its other lines indented for
 
 from __future__ import annotations
 
-import functools
+import re
 from collections.abc import Iterable, Sequence
 
 #: ruff's line length for the generated Python (the backend's ``--line-length``)
@@ -56,7 +56,24 @@ def natural_compare(a: str, b: str) -> int:
 
 
 _DIGITS = frozenset("0123456789")
-_natural = functools.cmp_to_key(natural_compare)
+_RUN = re.compile(r"[0-9]+")
+
+
+def _run_key(mo: re.Match[str]) -> str:
+    run = mo.group(0)
+    if run[0] == "0":
+        return "0\x00" + run + "\x00"
+    return "0\x01" + chr(len(run)) + run + "\x00"
+
+
+def _natural(name: str) -> bytes:
+    """A sort key for natural_compare's order (the same order, checked on random
+    names, without a comparison function per pair): the name's UTF-8 bytes (whose
+    order is the code points'), each run of digits written as "0" (where the digits'
+    code points are; no other character is there), then a run starting with 0 as its
+    digits, before any other, which go by length, then digits (by value), and an end
+    below every digit."""
+    return _RUN.sub(_run_key, name).encode("utf-8", "surrogatepass")
 
 
 def _kind(name: str) -> int:
@@ -67,21 +84,60 @@ def _kind(name: str) -> int:
     return 1 if name[:1].isupper() else 2
 
 
+def _has_digits(names: list[str]) -> bool:
+    return any(not _DIGITS.isdisjoint(n) for n in names)
+
+
+# Without digits natural order is code-point order (natural_compare then compares
+# character by character, a prefix first), so plain strings sort the same, faster.
+
+
 def sort_all(names: Iterable[str]) -> list[str]:
     """The order ruff's fix (RUF022) gives an ``__all__``: constants, then classes,
     then the rest, each in natural order."""
-    return sorted(names, key=lambda n: (_kind(n), _natural(n)))
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n)))
 
 
 def sort_slots(names: Iterable[str]) -> list[str]:
     """The order ruff's fix (RUF023) gives a ``__slots__``: natural order."""
-    return sorted(names, key=_natural)
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items)
+    return sorted(items, key=_natural)
 
 
 def sort_members(names: Iterable[str]) -> list[str]:
     """The order of the names of a ``from``-import (ruff's isort, I001): constants,
     then classes, then the rest, each in natural order ignoring case."""
-    return sorted(names, key=lambda n: (_kind(n), _natural(n.lower()), _natural(n)))
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n.lower(), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n.lower()), _natural(n)))
+
+
+def wrap_words(text: str, width: int) -> list[str]:
+    """``textwrap.wrap(text, width, break_on_hyphens=False)`` for a text whose words
+    are single-space separated with none around (``" ".join(text.split())``), the
+    same lines, faster: each line takes words while they fit. A word wider than the
+    line, which textwrap breaks, goes to textwrap."""
+    words = text.split(" ")
+    if not text or any(len(w) > width or not w for w in words):
+        import textwrap
+
+        return textwrap.wrap(text, width, break_on_hyphens=False)
+    lines: list[str] = []
+    line = words[0]
+    for w in words[1:]:
+        if len(line) + 1 + len(w) <= width:
+            line += " " + w
+        else:
+            lines.append(line)
+            line = w
+    lines.append(line)
+    return lines
 
 
 # -- layouts --------------------------------------------------------------------------
