@@ -27,9 +27,10 @@ DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
 FRAMER_FILES = ("framer.rs",)  # packets out of a byte stream, copied the same way
+LSF_FILES = ("lsf.rs",)  # LSF logs (feature `lsf`), copied the same way
 RUNTIME = RuntimeCopy(
     "rust",
-    RUNTIME_FILES + FRAMER_FILES,
+    RUNTIME_FILES + FRAMER_FILES + LSF_FILES,
     note="(hand-written runtime, copied from {path})",
     dest="src/",
     gap=True,
@@ -585,5 +586,6 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "src/message.rs": ("message.rs.j2", ctx),
         "src/groups.rs": ("groups.rs.j2", ctx),
         "tests/roundtrip.rs": ("roundtrip.rs.j2", ctx),
+        "tests/lsf.rs": ("lsf_test.rs.j2", ctx),
     }
     return render_backend(env, jobs, RUNTIME)

@@ -1,0 +1,74 @@
+"""LSF logs in the Rust crate (feature `lsf`, runtime/rust/lsf.rs): the crate's
+generated test tests/lsf.rs runs with cargo, on logs it makes itself (both byte
+orders, garbage, unknown ids, gzip of many members, a gzip cut short, a corrupt
+one, bzip2) and on the genuine DUNE logs in ../shared/logs, whose per-message
+counts and timestamps it checks against their independent counts.json. The
+crate is clippy-clean with the features on, and builds without them.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+from conftest import EDGE_SPEC, PROJECT_SPEC, ROOT
+from imcgen.generate import generate
+from test_rust import CACHE, cargo
+
+LOGS = ROOT.parent / "shared" / "logs"
+FOLDERS = sorted(p.parent for p in LOGS.rglob("Data.lsf.gz"))
+
+pytestmark = pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
+
+
+@pytest.fixture(scope="module", params=[PROJECT_SPEC, EDGE_SPEC], ids=["imc", "edge"])
+def crate(request: pytest.FixtureRequest) -> Path:
+    spec: Path = request.param
+    out = CACHE / spec.stem
+    generate(spec, out, ["rust"])
+    return out / "rust"
+
+
+def _expectations(path: Path) -> None:
+    """counts.json of each genuine log as lines the Rust test reads."""
+    lines = []
+    for folder in FOLDERS:
+        c = json.loads((folder / "counts.json").read_text())
+        by_id = {c["ids"][name]: n for name, n in c["counts"].items()}
+        assert sum(by_id.values()) == c["packets"]
+        words = [str(folder), str(c["packets"])]
+        words += [repr(float(c[k])) for k in ("ts_first", "ts_last", "ts_min", "ts_max")]
+        words += [f"{i}:{n}" for i, n in sorted(by_id.items())]
+        lines.append(" ".join(words))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_lsf_tests_pass_with_genuine_logs(
+    crate: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    assert len(FOLDERS) == 2, FOLDERS
+    expect = tmp_path / "expect.txt"
+    _expectations(expect)
+    monkeypatch.setenv("IMC_LSF_EXPECT", str(expect))
+    done = cargo(crate, "test", "--features", "lsf,lsf-bz2", "--test", "lsf", "--", "--nocapture")
+    out = done.stdout
+    assert "test result: ok. 8 passed" in out, out[-3000:]
+    for folder in FOLDERS:
+        c = json.loads((folder / "counts.json").read_text())
+        assert f"genuine log checked: {folder} {c['packets']} packets" in out, out[-3000:]
+
+
+def test_lsf_is_clippy_clean(crate: Path) -> None:
+    cargo(
+        crate,
+        "clippy",
+        "--quiet",
+        "--all-targets",
+        "--features",
+        "lsf,lsf-bz2,serde",
+        "--",
+        "-D",
+        "warnings",
+    )
