@@ -30,8 +30,11 @@
 //!
 //! Features: `std` (default), `serde` (canonical JSON via `serde_json`:
 //! [`Packet::to_json`], [`Packet::from_json`], and `Serialize`/`Deserialize`
-//! for [`Packet`] and [`Message`]). Without `std` the crate is `no_std` and
-//! needs only `alloc`.
+//! for [`Packet`] and [`Message`]), `lsf` (LSF logs, [`lsf`]: `.lsf`,
+//! multi-member `.lsf.gz` and log folders read and written, through
+//! `flate2`), `lsf-bz2` (`.lsf.bz2` too, through `bzip2`) and `lsf-zlib-rs`
+//! (gzip through zlib-rs). Without `std` the crate is `no_std` and needs only
+//! `alloc`.
 //!
 //! Generate this crate from your own `IMC.xml` with
 //! `imcgen generate --backend rust --spec IMC.xml --out DIR` and depend on
@@ -53,6 +56,8 @@ pub mod framer;
 pub mod groups;
 #[cfg(feature = "serde")]
 pub mod json;
+#[cfg(feature = "lsf")]
+pub mod lsf;
 mod message;
 mod messages;
 mod packet;
