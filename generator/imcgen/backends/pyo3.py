@@ -28,10 +28,11 @@ from ._shared import package_version
 NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
 
-#: the hand-written runtime (the module's base class, codec glue, the framer), in src/
+#: the hand-written runtime (the module's base class, codec glue, the framer, the
+#: rows of an LSF log's table), in src/
 RUNTIME = RuntimeCopy(
     "pyo3",
-    ("runtime.rs", "framer.rs"),
+    ("runtime.rs", "framer.rs", "lsf.rs"),
     note="(hand-written runtime, copied from {path})",
     dest="src/",
     gap=True,

@@ -1,0 +1,192 @@
+"""Tables at Rust speed: with the compiled module, ``imc.lsf.read_table`` reads a
+fixed-size message's rows in Rust (``imc._native._lsf_records``: the log framed and
+CRC-checked, gzip decompressed, filtered, each row's bytes gathered, no Python object
+per message) and gives the same table and stats as the pure path, on the genuine DUNE
+logs (from the folder's Data.lsf.gz and from the decompressed bytes), with filters,
+both byte orders, garbage and unknown ids; a damaged log falls back to the pure path
+and its words.
+
+The package is the python-native build of IMC 5.4.31 (the logs' version) that the
+conformance plug-in makes into the testee's cache.
+"""
+
+from __future__ import annotations
+
+import gzip
+import importlib
+import sys
+import warnings
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import pytest
+from conftest import IMC_5_4_31, SHARED
+from imcgen import pkgcache
+from test_python_native import PLUGIN
+
+np = pytest.importorskip("numpy")
+
+LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
+LOG_FOLDERS = sorted(p for p in LOGS.iterdir() if p.is_dir())
+NAME = "imc_lsf_native31"
+
+
+@pytest.fixture(scope="module")
+def imc() -> ModuleType:
+    spec = IMC_5_4_31.resolve()
+    folder = Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: print(m, file=sys.stderr)))
+    mod = pkgcache.load(folder, NAME)
+    assert mod.IMPLEMENTATION == "native"
+    return mod
+
+
+@pytest.fixture(scope="module")
+def lsf(imc: ModuleType) -> ModuleType:
+    mod = importlib.import_module(f"{NAME}.lsf")
+    assert mod._native_records() is not None
+    return mod
+
+
+def _both(lsf: ModuleType, source: Any, message: str, **kw: Any) -> tuple[Any, Any, Any, Any]:
+    """The table and stats read natively, then by the pure path (numpy, Python)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        spec = kw.pop("spec", None)
+        opts = {"spec": spec} if spec is not None else {}
+        verify = kw.pop("verify_crc", True)
+        a = lsf.open(source, verify_crc=verify, **opts)
+        ta = a.table(message, **kw)
+        b = lsf.open(source, verify_crc=verify, **opts)
+        real = lsf._native_records
+        lsf._native_records = lambda: None
+        try:
+            tb = b.table(message, **kw)
+        finally:
+            lsf._native_records = real
+    return ta, a, tb, b
+
+
+def _equal(ta: Any, tb: Any) -> None:
+    assert ta.names == tb.names
+    assert len(ta) == len(tb)
+    for k in ta.names:
+        assert ta[k].dtype.kind == tb[k].dtype.kind, k
+        assert np.array_equal(ta[k], tb[k], equal_nan=ta[k].dtype.kind == "f"), k
+
+
+@pytest.mark.parametrize("folder", LOG_FOLDERS, ids=lambda p: p.name)
+@pytest.mark.parametrize("stored", ["folder", "bytes"])
+def test_genuine_tables_equal_the_pure_ones(lsf: ModuleType, folder: Path, stored: str) -> None:
+    import json
+
+    counts = json.loads((folder / "counts.json").read_text())
+    spec = lsf.LogSpec.load(folder / "IMC.xml.gz")
+    source: Any = (
+        folder if stored == "folder" else gzip.decompress((folder / "Data.lsf.gz").read_bytes())
+    )
+    calls = []
+    original = lsf._native_records
+    real = original()
+
+    def spy(*args: Any) -> Any:
+        got = real(*args)
+        calls.append(got is not None)
+        return got
+
+    for message in ("EstimatedState", "Acceleration", "Heartbeat", "GpsFix", "Rpm"):
+        cls = lsf._BY_ABBREV[message]
+        assert cls.FIXED_SIZE is not None, message
+        lsf._native_records = lambda: spy
+        try:
+            ta, a, tb, b = _both(lsf, source, message, spec=spec)
+        finally:
+            lsf._native_records = original
+        _equal(ta, tb)
+        assert len(ta) == counts["counts"].get(message, 0)
+        assert a.stats == b.stats
+        assert a.stats.packets == counts["packets"]
+    assert calls and all(calls)
+    # filters: a source, entities, a window
+    t0 = counts["ts_first"]
+    for kw in (
+        {"src": 0x1E},
+        {"src_ent": [0, 1, 2, 3, 50]},
+        {"start": t0 + 5, "end": t0 + 20.5},
+        {"fields": ["x", "depth", "timestamp"]},
+    ):
+        ta, a, tb, b = _both(lsf, source, "EstimatedState", spec=spec, **kw)
+        _equal(ta, tb)
+        assert a.stats == b.stats
+        assert 0 < len(ta) or kw.get("src_ent"), kw
+
+
+def _made_log(imc: ModuleType) -> bytes:
+    """EstimatedState in both byte orders from two sources, garbage, a bad CRC, an
+    unknown id, a short EstimatedState, and other messages between."""
+    out = bytearray()
+    for i in range(3000):
+        m = imc.EstimatedState(
+            x=float(i), y=-0.5 * i, depth=i % 7, lat=0.1 * i, timestamp=1e9 + 0.25 * i
+        )
+        m.src = 0x1E if i % 3 else 0x2F
+        m.src_ent = i % 5
+        p = imc.encode(m, byte_order="big" if i % 4 == 1 else "little")
+        if i % 97 == 3:
+            out += b"\x54\xfe\x00garbage"
+        if i % 211 == 7:
+            bad = bytearray(p)
+            bad[30] ^= 1
+            out += bad
+        if i % 50 == 9:
+            out += imc.encode(imc.Heartbeat(timestamp=1e9 + 0.25 * i))
+        if i % 301 == 11:
+            # an id no spec has, and an EstimatedState one byte short
+            hdr = bytearray(p[:20])
+            hdr[2:4] = (65000).to_bytes(2, "little" if p[0] == 0x54 else "big")
+            hdr[4:6] = (3).to_bytes(2, "little" if p[0] == 0x54 else "big")
+            body = bytes(hdr) + b"abc"
+            out += body + imc.crc16(body).to_bytes(2, "little" if p[0] == 0x54 else "big")
+        out += p
+    return bytes(out) + b"\x54\xfe\x10"
+
+
+def test_made_log_both_orders_garbage_filters(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path
+) -> None:
+    data = _made_log(imc)
+    (tmp_path / "Data.lsf.gz").write_bytes(gzip.compress(data))
+    for source in (data, tmp_path, tmp_path / "Data.lsf.gz"):
+        for kw in ({}, {"src": 0x2F}, {"src_ent": [1, 3]}, {"start": 1e9 + 100, "end": 1e9 + 400}):
+            ta, a, tb, b = _both(lsf, source, "EstimatedState", **kw)
+            _equal(ta, tb)
+            assert a.stats == b.stats
+            assert a.stats.skipped and a.stats.counts[65000] == 10
+        assert len(ta) < 3000
+    ta, a, _, _ = _both(lsf, data, "EstimatedState")
+    assert len(ta) == 3000
+    assert list(ta["x"][:6]) == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]
+    assert set(ta["src"].tolist()) == {0x1E, 0x2F}
+    checked = a.stats.packets
+    # trusting the log: what starts with a sync where the last packet ended is taken
+    # as it is (a bad-CRC copy, garbage that swallows packets): the same in both
+    ta, a, tb, b = _both(lsf, data, "EstimatedState", verify_crc=False)
+    _equal(ta, tb)
+    assert a.stats == b.stats
+    assert a.stats.packets != checked
+
+
+def test_damaged_gzip_falls_back_to_the_pure_words(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path
+) -> None:
+    data = _made_log(imc)
+    gz = b"".join(gzip.compress(data[i : i + 20000]) for i in range(0, len(data), 20000))
+    (tmp_path / "Data.lsf.gz").write_bytes(gz[:-40])
+    with pytest.warns(lsf.LogWarning, match="cut short"):
+        ta = lsf.read_table(tmp_path, "EstimatedState")
+    assert 2000 < len(ta) < 3000
+    bad = bytearray(gz)
+    bad[len(gz) // 2 : len(gz) // 2 + 50] = bytes(50)
+    (tmp_path / "Data.lsf.gz").write_bytes(bytes(bad))
+    with pytest.raises(lsf.LogError, match="corrupt gzip in member"):
+        lsf.read_table(tmp_path, "EstimatedState")
