@@ -12,6 +12,7 @@
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 mod framer;
+mod lsf;
 mod messages;
 #[allow(dead_code)] // the runtime serves every spec; a spec uses only some of it
 mod runtime;
@@ -184,6 +185,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     names.push("Event");
     framer::register(m)?;
     names.extend(framer::NAMES);
+    lsf::register(m)?;
     m.add("__all__", names)?;
     Ok(())
 }

@@ -1464,6 +1464,9 @@ def _table(
             t = _NUMPY_TYPES[fi.wire]
             layout.append((fi.key, t, pos))
             pos += _SIZES[t]
+        native = _native_rows(log, ident, f, layout, HEADER_SIZE + fixed, [*hdr, *wanted])
+        if native is not None:
+            return Table(abbrev, native, enums)
         for found in log._blocks():
             block = found
             if isinstance(found.offsets, list):  # read by the framer alone
@@ -1530,6 +1533,83 @@ def _table(
         else:
             columns[k] = np.zeros(0, types[k])
     return Table(abbrev, columns, enums)
+
+
+def _native_records() -> Any:
+    """The compiled module's row gatherer (``imc._native._lsf_records``) when this
+    package runs compiled, else None."""
+    from . import IMPLEMENTATION
+
+    if IMPLEMENTATION != "native":
+        return None
+    native = sys.modules.get(f"{__package__}._native")
+    return getattr(native, "_lsf_records", None)
+
+
+def _native_rows(
+    log: LogReader,
+    ident: int,
+    f: _Filter,
+    layout: list[tuple[str, str, int]],
+    itemsize: int,
+    wanted: list[str],
+) -> dict[str, Any] | None:
+    """The columns of a fixed-size message read in Rust (the compiled module): the log
+    framed, filtered and each row's bytes gathered there, no Python object per
+    message; the columns are views through one structured dtype (of the log's bytes
+    themselves when the rows lie there evenly spaced and little-endian, as in the pure
+    path, else of the rows copied once). None when it does
+    not apply (the pure implementation, a log kept in memory, numpy turned off, bzip2)
+    or when the read was not clean (a cut or corrupt stream, whose problems and error
+    the pure path reports in its own words): the caller then reads the log itself."""
+    np = _np
+    records = _native_records()
+    if np is None or records is None or log._kept is not None or log._use_numpy is False:
+        return None
+    source: Any = log._bytes if log._bytes is not None else str(log.data_path)
+    # every multi-byte field of the row, header ones included, is swapped in a
+    # big-endian packet
+    swaps = [(o, _SIZES[t]) for _, t, o in layout if _SIZES[t] > 1]
+    got = records(
+        source,
+        ident,
+        itemsize,
+        swaps,
+        None if f.src is None else sorted(f.src),
+        None if f.src_ent is None else sorted(f.src_ent),
+        f.start,
+        f.end,
+        log._verify_crc,
+    )
+    if got is None:
+        return None
+    rows_buf, rows, first, step, short, packets, counts, skipped, times, problems, error = got
+    if problems or error is not None:
+        return None
+    st = LogStats(packets, Counter(counts), Counter(), [Skipped(*s) for s in skipped])
+    if times is not None:
+        st.first_time, st.last_time, st.min_time, st.max_time = times
+    if short:
+        st.raw[ident] += short
+    log.stats = st
+    log._read_problems.clear()
+    want = [x for x in layout if x[0] in wanted]
+    dtype = np.dtype(
+        {
+            "names": [k for k, _, _ in want],
+            "formats": ["<" + t if _SIZES[t] > 1 else t for _, t, _ in want],
+            "offsets": [o for _, _, o in want],
+            "itemsize": itemsize,
+        }
+    )
+    if rows_buf is not None:
+        rec = np.frombuffer(rows_buf, dtype, count=rows)
+    elif rows:
+        # evenly spaced little-endian rows: a strided view of the log's bytes, no copy
+        rec = np.ndarray((rows,), dtype, buffer=source, offset=first, strides=(step,))
+    else:
+        rec = np.zeros(0, dtype)
+    return {k: rec[k] for k in wanted}
 
 
 def _fixed_columns(

@@ -381,6 +381,7 @@ pub struct Scanner<'a> {
     error: Option<LogError>,
     name: String,
     compression: Compression,
+    verify_crc: bool,
 }
 
 impl<'a> Scanner<'a> {
@@ -442,7 +443,17 @@ impl<'a> Scanner<'a> {
             error: None,
             name: name.to_string(),
             compression,
+            verify_crc: true,
         }
+    }
+
+    /// With `false`, trusts the log: a packet that starts where the last one
+    /// ended (the sync number there, its bytes all present) is taken without
+    /// checking its CRC. Where that chain breaks the framer still takes over,
+    /// CRCs checked.
+    pub fn verify_crc(mut self, on: bool) -> Self {
+        self.verify_crc = on;
+        self
     }
 
     /// The skipped ranges so far, in log order.
@@ -537,7 +548,7 @@ impl<'a> Scanner<'a> {
     /// The length of the packet that starts at window index `i`, if one
     /// whose CRC checks does (`None` also when its bytes are not all here).
     #[inline]
-    fn packet_at(v: &[u8], i: usize) -> Option<usize> {
+    fn packet_at(v: &[u8], i: usize, verify: bool) -> Option<usize> {
         let lo = SYNC.to_le_bytes();
         let w = v.get(i..i + SIZE_END)?;
         let little = if w[0] == lo[0] && w[1] == lo[1] {
@@ -557,7 +568,7 @@ impl<'a> Scanner<'a> {
         };
         let size = usize::from(field(i + 4));
         let end = i + HEADER_SIZE + size;
-        if end + FOOTER_SIZE > v.len() || crc16(&v[i..end]) != field(end) {
+        if end + FOOTER_SIZE > v.len() || (verify && crc16(&v[i..end]) != field(end)) {
             return None;
         }
         Some(HEADER_SIZE + size + FOOTER_SIZE)
@@ -566,6 +577,7 @@ impl<'a> Scanner<'a> {
     /// The next packet: its stream offset and bytes (valid until the next
     /// call), `Ok(None)` at the end of the log, or the error that ended it
     /// (once, after every packet before it).
+    #[inline]
     pub fn next_packet(&mut self) -> Result<Option<(u64, &[u8])>, LogError> {
         loop {
             if self.resync.is_some() {
@@ -589,7 +601,7 @@ impl<'a> Scanner<'a> {
                     None => Ok(None),
                 };
             }
-            if let Some(len) = Self::packet_at(self.window(), self.pos) {
+            if let Some(len) = Self::packet_at(self.window(), self.pos, self.verify_crc) {
                 let i = self.pos;
                 self.pos += len;
                 return Ok(Some((self.base + i as u64, &self.window()[i..i + len])));
