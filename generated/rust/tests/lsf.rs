@@ -435,10 +435,12 @@ fn genuine_logs() {
         let log = LogReader::open(folder).unwrap();
         let mut it = log.packets(Filter::new()).unwrap();
         let mut n = 0u64;
+        let mut all = Vec::new();
         for p in &mut it {
             let p = p.unwrap();
             assert_eq!(p.data.len(), 22 + usize::from(p.header().size));
             n += 1;
+            all.push(p);
         }
         let st = it.stats();
         assert!(it.problems().is_empty(), "{:?}", it.problems());
@@ -472,6 +474,14 @@ fn genuine_logs() {
             .unwrap()
             .count() as u64;
         assert_eq!(one, counts[&first_ids]);
+        // the stored log cut in the middle of a member: every packet before the cut
+        let gz = std::fs::read(std::path::Path::new(folder).join("Data.lsf.gz")).unwrap();
+        let cut = LogReader::from_bytes(gz[..gz.len() * 3 / 5].to_vec());
+        let mut it = cut.packets(Filter::new()).unwrap();
+        let before: Vec<_> = (&mut it).map(|p| p.unwrap()).collect();
+        assert!(before.len() > all.len() / 3 && before.len() < all.len());
+        assert_eq!(&before[..], &all[..before.len()]);
+        assert_eq!(it.problems().len(), 1, "{:?}", it.problems());
         println!("genuine log checked: {folder} {n} packets, {decoded} decoded");
     }
 }
