@@ -190,3 +190,24 @@ def test_damaged_gzip_falls_back_to_the_pure_words(
     (tmp_path / "Data.lsf.gz").write_bytes(bytes(bad))
     with pytest.raises(lsf.LogError, match="corrupt gzip in member"):
         lsf.read_table(tmp_path, "EstimatedState")
+
+
+def test_large_logs_equal_the_pure_ones(lsf: ModuleType, imc: ModuleType) -> None:
+    """Logs of several megabytes: the genuine one twice over (evenly spaced rows it is
+    not), the made one (bad CRCs, garbage) many times, and EstimatedState alone (rows
+    viewed in place), checked and trusted."""
+    folder = LOG_FOLDERS[-1]
+    genuine = gzip.decompress((folder / "Data.lsf.gz").read_bytes())
+    spec = lsf.LogSpec.load(folder / "IMC.xml.gz")
+    one = imc.encode(imc.EstimatedState(x=1.5, depth=2.0, timestamp=1e9))
+    for data, opts in (
+        (genuine * 2, {"spec": spec}),
+        (_made_log(imc) * 14, {}),
+        (one * 60_000, {}),
+    ):
+        assert len(data) > 4 << 20
+        for verify in (True, False):
+            ta, a, tb, b = _both(lsf, data, "EstimatedState", verify_crc=verify, **opts)
+            _equal(ta, tb)
+            assert a.stats == b.stats
+            assert len(ta) > 2000
