@@ -1302,7 +1302,6 @@ fn write_packet<'py>(
         r.map_err(|_| too_long())?;
     }
     let end = w.position();
-    drop(w);
     if end + rs::FOOTER_SIZE > rs::MAX_PACKET_SIZE {
         return Err(too_long());
     }
