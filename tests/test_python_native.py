@@ -216,7 +216,8 @@ def test_generated_cargo_lock_matches_the_manifests(spec: Path, tmp_path: Path) 
     from imcgen.generate import generate
 
     generate(spec, tmp_path, ["pyo3", "rust"])
-    assert (tmp_path / "pyo3" / "Cargo.lock").is_file()
+    lock = tmp_path / "pyo3" / "Cargo.lock"
+    written = lock.read_bytes()
     done = subprocess.run(
         ["cargo", "metadata", "--locked", "--format-version", "1"],
         cwd=tmp_path / "pyo3",
@@ -225,6 +226,17 @@ def test_generated_cargo_lock_matches_the_manifests(spec: Path, tmp_path: Path) 
         check=False,
     )
     assert done.returncode == 0, done.stderr[-2000:]
+    # and cargo, free to write it, leaves it as it is (a build in place in
+    # generated/pyo3 must not make generated/ look stale)
+    done = subprocess.run(
+        ["cargo", "metadata", "--format-version", "1"],
+        cwd=tmp_path / "pyo3",
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert lock.read_bytes() == written
 
 
 STUB_PROGRAM = """
