@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, ROOT
@@ -94,19 +95,25 @@ for line in sys.stdin:
 """
 
 
-def test_a_disagreement_becomes_a_corpus_case(tmp_path: Path) -> None:
+def run_beside_faulty(tmp_path: Path, **kw: Any) -> differential.Result:
+    """600 cases of seed 2 on the edge spec through python-pure and the FAULTY testee."""
     script = tmp_path / "faulty.py"
     script.write_text(FAULTY.format(lib=str(ROOT / "conformance" / "lib")))
-    spec = load(EDGE_SPEC)
-    result = differential.run(
-        spec,
+    return differential.run(
+        load(EDGE_SPEC),
         EDGE_SPEC,
         ["python-pure", "faulty"],
         600,
         2,
         log=lambda s: None,
         argv_for={"faulty": [sys.executable, str(script), str(EDGE_SPEC)]},
+        **kw,
     )
+
+
+def test_a_disagreement_becomes_a_corpus_case(tmp_path: Path) -> None:
+    spec = load(EDGE_SPEC)
+    result = run_beside_faulty(tmp_path)
     assert not result.errors, result.errors
     assert result.disagreements, "the planted fault was not found"
     for d in result.disagreements:
@@ -120,21 +127,10 @@ def test_a_disagreement_becomes_a_corpus_case(tmp_path: Path) -> None:
 def test_chunks_change_nothing_but_memory(tmp_path: Path) -> None:
     """A run made in small chunks (cases made, run and compared 100 at a time) finds
     the same disagreements on the same packets as one made in a single chunk."""
-    script = tmp_path / "faulty.py"
-    script.write_text(FAULTY.format(lib=str(ROOT / "conformance" / "lib")))
     spec = load(EDGE_SPEC)
 
     def packets(chunk: int) -> tuple[int, list[bytes]]:
-        result = differential.run(
-            spec,
-            EDGE_SPEC,
-            ["python-pure", "faulty"],
-            600,
-            2,
-            log=lambda s: None,
-            argv_for={"faulty": [sys.executable, str(script), str(EDGE_SPEC)]},
-            chunk=chunk,
-        )
+        result = run_beside_faulty(tmp_path, chunk=chunk)
         assert result.cases == 600 and not result.errors
         return result.disagreement_count, [d.packet for d in result.disagreements]
 

@@ -40,6 +40,7 @@ sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
 import refframer
 import streams
+from fuzzing import RUST_FUZZ_FLAGS, RUST_FUZZ_TRIPLE
 
 STREAM_VECTORS = sorted((ROOT / "conformance" / "streams").glob("*/*.json"))
 
@@ -362,14 +363,6 @@ def test_cpp_framer_fuzz_target_runs_clean(tmp_path: Path) -> None:
 
 # -- Rust ------------------------------------------------------------------------------------
 
-#: cargo-fuzz's instrumentation (coverage for libFuzzer), on the stable toolchain
-FUZZ_RUSTFLAGS = (
-    "-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4"
-    " -Cllvm-args=-sanitizer-coverage-inline-8bit-counters"
-    " -Cllvm-args=-sanitizer-coverage-pc-table -Cllvm-args=-sanitizer-coverage-trace-compares"
-    " --cfg fuzzing -Cdebug-assertions -Coverflow-checks"
-)
-
 
 @pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
 def test_rust_framer_fuzz_target_runs_clean(tmp_path: Path) -> None:
@@ -381,8 +374,8 @@ def test_rust_framer_fuzz_target_runs_clean(tmp_path: Path) -> None:
 
     fuzz = ROOT / "conformance" / "testees" / "rust" / "fuzz"
     target = ROOT / ".cache" / "rust-fuzz-target"
-    triple = "x86_64-unknown-linux-gnu"
-    env = dict(os.environ, CARGO_TARGET_DIR=str(target), RUSTFLAGS=FUZZ_RUSTFLAGS)
+    triple = RUST_FUZZ_TRIPLE
+    env = dict(os.environ, CARGO_TARGET_DIR=str(target), RUSTFLAGS=RUST_FUZZ_FLAGS)
     build = subprocess.run(
         ["cargo", "build", "--quiet", "--release", "--target", triple, "--bin", "frame"],
         cwd=fuzz,
