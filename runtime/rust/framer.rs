@@ -245,14 +245,7 @@ impl Framer {
                 i = j + 1;
                 continue;
             }
-            let u16_at = |k: usize| {
-                let b = [v[k], v[k + 1]];
-                if little {
-                    u16::from_le_bytes(b)
-                } else {
-                    u16::from_be_bytes(b)
-                }
-            };
+            let u16_at = |k: usize| u16_at(v, k, little);
             let size = usize::from(u16_at(j + 4));
             let total = HEADER_SIZE + size + FOOTER_SIZE;
             if total > self.max {
@@ -559,5 +552,16 @@ mod tests {
                 prop_assert!(found.contains(p) || found.iter().any(over), "lost the packet at {}", p.0);
             }
         }
+    }
+}
+
+/// The `u16` at `k` in `v`, in a packet's byte order (little-endian or not).
+#[inline(always)]
+pub(crate) fn u16_at(v: &[u8], k: usize, little: bool) -> u16 {
+    let b = [v[k], v[k + 1]];
+    if little {
+        u16::from_le_bytes(b)
+    } else {
+        u16::from_be_bytes(b)
     }
 }

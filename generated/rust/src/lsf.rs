@@ -55,7 +55,7 @@ use std::io::{self, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::crc::crc16;
-use crate::framer::{Event, Framer, SkipReason};
+use crate::framer::{u16_at, Event, Framer, SkipReason};
 use crate::packet::{decode, encode, Packet, FOOTER_SIZE, HEADER_SIZE, SYNC};
 use crate::wire::ByteOrder;
 use crate::ErrorKind;
@@ -176,14 +176,7 @@ impl RawHeader {
     #[inline]
     pub fn parse(packet: &[u8]) -> Self {
         let big = packet[0] == SYNC.to_be_bytes()[0] && packet[1] == SYNC.to_be_bytes()[1];
-        let u16_at = |k: usize| {
-            let b = [packet[k], packet[k + 1]];
-            if big {
-                u16::from_be_bytes(b)
-            } else {
-                u16::from_le_bytes(b)
-            }
-        };
+        let u16_at = |k: usize| u16_at(packet, k, !big);
         let mut t = [0u8; 8];
         t.copy_from_slice(&packet[6..14]);
         RawHeader {
@@ -558,14 +551,7 @@ impl<'a> Scanner<'a> {
         } else {
             return None;
         };
-        let field = |k: usize| {
-            let b = [v[k], v[k + 1]];
-            if little {
-                u16::from_le_bytes(b)
-            } else {
-                u16::from_be_bytes(b)
-            }
-        };
+        let field = |k: usize| u16_at(v, k, little);
         let size = usize::from(field(i + 4));
         let end = i + HEADER_SIZE + size;
         if end + FOOTER_SIZE > v.len() || (verify && crc16(&v[i..end]) != field(end)) {
