@@ -63,9 +63,19 @@ def test_a_backend_in_parts_is_its_whole(tmp_path: Path) -> None:
 def test_a_failing_backend_fails_the_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, failing: str
 ) -> None:
-    """cpp is rendered in this process, the docs' two parts in a forked one."""
+    """cpp is rendered in this process, the docs' two parts in a forked one. Either
+    failing fails the run and leaves the output folder as it was: the other process's
+    files, rendered fine, are not written either."""
     shares = gen._shares(gen._split(gen._batches(["cpp", "docs"])), 2)
     assert shares == [["cpp"], ["docs/markdown", "docs/html"]]
+    out = tmp_path / "out"
+    gen.generate(PROJECT_SPEC, out, ["cpp", "docs"], jobs=2)
+    # an older output: one file of each backend differs from what rendering makes
+    olds = [out / "cpp" / "include" / "imc" / "crc16.hpp", out / "docs" / "markdown" / "index.md"]
+    for p in olds:
+        assert p.is_file(), p
+        p.write_text(p.read_text() + "// an older version\n")
+    before = tree(out)
 
     def boom(*_args: object) -> dict[str, str | bytes]:
         raise RuntimeError(f"{failing} exploded")
@@ -73,7 +83,23 @@ def test_a_failing_backend_fails_the_run(
     mod = backends.get(failing)
     monkeypatch.setattr(mod, "render_part" if failing == "docs" else "render", boom)
     with pytest.raises(RuntimeError, match=f"{failing} exploded"):
+        gen.generate(PROJECT_SPEC, out, ["cpp", "docs"], jobs=2)
+    assert tree(out) == before
+    assert not list(out.rglob("*.imcgen-tmp"))
+
+
+def test_a_child_that_dies_fails_the_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A forked process that ends without a word (killed, os._exit) is reported, and
+    nothing is written."""
+    import os
+
+    def die(*_args: object) -> dict[str, str | bytes]:
+        os._exit(3)
+
+    monkeypatch.setattr(backends.get("docs"), "render_part", die)
+    with pytest.raises(RuntimeError, match="ended without a result"):
         gen.generate(PROJECT_SPEC, tmp_path / "out", ["cpp", "docs"], jobs=2)
+    assert not (tmp_path / "out" / "cpp").exists()
 
 
 def test_one_backend_in_parts_forks(tmp_path: Path) -> None:

@@ -7,6 +7,7 @@ import gc
 import os
 import sys
 from pathlib import Path
+from typing import BinaryIO
 
 from . import backends
 from .model import Spec
@@ -73,28 +74,47 @@ def _shares(batches: list[tuple[str, ...]], count: int) -> list[list[str]]:
 Done = dict[str, tuple[list[str], list[str]]]
 
 
-def _render_write(spec: Spec, units: list[str], out: Path) -> Done:
-    """Render and write each backend, or part of one ("name/part": the files of the
-    backend's folder `part`, written and pruned there)."""
-    done: Done = {}
+#: what one process rendered: each unit with the files it makes (relative to its folder)
+Rendered = list[tuple[str, dict[str, str | bytes]]]
+
+
+def _render(spec: Spec, units: list[str]) -> Rendered:
+    """Render each backend, or part of one ("name/part": the files of the backend's
+    folder `part`), in memory: nothing is written until every unit has rendered."""
+    rendered: Rendered = []
     for unit in units:
         name, _, part = unit.partition("/")
         mod = backends.get(name)
-        lines: list[str] = []
         if part:
             prefix = part + "/"
             files = mod.render_part(spec, part)
             assert all(rel.startswith(prefix) for rel in files), unit
-            inside = {rel[len(prefix) :]: data for rel, data in files.items()}
+            rendered.append((unit, {rel[len(prefix) :]: data for rel, data in files.items()}))
+        else:
+            rendered.append((unit, mod.render(spec)))
+    return rendered
+
+
+def _write(rendered: Rendered, out: Path) -> Done:
+    """Write what `_render` made (a part written and pruned in its own folder)."""
+    done: Done = {}
+    for unit, files in rendered:
+        name, _, part = unit.partition("/")
+        lines: list[str] = []
+        if part:
             changed = [
-                prefix + rel for rel in write_tree(out / name / part, inside, log=lines.append)
+                part + "/" + rel for rel in write_tree(out / name / part, files, log=lines.append)
             ]
         else:
-            changed = write_tree(out / name, mod.render(spec), log=lines.append)
+            changed = write_tree(out / name, files, log=lines.append)
         paths, logs = done.setdefault(name, ([], []))
         paths.extend(changed)
         logs.extend(lines)
     return done
+
+
+def _render_write(spec: Spec, units: list[str], out: Path) -> Done:
+    return _write(_render(spec, units), out)
 
 
 def _prune_beside_parts(names: list[str], out: Path, done: Done) -> None:
@@ -107,58 +127,118 @@ def _prune_beside_parts(names: list[str], out: Path, done: Done) -> None:
             paths.extend(write_tree(out / name, {}, log=logs.append, keep=parts))
 
 
-def _forked(spec: Spec, names: list[str], out: Path) -> tuple[int, int]:
-    """A child process that renders and writes `names`, and sends back what it did
-    (or the exception it raised) through a pipe: (pid, read end)."""
-    import pickle
+class _Child:
+    """A forked process that renders `names` and writes them only when told that
+    every process has rendered (so a failure anywhere leaves the output untouched).
 
-    r, w = os.pipe()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    pid = os.fork()
-    if pid == 0:  # the child: never returns
-        code = 0
-        try:
+    Through its pipe it sends one byte once rendered (``R``), or ``E`` and the
+    exception; after ``go()`` it writes and sends what it did (or the exception)."""
+
+    def __init__(self, spec: Spec, names: list[str], out: Path) -> None:
+        self.names = names
+        r, w = os.pipe()
+        gr, gw = os.pipe()
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
             os.close(r)
+            os.close(gw)
+            os._exit(self._child(spec, out, w, gr))
+        os.close(w)
+        os.close(gr)
+        self.pid = pid
+        self.result = os.fdopen(r, "rb")
+        self.gate = os.fdopen(gw, "wb")
+
+    def _child(self, spec: Spec, out: Path, w: int, gr: int) -> int:
+        import pickle
+
+        def send(f: BinaryIO, tag: bytes, payload: object) -> None:
             try:
-                result: object = _render_write(spec, names, out)
-            except BaseException as e:  # noqa: BLE001 - the parent raises it
-                result = e
-                code = 1
-            try:
-                data = pickle.dumps(result)
+                data = pickle.dumps(payload)
             except Exception:  # noqa: BLE001 - an exception that does not pickle
-                data = pickle.dumps(RuntimeError(f"rendering {', '.join(names)}: {result!r}"))
-            with os.fdopen(w, "wb") as f:
-                f.write(data)
-        finally:
-            os._exit(code)
-    os.close(w)
-    return pid, r
+                data = pickle.dumps(RuntimeError(f"rendering {', '.join(self.names)}: {payload!r}"))
+            f.write(tag + data)
 
+        try:
+            with os.fdopen(w, "wb") as f, os.fdopen(gr, "rb") as gate:
+                try:
+                    rendered = _render(spec, self.names)
+                except BaseException as e:  # noqa: BLE001 - the parent raises it
+                    send(f, b"E", e)
+                    return 1
+                f.write(b"R")
+                f.flush()
+                if gate.read(1) != b"G":  # another process failed: write nothing
+                    return 0
+                try:
+                    done: object = _write(rendered, out)
+                except BaseException as e:  # noqa: BLE001 - the parent raises it
+                    send(f, b"E", e)
+                    return 1
+                send(f, b"D", done)
+                return 0
+        except BaseException:  # noqa: BLE001 - a child never unwinds into the caller
+            return 1
 
-def _collect(pid: int, r: int, names: list[str]) -> Done:
-    import pickle
+    def _failure(self, tag: bytes) -> BaseException:
+        import pickle
 
-    with os.fdopen(r, "rb") as f:
-        data = f.read()
-    _, status = os.waitpid(pid, 0)
-    if not data:
-        raise RuntimeError(
-            f"the process rendering {', '.join(names)} ended without a result"
+        data = self.result.read()
+        if tag == b"E" and data:
+            e = pickle.loads(data)
+            assert isinstance(e, BaseException)
+            return e
+        _, status = os.waitpid(self.pid, 0)
+        self.pid = 0
+        return RuntimeError(
+            f"the process rendering {', '.join(self.names)} ended without a result"
             f" (wait status {status})"
         )
-    result = pickle.loads(data)
-    if isinstance(result, BaseException):
-        raise result
-    assert isinstance(result, dict)
-    return result
+
+    def rendered(self) -> BaseException | None:
+        """Wait until it has rendered: None, or what went wrong."""
+        tag = self.result.read(1)
+        return None if tag == b"R" else self._failure(tag)
+
+    def go(self, write: bool) -> None:
+        """Tell it to write (or, when another process failed, not to)."""
+        try:
+            if write:
+                self.gate.write(b"G")
+            self.gate.close()
+        except OSError:  # it is gone; finish() says why
+            pass
+
+    def finish(self) -> Done:
+        """What it wrote; raises what went wrong."""
+        import pickle
+
+        try:
+            tag = self.result.read(1)
+            if tag != b"D":
+                raise self._failure(tag)
+            result = pickle.loads(self.result.read())
+            assert isinstance(result, dict)
+            return result
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        self.result.close()
+        if not self.gate.closed:
+            self.go(False)
+        if self.pid:
+            os.waitpid(self.pid, 0)
+            self.pid = 0
 
 
 def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None = None) -> Done:
     """Render each named backend into out/<name>/ in up to `jobs` processes (default:
     one per core): this one and forked children that share the loaded spec, each
-    writing its own backends' files. Rendering is deterministic either way."""
+    writing its own backends' files once every process has rendered, so a backend that
+    fails leaves `out` as it was. Rendering is deterministic either way."""
     most = jobs or os.cpu_count() or 1
     if most < 2 or not hasattr(os, "fork"):
         return _render_write(spec, names, out)
@@ -174,7 +254,7 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
 
         layout(spec)
     shares = _shares(units, count)
-    children = [(share, *_forked(spec, share, out)) for share in shares[1:]]
+    children = [_Child(spec, share, out) for share in shares[1:]]
     done: Done = {}
 
     def merge(part: Done) -> None:  # a backend rendered in parts has several
@@ -184,16 +264,31 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
             have[1].extend(lines)
 
     try:
-        merge(_render_write(spec, shares[0], out))
-    finally:
         errors: list[BaseException] = []
-        for share, pid, r in children:
+        try:
+            mine = _render(spec, shares[0])
+        except BaseException as e:  # noqa: BLE001 - raised below, after every child
+            errors.append(e)
+        # every process renders before any writes: a failure leaves `out` as it was
+        for child in children:
+            failed = child.rendered()
+            if failed is not None:
+                errors.append(failed)
+        for child in children:
+            child.go(not errors)
+        if errors:
+            raise errors[0]
+        merge(_write(mine, out))
+        for child in children:
             try:
-                merge(_collect(pid, r, share))
+                merge(child.finish())
             except BaseException as e:  # noqa: BLE001 - raised below, after every child
                 errors.append(e)
-    if errors:
-        raise errors[0]
+        if errors:
+            raise errors[0]
+    finally:
+        for child in children:
+            child.close()
     _prune_beside_parts(names, out, done)
     return done
 
