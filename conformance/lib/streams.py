@@ -19,10 +19,10 @@ from typing import Any
 
 import corpus
 import refframer
-from corpus import CORPUS, CaseError, _message, dumps, spec_path
+from corpus import CORPUS, CaseError, _message, dumps, mutate, spec_path
 from imcgen.model import Spec
 from imcgen.spec import load
-from refcodec import Codec, complete, crc16
+from refcodec import Codec, complete
 from results import Result, unsupported
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -44,15 +44,6 @@ def _codec(corpus: str, codecs: dict[str, Codec]) -> Codec:
     return codecs[corpus]
 
 
-def spec_sync(spec: Spec) -> int:
-    """The spec's synchronisation number: the value of its header's sync field
-    (the checker makes every spec have one)."""
-    for f in spec.header:
-        if f.abbrev == "sync" and f.value is not None:
-            return int(str(f.value), 0)
-    raise CaseError(f"{spec.path}: the header has no sync value")
-
-
 def _part_bytes(part: dict[str, Any], corpus: str, codecs: dict[str, Codec]) -> bytes:
     if "vector" in part:
         data = (CORPUS / corpus / f"{part['vector']}.bin").read_bytes()
@@ -70,32 +61,7 @@ def _part_bytes(part: dict[str, Any], corpus: str, codecs: dict[str, Codec]) -> 
         data = bytes.fromhex(part["repeat"]) * part["times"]
     else:
         raise CaseError(f"unknown stream part {part}")
-    return _mutate(data, part.get("mutate", []), spec_sync(_codec(corpus, codecs).spec))
-
-
-def _mutate(data: bytes, ops: list[dict[str, Any]], sync: int) -> bytes:
-    """The case files' mutations (conformance/README.md) of a part's bytes."""
-    b = bytearray(data)
-    for op in ops:
-        if "truncate" in op:
-            n = op["truncate"]
-            b = b[:n] if n >= 0 else b[: len(b) + n]
-        elif "set" in op:
-            at = op["set"] if op["set"] >= 0 else len(b) + op["set"]
-            new = bytes.fromhex(op["hex"])
-            b[at : at + len(new)] = new
-        elif "flip" in op:  # [byte offset, bit]
-            at, bit = op["flip"]
-            b[at if at >= 0 else len(b) + at] ^= 1 << bit
-        elif "append" in op:
-            b += bytes.fromhex(op["append"])
-        elif "fix_crc" in op:
-            order = "little" if b[:2] == sync.to_bytes(2, "little") else "big"
-            end = 20 + int.from_bytes(b[4:6], order)
-            b[end : end + 2] = crc16(bytes(b[:end])).to_bytes(2, order)
-        else:
-            raise CaseError(f"unknown mutation {op}")
-    return bytes(b)
+    return mutate(_codec(corpus, codecs).spec, data, part.get("mutate", []))
 
 
 def build_case(case: dict[str, Any], codecs: dict[str, Codec]) -> tuple[bytes, dict[str, Any]]:
@@ -116,7 +82,7 @@ def build_case(case: dict[str, Any], codecs: dict[str, Codec]) -> tuple[bytes, d
         if part.get("expect", "packet" if intact else None) == "packet":
             wanted.append((len(stream), len(data)))
         stream += data
-    sync = spec_sync(_codec(corpus, codecs).spec)
+    sync = _codec(corpus, codecs).spec.sync
     events = refframer.frame(stream, sync)
     packets = {(e["offset"], e["length"]) for e in events if e["kind"] == "packet"}
     for at, length in wanted:
@@ -210,7 +176,7 @@ def random_streams(spec: Spec, label: str, n: int) -> list[tuple[str, bytes, int
     """n seeded random streams of the corpus's good packets (up to 4 KiB) with
     garbage, lone sync bytes, cut packets, flipped bits and runs of sync numbers
     between them: (case id, stream, chunk size, the reference framer's events)."""
-    sync = spec_sync(spec)
+    sync = spec.sync
     good = [
         v["bin"]
         for v in corpus.load_vectors(CORPUS / label)
