@@ -44,6 +44,35 @@ def test_cases_reach_the_payload_checks() -> None:
     assert differential.make_cases(spec, 50, 4) == differential.make_cases(spec, 50, 4)
 
 
+def test_cases_of_another_sync_number(tmp_path: Path) -> None:
+    """A spec whose sync number is not 0xFE54 (IMC 5.5's 0xFE55): the cases start with
+    its sync, in both byte orders, and the ones with their framing made right pass it
+    (size and CRC), as they do for 0xFE54."""
+    text = Path(EDGE_SPEC).read_text(encoding="utf-8")
+    assert text.count('value="0xFE54"') == 1
+    path = tmp_path / "edge-fe55.xml"
+    path.write_text(text.replace('value="0xFE54"', 'value="0xFE55"'), encoding="utf-8")
+    spec = load(path)
+    assert spec.sync == 0xFE55
+    codec = Codec(spec)
+    cases = differential.make_cases(spec, 2000, 1)
+    heads = {b[:2] for _, b in cases}
+    assert {b"\x55\xfe", b"\xfe\x55"} <= heads
+    fixed = [
+        b for what, b in cases if what.endswith("+fixed") and b[:2] in (b"\x55\xfe", b"\xfe\x55")
+    ]
+    kinds: dict[str, int] = {}
+    for b in fixed:
+        try:
+            codec.decode(b)
+            k = "ok"
+        except CodecError as e:
+            k = e.kind
+        kinds[k] = kinds.get(k, 0) + 1
+    assert kinds.get("ok", 0) > 100, kinds
+    assert kinds.get("bad_crc", 0) < len(fixed) // 10, kinds
+
+
 def test_every_backend_agrees_on_hostile_packets(capsys: pytest.CaptureFixture[str]) -> None:
     t0 = time.monotonic()
     proc = subprocess.run(

@@ -50,10 +50,12 @@ class Spots:
     texts: list[tuple[int, int]] = field(default_factory=list)  # plaintext (offset, length)
 
 
-def _order(buf: bytes) -> str | None:
-    if buf[:2] == b"\x54\xfe":
+def byte_order(sync: int, buf: bytes) -> str | None:
+    """The struct byte order of a packet that starts with the sync number `sync`
+    (the spec's, written in either order), or None."""
+    if buf[:2] == sync.to_bytes(2, "little"):
         return "<"
-    if buf[:2] == b"\xfe\x54":
+    if buf[:2] == sync.to_bytes(2, "big"):
         return ">"
     return None
 
@@ -62,7 +64,7 @@ def spots(spec: Spec, buf: bytes) -> Spots:
     """Walk a packet's payload with the spec and note where its length, count and
     inline id fields are (as far as the payload can be read)."""
     out = Spots()
-    order = _order(buf)
+    order = byte_order(spec.sync, buf)
     if order is None or len(buf) < HEADER_SIZE:
         return out
     mgid, size = struct.unpack(order + "HH", buf[2:6])
@@ -119,10 +121,10 @@ def spots(spec: Spec, buf: bytes) -> Spots:
 # -- mutations ------------------------------------------------------------------------
 
 
-def fix_framing(buf: bytes) -> bytes:
+def fix_framing(spec: Spec, buf: bytes) -> bytes:
     """The packet with its size field and CRC made right for its bytes (in its own
     byte order), so a decoder gets past the framing to the payload."""
-    order = _order(buf)
+    order = byte_order(spec.sync, buf)
     if order is None or len(buf) < HEADER_SIZE + FOOTER_SIZE:
         return buf
     body = bytearray(buf[:-FOOTER_SIZE])
@@ -183,7 +185,7 @@ class Mutator:
         return b[:at] + b[at + self.rng.choice((1, 1, 2, 3, 8)) :]
 
     def _edit_u16(self, b: bytes, offsets: list[int]) -> bytes:
-        order = _order(b) or "<"
+        order = byte_order(self.spec.sync, b) or "<"
         if not offsets:
             return self.flip(b)
         at = self.rng.choice(offsets)
@@ -206,7 +208,7 @@ class Mutator:
         offsets = spots(self.spec, b).ids
         if not offsets:
             return self.flip(b)
-        order = _order(b) or "<"
+        order = byte_order(self.spec.sync, b) or "<"
         at = self.rng.choice(offsets)
         new = self.rng.choice(self.ids + [NULL_MESSAGE_ID, 0, 65000])
         return b[:at] + struct.pack(order + "H", new) + b[at + 2 :]
@@ -255,7 +257,7 @@ def iter_cases(spec: Spec, n: int, seed: int) -> Iterator[tuple[str, bytes]]:
         yield what, b
         made += 1
         if made < n:
-            yield what + "+fixed", fix_framing(b)
+            yield what + "+fixed", fix_framing(spec, b)
             made += 1
 
 
@@ -299,7 +301,7 @@ class Disagreement:
         return {
             "name": name,
             "notes": notes,
-            "byte_order": "little" if self.packet[:2] == b"\x54\xfe" else "big",
+            "byte_order": "big" if byte_order(spec.sync, self.packet) == ">" else "little",
             "message": m,
         }
 
@@ -323,7 +325,7 @@ def _short(kind: str, v: Any) -> str:
 
 
 def _decode_and_reencode(
-    t: Testee, cases: list[tuple[str, bytes]]
+    t: Testee, sync: int, cases: list[tuple[str, bytes]]
 ) -> tuple[list[dict[str, Any] | NoReply], dict[int, str | None]]:
     """One testee's replies to decoding every case (normal, then strict), and the
     bytes it re-encodes each decoded message to, in the packet's byte order."""
@@ -340,7 +342,7 @@ def _decode_and_reencode(
         {
             "op": "encode",
             "message": m,
-            "byte_order": "big" if cases[i // 2][1][:2] == b"\xfe\x54" else "little",
+            "byte_order": "big" if byte_order(sync, cases[i // 2][1]) == ">" else "little",
         }
         for i, m in todo
     ]
@@ -434,7 +436,7 @@ def run(
 
                 def one(b: str, cases: list[tuple[str, bytes]] = cases) -> Any:
                     t1 = time.monotonic()
-                    out = _decode_and_reencode(testees[b], cases)
+                    out = _decode_and_reencode(testees[b], spec.sync, cases)
                     busy[b] += time.monotonic() - t1
                     return out
 
