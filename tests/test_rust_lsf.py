@@ -1,9 +1,10 @@
 """LSF logs in the Rust crate (feature `lsf`, runtime/rust/lsf.rs): the crate's
 generated test tests/lsf.rs runs with cargo, on logs it makes itself (both byte
-orders, garbage, unknown ids, gzip of many members, a gzip cut short, a corrupt
-one, bzip2) and on the genuine DUNE logs in ../shared/logs, whose per-message
-counts and timestamps it checks against their independent counts.json. The
-crate is clippy-clean with the features on, and builds without them.
+orders, garbage, unknown ids, gzip of many members counted, a gzip cut short,
+bytes after the last member, a corrupt one, bzip2) and on the genuine DUNE logs in
+../shared/logs, whose per-message counts, timestamps and gzip members it checks
+against their independent counts.json. The crate is clippy-clean with the features
+on, and builds without them.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ def _expectations(path: Path) -> None:
         assert sum(by_id.values()) == c["packets"]
         words = [str(folder), str(c["packets"])]
         words += [repr(float(c[k])) for k in ("ts_first", "ts_last", "ts_min", "ts_max")]
+        words.append(str(c["gzip_members"]))
         words += [f"{i}:{n}" for i, n in sorted(by_id.items())]
         lines.append(" ".join(words))
     path.write_text("\n".join(lines) + "\n")
@@ -54,10 +56,11 @@ def test_lsf_tests_pass_with_genuine_logs(
     monkeypatch.setenv("IMC_LSF_EXPECT", str(expect))
     done = cargo(crate, "test", "--features", "lsf,lsf-bz2", "--test", "lsf", "--", "--nocapture")
     out = done.stdout
-    assert "test result: ok. 8 passed" in out, out[-3000:]
+    assert "test result: ok. 9 passed" in out, out[-3000:]
     for folder in FOLDERS:
         c = json.loads((folder / "counts.json").read_text())
-        assert f"genuine log checked: {folder} {c['packets']} packets" in out, out[-3000:]
+        checked = f"{folder} {c['packets']} packets, {c['gzip_members']} gzip members"
+        assert f"genuine log checked: {checked}" in out, out[-3000:]
 
 
 def test_lsf_is_clippy_clean(crate: Path) -> None:
