@@ -1,10 +1,10 @@
 """Tables at Rust speed: with the compiled module, ``imc.lsf.read_table`` reads a
 fixed-size message's rows in Rust (``imc._native._lsf_records``: the log framed and
-CRC-checked, gzip decompressed, filtered, each row's bytes gathered, no Python object
-per message) and gives the same table and stats as the pure path, on the genuine DUNE
-logs (from the folder's Data.lsf.gz and from the decompressed bytes), with filters,
-both byte orders, garbage and unknown ids; a damaged log falls back to the pure path
-and its words.
+CRC-checked, gzip or bzip2 decompressed, filtered, each row's bytes gathered, no
+Python object per message) and gives the same table and stats as the pure path, on
+the genuine DUNE logs (from the folder's Data.lsf.gz, from the decompressed bytes, and
+bzip2-compressed here), with filters, both byte orders, garbage and unknown ids; a
+damaged log falls back to the pure path and its words.
 
 The package is the python-native build of IMC 5.4.31 (the logs' version) that the
 conformance plug-in makes into the testee's cache.
@@ -12,8 +12,10 @@ conformance plug-in makes into the testee's cache.
 
 from __future__ import annotations
 
+import bz2
 import gzip
 import importlib
+import json
 import sys
 import warnings
 from pathlib import Path
@@ -78,8 +80,6 @@ def _equal(ta: Any, tb: Any) -> None:
 @pytest.mark.parametrize("folder", LOG_FOLDERS, ids=lambda p: p.name)
 @pytest.mark.parametrize("stored", ["folder", "bytes"])
 def test_genuine_tables_equal_the_pure_ones(lsf: ModuleType, folder: Path, stored: str) -> None:
-    import json
-
     counts = json.loads((folder / "counts.json").read_text())
     spec = lsf.LogSpec.load(folder / "IMC.xml.gz")
     source: Any = (
@@ -91,7 +91,7 @@ def test_genuine_tables_equal_the_pure_ones(lsf: ModuleType, folder: Path, store
 
     def spy(*args: Any) -> Any:
         got = real(*args)
-        calls.append(got is not None)
+        calls.append(got[-2] == [] and got[-1] is None)
         return got
 
     for message in ("EstimatedState", "Acceleration", "Heartbeat", "GpsFix", "Rpm"):
@@ -190,6 +190,93 @@ def test_damaged_gzip_falls_back_to_the_pure_words(
     (tmp_path / "Data.lsf.gz").write_bytes(bytes(bad))
     with pytest.raises(lsf.LogError, match="corrupt gzip in member"):
         lsf.read_table(tmp_path, "EstimatedState")
+
+
+def _spied(lsf: ModuleType, monkeypatch: pytest.MonkeyPatch) -> list[Any]:
+    """What each call of the native row gatherer gives, from now on."""
+    calls: list[Any] = []
+    real = lsf._native_records()
+
+    def spy(*args: Any) -> Any:
+        got = real(*args)
+        calls.append(got)
+        return got
+
+    monkeypatch.setattr(lsf, "_native_records", lambda: spy)
+    return calls
+
+
+def _open(lsf: ModuleType, source: Any, spec: Any) -> Any:
+    """The log opened, without the warning that the log's spec lacks AckMsg."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return lsf.open(source, spec=spec)
+
+
+def _pure_bz2_fails(*args: Any) -> Any:
+    raise AssertionError("the pure path decompressed the bzip2 log")
+
+
+@pytest.mark.parametrize("streams", [1, 2])
+def test_bzip2_tables_are_read_natively(lsf: ModuleType, tmp_path: Path, streams: int) -> None:
+    """A genuine log bzip2-compressed (one stream, or two cut in the middle of a packet)
+    is read in Rust, the pure path's bz2 decompression never called, and gives the
+    table and stats of the pure path and of the same log gzipped."""
+    folder = LOG_FOLDERS[-1]
+    counts = json.loads((folder / "counts.json").read_text())
+    spec = lsf.LogSpec.load(folder / "IMC.xml.gz")
+    data = gzip.decompress((folder / "Data.lsf.gz").read_bytes())
+    cut = len(data) // 2 + 7 if streams == 2 else len(data)
+    bz = bz2.compress(data[:cut]) + (bz2.compress(data[cut:]) if streams == 2 else b"")
+    assert bz.count(b"BZh9") == streams
+    (tmp_path / "Data.lsf.bz2").write_bytes(bz)
+    for message in ("EstimatedState", "Acceleration", "Rpm"):
+        native = _open(lsf, tmp_path, spec)
+        with pytest.MonkeyPatch.context() as mp:
+            calls = _spied(lsf, mp)
+            mp.setattr(lsf, "_bz2_chunks", _pure_bz2_fails)
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                ta = native.table(message)
+        assert len(calls) == 1
+        problems, error = calls[0][-2:]
+        assert problems == [] and error is None
+        _, _, tb, pure = _both(lsf, tmp_path, message, spec=spec)
+        _equal(ta, tb)
+        assert native.stats == pure.stats
+        assert len(ta) == counts["counts"][message]
+        assert native.stats.packets == counts["packets"]
+        gz = _open(lsf, folder, spec)
+        _equal(ta, gz.table(message))
+        assert native.stats == gz.stats
+
+
+def test_damaged_bzip2_falls_back_to_the_pure_words(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A bzip2 log cut short: Rust reads it, reports the cut, and the pure path gives
+    the table of every packet before the cut with its own warning; a corrupt one ends
+    in the pure path's error."""
+    folder = LOG_FOLDERS[-1]
+    data = gzip.decompress((folder / "Data.lsf.gz").read_bytes())
+    spec = lsf.LogSpec.load(folder / "IMC.xml.gz")
+    bz = bz2.compress(data)
+    (tmp_path / "Data.lsf.bz2").write_bytes(bz[: len(bz) * 3 // 5])
+    calls = _spied(lsf, monkeypatch)
+    with pytest.warns(lsf.LogWarning, match="the bz2 stream is cut short"):
+        ta = lsf.read_table(_open(lsf, tmp_path, spec), "EstimatedState")
+    assert len(calls) == 1 and calls[0][-2] and calls[0][-1] is None
+    assert "cut short" in calls[0][-2][0]
+    whole = lsf.read_table(_open(lsf, folder, spec), "EstimatedState")
+    assert 0 < len(ta) < len(whole)
+    for k in ta.names:
+        assert np.array_equal(ta[k], whole[k][: len(ta)], equal_nan=ta[k].dtype.kind == "f"), k
+    bad = bytearray(bz)
+    bad[len(bz) // 2 : len(bz) // 2 + 50] = bytes(50)
+    (tmp_path / "Data.lsf.bz2").write_bytes(bytes(bad))
+    with pytest.raises(lsf.LogError, match="corrupt bz2"):
+        lsf.read_table(_open(lsf, tmp_path, spec), "EstimatedState")
+    assert len(calls) == 3 and "corrupt bz2" in calls[-1][-1]
 
 
 def test_large_logs_equal_the_pure_ones(lsf: ModuleType, imc: ModuleType) -> None:
