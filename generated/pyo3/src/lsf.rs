@@ -4,18 +4,17 @@
 
 //! `imc._native._lsf_records`: the rows of one fixed-size message in an LSF
 //! log, found, filtered and gathered in Rust (the Rust crate's `imc::lsf`
-//! scanner: gzip of any number of members decompressed in Rust, every packet
-//! framed and, unless trusted, CRC-checked), with no Python object per
-//! message. `imc.lsf.read_table` turns the rows into numpy columns (views
-//! through one structured dtype); see `imc/lsf.py`.
+//! scanner: gzip of any number of members and bzip2 decompressed in Rust,
+//! every packet framed and, unless trusted, CRC-checked), with no Python
+//! object per message. `imc.lsf.read_table` turns the rows into numpy columns
+//! (views through one structured dtype); see `imc/lsf.py`.
 
 use std::fs::File;
-use std::io::{Read, Seek, SeekFrom};
 
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyBytes, PyDict, PyList, PyTuple};
 
-use imc::lsf::{Compression, Filter, LogError, RawHeader, Scanner};
+use imc::lsf::{Filter, LogError, RawHeader, Scanner};
 
 /// Adds `_lsf_records` to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -28,16 +27,17 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// big-endian packet's `fields`, as (offset, width) pairs within the row, are
 /// swapped).
 ///
-/// `source`: the bytes of an uncompressed log, or a data file's path (plain
-/// or gzip, told by its first bytes; None for bzip2, which the caller reads
-/// itself). Returns a tuple: the rows back to back (a bytearray), or None
-/// when they lie in `source`'s bytes evenly spaced and little-endian (then
-/// row i is at `first + i * step` there, and nothing is copied); how many
-/// rows; `first`; `step`; how many packets of `mgid` passed the filter but
-/// were too short for `itemsize` (not in the rows); the packet count; the
-/// count by id (a dict); the skipped ranges as (offset, length, reason);
-/// (first, last, min, max) timestamps or None; the problems read around (a
-/// gzip cut short); and the error that ended the read, or None.
+/// `source`: the bytes of an uncompressed log, or a data file's path (plain,
+/// gzip of any number of members, or bzip2; told by its first bytes).
+/// Returns a tuple: the rows back to back (a bytearray), or None when they
+/// lie in `source`'s bytes evenly spaced and little-endian (then row i is at
+/// `first + i * step` there, and nothing is copied); how many rows; `first`;
+/// `step`; how many packets of `mgid` passed the filter but were too short
+/// for `itemsize` (not in the rows); the packet count; the count by id (a
+/// dict); the skipped ranges as (offset, length, reason); (first, last, min,
+/// max) timestamps or None; the problems read around (a gzip or bzip2 stream
+/// cut short, bytes after the last gzip member); and the error that ended
+/// the read, or None.
 #[pyfunction]
 #[pyo3(signature = (source, mgid, itemsize, fields, src = None, src_ent = None, start = None, end = None, verify_crc = true))]
 #[allow(clippy::too_many_arguments)]
@@ -52,7 +52,7 @@ fn _lsf_records<'py>(
     start: Option<f64>,
     end: Option<f64>,
     verify_crc: bool,
-) -> PyResult<Option<Bound<'py, PyTuple>>> {
+) -> PyResult<Bound<'py, PyTuple>> {
     let filter = Filter {
         ids: Some(vec![mgid]),
         src,
@@ -85,16 +85,7 @@ fn _lsf_records<'py>(
     } else {
         let path: std::path::PathBuf = source.extract()?;
         let name = path.display().to_string();
-        let mut f = File::open(&path).map_err(|e| os_error(format!("{name}: {e}")))?;
-        let mut head = [0u8; 3];
-        let got = f
-            .read(&mut head)
-            .map_err(|e| os_error(format!("{name}: {e}")))?;
-        if Compression::of(&head[..got]) == Compression::Bzip2 {
-            return Ok(None);
-        }
-        f.seek(SeekFrom::Start(0))
-            .map_err(|e| os_error(format!("{name}: {e}")))?;
+        let f = File::open(&path).map_err(|e| os_error(format!("{name}: {e}")))?;
         let scanner = Scanner::from_stored(f, &name)
             .map_err(|e| os_error(e.to_string()))?
             .verify_crc(verify_crc);
@@ -122,7 +113,7 @@ fn _lsf_records<'py>(
         skipped.append((s.offset, s.length, s.reason.as_str()))?;
     }
     let times = found.times.map(|t| (t[0], t[1], t[2], t[3]));
-    Ok(Some(PyTuple::new(
+    PyTuple::new(
         py,
         [
             records.into_pyobject(py)?.into_any(),
@@ -137,7 +128,7 @@ fn _lsf_records<'py>(
             PyList::new(py, &found.problems)?.into_any(),
             found.error.into_pyobject(py)?.into_any(),
         ],
-    )?))
+    )
 }
 
 /// Where the rows of an in-memory log are: while they are evenly spaced and

@@ -1558,8 +1558,8 @@ def _native_rows(
     framed, filtered and each row's bytes gathered there, no Python object per
     message; the columns are views through one structured dtype (of the log's bytes
     themselves when the rows lie there evenly spaced and little-endian, as in the pure
-    path, else of the rows copied once). None when it does
-    not apply (the pure implementation, a log kept in memory, numpy turned off, bzip2)
+    path, else of the rows copied once); plain, gzip and bzip2 logs alike. None when
+    it does not apply (the pure implementation, a log kept in memory, numpy turned off)
     or when the read was not clean (a cut or corrupt stream, whose problems and error
     the pure path reports in its own words): the caller then reads the log itself."""
     np = _np
@@ -1581,8 +1581,6 @@ def _native_rows(
         f.end,
         log._verify_crc,
     )
-    if got is None:
-        return None
     rows_buf, rows, first, step, short, packets, counts, skipped, times, problems, error = got
     if problems or error is not None:
         return None

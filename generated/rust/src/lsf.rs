@@ -28,6 +28,7 @@
 //!     }
 //! }
 //! println!("{} packets, {} skipped bytes", items.stats().packets, items.stats().skipped_bytes());
+//! println!("{:?} gzip members", items.stats().gzip_members);
 //! ```
 //!
 //! Nothing is lost silently:
@@ -37,7 +38,8 @@
 //!   the framer alone gives) and listed in [`LogStats::skipped`].
 //! - A compressed stream cut short ends the log: every packet before the cut
 //!   is given, and a warning is kept in [`Packets::problems`]. A corrupt one
-//!   gives every packet before the damage, then one `Err`.
+//!   gives every packet before the damage, then one `Err`. Bytes after the
+//!   last gzip member that do not start another are ignored, with a warning.
 //! - A packet whose id this crate does not know (or whose payload does not
 //!   decode) is given as a [`RawPacket`] and counted in [`LogStats::raw`].
 //!
@@ -51,7 +53,7 @@ use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 use core::fmt;
 use std::fs::File;
-use std::io::{self, BufReader, BufWriter, Read, Write};
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::crc::crc16;
@@ -248,6 +250,9 @@ pub struct LogStats {
     pub min_time: Option<f64>,
     /// The largest timestamp.
     pub max_time: Option<f64>,
+    /// The gzip members begun so far (a last one cut short or corrupt
+    /// included); `None` when the log is not gzip.
+    pub gzip_members: Option<usize>,
 }
 
 impl LogStats {
@@ -334,10 +339,69 @@ impl Filter {
     }
 }
 
-/// The decompressed bytes of a log: a slice in memory or a reader.
+/// The decompressed bytes of a log: a slice in memory, a reader, or a gzip
+/// stream read a member at a time.
 enum Input<'a> {
     Slice(&'a [u8]),
     Reader(Box<dyn Read + 'a>),
+    Gzip(Box<GzMembers<'a>>),
+}
+
+/// The first bytes of every gzip member.
+const GZIP_MAGIC: [u8; 2] = [0x1F, 0x8B];
+
+/// A gzip stream of any number of members (DUNE starts one about every
+/// 128 KiB), decompressed one member after the other over one buffered
+/// reader, and counted: when a member ends and bytes remain, a new decoder
+/// reads on from the byte after it.
+struct GzMembers<'a> {
+    /// The member being read; `None` once the stream is over.
+    member: Option<flate2::bufread::GzDecoder<BufReader<Box<dyn Read + 'a>>>>,
+    /// Members begun.
+    count: usize,
+    /// How many bytes after the last member do not start another, once found.
+    trailing: Option<u64>,
+}
+
+impl<'a> GzMembers<'a> {
+    fn new(stored: Box<dyn Read + 'a>) -> Self {
+        let first = flate2::bufread::GzDecoder::new(BufReader::with_capacity(READ_SIZE, stored));
+        GzMembers {
+            member: Some(first),
+            count: 1,
+            trailing: None,
+        }
+    }
+}
+
+impl Read for GzMembers<'_> {
+    fn read(&mut self, out: &mut [u8]) -> io::Result<usize> {
+        loop {
+            let Some(member) = self.member.as_mut() else {
+                return Ok(0);
+            };
+            // a member cut short gives UnexpectedEof, a corrupt one another error
+            let n = member.read(out)?;
+            if n > 0 || out.is_empty() {
+                return Ok(n);
+            }
+            // the member ended, its CRC and size checked: what follows?
+            let Some(mut rest) = self.member.take().map(|m| m.into_inner()) else {
+                return Ok(0);
+            };
+            let head = rest.fill_buf()?;
+            if head.is_empty() {
+                return Ok(0);
+            }
+            if !GZIP_MAGIC.starts_with(&head[..head.len().min(2)]) {
+                // not another member (as Python's reader, ignored with a word)
+                self.trailing = Some(io::copy(&mut rest, &mut io::sink())?);
+                return Ok(0);
+            }
+            self.member = Some(flate2::bufread::GzDecoder::new(rest));
+            self.count += 1;
+        }
+    }
 }
 
 /// The framer while it has the stream: from a packet that did not check
@@ -404,15 +468,13 @@ impl<'a> Scanner<'a> {
         }
         let whole = io::Cursor::new(head[..got].to_vec()).chain(reader);
         let compression = Compression::of(&head[..got]);
-        let input: Box<dyn Read + 'a> = match compression {
-            Compression::None => Box::new(whole),
-            Compression::Gzip => Box::new(flate2::read::MultiGzDecoder::new(
-                BufReader::with_capacity(READ_SIZE, whole),
-            )),
+        let input = match compression {
+            Compression::None => Input::Reader(Box::new(whole)),
+            Compression::Gzip => Input::Gzip(Box::new(GzMembers::new(Box::new(whole)))),
             #[cfg(feature = "lsf-bz2")]
-            Compression::Bzip2 => Box::new(bzip2::read::MultiBzDecoder::new(
+            Compression::Bzip2 => Input::Reader(Box::new(bzip2::read::MultiBzDecoder::new(
                 BufReader::with_capacity(READ_SIZE, whole),
-            )),
+            ))),
             #[cfg(not(feature = "lsf-bz2"))]
             Compression::Bzip2 => {
                 return Err(LogError::new(format!(
@@ -420,7 +482,7 @@ impl<'a> Scanner<'a> {
                 )))
             }
         };
-        Ok(Self::with_input(Input::Reader(input), name, compression))
+        Ok(Self::with_input(input, name, compression))
     }
 
     fn with_input(input: Input<'a>, name: &str, compression: Compression) -> Self {
@@ -469,18 +531,32 @@ impl<'a> Scanner<'a> {
         self.compression
     }
 
+    /// How many gzip members were begun so far: all of them once the log is
+    /// read, a last one cut short or corrupt included. `None` when the log
+    /// is not gzip.
+    pub fn members(&self) -> Option<usize> {
+        match &self.input {
+            Input::Gzip(g) => Some(g.count),
+            _ => None,
+        }
+    }
+
     fn window(&self) -> &[u8] {
         match &self.input {
             Input::Slice(s) => s,
-            Input::Reader(_) => &self.buf,
+            Input::Reader(_) | Input::Gzip(_) => &self.buf,
         }
     }
 
     /// Reads more of a reader into the window, dropping what is decided.
     fn refill(&mut self) {
-        let Input::Reader(reader) = &mut self.input else {
-            self.eof = true;
-            return;
+        let reader: &mut dyn Read = match &mut self.input {
+            Input::Slice(_) => {
+                self.eof = true;
+                return;
+            }
+            Input::Reader(r) => r,
+            Input::Gzip(g) => &mut **g,
         };
         // keep from the next byte to scan, or from what the framer still
         // holds (a packet it finds starts there at the earliest)
@@ -505,22 +581,24 @@ impl<'a> Scanner<'a> {
                 Ok(n) => filled += n,
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
                 Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => {
-                    let what = match self.compression {
-                        Compression::Bzip2 => "bz2",
-                        _ => "gzip",
+                    let what = match (self.compression, self.members()) {
+                        (Compression::Bzip2, _) => "bz2 stream is cut short".to_string(),
+                        (_, Some(m)) => format!("gzip stream is cut short in member {m}"),
+                        _ => "gzip stream is cut short".to_string(),
                     };
                     self.problems.push(format!(
-                        "{}: the {what} stream is cut short: every packet before the cut was read",
+                        "{}: the {what}: every packet before the cut was read",
                         self.name
                     ));
                     self.eof = true;
                     break;
                 }
                 Err(e) => {
-                    let what = match self.compression {
-                        Compression::None => "read error",
-                        Compression::Gzip => "corrupt gzip",
-                        Compression::Bzip2 => "corrupt bz2",
+                    let what = match (self.compression, self.members()) {
+                        (Compression::None, _) => "read error".to_string(),
+                        (Compression::Gzip, Some(m)) => format!("corrupt gzip in member {m}"),
+                        (Compression::Gzip, None) => "corrupt gzip".to_string(),
+                        (Compression::Bzip2, _) => "corrupt bz2".to_string(),
                     };
                     self.error = Some(LogError::io(
                         format!(
@@ -536,6 +614,14 @@ impl<'a> Scanner<'a> {
             }
         }
         self.buf.truncate(filled);
+        if let Input::Gzip(g) = &mut self.input {
+            if let Some(n) = g.trailing.take() {
+                self.problems.push(format!(
+                    "{}: {n} bytes after the last gzip member are not gzip: ignored",
+                    self.name
+                ));
+            }
+        }
     }
 
     /// The length of the packet that starts at window index `i`, if one
@@ -618,7 +704,7 @@ impl<'a> Scanner<'a> {
             let stop = win_len.min(fed_i + FRAMER_STEP);
             let chunk = match &self.input {
                 Input::Slice(s) => &s[fed_i..stop],
-                Input::Reader(_) => &self.buf[fed_i..stop],
+                Input::Reader(_) | Input::Gzip(_) => &self.buf[fed_i..stop],
             };
             if let Some(r) = self.resync.as_mut() {
                 r.framer.feed(chunk, &mut events);
@@ -827,6 +913,7 @@ impl Packets<'_> {
                 found.map(|(offset, data)| (offset, RawHeader::parse(data), data.len()))
             });
             self.stats.skipped.extend(self.scanner.take_skipped());
+            self.stats.gzip_members = self.scanner.members();
             match step {
                 Ok(Some((offset, h, len))) => {
                     self.stats.count(&h);

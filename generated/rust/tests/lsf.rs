@@ -2,9 +2,10 @@
 // Do not edit: change the spec or the templates and regenerate.
 
 //! LSF logs (feature `lsf`): logs made with the encoder (both byte orders,
-//! garbage, unknown ids, gzip of many members, a gzip cut short), read back
-//! packet by packet and against the framer, filtered and written; and, when
-//! `IMC_LSF_EXPECT` names a file of expected counts, genuine DUNE logs.
+//! garbage, unknown ids, gzip of many members counted, a gzip cut short),
+//! read back packet by packet and against the framer, filtered and written;
+//! and, when `IMC_LSF_EXPECT` names a file of expected counts, genuine DUNE
+//! logs.
 #![cfg(feature = "lsf")]
 
 use std::io::Write;
@@ -124,6 +125,36 @@ fn gzip_members(data: &[u8], member: usize) -> Vec<u8> {
         w.write_raw(&p).unwrap();
     }
     w.finish().unwrap()
+}
+
+/// `data` as one gzip member per piece, cut at the given byte offsets
+/// (anywhere, in the middle of packets too).
+fn gzip_cut_at(data: &[u8], cuts: &[usize]) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut from = 0;
+    for &to in cuts.iter().chain(Some(&data.len())) {
+        let mut z = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        z.write_all(&data[from..to]).unwrap();
+        out.extend(z.finish().unwrap());
+        from = to;
+    }
+    out
+}
+
+/// Every packet's bytes of a stored log, and its problems, members and error.
+fn read_stored(
+    stored: impl std::io::Read,
+) -> (Vec<Vec<u8>>, Vec<String>, Option<usize>, Option<String>) {
+    let mut scanner = Scanner::from_stored(stored, "made").unwrap();
+    let mut got = Vec::new();
+    let error = loop {
+        match scanner.next_packet() {
+            Ok(Some((_, data))) => got.push(data.to_vec()),
+            Ok(None) => break None,
+            Err(e) => break Some(e.to_string()),
+        }
+    };
+    (got, scanner.problems().to_vec(), scanner.members(), error)
 }
 
 #[test]
@@ -297,6 +328,99 @@ fn gzip_of_many_members_and_a_cut_one() {
 }
 
 #[test]
+fn gzip_members_are_counted() {
+    let (log, _) = mixed_log();
+    let plain: Vec<Vec<u8>> = by_framer(&log).0.into_iter().map(|p| p.1).collect();
+    // 13 members cut anywhere, an empty one among them
+    let mut cuts: Vec<usize> = (1..12).map(|k| k * log.len() / 12 + k * 7).collect();
+    cuts.insert(5, cuts[4]);
+    let gz = gzip_cut_at(&log, &cuts);
+    let reader = LogReader::from_bytes(gz.clone());
+    let mut it = reader.packets(Filter::new()).unwrap();
+    let got: Vec<Vec<u8>> = (&mut it).map(|p| p.unwrap().data).collect();
+    assert_eq!(got, plain);
+    assert!(it.problems().is_empty(), "{:?}", it.problems());
+    assert_eq!(it.stats().gzip_members, Some(13));
+    // the same through a reader of one byte at a time (each member's first
+    // byte alone in the buffer)
+    assert_eq!(
+        read_stored(OneByte(&gz)),
+        (plain.clone(), vec![], Some(13), None)
+    );
+    // not gzip: no count
+    assert_eq!(read_stored(&log[..]).2, None);
+    assert_eq!(
+        LogReader::from_bytes(log.clone())
+            .packets(Filter::new())
+            .unwrap()
+            .stats()
+            .gzip_members,
+        None
+    );
+    // cut in the last member: every packet before the cut, one problem that
+    // names the member, which is counted
+    let last = gzip_cut_at(&log[cuts[11]..], &[]).len();
+    for cut in [gz.len() - 30, gz.len() - last + 5, gz.len() - last + 1] {
+        let (got, problems, members, error) = read_stored(&gz[..cut]);
+        assert_eq!(error, None);
+        assert!(got.len() > 200 && got.len() < 300, "{}", got.len());
+        assert_eq!(&got[..], &plain[..got.len()]);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(
+            problems[0].contains("cut short in member 13"),
+            "{problems:?}"
+        );
+        assert_eq!(members, Some(13));
+    }
+    // cut where a member ends: a clean log of fewer members
+    let (got, problems, members, error) = read_stored(&gz[..gz.len() - last]);
+    assert_eq!((problems, members, error), (vec![], Some(12), None));
+    assert_eq!(&got[..], &plain[..got.len()]);
+    // bytes after the last member that are not gzip: ignored, with a word
+    for tail in [&b"not gzip at all"[..], b"\0", b"\x1f"] {
+        let mut more = gz.clone();
+        more.extend_from_slice(tail);
+        let (got, problems, members, error) = read_stored(&more[..]);
+        if tail == b"\x1f" {
+            // the start of a member, cut short
+            assert_eq!(got, plain);
+            assert_eq!((members, error), (Some(14), None));
+            assert!(
+                problems[0].contains("cut short in member 14"),
+                "{problems:?}"
+            );
+            continue;
+        }
+        assert_eq!((&got, &members, &error), (&plain, &Some(13), &None));
+        assert_eq!(
+            problems,
+            vec![format!(
+                "made: {} bytes after the last gzip member are not gzip: ignored",
+                tail.len()
+            )]
+        );
+        assert_eq!(read_stored(OneByte(&more)).1, problems);
+    }
+    // a corrupt member: the packets before it, one error naming it
+    let mut bad = gz.clone();
+    let third = gzip_cut_at(&log[..cuts[2]], &cuts[..2]).len();
+    for b in &mut bad[third + 30..third + 60] {
+        *b ^= 0x5A;
+    }
+    let (got, _, members, error) = read_stored(&bad[..]);
+    let error = error.expect("an error");
+    assert!(error.contains("corrupt gzip in member 4"), "{error}");
+    assert_eq!(members, Some(4));
+    assert!(got.len() > 60 && got.len() < 110, "{}", got.len());
+    assert_eq!(&got[..], &plain[..got.len()]);
+    // a member that does not start right after the last one: corrupt too
+    let mut bad = gz.clone();
+    bad.extend_from_slice(b"\x1f\x8b\x00 and a header's worth of junk");
+    let error = read_stored(&bad[..]).3.expect("an error");
+    assert!(error.contains("corrupt gzip in member 14"), "{error}");
+}
+
+#[test]
 fn garbage_zeros_and_one_big_packet() {
     let mut state = 7u64;
     let noise: Vec<u8> = (0..300_000)
@@ -411,7 +535,7 @@ fn bzip2_logs() {
 }
 
 /// Genuine DUNE logs: `IMC_LSF_EXPECT` names a file of lines
-/// `<folder> <packets> <first> <last> <min> <max> <id>:<count>...`.
+/// `<folder> <packets> <first> <last> <min> <max> <gzip members> <id>:<count>...`.
 #[test]
 fn genuine_logs() {
     let Ok(expect) = std::env::var("IMC_LSF_EXPECT") else {
@@ -424,9 +548,10 @@ fn genuine_logs() {
         let folder = words.next().unwrap();
         let mut num = || words.next().unwrap().parse::<f64>().unwrap();
         let (packets, first, last, min, max) = (num(), num(), num(), num(), num());
+        let members = num() as usize;
         let counts: std::collections::BTreeMap<u16, u64> = line
             .split(' ')
-            .skip(6)
+            .skip(7)
             .map(|w| {
                 let (k, v) = w.split_once(':').unwrap();
                 (k.parse().unwrap(), v.parse().unwrap())
@@ -452,6 +577,7 @@ fn genuine_logs() {
             (st.first_time, st.last_time, st.min_time, st.max_time),
             (Some(first), Some(last), Some(min), Some(max))
         );
+        assert_eq!(st.gzip_members, Some(members), "{folder}");
         // decoded: only ids this crate lacks come out raw
         let mut m = log.messages(Filter::new()).unwrap();
         let mut decoded = 0u64;
@@ -482,6 +608,12 @@ fn genuine_logs() {
         assert!(before.len() > all.len() / 3 && before.len() < all.len());
         assert_eq!(&before[..], &all[..before.len()]);
         assert_eq!(it.problems().len(), 1, "{:?}", it.problems());
-        println!("genuine log checked: {folder} {n} packets, {decoded} decoded");
+        let cut_in = it.stats().gzip_members.unwrap();
+        assert!(cut_in > 1 && cut_in < members, "{cut_in} of {members}");
+        let named = format!("cut short in member {cut_in}:");
+        assert!(it.problems()[0].contains(&named), "{:?}", it.problems());
+        println!(
+            "genuine log checked: {folder} {n} packets, {members} gzip members, {decoded} decoded"
+        );
     }
 }
