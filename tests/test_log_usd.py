@@ -449,7 +449,7 @@ def test_no_estimated_state_and_bad_input(env: dict[str, str], pkg: Any, tmp_pat
         assert "no EstimatedState" in r.stderr and "Traceback" not in r.stderr
         assert not (tmp_path / name).exists()
     r = run(env, "usd", str(ROWS), "-o", str(tmp_path / "m.txt"))
-    assert r.returncode == 1 and ".usda, .usdc or .usd" in r.stderr
+    assert r.returncode == 1 and ".usda, .usdc, .usd or .usdz" in r.stderr
     r = run(env, "usd", str(ROWS), "-o", str(tmp_path / "m.usda"), "--origin", "1,2")
     assert r.returncode == 1 and "LAT,LON,HEIGHT" in r.stderr
     # without usd-core (or matplotlib): how to get it

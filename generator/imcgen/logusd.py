@@ -493,67 +493,21 @@ def _pxr() -> Any:
     return Gf, Sdf, Vt
 
 
-def write_stage(
-    mission: Mission,
-    out: Path,
-    *,
-    rate: float | None = None,
-    origin: Origin | None = None,
-    gap: float = 30.0,
-    timings: dict[str, float] | None = None,
-) -> StageInfo:
-    """The mission as a stage in ``out`` (``.usda``, ``.usdc`` or ``.usd``, crate).
-    ``timings``, when given, gets the seconds (wall clock, and this process's CPU as
-    ``"<phase> cpu"``) spent computing the samples (``compute``), authoring their time
-    samples (``samples``), authoring the rest (``author``) and saving the layer
-    (``save``)."""
-    import time
+class _Specs:
+    """The Sdf spec makers the writers share (usd-core imported once)."""
 
-    clock = dict.fromkeys(("compute", "samples", "author", "save"), 0.0)
-    cpu = dict.fromkeys(clock, 0.0)
-    mark = [time.perf_counter(), time.process_time()]
+    def __init__(self) -> None:
+        self.Gf, self.Sdf, self.Vt = _pxr()
+        self.names = self.Sdf.ValueTypeNames
 
-    def lap(phase: str | None) -> None:
-        """The time since the last lap to ``phase`` (None: to none)."""
-        now = [time.perf_counter(), time.process_time()]
-        if phase:
-            clock[phase] += now[0] - mark[0]
-            cpu[phase] += now[1] - mark[1]
-        mark[:] = now
-
-    np = _np()
-    Gf, Sdf, Vt = _pxr()
-    vehicles = [v for v in mission.vehicles if len(v)]
-    if not vehicles:
-        where = ", ".join(mission.logs) or "the logs"
-        raise lib.LogCommandError(f"{where}: no EstimatedState in it: no vehicle to place")
-    if not out.name.endswith((".usda", ".usdc", ".usd")):
-        raise lib.LogCommandError(f"{out}: the stage's name ends in .usda, .usdc or .usd")
-    if rate is not None and not (rate > 0 and math.isfinite(rate)):
-        raise lib.LogCommandError(f"--rate {rate}: expected a positive number")
-    if not (gap > 0):
-        raise lib.LogCommandError(f"--gap {gap}: expected a positive number of seconds")
-    rate = rate or densest_rate(vehicles)
-    origin = origin or first_origin(vehicles)
-    t0 = min(float(v.columns["timestamp"][0]) for v in vehicles)
-    end = max(float(v.columns["timestamp"][-1]) - t0 for v in vehicles) * rate
-
-    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}{out.suffix}")
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        layer = Sdf.Layer.CreateNew(str(tmp))
-    except (OSError, RuntimeError) as e:  # Tf.ErrorException is a RuntimeError
-        raise lib.LogCommandError(f"{out}: cannot write it ({str(e).strip()[:200]})") from None
-    if layer is None:
-        raise lib.LogCommandError(f"{out}: cannot write it")
-    names = Sdf.ValueTypeNames
-    counts: dict[str, int] = {}
-
-    def prim(parent: Any, name: str, type_name: str) -> Any:
-        spec = Sdf.PrimSpec(parent, name, Sdf.SpecifierDef, type_name)
-        return spec
+    def prim(self, parent: Any, name: str, type_name: str, *, over: bool = False) -> Any:
+        Sdf = self.Sdf
+        return Sdf.PrimSpec(
+            parent, name, Sdf.SpecifierOver if over else Sdf.SpecifierDef, type_name
+        )
 
     def attr(
+        self,
         spec: Any,
         name: str,
         type_: Any,
@@ -562,6 +516,7 @@ def write_stage(
         custom: bool = False,
         uniform: bool = False,
     ) -> Any:
+        Sdf = self.Sdf
         a = Sdf.AttributeSpec(
             spec,
             name,
@@ -573,187 +528,550 @@ def write_stage(
             a.default = value
         return a
 
-    def ops(spec: Any, order: Sequence[str]) -> None:
-        attr(spec, "xformOpOrder", names.TokenArray, Vt.TokenArray(list(order)), uniform=True)
+    def ops(self, spec: Any, order: Sequence[str]) -> None:
+        self.attr(
+            spec,
+            "xformOpOrder",
+            self.names.TokenArray,
+            self.Vt.TokenArray(list(order)),
+            uniform=True,
+        )
 
+
+class _Clock:
+    """Wall clock and this process's CPU per phase: ``lap(phase)`` adds the time since
+    the last lap to ``phase`` (None: to none)."""
+
+    def __init__(self, phases: Sequence[str]) -> None:
+        import time
+
+        self._time = time
+        self.wall = dict.fromkeys(phases, 0.0)
+        self.cpu = dict.fromkeys(phases, 0.0)
+        self.mark = [time.perf_counter(), time.process_time()]
+
+    def lap(self, phase: str | None) -> None:
+        now = [self._time.perf_counter(), self._time.process_time()]
+        if phase:
+            self.wall[phase] += now[0] - self.mark[0]
+            self.cpu[phase] += now[1] - self.mark[1]
+        self.mark[:] = now
+
+    def timings(self) -> dict[str, float]:
+        return {**self.wall, **{f"{k} cpu": v for k, v in self.cpu.items()}}
+
+
+@dataclass
+class _Frame:
+    """What every vehicle's prims need of the whole stage."""
+
+    t0: float
+    rate: float
+    origin: Origin
+    gap: float
+
+
+def _check(
+    mission: Mission, out: Path, rate: float | None, origin: Origin | None, gap: float
+) -> tuple[list[Vehicle], _Frame, float]:
+    """The vehicles with samples, the frame and the end time code; bad input refused."""
+    vehicles = [v for v in mission.vehicles if len(v)]
+    if not vehicles:
+        where = ", ".join(mission.logs) or "the logs"
+        raise lib.LogCommandError(f"{where}: no EstimatedState in it: no vehicle to place")
+    if not out.name.endswith(STAGE_SUFFIXES):
+        raise lib.LogCommandError(f"{out}: the stage's name ends in .usda, .usdc, .usd or .usdz")
+    if rate is not None and not (rate > 0 and math.isfinite(rate)):
+        raise lib.LogCommandError(f"--rate {rate}: expected a positive number")
+    if not (gap > 0):
+        raise lib.LogCommandError(f"--gap {gap}: expected a positive number of seconds")
+    rate = rate or densest_rate(vehicles)
+    origin = origin or first_origin(vehicles)
+    t0 = min(float(v.columns["timestamp"][0]) for v in vehicles)
+    end = max(float(v.columns["timestamp"][-1]) - t0 for v in vehicles) * rate
+    return vehicles, _Frame(t0, rate, origin, gap), end
+
+
+#: the names a stage may have: one layer (text or crate), or a package of layers
+STAGE_SUFFIXES = (".usda", ".usdc", ".usd", ".usdz")
+
+
+def write_stage(
+    mission: Mission,
+    out: Path,
+    *,
+    rate: float | None = None,
+    origin: Origin | None = None,
+    gap: float = 30.0,
+    timings: dict[str, float] | None = None,
+    jobs: int | None = None,
+) -> StageInfo:
+    """The mission as a stage in ``out``: ``.usda``, ``.usdc`` or ``.usd`` (crate), one
+    layer written by this process; or ``.usdz``, a package of a root layer and a layer
+    per vehicle written by ``jobs`` processes (default: one a core; ``_write_package``).
+    ``timings``, when given, gets the seconds (wall clock, and the CPU as
+    ``"<phase> cpu"``) spent computing the samples (``compute``), authoring their time
+    samples (``samples``), authoring the rest (``author``) and saving the layers
+    (``save``); for a package these are summed over the vehicles' layers, and
+    ``workers`` (their wall clock, the CPU of the processes) and ``package`` (the root
+    layer and the zip) are added."""
+    vehicles, frame, end = _check(mission, out, rate, origin, gap)
+    if jobs is not None and jobs < 1:
+        raise lib.LogCommandError(f"--jobs {jobs}: expected at least 1")
+    if out.name.endswith(".usdz"):
+        return _write_package(mission, vehicles, frame, end, out, timings, jobs)
+    clock = _Clock(("compute", "samples", "author", "save"))
+    s = _Specs()
+    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}{out.suffix}")
+    layer = _new_layer(s, out, tmp)
+    counts: dict[str, int] = {}
     try:
-        with Sdf.ChangeBlock():
-            layer.defaultPrim = "World"
-            world = Sdf.PrimSpec(layer, "World", Sdf.SpecifierDef, "Xform")
-            ned = prim(world, "NED", "Xform")
-            attr(ned, "xformOp:transform", names.Matrix4d, Gf.Matrix4d(*NED_TO_ENU))
-            ops(ned, ["xformOp:transform"])
-            ned.customData = {"imc": {"frame": "NED (x north, y east, z down) at the origin"}}
-            groups = {n: prim(ned, n, "Scope") for n in ("Vehicles", "Tracks")}
-            surface: dict[int, float] = {}
+        with s.Sdf.ChangeBlock():
+            ned = _world(s, layer)
+            groups = {n: s.prim(ned, n, "Scope") for n in ("Vehicles", "Tracks")}
             for i, v in enumerate(vehicles):
-                cols = v.columns
-                t = cols["timestamp"]
-                tc = ((t - t0) * rate).tolist()
-                lap(None)
-                pos = local_ned(cols, origin)
-                mats = transforms(pos, rotations(cols["phi"], cols["theta"], cols["psi"]))
-                speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
-                lap("compute")
-                surface[v.src] = float(cols["height"][0])
-                vp = prim(groups["Vehicles"], v.name, "Xform")
-                vp.customData = {
-                    "imc": {"src": v.src, "sys_name": v.label or v.name, "samples": len(v)}
-                }
-                pose = attr(vp, "xformOp:transform", names.Matrix4d)
-                ops(vp, ["xformOp:transform"])
-                depth = attr(vp, "imc:depth", names.Float, custom=True)
-                alt = attr(vp, "imc:altitude", names.Float, custom=True)
-                sog = attr(vp, "imc:speedOverGround", names.Float, custom=True)
-                st = layer.SetTimeSample
-                for path, values in (
-                    (pose.path, Vt.Matrix4dArray.FromNumpy(mats)),
-                    (depth.path, cols["depth"].tolist()),
-                    (alt.path, cols["alt"].tolist()),
-                    (sog.path, speed.tolist()),
-                ):
-                    # one Sdf call per sample, driven from C (map), not a Python loop:
-                    # usd-core's Python API has no bulk setter of time samples
-                    deque(map(st, repeat(path, len(tc)), tc, values), maxlen=0)
-                lap("samples")
-                attr(
-                    vp,
-                    "imc:timeCode",
-                    names.DoubleArray,
-                    Vt.DoubleArray.FromNumpy(np.asarray(tc)),
-                    custom=True,
-                )
-                for k in ("timestamp", *FIELDS):
-                    typ, arr = (
-                        (names.DoubleArray, Vt.DoubleArray)
-                        if k in ("timestamp", "lat", "lon")
-                        else (names.FloatArray, Vt.FloatArray)
-                    )
-                    data = np.ascontiguousarray(
-                        cols[k], dtype=np.float64 if arr is Vt.DoubleArray else np.float32
-                    )
-                    attr(vp, f"imc:EstimatedState:{k}", typ, arr.FromNumpy(data), custom=True)
-                _proxy(prim, attr, names, Vt, Gf, vp, colour(i))
-                lap("author")
-                # the track
-                counts_ = segments(t, gap)
-                tk = prim(groups["Tracks"], v.name, "BasisCurves")
-                attr(tk, "type", names.Token, "linear", uniform=True)
-                attr(tk, "curveVertexCounts", names.IntArray, Vt.IntArray(counts_))
-                pts = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(pos, dtype=np.float32))
-                attr(tk, "points", names.Point3fArray, pts)
-                attr(tk, "widths", names.FloatArray, Vt.FloatArray([0.2]))
-                tk.customData = {"imc": {"src": v.src}}
-                w = tk.attributes["widths"]
-                w.SetInfo("interpolation", "constant")
-                dc = attr(
-                    tk,
-                    "primvars:displayColor",
-                    names.Color3fArray,
-                    Vt.Vec3fArray([Gf.Vec3f(*colour(i))]),
-                )
-                dc.SetInfo("interpolation", "constant")
-                lo, hi = pos.min(axis=0), pos.max(axis=0)
-                attr(
-                    tk,
-                    "extent",
-                    names.Float3Array,
-                    Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())]),
-                )
+                _vehicle(s, groups["Vehicles"], groups["Tracks"], v, i, frame, clock)
                 counts[v.name] = len(v)
-            by_src = {v.src: (i, v) for i, v in enumerate(vehicles)}
-            plans = [p for p in mission.plans if p.src in by_src]
-            if plans:
-                pg = prim(ned, "Plans", "Scope")
-                used: set[str] = set()
-                for p in plans:
-                    i, v = by_src[p.src]
-                    name = prim_name(f"{v.name}_{p.plan_id}")
-                    while name in used:
-                        name += "_"
-                    used.add(name)
-                    wp = waypoint_ned(p, surface[p.src], origin)
-                    pp = prim(pg, name, "Xform")
-                    pp.customData = {"imc": {"src": p.src, "plan_id": p.plan_id}}
-                    pts3 = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(wp, dtype=np.float32))
-                    lo, hi = wp.min(axis=0), wp.max(axis=0)
-                    ext = Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())])
-                    colr = Vt.Vec3fArray([Gf.Vec3f(*colour(i))])
-                    ps = prim(pp, "Waypoints", "Points")
-                    attr(ps, "points", names.Point3fArray, pts3)
-                    attr(ps, "widths", names.FloatArray, Vt.FloatArray([1.0])).SetInfo(
-                        "interpolation", "constant"
-                    )
-                    attr(ps, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
-                        "interpolation", "constant"
-                    )
-                    attr(ps, "extent", names.Float3Array, ext)
-                    attr(
-                        ps,
-                        "imc:maneuverId",
-                        names.StringArray,
-                        Vt.StringArray([w.maneuver_id for w in p.waypoints]),
-                        custom=True,
-                    )
-                    attr(
-                        ps,
-                        "imc:maneuver",
-                        names.StringArray,
-                        Vt.StringArray([w.maneuver for w in p.waypoints]),
-                        custom=True,
-                    )
-                    pc = prim(pp, "Path", "BasisCurves")
-                    attr(pc, "type", names.Token, "linear", uniform=True)
-                    attr(pc, "curveVertexCounts", names.IntArray, Vt.IntArray([len(p.waypoints)]))
-                    attr(pc, "points", names.Point3fArray, pts3)
-                    attr(pc, "widths", names.FloatArray, Vt.FloatArray([0.1])).SetInfo(
-                        "interpolation", "constant"
-                    )
-                    attr(pc, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
-                        "interpolation", "constant"
-                    )
-                    attr(pc, "extent", names.Float3Array, ext)
-            root = layer.pseudoRoot
-            root.SetInfo("upAxis", "Z")
-            root.SetInfo("metersPerUnit", 1.0)
-            layer.timeCodesPerSecond = rate
-            layer.framesPerSecond = rate
-            layer.startTimeCode = 0.0
-            layer.endTimeCode = end
-            layer.customLayerData = {
-                "imc": {
-                    "t0": t0,
-                    "rate": rate,
-                    "origin": {
-                        "lat": math.degrees(origin.lat),
-                        "lon": math.degrees(origin.lon),
-                        "height": origin.height,
-                    },
-                    "logs": Vt.StringArray(mission.logs),
-                    "gap": gap,
-                }
-            }
-        lap(None)
+            plans = _plans_prims(s, ned, mission, vehicles, frame)
+            _stage_metadata(s, layer, mission, frame, end)
+        clock.lap(None)
         if not layer.Save():
             raise lib.LogCommandError(f"{out}: cannot write it")
         del layer
-        lap("save")
+        clock.lap("save")
         if timings is not None:
-            timings.update(clock)
-            timings.update({f"{k} cpu": v for k, v in cpu.items()})
+            timings.update(clock.timings())
         os.replace(tmp, out)
     finally:
         if tmp.exists():
             tmp.unlink()
+    return _info(out, counts, frame, end, plans)
+
+
+def _info(out: Path, counts: dict[str, int], frame: _Frame, end: float, plans: int) -> StageInfo:
+    o = frame.origin
     return StageInfo(
         out,
         counts,
-        rate,
-        t0,
+        frame.rate,
+        frame.t0,
         end,
-        (math.degrees(origin.lat), math.degrees(origin.lon), origin.height),
-        len(plans),
+        (math.degrees(o.lat), math.degrees(o.lon), o.height),
+        plans,
     )
+
+
+def _new_layer(s: _Specs, out: Path, tmp: Path) -> Any:
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        layer = s.Sdf.Layer.CreateNew(str(tmp))
+    except (OSError, RuntimeError) as e:  # Tf.ErrorException is a RuntimeError
+        raise lib.LogCommandError(f"{out}: cannot write it ({str(e).strip()[:200]})") from None
+    if layer is None:
+        raise lib.LogCommandError(f"{out}: cannot write it")
+    return layer
+
+
+def _world(s: _Specs, layer: Any) -> Any:
+    """``/World`` (the default prim) and ``/World/NED``, which it returns."""
+    layer.defaultPrim = "World"
+    world = s.Sdf.PrimSpec(layer, "World", s.Sdf.SpecifierDef, "Xform")
+    ned = s.prim(world, "NED", "Xform")
+    s.attr(ned, "xformOp:transform", s.names.Matrix4d, s.Gf.Matrix4d(*NED_TO_ENU))
+    s.ops(ned, ["xformOp:transform"])
+    ned.customData = {"imc": {"frame": "NED (x north, y east, z down) at the origin"}}
+    return ned
+
+
+def _vehicle(
+    s: _Specs, vehicles: Any, tracks: Any, v: Vehicle, i: int, frame: _Frame, clock: _Clock
+) -> None:
+    """The vehicle's prim under ``vehicles`` (its time samples, raw arrays and proxy)
+    and its track under ``tracks``; ``i`` picks its colour."""
+    np = _np()
+    Gf, Vt, names = s.Gf, s.Vt, s.names
+    prim, attr = s.prim, s.attr
+    layer = vehicles.layer
+    cols = v.columns
+    t = cols["timestamp"]
+    tc = ((t - frame.t0) * frame.rate).tolist()
+    clock.lap(None)
+    pos = local_ned(cols, frame.origin)
+    mats = transforms(pos, rotations(cols["phi"], cols["theta"], cols["psi"]))
+    speed = np.sqrt(cols["u"] ** 2 + cols["v"] ** 2 + cols["w"] ** 2)
+    clock.lap("compute")
+    vp = prim(vehicles, v.name, "Xform")
+    vp.customData = {"imc": {"src": v.src, "sys_name": v.label or v.name, "samples": len(v)}}
+    pose = attr(vp, "xformOp:transform", names.Matrix4d)
+    s.ops(vp, ["xformOp:transform"])
+    depth = attr(vp, "imc:depth", names.Float, custom=True)
+    alt = attr(vp, "imc:altitude", names.Float, custom=True)
+    sog = attr(vp, "imc:speedOverGround", names.Float, custom=True)
+    st = layer.SetTimeSample
+    for path, values in (
+        (pose.path, Vt.Matrix4dArray.FromNumpy(mats)),
+        (depth.path, cols["depth"].tolist()),
+        (alt.path, cols["alt"].tolist()),
+        (sog.path, speed.tolist()),
+    ):
+        # one Sdf call per sample, driven from C (map), not a Python loop:
+        # usd-core's Python API has no bulk setter of time samples
+        deque(map(st, repeat(path, len(tc)), tc, values), maxlen=0)
+    clock.lap("samples")
+    attr(
+        vp,
+        "imc:timeCode",
+        names.DoubleArray,
+        Vt.DoubleArray.FromNumpy(np.asarray(tc)),
+        custom=True,
+    )
+    for k in ("timestamp", *FIELDS):
+        typ, arr = (
+            (names.DoubleArray, Vt.DoubleArray)
+            if k in ("timestamp", "lat", "lon")
+            else (names.FloatArray, Vt.FloatArray)
+        )
+        data = np.ascontiguousarray(
+            cols[k], dtype=np.float64 if arr is Vt.DoubleArray else np.float32
+        )
+        attr(vp, f"imc:EstimatedState:{k}", typ, arr.FromNumpy(data), custom=True)
+    _proxy(prim, attr, names, Vt, Gf, vp, colour(i))
+    clock.lap("author")
+    # the track
+    counts_ = segments(t, frame.gap)
+    tk = prim(tracks, v.name, "BasisCurves")
+    attr(tk, "type", names.Token, "linear", uniform=True)
+    attr(tk, "curveVertexCounts", names.IntArray, Vt.IntArray(counts_))
+    pts = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(pos, dtype=np.float32))
+    attr(tk, "points", names.Point3fArray, pts)
+    attr(tk, "widths", names.FloatArray, Vt.FloatArray([0.2]))
+    tk.customData = {"imc": {"src": v.src}}
+    w = tk.attributes["widths"]
+    w.SetInfo("interpolation", "constant")
+    dc = attr(
+        tk,
+        "primvars:displayColor",
+        names.Color3fArray,
+        Vt.Vec3fArray([Gf.Vec3f(*colour(i))]),
+    )
+    dc.SetInfo("interpolation", "constant")
+    lo, hi = pos.min(axis=0), pos.max(axis=0)
+    attr(
+        tk,
+        "extent",
+        names.Float3Array,
+        Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())]),
+    )
+
+
+def _plans_prims(
+    s: _Specs, ned: Any, mission: Mission, vehicles: Sequence[Vehicle], frame: _Frame
+) -> int:
+    """``Plans`` under ``ned`` (when a vehicle executed one): how many plans."""
+    np = _np()
+    Gf, Vt, names = s.Gf, s.Vt, s.names
+    prim, attr = s.prim, s.attr
+    by_src = {v.src: (i, v) for i, v in enumerate(vehicles)}
+    plans = [p for p in mission.plans if p.src in by_src]
+    if not plans:
+        return 0
+    pg = prim(ned, "Plans", "Scope")
+    used: set[str] = set()
+    for p in plans:
+        i, v = by_src[p.src]
+        name = prim_name(f"{v.name}_{p.plan_id}")
+        while name in used:
+            name += "_"
+        used.add(name)
+        wp = waypoint_ned(p, float(v.columns["height"][0]), frame.origin)
+        pp = prim(pg, name, "Xform")
+        pp.customData = {"imc": {"src": p.src, "plan_id": p.plan_id}}
+        pts3 = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(wp, dtype=np.float32))
+        lo, hi = wp.min(axis=0), wp.max(axis=0)
+        ext = Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())])
+        colr = Vt.Vec3fArray([Gf.Vec3f(*colour(i))])
+        ps = prim(pp, "Waypoints", "Points")
+        attr(ps, "points", names.Point3fArray, pts3)
+        attr(ps, "widths", names.FloatArray, Vt.FloatArray([1.0])).SetInfo(
+            "interpolation", "constant"
+        )
+        attr(ps, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
+            "interpolation", "constant"
+        )
+        attr(ps, "extent", names.Float3Array, ext)
+        attr(
+            ps,
+            "imc:maneuverId",
+            names.StringArray,
+            Vt.StringArray([w.maneuver_id for w in p.waypoints]),
+            custom=True,
+        )
+        attr(
+            ps,
+            "imc:maneuver",
+            names.StringArray,
+            Vt.StringArray([w.maneuver for w in p.waypoints]),
+            custom=True,
+        )
+        pc = prim(pp, "Path", "BasisCurves")
+        attr(pc, "type", names.Token, "linear", uniform=True)
+        attr(pc, "curveVertexCounts", names.IntArray, Vt.IntArray([len(p.waypoints)]))
+        attr(pc, "points", names.Point3fArray, pts3)
+        attr(pc, "widths", names.FloatArray, Vt.FloatArray([0.1])).SetInfo(
+            "interpolation", "constant"
+        )
+        attr(pc, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
+            "interpolation", "constant"
+        )
+        attr(pc, "extent", names.Float3Array, ext)
+    return len(plans)
+
+
+def _time_metadata(layer: Any, frame: _Frame, end: float) -> None:
+    layer.timeCodesPerSecond = frame.rate
+    layer.framesPerSecond = frame.rate
+    layer.startTimeCode = 0.0
+    layer.endTimeCode = end
+
+
+def _stage_metadata(s: _Specs, layer: Any, mission: Mission, frame: _Frame, end: float) -> None:
+    root = layer.pseudoRoot
+    root.SetInfo("upAxis", "Z")
+    root.SetInfo("metersPerUnit", 1.0)
+    _time_metadata(layer, frame, end)
+    o = frame.origin
+    layer.customLayerData = {
+        "imc": {
+            "t0": frame.t0,
+            "rate": frame.rate,
+            "origin": {
+                "lat": math.degrees(o.lat),
+                "lon": math.degrees(o.lon),
+                "height": o.height,
+            },
+            "logs": s.Vt.StringArray(mission.logs),
+            "gap": frame.gap,
+        }
+    }
+
+
+# -- the package: a layer per vehicle, written in parallel -----------------------------------------
+
+#: the root layer's name in a .usdz package, and the folder of the vehicles' layers
+PACKAGE_ROOT = "root.usda"
+PACKAGE_VEHICLES = "vehicles"
+
+
+def deal(sizes: Sequence[int], jobs: int) -> list[list[int]]:
+    """The indexes of ``sizes`` dealt to at most ``jobs`` bins, longest first, each to
+    the bin with the least so far (no empty bin)."""
+    bins: list[list[int]] = [[] for _ in range(max(1, min(jobs, len(sizes))))]
+    load = [0] * len(bins)
+    for i in sorted(range(len(sizes)), key=lambda k: (-sizes[k], k)):
+        b = load.index(min(load))
+        bins[b].append(i)
+        load[b] += sizes[i]
+    return bins
+
+
+def _vehicle_layers(
+    vehicles: Sequence[Vehicle], which: Sequence[int], frame: _Frame, end: float, folder: Path
+) -> dict[str, float]:
+    """The layers of the vehicles ``which`` (indexes into ``vehicles``), one a vehicle,
+    ``folder/<name>.usdc``: its prims under ``over`` specs of /World/NED/Vehicles and
+    /World/NED/Tracks, and the root's time codes per second (a sublayer's own rate would
+    scale its times). The phases' timings."""
+    clock = _Clock(("compute", "samples", "author", "save"))
+    s = _Specs()
+    for i in which:
+        v = vehicles[i]
+        path = folder / f"{v.name}.usdc"
+        layer = s.Sdf.Layer.CreateNew(str(path))
+        if layer is None:
+            raise lib.LogCommandError(f"{path}: cannot write it")
+        with s.Sdf.ChangeBlock():
+            world = s.Sdf.PrimSpec(layer, "World", s.Sdf.SpecifierOver)
+            ned = s.prim(world, "NED", "", over=True)
+            groups = [s.prim(ned, n, "", over=True) for n in ("Vehicles", "Tracks")]
+            _vehicle(s, groups[0], groups[1], v, i, frame, clock)
+            _time_metadata(layer, frame, end)
+        clock.lap(None)
+        if not layer.Save():
+            raise lib.LogCommandError(f"{path}: cannot write it")
+        del layer
+        clock.lap("save")
+    return clock.timings()
+
+
+def _run_jobs(
+    vehicles: Sequence[Vehicle], bins: list[list[int]], frame: _Frame, end: float, folder: Path
+) -> list[dict[str, float]]:
+    """The bins' layers written by a forked process each (by this process for one bin):
+    the timings of each. A process that fails or is killed: LogCommandError naming its
+    vehicles, the others stopped at once."""
+    if len(bins) == 1:
+        try:
+            return [_vehicle_layers(vehicles, bins[0], frame, end, folder)]
+        except Exception as e:  # noqa: BLE001 - what a forked worker would report
+            raise lib.LogCommandError(_failed(vehicles, bins[0], _why(e))) from None
+    import json
+    import selectors
+    import signal
+
+    children: dict[int, tuple[int, list[int]]] = {}
+    results: list[dict[str, float]] = []
+    try:
+        for b in bins:
+            r, w = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # the worker: it never returns into the caller's code
+                code = 1
+                try:
+                    os.close(r)
+                    try:
+                        msg: dict[str, Any] = {
+                            "timings": _vehicle_layers(vehicles, b, frame, end, folder)
+                        }
+                        code = 0
+                    except BaseException as e:  # noqa: BLE001 - Ctrl-C too: reported, exit 1
+                        msg = {"error": _why(e)}
+                    os.write(w, json.dumps(msg).encode())
+                finally:
+                    os._exit(code)
+            os.close(w)
+            children[pid] = (r, b)
+        sel = selectors.DefaultSelector()
+        data: dict[int, list[bytes]] = {}
+        for pid, (r, _) in children.items():
+            sel.register(r, selectors.EVENT_READ, pid)
+            data[pid] = []
+        while children:
+            for key, _ in sel.select():
+                pid = key.data
+                r, b = children[pid]
+                chunk = os.read(r, 65536)
+                if chunk:
+                    data[pid].append(chunk)
+                    continue
+                sel.unregister(r)  # EOF: the worker is done
+                os.close(r)
+                _, status = os.waitpid(pid, 0)
+                del children[pid]
+                try:
+                    msg = json.loads(b"".join(data[pid]) or b"{}")
+                except ValueError:
+                    msg = {}
+                if status == 0 and "timings" in msg:
+                    results.append(msg["timings"])
+                    continue
+                if "error" in msg:
+                    why = str(msg["error"])
+                elif os.WIFSIGNALED(status):
+                    why = f"ended by signal {os.WTERMSIG(status)}"
+                else:
+                    why = f"exit status {os.waitstatus_to_exitcode(status)}"
+                sel.close()
+                raise lib.LogCommandError(_failed(vehicles, b, why))
+    finally:
+        for pid, (r, _) in children.items():  # left by an error or Ctrl-C: stopped
+            os.close(r)
+            try:
+                os.kill(pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+            os.waitpid(pid, 0)
+    return results
+
+
+def _why(e: BaseException) -> str:
+    text = str(e).strip()
+    if not isinstance(e, lib.LogCommandError):
+        text = f"{type(e).__name__}: {text}" if text else type(e).__name__
+    return text[:500]
+
+
+def _failed(vehicles: Sequence[Vehicle], which: Sequence[int], why: str) -> str:
+    names = ", ".join(vehicles[i].name for i in which)
+    return f"the worker writing the layer(s) of {names} failed: {why}"
+
+
+def _write_package(
+    mission: Mission,
+    vehicles: list[Vehicle],
+    frame: _Frame,
+    end: float,
+    out: Path,
+    timings: dict[str, float] | None,
+    jobs: int | None,
+) -> StageInfo:
+    """The stage as a .usdz package (uncompressed zip, the root layer first): the root
+    layer (the stage's metadata, /World, /World/NED, empty Vehicles and Tracks scopes
+    whose ``primOrder`` keeps the vehicles' order, the plans) with the vehicles' layers
+    as its subLayers, those written in parallel by ``jobs`` processes (vehicles dealt
+    longest first). The layers are written to a temporary folder beside ``out`` that
+    goes away whatever happens; ``out`` appears only once complete."""
+    import shutil
+    import tempfile
+    import time
+
+    s = _Specs()
+    jobs = jobs or os.cpu_count() or 1
+    bins = deal([len(v) for v in vehicles], jobs)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmpdir = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    except OSError as e:
+        raise lib.LogCommandError(f"{out}: cannot write it ({e.strerror})") from None
+    try:
+        folder = tmpdir / PACKAGE_VEHICLES
+        folder.mkdir()
+        wall, cpu0, child0 = time.perf_counter(), time.process_time(), os.times()
+        parts = _run_jobs(vehicles, bins, frame, end, folder)
+        child1 = os.times()
+        workers_wall = time.perf_counter() - wall
+        workers_cpu = (
+            time.process_time()
+            - cpu0
+            + child1.children_user
+            + child1.children_system
+            - child0.children_user
+            - child0.children_system
+        )
+        clock = _Clock(("package",))
+        root = _new_layer(s, out, tmpdir / PACKAGE_ROOT)
+        with s.Sdf.ChangeBlock():
+            ned = _world(s, root)
+            for n in ("Vehicles", "Tracks"):
+                g = s.prim(ned, n, "Scope")
+                g.nameChildrenOrder = [v.name for v in vehicles]
+            plans = _plans_prims(s, ned, mission, vehicles, frame)
+            _stage_metadata(s, root, mission, frame, end)
+            root.subLayerPaths[:] = [f"{PACKAGE_VEHICLES}/{v.name}.usdc" for v in vehicles]
+        if not root.Save():
+            raise lib.LogCommandError(f"{out}: cannot write it")
+        del root
+        zipped = tmpdir / f"package{out.suffix}"
+        z = s.Sdf.ZipFileWriter.CreateNew(str(zipped))
+        z.AddFile(str(tmpdir / PACKAGE_ROOT), PACKAGE_ROOT)
+        for v in vehicles:
+            name = f"{PACKAGE_VEHICLES}/{v.name}.usdc"
+            z.AddFile(str(tmpdir / name), name)
+        if not z.Save():
+            raise lib.LogCommandError(f"{out}: cannot write it")
+        del z
+        os.replace(zipped, out)
+        clock.lap("package")
+    except RuntimeError as e:  # Tf.ErrorException
+        raise lib.LogCommandError(f"{out}: cannot write it ({str(e).strip()[:300]})") from None
+    finally:
+        shutil.rmtree(tmpdir, ignore_errors=True)
+    if timings is not None:
+        for k in ("compute", "samples", "author", "save"):
+            for c in ("", " cpu"):
+                timings[k + c] = sum(p[k + c] for p in parts)
+        timings.update({"workers": workers_wall, "workers cpu": workers_cpu})
+        timings.update(clock.timings())
+    return _info(out, {v.name: len(v) for v in vehicles}, frame, end, plans)
 
 
 def _proxy(

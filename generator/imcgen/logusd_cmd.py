@@ -1,17 +1,20 @@
 """`imcgen log usd` and `imcgen log plot`: the thin layer over ``logusd`` and ``logplot``.
 
-imcgen log usd LOG... -o mission.usda|.usdc|.usd [--rate R] [--origin LAT,LON,H] [--gap S]
+imcgen log usd LOG... -o mission.usda|.usdc|.usd|.usdz [--rate R] [--origin LAT,LON,H] [--gap S]
+                [--jobs N]
 imcgen log plot LOG... -o tracks.png|.svg [--origin LAT,LON,H] [--gap S]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from . import log as lib
 from . import logusd
 
 
@@ -19,12 +22,25 @@ def add_arguments(sub: Any, common: Callable[..., None]) -> None:
     q = sub.add_parser("usd", help="the vehicles as a time-sampled OpenUSD stage (usd-core)")
     common(q, many=True)
     q.add_argument(
-        "--out", "-o", type=Path, required=True, help="the stage: .usda, .usdc or .usd (crate)"
+        "--out",
+        "-o",
+        type=Path,
+        required=True,
+        help="the stage: .usda, .usdc or .usd (crate), one layer written by one process; "
+        ".usdz, a package of a root layer and a crate layer per vehicle, written in parallel",
     )
     q.add_argument(
         "--rate",
         type=float,
         help="time codes per second (default: that of the densest EstimatedState stream)",
+    )
+    q.add_argument(
+        "--jobs",
+        "-j",
+        type=int,
+        metavar="N",
+        help="for .usdz: the processes writing the vehicles' layers, at most one a vehicle "
+        f"(default: one a core, {os.cpu_count() or 1} here); .usda/.usdc/.usd take 1 only",
     )
     _frame(q)
     q = sub.add_parser("plot", help="a map of the tracks and depth over time (matplotlib)")
@@ -50,11 +66,21 @@ def _frame(q: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     origin = logusd.Origin.parse(args.origin) if args.origin else None
+    if args.log_command == "usd":
+        if args.jobs is not None and args.jobs < 1:
+            raise lib.LogCommandError(f"--jobs {args.jobs}: expected at least 1")
+        if args.jobs not in (None, 1) and not args.out.name.endswith(".usdz"):
+            raise lib.LogCommandError(
+                f"--jobs {args.jobs}: only a .usdz stage is written in parallel "
+                f"({args.out.name} is one layer, written by one process)"
+            )
     mission = logusd.read_mission(args.logs, args.spec)
     for w in mission.warnings:
         print(f"imcgen log: warning: {w}", file=sys.stderr)
     if args.log_command == "usd":
-        info = logusd.write_stage(mission, args.out, rate=args.rate, origin=origin, gap=args.gap)
+        info = logusd.write_stage(
+            mission, args.out, rate=args.rate, origin=origin, gap=args.gap, jobs=args.jobs
+        )
         total = sum(info.vehicles.values())
         print(
             f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
