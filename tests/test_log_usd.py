@@ -268,10 +268,29 @@ def gaps(samples: list[dict[str, float]], gap: float) -> list[int]:
 # -- the genuine logs ------------------------------------------------------------------------------
 
 
-def test_genuine_logs(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
-    out = tmp_path / "mission.usdc"
-    r = run(env, "usd", str(ROWS), str(IDLE), "-o", str(out), "--gap", "0.052")
+def no_temp_files(folder: Path) -> None:
+    """Nothing left of a writer's temporary layers, folders or packages."""
+    left = [p.name for p in folder.iterdir() if p.name.startswith(".") or ".tmp" in p.name]
+    assert left == []
+
+
+#: the serial writer (one layer) and the parallel one (.usdz: -j 1 writes the vehicles'
+#: layers in the command's own process, -j 2 in two forked workers)
+WRITERS = [
+    pytest.param(".usdc", [], id="usdc"),
+    pytest.param(".usdz", ["-j", "1"], id="usdz-j1"),
+    pytest.param(".usdz", ["-j", "2"], id="usdz-j2"),
+]
+
+
+@pytest.mark.parametrize(("suffix", "jobs"), WRITERS)
+def test_genuine_logs(
+    env: dict[str, str], pkg: Any, tmp_path: Path, suffix: str, jobs: list[str]
+) -> None:
+    out = tmp_path / f"mission{suffix}"
+    r = run(env, "usd", str(ROWS), str(IDLE), "-o", str(out), "--gap", "0.052", *jobs)
     assert r.returncode == 0, r.stderr
+    no_temp_files(tmp_path)
     stage = Usd.Stage.Open(str(out))
     assert UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.z
     assert UsdGeom.GetStageMetersPerUnit(stage) == 1.0
@@ -310,8 +329,8 @@ def test_genuine_logs(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     assert len(pts.GetPointsAttr().Get()) == 12
     assert list(pts.GetPrim().GetAttribute("imc:maneuver").Get())[:2] == ["Goto", "YoYo"]
     # the default gap (30 s) keeps one curve; a .usda stage too
-    out2 = tmp_path / "mission.usda"
-    r = run(env, "usd", str(LOGS), "-o", str(out2))
+    out2 = tmp_path / ("mission.usda" if suffix == ".usdc" else "mission2.usdz")
+    r = run(env, "usd", str(LOGS), "-o", str(out2), *jobs)
     assert r.returncode == 0, r.stderr
     st2 = Usd.Stage.Open(str(out2))
     c2 = UsdGeom.BasisCurves(st2.GetPrimAtPath("/World/NED/Tracks/lauv_xplore_1"))
@@ -378,12 +397,14 @@ def make_fleet(pkg: Any, folder: Path, far: bool = True) -> None:
         w.write_all(msgs)
 
 
-def test_fleet(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+@pytest.mark.parametrize(("suffix", "jobs"), WRITERS)
+def test_fleet(env: dict[str, str], pkg: Any, tmp_path: Path, suffix: str, jobs: list[str]) -> None:
     log = tmp_path / "fleet"
     make_fleet(pkg, log)
-    out = tmp_path / "fleet.usd"
-    r = run(env, "usd", str(log), "-o", str(out), "--rate", "10")
+    out = tmp_path / ("fleet.usd" if suffix == ".usdc" else "fleet.usdz")
+    r = run(env, "usd", str(log), "-o", str(out), "--rate", "10", *jobs)
     assert r.returncode == 0, r.stderr
+    no_temp_files(tmp_path)
     stage = Usd.Stage.Open(str(out))
     assert UsdGeom.GetStageUpAxis(stage) == "Z" and stage.GetTimeCodesPerSecond() == 10
     samples = samples_of(pkg, log)
@@ -408,9 +429,9 @@ def test_fleet(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     assert steps[249] < 3.0 and steps.max() < 5.0, steps[245:255]
     # an origin given: the first sample of vehicle 0x12 (Sydney) at the origin
     s = samples[0x12][0]
-    out2 = tmp_path / "sydney.usda"
+    out2 = tmp_path / ("sydney.usda" if suffix == ".usdc" else "sydney.usdz")
     origin = f"{math.degrees(s['lat'])!r},{math.degrees(s['lon'])!r},{s['height']!r}"
-    r = run(env, "usd", str(log), "-o", str(out2), f"--origin={origin}", "--rate", "10")
+    r = run(env, "usd", str(log), "-o", str(out2), f"--origin={origin}", "--rate", "10", *jobs)
     assert r.returncode == 0, r.stderr
     st2 = Usd.Stage.Open(str(out2))
     prim = st2.GetPrimAtPath("/World/NED/Vehicles/auv_1_2")
@@ -468,3 +489,190 @@ def test_no_estimated_state_and_bad_input(env: dict[str, str], pkg: Any, tmp_pat
         )
         assert r.returncode == 1, r.stderr
         assert hint in r.stderr and "Traceback" not in r.stderr
+
+
+# -- the .usdz package: the vehicles' layers written in parallel -----------------------------------
+
+
+def flat(path: Path) -> str:
+    """The composed stage as one layer's text, without what composing adds: Flatten's
+    ``doc`` and the root layer's order of the vehicles (``primOrder``, which the single
+    layer has by writing them in that order)."""
+    layer = Usd.Stage.Open(str(path)).Flatten()
+    layer.documentation = ""
+    for group in ("Vehicles", "Tracks"):
+        spec = layer.GetPrimAtPath(f"/World/NED/{group}")
+        if spec:
+            spec.ClearInfo("primOrder")
+    return str(layer.ExportToString())
+
+
+def test_usdz_equals_usdc(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    """The package's composed stage is the single layer's, spec for spec and sample for
+    sample, with one job and two; the package is a usdz: stored (no compression), the
+    root layer first, every file's data on a 64-byte boundary."""
+    import zipfile
+
+    log = tmp_path / "fleet"
+    make_fleet(pkg, log)
+    for name, logs, more in (
+        ("fleet", [str(log)], ["--rate", "10"]),
+        ("genuine", [str(ROWS), str(IDLE)], ["--gap", "0.052"]),
+    ):
+        one = tmp_path / f"{name}.usdc"
+        r = run(env, "usd", *logs, "-o", str(one), *more)
+        assert r.returncode == 0, r.stderr
+        want = flat(one)
+        single = Usd.Stage.Open(str(one))
+        vehicles = [p.GetName() for p in single.GetPrimAtPath("/World/NED/Vehicles").GetChildren()]
+        assert len(vehicles) == (3 if name == "fleet" else 1)
+        for jobs in ("1", "2"):
+            out = tmp_path / f"{name}-{jobs}.usdz"
+            r = run(env, "usd", *logs, "-o", str(out), "-j", jobs, *more)
+            assert r.returncode == 0, r.stderr
+            got = flat(out)
+            assert got == want, (name, jobs)
+            with zipfile.ZipFile(out) as z:
+                infos = z.infolist()
+                data = out.read_bytes()
+            assert [i.filename for i in infos] == ["root.usda"] + [
+                f"vehicles/{v}.usdc" for v in vehicles
+            ]
+            for i in infos:
+                assert i.compress_type == zipfile.ZIP_STORED
+                # the local header: 30 bytes, the name, the extra field, then the data
+                h = i.header_offset
+                n, m = (int.from_bytes(data[h + k : h + k + 2], "little") for k in (26, 28))
+                assert (h + 30 + n + m) % 64 == 0, i.filename
+            # the root layer holds the stage; the vehicles' layers only their prims
+            stage = Usd.Stage.Open(str(out))
+            root = stage.GetRootLayer()
+            assert [str(p) for p in root.subLayerPaths] == [f"vehicles/{v}.usdc" for v in vehicles]
+            assert not root.GetPrimAtPath(f"/World/NED/Vehicles/{vehicles[0]}")
+        no_temp_files(tmp_path)
+
+
+def arrays_mission(vehicles: int = 3, k: int = 200) -> Any:
+    from imcgen import logusd
+
+    rnd = np.random.default_rng(5)
+    out = []
+    for i in range(vehicles):
+        cols = {f: rnd.normal(0, 0.5, k) for f in logusd.FIELDS}
+        cols["timestamp"] = 1.8e9 + i * 0.01 + np.arange(k) * 0.05
+        cols["lat"] = np.full(k, math.radians(41.18 + 0.001 * i))
+        cols["lon"] = np.full(k, math.radians(-8.7))
+        out.append(logusd.Vehicle(0x20 + i, f"v{i}", cols))
+    return logusd.Mission(out, logs=["arrays"])
+
+
+def test_usdz_timings_and_deal(tmp_path: Path) -> None:
+    """The package's timings (the workers' phases summed, the workers' wall clock and
+    CPU, the packaging), and the vehicles dealt longest first to the emptiest job."""
+    from imcgen import logusd
+
+    assert logusd.deal([5, 50, 20, 30, 10], 2) == [[1, 4], [3, 2, 0]]
+    assert logusd.deal([5, 50], 4) == [[1], [0]]
+    assert logusd.deal([7], 1) == [[0]]
+    timings: dict[str, float] = {}
+    out = tmp_path / "arrays.usdz"
+    info = logusd.write_stage(arrays_mission(), out, rate=20.0, timings=timings, jobs=2)
+    assert info.vehicles == {"v0": 200, "v1": 200, "v2": 200}
+    phases = ("compute", "samples", "author", "save", "workers", "package")
+    assert set(timings) == {f"{p}{c}" for p in phases for c in ("", " cpu")}
+    assert timings["samples"] > 0 and timings["workers cpu"] > timings["samples cpu"] / 2
+    stage = Usd.Stage.Open(str(out))
+    assert [p.GetName() for p in stage.GetPrimAtPath("/World/NED/Vehicles").GetChildren()] == [
+        "v0",
+        "v1",
+        "v2",
+    ]
+    assert (
+        stage.GetPrimAtPath("/World/NED/Vehicles/v2").GetAttribute("imc:depth").GetNumTimeSamples()
+        == 200
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["arrays.usdz"]
+    with pytest.raises(logusd.lib.LogCommandError, match="--jobs 0"):
+        logusd.write_stage(arrays_mission(), tmp_path / "x.usdz", jobs=0)
+
+
+@pytest.mark.parametrize("how", ["error", "killed", "interrupted", "in-process"])
+def test_usdz_worker_fails(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how: str) -> None:
+    """A worker that fails (an error, a signal, a Ctrl-C of its own) or, with one job,
+    the vehicles' writer in this process: one clear LogCommandError naming the
+    vehicles, no stage and nothing of the temporary layers left."""
+    import signal
+
+    from imcgen import logusd
+
+    real = logusd._vehicle
+
+    def failing(s: Any, vehicles: Any, tracks: Any, v: Any, *rest: Any) -> None:
+        if v.name == "v1":
+            if how == "killed":
+                os.kill(os.getpid(), signal.SIGKILL)
+            if how == "interrupted":
+                raise KeyboardInterrupt
+            raise ValueError("an injected fault")
+        real(s, vehicles, tracks, v, *rest)
+
+    monkeypatch.setattr(logusd, "_vehicle", failing)
+    out = tmp_path / "out" / "broken.usdz"
+    jobs = 1 if how == "in-process" else 2
+    with pytest.raises(logusd.lib.LogCommandError) as e:
+        logusd.write_stage(arrays_mission(), out, rate=20.0, jobs=jobs)
+    text = str(e.value)
+    assert "the worker writing the layer(s) of " in text and "v1" in text, text
+    want = {
+        "error": "ValueError: an injected fault",
+        "killed": "ended by signal 9",
+        "interrupted": "KeyboardInterrupt",
+        "in-process": "ValueError: an injected fault",
+    }[how]
+    assert text.endswith(want), text
+    assert list(out.parent.iterdir()) == []
+
+
+def test_usdz_ctrl_c(tmp_path: Path) -> None:
+    """Ctrl-C (SIGINT to the process group) while the workers write: the command stops,
+    its workers with it, and leaves no stage and no temporary layers."""
+    import signal
+    import time
+
+    folder = tmp_path / "out"
+    folder.mkdir()
+    marks = tmp_path / "marks"
+    marks.mkdir()
+    code = f"""
+import sys, time
+from pathlib import Path
+sys.path.insert(0, {str(ROOT / "generator")!r})
+sys.path.insert(0, {str(ROOT / "tests")!r})
+from imcgen import logusd
+from test_log_usd import arrays_mission
+real = logusd._vehicle
+def slow(s, vehicles, tracks, v, *rest):
+    real(s, vehicles, tracks, v, *rest)
+    (Path({str(marks)!r}) / v.name).touch()
+    time.sleep(120)
+logusd._vehicle = slow
+logusd.write_stage(arrays_mission(2), Path({str(folder / "m.usdz")!r}), rate=20.0, jobs=2)
+"""
+    p = subprocess.Popen(
+        [sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE
+    )
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(marks.iterdir())) < 2:
+            assert p.poll() is None, p.stderr.read() if p.stderr else ""
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+        assert [q.name for q in folder.iterdir()] != []  # the workers' temporary folder
+        os.killpg(p.pid, signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    assert p.returncode != 0 and b"KeyboardInterrupt" in err
+    assert list(folder.iterdir()) == []
