@@ -25,7 +25,7 @@ np = pytest.importorskip("numpy")
 Usd = pytest.importorskip("pxr.Usd")
 import itertools
 
-from pxr import UsdGeom
+from pxr import Sdf, UsdGeom
 
 LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
 IDLE = LOGS / "082353"
@@ -534,7 +534,15 @@ def test_usdz_equals_usdc(env: dict[str, str], pkg: Any, tmp_path: Path) -> None
             assert got == want, (name, jobs)
             with zipfile.ZipFile(out) as z:
                 infos = z.infolist()
+                assert z.testzip() is None  # every CRC-32 right
                 data = out.read_bytes()
+            # usd-core's own reader of packages finds the same files, aligned, stored
+            pkg_zip = Sdf.ZipFile.Open(str(out))
+            assert list(pkg_zip.GetFileNames()) == [i.filename for i in infos]
+            for i in infos:
+                fi = pkg_zip.GetFileInfo(i.filename)
+                assert fi.dataOffset % 64 == 0 and fi.compressionMethod == 0
+                assert fi.size == fi.uncompressedSize == i.file_size and fi.crc == i.CRC
             assert [i.filename for i in infos] == ["root.usda"] + [
                 f"vehicles/{v}.usdc" for v in vehicles
             ]

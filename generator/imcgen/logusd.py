@@ -995,6 +995,86 @@ def _failed(vehicles: Sequence[Vehicle], which: Sequence[int], why: str) -> str:
     return f"the worker writing the layer(s) of {names} failed: {why}"
 
 
+def zip_stored(dest: Path, files: Sequence[tuple[Path, str]]) -> None:
+    """A zip of ``files`` ((path, name in the archive), in that order) as a usdz package
+    wants it: stored (no compression), each file's data on a 64-byte boundary (padded
+    by the local header's extra field). The data is copied by the kernel
+    (``os.copy_file_range``) and checksummed once; what ``Sdf.ZipFileWriter`` does in
+    about 4 ms a MB, this does in under 1. No zip64: past 4 GiB, LogCommandError."""
+    import struct
+    import time
+    import zlib
+
+    now = time.localtime()
+    dos_time = (now.tm_hour << 11) | (now.tm_min << 5) | (now.tm_sec // 2)
+    dos_date = ((now.tm_year - 1980) << 9) | (now.tm_mon << 5) | now.tm_mday
+    central = []
+    with open(dest, "wb") as z:
+        for path, name in files:
+            raw = name.encode("ascii")
+            with open(path, "rb") as src:
+                size = os.fstat(src.fileno()).st_size
+                offset = z.tell()
+                pad = -(offset + 30 + len(raw)) % 64
+                if 0 < pad < 4:  # an extra field is at least its 4-byte header
+                    pad += 64
+                if offset + 30 + len(raw) + pad + size >= 1 << 32:
+                    raise lib.LogCommandError(
+                        f"{dest.name}: over 4 GiB, more than a zip without zip64 holds "
+                        "(write a .usdc stage)"
+                    )
+                crc = 0
+                while chunk := src.read(1 << 24):
+                    crc = zlib.crc32(chunk, crc)
+                extra = struct.pack("<HH", 0x1986, pad - 4) + bytes(pad - 4) if pad else b""
+                fixed = (20, 0, 0, dos_time, dos_date, crc, size, size, len(raw))
+                z.write(struct.pack("<IHHHHHIIIHH", 0x04034B50, *fixed, len(extra)))
+                z.write(raw + extra)
+                z.flush()
+                src.seek(0)
+                _copy(src, z, size)
+            central.append(
+                struct.pack(
+                    "<IHHHHHHIIIHHHHHII",
+                    0x02014B50,
+                    (3 << 8) | 20,  # made by: Unix, zip 2.0
+                    *fixed,
+                    0,  # extra field
+                    0,  # comment
+                    0,  # disk
+                    0,  # internal attributes
+                    0o100644 << 16,  # a regular file, rw-r--r--
+                    offset,
+                )
+                + raw
+            )
+        start = z.tell()
+        z.writelines(central)
+        end = z.tell()
+        n = len(central)
+        z.write(struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, n, n, end - start, start, 0))
+
+
+def _copy(src: Any, dst: Any, size: int) -> None:
+    """``size`` bytes from ``src`` to ``dst`` at their offsets, by the kernel where it
+    can (else through this process)."""
+    import errno
+    import shutil
+
+    done = 0
+    try:
+        while done < size:
+            n = os.copy_file_range(src.fileno(), dst.fileno(), size - done)
+            if n <= 0:
+                raise OSError(errno.EIO, f"{src.name}: shorter than it was")
+            done += n
+    except OSError as e:
+        if e.errno not in (errno.EXDEV, errno.ENOSYS, errno.EINVAL, errno.EOPNOTSUPP) or done:
+            raise
+        shutil.copyfileobj(src, dst)
+    dst.seek(0, os.SEEK_END)
+
+
 def _write_package(
     mission: Mission,
     vehicles: list[Vehicle],
@@ -1051,18 +1131,14 @@ def _write_package(
             raise lib.LogCommandError(f"{out}: cannot write it")
         del root
         zipped = tmpdir / f"package{out.suffix}"
-        z = s.Sdf.ZipFileWriter.CreateNew(str(zipped))
-        z.AddFile(str(tmpdir / PACKAGE_ROOT), PACKAGE_ROOT)
-        for v in vehicles:
-            name = f"{PACKAGE_VEHICLES}/{v.name}.usdc"
-            z.AddFile(str(tmpdir / name), name)
-        if not z.Save():
-            raise lib.LogCommandError(f"{out}: cannot write it")
-        del z
+        names = [PACKAGE_ROOT] + [f"{PACKAGE_VEHICLES}/{v.name}.usdc" for v in vehicles]
+        zip_stored(zipped, [(tmpdir / n, n) for n in names])
         os.replace(zipped, out)
         clock.lap("package")
     except RuntimeError as e:  # Tf.ErrorException
         raise lib.LogCommandError(f"{out}: cannot write it ({str(e).strip()[:300]})") from None
+    except OSError as e:
+        raise lib.LogCommandError(f"{out}: cannot write it ({e.strerror})") from None
     finally:
         shutil.rmtree(tmpdir, ignore_errors=True)
     if timings is not None:
