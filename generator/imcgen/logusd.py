@@ -38,7 +38,12 @@ The samples are numpy arrays (``Vehicle``) and the layer is written through the 
 inside one ``Sdf.ChangeBlock``: arrays in one call each, time samples in one
 ``Sdf.Layer.SetTimeSample`` call each (driven by ``map``, not a Python loop), since
 usd-core's Python API has no bulk setter of time samples (docs/logs.md has the
-measurements). usd-core is needed only by ``write_stage`` (``pip install 'imcgen[usd]'``).
+measurements). That is for one process: a ``.usdz`` stage is a package (one
+uncompressed zip) of a small root layer (the stage's metadata, /World, /World/NED, the
+plans) whose subLayers are a crate layer per vehicle (its prim and its track), those
+written and saved by forked worker processes side by side (``_write_package``), and the
+composed stage is the single layer's, prim for prim and sample for sample.
+usd-core is needed only by ``write_stage`` (``pip install 'imcgen[usd]'``).
 """
 
 from __future__ import annotations
