@@ -641,9 +641,11 @@ def test_usdz_worker_fails(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how:
     assert list(out.parent.iterdir()) == []
 
 
-def test_usdz_ctrl_c(tmp_path: Path) -> None:
-    """Ctrl-C (SIGINT to the process group) while the workers write: the command stops,
-    its workers with it, and leaves no stage and no temporary layers."""
+@pytest.mark.parametrize("how", ["ctrl-c", "sigterm"])
+def test_usdz_ctrl_c(tmp_path: Path, how: str) -> None:
+    """Ctrl-C (SIGINT to the process group) or SIGTERM to the command alone (``kill``)
+    while the workers write: the command stops, its workers with it, and leaves no stage
+    and no temporary layers."""
     import signal
     import time
 
@@ -676,11 +678,21 @@ logusd.write_stage(arrays_mission(2), Path({str(folder / "m.usdz")!r}), rate=20.
             assert time.monotonic() < deadline
             time.sleep(0.05)
         assert [q.name for q in folder.iterdir()] != []  # the workers' temporary folder
-        os.killpg(p.pid, signal.SIGINT)
+        if how == "ctrl-c":
+            os.killpg(p.pid, signal.SIGINT)
+        else:
+            os.kill(p.pid, signal.SIGTERM)
         _, err = p.communicate(timeout=60)
+        workers = subprocess.run(
+            ["pgrep", "-s", str(p.pid)], capture_output=True, text=True, check=False
+        ).stdout.split()
+        assert workers == []  # none of its session left
     finally:
         if p.poll() is None:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
-    assert p.returncode != 0 and b"KeyboardInterrupt" in err
+    if how == "ctrl-c":
+        assert p.returncode != 0 and b"KeyboardInterrupt" in err
+    else:
+        assert p.returncode == 143, err
     assert list(folder.iterdir()) == []

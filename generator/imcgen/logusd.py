@@ -51,6 +51,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import signal
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -921,7 +922,6 @@ def _run_jobs(
             raise lib.LogCommandError(_failed(vehicles, bins[0], _why(e))) from None
     import json
     import selectors
-    import signal
 
     children: dict[int, tuple[int, list[int]]] = {}
     results: list[dict[str, float]] = []
@@ -932,6 +932,7 @@ def _run_jobs(
             if pid == 0:  # the worker: it never returns into the caller's code
                 code = 1
                 try:
+                    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # the parent's stop
                     os.close(r)
                     try:
                         msg: dict[str, Any] = {
@@ -1081,6 +1082,21 @@ def _copy(src: Any, dst: Any, size: int) -> None:
     dst.seek(0, os.SEEK_END)
 
 
+def _on_sigterm() -> Any:
+    """SIGTERM (``timeout``, ``kill``) made SystemExit(143) in the main thread while the
+    package is written, so the workers are stopped and the temporary layers removed as
+    on Ctrl-C: the handler it replaced (None off the main thread)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def stop(signum: int, _frame: Any) -> None:
+        raise SystemExit(128 + signum)
+
+    return signal.signal(signal.SIGTERM, stop)
+
+
 def _write_package(
     mission: Mission,
     vehicles: list[Vehicle],
@@ -1108,6 +1124,7 @@ def _write_package(
         tmpdir = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     except OSError as e:
         raise lib.LogCommandError(f"{out}: cannot write it ({e.strerror})") from None
+    old = _on_sigterm()
     try:
         folder = tmpdir / PACKAGE_VEHICLES
         folder.mkdir()
@@ -1147,6 +1164,8 @@ def _write_package(
         raise lib.LogCommandError(f"{out}: cannot write it ({e.strerror})") from None
     finally:
         shutil.rmtree(tmpdir, ignore_errors=True)
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
     if timings is not None:
         for k in ("compute", "samples", "author", "save"):
             for c in ("", " cpu"):
