@@ -209,6 +209,31 @@ def test_generated_crate_is_rustfmt_clean(built: Builds) -> None:
     assert done.returncode == 0, done.stdout[-2000:]
 
 
+@pytest.mark.parametrize("name", ["project", "edge"])
+def test_generated_crate_is_clippy_clean(built: Builds, name: str) -> None:
+    """clippy -D warnings on the extension's crate, for the project spec and the edge
+    spec (every wire type, fp64 fields among them), with its own target folder."""
+    import os
+
+    crate = built[name].parent / "pyo3"
+    env = dict(
+        os.environ,
+        CARGO_TARGET_DIR=str(ROOT / ".cache" / "pyo3-clippy"),
+        CARGO_TERM_COLOR="never",
+        PYO3_BUILD_EXTENSION_MODULE="1",
+    )
+    done = subprocess.run(
+        ["cargo", "clippy", "--quiet", "--locked", "--", "-D", "warnings"],
+        cwd=crate,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1800,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-4000:]
+
+
 @pytest.mark.parametrize("spec", [PROJECT_SPEC, IMC_5_4_30], ids=lambda p: p.stem)
 def test_generated_cargo_lock_matches_the_manifests(spec: Path, tmp_path: Path) -> None:
     """The generated Cargo.lock pins every crate the extension builds with; --locked
