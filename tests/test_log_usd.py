@@ -474,7 +474,11 @@ def test_no_estimated_state_and_bad_input(env: dict[str, str], pkg: Any, tmp_pat
     r = run(env, "usd", str(ROWS), "-o", str(tmp_path / "m.usda"), "--origin", "1,2")
     assert r.returncode == 1 and "LAT,LON,HEIGHT" in r.stderr
     # without usd-core (or matplotlib): how to get it
-    for cmd, name, hint in (("usd", "m.usda", "imcgen[usd]"), ("plot", "t.png", "imcgen[plot]")):
+    for cmd, name, hint in (
+        ("usd", "m.usda", "imcgen[usd]"),
+        ("usd", "m.usdz", "imcgen[usd]"),
+        ("plot", "t.png", "imcgen[plot]"),
+    ):
         code = (
             "import sys; sys.modules['pxr'] = None; sys.modules['matplotlib'] = None; "
             "from imcgen.cli import main; sys.exit(main())"
@@ -489,6 +493,7 @@ def test_no_estimated_state_and_bad_input(env: dict[str, str], pkg: Any, tmp_pat
         )
         assert r.returncode == 1, r.stderr
         assert hint in r.stderr and "Traceback" not in r.stderr
+        assert not (tmp_path / name).exists() and not list(tmp_path.glob(f".{name}*"))
 
 
 # -- the .usdz package: the vehicles' layers written in parallel -----------------------------------

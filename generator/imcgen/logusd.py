@@ -1112,11 +1112,13 @@ def _write_package(
     as its subLayers, those written in parallel by ``jobs`` processes (vehicles dealt
     longest first). The layers are written to a temporary folder beside ``out`` that
     goes away whatever happens; ``out`` appears only once complete."""
+    import importlib.util
     import shutil
     import tempfile
     import time
 
-    s = _Specs()
+    if importlib.util.find_spec("pxr") is None:  # said before any work, as _Specs says it
+        raise lib.LogCommandError(USD_HINT)
     jobs = jobs or os.cpu_count() or 1
     bins = deal([len(v) for v in vehicles], jobs)
     try:
@@ -1140,6 +1142,9 @@ def _write_package(
             - child0.children_user
             - child0.children_system
         )
+        # usd-core is used here only once the workers are done: a fork is safe before
+        # it has started threads of its own (it does at its first layer)
+        s = _Specs()
         clock = _Clock(("package",))
         root = _new_layer(s, out, tmpdir / PACKAGE_ROOT)
         with s.Sdf.ChangeBlock():
