@@ -25,19 +25,25 @@ from refcodec import Codec, CodecError
 CASES = 10000
 
 
-def test_cases_reach_the_payload_checks() -> None:
-    """The mutations make every kind of packet: some decode, and (with the CRC
-    made right) every payload error kind comes up, not only bad_crc."""
-    spec = load(EDGE_SPEC)
+def outcomes(spec: Any, packets: list[bytes]) -> dict[str, int]:
+    """How many packets the reference codec decodes ("ok"), and refuses by error kind."""
     codec = Codec(spec)
     kinds: dict[str, int] = {}
-    for _, b in differential.make_cases(spec, 3000, 1):
+    for b in packets:
         try:
             codec.decode(b)
             k = "ok"
         except CodecError as e:
             k = e.kind
         kinds[k] = kinds.get(k, 0) + 1
+    return kinds
+
+
+def test_cases_reach_the_payload_checks() -> None:
+    """The mutations make every kind of packet: some decode, and (with the CRC
+    made right) every payload error kind comes up, not only bad_crc."""
+    spec = load(EDGE_SPEC)
+    kinds = outcomes(spec, [b for _, b in differential.make_cases(spec, 3000, 1)])
     for k in ("ok", "bad_crc", "truncated", "bad_payload", "bad_inline"):
         assert kinds.get(k, 0) > 10, kinds
     assert kinds.get("unknown_message", 0) > 0 and kinds.get("too_deep", 0) > 0, kinds
@@ -54,21 +60,13 @@ def test_cases_of_another_sync_number(tmp_path: Path) -> None:
     path.write_text(text.replace('value="0xFE54"', 'value="0xFE55"'), encoding="utf-8")
     spec = load(path)
     assert spec.sync == 0xFE55
-    codec = Codec(spec)
     cases = differential.make_cases(spec, 2000, 1)
     heads = {b[:2] for _, b in cases}
     assert {b"\x55\xfe", b"\xfe\x55"} <= heads
     fixed = [
         b for what, b in cases if what.endswith("+fixed") and b[:2] in (b"\x55\xfe", b"\xfe\x55")
     ]
-    kinds: dict[str, int] = {}
-    for b in fixed:
-        try:
-            codec.decode(b)
-            k = "ok"
-        except CodecError as e:
-            k = e.kind
-        kinds[k] = kinds.get(k, 0) + 1
+    kinds = outcomes(spec, fixed)
     assert kinds.get("ok", 0) > 100, kinds
     assert kinds.get("bad_crc", 0) < len(fixed) // 10, kinds
 

@@ -534,6 +534,22 @@ class _Specs:
             a.default = value
         return a
 
+    def drawn(self, spec: Any, points: Any, width: float, rgb: tuple[float, ...]) -> None:
+        """What a viewer draws of a gprim ``spec``: its ``points`` (an (N, 3) array),
+        one width and one colour for all, and their extent."""
+        np = _np()
+        Gf, Vt, names = self.Gf, self.Vt, self.names
+        pts = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(points, dtype=np.float32))
+        self.attr(spec, "points", names.Point3fArray, pts)
+        w = self.attr(spec, "widths", names.FloatArray, Vt.FloatArray([width]))
+        w.SetInfo("interpolation", "constant")
+        colour_ = Vt.Vec3fArray([Gf.Vec3f(*rgb)])
+        c = self.attr(spec, "primvars:displayColor", names.Color3fArray, colour_)
+        c.SetInfo("interpolation", "constant")
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        extent = Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())])
+        self.attr(spec, "extent", names.Float3Array, extent)
+
     def ops(self, spec: Any, order: Sequence[str]) -> None:
         self.attr(
             spec,
@@ -748,34 +764,15 @@ def _vehicle(
     tk = prim(tracks, v.name, "BasisCurves")
     attr(tk, "type", names.Token, "linear", uniform=True)
     attr(tk, "curveVertexCounts", names.IntArray, Vt.IntArray(counts_))
-    pts = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(pos, dtype=np.float32))
-    attr(tk, "points", names.Point3fArray, pts)
-    attr(tk, "widths", names.FloatArray, Vt.FloatArray([0.2]))
     tk.customData = {"imc": {"src": v.src}}
-    w = tk.attributes["widths"]
-    w.SetInfo("interpolation", "constant")
-    dc = attr(
-        tk,
-        "primvars:displayColor",
-        names.Color3fArray,
-        Vt.Vec3fArray([Gf.Vec3f(*colour(i))]),
-    )
-    dc.SetInfo("interpolation", "constant")
-    lo, hi = pos.min(axis=0), pos.max(axis=0)
-    attr(
-        tk,
-        "extent",
-        names.Float3Array,
-        Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())]),
-    )
+    s.drawn(tk, pos, 0.2, colour(i))
 
 
 def _plans_prims(
     s: _Specs, ned: Any, mission: Mission, vehicles: Sequence[Vehicle], frame: _Frame
 ) -> int:
     """``Plans`` under ``ned`` (when a vehicle executed one): how many plans."""
-    np = _np()
-    Gf, Vt, names = s.Gf, s.Vt, s.names
+    Vt, names = s.Vt, s.names
     prim, attr = s.prim, s.attr
     by_src = {v.src: (i, v) for i, v in enumerate(vehicles)}
     plans = [p for p in mission.plans if p.src in by_src]
@@ -792,19 +789,8 @@ def _plans_prims(
         wp = waypoint_ned(p, float(v.columns["height"][0]), frame.origin)
         pp = prim(pg, name, "Xform")
         pp.customData = {"imc": {"src": p.src, "plan_id": p.plan_id}}
-        pts3 = Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(wp, dtype=np.float32))
-        lo, hi = wp.min(axis=0), wp.max(axis=0)
-        ext = Vt.Vec3fArray([Gf.Vec3f(*lo.tolist()), Gf.Vec3f(*hi.tolist())])
-        colr = Vt.Vec3fArray([Gf.Vec3f(*colour(i))])
         ps = prim(pp, "Waypoints", "Points")
-        attr(ps, "points", names.Point3fArray, pts3)
-        attr(ps, "widths", names.FloatArray, Vt.FloatArray([1.0])).SetInfo(
-            "interpolation", "constant"
-        )
-        attr(ps, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
-            "interpolation", "constant"
-        )
-        attr(ps, "extent", names.Float3Array, ext)
+        s.drawn(ps, wp, 1.0, colour(i))
         attr(
             ps,
             "imc:maneuverId",
@@ -822,14 +808,7 @@ def _plans_prims(
         pc = prim(pp, "Path", "BasisCurves")
         attr(pc, "type", names.Token, "linear", uniform=True)
         attr(pc, "curveVertexCounts", names.IntArray, Vt.IntArray([len(p.waypoints)]))
-        attr(pc, "points", names.Point3fArray, pts3)
-        attr(pc, "widths", names.FloatArray, Vt.FloatArray([0.1])).SetInfo(
-            "interpolation", "constant"
-        )
-        attr(pc, "primvars:displayColor", names.Color3fArray, colr).SetInfo(
-            "interpolation", "constant"
-        )
-        attr(pc, "extent", names.Float3Array, ext)
+        s.drawn(pc, wp, 0.1, colour(i))
     return len(plans)
 
 
