@@ -609,6 +609,44 @@ def test_usdz_timings_and_deal(tmp_path: Path) -> None:
         logusd.write_stage(arrays_mission(), tmp_path / "x.usdz", jobs=0)
 
 
+@pytest.mark.parametrize(("name", "jobs"), [("a.usdc", None), ("a.usdz", 1), ("a.usdz", 2)])
+def test_progress(tmp_path: Path, name: str, jobs: int | None) -> None:
+    """The writers report the samples written as each vehicle is done (from forked
+    workers too): growing, once a vehicle, up to every sample; and the command's
+    progress line is drawn on a terminal."""
+    from imcgen import logusd
+
+    mission = arrays_mission(vehicles=3, k=200)
+    mission.vehicles[1].columns = {k: v[:150] for k, v in mission.vehicles[1].columns.items()}
+    seen: list[int] = []
+    logusd.write_stage(mission, tmp_path / name, rate=20.0, jobs=jobs, progress=seen.append)
+    steps = [b - a for a, b in zip([0, *seen], seen, strict=False)]
+    assert sorted(steps) == [150, 200, 200]  # a vehicle at a time, each once
+    if jobs is None:  # one layer: in the vehicles' order
+        assert seen == [200, 350, 550]
+
+
+def test_progress_line(tmp_path: Path) -> None:
+    """What the command draws with those reports on a terminal after a second."""
+    import io
+
+    from imcgen import log as lib
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    out = Tty()
+    bar = lib.Progress("usd", total=550, stream=out)
+    bar.start -= 2  # as if two seconds had gone by
+    for n in (200, 350, 550):
+        bar.last = 0.0
+        bar.update(n)
+    bar.done()
+    text = out.getvalue()
+    assert "usd [" in text and "550/550" in text and text.endswith("\n")
+
+
 @pytest.mark.parametrize("how", ["error", "killed", "interrupted", "in-process"])
 def test_usdz_worker_fails(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how: str) -> None:
     """A worker that fails (an error, a signal, a Ctrl-C of its own) or, with one job,

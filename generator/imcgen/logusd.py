@@ -53,7 +53,7 @@ import os
 import re
 import signal
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from itertools import repeat
 from pathlib import Path
@@ -627,10 +627,13 @@ def write_stage(
     gap: float = 30.0,
     timings: dict[str, float] | None = None,
     jobs: int | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> StageInfo:
     """The mission as a stage in ``out``: ``.usda``, ``.usdc`` or ``.usd`` (crate), one
     layer written by this process; or ``.usdz``, a package of a root layer and a layer
     per vehicle written by ``jobs`` processes (default: one a core; ``_write_package``).
+    ``progress``, when given, is called with the samples written so far as each
+    vehicle is done.
     ``timings``, when given, gets the seconds (wall clock, and the CPU as
     ``"<phase> cpu"``) spent computing the samples (``compute``), authoring their time
     samples (``samples``), authoring the rest (``author``) and saving the layers
@@ -641,7 +644,7 @@ def write_stage(
     if jobs is not None and jobs < 1:
         raise lib.LogCommandError(f"--jobs {jobs}: expected at least 1")
     if out.name.endswith(".usdz"):
-        return _write_package(mission, vehicles, frame, end, out, timings, jobs)
+        return _write_package(mission, vehicles, frame, end, out, timings, jobs, progress)
     clock = _Clock(("compute", "samples", "author", "save"))
     s = _Specs()
     tmp = out.with_name(f".{out.name}.tmp{os.getpid()}{out.suffix}")
@@ -654,6 +657,8 @@ def write_stage(
             for i, v in enumerate(vehicles):
                 _vehicle(s, groups["Vehicles"], groups["Tracks"], v, i, frame, clock)
                 counts[v.name] = len(v)
+                if progress is not None:
+                    progress(sum(counts.values()))
             plans = _plans_prims(s, ned, mission, vehicles, frame)
             _stage_metadata(s, layer, mission, frame, end)
         clock.lap(None)
@@ -860,12 +865,18 @@ def deal(sizes: Sequence[int], jobs: int) -> list[list[int]]:
 
 
 def _vehicle_layers(
-    vehicles: Sequence[Vehicle], which: Sequence[int], frame: _Frame, end: float, folder: Path
+    vehicles: Sequence[Vehicle],
+    which: Sequence[int],
+    frame: _Frame,
+    end: float,
+    folder: Path,
+    done: Callable[[int], None],
 ) -> dict[str, float]:
     """The layers of the vehicles ``which`` (indexes into ``vehicles``), one a vehicle,
     ``folder/<name>.usdc``: its prims under ``over`` specs of /World/NED/Vehicles and
     /World/NED/Tracks, and the root's time codes per second (a sublayer's own rate would
-    scale its times). The phases' timings."""
+    scale its times). ``done`` is called with each vehicle's samples once its layer is
+    saved. The phases' timings."""
     clock = _Clock(("compute", "samples", "author", "save"))
     s = _Specs()
     for i in which:
@@ -885,18 +896,32 @@ def _vehicle_layers(
             raise lib.LogCommandError(f"{path}: cannot write it")
         del layer
         clock.lap("save")
+        done(len(v))
     return clock.timings()
 
 
 def _run_jobs(
-    vehicles: Sequence[Vehicle], bins: list[list[int]], frame: _Frame, end: float, folder: Path
+    vehicles: Sequence[Vehicle],
+    bins: list[list[int]],
+    frame: _Frame,
+    end: float,
+    folder: Path,
+    progress: Callable[[int], None] | None,
 ) -> list[dict[str, float]]:
     """The bins' layers written by a forked process each (by this process for one bin):
     the timings of each. A process that fails or is killed: LogCommandError naming its
-    vehicles, the others stopped at once."""
+    vehicles, the others stopped at once. A worker sends a JSON line as each vehicle is
+    done (``{"done": samples}``), then one with its timings or its error."""
+    written = [0]
+
+    def count(n: int) -> None:
+        written[0] += n
+        if progress is not None:
+            progress(written[0])
+
     if len(bins) == 1:
         try:
-            return [_vehicle_layers(vehicles, bins[0], frame, end, folder)]
+            return [_vehicle_layers(vehicles, bins[0], frame, end, folder, count)]
         except Exception as e:  # noqa: BLE001 - what a forked worker would report
             raise lib.LogCommandError(_failed(vehicles, bins[0], _why(e))) from None
     import json
@@ -913,39 +938,54 @@ def _run_jobs(
                 try:
                     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # the parent's stop
                     os.close(r)
+
+                    def send(msg: dict[str, Any], w: int = w) -> None:
+                        line = (json.dumps(msg) + "\n").encode()
+                        while line:
+                            line = line[os.write(w, line) :]
+
                     try:
-                        msg: dict[str, Any] = {
-                            "timings": _vehicle_layers(vehicles, b, frame, end, folder)
-                        }
+                        timings = _vehicle_layers(
+                            vehicles, b, frame, end, folder, lambda n: send({"done": n})
+                        )
+                        msg: dict[str, Any] = {"timings": timings}
                         code = 0
                     except BaseException as e:  # noqa: BLE001 - Ctrl-C too: reported, exit 1
                         msg = {"error": _why(e)}
-                    os.write(w, json.dumps(msg).encode())
+                    send(msg)
                 finally:
                     os._exit(code)
             os.close(w)
             children[pid] = (r, b)
         sel = selectors.DefaultSelector()
-        data: dict[int, list[bytes]] = {}
+        data: dict[int, bytes] = {}
+        last: dict[int, dict[str, Any]] = {}
         for pid, (r, _) in children.items():
             sel.register(r, selectors.EVENT_READ, pid)
-            data[pid] = []
+            data[pid] = b""
+            last[pid] = {}
         while children:
             for key, _ in sel.select():
                 pid = key.data
                 r, b = children[pid]
                 chunk = os.read(r, 65536)
                 if chunk:
-                    data[pid].append(chunk)
+                    *lines, data[pid] = (data[pid] + chunk).split(b"\n")
+                    for line in lines:
+                        try:
+                            got = json.loads(line)
+                        except ValueError:
+                            got = {}
+                        if isinstance(got, dict) and isinstance(got.get("done"), int):
+                            count(got["done"])
+                        elif isinstance(got, dict):
+                            last[pid] = got
                     continue
                 sel.unregister(r)  # EOF: the worker is done
                 os.close(r)
                 _, status = os.waitpid(pid, 0)
                 del children[pid]
-                try:
-                    msg = json.loads(b"".join(data[pid]) or b"{}")
-                except ValueError:
-                    msg = {}
+                msg = last[pid]
                 if status == 0 and "timings" in msg:
                     results.append(msg["timings"])
                     continue
@@ -1084,6 +1124,7 @@ def _write_package(
     out: Path,
     timings: dict[str, float] | None,
     jobs: int | None,
+    progress: Callable[[int], None] | None = None,
 ) -> StageInfo:
     """The stage as a .usdz package (uncompressed zip, the root layer first): the root
     layer (the stage's metadata, /World, /World/NED, empty Vehicles and Tracks scopes
@@ -1110,7 +1151,7 @@ def _write_package(
         folder = tmpdir / PACKAGE_VEHICLES
         folder.mkdir()
         wall, cpu0, child0 = time.perf_counter(), time.process_time(), os.times()
-        parts = _run_jobs(vehicles, bins, frame, end, folder)
+        parts = _run_jobs(vehicles, bins, frame, end, folder, progress)
         child1 = os.times()
         workers_wall = time.perf_counter() - wall
         workers_cpu = (

@@ -78,9 +78,19 @@ def run(args: argparse.Namespace) -> int:
     for w in mission.warnings:
         print(f"imcgen log: warning: {w}", file=sys.stderr)
     if args.log_command == "usd":
-        info = logusd.write_stage(
-            mission, args.out, rate=args.rate, origin=origin, gap=args.gap, jobs=args.jobs
-        )
+        progress = lib.Progress("usd", total=sum(len(v) for v in mission.vehicles))
+        try:
+            info = logusd.write_stage(
+                mission,
+                args.out,
+                rate=args.rate,
+                origin=origin,
+                gap=args.gap,
+                jobs=args.jobs,
+                progress=progress.update,
+            )
+        finally:
+            progress.done()
         total = sum(info.vehicles.values())
         print(
             f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
