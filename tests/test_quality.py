@@ -15,6 +15,19 @@ PYTHON_SOURCES = [
     "conformance/testees",
     "tests",
     "benches/python",
+    "benches/lib",
+    # the commands, Python scripts without a suffix
+    "benches/cpp/run",
+    "benches/generate",
+    "benches/log/run",
+    "benches/rust/run",
+    "benches/usd/run",
+    "conformance/build_corpus",
+    "conformance/build_streams",
+    "conformance/differential",
+    "conformance/fuzz",
+    "conformance/run",
+    "conformance/testee",
 ]
 
 

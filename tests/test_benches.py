@@ -1,0 +1,75 @@
+"""Every benchmark command runs from this checkout, on small settings, and prints its
+figures: the commands the README's figures come from keep working on a fresh clone.
+The figures themselves are not checked here (a benchmark is a measurement, not a
+test: a machine's speed is no test result)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import ROOT
+
+BENCHES = ROOT / "benches"
+
+#: (the command, the words its output must hold)
+RUNS = {
+    "generate": (
+        [str(BENCHES / "generate"), "--runs", "1"],
+        ["render rust", "all, empty folder", "x target", "reference work"],
+    ),
+    "usd": (
+        [str(BENCHES / "usd" / "run"), "--samples", "4000", "--vehicles", "2"],
+        ["usdz      parallel", "usdc      serial", "samples/s", "reference work"],
+    ),
+    "log": (
+        [str(BENCHES / "log" / "run"), "--rows", "2000", "--repeat", "1"],
+        ["(generated, pure)", "(compiled, native)", "rows/s", "imcpy", "zlib"],
+    ),
+    "python": (
+        [sys.executable, str(BENCHES / "python" / "bench.py"), "--time", "0.05"],
+        ["python-native", "python-pure", "imcpy"],
+    ),
+    "rust": (
+        [str(BENCHES / "rust" / "run"), "--seconds", "0.05", "--no-build-time"],
+        ["EstimatedState", "TrexPlan", "floor"],
+    ),
+    "cpp": (
+        [str(BENCHES / "cpp" / "run"), "--seconds", "0.05", "--no-build-time"],
+        ["EstimatedState", "TrexPlan", "floor"],
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_bench_runs(name: str) -> None:
+    argv, words = RUNS[name]
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "generator"))
+    done = subprocess.run(
+        argv,
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1800,
+        check=False,
+    )
+    out = done.stdout + done.stderr
+    assert done.returncode == 0, out[-4000:]
+    missing = [w for w in words if w not in out]
+    assert not missing, f"{name}: {missing} not in its output:\n{out[-4000:]}"
+
+
+def test_benches_are_listed() -> None:
+    """Every benchmark command under benches/ is run above."""
+    commands = {
+        p.relative_to(BENCHES).as_posix()
+        for p in BENCHES.rglob("*")
+        if p.is_file() and os.access(p, os.X_OK) and "lib" not in p.parts
+    }
+    commands |= {p.relative_to(BENCHES).as_posix() for p in BENCHES.glob("*/bench.py")}
+    ran = {Path(a) for argv, _ in RUNS.values() for a in argv if a.startswith(str(BENCHES))}
+    assert commands == {p.relative_to(BENCHES).as_posix() for p in ran}
