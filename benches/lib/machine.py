@@ -1,12 +1,12 @@
 """What the benchmarks print of the machine beside their figures: the load average, the
-kernel's CPU pressure, and the speed of one core and of the memory right now.
+kernel's CPU pressure, and how fast two fixed pieces of work run right now.
 
 This machine is a virtual one whose cores run at a speed that changes over the day (a
 neighbour on the host, the host's clock): the same command on the same code has taken
 1.5x to 2x as long an hour apart with the machine otherwise idle. ``speed()`` times a
 fixed piece of pure-Python work (ten million additions in a loop, best of three), and
-``memory()`` a gather far beyond the caches, so that figures taken at different times
-can be compared: a figure is only worth setting beside another taken at about the same
+``objects()`` one on many Python objects, so that figures taken at different times can
+be compared: a figure is only worth setting beside another taken at about the same
 speeds.
 """
 
@@ -31,20 +31,19 @@ def speed(runs: int = 3) -> float:
     return best
 
 
-def memory(runs: int = 3) -> float:
-    """Seconds a random gather of 4 million 8-byte values (a 32 MB table, far beyond the
-    caches) takes, best of ``runs``: the memory side of the machine's speed, which the
-    reference loop does not see."""
-    import numpy as np
+def objects(runs: int = 3) -> float:
+    """Seconds of CPU a JSON round trip of 200,000 small dicts takes, best of ``runs``:
+    work on many Python objects with a working set of tens of MB, as generating code
+    and reading logs are. It slows down when a neighbour on the host takes the shared
+    caches, which the reference loop (a few cache lines) does not see."""
+    import json
 
-    rng = np.random.default_rng(1)
-    table = np.arange(4_000_000, dtype=np.int64)
-    order = rng.permutation(len(table))
+    data = [{"id": i, "name": f"field{i}", "v": [i, i * 2.5, str(i)]} for i in range(200_000)]
     best = float("inf")
     for _ in range(runs):
-        t = time.perf_counter()
-        table[order].sum()
-        best = min(best, time.perf_counter() - t)
+        t = time.process_time()
+        json.loads(json.dumps(data))
+        best = min(best, time.process_time() - t)
     return best
 
 
@@ -66,5 +65,5 @@ def line() -> str:
     return (
         f"{os.cpu_count()} cores, load average {load}, CPU pressure {pressure()}; "
         f"reference work: ten million Python additions {speed():.2f} s of CPU, "
-        f"a random gather from 32 MB {memory() * 1e3:.0f} ms"
+        f"a JSON round trip of 200,000 dicts {objects():.2f} s"
     )
