@@ -57,3 +57,45 @@ def test_natural_key_is_natural_compare(seed: int) -> None:
 
 def test_natural_order_examples() -> None:
     assert sort_slots(["u16", "u8", "u08", "a", "A", "u"]) == ["A", "a", "u", "u08", "u8", "u16"]
+
+
+def test_fast_context_renders_as_jinja2() -> None:
+    """render.FastContext's shorter ways through a call (plain functions, macros given
+    their first arguments by position) give what Jinja2's own context gives, and the
+    calls it leaves to Jinja2 (keywords, callers, *varargs, **kwargs, context-taking
+    functions) still work."""
+    import jinja2
+    from imcgen import render
+
+    source = """\
+{%- macro m(a, b='B', c=none) %}[{{ a }}{{ b }}{{ c if c is not none else '-' }}]{% endmacro %}
+{%- macro v(a) %}<{{ a }}{{ varargs | join(',') }}{{ kwargs | dictsort | join }}>{% endmacro %}
+{%- macro w(x) %}({{ caller(x) }}){% endmacro %}
+{%- for i in range(2) %}{{ m(i) }}{{ m(i, 'x') }}{{ m(i, 'x', 'y') }}{{ m(i, c='k') }}
+{{- v(i, 1, 2, k=3) }}{% call(y) w(i) %}{{ y * 10 }}{{ loop.index }}{% endcall %}
+{{- f(i) }}{{ g() }}{% endfor %}"""
+
+    @jinja2.pass_context
+    def g(ctx: jinja2.runtime.Context) -> str:
+        return str(ctx.get("i", "?"))
+
+    def f(i: int) -> str:
+        return f"f{i}"
+
+    def render_with(fast: bool) -> str:
+        loader = jinja2.DictLoader({"t": source})
+        if fast:
+            env = render.make_environment(loader)
+        else:
+            env = jinja2.Environment(
+                loader=loader,
+                undefined=jinja2.StrictUndefined,
+                trim_blocks=True,
+                lstrip_blocks=True,
+                keep_trailing_newline=True,
+            )
+        return env.get_template("t").render(f=f, g=g)
+
+    fast, plain = render_with(True), render_with(False)
+    assert fast == plain
+    assert fast.startswith("[0B-][0x-][0xy][0Bk]<01,2('k', 3)>(01)f0?[1B-]") and "(102)f1" in fast

@@ -60,6 +60,13 @@ _PLAIN_CALLABLES = frozenset(
 )
 
 
+#: the keyword arguments Jinja2 adds to every call, for callables that take the context
+_FOR_CONTEXT = frozenset({"_loop_vars", "_block_vars"})
+
+#: what Jinja2 passes a macro for an argument not given
+_MISSING = jinja2.utils.missing
+
+
 class FastContext(jinja2.runtime.Context):
     """Jinja2's template context with a shorter way through `call`, which every
     `f(...)` in a template takes: a plain function, method or macro that is not marked
@@ -68,6 +75,20 @@ class FastContext(jinja2.runtime.Context):
     other callable, and every marked one, goes the general way."""
 
     def call(self, obj: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Any:
+        if (
+            type(obj) is jinja2.runtime.Macro
+            and kwargs.keys() <= _FOR_CONTEXT
+            and len(args) <= getattr(obj, "_argument_count", -1)
+            and not (obj.caller or obj.catch_kwargs or obj.catch_varargs)
+            and getattr(obj, "_default_autoescape", True) is False
+            and not self.environment.is_async
+        ):
+            # a macro given its first arguments by position, with no caller, *varargs,
+            # **kwargs or escaping to handle: its body at once, the arguments not given
+            # `missing` (the body puts the defaults in), which is all that
+            # Macro.__call__ comes to then
+            left = obj._argument_count - len(args)
+            return obj._func(*args, *(_MISSING,) * left) if left else obj._func(*args)
         if type(obj) in _PLAIN_CALLABLES and getattr(obj, "jinja_pass_arg", None) is None:
             if kwargs:
                 kwargs.pop("_loop_vars", None)
