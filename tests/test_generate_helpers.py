@@ -82,10 +82,10 @@ def test_fast_context_renders_as_jinja2() -> None:
     def f(i: int) -> str:
         return f"f{i}"
 
-    def render_with(fast: bool) -> str:
-        loader = jinja2.DictLoader({"t": source})
+    def render_with(fast: bool, text: str = source, escape: bool = False) -> str:
+        loader = jinja2.DictLoader({"t": text})
         if fast:
-            env = render.make_environment(loader)
+            env = render.make_environment(loader, autoescape=escape)
         else:
             env = jinja2.Environment(
                 loader=loader,
@@ -93,9 +93,16 @@ def test_fast_context_renders_as_jinja2() -> None:
                 trim_blocks=True,
                 lstrip_blocks=True,
                 keep_trailing_newline=True,
+                autoescape=escape,
             )
-        return env.get_template("t").render(f=f, g=g)
+        return env.get_template("t").render(f=f, g=g, html="<i>&</i>")
 
     fast, plain = render_with(True), render_with(False)
     assert fast == plain
+    # escaping (the HTML docs): a macro's text is marked safe once, not escaped again
+    page = """{%- macro b(x, y='<hr>') %}<b>{{ x }}</b>{{ y | safe }}{% endmacro %}
+{%- macro outer(x) %}<p>{{ b(x) }}</p>{% endmacro %}
+{{- outer(html) }}{{ b(html) }}{{ b(html, '<br>') }}"""
+    assert render_with(True, page, True) == render_with(False, page, True)
+    assert render_with(True, page, True).startswith("<p><b>&lt;i&gt;&amp;&lt;/i&gt;</b><hr></p>")
     assert fast.startswith("[0B-][0x-][0xy][0Bk]<01,2('k', 3)>(01)f0?[1B-]") and "(102)f1" in fast

@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 
 import jinja2
 import jinja2.runtime
+import markupsafe
 
 from . import __version__
 from .layout import layout
@@ -80,15 +81,16 @@ class FastContext(jinja2.runtime.Context):
             and kwargs.keys() <= _FOR_CONTEXT
             and len(args) <= getattr(obj, "_argument_count", -1)
             and not (obj.caller or obj.catch_kwargs or obj.catch_varargs)
-            and getattr(obj, "_default_autoescape", True) is False
             and not self.environment.is_async
         ):
-            # a macro given its first arguments by position, with no caller, *varargs,
-            # **kwargs or escaping to handle: its body at once, the arguments not given
-            # `missing` (the body puts the defaults in), which is all that
-            # Macro.__call__ comes to then
+            # a macro given its first arguments by position, with no caller, *varargs
+            # or **kwargs to handle: its body at once, the arguments not given
+            # `missing` (the body puts the defaults in), its text marked safe where
+            # the macro was made to escape, which is all that Macro.__call__ (called
+            # as below, without an eval context) comes to then
             left = obj._argument_count - len(args)
-            return obj._func(*args, *(_MISSING,) * left) if left else obj._func(*args)
+            rv = obj._func(*args, *(_MISSING,) * left) if left else obj._func(*args)
+            return markupsafe.Markup(rv) if obj._default_autoescape else rv
         if type(obj) in _PLAIN_CALLABLES and getattr(obj, "jinja_pass_arg", None) is None:
             if kwargs:
                 kwargs.pop("_loop_vars", None)
