@@ -614,6 +614,18 @@ def _check(
     return vehicles, _Frame(t0, rate, origin, gap), end
 
 
+def check_jobs(out: Path, jobs: int | None) -> None:
+    """Refuses a ``jobs`` that writing ``out`` cannot take: fewer than 1, or more than 1
+    for a stage of one layer (only a .usdz package is written in parallel)."""
+    if jobs is not None and jobs < 1:
+        raise lib.LogCommandError(f"--jobs {jobs}: expected at least 1")
+    if jobs not in (None, 1) and not out.name.endswith(".usdz"):
+        raise lib.LogCommandError(
+            f"--jobs {jobs}: only a .usdz stage is written in parallel "
+            f"({out.name} is one layer, written by one process)"
+        )
+
+
 #: the names a stage may have: one layer (text or crate), or a package of layers
 STAGE_SUFFIXES = (".usda", ".usdc", ".usd", ".usdz")
 
@@ -641,8 +653,7 @@ def write_stage(
     ``workers`` (their wall clock, the CPU of the processes) and ``package`` (the root
     layer and the zip) are added."""
     vehicles, frame, end = _check(mission, out, rate, origin, gap)
-    if jobs is not None and jobs < 1:
-        raise lib.LogCommandError(f"--jobs {jobs}: expected at least 1")
+    check_jobs(out, jobs)
     if out.name.endswith(".usdz"):
         return _write_package(mission, vehicles, frame, end, out, timings, jobs, progress)
     clock = _Clock(("compute", "samples", "author", "save"))
@@ -852,6 +863,12 @@ PACKAGE_ROOT = "root.usda"
 PACKAGE_VEHICLES = "vehicles"
 
 
+def _vehicle_layer(v: Vehicle) -> str:
+    """A vehicle's layer's path in the package (and in the folder it is written to
+    before it is zipped)."""
+    return f"{PACKAGE_VEHICLES}/{v.name}.usdc"
+
+
 def deal(sizes: Sequence[int], jobs: int) -> list[list[int]]:
     """The indexes of ``sizes`` dealt to at most ``jobs`` bins, longest first, each to
     the bin with the least so far (no empty bin)."""
@@ -869,11 +886,11 @@ def _vehicle_layers(
     which: Sequence[int],
     frame: _Frame,
     end: float,
-    folder: Path,
+    package: Path,
     done: Callable[[int], None],
 ) -> dict[str, float]:
     """The layers of the vehicles ``which`` (indexes into ``vehicles``), one a vehicle,
-    ``folder/<name>.usdc``: its prims under ``over`` specs of /World/NED/Vehicles and
+    at its place in the ``package`` folder: its prims under ``over`` specs of /World/NED/Vehicles and
     /World/NED/Tracks, and the root's time codes per second (a sublayer's own rate would
     scale its times). ``done`` is called with each vehicle's samples once its layer is
     saved. The phases' timings."""
@@ -881,7 +898,7 @@ def _vehicle_layers(
     s = _Specs()
     for i in which:
         v = vehicles[i]
-        path = folder / f"{v.name}.usdc"
+        path = package / _vehicle_layer(v)
         layer = s.Sdf.Layer.CreateNew(str(path))
         if layer is None:
             raise lib.LogCommandError(f"{path}: cannot write it")
@@ -905,7 +922,7 @@ def _run_jobs(
     bins: list[list[int]],
     frame: _Frame,
     end: float,
-    folder: Path,
+    package: Path,
     progress: Callable[[int], None] | None,
 ) -> list[dict[str, float]]:
     """The bins' layers written by a forked process each (by this process for one bin):
@@ -921,7 +938,7 @@ def _run_jobs(
 
     if len(bins) == 1:
         try:
-            return [_vehicle_layers(vehicles, bins[0], frame, end, folder, count)]
+            return [_vehicle_layers(vehicles, bins[0], frame, end, package, count)]
         except Exception as e:  # noqa: BLE001 - what a forked worker would report
             raise lib.LogCommandError(_failed(vehicles, bins[0], _why(e))) from None
     import json
@@ -946,7 +963,7 @@ def _run_jobs(
 
                     try:
                         timings = _vehicle_layers(
-                            vehicles, b, frame, end, folder, lambda n: send({"done": n})
+                            vehicles, b, frame, end, package, lambda n: send({"done": n})
                         )
                         msg: dict[str, Any] = {"timings": timings}
                         code = 0
@@ -1148,10 +1165,9 @@ def _write_package(
         raise lib.LogCommandError(f"{out}: cannot write it ({e.strerror})") from None
     old = _on_sigterm()
     try:
-        folder = tmpdir / PACKAGE_VEHICLES
-        folder.mkdir()
+        (tmpdir / PACKAGE_VEHICLES).mkdir()
         wall, cpu0, child0 = time.perf_counter(), time.process_time(), os.times()
-        parts = _run_jobs(vehicles, bins, frame, end, folder, progress)
+        parts = _run_jobs(vehicles, bins, frame, end, tmpdir, progress)
         child1 = os.times()
         workers_wall = time.perf_counter() - wall
         workers_cpu = (
@@ -1174,13 +1190,13 @@ def _write_package(
                 g.nameChildrenOrder = [v.name for v in vehicles]
             plans = _plans_prims(s, ned, mission, vehicles, frame)
             _stage_metadata(s, root, mission, frame, end)
-            root.subLayerPaths[:] = [f"{PACKAGE_VEHICLES}/{v.name}.usdc" for v in vehicles]
+            layers = [_vehicle_layer(v) for v in vehicles]
+            root.subLayerPaths[:] = layers
         if not root.Save():
             raise lib.LogCommandError(f"{out}: cannot write it")
         del root
         zipped = tmpdir / f"package{out.suffix}"
-        names = [PACKAGE_ROOT] + [f"{PACKAGE_VEHICLES}/{v.name}.usdc" for v in vehicles]
-        zip_stored(zipped, [(tmpdir / n, n) for n in names])
+        zip_stored(zipped, [(tmpdir / n, n) for n in [PACKAGE_ROOT, *layers]])
         os.replace(zipped, out)
         clock.lap("package")
     except RuntimeError as e:  # Tf.ErrorException

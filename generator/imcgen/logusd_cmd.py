@@ -67,13 +67,7 @@ def _frame(q: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     origin = logusd.Origin.parse(args.origin) if args.origin else None
     if args.log_command == "usd":
-        if args.jobs is not None and args.jobs < 1:
-            raise lib.LogCommandError(f"--jobs {args.jobs}: expected at least 1")
-        if args.jobs not in (None, 1) and not args.out.name.endswith(".usdz"):
-            raise lib.LogCommandError(
-                f"--jobs {args.jobs}: only a .usdz stage is written in parallel "
-                f"({args.out.name} is one layer, written by one process)"
-            )
+        logusd.check_jobs(args.out, args.jobs)  # before the log is read
     mission = logusd.read_mission(args.logs, args.spec)
     for w in mission.warnings:
         print(f"imcgen log: warning: {w}", file=sys.stderr)
