@@ -83,18 +83,9 @@ def test_fast_context_renders_as_jinja2() -> None:
         return f"f{i}"
 
     def render_with(fast: bool, text: str = source, escape: bool = False) -> str:
-        loader = jinja2.DictLoader({"t": text})
-        if fast:
-            env = render.make_environment(loader, autoescape=escape)
-        else:
-            env = jinja2.Environment(
-                loader=loader,
-                undefined=jinja2.StrictUndefined,
-                trim_blocks=True,
-                lstrip_blocks=True,
-                keep_trailing_newline=True,
-                autoescape=escape,
-            )
+        env = render.make_environment(jinja2.DictLoader({"t": text}), autoescape=escape)
+        if not fast:  # the same settings, with Jinja2's own context
+            env.context_class = jinja2.runtime.Context
         return env.get_template("t").render(f=f, g=g, html="<i>&</i>")
 
     fast, plain = render_with(True), render_with(False)

@@ -107,10 +107,16 @@ def _write(rendered: Rendered, out: Path) -> Done:
             ]
         else:
             changed = write_tree(out / name, files, log=lines.append)
-        paths, logs = done.setdefault(name, ([], []))
-        paths.extend(changed)
-        logs.extend(lines)
+        _add(done, name, changed, lines)
     return done
+
+
+def _add(done: Done, name: str, paths: list[str], lines: list[str]) -> None:
+    """`name`'s paths and log lines added to what `done` holds of it (a backend rendered
+    in parts has several)."""
+    have = done.setdefault(name, ([], []))
+    have[0].extend(paths)
+    have[1].extend(lines)
 
 
 def _render_write(spec: Spec, units: list[str], out: Path) -> Done:
@@ -257,11 +263,9 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
     children = [_Child(spec, share, out) for share in shares[1:]]
     done: Done = {}
 
-    def merge(part: Done) -> None:  # a backend rendered in parts has several
+    def merge(part: Done) -> None:
         for name, (paths, lines) in part.items():
-            have = done.setdefault(name, ([], []))
-            have[0].extend(paths)
-            have[1].extend(lines)
+            _add(done, name, paths, lines)
 
     try:
         errors: list[BaseException] = []
