@@ -504,3 +504,45 @@ def test_text_that_is_not_utf8_in_a_table(lsf: ModuleType, imc: ModuleType) -> N
     assert list(table["description"]) == texts
     arrow = table.to_arrow().column("description").to_pylist()
     assert arrow == ["plain", "caf\u00e9", "\u00ff\u00fe raw"]
+
+
+@pytest.fixture(scope="module")
+def imc55(tmp_path_factory: pytest.TempPathFactory) -> ModuleType:
+    """The pure package of IMC 5.4.31 with IMC 5.5's sync number, 0xFE55."""
+    base = tmp_path_factory.mktemp("lsts31-fe55")
+    text = IMC_5_4_31.read_text(encoding="utf-8")
+    old = 'value="0xFE54" fixed="true"'
+    assert text.count(old) == 1
+    spec = base / "IMC-5.4.31-fe55.xml"
+    spec.write_text(text.replace(old, 'value="0xFE55" fixed="true"'), encoding="utf-8")
+    generate(spec, base, ["python"])
+    return _load(base / "python", "imc_lsf31_fe55")
+
+
+def test_another_sync_number(imc55: ModuleType, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A log of a spec whose sync number is 0xFE55: with numpy its packets are found by
+    the reader's own scan (the byte-by-byte framer is not needed for a clean log, as for
+    0xFE54; it was, and read 2,000 rows in 10 s), in both byte orders, and a damaged
+    one reads as the framer reads it."""
+    lsf55 = importlib.import_module("imc_lsf31_fe55.lsf")
+    msgs = _messages(imc55, 400, 3)
+    data = b"".join(
+        imc55.encode(m, byte_order="big" if i % 3 == 0 else "little") for i, m in enumerate(msgs)
+    )
+    assert data[:2] == b"\xfe\x55"
+    want = _framer_view(imc55, data)
+    assert len(want[0]) == 400 and not want[1]
+
+    def no_framer() -> None:
+        raise AssertionError("a clean log went to the byte-by-byte framer")
+
+    assert _reader_view(lsf55, data, use_numpy=False) == want  # the framer's path
+    with monkeypatch.context() as m:
+        m.setattr(lsf55, "Framer", no_framer)
+        assert _reader_view(lsf55, data) == want
+        table = lsf55.read_table(lsf55.open(data), "EstimatedState")
+        assert len(table) == sum(isinstance(x, imc55.EstimatedState) for x in msgs)
+    damaged = _damaged(imc55, 5)
+    want = _framer_view(imc55, damaged)
+    assert want[1]
+    assert _reader_view(lsf55, damaged) == want

@@ -68,6 +68,11 @@ from . import (
     decode,
     encode,
 )
+from ._pure._spec import SYNC
+
+#: the spec's synchronisation number as a packet's first byte: little-endian (0x54 for
+#: IMC 5.4.x) and big-endian (0xFE); the scans below look for these
+_SYNC_LO, _SYNC_HI = SYNC & 0xFF, SYNC >> 8
 
 
 def _optional(name: str) -> Any:
@@ -135,7 +140,7 @@ class Packet(NamedTuple):
 
     @property
     def big_endian(self) -> bool:
-        return self.data[0] == 0xFE
+        return self.data[0] == _SYNC_HI
 
 
 # -- the log's own spec ----------------------------------------------------------------
@@ -546,7 +551,7 @@ def _crc_ok(b: Any, offs: Any, length: int) -> Any:
         rows = np.ndarray((n, length), np.uint8, buffer=b, offset=int(offs[0]), strides=(length, 1))
     else:
         rows = _rows(b, offs, length)
-    big = rows[:, 0] == 0xFE
+    big = rows[:, 0] == _SYNC_HI
     lo = rows[:, body].astype(np.uint16)
     hi = rows[:, body + 1].astype(np.uint16)
     foot = np.where(big, lo << 8 | hi, hi << 8 | lo)
@@ -604,7 +609,7 @@ def _chain_ok(b: Any, buf: bytes, offs: Any, lens: Any) -> Any:
     if n >= 4096 and lens[0] == lens[-1] and bool((lens == lens[0]).all()):
         return _crc_ok(b, offs, int(lens[0]))
     ok = np.ones(n, bool)
-    big = b[offs] == 0xFE
+    big = b[offs] == _SYNC_HI
     parts: list[tuple[Any, str]] = [(np.arange(n), "groups")]
     if _USE_SPANS:
         parts = [(np.flatnonzero(big), "groups"), (np.flatnonzero(~big), "spans")]
@@ -685,7 +690,8 @@ def _fast_chain(
 
 
 def _is_sync(b: Any, i: int) -> bool:
-    return bool((b[i] == 0x54 and b[i + 1] == 0xFE) or (b[i] == 0xFE and b[i + 1] == 0x54))
+    lo, hi = b[i], b[i + 1]
+    return bool((lo == _SYNC_LO and hi == _SYNC_HI) or (lo == _SYNC_HI and hi == _SYNC_LO))
 
 
 def _maybe_sync(b: Any, i: int) -> bool:
@@ -693,12 +699,12 @@ def _maybe_sync(b: Any, i: int) -> bool:
     if i >= n:
         return False
     if n - i == 1:
-        return bool(b[i] in (0x54, 0xFE))
+        return bool(b[i] in (_SYNC_LO, _SYNC_HI))
     return _is_sync(b, i)
 
 
 def _length_at(b: Any, i: int) -> int:
-    if b[i] == 0x54:
+    if b[i] == _SYNC_LO:
         size = int(b[i + 4]) | int(b[i + 5]) << 8
     else:
         size = int(b[i + 4]) << 8 | int(b[i + 5])
@@ -739,11 +745,11 @@ def _probe_chain(b: Any, start: int, n: int) -> tuple[Any, Any, int]:
     # any lengths: every sync candidate, each one's successor, and the path from start
     # found by pointer doubling
     view = b[start:]
-    lo = np.flatnonzero((view[:-1] == 0x54) & (view[1:] == 0xFE))
-    hi = np.flatnonzero((view[:-1] == 0xFE) & (view[1:] == 0x54))
+    lo = np.flatnonzero((view[:-1] == _SYNC_LO) & (view[1:] == _SYNC_HI))
+    hi = np.flatnonzero((view[:-1] == _SYNC_HI) & (view[1:] == _SYNC_LO))
     cand = (lo if not len(hi) else np.sort(np.concatenate([lo, hi]))).astype(np.int64) + start
     cand = cand[cand <= n - 6]
-    little = b[cand] == 0x54
+    little = b[cand] == _SYNC_LO
     s4 = b[cand + 4].astype(np.int64)
     s5 = b[cand + 5].astype(np.int64)
     size = np.where(little, s4 | s5 << 8, s4 << 8 | s5)
@@ -1264,7 +1270,7 @@ def _headers_of(block: _Block) -> dict[str, Any]:
     if _np is None or isinstance(offs, list):
         cols: dict[str, list[Any]] = {k: [] for k in ("mgid", *HEADER_COLUMNS)}
         for o in offs:
-            big = block.buf[o] == 0xFE
+            big = block.buf[o] == _SYNC_HI
             _, mgid, _, ts, src, se, dst, de = _HEADER[big].unpack_from(block.buf, o)
             for k, v in zip(("mgid", *HEADER_COLUMNS), (mgid, ts, src, se, dst, de), strict=True):
                 cols[k].append(v)
@@ -1290,7 +1296,7 @@ def _gather_headers(buf: bytes, offs: Any) -> dict[str, Any]:
         )
     else:
         rec = _rows(b, offs, HEADER_SIZE).view(_header_dtype(False)).reshape(n)
-    big = np.flatnonzero(b[offs] == 0xFE) if n else np.zeros(0, np.int64)
+    big = np.flatnonzero(b[offs] == _SYNC_HI) if n else np.zeros(0, np.int64)
     out = {k: rec[k] for k in ("mgid", *HEADER_COLUMNS)}
     if len(big):
         out = {k: v.copy() for k, v in out.items()}
@@ -1629,7 +1635,7 @@ def _fixed_columns(
             }
         )
 
-    big = b[offs] == 0xFE
+    big = b[offs] == _SYNC_HI
     out: dict[str, Any] = {}
     if not big.any() or big.all():
         e = ">" if big.any() else "<"
