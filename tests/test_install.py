@@ -50,7 +50,9 @@ def tree_differences(a: Path, b: Path) -> list[str]:
 @pytest.fixture(scope="module")
 def dists(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     out = tmp_path_factory.mktemp("dist")
-    run(sys.executable, "-m", "build", "--sdist", "--wheel", "--outdir", out, ROOT, cwd=out)
+    # the sdist, then the wheel built from it (build's default): what the checkout's own
+    # build/ folder holds, left from an older build, cannot slip into the wheel
+    run(sys.executable, "-m", "build", "--outdir", out, ROOT, cwd=out)
     wheel = next(out.glob("imcgen-*.whl"))
     sdist = next(out.glob("imcgen-*.tar.gz"))
     return {"wheel": wheel, "sdist": sdist}
