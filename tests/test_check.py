@@ -15,11 +15,11 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen import spec as spec_module
-from imcgen.check import check_spec
-from imcgen.diagnostics import Diagnostic, SpecError
-from imcgen.layout import layout
+from imcgen.codegen.layout import layout
 from imcgen.spec import load, parse
+from imcgen.spec import loader as spec_module
+from imcgen.spec.check import check_spec
+from imcgen.spec.diagnostics import Diagnostic, SpecError
 
 BROKEN = ROOT / "spec" / "tests" / "broken"
 CASES = sorted(p.stem for p in BROKEN.glob("*.xml"))

@@ -18,8 +18,8 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.check import check_spec
 from imcgen.spec import load, parse
+from imcgen.spec.check import check_spec
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.backends import cpp
-from imcgen.generate import generate
+from imcgen.codegen.backends import cpp
+from imcgen.codegen.generate import generate
 from imcgen.spec import load
 
 CACHE = ROOT / ".cache" / "cpp-tests"

@@ -2,7 +2,7 @@
 id, abbrev, fixed size, minimum size, flags, deprecation and wire fingerprint
 from the generated code's own public constants, and they must equal the model's
 (Message.fixed_payload_size, Message.min_payload_size, Message.flags, the wire
-fingerprint of imcgen.fingerprint). A constant the generated code lacks is a
+fingerprint of imcgen.spec.fingerprint). A constant the generated code lacks is a
 failure too (the key is missing from the reply)."""
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.fingerprint import message_fingerprint
-from imcgen.model import Spec
 from imcgen.spec import load
+from imcgen.spec.fingerprint import message_fingerprint
+from imcgen.spec.model import Spec
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
 from imcgen.cli import main
-from imcgen.diff import KINDS, Change, DiffResult, diff_specs
+from imcgen.diff.engine import KINDS, Change, DiffResult, diff_specs
 from imcgen.spec import load
 from lxml import etree
 

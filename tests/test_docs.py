@@ -25,11 +25,11 @@ from pathlib import Path
 import lxml.html  # type: ignore[import-untyped]
 import pytest
 from imcgen import cli
-from imcgen.backends import available
-from imcgen.docs import render_docs
-from imcgen.generate import generate
-from imcgen.model import Spec
+from imcgen.codegen.backends import available
+from imcgen.codegen.docs import render_docs
+from imcgen.codegen.generate import generate
 from imcgen.spec import load
+from imcgen.spec.model import Spec
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT / ".." / "shared"

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
-from imcgen.docs import render_compare, render_docs
+from imcgen.codegen.docs import render_compare, render_docs
 from imcgen.spec import load
 from lxml import html  # type: ignore[import-untyped]
 

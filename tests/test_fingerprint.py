@@ -9,16 +9,16 @@ from dataclasses import replace
 
 import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
-from imcgen.diff import diff_specs
-from imcgen.fingerprint import (
+from imcgen.diff.engine import diff_specs
+from imcgen.spec import load
+from imcgen.spec.fingerprint import (
     message_closure_fingerprint,
     message_fingerprint,
     message_fingerprints,
     message_layout_text,
     spec_fingerprint,
 )
-from imcgen.model import Spec
-from imcgen.spec import load
+from imcgen.spec.model import Spec
 
 PAIRS = ROOT / "spec" / "tests" / "diff"
 HISTORY = SHARED / "imc" / "history"

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.backends import _cpp_layout, cpp
-from imcgen.generate import generate
+from imcgen.codegen.backends import _cpp_layout, cpp
+from imcgen.codegen.generate import generate
 
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
 

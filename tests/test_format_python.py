@@ -4,7 +4,7 @@ and ``ruff check`` with the backend's settings as generated, for the project's s
 the edge spec, LSTS 5.4.30 and 5.4.31, and for a spec of long names that takes every
 wrapping the templates decide; and generating runs no process (no ruff, no formatter).
 
-The orders and wrappings are the templates' and ``imcgen.backends._pyformat``'s;
+The orders and wrappings are the templates' and ``imcgen.codegen.backends._pyformat``'s;
 ruff here is only the judge.
 """
 
@@ -19,9 +19,9 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.backends import _pyformat
-from imcgen.backends import python as backend
-from imcgen.generate import generate
+from imcgen.codegen.backends import _pyformat
+from imcgen.codegen.backends import python as backend
+from imcgen.codegen.generate import generate
 
 RUFF = [sys.executable, "-m", "ruff"]
 SPECS = {"project": PROJECT_SPEC, "edge": EDGE_SPEC, "lsts30": IMC_5_4_30, "lsts31": IMC_5_4_31}
@@ -185,13 +185,13 @@ def test_backends_import_neither_the_other() -> None:
             if isinstance(node, ast.ImportFrom)
             for alias in node.names
         } | {node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
-        assert other not in imported and f"imcgen.backends.{other}" not in imported, name
+        assert other not in imported and f"imcgen.codegen.backends.{other}" not in imported, name
 
 
 def test_each_context_is_built_once_per_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from imcgen.backends import _shared, pyo3, rust
+    from imcgen.codegen.backends import _shared, pyo3, rust
 
     built: list[str] = []
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.backends import pyo3, rust
+from imcgen.codegen.backends import pyo3, rust
 from imcgen.spec import load
 
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]

@@ -34,7 +34,7 @@ from typing import Any
 import pytest
 import test_python_api as api
 from conftest import EDGE_SPEC, PROJECT_SPEC, ROOT
-from imcgen.generate import generate
+from imcgen.codegen.generate import generate
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 

@@ -11,11 +11,11 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen import backends
 from imcgen.cli import COMMANDS
-from imcgen.generate import generate
-from imcgen.layout import layout
-from imcgen.render import GENERATED_MARK
+from imcgen.codegen import backends
+from imcgen.codegen.generate import generate
+from imcgen.codegen.layout import layout
+from imcgen.codegen.render import GENERATED_MARK
 from imcgen.spec import load
 
 

@@ -8,7 +8,7 @@ import random
 import textwrap
 
 import pytest
-from imcgen.backends._pyformat import (
+from imcgen.codegen.backends._pyformat import (
     _natural,
     natural_compare,
     sort_all,
@@ -65,7 +65,7 @@ def test_fast_context_renders_as_jinja2() -> None:
     calls it leaves to Jinja2 (keywords, callers, *varargs, **kwargs, context-taking
     functions) still work."""
     import jinja2
-    from imcgen import render
+    from imcgen.codegen import render
 
     source = """\
 {%- macro m(a, b='B', c=none) %}[{{ a }}{{ b }}{{ c if c is not none else '-' }}]{% endmacro %}

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 from conftest import PROJECT_SPEC
-from imcgen import backends
-from imcgen import generate as gen
+from imcgen.codegen import backends
+from imcgen.codegen import generate as gen
 
 
 def tree(root: Path) -> dict[str, bytes]:

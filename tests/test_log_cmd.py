@@ -259,7 +259,7 @@ def test_progress_only_on_a_terminal_after_a_second(monkeypatch: pytest.MonkeyPa
     import io
 
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen import log as lib
+    from imcgen.tools.log import reader as lib
 
     class Tty(io.StringIO):
         def isatty(self) -> bool:
@@ -288,8 +288,8 @@ def test_installed_package_used_when_its_fingerprints_match(
     import importlib.util
 
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen import log as lib
-    from imcgen.generate import generate
+    from imcgen.codegen.generate import generate
+    from imcgen.tools.log import reader as lib
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     generate(SHARED / "imc" / "IMC-5.4.31.xml", tmp_path / "pkg", ["python"])

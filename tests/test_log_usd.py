@@ -141,7 +141,7 @@ def check_poses(
 def test_rotations_and_transforms() -> None:
     """The matrices the stage holds, against this file's own Rz(psi) Ry(theta) Rx(phi):
     over the whole circle and at the poles of the pitch (theta = +-pi/2)."""
-    from imcgen import logusd
+    from imcgen.tools.log import usd as logusd
 
     rnd = np.random.default_rng(7)
     n = 500
@@ -166,7 +166,7 @@ def test_write_stage_from_arrays(tmp_path: Path) -> None:
     """``write_stage`` on columns made as arrays (what the bench gives it): one
     time-sampled pose and three time-sampled values a sample, the raw fields as arrays
     in time-sample order, and the timings of each phase."""
-    from imcgen import logusd
+    from imcgen.tools.log import usd as logusd
 
     rnd = np.random.default_rng(3)
     vehicles = []
@@ -233,7 +233,7 @@ def pkg(env: dict[str, str]) -> Any:
     old = os.environ.get("XDG_CACHE_HOME")
     os.environ["XDG_CACHE_HOME"] = env["XDG_CACHE_HOME"]
     try:
-        from imcgen import log as lib
+        from imcgen.tools.log import reader as lib
 
         return lib.package_for(gzip.decompress((ROWS / "IMC.xml.gz").read_bytes()), "test")
     finally:
@@ -447,7 +447,7 @@ def test_plot(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     r = run(env, "plot", str(log), "-o", str(out))
     assert r.returncode == 0, r.stderr
     img = image.imread(str(out))[:, :, :3]
-    from imcgen.logusd import colour
+    from imcgen.tools.log.usd import colour
 
     for i in range(3):  # each vehicle's colour is drawn
         hit = np.all(np.abs(img - np.array(colour(i))) < 0.02, axis=-1)
@@ -566,7 +566,7 @@ def test_usdz_equals_usdc(env: dict[str, str], pkg: Any, tmp_path: Path) -> None
 
 
 def arrays_mission(vehicles: int = 3, k: int = 200) -> Any:
-    from imcgen import logusd
+    from imcgen.tools.log import usd as logusd
 
     rnd = np.random.default_rng(5)
     out = []
@@ -582,7 +582,7 @@ def arrays_mission(vehicles: int = 3, k: int = 200) -> Any:
 def test_usdz_timings_and_deal(tmp_path: Path) -> None:
     """The package's timings (the workers' phases summed, the workers' wall clock and
     CPU, the packaging), and the vehicles dealt longest first to the emptiest job."""
-    from imcgen import logusd
+    from imcgen.tools.log import usd as logusd
 
     assert logusd.deal([5, 50, 20, 30, 10], 2) == [[1, 4], [3, 2, 0]]
     assert logusd.deal([5, 50], 4) == [[1], [0]]
@@ -614,7 +614,7 @@ def test_progress(tmp_path: Path, name: str, jobs: int | None) -> None:
     """The writers report the samples written as each vehicle is done (from forked
     workers too): growing, once a vehicle, up to every sample; and the command's
     progress line is drawn on a terminal."""
-    from imcgen import logusd
+    from imcgen.tools.log import usd as logusd
 
     mission = arrays_mission(vehicles=3, k=200)
     mission.vehicles[1].columns = {k: v[:150] for k, v in mission.vehicles[1].columns.items()}
@@ -630,7 +630,7 @@ def test_progress_line(tmp_path: Path) -> None:
     """What the command draws with those reports on a terminal after a second."""
     import io
 
-    from imcgen import log as lib
+    from imcgen.tools.log import reader as lib
 
     class Tty(io.StringIO):
         def isatty(self) -> bool:
@@ -654,7 +654,7 @@ def test_usdz_worker_fails(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how:
     vehicles, no stage and nothing of the temporary layers left."""
     import signal
 
-    from imcgen import logusd
+    from imcgen.tools.log import usd as logusd
 
     real = logusd._vehicle
 
@@ -701,7 +701,7 @@ import sys, time
 from pathlib import Path
 sys.path.insert(0, {str(ROOT / "generator")!r})
 sys.path.insert(0, {str(ROOT / "tests")!r})
-from imcgen import logusd
+from imcgen.tools.log import usd as logusd
 from test_log_usd import arrays_mission
 real = logusd._vehicle
 def slow(s, vehicles, tracks, v, *rest):

@@ -28,10 +28,10 @@ from typing import Any
 
 import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
-from imcgen import pkgcache
-from imcgen.fingerprint import message_fingerprints
-from imcgen.generate import generate
+from imcgen.codegen.generate import generate
 from imcgen.spec import load
+from imcgen.spec.fingerprint import message_fingerprints
+from imcgen.tools import packages as pkgcache
 
 LOGS = SHARED / "logs" / "lauv-xplore-1" / "20261217"
 LOG_FOLDERS = sorted(p for p in LOGS.iterdir() if p.is_dir())

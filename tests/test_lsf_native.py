@@ -24,7 +24,7 @@ from typing import Any
 
 import pytest
 from conftest import IMC_5_4_31, SHARED
-from imcgen import pkgcache
+from imcgen.tools import packages as pkgcache
 from test_python_native import PLUGIN
 
 np = pytest.importorskip("numpy")

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 from conftest import IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, SHARED
-from imcgen.model import WIRE_TYPES, Enumeration, Field, Message, Spec, Value
 from imcgen.spec import load
+from imcgen.spec.model import WIRE_TYPES, Enumeration, Field, Message, Spec, Value
 from lxml import etree
 
 LSTS = [IMC_5_4_30, IMC_5_4_31]

@@ -289,8 +289,8 @@ if __name__ == "__main__":
 # -- the tests ------------------------------------------------------------------------
 
 import pytest
-from imcgen.generate import generate
-from imcgen.pkgcache import load as _load
+from imcgen.codegen.generate import generate
+from imcgen.tools.packages import load as _load
 
 
 @pytest.fixture(scope="session")
@@ -546,7 +546,7 @@ def test_cli_listen_record_peers_send(
     back (imc.lsf) as exactly the packets sent, `listen` prints them as canonical JSON
     lines filtered by message and system, `peers --once` lists the nodes announcing,
     and `send` delivers a message from JSON to a system by name, over UDP and TCP."""
-    from imcgen import netpkg
+    from imcgen.tools import netpkg
 
     cache = tmp_path / "cache"
     # once, before the processes that use it
@@ -856,7 +856,7 @@ def test_announce_message_and_heartbeat_go_to_peers(net31: ModuleType, imc31: Mo
 
 
 def test_peers_table(net31: ModuleType, imc31: ModuleType) -> None:
-    from imcgen.net_cmd import default_id, peers_table
+    from imcgen.commands.net import default_id, peers_table
 
     peers = [
         net31.Peer(

@@ -25,10 +25,10 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen import pkgcache
-from imcgen.backends import python as backend
-from imcgen.generate import generate
-from imcgen.render import GENERATED_MARK
+from imcgen.codegen.backends import python as backend
+from imcgen.codegen.generate import generate
+from imcgen.codegen.render import GENERATED_MARK
+from imcgen.tools import packages as pkgcache
 
 RUFF = [sys.executable, "-m", "ruff"]
 

@@ -238,7 +238,7 @@ def test_generated_crate_is_clippy_clean(built: Builds, name: str) -> None:
 def test_generated_cargo_lock_matches_the_manifests(spec: Path, tmp_path: Path) -> None:
     """The generated Cargo.lock pins every crate the extension builds with; --locked
     makes cargo fail instead of rewriting it if a manifest asks for something else."""
-    from imcgen.generate import generate
+    from imcgen.codegen.generate import generate
 
     generate(spec, tmp_path, ["pyo3", "rust"])
     lock = tmp_path / "pyo3" / "Cargo.lock"

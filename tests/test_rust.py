@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.backends import rust
-from imcgen.generate import generate
+from imcgen.codegen.backends import rust
+from imcgen.codegen.generate import generate
 from imcgen.spec import load
 
 CACHE = ROOT / ".cache" / "rust-tests"

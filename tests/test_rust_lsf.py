@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, PROJECT_SPEC, ROOT
-from imcgen.generate import generate
+from imcgen.codegen.generate import generate
 from test_rust import CACHE, cargo
 
 LOGS = ROOT.parent / "shared" / "logs"

@@ -1,4 +1,4 @@
-"""The cache of loaded specs (imcgen.speccache): a spec loaded before comes from it, an
+"""The cache of loaded specs (imcgen.spec.cache): a spec loaded before comes from it, an
 edited spec is never served stale, and a broken cache only makes `load` slower."""
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 from conftest import PROJECT_SPEC
-from imcgen import spec as spec_mod
-from imcgen import speccache
-from imcgen.diagnostics import SpecError
+from imcgen.spec import cache as speccache
 from imcgen.spec import load
+from imcgen.spec import loader as spec_mod
+from imcgen.spec.diagnostics import SpecError
 
 
 @pytest.fixture

@@ -97,10 +97,14 @@ def cycles(g: dict[str, set[str]]) -> list[list[str]]:
 def test_the_graph_is_read() -> None:
     """Imports of each kind are seen: relative, from a package, and by name."""
     g = graph()
-    assert "imcgen.model" in g["imcgen.layout"]
-    assert {"imcgen.generate", "imcgen.log_cmd", "imcgen.net_cmd"} <= g["imcgen.cli"]
-    assert {"imcgen.backends.cpp", "imcgen.backends.docs"} <= g["imcgen.backends"]
-    assert "imcgen.backends" in g["imcgen.generate"]
+    assert "imcgen.spec.model" in g["imcgen.codegen.layout"]
+    assert {"imcgen.codegen.generate", "imcgen.commands.log", "imcgen.commands.net"} <= g[
+        "imcgen.cli"
+    ]
+    assert {"imcgen.codegen.backends.cpp", "imcgen.codegen.backends.docs"} <= g[
+        "imcgen.codegen.backends"
+    ]
+    assert "imcgen.codegen.backends" in g["imcgen.codegen.generate"]
 
 
 def test_a_cycle_is_found() -> None:

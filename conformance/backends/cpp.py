@@ -34,7 +34,7 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
         if shutil.which(tool) is None:
             raise RuntimeError(f"{tool} is not installed")
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen.generate import generate
+    from imcgen.codegen.generate import generate
 
     generate(spec_path, build_dir / "imc", ["cpp"])
     describe_dir = build_dir / "describe"

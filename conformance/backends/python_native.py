@@ -61,7 +61,7 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
         log(f"using the cached build {package}")
         return package
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen.generate import generate
+    from imcgen.codegen.generate import generate
 
     # python/ is the whole package folder (both implementations' Python side, the
     # stub of the compiled one); pyo3/ and rust/ are the crates it is built from

@@ -33,7 +33,7 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     stamp = _runtime_hash()
     if not done.is_file() or done.read_text().strip() != stamp:
         sys.path.insert(0, str(ROOT / "generator"))
-        from imcgen.generate import generate
+        from imcgen.codegen.generate import generate
 
         log(f"generating the python package for {spec_path} into {package}")
         generate(spec_path, build_dir, ["python"])

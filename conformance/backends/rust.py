@@ -36,7 +36,7 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     if shutil.which("cargo") is None:
         raise RuntimeError("cargo is not installed")
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen.generate import generate
+    from imcgen.codegen.generate import generate
 
     # Always regenerate (write_tree rewrites only files whose bytes change, so
     # cargo rebuilds only when the crate or the runtime really changed).

@@ -10,7 +10,7 @@ import math
 import struct
 from typing import Any
 
-from imcgen.model import Message, Spec
+from imcgen.spec.model import Message, Spec
 from refcodec import HEADER_KEYS, json_to_float, round_to
 
 

@@ -15,8 +15,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from imcgen.model import FOOTER_SIZE, HEADER_SIZE, WIRE_TYPES, Field, Message, Spec
 from imcgen.spec import load
+from imcgen.spec.model import FOOTER_SIZE, HEADER_SIZE, WIRE_TYPES, Field, Message, Spec
 from refcodec import HEADER_FIELDS, Codec, CodecError, complete, crc16, float_to_json, json_to_float
 
 ROOT = Path(__file__).resolve().parents[2]

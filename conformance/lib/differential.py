@@ -24,7 +24,7 @@ from typing import Any
 
 import corpus
 from compare import message_diff
-from imcgen.model import FOOTER_SIZE, HEADER_SIZE, NULL_MESSAGE_ID, Field, Message, Spec
+from imcgen.spec.model import FOOTER_SIZE, HEADER_SIZE, NULL_MESSAGE_ID, Field, Message, Spec
 from randmsg import RandomMessages
 from refcodec import Codec, CodecError, crc16
 from testee import NoReply, Testee

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from imcgen.model import Spec
+from imcgen.spec.model import Spec
 from refcodec import HEADER_KEYS, json_to_float
 
 

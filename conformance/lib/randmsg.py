@@ -15,7 +15,7 @@ import random
 import struct
 from typing import Any
 
-from imcgen.model import WIRE_TYPES, Field, Message, Spec
+from imcgen.spec.model import WIRE_TYPES, Field, Message, Spec
 from refcodec import float_to_json
 
 FP_SPECIALS = {

@@ -12,7 +12,7 @@ import math
 import struct
 from typing import Any
 
-from imcgen.model import (
+from imcgen.spec.model import (
     DEFAULT_MAX_DEPTH,
     FOOTER_SIZE,
     HEADER_SIZE,

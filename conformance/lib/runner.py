@@ -15,8 +15,8 @@ import corpus
 import imcpy_adapter
 import streams
 from compare import first_byte_diff, message_diff
-from imcgen.model import Spec
 from imcgen.spec import load
+from imcgen.spec.model import Spec
 from randmsg import RandomMessages
 from refcodec import Codec, CodecError, complete
 from results import Result, unsupported
@@ -440,7 +440,7 @@ def command_row(name: str, command: str, failures: Path | None = None) -> RowSpe
 
 
 def spec_info(spec: Spec, path: Path) -> dict[str, Any]:
-    from imcgen.fingerprint import spec_fingerprint
+    from imcgen.spec.fingerprint import spec_fingerprint
 
     d = corpus.corpus_dir_for(path)
     return {

@@ -20,8 +20,8 @@ from typing import Any
 import corpus
 import refframer
 from corpus import CORPUS, CaseError, _message, dumps, mutate, spec_path
-from imcgen.model import Spec
 from imcgen.spec import load
+from imcgen.spec.model import Spec
 from refcodec import Codec, complete
 from results import Result, unsupported
 

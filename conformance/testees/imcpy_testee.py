@@ -30,8 +30,8 @@ sys.path.insert(0, str(HERE.parent / "lib"))
 
 import imcpy  # type: ignore[import-untyped]
 import imcpy_adapter
-from imcgen.model import Message, Spec
 from imcgen.spec import load
+from imcgen.spec.model import Message, Spec
 from refcodec import float_to_json
 
 #: DUNE's exception texts -> error kinds ("buffer is too short" is framing or

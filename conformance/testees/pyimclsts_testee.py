@@ -39,8 +39,8 @@ from typing import Any
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "lib"))
 
-from imcgen.model import Field, Message, Spec
 from imcgen.spec import load
+from imcgen.spec.model import Field, Message, Spec
 from refcodec import HEADER_FIELDS, float_to_json, json_to_float
 
 #: header keys -> DUNE's defaults (canonical JSON's rule for a missing header value)

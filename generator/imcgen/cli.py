@@ -7,34 +7,34 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from . import __version__
-from .diagnostics import SpecError
+from imcgen import __version__
+from imcgen.spec.diagnostics import SpecError
 
 #: subcommand -> (module, one-line help). Each module has add_arguments(p) and run(args) -> int.
 COMMANDS: dict[str, tuple[str, str]] = {
     "check": (
-        "imcgen.check_cmd",
+        "imcgen.commands.check",
         "check an IMC.xml and print every problem as file:line: error: message",
     ),
     "generate": (
-        "imcgen.generate",
+        "imcgen.codegen.generate",
         "generate code from an IMC.xml (default: spec/IMC.xml into generated/)",
     ),
-    "docs": ("imcgen.docs", "write documentation for spec editors (Markdown or HTML)"),
-    "diff": ("imcgen.diff_cmd", "compare two IMC.xml versions for wire and API compatibility"),
+    "docs": ("imcgen.codegen.docs", "write documentation for spec editors (Markdown or HTML)"),
+    "diff": ("imcgen.commands.diff", "compare two IMC.xml versions for wire and API compatibility"),
     "log": (
-        "imcgen.log_cmd",
+        "imcgen.commands.log",
         "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode",
     ),
     "preview": (
-        "imcgen.preview",
+        "imcgen.tools.preview",
         "serve live HTML docs of a spec on localhost, rebuilt on every change",
     ),
     "conformance": (
-        "imcgen.conformance_cmd",
+        "imcgen.commands.conformance",
         "run the conformance corpus against any implementation (--testee-command)",
     ),
-    "net": ("imcgen.net_cmd", "talk to IMC systems over UDP and TCP: listen, peers, send"),
+    "net": ("imcgen.commands.net", "talk to IMC systems over UDP and TCP: listen, peers, send"),
 }
 
 

@@ -1,0 +1,35 @@
+"""The docs backend: the spec's documentation for spec editors, as Markdown
+(`markdown/`) and as self-contained HTML (`html/`). The pages are those of
+`imcgen docs`; see `imcgen.codegen.docs` for what they hold."""
+
+from __future__ import annotations
+
+from imcgen.codegen.docs import render_docs
+from imcgen.spec.model import Spec
+
+NAME = "docs"
+DESCRIPTION = "documentation for spec editors: Markdown pages and self-contained HTML pages"
+
+#: the docs read the model, not the layout (imcgen generate need not make it for them)
+USES_LAYOUT = False
+
+#: output folder for each docs format
+FOLDERS = {"md": "markdown", "html": "html"}
+
+
+#: the folders `render_part` renders one by one (imcgen generate may render them in
+#: two processes)
+PARTS = tuple(FOLDERS.values())
+
+
+def render_part(spec: Spec, part: str) -> dict[str, str | bytes]:
+    """The files of one folder of PARTS (their paths start with it)."""
+    fmt = next(f for f, folder in FOLDERS.items() if folder == part)
+    return {f"{part}/{rel}": text for rel, text in render_docs(spec, fmt).items()}
+
+
+def render(spec: Spec) -> dict[str, str | bytes]:
+    files: dict[str, str | bytes] = {}
+    for part in PARTS:
+        files.update(render_part(spec, part))
+    return files

@@ -1,0 +1,469 @@
+"""The Python backend: the package folder ``python/`` for any spec. It holds the
+package ``imc`` with its pure-Python implementation (``imc/_pure``, python-pure),
+the type stub of the compiled one (``imc/_native.pyi``; ``imc._native`` is the
+pyo3 backend's crate, python-native) and the pyproject that has maturin build
+that crate into the package.
+
+This module holds the type map (wire types to Python types and ``struct`` format
+characters) and the list of files. The Python identifiers are
+``imcgen.codegen.backends._pynames``'s (the pyo3 backend spells the same), and how a long
+line is wrapped ``imcgen.codegen.backends._pyformat``'s. The text is in
+``templates/python/``; the hand-written runtime in ``runtime/python/`` is copied
+into the package as it is. Generating runs no process: the templates write
+ruff's format.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+
+from imcgen.codegen.backends import _pyformat
+from imcgen.codegen.backends._pynames import (
+    RESERVED_CLASS_ATTRS,
+    RUNTIME_HELPERS,
+    Names,
+    camel,
+    class_name,
+    field_attrs,
+    field_doc,
+    member_name,
+)
+from imcgen.codegen.backends._shared import package_version
+from imcgen.codegen.layout import FieldLayout, MessageLayout, free_name, layout
+from imcgen.codegen.render import RuntimeCopy, environment, render_backend
+from imcgen.spec.model import Enumeration, Spec
+
+NAME = "python"
+DESCRIPTION = (
+    "package imc: message classes, codec, canonical JSON in pure Python (python-pure), "
+    "with the stub and pyproject of the compiled module"
+)
+
+#: struct format character per fixed-size wire type
+STRUCT_CHARS = {
+    "int8_t": "b",
+    "uint8_t": "B",
+    "int16_t": "h",
+    "uint16_t": "H",
+    "int32_t": "i",
+    "uint32_t": "I",
+    "int64_t": "q",
+    "fp32_t": "f",
+    "fp64_t": "d",
+}
+
+#: Python type per wire type (inline types are computed per field)
+PY_TYPES = {
+    **{t: "int" for t in ("int8_t", "uint8_t", "int16_t", "uint16_t", "int32_t", "uint32_t")},
+    "int64_t": "int",
+    "fp32_t": "float",
+    "fp64_t": "float",
+    "plaintext": "str",
+    "rawdata": "bytes",
+}
+
+#: the ruff settings the generated Python is already formatted for (``ruff check`` and
+#: ``ruff format --check`` with these accept it; generating runs neither)
+RUFF_ARGS = [
+    "--isolated",
+    "--line-length",
+    str(_pyformat.LINE_LENGTH),
+    "--target-version",
+    "py311",
+]
+
+
+# -- literals ---------------------------------------------------------------------------
+
+
+_JSON = json.JSONEncoder(ensure_ascii=False)
+
+
+def py_str(text: str) -> str:
+    """A Python string literal in double quotes (a JSON string is one)."""
+    return _JSON.encode(text)
+
+
+def py_tuple(items: list[str]) -> str:
+    """A tuple literal of already-quoted items (no trailing comma but for one item)."""
+    if len(items) == 1:
+        return f"({items[0]},)"
+    return "(" + ", ".join(items) + ")"
+
+
+def py_doc(text: str, indent: str) -> str:
+    """A docstring literal: one line, or lines with the closing quotes on their own."""
+    if "\n" not in text:
+        return f'"""{text}"""'
+    body = "\n".join((indent + line) if line else "" for line in text.split("\n"))
+    return f'"""{body.lstrip()}\n{indent}"""'
+
+
+def docstring(*paragraphs: str, width: int = 88) -> str:
+    """The text of a docstring (without quotes): paragraphs wrapped, quotes escaped."""
+    out = []
+    for para in paragraphs:
+        text = " ".join(para.split())
+        if text:
+            out.append("\n".join(_pyformat.wrap_words(text, width)))
+    body = "\n\n".join(out).replace("\\", "\\\\").replace('"""', '\\"\\"\\"')
+    if body.endswith('"'):
+        body += " "
+    return body
+
+
+# -- template context -----------------------------------------------------------------
+
+
+@dataclass
+class EnumCtx:
+    cls: str
+    base: str  # "enum.IntEnum" or "enum.IntFlag"
+    doc: str
+    members: list[tuple[str, str]]
+
+
+@dataclass
+class FieldCtx:
+    attr: str
+    key: str
+    wire: str
+    hint: str
+    default: str
+    doc: str
+    target: str | None = None  # FieldInfo.target: abbrev of the allowed message/group
+    target_cls: str = "Message"  # the class for isinstance
+    ids: str = ""  # the module dict of allowed ids
+    enum_cls: str | None = None
+    description: str = ""
+
+    @property
+    def comment_lines(self) -> list[str]:
+        """The ``#:`` comment above the attribute: name, unit, description, values."""
+        values = f" Values: {self.enum_cls}." if self.enum_cls else ""
+        text = " ".join(f"{self.doc} {self.description}{values}".split())
+        return _pyformat.wrap_words(text, 84)
+
+    @property
+    def docstring(self) -> str:
+        """The property's docstring text (inline message fields)."""
+        return docstring(self.doc, self.description, width=80)
+
+    @property
+    def slot(self) -> str:
+        return "_" + self.attr if self.wire == "message" else self.attr
+
+    @property
+    def info_args(self) -> list[str]:
+        """The arguments of the field's ``FieldInfo``, as literals."""
+        args = [self.attr, self.key, self.wire] + ([self.target] if self.target else [])
+        return [py_str(a) for a in args]
+
+    @property
+    def target_expr(self) -> str:
+        """The expression a payload step reads into or writes from."""
+        return f"self.{self.slot}"
+
+    @property
+    def is_property(self) -> bool:
+        return self.wire == "message"
+
+    @property
+    def param_hint(self) -> str:
+        return f"{self.hint} | None" if self.wire == "message-list" else self.hint
+
+    @property
+    def param_default(self) -> str:
+        return "None" if self.wire == "message-list" else self.default
+
+
+@dataclass
+class OpCtx:
+    """One step of reading/writing a payload: a run of fixed fields or one field."""
+
+    kind: str  # "fixed", "plaintext", "rawdata", "message", "message-list"
+    fields: list[FieldCtx]
+    struct: str = ""
+    size: int = 0
+
+    @property
+    def is_byte(self) -> bool:
+        """A lone uint8_t, read as ``p[pos]`` (faster than a struct)."""
+        return self.kind == "fixed" and [f.wire for f in self.fields] == ["uint8_t"]
+
+
+@dataclass
+class MessageCtx:
+    cls: str
+    abbrev: str
+    id: int
+    name: str
+    doc: str
+    bases: list[str]
+    fixed: str
+    min_size: int
+    flags: str
+    deprecated: bool
+    fields: list[FieldCtx]
+    ops: list[OpCtx]
+    enums: list[EnumCtx] = field(default_factory=list)
+
+
+@dataclass
+class GroupCtx:
+    cls: str
+    abbrev: str
+    doc: str
+    ids: str
+    members: list[tuple[int, str]]
+
+
+def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
+    bitfield = e.kind == "bitfield"
+    members = []
+    for v in e.values:
+        literal = v.id_text if bitfield and v.id_text.lower().startswith("0x") else str(v.id)
+        members.append((member_name(v.abbrev), literal))
+    what = "Bitfield" if bitfield else "Enumeration"
+    prefix = f" (prefix {e.prefix})" if e.prefix else ""
+    return EnumCtx(
+        cls=cls,
+        base="enum.IntFlag" if bitfield else "enum.IntEnum",
+        doc=docstring(f"{what} {e.name}{prefix}.", e.description, width=80),
+        members=members,
+    )
+
+
+def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
+    f = fl.field
+    ctx = FieldCtx(
+        attr=attr,
+        key=f.abbrev,
+        wire=f.type_name,
+        hint="",
+        default="",
+        doc=field_doc(f),
+        description=f.description,
+    )
+    if fl.shape in ("int", "enum", "bitfield", "float"):
+        ctx.hint = PY_TYPES[f.type_name]
+        number = f.default
+        if fl.shape == "float":
+            ctx.default = repr(float(number or 0.0))
+        else:
+            ctx.default = str(int(number or 0))
+    elif fl.shape == "plaintext":
+        ctx.hint, ctx.default = "str", '""'
+    elif fl.shape == "rawdata":
+        ctx.hint, ctx.default = "bytes", 'b""'
+    else:
+        if fl.target is not None:
+            ctx.target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
+            ctx.ids = f"_IDS_{ctx.target_cls}"
+        elif fl.group is not None:
+            ctx.target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
+            ctx.ids = f"_IDS_{ctx.target_cls}"
+        else:
+            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
+        if fl.is_inline:
+            ctx.hint, ctx.default = f"{ctx.target_cls} | None", "None"
+        else:
+            ctx.hint, ctx.default = f"list[{ctx.target_cls} | None]", "[]"
+    return ctx
+
+
+def struct_format(chars: str) -> str:
+    """A struct format with repeats counted: "ddffff" -> "2d4f"."""
+    return "".join(
+        (str(len(run)) if len(run) > 1 else "") + run[0]
+        for run in (m.group(0) for m in re.finditer(r"(.)\1*", chars))
+    )
+
+
+def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> list[OpCtx]:
+    """The layout's runs as the codec's operations: a run of fixed-size fields (a lone
+    one included) is one struct, a variable-size field an operation of its kind."""
+    ops: list[OpCtx] = []
+    for run in ml.runs:
+        group = [fields[i] for i in run.indexes]
+        lone = ml.fields[run.indexes[0]]
+        if run.size is None and lone.is_variable:
+            ops.append(OpCtx(kind=group[0].wire, fields=group))
+            continue
+        fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in group))
+        op = OpCtx(kind="fixed", fields=group)
+        op.struct = structs.setdefault(fmt, f"_S_{fmt}")
+        op.size = run.size if run.size is not None else (lone.size or 0)
+        ops.append(op)
+    return ops
+
+
+def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> MessageCtx:
+    m = ml.message
+    fields = [
+        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, field_attrs(m), strict=True)
+    ]
+    enums: list[EnumCtx] = []
+    taken = set(RESERVED_CLASS_ATTRS)
+    for fl, fc in zip(ml.fields, fields, strict=True):
+        e = fl.values
+        if e is None:
+            continue
+        if e.is_global:
+            fc.enum_cls = names.enums[(e.kind, e.abbrev)]
+            continue
+        cls = free_name(camel(fl.field.name), taken)
+        taken.add(cls)
+        fc.enum_cls = f"{class_name(m.abbrev)}.{cls}"
+        enums.append(_enum_ctx(e, cls))
+    bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
+    return MessageCtx(
+        cls=names.messages[m.abbrev],
+        abbrev=m.abbrev,
+        id=m.id,
+        name=m.name,
+        doc=docstring(f"{m.name} ({m.abbrev}, {m.id}).", m.description),
+        bases=bases,
+        fixed=str(ml.fixed_size),
+        min_size=ml.min_size,
+        flags=py_tuple([py_str(x) for x in m.flags]) if m.flags else "",
+        deprecated=m.deprecated,
+        fields=fields,
+        ops=_ops(ml, fields, structs),
+        enums=enums,
+    )
+
+
+def context(spec: Spec) -> dict[str, object]:
+    names = Names(spec)
+    lay = layout(spec)
+    structs: dict[str, str] = {}
+    messages = [_message_ctx(ml, names, structs) for ml in lay.messages]
+    groups = []
+    for gl in lay.groups:
+        g = gl.group
+        members = [(i, names.messages[spec.by_id[i].abbrev]) for i in gl.ids]
+        groups.append(
+            GroupCtx(
+                cls=names.groups[g.abbrev],
+                abbrev=g.abbrev,
+                doc=docstring(
+                    f"Message group {g.name}: the base class of "
+                    f"{', '.join(cls for _, cls in members)}. A field of this group holds any "
+                    "of them; the group itself is not instantiable.",
+                    g.description,
+                ),
+                ids=f"_IDS_{names.groups[g.abbrev]}",
+                members=members,
+            )
+        )
+    global_enums = [
+        _enum_ctx(e, names.enums[(e.kind, e.abbrev)]) for e in (*spec.enumerations, *spec.bitfields)
+    ]
+    used_kinds = {fc.wire for mc in messages for fc in mc.fields}
+    helpers = [h for h, wires in RUNTIME_HELPERS.items() if used_kinds.intersection(wires)]
+    # one dict of allowed ids per message used as a single inline target
+    single_targets = sorted(lay.targets, key=lambda a: spec.by_abbrev[a].id)
+    targets = [
+        (f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
+        for a in single_targets
+    ]
+    return {
+        "messages": messages,
+        "groups": groups,
+        "global_enums": global_enums,
+        "structs": sorted(structs.items(), key=lambda kv: kv[1]),
+        "helpers": helpers,
+        "has_enums": bool(global_enums) or any(mc.enums for mc in messages),
+        "single_targets": targets,
+        "all_ids": sorted((mc.id, mc.cls) for mc in messages),
+        "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
+        "uses_any": lay.uses_any,
+        "package_version": package_version(spec.version, spec.md5),
+        "package_from_messages": PACKAGE_FROM_MESSAGES,
+        "package_from_runtime": PACKAGE_FROM_RUNTIME,
+        "package_from_framer": PACKAGE_FROM_FRAMER,
+        "py_str": py_str,
+        "py_tuple": py_tuple,
+        "py_doc": py_doc,
+        "docstring": docstring,
+    }
+
+
+#: what ``imc`` takes from ``imc._pure.messages`` besides the classes, and from the runtime
+PACKAGE_FROM_MESSAGES = [
+    "MESSAGES",
+    "SPEC_MD5",
+    "SPEC_NAME",
+    "SPEC_VERSION",
+    "WIRE_FINGERPRINT",
+    "WIRE_FINGERPRINTS",
+    "decode",
+    "from_json",
+]
+#: what ``imc`` takes from the framer (imc._pure.framer; the compiled module has its own)
+PACKAGE_FROM_FRAMER = ["Frame", "Framer", "Skipped", "frames"]
+PACKAGE_FROM_RUNTIME = [
+    "DEFAULT_MAX_DEPTH",
+    "ERROR_KINDS",
+    "BadCrc",
+    "BadInline",
+    "BadPayload",
+    "BadSync",
+    "BadValue",
+    "IMCError",
+    "Message",
+    "OutOfRange",
+    "TooDeep",
+    "TooLong",
+    "Truncated",
+    "UnknownMessage",
+    "crc16",
+    "encode",
+]
+
+
+# -- output ------------------------------------------------------------------------------
+
+#: the package's files rendered from templates/python/, by output path
+TEMPLATES = {
+    "imc/__init__.py": "__init__.py.j2",
+    "imc/_pure/__init__.py": "_pure__init__.py.j2",
+    "imc/_pure/messages.py": "messages.py.j2",
+    "imc/_pure/_spec.py": "_spec.py.j2",
+    "imc/_native.pyi": "_native.pyi.j2",
+    "pyproject.toml": "pyproject.toml.j2",
+}
+
+
+#: the hand-written runtime modules copied into imc/_pure/
+RUNTIME_FILES = ("runtime.py", "framer.py")
+#: the modules over the package's public API, for both implementations, copied into imc/
+PACKAGE_MODULES = ("lsf.py", "net.py")
+_NOTE = "Copied from {path} by imcgen: do not edit here, edit that file."
+
+
+#: the runtime, and the modules over the package's public API, verbatim under the banner
+#: (ruff-clean as they are in the repository, and so with the banner's comments on top)
+RUNTIME = (
+    RuntimeCopy("python", RUNTIME_FILES, note=_NOTE, dest="imc/_pure/", comment="#"),
+    RuntimeCopy("python", PACKAGE_MODULES, note=_NOTE, dest="imc/", comment="#"),
+)
+
+
+def render(spec: Spec) -> dict[str, str | bytes]:
+    """The package folder ``python/``: the package ``imc`` with the pure-Python
+    implementation (``imc/_pure``), the type stub of the compiled one (``imc._native``,
+    which maturin builds from the pyo3 backend's crate into this folder) and the
+    pyproject that has maturin do so. The templates write every file already in
+    ruff's format (``RUFF_ARGS``); generating runs no other process."""
+    env = environment("python", spec, **_pyformat.TEMPLATE_GLOBALS)
+    env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
+    ctx = context(spec)
+    files = render_backend(env, {out: (tpl, ctx) for out, tpl in TEMPLATES.items()}, *RUNTIME)
+    banner = env.globals["banner"]
+    assert callable(banner)
+    files["imc/py.typed"] = f"{banner('#')}\n"
+    return files

@@ -1,0 +1,594 @@
+"""Rust backend: a `no_std` + `alloc` crate (`imc`) with a struct per message.
+
+This module holds only what a template can't express: Rust identifier rules
+(keywords, case, collisions), the map from IMC wire types to Rust types and to
+the runtime's codec calls, and the list of files. The text is in
+`templates/rust/`; the hand-written runtime (header, CRC, reader/writer,
+errors, JSON) is in `runtime/rust/` and copied in.
+"""
+
+from __future__ import annotations
+
+import re
+import struct
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
+from imcgen.codegen.backends._shared import package_version as crate_version
+from imcgen.codegen.backends._shared import per_spec
+from imcgen.codegen.layout import FieldLayout, MessageLayout, free_name, layout, unique_names
+from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
+from imcgen.spec.model import Enumeration, Spec
+
+NAME = "rust"
+DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
+
+#: runtime files copied into src/ as they are (after the banner)
+RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
+FRAMER_FILES = ("framer.rs",)  # packets out of a byte stream, copied the same way
+LSF_FILES = ("lsf.rs",)  # LSF logs (feature `lsf`), copied the same way
+RUNTIME = RuntimeCopy(
+    "rust",
+    RUNTIME_FILES + FRAMER_FILES + LSF_FILES,
+    note="(hand-written runtime, copied from {path})",
+    dest="src/",
+    gap=True,
+)
+
+#: The messages are split into modules of about this many fields (a message
+#: counting as 4 more), since rustc makes a codegen unit of each module and
+#: LLVM compiles codegen units in parallel: IMC 5.4.31 makes 9.
+FIELDS_PER_PART = 330
+
+#: Rust's keywords (strict and reserved, 2021 edition).
+KEYWORDS = frozenset(
+    [
+        "as",
+        "break",
+        "const",
+        "continue",
+        "crate",
+        "else",
+        "enum",
+        "extern",
+        "false",
+        "fn",
+        "for",
+        "if",
+        "impl",
+        "in",
+        "let",
+        "loop",
+        "match",
+        "mod",
+        "move",
+        "mut",
+        "pub",
+        "ref",
+        "return",
+        "self",
+        "Self",
+        "static",
+        "struct",
+        "super",
+        "trait",
+        "true",
+        "type",
+        "unsafe",
+        "use",
+        "where",
+        "while",
+        "async",
+        "await",
+        "dyn",
+        "abstract",
+        "become",
+        "box",
+        "do",
+        "final",
+        "macro",
+        "override",
+        "priv",
+        "typeof",
+        "unsized",
+        "virtual",
+        "yield",
+        "try",
+        "gen",
+        "union",
+    ]
+)
+#: Keywords that cannot be raw identifiers.
+NOT_RAW = frozenset({"crate", "self", "Self", "super", "_"})
+#: Type names the crate defines itself or uses unqualified.
+RESERVED_TYPES = frozenset(
+    [
+        "Message",
+        "Packet",
+        "Header",
+        "Error",
+        "ErrorKind",
+        "Text",
+        "ByteOrder",
+        "Reader",
+        "Writer",
+        "DecodeOptions",
+        "MessageType",
+        "Box",
+        "Vec",
+        "Option",
+        "Result",
+        "String",
+        "Some",
+        "None",
+        "Ok",
+        "Err",
+        "Default",
+        "Value",
+        "Map",
+        "Self",
+    ]
+)
+
+PRIMS = {
+    "int8_t": "i8",
+    "uint8_t": "u8",
+    "int16_t": "i16",
+    "uint16_t": "u16",
+    "int32_t": "i32",
+    "uint32_t": "u32",
+    "int64_t": "i64",
+    "fp32_t": "f32",
+    "fp64_t": "f64",
+}
+
+
+#: Bytes (size = alignment) of each field kind's Rust type on a 64-bit target:
+#: a primitive its width, `Text` 32, a `Vec` 24, an `Option<Box<_>>` 8.
+VAR_SIZES = {
+    "plaintext": 32,
+    "rawdata": 24,
+    "list": 24,
+    "list_any": 24,
+    "inline": 8,
+    "inline_any": 8,
+}
+#: A message struct larger than this is boxed in the `Message` enum, so the
+#: enum (and every `Packet`, `Result<Packet>`) stays the size of a common
+#: telemetry message instead of the largest plan; the few large messages pay
+#: one allocation each.
+BOX_OVER = 96
+
+
+def rust_size(fields: list[RustField]) -> int:
+    """The size of a message struct: rustc orders fields by alignment, so
+    padding is only at the end."""
+    sizes = [f.size or VAR_SIZES[f.kind] for f in fields]
+    align = min(max(sizes, default=1), 8)
+    return -(-sum(sizes) // align) * align
+
+
+def words(text: str) -> list[str]:
+    """Split an abbrev into words: `camId` -> cam, Id; `TCPRequest` -> TCP, Request."""
+    parts = re.findall(r"[A-Z]+[0-9]*(?=[A-Z][a-z])|[A-Z]?[a-z]+[0-9]*|[A-Z]+[0-9]*|[0-9]+", text)
+    return [p for p in parts if p]
+
+
+def snake(text: str) -> str:
+    return "_".join(w.lower() for w in words(text)) or "x"
+
+
+def camel(text: str) -> str:
+    return "".join(w[:1].upper() + w[1:] for w in words(text)) or "X"
+
+
+def field_ident(abbrev: str) -> str:
+    name = snake(abbrev)
+    if name[0].isdigit():
+        name = "f_" + name
+    if name in NOT_RAW:
+        return name + "_"
+    if name in KEYWORDS:
+        return "r#" + name
+    return name
+
+
+def const_ident(abbrev: str) -> str:
+    name = "_".join(w.upper() for w in words(abbrev)) or "X"
+    if name[0].isdigit():
+        name = "V_" + name
+    return name
+
+
+def type_spelling(text: str) -> str:
+    """`text` as a CamelCase type name."""
+    base = camel(text)
+    if base[0].isdigit():
+        base = "M" + base
+    if len(base) > 1 and base.isupper():
+        base = base[0] + base[1:].lower()  # RPM -> Rpm (clippy::upper_case_acronyms)
+    return base
+
+
+_RESERVED_TYPE_NAMES = RESERVED_TYPES | KEYWORDS
+
+
+def type_ident(text: str, taken: set[str]) -> str:
+    """A CamelCase type name for `text`, unique among `taken` (then added), by the
+    layout's one policy: a reserved or taken name gets a trailing underscore."""
+    name = free_name(type_spelling(text), taken, also=(_RESERVED_TYPE_NAMES,))
+    taken.add(name)
+    return name
+
+
+def rust_float(value: float, width: str) -> str:
+    """A float literal that reads back to the same value at that width, no
+    longer than it needs to be (clippy's excessive_precision)."""
+    if width == "f32":
+        exact = struct.unpack("<f", struct.pack("<f", value))[0]
+        for digits in range(1, 18):
+            text = f"{exact:.{digits}g}"
+            if struct.unpack("<f", struct.pack("<f", float(text)))[0] == exact:
+                break
+    else:
+        text = repr(value)
+    if "e" in text or "E" in text:
+        mant, exp = text.lower().split("e")
+        if "." not in mant:
+            mant += ".0"
+        return f"{mant}e{int(exp)}"
+    return text if "." in text else text + ".0"
+
+
+_MARKER = re.compile(r"^([-*+]|\d+[.)])$")
+_STARTS_BLOCK = re.compile(r"^([-*+#>|]|\d+[.)])")
+
+
+def _wrap(ws: list[str], width: int, indent: str) -> list[str]:
+    """Greedy wrap; a word markdown would read as a list marker or heading
+    never starts a line."""
+    out: list[str] = []
+    line = ""
+    for w in ws:
+        if line and (len(line) + 1 + len(w) <= width or _STARTS_BLOCK.match(w)):
+            line += " " + w
+        elif line:
+            out.append(line)
+            line = indent + w
+        else:
+            line = w
+    if line:
+        out.append(line)
+    return out
+
+
+def doc_lines(text: str, width: int = 88) -> list[str]:
+    """A spec description as wrapped doc-comment lines: paragraphs kept, list
+    items (a source line starting "- " or "1. ") kept as items with their
+    continuation lines indented, as markdown (and clippy) want."""
+    out: list[str] = []
+    for para in re.split(r"\n\s*\n", text.strip()):
+        blocks: list[list[str]] = []
+        for src in para.splitlines():
+            ws = src.split()
+            if not ws:
+                continue
+            if _MARKER.match(ws[0]) or not blocks:
+                blocks.append(ws)
+            else:
+                blocks[-1].extend(ws)
+        for ws in blocks:
+            indent = " " * (len(ws[0]) + 1) if _MARKER.match(ws[0]) else ""
+            if not indent and _STARTS_BLOCK.match(ws[0]):
+                ws = ["\\" + ws[0], *ws[1:]]
+            out.extend(_wrap(ws, width, indent))
+        out.append("")
+    while out and not out[-1]:
+        out.pop()
+    return [ln.replace("[", "\\[").replace("]", "\\]") for ln in out]
+
+
+@dataclass
+class ValuesType:
+    """A Rust type for an enumeration (newtype with consts) or a bitfield."""
+
+    ident: str
+    kind: str  # "enum" or "bits"
+    prim: str
+    title: str
+    doc: list[str]
+    values: list[dict[str, object]] = field(default_factory=list)
+
+
+@dataclass
+class RustField:
+    ident: str
+    wire: str
+    kind: str  # int float enum bits plaintext rawdata inline inline_any list list_any
+    rust_type: str
+    prim: str
+    default: str | None  # None: the type's Default
+    doc: list[str]
+    size: int | None
+    inner: str = ""  # message type for inline/list
+    allowed: str = "None"  # Some(&[..]) / Some(groups::X) / None
+
+
+@dataclass
+class FieldRun:
+    """Fields a decoder reads together (`Message.field_runs`): `size` is the
+    bytes of a run of two or more fixed-size fields (one bounds check for all
+    of them), None for a field read by itself."""
+
+    size: int | None
+    fields: list[RustField]
+
+
+def field_runs(ml: MessageLayout, fields: list[RustField]) -> list[FieldRun]:
+    # a lone field is read by itself (a fixed-size one gains nothing from a run)
+    return [FieldRun(run.size, [fields[i] for i in run.indexes]) for run in ml.runs]
+
+
+@dataclass
+class RustMessage:
+    ident: str
+    abbrev: str
+    id: int
+    title: str
+    doc: list[str]
+    fields: list[RustField]
+    fixed_size: int
+    min_size: int
+    flags: list[str]
+    is_fixed: bool
+    derive_default: bool
+    has_inline: bool
+    groups: list[str]
+    deprecated: bool
+    runs: list[FieldRun]
+    boxed: bool  # boxed in the Message enum
+    inline_target: bool = False
+
+
+def int_literal(v: float) -> str:
+    return str(int(v))
+
+
+def _values_doc(e: Enumeration) -> list[str]:
+    return doc_lines(e.description) if e.description else []
+
+
+@per_spec
+def build_context(spec: Spec) -> dict[str, object]:
+    taken: set[str] = set()
+    msg_ident: dict[str, str] = {}
+    for m in spec.messages:
+        msg_ident[m.abbrev] = type_ident(m.abbrev, taken)
+    group_ident = {g.abbrev: type_ident(g.abbrev, set(RESERVED_TYPES)) for g in spec.groups}
+    group_const = {g.abbrev: const_ident(g.abbrev) for g in spec.groups}
+
+    values_types: list[ValuesType] = []
+    global_ident: dict[tuple[str, str], str] = {}
+
+    def make_values(e: Enumeration, ident: str, prim: str) -> ValuesType:
+        seen_ids: set[int] = set()
+        seen_names: set[str] = set()
+        vals = []
+        for v in e.values:
+            name = const_ident(v.abbrev)
+            while name in seen_names:
+                name += "_"
+            seen_names.add(name)
+            vals.append(
+                {
+                    "ident": name,
+                    "abbrev": v.abbrev,
+                    "lit": v.id_text
+                    if e.is_bitfield and v.id_text.lower().startswith("0x")
+                    else str(v.id),
+                    "id": v.id,
+                    "doc": doc_lines(v.name + (". " + v.description if v.description else "")),
+                    "first": v.id not in seen_ids,
+                }
+            )
+            seen_ids.add(v.id)
+        kind = "bits" if e.is_bitfield else "enum"
+        return ValuesType(ident, kind, prim, e.name, _values_doc(e), vals)
+
+    # global enumerations and bitfields that type a field, in the order of first use,
+    # of the width the layout gives them
+    lay = layout(spec)
+    for ml in lay.messages:
+        for fl in ml.fields:
+            e = fl.values
+            if e is None or not e.is_global:
+                continue
+            key = (e.kind, e.abbrev)
+            if key not in global_ident:
+                ident = type_ident(e.abbrev, taken)
+                global_ident[key] = ident
+                values_types.append(make_values(e, ident, PRIMS[lay.enum_width(e).name]))
+
+    messages: list[RustMessage] = []
+    for ml in lay.messages:
+        m = ml.message
+        ident = msg_ident[m.abbrev]
+        fields: list[RustField] = []
+        for fl, fid in zip(ml.fields, unique_names((f.abbrev for f in m.fields), field_ident)):
+            fields.append(
+                _field(
+                    fl,
+                    fid,
+                    ident,
+                    msg_ident,
+                    group_const,
+                    global_ident,
+                    taken,
+                    values_types,
+                    make_values,
+                )
+            )
+        # fixed-size fields plus the u16 length of each plaintext/rawdata
+        fixed = sum(f.size or (2 if f.kind in ("plaintext", "rawdata") else 0) for f in fields)
+        derive_default = all(f.default is None for f in fields)
+        doc = doc_lines(m.description) if m.description else []
+        messages.append(
+            RustMessage(
+                ident=ident,
+                abbrev=m.abbrev,
+                id=m.id,
+                title=m.name,
+                doc=doc,
+                fields=fields,
+                fixed_size=fixed,
+                min_size=ml.min_size,
+                flags=list(m.flags),
+                is_fixed=ml.is_fixed,
+                derive_default=derive_default,
+                has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
+                groups=[group_ident[g] for g in m.groups if g in group_ident],
+                deprecated=m.deprecated,
+                runs=field_runs(ml, fields),
+                boxed=rust_size(fields) > BOX_OVER,
+            )
+        )
+    # messages some field holds as its only type: their decoder may inline
+    # into that field's list/inline reader (no Result through memory)
+    targets = {f.inner for msg in messages for f in msg.fields if f.inner}
+    for msg in messages:
+        msg.inline_target = msg.ident in targets
+    by_id = sorted(messages, key=lambda x: x.id)
+    groups = [
+        {
+            "ident": group_ident[g.abbrev],
+            "const": group_const[g.abbrev],
+            "title": g.name,
+            "doc": doc_lines(g.description) if g.description else [],
+            "members": [msg for msg in by_id if msg.abbrev in g.members],
+        }
+        for g in spec.groups
+    ]
+    parts = []
+    weights = [4 + len(msg.fields) for msg in messages]
+    for i, chunk in enumerate(split_evenly(messages, weights, FIELDS_PER_PART)):
+        here = {msg.ident for msg in chunk}
+        parts.append(
+            {
+                "name": f"part_{i:02d}",
+                "messages": chunk,
+                "uses": uses_of(chunk),
+                # message types its fields hold from the other parts
+                "imports": sorted({f.inner for msg in chunk for f in msg.fields if f.inner} - here),
+            }
+        )
+    return {
+        "uses": uses_of(messages),
+        "parts": parts,
+        "box_over": BOX_OVER,
+        "messages": messages,
+        "by_id": by_id,
+        "values_types": values_types,
+        "groups": groups,
+        "crate_version": crate_version(spec.version, spec.md5),
+        "spec_doc": doc_lines(spec.description) if spec.description else [],
+    }
+
+
+def uses_of(messages: list[RustMessage]) -> dict[str, bool]:
+    """What the source of these messages imports."""
+    kinds = {f.kind for msg in messages for f in msg.fields}
+    return {
+        "box": bool(kinds & {"inline", "inline_any"}),
+        "vec": bool(kinds & {"rawdata", "list", "list_any"}),
+        "codec": bool(kinds & {"inline", "inline_any", "list", "list_any"}),
+        "enums": bool(kinds & {"enum", "bits"}),
+        "groups": any(msg.groups for msg in messages)
+        or any("groups::" in f.allowed for msg in messages for f in msg.fields),
+        "text": "plaintext" in kinds,
+        "boxed": any(msg.boxed for msg in messages),
+    }
+
+
+def _field(
+    fl: FieldLayout,
+    fid: str,
+    msg_ident_: str,
+    msg_ident: dict[str, str],
+    group_const: dict[str, str],
+    global_ident: dict[tuple[str, str], str],
+    taken: set[str],
+    values_types: list[ValuesType],
+    make_values: Callable[[Enumeration, str, str], ValuesType],
+) -> RustField:
+    f = fl.field
+    t = f.type
+    doc = doc_lines(f.name + (". " + f.description if f.description else ""))
+    if f.unit and f.unit not in ("Enumerated", "Bitfield"):
+        doc += ["", f"Unit: {f.unit}."]
+    if fl.specials is not None:
+        specials = ", ".join(f"{v.id_text} ({v.name})" for v in fl.specials.values)
+        doc += ["", f"Special values: {specials}."]
+    prim = PRIMS.get(f.type_name, "")
+    default = f.default
+    e = fl.values
+    if e is not None:
+        if e.is_global:
+            vt_ident = global_ident[(e.kind, e.abbrev)]
+        else:
+            vt_ident = type_ident(msg_ident_ + camel(f.abbrev), taken)
+            values_types.append(make_values(e, vt_ident, prim))
+        kind = "bits" if fl.shape == "bitfield" else "enum"
+        dflt = None
+        if default:
+            lit = int_literal(default)
+            dflt = (
+                f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
+            )
+        return RustField(fid, f.abbrev, kind, vt_ident, prim, dflt, doc, t.size)
+    if fl.shape == "int":
+        return RustField(
+            fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size
+        )
+    if fl.shape == "float":
+        dflt = rust_float(float(default), prim) if default else None
+        return RustField(fid, f.abbrev, "float", prim, prim, dflt, doc, t.size)
+    if fl.shape == "plaintext":
+        return RustField(fid, f.abbrev, "plaintext", "Text", "", None, doc, None)
+    if fl.shape == "rawdata":
+        return RustField(fid, f.abbrev, "rawdata", "Vec<u8>", "", None, doc, None)
+    if fl.target is not None:
+        inner = msg_ident[fl.target.abbrev]
+        kind = "list" if fl.is_list else "inline"
+        rtype = f"Vec<Option<{inner}>>" if fl.is_list else f"Option<Box<{inner}>>"
+        return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, inner=inner)
+    if fl.allowed_ids is None:
+        allowed_expr = "None"
+    elif fl.group is not None:
+        allowed_expr = f"Some(groups::{group_const[fl.group.abbrev]})"
+    else:
+        allowed_expr = "Some(&[" + ", ".join(str(x) for x in fl.allowed_ids) + "])"
+    kind = "list_any" if fl.is_list else "inline_any"
+    rtype = "Vec<Option<Message>>" if fl.is_list else "Option<Box<Message>>"
+    return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
+
+
+def render(spec: Spec) -> dict[str, str | bytes]:
+    env = environment("rust", spec, **LAYOUT)
+    ctx = build_context(spec)
+    jobs = {
+        "Cargo.toml": ("Cargo.toml.j2", ctx),
+        "README.md": ("README.md.j2", ctx),
+        "src/lib.rs": ("lib.rs.j2", ctx),
+        "src/enums.rs": ("enums.rs.j2", ctx),
+        "src/messages.rs": ("messages.rs.j2", ctx),
+        **{
+            f"src/messages/{part['name']}.rs": ("messages_part.rs.j2", {**ctx, "part": part})
+            for part in ctx["parts"]  # type: ignore[attr-defined]
+        },
+        "src/message.rs": ("message.rs.j2", ctx),
+        "src/groups.rs": ("groups.rs.j2", ctx),
+        "tests/roundtrip.rs": ("roundtrip.rs.j2", ctx),
+        "tests/lsf.rs": ("lsf_test.rs.j2", ctx),
+    }
+    return render_backend(env, jobs, RUNTIME)

@@ -1,0 +1,380 @@
+"""The layout layer: every decision about a spec that is the same in every language,
+made once, between the model and the backends.
+
+The model says what the spec holds; the layout says how a codec lays it out: each
+field's shape (scalar, enumeration, bitfield, text, bytes, an inline message of one
+type, of a set or of any type, a list of each), the ids an inline field may hold, the
+fixed, minimum and base sizes of each message, the runs of fixed-size fields a decoder
+bounds-checks together, the wire width of each global enumeration, and the one policy
+by which a name that collides with a language's reserved words, or with another name,
+is resolved. Backends read it and only spell: identifiers, type names, literals.
+(prost-build's ``Context`` plays this part there.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+from imcgen.spec import fingerprint
+from imcgen.spec.model import (
+    VARIABLE_PREFIX_SIZE,
+    WIRE_TYPES,
+    Enumeration,
+    Field,
+    Group,
+    Message,
+    Spec,
+    WireType,
+)
+
+#: What a field is, for every language.
+Shape = Literal[
+    "int",  # an integer (with or without special values)
+    "float",
+    "enum",  # an integer typed by an enumeration
+    "bitfield",  # an integer typed by a bitfield
+    "plaintext",
+    "rawdata",
+    "inline",  # an inline message of one type
+    "inline_set",  # an inline message of a set of types (a group, or several allowed)
+    "inline_any",  # an inline message of any type
+    "list",  # a message-list of one type
+    "list_set",
+    "list_any",
+]
+
+#: Where an integer field's values come from, when it has any.
+ValuesRole = Literal["enum", "bitfield", "special"]
+
+
+@dataclass(frozen=True)
+class FieldLayout:
+    """One field as every codec lays it out."""
+
+    field: Field
+    index: int
+    shape: Shape
+    #: bytes on the wire; None for a variable-size field
+    size: int | None
+    #: the least bytes it takes (a one-type inline field counts its type at its minimum,
+    #: as the IMC docs do; any other variable-size field its 2-byte prefix)
+    min_size: int
+    #: the enumeration or bitfield that types it (shape enum/bitfield), global or its own
+    values: Enumeration | None
+    #: its special values (StateReport.depth 0xFFFF), when it has them
+    specials: Enumeration | None
+    #: the message it holds (shape inline/list)
+    target: Message | None
+    #: the group that names the set it holds (shape inline_set/list_set), when one does
+    group: Group | None
+    #: the ids it may hold, in id order (inline and list shapes); None: any message
+    allowed_ids: tuple[int, ...] | None
+
+    @property
+    def abbrev(self) -> str:
+        return self.field.abbrev
+
+    @property
+    def wire(self) -> WireType:
+        return self.field.type
+
+    @property
+    def is_variable(self) -> bool:
+        return self.size is None
+
+    @property
+    def is_inline(self) -> bool:
+        return self.shape.startswith("inline")
+
+    @property
+    def is_list(self) -> bool:
+        return self.shape.startswith("list")
+
+    @property
+    def holds_messages(self) -> bool:
+        return self.is_inline or self.is_list
+
+    @property
+    def one_type(self) -> bool:
+        """Whether it holds messages of exactly one type (shape inline or list)."""
+        return self.shape in ("inline", "list")
+
+    @property
+    def global_values(self) -> bool:
+        """Whether its enumeration or bitfield is a global one (a type of its own)."""
+        return self.values is not None and self.values.is_global
+
+
+@dataclass(frozen=True)
+class Run:
+    """Fields a decoder reads together: two or more consecutive fixed-size fields
+    (one bounds check for all, `size` bytes), or one field alone (`size` None)."""
+
+    indexes: tuple[int, ...]
+    size: int | None
+
+
+@dataclass(frozen=True)
+class MessageLayout:
+    message: Message
+    fields: tuple[FieldLayout, ...]
+    runs: tuple[Run, ...]
+    #: payload bytes when every field has a fixed size, else None
+    fixed_size: int | None
+    #: the IMC docs' minimum payload size ("11+"): Message.min_payload_size
+    min_size: int
+    #: the fixed-size fields' bytes plus the 2-byte prefix (length, count or id) of
+    #: each variable-size one: what a payload-size computation starts from
+    base_size: int
+    nests_messages: bool
+    #: it nests messages, each field of one type that nests none itself
+    nests_only_leaves: bool
+
+    @property
+    def id(self) -> int:
+        return self.message.id
+
+    @property
+    def abbrev(self) -> str:
+        return self.message.abbrev
+
+    @property
+    def is_fixed(self) -> bool:
+        return self.fixed_size is not None
+
+    @property
+    def flags(self) -> tuple[str, ...]:
+        return self.message.flags
+
+    @property
+    def deprecated(self) -> bool:
+        return self.message.deprecated
+
+    def run_fields(self, run: Run) -> list[FieldLayout]:
+        return [self.fields[i] for i in run.indexes]
+
+
+@dataclass(frozen=True)
+class GroupLayout:
+    group: Group
+    #: its members' ids, in id order
+    ids: tuple[int, ...]
+
+
+class Layout:
+    """The layout of one spec. Build it with `layout(spec)`."""
+
+    def __init__(self, spec: Spec) -> None:
+        self.spec = spec
+        self.enum_wire = _global_widths(spec)
+        self.messages: tuple[MessageLayout, ...] = tuple(self._message(m) for m in spec.messages)
+        self.groups: tuple[GroupLayout, ...] = tuple(
+            GroupLayout(
+                g, tuple(sorted(spec.by_abbrev[a].id for a in g.members if a in spec.by_abbrev))
+            )
+            for g in spec.groups
+        )
+
+    @cached_property
+    def by_id(self) -> tuple[MessageLayout, ...]:
+        """The messages in id order."""
+        return tuple(sorted(self.messages, key=lambda m: m.id))
+
+    @cached_property
+    def by_abbrev(self) -> dict[str, MessageLayout]:
+        return {m.abbrev: m for m in self.messages}
+
+    @cached_property
+    def targets(self) -> frozenset[str]:
+        """Abbrevs of the messages some field holds as its one type."""
+        return frozenset(
+            f.target.abbrev for m in self.messages for f in m.fields if f.target is not None
+        )
+
+    @cached_property
+    def wire_fingerprint(self) -> str:
+        """The fingerprint of every byte layout of the spec (see imcgen.spec.fingerprint)."""
+        return fingerprint.spec_fingerprint(self.spec)
+
+    @cached_property
+    def wire_fingerprints(self) -> dict[int, str]:
+        """Each message's layout fingerprint, by id (see imcgen.spec.fingerprint)."""
+        return fingerprint.message_fingerprints(self.spec)
+
+    @cached_property
+    def uses_any(self) -> bool:
+        """Whether a field may hold a message of any type."""
+        return any(
+            f.allowed_ids is None for m in self.messages for f in m.fields if f.holds_messages
+        )
+
+    def enum_width(self, e: Enumeration) -> WireType:
+        """The integer type of a global enumeration or bitfield: the widest of the
+        fields it types (uint8_t for an unused enumeration, uint32_t for a bitfield)."""
+        return self.enum_wire[(e.kind, e.abbrev)]
+
+    def _message(self, m: Message) -> MessageLayout:
+        spec = self.spec
+        fields = tuple(self._field(i, f) for i, f in enumerate(m.fields))
+        runs = tuple(
+            Run(
+                tuple(run),
+                sum(fields[i].size or 0 for i in run) if len(run) > 1 else None,
+            )
+            for run in m.field_runs
+        )
+        fixed = None if m.is_variable else sum(f.size or 0 for f in fields)
+        base = sum(VARIABLE_PREFIX_SIZE if f.size is None else f.size for f in fields)
+        return MessageLayout(
+            message=m,
+            fields=fields,
+            runs=runs,
+            fixed_size=fixed,
+            min_size=m.min_payload_size,
+            base_size=base,
+            nests_messages=m.nests_messages,
+            nests_only_leaves=spec.nests_only_leaves(m),
+        )
+
+    def _field(self, index: int, f: Field) -> FieldLayout:
+        spec = self.spec
+        t = f.type
+        values = specials = None
+        target = None
+        group = None
+        allowed_ids: tuple[int, ...] | None = None
+        shape: Shape
+        if t.kind == "int":
+            shape = "int"
+            if f.values is not None and f.values.kind == "special":
+                specials = f.values
+            elif f.values is not None and (
+                not f.values.is_global or self.enum_wire[(f.values.kind, f.values.abbrev)] == t
+            ):
+                # a global enumeration types only the fields of its own width; a field of
+                # another width stays a plain integer
+                values = f.values
+                shape = "bitfield" if f.values.is_bitfield else "enum"
+        elif t.kind == "float":
+            shape = "float"
+        elif t.kind in ("plaintext", "rawdata"):
+            shape = "plaintext" if t.kind == "plaintext" else "rawdata"
+        else:
+            prefix = "list" if t.kind == "message-list" else "inline"
+            allowed = spec.allowed_messages(f)
+            if f.allowed is None:
+                shape = "list_any" if prefix == "list" else "inline_any"
+            else:
+                allowed_ids = tuple(a.id for a in allowed)
+                if len(f.allowed) == 1 and len(allowed) == 1:
+                    target = allowed[0]
+                    shape = "list" if prefix == "list" else "inline"
+                else:
+                    shape = "list_set" if prefix == "list" else "inline_set"
+                    if f.message_type is not None and f.message_type not in spec.by_abbrev:
+                        group = spec.group_by_abbrev.get(f.message_type)
+        if t.size is not None:
+            min_size = t.size
+        elif shape == "inline" and target is not None:
+            min_size = VARIABLE_PREFIX_SIZE + target.min_payload_size
+        else:
+            min_size = VARIABLE_PREFIX_SIZE
+        return FieldLayout(
+            field=f,
+            index=index,
+            shape=shape,
+            size=t.size,
+            min_size=min_size,
+            values=values,
+            specials=specials,
+            target=target,
+            group=group,
+            allowed_ids=allowed_ids,
+        )
+
+
+def _global_widths(spec: Spec) -> dict[tuple[str, str], WireType]:
+    """Each global enumeration's and bitfield's integer type: the widest field it types."""
+    width: dict[tuple[str, str], WireType] = {}
+    for m in spec.messages:
+        for f in m.fields:
+            e = f.values
+            if e is None or not e.is_global or e.kind == "special" or not f.type.is_integer:
+                continue
+            key = (e.kind, e.abbrev)
+            prev = width.get(key)
+            if prev is None or f.type.bits > prev.bits:
+                width[key] = f.type
+    for e in (*spec.enumerations, *spec.bitfields):
+        width.setdefault((e.kind, e.abbrev), WIRE_TYPES["uint32_t" if e.is_bitfield else "uint8_t"])
+    return width
+
+
+_CACHE: dict[int, tuple[Spec, Layout]] = {}
+
+
+def layout(spec: Spec) -> Layout:
+    """The layout of a spec, built once per spec object."""
+    hit = _CACHE.get(id(spec))
+    if hit is not None and hit[0] is spec:
+        return hit[1]
+    made = Layout(spec)
+    _CACHE[id(spec)] = (spec, made)
+    return made
+
+
+# --- names ---------------------------------------------------------------------------
+
+
+def unique_names(
+    names: Iterable[str],
+    spell: Callable[[str], str],
+    reserved: Iterable[str] = (),
+    mark: str = "_",
+) -> list[str]:
+    """The one policy for names, in every language: each name spelled by the
+    language's rule; a spelling that is reserved (a keyword, a name the language or the
+    runtime already uses) or that an earlier name of the same scope took gets `mark`
+    appended until it is free. Names are taken in spec order, so the first keeps its
+    spelling."""
+    taken = set(reserved)
+    out: list[str] = []
+    for name in names:
+        ident = spell(name)
+        while ident in taken:
+            ident += mark
+        taken.add(ident)
+        out.append(ident)
+    return out
+
+
+def free_name(
+    ident: str,
+    taken: Iterable[str] | set[str] | frozenset[str],
+    mark: str = "_",
+    also: Iterable[set[str] | frozenset[str]] = (),
+) -> str:
+    """`ident`, with `mark` appended until it is not in `taken` (the same policy as
+    unique_names, for one name) nor in any set of `also` (names reserved besides, so
+    that a caller need not make the union of a growing `taken` and them each time)."""
+    pool = taken if isinstance(taken, set | frozenset) else set(taken)
+    others = tuple(also)
+    while ident in pool or any(ident in p for p in others):
+        ident += mark
+    return ident
+
+
+__all__ = [
+    "FieldLayout",
+    "GroupLayout",
+    "Layout",
+    "MessageLayout",
+    "Run",
+    "Shape",
+    "free_name",
+    "layout",
+    "unique_names",
+]

@@ -1,0 +1,3 @@
+"""The command line's subcommands: one thin module per command (``add_arguments`` and
+``run``), each over a library of ``imcgen.spec``, ``imcgen.codegen``, ``imcgen.diff`` or
+``imcgen.tools``."""
