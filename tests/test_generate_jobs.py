@@ -102,10 +102,25 @@ def test_a_child_that_dies_fails_the_run(tmp_path: Path, monkeypatch: pytest.Mon
     assert not (tmp_path / "out" / "cpp").exists()
 
 
-def test_one_backend_in_parts_forks(tmp_path: Path) -> None:
-    """The docs alone are rendered in two processes too, with the same files."""
+def test_one_backend_in_parts_forks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The docs alone are rendered in two processes too (each part by a different
+    process, as the pids its renders record show), with the same files as in one."""
+    import os
+
     assert len(gen._split(gen._batches(["docs"]))) == 2
     one = gen.generate(PROJECT_SPEC, tmp_path / "one", ["docs"], jobs=1)
+    docs = backends.get("docs")
+    real = docs.render_part
+    seen = tmp_path / "pids"
+
+    def recording(*args: object) -> object:
+        with open(seen, "a") as f:  # a forked child's memory is its own: a file is shared
+            f.write(f"{os.getpid()}\n")
+        return real(*args)
+
+    monkeypatch.setattr(docs, "render_part", recording)
     two = gen.generate(PROJECT_SPEC, tmp_path / "two", ["docs"], jobs=2)
+    pids = seen.read_text().split()
+    assert len(pids) == 2 and len(set(pids)) == 2 and str(os.getpid()) in pids, pids
     assert one == two
     assert tree(tmp_path / "one") == tree(tmp_path / "two")
