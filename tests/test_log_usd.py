@@ -654,9 +654,10 @@ def test_usdz_worker_fails(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how:
     vehicles, no stage and nothing of the temporary layers left."""
     import signal
 
+    from imcgen.tools.log import stage
     from imcgen.tools.log import usd as logusd
 
-    real = logusd._vehicle
+    real = stage._vehicle
 
     def failing(s: Any, vehicles: Any, tracks: Any, v: Any, *rest: Any) -> None:
         if v.name == "v1":
@@ -667,7 +668,7 @@ def test_usdz_worker_fails(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how:
             raise ValueError("an injected fault")
         real(s, vehicles, tracks, v, *rest)
 
-    monkeypatch.setattr(logusd, "_vehicle", failing)
+    monkeypatch.setattr(stage, "_vehicle", failing)
     out = tmp_path / "out" / "broken.usdz"
     jobs = 1 if how == "in-process" else 2
     with pytest.raises(logusd.lib.LogCommandError) as e:
@@ -701,14 +702,14 @@ import sys, time
 from pathlib import Path
 sys.path.insert(0, {str(ROOT / "generator")!r})
 sys.path.insert(0, {str(ROOT / "tests")!r})
-from imcgen.tools.log import usd as logusd
+from imcgen.tools.log import stage, usd as logusd
 from test_log_usd import arrays_mission
-real = logusd._vehicle
+real = stage._vehicle
 def slow(s, vehicles, tracks, v, *rest):
     real(s, vehicles, tracks, v, *rest)
     (Path({str(marks)!r}) / v.name).touch()
     time.sleep(120)
-logusd._vehicle = slow
+stage._vehicle = slow
 logusd.write_stage(arrays_mission(2), Path({str(folder / "m.usdz")!r}), rate=20.0, jobs=2)
 """
     p = subprocess.Popen(

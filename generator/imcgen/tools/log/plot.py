@@ -13,7 +13,9 @@ from pathlib import Path
 from typing import Any
 
 from imcgen.tools.log import reader as lib
-from imcgen.tools.log import usd as logusd
+from imcgen.tools.log.geodesy import Origin, local_ned, need_numpy
+from imcgen.tools.log.mission import Mission, first_origin, segments, waypoint_ned
+from imcgen.tools.log.stage import colour
 
 PLOT_HINT = (
     "imcgen log plot needs matplotlib: pip install 'imcgen[plot]' (or pip install matplotlib)"
@@ -21,10 +23,10 @@ PLOT_HINT = (
 
 
 def plot(
-    mission: logusd.Mission,
+    mission: Mission,
     out: Path,
     *,
-    origin: logusd.Origin | None = None,
+    origin: Origin | None = None,
     gap: float = 30.0,
 ) -> None:
     """The mission's tracks into ``out`` (.png or .svg)."""
@@ -41,22 +43,22 @@ def plot(
         from matplotlib import pyplot as plt
     except ImportError:
         raise lib.LogCommandError(PLOT_HINT) from None
-    np: Any = logusd._np()
-    origin = origin or logusd.first_origin(vehicles)
+    np: Any = need_numpy()
+    origin = origin or first_origin(vehicles)
     t0 = min(float(v.columns["timestamp"][0]) for v in vehicles)
     fig, (ax_map, ax_depth) = plt.subplots(
         1, 2, figsize=(13, 6), gridspec_kw={"width_ratios": [1.1, 1]}
     )
     try:
         for i, v in enumerate(vehicles):
-            rgb = logusd.colour(i)
+            rgb = colour(i)
             # the name as announced and the id (matplotlib hides labels that start with "_")
             label = f"{v.label or v.name} (0x{v.src:04X})"
-            pos = logusd.local_ned(v.columns, origin)
+            pos = local_ned(v.columns, origin)
             t = v.columns["timestamp"]
             north, east = pos[:, 0], pos[:, 1]
             start = 0
-            for k, n in enumerate(logusd.segments(t, gap)):
+            for k, n in enumerate(segments(t, gap)):
                 sl = slice(start, start + n)
                 ax_map.plot(east[sl], north[sl], color=rgb, lw=1.2, label=label if k == 0 else None)
                 ax_depth.plot(
@@ -71,7 +73,7 @@ def plot(
             ax_map.plot(east[-1], north[-1], "s", color=rgb, ms=8)
             for p in mission.plans:
                 if p.src == v.src and p.waypoints:
-                    wp = logusd.waypoint_ned(p, float(v.columns["height"][0]), origin)
+                    wp = waypoint_ned(p, float(v.columns["height"][0]), origin)
                     ax_map.plot(
                         wp[:, 1],
                         wp[:, 0],
