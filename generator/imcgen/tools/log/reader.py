@@ -22,12 +22,12 @@ import os
 import sys
 import time
 from collections.abc import Iterable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
 from typing import Any, TextIO
 
+from imcgen.forked import map_forked
 from imcgen.tools import packages as pkgcache
 
 DATA_NAMES = ("Data.lsf.gz", "Data.lsf", "Data.lsf.bz2")
@@ -537,7 +537,7 @@ def export_parquet(
     progress: Progress | None = None,
 ) -> dict[str, int]:
     """Every log into one dataset partitioned by message and system, in parallel
-    over the local cores (a process pool)."""
+    over the local cores (a forked worker a log, ``imcgen.forked``)."""
     try:
         import pyarrow  # noqa: F401
     except ImportError:
@@ -558,13 +558,9 @@ def export_parquet(
             if progress:
                 progress.update(i)
         return total
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = [pool.submit(export_parquet_one, *a) for a in args]
-        for i, fut in enumerate(futures, 1):
-            for k, v in fut.result().items():
-                total[k] = total.get(k, 0) + v
-            if progress:
-                progress.update(i)
+    for r in map_forked(export_parquet_one, args, workers, progress.update if progress else None):
+        for k, v in r.items():
+            total[k] = total.get(k, 0) + v
     return total
 
 

@@ -11,6 +11,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from imcgen.forked import Link, Worker, results
 from imcgen.tools.log import reader as lib
 from imcgen.tools.log import stage
 from imcgen.tools.log.mission import Mission, Vehicle
@@ -99,8 +100,8 @@ def _run_jobs(
 ) -> list[dict[str, float]]:
     """The bins' layers written by a forked process each (by this process for one bin):
     the timings of each. A process that fails or is killed: LogCommandError naming its
-    vehicles, the others stopped at once. A worker sends a JSON line as each vehicle is
-    done (``{"done": samples}``), then one with its timings or its error."""
+    vehicles, the others stopped at once. A worker sends its samples as each vehicle is
+    done, then its timings or its error (``imcgen.forked``)."""
     written = [0]
 
     def count(n: int) -> None:
@@ -113,88 +114,30 @@ def _run_jobs(
             return [_vehicle_layers(vehicles, bins[0], frame, end, package, count)]
         except Exception as e:  # noqa: BLE001 - what a forked worker would report
             raise lib.LogCommandError(_failed(vehicles, bins[0], _why(e))) from None
-    import json
-    import selectors
 
-    children: dict[int, tuple[int, list[int]]] = {}
-    results: list[dict[str, float]] = []
+    def work(b: list[int]) -> Callable[[Link], dict[str, float]]:
+        return lambda link: _vehicle_layers(vehicles, b, frame, end, package, link.send)
+
+    workers = {Worker(work(b)): b for b in bins}
+    timings: dict[Worker[dict[str, float]], dict[str, float]] = {}
     try:
-        for b in bins:
-            r, w = os.pipe()
-            pid = os.fork()
-            if pid == 0:  # the worker: it never returns into the caller's code
-                code = 1
-                try:
-                    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # the parent's stop
-                    os.close(r)
-
-                    def send(msg: dict[str, Any], w: int = w) -> None:
-                        line = (json.dumps(msg) + "\n").encode()
-                        while line:
-                            line = line[os.write(w, line) :]
-
-                    try:
-                        timings = _vehicle_layers(
-                            vehicles, b, frame, end, package, lambda n: send({"done": n})
-                        )
-                        msg: dict[str, Any] = {"timings": timings}
-                        code = 0
-                    except BaseException as e:  # noqa: BLE001 - Ctrl-C too: reported, exit 1
-                        msg = {"error": _why(e)}
-                    send(msg)
-                finally:
-                    os._exit(code)
-            os.close(w)
-            children[pid] = (r, b)
-        sel = selectors.DefaultSelector()
-        data: dict[int, bytes] = {}
-        last: dict[int, dict[str, Any]] = {}
-        for pid, (r, _) in children.items():
-            sel.register(r, selectors.EVENT_READ, pid)
-            data[pid] = b""
-            last[pid] = {}
-        while children:
-            for key, _ in sel.select():
-                pid = key.data
-                r, b = children[pid]
-                chunk = os.read(r, 65536)
-                if chunk:
-                    *lines, data[pid] = (data[pid] + chunk).split(b"\n")
-                    for line in lines:
-                        try:
-                            got = json.loads(line)
-                        except ValueError:
-                            got = {}
-                        if isinstance(got, dict) and isinstance(got.get("done"), int):
-                            count(got["done"])
-                        elif isinstance(got, dict):
-                            last[pid] = got
+        for w, word in results(list(workers)):
+            if word is None:  # the worker is done
+                if w in timings:
+                    w.wait()
                     continue
-                sel.unregister(r)  # EOF: the worker is done
-                os.close(r)
-                _, status = os.waitpid(pid, 0)
-                del children[pid]
-                msg = last[pid]
-                if status == 0 and "timings" in msg:
-                    results.append(msg["timings"])
-                    continue
-                if "error" in msg:
-                    why = str(msg["error"])
-                elif os.WIFSIGNALED(status):
-                    why = f"ended by signal {os.WTERMSIG(status)}"
-                else:
-                    why = f"exit status {os.waitstatus_to_exitcode(status)}"
-                sel.close()
-                raise lib.LogCommandError(_failed(vehicles, b, why))
+                raise lib.LogCommandError(_failed(vehicles, workers[w], w.why()))
+            kind, value = word
+            if kind == "message":
+                count(value)
+            elif kind == "result":
+                timings[w] = value
+            else:
+                raise lib.LogCommandError(_failed(vehicles, workers[w], _why(value)))
     finally:
-        for pid, (r, _) in children.items():  # left by an error or Ctrl-C: stopped
-            os.close(r)
-            try:
-                os.kill(pid, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
-            os.waitpid(pid, 0)
-    return results
+        for w in workers:  # left by an error or Ctrl-C: stopped
+            w.stop()
+    return [timings[w] for w in workers]
 
 
 def _why(e: BaseException) -> str:
