@@ -177,7 +177,7 @@ def test_pyo3_backend_runs_no_process(tmp_path: Path, spawns: list[tuple[str, An
 
 def test_backends_import_neither_the_other() -> None:
     for name, other in (("python", "pyo3"), ("pyo3", "python")):
-        source = (ROOT / "generator" / "imcgen" / "backends" / f"{name}.py").read_text()
+        source = (ROOT / "generator" / "imcgen" / "codegen" / "backends" / f"{name}.py").read_text()
         tree = ast.parse(source)
         imported = {
             alias.name
@@ -191,21 +191,22 @@ def test_backends_import_neither_the_other() -> None:
 def test_each_context_is_built_once_per_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from imcgen.codegen.backends import _shared, pyo3, rust
+    """The Rust crate's context, which the PyO3 crate reads too, is built once per run
+    (kept by the run's one layout), as is each other backend's."""
+    from imcgen.codegen.backends import pyo3, rust
 
     built: list[str] = []
 
     def counted(name: str, build: Any) -> Any:
-        def wrapper(spec: Any) -> Any:
+        def wrapper(lay: Any) -> Any:
             built.append(name)
-            return build(spec)
+            return build(lay)
 
         return wrapper
 
     monkeypatch.setattr(backend, "context", counted("python", backend.context))
     monkeypatch.setattr(pyo3, "context", counted("pyo3", pyo3.context))
-    inner = rust.build_context.__wrapped__  # type: ignore[attr-defined]
-    monkeypatch.setattr(rust, "build_context", _shared.per_spec(counted("rust", inner)))
+    monkeypatch.setattr(rust, "_build_context", counted("rust", rust._build_context))
     generate(PROJECT_SPEC, tmp_path, ["rust", "python", "pyo3"], jobs=1)
     assert sorted(built) == ["pyo3", "python", "rust"]
     stubs = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*.pyi"))

@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen.codegen.backends import pyo3, rust
+from imcgen.codegen.layout import Layout
 from imcgen.spec import load
 
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
@@ -31,7 +32,7 @@ needs_rustfmt = pytest.mark.skipif(
 
 def write_rust(spec: Path, out: Path) -> list[Path]:
     """Render both backends in this process; write their .rs files under out."""
-    model = load(spec)
+    model = Layout(load(spec))
     paths = []
     for name, files in (("rust", rust.render(model)), ("pyo3", pyo3.render(model))):
         for rel, text in files.items():
@@ -135,13 +136,13 @@ def spawned(monkeypatch: pytest.MonkeyPatch) -> Iterator[list[list[str]]]:
 
 
 def test_rust_backend_starts_no_process(spawned: list[list[str]]) -> None:
-    files = rust.render(load(IMC_5_4_31))
+    files = rust.render(Layout(load(IMC_5_4_31)))
     assert any(rel.endswith(".rs") for rel in files)
     assert spawned == []
 
 
 def test_pyo3_backend_starts_no_process(spawned: list[list[str]]) -> None:
-    files = pyo3.render(load(IMC_5_4_31))
+    files = pyo3.render(Layout(load(IMC_5_4_31)))
     assert "src/messages.rs" in files and "src/runtime.rs" in files
     assert spawned == []
 

@@ -27,6 +27,7 @@ import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen.codegen.backends import python as backend
 from imcgen.codegen.generate import generate
+from imcgen.codegen.layout import Layout
 from imcgen.codegen.render import GENERATED_MARK
 from imcgen.tools import packages as pkgcache
 
@@ -846,7 +847,7 @@ def test_generated_passes_mypy_strict(which: str, built: dict[str, Path], tmp_pa
 def test_render_matches_committed_output() -> None:
     from imcgen.spec import load
 
-    files = backend.render(load(PROJECT_SPEC))
+    files = backend.render(Layout(load(PROJECT_SPEC)))
     for rel, text in files.items():
         committed = ROOT / "generated" / "python" / rel
         assert committed.read_text() == text, rel

@@ -18,6 +18,7 @@ import pytest
 from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
 from imcgen.codegen.backends import rust
 from imcgen.codegen.generate import generate
+from imcgen.codegen.layout import Layout
 from imcgen.spec import load
 
 CACHE = ROOT / ".cache" / "rust-tests"
@@ -55,7 +56,7 @@ def crate(request: pytest.FixtureRequest) -> Path:
 
 def test_generated_rust_is_fresh() -> None:
     """generated/rust is exactly what the backend makes of spec/IMC.xml."""
-    files = rust.render(load(PROJECT_SPEC))
+    files = rust.render(Layout(load(PROJECT_SPEC)))
     on_disk = {
         str(p.relative_to(ROOT / "generated" / "rust"))
         for p in (ROOT / "generated" / "rust").rglob("*")
@@ -67,7 +68,7 @@ def test_generated_rust_is_fresh() -> None:
 
 
 def test_every_file_has_the_banner() -> None:
-    files = rust.render(load(EDGE_SPEC))
+    files = rust.render(Layout(load(EDGE_SPEC)))
     for rel, text in files.items():
         assert isinstance(text, str)
         assert (
@@ -89,7 +90,7 @@ def test_identifiers() -> None:
 
 def test_inline_enums_are_scoped_per_message() -> None:
     """TrexCommand and TrexOperation both prefix their values OP_: their types differ."""
-    ctx = rust.build_context(load(PROJECT_SPEC))
+    ctx = rust.context(Layout(load(PROJECT_SPEC)))
     idents = [t.ident for t in ctx["values_types"]]  # type: ignore[attr-defined]
     assert "TrexCommandCommand" in idents and "TrexOperationOp" in idents
     assert len(idents) == len(set(idents))
@@ -170,10 +171,10 @@ def test_testee_answers_and_survives_hostile_lines(tmp_path: Path) -> None:
 def test_messages_are_split_into_modules() -> None:
     """IMC 5.4.31's messages go to several modules (codegen units compiled in
     parallel), each message once, in the spec's order; a small spec is one."""
-    parts = rust.build_context(load(IMC_5_4_31))["parts"]
+    parts = rust.context(Layout(load(IMC_5_4_31)))["parts"]
     assert isinstance(parts, list) and len(parts) >= 8
     names = [m.abbrev for part in parts for m in part["messages"]]
     assert names == [m.abbrev for m in load(IMC_5_4_31).messages]
     sizes = [sum(4 + len(m.fields) for m in part["messages"]) for part in parts]
     assert max(sizes) < 2 * min(sizes)
-    assert len(rust.build_context(load(PROJECT_SPEC))["parts"]) == 1  # type: ignore[arg-type]
+    assert len(rust.context(Layout(load(PROJECT_SPEC)))["parts"]) == 1  # type: ignore[arg-type]

@@ -10,9 +10,9 @@ from pathlib import Path
 from typing import BinaryIO
 
 from imcgen.codegen import backends
+from imcgen.codegen.layout import Layout
 from imcgen.codegen.render import write_tree
 from imcgen.spec.loader import load
-from imcgen.spec.model import Spec
 
 DEFAULT_SPEC = "spec/IMC.xml"
 DEFAULT_OUT = "generated"
@@ -21,11 +21,6 @@ DEFAULT_OUT = "generated"
 #: backends rendered together in one process: they read one context (the PyO3 crate
 #: wraps the Rust crate), which each process would otherwise build again
 TOGETHER = (("rust", "pyo3"),)
-
-#: about how long each backend takes to render a large spec (IMC 5.4.31), relative:
-#: the processes get shares of about equal time (longest first). Only the split
-#: depends on it, never the output.
-COST: dict[str, float] = {"rust": 2.5, "pyo3": 1.5, "docs": 2.6, "python": 2.0, "cpp": 2.0}
 
 
 def _batches(selected: list[str]) -> list[tuple[str, ...]]:
@@ -46,15 +41,17 @@ def _split(batches: list[tuple[str, ...]]) -> list[tuple[str, ...]]:
     "name/part", so that the processes get shares of more even time."""
     out: list[tuple[str, ...]] = []
     for batch in batches:
-        parts = getattr(backends.get(batch[0]), "PARTS", ()) if len(batch) == 1 else ()
+        parts = backends.get(batch[0]).PARTS if len(batch) == 1 else ()
         out.extend([(f"{batch[0]}/{part}",) for part in parts] if parts else [batch])
     return out
 
 
 def _cost(unit: str) -> float:
+    """A unit's share of its backend's COST (the processes get shares of about equal
+    time, longest first)."""
     name, _, part = unit.partition("/")
-    whole = COST.get(name, 2.0)
-    return whole / len(backends.get(name).PARTS) if part else whole
+    mod = backends.get(name)
+    return mod.COST / len(mod.PARTS) if part else mod.COST
 
 
 def _shares(batches: list[tuple[str, ...]], count: int) -> list[list[str]]:
@@ -78,7 +75,7 @@ Done = dict[str, tuple[list[str], list[str]]]
 Rendered = list[tuple[str, dict[str, str | bytes]]]
 
 
-def _render(spec: Spec, units: list[str]) -> Rendered:
+def _render(lay: Layout, units: list[str]) -> Rendered:
     """Render each backend, or part of one ("name/part": the files of the backend's
     folder `part`), in memory: nothing is written until every unit has rendered."""
     rendered: Rendered = []
@@ -87,11 +84,11 @@ def _render(spec: Spec, units: list[str]) -> Rendered:
         mod = backends.get(name)
         if part:
             prefix = part + "/"
-            files = mod.render_part(spec, part)
+            files = mod.render_part(lay, part)
             assert all(rel.startswith(prefix) for rel in files), unit
             rendered.append((unit, {rel[len(prefix) :]: data for rel, data in files.items()}))
         else:
-            rendered.append((unit, mod.render(spec)))
+            rendered.append((unit, mod.render(lay)))
     return rendered
 
 
@@ -119,15 +116,15 @@ def _add(done: Done, name: str, paths: list[str], lines: list[str]) -> None:
     have[1].extend(lines)
 
 
-def _render_write(spec: Spec, units: list[str], out: Path) -> Done:
-    return _write(_render(spec, units), out)
+def _render_write(lay: Layout, units: list[str], out: Path) -> Done:
+    return _write(_render(lay, units), out)
 
 
 def _prune_beside_parts(names: list[str], out: Path, done: Done) -> None:
     """For a backend rendered in parts, what its parts' folders do not hold: the
     stale generated files beside them."""
     for name in names:
-        parts = getattr(backends.get(name), "PARTS", ())
+        parts = backends.get(name).PARTS
         if parts and name in done:
             paths, logs = done[name]
             paths.extend(write_tree(out / name, {}, log=logs.append, keep=parts))
@@ -140,7 +137,7 @@ class _Child:
     Through its pipe it sends one byte once rendered (``R``), or ``E`` and the
     exception; after ``go()`` it writes and sends what it did (or the exception)."""
 
-    def __init__(self, spec: Spec, names: list[str], out: Path) -> None:
+    def __init__(self, lay: Layout, names: list[str], out: Path) -> None:
         self.names = names
         r, w = os.pipe()
         gr, gw = os.pipe()
@@ -150,14 +147,14 @@ class _Child:
         if pid == 0:  # the child: never returns
             os.close(r)
             os.close(gw)
-            os._exit(self._child(spec, out, w, gr))
+            os._exit(self._child(lay, out, w, gr))
         os.close(w)
         os.close(gr)
         self.pid = pid
         self.result = os.fdopen(r, "rb")
         self.gate = os.fdopen(gw, "wb")
 
-    def _child(self, spec: Spec, out: Path, w: int, gr: int) -> int:
+    def _child(self, lay: Layout, out: Path, w: int, gr: int) -> int:
         import pickle
 
         def send(f: BinaryIO, tag: bytes, payload: object) -> None:
@@ -170,7 +167,7 @@ class _Child:
         try:
             with os.fdopen(w, "wb") as f, os.fdopen(gr, "rb") as gate:
                 try:
-                    rendered = _render(spec, self.names)
+                    rendered = _render(lay, self.names)
                 except BaseException as e:  # noqa: BLE001 - the parent raises it
                     send(f, b"E", e)
                     return 1
@@ -240,27 +237,21 @@ class _Child:
             self.pid = 0
 
 
-def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None = None) -> Done:
+def render_and_write(lay: Layout, names: list[str], out: Path, jobs: int | None = None) -> Done:
     """Render each named backend into out/<name>/ in up to `jobs` processes (default:
-    one per core): this one and forked children that share the loaded spec, each
-    writing its own backends' files once every process has rendered, so a backend that
-    fails leaves `out` as it was. Rendering is deterministic either way."""
+    one per core): this one and forked children that share the loaded spec and its
+    layout (built once, here, and passed to every backend), each writing its own
+    backends' files once every process has rendered, so a backend that fails leaves
+    `out` as it was. Rendering is deterministic either way."""
     most = jobs or os.cpu_count() or 1
     if most < 2 or not hasattr(os, "fork"):
-        return _render_write(spec, names, out)
+        return _render_write(lay, names, out)
     units = _split(_batches(names))
     count = min(len(units), most)
     if count < 2:
-        return _render_write(spec, names, out)
-    if any(
-        getattr(backends.get(u.partition("/")[0]), "USES_LAYOUT", True) for b in units for u in b
-    ):
-        # what (nearly) every backend reads, made once before the fork
-        from imcgen.codegen.layout import layout
-
-        layout(spec)
+        return _render_write(lay, names, out)
     shares = _shares(units, count)
-    children = [_Child(spec, share, out) for share in shares[1:]]
+    children = [_Child(lay, share, out) for share in shares[1:]]
     done: Done = {}
 
     def merge(part: Done) -> None:
@@ -270,7 +261,7 @@ def render_and_write(spec: Spec, names: list[str], out: Path, jobs: int | None =
     try:
         errors: list[BaseException] = []
         try:
-            mine = _render(spec, shares[0])
+            mine = _render(lay, shares[0])
         except BaseException as e:  # noqa: BLE001 - raised below, after every child
             errors.append(e)
         # every process renders before any writes: a failure leaves `out` as it was
@@ -307,14 +298,15 @@ def generate(
     """Generate the named backends (all by default) into out/<backend>/, rendered by
     up to `jobs` processes (default: one per core; 1 renders in this process).
     Returns the paths written or removed, relative to out, each backend's in order."""
-    spec = load(spec_path)
+    # the one layout of the run, passed to every backend
+    lay = Layout(load(spec_path))
     selected = names or backends.names()
     # What is loaded by now (the model, the modules) stays: the garbage collector need
     # not scan it again and again while the backends render (and in a forked child its
     # pages then stay shared with this process).
     gc.freeze()
     try:
-        done = render_and_write(spec, selected, Path(out), jobs)
+        done = render_and_write(lay, selected, Path(out), jobs)
     finally:
         gc.unfreeze()
     changed: list[str] = []

@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Literal, TypeVar, cast
 
 from imcgen.spec import fingerprint
 from imcgen.spec.model import (
@@ -29,6 +29,8 @@ from imcgen.spec.model import (
     Spec,
     WireType,
 )
+
+T = TypeVar("T")
 
 #: What a field is, for every language.
 Shape = Literal[
@@ -165,10 +167,12 @@ class GroupLayout:
 
 
 class Layout:
-    """The layout of one spec. Build it with `layout(spec)`."""
+    """The layout of one spec: `Layout(spec)`, built once per run and passed to each
+    backend (nothing keeps it but who holds it)."""
 
     def __init__(self, spec: Spec) -> None:
         self.spec = spec
+        self._derived: dict[str, object] = {}
         self.enum_wire = _global_widths(spec)
         self.messages: tuple[MessageLayout, ...] = tuple(self._message(m) for m in spec.messages)
         self.groups: tuple[GroupLayout, ...] = tuple(
@@ -210,6 +214,15 @@ class Layout:
         return any(
             f.allowed_ids is None for m in self.messages for f in m.fields if f.holds_messages
         )
+
+    def derived(self, key: str, build: Callable[[Layout], T]) -> T:
+        """What a backend builds from this layout once, for itself and another backend
+        of the same run (the Rust crate's context, which the PyO3 crate reads too):
+        `build(self)` the first time `key` is asked for, the same object after. It is
+        shared, so a reader must not change it."""
+        if key not in self._derived:
+            self._derived[key] = build(self)
+        return cast(T, self._derived[key])
 
     def enum_width(self, e: Enumeration) -> WireType:
         """The integer type of a global enumeration or bitfield: the widest of the
@@ -313,17 +326,10 @@ def _global_widths(spec: Spec) -> dict[tuple[str, str], WireType]:
     return width
 
 
-_CACHE: dict[int, tuple[Spec, Layout]] = {}
-
-
 def layout(spec: Spec) -> Layout:
-    """The layout of a spec, built once per spec object."""
-    hit = _CACHE.get(id(spec))
-    if hit is not None and hit[0] is spec:
-        return hit[1]
-    made = Layout(spec)
-    _CACHE[id(spec)] = (spec, made)
-    return made
+    """The layout of a spec, built now (``Layout(spec)``): a caller that needs it more
+    than once keeps it."""
+    return Layout(spec)
 
 
 # --- names ---------------------------------------------------------------------------

@@ -21,7 +21,7 @@ import jinja2.runtime
 import markupsafe
 
 from imcgen import __version__
-from imcgen.codegen.layout import layout
+from imcgen.codegen.layout import Layout
 from imcgen.resources import runtime_root, templates_root, user_cache_dir
 from imcgen.spec.model import Spec
 
@@ -123,15 +123,16 @@ def make_environment(loader: jinja2.BaseLoader, autoescape: bool = False) -> jin
     return env
 
 
-def environment(backend: str, spec: Spec, **globals_: object) -> jinja2.Environment:
-    """A Jinja2 environment for one backend's templates, with `spec`, its `layout`
-    and `banner(prefix)` available to every template."""
+def environment(backend: str, lay: Layout, **globals_: object) -> jinja2.Environment:
+    """A Jinja2 environment for one backend's templates, with the `layout`, its
+    `spec` and `banner(prefix)` available to every template."""
+    spec = lay.spec
     env = make_environment(jinja2.FileSystemLoader(str(templates_root() / backend)))
 
     def banner(prefix: str, suffix: str = "") -> str:
         return "\n".join(f"{prefix} {line}{suffix}".rstrip() for line in banner_lines(spec))
 
-    env.globals.update(spec=spec, layout=layout(spec), banner=banner, imcgen_version=__version__)
+    env.globals.update(spec=spec, layout=lay, banner=banner, imcgen_version=__version__)
     env.globals.update(globals_)
     return env
 

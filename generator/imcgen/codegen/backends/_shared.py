@@ -1,18 +1,10 @@
 """Facts more than one backend reads, kept here so that no backend imports another
-for them: the version a spec's packages carry, and building a context once per spec.
+for them: the version a spec's packages carry.
 """
 
 from __future__ import annotations
 
-import functools
 import re
-import weakref
-from collections.abc import Callable
-from typing import TypeVar
-
-from imcgen.spec.model import Spec
-
-T = TypeVar("T")
 
 
 def package_version(version: str, md5: str) -> str:
@@ -24,22 +16,3 @@ def package_version(version: str, md5: str) -> str:
     while len(nums) < 3:
         nums.append("0")
     return ".".join(str(int(n)) for n in nums) + f"+{md5[:16]}"
-
-
-def per_spec(build: Callable[[Spec], T]) -> Callable[[Spec], T]:
-    """``build`` made once per Spec object: a run that renders several backends
-    reading one context (the Rust crate and the PyO3 crate over it) builds it once.
-    The result is shared, so a reader must not change it."""
-    cache: dict[int, tuple[weakref.ref[Spec], T]] = {}
-
-    @functools.wraps(build)
-    def once(spec: Spec) -> T:
-        key = id(spec)
-        hit = cache.get(key)
-        if hit is not None and hit[0]() is spec:
-            return hit[1]
-        value = build(spec)
-        cache[key] = (weakref.ref(spec, lambda _: cache.pop(key, None)), value)
-        return value
-
-    return once

@@ -22,7 +22,6 @@ from imcgen.codegen.layout import (
     Layout,
     MessageLayout,
     free_name,
-    layout,
     unique_names,
 )
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
@@ -30,6 +29,8 @@ from imcgen.spec.model import Enumeration, Message, Spec
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 2.0
 
 #: The messages are split into translation units of about this compile cost
 #: each (see compile_cost), so that a large spec compiles in parallel, in
@@ -620,8 +621,8 @@ def compile_cost(spec: Spec, m: Message) -> float:
     return cost
 
 
-def context(spec: Spec) -> dict[str, object]:
-    lay = layout(spec)
+def context(lay: Layout) -> dict[str, object]:
+    spec = lay.spec
     enums = global_enums(lay)
     by_abbrev = {str(e["name"]): e for e in enums}
     globals_ = {
@@ -658,9 +659,9 @@ def context(spec: Spec) -> dict[str, object]:
 # --- output ---------------------------------------------------------------------
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
-    ctx = context(spec)
-    env = environment(NAME, spec, **_cpp_layout.globals_())
+def render(lay: Layout) -> dict[str, str | bytes]:
+    ctx = context(lay)
+    env = environment(NAME, lay, **_cpp_layout.globals_())
     env.filters.update(_cpp_layout.filters())
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),

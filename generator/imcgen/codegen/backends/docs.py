@@ -5,13 +5,13 @@
 from __future__ import annotations
 
 from imcgen.codegen.docs import render_docs
-from imcgen.spec.model import Spec
+from imcgen.codegen.layout import Layout
 
 NAME = "docs"
 DESCRIPTION = "documentation for spec editors: Markdown pages and self-contained HTML pages"
 
-#: the docs read the model, not the layout (imcgen generate need not make it for them)
-USES_LAYOUT = False
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 2.6
 
 #: output folder for each docs format
 FOLDERS = {"md": "markdown", "html": "html"}
@@ -22,14 +22,15 @@ FOLDERS = {"md": "markdown", "html": "html"}
 PARTS = tuple(FOLDERS.values())
 
 
-def render_part(spec: Spec, part: str) -> dict[str, str | bytes]:
-    """The files of one folder of PARTS (their paths start with it)."""
+def render_part(lay: Layout, part: str) -> dict[str, str | bytes]:
+    """The files of one folder of PARTS (their paths start with it). The docs read
+    the model (`lay.spec`), not the layout."""
     fmt = next(f for f, folder in FOLDERS.items() if folder == part)
-    return {f"{part}/{rel}": text for rel, text in render_docs(spec, fmt).items()}
+    return {f"{part}/{rel}": text for rel, text in render_docs(lay.spec, fmt).items()}
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
+def render(lay: Layout) -> dict[str, str | bytes]:
     files: dict[str, str | bytes] = {}
     for part in PARTS:
-        files.update(render_part(spec, part))
+        files.update(render_part(lay, part))
     return files

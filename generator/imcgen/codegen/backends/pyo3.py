@@ -21,12 +21,13 @@ from imcgen.codegen.backends import rust as rust_backend
 from imcgen.codegen.backends._pynames import Names, field_attrs, field_doc
 from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
 from imcgen.codegen.backends._shared import package_version
-from imcgen.codegen.layout import FieldLayout, layout
+from imcgen.codegen.layout import FieldLayout, Layout
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
-from imcgen.spec.model import Spec
 
 NAME = "pyo3"
 DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure's API, compiled (python-native)"
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 1.5
 
 #: the hand-written runtime (the module's base class, codec glue, the framer, the
 #: rows of an LSF log's table), in src/
@@ -105,8 +106,9 @@ def _allowed(fl: FieldLayout) -> str:
     return f"Allowed::Ids(&[{', '.join(str(i) for i in fl.allowed_ids)}])"
 
 
-def context(spec: Spec) -> dict[str, object]:
-    rctx = rust_backend.build_context(spec)
+def context(lay: Layout) -> dict[str, object]:
+    spec = lay.spec
+    rctx = rust_backend.context(lay)
     names = Names(spec)
     rmsgs = {m.abbrev: m for m in rctx["messages"]}  # type: ignore[attr-defined]
     groups = [
@@ -122,7 +124,6 @@ def context(spec: Spec) -> dict[str, object]:
     ]
     group_ident = {g.abbrev: grp["ident"] for g, grp in zip(spec.groups, groups, strict=True)}
     messages: list[PyMessage] = []
-    lay = layout(spec)
     for ml in lay.messages:
         m = ml.message
         rm = rmsgs[m.abbrev]
@@ -173,9 +174,9 @@ def context(spec: Spec) -> dict[str, object]:
     }
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("pyo3", spec, **LAYOUT)
-    ctx = context(spec)
+def render(lay: Layout) -> dict[str, str | bytes]:
+    env = environment("pyo3", lay, **LAYOUT)
+    ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
         "Cargo.lock": ("Cargo.lock.j2", ctx),

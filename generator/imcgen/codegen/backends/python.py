@@ -31,15 +31,17 @@ from imcgen.codegen.backends._pynames import (
     member_name,
 )
 from imcgen.codegen.backends._shared import package_version
-from imcgen.codegen.layout import FieldLayout, MessageLayout, free_name, layout
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, free_name
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
-from imcgen.spec.model import Enumeration, Spec
+from imcgen.spec.model import Enumeration
 
 NAME = "python"
 DESCRIPTION = (
     "package imc: message classes, codec, canonical JSON in pure Python (python-pure), "
     "with the stub and pyproject of the compiled module"
 )
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 2.0
 
 #: struct format character per fixed-size wire type
 STRUCT_CHARS = {
@@ -336,9 +338,9 @@ def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> Me
     )
 
 
-def context(spec: Spec) -> dict[str, object]:
+def context(lay: Layout) -> dict[str, object]:
+    spec = lay.spec
     names = Names(spec)
-    lay = layout(spec)
     structs: dict[str, str] = {}
     messages = [_message_ctx(ml, names, structs) for ml in lay.messages]
     groups = []
@@ -453,15 +455,15 @@ RUNTIME = (
 )
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
+def render(lay: Layout) -> dict[str, str | bytes]:
     """The package folder ``python/``: the package ``imc`` with the pure-Python
     implementation (``imc/_pure``), the type stub of the compiled one (``imc._native``,
     which maturin builds from the pyo3 backend's crate into this folder) and the
     pyproject that has maturin do so. The templates write every file already in
     ruff's format (``RUFF_ARGS``); generating runs no other process."""
-    env = environment("python", spec, **_pyformat.TEMPLATE_GLOBALS)
+    env = environment("python", lay, **_pyformat.TEMPLATE_GLOBALS)
     env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
-    ctx = context(spec)
+    ctx = context(lay)
     files = render_backend(env, {out: (tpl, ctx) for out, tpl in TEMPLATES.items()}, *RUNTIME)
     banner = env.globals["banner"]
     assert callable(banner)

@@ -16,13 +16,14 @@ from dataclasses import dataclass, field
 
 from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
 from imcgen.codegen.backends._shared import package_version as crate_version
-from imcgen.codegen.backends._shared import per_spec
-from imcgen.codegen.layout import FieldLayout, MessageLayout, free_name, layout, unique_names
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, free_name, unique_names
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
-from imcgen.spec.model import Enumeration, Spec
+from imcgen.spec.model import Enumeration
 
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 2.5
 
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
@@ -359,8 +360,13 @@ def _values_doc(e: Enumeration) -> list[str]:
     return doc_lines(e.description) if e.description else []
 
 
-@per_spec
-def build_context(spec: Spec) -> dict[str, object]:
+def context(lay: Layout) -> dict[str, object]:
+    """The crate's context, built once per layout (the PyO3 crate reads it too)."""
+    return lay.derived(NAME, _build_context)
+
+
+def _build_context(lay: Layout) -> dict[str, object]:
+    spec = lay.spec
     taken: set[str] = set()
     msg_ident: dict[str, str] = {}
     for m in spec.messages:
@@ -398,7 +404,6 @@ def build_context(spec: Spec) -> dict[str, object]:
 
     # global enumerations and bitfields that type a field, in the order of first use,
     # of the width the layout gives them
-    lay = layout(spec)
     for ml in lay.messages:
         for fl in ml.fields:
             e = fl.values
@@ -573,9 +578,9 @@ def _field(
     return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("rust", spec, **LAYOUT)
-    ctx = build_context(spec)
+def render(lay: Layout) -> dict[str, str | bytes]:
+    env = environment("rust", lay, **LAYOUT)
+    ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
         "README.md": ("README.md.j2", ctx),
