@@ -178,11 +178,11 @@ def test_message_sources_are_split_evenly_by_compile_cost() -> None:
     costs = {m.id: cpp.compile_cost(spec, m) for m in ordered}
     chunks = [chunk for _, chunk in cpp.context(Layout(spec))["chunks"]]  # type: ignore[union-attr]
     assert len(chunks) == round(sum(costs.values()) / cpp.COST_PER_SOURCE) >= 8
-    assert [m["id"] for chunk in chunks for m in chunk] == [m.id for m in ordered]
+    assert [m.layout.id for chunk in chunks for m in chunk] == [m.id for m in ordered]
     mean = sum(costs.values()) / len(chunks)
     for chunk in chunks:
-        total = sum(costs[int(m["id"])] for m in chunk)
-        assert abs(total - mean) <= max(costs[int(m["id"])] for m in chunk)
+        total = sum(costs[m.layout.id] for m in chunk)
+        assert abs(total - mean) <= max(costs[m.layout.id] for m in chunk)
     # A list costs more than a plaintext, which costs more than a number.
     by_abbrev = {m.abbrev: costs[m.id] for m in ordered}
     assert by_abbrev["TrexToken"] > by_abbrev["TrexAttribute"] > by_abbrev["Heartbeat"]

@@ -180,19 +180,19 @@ def braced_list(block: str, indent: int, nested: bool = False) -> str:
     return "".join(line + "\n" for line in lines)
 
 
-def declaration(indent: int, ctype: str, name: str, init: str) -> str:
-    """A member declaration ``ctype name init;`` (`init` empty, ``{}`` or
-    `` = value``) at `indent`: on one line when it fits, else broken after the
+def declaration(indent: int, ctype: str, name: str, value: str = "", braces: bool = False) -> str:
+    """A member declaration at `indent`: ``ctype name = value;``, ``ctype name{};``
+    (`braces`) or ``ctype name;``: on one line when it fits, else broken after the
     ``=``, and when the type and name alone do not fit, after the type too,
     each continuation 4 columns further in."""
     pad, more = " " * indent, " " * (indent + 4)
+    init = f" = {value}" if value else "{}" if braces else ""
     line = f"{pad}{ctype} {name}{init};"
     if len(line) <= COLUMNS:
         return line
-    value = init[3:] if init.startswith(" = ") else None
-    if value is not None and len(f"{pad}{ctype} {name} =") <= COLUMNS:
+    if value and len(f"{pad}{ctype} {name} =") <= COLUMNS:
         return f"{pad}{ctype} {name} =\n{more}{value};"
-    if value is None or len(f"{more}{name}{init};") <= COLUMNS:
+    if not value or len(f"{more}{name}{init};") <= COLUMNS:
         return f"{pad}{ctype}\n{more}{name}{init};"
     return f"{pad}{ctype}\n{more}{name} =\n{more}    {value};"
 

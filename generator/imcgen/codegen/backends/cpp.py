@@ -15,17 +15,19 @@ from __future__ import annotations
 
 import functools
 import re
+from dataclasses import dataclass
 
 from imcgen.codegen.backends import _cpp_layout
 from imcgen.codegen.layout import (
     FieldLayout,
     Layout,
     MessageLayout,
+    Run,
     free_name,
     unique_names,
 )
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
-from imcgen.spec.model import Enumeration, Message, Spec
+from imcgen.spec.model import Enumeration, Field, Message, Spec, Value
 
 NAME = "cpp"
 DESCRIPTION = "C++17 codec: a CMake project with target imc::imc (runtime, messages, JSON)"
@@ -423,25 +425,125 @@ def sentence(text: str) -> str:
 
 
 # --- context --------------------------------------------------------------------
+#
+# The context is the layout with C++ spellings: each message and field holds its
+# MessageLayout / FieldLayout (what it is, its sizes and runs) and adds only names,
+# type names and literals; the templates switch on the layout's shape.
 
 
-def enum_context(e: Enumeration, name: str, underlying: str) -> dict[str, object]:
+@dataclass(frozen=True)
+class CppEnumerator:
+    name: str
+    value: Value
+    doc: str
+
+    @property
+    def id(self) -> str:
+        """The value as the spec writes it (a bitfield's in hex)."""
+        return self.value.id_text
+
+
+@dataclass(frozen=True)
+class CppEnum:
+    """An enum class: a global enumeration or bitfield, or a field's own (nested in
+    its message)."""
+
+    name: str
+    underlying: str
+    bitfield: bool
+    doc: str
+    enumerators: tuple[CppEnumerator, ...]
+
+    def named(self, value: int) -> str | None:
+        """The enumerator of a value the spec names."""
+        return next((e.name for e in self.enumerators if e.value.id == value), None)
+
+
+@dataclass(frozen=True)
+class CppSpecial:
+    """A special value of an integer field, as a constant of its message."""
+
+    type: str
+    name: str
+    id: str
+    doc: str
+
+
+@dataclass(frozen=True)
+class CppField:
+    layout: FieldLayout
+    member: str
+    #: the member's type (an integer, float, enum class, string, bytes, inline
+    #: handle or list)
+    type: str
+    #: the default as a literal of that type (shapes int, enum, bitfield: None for
+    #: 0; float: always)
+    default: str | None
+    #: the enumerator the default names (shapes enum and bitfield)
+    default_name: str | None
+    doc: str
+
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
+
+
+@dataclass(frozen=True)
+class CppMessage:
+    layout: MessageLayout
+    name: str
+    doc: str
+    doc_short: str
+    enums: tuple[CppEnum, ...]
+    specials: tuple[CppSpecial, ...]
+    fields: tuple[CppField, ...]
+    #: the structs its fields hold by one type (declared before it), see `chunk_headers`
+    refs: tuple[str, ...]
+
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
+
+    @property
+    def file(self) -> str:
+        """Its header, include/imc/messages/<file>.hpp."""
+        return self.name
+
+    @property
+    def uses_enums(self) -> bool:
+        return any(f.layout.global_values for f in self.fields)
+
+    @property
+    def uses_groups(self) -> bool:
+        return any(f.layout.group is not None for f in self.fields)
+
+    def run_fields(self, run: Run) -> list[CppField]:
+        return [self.fields[i] for i in run.indexes]
+
+
+def chunk_headers(chunk: list[CppMessage]) -> list[str]:
+    """The message headers a translation unit of `chunk` includes: its messages' own
+    and those of the structs they hold by one type."""
+    return sorted({m.file for m in chunk} | {r for m in chunk for r in m.refs})
+
+
+def enum_context(e: Enumeration, name: str, underlying: str) -> CppEnum:
     values = []
     taken: set[str] = set()
     for v in e.values:
         ident = escape(v.abbrev, frozenset(taken))
         taken.add(ident)
-        values.append({"name": ident, "id": v.id_text, "doc": one_line(v.name)})
-    return {
-        "name": name,
-        "underlying": underlying,
-        "bitfield": e.is_bitfield,
-        "doc": one_line(e.name) + (". " + one_line(e.description) if e.description else ""),
-        "enumerators": values,
-    }
+        values.append(CppEnumerator(ident, v, one_line(v.name)))
+    return CppEnum(
+        name=name,
+        underlying=underlying,
+        bitfield=e.is_bitfield,
+        doc=one_line(e.name) + (". " + one_line(e.description) if e.description else ""),
+        enumerators=tuple(values),
+    )
 
 
-def global_enums(lay: Layout) -> list[dict[str, object]]:
+def global_enums(lay: Layout) -> list[CppEnum]:
     """Global enumerations and bitfields, each of the integer type the layout gives it."""
     spec = lay.spec
     return [
@@ -450,12 +552,13 @@ def global_enums(lay: Layout) -> list[dict[str, object]]:
     ]
 
 
-def field_type(f: FieldLayout, globals_: dict[str, dict[str, object]]) -> str:
-    """The member type: integer, float, enum class, string, bytes, inline handle or list."""
+def field_type(f: FieldLayout, globals_: dict[str, CppEnum]) -> str:
+    """The member type of a field not typed by an enumeration of its own."""
     shape = f.shape
+    if shape in ("enum", "bitfield") and f.global_values:
+        assert f.values is not None
+        return f"imc::{globals_[f.values.abbrev].name}"
     if shape in ("int", "enum", "bitfield"):
-        if f.values is not None and f.values.is_global:
-            return f"imc::{globals_[f.values.abbrev]['name']}"
         return INT_TYPES[f.wire.name]
     if shape == "float":
         return FLOAT_TYPES[f.wire.name]
@@ -472,119 +575,72 @@ def field_type(f: FieldLayout, globals_: dict[str, dict[str, object]]) -> str:
     return f"std::vector<{handle}>" if f.is_list else handle
 
 
-def enum_value_name(
-    f: FieldLayout,
-    value: int,
-    local: list[dict[str, object]],
-    globals_: dict[str, dict[str, object]],
-) -> str | None:
-    """The C++ name of a field's enumeration value, when the field is typed by an
-    enumeration or bitfield and the value has a name."""
-    if f.values is None:
-        return None
-    v = f.values.value_by_id(value)
-    if v is None:
-        return None
-    ctx = globals_.get(f.values.abbrev) if f.values.is_global else (local[-1] if local else None)
-    if ctx is None:
-        return None
-    enumerators = ctx["enumerators"]
-    assert isinstance(enumerators, list)
-    return next((str(e["name"]) for e in enumerators if e["id"] == v.id_text), None)
+def _field_doc(f: Field) -> str:
+    doc = one_line(f.name)
+    if f.unit and f.unit not in ("Enumerated", "Bitfield"):
+        doc += f" ({f.unit})"
+    if f.description:
+        doc += ". " + sentence(f.description)
+    return doc
 
 
-def message_context(ml: MessageLayout, globals_: dict[str, dict[str, object]]) -> dict[str, object]:
+def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessage:
     m = ml.message
     struct = type_name(m.abbrev)
     idents = unique_names((f.abbrev for f in m.fields), spell, _MEMBER_RESERVED | {struct})
-    members = dict(zip((f.abbrev for f in m.fields), idents))
-    taken = set(members.values()) | MESSAGE_MEMBERS | {struct}
-    enums = []
-    specials = []
-    fields = []
-    for fl in ml.fields:
+    taken = set(idents) | MESSAGE_MEMBERS | {struct}
+    enums: list[CppEnum] = []
+    specials: list[CppSpecial] = []
+    fields: list[CppField] = []
+    for fl, member in zip(ml.fields, idents, strict=True):
         f = fl.field
         ctype = field_type(fl, globals_)
-        default = f.default
-        init = ""
-        if fl.values is not None and not fl.values.is_global:
-            name = free_name(camel(f.abbrev), taken | _RESERVED)
-            taken.add(name)
-            enums.append(enum_context(fl.values, name, INT_TYPES[f.type_name]))
-            ctype = name
+        values: CppEnum | None = None
+        if fl.values is not None:
+            if fl.values.is_global:
+                values = globals_[fl.values.abbrev]
+            else:
+                # nested in the message, named after the field (see naming)
+                name = free_name(camel(f.abbrev), taken | _RESERVED)
+                taken.add(name)
+                values = enum_context(fl.values, name, INT_TYPES[f.type_name])
+                enums.append(values)
+                ctype = name
         if fl.specials is not None:
             for v in fl.specials.values:
                 ident = escape(f"{f.abbrev.upper()}_{v.abbrev}", frozenset(taken))
                 taken.add(ident)
                 specials.append(
-                    {
-                        "type": INT_TYPES.get(f.type_name, "std::uint32_t"),
-                        "name": ident,
-                        "id": v.id_text,
-                        "doc": one_line(v.name),
-                    }
+                    CppSpecial(
+                        INT_TYPES.get(f.type_name, "std::uint32_t"),
+                        ident,
+                        v.id_text,
+                        one_line(v.name),
+                    )
                 )
-        if f.type.kind == "int":
-            if default is not None and default != 0:
-                lit = int_literal(int(default), f.type_name)
-                init = (
-                    f" = {lit}" if ctype.startswith("std::") else f" = static_cast<{ctype}>({lit})"
-                )
-                named = enum_value_name(fl, int(default), enums, globals_)
-                if named is not None:
-                    init = f" = {ctype}::{named}"
-            else:
-                init = "{}" if not ctype.startswith("std::") else " = 0"
-        elif f.type.kind == "float":
-            init = " = " + float_literal(float(default or 0.0), f.type_name)
-        doc = one_line(f.name)
-        if f.unit and f.unit not in ("Enumerated", "Bitfield"):
-            doc += f" ({f.unit})"
-        if f.description:
-            doc += ". " + sentence(f.description)
-        fields.append(
-            {
-                "abbrev": f.abbrev,
-                "member": members[f.abbrev],
-                "variable": f.is_variable,
-                "type": ctype,
-                "init": init,
-                "doc": doc,
-            }
-        )
+        default = default_name = None
+        if fl.shape in ("int", "enum", "bitfield") and f.default:
+            default = int_literal(int(f.default), f.type_name)
+            default_name = values.named(int(f.default)) if values is not None else None
+        elif fl.shape == "float":
+            default = float_literal(float(f.default or 0.0), f.type_name)
+        fields.append(CppField(fl, member, ctype, default, default_name, _field_doc(f)))
     refs = sorted(
-        {
-            type_name(f.target.abbrev)
-            for f in ml.fields
-            if f.target is not None and type_name(f.target.abbrev) != struct
-        }
+        {type_name(f.target.abbrev) for f in ml.fields if f.target is not None} - {struct}
     )
     doc = f"{one_line(m.name)} ({m.id})."
-    doc_short = f"The message {one_line(m.name)} ({m.abbrev}, {m.id})."
     if m.description:
         doc += " " + sentence(m.description)
-    return {
-        "name": struct,
-        "file": struct,
-        "abbrev": m.abbrev,
-        "doc_short": doc_short,
-        "refs": refs,
-        "uses_enums": any(str(f["type"]).startswith("imc::") for f in fields),
-        "uses_groups": any("groups::" in str(f["type"]) for f in fields),
-        "id": m.id,
-        "doc": doc,
-        "deprecated": m.deprecated,
-        "flags": list(m.flags),
-        "fixed": ml.is_fixed,
-        "nests_messages": ml.nests_messages,
-        "nests_only_leaves": ml.nests_only_leaves,
-        "min_size": ml.min_size,
-        "base_size": ml.base_size,
-        "enums": enums,
-        "specials": specials,
-        "fields": fields,
-        "decode_runs": [[fields[i] for i in run.indexes] for run in ml.runs],
-    }
+    return CppMessage(
+        layout=ml,
+        name=struct,
+        doc=doc,
+        doc_short=f"The message {one_line(m.name)} ({m.abbrev}, {m.id}).",
+        enums=tuple(enums),
+        specials=tuple(specials),
+        fields=tuple(fields),
+        refs=tuple(refs),
+    )
 
 
 def compile_cost(spec: Spec, m: Message) -> float:
@@ -624,7 +680,7 @@ def compile_cost(spec: Spec, m: Message) -> float:
 def context(lay: Layout) -> dict[str, object]:
     spec = lay.spec
     enums = global_enums(lay)
-    by_abbrev = {str(e["name"]): e for e in enums}
+    by_abbrev = {e.name: e for e in enums}
     globals_ = {
         e.abbrev: by_abbrev[type_name(e.abbrev)]
         for e in list(spec.enumerations) + list(spec.bitfields)
@@ -645,7 +701,7 @@ def context(lay: Layout) -> dict[str, object]:
     version = re.match(r"\d+(\.\d+){0,3}", spec.version or "")
     return {
         "messages": messages,
-        "by_abbrev": sorted(messages, key=lambda m: str(m["abbrev"])),
+        "by_abbrev": sorted(messages, key=lambda m: m.abbrev),
         "enums": enums,
         "groups": groups,
         "chunks": list(zip(sources, chunks)),
@@ -675,8 +731,8 @@ def render(lay: Layout) -> dict[str, str | bytes]:
         "src/factory.cpp": ("factory.cpp.j2", ctx),
     }
     for m in ctx["messages"]:  # type: ignore[attr-defined]
-        jobs[f"include/imc/messages/{m['file']}.hpp"] = ("message.hpp.j2", {**ctx, "m": m})
+        jobs[f"include/imc/messages/{m.file}.hpp"] = ("message.hpp.j2", {**ctx, "m": m})
     for source, chunk in ctx["chunks"]:  # type: ignore[attr-defined]
-        headers = sorted({m["file"] for m in chunk} | {r for m in chunk for r in m["refs"]})
+        headers = chunk_headers(chunk)
         jobs[source] = ("messages.cpp.j2", {**ctx, "chunk": chunk, "chunk_headers": headers})
     return render_backend(env, jobs, RUNTIME)
