@@ -215,6 +215,12 @@ class Layout:
             f.allowed_ids is None for m in self.messages for f in m.fields if f.holds_messages
         )
 
+    @cached_property
+    def uses_set_or_any(self) -> bool:
+        """Whether a field may hold messages of more than one type (of a set, or of
+        any type: see uses_any)."""
+        return any(f.holds_messages and not f.one_type for m in self.messages for f in m.fields)
+
     def derived(self, key: str, build: Callable[[Layout], T]) -> T:
         """What a backend builds from this layout once, for itself and another backend
         of the same run (the Rust crate's context, which the PyO3 crate reads too):

@@ -15,7 +15,7 @@ its indent; the helpers return the text without the first line's indent.
 
 from __future__ import annotations
 
-import re
+from collections.abc import Iterable
 
 MAX_WIDTH = 100
 TAB = 4
@@ -114,18 +114,11 @@ class Array:
 
 Expr = str | Call | Assign | Sum | Array
 
-_IDS = re.compile(r"^([\w:]+\(&\[|&\[)([^\[\]]*)(\]\)?)$")
 
-
-def expr(text: str) -> Expr:
-    """A generated expression that may be an array of ids (`Some(&[1, 2])`,
-    `Allowed::Ids(&[1, 2])`) as an `Array`, which rustfmt fills line by line."""
-    m = _IDS.match(text)
-    if m is None:
-        return text
-    return Array(
-        m.group(1), tuple(i.strip() for i in m.group(2).split(",") if i.strip()), m.group(3)
-    )
+def ids(head: str, items: Iterable[int], close: str) -> Array:
+    """An array of ids (`Some(&[1, 2])`: head `Some(&[`, close `])`), which rustfmt
+    fills line by line."""
+    return Array(head, tuple(str(i) for i in items), close)
 
 
 def call(head: str, *args: Expr, tail: str = "") -> Call:
@@ -356,7 +349,7 @@ def use(indent: int, path: str, items: list[str]) -> str:
 #: the Jinja globals the Rust templates use
 GLOBALS: dict[str, object] = {
     "call": call,
-    "rs_expr": expr,
+    "rs_ids": ids,
     "rs_flat": flat,
     "assign": assign,
     "field": field,

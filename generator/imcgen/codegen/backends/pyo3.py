@@ -7,9 +7,9 @@ depends on it by the path ``../rust``) and the package folder ``OUT/python/``
 as ``imc._native``; the package's type stub of it is the python backend's too.
 Names come from what both Python implementations and the Rust crate spell, so
 they can never drift: Python attribute and class names from
-``imcgen.codegen.backends._pynames``, Rust identifiers and field kinds from
-``imcgen.codegen.backends.rust``. This module holds only the map from those to what the
-templates need; the text is in ``templates/pyo3/``, and the hand-written runtime
+``imcgen.codegen.backends._pynames``, the Rust crate's structs and fields (found by their
+layout) from ``imcgen.codegen.backends.rust``. This module holds only the map from
+those to what the templates need; the text is in ``templates/pyo3/``, and the hand-written runtime
 (base class, conversions, packet encode/decode) in ``runtime/pyo3/``.
 """
 
@@ -20,8 +20,11 @@ from dataclasses import dataclass, field
 from imcgen.codegen.backends import rust as rust_backend
 from imcgen.codegen.backends._pynames import Names, field_attrs, field_doc
 from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
+from imcgen.codegen.backends._rust_layout import Expr
+from imcgen.codegen.backends._rust_layout import ids as rs_ids
 from imcgen.codegen.backends._shared import package_version
-from imcgen.codegen.layout import FieldLayout, Layout
+from imcgen.codegen.backends.rust import RustField, RustMessage
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 
 NAME = "pyo3"
@@ -57,24 +60,36 @@ WIRES = {
 }
 
 
+# The context is the layout with the PyO3 crate's spellings: each message and field
+# holds its layout and the Rust crate's struct or field of that layout (found by the
+# layout, never by position), and adds the Python names; the templates switch on the
+# layout's shape.
+
+
 @dataclass
 class PyField:
-    index: int
+    layout: FieldLayout
+    #: the field of the Rust crate's struct
+    rust: RustField
     attr: str  # the Python attribute (python-pure's)
-    key: str  # the spec's abbrev
-    rs: str  # the Rust field of the crate's struct
-    kind: str  # the Rust backend's kind
-    wire: str = ""  # runtime Wire variant (scalars)
-    write: str = ""  # Writer method (scalars)
-    read: str = ""  # expression: the wire value from `self.inner`/`this.inner`
-    rs_type: str = ""  # for enum/bits: the crate's type
-    inner: str = ""  # for inline/list of one type: the message struct
-    allowed: str = ""  # runtime `Allowed` expression
-    doc: str = ""
+    doc: str
+    wire: str = ""  # runtime Wire variant (scalar shapes)
+    write: str = ""  # Writer method (scalar shapes)
+
+    @property
+    def index(self) -> int:
+        return self.layout.index
+
+    @property
+    def key(self) -> str:
+        """The spec's abbrev."""
+        return self.layout.abbrev
 
     @property
     def lazy(self) -> bool:
-        return self.kind in ("inline", "inline_any", "list", "list_any")
+        """Whether the Python object holds it as a Python value once read (a field
+        that holds messages)."""
+        return self.layout.holds_messages
 
     @property
     def slot(self) -> str:
@@ -83,81 +98,81 @@ class PyField:
 
 @dataclass
 class PyMessage:
-    ident: str
+    layout: MessageLayout
+    #: the Rust crate's struct
+    rust: RustMessage
     cls: str
-    abbrev: str
-    id: int
     doc: list[str]
     base: str  # the Rust type of the Python base class
     chain: list[str]  # group structs between Message and this class
     info: str  # the static Info
-    boxed: bool  # boxed in the Rust Message enum
     fields: list[PyField] = field(default_factory=list)
+
+    @property
+    def ident(self) -> str:
+        return self.rust.ident
+
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
+
+    @property
+    def id(self) -> int:
+        return self.layout.id
+
+    @property
+    def boxed(self) -> bool:
+        """Whether it is boxed in the Rust Message enum."""
+        return self.rust.boxed
 
     @property
     def lazy(self) -> list[PyField]:
         return [f for f in self.fields if f.lazy]
 
 
-def _allowed(fl: FieldLayout) -> str:
-    """The runtime's `Allowed` for a field that holds messages."""
-    if fl.allowed_ids is None:
-        return "Allowed::Any"
-    return f"Allowed::Ids(&[{', '.join(str(i) for i in fl.allowed_ids)}])"
+def allowed(f: PyField) -> Expr:
+    """The literal of the runtime's `Allowed` for a field that holds messages."""
+    ids = f.layout.allowed_ids
+    return "Allowed::Any" if ids is None else rs_ids("Allowed::Ids(&[", ids, "])")
 
 
 def context(lay: Layout) -> dict[str, object]:
     spec = lay.spec
     rctx = rust_backend.context(lay)
     names = Names(spec)
-    rmsgs = {m.abbrev: m for m in rctx["messages"]}  # type: ignore[attr-defined]
+    rmsgs: dict[str, RustMessage] = {m.abbrev: m for m in rctx["messages"]}  # type: ignore[attr-defined]
+    rgroups = {g["abbrev"]: g for g in rctx["groups"]}  # type: ignore[attr-defined]
     groups = [
         {
-            "ident": g["ident"],
-            "cls": names.groups[pg.abbrev],
-            "abbrev": pg.abbrev,
+            "ident": rgroups[g.abbrev]["ident"],
+            "cls": names.groups[g.abbrev],
+            "abbrev": g.abbrev,
             "doc": rust_backend.doc_lines(
-                f"Message group {g['title']}: the messages a field of this group may hold."
+                f"Message group {g.name}: the messages a field of this group may hold."
             ),
         }
-        for g, pg in zip(rctx["groups"], spec.groups, strict=True)  # type: ignore[call-overload]
+        for g in spec.groups
     ]
-    group_ident = {g.abbrev: grp["ident"] for g, grp in zip(spec.groups, groups, strict=True)}
+    group_ident = {g["abbrev"]: g["ident"] for g in groups}
     messages: list[PyMessage] = []
     for ml in lay.messages:
         m = ml.message
         rm = rmsgs[m.abbrev]
         chain = [group_ident[g] for g in m.groups if g in group_ident]
         pmsg = PyMessage(
-            ident=rm.ident,
+            layout=ml,
+            rust=rm,
             cls=names.messages[m.abbrev],
-            abbrev=m.abbrev,
-            id=m.id,
             doc=rust_backend.doc_lines(f"{m.name} ({m.abbrev}, {m.id}).")
             + ([""] + rust_backend.doc_lines(m.description) if m.description else []),
             base=chain[-1] if chain else "Message",
             chain=chain,
             info=rust_backend.const_ident(rm.ident) + "_INFO",
-            boxed=rm.boxed,
         )
-        attrs = field_attrs(m)
-        for i, (fl, rf, attr) in enumerate(zip(ml.fields, rm.fields, attrs, strict=True)):
-            fm = fl.field
-            f = PyField(
-                index=i, attr=attr, key=fm.abbrev, rs=rf.ident, kind=rf.kind, doc=field_doc(fm)
-            )
-            if rf.kind in ("int", "float", "enum", "bits", "plaintext", "rawdata"):
-                f.wire, f.write = WIRES[fm.type_name]
-                f.read = {
-                    "enum": "{}.0",
-                    "bits": "{}.bits()",
-                    "plaintext": "{}.as_bytes()",
-                    "rawdata": "&{}",
-                }.get(rf.kind, "{}")
-                f.rs_type = rf.rust_type if rf.kind in ("enum", "bits") else ""
-            else:
-                f.inner = rf.inner
-                f.allowed = _allowed(fl)
+        for fl, attr in zip(ml.fields, field_attrs(m), strict=True):
+            f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))
+            if not fl.holds_messages:
+                f.wire, f.write = WIRES[fl.wire.name]
             pmsg.fields.append(f)
         messages.append(pmsg)
     by_id = sorted(messages, key=lambda x: x.id)
@@ -167,15 +182,11 @@ def context(lay: Layout) -> dict[str, object]:
         "groups": groups,
         "crate_version": package_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
-        # a field of a group or of any type: wrapped as any message
-        "uses_any": any(
-            f.holds_messages and not f.one_type for ml in lay.messages for f in ml.fields
-        ),
     }
 
 
 def render(lay: Layout) -> dict[str, str | bytes]:
-    env = environment("pyo3", lay, **LAYOUT)
+    env = environment("pyo3", lay, **LAYOUT, allowed=allowed)
     ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),

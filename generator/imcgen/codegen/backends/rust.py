@@ -15,8 +15,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
+from imcgen.codegen.backends._rust_layout import Expr
+from imcgen.codegen.backends._rust_layout import ids as rs_ids
 from imcgen.codegen.backends._shared import package_version as crate_version
-from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, free_name, unique_names
+from imcgen.codegen.layout import (
+    FieldLayout,
+    Layout,
+    MessageLayout,
+    Run,
+    Shape,
+    free_name,
+    unique_names,
+)
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
 from imcgen.spec.model import Enumeration
 
@@ -145,14 +155,17 @@ PRIMS = {
 }
 
 
-#: Bytes (size = alignment) of each field kind's Rust type on a 64-bit target:
-#: a primitive its width, `Text` 32, a `Vec` 24, an `Option<Box<_>>` 8.
-VAR_SIZES = {
+#: Bytes (size = alignment) of the Rust type of each variable-size shape on a 64-bit
+#: target (a fixed-size field's is its width): `Text` 32, a `Vec` 24, an
+#: `Option<Box<_>>` 8.
+VAR_SIZES: dict[Shape, int] = {
     "plaintext": 32,
     "rawdata": 24,
     "list": 24,
+    "list_set": 24,
     "list_any": 24,
     "inline": 8,
+    "inline_set": 8,
     "inline_any": 8,
 }
 #: A message struct larger than this is boxed in the `Message` enum, so the
@@ -165,7 +178,7 @@ BOX_OVER = 96
 def rust_size(fields: list[RustField]) -> int:
     """The size of a message struct: rustc orders fields by alignment, so
     padding is only at the end."""
-    sizes = [f.size or VAR_SIZES[f.kind] for f in fields]
+    sizes = [f.layout.size or VAR_SIZES[f.layout.shape] for f in fields]
     align = min(max(sizes, default=1), 8)
     return -(-sum(sizes) // align) * align
 
@@ -290,12 +303,17 @@ def doc_lines(text: str, width: int = 88) -> list[str]:
     return [ln.replace("[", "\\[").replace("]", "\\]") for ln in out]
 
 
+# The context is the layout with Rust spellings: each message and field holds its
+# MessageLayout / FieldLayout and adds only identifiers, type names and literals; the
+# templates switch on the layout's shape.
+
+
 @dataclass
 class ValuesType:
     """A Rust type for an enumeration (newtype with consts) or a bitfield."""
 
     ident: str
-    kind: str  # "enum" or "bits"
+    bitfield: bool
     prim: str
     title: str
     doc: list[str]
@@ -304,52 +322,59 @@ class ValuesType:
 
 @dataclass
 class RustField:
+    layout: FieldLayout
     ident: str
-    wire: str
-    kind: str  # int float enum bits plaintext rawdata inline inline_any list list_any
     rust_type: str
+    #: the Rust primitive of its wire type (scalar shapes; "" for the others)
     prim: str
-    default: str | None  # None: the type's Default
+    #: the spec's default as a literal of `prim` (None: the type's Default)
+    default: str | None
     doc: list[str]
-    size: int | None
-    inner: str = ""  # message type for inline/list
-    allowed: str = "None"  # Some(&[..]) / Some(groups::X) / None
+    #: the message struct it holds (shapes inline and list)
+    target: str | None = None
+    #: the const of the group whose ids it may hold (shapes inline_set and list_set)
+    group: str | None = None
 
-
-@dataclass
-class FieldRun:
-    """Fields a decoder reads together (`Message.field_runs`): `size` is the
-    bytes of a run of two or more fixed-size fields (one bounds check for all
-    of them), None for a field read by itself."""
-
-    size: int | None
-    fields: list[RustField]
-
-
-def field_runs(ml: MessageLayout, fields: list[RustField]) -> list[FieldRun]:
-    # a lone field is read by itself (a fixed-size one gains nothing from a run)
-    return [FieldRun(run.size, [fields[i] for i in run.indexes]) for run in ml.runs]
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
 
 
 @dataclass
 class RustMessage:
+    layout: MessageLayout
     ident: str
-    abbrev: str
-    id: int
-    title: str
     doc: list[str]
     fields: list[RustField]
-    fixed_size: int
-    min_size: int
-    flags: list[str]
-    is_fixed: bool
+    #: what `size_at` starts from: the fixed-size fields' bytes and the 2-byte length
+    #: of each plaintext and rawdata field (an inline or list field's size term counts
+    #: its own prefix, unlike MessageLayout.base_size)
+    size_start: int
     derive_default: bool
-    has_inline: bool
+    #: the group traits it implements
     groups: list[str]
-    deprecated: bool
-    runs: list[FieldRun]
     boxed: bool  # boxed in the Message enum
-    inline_target: bool = False
+
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
+
+    @property
+    def id(self) -> int:
+        return self.layout.id
+
+    @property
+    def title(self) -> str:
+        return self.layout.message.name
+
+    def run_fields(self, run: Run) -> list[RustField]:
+        return [self.fields[i] for i in run.indexes]
+
+    def field(self, fl: FieldLayout) -> RustField:
+        """Its field of that layout."""
+        found = self.fields[fl.index]
+        assert found.layout is fl, (self.abbrev, fl.abbrev)
+        return found
 
 
 def int_literal(v: float) -> str:
@@ -399,8 +424,7 @@ def _build_context(lay: Layout) -> dict[str, object]:
                 }
             )
             seen_ids.add(v.id)
-        kind = "bits" if e.is_bitfield else "enum"
-        return ValuesType(ident, kind, prim, e.name, _values_doc(e), vals)
+        return ValuesType(ident, e.is_bitfield, prim, e.name, _values_doc(e), vals)
 
     # global enumerations and bitfields that type a field, in the order of first use,
     # of the width the layout gives them
@@ -434,38 +458,23 @@ def _build_context(lay: Layout) -> dict[str, object]:
                     make_values,
                 )
             )
-        # fixed-size fields plus the u16 length of each plaintext/rawdata
-        fixed = sum(f.size or (2 if f.kind in ("plaintext", "rawdata") else 0) for f in fields)
-        derive_default = all(f.default is None for f in fields)
-        doc = doc_lines(m.description) if m.description else []
+        start = sum(f.size or (2 if f.shape in ("plaintext", "rawdata") else 0) for f in ml.fields)
         messages.append(
             RustMessage(
+                layout=ml,
                 ident=ident,
-                abbrev=m.abbrev,
-                id=m.id,
-                title=m.name,
-                doc=doc,
+                doc=doc_lines(m.description) if m.description else [],
                 fields=fields,
-                fixed_size=fixed,
-                min_size=ml.min_size,
-                flags=list(m.flags),
-                is_fixed=ml.is_fixed,
-                derive_default=derive_default,
-                has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
+                size_start=start,
+                derive_default=all(f.default is None for f in fields),
                 groups=[group_ident[g] for g in m.groups if g in group_ident],
-                deprecated=m.deprecated,
-                runs=field_runs(ml, fields),
                 boxed=rust_size(fields) > BOX_OVER,
             )
         )
-    # messages some field holds as its only type: their decoder may inline
-    # into that field's list/inline reader (no Result through memory)
-    targets = {f.inner for msg in messages for f in msg.fields if f.inner}
-    for msg in messages:
-        msg.inline_target = msg.ident in targets
     by_id = sorted(messages, key=lambda x: x.id)
     groups = [
         {
+            "abbrev": g.abbrev,
             "ident": group_ident[g.abbrev],
             "const": group_const[g.abbrev],
             "title": g.name,
@@ -484,7 +493,9 @@ def _build_context(lay: Layout) -> dict[str, object]:
                 "messages": chunk,
                 "uses": uses_of(chunk),
                 # message types its fields hold from the other parts
-                "imports": sorted({f.inner for msg in chunk for f in msg.fields if f.inner} - here),
+                "imports": sorted(
+                    {f.target for msg in chunk for f in msg.fields if f.target} - here
+                ),
             }
         )
     return {
@@ -502,15 +513,15 @@ def _build_context(lay: Layout) -> dict[str, object]:
 
 def uses_of(messages: list[RustMessage]) -> dict[str, bool]:
     """What the source of these messages imports."""
-    kinds = {f.kind for msg in messages for f in msg.fields}
+    fields = [f.layout for msg in messages for f in msg.fields]
+    shapes = {f.shape for f in fields}
     return {
-        "box": bool(kinds & {"inline", "inline_any"}),
-        "vec": bool(kinds & {"rawdata", "list", "list_any"}),
-        "codec": bool(kinds & {"inline", "inline_any", "list", "list_any"}),
-        "enums": bool(kinds & {"enum", "bits"}),
-        "groups": any(msg.groups for msg in messages)
-        or any("groups::" in f.allowed for msg in messages for f in msg.fields),
-        "text": "plaintext" in kinds,
+        "box": any(f.is_inline for f in fields),
+        "vec": "rawdata" in shapes or any(f.is_list for f in fields),
+        "codec": any(f.holds_messages for f in fields),
+        "enums": bool(shapes & {"enum", "bitfield"}),
+        "groups": any(msg.groups for msg in messages) or any(f.group for f in fields),
+        "text": "plaintext" in shapes,
         "boxed": any(msg.boxed for msg in messages),
     }
 
@@ -527,7 +538,6 @@ def _field(
     make_values: Callable[[Enumeration, str, str], ValuesType],
 ) -> RustField:
     f = fl.field
-    t = f.type
     doc = doc_lines(f.name + (". " + f.description if f.description else ""))
     if f.unit and f.unit not in ("Enumerated", "Bitfield"):
         doc += ["", f"Unit: {f.unit}."]
@@ -536,50 +546,45 @@ def _field(
         doc += ["", f"Special values: {specials}."]
     prim = PRIMS.get(f.type_name, "")
     default = f.default
+    shape = fl.shape
     e = fl.values
     if e is not None:
         if e.is_global:
             vt_ident = global_ident[(e.kind, e.abbrev)]
         else:
+            # named after its message and field (see naming)
             vt_ident = type_ident(msg_ident_ + camel(f.abbrev), taken)
             values_types.append(make_values(e, vt_ident, prim))
-        kind = "bits" if fl.shape == "bitfield" else "enum"
-        dflt = None
-        if default:
-            lit = int_literal(default)
-            dflt = (
-                f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
-            )
-        return RustField(fid, f.abbrev, kind, vt_ident, prim, dflt, doc, t.size)
-    if fl.shape == "int":
+        return RustField(fl, fid, vt_ident, prim, int_literal(default) if default else None, doc)
+    if shape == "int":
+        return RustField(fl, fid, prim, prim, int_literal(default) if default else None, doc)
+    if shape == "float":
         return RustField(
-            fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size
+            fl, fid, prim, prim, rust_float(float(default), prim) if default else None, doc
         )
-    if fl.shape == "float":
-        dflt = rust_float(float(default), prim) if default else None
-        return RustField(fid, f.abbrev, "float", prim, prim, dflt, doc, t.size)
-    if fl.shape == "plaintext":
-        return RustField(fid, f.abbrev, "plaintext", "Text", "", None, doc, None)
-    if fl.shape == "rawdata":
-        return RustField(fid, f.abbrev, "rawdata", "Vec<u8>", "", None, doc, None)
-    if fl.target is not None:
-        inner = msg_ident[fl.target.abbrev]
-        kind = "list" if fl.is_list else "inline"
-        rtype = f"Vec<Option<{inner}>>" if fl.is_list else f"Option<Box<{inner}>>"
-        return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, inner=inner)
-    if fl.allowed_ids is None:
-        allowed_expr = "None"
-    elif fl.group is not None:
-        allowed_expr = f"Some(groups::{group_const[fl.group.abbrev]})"
-    else:
-        allowed_expr = "Some(&[" + ", ".join(str(x) for x in fl.allowed_ids) + "])"
-    kind = "list_any" if fl.is_list else "inline_any"
-    rtype = "Vec<Option<Message>>" if fl.is_list else "Option<Box<Message>>"
-    return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
+    if shape == "plaintext":
+        return RustField(fl, fid, "Text", "", None, doc)
+    if shape == "rawdata":
+        return RustField(fl, fid, "Vec<u8>", "", None, doc)
+    held = msg_ident[fl.target.abbrev] if fl.target is not None else "Message"
+    rtype = f"Vec<Option<{held}>>" if fl.is_list else f"Option<Box<{held}>>"
+    group = group_const[fl.group.abbrev] if fl.group is not None else None
+    return RustField(fl, fid, rtype, "", None, doc, target=held if fl.target else None, group=group)
+
+
+def allowed_ids(f: RustField, groups: str) -> Expr:
+    """The literal of the ids a field of a set or of any type may hold, an
+    `Option<&[u16]>`: its group's list (`groups` is the path to the groups module),
+    the ids themselves, or None (any message)."""
+    if f.layout.allowed_ids is None:
+        return "None"
+    if f.group is not None:
+        return f"Some({groups}{f.group})"
+    return rs_ids("Some(&[", f.layout.allowed_ids, "])")
 
 
 def render(lay: Layout) -> dict[str, str | bytes]:
-    env = environment("rust", lay, **LAYOUT)
+    env = environment("rust", lay, **LAYOUT, allowed_ids=allowed_ids)
     ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
