@@ -9,16 +9,19 @@ from __future__ import annotations
 import keyword
 import re
 
-from imcgen.codegen.layout import free_name, unique_names
+from imcgen.codegen.layout import Shape, free_name, unique_names
 from imcgen.spec.model import Field, Message, Spec
 
-#: the runtime helpers the messages module may import, with the wire types needing them
-RUNTIME_HELPERS = {
-    "check_inline": ("message",),
-    "read_inline": ("message",),
-    "read_list": ("message-list",),
-    "write_inline": ("message",),
-    "write_list": ("message-list",),
+_INLINE: tuple[Shape, ...] = ("inline", "inline_set", "inline_any")
+_LIST: tuple[Shape, ...] = ("list", "list_set", "list_any")
+
+#: the runtime helpers the messages module may import, with the shapes needing them
+RUNTIME_HELPERS: dict[str, tuple[Shape, ...]] = {
+    "check_inline": _INLINE,
+    "read_inline": _INLINE,
+    "read_list": _LIST,
+    "write_inline": _INLINE,
+    "write_list": _LIST,
     "U16_PACK": ("plaintext", "rawdata"),
     "U16_UNPACK": ("plaintext", "rawdata"),
 }

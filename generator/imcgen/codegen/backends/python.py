@@ -127,11 +127,15 @@ class EnumCtx:
     members: list[tuple[str, str]]
 
 
+# The context is the layout with Python spellings: each message and field holds its
+# MessageLayout / FieldLayout and adds names, type hints and literals; the templates
+# switch on the layout's shape.
+
+
 @dataclass
 class FieldCtx:
+    layout: FieldLayout
     attr: str
-    key: str
-    wire: str
     hint: str
     default: str
     doc: str
@@ -140,6 +144,11 @@ class FieldCtx:
     ids: str = ""  # the module dict of allowed ids
     enum_cls: str | None = None
     description: str = ""
+
+    @property
+    def key(self) -> str:
+        """The spec's abbrev."""
+        return self.layout.abbrev
 
     @property
     def comment_lines(self) -> list[str]:
@@ -155,13 +164,15 @@ class FieldCtx:
 
     @property
     def slot(self) -> str:
-        return "_" + self.attr if self.wire == "message" else self.attr
+        """Where the object keeps it: an inline message behind its property."""
+        return "_" + self.attr if self.is_property else self.attr
 
     @property
     def info_args(self) -> list[str]:
-        """The arguments of the field's ``FieldInfo``, as literals."""
-        args = [self.attr, self.key, self.wire] + ([self.target] if self.target else [])
-        return [py_str(a) for a in args]
+        """The arguments of the field's ``FieldInfo``, as literals (the wire type by
+        the spec's name)."""
+        args = [self.attr, self.key, self.layout.wire.name]
+        return [py_str(a) for a in args + ([self.target] if self.target else [])]
 
     @property
     def target_expr(self) -> str:
@@ -170,44 +181,45 @@ class FieldCtx:
 
     @property
     def is_property(self) -> bool:
-        return self.wire == "message"
+        """An inline message is a property (its setter checks the type)."""
+        return self.layout.is_inline
 
     @property
     def param_hint(self) -> str:
-        return f"{self.hint} | None" if self.wire == "message-list" else self.hint
+        return f"{self.hint} | None" if self.layout.is_list else self.hint
 
     @property
     def param_default(self) -> str:
-        return "None" if self.wire == "message-list" else self.default
+        return "None" if self.layout.is_list else self.default
 
 
 @dataclass
 class OpCtx:
-    """One step of reading/writing a payload: a run of fixed fields or one field."""
+    """One step of reading/writing a payload: a run of fixed-size fields (one
+    ``struct``, `size` bytes, a lone fixed-size field included) or one variable-size
+    field (no struct), which the template writes by its shape."""
 
-    kind: str  # "fixed", "plaintext", "rawdata", "message", "message-list"
     fields: list[FieldCtx]
     struct: str = ""
     size: int = 0
 
     @property
+    def fixed(self) -> bool:
+        return bool(self.struct)
+
+    @property
     def is_byte(self) -> bool:
         """A lone uint8_t, read as ``p[pos]`` (faster than a struct)."""
-        return self.kind == "fixed" and [f.wire for f in self.fields] == ["uint8_t"]
+        return self.fixed and [f.layout.wire.name for f in self.fields] == ["uint8_t"]
 
 
 @dataclass
 class MessageCtx:
+    layout: MessageLayout
     cls: str
-    abbrev: str
-    id: int
-    name: str
     doc: str
     bases: list[str]
-    fixed: str
-    min_size: int
     flags: str
-    deprecated: bool
     fields: list[FieldCtx]
     ops: list[OpCtx]
     enums: list[EnumCtx] = field(default_factory=list)
@@ -241,9 +253,8 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
 def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
     f = fl.field
     ctx = FieldCtx(
+        layout=fl,
         attr=attr,
-        key=f.abbrev,
-        wire=f.type_name,
         hint="",
         default="",
         doc=field_doc(f),
@@ -292,10 +303,10 @@ def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> 
         group = [fields[i] for i in run.indexes]
         lone = ml.fields[run.indexes[0]]
         if run.size is None and lone.is_variable:
-            ops.append(OpCtx(kind=group[0].wire, fields=group))
+            ops.append(OpCtx(fields=group))
             continue
-        fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in group))
-        op = OpCtx(kind="fixed", fields=group)
+        fmt = struct_format("".join(STRUCT_CHARS[fc.layout.wire.name] for fc in group))
+        op = OpCtx(fields=group)
         op.struct = structs.setdefault(fmt, f"_S_{fmt}")
         op.size = run.size if run.size is not None else (lone.size or 0)
         ops.append(op)
@@ -322,16 +333,11 @@ def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> Me
         enums.append(_enum_ctx(e, cls))
     bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
     return MessageCtx(
+        layout=ml,
         cls=names.messages[m.abbrev],
-        abbrev=m.abbrev,
-        id=m.id,
-        name=m.name,
         doc=docstring(f"{m.name} ({m.abbrev}, {m.id}).", m.description),
         bases=bases,
-        fixed=str(ml.fixed_size),
-        min_size=ml.min_size,
         flags=py_tuple([py_str(x) for x in m.flags]) if m.flags else "",
-        deprecated=m.deprecated,
         fields=fields,
         ops=_ops(ml, fields, structs),
         enums=enums,
@@ -364,8 +370,8 @@ def context(lay: Layout) -> dict[str, object]:
     global_enums = [
         _enum_ctx(e, names.enums[(e.kind, e.abbrev)]) for e in (*spec.enumerations, *spec.bitfields)
     ]
-    used_kinds = {fc.wire for mc in messages for fc in mc.fields}
-    helpers = [h for h, wires in RUNTIME_HELPERS.items() if used_kinds.intersection(wires)]
+    shapes = {fl.shape for ml in lay.messages for fl in ml.fields}
+    helpers = [h for h, needs in RUNTIME_HELPERS.items() if shapes.intersection(needs)]
     # one dict of allowed ids per message used as a single inline target
     single_targets = sorted(lay.targets, key=lambda a: spec.by_abbrev[a].id)
     targets = [
@@ -380,9 +386,8 @@ def context(lay: Layout) -> dict[str, object]:
         "helpers": helpers,
         "has_enums": bool(global_enums) or any(mc.enums for mc in messages),
         "single_targets": targets,
-        "all_ids": sorted((mc.id, mc.cls) for mc in messages),
+        "all_ids": sorted((mc.layout.id, mc.cls) for mc in messages),
         "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
-        "uses_any": lay.uses_any,
         "package_version": package_version(spec.version, spec.md5),
         "package_from_messages": PACKAGE_FROM_MESSAGES,
         "package_from_runtime": PACKAGE_FROM_RUNTIME,
