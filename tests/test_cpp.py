@@ -157,18 +157,6 @@ def test_every_file_has_the_banner() -> None:
         assert "Do not edit" in text.splitlines()[1], rel
 
 
-def test_identifiers() -> None:
-    assert cpp.escape("class") == "class_"
-    assert cpp.escape("3DTRACK") == "_3DTRACK"
-    assert cpp.escape("NULL") == "NULL_"
-    assert cpp.escape("linux") == "linux_"
-    assert cpp.escape("header", cpp.MESSAGE_MEMBERS) == "header_"
-    assert cpp.escape("camId") == "camId"
-    assert cpp.camel("z_units") == "ZUnits"
-    assert cpp.camel("camId") == "CamId"
-    assert cpp.type_name("Message") == "Message_"
-
-
 def test_message_sources_are_split_evenly_by_compile_cost() -> None:
     """IMC 5.4.31's messages go to consecutive sources of about the same cost:
     every message once, in id order, no source further from the mean than

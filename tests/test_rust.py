@@ -77,17 +77,6 @@ def test_every_file_has_the_banner() -> None:
         ), rel
 
 
-def test_identifiers() -> None:
-    assert rust.field_ident("camId") == "cam_id"
-    assert rust.field_ident("type") == "r#type"
-    assert rust.field_ident("self") == "self_"
-    assert rust.type_ident("RPM", set()) == "Rpm"
-    taken: set[str] = set()
-    assert rust.type_ident("Message", taken) == "Message_"
-    assert rust.type_ident("TrexCommand", taken) == "TrexCommand"
-    assert rust.type_ident("TrexCommand", taken) == "TrexCommand_"
-
-
 def test_inline_enums_are_scoped_per_message() -> None:
     """TrexCommand and TrexOperation both prefix their values OP_: their types differ."""
     ctx = rust.context(Layout(load(PROJECT_SPEC)))

@@ -5,19 +5,22 @@ The model says what the spec holds; the layout says how a codec lays it out: eac
 field's shape (scalar, enumeration, bitfield, text, bytes, an inline message of one
 type, of a set or of any type, a list of each), the ids an inline field may hold, the
 fixed, minimum and base sizes of each message, the runs of fixed-size fields a decoder
-bounds-checks together, the wire width of each global enumeration, and the one policy
-by which a name that collides with a language's reserved words, or with another name,
-is resolved. Backends read it and only spell: identifiers, type names, literals.
-(prost-build's ``Context`` plays this part there.)
+bounds-checks together, the wire width of each global enumeration. Backends read it
+and only spell: identifiers (all of them from ``imcgen.codegen.naming``, which holds
+the one policy by which a name that collides with a language's reserved words, or
+with another name, is resolved), type names, literals. (prost-build's ``Context``
+plays this part there.)
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Literal, TypeVar, cast
 
+# the one policy for names, which naming holds (kept here for the names' old callers)
+from imcgen.codegen.naming import free_name, unique_names
 from imcgen.spec import fingerprint
 from imcgen.spec.model import (
     VARIABLE_PREFIX_SIZE,
@@ -336,47 +339,6 @@ def layout(spec: Spec) -> Layout:
     """The layout of a spec, built now (``Layout(spec)``): a caller that needs it more
     than once keeps it."""
     return Layout(spec)
-
-
-# --- names ---------------------------------------------------------------------------
-
-
-def unique_names(
-    names: Iterable[str],
-    spell: Callable[[str], str],
-    reserved: Iterable[str] = (),
-    mark: str = "_",
-) -> list[str]:
-    """The one policy for names, in every language: each name spelled by the
-    language's rule; a spelling that is reserved (a keyword, a name the language or the
-    runtime already uses) or that an earlier name of the same scope took gets `mark`
-    appended until it is free. Names are taken in spec order, so the first keeps its
-    spelling."""
-    taken = set(reserved)
-    out: list[str] = []
-    for name in names:
-        ident = spell(name)
-        while ident in taken:
-            ident += mark
-        taken.add(ident)
-        out.append(ident)
-    return out
-
-
-def free_name(
-    ident: str,
-    taken: Iterable[str] | set[str] | frozenset[str],
-    mark: str = "_",
-    also: Iterable[set[str] | frozenset[str]] = (),
-) -> str:
-    """`ident`, with `mark` appended until it is not in `taken` (the same policy as
-    unique_names, for one name) nor in any set of `also` (names reserved besides, so
-    that a caller need not make the union of a growing `taken` and them each time)."""
-    pool = taken if isinstance(taken, set | frozenset) else set(taken)
-    others = tuple(also)
-    while ident in pool or any(ident in p for p in others):
-        ident += mark
-    return ident
 
 
 __all__ = [

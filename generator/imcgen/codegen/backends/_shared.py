@@ -1,10 +1,12 @@
 """Facts more than one backend reads, kept here so that no backend imports another
-for them: the version a spec's packages carry.
+for them: the version a spec's packages carry, a field's one-line summary.
 """
 
 from __future__ import annotations
 
 import re
+
+from imcgen.spec.model import Field
 
 
 def package_version(version: str, md5: str) -> str:
@@ -16,3 +18,10 @@ def package_version(version: str, md5: str) -> str:
     while len(nums) < 3:
         nums.append("0")
     return ".".join(str(int(n)) for n in nums) + f"+{md5[:16]}"
+
+
+def field_doc(f: Field) -> str:
+    """A field's one-line summary, as both Python implementations document it: its
+    name and unit ("Speed (m/s).")."""
+    unit = f" ({f.unit})" if f.unit else ""
+    return " ".join(f"{f.name}{unit}.".split())

@@ -1,8 +1,8 @@
 """C++17 backend: a CMake project with the library target ``imc::imc``.
 
-This module holds only what a template can't express: C++ identifier rules
-(keyword and macro escaping, nested type names), the wire-type to C++ type map,
-and the list of files to render. The text is in ``templates/cpp/``; the
+This module holds only what a template can't express: the wire-type to C++ type
+map, the literals, and the list of files to render; the identifiers are
+``imcgen.codegen.naming``'s. The text is in ``templates/cpp/``; the
 hand-written runtime (CRC-16, reader/writer, packet codec, JSON) is in
 ``runtime/cpp/`` and is copied into the output. Nothing runs but Python and
 Jinja2: the templates write the style of the runtime's ``.clang-format``
@@ -13,7 +13,6 @@ the repository.
 
 from __future__ import annotations
 
-import functools
 import re
 from dataclasses import dataclass
 
@@ -23,8 +22,14 @@ from imcgen.codegen.layout import (
     Layout,
     MessageLayout,
     Run,
-    free_name,
-    unique_names,
+)
+from imcgen.codegen.naming import (
+    CPP_MESSAGE_MEMBERS,
+    cpp_escape,
+    cpp_members,
+    cpp_nested_enum,
+    cpp_special,
+    cpp_type,
 )
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
 from imcgen.spec.model import Enumeration, Field, Message, Spec, Value
@@ -38,281 +43,6 @@ COST = 2.0
 #: each (see compile_cost), so that a large spec compiles in parallel, in
 #: sources of even size: IMC 5.4.31 makes 10.
 COST_PER_SOURCE = 120.0
-
-CPP_KEYWORDS = frozenset(
-    [
-        "alignas",
-        "alignof",
-        "and",
-        "and_eq",
-        "asm",
-        "auto",
-        "bitand",
-        "bitor",
-        "bool",
-        "break",
-        "case",
-        "catch",
-        "char",
-        "char8_t",
-        "char16_t",
-        "char32_t",
-        "class",
-        "compl",
-        "concept",
-        "const",
-        "consteval",
-        "constexpr",
-        "constinit",
-        "const_cast",
-        "continue",
-        "co_await",
-        "co_return",
-        "co_yield",
-        "decltype",
-        "default",
-        "delete",
-        "do",
-        "double",
-        "dynamic_cast",
-        "else",
-        "enum",
-        "explicit",
-        "export",
-        "extern",
-        "false",
-        "float",
-        "for",
-        "friend",
-        "goto",
-        "if",
-        "inline",
-        "int",
-        "long",
-        "mutable",
-        "namespace",
-        "new",
-        "noexcept",
-        "not",
-        "not_eq",
-        "nullptr",
-        "operator",
-        "or",
-        "or_eq",
-        "private",
-        "protected",
-        "public",
-        "register",
-        "reinterpret_cast",
-        "requires",
-        "return",
-        "short",
-        "signed",
-        "sizeof",
-        "static",
-        "static_assert",
-        "static_cast",
-        "struct",
-        "switch",
-        "template",
-        "this",
-        "thread_local",
-        "throw",
-        "true",
-        "try",
-        "typedef",
-        "typeid",
-        "typename",
-        "union",
-        "unsigned",
-        "using",
-        "virtual",
-        "void",
-        "volatile",
-        "wchar_t",
-        "while",
-        "xor",
-        "xor_eq",
-        "final",
-        "override",
-        "import",
-        "module",
-    ]
-)
-
-#: Macros that standard or POSIX headers (or GNU mode) may define.
-MACROS = frozenset(
-    [
-        "NULL",
-        "EOF",
-        "BUFSIZ",
-        "FILENAME_MAX",
-        "FOPEN_MAX",
-        "TMP_MAX",
-        "L_tmpnam",
-        "SEEK_SET",
-        "SEEK_CUR",
-        "SEEK_END",
-        "EXIT_SUCCESS",
-        "EXIT_FAILURE",
-        "RAND_MAX",
-        "MB_CUR_MAX",
-        "CHAR_BIT",
-        "INFINITY",
-        "NAN",
-        "HUGE_VAL",
-        "HUGE_VALF",
-        "FP_NAN",
-        "FP_INFINITE",
-        "FP_ZERO",
-        "FP_NORMAL",
-        "FP_SUBNORMAL",
-        "DOMAIN",
-        "SING",
-        "OVERFLOW",
-        "UNDERFLOW",
-        "TLOSS",
-        "PLOSS",
-        "EDOM",
-        "ERANGE",
-        "EILSEQ",
-        "EPERM",
-        "ENOENT",
-        "ESRCH",
-        "EINTR",
-        "EIO",
-        "ENXIO",
-        "E2BIG",
-        "ENOEXEC",
-        "EBADF",
-        "ECHILD",
-        "EAGAIN",
-        "ENOMEM",
-        "EACCES",
-        "EFAULT",
-        "EBUSY",
-        "EEXIST",
-        "EXDEV",
-        "ENODEV",
-        "ENOTDIR",
-        "EISDIR",
-        "EINVAL",
-        "ENFILE",
-        "EMFILE",
-        "ENOTTY",
-        "EFBIG",
-        "ENOSPC",
-        "ESPIPE",
-        "EROFS",
-        "EMLINK",
-        "EPIPE",
-        "ETIMEDOUT",
-        "ECONNREFUSED",
-        "ENOTSUP",
-        "ENOSYS",
-        "EOVERFLOW",
-        "ECANCELED",
-        "assert",
-        "errno",
-        "stdin",
-        "stdout",
-        "stderr",
-        "linux",
-        "unix",
-        "i386",
-        "major",
-        "minor",
-        "offsetof",
-        "setjmp",
-        "va_arg",
-        "va_start",
-        "va_end",
-    ]
-)
-
-#: Names every message type already has (its base class and its own declarations).
-MESSAGE_MEMBERS = frozenset(
-    [
-        "header",
-        "extra",
-        "ID",
-        "ABBREV",
-        "IS_FIXED",
-        "NESTS_MESSAGES",
-        "NESTS_ONLY_LEAVES",
-        "MIN_SIZE",
-        "DEPRECATED",
-        "FLAGS",
-        "for_each_field",
-        "message_id",
-        "message_abbrev",
-        "create",
-        "clone",
-        "payload_size",
-        "encode_fields",
-        "decode_fields",
-        "decode_with",
-        "visit_fields",
-        "fields_equal",
-        "Message",
-        "Header",
-        "Writer",
-        "Reader",
-        "FieldVisitor",
-        "ConstFieldVisitor",
-        "imc",
-        "std",
-        # the parameters of the generated member functions, which a field of
-        # the same name would shadow (-Wshadow)
-        "self",
-        "visit",
-        "decoder",
-        "writer",
-        "reader",
-        "visitor",
-    ]
-)
-
-#: Names in namespace imc that message, enum and group names must not take.
-NAMESPACE_NAMES = frozenset(
-    [
-        "Message",
-        "Header",
-        "Inline",
-        "InlineOf",
-        "InlineAny",
-        "InlineBase",
-        "AnyMessage",
-        "ListRef",
-        "InlineRef",
-        "FieldVisitor",
-        "ConstFieldVisitor",
-        "Reader",
-        "Writer",
-        "ByteOrder",
-        "ByteView",
-        "Errc",
-        "Error",
-        "Result",
-        "DecodeOptions",
-        "is_bitfield",
-        "any",
-        "decode",
-        "encode",
-        "packet_size",
-        "crc16",
-        "make_message",
-        "message_id",
-        "message_abbrev",
-        "error_name",
-        "detail",
-        "framing",
-        "groups",
-        "json",
-        "spec",
-        "std",
-    ]
-)
 
 INT_TYPES = {
     "int8_t": "std::int8_t",
@@ -353,43 +83,6 @@ RUNTIME = RuntimeCopy(
     comments={".clang-format": "#"},
     finish=_cpp_layout.fit_opening_comment,
 )
-
-
-#: names no identifier of the generated code may take
-_RESERVED = CPP_KEYWORDS | MACROS
-_TYPE_RESERVED = _RESERVED | NAMESPACE_NAMES
-_MEMBER_RESERVED = _RESERVED | MESSAGE_MEMBERS
-
-
-# --- identifiers ----------------------------------------------------------------
-
-_NOT_IDENT = re.compile(r"[^A-Za-z0-9_]")
-_NOT_ALNUM = re.compile(r"[^A-Za-z0-9]+")
-
-
-def spell(name: str) -> str:
-    """A spec name as a C++ identifier: other characters as underscores, a leading
-    digit behind an underscore."""
-    ident = _NOT_IDENT.sub("_", name)
-    return "_" + ident if ident[:1].isdigit() else ident
-
-
-def escape(name: str, taken: frozenset[str] = frozenset()) -> str:
-    """A C++ identifier for a spec name, by the layout's one policy: keywords,
-    macros and taken names get a trailing underscore."""
-    return free_name(spell(name), _RESERVED | taken if taken else _RESERVED)
-
-
-def camel(name: str) -> str:
-    """z_units -> ZUnits, camId -> CamId."""
-    parts = [p for p in _NOT_ALNUM.split(name) if p]
-    return "".join(p[:1].upper() + p[1:] for p in parts) or "Value"
-
-
-@functools.cache
-def type_name(name: str) -> str:
-    """A message, group or global enumeration name in namespace imc."""
-    return free_name(spell(name), _TYPE_RESERVED)
 
 
 # --- values ---------------------------------------------------------------------
@@ -531,7 +224,7 @@ def enum_context(e: Enumeration, name: str, underlying: str) -> CppEnum:
     values = []
     taken: set[str] = set()
     for v in e.values:
-        ident = escape(v.abbrev, frozenset(taken))
+        ident = cpp_escape(v.abbrev, frozenset(taken))
         taken.add(ident)
         values.append(CppEnumerator(ident, v, one_line(v.name)))
     return CppEnum(
@@ -547,7 +240,7 @@ def global_enums(lay: Layout) -> list[CppEnum]:
     """Global enumerations and bitfields, each of the integer type the layout gives it."""
     spec = lay.spec
     return [
-        enum_context(e, type_name(e.abbrev), INT_TYPES[lay.enum_width(e).name])
+        enum_context(e, cpp_type(e.abbrev), INT_TYPES[lay.enum_width(e).name])
         for e in list(spec.enumerations) + list(spec.bitfields)
     ]
 
@@ -567,9 +260,9 @@ def field_type(f: FieldLayout, globals_: dict[str, CppEnum]) -> str:
     if shape == "rawdata":
         return "std::vector<std::uint8_t>"
     if f.target is not None:
-        handle = f"Inline<{type_name(f.target.abbrev)}>"
+        handle = f"Inline<{cpp_type(f.target.abbrev)}>"
     elif f.group is not None:
-        handle = f"InlineOf<groups::{type_name(f.group.abbrev)}>"
+        handle = f"InlineOf<groups::{cpp_type(f.group.abbrev)}>"
     else:
         handle = "InlineAny"
     return f"std::vector<{handle}>" if f.is_list else handle
@@ -586,9 +279,9 @@ def _field_doc(f: Field) -> str:
 
 def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessage:
     m = ml.message
-    struct = type_name(m.abbrev)
-    idents = unique_names((f.abbrev for f in m.fields), spell, _MEMBER_RESERVED | {struct})
-    taken = set(idents) | MESSAGE_MEMBERS | {struct}
+    struct = cpp_type(m.abbrev)
+    idents = cpp_members((f.abbrev for f in m.fields), struct)
+    taken = set(idents) | CPP_MESSAGE_MEMBERS | {struct}
     enums: list[CppEnum] = []
     specials: list[CppSpecial] = []
     fields: list[CppField] = []
@@ -600,16 +293,13 @@ def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessa
             if fl.values.is_global:
                 values = globals_[fl.values.abbrev]
             else:
-                # nested in the message, named after the field (see naming)
-                name = free_name(camel(f.abbrev), taken | _RESERVED)
-                taken.add(name)
+                name = cpp_nested_enum(f, taken)
                 values = enum_context(fl.values, name, INT_TYPES[f.type_name])
                 enums.append(values)
                 ctype = name
         if fl.specials is not None:
             for v in fl.specials.values:
-                ident = escape(f"{f.abbrev.upper()}_{v.abbrev}", frozenset(taken))
-                taken.add(ident)
+                ident = cpp_special(f, v.abbrev, taken)
                 specials.append(
                     CppSpecial(
                         INT_TYPES.get(f.type_name, "std::uint32_t"),
@@ -625,9 +315,7 @@ def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessa
         elif fl.shape == "float":
             default = float_literal(float(f.default or 0.0), f.type_name)
         fields.append(CppField(fl, member, ctype, default, default_name, _field_doc(f)))
-    refs = sorted(
-        {type_name(f.target.abbrev) for f in ml.fields if f.target is not None} - {struct}
-    )
+    refs = sorted({cpp_type(f.target.abbrev) for f in ml.fields if f.target is not None} - {struct})
     doc = f"{one_line(m.name)} ({m.id})."
     if m.description:
         doc += " " + sentence(m.description)
@@ -682,13 +370,13 @@ def context(lay: Layout) -> dict[str, object]:
     enums = global_enums(lay)
     by_abbrev = {e.name: e for e in enums}
     globals_ = {
-        e.abbrev: by_abbrev[type_name(e.abbrev)]
+        e.abbrev: by_abbrev[cpp_type(e.abbrev)]
         for e in list(spec.enumerations) + list(spec.bitfields)
     }
     messages = [message_context(ml, globals_) for ml in lay.by_id]
     groups = [
         {
-            "name": type_name(g.group.abbrev),
+            "name": cpp_type(g.group.abbrev),
             "abbrev": g.group.abbrev,
             "doc": one_line(g.group.name),
             "ids": list(g.ids),

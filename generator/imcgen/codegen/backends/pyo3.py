@@ -6,11 +6,12 @@ depends on it by the path ``../rust``) and the package folder ``OUT/python/``
 (the python backend's), whose pyproject has maturin build it into the package
 as ``imc._native``; the package's type stub of it is the python backend's too.
 Names come from what both Python implementations and the Rust crate spell, so
-they can never drift: Python attribute and class names from
-``imcgen.codegen.backends._pynames``, the Rust crate's structs and fields (found by their
+they can never drift: Python attribute and class names from ``imcgen.codegen.naming``
+(as the python backend's), the Rust crate's structs and fields (found by their
 layout) from ``imcgen.codegen.backends.rust``. This module holds only the map from
-those to what the templates need; the text is in ``templates/pyo3/``, and the hand-written runtime
-(base class, conversions, packet encode/decode) in ``runtime/pyo3/``.
+those to what the templates need; the text is in ``templates/pyo3/``, and the
+hand-written runtime (base class, conversions, packet encode/decode) in
+``runtime/pyo3/``.
 """
 
 from __future__ import annotations
@@ -18,13 +19,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from imcgen.codegen.backends import rust as rust_backend
-from imcgen.codegen.backends._pynames import Names, field_attrs, field_doc
 from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
 from imcgen.codegen.backends._rust_layout import Expr
 from imcgen.codegen.backends._rust_layout import ids as rs_ids
-from imcgen.codegen.backends._shared import package_version
+from imcgen.codegen.backends._shared import field_doc, package_version
 from imcgen.codegen.backends.rust import RustField, RustMessage
 from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
+from imcgen.codegen.naming import PyNames, py_field_attrs, rust_const
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 
 NAME = "pyo3"
@@ -139,7 +140,7 @@ def allowed(f: PyField) -> Expr:
 def context(lay: Layout) -> dict[str, object]:
     spec = lay.spec
     rctx = rust_backend.context(lay)
-    names = Names(spec)
+    names = PyNames(spec)
     rmsgs: dict[str, RustMessage] = {m.abbrev: m for m in rctx["messages"]}  # type: ignore[attr-defined]
     rgroups = {g["abbrev"]: g for g in rctx["groups"]}  # type: ignore[attr-defined]
     groups = [
@@ -167,9 +168,9 @@ def context(lay: Layout) -> dict[str, object]:
             + ([""] + rust_backend.doc_lines(m.description) if m.description else []),
             base=chain[-1] if chain else "Message",
             chain=chain,
-            info=rust_backend.const_ident(rm.ident) + "_INFO",
+            info=rust_const(rm.ident) + "_INFO",
         )
-        for fl, attr in zip(ml.fields, field_attrs(m), strict=True):
+        for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True):
             f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))
             if not fl.holds_messages:
                 f.wire, f.write = WIRES[fl.wire.name]

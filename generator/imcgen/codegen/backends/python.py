@@ -6,7 +6,7 @@ that crate into the package.
 
 This module holds the type map (wire types to Python types and ``struct`` format
 characters) and the list of files. The Python identifiers are
-``imcgen.codegen.backends._pynames``'s (the pyo3 backend spells the same), and how a long
+``imcgen.codegen.naming``'s (the pyo3 backend spells the same), and how a long
 line is wrapped ``imcgen.codegen.backends._pyformat``'s. The text is in
 ``templates/python/``; the hand-written runtime in ``runtime/python/`` is copied
 into the package as it is. Generating runs no process: the templates write
@@ -20,18 +20,17 @@ import re
 from dataclasses import dataclass, field
 
 from imcgen.codegen.backends import _pyformat
-from imcgen.codegen.backends._pynames import (
-    RESERVED_CLASS_ATTRS,
-    RUNTIME_HELPERS,
-    Names,
-    camel,
-    class_name,
-    field_attrs,
-    field_doc,
-    member_name,
+from imcgen.codegen.backends._shared import field_doc, package_version
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, Shape
+from imcgen.codegen.naming import (
+    PY_RESERVED_CLASS_ATTRS,
+    PY_RUNTIME_HELPERS,
+    PyNames,
+    py_class,
+    py_field_attrs,
+    py_member,
+    py_nested_enum,
 )
-from imcgen.codegen.backends._shared import package_version
-from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, free_name
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 from imcgen.spec.model import Enumeration
 
@@ -42,6 +41,22 @@ DESCRIPTION = (
 )
 #: how long it renders a large spec, relative to the others (see `Backend`)
 COST = 2.0
+
+_INLINE: tuple[Shape, ...] = ("inline", "inline_set", "inline_any")
+_LIST: tuple[Shape, ...] = ("list", "list_set", "list_any")
+
+#: the runtime helpers the messages module may import, with the shapes needing them
+RUNTIME_HELPERS: dict[str, tuple[Shape, ...]] = {
+    "check_inline": _INLINE,
+    "read_inline": _INLINE,
+    "read_list": _LIST,
+    "write_inline": _INLINE,
+    "write_list": _LIST,
+    "U16_PACK": ("plaintext", "rawdata"),
+    "U16_UNPACK": ("plaintext", "rawdata"),
+}
+# the names the package reserves for them are naming's
+assert tuple(RUNTIME_HELPERS) == PY_RUNTIME_HELPERS
 
 #: struct format character per fixed-size wire type
 STRUCT_CHARS = {
@@ -239,7 +254,7 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     members = []
     for v in e.values:
         literal = v.id_text if bitfield and v.id_text.lower().startswith("0x") else str(v.id)
-        members.append((member_name(v.abbrev), literal))
+        members.append((py_member(v.abbrev), literal))
     what = "Bitfield" if bitfield else "Enumeration"
     prefix = f" (prefix {e.prefix})" if e.prefix else ""
     return EnumCtx(
@@ -250,7 +265,7 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     )
 
 
-def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
+def _field_ctx(fl: FieldLayout, attr: str, names: PyNames) -> FieldCtx:
     f = fl.field
     ctx = FieldCtx(
         layout=fl,
@@ -313,13 +328,13 @@ def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> 
     return ops
 
 
-def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> MessageCtx:
+def _message_ctx(ml: MessageLayout, names: PyNames, structs: dict[str, str]) -> MessageCtx:
     m = ml.message
     fields = [
-        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, field_attrs(m), strict=True)
+        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True)
     ]
     enums: list[EnumCtx] = []
-    taken = set(RESERVED_CLASS_ATTRS)
+    taken = set(PY_RESERVED_CLASS_ATTRS)
     for fl, fc in zip(ml.fields, fields, strict=True):
         e = fl.values
         if e is None:
@@ -327,9 +342,8 @@ def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> Me
         if e.is_global:
             fc.enum_cls = names.enums[(e.kind, e.abbrev)]
             continue
-        cls = free_name(camel(fl.field.name), taken)
-        taken.add(cls)
-        fc.enum_cls = f"{class_name(m.abbrev)}.{cls}"
+        cls = py_nested_enum(fl.field, taken)
+        fc.enum_cls = f"{py_class(m.abbrev)}.{cls}"
         enums.append(_enum_ctx(e, cls))
     bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
     return MessageCtx(
@@ -346,7 +360,7 @@ def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> Me
 
 def context(lay: Layout) -> dict[str, object]:
     spec = lay.spec
-    names = Names(spec)
+    names = PyNames(spec)
     structs: dict[str, str] = {}
     messages = [_message_ctx(ml, names, structs) for ml in lay.messages]
     groups = []

@@ -1,8 +1,8 @@
 """Rust backend: a `no_std` + `alloc` crate (`imc`) with a struct per message.
 
-This module holds only what a template can't express: Rust identifier rules
-(keywords, case, collisions), the map from IMC wire types to Rust types and to
-the runtime's codec calls, and the list of files. The text is in
+This module holds only what a template can't express: the map from IMC wire
+types to Rust types, the literals, and the list of files; the identifiers are
+`imcgen.codegen.naming`'s. The text is in
 `templates/rust/`; the hand-written runtime (header, CRC, reader/writer,
 errors, JSON) is in `runtime/rust/` and copied in.
 """
@@ -24,7 +24,14 @@ from imcgen.codegen.layout import (
     MessageLayout,
     Run,
     Shape,
+)
+from imcgen.codegen.naming import (
+    RUST_RESERVED_TYPES,
     free_name,
+    rust_const,
+    rust_field,
+    rust_nested_enum,
+    rust_type,
     unique_names,
 )
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
@@ -51,96 +58,6 @@ RUNTIME = RuntimeCopy(
 #: counting as 4 more), since rustc makes a codegen unit of each module and
 #: LLVM compiles codegen units in parallel: IMC 5.4.31 makes 9.
 FIELDS_PER_PART = 330
-
-#: Rust's keywords (strict and reserved, 2021 edition).
-KEYWORDS = frozenset(
-    [
-        "as",
-        "break",
-        "const",
-        "continue",
-        "crate",
-        "else",
-        "enum",
-        "extern",
-        "false",
-        "fn",
-        "for",
-        "if",
-        "impl",
-        "in",
-        "let",
-        "loop",
-        "match",
-        "mod",
-        "move",
-        "mut",
-        "pub",
-        "ref",
-        "return",
-        "self",
-        "Self",
-        "static",
-        "struct",
-        "super",
-        "trait",
-        "true",
-        "type",
-        "unsafe",
-        "use",
-        "where",
-        "while",
-        "async",
-        "await",
-        "dyn",
-        "abstract",
-        "become",
-        "box",
-        "do",
-        "final",
-        "macro",
-        "override",
-        "priv",
-        "typeof",
-        "unsized",
-        "virtual",
-        "yield",
-        "try",
-        "gen",
-        "union",
-    ]
-)
-#: Keywords that cannot be raw identifiers.
-NOT_RAW = frozenset({"crate", "self", "Self", "super", "_"})
-#: Type names the crate defines itself or uses unqualified.
-RESERVED_TYPES = frozenset(
-    [
-        "Message",
-        "Packet",
-        "Header",
-        "Error",
-        "ErrorKind",
-        "Text",
-        "ByteOrder",
-        "Reader",
-        "Writer",
-        "DecodeOptions",
-        "MessageType",
-        "Box",
-        "Vec",
-        "Option",
-        "Result",
-        "String",
-        "Some",
-        "None",
-        "Ok",
-        "Err",
-        "Default",
-        "Value",
-        "Map",
-        "Self",
-    ]
-)
 
 PRIMS = {
     "int8_t": "i8",
@@ -181,59 +98,6 @@ def rust_size(fields: list[RustField]) -> int:
     sizes = [f.layout.size or VAR_SIZES[f.layout.shape] for f in fields]
     align = min(max(sizes, default=1), 8)
     return -(-sum(sizes) // align) * align
-
-
-def words(text: str) -> list[str]:
-    """Split an abbrev into words: `camId` -> cam, Id; `TCPRequest` -> TCP, Request."""
-    parts = re.findall(r"[A-Z]+[0-9]*(?=[A-Z][a-z])|[A-Z]?[a-z]+[0-9]*|[A-Z]+[0-9]*|[0-9]+", text)
-    return [p for p in parts if p]
-
-
-def snake(text: str) -> str:
-    return "_".join(w.lower() for w in words(text)) or "x"
-
-
-def camel(text: str) -> str:
-    return "".join(w[:1].upper() + w[1:] for w in words(text)) or "X"
-
-
-def field_ident(abbrev: str) -> str:
-    name = snake(abbrev)
-    if name[0].isdigit():
-        name = "f_" + name
-    if name in NOT_RAW:
-        return name + "_"
-    if name in KEYWORDS:
-        return "r#" + name
-    return name
-
-
-def const_ident(abbrev: str) -> str:
-    name = "_".join(w.upper() for w in words(abbrev)) or "X"
-    if name[0].isdigit():
-        name = "V_" + name
-    return name
-
-
-def type_spelling(text: str) -> str:
-    """`text` as a CamelCase type name."""
-    base = camel(text)
-    if base[0].isdigit():
-        base = "M" + base
-    if len(base) > 1 and base.isupper():
-        base = base[0] + base[1:].lower()  # RPM -> Rpm (clippy::upper_case_acronyms)
-    return base
-
-
-_RESERVED_TYPE_NAMES = RESERVED_TYPES | KEYWORDS
-
-
-def type_ident(text: str, taken: set[str]) -> str:
-    """A CamelCase type name for `text`, unique among `taken` (then added), by the
-    layout's one policy: a reserved or taken name gets a trailing underscore."""
-    name = free_name(type_spelling(text), taken, also=(_RESERVED_TYPE_NAMES,))
-    taken.add(name)
-    return name
 
 
 def rust_float(value: float, width: str) -> str:
@@ -395,9 +259,10 @@ def _build_context(lay: Layout) -> dict[str, object]:
     taken: set[str] = set()
     msg_ident: dict[str, str] = {}
     for m in spec.messages:
-        msg_ident[m.abbrev] = type_ident(m.abbrev, taken)
-    group_ident = {g.abbrev: type_ident(g.abbrev, set(RESERVED_TYPES)) for g in spec.groups}
-    group_const = {g.abbrev: const_ident(g.abbrev) for g in spec.groups}
+        msg_ident[m.abbrev] = rust_type(m.abbrev, taken)
+    # the group traits are names of their own module
+    group_ident = {g.abbrev: rust_type(g.abbrev, set(RUST_RESERVED_TYPES)) for g in spec.groups}
+    group_const = {g.abbrev: rust_const(g.abbrev) for g in spec.groups}
 
     values_types: list[ValuesType] = []
     global_ident: dict[tuple[str, str], str] = {}
@@ -407,9 +272,7 @@ def _build_context(lay: Layout) -> dict[str, object]:
         seen_names: set[str] = set()
         vals = []
         for v in e.values:
-            name = const_ident(v.abbrev)
-            while name in seen_names:
-                name += "_"
+            name = free_name(rust_const(v.abbrev), seen_names)
             seen_names.add(name)
             vals.append(
                 {
@@ -435,7 +298,7 @@ def _build_context(lay: Layout) -> dict[str, object]:
                 continue
             key = (e.kind, e.abbrev)
             if key not in global_ident:
-                ident = type_ident(e.abbrev, taken)
+                ident = rust_type(e.abbrev, taken)
                 global_ident[key] = ident
                 values_types.append(make_values(e, ident, PRIMS[lay.enum_width(e).name]))
 
@@ -444,7 +307,7 @@ def _build_context(lay: Layout) -> dict[str, object]:
         m = ml.message
         ident = msg_ident[m.abbrev]
         fields: list[RustField] = []
-        for fl, fid in zip(ml.fields, unique_names((f.abbrev for f in m.fields), field_ident)):
+        for fl, fid in zip(ml.fields, unique_names((f.abbrev for f in m.fields), rust_field)):
             fields.append(
                 _field(
                     fl,
@@ -552,8 +415,7 @@ def _field(
         if e.is_global:
             vt_ident = global_ident[(e.kind, e.abbrev)]
         else:
-            # named after its message and field (see naming)
-            vt_ident = type_ident(msg_ident_ + camel(f.abbrev), taken)
+            vt_ident = rust_nested_enum(msg_ident_, f, taken)
             values_types.append(make_values(e, vt_ident, prim))
         return RustField(fl, fid, vt_ident, prim, int_literal(default) if default else None, doc)
     if shape == "int":
