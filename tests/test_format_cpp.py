@@ -15,8 +15,9 @@ from pathlib import Path
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.codegen.backends import _cpp_layout, cpp
+from imcgen.codegen.backends import cpp
 from imcgen.codegen.generate import generate
+from imcgen.codegen.linebreak import cpp as linebreak
 
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31]
 
@@ -137,10 +138,10 @@ def layout_cases(rng: random.Random) -> tuple[list[str], list[str]]:
             count, size = rng.choice([(1, 9), (2, 12), (3, 20), (7, 12), (15, 18), (30, 10)])
             args = [f"this->{word(rng, 1, size)}" for _ in range(count)]
             callee = rng.choice(["decoder", "decoder.fixed", "visit"])
-            calls.append(_cpp_layout.Call(callee, f'"{word(rng, 1, size)}"', *args))
+            calls.append(linebreak.CppCall(callee, f'"{word(rng, 1, size)}"', *args))
         head = "struct S {\n  template <class D>\n  bool f(D& decoder) {\n"
         flat.append(head + "    return " + " && ".join(map(str, calls)) + ";\n  }\n};\n")
-        mine.append(head + _cpp_layout.chain("return ", calls, indent=4) + "\n  }\n};\n")
+        mine.append(head + linebreak.cpp_chain("return ", calls, indent=4) + "\n  }\n};\n")
     for _ in range(60):
         rows = [
             f"    {word(rng, 1, 28).upper()} = {rng.randint(0, 10 ** rng.randint(1, 9))},"
@@ -148,11 +149,11 @@ def layout_cases(rng: random.Random) -> tuple[list[str], list[str]]:
             for _ in range(rng.randint(1, 8))
         ]
         # (a comment too long for its line goes before it instead: clean, not alike)
-        rows = [row for row in rows if len(row) <= _cpp_layout.COLUMNS] or ["    A = 1,  ///< a"]
+        rows = [row for row in rows if len(row) <= linebreak.CPP.width] or ["    A = 1,  ///< a"]
         body = "\n".join(rows) + "\n"
         head = "struct S {\n  enum class E : int {\n"
         flat.append(head + body + "  };\n};\n")
-        mine.append(head + _cpp_layout.align_comments(body) + "  };\n};\n")
+        mine.append(head + linebreak.align_comments(body) + "  };\n};\n")
     for _ in range(40):
         low = rng.randint(1, 18)
         items = [
@@ -163,7 +164,7 @@ def layout_cases(rng: random.Random) -> tuple[list[str], list[str]]:
         head, tail = ("std::array<E, 9> x = {{\n", "}};\n") if nested else ("E x[] = {\n", "};\n")
         flat.append(head + "".join(f"    {item}\n" for item in items) + tail)
         block = "".join(f"{item}\n" for item in items)
-        mine.append(head + _cpp_layout.braced_list(block, 4, nested=nested) + tail)
+        mine.append(head + linebreak.braced_list(block, 4, nested=nested) + tail)
     for _ in range(60):
         lines = []
         for _ in range(rng.randint(1, 5)):
@@ -172,7 +173,7 @@ def layout_cases(rng: random.Random) -> tuple[list[str], list[str]]:
             lines.append("//" if rng.random() < 0.15 else f"// {lead}{text}")
         block = "\n".join(lines)
         flat.append(block + "\nint x;\n")
-        mine.append(_cpp_layout.fit_comment(block) + "\nint x;\n")
+        mine.append(linebreak.fit_comment(block) + "\nint x;\n")
     return flat, mine
 
 

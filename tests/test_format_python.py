@@ -4,8 +4,9 @@ and ``ruff check`` with the backend's settings as generated, for the project's s
 the edge spec, LSTS 5.4.30 and 5.4.31, and for a spec of long names that takes every
 wrapping the templates decide; and generating runs no process (no ruff, no formatter).
 
-The orders and wrappings are the templates' and ``imcgen.codegen.backends._pyformat``'s;
-ruff here is only the judge.
+The orders and wrappings are the templates', ``imcgen.codegen.backends.python``'s (the
+orders) and ``imcgen.codegen.linebreak.python``'s (the wrappings); ruff here is only the
+judge.
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, ROOT
-from imcgen.codegen.backends import _pyformat
 from imcgen.codegen.backends import python as backend
 from imcgen.codegen.generate import generate
 
@@ -218,19 +218,19 @@ def test_each_context_is_built_once_per_run(
 
 def test_orders_are_ruffs() -> None:
     names = ["b10", "B2", "a", "_x", "ADCPBeam", "AcousticLink", "U16_PACK", "X", "i16", "i8"]
-    assert _pyformat.sort_slots(names) == [
+    assert backend.sort_slots(names) == [
         "ADCPBeam", "AcousticLink", "B2", "U16_PACK", "X", "_x", "a", "b10", "i8", "i16"
     ]  # fmt: skip
     # constants (two or more characters, all capitals), classes, the rest
-    assert _pyformat.sort_all(names) == [
+    assert backend.sort_all(names) == [
         "B2", "U16_PACK", "ADCPBeam", "AcousticLink", "X", "_x", "a", "b10", "i8", "i16"
     ]  # fmt: skip
     # the same kinds, in each case ignored
-    assert _pyformat.sort_members(names) == [
+    assert backend.sort_members(names) == [
         "B2", "U16_PACK", "AcousticLink", "ADCPBeam", "X", "_x", "a", "b10", "i8", "i16"
     ]  # fmt: skip
     # runs of digits: by value, but digit by digit when one starts with 0
-    assert _pyformat.sort_slots(["a10", "a9", "a010", "a09"]) == ["a010", "a09", "a9", "a10"]
+    assert backend.sort_slots(["a10", "a9", "a010", "a09"]) == ["a010", "a09", "a9", "a10"]
 
 
 def test_orders_agree_with_ruffs_fixes(tmp_path: Path) -> None:
@@ -253,6 +253,6 @@ def test_orders_agree_with_ruffs_fixes(tmp_path: Path) -> None:
     imported, all_, cls = tree.body
     assert isinstance(imported, ast.ImportFrom) and isinstance(all_, ast.Assign)
     assert isinstance(cls, ast.ClassDef) and isinstance(cls.body[0], ast.Assign)
-    assert [a.name for a in imported.names] == _pyformat.sort_members(names)
-    assert ast.literal_eval(all_.value) == _pyformat.sort_all(names)
-    assert list(ast.literal_eval(cls.body[0].value)) == _pyformat.sort_slots(names)
+    assert [a.name for a in imported.names] == backend.sort_members(names)
+    assert ast.literal_eval(all_.value) == backend.sort_all(names)
+    assert list(ast.literal_eval(cls.body[0].value)) == backend.sort_slots(names)

@@ -8,14 +8,37 @@ import random
 import textwrap
 
 import pytest
-from imcgen.codegen.backends._pyformat import (
-    _natural,
-    natural_compare,
-    sort_all,
-    sort_members,
-    sort_slots,
-    wrap_words,
-)
+from imcgen.codegen.backends.python import _natural, sort_all, sort_members, sort_slots
+from imcgen.codegen.linebreak import wrap_words
+
+DIGITS = frozenset("0123456789")
+
+
+# the order's definition, compared pair by pair, against which the generator's sort
+# key (which sorts without a comparison function per pair) is checked
+def natural_compare(a: str, b: str) -> int:
+    """-1, 0 or 1 as a sorts before, with or after b in natural order: runs of ASCII
+    digits compare as numbers (``u8`` < ``u16``; a run starting with 0 compares digit
+    by digit), everything else by code point."""
+    i = j = 0
+    while i < len(a) and j < len(b):
+        if a[i] in DIGITS and b[j] in DIGITS:
+            i0, j0 = i, j
+            while i < len(a) and a[i] in DIGITS:
+                i += 1
+            while j < len(b) and b[j] in DIGITS:
+                j += 1
+            ra, rb = a[i0:i], b[j0:j]
+            if ra[0] != "0" and rb[0] != "0" and len(ra) != len(rb):
+                return -1 if len(ra) < len(rb) else 1
+            if ra != rb:
+                return -1 if ra < rb else 1
+            continue
+        if a[i] != b[j]:
+            return -1 if a[i] < b[j] else 1
+        i += 1
+        j += 1
+    return (len(a) - i > 0) - (len(b) - j > 0)
 
 
 @pytest.mark.parametrize("seed", range(2))

@@ -6,7 +6,7 @@ map, the literals, and the list of files to render; the identifiers are
 hand-written runtime (CRC-16, reader/writer, packet codec, JSON) is in
 ``runtime/cpp/`` and is copied into the output. Nothing runs but Python and
 Jinja2: the templates write the style of the runtime's ``.clang-format``
-(copied into the output) themselves, with ``_cpp_layout`` deciding the lines
+(copied into the output) themselves, with ``imcgen.codegen.linebreak.cpp`` deciding the lines
 whose wrapping depends on their length, and the runtime is kept formatted in
 the repository.
 """
@@ -16,13 +16,13 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from imcgen.codegen.backends import _cpp_layout
 from imcgen.codegen.layout import (
     FieldLayout,
     Layout,
     MessageLayout,
     Run,
 )
+from imcgen.codegen.linebreak import cpp as linebreak
 from imcgen.codegen.naming import (
     CPP_MESSAGE_MEMBERS,
     cpp_escape,
@@ -81,7 +81,7 @@ RUNTIME = RuntimeCopy(
     RUNTIME_FILES,
     note="(Runtime: copied from {path}.)",
     comments={".clang-format": "#"},
-    finish=_cpp_layout.fit_opening_comment,
+    finish=linebreak.fit_opening_comment,
 )
 
 
@@ -405,8 +405,8 @@ def context(lay: Layout) -> dict[str, object]:
 
 def render(lay: Layout) -> dict[str, str | bytes]:
     ctx = context(lay)
-    env = environment(NAME, lay, **_cpp_layout.globals_())
-    env.filters.update(_cpp_layout.filters())
+    env = environment(NAME, lay, **linebreak.GLOBALS)
+    env.filters.update(linebreak.FILTERS)
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),

@@ -19,12 +19,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from imcgen.codegen.backends import rust as rust_backend
-from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
-from imcgen.codegen.backends._rust_layout import Expr
-from imcgen.codegen.backends._rust_layout import ids as rs_ids
 from imcgen.codegen.backends._shared import field_doc, package_version
 from imcgen.codegen.backends.rust import RustField, RustMessage
 from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
+from imcgen.codegen.linebreak.rust import GLOBALS as LINEBREAK
+from imcgen.codegen.linebreak.rust import Expr, rs_ids
 from imcgen.codegen.naming import PyNames, py_field_attrs, rust_const
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 
@@ -187,7 +186,7 @@ def context(lay: Layout) -> dict[str, object]:
 
 
 def render(lay: Layout) -> dict[str, str | bytes]:
-    env = environment("pyo3", lay, **LAYOUT, allowed=allowed)
+    env = environment("pyo3", lay, **LINEBREAK, allowed=allowed)
     ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),

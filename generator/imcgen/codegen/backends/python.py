@@ -7,7 +7,7 @@ that crate into the package.
 This module holds the type map (wire types to Python types and ``struct`` format
 characters) and the list of files. The Python identifiers are
 ``imcgen.codegen.naming``'s (the pyo3 backend spells the same), and how a long
-line is wrapped ``imcgen.codegen.backends._pyformat``'s. The text is in
+line is wrapped ``imcgen.codegen.linebreak.python``'s. The text is in
 ``templates/python/``; the hand-written runtime in ``runtime/python/`` is copied
 into the package as it is. Generating runs no process: the templates write
 ruff's format.
@@ -17,11 +17,13 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from imcgen.codegen.backends import _pyformat
 from imcgen.codegen.backends._shared import field_doc, package_version
 from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, Shape
+from imcgen.codegen.linebreak import STYLES, wrap_words
+from imcgen.codegen.linebreak.python import GLOBALS as LINEBREAK
 from imcgen.codegen.naming import (
     PY_RESERVED_CLASS_ATTRS,
     PY_RUNTIME_HELPERS,
@@ -86,7 +88,7 @@ PY_TYPES = {
 RUFF_ARGS = [
     "--isolated",
     "--line-length",
-    str(_pyformat.LINE_LENGTH),
+    str(STYLES["python"].width),
     "--target-version",
     "py311",
 ]
@@ -124,11 +126,78 @@ def docstring(*paragraphs: str, width: int = 88) -> str:
     for para in paragraphs:
         text = " ".join(para.split())
         if text:
-            out.append("\n".join(_pyformat.wrap_words(text, width)))
+            out.append("\n".join(wrap_words(text, width)))
     body = "\n\n".join(out).replace("\\", "\\\\").replace('"""', '\\"\\"\\"')
     if body.endswith('"'):
         body += " "
     return body
+
+
+# -- orders: the names of an ``__all__`` (ruff's RUF022, "isort-style"), of a
+# ``__slots__`` (RUF023, natural order) and of the members of a ``from``-import
+# (isort's order, rule I001), as ``ruff check --fix`` leaves them
+
+_DIGITS = frozenset("0123456789")
+_RUN = re.compile(r"[0-9]+")
+
+
+def _run_key(mo: re.Match[str]) -> str:
+    run = mo.group(0)
+    if run[0] == "0":
+        return "0\x00" + run + "\x00"
+    return "0\x01" + chr(len(run)) + run + "\x00"
+
+
+def _natural(name: str) -> bytes:
+    """A sort key for natural_compare's order (the same order, checked on random
+    names, without a comparison function per pair): the name's UTF-8 bytes (whose
+    order is the code points'), each run of digits written as "0" (where the digits'
+    code points are; no other character is there), then a run starting with 0 as its
+    digits, before any other, which go by length, then digits (by value), and an end
+    below every digit."""
+    return _RUN.sub(_run_key, name).encode("utf-8", "surrogatepass")
+
+
+def _kind(name: str) -> int:
+    """0 for a CONSTANT, 1 for a Class, 2 for anything else (ruff's and isort's
+    reading of a name's case)."""
+    if len(name) > 1 and name.isupper():
+        return 0
+    return 1 if name[:1].isupper() else 2
+
+
+def _has_digits(names: list[str]) -> bool:
+    return any(not _DIGITS.isdisjoint(n) for n in names)
+
+
+# Without digits natural order is code-point order (natural_compare then compares
+# character by character, a prefix first), so plain strings sort the same, faster.
+
+
+def sort_all(names: Iterable[str]) -> list[str]:
+    """The order ruff's fix (RUF022) gives an ``__all__``: constants, then classes,
+    then the rest, each in natural order."""
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n)))
+
+
+def sort_slots(names: Iterable[str]) -> list[str]:
+    """The order ruff's fix (RUF023) gives a ``__slots__``: natural order."""
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items)
+    return sorted(items, key=_natural)
+
+
+def sort_members(names: Iterable[str]) -> list[str]:
+    """The order of the names of a ``from``-import (ruff's isort, I001): constants,
+    then classes, then the rest, each in natural order ignoring case."""
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n.lower(), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n.lower()), _natural(n)))
 
 
 # -- template context -----------------------------------------------------------------
@@ -170,7 +239,7 @@ class FieldCtx:
         """The ``#:`` comment above the attribute: name, unit, description, values."""
         values = f" Values: {self.enum_cls}." if self.enum_cls else ""
         text = " ".join(f"{self.doc} {self.description}{values}".split())
-        return _pyformat.wrap_words(text, 84)
+        return wrap_words(text, 84)
 
     @property
     def docstring(self) -> str:
@@ -480,8 +549,9 @@ def render(lay: Layout) -> dict[str, str | bytes]:
     which maturin builds from the pyo3 backend's crate into this folder) and the
     pyproject that has maturin do so. The templates write every file already in
     ruff's format (``RUFF_ARGS``); generating runs no other process."""
-    env = environment("python", lay, **_pyformat.TEMPLATE_GLOBALS)
-    env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
+    env = environment("python", lay, **LINEBREAK)
+    env.filters.update(sort_all=sort_all, sort_slots=sort_slots, sort_members=sort_members)
+    env.filters.update(py_str=py_str)
     ctx = context(lay)
     files = render_backend(env, {out: (tpl, ctx) for out, tpl in TEMPLATES.items()}, *RUNTIME)
     banner = env.globals["banner"]

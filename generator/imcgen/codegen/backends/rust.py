@@ -14,9 +14,6 @@ import struct
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
-from imcgen.codegen.backends._rust_layout import Expr
-from imcgen.codegen.backends._rust_layout import ids as rs_ids
 from imcgen.codegen.backends._shared import package_version as crate_version
 from imcgen.codegen.layout import (
     FieldLayout,
@@ -25,6 +22,9 @@ from imcgen.codegen.layout import (
     Run,
     Shape,
 )
+from imcgen.codegen.linebreak import fill
+from imcgen.codegen.linebreak.rust import GLOBALS as LINEBREAK
+from imcgen.codegen.linebreak.rust import Expr, rs_ids
 from imcgen.codegen.naming import (
     RUST_RESERVED_TYPES,
     free_name,
@@ -123,24 +123,6 @@ _MARKER = re.compile(r"^([-*+]|\d+[.)])$")
 _STARTS_BLOCK = re.compile(r"^([-*+#>|]|\d+[.)])")
 
 
-def _wrap(ws: list[str], width: int, indent: str) -> list[str]:
-    """Greedy wrap; a word markdown would read as a list marker or heading
-    never starts a line."""
-    out: list[str] = []
-    line = ""
-    for w in ws:
-        if line and (len(line) + 1 + len(w) <= width or _STARTS_BLOCK.match(w)):
-            line += " " + w
-        elif line:
-            out.append(line)
-            line = indent + w
-        else:
-            line = w
-    if line:
-        out.append(line)
-    return out
-
-
 def doc_lines(text: str, width: int = 88) -> list[str]:
     """A spec description as wrapped doc-comment lines: paragraphs kept, list
     items (a source line starting "- " or "1. ") kept as items with their
@@ -160,7 +142,8 @@ def doc_lines(text: str, width: int = 88) -> list[str]:
             indent = " " * (len(ws[0]) + 1) if _MARKER.match(ws[0]) else ""
             if not indent and _STARTS_BLOCK.match(ws[0]):
                 ws = ["\\" + ws[0], *ws[1:]]
-            out.extend(_wrap(ws, width, indent))
+            # a word markdown would read as a list marker or heading never starts a line
+            out.extend(fill(ws, width, indent=indent, keep=lambda w: bool(_STARTS_BLOCK.match(w))))
         out.append("")
     while out and not out[-1]:
         out.pop()
@@ -446,7 +429,7 @@ def allowed_ids(f: RustField, groups: str) -> Expr:
 
 
 def render(lay: Layout) -> dict[str, str | bytes]:
-    env = environment("rust", lay, **LAYOUT, allowed_ids=allowed_ids)
+    env = environment("rust", lay, **LINEBREAK, allowed_ids=allowed_ids)
     ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),

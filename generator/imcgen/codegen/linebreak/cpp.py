@@ -1,7 +1,5 @@
-"""Line layout for the C++ templates: the few places where a line's wrapping
-depends on its length, decided as the generated tree's ``.clang-format``
-(Google based, 100 columns) would decide them, so that the rendered text is
-already formatted and generation runs no formatter.
+"""C++, as the generated tree's ``.clang-format`` (Google based; `STYLES["cpp"]`)
+would lay out the few places where a line's wrapping depends on its length.
 
 Each helper lays out one construct the templates write (a comment, a block of
 lines with trailing comments, a braced list, a member declaration, a
@@ -15,8 +13,9 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Sequence
 
-#: The column limit of runtime/cpp/.clang-format.
-COLUMNS = 100
+from imcgen.codegen.linebreak import STYLES
+
+CPP = STYLES["cpp"]
 
 #: A word a comment line must not start with: it would read as a numbered list.
 _NUMBERED = re.compile(r"[1-9][0-9]?\.")
@@ -25,13 +24,13 @@ _NUMBERED = re.compile(r"[1-9][0-9]?\.")
 def reflow(text: str, prefix: str) -> str:
     """A comment written after `prefix` (its indent and ``//`` or ``///``, with
     the space), its lines separated by newlines, each of words with single
-    spaces: the lines as they are while they fit in COLUMNS; from the first
+    spaces: the lines as they are while they fit in CPP.width; from the first
     that does not, the rest of the comment filled greedily into lines that do,
     each continued with the same prefix. A break never leaves a line ending in
     a backslash nor starts one with ``1.``; a word longer than a line stays
     whole."""
     lines = text.split("\n")
-    width = COLUMNS - len(prefix)
+    width = CPP.width - len(prefix)
     over = next((i for i, line in enumerate(lines) if len(line) > width), len(lines))
     out = lines[:over]
     rest = " ".join(lines[over:])
@@ -106,12 +105,12 @@ def align_comments(block: str) -> str:
     """A block of lines, some with a trailing comment after two spaces
     (``code;  ///< text``): the comments of consecutive lines start in one
     column, the first past the longest code, as long as they all still fit in
-    COLUMNS; a comment that would not starts a new run. A comment that does not
+    CPP.width; a comment that would not starts a new run. A comment that does not
     fit even after its own code goes before it, on lines of its own (``///<``
     becomes ``///``), rather than be broken the way clang-format would."""
     out: list[str] = []
     run: list[tuple[str, str]] = []
-    low, high = 0, COLUMNS
+    low, high = 0, CPP.width
 
     def flush() -> None:
         out.extend(f"{code.ljust(low - 2)}  {comment}" for code, comment in run)
@@ -124,7 +123,7 @@ def align_comments(block: str) -> str:
             out.append(line)
             continue
         comment = "//" + comment
-        start, end = len(code) + 2, COLUMNS - len(comment)
+        start, end = len(code) + 2, CPP.width - len(comment)
         if start > end:
             # too long even for its own code: a documentation comment before it
             flush()
@@ -157,7 +156,7 @@ def braced_list(block: str, indent: int, nested: bool = False) -> str:
     best: list[int] | None = None
     best_rows = 0
     if len(items) >= (19 if nested else 5):
-        for count in range(1, COLUMNS // 3 + 1):
+        for count in range(1, CPP.width // 3 + 1):
             if count > len(items):
                 break
             sizes = [max(len(s) for s in items[c::count]) for c in range(count)]
@@ -165,7 +164,7 @@ def braced_list(block: str, indent: int, nested: bool = False) -> str:
             if any(sizes[c] - smallest[c] > 10 for c in range(count - 1)):
                 continue
             total = sum(sizes) + count - 1
-            if total > COLUMNS - indent and count > 1:
+            if total > CPP.width - indent and count > 1:
                 continue
             rows = -(-len(items) // count)
             if best is None or rows < best_rows:
@@ -180,7 +179,9 @@ def braced_list(block: str, indent: int, nested: bool = False) -> str:
     return "".join(line + "\n" for line in lines)
 
 
-def declaration(indent: int, ctype: str, name: str, value: str = "", braces: bool = False) -> str:
+def cpp_declaration(
+    indent: int, ctype: str, name: str, value: str = "", braces: bool = False
+) -> str:
     """A member declaration at `indent`: ``ctype name = value;``, ``ctype name{};``
     (`braces`) or ``ctype name;``: on one line when it fits, else broken after the
     ``=``, and when the type and name alone do not fit, after the type too,
@@ -188,16 +189,16 @@ def declaration(indent: int, ctype: str, name: str, value: str = "", braces: boo
     pad, more = " " * indent, " " * (indent + 4)
     init = f" = {value}" if value else "{}" if braces else ""
     line = f"{pad}{ctype} {name}{init};"
-    if len(line) <= COLUMNS:
+    if len(line) <= CPP.width:
         return line
-    if value and len(f"{pad}{ctype} {name} =") <= COLUMNS:
+    if value and len(f"{pad}{ctype} {name} =") <= CPP.width:
         return f"{pad}{ctype} {name} =\n{more}{value};"
-    if not value or len(f"{more}{name}{init};") <= COLUMNS:
+    if not value or len(f"{more}{name}{init};") <= CPP.width:
         return f"{pad}{ctype}\n{more}{name}{init};"
     return f"{pad}{ctype}\n{more}{name} =\n{more}    {value};"
 
 
-class Call:
+class CppCall:
     """A call ``callee(args...)`` as one operand of `chain`."""
 
     def __init__(self, callee: str, *args: str) -> None:
@@ -216,7 +217,7 @@ class Call:
         for i, arg in enumerate(self.args):
             piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
             start = column if len(aligned) == 1 else 0
-            if i == 0 or start + len(aligned[-1]) + 1 + len(piece) <= COLUMNS:
+            if i == 0 or start + len(aligned[-1]) + 1 + len(piece) <= CPP.width:
                 aligned[-1] += piece if i == 0 else " " + piece
             else:
                 aligned.append(" " * (column + len(self.callee) + 1) + piece)
@@ -225,14 +226,14 @@ class Call:
         after = [f"{self.callee}("]
         for i, arg in enumerate(self.args):
             piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
-            if i > 0 and len(after[-1]) + 1 + len(piece) <= COLUMNS:
+            if i > 0 and len(after[-1]) + 1 + len(piece) <= CPP.width:
                 after[-1] += " " + piece
             else:
                 after.append(" " * indent + piece)
         return after if len(after) < len(aligned) else aligned
 
 
-def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
+def cpp_chain(lead: str, calls: Sequence[CppCall], indent: int, op: str = "&&") -> str:
     """``lead`` followed by the calls joined by `op` and a semicolon, written at
     `indent`: as many operands on a line as fit, the others on lines aligned
     with the first. An operand that fits on no line is broken in its argument
@@ -251,16 +252,18 @@ def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
         text = str(call) + end
         if i == 0:
             parts = (
-                [text] if column + len(text) <= COLUMNS else call.broken(column, paren_indent, end)
+                [text]
+                if column + len(text) <= CPP.width
+                else call.broken(column, paren_indent, end)
             )
-        elif not broke and len(lines[-1]) + 1 + len(text) <= COLUMNS:
+        elif not broke and len(lines[-1]) + 1 + len(text) <= CPP.width:
             parts = [" " + text]
-        elif column + len(text) <= COLUMNS:
+        elif column + len(text) <= CPP.width:
             parts = ["", " " * column + text]
         else:
             own = call.broken(column, paren_indent, end)
             here = call.broken(len(lines[-1]) + 1, None, end)
-            fits_here = len(lines[-1]) + 1 + len(here[0]) <= COLUMNS
+            fits_here = len(lines[-1]) + 1 + len(here[0]) <= CPP.width
             if i + 1 == len(calls) and len(lines) == 1 and fits_here and len(here) <= len(own):
                 parts = [" " + here[0], *here[1:]]
             else:
@@ -271,16 +274,12 @@ def chain(lead: str, calls: Sequence[Call], indent: int, op: str = "&&") -> str:
     return "\n".join(lines)
 
 
-def filters() -> dict[str, Callable[..., str]]:
-    """The Jinja2 filters the C++ templates use."""
-    return {
-        "reflow": reflow,
-        "fit_comment": fit_comment,
-        "align_comments": align_comments,
-        "braced_list": braced_list,
-    }
-
-
-def globals_() -> dict[str, object]:
-    """The Jinja2 globals the C++ templates use."""
-    return {"call": Call, "chain": chain, "declaration": declaration}
+#: the Jinja2 filters the C++ templates use
+FILTERS: dict[str, Callable[..., str]] = {
+    "reflow": reflow,
+    "fit_comment": fit_comment,
+    "align_comments": align_comments,
+    "braced_list": braced_list,
+}
+#: the Jinja2 globals the C++ templates use
+GLOBALS: dict[str, object] = {"call": CppCall, "chain": cpp_chain, "declaration": cpp_declaration}
