@@ -63,16 +63,19 @@ def fill(
     first: str = "",
     indent: str = "",
     keep: Callable[[str], bool] | None = None,
+    first_width: int | None = None,
 ) -> list[str]:
-    """The words in lines of at most `width` (but for a word longer than that), each
-    line taking words while they fit, one space apart: the first line starts with
-    `first`, the others with `indent`; a word `keep` accepts never starts a line."""
+    """The words in lines of at most `width` (the first line `first_width`, when
+    given; but for a word longer than that), each line taking words while they fit,
+    one space apart: the first line starts with `first`, the others with `indent`; a
+    word `keep` accepts never starts a line."""
     lines: list[str] = []
     line: str | None = None
     for w in words:
+        limit = first_width if first_width is not None and not lines else width
         if line is None:
             line = first + w
-        elif len(line) + 1 + len(w) <= width or (keep is not None and keep(w)):
+        elif len(line) + 1 + len(w) <= limit or (keep is not None and keep(w)):
             line += " " + w
         else:
             lines.append(line)
@@ -80,6 +83,45 @@ def fill(
     if line is not None:
         lines.append(line)
     return lines
+
+
+def bracket(
+    style: Style,
+    head: str,
+    items: Sequence[str],
+    close: str,
+    indent: int,
+    *,
+    flat: bool = True,
+    flat_width: int | None = None,
+    own_line: bool = False,
+    fill_short: int = 0,
+    comma: bool = True,
+) -> str:
+    """A bracketed list at `indent`: `head` (ending in its opening bracket), the items,
+    `close` (the closing bracket and what follows it on its line), laid out by the
+    first form that fits:
+
+    - flat, on one line (unless not `flat`; the items no wider than `flat_width`,
+      when given: rustfmt's small heuristics);
+    - the items together on a line of their own (where the formatter does that:
+      `own_line`, ruff for a call's arguments);
+    - filled line by line after the bracket, each with its comma (rustfmt, for items
+      all at most `fill_short` wide), one short of the width as rustfmt fills;
+    - else one item a line, each with a comma (or, not `comma`, without).
+    """
+    inner = ", ".join(items)
+    narrow = flat_width is None or len(inner) <= flat_width
+    if flat and narrow and fits(style, indent, head + inner + close):
+        return head + inner + close
+    pad = " " * (indent + style.indent)
+    end = " " * indent + close
+    if own_line and fits(style, indent + style.indent, inner):
+        return f"{head}\n{pad}{inner}\n{end}"
+    if fill_short and all(len(i) <= fill_short for i in items):
+        lines = fill([i + "," for i in items], style.width - 1, first=pad, indent=pad)
+        return "\n".join([head, *lines, end])
+    return "\n".join([head, *(pad + item + ("," if comma else "") for item in items), end])
 
 
 def wrap_words(text: str, width: int) -> list[str]:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Sequence
 
-from imcgen.codegen.linebreak import STYLES
+from imcgen.codegen.linebreak import STYLES, fill
 
 CPP = STYLES["cpp"]
 
@@ -213,23 +213,16 @@ class CppCall:
         packed greedily after the parenthesis; or, when `indent` is given and
         that takes fewer lines, packed from the next line at `indent`. The
         first line's text has no indent."""
-        aligned = [f"{self.callee}("]
-        for i, arg in enumerate(self.args):
-            piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
-            start = column if len(aligned) == 1 else 0
-            if i == 0 or start + len(aligned[-1]) + 1 + len(piece) <= CPP.width:
-                aligned[-1] += piece if i == 0 else " " + piece
-            else:
-                aligned.append(" " * (column + len(self.callee) + 1) + piece)
+        head = f"{self.callee}("
+        if not self.args:
+            return [head]
+        pieces = [a + "," for a in self.args[:-1]] + [self.args[-1] + ")" + end]
+        pad = " " * (column + len(head))
+        first = [head + pieces[0], *pieces[1:]]
+        aligned = fill(first, CPP.width, indent=pad, first_width=CPP.width - column)
         if indent is None:
             return aligned
-        after = [f"{self.callee}("]
-        for i, arg in enumerate(self.args):
-            piece = arg + ("," if i + 1 < len(self.args) else ")" + end)
-            if i > 0 and len(after[-1]) + 1 + len(piece) <= CPP.width:
-                after[-1] += " " + piece
-            else:
-                after.append(" " * indent + piece)
+        after = [head, *fill(pieces, CPP.width, first=" " * indent, indent=" " * indent)]
         return after if len(after) < len(aligned) else aligned
 
 

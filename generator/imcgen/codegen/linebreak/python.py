@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from imcgen.codegen.linebreak import STYLES
+from imcgen.codegen.linebreak import STYLES, bracket
 
 PYTHON = STYLES["python"]
 
@@ -26,9 +26,7 @@ def _py_join(indent: int, lines: Sequence[tuple[int, str]]) -> str:
     return "\n".join([first[1], *(" " * (indent + extra) + text for extra, text in rest)])
 
 
-def _py_bracketed(
-    head: str, items: Sequence[str], close: str, indent: int, *, kind: str
-) -> list[tuple[int, str]]:
+def _py_bracketed(head: str, items: Sequence[str], close: str, indent: int, *, kind: str) -> str:
     """``head`` (ending in an opening bracket), the items, ``close`` (the closing
     bracket and what follows it on its line), as ruff writes them:
 
@@ -40,28 +38,25 @@ def _py_bracketed(
     ``kind`` is "call", "def", "literal" (a display: a tuple, list, set or dict),
     "tuple" (a tuple display: one item keeps its comma), "magic" (a display the
     template writes one item a line with a trailing comma, which ruff keeps)."""
-    inner = ", ".join(items)
-    if kind == "tuple" and len(items) == 1:
-        inner += ","
-    if kind != "magic" and _py_fits(indent, head + inner + close):
-        return [(0, head + inner + close)]
-    on_own_line = {"call": True, "def": len(items) > 1, "magic": False}.get(kind, len(items) == 1)
-    if on_own_line and _py_fits(indent + PYTHON.indent, inner):
-        return [(0, head), (PYTHON.indent, inner), (0, close)]
-    if kind == "call" and len(items) == 1:
-        return [(0, head), (PYTHON.indent, items[0]), (0, close)]
-    return [(0, head), *((PYTHON.indent, item + ",") for item in items), (0, close)]
+    one = len(items) == 1
+    comma = not (kind == "call" and one)
+    if kind == "tuple" and one:
+        items, comma = [items[0] + ","], False
+    own = {"call": True, "def": not one, "magic": False}.get(kind, one)
+    return bracket(
+        PYTHON, head, items, close, indent, flat=kind != "magic", own_line=own, comma=comma
+    )
 
 
 def py_call(head: str, args: Sequence[str], indent: int, tail: str = "") -> str:
     """``head(args)tail``: a call (with what comes before it on its line, such as
     ``x = f``), or any bracketed list of arguments (a ``class`` line's bases)."""
-    return _py_join(indent, _py_bracketed(f"{head}(", args, f"){tail}", indent, kind="call"))
+    return _py_bracketed(f"{head}(", args, f"){tail}", indent, kind="call")
 
 
 def py_signature(head: str, params: Sequence[str], indent: int, tail: str) -> str:
     """``def name(params) -> T:`` (head ``def name``, tail `` -> T:``)."""
-    return _py_join(indent, _py_bracketed(f"{head}(", params, f"){tail}", indent, kind="def"))
+    return _py_bracketed(f"{head}(", params, f"){tail}", indent, kind="def")
 
 
 def py_literal(
@@ -78,7 +73,7 @@ def py_literal(
     kind = "tuple" if tuple_ else "literal"
     if magic and (len(items) > 1 or not tuple_):
         kind = "magic"
-    return _py_join(indent, _py_bracketed(head, items, close + tail, indent, kind=kind))
+    return _py_bracketed(head, items, close + tail, indent, kind=kind)
 
 
 def py_tuple_literal(items: Sequence[str]) -> str:
@@ -217,10 +212,7 @@ def py_append_packed(struct: str, args: Sequence[str], indent: int) -> str:
     if _py_fits(indent + PYTHON.indent, inner):
         return _py_join(indent, [(0, "out.append("), (PYTHON.indent, inner), (0, ")")])
     packed = _py_bracketed(f"{struct}[o].pack(", args, ")", indent + PYTHON.indent, kind="call")
-    return _py_join(
-        indent,
-        [(0, "out.append("), *((PYTHON.indent + extra, text) for extra, text in packed), (0, ")")],
-    )
+    return f"out.append(\n{' ' * (indent + PYTHON.indent)}{packed}\n{' ' * indent})"
 
 
 def py_import_as(module: str, name: str, indent: int = 0) -> str:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from imcgen.codegen.linebreak import STYLES, fill
+from imcgen.codegen.linebreak import STYLES, bracket
 
 RUST = STYLES["rust"]
 
@@ -273,12 +273,7 @@ def rs_sig(indent: int, head: str, params: list[str], ret: str = "", end: str = 
     """A function signature `head(params) -> ret {`: on one line if it fits,
     else a parameter per line."""
     arrow = f" -> {ret}" if ret else ""
-    one = f"{head}({', '.join(params)}){arrow}{end}"
-    if indent + len(one) <= RUST.width:
-        return one
-    pad = " " * (indent + RUST.indent)
-    body = "".join(f"{pad}{p},\n" for p in params)
-    return f"{head}(\n{body}{' ' * indent}){arrow}{end}"
+    return bracket(RUST, head + "(", params, f"){arrow}{end}", indent)
 
 
 def rs_field(name: str, value: Expr) -> RsAssign:
@@ -303,17 +298,8 @@ def rs_struct(indent: int, name: str, fields: list[Expr], end: str = "") -> str:
 def rs_array(indent: int, head: str, items: list[str], end: str = "];") -> str:
     """`head` (ending in `[`), the items, `end`: on one line if short, else
     filled line by line (short items) or an item per line."""
-    inside = ", ".join(items)
-    if (
-        len(inside) <= RUST.array_width
-        and indent + len(head) + len(inside) + len(end) <= RUST.width
-    ):
-        return f"{head}{inside}{end}"
-    pad = " " * (indent + RUST.indent)
-    if all(len(i) <= RUST.short_item for i in items):
-        return f"{head}\n{_rs_fill(pad, items)}\n{' ' * indent}{end}"
-    body = "".join(f"{pad}{i},\n" for i in items)
-    return f"{head}\n{body}{' ' * indent}{end}"
+    short = RUST.short_item
+    return bracket(RUST, head, items, end, indent, flat_width=RUST.array_width, fill_short=short)
 
 
 def rs_use(indent: int, path: str, items: list[str]) -> str:
@@ -321,16 +307,7 @@ def rs_use(indent: int, path: str, items: list[str]) -> str:
     braces; a list that does not fit filled line by line."""
     if len(items) == 1:
         return f"use {path}::{items[0]};"
-    one = f"use {path}::{{{', '.join(items)}}};"
-    if indent + len(one) <= RUST.width:
-        return one
-    return f"use {path}::{{\n{_rs_fill(' ' * (indent + RUST.indent), items)}\n{' ' * indent}}};"
-
-
-def _rs_fill(pad: str, items: list[str]) -> str:
-    """Items filled line by line after `pad`, each with its comma (rustfmt fills to
-    one short of the width)."""
-    return "\n".join(fill([i + "," for i in items], RUST.width - 1, first=pad, indent=pad))
+    return bracket(RUST, f"use {path}::{{", items, "};", indent, fill_short=RUST.width)
 
 
 #: the Jinja globals the Rust templates use
