@@ -223,7 +223,8 @@ class FieldCtx:
     hint: str
     default: str
     doc: str
-    target: str | None = None  # FieldInfo.target: abbrev of the allowed message/group
+    #: FieldInfo.target: the abbrev of the message or group it holds (not FieldLayout.target)
+    info_target: str | None = None
     target_cls: str = "Message"  # the class for isinstance
     ids: str = ""  # the module dict of allowed ids
     enum_cls: str | None = None
@@ -256,7 +257,7 @@ class FieldCtx:
         """The arguments of the field's ``FieldInfo``, as literals (the wire type by
         the spec's name)."""
         args = [self.attr, self.key, self.layout.wire.name]
-        return [py_str(a) for a in args + ([self.target] if self.target else [])]
+        return [py_str(a) for a in args + ([self.info_target] if self.info_target else [])]
 
     @property
     def target_expr(self) -> str:
@@ -357,13 +358,13 @@ def _field_ctx(fl: FieldLayout, attr: str, names: PyNames) -> FieldCtx:
         ctx.hint, ctx.default = "bytes", 'b""'
     else:
         if fl.target is not None:
-            ctx.target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
+            ctx.info_target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
             ctx.ids = f"_IDS_{ctx.target_cls}"
         elif fl.group is not None:
-            ctx.target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
+            ctx.info_target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
             ctx.ids = f"_IDS_{ctx.target_cls}"
         else:
-            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
+            ctx.info_target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
         if fl.is_inline:
             ctx.hint, ctx.default = f"{ctx.target_cls} | None", "None"
         else:
