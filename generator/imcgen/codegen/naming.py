@@ -393,6 +393,32 @@ def py_nested_enum(f: Field, taken: set[str]) -> str:
     return name
 
 
+def py_ids(cls: str) -> str:
+    """The module dict of the ids a field of `cls` may hold (``_IDS_ANY``: any)."""
+    return f"_IDS_{cls}"
+
+
+def py_struct(fmt: str) -> str:
+    """The module's pair of ``struct`` objects of a format (``_S_2d4f``)."""
+    return f"_S_{fmt}"
+
+
+def py_slot(attr: str, behind_property: bool) -> str:
+    """Where a message object keeps a field: its attribute, or behind the attribute's
+    property (an inline message) the attribute after "_"."""
+    return "_" + attr if behind_property else attr
+
+
+def pyo3_slot(attr: str) -> str:
+    """The compiled class's member that keeps a field's Python object once read."""
+    return f"py_{attr}"
+
+
+def rust_info(struct: str) -> str:
+    """The PyO3 crate's static Info of a message struct (``TREX_OPERATION_INFO``)."""
+    return rust_const(struct) + "_INFO"
+
+
 class PyNames:
     """Module-level class names: messages, groups, global enumerations (a keyword, a
     name the package uses itself or one taken before gets "_")."""

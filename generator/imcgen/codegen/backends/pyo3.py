@@ -24,7 +24,7 @@ from imcgen.codegen.backends.rust import RustField, RustMessage
 from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
 from imcgen.codegen.linebreak.rust import GLOBALS as LINEBREAK
 from imcgen.codegen.linebreak.rust import Expr, rs_ids
-from imcgen.codegen.naming import PyNames, py_field_attrs, rust_const
+from imcgen.codegen.naming import PyNames, py_field_attrs, pyo3_slot, rust_info
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 
 NAME = "pyo3"
@@ -93,7 +93,7 @@ class PyField:
 
     @property
     def slot(self) -> str:
-        return f"py_{self.attr}"
+        return pyo3_slot(self.attr)
 
 
 @dataclass
@@ -167,7 +167,7 @@ def context(lay: Layout) -> dict[str, object]:
             + ([""] + rust_backend.doc_lines(m.description) if m.description else []),
             base=chain[-1] if chain else "Message",
             chain=chain,
-            info=rust_const(rm.ident) + "_INFO",
+            info=rust_info(rm.ident),
         )
         for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True):
             f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))

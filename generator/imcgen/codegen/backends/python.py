@@ -30,8 +30,11 @@ from imcgen.codegen.naming import (
     PyNames,
     py_class,
     py_field_attrs,
+    py_ids,
     py_member,
     py_nested_enum,
+    py_slot,
+    py_struct,
 )
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 from imcgen.spec.model import Enumeration
@@ -250,7 +253,7 @@ class FieldCtx:
     @property
     def slot(self) -> str:
         """Where the object keeps it: an inline message behind its property."""
-        return "_" + self.attr if self.is_property else self.attr
+        return py_slot(self.attr, self.is_property)
 
     @property
     def info_args(self) -> list[str]:
@@ -359,12 +362,12 @@ def _field_ctx(fl: FieldLayout, attr: str, names: PyNames) -> FieldCtx:
     else:
         if fl.target is not None:
             ctx.info_target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
-            ctx.ids = f"_IDS_{ctx.target_cls}"
+            ctx.ids = py_ids(ctx.target_cls)
         elif fl.group is not None:
             ctx.info_target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
-            ctx.ids = f"_IDS_{ctx.target_cls}"
+            ctx.ids = py_ids(ctx.target_cls)
         else:
-            ctx.info_target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
+            ctx.info_target, ctx.target_cls, ctx.ids = None, "Message", py_ids("ANY")
         if fl.is_inline:
             ctx.hint, ctx.default = f"{ctx.target_cls} | None", "None"
         else:
@@ -392,7 +395,7 @@ def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> 
             continue
         fmt = struct_format("".join(STRUCT_CHARS[fc.layout.wire.name] for fc in group))
         op = OpCtx(fields=group)
-        op.struct = structs.setdefault(fmt, f"_S_{fmt}")
+        op.struct = structs.setdefault(fmt, py_struct(fmt))
         op.size = run.size if run.size is not None else (lone.size or 0)
         ops.append(op)
     return ops
@@ -447,7 +450,7 @@ def context(lay: Layout) -> dict[str, object]:
                     "of them; the group itself is not instantiable.",
                     g.description,
                 ),
-                ids=f"_IDS_{names.groups[g.abbrev]}",
+                ids=py_ids(names.groups[g.abbrev]),
                 members=members,
             )
         )
@@ -459,7 +462,7 @@ def context(lay: Layout) -> dict[str, object]:
     # one dict of allowed ids per message used as a single inline target
     single_targets = sorted(lay.targets, key=lambda a: spec.by_abbrev[a].id)
     targets = [
-        (f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
+        (py_ids(names.messages[a]), [(spec.by_abbrev[a].id, names.messages[a])])
         for a in single_targets
     ]
     return {
