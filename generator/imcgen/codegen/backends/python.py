@@ -6,8 +6,8 @@ that crate into the package.
 
 This module holds the type map (wire types to Python types and ``struct`` format
 characters) and the list of files. The Python identifiers are
-``imcgen.codegen.backends._pynames``'s (the pyo3 backend spells the same), and how a long
-line is wrapped ``imcgen.codegen.backends._pyformat``'s. The text is in
+``imcgen.codegen.naming``'s (the pyo3 backend spells the same), and how a long
+line is wrapped ``imcgen.codegen.linebreak.python``'s. The text is in
 ``templates/python/``; the hand-written runtime in ``runtime/python/`` is copied
 into the package as it is. Generating runs no process: the templates write
 ruff's format.
@@ -17,29 +17,51 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from imcgen.codegen.backends import _pyformat
-from imcgen.codegen.backends._pynames import (
-    RESERVED_CLASS_ATTRS,
-    RUNTIME_HELPERS,
-    Names,
-    camel,
-    class_name,
-    field_attrs,
-    field_doc,
-    member_name,
+from imcgen.codegen.backends._shared import field_doc, package_version
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, Shape
+from imcgen.codegen.linebreak import STYLES, wrap_words
+from imcgen.codegen.linebreak.python import GLOBALS as LINEBREAK
+from imcgen.codegen.naming import (
+    PY_RESERVED_CLASS_ATTRS,
+    PY_RUNTIME_HELPERS,
+    PyNames,
+    py_class,
+    py_field_attrs,
+    py_ids,
+    py_member,
+    py_nested_enum,
+    py_slot,
+    py_struct,
 )
-from imcgen.codegen.backends._shared import package_version
-from imcgen.codegen.layout import FieldLayout, MessageLayout, free_name, layout
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
-from imcgen.spec.model import Enumeration, Spec
+from imcgen.spec.model import Enumeration
 
 NAME = "python"
 DESCRIPTION = (
     "package imc: message classes, codec, canonical JSON in pure Python (python-pure), "
     "with the stub and pyproject of the compiled module"
 )
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 2.0
+
+_INLINE: tuple[Shape, ...] = ("inline", "inline_set", "inline_any")
+_LIST: tuple[Shape, ...] = ("list", "list_set", "list_any")
+
+#: the runtime helpers the messages module may import, with the shapes needing them
+RUNTIME_HELPERS: dict[str, tuple[Shape, ...]] = {
+    "check_inline": _INLINE,
+    "read_inline": _INLINE,
+    "read_list": _LIST,
+    "write_inline": _INLINE,
+    "write_list": _LIST,
+    "U16_PACK": ("plaintext", "rawdata"),
+    "U16_UNPACK": ("plaintext", "rawdata"),
+}
+# the names the package reserves for them are naming's
+assert tuple(RUNTIME_HELPERS) == PY_RUNTIME_HELPERS
 
 #: struct format character per fixed-size wire type
 STRUCT_CHARS = {
@@ -69,7 +91,7 @@ PY_TYPES = {
 RUFF_ARGS = [
     "--isolated",
     "--line-length",
-    str(_pyformat.LINE_LENGTH),
+    str(STYLES["python"].width),
     "--target-version",
     "py311",
 ]
@@ -107,11 +129,78 @@ def docstring(*paragraphs: str, width: int = 88) -> str:
     for para in paragraphs:
         text = " ".join(para.split())
         if text:
-            out.append("\n".join(_pyformat.wrap_words(text, width)))
+            out.append("\n".join(wrap_words(text, width)))
     body = "\n\n".join(out).replace("\\", "\\\\").replace('"""', '\\"\\"\\"')
     if body.endswith('"'):
         body += " "
     return body
+
+
+# -- orders: the names of an ``__all__`` (ruff's RUF022, "isort-style"), of a
+# ``__slots__`` (RUF023, natural order) and of the members of a ``from``-import
+# (isort's order, rule I001), as ``ruff check --fix`` leaves them
+
+_DIGITS = frozenset("0123456789")
+_RUN = re.compile(r"[0-9]+")
+
+
+def _run_key(mo: re.Match[str]) -> str:
+    run = mo.group(0)
+    if run[0] == "0":
+        return "0\x00" + run + "\x00"
+    return "0\x01" + chr(len(run)) + run + "\x00"
+
+
+def _natural(name: str) -> bytes:
+    """A sort key for natural_compare's order (the same order, checked on random
+    names, without a comparison function per pair): the name's UTF-8 bytes (whose
+    order is the code points'), each run of digits written as "0" (where the digits'
+    code points are; no other character is there), then a run starting with 0 as its
+    digits, before any other, which go by length, then digits (by value), and an end
+    below every digit."""
+    return _RUN.sub(_run_key, name).encode("utf-8", "surrogatepass")
+
+
+def _kind(name: str) -> int:
+    """0 for a CONSTANT, 1 for a Class, 2 for anything else (ruff's and isort's
+    reading of a name's case)."""
+    if len(name) > 1 and name.isupper():
+        return 0
+    return 1 if name[:1].isupper() else 2
+
+
+def _has_digits(names: list[str]) -> bool:
+    return any(not _DIGITS.isdisjoint(n) for n in names)
+
+
+# Without digits natural order is code-point order (natural_compare then compares
+# character by character, a prefix first), so plain strings sort the same, faster.
+
+
+def sort_all(names: Iterable[str]) -> list[str]:
+    """The order ruff's fix (RUF022) gives an ``__all__``: constants, then classes,
+    then the rest, each in natural order."""
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n)))
+
+
+def sort_slots(names: Iterable[str]) -> list[str]:
+    """The order ruff's fix (RUF023) gives a ``__slots__``: natural order."""
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items)
+    return sorted(items, key=_natural)
+
+
+def sort_members(names: Iterable[str]) -> list[str]:
+    """The order of the names of a ``from``-import (ruff's isort, I001): constants,
+    then classes, then the rest, each in natural order ignoring case."""
+    items = list(names)
+    if not _has_digits(items):
+        return sorted(items, key=lambda n: (_kind(n), n.lower(), n))
+    return sorted(items, key=lambda n: (_kind(n), _natural(n.lower()), _natural(n)))
 
 
 # -- template context -----------------------------------------------------------------
@@ -125,26 +214,36 @@ class EnumCtx:
     members: list[tuple[str, str]]
 
 
+# The context is the layout with Python spellings: each message and field holds its
+# MessageLayout / FieldLayout and adds names, type hints and literals; the templates
+# switch on the layout's shape.
+
+
 @dataclass
 class FieldCtx:
+    layout: FieldLayout
     attr: str
-    key: str
-    wire: str
     hint: str
     default: str
     doc: str
-    target: str | None = None  # FieldInfo.target: abbrev of the allowed message/group
+    #: FieldInfo.target: the abbrev of the message or group it holds (not FieldLayout.target)
+    info_target: str | None = None
     target_cls: str = "Message"  # the class for isinstance
     ids: str = ""  # the module dict of allowed ids
     enum_cls: str | None = None
     description: str = ""
 
     @property
+    def key(self) -> str:
+        """The spec's abbrev."""
+        return self.layout.abbrev
+
+    @property
     def comment_lines(self) -> list[str]:
         """The ``#:`` comment above the attribute: name, unit, description, values."""
         values = f" Values: {self.enum_cls}." if self.enum_cls else ""
         text = " ".join(f"{self.doc} {self.description}{values}".split())
-        return _pyformat.wrap_words(text, 84)
+        return wrap_words(text, 84)
 
     @property
     def docstring(self) -> str:
@@ -153,13 +252,15 @@ class FieldCtx:
 
     @property
     def slot(self) -> str:
-        return "_" + self.attr if self.wire == "message" else self.attr
+        """Where the object keeps it: an inline message behind its property."""
+        return py_slot(self.attr, self.is_property)
 
     @property
     def info_args(self) -> list[str]:
-        """The arguments of the field's ``FieldInfo``, as literals."""
-        args = [self.attr, self.key, self.wire] + ([self.target] if self.target else [])
-        return [py_str(a) for a in args]
+        """The arguments of the field's ``FieldInfo``, as literals (the wire type by
+        the spec's name)."""
+        args = [self.attr, self.key, self.layout.wire.name]
+        return [py_str(a) for a in args + ([self.info_target] if self.info_target else [])]
 
     @property
     def target_expr(self) -> str:
@@ -168,44 +269,45 @@ class FieldCtx:
 
     @property
     def is_property(self) -> bool:
-        return self.wire == "message"
+        """An inline message is a property (its setter checks the type)."""
+        return self.layout.is_inline
 
     @property
     def param_hint(self) -> str:
-        return f"{self.hint} | None" if self.wire == "message-list" else self.hint
+        return f"{self.hint} | None" if self.layout.is_list else self.hint
 
     @property
     def param_default(self) -> str:
-        return "None" if self.wire == "message-list" else self.default
+        return "None" if self.layout.is_list else self.default
 
 
 @dataclass
 class OpCtx:
-    """One step of reading/writing a payload: a run of fixed fields or one field."""
+    """One step of reading/writing a payload: a run of fixed-size fields (one
+    ``struct``, `size` bytes, a lone fixed-size field included) or one variable-size
+    field (no struct), which the template writes by its shape."""
 
-    kind: str  # "fixed", "plaintext", "rawdata", "message", "message-list"
     fields: list[FieldCtx]
     struct: str = ""
     size: int = 0
 
     @property
+    def fixed(self) -> bool:
+        return bool(self.struct)
+
+    @property
     def is_byte(self) -> bool:
         """A lone uint8_t, read as ``p[pos]`` (faster than a struct)."""
-        return self.kind == "fixed" and [f.wire for f in self.fields] == ["uint8_t"]
+        return self.fixed and [f.layout.wire.name for f in self.fields] == ["uint8_t"]
 
 
 @dataclass
 class MessageCtx:
+    layout: MessageLayout
     cls: str
-    abbrev: str
-    id: int
-    name: str
     doc: str
     bases: list[str]
-    fixed: str
-    min_size: int
     flags: str
-    deprecated: bool
     fields: list[FieldCtx]
     ops: list[OpCtx]
     enums: list[EnumCtx] = field(default_factory=list)
@@ -225,7 +327,7 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     members = []
     for v in e.values:
         literal = v.id_text if bitfield and v.id_text.lower().startswith("0x") else str(v.id)
-        members.append((member_name(v.abbrev), literal))
+        members.append((py_member(v.abbrev), literal))
     what = "Bitfield" if bitfield else "Enumeration"
     prefix = f" (prefix {e.prefix})" if e.prefix else ""
     return EnumCtx(
@@ -236,12 +338,11 @@ def _enum_ctx(e: Enumeration, cls: str) -> EnumCtx:
     )
 
 
-def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
+def _field_ctx(fl: FieldLayout, attr: str, names: PyNames) -> FieldCtx:
     f = fl.field
     ctx = FieldCtx(
+        layout=fl,
         attr=attr,
-        key=f.abbrev,
-        wire=f.type_name,
         hint="",
         default="",
         doc=field_doc(f),
@@ -260,13 +361,13 @@ def _field_ctx(fl: FieldLayout, attr: str, names: Names) -> FieldCtx:
         ctx.hint, ctx.default = "bytes", 'b""'
     else:
         if fl.target is not None:
-            ctx.target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
-            ctx.ids = f"_IDS_{ctx.target_cls}"
+            ctx.info_target, ctx.target_cls = fl.target.abbrev, names.messages[fl.target.abbrev]
+            ctx.ids = py_ids(ctx.target_cls)
         elif fl.group is not None:
-            ctx.target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
-            ctx.ids = f"_IDS_{ctx.target_cls}"
+            ctx.info_target, ctx.target_cls = fl.group.abbrev, names.groups[fl.group.abbrev]
+            ctx.ids = py_ids(ctx.target_cls)
         else:
-            ctx.target, ctx.target_cls, ctx.ids = None, "Message", "_IDS_ANY"
+            ctx.info_target, ctx.target_cls, ctx.ids = None, "Message", py_ids("ANY")
         if fl.is_inline:
             ctx.hint, ctx.default = f"{ctx.target_cls} | None", "None"
         else:
@@ -290,23 +391,23 @@ def _ops(ml: MessageLayout, fields: list[FieldCtx], structs: dict[str, str]) -> 
         group = [fields[i] for i in run.indexes]
         lone = ml.fields[run.indexes[0]]
         if run.size is None and lone.is_variable:
-            ops.append(OpCtx(kind=group[0].wire, fields=group))
+            ops.append(OpCtx(fields=group))
             continue
-        fmt = struct_format("".join(STRUCT_CHARS[fc.wire] for fc in group))
-        op = OpCtx(kind="fixed", fields=group)
-        op.struct = structs.setdefault(fmt, f"_S_{fmt}")
+        fmt = struct_format("".join(STRUCT_CHARS[fc.layout.wire.name] for fc in group))
+        op = OpCtx(fields=group)
+        op.struct = structs.setdefault(fmt, py_struct(fmt))
         op.size = run.size if run.size is not None else (lone.size or 0)
         ops.append(op)
     return ops
 
 
-def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> MessageCtx:
+def _message_ctx(ml: MessageLayout, names: PyNames, structs: dict[str, str]) -> MessageCtx:
     m = ml.message
     fields = [
-        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, field_attrs(m), strict=True)
+        _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True)
     ]
     enums: list[EnumCtx] = []
-    taken = set(RESERVED_CLASS_ATTRS)
+    taken = set(PY_RESERVED_CLASS_ATTRS)
     for fl, fc in zip(ml.fields, fields, strict=True):
         e = fl.values
         if e is None:
@@ -314,31 +415,25 @@ def _message_ctx(ml: MessageLayout, names: Names, structs: dict[str, str]) -> Me
         if e.is_global:
             fc.enum_cls = names.enums[(e.kind, e.abbrev)]
             continue
-        cls = free_name(camel(fl.field.name), taken)
-        taken.add(cls)
-        fc.enum_cls = f"{class_name(m.abbrev)}.{cls}"
+        cls = py_nested_enum(fl.field, taken)
+        fc.enum_cls = f"{py_class(m.abbrev)}.{cls}"
         enums.append(_enum_ctx(e, cls))
     bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
     return MessageCtx(
+        layout=ml,
         cls=names.messages[m.abbrev],
-        abbrev=m.abbrev,
-        id=m.id,
-        name=m.name,
         doc=docstring(f"{m.name} ({m.abbrev}, {m.id}).", m.description),
         bases=bases,
-        fixed=str(ml.fixed_size),
-        min_size=ml.min_size,
         flags=py_tuple([py_str(x) for x in m.flags]) if m.flags else "",
-        deprecated=m.deprecated,
         fields=fields,
         ops=_ops(ml, fields, structs),
         enums=enums,
     )
 
 
-def context(spec: Spec) -> dict[str, object]:
-    names = Names(spec)
-    lay = layout(spec)
+def context(lay: Layout) -> dict[str, object]:
+    spec = lay.spec
+    names = PyNames(spec)
     structs: dict[str, str] = {}
     messages = [_message_ctx(ml, names, structs) for ml in lay.messages]
     groups = []
@@ -355,19 +450,19 @@ def context(spec: Spec) -> dict[str, object]:
                     "of them; the group itself is not instantiable.",
                     g.description,
                 ),
-                ids=f"_IDS_{names.groups[g.abbrev]}",
+                ids=py_ids(names.groups[g.abbrev]),
                 members=members,
             )
         )
     global_enums = [
         _enum_ctx(e, names.enums[(e.kind, e.abbrev)]) for e in (*spec.enumerations, *spec.bitfields)
     ]
-    used_kinds = {fc.wire for mc in messages for fc in mc.fields}
-    helpers = [h for h, wires in RUNTIME_HELPERS.items() if used_kinds.intersection(wires)]
+    shapes = {fl.shape for ml in lay.messages for fl in ml.fields}
+    helpers = [h for h, needs in RUNTIME_HELPERS.items() if shapes.intersection(needs)]
     # one dict of allowed ids per message used as a single inline target
     single_targets = sorted(lay.targets, key=lambda a: spec.by_abbrev[a].id)
     targets = [
-        (f"_IDS_{names.messages[a]}", [(spec.by_abbrev[a].id, names.messages[a])])
+        (py_ids(names.messages[a]), [(spec.by_abbrev[a].id, names.messages[a])])
         for a in single_targets
     ]
     return {
@@ -378,9 +473,8 @@ def context(spec: Spec) -> dict[str, object]:
         "helpers": helpers,
         "has_enums": bool(global_enums) or any(mc.enums for mc in messages),
         "single_targets": targets,
-        "all_ids": sorted((mc.id, mc.cls) for mc in messages),
+        "all_ids": sorted((mc.layout.id, mc.cls) for mc in messages),
         "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
-        "uses_any": lay.uses_any,
         "package_version": package_version(spec.version, spec.md5),
         "package_from_messages": PACKAGE_FROM_MESSAGES,
         "package_from_runtime": PACKAGE_FROM_RUNTIME,
@@ -453,15 +547,16 @@ RUNTIME = (
 )
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
+def render(lay: Layout) -> dict[str, str | bytes]:
     """The package folder ``python/``: the package ``imc`` with the pure-Python
     implementation (``imc/_pure``), the type stub of the compiled one (``imc._native``,
     which maturin builds from the pyo3 backend's crate into this folder) and the
     pyproject that has maturin do so. The templates write every file already in
     ruff's format (``RUFF_ARGS``); generating runs no other process."""
-    env = environment("python", spec, **_pyformat.TEMPLATE_GLOBALS)
-    env.filters.update(_pyformat.TEMPLATE_FILTERS, py_str=py_str)
-    ctx = context(spec)
+    env = environment("python", lay, **LINEBREAK)
+    env.filters.update(sort_all=sort_all, sort_slots=sort_slots, sort_members=sort_members)
+    env.filters.update(py_str=py_str)
+    ctx = context(lay)
     files = render_backend(env, {out: (tpl, ctx) for out, tpl in TEMPLATES.items()}, *RUNTIME)
     banner = env.globals["banner"]
     assert callable(banner)
