@@ -43,7 +43,8 @@ def test_every_kind_of_source_changes_the_stamp(tmp_path: Path) -> None:
         "generator/imcgen/codegen/layout.py",
         "generator/imcgen/codegen/render.py",
         "generator/imcgen/codegen/backends/python.py",
-        "generator/imcgen/codegen/backends/_pynames.py",
+        "generator/imcgen/codegen/naming.py",
+        "generator/imcgen/codegen/linebreak/python.py",
         "templates/python/messages.py.j2",
         "runtime/python/runtime.py",
     ):
