@@ -6,12 +6,14 @@ import argparse
 import gc
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any
 
 from imcgen.codegen import backends
 from imcgen.codegen.layout import Layout
 from imcgen.codegen.render import write_tree
+from imcgen.forked import Link, Worker
 from imcgen.spec.loader import load
 
 DEFAULT_SPEC = "spec/IMC.xml"
@@ -130,111 +132,26 @@ def _prune_beside_parts(names: list[str], out: Path, done: Done) -> None:
             paths.extend(write_tree(out / name, {}, log=logs.append, keep=parts))
 
 
-class _Child:
-    """A forked process that renders `names` and writes them only when told that
-    every process has rendered (so a failure anywhere leaves the output untouched).
+def _share(lay: Layout, units: list[str], out: Path) -> Callable[[Link], Done | None]:
+    """A forked share's work: render ``units``, say so (``"rendered"``), and write them
+    only when the parent says that every process has rendered (so a failure anywhere
+    leaves the output untouched)."""
 
-    Through its pipe it sends one byte once rendered (``R``), or ``E`` and the
-    exception; after ``go()`` it writes and sends what it did (or the exception)."""
+    def work(link: Link) -> Done | None:
+        rendered = _render(lay, units)
+        link.send("rendered")
+        return _write(rendered, out) if link.recv() == "write" else None
 
-    def __init__(self, lay: Layout, names: list[str], out: Path) -> None:
-        self.names = names
-        r, w = os.pipe()
-        gr, gw = os.pipe()
-        sys.stdout.flush()
-        sys.stderr.flush()
-        pid = os.fork()
-        if pid == 0:  # the child: never returns
-            os.close(r)
-            os.close(gw)
-            os._exit(self._child(lay, out, w, gr))
-        os.close(w)
-        os.close(gr)
-        self.pid = pid
-        self.result = os.fdopen(r, "rb")
-        self.gate = os.fdopen(gw, "wb")
+    return work
 
-    def _child(self, lay: Layout, out: Path, w: int, gr: int) -> int:
-        import pickle
 
-        def send(f: BinaryIO, tag: bytes, payload: object) -> None:
-            try:
-                data = pickle.dumps(payload)
-            except Exception:  # noqa: BLE001 - an exception that does not pickle
-                data = pickle.dumps(RuntimeError(f"rendering {', '.join(self.names)}: {payload!r}"))
-            f.write(tag + data)
-
-        try:
-            with os.fdopen(w, "wb") as f, os.fdopen(gr, "rb") as gate:
-                try:
-                    rendered = _render(lay, self.names)
-                except BaseException as e:  # noqa: BLE001 - the parent raises it
-                    send(f, b"E", e)
-                    return 1
-                f.write(b"R")
-                f.flush()
-                if gate.read(1) != b"G":  # another process failed: write nothing
-                    return 0
-                try:
-                    done: object = _write(rendered, out)
-                except BaseException as e:  # noqa: BLE001 - the parent raises it
-                    send(f, b"E", e)
-                    return 1
-                send(f, b"D", done)
-                return 0
-        except BaseException:  # noqa: BLE001 - a child never unwinds into the caller
-            return 1
-
-    def _failure(self, tag: bytes) -> BaseException:
-        import pickle
-
-        data = self.result.read()
-        if tag == b"E" and data:
-            e = pickle.loads(data)
-            assert isinstance(e, BaseException)
-            return e
-        _, status = os.waitpid(self.pid, 0)
-        self.pid = 0
-        return RuntimeError(
-            f"the process rendering {', '.join(self.names)} ended without a result"
-            f" (wait status {status})"
-        )
-
-    def rendered(self) -> BaseException | None:
-        """Wait until it has rendered: None, or what went wrong."""
-        tag = self.result.read(1)
-        return None if tag == b"R" else self._failure(tag)
-
-    def go(self, write: bool) -> None:
-        """Tell it to write (or, when another process failed, not to)."""
-        try:
-            if write:
-                self.gate.write(b"G")
-            self.gate.close()
-        except OSError:  # it is gone; finish() says why
-            pass
-
-    def finish(self) -> Done:
-        """What it wrote; raises what went wrong."""
-        import pickle
-
-        try:
-            tag = self.result.read(1)
-            if tag != b"D":
-                raise self._failure(tag)
-            result = pickle.loads(self.result.read())
-            assert isinstance(result, dict)
-            return result
-        finally:
-            self.close()
-
-    def close(self) -> None:
-        self.result.close()
-        if not self.gate.closed:
-            self.go(False)
-        if self.pid:
-            os.waitpid(self.pid, 0)
-            self.pid = 0
+def _failure(
+    w: Worker[Done | None], word: tuple[str, Any] | None, units: list[str]
+) -> BaseException:
+    """What a share that did not do as asked says went wrong."""
+    if word is not None and word[0] == "error" and isinstance(word[1], BaseException):
+        return word[1]
+    return RuntimeError(f"the process rendering {', '.join(units)} {w.why()}")
 
 
 def render_and_write(lay: Layout, names: list[str], out: Path, jobs: int | None = None) -> Done:
@@ -251,7 +168,7 @@ def render_and_write(lay: Layout, names: list[str], out: Path, jobs: int | None 
     if count < 2:
         return _render_write(lay, names, out)
     shares = _shares(units, count)
-    children = [_Child(lay, share, out) for share in shares[1:]]
+    children = [(Worker(_share(lay, share, out)), share) for share in shares[1:]]
     done: Done = {}
 
     def merge(part: Done) -> None:
@@ -265,25 +182,26 @@ def render_and_write(lay: Layout, names: list[str], out: Path, jobs: int | None 
         except BaseException as e:  # noqa: BLE001 - raised below, after every child
             errors.append(e)
         # every process renders before any writes: a failure leaves `out` as it was
-        for child in children:
-            failed = child.rendered()
-            if failed is not None:
-                errors.append(failed)
-        for child in children:
-            child.go(not errors)
+        for child, share in children:
+            word = child.recv()
+            if word != ("message", "rendered"):
+                errors.append(_failure(child, word, share))
+        for child, _ in children:
+            child.send("write" if not errors else "stop")
         if errors:
             raise errors[0]
         merge(_write(mine, out))
-        for child in children:
-            try:
-                merge(child.finish())
-            except BaseException as e:  # noqa: BLE001 - raised below, after every child
-                errors.append(e)
+        for child, share in children:
+            word = child.recv()
+            if word is not None and word[0] == "result" and isinstance(word[1], dict):
+                merge(word[1])
+            else:
+                errors.append(_failure(child, word, share))
         if errors:
             raise errors[0]
     finally:
-        for child in children:
-            child.close()
+        for child, _ in children:
+            child.stop()
     _prune_beside_parts(names, out, done)
     return done
 
