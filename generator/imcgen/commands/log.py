@@ -3,6 +3,7 @@
     imcgen log info LOG                       systems, entities, counts, time span, spec
     imcgen log dump LOG [--raw]               canonical JSON lines (raw packets as hex)
     imcgen log export LOG... --format csv|jsonl|parquet --out OUT
+    imcgen log export LOG... --format netcdf|mat|kml|gpx|geojson --out FILE|FOLDER
     imcgen log cat LOG... --out OUT           merge in time order, cut, filter, write LSF
     imcgen log decode [HEX...]                packets from hex arguments, or stdin as a stream
     imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
@@ -22,6 +23,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from imcgen.tools.log import formats as file_formats
 from imcgen.tools.log import reader as lib
 
 
@@ -86,9 +88,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     q = sub.add_parser("export", help="CSV per message, JSON lines, or a Parquet dataset")
     common(q, many=True)
     filters(q)
-    q.add_argument("--format", choices=("csv", "jsonl", "parquet"), default="csv")
     q.add_argument(
-        "--out", "-o", type=Path, help="folder (csv, parquet) or file (jsonl; default stdout)"
+        "--format", choices=("csv", "jsonl", "parquet", *file_formats.FORMATS), default="csv"
+    )
+    q.add_argument(
+        "--out",
+        "-o",
+        type=Path,
+        help="folder (csv, parquet) or file (jsonl; default stdout); netcdf, mat, kml, gpx, "
+        "geojson: a file for one log, a folder (a file per log) for several",
     )
     q.add_argument("--fields", help="comma-separated fields to keep (header columns are kept)")
     q.add_argument("--jobs", "-j", type=int, help="processes for parquet (default: every core)")
@@ -183,6 +191,12 @@ def _export(args: argparse.Namespace) -> int:
     filters = _filters(args)
     progress = lib.Progress("export", total=len(logs))
     status = 0
+    if args.format in file_formats.FORMATS:
+        status = file_formats.export_many(
+            args.format, logs, args.out, args.spec, args.message, filters, progress
+        )
+        progress.done()
+        return status
     if args.format == "parquet":
         if args.out is None:
             return _fail("--out FOLDER is needed for parquet")

@@ -157,3 +157,38 @@ def transforms(pos: Any, rot: Any) -> Any:
     m[:, 3, :3] = pos
     m[:, 3, 3] = 1.0
     return m
+
+
+def geodetic_arrays(p: Any) -> tuple[Any, Any, Any]:
+    """ECEF rows (n, 3) (m) to geodetic arrays (rad, rad, m): ``geodetic`` vectorised,
+    the same fixed-point iteration on the latitude (ten steps: converged to a
+    micrometre)."""
+    np = need_numpy()
+    p = np.asarray(p, dtype=np.float64).reshape(-1, 3)
+    x, y, z = p[:, 0], p[:, 1], p[:, 2]
+    lon = np.arctan2(y, x)
+    r = np.hypot(x, y)
+    lat = np.arctan2(z, r * (1.0 - WGS84_E2))
+    h = np.zeros_like(lat)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(10):
+            s = np.sin(lat)
+            n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * s * s)
+            h = np.where(
+                np.abs(lat) < math.pi / 4,
+                r / np.cos(lat) - n,
+                z / s - n * (1 - WGS84_E2),
+            )
+            lat = np.arctan2(z, r * (1.0 - WGS84_E2 * n / (n + h)))
+    return lat, lon, h
+
+
+def positions_deg(cols: dict[str, Any]) -> tuple[Any, Any, Any]:
+    """Each EstimatedState's own position (``ecef_positions``) as latitude and longitude
+    in degrees (longitude in [-180, 180]) and height above the ellipsoid in metres."""
+    np = need_numpy()
+    if not len(cols["lat"]):
+        empty = np.zeros(0)
+        return empty, empty.copy(), empty.copy()
+    lat, lon, h = geodetic_arrays(ecef_positions(cols))
+    return np.degrees(lat), np.degrees(lon), h
