@@ -102,14 +102,14 @@ def kml_text(data: LogTracks) -> str:
     root = ET.Element(f"{k}kml")
     doc = _sub(root, f"{k}Document")
     _sub(doc, f"{k}name", f"IMC log {data.path.name}")
-    schema = _sub(doc, f"{k}Schema", id="imc_track", name="imc_track")
-    field = _sub(schema, f"{gx}SimpleArrayField", name="depth", type="float")
-    _sub(field, f"{k}displayName", "depth (m)")
     for i, tr in enumerate(data.tracks):
         style = _sub(doc, f"{k}Style", id=f"vehicle{i}")
         line = _sub(style, f"{k}LineStyle")
         _sub(line, f"{k}color", _COLOURS[i % len(_COLOURS)])
         _sub(line, f"{k}width", "2")
+    schema = _sub(doc, f"{k}Schema", id="imc_track", name="imc_track")
+    field = _sub(schema, f"{gx}SimpleArrayField", name="depth", type="float")
+    _sub(field, f"{k}displayName", "depth (m)")
     vehicles = _sub(doc, f"{k}Folder")
     _sub(vehicles, f"{k}name", "Vehicles")
     for i, tr in enumerate(data.tracks):

@@ -402,14 +402,21 @@ def _write(
         count += 1
         return v
 
-    traj = var(
-        "trajectory",
-        str,
-        ("trajectory",),
-        {"cf_role": "trajectory_id", "long_name": "vehicle name (IMC Announce sys_name)"},
+    # the names as a char array (trajectory, name_strlen), as CF's examples write them
+    # (a string variable named like its dimension trips the compliance checker)
+    encoded = [t.name.encode("utf-8") for t in tracks]
+    width = max(1, *(len(b) for b in encoded))
+    ds.createDimension("name_strlen", width)
+    traj = ds.createVariable("trajectory", "S1", ("trajectory", "name_strlen"))
+    traj.setncatts(
+        {
+            "cf_role": "trajectory_id",
+            "long_name": "vehicle name (IMC Announce sys_name)",
+            "_Encoding": "utf-8",
+        }
     )
-    for i, t in enumerate(tracks):
-        traj[i] = t.name
+    traj[:] = np.array([t.name for t in tracks], dtype=str)
+    count += 1
     sysid = var("system_id", "i4", ("trajectory",), {"long_name": "IMC system id (header src)"})
     sysid[:] = np.array([t.src for t in tracks], dtype=np.int32)
     nav: list[tuple[str, dict[str, Any], Any]] = [
