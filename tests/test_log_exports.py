@@ -372,7 +372,9 @@ def test_netcdf_genuine_log(env: dict[str, str], pkg: Any, tmp_path: Path) -> No
 def group_alone(nc: Path, group: str, dest: Path) -> None:
     """A sensor group with the root's trajectory names, as a file of its own."""
     with netCDF4.Dataset(nc) as src, netCDF4.Dataset(dest, "w") as dst:
-        dst.setncatts({k: src.getncattr(k) for k in ("Conventions", "featureType", "title", "history")})
+        dst.setncatts(
+            {k: src.getncattr(k) for k in ("Conventions", "featureType", "title", "history")}
+        )
         g = src[group]
         for d in ("trajectory", "name_strlen"):
             dst.createDimension(d, len(src.dimensions[d]))
@@ -493,7 +495,129 @@ def test_maps_equal_the_netcdf(env: dict[str, str], fleet: Path, fleet_nc: Path)
         xy = np.asarray(line.coords)
         same(i, f["properties"]["timestamps"], xy[:, 1], xy[:, 0])
         assert f["properties"]["times"][0].endswith("Z")
-    west, south, east, north = gj["bbox"]
+    south, east = gj["bbox"][1], gj["bbox"][2]
     assert south == pytest.approx(np.nanmin(nc_lat), abs=1e-12)
     assert east == pytest.approx(np.nanmax(nc_lon), abs=1e-12)
     assert sum(f["properties"]["kind"] == "waypoint" for f in gj["features"]) == 2
+
+
+# -- MATLAB ----------------------------------------------------------------------------------------
+
+
+def check_mat(pkg: Any, log: Path, mat: Path) -> int:
+    """Every message type's columns in the .mat against read_table; how many types."""
+    m = sio.loadmat(mat, simplify_cells=False, squeeze_me=False)
+    reader = pkg.lsf.open(log)
+    reader.load()
+    names = [reader.name_of(i) for i in sorted(reader.stats.counts) if i in reader.decodable]
+    assert sorted(k for k in m if not k.startswith("__") and k != "imc_log") == sorted(names)
+    for name in names:
+        t = pkg.lsf.read_table(reader, name)
+        s = m[name][0, 0]
+        for col in t.names:
+            got = s[col]
+            assert got.shape[0] == len(t), (name, col)
+            want = t[col]
+            values = t.enums.get(col)
+            if values is not None and got.dtype == object:  # an enumeration: its names
+                names_of = [values.get(int(v), str(int(v))) for v in want]
+                assert [str(x[0]) for x in got[:, 0]] == names_of, (name, col)
+            elif want.dtype.kind in "iuf":
+                assert got.dtype == (
+                    want.dtype
+                    if want.dtype.itemsize == 8 and want.dtype.kind in "iu"
+                    else np.float64
+                )
+                assert np.array_equal(got[:, 0].astype(want.dtype), want, equal_nan=True), (
+                    name,
+                    col,
+                )
+            else:
+                for a, b in zip(got[:, 0], want, strict=True):
+                    if isinstance(b, bytes):
+                        assert bytes(a.astype(np.uint8).ravel()) == b, (name, col)
+                    elif isinstance(b, str):
+                        assert (str(a[0]) if a.size else "") == b, (name, col)
+                    elif b is not None and not isinstance(b, list):  # an inline message
+                        assert json.loads(str(a[0]))["abbrev"] == b.ABBREV, (name, col)
+        assert s["src_name"].shape[0] == len(t)
+    return len(names)
+
+
+def test_mat_fleet(env: dict[str, str], pkg: Any, fleet: Path, tmp_path: Path) -> None:
+    out = tmp_path / "fleet.mat"
+    r = run(env, "export", str(fleet), "--format", "mat", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert check_mat(pkg, fleet, out) == 9  # Announce, EntityInfo, 3 CTD, ES, Pressure, 2 plan
+    m = sio.loadmat(out, simplify_cells=True)
+    es = m["EstimatedState"]
+    assert set(es["src_name"]) == set(NAMES.values())
+    t = m["Temperature"]
+    pairs = set(zip(t["src_name"], t["src_ent_name"], strict=True))
+    assert pairs == {("auv-1", "CTD"), ("auv 2", "CTD")}
+    assert m["PlanControlState"]["state"] == "EXECUTING"
+    assert m["PlanSpecification"]["plan_id"] == "survey"
+    assert m["imc_log"]["spec_md5"] == "22407368013bd2a0edb929a3c736d20d"
+
+
+@pytest.mark.slow
+def test_mat_genuine_log(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    out = tmp_path / "rows.mat"
+    r = run(env, "export", str(ROWS), "--format", "mat", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    counts = json.loads((ROWS / "counts.json").read_text())["counts"]
+    assert check_mat(pkg, ROWS, out) == len(counts) == 50
+    m = sio.loadmat(out, simplify_cells=True)
+    gps = m["GpsFix"]
+    assert {"VALID_POS", "VALID_TIME"} <= set(gps["bitfields"]["validity"]["name"])
+    assert len(gps["timestamp"]) == counts["GpsFix"]
+    assert set(gps["type"]) <= {"STANDALONE", "DIFFERENTIAL", "MANUAL_INPUT", "SIMULATION"}
+
+
+# -- a tree of logs, bad input ---------------------------------------------------------------------
+
+
+def test_a_tree_of_logs_one_file_each(env: dict[str, str], tmp_path: Path) -> None:
+    out = tmp_path / "maps"
+    r = run(env, "export", str(LOGS), "--format", "geojson", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    files = sorted(out.iterdir())
+    assert [p.name for p in files] == [
+        "lauv-xplore-1_20261217_082353.geojson",
+        "lauv-xplore-1_20261217_082435_rows.geojson",
+    ]
+    for p, log in zip(files, (IDLE, ROWS), strict=True):
+        features = json.loads(p.read_text())["features"]
+        (track,) = [f for f in features if f["properties"]["kind"] == "track"]
+        n = json.loads((log / "counts.json").read_text())["counts"]["EstimatedState"]
+        assert len(track["geometry"]["coordinates"]) == n
+
+
+def test_bad_input(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    def one_line(r: subprocess.CompletedProcess[str], *words: str) -> None:
+        assert r.returncode == 1
+        lines = r.stderr.strip().splitlines()
+        assert "Traceback" not in r.stderr and len(lines) == 1, r.stderr
+        assert all(w in r.stderr for w in words), r.stderr
+
+    one_line(run(env, "export", str(ROWS), "--format", "netcdf"), "--out")
+    nope = str(tmp_path / "nope")
+    one_line(run(env, "export", nope, "--format", "kml", "-o", "x.kml"), "no such")
+    a_file = tmp_path / "file.nc"
+    a_file.write_text("")
+    one_line(run(env, "export", str(LOGS), "--format", "netcdf", "-o", str(a_file)), "folder")
+    # a log with no EstimatedState: nothing to draw, said so
+    log = tmp_path / "quiet"
+    xml = gzip.decompress((ROWS / "IMC.xml.gz").read_bytes())
+    with pkg.lsf.LogWriter(log, folder=True, spec=xml) as w:
+        w.write(pkg.module.Temperature(value=1.0, timestamp=T0, src=1))
+    for fmt in ("netcdf", "gpx"):
+        r = run(env, "export", str(log), "--format", fmt, "-o", str(tmp_path / "q"))
+        one_line(r, "EstimatedState")
+    # a window with nothing in it: no file, no temporary file left
+    dest = tmp_path / "w.nc"
+    r = run(
+        env, "export", str(ROWS), "--format", "netcdf", "--from", "1", "--to", "2", "-o", str(dest)
+    )
+    one_line(r, "EstimatedState")
+    assert not dest.exists() and not list(tmp_path.glob(".*tmp"))

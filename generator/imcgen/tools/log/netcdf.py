@@ -206,9 +206,9 @@ def read_series(
             continue
         src = np.asarray(table["src"])
         ent = np.asarray(table["src_ent"])
-        for s, e in sorted(set(zip(src.tolist(), ent.tolist(), strict=True))):
-            keep = (src == s) & (ent == e)
-            label = log.entities.get((s, e), f"entity {e}")
+        for s, ent_id in sorted(set(zip(src.tolist(), ent.tolist(), strict=True))):
+            keep = (src == s) & (ent == ent_id)
+            label = log.entities.get((s, ent_id), f"entity {ent_id}")
             t = np.asarray(table["timestamp"][keep], dtype=np.float64)
             order = np.argsort(t, kind="stable")
             for f in m.fields:
@@ -305,9 +305,7 @@ def _attrs(spec_msg: Any, f: Any, label: str, log: LogTracks) -> dict[str, Any]:
         a["units"] = UNITS[f.unit]
     else:
         a["units"] = "1"
-    if f.unit and f.unit not in UNITS:
-        a["imc_unit"] = f.unit
-    elif std is not None and f.unit and UNITS.get(f.unit) != std[1]:
+    if f.unit and UNITS.get(f.unit) != a["units"]:
         a["imc_unit"] = f.unit
     a["imc_message"] = spec_msg.abbrev
     a["imc_field"] = f.abbrev
