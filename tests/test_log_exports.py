@@ -511,6 +511,7 @@ def check_mat(pkg: Any, log: Path, mat: Path) -> int:
     reader.load()
     names = [reader.name_of(i) for i in sorted(reader.stats.counts) if i in reader.decodable]
     assert sorted(k for k in m if not k.startswith("__") and k != "imc_log") == sorted(names)
+    enums = 0
     for name in names:
         t = pkg.lsf.read_table(reader, name)
         s = m[name][0, 0]
@@ -519,9 +520,10 @@ def check_mat(pkg: Any, log: Path, mat: Path) -> int:
             assert got.shape[0] == len(t), (name, col)
             want = t[col]
             values = t.enums.get(col)
-            if values is not None and got.dtype == object:  # an enumeration: its names
+            if values is not None and got.dtype.kind == "U":  # an enumeration: its names
                 names_of = [values.get(int(v), str(int(v))) for v in want]
-                assert [str(x[0]) for x in got[:, 0]] == names_of, (name, col)
+                assert [x.rstrip(" ") for x in got] == names_of, (name, col)
+                enums += 1
             elif want.dtype.kind in "iuf":
                 assert got.dtype == (
                     want.dtype
@@ -541,6 +543,7 @@ def check_mat(pkg: Any, log: Path, mat: Path) -> int:
                     elif b is not None and not isinstance(b, list):  # an inline message
                         assert json.loads(str(a[0]))["abbrev"] == b.ABBREV, (name, col)
         assert s["src_name"].shape[0] == len(t)
+    assert enums > 0
     return len(names)
 
 
@@ -551,9 +554,12 @@ def test_mat_fleet(env: dict[str, str], pkg: Any, fleet: Path, tmp_path: Path) -
     assert check_mat(pkg, fleet, out) == 9  # Announce, EntityInfo, 3 CTD, ES, Pressure, 2 plan
     m = sio.loadmat(out, simplify_cells=True)
     es = m["EstimatedState"]
-    assert set(es["src_name"]) == set(NAMES.values())
+    assert {v.rstrip(" ") for v in es["src_name"]} == set(NAMES.values())
     t = m["Temperature"]
-    pairs = set(zip(t["src_name"], t["src_ent_name"], strict=True))
+    pairs = {
+        (a.rstrip(" "), b.rstrip(" "))
+        for a, b in zip(t["src_name"], t["src_ent_name"], strict=True)
+    }
     assert pairs == {("auv-1", "CTD"), ("auv 2", "CTD")}
     assert m["PlanControlState"]["state"] == "EXECUTING"
     assert m["PlanSpecification"]["plan_id"] == "survey"
@@ -571,7 +577,8 @@ def test_mat_genuine_log(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     gps = m["GpsFix"]
     assert {"VALID_POS", "VALID_TIME"} <= set(gps["bitfields"]["validity"]["name"])
     assert len(gps["timestamp"]) == counts["GpsFix"]
-    assert set(gps["type"]) <= {"STANDALONE", "DIFFERENTIAL", "MANUAL_INPUT", "SIMULATION"}
+    kinds = {v.rstrip(" ") for v in gps["type"]}
+    assert kinds <= {"STANDALONE", "DIFFERENTIAL", "MANUAL_INPUT", "SIMULATION"}
 
 
 # -- a tree of logs, bad input ---------------------------------------------------------------------

@@ -4,11 +4,13 @@ The layout of Neptus's MatExporter: one struct per message type, named by the
 message's abbrev, whose fields are columns, one row per message, in the log's order:
 
 - ``timestamp`` (double, s since the epoch), ``src``, ``src_ent``, ``dst``, ``dst_ent``
-  (double), and ``src_name`` / ``src_ent_name`` (cell arrays of char: the Announce
-  name of the system and the EntityInfo label of the entity, '' where the log has none);
+  (double), and ``src_name`` / ``src_ent_name`` (char matrices, a row a message padded
+  with blanks, as ``cellstr`` takes them: the Announce
+  name of the system and the EntityInfo label of the entity, blank where the log has
+  none);
 - one column per IMC field, named by its abbrev: numbers as double (int64 and
   uint64 fields keep their own class: a double would round them); enumerations as
-  their value names (a cell array of char; a value the spec does not name as its
+  their value names (a char matrix likewise; a value the spec does not name as its
   number); bitfields as their values (double) with the names of their bits in
   ``<Message>.bitfields.<field>`` (``value``, ``name``: one row per bit); plaintext as char; rawdata
   as uint8 row vectors; inline messages and message-lists as their canonical JSON text.
@@ -51,6 +53,12 @@ def cellstr(np: Any, values: Any) -> Any:
     return out
 
 
+def charmat(np: Any, values: Any) -> Any:
+    """A char matrix, one row a value, padded with blanks (MATLAB's ``cellstr`` strips
+    them): one array where a cell array would cost a matrix header a row."""
+    return np.array([str(v) for v in values], dtype=str)
+
+
 def _bytes_of(np: Any, v: Any) -> int:
     if isinstance(v, dict):
         return sum(_bytes_of(np, x) for x in v.values())
@@ -73,8 +81,8 @@ def message_struct(
         s[k] = np.asarray(table[k], dtype=np.float64).reshape(-1, 1)
     src = np.asarray(table["src"]).tolist()
     ent = np.asarray(table["src_ent"]).tolist()
-    s["src_name"] = cellstr(np, [systems.get(a, "") for a in src])
-    s["src_ent_name"] = cellstr(
+    s["src_name"] = charmat(np, [systems.get(a, "") for a in src])
+    s["src_ent_name"] = charmat(
         np, [entities.get((a, b), "") for a, b in zip(src, ent, strict=True)]
     )
     bits: dict[str, Any] = {}
@@ -85,7 +93,7 @@ def message_struct(
         kind = spec_fields.get(name)
         if name in table.enums and kind == "enum":
             names = table.enums[name]
-            s[name] = cellstr(np, [names.get(int(v), str(int(v))) for v in col])
+            s[name] = charmat(np, [names.get(int(v), str(int(v))) for v in col])
         elif getattr(col, "dtype", None) is not None and col.dtype.kind in "iuf":
             if col.dtype.kind in "iu" and col.dtype.itemsize == 8:
                 s[name] = np.asarray(col).reshape(-1, 1)

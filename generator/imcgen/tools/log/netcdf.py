@@ -216,12 +216,16 @@ def read_series(
                 pieces.setdefault((s, label), []).append((m.abbrev, f.abbrev, t[order], col))
     out: dict[str, list[Series]] = {}
     for (s, label), cols in sorted(pieces.items(), key=lambda kv: (kv[0][1], kv[0][0])):
-        # the axis: every (time, repeat) any message of the sensor has
-        keys: set[tuple[float, int]] = set()
-        for _, _, t, _ in cols:
-            keys.update(zip(t.tolist(), _keys(np, t).tolist(), strict=True))
-        ordered = sorted(keys)
-        axis_t = np.array([k[0] for k in ordered], dtype=np.float64)
+        # the axis: every (time, repeat) any message of the sensor has, in order; at
+        # each time the repeats are 0..k-1, so a sample's place is its time's first
+        # place plus its repeat
+        keys = np.rec.fromarrays(
+            [
+                np.concatenate([t for _, _, t, _ in cols]),
+                np.concatenate([_keys(np, t) for _, _, t, _ in cols]),
+            ]
+        )
+        axis_t = np.asarray(np.unique(keys)["f0"], dtype=np.float64)
         series = Series(s, label, axis_t)
         for msg, fname, t, col in cols:
             pos = np.searchsorted(axis_t, t, side="left") + _keys(np, t)
