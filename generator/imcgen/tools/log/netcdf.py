@@ -339,12 +339,16 @@ def export_netcdf(
             f"{log}: no EstimatedState{' in the filtered window' if filters else ''}: "
             "no trajectory to write"
         )
-    by_src = {t.src: t for t in data.tracks}
-    dropped = [label for label, ss in sensors.items() if not all(s.src in by_src for s in ss)]
-    for label in dropped:
-        info.warnings.append(f"{log}: {label}: from a system with no EstimatedState, left out")
-        sensors = {k: [s for s in v if s.src in by_src] for k, v in sensors.items()}
-    sensors = {k: v for k, v in sensors.items() if v}
+    have = {t.src for t in data.tracks}
+    for label, series in list(sensors.items()):
+        for s in series:
+            if s.src not in have:
+                info.warnings.append(
+                    f"{log}: {label} of 0x{s.src:04X}: a system with no EstimatedState, left out"
+                )
+        sensors[label] = [s for s in series if s.src in have]
+        if not sensors[label]:
+            del sensors[label]
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.tmp")
     try:
@@ -525,8 +529,13 @@ def _write(
         for i, t in enumerate(tracks):
             v[i, : len(t)] = np.asarray(get(t), dtype=np.float64)
     spec_msgs = {m.abbrev: m for m in msgs}
+    suffixes: set[str] = set()
     for label, series in sensors.items():
-        suffix = var_name(label)
+        suffix = base_suffix = var_name(label)
+        n_same = 2
+        while suffix in suffixes:  # two labels that make the same name
+            suffix, n_same = f"{base_suffix}_{n_same}", n_same + 1
+        suffixes.add(suffix)
         on = _on_track(np, series, {t.src: t for t in tracks})
         if on:
             where_ds, dim, scoords = ds, "obs", coords

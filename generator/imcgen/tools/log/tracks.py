@@ -152,8 +152,14 @@ def _as_set(v: Any) -> set[int]:
 def iso(t: float) -> str:
     """An epoch time as ISO 8601 UTC, to the microsecond."""
     import datetime
+    import math
 
-    d = datetime.datetime.fromtimestamp(t, tz=datetime.UTC)
+    if not math.isfinite(t):
+        return ""
+    try:
+        d = datetime.datetime.fromtimestamp(t, tz=datetime.UTC)
+    except (OverflowError, OSError, ValueError):
+        return ""
     return d.strftime("%Y-%m-%dT%H:%M:%S.%fZ")
 
 
