@@ -470,6 +470,9 @@ def test_maps_equal_the_netcdf(env: dict[str, str], fleet: Path, fleet_nc: Path)
         t = [it.when.dt.timestamp() for it in items]
         same(i, t, [it.coord.y for it in items], [it.coord.x for it in items], 1e-6)
         assert np.array_equal([-it.coord.z for it in items], nc_depth[i, : lengths[i]])
+        yaw = np.mod(ds["yaw"].values[i, : lengths[i]], 360.0)
+        assert np.array_equal([it.angle.heading for it in items], yaw)
+        assert np.array_equal([it.angle.roll for it in items], ds["roll"].values[i, : lengths[i]])
     assert [f.name for f in plans.features] == ["survey (auv-1)"]
     pts = [p.geometry for p in plans.features[0].features]
     assert [(round(p.y, 9), round(p.x, 9)) for p in pts] == [(41.181, -8.701), (41.182, -8.702)]
@@ -628,3 +631,30 @@ def test_bad_input(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     )
     one_line(r, "EstimatedState")
     assert not dest.exists() and not list(tmp_path.glob(".*tmp"))
+
+
+def test_filters_and_the_v5_limit(
+    env: dict[str, str], pkg: Any, fleet: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """--src keeps one vehicle (and its plans); a struct over what MATLAB's v5 holds is an
+    error that says how to cut the log, and leaves no file."""
+    out = tmp_path / "auv2.nc"
+    r = run(env, "export", str(fleet), "--format", "netcdf", "--src", "0x11", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    ds = xr.open_dataset(out, decode_times=False)
+    assert list(ds["trajectory"].values) == ["auv 2"]
+    ctd = xr.open_dataset(out, group="sensors/CTD", decode_times=False)
+    assert ctd["Temperature"].shape == (1, 100) and "Salinity" not in ctd
+    gj = tmp_path / "auv1.geojson"
+    r = run(env, "export", str(fleet), "--format", "geojson", "--src", "16", "-o", str(gj))
+    assert r.returncode == 0, r.stderr
+    kinds = [f["properties"]["kind"] for f in json.loads(gj.read_text())["features"]]
+    assert kinds == ["track", "waypoint", "waypoint"]
+    from imcgen.tools.log import matlab
+    from imcgen.tools.log import reader as lib
+
+    monkeypatch.setenv("XDG_CACHE_HOME", env["XDG_CACHE_HOME"])
+    monkeypatch.setattr(matlab, "V5_LIMIT", 10_000)
+    with pytest.raises(lib.LogCommandError, match="more than a MATLAB v5 variable holds"):
+        matlab.export_mat(fleet, tmp_path / "big.mat")
+    assert not list(tmp_path.glob("*.mat")) and not list(tmp_path.glob(".*"))

@@ -1,8 +1,8 @@
 """A log's tracks for maps: ``imcgen log export --format kml|gpx|geojson``.
 
 - **KML** (Google Earth, QGIS): a ``Placemark`` per vehicle holding a ``gx:Track``
-  (a ``when`` and a ``gx:coord`` per EstimatedState, so Google Earth's time slider plays
-  it), its depth per sample as ``gx:SimpleArrayData`` (schema ``imc_track``), and a
+  (a ``when``, a ``gx:coord`` and a ``gx:angles`` (heading, tilt, roll: yaw, pitch and
+  roll in degrees) per EstimatedState, so Google Earth's time slider plays it), its depth per sample as ``gx:SimpleArrayData`` (schema ``imc_track``), and a
   folder per executed plan with a ``Point`` placemark per waypoint, in maneuver order.
 - **GPX 1.1**: a ``trk`` per vehicle, one ``trkseg`` of ``trkpt`` (``time`` to the
   microsecond; depth, speed and course in Garmin's ``TrackPointExtension`` v2, the
@@ -125,6 +125,10 @@ def kml_text(data: LogTracks) -> str:
             _sub(track, f"{k}when", iso(when))
         for a, b, d in zip(lon.tolist(), lat.tolist(), dep.tolist(), strict=True):
             _sub(track, f"{gx}coord", f"{_f(a)} {_f(b)} {_f(-d)}")
+        heading = np.mod(tr.degrees("psi")[ok], 360.0)
+        angles = (heading, tr.degrees("theta")[ok], tr.degrees("phi")[ok])
+        for h, p, r in zip(*(a.tolist() for a in angles), strict=True):
+            _sub(track, f"{gx}angles", f"{_f(h)} {_f(p)} {_f(r)}")
         ext = _sub(track, f"{k}ExtendedData")
         sd = _sub(ext, f"{k}SchemaData", schemaUrl="#imc_track")
         arr = _sub(sd, f"{gx}SimpleArrayData", name="depth")
