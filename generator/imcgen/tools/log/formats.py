@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 from imcgen.tools.log import reader as lib
-from imcgen.tools.log.tracks import out_path
 
 #: format -> the file suffix
 FORMATS = {
@@ -92,3 +91,18 @@ def export_many(
         if progress is not None:
             progress.update(n)
     return status
+
+
+def out_path(out: Path, log: Path, n_logs: int, suffix: str) -> Path:
+    """Where one log's file goes: ``out`` itself for one log, else
+    ``out/<system>_<date>_<time>.<suffix>`` (the folder ``export --format csv`` uses)."""
+    if n_logs == 1:
+        if out.is_dir():
+            return out / f"{log_name(log)}{suffix}"
+        return out
+    return out / f"{log_name(log)}{suffix}"
+
+
+def log_name(path: Path) -> str:
+    base = path if path.is_dir() else path.parent
+    return "_".join(base.parts[-3:]) or "log"

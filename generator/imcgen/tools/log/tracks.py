@@ -161,18 +161,3 @@ def iso(t: float) -> str:
     except (OverflowError, OSError, ValueError):
         return ""
     return d.strftime("%Y-%m-%dT%H:%M:%S.%fZ")
-
-
-def out_path(out: Path, log: Path, n_logs: int, suffix: str) -> Path:
-    """Where one log's file goes: ``out`` itself for one log, else
-    ``out/<system>_<date>_<time>.<suffix>`` (the folder ``export --format csv`` uses)."""
-    if n_logs == 1:
-        if out.is_dir():
-            return out / f"{log_name(log)}{suffix}"
-        return out
-    return out / f"{log_name(log)}{suffix}"
-
-
-def log_name(path: Path) -> str:
-    base = path if path.is_dir() else path.parent
-    return "_".join(base.parts[-3:]) or "log"
