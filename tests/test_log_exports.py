@@ -329,17 +329,24 @@ def check_nav(ds: Any, want: dict[int, dict[str, Any]], names: dict[int, str]) -
 
 
 @pytest.mark.slow
-def test_netcdf_genuine_log(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
-    out = tmp_path / "rows.nc"
-    r = run(env, "export", str(ROWS), "--format", "netcdf", "-o", str(out))
+def test_netcdf_genuine_logs(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
+    """Both genuine logs, as a tree: a file each, each CF 1.8 without a remark."""
+    r = run(env, "export", str(LOGS), "--format", "netcdf", "-o", str(tmp_path))
     assert r.returncode == 0, r.stderr
-    assert_cf_clean(out)
+    idle = tmp_path / "lauv-xplore-1_20261217_082353.nc"
+    out = tmp_path / "lauv-xplore-1_20261217_082435_rows.nc"
+    assert sorted(tmp_path.glob("*.nc")) == [idle, out]
+    for f in (idle, out):
+        assert_cf_clean(f)
+    check_nav(xr.open_dataset(idle, decode_times=False), nav(pkg, IDLE), {0x1E: "lauv-xplore-1"})
     ds = xr.open_dataset(out, decode_times=False)
+    assert ds.attrs["imc_spec_name"] == "IMC"
     assert ds.attrs["featureType"] == "trajectory" and ds.attrs["Conventions"] == "CF-1.8"
     assert ds.attrs["imc_spec_md5"] == "22407368013bd2a0edb929a3c736d20d"
     assert ds.attrs["imc_spec_version"] == "5.4.31"
     assert ds.attrs["vehicles"] == "lauv-xplore-1"
-    assert "export" in ds.attrs["history"] and str(ROWS) in ds.attrs["history"]
+    assert "imcgen log export" in ds.attrs["history"] and str(LOGS) in ds.attrs["history"]
+    assert ds.attrs["source"] == f"LSF log {ROWS}"
     want = nav(pkg, ROWS)
     counts = json.loads((ROWS / "counts.json").read_text())["counts"]
     assert len(want[0x1E]["timestamp"]) == counts["EstimatedState"] == 1451

@@ -332,6 +332,11 @@ def export_netcdf(
     data = read_tracks(log, spec, filters)
     model = _spec_model(data)
     msgs = science_messages(data, model, messages) if model is not None else []
+    if model is None:
+        data.warnings.append(
+            f"{log}: no spec (IMC.xml) to tell sensor messages by: only the navigation "
+            "written (pass --spec)"
+        )
     sensors = read_series(data, msgs, filters)
     info = NetcdfInfo(out, len(data.tracks), sum(len(t) for t in data.tracks), 0, data.warnings)
     if not data.tracks:
@@ -664,7 +669,8 @@ def _globals(ds: Any, np: Any, data: LogTracks, model: Any, command: str) -> Non
         "geospatial_vertical_positive": "down",
     }
     if model is not None:
-        a["imc_spec_name"] = model.long_name or model.name
+        a["imc_spec_name"] = model.name
+        a["imc_spec_long_name"] = model.long_name
         a["imc_spec_version"] = model.version
         a["imc_spec_md5"] = model.md5
     elif ls is not None:
