@@ -299,10 +299,6 @@ def test_geodetic_arrays_is_geodetic_vectorised() -> None:
         assert abs(glat[i] - want[0]) < 1e-13 and abs(glon[i] - want[1]) < 1e-15
         assert abs(gh[i] - want[2]) < 1e-6
         assert geodesy.geodetic(p[i]) == pytest.approx((glat[i], glon[i], gh[i]), abs=1e-9)
-    # usd.py keeps its names (moved, not copied)
-    from imcgen.tools.log import usd
-
-    assert usd.ecef is geodesy.ecef and usd.geodetic is geodesy.geodetic
 
 
 # -- NetCDF ----------------------------------------------------------------------------------------

@@ -95,7 +95,7 @@ def _valid(np: Any, tr: Track) -> Any:
 
 
 def kml_text(data: LogTracks) -> str:
-    np = geodesy._np()
+    np = geodesy.need_numpy()
     k, gx = f"{{{KML_NS}}}", f"{{{GX_NS}}}"
     ET.register_namespace("", KML_NS)
     ET.register_namespace("gx", GX_NS)
@@ -161,7 +161,7 @@ def _deg(rad: float) -> float:
 
 
 def gpx_text(data: LogTracks) -> str:
-    np = geodesy._np()
+    np = geodesy.need_numpy()
     g, x = f"{{{GPX_NS}}}", f"{{{TPX_NS}}}"
     ET.register_namespace("", GPX_NS)
     ET.register_namespace("gpxtpx", TPX_NS)
@@ -207,7 +207,7 @@ def gpx_text(data: LogTracks) -> str:
 
 
 def geojson(data: LogTracks) -> dict[str, Any]:
-    np = geodesy._np()
+    np = geodesy.need_numpy()
     features: list[dict[str, Any]] = []
     for tr in data.tracks:
         ok = _valid(np, tr)

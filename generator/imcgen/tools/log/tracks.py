@@ -15,9 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from imcgen.tools.log import geodesy
+from imcgen.tools.log import geodesy, mission
 from imcgen.tools.log import reader as lib
-from imcgen.tools.log import mission
 
 #: the EstimatedState fields a track reads
 FIELDS = mission.FIELDS
