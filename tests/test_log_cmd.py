@@ -63,13 +63,13 @@ def test_info_and_the_cache(env: dict[str, str]) -> None:
     )
     assert len(found) == 1, found
     cache = found[0]
-    assert (cache / "python" / "imc" / "lsf.py").is_file()
-    stamp = (cache / "python" / "imc" / "lsf.py").stat().st_mtime_ns
+    assert (cache / "python" / "imc" / "lsf" / "__init__.py").is_file()
+    stamp = (cache / "python" / "imc" / "lsf" / "__init__.py").stat().st_mtime_ns
     text = log(env, "info", str(IDLE))
     assert text.returncode == 0
     assert b"lauv-xplore-1/3    Attitude" in text.stdout
     assert b"packets  43,561" in text.stdout
-    assert (cache / "python" / "imc" / "lsf.py").stat().st_mtime_ns == stamp
+    assert (cache / "python" / "imc" / "lsf" / "__init__.py").stat().st_mtime_ns == stamp
 
 
 def test_dump(env: dict[str, str]) -> None:

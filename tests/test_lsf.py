@@ -18,7 +18,9 @@ import io
 import itertools
 import json
 import random
+import shutil
 import struct
+import sys
 import tempfile
 import warnings
 import zlib
@@ -27,7 +29,7 @@ from types import ModuleType
 from typing import Any
 
 import pytest
-from conftest import IMC_5_4_30, IMC_5_4_31, ROOT, SHARED
+from conftest import EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, SHARED
 from imcgen.codegen.generate import generate
 from imcgen.spec import load
 from imcgen.spec.fingerprint import message_fingerprints
@@ -140,16 +142,25 @@ def test_genuine_log_decodes_and_tables_agree(
     )
 
 
-def test_fingerprints_match_imcgen(lsf: ModuleType) -> None:
-    """The package computes a log spec's wire fingerprints without imcgen, the same."""
-    for path in (IMC_5_4_30, IMC_5_4_31, LOG_FOLDERS[0] / "IMC.xml.gz"):
-        mine = lsf.LogSpec.load(path)
-        data = path.read_bytes()
-        if path.suffix == ".gz":
-            tmp = Path(tempfile.mkdtemp()) / "IMC.xml"
-            tmp.write_bytes(gzip.decompress(data))
-            path = tmp
-        assert mine.fingerprints == message_fingerprints(load(path))
+@pytest.mark.parametrize(
+    "path",
+    [IMC_5_4_30, IMC_5_4_31, PROJECT_SPEC, EDGE_SPEC, LOG_FOLDERS[0] / "IMC.xml.gz"],
+    ids=["lsts30", "lsts31", "project", "edge", "log"],
+)
+def test_fingerprints_match_imcgen(lsf: ModuleType, path: Path) -> None:
+    """The package computes a log spec's wire fingerprints without imcgen (its own copy
+    of imcgen.spec.fingerprint's computation, as the runtime cannot import the
+    generator), the same for every message."""
+    mine = lsf.LogSpec.load(path)
+    data = path.read_bytes()
+    if path.suffix == ".gz":
+        tmp = Path(tempfile.mkdtemp()) / "IMC.xml"
+        tmp.write_bytes(gzip.decompress(data))
+        path = tmp
+    spec = load(path)
+    theirs = message_fingerprints(spec)
+    assert sorted(theirs) == sorted(m.id for m in spec.messages)
+    assert mine.fingerprints == theirs
 
 
 # -- logs made here --------------------------------------------------------------------------------
@@ -217,14 +228,14 @@ def test_damaged_logs_as_the_framer_reads_them(
     data = _damaged(imc, seed)
     want = _framer_view(imc, data)
     assert want[1], "the damage made no skipped range"
-    monkeypatch.setattr(lsf, "BLOCK_SIZE", block)
-    monkeypatch.setattr(lsf, "_READ_SIZE", 1000)
+    monkeypatch.setattr(lsf.reader, "BLOCK_SIZE", block)
+    monkeypatch.setattr(lsf.decompress, "_READ_SIZE", 1000)
     for use_numpy in (True, False):
         assert _reader_view(lsf, data, use_numpy=use_numpy) == want
     # CRCs checked by XOR groups only (not by spans of little-endian packets)
-    monkeypatch.setattr(lsf, "_USE_SPANS", False)
+    monkeypatch.setattr(lsf.crc, "_USE_SPANS", False)
     assert _reader_view(lsf, data) == want
-    monkeypatch.setattr(lsf, "_USE_SPANS", True)
+    monkeypatch.setattr(lsf.crc, "_USE_SPANS", True)
     # and from a file, gzipped in several members (blocks are then cut by the chunks)
     assert _reader_view(lsf, data) == want
 
@@ -427,25 +438,36 @@ def test_unknown_ids_are_raw_and_counted(lsf: ModuleType, imc: ModuleType) -> No
     assert log.stats.counts[4000] == 2
 
 
-def test_native_implementation_reads_the_same(tmp_path: Path) -> None:
-    """imc.lsf is one module for both implementations: with the compiled imc._native
-    (the installed build of spec/IMC.xml) it reads what the pure one reads."""
-    import shutil
+@pytest.fixture(scope="module")
+def project_build() -> Path:
+    """The folder holding the package of spec/IMC.xml with its compiled module, built
+    from this tree by conformance/backends' python-native plug-in (as
+    tests/test_python_native.py builds it, into the conformance testee's cache)."""
+    from test_python_native import PLUGIN
 
-    try:
-        installed = importlib.import_module("imc")
-    except ImportError:
-        pytest.skip("no imc package installed (scripts/setup installs it)")
-    natives = sorted(Path(installed.__file__).parent.glob("_native*.so"))
-    if not natives:
-        pytest.skip("the installed imc has no compiled module")
-    folder = tmp_path / "pkg"
-    shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
-    shutil.copy(natives[0], folder / "imc" / natives[0].name)
-    native = _load(folder, "imc_lsf_native")
-    if native.IMPLEMENTATION != "native":
-        pytest.skip("the installed compiled module is of another spec")
-    pure = _load(_pure_copy(tmp_path), "imc_lsf_pure_project")
+    spec = PROJECT_SPEC.resolve()
+    return Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: print(m, file=sys.stderr)))
+
+
+def _package_copy(build: Path, folder: Path, native: bool) -> Path:
+    """A copy of the built package in folder/imc, with its compiled module or without
+    it (a copy of the library is a library of its own: loaded under another package
+    name, it is initialised anew)."""
+    shutil.copytree(
+        build / "imc",
+        folder / "imc",
+        ignore=None if native else shutil.ignore_patterns("_native*.so", "_native*.pyd"),
+    )
+    return folder
+
+
+def test_native_implementation_reads_the_same(project_build: Path, tmp_path: Path) -> None:
+    """imc.lsf is one package for both implementations: with the compiled imc._native
+    (of spec/IMC.xml, built from this tree) it reads what the pure one reads."""
+    assert sorted((project_build / "imc").glob("_native*.so")), "the build has no module"
+    native = _load(_package_copy(project_build, tmp_path / "native", True), "imc_lsf_native")
+    assert native.IMPLEMENTATION == "native"
+    pure = _load(_package_copy(project_build, tmp_path / "pure", False), "imc_lsf_pure_project")
     assert pure.IMPLEMENTATION == "pure"
     msgs = [
         native.TrexCommand(command=1, goal_id=f"g{i}", goal_xml="<x/>" * (i % 5), timestamp=i)
@@ -470,14 +492,6 @@ def test_native_implementation_reads_the_same(tmp_path: Path) -> None:
         assert list(tn[k]) == list(tp[k]), k
 
 
-def _pure_copy(tmp_path: Path) -> Path:
-    import shutil
-
-    folder = tmp_path / "purepkg"
-    shutil.copytree(ROOT / "generated" / "python" / "imc", folder / "imc")
-    return folder
-
-
 def test_table_over_several_blocks(
     lsf: ModuleType, imc: ModuleType, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -485,10 +499,10 @@ def test_table_over_several_blocks(
     msgs = [imc.EstimatedState(x=float(i), timestamp=i) for i in range(3000)]
     data = b"".join(imc.encode(m) for m in msgs)
     whole = _quiet(lsf.read_table, data, "EstimatedState", ["x"])
-    monkeypatch.setattr(lsf, "BLOCK_SIZE", 10_000)
+    monkeypatch.setattr(lsf.reader, "BLOCK_SIZE", 10_000)
     path = Path(tempfile.mkdtemp()) / "Data.lsf"
     path.write_bytes(data)
-    monkeypatch.setattr(lsf, "_READ_SIZE", 1000)
+    monkeypatch.setattr(lsf.decompress, "_READ_SIZE", 1000)
     parts = _quiet(lsf.read_table, path, "EstimatedState", ["x"])
     assert parts["x"].tolist() == whole["x"].tolist() == [float(i) for i in range(3000)]
     assert (
@@ -538,7 +552,7 @@ def test_another_sync_number(imc55: ModuleType, monkeypatch: pytest.MonkeyPatch)
 
     assert _reader_view(lsf55, data, use_numpy=False) == want  # the framer's path
     with monkeypatch.context() as m:
-        m.setattr(lsf55, "Framer", no_framer)
+        m.setattr(lsf55.scan, "Framer", no_framer)
         assert _reader_view(lsf55, data) == want
         table = lsf55.read_table(lsf55.open(data), "EstimatedState")
         assert len(table) == sum(isinstance(x, imc55.EstimatedState) for x in msgs)

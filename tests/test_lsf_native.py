@@ -46,7 +46,7 @@ def imc() -> ModuleType:
 @pytest.fixture(scope="module")
 def lsf(imc: ModuleType) -> ModuleType:
     mod = importlib.import_module(f"{NAME}.lsf")
-    assert mod._native_records() is not None
+    assert mod.tables._native_records() is not None
     return mod
 
 
@@ -60,12 +60,12 @@ def _both(lsf: ModuleType, source: Any, message: str, **kw: Any) -> tuple[Any, A
         a = lsf.open(source, verify_crc=verify, **opts)
         ta = a.table(message, **kw)
         b = lsf.open(source, verify_crc=verify, **opts)
-        real = lsf._native_records
-        lsf._native_records = lambda: None
+        real = lsf.tables._native_records
+        lsf.tables._native_records = lambda: None
         try:
             tb = b.table(message, **kw)
         finally:
-            lsf._native_records = real
+            lsf.tables._native_records = real
     return ta, a, tb, b
 
 
@@ -86,7 +86,7 @@ def test_genuine_tables_equal_the_pure_ones(lsf: ModuleType, folder: Path, store
         folder if stored == "folder" else gzip.decompress((folder / "Data.lsf.gz").read_bytes())
     )
     calls = []
-    original = lsf._native_records
+    original = lsf.tables._native_records
     real = original()
 
     def spy(*args: Any) -> Any:
@@ -97,11 +97,11 @@ def test_genuine_tables_equal_the_pure_ones(lsf: ModuleType, folder: Path, store
     for message in ("EstimatedState", "Acceleration", "Heartbeat", "GpsFix", "Rpm"):
         cls = lsf._BY_ABBREV[message]
         assert cls.FIXED_SIZE is not None, message
-        lsf._native_records = lambda: spy
+        lsf.tables._native_records = lambda: spy
         try:
             ta, a, tb, b = _both(lsf, source, message, spec=spec)
         finally:
-            lsf._native_records = original
+            lsf.tables._native_records = original
         _equal(ta, tb)
         assert len(ta) == counts["counts"].get(message, 0)
         assert a.stats == b.stats
@@ -195,14 +195,14 @@ def test_damaged_gzip_falls_back_to_the_pure_words(
 def _spied(lsf: ModuleType, monkeypatch: pytest.MonkeyPatch) -> list[Any]:
     """What each call of the native row gatherer gives, from now on."""
     calls: list[Any] = []
-    real = lsf._native_records()
+    real = lsf.tables._native_records()
 
     def spy(*args: Any) -> Any:
         got = real(*args)
         calls.append(got)
         return got
 
-    monkeypatch.setattr(lsf, "_native_records", lambda: spy)
+    monkeypatch.setattr(lsf.tables, "_native_records", lambda: spy)
     return calls
 
 

@@ -37,6 +37,7 @@ from imcgen.codegen.naming import (
     py_struct,
 )
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
+from imcgen.resources import runtime_root
 from imcgen.spec.model import Enumeration
 
 NAME = "python"
@@ -535,7 +536,12 @@ TEMPLATES = {
 #: the hand-written runtime modules copied into imc/_pure/
 RUNTIME_FILES = ("runtime.py", "framer.py")
 #: the modules over the package's public API, for both implementations, copied into imc/
-PACKAGE_MODULES = ("lsf.py", "net.py")
+#: (the packages imc.lsf and imc.net, each module of their folder in runtime/python/)
+PACKAGE_MODULES = tuple(
+    f"{package}/{path.name}"
+    for package in ("lsf", "net")
+    for path in sorted((runtime_root("python") / package).glob("*.py"))
+)
 _NOTE = "Copied from {path} by imcgen: do not edit here, edit that file."
 
 
