@@ -62,7 +62,8 @@ def rustfmt_check(paths: list[Path]) -> None:
 @pytest.mark.parametrize("spec", SPECS, ids=IDS)
 def test_rust_output_is_rustfmt_clean(spec: Path, tmp_path: Path) -> None:
     paths = write_rust(spec, tmp_path)
-    # every crate file is there: lib, messages, runtime, roundtrip test, pyo3 sources
+    # every crate file is there: lib, messages, runtime (and the pyo3 runtime's
+    # modules), roundtrip test, pyo3 sources
     names = {p.name for p in paths}
     assert {
         "lib.rs",
@@ -71,6 +72,8 @@ def test_rust_output_is_rustfmt_clean(spec: Path, tmp_path: Path) -> None:
         "enums.rs",
         "roundtrip.rs",
         "runtime.rs",
+        "packet.rs",
+        "writers.rs",
     } <= names
     rustfmt_check(paths)
 
@@ -107,9 +110,9 @@ def test_longer_names_stay_rustfmt_clean(k: int, tmp_path: Path) -> None:
 @needs_rustfmt
 def test_runtime_sources_are_rustfmt_clean() -> None:
     """The hand-written runtime is copied verbatim, so it is kept formatted."""
-    sources = sorted((ROOT / "runtime" / "rust").glob("*.rs")) + [
-        ROOT / "runtime" / "pyo3" / "runtime.rs"
-    ]
+    sources = sorted((ROOT / "runtime" / "rust").glob("*.rs"))
+    sources += sorted((ROOT / "runtime" / "pyo3").rglob("*.rs"))
+    assert ROOT / "runtime" / "pyo3" / "runtime" / "packet.rs" in sources
     rustfmt_check(sources)
 
 

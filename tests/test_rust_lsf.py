@@ -10,6 +10,7 @@ on, and builds without them.
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -47,6 +48,39 @@ def _expectations(path: Path) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
+#: the tests of the generated tests/lsf.rs that the docstring describes, by name;
+#: a test added there runs too, and is counted
+EXPECTED_TESTS = {
+    "mixed_log_reads_as_the_framer_reads_it",
+    "messages_decode_and_unknown_ids_come_out_raw",
+    "filters_look_at_the_header_only",
+    "gzip_of_many_members_and_a_cut_one",
+    "gzip_members_are_counted",
+    "garbage_zeros_and_one_big_packet",
+    "writer_files_plain_and_gzipped",
+    "bzip2_logs",
+    "genuine_logs",
+}
+
+
+def _test_run(out: str) -> tuple[set[str], int, int]:
+    """What cargo test's output says: the names of the tests that ran, and the
+    summary's passed count and total (passed, failed, ignored and filtered out).
+    Fails unless there is exactly one summary and it is ``ok`` with no failure."""
+    ran = set(re.findall(r"^test (\w+) \.\.\. ", out, re.MULTILINE))
+    summaries = re.findall(
+        r"^test result: (\w+)\. (\d+) passed; (\d+) failed; (\d+) ignored; "
+        r"\d+ measured; (\d+) filtered out",
+        out,
+        re.MULTILINE,
+    )
+    assert len(summaries) == 1, out[-3000:]
+    status, passed, failed, ignored, filtered = summaries[0]
+    assert status == "ok" and failed == "0", out[-3000:]
+    total = int(passed) + int(failed) + int(ignored) + int(filtered)
+    return ran, int(passed), total
+
+
 def test_lsf_tests_pass_with_genuine_logs(
     crate: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -56,7 +90,12 @@ def test_lsf_tests_pass_with_genuine_logs(
     monkeypatch.setenv("IMC_LSF_EXPECT", str(expect))
     done = cargo(crate, "test", "--features", "lsf,lsf-bz2", "--test", "lsf", "--", "--nocapture")
     out = done.stdout
-    assert "test result: ok. 9 passed" in out, out[-3000:]
+    ran, passed, total = _test_run(out)
+    # every test of tests/lsf.rs ran and passed, none ignored or filtered out
+    written = re.findall(r"#\[test\]\s*fn (\w+)", (crate / "tests" / "lsf.rs").read_text())
+    assert EXPECTED_TESTS <= set(written), sorted(EXPECTED_TESTS - set(written))
+    assert ran == set(written), out[-3000:]
+    assert passed == total == len(written), out[-3000:]
     for folder in FOLDERS:
         c = json.loads((folder / "counts.json").read_text())
         checked = f"{folder} {c['packets']} packets, {c['gzip_members']} gzip members"

@@ -32,11 +32,19 @@ DESCRIPTION = "PyO3 extension crate imc._native over the Rust crate: python-pure
 #: how long it renders a large spec, relative to the others (see `Backend`)
 COST = 1.5
 
+#: the modules of runtime.rs, in runtime/ (errors, field info, overrides, setters and
+#: getters, writers, the base class and registry, packet decode and encode)
+RUNTIME_MODULES = ("errors", "info", "message", "overrides", "packet", "values", "writers")
 #: the hand-written runtime (the module's base class, codec glue, the framer, the
 #: rows of an LSF log's table), in src/
 RUNTIME = RuntimeCopy(
     "pyo3",
-    ("runtime.rs", "framer.rs", "lsf.rs"),
+    (
+        "runtime.rs",
+        *(f"runtime/{m}.rs" for m in RUNTIME_MODULES),
+        "framer.rs",
+        "lsf.rs",
+    ),
     note="(hand-written runtime, copied from {path})",
     dest="src/",
     gap=True,

@@ -1,0 +1,317 @@
+//! The base class of every message (`Message`: header, leftover bytes, the
+//! constructor, equality, pickling) and the `Registry` of the spec's classes.
+
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+
+use imc as rs;
+use rs::ErrorKind;
+
+use super::errors::error;
+use super::info::Info;
+use super::overrides::Overrides;
+use super::values::{float_to_py, int_to_py, raw_to_py, set_f64, set_int, set_raw};
+
+pub(super) const TIMESTAMP: u16 = 0;
+pub(super) const SRC: u16 = 1;
+pub(super) const SRC_ENT: u16 = 2;
+pub(super) const DST: u16 = 3;
+pub(super) const DST_ENT: u16 = 4;
+pub(super) const EXTRA: u16 = 5;
+
+/// The attributes of a message's state besides its fields (`Message.__reduce__`).
+const STATE_HEADER: &[&str] = &["timestamp", "src", "src_ent", "dst", "dst_ent", "extra"];
+
+/// The message `Message.__reduce__` describes: an object of the class of that
+/// abbrev with the attributes of the state set (as keyword arguments would).
+/// What pickle and `copy` call; an abbrev this spec does not define is
+/// unknown_message, an attribute the class lacks bad_value.
+#[pyfunction]
+#[pyo3(name = "_restore")]
+pub fn restore(py: Python<'_>, abbrev: &str, state: &Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
+    let registry = py.get_type::<Message>().getattr("_registry")?;
+    let Some(cls) = registry
+        .getattr("by_abbrev")?
+        .cast_into::<PyDict>()?
+        .get_item(abbrev)?
+    else {
+        return Err(error(
+            py,
+            ErrorKind::UnknownMessage,
+            format!("no message {abbrev:?} in this spec"),
+        ));
+    };
+    let obj = cls.call0()?;
+    for (key, value) in state.iter() {
+        let key = key.cast_into::<PyString>()?;
+        if !obj.hasattr(&key)? {
+            return Err(error(
+                py,
+                ErrorKind::BadValue,
+                format!("{abbrev} has no attribute {key}"),
+            ));
+        }
+        obj.setattr(&key, value)?;
+    }
+    Ok(obj.unbind())
+}
+
+/// Base of every message class: the header fields of a top-level message
+/// (unused when the message is inlined) and the payload bytes after the last
+/// field. Instantiate a message class, not this one.
+#[pyclass(module = "imc", name = "Message", subclass)]
+#[derive(Debug, Default)]
+pub struct Message {
+    /// The class's identity (`None` only for an object of no message class).
+    pub info: Option<&'static Info>,
+    /// The header values.
+    pub header: rs::Header,
+    /// Payload bytes after the last field.
+    pub extra: Vec<u8>,
+    /// Header values or `extra` that Python set and the fields cannot hold.
+    pub over: Overrides,
+}
+
+impl Message {
+    /// A message base with the default header.
+    pub fn new(info: &'static Info) -> Self {
+        Self {
+            info: Some(info),
+            ..Self::default()
+        }
+    }
+
+    /// A message base with a decoded header and leftover bytes.
+    pub fn with_header(info: &'static Info, header: rs::Header, extra: Vec<u8>) -> Self {
+        Self {
+            info: Some(info),
+            header,
+            extra,
+            over: Overrides::default(),
+        }
+    }
+}
+
+#[pymethods]
+impl Message {
+    /// Keyword arguments set the attributes of the same names; a message-list
+    /// given as None is an empty list.
+    #[pyo3(signature = (*args, **kwargs))]
+    fn __init__(
+        slf: &Bound<'_, Self>,
+        args: &Bound<'_, PyTuple>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<()> {
+        let cls = slf.get_type();
+        let name = cls.name()?;
+        if slf.try_borrow()?.info.is_none() {
+            return Err(PyTypeError::new_err(format!(
+                "{name} is abstract: instantiate a message class"
+            )));
+        }
+        if !args.is_empty() {
+            return Err(PyTypeError::new_err(format!(
+                "{name}() takes keyword arguments only"
+            )));
+        }
+        let Some(kwargs) = kwargs else { return Ok(()) };
+        let fields = cls.getattr("_FIELDS")?;
+        for (key, value) in kwargs.iter() {
+            let key = key.cast_into::<PyString>()?;
+            let k = key.to_str()?;
+            let mut wire = None;
+            if matches!(k, "timestamp" | "src" | "src_ent" | "dst" | "dst_ent") {
+                wire = Some(String::new());
+            } else {
+                for f in fields.try_iter()? {
+                    let f = f?;
+                    if f.getattr("attr")?.cast::<PyString>()?.to_str()? == k {
+                        wire = Some(f.getattr("wire")?.extract::<String>()?);
+                        break;
+                    }
+                }
+            }
+            match wire {
+                None => {
+                    return Err(PyTypeError::new_err(format!(
+                        "{name}() got an unexpected keyword argument '{k}'"
+                    )));
+                }
+                Some(w) if w == "message-list" && value.is_none() => {
+                    slf.setattr(&key, PyList::empty(slf.py()))?;
+                }
+                Some(_) => slf.setattr(&key, value)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// Equal when of the same class with equal leftover bytes, header values
+    /// and fields, as python-pure compares.
+    fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+        let py = slf.py();
+        let cls = slf.get_type();
+        if !other.get_type().is(&cls) {
+            return Ok(py.NotImplemented());
+        }
+        let same = |attr: &Bound<'_, PyString>| -> PyResult<bool> {
+            slf.getattr(attr)?.eq(other.getattr(attr)?)
+        };
+        for attr in ["extra", "timestamp", "src", "src_ent", "dst", "dst_ent"] {
+            if !same(&PyString::new(py, attr))? {
+                return Ok(false.into_pyobject(py)?.to_owned().into_any().unbind());
+            }
+        }
+        for f in cls.getattr("_FIELDS")?.try_iter()? {
+            if !same(&f?.getattr("attr")?.cast_into::<PyString>()?)? {
+                return Ok(false.into_pyobject(py)?.to_owned().into_any().unbind());
+            }
+        }
+        Ok(true.into_pyobject(py)?.to_owned().into_any().unbind())
+    }
+
+    /// Pickling, `copy.copy` and `copy.deepcopy`: the message's class, by
+    /// abbrev, and its state (the header values, `extra` and every field, as
+    /// the Python objects the attributes give), which the module's `_restore`
+    /// sets again. A deep copy copies the state first, nested messages too.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, (&'static str, Py<PyDict>))> {
+        let py = slf.py();
+        let Some(info) = slf.try_borrow()?.info else {
+            let name = slf.get_type().name()?;
+            return Err(PyTypeError::new_err(format!(
+                "cannot pickle {name}: not a message class"
+            )));
+        };
+        let state = PyDict::new(py);
+        for attr in STATE_HEADER.iter().chain(info.attrs) {
+            state.set_item(*attr, slf.getattr(*attr)?)?;
+        }
+        let restore = py.get_type::<Message>().getattr("_restore")?;
+        Ok((restore.unbind(), (info.abbrev, state.unbind())))
+    }
+
+    /// Seconds since the Unix epoch (header).
+    #[getter]
+    fn timestamp(&self, py: Python<'_>) -> Py<PyAny> {
+        self.over
+            .get(py, TIMESTAMP)
+            .unwrap_or_else(|| float_to_py(py, self.header.timestamp))
+    }
+
+    #[setter]
+    fn set_timestamp(&mut self, value: &Bound<'_, PyAny>) {
+        set_f64(&mut self.header.timestamp, &mut self.over, TIMESTAMP, value);
+    }
+
+    /// Source system (header).
+    #[getter]
+    fn src(&self, py: Python<'_>) -> Py<PyAny> {
+        self.over
+            .get(py, SRC)
+            .unwrap_or_else(|| int_to_py(py, self.header.src.into()))
+    }
+
+    #[setter]
+    fn set_src(&mut self, value: &Bound<'_, PyAny>) {
+        set_int(&mut self.header.src, &mut self.over, SRC, value);
+    }
+
+    /// Source entity (header).
+    #[getter]
+    fn src_ent(&self, py: Python<'_>) -> Py<PyAny> {
+        self.over
+            .get(py, SRC_ENT)
+            .unwrap_or_else(|| int_to_py(py, self.header.src_ent.into()))
+    }
+
+    #[setter]
+    fn set_src_ent(&mut self, value: &Bound<'_, PyAny>) {
+        set_int(&mut self.header.src_ent, &mut self.over, SRC_ENT, value);
+    }
+
+    /// Destination system (header).
+    #[getter]
+    fn dst(&self, py: Python<'_>) -> Py<PyAny> {
+        self.over
+            .get(py, DST)
+            .unwrap_or_else(|| int_to_py(py, self.header.dst.into()))
+    }
+
+    #[setter]
+    fn set_dst(&mut self, value: &Bound<'_, PyAny>) {
+        set_int(&mut self.header.dst, &mut self.over, DST, value);
+    }
+
+    /// Destination entity (header).
+    #[getter]
+    fn dst_ent(&self, py: Python<'_>) -> Py<PyAny> {
+        self.over
+            .get(py, DST_ENT)
+            .unwrap_or_else(|| int_to_py(py, self.header.dst_ent.into()))
+    }
+
+    #[setter]
+    fn set_dst_ent(&mut self, value: &Bound<'_, PyAny>) {
+        set_int(&mut self.header.dst_ent, &mut self.over, DST_ENT, value);
+    }
+
+    /// Payload bytes after the last field, as read; written back after the fields.
+    #[getter]
+    fn extra(&self, py: Python<'_>) -> Py<PyAny> {
+        self.over
+            .get(py, EXTRA)
+            .unwrap_or_else(|| raw_to_py(py, &self.extra))
+    }
+
+    #[setter]
+    fn set_extra(&mut self, value: &Bound<'_, PyAny>) {
+        set_raw(&mut self.extra, &mut self.over, EXTRA, value);
+    }
+}
+
+/// The messages of the spec by id and abbrev, and the groups by abbrev: what
+/// python-pure's generic code (JSON, checks) looks classes up in.
+#[pyclass(module = "imc", name = "Registry", frozen)]
+pub struct Registry {
+    /// Message classes by id.
+    #[pyo3(get)]
+    by_id: Py<PyDict>,
+    /// Message classes by abbrev.
+    #[pyo3(get)]
+    by_abbrev: Py<PyDict>,
+    /// Group classes by abbrev.
+    #[pyo3(get)]
+    groups: Py<PyDict>,
+}
+
+impl Registry {
+    /// A registry of these classes.
+    pub fn new(by_id: Py<PyDict>, by_abbrev: Py<PyDict>, groups: Py<PyDict>) -> Self {
+        Self {
+            by_id,
+            by_abbrev,
+            groups,
+        }
+    }
+}
+
+#[pymethods]
+impl Registry {
+    /// The class an inline field of this target (a message or group abbrev,
+    /// or None for any message) holds.
+    #[pyo3(signature = (abbrev))]
+    fn target(&self, py: Python<'_>, abbrev: Option<&str>) -> PyResult<Py<PyAny>> {
+        let Some(abbrev) = abbrev else {
+            return Ok(py.get_type::<Message>().into_any().unbind());
+        };
+        if let Some(cls) = self.by_abbrev.bind(py).get_item(abbrev)? {
+            return Ok(cls.unbind());
+        }
+        match self.groups.bind(py).get_item(abbrev)? {
+            Some(cls) => Ok(cls.unbind()),
+            None => Err(pyo3::exceptions::PyKeyError::new_err(abbrev.to_owned())),
+        }
+    }
+}
