@@ -3,7 +3,7 @@
 DUNE logs into a folder ``log/<system>/<date>/<time>[_<label>]/`` holding
 ``Data.lsf.gz`` (the packets back to back, no file header; the gzip stream is made of
 many members), ``IMC.xml.gz`` (the spec DUNE was built with), ``Config.ini`` and
-``Output.txt``. This module opens such a folder or a data file (``.lsf``, ``.lsf.gz``
+``Output.txt``. This package opens such a folder or a data file (``.lsf``, ``.lsf.gz``
 with any number of members, ``.lsf.bz2``; the compression is told by the first bytes,
 not the name) and gives its packets, raw or decoded, and tables of one message::
 
@@ -26,7 +26,7 @@ Nothing is lost silently:
   given as a raw ``Packet`` and counted in ``log.stats.raw``; one warning names the
   messages of the log's spec that this package will not decode.
 
-This module is the same in both implementations of the package (pure Python and
+This package is the same in both implementations of the package (pure Python and
 compiled): it uses the package's API (decode, encode, the message classes and their
 ``_FIELDS``, the framer, the wire fingerprints), which both have. Reading is fastest with numpy
 installed (packets are then found and checked vectorised, and fixed-size messages

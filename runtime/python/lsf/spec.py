@@ -20,9 +20,10 @@ from .base import LogError
 
 @dataclass
 class LogSpec:
-    """What this module reads of an IMC.xml (a log's own spec): message names, field
+    """What the log reader reads of an IMC.xml (a log's own spec): message names, field
     types, enumeration names, and each message's wire fingerprint (the format of
-    ``imcgen.fingerprint``, computed here with the standard library)."""
+    ``imcgen.spec.fingerprint``, computed here with the standard library: the package
+    cannot import the generator; tests/test_lsf.py checks that the two agree)."""
 
     version: str
     md5: str

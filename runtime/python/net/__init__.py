@@ -30,7 +30,7 @@ Messages reach the program through subscriptions by message type and source, as 
 async iterator or through a callback. A packet that does not decode is counted in
 ``Node.stats`` and logged (logger ``imc.net``), never fatal.
 
-The module works with either implementation of the package (pure or compiled) and
+The package works with either implementation of the package (pure or compiled) and
 with any spec that defines ``Announce`` and ``Heartbeat``; a ``Node`` of a spec
 without them raises ``SpecUnsupported``.
 
