@@ -234,7 +234,7 @@ def test_bzip2_tables_are_read_natively(lsf: ModuleType, tmp_path: Path, streams
         native = _open(lsf, tmp_path, spec)
         with pytest.MonkeyPatch.context() as mp:
             calls = _spied(lsf, mp)
-            mp.setattr(lsf, "_bz2_chunks", _pure_bz2_fails)
+            mp.setattr(lsf.decompress, "_bz2_chunks", _pure_bz2_fails)
             with warnings.catch_warnings():
                 warnings.simplefilter("error")
                 ta = native.table(message)
