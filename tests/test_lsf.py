@@ -461,6 +461,7 @@ def _package_copy(build: Path, folder: Path, native: bool) -> Path:
     return folder
 
 
+@pytest.mark.slow  # builds the native module (once per tree, cached)
 def test_native_implementation_reads_the_same(project_build: Path, tmp_path: Path) -> None:
     """imc.lsf is one package for both implementations: with the compiled imc._native
     (of spec/IMC.xml, built from this tree) it reads what the pure one reads."""
