@@ -36,6 +36,19 @@ def test_checksum_of_a_frame_with_its_checksum_is_zero() -> None:
         udp_frame(bytes(65508), "10.0.0.1", "10.0.0.2", 1, 2)
 
 
+def pcap_frames(path: Path) -> int:
+    """The frames of a pcap file, counted by walking its records."""
+    data = path.read_bytes()
+    assert struct.unpack("<I", data[:4])[0] == 0xA1B2C3D4
+    at, count = 24, 0
+    while at < len(data):
+        length = struct.unpack("<I", data[at + 8 : at + 12])[0]
+        at += 16 + length
+        count += 1
+    assert at == len(data)
+    return count
+
+
 def _tshark(pcap: Path, home: Path, *args: str) -> str:
     assert TSHARK is not None
     env = dict(os.environ, HOME=str(home), XDG_CONFIG_HOME=str(home / ".config"))
@@ -115,10 +128,14 @@ def test_log_pcap_opens_in_wireshark(tmp_path: Path) -> None:
     text = wireshark.render(load(spec_xml))["imc.lua"]
     assert isinstance(text, str)
     lua.write_text(text)
-    root = ET.fromstring(_tshark(out, tmp_path, "-X", f"lua_script:{lua}", "-T", "pdml"))
+    assert pcap_frames(out) == written
+    # the first 200 frames through the dissector (the whole log takes minutes)
+    root = ET.fromstring(
+        _tshark(out, tmp_path, "-c", "200", "-X", f"lua_script:{lua}", "-T", "pdml")
+    )
     packets = root.findall("packet")
-    assert len(packets) == written
-    for packet in packets[:200]:
+    assert len(packets) == min(200, written)
+    for packet in packets:
         protos = [p for p in packet.findall("proto") if p.get("name") == "imc"]
         assert len(protos) == 1
         fields = {f.get("name"): f for f in protos[0].iter("field")}

@@ -26,6 +26,7 @@ local hf = {
     mgid = ProtoField.uint16("imc.mgid", "Message id", base.DEC, message_names),
     size = ProtoField.uint16("imc.size", "Payload size", base.DEC, nil, nil, "payload bytes"),
     timestamp = ProtoField.double("imc.timestamp", "Timestamp", "seconds since the epoch"),
+    time = ProtoField.absolute_time("imc.time", "Time", base.UTC, "the timestamp as a time"),
     src = ProtoField.uint16("imc.src", "Source", base.HEX_DEC, nil, nil, "source address"),
     src_ent = ProtoField.uint8("imc.src_ent", "Source entity", base.DEC),
     dst = ProtoField.uint16("imc.dst", "Destination", base.HEX_DEC, nil, nil,
@@ -95,8 +96,9 @@ for _, m in pairs(M) do
             if f.shape == "bitfield" then
                 display = base.HEX
             end
+            -- a bitfield's names are its bits' (below); Wireshark names no 64-bit values
             local values = f.values
-            if f.wire == "int64_t" then
+            if f.shape == "bitfield" or f.wire == "int64_t" then
                 values = nil
             end
             f.size = int[1]
@@ -349,7 +351,15 @@ local function dissect_packet(tvb, pinfo, tree, offset, le)
     else
         t = stamp:float()
     end
-    root:add(hf.timestamp, stamp, t, "Timestamp: " .. float_text(t) .. " s")
+    local stamp_item = root:add(hf.timestamp, stamp, t, "Timestamp: " .. float_text(t) .. " s")
+    if t >= 0 and t < 2 ^ 53 then
+        local secs = math.floor(t)
+        local nsecs = math.floor((t - secs) * 1e9 + 0.5)
+        if nsecs >= 1000000000 then
+            secs, nsecs = secs + 1, 0
+        end
+        stamp_item:add(hf.time, stamp, NSTime.new(secs, nsecs)):set_generated()
+    end
     local src = uint(tvb(offset + 14, 2), le)
     local dst = uint(tvb(offset + 17, 2), le)
     add(root, hf.src, tvb(offset + 14, 2), le)

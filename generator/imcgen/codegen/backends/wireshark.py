@@ -116,8 +116,8 @@ class LuaField:
     #: a Lua expression of its value names (`E.Boolean`, or a table), or None
     values: str | None
     bits: tuple[LuaBit, ...]
-    #: the ids it may hold (inline and list shapes); None: any
-    allowed: tuple[int, ...] | None
+    #: a Lua table of the ids it may hold (inline and list shapes); None: any message
+    allowed: str | None
 
 
 @dataclass(frozen=True)
@@ -146,6 +146,13 @@ def values_table(e: Enumeration) -> str:
         return "{}"
     items = ", ".join(f"[{v.id}] = {lua_string(v.name)}" for v in e.values)
     return "{ " + items + " }"
+
+
+def id_set(ids: tuple[int, ...]) -> str:
+    """`{ [450] = true, [451] = true }`: a set of message ids."""
+    if not ids:
+        return "{}"
+    return "{ " + ", ".join(f"[{i}] = true" for i in ids) + " }"
 
 
 def _values_ref(e: Enumeration) -> str:
@@ -191,7 +198,7 @@ def _field(mfilter: str, f: FieldLayout) -> LuaField:
         desc=_description(f),
         values=values,
         bits=bits,
-        allowed=f.allowed_ids,
+        allowed=None if f.allowed_ids is None else id_set(f.allowed_ids),
     )
 
 
