@@ -451,3 +451,57 @@ def test_display_filter_and_heuristic(tmp_path: Path, home: Path) -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split() == ["2", "big-endian", "3", "little-endian"]
+
+
+@needs_tshark
+@pytest.mark.parametrize("corpus", list(CORPORA))
+def test_tcp_finds_the_framers_packets(corpus: str, tmp_path: Path, home: Path) -> None:
+    """Each stream vector (conformance/streams/: garbage, bad CRCs, cut packets, false
+    syncs, both orders) as a TCP connection of its own, cut into segments: the
+    dissector shows exactly the packets the reference framer finds, in order. A stream
+    that ends inside a candidate (`truncated`) may hide the packets after it: the
+    dissector waits for the rest of that candidate as a live stream must, so there it
+    shows the packets before it."""
+    spec_path = _spec_or_skip(corpus)
+    folder = ROOT / "conformance" / "streams" / corpus
+    if not folder.is_dir():
+        pytest.skip(f"no stream vectors for {corpus}")
+    streams = []
+    for meta_path in sorted(folder.glob("*.json")):
+        meta = json.loads(meta_path.read_text())
+        data = meta_path.with_suffix(".bin").read_bytes()
+        if data:
+            streams.append((meta, data))
+    assert streams
+    pcap = tmp_path / "streams.pcap"
+    with pcap.open("wb") as f:
+        w = PcapWriter(f)
+        for i, (_, data) in enumerate(streams):
+            tcp = TcpStream(w, sport=41000 + i, dport=7001)
+            for seg in segments(data):
+                tcp.send(1700000000 + i, seg)
+    root = tshark(pcap, dissector(spec_path, tmp_path), home)
+    shown: dict[int, list[tuple[str, str, str]]] = {}
+    for packet in root.findall("packet"):
+        tcp_proto = next(p for p in packet.findall("proto") if p.get("name") == "tcp")
+        sport = next(
+            int(str(x.get("show")))
+            for x in tcp_proto.iter("field")
+            if x.get("name") == "tcp.srcport"
+        )
+        for proto in imc_protos(packet):
+            items = {str(x.get("name")): x for x in children(proto)}
+            key = tuple(str(items[n].get("value")) for n in ("imc.sync", "imc.mgid", "imc.crc"))
+            shown.setdefault(sport - 41000, []).append(key)  # type: ignore[arg-type]
+    for i, (meta, data) in enumerate(streams):
+        want = []
+        for ev in meta["events"]:
+            if ev["kind"] == "packet":
+                p = data[ev["offset"] : ev["offset"] + ev["length"]]
+                want.append((p[0:2].hex(), p[2:4].hex(), p[-2:].hex()))
+        got = shown.get(i, [])
+        truncated = any(ev.get("reason") == "truncated" for ev in meta["events"])
+        if truncated:
+            assert got == want[: len(got)], meta["case"]
+        else:
+            assert got == want, meta["case"]

@@ -417,19 +417,21 @@ local function dissect_packet(tvb, pinfo, tree, offset, le)
     return total
 end
 
-local function set_columns(pinfo, first)
-    pinfo.cols.protocol = "IMC"
-    if first then
-        pinfo.cols.info:clear()
-    else
+-- The Info column: the packets of a frame, a comma between them (TCP may call the
+-- dissector more than once for one frame: the protocol column says IMC by then).
+local function set_columns(pinfo)
+    if tostring(pinfo.cols.protocol) == "IMC" then
         pinfo.cols.info:append(", ")
+    else
+        pinfo.cols.protocol = "IMC"
+        pinfo.cols.info:clear()
     end
 end
 
 -- A datagram (UDP): one packet at its start.
 local function dissect_datagram(tvb, pinfo, tree)
     local len = tvb:len()
-    set_columns(pinfo, true)
+    set_columns(pinfo)
     if len < 2 then
         local item = tree:add(imc, tvb())
         item:add_proto_expert_info(ef.truncated, len .. " bytes, shorter than the sync number")
@@ -473,34 +475,33 @@ end
 -- A TCP stream: packets one after another, found as the framer finds them (a sync
 -- number in either order; a candidate whose CRC fails is skipped one byte on), their
 -- bytes reassembled across segments.
-local function dissect_stream(tvb, pinfo, tree)
+local tcp_len = Field.new("tcp.len")
+
+-- The packets and skipped byte ranges of a stream's bytes, and where more bytes are
+-- needed (offset, how many), if anywhere.
+local function scan_stream(tvb)
     local len = tvb:len()
+    local events = {}
     local offset = 0
-    local first = true
     local skip_from = nil
-    local function flush_skipped(upto)
+    local function flush(upto)
         if skip_from and upto > skip_from then
-            local item = tree:add(hf.skipped, tvb(skip_from, upto - skip_from))
-            item:add_proto_expert_info(ef.skipped, (upto - skip_from) .. " bytes skipped")
+            events[#events + 1] = { "skipped", skip_from, upto - skip_from }
         end
         skip_from = nil
     end
     while offset < len do
-        if len - offset < 2 then
-            flush_skipped(offset)
-            pinfo.desegment_offset = offset
-            pinfo.desegment_len = DESEGMENT_ONE_MORE_SEGMENT
-            return len
+        local le = nil
+        if len - offset >= 2 then
+            le = byte_order(tvb, offset)
         end
-        local le = byte_order(tvb, offset)
+        if len - offset < 2 or (le ~= nil and len - offset < HEADER_SIZE) then
+            flush(offset)
+            return events, offset, DESEGMENT_ONE_MORE_SEGMENT
+        end
         if le == nil then
             skip_from = skip_from or offset
             offset = offset + 1
-        elseif len - offset < HEADER_SIZE then
-            flush_skipped(offset)
-            pinfo.desegment_offset = offset
-            pinfo.desegment_len = DESEGMENT_ONE_MORE_SEGMENT
-            return len
         else
             local size = uint(tvb(offset + 4, 2), le)
             local total = HEADER_SIZE + size + FOOTER_SIZE
@@ -508,27 +509,46 @@ local function dissect_stream(tvb, pinfo, tree)
                 skip_from = skip_from or offset
                 offset = offset + 1
             elseif len - offset < total then
-                flush_skipped(offset)
-                pinfo.desegment_offset = offset
-                pinfo.desegment_len = total - (len - offset)
-                return len
+                flush(offset)
+                return events, offset, total - (len - offset)
+            elseif crc16(tvb(offset, HEADER_SIZE + size):bytes())
+                ~= uint(tvb(offset + HEADER_SIZE + size, 2), le) then
+                skip_from = skip_from or offset
+                offset = offset + 1
             else
-                local want = crc16(tvb(offset, HEADER_SIZE + size):bytes())
-                local got = uint(tvb(offset + HEADER_SIZE + size, 2), le)
-                if want ~= got then
-                    skip_from = skip_from or offset
-                    offset = offset + 1
-                else
-                    flush_skipped(offset)
-                    set_columns(pinfo, first)
-                    first = false
-                    offset = offset + dissect_packet(tvb, pinfo, tree, offset, le)
-                end
+                flush(offset)
+                events[#events + 1] = { "packet", offset, total, le }
+                offset = offset + total
             end
         end
     end
-    flush_skipped(len)
-    return len
+    flush(len)
+    return events, nil, nil
+end
+
+local function dissect_stream(tvb, pinfo, tree)
+    local events, need_at, need = scan_stream(tvb)
+    if need_at then
+        pinfo.desegment_offset = need_at
+        pinfo.desegment_len = need
+        -- More needed from an offset inside an earlier segment's bytes: TCP does not
+        -- split what it reassembled, so these bytes come again, from their start,
+        -- once the rest is there: show them then, once.
+        local segment = tcp_len()
+        if need_at > 0 and segment and need_at < tvb:len() - segment.value then
+            return tvb:len()
+        end
+    end
+    for _, e in ipairs(events) do
+        if e[1] == "packet" then
+            set_columns(pinfo)
+            dissect_packet(tvb, pinfo, tree, e[2], e[4])
+        else
+            local item = tree:add(hf.skipped, tvb(e[2], e[3]))
+            item:add_proto_expert_info(ef.skipped, e[3] .. " bytes skipped")
+        end
+    end
+    return tvb:len()
 end
 
 function imc.dissector(tvb, pinfo, tree)
