@@ -338,26 +338,38 @@ def test_tshark_udp_shows_every_field(corpus: str, tmp_path: Path, home: Path) -
 @pytest.mark.parametrize("corpus", list(CORPORA))
 def test_tshark_tcp_reassembles_and_resyncs(corpus: str, tmp_path: Path, home: Path) -> None:
     """Every good vector (both orders) in one TCP stream cut into segments of
-    several sizes, each bad-CRC vector and a few garbage bytes between them: every
-    good packet comes out once, in order, as over UDP; the rest is skipped."""
+    several sizes, each bad-CRC vector and a few garbage bytes between them, then
+    every well-framed negative vector: every good packet comes out once, in order,
+    as over UDP; the bad CRCs are skipped; each negative one raises its expert info."""
     spec_path = _spec_or_skip(corpus)
     spec = load(spec_path)
     vs = vectors(corpus, Codec(spec))
     good = [v for v in vs if v.message is not None]
     bad = [v for v in vs if v.expert == "imc.expert.bad_crc"]
+    # well-framed packets whose payload is wrong: packets of the stream, flagged
+    framed = [
+        v
+        for v in vs
+        if v.expert is not None
+        and v.expert not in ("imc.expert.bad_sync", "imc.expert.truncated", "imc.expert.bad_crc")
+    ]
     stream = bytearray()
     for i, v in enumerate(good):
         stream += v.data
         if i < len(bad):
             stream += bad[i].data + b"\x00\x13"
+    for v in framed:
+        stream += v.data
     pcap = tmp_path / "tcp.pcap"
     tcp_pcap(pcap, bytes(stream))
     root = tshark(pcap, dissector(spec_path, tmp_path), home)
     protos = [p for packet in root.findall("packet") for p in imc_protos(packet)]
-    assert len(protos) == len(good)
+    assert len(protos) == len(good) + len(framed)
     check = Checker(layout(spec))
     for v, proto in zip(good, protos):
         check.packet(proto, v.message or {}, v.byte_order, v.case)
+    for v, proto in zip(framed, protos[len(good) :]):
+        assert v.expert in experts(proto), (v.case, v.expert, experts(proto))
     skipped = [
         f
         for packet in root.findall("packet")
