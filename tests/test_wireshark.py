@@ -517,3 +517,38 @@ def test_tcp_finds_the_framers_packets(corpus: str, tmp_path: Path, home: Path) 
             assert got == want[: len(got)], meta["case"]
         else:
             assert got == want, meta["case"]
+
+
+@needs_tshark
+def test_port_preference(tmp_path: Path, home: Path) -> None:
+    """A datagram on a port of no table that does not start with the sync number is
+    no IMC; with the port added in the preferences it is, flagged as a bad sync."""
+    pcap = tmp_path / "p.pcap"
+    data = b"\x12\x34" + bytes(30)
+    with pcap.open("wb") as f:
+        PcapWriter(f).frame(1, udp_frame(data, "127.0.0.1", "127.0.0.1", 40000, 7777))
+    lua = dissector(PROJECT_SPEC, tmp_path)
+    assert not imc_protos(tshark(pcap, lua, home).findall("packet")[0])
+    env = dict(os.environ, HOME=str(home), XDG_CONFIG_HOME=str(home / ".config"))
+    assert TSHARK is not None
+    proc = subprocess.run(
+        [
+            TSHARK,
+            "-n",
+            "-r",
+            str(pcap),
+            "-X",
+            f"lua_script:{lua}",
+            "-o",
+            "imc.udp_ports:7777",
+            "-T",
+            "pdml",
+        ],
+        capture_output=True,
+        env=env,
+        timeout=300,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    (proto,) = imc_protos(ET.fromstring(proc.stdout).findall("packet")[0])
+    assert experts(proto) == {"imc.expert.bad_sync"}

@@ -69,7 +69,7 @@ local ef = {
         expert.group.MALFORMED, expert.severity.WARN),
 }
 
--- Wire types: size, ProtoField constructor, and whether they are read as signed.
+-- Wire types: size and ProtoField constructor.
 local INTEGERS = {
     int8_t = { 1, ProtoField.int8 },
     uint8_t = { 1, ProtoField.uint8 },
