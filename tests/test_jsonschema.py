@@ -44,7 +44,7 @@ class Schemas:
 
     def __init__(self, spec_path: Path) -> None:
         self.lay = layout(load(spec_path))
-        files = backend.render(self.lay.spec)
+        files = backend.render(self.lay)
         self.files = {rel: json.loads(text) for rel, text in files.items()}
         bundle = self.files["imc.schema.json"]
         Validator.check_schema(bundle)

@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 from conftest import PROJECT_SPEC, ROOT, SHARED
 from imcgen.codegen.backends import wireshark
+from imcgen.codegen.layout import layout
 from imcgen.spec import load
 from imcgen.tools.pcap import PcapWriter, TcpStream, checksum, udp_frame
 
@@ -125,7 +126,7 @@ def test_log_pcap_opens_in_wireshark(tmp_path: Path) -> None:
     spec_xml = tmp_path / "IMC.xml"
     spec_xml.write_bytes(gzip.decompress((IDLE / "IMC.xml.gz").read_bytes()))
     lua = tmp_path / "imc.lua"
-    text = wireshark.render(load(spec_xml))["imc.lua"]
+    text = wireshark.render(layout(load(spec_xml)))["imc.lua"]
     assert isinstance(text, str)
     lua.write_text(text)
     assert pcap_frames(out) == written

@@ -101,7 +101,7 @@ def home(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def dissector(spec_path: Path, out: Path) -> Path:
-    files = wireshark.render(load(spec_path))
+    files = wireshark.render(layout(load(spec_path)))
     lua = out / "imc.lua"
     text = files["imc.lua"]
     assert isinstance(text, str)

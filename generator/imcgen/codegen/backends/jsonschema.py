@@ -26,14 +26,14 @@ import json
 import re
 from typing import Any
 
-from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, layout
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
 from imcgen.codegen.render import banner_lines
 from imcgen.spec.model import WIRE_TYPES, Enumeration, Spec, WireType
 
 NAME = "jsonschema"
 DESCRIPTION = "JSON Schema (draft 2020-12) of the canonical JSON: one per message and a bundle"
 
-#: about how long it takes to render a large spec, relative to the others (generate.py)
+#: how long it renders a large spec, relative to the others (see `Backend`)
 COST = 0.5
 
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
@@ -333,8 +333,7 @@ def dump(schema: dict[str, Any]) -> str:
     return json.dumps(schema, indent=2, ensure_ascii=False) + "\n"
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
-    lay = layout(spec)
+def render(lay: Layout) -> dict[str, str | bytes]:
     files: dict[str, str | bytes] = {"imc.schema.json": dump(bundle(lay))}
     for m in lay.by_id:
         # the messages a field holds are the bundle's: a file each would otherwise

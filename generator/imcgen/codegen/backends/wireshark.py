@@ -17,14 +17,15 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, layout, unique_names
+from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
+from imcgen.codegen.naming import unique_names
 from imcgen.codegen.render import environment, render_backend
-from imcgen.spec.model import Enumeration, Spec, Value
+from imcgen.spec.model import Enumeration, Value
 
 NAME = "wireshark"
 DESCRIPTION = "a Wireshark Lua dissector (Wireshark 4.0+): one imc.lua for the plugins folder"
 
-#: about how long it takes to render a large spec, relative to the others (generate.py)
+#: how long it renders a large spec, relative to the others (see `Backend`)
 COST = 0.3
 
 #: the display filter protocol name every field is under
@@ -228,6 +229,6 @@ def context(lay: Layout) -> dict[str, object]:
     }
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment(NAME, spec, lua=lua_string)
-    return render_backend(env, {"imc.lua": ("imc.lua.j2", context(layout(spec)))})
+def render(lay: Layout) -> dict[str, str | bytes]:
+    env = environment(NAME, lay, lua=lua_string)
+    return render_backend(env, {"imc.lua": ("imc.lua.j2", context(lay))})
