@@ -419,6 +419,48 @@ def rust_info(struct: str) -> str:
     return rust_const(struct) + "_INFO"
 
 
+# -- Wireshark display filters ---------------------------------------------------------
+
+#: The protocol every field of the Wireshark dissector is under (``imc.``).
+WIRESHARK_PROTO = "imc"
+
+#: The names directly under ``imc.`` that the dissector's own fields take (header,
+#: CRC, payload of an unknown message, list element, skipped bytes, expert infos).
+WIRESHARK_RESERVED = _table(
+    "sync byte_order mgid size timestamp time src src_ent dst dst_ent abbrev payload "
+    "extra crc element skipped expert"
+)
+
+_NOT_FILTER = re.compile(r"[^A-Za-z0-9_]")
+
+
+def wireshark_spelling(name: str) -> str:
+    """A name as part of a display filter field: what is not a letter, digit or
+    underscore as ``_``."""
+    return _NOT_FILTER.sub("_", name) or "_"
+
+
+def wireshark_messages(abbrevs: Iterable[str]) -> list[str]:
+    """Each message's filter name (``imc.estimatedstate``): its abbrev lowercased,
+    under the one escape rule (a name the dissector's own fields take, or another
+    message's, gets ``_``)."""
+    names = unique_names(abbrevs, lambda a: wireshark_spelling(a).lower(), WIRESHARK_RESERVED)
+    return [f"{WIRESHARK_PROTO}.{n}" for n in names]
+
+
+def wireshark_field(message_filter: str, abbrev: str) -> str:
+    """A field's filter name: ``imc.estimatedstate.depth`` (its abbrev as the spec
+    writes it, case kept: ``imc.setimagecoords.camId``)."""
+    return f"{message_filter}.{wireshark_spelling(abbrev)}"
+
+
+def wireshark_bits(field_filter: str, abbrevs: Iterable[str]) -> list[str]:
+    """A bitfield's bits' filter names, under its field's: each bit's abbrev
+    lowercased (``imc.entitystate.flags.human_intervention``)."""
+    names = unique_names(abbrevs, lambda a: wireshark_spelling(a).lower())
+    return [f"{field_filter}.{n}" for n in names]
+
+
 class PyNames:
     """Module-level class names: messages, groups, global enumerations (a keyword, a
     name the package uses itself or one taken before gets "_")."""

@@ -17,8 +17,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from imcgen.codegen import naming
 from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
-from imcgen.codegen.naming import unique_names
 from imcgen.codegen.render import environment, render_backend
 from imcgen.spec.model import Enumeration, Value
 
@@ -27,33 +27,6 @@ DESCRIPTION = "a Wireshark Lua dissector (Wireshark 4.0+): one imc.lua for the p
 
 #: how long it renders a large spec, relative to the others (see `Backend`)
 COST = 0.3
-
-#: the display filter protocol name every field is under
-PROTO = "imc"
-
-#: names directly under `imc.` that the dissector's own fields take: a message whose
-#: lowercased abbrev is one of them gets the layout's mark appended
-RESERVED = frozenset(
-    {
-        "sync",
-        "byte_order",
-        "mgid",
-        "size",
-        "timestamp",
-        "time",
-        "src",
-        "src_ent",
-        "dst",
-        "dst_ent",
-        "abbrev",
-        "payload",
-        "extra",
-        "crc",
-        "element",
-        "skipped",
-        "expert",
-    }
-)
 
 #: units that say what kind of value a field holds rather than measure it: they go
 #: into the description, not after the value
@@ -84,18 +57,16 @@ def one_line(text: str) -> str:
 
 
 def message_filters(lay: Layout) -> dict[str, str]:
-    """Each message's display filter name (`imc.estimatedstate`), by abbrev: the
-    abbrev lowercased, under the layout's one policy for names that collide (with
-    each other, or with the dissector's own fields)."""
+    """Each message's display filter name (`imc.estimatedstate`), by abbrev
+    (imcgen.codegen.naming: the abbrev lowercased, under the one escape rule)."""
     abbrevs = [m.abbrev for m in lay.by_id]
-    names = unique_names(abbrevs, str.lower, RESERVED)
-    return {a: f"{PROTO}.{n}" for a, n in zip(abbrevs, names)}
+    return dict(zip(abbrevs, naming.wireshark_messages(abbrevs)))
 
 
 def field_filter(message_filter: str, f: FieldLayout) -> str:
     """A field's display filter name: `imc.estimatedstate.depth` (the field's abbrev
     as the spec writes it, case kept)."""
-    return f"{message_filter}.{f.abbrev}"
+    return naming.wireshark_field(message_filter, f.abbrev)
 
 
 @dataclass(frozen=True)
@@ -182,10 +153,8 @@ def _field(mfilter: str, f: FieldLayout) -> LuaField:
     bits: tuple[LuaBit, ...] = ()
     if f.shape == "bitfield" and f.values is not None:
         defined = single_bits(f.values)
-        names = unique_names([v.abbrev for v in defined], str.lower)
-        bits = tuple(
-            LuaBit(f"{ffilter}.{n}", v.name, f"0x{v.id:X}") for v, n in zip(defined, names)
-        )
+        filters = naming.wireshark_bits(ffilter, [v.abbrev for v in defined])
+        bits = tuple(LuaBit(n, v.name, f"0x{v.id:X}") for v, n in zip(defined, filters))
     unit = f.field.unit or ""
     if f.shape not in ("int", "float") or unit in KIND_UNITS:
         unit = ""
