@@ -511,7 +511,36 @@ def _read(path: Path) -> bytes:
         data = f.read(MAX_SPEC_BYTES + 1)
     if len(data) > MAX_SPEC_BYTES:
         raise _Unreadable(f"larger than {MAX_SPEC_BYTES} bytes")
-    return data
+    return gunzip(data)
+
+
+def gunzip(data: bytes) -> bytes:
+    """The XML of a spec that may be gzipped (``IMC.xml.gz``, as every DUNE log carries
+    it; told by its first bytes, not its name): every member, at most MAX_SPEC_BYTES
+    of XML, so a small file cannot fill memory."""
+    import zlib
+
+    if data[:2] != b"\x1f\x8b":
+        return data
+    out: list[bytes] = []
+    size = 0
+    rest = data
+    while rest:
+        d = zlib.decompressobj(31)
+        try:
+            piece = d.decompress(rest, MAX_SPEC_BYTES + 1 - size)
+        except zlib.error as e:
+            raise _Unreadable(f"corrupt gzip ({e})") from None
+        size += len(piece)
+        out.append(piece)
+        if size > MAX_SPEC_BYTES or d.unconsumed_tail:
+            raise _Unreadable(f"larger than {MAX_SPEC_BYTES} bytes of XML")
+        if not d.eof:
+            raise _Unreadable("the gzip stream is cut short")
+        rest = d.unused_data
+        if rest and rest[:2] != b"\x1f\x8b":
+            break  # bytes after the last member: ignored, as gzip(1) does
+    return b"".join(out)
 
 
 def parse(path: str | Path) -> tuple[Spec | None, list[Diagnostic]]:
@@ -532,6 +561,10 @@ def parse_bytes(data: bytes, path: str) -> tuple[Spec | None, list[Diagnostic]]:
     and in every diagnostic."""
     if len(data) > MAX_SPEC_BYTES:
         return None, [Diagnostic(path, 0, f"cannot read spec: larger than {MAX_SPEC_BYTES} bytes")]
+    try:
+        data = gunzip(data)
+    except _Unreadable as e:
+        return None, [Diagnostic(path, 0, f"cannot read spec: {e}")]
     loader = _Loader(path)
     spec = loader.load(data)
     if spec is not None:
