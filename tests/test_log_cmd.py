@@ -212,8 +212,8 @@ def test_decode_stdin_stream(env: dict[str, str]) -> None:
 
 
 def test_bad_input(env: dict[str, str], tmp_path: Path) -> None:
-    def one_line(r: subprocess.CompletedProcess[bytes], what: str) -> None:
-        assert r.returncode == 1
+    def one_line(r: subprocess.CompletedProcess[bytes], what: str, status: int = 1) -> None:
+        assert r.returncode == status
         err = r.stderr.decode().strip().splitlines()
         assert len(err) == 1 and what in err[0] and "Traceback" not in r.stderr.decode(), err
 
@@ -234,24 +234,24 @@ def test_bad_input(env: dict[str, str], tmp_path: Path) -> None:
     data[mid : mid + 200] = bytes(200)
     (folder / "Data.lsf.gz").write_bytes(bytes(data))
     r = log(env, "dump", str(folder))
-    one_line(r, "corrupt gzip")
+    one_line(r, "corrupt gzip", status=3)  # partial: what came before was written
     assert len(r.stdout.splitlines()) > 5000
     r = log(env, "info", str(folder))
-    assert r.returncode == 1 and b"corrupt gzip" in r.stderr and b"packets" in r.stdout
+    assert r.returncode == 3 and b"corrupt gzip" in r.stderr and b"packets" in r.stdout
     # an unreadable spec
     bad = tmp_path / "badspec"
     bad.mkdir()
     (bad / "Data.lsf.gz").write_bytes((IDLE / "Data.lsf.gz").read_bytes())
     (bad / "IMC.xml").write_text("<messages><message abbrev='x'")
-    one_line(log(env, "info", str(bad)), "unreadable spec")
-    # a truncated gzip is read up to the cut, with a warning, and exit 0
+    one_line(log(env, "info", str(bad)), f"{bad / 'IMC.xml'}:1: error: malformed XML")
+    # a truncated gzip is read up to the cut, with one line, and exit 3 (partial)
     cut = tmp_path / "cut"
     cut.mkdir()
     (cut / "IMC.xml.gz").write_bytes((IDLE / "IMC.xml.gz").read_bytes())
     whole = (IDLE / "Data.lsf.gz").read_bytes()
     (cut / "Data.lsf.gz").write_bytes(whole[: len(whole) // 2])
     r = log(env, "dump", str(cut))
-    assert r.returncode == 0 and b"cut short" in r.stderr
+    one_line(r, "cut short", status=3)
     assert 10000 < len(r.stdout.splitlines()) < 43561
 
 
@@ -302,7 +302,9 @@ def test_installed_package_used_when_its_fingerprints_match(
     sys.modules["imc_installed_31"] = mod
     spec.loader.exec_module(mod)
     importlib.import_module("imc_installed_31.lsf")
-    monkeypatch.setattr(lib, "installed_package", lambda: mod)
+    from imcgen.tools import packages
+
+    monkeypatch.setattr(packages, "installed", lambda: mod)
     xml = gzip.decompress((IDLE / "IMC.xml.gz").read_bytes())
     # the log's spec has AckMsg, which 5.4.31's package lacks: generated
     assert lib.package_for(xml).origin == "generated"

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from imcgen import __version__
+from imcgen import __version__, report
 from imcgen.spec.diagnostics import SpecError
 
 #: subcommand -> (module, one-line help). Each module has add_arguments(p) and run(args) -> int.
@@ -24,7 +26,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "diff": ("imcgen.commands.diff", "compare two IMC.xml versions for wire and API compatibility"),
     "log": (
         "imcgen.commands.log",
-        "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode",
+        "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode, "
+        "usd (an OpenUSD stage), plot (a map and depth)",
     ),
     "preview": (
         "imcgen.tools.preview",
@@ -37,6 +40,22 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "net": ("imcgen.commands.net", "talk to IMC systems over UDP and TCP: listen, peers, send"),
 }
 
+#: the exit status of every command, for its --help and the top-level one (README too)
+EXIT_STATUS: dict[str, str] = {
+    "check": "0 no spec has an error (warnings do not fail it), 1 one has",
+    "generate": "0 generated, 1 an error (a broken spec: every diagnostic; else one line)",
+    "docs": "0 written, 1 an error (a broken spec: every diagnostic; else one line)",
+    "diff": "0 compatible (or breaking with the version bumped), 1 a broken spec or bad "
+    "arguments, 2 wire-breaking without a version bump",
+    "log": "0 done, 1 an error (one line), 3 read in part (a cut or corrupt log: what was "
+    "before the fault is written); decode: 1 a packet did not decode",
+    "preview": "0 stopped, 1 an error (one line)",
+    "conformance": "0 every check passed or is a listed failure, 1 a miss, 2 bad arguments",
+    "net": "0 done, 1 an error (one line), 130 interrupted",
+}
+#: commands that print progress or notes on stderr: they take --quiet
+QUIET = ("generate", "docs", "net")
+
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command line. Every command is listed; a command's module (and what it
@@ -47,6 +66,9 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         prog="imcgen",
         description="Code generator for the IMC (Inter-Module Communication) protocol: "
         "reads an IMC.xml, checks it, and emits codecs and documentation.",
+        epilog="Exit status, by command: "
+        + "; ".join(f"{k}: {v}" for k, v in EXIT_STATUS.items())
+        + ". Every command: 2 for arguments it does not take (argparse), 130 interrupted.",
     )
     parser.add_argument("--version", action="version", version=f"imcgen {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -56,6 +78,16 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
             continue
         mod = importlib.import_module(modname)
         mod.add_arguments(p)
+        if name in QUIET:
+            p.add_argument(
+                "-q",
+                "--quiet",
+                action="store_true",
+                help="no progress or notes on stderr, only warnings and errors (default: off)",
+            )
+        status = f"Exit status: {EXIT_STATUS[name]}."
+        if not p.epilog or "xit status" not in p.epilog:
+            p.epilog = f"{p.epilog} {status}" if p.epilog else status
         p.set_defaults(_run=mod.run)
     return parser
 
@@ -75,6 +107,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "_run", None):
         parser.print_help()
         return 1
+    report.reset(f"imcgen {args.command}", bool(getattr(args, "quiet", False)))
+    warnings.showwarning = report.show_warning  # one clean line each, once
     try:
         return int(args._run(args))
     except SpecError as e:
@@ -83,6 +117,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    except Exception as e:
+        # a failure nobody foresaw is still one line; IMCGEN_TRACEBACK=1 shows where
+        if os.environ.get("IMCGEN_TRACEBACK"):
+            raise
+        return report.error(
+            f"{type(e).__name__}: {e} (an imcgen bug: please report it; "
+            "IMCGEN_TRACEBACK=1 shows the traceback)"
+        )
 
 
 if __name__ == "__main__":

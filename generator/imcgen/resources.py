@@ -56,3 +56,14 @@ def user_cache_dir() -> Path:
 def conformance_root() -> Path:
     """The conformance suite: corpus, cases, testees, runner."""
     return data_root("conformance")
+
+
+def shipped_specs() -> list[Path]:
+    """The full LSTS specs imcgen ships as data (``imcgen/data/IMC-*.xml.gz``), newest
+    first: what a log without its own ``IMC.xml.gz`` is read with when its packets fit."""
+
+    def version(p: Path) -> tuple[int, ...]:
+        text = p.name.removeprefix("IMC-").removesuffix(".xml.gz")
+        return tuple(int(x) for x in text.split(".") if x.isdigit())
+
+    return sorted((_PACKAGE / "data").glob("IMC-*.xml.gz"), key=version, reverse=True)

@@ -9,27 +9,50 @@
     imcgen log plot LOG... -o tracks.png      a map of the tracks and depth over time
 
 LOG is a log folder (``Data.lsf.gz`` with its ``IMC.xml.gz``) or a data file; export
-and cat also take a tree of log folders. Bad input gets one line on stderr and exit
-status 1; what could be read before it is still written.
+and cat also take a tree of log folders. A thin layer over ``imcgen.tools.log``:
+the arguments, and one line on stderr for every failure (``EXIT_STATUS``).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
+import os
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
+from imcgen import report
+from imcgen.tools import packages as pkgcache
 from imcgen.tools.log import reader as lib
+from imcgen.tools.packages import PackageError
+
+EXIT_STATUS = (
+    "Exit status: 0 done; 1 an error, said in one line on stderr (no such log, an empty "
+    "folder, not an LSF log, a spec missing, broken or fitting no packet of the log, an "
+    "output that cannot be written, a missing optional dependency); 2 bad arguments; "
+    f"{lib.PARTIAL} read in part: the log's compressed stream is cut short or corrupt "
+    "(or has bytes after its last gzip member): every packet before the fault was read "
+    "and written, and the fault is the one line on stderr."
+)
+SPEC_HELP = (
+    "the spec to read the log with, IMC.xml or IMC.xml.gz (default: the log's own "
+    "IMC.xml.gz, else IMC 5.4.31 shipped with imcgen when the log's packets fit it)"
+)
+TIME_HELP = (
+    "ISO 8601 (UTC unless it has an offset: 2026-12-17T08:24:35Z), +S seconds since the "
+    "log's first packet (a number under 1e9 is read so too), or seconds since the epoch"
+)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.epilog = EXIT_STATUS
     sub = p.add_subparsers(dest="log_command", metavar="SUBCOMMAND")
     sub.required = True
 
     def common(q: argparse.ArgumentParser, many: bool = False) -> None:
+        q.epilog = EXIT_STATUS
         q.add_argument(
             "logs" if many else "log",
             nargs="+" if many else None,
@@ -37,10 +60,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             metavar="LOG",
             help="a log folder or data file" + (" (or a tree of log folders)" if many else ""),
         )
+        q.add_argument("--spec", type=Path, help=SPEC_HELP)
+        quiet(q)
+
+    def quiet(q: argparse.ArgumentParser) -> None:
         q.add_argument(
-            "--spec",
-            type=Path,
-            help="the spec to read the log with (default: the log's own IMC.xml.gz)",
+            "-q",
+            "--quiet",
+            action="store_true",
+            help="no progress or notes on stderr, only warnings and errors (default: off)",
         )
 
     def filters(q: argparse.ArgumentParser) -> None:
@@ -49,49 +77,73 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             "--message",
             action="append",
             metavar="NAME",
-            help="only this message (repeatable)",
+            help="only this message (repeatable; default: every message)",
         )
         q.add_argument(
             "--from",
             dest="start",
-            type=float,
+            type=lib.parse_when,
             metavar="T",
-            help="only packets stamped at or after T (s since the epoch)",
+            help=f"only packets stamped at or after T: {TIME_HELP} (default: from the start)",
         )
         q.add_argument(
-            "--to", dest="end", type=float, metavar="T", help="only packets stamped before T"
+            "--to",
+            dest="end",
+            type=lib.parse_when,
+            metavar="T",
+            help="only packets stamped before T, as --from (default: to the end)",
         )
         q.add_argument(
             "--src",
             type=_int,
             action="append",
             metavar="ID",
-            help="only packets from this system id (repeatable; 0x1E or 30)",
+            help="only packets from this system id (repeatable; 0x1E or 30; default: all)",
         )
         q.add_argument(
             "--src-ent",
             type=_int,
             action="append",
             metavar="ID",
-            help="only packets from this entity id (repeatable)",
+            help="only packets from this entity id (repeatable; default: all)",
         )
 
     q = sub.add_parser("info", help="systems, entities, message counts, time span, spec")
     common(q)
-    q.add_argument("--json", action="store_true", help="print it as JSON")
+    q.add_argument("--json", action="store_true", help="print it as JSON (default: text)")
     q = sub.add_parser("dump", help="every message as a canonical JSON line")
     common(q)
     filters(q)
-    q.add_argument("--raw", action="store_true", help="packets as hex, not decoded")
+    q.add_argument(
+        "--raw", action="store_true", help="packets as hex, not decoded (default: decoded)"
+    )
     q = sub.add_parser("export", help="CSV per message, JSON lines, or a Parquet dataset")
     common(q, many=True)
     filters(q)
-    q.add_argument("--format", choices=("csv", "jsonl", "parquet"), default="csv")
     q.add_argument(
-        "--out", "-o", type=Path, help="folder (csv, parquet) or file (jsonl; default stdout)"
+        "--format",
+        choices=("csv", "jsonl", "parquet"),
+        default="csv",
+        help="csv: a file per message in the folder OUT; jsonl: canonical JSON lines into "
+        "the file OUT or stdout; parquet: one dataset in the folder OUT, partitioned by "
+        "message and system (needs imcgen[parquet]) (default: csv)",
     )
-    q.add_argument("--fields", help="comma-separated fields to keep (header columns are kept)")
-    q.add_argument("--jobs", "-j", type=int, help="processes for parquet (default: every core)")
+    q.add_argument(
+        "--out",
+        "-o",
+        type=Path,
+        help="folder (csv, parquet; made if missing) or file (jsonl; default stdout)",
+    )
+    q.add_argument(
+        "--fields",
+        help="comma-separated fields to keep; header columns are kept (default: every field)",
+    )
+    q.add_argument(
+        "--jobs",
+        "-j",
+        type=int,
+        help=f"processes for parquet (default: one a core, {os.cpu_count() or 1} here)",
+    )
     q = sub.add_parser(
         "cat", help="merge logs in time order, cut a window, keep messages, write LSF"
     )
@@ -102,18 +154,30 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "-o",
         type=Path,
         required=True,
-        help="Data.lsf, .lsf.gz or .lsf.bz2 file, or a log folder",
+        help="Data.lsf, .lsf.gz or .lsf.bz2 file, or a log folder (made if missing)",
     )
     q = sub.add_parser("decode", help="packets from hex arguments, or stdin as a byte stream")
-    q.add_argument("hex", nargs="*", help="packets in hex (none: read stdin as a stream)")
-    q.add_argument("--spec", type=Path, help="decode with this spec (default: the installed imc)")
+    q.epilog = EXIT_STATUS.replace(
+        "Exit status: 0 done;", "Exit status: 0 every packet decoded; 1 one did not, or"
+    )
+    q.add_argument("hex", nargs="*", help="packets in hex (default, none: stdin as a stream)")
+    q.add_argument(
+        "--spec",
+        type=Path,
+        help="decode with this spec, IMC.xml or IMC.xml.gz (default: IMC 5.4.31 shipped "
+        "with imcgen)",
+    )
+    quiet(q)
     from imcgen.commands import usd as logusd_cmd
 
     logusd_cmd.add_arguments(sub, common)
 
 
 def _int(text: str) -> int:
-    return int(text, 0)
+    try:
+        return int(text, 0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: not an id (30 or 0x1E)") from None
 
 
 def _filters(args: argparse.Namespace) -> dict[str, Any]:
@@ -125,56 +189,105 @@ def _filters(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
-def _fail(text: str) -> int:
-    print(f"imcgen log: {text}", file=sys.stderr)
-    return 1
-
-
 def run(args: argparse.Namespace) -> int:
+    report.reset("imcgen log", getattr(args, "quiet", False))
+    with warnings.catch_warnings():
+        # a reader's LogWarning is in its problems, which each command prints once
+        warnings.simplefilter("ignore")
+        try:
+            return int(_COMMANDS[args.log_command](args))
+        except (lib.LogCommandError, PackageError) as e:
+            return report.error(str(e))
+        except BrokenPipeError:
+            _quiet_stdout()
+            return 0
+        except OSError as e:
+            where = e.filename if e.filename is not None else "output"
+            return report.error(f"{where}: {e.strerror or e}")
+        except Exception as e:
+            if lib.is_log_error(e):
+                return report.error(str(e))
+            raise
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: no second error when Python flushes stdout at exit."""
     try:
-        return int(_COMMANDS[args.log_command](args))
-    except lib.LogCommandError as e:
-        return _fail(str(e))
-    except BrokenPipeError:
-        return 0
-    except Exception as e:  # a LogError of the package: one line
-        if type(e).__name__ == "LogError":
-            return _fail(str(e))
-        raise
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+def _open(path: Path, spec: Path | None, messages: list[str] | None = None) -> lib.OpenLog:
+    """The log, a note on stderr when it is read with the shipped spec, and the
+    messages asked for checked against its spec."""
+    log = lib.open_log(path, spec)
+    if log.chosen == "shipped":
+        report.note(f"{path}: read with {lib.spec_used(log)}")
+    for m in messages or ():
+        try:
+            log.reader.id_of(m)
+        except Exception as e:
+            if lib.is_log_error(e):
+                raise lib.LogCommandError(f"{path}: {e}") from None
+            raise
+    return log
+
+
+def finish(problems: list[str], faults: list[str]) -> int:
+    """The problems as one warning line each, the faults (what made the read partial)
+    as one error line each; the exit status."""
+    for p in problems:
+        if p not in faults:
+            report.warn(p)
+    said: set[str] = set()
+    for f in faults:
+        if f not in said:
+            said.add(f)
+            report.error(f)
+    return lib.PARTIAL if faults else 0
 
 
 def _info(args: argparse.Namespace) -> int:
     try:
         i = lib.info(args.log, args.spec)
-        status = 0
+        fault = None
     except lib.PartialResult as e:
-        i, status = e.result, 1
+        i, fault = e.result, e.error
     if args.json:
         print(json.dumps(i.to_json(), indent=1))
     else:
         print(lib.format_info(i))
-    if status:
-        _fail(i.problems[-1])
-    return status
+    sys.stdout.flush()
+    return finish([], [fault] if fault else [])
+
+
+def _log_error(e: Exception) -> str:
+    if not lib.is_log_error(e):
+        raise e
+    return str(e)
 
 
 def _dump(args: argparse.Namespace) -> int:
-    pkg, reader = lib.open_log(args.log, args.spec)
+    log = _open(args.log, args.spec, args.message)
     progress = lib.Progress("dump")
     out = sys.stdout
+    faults: list[str] = []
     try:
         for line in lib.dump_lines(
-            reader, raw=args.raw, progress=progress, message=args.message, **_filters(args)
+            log.reader,
+            raw=args.raw,
+            progress=progress,
+            message=args.message,
+            **lib.resolve(_filters(args), log.start),
         ):
             out.write(line + "\n")
-    except pkg.lsf.LogError as e:
-        progress.done()
-        out.flush()
-        return _fail(str(e))
+    except Exception as e:
+        faults.append(_log_error(e))
     progress.done()
-    for p in reader.problems:
-        print(f"imcgen log: warning: {p}", file=sys.stderr)
-    return 0
+    out.flush()
+    return finish(log.reader.problems, log.faults() + faults)
 
 
 def _export(args: argparse.Namespace) -> int:
@@ -182,41 +295,46 @@ def _export(args: argparse.Namespace) -> int:
     fields = [f.strip() for f in args.fields.split(",")] if args.fields else None
     filters = _filters(args)
     progress = lib.Progress("export", total=len(logs))
-    status = 0
+    if args.format in ("csv", "parquet") and args.out is None:
+        return report.error(f"--out FOLDER is needed for {args.format}")
     if args.format == "parquet":
-        if args.out is None:
-            return _fail("--out FOLDER is needed for parquet")
-        rows = lib.export_parquet(
+        for path in logs:
+            _open(path, args.spec, args.message)  # every log's problem before any work
+        rows, faults = lib.export_parquet(
             logs, args.out, args.spec, args.message, fields, filters, args.jobs, progress
         )
         progress.done()
-        print(
+        report.note(
             f"{sum(rows.values()):,} rows of {len(rows)} messages from {len(logs)} log(s) "
-            f"into {args.out}",
-            file=sys.stderr,
+            f"into {args.out}"
         )
-        return 0
+        return finish([], faults)
+    problems: list[str] = []
+    faults = []
+    if args.format == "jsonl" and args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text("", encoding="utf-8")
     for n, path in enumerate(logs, 1):
-        pkg, reader = lib.open_log(path, args.spec)
+        log = _open(path, args.spec, args.message)
+        reader, imc = log.reader, log.pkg.module
+        here = lib.resolve(filters, log.start)
         try:
             if args.format == "csv":
-                if args.out is None:
-                    return _fail("--out FOLDER is needed for csv")
+                faults += lib.read_all(log)
                 out = args.out if len(logs) == 1 else args.out / _log_dir(path)
-                lib.export_csv(reader, pkg.module, out, args.message, fields, **filters)
+                lib.export_csv(reader, imc, out, args.message, fields, **here)
+            elif args.out is None:
+                lib.export_jsonl(reader, imc, sys.stdout, args.message, **here)
             else:
-                if args.out is None:
-                    lib.export_jsonl(reader, pkg.module, sys.stdout, args.message, **filters)
-                else:
-                    mode = "w" if n == 1 else "a"
-                    with args.out.open(mode, encoding="utf-8") as f:
-                        lib.export_jsonl(reader, pkg.module, f, args.message, **filters)
-        except pkg.lsf.LogError as e:
-            _fail(str(e))
-            status = 1
+                with args.out.open("a", encoding="utf-8") as f:
+                    lib.export_jsonl(reader, imc, f, args.message, **here)
+        except Exception as e:
+            faults.append(_log_error(e))
+        problems += reader.problems
+        faults += [f for f in log.faults() if f not in faults]
         progress.update(n)
     progress.done()
-    return status
+    return finish(problems, faults)
 
 
 def _log_dir(path: Path) -> str:
@@ -226,29 +344,23 @@ def _log_dir(path: Path) -> str:
 
 def _cat(args: argparse.Namespace) -> int:
     logs = lib.find_logs(args.logs)
+    for path in logs:
+        _open(path, args.spec, args.message)  # every log's problem before any is written
     progress = lib.Progress("cat")
-    try:
-        n = lib.cat(logs, args.out, args.spec, args.message, _filters(args), progress)
-    except Exception as e:
-        progress.done()
-        if type(e).__name__ == "LogError":
-            return _fail(f"{e} (the packets before it were written to {args.out})")
-        raise
+    result = lib.cat(logs, args.out, args.spec, args.message, _filters(args), progress)
     progress.done()
-    print(f"{n:,} packets from {len(logs)} log(s) into {args.out}", file=sys.stderr)
-    return 0
+    report.note(f"{result.packets:,} packets from {len(logs)} log(s) into {args.out}")
+    faults = [f"{f} (the packets before it were written to {args.out})" for f in result.faults]
+    return finish([], faults)
 
 
 def _decode(args: argparse.Namespace) -> int:
     if args.spec:
-        imc = lib.package_for(lib.spec_bytes(args.spec), str(args.spec)).module
+        imc = pkgcache.package_for(pkgcache.read_spec(args.spec), args.spec).module
     else:
-        try:
-            imc = importlib.import_module("imc")
-        except ImportError:
-            return _fail("decode: no imc package is installed: pass --spec")
-        if not args.hex and not hasattr(imc, "frames"):
-            return _fail("decode: the installed imc has no framer (imc.frames): pass --spec")
+        pkg = pkgcache.shipped_package("imcgen log")
+        report.note(f"decoding with {pkg.spec} (--spec for another)")
+        imc = pkg.module
     status = 0
     if args.hex:
         for text in args.hex:

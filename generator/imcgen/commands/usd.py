@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from imcgen import report
 from imcgen.tools.log import reader as lib
 from imcgen.tools.log import usd as logusd
 
@@ -65,13 +65,21 @@ def _frame(q: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from imcgen.commands.log import finish
+
     origin = logusd.Origin.parse(args.origin) if args.origin else None
-    if args.log_command == "usd":
-        logusd.check_jobs(args.out, args.jobs)  # before the log is read
-    mission = logusd.read_mission(args.logs, args.spec)
-    for w in mission.warnings:
-        print(f"imcgen log: warning: {w}", file=sys.stderr)
-    if args.log_command == "usd":
+    command = args.log_command
+    logusd._np(command)  # a missing dependency is said before the logs are read
+    if command == "usd":
+        logusd.check_jobs(args.out, args.jobs)
+        logusd._pxr()
+    else:
+        from imcgen.tools.log import plot as logplot
+
+        logplot.matplotlib_pyplot()
+    mission = logusd.read_mission(args.logs, args.spec, command)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    if command == "usd":
         progress = lib.Progress("usd", total=sum(len(v) for v in mission.vehicles))
         try:
             info = logusd.write_stage(
@@ -86,15 +94,12 @@ def run(args: argparse.Namespace) -> int:
         finally:
             progress.done()
         total = sum(info.vehicles.values())
-        print(
+        report.note(
             f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
             f"({', '.join(info.vehicles)}) at {info.rate:g} time codes per second, "
-            f"{info.plans} plan(s), into {info.path}",
-            file=sys.stderr,
+            f"{info.plans} plan(s), into {info.path}"
         )
-        return 0
-    from imcgen.tools.log import plot as logplot
-
-    logplot.plot(mission, args.out, origin=origin, gap=args.gap)
-    print(f"{len(mission.vehicles)} track(s) into {args.out}", file=sys.stderr)
-    return 0
+    else:
+        logplot.plot(mission, args.out, origin=origin, gap=args.gap)
+        report.note(f"{len(mission.vehicles)} track(s) into {args.out}")
+    return finish(mission.warnings, mission.faults)

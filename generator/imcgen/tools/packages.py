@@ -9,20 +9,30 @@ generated once, under a lock, into a temporary folder renamed into place, so con
 race nor see half a package; it is imported under a name of its own, so it never
 shadows an installed `imc`. The cache is $IMCGEN_CACHE_DIR, else
 $XDG_CACHE_HOME/imcgen, else ~/.cache/imcgen.
+
+One rule chooses the package for a spec, for every command (``package_for``): the
+installed `imc` when it lays out every message of the spec as the spec does (the
+wire fingerprints, computed by imcgen from the spec) and has the module the command
+needs (`imc.lsf`, `imc.net`), else the spec's generated package. A command given no
+spec uses the full LSTS spec imcgen ships (``shipped``), never the installed package
+by default: that may be a small project spec that merely shares a version number.
 """
 
 from __future__ import annotations
 
 import fcntl
 import hashlib
+import importlib
 import importlib.util
+import json
 import shutil
 import sys
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 from types import ModuleType
 
-from imcgen import __version__, resources
+from imcgen import __version__, report, resources
 
 
 class PackageError(Exception):
@@ -81,9 +91,7 @@ def generated(xml: bytes, who: str = "imcgen", path: Path | None = None) -> tupl
     with open(root / "locks" / key, "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not (folder / "python" / "imc" / "__init__.py").is_file():
-            print(
-                f"{who}: generating the Python package of spec {md5} in {folder}", file=sys.stderr
-            )
+            report.note(f"generating the Python package of spec {md5} in {folder}")
             tmp = root / "locks" / f"{key}.tmp"
             shutil.rmtree(tmp, ignore_errors=True)
             generate(path or spec_file(xml), tmp, ["python"], jobs=1)
@@ -119,12 +127,154 @@ def package(xml: bytes, who: str = "imcgen", path: Path | None = None) -> Module
     return load(folder, name)
 
 
+# -- choosing the package for a spec ---------------------------------------------------------------
+
+
+@dataclass
+class Package:
+    """The ``imc`` package a command decodes with, and what it was chosen for."""
+
+    module: ModuleType
+    #: "installed" (the imc on sys.path) or "generated" (from the spec, cached)
+    origin: str
+    #: the spec as the user knows it: a path, or the name of the spec imcgen ships
+    spec: str
+    #: the spec's XML (decompressed)
+    xml: bytes
+    folder: Path | None = None
+
+    @property
+    def md5(self) -> str:
+        return hashlib.md5(self.xml).hexdigest()
+
+    @property
+    def name(self) -> str:
+        return self.module.__name__
+
+    def submodule(self, name: str) -> ModuleType:
+        """``imc.<name>`` of this package (``lsf``, ``net``)."""
+        return importlib.import_module(f"{self.module.__name__}.{name}")
+
+    @property
+    def lsf(self) -> ModuleType:
+        return self.submodule("lsf")
+
+    def describe(self) -> str:
+        """e.g. ``IMC 5.4.31 (MD5 2240..., generated) from Data/IMC.xml.gz``."""
+        m = self.module
+        return f"IMC {m.SPEC_VERSION} (MD5 {m.SPEC_MD5}, {self.origin}) from {self.spec}"
+
+
+def read_spec(path: Path) -> bytes:
+    """A spec file's XML (gzipped or not), or a PackageError naming the file."""
+    from imcgen.spec.loader import MAX_SPEC_BYTES, gunzip
+
+    try:
+        if not path.is_file():
+            raise PackageError(
+                f"{path}: no such spec file" if not path.exists() else f"{path}: not a file"
+            )
+        data = path.read_bytes()
+    except OSError as e:
+        raise PackageError(f"{path}: cannot read the spec: {e.strerror or e}") from None
+    if len(data) > MAX_SPEC_BYTES:
+        raise PackageError(f"{path}: cannot read the spec: larger than {MAX_SPEC_BYTES} bytes")
+    try:
+        return gunzip(data)
+    except Exception as e:  # the loader's _Unreadable: a corrupt or cut gzip
+        raise PackageError(f"{path}: cannot read the spec: {e}") from None
+
+
+def fingerprints(xml: bytes, path: Path | None = None) -> dict[int, str]:
+    """The spec's wire fingerprints by message id, computed by imcgen (the spec is
+    loaded and checked: a broken one is a PackageError with the first diagnostic,
+    naming ``path``, the user's own file, and its line), cached by the spec's MD5."""
+    from imcgen.spec.diagnostics import SpecError
+    from imcgen.spec.fingerprint import message_fingerprints
+    from imcgen.spec.loader import load
+
+    cached = cache_root() / "specs" / f"{hashlib.md5(xml).hexdigest()}.fingerprints.json"
+    if cached.is_file():
+        try:
+            return {int(k): v for k, v in json.loads(cached.read_text()).items()}
+        except (OSError, ValueError):
+            pass  # a damaged cache entry is made again
+    try:
+        prints = dict(message_fingerprints(load(path if path is not None else spec_file(xml))))
+    except SpecError as e:
+        first = str(e.diagnostics[0]) if e.diagnostics else f"{path}: unreadable spec"
+        more = len(e.diagnostics) - 1
+        raise PackageError(
+            first + (f" (and {more} more: imcgen check {path})" if more > 0 and path else "")
+        ) from None
+    cached.parent.mkdir(parents=True, exist_ok=True)
+    tmp = cached.with_name(cached.name + f".{id(prints)}.tmp")
+    tmp.write_text(json.dumps(prints))
+    tmp.replace(cached)
+    return prints
+
+
+def installed() -> ModuleType | None:
+    """The ``imc`` package on sys.path, or None."""
+    try:
+        return importlib.import_module("imc")
+    except ImportError:
+        return None
+
+
+def package_for(
+    xml: bytes,
+    path: Path | None = None,
+    *,
+    spec: str | None = None,
+    who: str = "imcgen",
+    needs: str | None = None,
+) -> Package:
+    """The package for a spec: the installed ``imc`` when its wire fingerprints are the
+    spec's for every message of the spec and it has ``imc.<needs>``, else the spec's own
+    package generated into the cache. ``path``: the user's file (diagnostics name it);
+    ``spec``: how the spec is named in what the command prints (default ``path``)."""
+    prints = fingerprints(xml, path)
+    name = spec or (str(path) if path is not None else f"spec {hashlib.md5(xml).hexdigest()}")
+    mine = installed()
+    if mine is not None:
+        theirs = getattr(mine, "WIRE_FINGERPRINTS", {})
+        same = all(theirs.get(i) == fp for i, fp in prints.items())
+        has = needs is None or importlib.util.find_spec(f"{mine.__name__}.{needs}") is not None
+        if same and has:
+            return Package(mine, "installed", name, xml)
+    folder, modname = generated(xml, who, path)
+    return Package(load(folder, modname), "generated", name, xml, folder)
+
+
+def shipped() -> tuple[Path, bytes]:
+    """The newest full LSTS spec imcgen ships (IMC 5.4.31 today) and its XML."""
+    specs = resources.shipped_specs()
+    if not specs:
+        raise PackageError("imcgen's own IMC spec (imcgen/data/IMC-*.xml.gz) is missing: reinstall")
+    return specs[0], read_spec(specs[0])
+
+
+def shipped_package(who: str = "imcgen", needs: str | None = None) -> Package:
+    """The package of the spec imcgen ships, named as such."""
+    path, xml = shipped()
+    label = f"{path.name.removesuffix('.xml.gz')}, the LSTS spec shipped with imcgen"
+    return package_for(xml, None, spec=label, who=who, needs=needs)
+
+
 __all__ = [
+    "Package",
     "PackageError",
     "cache_root",
+    "fingerprints",
     "generated",
     "generator_stamp",
+    "installed",
     "load",
     "package",
+    "package_for",
+    "read_spec",
+    "shipped",
+    "shipped_package",
     "spec_file",
 ]

@@ -20,6 +20,18 @@ PLOT_HINT = (
 )
 
 
+def matplotlib_pyplot() -> Any:
+    """matplotlib's pyplot on the Agg backend, or the one line naming the extra."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from matplotlib import pyplot as plt
+    except ImportError:
+        raise lib.LogCommandError(PLOT_HINT) from None
+    return plt
+
+
 def plot(
     mission: logusd.Mission,
     out: Path,
@@ -34,14 +46,8 @@ def plot(
         raise lib.LogCommandError(f"{where}: no EstimatedState in it: no track to draw")
     if out.suffix.lower() not in (".png", ".svg"):
         raise lib.LogCommandError(f"{out}: the picture's name ends in .png or .svg")
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        from matplotlib import pyplot as plt
-    except ImportError:
-        raise lib.LogCommandError(PLOT_HINT) from None
-    np: Any = logusd._np()
+    plt = matplotlib_pyplot()
+    np: Any = logusd._np("plot")
     origin = origin or logusd.first_origin(vehicles)
     t0 = min(float(v.columns["timestamp"][0]) for v in vehicles)
     fig, (ax_map, ax_depth) = plt.subplots(

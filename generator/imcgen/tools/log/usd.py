@@ -97,12 +97,13 @@ _Z_DEPTH, _Z_ALTITUDE, _Z_HEIGHT = 1, 2, 3
 USD_HINT = "imcgen log usd needs usd-core: pip install 'imcgen[usd]' (or pip install usd-core)"
 
 
-def _np() -> Any:
+def _np(command: str = "usd") -> Any:
+    """numpy, or the one line that names the extra to install for ``command``."""
     try:
         import numpy
     except ImportError:
         raise lib.LogCommandError(
-            "imcgen log usd and plot need numpy: pip install 'imcgen[usd]'"
+            f"imcgen log {command} needs numpy: pip install 'imcgen[{command}]'"
         ) from None
     return numpy
 
@@ -149,6 +150,8 @@ class Mission:
     logs: list[str] = field(default_factory=list)
     #: what was dropped or could not be read, one line each
     warnings: list[str] = field(default_factory=list)
+    #: faults met in reading (a cut or corrupt stream): the samples before them are kept
+    faults: list[str] = field(default_factory=list)
 
 
 def prim_name(text: str) -> str:
@@ -160,10 +163,13 @@ def prim_name(text: str) -> str:
     return name
 
 
-def read_mission(paths: Sequence[Path], spec: Path | None = None) -> Mission:
+def read_mission(
+    paths: Sequence[Path], spec: Path | None = None, command: str = "usd"
+) -> Mission:
     """The EstimatedState of every vehicle in the logs (folders, data files or trees of
-    log folders), merged in time order; their Announce names; the executed plans."""
-    np = _np()
+    log folders), merged in time order; their Announce names; the executed plans.
+    ``command`` (usd or plot) names the extra to install when numpy is missing."""
+    np = _np(command)
     logs = lib.find_logs(paths)
     names: dict[int, str] = {}
     pieces: dict[int, list[dict[str, Any]]] = {}
@@ -171,8 +177,10 @@ def read_mission(paths: Sequence[Path], spec: Path | None = None) -> Mission:
     executed: list[tuple[int, str]] = []
     mission = Mission([], logs=[str(p) for p in logs])
     for path in logs:
-        pkg, reader = lib.open_log(path, spec)
-        imc = pkg.module
+        opened = lib.open_log(path, spec)
+        reader, imc = opened.reader, opened.pkg.module
+        faults = lib.read_all(opened)  # read once, what is before a fault kept
+        mission.faults += faults
         try:
             names.update(lib.system_name(reader, imc))
             if not hasattr(imc, "EstimatedState"):
@@ -180,10 +188,11 @@ def read_mission(paths: Sequence[Path], spec: Path | None = None) -> Mission:
                 continue
             table = reader.table("EstimatedState", list(FIELDS))
             _plans(reader, imc, specs, executed)
-        except pkg.lsf.LogError as e:
+        except opened.lsf.LogError as e:
             raise lib.LogCommandError(f"{path}: {e}") from None
         for p in reader.problems:
-            mission.warnings.append(f"{path}: {p}")
+            if p not in faults:
+                mission.warnings.append(p if p.startswith(str(path)) else f"{path}: {p}")
         src = table["src"]
         for s in sorted(set(src.tolist())):
             keep = src == s
