@@ -643,7 +643,7 @@ def test_cli_spec_without_announce_is_a_clear_error(tmp_path: Path) -> None:
     [
         (["send", "{}", "--to", "x", "--spec", str(SPEC_31)], "not a message of IMC"),
         (["send", "not json", "--to", "x", "--spec", str(SPEC_31)], "not JSON"),
-        (["listen", "--spec", "/nonexistent/IMC.xml"], "cannot read spec /nonexistent/IMC.xml"),
+        (["listen", "--spec", "/nonexistent/IMC.xml"], "/nonexistent/IMC.xml: no such spec file"),
         (["listen", "--message", "NoSuchThing", "--spec", str(SPEC_31)], "no message 'NoSuch"),
     ],
 )

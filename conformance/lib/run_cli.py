@@ -34,7 +34,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         metavar="'PROGRAM ARGS'",
         help="run this program as a testee (any language; the JSON-lines protocol of "
         "conformance/README.md); '{spec}' in it is replaced by the spec's path, and "
-        "IMC_SPEC is set to it",
+        "IMC_SPEC is set to it (default: none, imcgen's own backends)",
     )
     ap.add_argument(
         "--name", default="testee", help="the --testee-command's row name (default: testee)"
@@ -69,13 +69,13 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     )
     ap.add_argument("--no-imcpy", action="store_true", help="leave imcpy's serializer row out")
     ap.add_argument(
-        "--json", type=Path, metavar="OUT", help="also write the results as JSON to OUT"
+        "--json", type=Path, metavar="OUT", help="also write the results as JSON to OUT (default: none)"
     )
     ap.add_argument(
         "--report",
         type=Path,
         metavar="DIR",
-        help="also write report.md and report.html (self-contained) into DIR",
+        help="also write report.md and report.html (self-contained) into DIR (default: none)",
     )
     ap.add_argument(
         "--max-failures", type=int, default=20, metavar="K", help="misses to print (default 20)"

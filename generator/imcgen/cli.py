@@ -54,7 +54,7 @@ EXIT_STATUS: dict[str, str] = {
     "net": "0 done, 1 an error (one line), 130 interrupted",
 }
 #: commands that print progress or notes on stderr: they take --quiet
-QUIET = ("generate", "docs", "net")
+QUIET = ("generate", "docs")  # net and log have their own, on each subcommand
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
@@ -85,11 +85,29 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
                 action="store_true",
                 help="no progress or notes on stderr, only warnings and errors (default: off)",
             )
+        _flags_default_off(p)
         status = f"Exit status: {EXIT_STATUS[name]}."
         if not p.epilog or "xit status" not in p.epilog:
             p.epilog = f"{p.epilog} {status}" if p.epilog else status
         p.set_defaults(_run=mod.run)
     return parser
+
+
+def _flags_default_off(p: argparse.ArgumentParser) -> None:
+    """A flag (an option that takes no value) whose help does not say its default is
+    off by default: say so, in the parser and every subcommand's."""
+    for a in p._actions:
+        if isinstance(a, argparse._SubParsersAction):
+            for sp in a.choices.values():
+                _flags_default_off(sp)
+        elif (
+            a.option_strings
+            and a.nargs == 0
+            and a.help
+            and "default" not in a.help
+            and not isinstance(a, (argparse._HelpAction, argparse._VersionAction))
+        ):
+            a.help += " (default: off)"
 
 
 def command_of(argv: Sequence[str]) -> str:

@@ -429,9 +429,13 @@ def render_compare(old: Spec, new: Spec) -> dict[str, str]:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})"
+        "--spec",
+        default=DEFAULT_SPEC,
+        help=f"the IMC.xml (or IMC.xml.gz) to read (default: {DEFAULT_SPEC})",
     )
-    p.add_argument("--out", required=True, metavar="DIR", help="folder to write the pages into")
+    p.add_argument(
+        "--out", required=True, metavar="DIR", help="folder to write the pages into (required)"
+    )
     p.add_argument(
         "--format",
         choices=list(FORMATS),
@@ -442,12 +446,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--compare",
         metavar="OLD",
-        help="an older IMC.xml: mark every message changed since OLD (added, wire-breaking,"
+        help="an older IMC.xml (default: none): mark every message changed since OLD (added, wire-breaking,"
         " compatible, docs only), show old and new field tables side by side, and add a"
         " changes page (HTML; implies --format html)",
     )
     p.add_argument(
-        "-v", "--verbose", action="store_true", help="list every file written or removed"
+        "-v",
+        "--verbose",
+        action="store_true",
+        help="list every file written or removed (default: only the count)",
     )
 
 
@@ -465,8 +472,9 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         print(f"imcgen docs: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
         return 1
-    print(
-        f"{len(files)} {args.format} page(s) for {spec.name} {spec.version}"
-        f" ({len(spec.messages)} messages) in {args.out}, {len(changed)} changed"
-    )
+    if not getattr(args, "quiet", False):
+        print(
+            f"{len(files)} {args.format} page(s) for {spec.name} {spec.version}"
+            f" ({len(spec.messages)} messages) in {args.out}, {len(changed)} changed"
+        )
     return 0

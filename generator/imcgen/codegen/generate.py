@@ -330,7 +330,9 @@ def generate(
 def add_arguments(p: argparse.ArgumentParser) -> None:
     names = ", ".join(backends.names()) or "none"
     p.add_argument(
-        "--spec", default=DEFAULT_SPEC, help=f"the IMC.xml to read (default: {DEFAULT_SPEC})"
+        "--spec",
+        default=DEFAULT_SPEC,
+        help=f"the IMC.xml (or IMC.xml.gz) to read (default: {DEFAULT_SPEC})",
     )
     p.add_argument(
         "--out",
@@ -351,7 +353,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="render backends in up to N processes (default: one per core; 1: in this one)",
     )
     p.add_argument(
-        "-v", "--verbose", action="store_true", help="list every file written or removed"
+        "-v",
+        "--verbose",
+        action="store_true",
+        help="list every file written or removed (default: only the count)",
     )
 
 
@@ -375,5 +380,6 @@ def run(args: argparse.Namespace) -> int:
         # a backend's formatter missing or failing, an unwritable --out: say what, no traceback
         print(f"imcgen generate: {e}", file=sys.stderr)
         return 1
-    print(f"{len(changed)} file(s) changed under {args.out}")
+    if not getattr(args, "quiet", False):
+        print(f"{len(changed)} file(s) changed under {args.out}")
     return 0

@@ -206,7 +206,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--git",
         metavar="REV",
-        help="OLD is NEW's file as git has it at REV (`imcgen diff --git HEAD IMC.xml`)",
+        help="OLD is NEW's file as git has it at REV (`imcgen diff --git HEAD IMC.xml`; "
+        "default: OLD is a path)",
     )
     p.add_argument(
         "--format",

@@ -24,7 +24,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from imcgen.tools.netpkg import net_module, package
+from imcgen import report
+from imcgen.tools.netpkg import chosen, net_module
 from imcgen.tools.packages import PackageError
 
 #: the CCU range of IMC system ids; a node's default id is in it
@@ -72,17 +73,29 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "keeps a table of the systems it hears."
     )
     p.epilog = (
-        "The package for the spec: with --spec, the installed imc package if it was "
-        "generated from that very file, else a pure-Python package generated once into a "
+        "The spec: --spec, else IMC 5.4.31, the LSTS spec shipped with imcgen. Its package: "
+        "the installed imc when it lays out every message of the spec the same way (wire "
+        "fingerprints) and has imc.net, else a pure-Python package generated once into a "
         "cache folder keyed by the spec's MD5 ($IMCGEN_CACHE_DIR/packages, else "
-        "~/.cache/imcgen/packages); "
-        "without --spec, the installed imc package. The spec must define Announce and "
+        "~/.cache/imcgen/packages). The spec must define Announce and "
         "Heartbeat (LSTS's IMC 5.4.x does; spec/IMC.xml, the autonomy messages, does not). "
-        "Exit status: 0 done, 1 an error (said on stderr), 130 interrupted."
+        "Exit status: 0 done, 1 an error (one line on stderr), 2 bad arguments, "
+        "130 interrupted."
     )
     common = argparse.ArgumentParser(add_help=False)
     g = common.add_argument_group("node")
-    g.add_argument("--spec", type=Path, help="the IMC.xml to speak (default: the installed imc)")
+    g.add_argument(
+        "--spec",
+        type=Path,
+        help="the IMC.xml (or IMC.xml.gz) to speak (default: IMC 5.4.31, shipped with imcgen)",
+    )
+    g.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        help="no notes on stderr (the node's ports, the spec), only warnings and errors "
+        "(default: off)",
+    )
     g.add_argument(
         "--id",
         type=_int,
@@ -101,25 +114,27 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--tcp-port",
         type=int,
-        help="also serve TCP on this port (0: any free port) and announce it as imc+tcp",
+        help="also serve TCP on this port (0: any free port) and announce it as imc+tcp "
+        "(default: no TCP server)",
     )
     g.add_argument(
         "--byte-order",
         choices=("little", "big"),
         default="little",
-        help="byte order of what this node sends (either is read; default: little)",
+        help="byte order of what this node sends, little or big (either is read; "
+        "default: little)",
     )
     g.add_argument(
         "--announce-period",
         type=float,
         default=10.0,
-        help="seconds between Announces (10; 0: none, the node still hears others')",
+        help="seconds between Announces (default: 10; 0: none, the node still hears others')",
     )
     g.add_argument(
         "--heartbeat-period",
         type=float,
         default=1.0,
-        help="seconds between Heartbeats (1; 0: none)",
+        help="seconds between Heartbeats (default: 1; 0: none)",
     )
     g.add_argument(
         "--multicast-group",
@@ -132,7 +147,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="ADDRESS",
         help="broadcast address of Announces, repeatable (default 255.255.255.255)",
     )
-    g.add_argument("--no-broadcast", action="store_true", help="send no Announce to broadcast")
+    g.add_argument(
+        "--no-broadcast",
+        action="store_true",
+        help="send no Announce to broadcast (default: off)",
+    )
     g.add_argument(
         "--discovery-ports",
         type=_ports,
@@ -141,16 +160,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "first free one",
     )
     g.add_argument("--multicast-ttl", type=int, default=1, help="multicast TTL (default 1)")
-    g.add_argument("--multicast-interface", help="address of the interface for multicast")
+    g.add_argument(
+        "--multicast-interface",
+        help="address of the interface for multicast (default: the system's choice)",
+    )
     g.add_argument(
         "--destination",
         action="append",
         type=lambda t: _address(t) or _bad_address(t),
         default=[],
         metavar="HOST:PORT",
-        help="a static destination that gets Heartbeats even unannounced, repeatable",
+        help="a static destination that gets Heartbeats even unannounced, repeatable "
+        "(default: none)",
     )
-    g.add_argument("-v", "--verbose", action="count", default=0, help="log more (-vv: debug)")
+    g.add_argument(
+        "-v", "--verbose", action="count", default=0, help="log more (-vv: debug; default: off)"
+    )
 
     sub = p.add_subparsers(dest="net_command", metavar="ACTION", required=True)
 
@@ -167,31 +192,37 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="ABBREV",
-        help="only messages of this type, repeatable or comma separated",
+        help="only messages of this type, repeatable or comma separated (default: all)",
     )
     listen.add_argument(
         "--system",
         action="append",
         default=[],
         metavar="NAME|ID",
-        help="only messages from this system (name as announced, or id), repeatable",
+        help="only messages from this system (name as announced, or id), repeatable "
+        "(default: all)",
     )
     listen.add_argument(
         "--record",
         type=Path,
         metavar="FOLDER",
         help="write the packets received, as received, to an LSF log in FOLDER "
-        "(Data.lsf.gz, and IMC.xml.gz with --spec) instead of printing them",
+        "(Data.lsf.gz and the spec's IMC.xml.gz) instead of printing them (default: print)",
     )
-    listen.add_argument("--count", type=int, help="stop after this many messages")
-    listen.add_argument("--duration", type=float, help="stop after this many seconds")
+    listen.add_argument(
+        "--count", type=int, help="stop after this many messages (default: no limit)"
+    )
+    listen.add_argument(
+        "--duration", type=float, help="stop after this many seconds (default: no limit)"
+    )
     listen.add_argument(
         "--tcp",
         action="append",
         default=[],
         metavar="HOST:PORT",
         type=lambda t: _address(t) or _bad_address(t),
-        help="also connect to a TCP server (DUNE's is on port 7001) and listen there",
+        help="also connect to a TCP server (DUNE's is on port 7001) and listen there, "
+        "repeatable (default: none)",
     )
     listen.set_defaults(_net=_listen)
 
@@ -206,14 +237,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     peers.add_argument(
         "--once",
         action="store_true",
-        help="listen --wait seconds, print the table and exit",
+        help="listen --wait seconds, print the table and exit (default: redraw until ^C)",
     )
     peers.add_argument(
         "--wait",
         type=float,
         help="seconds to listen before --once prints (default: one announce period and 1 s)",
     )
-    peers.add_argument("--all", action="store_true", help="also systems not heard for 30 s")
+    peers.add_argument(
+        "--all", action="store_true", help="also systems not heard for 30 s (default: off)"
+    )
     peers.set_defaults(_net=_peers)
 
     send = sub.add_parser(
@@ -234,7 +267,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     send.add_argument(
         "--tcp",
         action="store_true",
-        help="send over TCP (to the system's imc+tcp service, or to HOST:PORT)",
+        help="send over TCP (to the system's imc+tcp service, or to HOST:PORT; default: UDP)",
     )
     send.add_argument(
         "--wait",
@@ -254,7 +287,10 @@ class _Context:
 
     def __init__(self, args: argparse.Namespace) -> None:
         self.args = args
-        self.pkg: ModuleType = package(args.spec)
+        self.chosen = chosen(args.spec)
+        self.pkg: ModuleType = self.chosen.module
+        if args.spec is None:
+            report.note(f"speaking {self.chosen.spec} (--spec for another)")
         self.net: ModuleType = net_module(self.pkg)
         try:
             self.net.check_spec()
@@ -288,10 +324,9 @@ def _json_line(msg: Any) -> str:
 
 def _say(node: Any) -> None:
     where = f"UDP port {node.port}" + (f", TCP port {node.tcp_port}" if node.tcp_port else "")
-    print(
-        f"imcgen net: node {node.name} ({node.system_id:#06x}) on {where}; "
-        f"discovery port {node.discovery_port}",
-        file=sys.stderr,
+    report.note(
+        f"node {node.name} ({node.system_id:#06x}) on {where}; "
+        f"discovery port {node.discovery_port}"
     )
 
 
@@ -313,25 +348,15 @@ class _Recorder:
     (``Data.lsf.gz``, and ``IMC.xml.gz`` when the spec file is known) with
     ``imc.lsf.LogWriter``."""
 
-    def __init__(self, folder: Path, pkg: ModuleType, spec: Path | None) -> None:
+    def __init__(self, folder: Path, pkg: ModuleType, xml: bytes) -> None:
         try:
             lsf = importlib.import_module(pkg.__name__ + ".lsf")
         except ModuleNotFoundError:
             raise PackageError(
                 "this imc package has no imc.lsf to record with: pass --spec IMC.xml"
             ) from None
-        xml = None
-        if spec is not None:
-            try:
-                xml = spec.read_bytes()
-            except OSError as e:
-                raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
-        else:
-            print(
-                f"imcgen net: no --spec: {folder} gets no IMC.xml.gz (the log's spec)",
-                file=sys.stderr,
-            )
         try:
+            folder.mkdir(parents=True, exist_ok=True)
             self.writer: Any = lsf.LogWriter(folder, folder=True, spec=xml)
         except OSError as e:
             raise PackageError(f"cannot write the log {folder}: {e.strerror}") from None
@@ -356,7 +381,7 @@ async def _listen(ctx: _Context) -> int:
             systems.append(s)
     for t in types:
         ctx.net.message_class(t)  # an unknown abbrev is an error before anything starts
-    recorder = _Recorder(a.record, ctx.pkg, a.spec) if a.record else None
+    recorder = _Recorder(a.record, ctx.pkg, ctx.chosen.xml) if a.record else None
     done = asyncio.Event()
     count = 0
 
@@ -383,12 +408,12 @@ async def _listen(ctx: _Context) -> int:
             bad = node.stats.bad_total
             if bad:
                 kinds = ", ".join(f"{k} {n}" for k, n in sorted(node.stats.bad.items()))
-                print(f"imcgen net: {bad} packet(s) did not decode: {kinds}", file=sys.stderr)
+                report.warn(f"{bad} packet(s) did not decode: {kinds}")
     finally:
         if recorder is not None:
             recorder.close()
     if a.record:
-        print(f"imcgen net: recorded {count} message(s) in {a.record}", file=sys.stderr)
+        report.note(f"recorded {count} message(s) in {a.record}")
     return 0
 
 

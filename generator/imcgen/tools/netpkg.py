@@ -1,57 +1,36 @@
 """The generated ``imc`` package that ``imcgen net`` talks with, for a spec.
 
-Without a spec it is the installed ``imc`` package. With one, it is the installed
-package if that was generated from the same file (same MD5) and has ``imc.net``,
-else the spec's package generated on the fly (imcgen.tools.packages).
+The rule of every command (``imcgen.tools.packages.package_for``): the installed
+``imc`` when its wire fingerprints are the spec's and it has ``imc.net``, else the
+spec's package generated on the fly. Without ``--spec``, the spec is the full LSTS
+IMC imcgen ships (5.4.31), never whatever ``imc`` happens to be installed.
 """
 
 from __future__ import annotations
 
-import hashlib
 import importlib
-import importlib.util
 from pathlib import Path
 from types import ModuleType
 
 from imcgen.tools import packages as pkgcache
-from imcgen.tools.packages import PackageError
-
-
-def _read(spec: Path) -> bytes:
-    try:
-        return spec.read_bytes()
-    except OSError as e:
-        raise PackageError(f"cannot read spec {spec}: {e.strerror}") from None
+from imcgen.tools.packages import Package, PackageError
 
 
 def generated(spec: Path) -> Path:
     """The folder holding the generated ``imc/`` of this spec (generated if needed)."""
-    return pkgcache.generated(_read(spec), "imcgen net", spec)[0]
+    return pkgcache.generated(pkgcache.read_spec(spec), "imcgen net", spec)[0]
 
 
-def _installed() -> ModuleType | None:
-    try:
-        return importlib.import_module("imc")
-    except ImportError:
-        return None
+def chosen(spec: Path | None) -> Package:
+    """The package for ``spec`` (None: the spec imcgen ships), and what it is for."""
+    if spec is None:
+        return pkgcache.shipped_package("imcgen net", needs="net")
+    return pkgcache.package_for(pkgcache.read_spec(spec), spec, who="imcgen net", needs="net")
 
 
 def package(spec: Path | None) -> ModuleType:
-    """The ``imc`` package for ``spec`` (None: the installed one); the installed one
-    stands for a spec of its MD5 only if it has ``imc.net``."""
-    installed = _installed()
-    if spec is None:
-        if installed is None:
-            raise PackageError(
-                "no imc package is installed: pass --spec IMC.xml (the package is then "
-                "generated for it), or install one (pip install ./generated/python)"
-            )
-        return installed
-    xml = _read(spec)
-    same = getattr(installed, "SPEC_MD5", None) == hashlib.md5(xml).hexdigest()
-    if installed is not None and same and importlib.util.find_spec("imc.net") is not None:
-        return installed
-    return pkgcache.package(xml, "imcgen net", spec)
+    """The ``imc`` package for ``spec`` (None: the spec imcgen ships)."""
+    return chosen(spec).module
 
 
 def net_module(pkg: ModuleType) -> ModuleType:
