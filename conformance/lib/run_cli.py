@@ -69,7 +69,10 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     )
     ap.add_argument("--no-imcpy", action="store_true", help="leave imcpy's serializer row out")
     ap.add_argument(
-        "--json", type=Path, metavar="OUT", help="also write the results as JSON to OUT (default: none)"
+        "--json",
+        type=Path,
+        metavar="OUT",
+        help="also write the results as JSON to OUT (default: none)",
     )
     ap.add_argument(
         "--report",

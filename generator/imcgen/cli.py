@@ -26,8 +26,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "diff": ("imcgen.commands.diff", "compare two IMC.xml versions for wire and API compatibility"),
     "log": (
         "imcgen.commands.log",
-        "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode, "
-        "usd (an OpenUSD stage), plot (a map and depth)",
+        (
+            "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode, "
+            "usd (an OpenUSD stage), plot (a map and depth)"
+        ),
     ),
     "preview": (
         "imcgen.tools.preview",

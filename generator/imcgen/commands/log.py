@@ -228,10 +228,8 @@ def _open(path: Path, spec: Path | None, messages: list[str] | None = None) -> l
     for m in messages or ():
         try:
             log.reader.id_of(m)
-        except Exception as e:
-            if lib.is_log_error(e):
-                raise lib.LogCommandError(f"{path}: {e}") from None
-            raise
+        except log.lsf.LogError as e:
+            raise lib.LogCommandError(f"{path}: {e}") from None
     return log
 
 
@@ -263,12 +261,6 @@ def _info(args: argparse.Namespace) -> int:
     return finish([], [fault] if fault else [])
 
 
-def _log_error(e: Exception) -> str:
-    if not lib.is_log_error(e):
-        raise e
-    return str(e)
-
-
 def _dump(args: argparse.Namespace) -> int:
     log = _open(args.log, args.spec, args.message)
     progress = lib.Progress("dump")
@@ -283,8 +275,8 @@ def _dump(args: argparse.Namespace) -> int:
             **lib.resolve(_filters(args), log.start),
         ):
             out.write(line + "\n")
-    except Exception as e:
-        faults.append(_log_error(e))
+    except log.lsf.LogError as e:
+        faults.append(str(e))
     progress.done()
     out.flush()
     return finish(log.reader.problems, log.faults() + faults)
@@ -328,8 +320,8 @@ def _export(args: argparse.Namespace) -> int:
             else:
                 with args.out.open("a", encoding="utf-8") as f:
                     lib.export_jsonl(reader, imc, f, args.message, **here)
-        except Exception as e:
-            faults.append(_log_error(e))
+        except log.lsf.LogError as e:
+            faults.append(str(e))
         problems += reader.problems
         faults += [f for f in log.faults() if f not in faults]
         progress.update(n)

@@ -121,8 +121,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--byte-order",
         choices=("little", "big"),
         default="little",
-        help="byte order of what this node sends, little or big (either is read; "
-        "default: little)",
+        help="byte order of what this node sends, little or big (either is read; default: little)",
     )
     g.add_argument(
         "--announce-period",
@@ -199,8 +198,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="NAME|ID",
-        help="only messages from this system (name as announced, or id), repeatable "
-        "(default: all)",
+        help="only messages from this system (name as announced, or id), repeatable (default: all)",
     )
     listen.add_argument(
         "--record",
@@ -325,8 +323,7 @@ def _json_line(msg: Any) -> str:
 def _say(node: Any) -> None:
     where = f"UDP port {node.port}" + (f", TCP port {node.tcp_port}" if node.tcp_port else "")
     report.note(
-        f"node {node.name} ({node.system_id:#06x}) on {where}; "
-        f"discovery port {node.discovery_port}"
+        f"node {node.name} ({node.system_id:#06x}) on {where}; discovery port {node.discovery_port}"
     )
 
 

@@ -493,7 +493,7 @@ def _replace(obj: Field, **changes: object) -> Field:
     return replace(obj, **changes)  # type: ignore[arg-type]
 
 
-class _Unreadable(Exception):
+class _Unreadable(ValueError):
     pass
 
 

@@ -181,7 +181,7 @@ def read_spec(path: Path) -> bytes:
         raise PackageError(f"{path}: cannot read the spec: larger than {MAX_SPEC_BYTES} bytes")
     try:
         return gunzip(data)
-    except Exception as e:  # the loader's _Unreadable: a corrupt or cut gzip
+    except ValueError as e:  # a corrupt or cut gzip, too much XML
         raise PackageError(f"{path}: cannot read the spec: {e}") from None
 
 

@@ -226,7 +226,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--spec", required=True, type=Path, metavar="FILE", help="the IMC.xml to preview and watch"
     )
     p.add_argument(
-        "--compare", type=Path, metavar="OLD", help="mark the changes against this older IMC.xml (default: none)"
+        "--compare",
+        type=Path,
+        metavar="OLD",
+        help="mark the changes against this older IMC.xml (default: none)",
     )
     p.add_argument(
         "--port",

@@ -17,9 +17,7 @@ From Python, ``imcgen.tools.log.open(path, spec=None)`` gives that reader.
 
 from __future__ import annotations
 
-import bz2
 import csv
-import gzip
 import hashlib
 import importlib
 import io
@@ -239,8 +237,7 @@ def read_all(log: OpenLog) -> list[str]:
         return log.faults()
     blocks: list[Any] = []
     try:
-        for block in reader._blocks():
-            blocks.append(block)
+        blocks.extend(reader._blocks())  # what came before a fault stays in the list
     except log.lsf.LogError as e:
         reader._read_problems.append(str(e))
     reader._kept = (blocks, reader.stats, list(reader._read_problems))
@@ -878,9 +875,7 @@ def cat(
                 n += 1
                 if progress is not None and n % 1000 == 0:
                     progress.update(n)
-        except Exception as e:  # the LogError of any log's package
-            if not is_log_error(e):
-                raise
+        except tuple({o.lsf.LogError for o in opened}) as e:  # any log's package's
             faults.append(str(e))  # the packets before it are written
     for o in opened:
         faults += o.faults()

@@ -163,9 +163,7 @@ def prim_name(text: str) -> str:
     return name
 
 
-def read_mission(
-    paths: Sequence[Path], spec: Path | None = None, command: str = "usd"
-) -> Mission:
+def read_mission(paths: Sequence[Path], spec: Path | None = None, command: str = "usd") -> Mission:
     """The EstimatedState of every vehicle in the logs (folders, data files or trees of
     log folders), merged in time order; their Announce names; the executed plans.
     ``command`` (usd or plot) names the extra to install when numpy is missing."""
