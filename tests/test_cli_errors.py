@@ -69,7 +69,8 @@ def frame(data: bytes) -> list[tuple[int, int]]:
 
 
 def gzip_prefix(data: bytes) -> bytes:
-    """The bytes of every whole gzip member before the first damaged or cut one."""
+    """The bytes of a gzip stream before its fault: every whole member before a damaged
+    one, or, for a stream cut short, everything up to the cut."""
     out = []
     rest = data
     while rest[:2] == b"\x1f\x8b":
@@ -78,9 +79,10 @@ def gzip_prefix(data: bytes) -> bytes:
             piece = d.decompress(rest)
         except zlib.error:
             break
-        if not d.eof:
-            break
         out.append(piece)
+        if not d.eof:  # cut short: what came before the cut is valid
+            out.append(d.flush())
+            break
         rest = d.unused_data
     return b"".join(out)
 

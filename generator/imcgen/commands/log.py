@@ -296,10 +296,11 @@ def _export(args: argparse.Namespace) -> int:
             logs, args.out, args.spec, args.message, fields, filters, args.jobs, progress
         )
         progress.done()
-        report.note(
-            f"{sum(rows.values()):,} rows of {len(rows)} messages from {len(logs)} log(s) "
-            f"into {args.out}"
-        )
+        if not faults:  # else the fault's line is the one line
+            report.note(
+                f"{sum(rows.values()):,} rows of {len(rows)} messages from {len(logs)} "
+                f"log(s) into {args.out}"
+            )
         return finish([], faults)
     problems: list[str] = []
     faults = []
@@ -341,9 +342,16 @@ def _cat(args: argparse.Namespace) -> int:
     progress = lib.Progress("cat")
     result = lib.cat(logs, args.out, args.spec, args.message, _filters(args), progress)
     progress.done()
+    if result.faults:  # the one line: the fault, and what was written
+        return finish(
+            [],
+            [
+                f"{f} (the {result.packets:,} packets before it were written to {args.out})"
+                for f in result.faults
+            ],
+        )
     report.note(f"{result.packets:,} packets from {len(logs)} log(s) into {args.out}")
-    faults = [f"{f} (the packets before it were written to {args.out})" for f in result.faults]
-    return finish([], faults)
+    return 0
 
 
 def _decode(args: argparse.Namespace) -> int:

@@ -94,12 +94,14 @@ def run(args: argparse.Namespace) -> int:
         finally:
             progress.done()
         total = sum(info.vehicles.values())
-        report.note(
-            f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
-            f"({', '.join(info.vehicles)}) at {info.rate:g} time codes per second, "
-            f"{info.plans} plan(s), into {info.path}"
-        )
+        if not mission.faults:  # else the fault's line is the one line
+            report.note(
+                f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
+                f"({', '.join(info.vehicles)}) at {info.rate:g} time codes per second, "
+                f"{info.plans} plan(s), into {info.path}"
+            )
     else:
         logplot.plot(mission, args.out, origin=origin, gap=args.gap)
-        report.note(f"{len(mission.vehicles)} track(s) into {args.out}")
+        if not mission.faults:
+            report.note(f"{len(mission.vehicles)} track(s) into {args.out}")
     return finish(mission.warnings, mission.faults)

@@ -339,7 +339,10 @@ def find_logs(paths: Sequence[Path]) -> list[Path]:
             else:
                 found = sorted({q.parent for n in DATA_NAMES for q in p.rglob(n) if q.is_file()})
                 if not found:
-                    raise LogCommandError(f"{p}: no log folder in it")
+                    raise LogCommandError(
+                        f"{p}: not a log folder, and no log folder in it "
+                        f"(no {' or '.join(DATA_NAMES)})"
+                    )
                 out.extend(found)
         else:
             raise LogCommandError(f"{p}: no such file or folder")
