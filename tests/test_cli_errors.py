@@ -474,3 +474,129 @@ def test_missing_optional_dependencies(world: dict[str, Any], tmp_path: Path) ->
     ):
         args = [a.replace("{log}", str(ROWS)) for a in SUBCOMMANDS[sub](tmp_path / "dep")]
         one_line(imcgen(world, *args, block=block), 1, extra)
+
+
+def _actions(p: Any, name: str) -> Any:
+    import argparse
+
+    for a in p._actions:
+        if isinstance(a, argparse._SubParsersAction):
+            for n, sp in a.choices.items():
+                yield from _actions(sp, f"{name} {n}")
+        elif not isinstance(a, (argparse._HelpAction, argparse._VersionAction)):
+            yield name, p, a
+
+
+def test_help_tells_the_whole_truth() -> None:
+    """Every option has help that gives its default (or says it is required) and its
+    choices; every parser's epilog gives the exit status; the summaries list every
+    subcommand."""
+    import argparse
+
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen import cli
+
+    parser = cli.build_parser()
+    bad = []
+    epilogs = set()
+    for name, p, a in _actions(parser, "imcgen"):
+        text = a.help or ""
+        if a.option_strings and not a.required and "default" not in text:
+            bad.append(f"{name} {a.option_strings[0]}: no default in {text!r}")
+        if not text:
+            bad.append(f"{name} {a.dest}: no help")
+        bad += [
+            f"{name} {a.dest}: choice {c} not in its help"
+            for c in a.choices or ()
+            if str(c) not in text
+        ]
+        epilogs.add((name, "xit status" in (p.epilog or "")))
+    assert not bad, "\n".join(bad)
+    assert all(ok for _, ok in epilogs), sorted(n for n, ok in epilogs if not ok)
+    assert len(epilogs) > 15
+    top = parser.format_help()
+    for command in cli.COMMANDS:
+        assert f"    {command}" in top and f"{command}:" in top  # listed, with its exit status
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    log = sub.choices["log"]
+    log_help = log.format_help()
+    names = next(a for a in log._actions if isinstance(a, argparse._SubParsersAction)).choices
+    assert set(names) == {"info", "dump", "export", "cat", "decode", "usd", "plot"}
+    for n in names:
+        assert f"    {n}" in log_help and n in cli.COMMANDS["log"][1]
+
+
+def test_times_in_iso_8601_and_since_the_start() -> None:
+    sys.path.insert(0, str(ROOT / "generator"))
+    from imcgen.tools.log.reader import When, parse_when, resolve
+
+    assert parse_when("2026-12-17T08:24:35Z") == When(1797495875.0, False)
+    assert parse_when("2026-12-17T08:24:35") == When(1797495875.0, False)  # UTC
+    assert parse_when("2026-12-17T09:24:35+01:00") == When(1797495875.0, False)
+    assert parse_when("+12.5") == When(12.5, True) and parse_when("30") == When(30.0, True)
+    assert parse_when("1797495875.25") == When(1797495875.25, False)
+    got = resolve({"start": parse_when("+10"), "end": parse_when("1797495875"), "src": None}, 100.0)
+    assert got == {"start": 110.0, "end": 1797495875.0, "src": None}
+    import argparse
+
+    with pytest.raises(argparse.ArgumentTypeError, match="not a time"):
+        parse_when("yesterday")
+
+
+@pytest.mark.slow
+def test_from_and_to_since_the_start_cut_the_same_window(
+    world: dict[str, Any], tmp_path: Path
+) -> None:
+    counts = json.loads((IDLE / "counts.json").read_text())
+    t0 = counts["ts_first"]
+    epoch = imcgen(
+        world,
+        "log",
+        "dump",
+        str(IDLE),
+        "-m",
+        "EstimatedState",
+        "--from",
+        repr(t0 + 5),
+        "--to",
+        repr(t0 + 15),
+    )
+    rel = imcgen(
+        world, "log", "dump", str(IDLE), "-m", "EstimatedState", "--from", "+5", "--to", "+15"
+    )
+    assert epoch.returncode == 0 and rel.returncode == 0, rel.stderr
+    lines = epoch.stdout.splitlines()
+    assert lines and rel.stdout.splitlines() == lines
+    assert all(t0 + 5 <= json.loads(x)["timestamp"] < t0 + 15 for x in lines)
+    bad = imcgen(world, "log", "dump", str(IDLE), "--from", "soon")
+    assert bad.returncode == 2 and "not a time" in bad.stderr and "Traceback" not in bad.stderr
+
+
+@pytest.mark.slow
+def test_gzipped_specs_are_read_by_every_command(world: dict[str, Any], tmp_path: Path) -> None:
+    """IMC.xml.gz, as every DUNE log carries it, is a spec like any other."""
+    gz = IDLE / "IMC.xml.gz"
+    plain = tmp_path / "IMC.xml"
+    plain.write_bytes(gzip.decompress(gz.read_bytes()))
+    r = imcgen(world, "check", str(gz))
+    assert r.returncode == 0 and "ok: IMC 5.4.31, 350 messages" in r.stdout, r.stderr
+    assert "md5 22407368013bd2a0edb929a3c736d20d" in r.stdout  # the XML's, as the log names it
+    r = imcgen(world, "diff", str(gz), str(plain))
+    assert r.returncode == 0, r.stderr
+    r = imcgen(world, "docs", "--spec", str(gz), "--out", str(tmp_path / "docs"), "-q")
+    assert r.returncode == 0 and r.stdout == "" and r.stderr == "", r.stderr
+    assert any((tmp_path / "docs").iterdir())
+    out = tmp_path / "gen"
+    r = imcgen(world, "generate", "--spec", str(gz), "--out", str(out), "--backend", "python")
+    assert r.returncode == 0, r.stderr
+    assert (
+        "22407368013bd2a0edb929a3c736d20d"
+        in (out / "python" / "imc" / "_pure" / "_spec.py").read_text()
+    )
+    # a gzip cut short is one diagnostic naming the file
+    cut = tmp_path / "cut.xml.gz"
+    cut.write_bytes(gz.read_bytes()[:4000])
+    r = imcgen(world, "generate", "--spec", str(cut), "--out", str(out))
+    assert r.returncode == 1 and r.stderr.splitlines() == [
+        f"{cut}:0: error: cannot read spec: the gzip stream is cut short"
+    ]

@@ -53,7 +53,7 @@ EXIT_STATUS: dict[str, str] = {
     "before the fault is written); decode: 1 a packet did not decode",
     "preview": "0 stopped, 1 an error (one line)",
     "conformance": "0 every check passed or is a listed failure, 1 a miss, 2 bad arguments",
-    "net": "0 done, 1 an error (one line), 130 interrupted",
+    "net": "0 done, 1 an error (one line), 2 bad arguments, 130 interrupted",
 }
 #: commands that print progress or notes on stderr: they take --quiet
 QUIET = ("generate", "docs")  # net and log have their own, on each subcommand
@@ -87,21 +87,21 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
                 action="store_true",
                 help="no progress or notes on stderr, only warnings and errors (default: off)",
             )
-        _flags_default_off(p)
-        status = f"Exit status: {EXIT_STATUS[name]}."
-        if not p.epilog or "xit status" not in p.epilog:
-            p.epilog = f"{p.epilog} {status}" if p.epilog else status
+        _complete_help(p, f"Exit status: {EXIT_STATUS[name]}.")
         p.set_defaults(_run=mod.run)
     return parser
 
 
-def _flags_default_off(p: argparse.ArgumentParser) -> None:
-    """A flag (an option that takes no value) whose help does not say its default is
-    off by default: say so, in the parser and every subcommand's."""
+def _complete_help(p: argparse.ArgumentParser, status: str) -> None:
+    """The exit status in the epilog of a command and of each of its subcommands that
+    does not give it; a flag (an option that takes no value) whose help does not give
+    its default: off."""
+    if not p.epilog or "xit status" not in p.epilog:
+        p.epilog = f"{p.epilog} {status}" if p.epilog else status
     for a in p._actions:
         if isinstance(a, argparse._SubParsersAction):
             for sp in a.choices.values():
-                _flags_default_off(sp)
+                _complete_help(sp, status)
         elif (
             a.option_strings
             and a.nargs == 0
