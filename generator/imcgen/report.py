@@ -44,6 +44,18 @@ def error(text: str, status: int = 1) -> int:
     return status
 
 
+def finish(problems: list[str], faults: list[str], partial: int) -> int:
+    """The end of a command that read something: each problem (read around) as one
+    warning line, each fault (what made the read partial) as one error line; the exit
+    status, ``partial`` when there was a fault, else 0."""
+    for p in problems:
+        if p not in faults:
+            warn(p)
+    for f in dict.fromkeys(faults):
+        error(f)
+    return partial if faults else 0
+
+
 def show_warning(
     message: Warning | str,
     category: type[Warning],

@@ -234,17 +234,8 @@ def _open(path: Path, spec: Path | None, messages: list[str] | None = None) -> l
 
 
 def finish(problems: list[str], faults: list[str]) -> int:
-    """The problems as one warning line each, the faults (what made the read partial)
-    as one error line each; the exit status."""
-    for p in problems:
-        if p not in faults:
-            report.warn(p)
-    said: set[str] = set()
-    for f in faults:
-        if f not in said:
-            said.add(f)
-            report.error(f)
-    return lib.PARTIAL if faults else 0
+    """``report.finish`` with the partial exit status of the log commands."""
+    return report.finish(problems, faults, lib.PARTIAL)
 
 
 def _info(args: argparse.Namespace) -> int:

@@ -65,8 +65,6 @@ def _frame(q: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from imcgen.commands.log import finish
-
     origin = logusd.Origin.parse(args.origin) if args.origin else None
     command = args.log_command
     logusd._np(command)  # a missing dependency is said before the logs are read
@@ -104,4 +102,4 @@ def run(args: argparse.Namespace) -> int:
         logplot.plot(mission, args.out, origin=origin, gap=args.gap)
         if not mission.faults:
             report.note(f"{len(mission.vehicles)} track(s) into {args.out}")
-    return finish(mission.warnings, mission.faults)
+    return report.finish(mission.warnings, mission.faults, lib.PARTIAL)
