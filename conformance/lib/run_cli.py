@@ -141,7 +141,11 @@ def run(args: argparse.Namespace, prog: str) -> int:
         args.seed,
         args.timeout,
         not args.no_imcpy,
-        log=lambda s: print(s, file=sys.stderr, flush=True),
+        log=(
+            (lambda s: None)
+            if getattr(args, "quiet", False)  # imcgen conformance --quiet
+            else (lambda s: print(s, file=sys.stderr, flush=True))
+        ),
     )
     seconds = time.monotonic() - t0
     print(runner.format_matrix(result, args.max_failures))

@@ -56,7 +56,7 @@ EXIT_STATUS: dict[str, str] = {
     "net": "0 done, 1 an error (one line), 2 bad arguments, 130 interrupted",
 }
 #: commands that print progress or notes on stderr: they take --quiet
-QUIET = ("generate", "docs")  # net and log have their own, on each subcommand
+QUIET = ("generate", "docs", "conformance", "preview")  # net, log: on each subcommand
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:

@@ -22,6 +22,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
+from imcgen import report
 from imcgen.codegen.docs import render_compare, render_docs
 from imcgen.spec.diagnostics import Diagnostic, SpecError
 from imcgen.spec.loader import load
@@ -148,7 +149,7 @@ class Builder:
                         if self.errors
                         else f"{len(self.pages)} page(s)"
                     )
-                    print(f"imcgen preview: rebuilt ({state})", file=sys.stderr, flush=True)
+                    report.note(f"rebuilt ({state})")
             except Exception as e:  # noqa: BLE001 - whatever fails, keep serving the last build
                 print(f"imcgen preview: rebuild failed: {e}", file=sys.stderr, flush=True)
 
