@@ -15,7 +15,9 @@ from typing import Any
 
 from imcgen import report
 from imcgen.tools.log import reader as lib
+from imcgen.tools.log import stage
 from imcgen.tools.log import usd as logusd
+from imcgen.tools.log.geodesy import need_numpy
 
 
 def add_arguments(sub: Any, common: Callable[..., None]) -> None:
@@ -67,10 +69,10 @@ def _frame(q: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     origin = logusd.Origin.parse(args.origin) if args.origin else None
     command = args.log_command
-    logusd._np(command)  # a missing dependency is said before the logs are read
+    need_numpy(command)  # a missing dependency is said before the logs are read
     if command == "usd":
         logusd.check_jobs(args.out, args.jobs)
-        logusd._pxr()
+        stage._pxr()
     else:
         from imcgen.tools.log import plot as logplot
 

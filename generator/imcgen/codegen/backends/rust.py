@@ -1,8 +1,8 @@
 """Rust backend: a `no_std` + `alloc` crate (`imc`) with a struct per message.
 
-This module holds only what a template can't express: Rust identifier rules
-(keywords, case, collisions), the map from IMC wire types to Rust types and to
-the runtime's codec calls, and the list of files. The text is in
+This module holds only what a template can't express: the map from IMC wire
+types to Rust types, the literals, and the list of files; the identifiers are
+`imcgen.codegen.naming`'s. The text is in
 `templates/rust/`; the hand-written runtime (header, CRC, reader/writer,
 errors, JSON) is in `runtime/rust/` and copied in.
 """
@@ -14,15 +14,33 @@ import struct
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from imcgen.codegen.backends._rust_layout import GLOBALS as LAYOUT
 from imcgen.codegen.backends._shared import package_version as crate_version
-from imcgen.codegen.backends._shared import per_spec
-from imcgen.codegen.layout import FieldLayout, MessageLayout, free_name, layout, unique_names
+from imcgen.codegen.layout import (
+    FieldLayout,
+    Layout,
+    MessageLayout,
+    Run,
+    Shape,
+)
+from imcgen.codegen.linebreak import fill
+from imcgen.codegen.linebreak.rust import GLOBALS as LINEBREAK
+from imcgen.codegen.linebreak.rust import Expr, rs_ids
+from imcgen.codegen.naming import (
+    RUST_RESERVED_TYPES,
+    free_name,
+    rust_const,
+    rust_field,
+    rust_nested_enum,
+    rust_type,
+    unique_names,
+)
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend, split_evenly
-from imcgen.spec.model import Enumeration, Spec
+from imcgen.spec.model import Enumeration
 
 NAME = "rust"
 DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
+#: how long it renders a large spec, relative to the others (see `Backend`)
+COST = 2.5
 
 #: runtime files copied into src/ as they are (after the banner)
 RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
@@ -41,96 +59,6 @@ RUNTIME = RuntimeCopy(
 #: LLVM compiles codegen units in parallel: IMC 5.4.31 makes 9.
 FIELDS_PER_PART = 330
 
-#: Rust's keywords (strict and reserved, 2021 edition).
-KEYWORDS = frozenset(
-    [
-        "as",
-        "break",
-        "const",
-        "continue",
-        "crate",
-        "else",
-        "enum",
-        "extern",
-        "false",
-        "fn",
-        "for",
-        "if",
-        "impl",
-        "in",
-        "let",
-        "loop",
-        "match",
-        "mod",
-        "move",
-        "mut",
-        "pub",
-        "ref",
-        "return",
-        "self",
-        "Self",
-        "static",
-        "struct",
-        "super",
-        "trait",
-        "true",
-        "type",
-        "unsafe",
-        "use",
-        "where",
-        "while",
-        "async",
-        "await",
-        "dyn",
-        "abstract",
-        "become",
-        "box",
-        "do",
-        "final",
-        "macro",
-        "override",
-        "priv",
-        "typeof",
-        "unsized",
-        "virtual",
-        "yield",
-        "try",
-        "gen",
-        "union",
-    ]
-)
-#: Keywords that cannot be raw identifiers.
-NOT_RAW = frozenset({"crate", "self", "Self", "super", "_"})
-#: Type names the crate defines itself or uses unqualified.
-RESERVED_TYPES = frozenset(
-    [
-        "Message",
-        "Packet",
-        "Header",
-        "Error",
-        "ErrorKind",
-        "Text",
-        "ByteOrder",
-        "Reader",
-        "Writer",
-        "DecodeOptions",
-        "MessageType",
-        "Box",
-        "Vec",
-        "Option",
-        "Result",
-        "String",
-        "Some",
-        "None",
-        "Ok",
-        "Err",
-        "Default",
-        "Value",
-        "Map",
-        "Self",
-    ]
-)
-
 PRIMS = {
     "int8_t": "i8",
     "uint8_t": "u8",
@@ -144,14 +72,17 @@ PRIMS = {
 }
 
 
-#: Bytes (size = alignment) of each field kind's Rust type on a 64-bit target:
-#: a primitive its width, `Text` 32, a `Vec` 24, an `Option<Box<_>>` 8.
-VAR_SIZES = {
+#: Bytes (size = alignment) of the Rust type of each variable-size shape on a 64-bit
+#: target (a fixed-size field's is its width): `Text` 32, a `Vec` 24, an
+#: `Option<Box<_>>` 8.
+VAR_SIZES: dict[Shape, int] = {
     "plaintext": 32,
     "rawdata": 24,
     "list": 24,
+    "list_set": 24,
     "list_any": 24,
     "inline": 8,
+    "inline_set": 8,
     "inline_any": 8,
 }
 #: A message struct larger than this is boxed in the `Message` enum, so the
@@ -164,62 +95,9 @@ BOX_OVER = 96
 def rust_size(fields: list[RustField]) -> int:
     """The size of a message struct: rustc orders fields by alignment, so
     padding is only at the end."""
-    sizes = [f.size or VAR_SIZES[f.kind] for f in fields]
+    sizes = [f.layout.size or VAR_SIZES[f.layout.shape] for f in fields]
     align = min(max(sizes, default=1), 8)
     return -(-sum(sizes) // align) * align
-
-
-def words(text: str) -> list[str]:
-    """Split an abbrev into words: `camId` -> cam, Id; `TCPRequest` -> TCP, Request."""
-    parts = re.findall(r"[A-Z]+[0-9]*(?=[A-Z][a-z])|[A-Z]?[a-z]+[0-9]*|[A-Z]+[0-9]*|[0-9]+", text)
-    return [p for p in parts if p]
-
-
-def snake(text: str) -> str:
-    return "_".join(w.lower() for w in words(text)) or "x"
-
-
-def camel(text: str) -> str:
-    return "".join(w[:1].upper() + w[1:] for w in words(text)) or "X"
-
-
-def field_ident(abbrev: str) -> str:
-    name = snake(abbrev)
-    if name[0].isdigit():
-        name = "f_" + name
-    if name in NOT_RAW:
-        return name + "_"
-    if name in KEYWORDS:
-        return "r#" + name
-    return name
-
-
-def const_ident(abbrev: str) -> str:
-    name = "_".join(w.upper() for w in words(abbrev)) or "X"
-    if name[0].isdigit():
-        name = "V_" + name
-    return name
-
-
-def type_spelling(text: str) -> str:
-    """`text` as a CamelCase type name."""
-    base = camel(text)
-    if base[0].isdigit():
-        base = "M" + base
-    if len(base) > 1 and base.isupper():
-        base = base[0] + base[1:].lower()  # RPM -> Rpm (clippy::upper_case_acronyms)
-    return base
-
-
-_RESERVED_TYPE_NAMES = RESERVED_TYPES | KEYWORDS
-
-
-def type_ident(text: str, taken: set[str]) -> str:
-    """A CamelCase type name for `text`, unique among `taken` (then added), by the
-    layout's one policy: a reserved or taken name gets a trailing underscore."""
-    name = free_name(type_spelling(text), taken, also=(_RESERVED_TYPE_NAMES,))
-    taken.add(name)
-    return name
 
 
 def rust_float(value: float, width: str) -> str:
@@ -245,24 +123,6 @@ _MARKER = re.compile(r"^([-*+]|\d+[.)])$")
 _STARTS_BLOCK = re.compile(r"^([-*+#>|]|\d+[.)])")
 
 
-def _wrap(ws: list[str], width: int, indent: str) -> list[str]:
-    """Greedy wrap; a word markdown would read as a list marker or heading
-    never starts a line."""
-    out: list[str] = []
-    line = ""
-    for w in ws:
-        if line and (len(line) + 1 + len(w) <= width or _STARTS_BLOCK.match(w)):
-            line += " " + w
-        elif line:
-            out.append(line)
-            line = indent + w
-        else:
-            line = w
-    if line:
-        out.append(line)
-    return out
-
-
 def doc_lines(text: str, width: int = 88) -> list[str]:
     """A spec description as wrapped doc-comment lines: paragraphs kept, list
     items (a source line starting "- " or "1. ") kept as items with their
@@ -282,11 +142,17 @@ def doc_lines(text: str, width: int = 88) -> list[str]:
             indent = " " * (len(ws[0]) + 1) if _MARKER.match(ws[0]) else ""
             if not indent and _STARTS_BLOCK.match(ws[0]):
                 ws = ["\\" + ws[0], *ws[1:]]
-            out.extend(_wrap(ws, width, indent))
+            # a word markdown would read as a list marker or heading never starts a line
+            out.extend(fill(ws, width, indent=indent, keep=lambda w: bool(_STARTS_BLOCK.match(w))))
         out.append("")
     while out and not out[-1]:
         out.pop()
     return [ln.replace("[", "\\[").replace("]", "\\]") for ln in out]
+
+
+# The context is the layout with Rust spellings: each message and field holds its
+# MessageLayout / FieldLayout and adds only identifiers, type names and literals; the
+# templates switch on the layout's shape.
 
 
 @dataclass
@@ -294,7 +160,7 @@ class ValuesType:
     """A Rust type for an enumeration (newtype with consts) or a bitfield."""
 
     ident: str
-    kind: str  # "enum" or "bits"
+    bitfield: bool
     prim: str
     title: str
     doc: list[str]
@@ -303,52 +169,59 @@ class ValuesType:
 
 @dataclass
 class RustField:
+    layout: FieldLayout
     ident: str
-    wire: str
-    kind: str  # int float enum bits plaintext rawdata inline inline_any list list_any
     rust_type: str
+    #: the Rust primitive of its wire type (scalar shapes; "" for the others)
     prim: str
-    default: str | None  # None: the type's Default
+    #: the spec's default as a literal of `prim` (None: the type's Default)
+    default: str | None
     doc: list[str]
-    size: int | None
-    inner: str = ""  # message type for inline/list
-    allowed: str = "None"  # Some(&[..]) / Some(groups::X) / None
+    #: the message struct it holds (shapes inline and list)
+    target: str | None = None
+    #: the const of the group whose ids it may hold (shapes inline_set and list_set)
+    group: str | None = None
 
-
-@dataclass
-class FieldRun:
-    """Fields a decoder reads together (`Message.field_runs`): `size` is the
-    bytes of a run of two or more fixed-size fields (one bounds check for all
-    of them), None for a field read by itself."""
-
-    size: int | None
-    fields: list[RustField]
-
-
-def field_runs(ml: MessageLayout, fields: list[RustField]) -> list[FieldRun]:
-    # a lone field is read by itself (a fixed-size one gains nothing from a run)
-    return [FieldRun(run.size, [fields[i] for i in run.indexes]) for run in ml.runs]
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
 
 
 @dataclass
 class RustMessage:
+    layout: MessageLayout
     ident: str
-    abbrev: str
-    id: int
-    title: str
     doc: list[str]
     fields: list[RustField]
-    fixed_size: int
-    min_size: int
-    flags: list[str]
-    is_fixed: bool
+    #: what `size_at` starts from: the fixed-size fields' bytes and the 2-byte length
+    #: of each plaintext and rawdata field (an inline or list field's size term counts
+    #: its own prefix, unlike MessageLayout.base_size)
+    size_start: int
     derive_default: bool
-    has_inline: bool
+    #: the group traits it implements
     groups: list[str]
-    deprecated: bool
-    runs: list[FieldRun]
     boxed: bool  # boxed in the Message enum
-    inline_target: bool = False
+
+    @property
+    def abbrev(self) -> str:
+        return self.layout.abbrev
+
+    @property
+    def id(self) -> int:
+        return self.layout.id
+
+    @property
+    def title(self) -> str:
+        return self.layout.message.name
+
+    def run_fields(self, run: Run) -> list[RustField]:
+        return [self.fields[i] for i in run.indexes]
+
+    def field(self, fl: FieldLayout) -> RustField:
+        """Its field of that layout."""
+        found = self.fields[fl.index]
+        assert found.layout is fl, (self.abbrev, fl.abbrev)
+        return found
 
 
 def int_literal(v: float) -> str:
@@ -359,14 +232,20 @@ def _values_doc(e: Enumeration) -> list[str]:
     return doc_lines(e.description) if e.description else []
 
 
-@per_spec
-def build_context(spec: Spec) -> dict[str, object]:
+def context(lay: Layout) -> dict[str, object]:
+    """The crate's context, built once per layout (the PyO3 crate reads it too)."""
+    return lay.derived(NAME, _build_context)
+
+
+def _build_context(lay: Layout) -> dict[str, object]:
+    spec = lay.spec
     taken: set[str] = set()
     msg_ident: dict[str, str] = {}
     for m in spec.messages:
-        msg_ident[m.abbrev] = type_ident(m.abbrev, taken)
-    group_ident = {g.abbrev: type_ident(g.abbrev, set(RESERVED_TYPES)) for g in spec.groups}
-    group_const = {g.abbrev: const_ident(g.abbrev) for g in spec.groups}
+        msg_ident[m.abbrev] = rust_type(m.abbrev, taken)
+    # the group traits are names of their own module
+    group_ident = {g.abbrev: rust_type(g.abbrev, set(RUST_RESERVED_TYPES)) for g in spec.groups}
+    group_const = {g.abbrev: rust_const(g.abbrev) for g in spec.groups}
 
     values_types: list[ValuesType] = []
     global_ident: dict[tuple[str, str], str] = {}
@@ -376,9 +255,7 @@ def build_context(spec: Spec) -> dict[str, object]:
         seen_names: set[str] = set()
         vals = []
         for v in e.values:
-            name = const_ident(v.abbrev)
-            while name in seen_names:
-                name += "_"
+            name = free_name(rust_const(v.abbrev), seen_names)
             seen_names.add(name)
             vals.append(
                 {
@@ -393,12 +270,10 @@ def build_context(spec: Spec) -> dict[str, object]:
                 }
             )
             seen_ids.add(v.id)
-        kind = "bits" if e.is_bitfield else "enum"
-        return ValuesType(ident, kind, prim, e.name, _values_doc(e), vals)
+        return ValuesType(ident, e.is_bitfield, prim, e.name, _values_doc(e), vals)
 
     # global enumerations and bitfields that type a field, in the order of first use,
     # of the width the layout gives them
-    lay = layout(spec)
     for ml in lay.messages:
         for fl in ml.fields:
             e = fl.values
@@ -406,7 +281,7 @@ def build_context(spec: Spec) -> dict[str, object]:
                 continue
             key = (e.kind, e.abbrev)
             if key not in global_ident:
-                ident = type_ident(e.abbrev, taken)
+                ident = rust_type(e.abbrev, taken)
                 global_ident[key] = ident
                 values_types.append(make_values(e, ident, PRIMS[lay.enum_width(e).name]))
 
@@ -415,7 +290,7 @@ def build_context(spec: Spec) -> dict[str, object]:
         m = ml.message
         ident = msg_ident[m.abbrev]
         fields: list[RustField] = []
-        for fl, fid in zip(ml.fields, unique_names((f.abbrev for f in m.fields), field_ident)):
+        for fl, fid in zip(ml.fields, unique_names((f.abbrev for f in m.fields), rust_field)):
             fields.append(
                 _field(
                     fl,
@@ -429,38 +304,23 @@ def build_context(spec: Spec) -> dict[str, object]:
                     make_values,
                 )
             )
-        # fixed-size fields plus the u16 length of each plaintext/rawdata
-        fixed = sum(f.size or (2 if f.kind in ("plaintext", "rawdata") else 0) for f in fields)
-        derive_default = all(f.default is None for f in fields)
-        doc = doc_lines(m.description) if m.description else []
+        start = sum(f.size or (2 if f.shape in ("plaintext", "rawdata") else 0) for f in ml.fields)
         messages.append(
             RustMessage(
+                layout=ml,
                 ident=ident,
-                abbrev=m.abbrev,
-                id=m.id,
-                title=m.name,
-                doc=doc,
+                doc=doc_lines(m.description) if m.description else [],
                 fields=fields,
-                fixed_size=fixed,
-                min_size=ml.min_size,
-                flags=list(m.flags),
-                is_fixed=ml.is_fixed,
-                derive_default=derive_default,
-                has_inline=any(f.kind.startswith(("inline", "list")) for f in fields),
+                size_start=start,
+                derive_default=all(f.default is None for f in fields),
                 groups=[group_ident[g] for g in m.groups if g in group_ident],
-                deprecated=m.deprecated,
-                runs=field_runs(ml, fields),
                 boxed=rust_size(fields) > BOX_OVER,
             )
         )
-    # messages some field holds as its only type: their decoder may inline
-    # into that field's list/inline reader (no Result through memory)
-    targets = {f.inner for msg in messages for f in msg.fields if f.inner}
-    for msg in messages:
-        msg.inline_target = msg.ident in targets
     by_id = sorted(messages, key=lambda x: x.id)
     groups = [
         {
+            "abbrev": g.abbrev,
             "ident": group_ident[g.abbrev],
             "const": group_const[g.abbrev],
             "title": g.name,
@@ -479,7 +339,9 @@ def build_context(spec: Spec) -> dict[str, object]:
                 "messages": chunk,
                 "uses": uses_of(chunk),
                 # message types its fields hold from the other parts
-                "imports": sorted({f.inner for msg in chunk for f in msg.fields if f.inner} - here),
+                "imports": sorted(
+                    {f.target for msg in chunk for f in msg.fields if f.target} - here
+                ),
             }
         )
     return {
@@ -497,15 +359,15 @@ def build_context(spec: Spec) -> dict[str, object]:
 
 def uses_of(messages: list[RustMessage]) -> dict[str, bool]:
     """What the source of these messages imports."""
-    kinds = {f.kind for msg in messages for f in msg.fields}
+    fields = [f.layout for msg in messages for f in msg.fields]
+    shapes = {f.shape for f in fields}
     return {
-        "box": bool(kinds & {"inline", "inline_any"}),
-        "vec": bool(kinds & {"rawdata", "list", "list_any"}),
-        "codec": bool(kinds & {"inline", "inline_any", "list", "list_any"}),
-        "enums": bool(kinds & {"enum", "bits"}),
-        "groups": any(msg.groups for msg in messages)
-        or any("groups::" in f.allowed for msg in messages for f in msg.fields),
-        "text": "plaintext" in kinds,
+        "box": any(f.is_inline for f in fields),
+        "vec": "rawdata" in shapes or any(f.is_list for f in fields),
+        "codec": any(f.holds_messages for f in fields),
+        "enums": bool(shapes & {"enum", "bitfield"}),
+        "groups": any(msg.groups for msg in messages) or any(f.group for f in fields),
+        "text": "plaintext" in shapes,
         "boxed": any(msg.boxed for msg in messages),
     }
 
@@ -522,7 +384,6 @@ def _field(
     make_values: Callable[[Enumeration, str, str], ValuesType],
 ) -> RustField:
     f = fl.field
-    t = f.type
     doc = doc_lines(f.name + (". " + f.description if f.description else ""))
     if f.unit and f.unit not in ("Enumerated", "Bitfield"):
         doc += ["", f"Unit: {f.unit}."]
@@ -531,51 +392,45 @@ def _field(
         doc += ["", f"Special values: {specials}."]
     prim = PRIMS.get(f.type_name, "")
     default = f.default
+    shape = fl.shape
     e = fl.values
     if e is not None:
         if e.is_global:
             vt_ident = global_ident[(e.kind, e.abbrev)]
         else:
-            vt_ident = type_ident(msg_ident_ + camel(f.abbrev), taken)
+            vt_ident = rust_nested_enum(msg_ident_, f, taken)
             values_types.append(make_values(e, vt_ident, prim))
-        kind = "bits" if fl.shape == "bitfield" else "enum"
-        dflt = None
-        if default:
-            lit = int_literal(default)
-            dflt = (
-                f"{vt_ident}::from_bits_retain({lit})" if kind == "bits" else f"{vt_ident}({lit})"
-            )
-        return RustField(fid, f.abbrev, kind, vt_ident, prim, dflt, doc, t.size)
-    if fl.shape == "int":
+        return RustField(fl, fid, vt_ident, prim, int_literal(default) if default else None, doc)
+    if shape == "int":
+        return RustField(fl, fid, prim, prim, int_literal(default) if default else None, doc)
+    if shape == "float":
         return RustField(
-            fid, f.abbrev, "int", prim, prim, int_literal(default) if default else None, doc, t.size
+            fl, fid, prim, prim, rust_float(float(default), prim) if default else None, doc
         )
-    if fl.shape == "float":
-        dflt = rust_float(float(default), prim) if default else None
-        return RustField(fid, f.abbrev, "float", prim, prim, dflt, doc, t.size)
-    if fl.shape == "plaintext":
-        return RustField(fid, f.abbrev, "plaintext", "Text", "", None, doc, None)
-    if fl.shape == "rawdata":
-        return RustField(fid, f.abbrev, "rawdata", "Vec<u8>", "", None, doc, None)
-    if fl.target is not None:
-        inner = msg_ident[fl.target.abbrev]
-        kind = "list" if fl.is_list else "inline"
-        rtype = f"Vec<Option<{inner}>>" if fl.is_list else f"Option<Box<{inner}>>"
-        return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, inner=inner)
-    if fl.allowed_ids is None:
-        allowed_expr = "None"
-    elif fl.group is not None:
-        allowed_expr = f"Some(groups::{group_const[fl.group.abbrev]})"
-    else:
-        allowed_expr = "Some(&[" + ", ".join(str(x) for x in fl.allowed_ids) + "])"
-    kind = "list_any" if fl.is_list else "inline_any"
-    rtype = "Vec<Option<Message>>" if fl.is_list else "Option<Box<Message>>"
-    return RustField(fid, f.abbrev, kind, rtype, "", None, doc, None, allowed=allowed_expr)
+    if shape == "plaintext":
+        return RustField(fl, fid, "Text", "", None, doc)
+    if shape == "rawdata":
+        return RustField(fl, fid, "Vec<u8>", "", None, doc)
+    held = msg_ident[fl.target.abbrev] if fl.target is not None else "Message"
+    rtype = f"Vec<Option<{held}>>" if fl.is_list else f"Option<Box<{held}>>"
+    group = group_const[fl.group.abbrev] if fl.group is not None else None
+    return RustField(fl, fid, rtype, "", None, doc, target=held if fl.target else None, group=group)
 
 
-def render(spec: Spec) -> dict[str, str | bytes]:
-    env = environment("rust", spec, **LAYOUT)
-    ctx = build_context(spec)
+def allowed_ids(f: RustField, groups: str) -> Expr:
+    """The literal of the ids a field of a set or of any type may hold, an
+    `Option<&[u16]>`: its group's list (`groups` is the path to the groups module),
+    the ids themselves, or None (any message)."""
+    if f.layout.allowed_ids is None:
+        return "None"
+    if f.group is not None:
+        return f"Some({groups}{f.group})"
+    return rs_ids("Some(&[", f.layout.allowed_ids, "])")
+
+
+def render(lay: Layout) -> dict[str, str | bytes]:
+    env = environment("rust", lay, **LINEBREAK, allowed_ids=allowed_ids)
+    ctx = context(lay)
     jobs = {
         "Cargo.toml": ("Cargo.toml.j2", ctx),
         "README.md": ("README.md.j2", ctx),

@@ -30,7 +30,6 @@ import warnings
 import zlib
 from collections import Counter
 from collections.abc import Iterable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -38,6 +37,7 @@ from types import ModuleType
 from typing import Any, NamedTuple, TextIO
 
 from imcgen import report
+from imcgen.forked import map_forked
 from imcgen.tools import packages as pkgcache
 from imcgen.tools.packages import Package, PackageError
 
@@ -811,7 +811,8 @@ def export_parquet(
     progress: Progress | None = None,
 ) -> tuple[dict[str, int], list[str]]:
     """Every log into one dataset partitioned by message and system, in parallel
-    over the local cores (a process pool): the rows by message, and the faults met."""
+    over the local cores (a forked worker a log, ``imcgen.forked``): the rows by
+    message, and the faults met."""
     try:
         import pyarrow  # noqa: F401
     except ImportError:
@@ -830,17 +831,15 @@ def export_parquet(
         for k, v in result[0].items():
             total[k] = total.get(k, 0) + v
         faults.extend(result[1])
-        if progress:
+        if progress and i:
             progress.update(i)
 
     if workers == 1:
         for i, a in enumerate(args, 1):
             add(i, _parquet_one(*a))
         return total, faults
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = [pool.submit(_parquet_one, *a) for a in args]
-        for i, fut in enumerate(futures, 1):
-            add(i, fut.result())
+    for r in map_forked(_parquet_one, args, workers, progress.update if progress else None):
+        add(0, r)
     return total, faults
 
 
