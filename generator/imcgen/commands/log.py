@@ -222,7 +222,7 @@ def _quiet_stdout() -> None:
 def _open(path: Path, spec: Path | None, messages: list[str] | None = None) -> lib.OpenLog:
     """The log, a note on stderr when it is read with the shipped spec, and the
     messages asked for checked against its spec."""
-    log = lib.open_log(path, spec)
+    log = lib.opened_log(path, spec)
     if log.chosen == "shipped":
         report.note(f"{path}: read with {lib.spec_used(log)}")
     for m in messages or ():

@@ -14,7 +14,7 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from imcgen.tools.log.reader import LogCommandError, export_parquet_one, open_log
+from imcgen.tools.log.reader import LogCommandError, export_parquet_one, opened_log
 
 __all__ = ["LogCommandError", "export_parquet_one", "open"]
 
@@ -31,7 +31,7 @@ def open(  # the name of imc.lsf.open, which this mirrors
     is missing or broken, or no spec fits."""
     from pathlib import Path
 
-    log = open_log(Path(path), Path(spec) if spec is not None else None)
+    log = opened_log(Path(path), Path(spec) if spec is not None else None)
     from imcgen.tools.log.reader import spec_used
 
     log.reader.imcgen_spec = spec_used(log)

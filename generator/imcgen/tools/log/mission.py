@@ -110,7 +110,7 @@ def read_mission(paths: Sequence[Path], spec: Path | None = None, command: str =
     executed: list[tuple[int, str]] = []
     mission = Mission([], logs=[str(p) for p in logs])
     for path in logs:
-        opened = lib.open_log(path, spec)
+        opened = lib.opened_log(path, spec)
         reader, imc = opened.reader, opened.pkg.module
         faults = lib.read_all(opened)  # read once, what is before a fault kept
         mission.faults += faults

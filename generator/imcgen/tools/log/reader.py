@@ -1,6 +1,6 @@
 """LSF logs with the package of their own spec: the library under ``imcgen log``.
 
-A log is always read with a spec that fits it, and says which (``open_log``): the one
+A log is always read with a spec that fits it, and says which (``opened_log``): the one
 given (``--spec``); else the log's own ``IMC.xml.gz`` (DUNE writes it beside the data);
 else the full LSTS spec imcgen ships (``imcgen/data/IMC-5.4.31.xml.gz``), when the log's
 packets fit it: every message id in it, every size the message's (fixed, or at least
@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from types import ModuleType
-from typing import Any, NamedTuple, TextIO
+from typing import Any, NamedTuple, Self, TextIO
 
 from imcgen import report
 from imcgen.forked import map_forked
@@ -136,7 +136,14 @@ def _data_file(path: Path) -> Path:
     return path
 
 
-def open_log(path: Path, spec: Path | None = None) -> OpenLog:
+def open_log(path: Path, spec: Path | None = None) -> tuple[Package, Any]:
+    """A log's package and reader (``opened_log`` with what was chosen, for the
+    commands)."""
+    log = opened_log(path, spec)
+    return log.pkg, log.reader
+
+
+def opened_log(path: Path, spec: Path | None = None) -> OpenLog:
     """A log and the package that decodes it (see the module's text for the order the
     spec is chosen in). LogCommandError when the path is no log, the spec is missing
     or broken, or no spec fits."""
@@ -276,15 +283,35 @@ def gzip_members(path: Path) -> int | None:
 # -- times -----------------------------------------------------------------------------------------
 
 
-class When(NamedTuple):
+class When(float):
     """A time given on the command line: seconds since the epoch, or since the log's
-    first packet (``relative``)."""
+    first packet (``relative``). A float, so that code which does not ``resolve`` it
+    still compares it (as seconds since the epoch)."""
 
-    value: float
     relative: bool
 
+    def __new__(cls, value: float, relative: bool = False) -> Self:
+        self = super().__new__(cls, value)
+        self.relative = relative
+        return self
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, When):
+            return float(self) == float(other) and self.relative == other.relative
+        return float(self) == other
+
+    def __hash__(self) -> int:
+        return hash((float(self), self.relative))
+
+    def __repr__(self) -> str:
+        return f"When({float(self)!r}, relative={self.relative})"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (When, (float(self), self.relative))
+
     def at(self, start: float) -> float:
-        return self.value + start if self.relative else self.value
+        """The timestamp: seconds since the epoch."""
+        return float(self) + start if self.relative else float(self)
 
 
 #: a plain number below this is seconds since the log's start, not since the epoch (2001)
@@ -444,7 +471,7 @@ def spec_used(log: OpenLog) -> str:
 
 def info(path: Path, spec: Path | None = None) -> LogInfo:
     """What a log holds. PartialResult (holding the LogInfo) when the read met a fault."""
-    log = open_log(path, spec)
+    log = opened_log(path, spec)
     reader, imc = log.reader, log.pkg.module
     systems: dict[int, str] = {}
     entities: dict[tuple[int, int], str] = {}
@@ -776,7 +803,7 @@ def _parquet_one(
         raise LogCommandError(
             "parquet export needs pyarrow: pip install 'imcgen[parquet]'"
         ) from None
-    opened = open_log(Path(log), Path(spec) if spec else None)
+    opened = opened_log(Path(log), Path(spec) if spec else None)
     reader, imc = opened.reader, opened.pkg.module
     faults = read_all(opened)
     filters = resolve(filters, opened.start)
@@ -860,7 +887,7 @@ def cat(
     log's spec)."""
     import heapq
 
-    opened = [open_log(p, spec) for p in logs]
+    opened = [opened_log(p, spec) for p in logs]
     lsf = opened[0].lsf
     start = min(o.start for o in opened)
     streams = [o.reader.packets(messages or None, **resolve(filters, start)) for o in opened]
