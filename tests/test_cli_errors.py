@@ -220,7 +220,34 @@ SUBCOMMANDS = {
         "-o",
         str(out / "pq"),
     ],
+    "export kml": lambda out: [
+        "log",
+        "export",
+        "{log}",
+        "--format",
+        "kml",
+        "-o",
+        str(out / "t.kml"),
+    ],
     "cat": lambda out: ["log", "cat", "{log}", "-o", str(out / "c.lsf")],
+    "export netcdf": lambda out: [
+        "log",
+        "export",
+        "{log}",
+        "--format",
+        "netcdf",
+        "-o",
+        str(out / "t.nc"),
+    ],
+    "export mat": lambda out: [
+        "log",
+        "export",
+        "{log}",
+        "--format",
+        "mat",
+        "-o",
+        str(out / "t.mat"),
+    ],
     "usd": lambda out: ["log", "usd", "{log}", "-o", str(out / "m.usda")],
     "plot": lambda out: ["log", "plot", "{log}", "-o", str(out / "t.png")],
 }
@@ -261,6 +288,9 @@ def test_every_log_subcommand_on_bad_logs(
 ) -> None:
     if sub == "export parquet":
         pytest.importorskip("pyarrow")
+    if sub in ("export netcdf", "export mat") and kind not in ("missing", "cut gzip"):
+        pytest.skip("netcdf and mat cost seconds a run: the missing log and a cut gzip only")
+    pytest.importorskip({"export netcdf": "netCDF4", "export mat": "scipy"}.get(sub, "csv"))
     case: Case = world["cases"][kind]
     args = [a.replace("{log}", str(case.path)) for a in SUBCOMMANDS[sub](tmp_path / "out")]
     r = imcgen(world, *args)
@@ -282,8 +312,15 @@ def test_every_log_subcommand_on_bad_logs(
 
         rows = pq.read_table(out / "pq" / "message=EstimatedState").num_rows
         assert case.estimated <= rows and rows > 100
-    else:  # usd, plot: the picture or stage was written
-        assert (out / ("m.usda" if sub == "usd" else "t.png")).stat().st_size > 1000
+    else:  # usd, plot, kml: the stage, picture or map was written
+        written = {
+            "usd": "m.usda",
+            "plot": "t.png",
+            "export kml": "t.kml",
+            "export netcdf": "t.nc",
+            "export mat": "t.mat",
+        }[sub]
+        assert (out / written).stat().st_size > 1000
 
 
 @pytest.mark.slow
@@ -471,6 +508,10 @@ def test_missing_optional_dependencies(world: dict[str, Any], tmp_path: Path) ->
         ("plot", "numpy", "imcgen[plot]"),
         ("plot", "matplotlib", "imcgen[plot]"),
         ("export parquet", "pyarrow", "imcgen[parquet]"),
+        ("export kml", "numpy", "imcgen[maps]"),
+        ("export netcdf", "netCDF4", "imcgen[netcdf]"),
+        ("export netcdf", "numpy", "imcgen[netcdf]"),
+        ("export mat", "scipy", "imcgen[mat]"),
     ):
         args = [a.replace("{log}", str(ROWS)) for a in SUBCOMMANDS[sub](tmp_path / "dep")]
         one_line(imcgen(world, *args, block=block), 1, extra)

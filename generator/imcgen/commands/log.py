@@ -3,6 +3,7 @@
     imcgen log info LOG                       systems, entities, counts, time span, spec
     imcgen log dump LOG [--raw]               canonical JSON lines (raw packets as hex)
     imcgen log export LOG... --format csv|jsonl|parquet --out OUT
+    imcgen log export LOG... --format netcdf|mat|kml|gpx|geojson --out FILE|FOLDER
     imcgen log cat LOG... --out OUT           merge in time order, cut, filter, write LSF
     imcgen log decode [HEX...]                packets from hex arguments, or stdin as a stream
     imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
@@ -25,6 +26,7 @@ from typing import Any
 
 from imcgen import report
 from imcgen.tools import packages as pkgcache
+from imcgen.tools.log import formats as file_formats
 from imcgen.tools.log import reader as lib
 from imcgen.tools.packages import PackageError
 
@@ -122,17 +124,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     filters(q)
     q.add_argument(
         "--format",
-        choices=("csv", "jsonl", "parquet"),
+        choices=("csv", "jsonl", "parquet", *file_formats.FORMATS),
         default="csv",
         help="csv: a file per message in the folder OUT; jsonl: canonical JSON lines into "
         "the file OUT or stdout; parquet: one dataset in the folder OUT, partitioned by "
-        "message and system (needs imcgen[parquet]) (default: csv)",
+        "message and system (needs imcgen[parquet]); netcdf, mat, kml, gpx, geojson: a file "
+        "a log (default: csv)",
     )
     q.add_argument(
         "--out",
         "-o",
         type=Path,
-        help="folder (csv, parquet; made if missing) or file (jsonl; default stdout)",
+        help="folder (csv, parquet; made if missing) or file (jsonl; default stdout); netcdf, "
+        "mat, kml, gpx, geojson: a file for one log, a folder (a file per log) for several",
     )
     q.add_argument(
         "--fields",
@@ -278,6 +282,8 @@ def _export(args: argparse.Namespace) -> int:
     fields = [f.strip() for f in args.fields.split(",")] if args.fields else None
     filters = _filters(args)
     progress = lib.Progress("export", total=len(logs))
+    if args.format in file_formats.FORMATS:
+        return _export_files(args, logs, filters, progress)
     if args.format in ("csv", "parquet") and args.out is None:
         return report.error(f"--out FOLDER is needed for {args.format}")
     if args.format == "parquet":
@@ -319,6 +325,57 @@ def _export(args: argparse.Namespace) -> int:
         progress.update(n)
     progress.done()
     return finish(problems, faults)
+
+
+def _export_files(
+    args: argparse.Namespace, logs: list[Path], filters: dict[str, Any], progress: lib.Progress
+) -> int:
+    """netcdf, mat, kml, gpx, geojson: a file a log (``imcgen.tools.log.formats``), each
+    log's times resolved, its faults the partial exit status as for the other formats."""
+    from imcgen.tools.log.geodesy import need_numpy
+
+    out = args.out
+    if out is None:
+        return report.error(
+            f"--out is needed for {args.format} (a file for one log, a folder for several)"
+        )
+    extra = {"netcdf": "netcdf", "mat": "mat"}.get(args.format, "maps")
+    need_numpy(f"export --format {args.format}", extra)  # before any log is read
+    if len(logs) > 1:
+        if out.exists() and not out.is_dir():
+            return report.error(f"{out}: {len(logs)} logs need a folder, not a file")
+        out.mkdir(parents=True, exist_ok=True)
+    else:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    command = " ".join(["imcgen", *sys.argv[1:]])
+    problems: list[str] = []
+    faults: list[str] = []
+    status = 0
+    for n, path in enumerate(logs, 1):
+        log = _open(path, args.spec, args.message)
+        found = lib.read_all(log)
+        dest = file_formats.out_path(out, path, len(logs), file_formats.FORMATS[args.format])
+        try:
+            said = file_formats.export_one(
+                args.format,
+                path,
+                dest,
+                args.spec,
+                args.message,
+                lib.resolve(filters, log.start),
+                command,
+            )
+        except lib.LogCommandError as e:
+            if len(logs) == 1:
+                raise
+            report.error(str(e))
+            status = 1
+            continue
+        faults += found
+        problems += [w for w in said if not any(f in w for f in found)]
+        progress.update(n)
+    progress.done()
+    return max(status, finish(problems, faults))
 
 
 def _log_dir(path: Path) -> str:

@@ -1,5 +1,7 @@
 """LSF logs with the package of their own spec: the reader and exporters
-(``reader``), the OpenUSD stage (``usd``) and the quick-look plot (``plot``).
+(``reader``), the OpenUSD stage (``usd``), the quick-look plot (``plot``), the files for
+scientists and maps (``formats``: ``netcdf``, ``matlab``, ``maps``, over ``tracks`` and
+``geodesy``).
 
 ``open(path, spec=None)`` is the one call to read a log from Python::
 
@@ -14,9 +16,10 @@ from __future__ import annotations
 import os
 from typing import Any
 
+from imcgen.tools.log.formats import export_one
 from imcgen.tools.log.reader import LogCommandError, export_parquet_one, opened_log
 
-__all__ = ["LogCommandError", "export_parquet_one", "open"]
+__all__ = ["LogCommandError", "export_one", "export_parquet_one", "open"]
 
 
 def open(  # the name of imc.lsf.open, which this mirrors

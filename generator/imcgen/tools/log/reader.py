@@ -137,9 +137,11 @@ def _data_file(path: Path) -> Path:
 
 
 def open_log(path: Path, spec: Path | None = None) -> tuple[Package, Any]:
-    """A log's package and reader (``opened_log`` with what was chosen, for the
-    commands)."""
+    """A log's package and its reader, the log read into memory (``read_all``: what
+    came before a fault is kept, and the fault is one of ``reader.problems``);
+    ``opened_log`` gives what was chosen too, without reading."""
     log = opened_log(path, spec)
+    read_all(log)
     return log.pkg, log.reader
 
 
