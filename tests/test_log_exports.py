@@ -627,10 +627,20 @@ def test_bad_input(env: dict[str, str], pkg: Any, tmp_path: Path) -> None:
     for fmt in ("netcdf", "gpx"):
         r = run(env, "export", str(log), "--format", fmt, "-o", str(tmp_path / "q"))
         one_line(r, "EstimatedState")
-    # a window with nothing in it: no file, no temporary file left
+    # a window with nothing in it (2033, after the log): no file, no temporary file left
     dest = tmp_path / "w.nc"
     r = run(
-        env, "export", str(ROWS), "--format", "netcdf", "--from", "1", "--to", "2", "-o", str(dest)
+        env,
+        "export",
+        str(ROWS),
+        "--format",
+        "netcdf",
+        "--from",
+        "2000000000",
+        "--to",
+        "2000000001",
+        "-o",
+        str(dest),
     )
     one_line(r, "EstimatedState")
     assert not dest.exists() and not list(tmp_path.glob(".*tmp"))

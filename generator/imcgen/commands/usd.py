@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from imcgen import report
 from imcgen.tools.log import reader as lib
+from imcgen.tools.log import stage
 from imcgen.tools.log import usd as logusd
+from imcgen.tools.log.geodesy import need_numpy
 
 
 def add_arguments(sub: Any, common: Callable[..., None]) -> None:
@@ -66,12 +68,18 @@ def _frame(q: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     origin = logusd.Origin.parse(args.origin) if args.origin else None
-    if args.log_command == "usd":
-        logusd.check_jobs(args.out, args.jobs)  # before the log is read
-    mission = logusd.read_mission(args.logs, args.spec)
-    for w in mission.warnings:
-        print(f"imcgen log: warning: {w}", file=sys.stderr)
-    if args.log_command == "usd":
+    command = args.log_command
+    need_numpy(command)  # a missing dependency is said before the logs are read
+    if command == "usd":
+        logusd.check_jobs(args.out, args.jobs)
+        stage._pxr()
+    else:
+        from imcgen.tools.log import plot as logplot
+
+        logplot.matplotlib_pyplot()
+    mission = logusd.read_mission(args.logs, args.spec, command)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    if command == "usd":
         progress = lib.Progress("usd", total=sum(len(v) for v in mission.vehicles))
         try:
             info = logusd.write_stage(
@@ -86,15 +94,14 @@ def run(args: argparse.Namespace) -> int:
         finally:
             progress.done()
         total = sum(info.vehicles.values())
-        print(
-            f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
-            f"({', '.join(info.vehicles)}) at {info.rate:g} time codes per second, "
-            f"{info.plans} plan(s), into {info.path}",
-            file=sys.stderr,
-        )
-        return 0
-    from imcgen.tools.log import plot as logplot
-
-    logplot.plot(mission, args.out, origin=origin, gap=args.gap)
-    print(f"{len(mission.vehicles)} track(s) into {args.out}", file=sys.stderr)
-    return 0
+        if not mission.faults:  # else the fault's line is the one line
+            report.note(
+                f"{total:,} samples of {len(info.vehicles)} vehicle(s) "
+                f"({', '.join(info.vehicles)}) at {info.rate:g} time codes per second, "
+                f"{info.plans} plan(s), into {info.path}"
+            )
+    else:
+        logplot.plot(mission, args.out, origin=origin, gap=args.gap)
+        if not mission.faults:
+            report.note(f"{len(mission.vehicles)} track(s) into {args.out}")
+    return report.finish(mission.warnings, mission.faults, lib.PARTIAL)

@@ -25,12 +25,14 @@ WGS84_F = 1.0 / 298.257223563
 WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
 
 
-def need_numpy() -> Any:
+def need_numpy(command: str = "usd", extra: str | None = None) -> Any:
+    """numpy, or the one line that names the extra to install for ``command``
+    (``imcgen[<extra>]``, by default the command's name)."""
     try:
         import numpy
     except ImportError:
         raise lib.LogCommandError(
-            "imcgen log usd and plot need numpy: pip install 'imcgen[usd]'"
+            f"imcgen log {command} needs numpy: pip install 'imcgen[{extra or command}]'"
         ) from None
     return numpy
 

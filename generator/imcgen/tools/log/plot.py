@@ -22,6 +22,18 @@ PLOT_HINT = (
 )
 
 
+def matplotlib_pyplot() -> Any:
+    """matplotlib's pyplot on the Agg backend, or the one line naming the extra."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from matplotlib import pyplot as plt
+    except ImportError:
+        raise lib.LogCommandError(PLOT_HINT) from None
+    return plt
+
+
 def plot(
     mission: Mission,
     out: Path,
@@ -36,14 +48,8 @@ def plot(
         raise lib.LogCommandError(f"{where}: no EstimatedState in it: no track to draw")
     if out.suffix.lower() not in (".png", ".svg"):
         raise lib.LogCommandError(f"{out}: the picture's name ends in .png or .svg")
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        from matplotlib import pyplot as plt
-    except ImportError:
-        raise lib.LogCommandError(PLOT_HINT) from None
-    np: Any = need_numpy()
+    plt = matplotlib_pyplot()
+    np: Any = need_numpy("plot")
     origin = origin or first_origin(vehicles)
     t0 = min(float(v.columns["timestamp"][0]) for v in vehicles)
     fig, (ax_map, ax_depth) = plt.subplots(

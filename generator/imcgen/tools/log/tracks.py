@@ -17,6 +17,7 @@ from typing import Any
 
 from imcgen.tools.log import geodesy, mission
 from imcgen.tools.log import reader as lib
+from imcgen.tools.packages import Package
 
 #: the EstimatedState fields a track reads
 FIELDS = mission.FIELDS
@@ -71,7 +72,7 @@ class Track:
 @dataclass
 class LogTracks:
     path: Path
-    pkg: lib.Package
+    pkg: Package
     reader: Any
     tracks: list[Track]
     systems: dict[int, str]
