@@ -171,4 +171,4 @@ def test_log_pcap_bad_port(tmp_path: Path) -> None:
         check=False,
         env=dict(os.environ, PYTHONPATH=str(ROOT / "generator")),
     )
-    assert proc.returncode == 1 and "--port" in proc.stderr
+    assert proc.returncode == 2 and "--port" in proc.stderr and proc.stderr.count("\n") == 1

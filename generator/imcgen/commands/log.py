@@ -291,25 +291,23 @@ def _pcap(args: argparse.Namespace) -> int:
     from imcgen.tools.pcap import log_to_pcap
 
     if not 0 < args.port < 65536:
-        return _fail(f"--port must be 1 to 65535, not {args.port}")
-    pkg, reader = lib.open_log(args.log, args.spec)
-    packets = reader.packets(args.message, **_filters(args))
+        return report.error(f"--port must be 1 to 65535, not {args.port}", 2)
+    log = _open(args.log, args.spec, args.message)
+    packets = log.reader.packets(args.message, **lib.resolve(_filters(args), log.start))
+    faults: list[str] = []
+    args.out.parent.mkdir(parents=True, exist_ok=True)
     try:
         with args.out.open("wb") as f:
             written, left = log_to_pcap(((p.timestamp, p.data) for p in packets), f, args.port)
-    except pkg.lsf.LogError as e:
-        return _fail(str(e))
+    except log.lsf.LogError as e:
+        faults.append(str(e))
+        written, left = 0, 0
     except OSError as e:
-        return _fail(f"{args.out}: {e.strerror or e}")
-    print(f"imcgen log: {written} packet(s) written to {args.out}", file=sys.stderr)
+        return report.error(f"{args.out}: {e.strerror or e}")
+    report.note(f"{written} packet(s) written to {args.out}")
     if left:
-        print(
-            f"imcgen log: warning: {left} packet(s) longer than a UDP datagram left out",
-            file=sys.stderr,
-        )
-    for p in reader.problems:
-        print(f"imcgen log: warning: {p}", file=sys.stderr)
-    return 0
+        report.warn(f"{left} packet(s) longer than a UDP datagram left out")
+    return finish(log.reader.problems, log.faults() + faults)
 
 
 def _export(args: argparse.Namespace) -> int:
