@@ -230,6 +230,7 @@ SUBCOMMANDS = {
         str(out / "t.kml"),
     ],
     "cat": lambda out: ["log", "cat", "{log}", "-o", str(out / "c.lsf")],
+    "pcap": lambda out: ["log", "pcap", "{log}", "-o", str(out / "p.pcap")],
     "export netcdf": lambda out: [
         "log",
         "export",
@@ -277,6 +278,13 @@ def _packets_out(world: dict[str, Any], sub: str, r: Any, out: Path) -> int | No
         info = imcgen(world, "log", "info", str(out / "c.lsf"), "--json", "--spec", str(IMC_5_4_31))
         assert info.returncode == 0, info.stderr
         return int(json.loads(info.stdout)["packets"])
+    if sub == "pcap":  # the records after the 24-byte header, each with a 16-byte header
+        data, off, n = (out / "p.pcap").read_bytes(), 24, 0
+        while off + 16 <= len(data):
+            off += 16 + struct.unpack_from("<I", data, off + 8)[0]
+            n += 1
+        assert off == len(data)
+        return n
     return None
 
 
@@ -562,7 +570,7 @@ def test_help_tells_the_whole_truth() -> None:
     log = sub.choices["log"]
     log_help = log.format_help()
     names = next(a for a in log._actions if isinstance(a, argparse._SubParsersAction)).choices
-    assert set(names) == {"info", "dump", "export", "cat", "decode", "usd", "plot"}
+    assert set(names) == {"info", "dump", "export", "cat", "decode", "pcap", "usd", "plot"}
     for n in names:
         assert f"    {n}" in log_help and n in cli.COMMANDS["log"][1]
 

@@ -27,8 +27,9 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "log": (
         "imcgen.commands.log",
         (
-            "read LSF logs: info, dump, export (CSV, JSON lines, Parquet), cat, decode, "
-            "usd (an OpenUSD stage), plot (a map and depth)"
+            "read LSF logs: info, dump, export (CSV, JSON lines, Parquet, NetCDF, MAT, KML, "
+            "GPX, GeoJSON), cat, decode, pcap (for Wireshark), usd (an OpenUSD stage), "
+            "plot (a map and depth)"
         ),
     ),
     "preview": (

@@ -304,10 +304,12 @@ def _pcap(args: argparse.Namespace) -> int:
         written, left = 0, 0
     except OSError as e:
         return report.error(f"{args.out}: {e.strerror or e}")
-    report.note(f"{written} packet(s) written to {args.out}")
     if left:
         report.warn(f"{left} packet(s) longer than a UDP datagram left out")
-    return finish(log.reader.problems, log.faults() + faults)
+    faults = log.faults() + faults
+    if not faults:
+        report.note(f"{written} packet(s) written to {args.out}")
+    return finish(log.reader.problems, faults)
 
 
 def _export(args: argparse.Namespace) -> int:
