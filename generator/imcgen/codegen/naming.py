@@ -434,3 +434,147 @@ class PyNames:
         self.messages = dict(zip((m.abbrev for m in spec.messages), names[:n]))
         self.groups = dict(zip((g.abbrev for g in spec.groups), names[n : len(abbrevs)]))
         self.enums: dict[tuple[str, str], str] = dict(zip(kinds, names[len(abbrevs) :]))
+
+
+# -- ROS 2 ------------------------------------------------------------------------------
+
+#: ROS 2's rules for names in a .msg (rosidl_adapter.parser): a message CamelCase, a
+#: field lower snake case starting with a letter, no double nor trailing underscore,
+#: a constant upper snake case
+ROS_MESSAGE_NAME = re.compile(r"[A-Z][A-Za-z0-9]*\Z")
+ROS_FIELD_NAME = re.compile(r"(?!.*__)(?!.*_\Z)[a-z][a-z0-9_]*\Z")
+ROS_CONSTANT_NAME = re.compile(r"[A-Z](?:[A-Z0-9_]?[A-Z0-9]+)*\Z")
+
+#: the IDL keywords of rosidl's own grammar (rosidl_parser's grammar.lark): rosidl turns
+#: every .msg into IDL, whose parser takes these as keywords
+IDL_KEYWORDS = _table(
+    "any bitfield bitmask bitset boolean case char const default double enum false "
+    "fixed float long map module native octet sequence short string struct switch true "
+    "typedef union unsigned wchar wstring"
+)
+#: the types every ROS 2 interface package of a spec has besides its messages
+ROS_HELPER_TYPES = ("ImcHeader", "ImcAny")
+#: the field every message has first (its IMC header)
+ROS_HEADER_FIELD = "header"
+#: what no field may be called: IDL's, C++'s and Python's keywords (rosidl generates
+#: C, C++ and Python from the .msg), and the header field
+ROS_FIELD_RESERVED = (
+    IDL_KEYWORDS | CPP_KEYWORDS | frozenset(k.lower() for k in keyword.kwlist) | {ROS_HEADER_FIELD}
+)
+#: what no constant may be called: IDL's keywords and the C macros of CPP_MACROS
+ROS_CONSTANT_RESERVED = frozenset(k.upper() for k in IDL_KEYWORDS) | CPP_MACROS
+
+
+def ros_package(spec_name: str) -> str:
+    """The interface package of a spec: its name in snake case, then ``_msgs``
+    (IMC: imc_msgs)."""
+    base = snake(spec_name)
+    if not base or not base[0].isalpha():
+        base = "imc"
+    return f"{base}_msgs"
+
+
+def ros_message_spelling(abbrev: str) -> str:
+    """A message's abbrev as a ROS 2 message name: as it is when it is one
+    (``EstimatedState``), else in CamelCase (a leading digit behind ``M``)."""
+    if ROS_MESSAGE_NAME.match(abbrev):
+        return abbrev
+    name = camel(abbrev) or "M"
+    return name if name[0].isalpha() else "M" + name
+
+
+def ros_field_spelling(abbrev: str) -> str:
+    """A field's abbrev as a ROS 2 field name: as it is when it is one (``lat``),
+    else in snake case (``numSamples``: num_samples; a leading digit behind ``f_``)."""
+    if ROS_FIELD_NAME.match(abbrev):
+        return abbrev
+    name = snake(abbrev) or "field"
+    return name if name[0].isalpha() else "f_" + name
+
+
+def ros_constant_spelling(*parts: str) -> str:
+    """Words as a ROS 2 constant name, upper snake case (a leading digit behind
+    ``V_``)."""
+    name = "_".join(p for p in (upper_snake(part) for part in parts) if p) or "VALUE"
+    return name if name[0].isalpha() else "V_" + name
+
+
+def ros_free(ident: str, taken: set[str] | frozenset[str], sep: str = "_") -> str:
+    """ROS 2's escape rule (a name may end neither in ``_`` nor hold ``__``, so no
+    ``_`` is appended): a name reserved or taken gets `sep` and a number, from 2 up,
+    the first that is free (``num_samples_2``; ``ImcHeader2`` with sep "")."""
+    if ident not in taken:
+        return ident
+    n = 2
+    while f"{ident}{sep}{n}" in taken:
+        n += 1
+    return f"{ident}{sep}{n}"
+
+
+class RosNames:
+    """Every ROS 2 name of a spec, decided in one place, both ways: the package, each
+    message's type name and each field's name (in spec order, the first keeping its
+    spelling; a reserved or taken one numbered by `ros_free`). A name is unique within
+    its scope without regard to case for the messages (rosidl makes file names of
+    them), so the mapping is a bijection and `message_abbrev`/`field_abbrev` invert it.
+    """
+
+    def __init__(
+        self, spec: Spec, typed_lists: Callable[[Message, Field], bool] = lambda m, f: False
+    ) -> None:
+        """`typed_lists` says which fields are lists of one type, each of which has a
+        second field beside it, its name and ``_nulls`` (the positions of its null
+        elements), named after all the spec's fields of its message."""
+        self.package = ros_package(spec.name)
+        lower = {n.lower() for n in ROS_HELPER_TYPES}
+        self.messages: dict[str, str] = {}
+        for m in spec.messages:
+            name = ros_message_spelling(m.abbrev)
+            if name.lower() in lower:
+                n = 2
+                while f"{name}{n}".lower() in lower:
+                    n += 1
+                name = f"{name}{n}"
+            lower.add(name.lower())
+            self.messages[m.abbrev] = name
+        self.fields: dict[str, dict[str, str]] = {}
+        #: by message and field abbrev: the name of a typed list's `_nulls` field
+        self.nulls: dict[str, dict[str, str]] = {}
+        for m in spec.messages:
+            taken = set(ROS_FIELD_RESERVED)
+            names: dict[str, str] = {}
+            for f in m.fields:
+                name = ros_free(ros_field_spelling(f.abbrev), taken)
+                taken.add(name)
+                names[f.abbrev] = name
+            self.fields[m.abbrev] = names
+            nulls: dict[str, str] = {}
+            for f in m.fields:
+                if typed_lists(m, f):
+                    nulls[f.abbrev] = ros_free(names[f.abbrev] + "_nulls", taken)
+                    taken.add(nulls[f.abbrev])
+            self.nulls[m.abbrev] = nulls
+        self._abbrevs = {v: k for k, v in self.messages.items()}
+        self._field_abbrevs = {
+            m: {v: k for k, v in names.items()} for m, names in self.fields.items()
+        }
+
+    def message_abbrev(self, ros_name: str) -> str:
+        """The message of a ROS 2 type name (KeyError for none)."""
+        return self._abbrevs[ros_name]
+
+    def field_abbrev(self, message: str, ros_name: str) -> str:
+        """The field of a ROS 2 field name in a message (by abbrev)."""
+        return self._field_abbrevs[message][ros_name]
+
+    def renamed(self) -> list[tuple[str, str, str, str]]:
+        """The names ROS 2 spells differently from the spec: (message abbrev, field
+        abbrev or "", the spec's name, the ROS 2 name), in spec order."""
+        out: list[tuple[str, str, str, str]] = []
+        for m, name in self.messages.items():
+            if name != m:
+                out.append((m, "", m, name))
+            for f, fname in self.fields[m].items():
+                if fname != f:
+                    out.append((m, f, f, fname))
+        return out
