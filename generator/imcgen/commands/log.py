@@ -7,6 +7,7 @@
     imcgen log decode [HEX...]                packets from hex arguments, or stdin as a stream
     imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
     imcgen log plot LOG... -o tracks.png      a map of the tracks and depth over time
+    imcgen log rosbag LOG -o BAG              a rosbag2 of the spec's ROS 2 messages
 
 LOG is a log folder (``Data.lsf.gz`` with its ``IMC.xml.gz``) or a data file; export
 and cat also take a tree of log folders. Bad input gets one line on stderr and exit
@@ -110,6 +111,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from imcgen.commands import usd as logusd_cmd
 
     logusd_cmd.add_arguments(sub, common)
+    from imcgen.commands import ros as ros_cmd
+
+    ros_cmd.add_arguments(sub, common, filters)
 
 
 def _int(text: str) -> int:
@@ -277,6 +281,12 @@ def _usd(args: argparse.Namespace) -> int:
     return logusd_cmd.run(args)
 
 
+def _rosbag(args: argparse.Namespace) -> int:
+    from imcgen.commands import ros as ros_cmd
+
+    return ros_cmd.run(args)
+
+
 _COMMANDS = {
     "info": _info,
     "dump": _dump,
@@ -285,4 +295,5 @@ _COMMANDS = {
     "decode": _decode,
     "usd": _usd,
     "plot": _usd,
+    "rosbag": _rosbag,
 }
