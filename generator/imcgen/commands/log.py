@@ -4,6 +4,7 @@
     imcgen log dump LOG [--raw]               canonical JSON lines (raw packets as hex)
     imcgen log export LOG... --format csv|jsonl|parquet --out OUT
     imcgen log cat LOG... --out OUT           merge in time order, cut, filter, write LSF
+    imcgen log pcap LOG -o out.pcap           the packets as UDP datagrams, for Wireshark
     imcgen log decode [HEX...]                packets from hex arguments, or stdin as a stream
     imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
     imcgen log plot LOG... -o tracks.png      a map of the tracks and depth over time
@@ -104,6 +105,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         required=True,
         help="Data.lsf, .lsf.gz or .lsf.bz2 file, or a log folder",
     )
+    q = sub.add_parser(
+        "pcap", help="the packets as UDP datagrams in a pcap file (Wireshark: --backend wireshark)"
+    )
+    common(q)
+    filters(q)
+    q.add_argument("--out", "-o", type=Path, required=True, help="the pcap file to write")
+    q.add_argument(
+        "--port", type=int, default=6002, help="the UDP port of the datagrams (default: 6002)"
+    )
     q = sub.add_parser("decode", help="packets from hex arguments, or stdin as a byte stream")
     q.add_argument("hex", nargs="*", help="packets in hex (none: read stdin as a stream)")
     q.add_argument("--spec", type=Path, help="decode with this spec (default: the installed imc)")
@@ -172,6 +182,31 @@ def _dump(args: argparse.Namespace) -> int:
         out.flush()
         return _fail(str(e))
     progress.done()
+    for p in reader.problems:
+        print(f"imcgen log: warning: {p}", file=sys.stderr)
+    return 0
+
+
+def _pcap(args: argparse.Namespace) -> int:
+    from imcgen.tools.pcap import log_to_pcap
+
+    if not 0 < args.port < 65536:
+        return _fail(f"--port must be 1 to 65535, not {args.port}")
+    pkg, reader = lib.open_log(args.log, args.spec)
+    packets = reader.packets(args.message, **_filters(args))
+    try:
+        with args.out.open("wb") as f:
+            written, left = log_to_pcap(((p.timestamp, p.data) for p in packets), f, args.port)
+    except pkg.lsf.LogError as e:
+        return _fail(str(e))
+    except OSError as e:
+        return _fail(f"{args.out}: {e.strerror or e}")
+    print(f"imcgen log: {written} packet(s) written to {args.out}", file=sys.stderr)
+    if left:
+        print(
+            f"imcgen log: warning: {left} packet(s) longer than a UDP datagram left out",
+            file=sys.stderr,
+        )
     for p in reader.problems:
         print(f"imcgen log: warning: {p}", file=sys.stderr)
     return 0
@@ -280,6 +315,7 @@ def _usd(args: argparse.Namespace) -> int:
 _COMMANDS = {
     "info": _info,
     "dump": _dump,
+    "pcap": _pcap,
     "export": _export,
     "cat": _cat,
     "decode": _decode,

@@ -193,11 +193,32 @@ def write_udp(
     return w.frames
 
 
+
+
+def log_to_pcap(
+    packets: Iterable[tuple[float, bytes]],
+    out: BinaryIO,
+    dport: int = 6002,
+) -> tuple[int, int]:
+    """A log's packets (time, bytes) as UDP datagrams to `dport` on 127.0.0.1, each
+    stamped with its own time. A packet longer than one datagram holds (65507
+    bytes) is left out. Returns (frames written, packets left out)."""
+    w = PcapWriter(out)
+    left = 0
+    for i, (time, data) in enumerate(packets):
+        if len(data) > MAX_UDP_PAYLOAD:
+            left += 1
+            continue
+        w.frame(time, udp_frame(data, "127.0.0.1", "127.0.0.1", dport, dport, ident=i))
+    return w.frames, left
+
+
 __all__ = [
     "MAX_UDP_PAYLOAD",
     "PcapWriter",
     "TcpStream",
     "checksum",
+    "log_to_pcap",
     "tcp_frame",
     "udp_frame",
     "write_udp",
