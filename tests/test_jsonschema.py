@@ -155,8 +155,11 @@ def mutations(lay: Layout, m: dict[str, Any]) -> list[tuple[str, dict[str, Any]]
             inside = [x for i, x in sorted(by_id.items()) if i in allowed]
             wrap = (lambda v: [v]) if f.is_list else (lambda v: v)
             if outside:
-                changed(f"{f.abbrev} holds {outside[0].abbrev}", at,
-                        wrap(default_inline(lay, outside[0])))
+                changed(
+                    f"{f.abbrev} holds {outside[0].abbrev}",
+                    at,
+                    wrap(default_inline(lay, outside[0])),
+                )
             if inside:
                 bad = default_inline(lay, inside[0])
                 bad["header"] = 1
@@ -205,7 +208,7 @@ def test_mutated_json_is_rejected(corpus: str) -> None:
         validators = schemas.validators(m["abbrev"])[: 3 if len(seen) <= 5 else 1]
         for good in controls(schemas.lay, m):
             for v in validators:
-                assert v.is_valid(good), (case, list(v.iter_errors(good))[0].message)
+                assert v.is_valid(good), (case, next(iter(v.iter_errors(good))).message)
         for what, bad in mutations(schemas.lay, m):
             kinds.add(what.split(" ", 1)[-1] if "holds" not in what else "holds")
             for v in validators:
@@ -221,7 +224,12 @@ def test_strict_values_allow_only_named_values() -> None:
     named = {v.id for v in f.values.values}
     unnamed = next(i for i in range(256) if i not in named)
     msg = {
-        "abbrev": m.abbrev, "timestamp": 0.0, "src": 0, "src_ent": 0, "dst": 0, "dst_ent": 0,
+        "abbrev": m.abbrev,
+        "timestamp": 0.0,
+        "src": 0,
+        "src_ent": 0,
+        "dst": 0,
+        "dst_ent": 0,
         "fields": default_inline(lay, m)["fields"],
     }
     msg["fields"][f.abbrev] = unnamed

@@ -40,8 +40,12 @@ def _tshark(pcap: Path, home: Path, *args: str) -> str:
     assert TSHARK is not None
     env = dict(os.environ, HOME=str(home), XDG_CONFIG_HOME=str(home / ".config"))
     proc = subprocess.run(
-        [TSHARK, "-n", "-r", str(pcap), *args], capture_output=True, text=True, env=env,
-        timeout=300, check=False,
+        [TSHARK, "-n", "-r", str(pcap), *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+        check=False,
     )
     assert proc.returncode == 0, proc.stderr
     return proc.stdout
@@ -57,10 +61,26 @@ def test_tshark_checks_our_checksums(tmp_path: Path) -> None:
         tcp.send(2.5, b"abc")
         tcp.send(2.5, b"defg")
     out = _tshark(
-        pcap, tmp_path, "-o", "ip.check_checksum:TRUE", "-o", "udp.check_checksum:TRUE",
-        "-o", "tcp.check_checksum:TRUE", "-T", "fields", "-e", "frame.time_epoch",
-        "-e", "ip.checksum.status", "-e", "udp.checksum.status", "-e", "tcp.checksum.status",
-        "-e", "tcp.len",
+        pcap,
+        tmp_path,
+        "-o",
+        "ip.check_checksum:TRUE",
+        "-o",
+        "udp.check_checksum:TRUE",
+        "-o",
+        "tcp.check_checksum:TRUE",
+        "-T",
+        "fields",
+        "-e",
+        "frame.time_epoch",
+        "-e",
+        "ip.checksum.status",
+        "-e",
+        "udp.checksum.status",
+        "-e",
+        "tcp.checksum.status",
+        "-e",
+        "tcp.len",
     )
     rows = [line.split("\t") for line in out.splitlines()]
     assert len(rows) == 6  # a datagram, the handshake, two segments
@@ -78,7 +98,11 @@ def test_log_pcap_opens_in_wireshark(tmp_path: Path) -> None:
     env = dict(os.environ, PYTHONPATH=str(ROOT / "generator"))
     proc = subprocess.run(
         [sys.executable, "-m", "imcgen", "log", "pcap", str(IDLE), "-o", str(out)],
-        capture_output=True, text=True, env=env, timeout=300, check=False,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+        check=False,
     )
     assert proc.returncode == 0, proc.stderr
     found = re.search(r"(\d+) packet\(s\) written", proc.stderr)
@@ -102,17 +126,31 @@ def test_log_pcap_opens_in_wireshark(tmp_path: Path) -> None:
         stamp = float(str(fields["imc.timestamp"].get("show")))
         frame_time = next(
             float(str(f.get("value")))
-            for p in packet.findall("proto") if p.get("name") == "geninfo"
-            for f in p.findall("field") if f.get("name") == "timestamp"
+            for p in packet.findall("proto")
+            if p.get("name") == "geninfo"
+            for f in p.findall("field")
+            if f.get("name") == "timestamp"
         )
         assert abs(frame_time - stamp) < 1e-5 or stamp < 0
 
 
 def test_log_pcap_bad_port(tmp_path: Path) -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "imcgen", "log", "pcap", str(PROJECT_SPEC), "-o",
-         str(tmp_path / "x.pcap"), "--port", "0"],
-        capture_output=True, text=True, check=False,
+        [
+            sys.executable,
+            "-m",
+            "imcgen",
+            "log",
+            "pcap",
+            str(PROJECT_SPEC),
+            "-o",
+            str(tmp_path / "x.pcap"),
+            "--port",
+            "0",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
         env=dict(os.environ, PYTHONPATH=str(ROOT / "generator")),
     )
     assert proc.returncode == 1 and "--port" in proc.stderr

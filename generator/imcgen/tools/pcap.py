@@ -12,7 +12,7 @@ import struct
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from types import TracebackType
-from typing import BinaryIO
+from typing import BinaryIO, Self
 
 #: pcap's magic number (microsecond timestamps), its version, and Ethernet's link type
 PCAP_MAGIC = 0xA1B2C3D4
@@ -38,7 +38,7 @@ def checksum(data: bytes) -> int:
     sum of the 16-bit big-endian words (an odd last byte padded with zero)."""
     if len(data) % 2:
         data += b"\0"
-    total = sum(struct.unpack(f"!{len(data) // 2}H", data))
+    total: int = sum(struct.unpack(f"!{len(data) // 2}H", data))
     while total >> 16:
         total = (total & 0xFFFF) + (total >> 16)
     return ~total & 0xFFFF
@@ -61,7 +61,9 @@ def _ipv4(src: bytes, dst: bytes, proto: int, payload: bytes, ident: int) -> byt
     total = 20 + len(payload)
     if total > 0xFFFF:
         raise ValueError(f"an IPv4 datagram holds at most 65535 bytes, not {total}")
-    head = struct.pack("!BBHHHBBH4s4s", 0x45, 0, total, ident & 0xFFFF, 0x4000, 64, proto, 0, src, dst)
+    head = struct.pack(
+        "!BBHHHBBH4s4s", 0x45, 0, total, ident & 0xFFFF, 0x4000, 64, proto, 0, src, dst
+    )
     return head[:10] + struct.pack("!H", checksum(head)) + head[12:] + payload
 
 
@@ -69,12 +71,12 @@ def _ethernet(src: bytes, dst: bytes, ip_packet: bytes) -> bytes:
     return _mac(dst) + _mac(src) + struct.pack("!H", _ETH_IPV4) + ip_packet
 
 
-def udp_frame(
-    payload: bytes, src: str, dst: str, sport: int, dport: int, ident: int = 0
-) -> bytes:
+def udp_frame(payload: bytes, src: str, dst: str, sport: int, dport: int, ident: int = 0) -> bytes:
     """An Ethernet frame of one IPv4 UDP datagram carrying `payload`."""
     if len(payload) > MAX_UDP_PAYLOAD:
-        raise ValueError(f"a UDP datagram holds at most {MAX_UDP_PAYLOAD} bytes, not {len(payload)}")
+        raise ValueError(
+            f"a UDP datagram holds at most {MAX_UDP_PAYLOAD} bytes, not {len(payload)}"
+        )
     s, d = ipv4_address(src), ipv4_address(dst)
     length = 8 + len(payload)
     pseudo = s + d + struct.pack("!BBH", 0, _PROTO_UDP, length)
@@ -126,7 +128,7 @@ class PcapWriter:
         self.out.write(struct.pack("<IIII", sec, usec, len(data), len(data)) + data)
         self.frames += 1
 
-    def __enter__(self) -> PcapWriter:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(
@@ -154,18 +156,27 @@ class TcpStream:
 
     def _handshake(self, time: float) -> None:
         p = self.pcap
-        p.frame(time, tcp_frame(b"", self.src, self.dst, self.sport, self.dport, self.seq, 0, TCP_SYN))
+        p.frame(
+            time, tcp_frame(b"", self.src, self.dst, self.sport, self.dport, self.seq, 0, TCP_SYN)
+        )
         p.frame(
             time,
             tcp_frame(
-                b"", self.dst, self.src, self.dport, self.sport, self.peer_seq, self.seq + 1,
+                b"",
+                self.dst,
+                self.src,
+                self.dport,
+                self.sport,
+                self.peer_seq,
+                self.seq + 1,
                 TCP_SYN | TCP_ACK,
             ),
         )
         self.seq += 1
         self.peer_seq += 1
         p.frame(
-            time, tcp_frame(b"", self.src, self.dst, self.sport, self.dport, self.seq, self.peer_seq)
+            time,
+            tcp_frame(b"", self.src, self.dst, self.sport, self.dport, self.seq, self.peer_seq),
         )
         self._open = True
 
@@ -173,7 +184,8 @@ class TcpStream:
         if not self._open:
             self._handshake(time)
         self.pcap.frame(
-            time, tcp_frame(data, self.src, self.dst, self.sport, self.dport, self.seq, self.peer_seq)
+            time,
+            tcp_frame(data, self.src, self.dst, self.sport, self.dport, self.seq, self.peer_seq),
         )
         self.seq += len(data)
 
@@ -191,8 +203,6 @@ def write_udp(
     for i, (time, data) in enumerate(packets):
         w.frame(time, udp_frame(data, src, dst, sport, dport, ident=i))
     return w.frames
-
-
 
 
 def log_to_pcap(
