@@ -29,6 +29,10 @@ RUNS = {
         [str(BENCHES / "log" / "run"), "--rows", "2000", "--repeat", "1"],
         ["(generated, pure)", "(compiled, native)", "rows/s", "imcpy", "zlib"],
     ),
+    "mcap": (
+        [str(BENCHES / "mcap" / "run"), "--messages", "5000"],
+        ["mcap export", "messages/s", "reference work"],
+    ),
     "python": (
         [sys.executable, str(BENCHES / "python" / "bench.py"), "--time", "0.05"],
         ["python-native", "python-pure", "imcpy"],

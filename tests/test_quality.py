@@ -20,6 +20,7 @@ PYTHON_SOURCES = [
     "benches/cpp/run",
     "benches/generate",
     "benches/log/run",
+    "benches/mcap/run",
     "benches/rust/run",
     "benches/usd/run",
     "conformance/build_corpus",

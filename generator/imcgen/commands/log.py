@@ -9,6 +9,7 @@
     imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
     imcgen log plot LOG... -o tracks.png      a map of the tracks and depth over time
     imcgen log rosbag LOG -o BAG              a rosbag2 of the spec's ROS 2 messages
+    imcgen log mcap LOG -o mission.mcap       an MCAP file for Foxglove
 
 LOG is a log folder (``Data.lsf.gz`` with its ``IMC.xml.gz``) or a data file; export
 and cat also take a tree of log folders. Bad input gets one line on stderr and exit
@@ -124,6 +125,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from imcgen.commands import ros as ros_cmd
 
     ros_cmd.add_arguments(sub, common, filters)
+    from imcgen.commands import mcapexport as mcap_cmd
+
+    mcap_cmd.add_arguments(sub, common, filters)
 
 
 def _int(text: str) -> int:
@@ -322,6 +326,12 @@ def _rosbag(args: argparse.Namespace) -> int:
     return ros_cmd.run(args)
 
 
+def _mcap(args: argparse.Namespace) -> int:
+    from imcgen.commands import mcapexport as mcap_cmd
+
+    return mcap_cmd.run(args)
+
+
 _COMMANDS = {
     "info": _info,
     "dump": _dump,
@@ -332,4 +342,5 @@ _COMMANDS = {
     "usd": _usd,
     "plot": _usd,
     "rosbag": _rosbag,
+    "mcap": _mcap,
 }
