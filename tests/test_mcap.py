@@ -93,7 +93,13 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
     # every payload valid against its schema; the Foxglove ones by name
     assert validate(rows) == len(rows)
     names = {s.name for s in summary.schemas.values()}
-    assert {"foxglove.LocationFix", "foxglove.Log", "imc.EstimatedState"} <= names
+    assert {
+        "foxglove.LocationFix",
+        "foxglove.FrameTransform",
+        "foxglove.Log",
+        "imc.EstimatedState",
+    } <= names
+    assert by_topic["/imc/001e/tf"] == by_topic["/imc/001e/EstimatedState"]
     # the spec attached, its name and MD5 as metadata
     xml = gzip.decompress((IDLE / "IMC.xml.gz").read_bytes())
     assert [(a.name, a.data) for a in attachments] == [("IMC.xml", xml)]
@@ -139,6 +145,32 @@ def test_location_fix_is_where_wgs84_puts_it(tmp_path: Path) -> None:
             assert north >= 0 and east >= 0
         assert fix["timestamp"]["sec"] == int(s["timestamp"])
     assert moved > 100
+    # the pose: the same place in the world frame (east, north, up at the first
+    # state's reference point), the vehicle's forward axis along its heading
+    tfs = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/tf")]
+    assert len(tfs) == len(states)
+    first = states[0]["fields"]
+    origin = geodesy.Origin(first["lat"], first["lon"], first["height"])
+    for s, fix, tf in zip(states, fixes, tfs):
+        assert tf["parent_frame_id"] == "world" and tf["child_frame_id"] == "lauv-xplore-1"
+        here = geodesy.ecef(
+            math.radians(fix["latitude"]), math.radians(fix["longitude"]), fix["altitude"]
+        )
+        n, e, d = (here - origin.point) @ origin.axes.T
+        t = tf["translation"]
+        assert math.dist((t["x"], t["y"], t["z"]), (e, n, -d)) < 1e-3
+        q = tf["rotation"]
+        x, y, z, w = q["x"], q["y"], q["z"], q["w"]
+        assert abs(x * x + y * y + z * z + w * w - 1) < 1e-9
+        # the body's x axis rotated by q, against the heading and pitch
+        fwd = (1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y))
+        psi, theta = s["fields"]["psi"], s["fields"]["theta"]
+        want = (
+            math.sin(psi) * math.cos(theta),
+            math.cos(psi) * math.cos(theta),
+            math.sin(theta),
+        )
+        assert math.dist(fwd, want) < 1e-6
 
 
 def test_a_corrupt_log_keeps_what_came_before(tmp_path: Path) -> None:

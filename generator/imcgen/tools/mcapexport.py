@@ -5,11 +5,13 @@
   encoding) is the message's JSON Schema (`imcgen.codegen.backends.jsonschema`,
   self-contained), the payload the message's canonical JSON; log and publish time
   the IMC timestamp (ns; 0 for a negative or non-finite one);
-- beside them Foxglove's well-known schemas, so that its map and log panels need no
-  setup: ``foxglove.LocationFix`` from each EstimatedState (its lat/lon/height
+- beside them Foxglove's well-known schemas, so that its map, 3D and log panels need
+  no setup: ``foxglove.LocationFix`` from each EstimatedState (its lat/lon/height
   displaced by x, y, z along the NED axes, on WGS-84 exactly as the OpenUSD export
-  places it: `imcgen.tools.log.geodesy`) on ``/imc/<src>/fix``, and ``foxglove.Log``
-  from each LogBookEntry on ``/imc/<src>/log``;
+  places it: `imcgen.tools.log.geodesy`) on ``/imc/<src>/fix``, the vehicle's pose as
+  ``foxglove.FrameTransform`` from frame ``world`` (east, north, up at the first
+  EstimatedState's reference point) to the system's frame on ``/imc/<src>/tf``, and
+  ``foxglove.Log`` from each LogBookEntry on ``/imc/<src>/log``;
 - the log's spec as an attachment (``IMC.xml``), its name, version and MD5 as
   metadata (``imc``); chunked, zstd (or lz4, or none).
 """
@@ -88,6 +90,36 @@ LOG = {
     "required": ["timestamp", "level", "message", "name", "file", "line"],
 }
 
+_VECTOR = {
+    "type": "object",
+    "properties": {k: {"type": "number"} for k in ("x", "y", "z")},
+    "required": ["x", "y", "z"],
+}
+
+#: Foxglove's foxglove.FrameTransform, as its JSON Schema
+FRAME_TRANSFORM = {
+    "$schema": jsonschema.DIALECT,
+    "title": "foxglove.FrameTransform",
+    "description": "A transform between two reference frames in 3D space",
+    "type": "object",
+    "properties": {
+        "timestamp": _TIME,
+        "parent_frame_id": {"type": "string"},
+        "child_frame_id": {"type": "string"},
+        "translation": _VECTOR,
+        "rotation": {
+            "type": "object",
+            "properties": {k: {"type": "number"} for k in ("x", "y", "z", "w")},
+            "required": ["x", "y", "z", "w"],
+        },
+    },
+    "required": ["timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"],
+}
+
+#: the frame every vehicle's FrameTransform is in: east, north, up at the origin (the
+#: first EstimatedState's reference point), as ROS and Foxglove have a world frame
+WORLD_FRAME = "world"
+
 #: LogBookEntry's type (INFO, WARNING, ERROR, CRITICAL, DEBUG) as foxglove.Log's level
 #: (1 DEBUG, 2 INFO, 3 WARNING, 4 ERROR, 5 FATAL)
 LOG_LEVELS = {0: 2, 1: 3, 2: 4, 3: 5, 4: 1}
@@ -121,6 +153,69 @@ def location_fix(fields: dict[str, Any], ns: int, frame: str) -> dict[str, Any]:
         "altitude": h,
         "position_covariance": [0.0] * 9,
         "position_covariance_type": 0,
+    }
+
+
+def _quaternion(m: Any) -> dict[str, float]:
+    """A rotation matrix's unit quaternion (w >= 0)."""
+    t = m[0][0] + m[1][1] + m[2][2]
+    if t > 0:
+        k = math.sqrt(t + 1.0) * 2
+        w, x, y, z = (
+            k / 4,
+            (m[2][1] - m[1][2]) / k,
+            (m[0][2] - m[2][0]) / k,
+            (m[1][0] - m[0][1]) / k,
+        )
+    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
+        k = math.sqrt(1.0 + m[0][0] - m[1][1] - m[2][2]) * 2
+        w, x, y, z = (
+            (m[2][1] - m[1][2]) / k,
+            k / 4,
+            (m[0][1] + m[1][0]) / k,
+            (m[0][2] + m[2][0]) / k,
+        )
+    elif m[1][1] > m[2][2]:
+        k = math.sqrt(1.0 + m[1][1] - m[0][0] - m[2][2]) * 2
+        w, x, y, z = (
+            (m[0][2] - m[2][0]) / k,
+            (m[0][1] + m[1][0]) / k,
+            k / 4,
+            (m[1][2] + m[2][1]) / k,
+        )
+    else:
+        k = math.sqrt(1.0 + m[2][2] - m[0][0] - m[1][1]) * 2
+        w, x, y, z = (
+            (m[1][0] - m[0][1]) / k,
+            (m[0][2] + m[2][0]) / k,
+            (m[1][2] + m[2][1]) / k,
+            k / 4,
+        )
+    if w < 0:
+        w, x, y, z = -w, -x, -y, -z
+    return {"x": float(x), "y": float(y), "z": float(z), "w": float(w)}
+
+
+def frame_transform(
+    fields: dict[str, Any], ns: int, origin: geodesy.Origin, child: str
+) -> dict[str, Any]:
+    """An EstimatedState's pose as a foxglove.FrameTransform from the world frame (east,
+    north, up at `origin`) to the vehicle's (forward, left, up): its position in the
+    origin's NED frame (exact on WGS-84: geodesy.local_ned) and its attitude (IMC's
+    body-to-NED Euler angles), both turned to those axes."""
+    np = geodesy.need_numpy()
+    keys = ("lat", "lon", "height", "x", "y", "z", "phi", "theta", "psi")
+    cols = {k: np.array([float(fields.get(k, 0.0))]) for k in keys}
+    ned = geodesy.local_ned(cols, origin)[0]
+    r = geodesy.rotations(cols["phi"], cols["theta"], cols["psi"])[0]
+    enu_ned = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+    frd_flu = np.diag([1.0, -1.0, -1.0])
+    return {
+        "timestamp": _stamp(ns),
+        "parent_frame_id": WORLD_FRAME,
+        "child_frame_id": child,
+        "translation": {"x": float(ned[1]), "y": float(ned[0]), "z": float(-ned[2])},
+        "rotation": _quaternion((enu_ned @ r @ frd_flu).tolist()),
     }
 
 
@@ -196,6 +291,7 @@ def write_mcap(
             )
         return ch
 
+    origin: geodesy.Origin | None = None
     failure: Exception | None = None
     try:
         while True:
@@ -221,16 +317,23 @@ def write_mcap(
             )
             writer.add_message(channel_id=ch, log_time=ns, data=_dumps(data), publish_time=ns)
             counts[name] = counts.get(name, 0) + 1
-            extra: tuple[str, str, Any, dict[str, Any]] | None = None
+            extras: list[tuple[str, str, Any, dict[str, Any]]] = []
             if abbrev == "EstimatedState":
-                fix = location_fix(data.get("fields", {}), ns, system)
+                f = data.get("fields", {})
+                fix = location_fix(f, ns, system)
                 if all(math.isfinite(fix[k]) for k in ("latitude", "longitude", "altitude")):
-                    extra = (topic("fix", src), "foxglove.LocationFix", LOCATION_FIX, fix)
+                    extras.append((topic("fix", src), "foxglove.LocationFix", LOCATION_FIX, fix))
+                    if origin is None:
+                        ref = [float(f.get(k, 0.0)) for k in ("lat", "lon", "height")]
+                        origin = geodesy.Origin(*ref)
+                    tf = frame_transform(f, ns, origin, system)
+                    extras.append(
+                        (topic("tf", src), "foxglove.FrameTransform", FRAME_TRANSFORM, tf)
+                    )
             elif abbrev == "LogBookEntry":
                 entry = foxglove_log(data, ns, system)
-                extra = (topic("log", src), "foxglove.Log", LOG, entry)
-            if extra is not None:
-                xname, sname, schema, payload = extra
+                extras.append((topic("log", src), "foxglove.Log", LOG, entry))
+            for xname, sname, schema, payload in extras:
                 ch = channel(xname, sname, schema, meta)
                 writer.add_message(
                     channel_id=ch, log_time=ns, data=_dumps(payload), publish_time=ns
