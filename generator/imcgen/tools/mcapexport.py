@@ -232,6 +232,37 @@ def foxglove_log(data: dict[str, Any], ns: int, system: str) -> dict[str, Any]:
     }
 
 
+class FoxgloveViews:
+    """The messages of Foxglove's well-known schemas an IMC message gives (LocationFix
+    and FrameTransform from EstimatedState, Log from LogBookEntry), as (topic, schema
+    name, schema, payload): the MCAP export's and the live bridge's. It keeps the world
+    frame's origin, the first EstimatedState's reference point."""
+
+    def __init__(self) -> None:
+        self.origin: geodesy.Origin | None = None
+
+    def of(
+        self, data: dict[str, Any], ns: int, system: str
+    ) -> list[tuple[str, str, Any, dict[str, Any]]]:
+        abbrev = data["abbrev"]
+        src = int(data.get("src", 0xFFFF))
+        out: list[tuple[str, str, Any, dict[str, Any]]] = []
+        if abbrev == "EstimatedState":
+            f = data.get("fields", {})
+            fix = location_fix(f, ns, system)
+            if all(math.isfinite(fix[k]) for k in ("latitude", "longitude", "altitude")):
+                out.append((topic("fix", src), "foxglove.LocationFix", LOCATION_FIX, fix))
+                if self.origin is None:
+                    ref = [float(f.get(k, 0.0)) for k in ("lat", "lon", "height")]
+                    self.origin = geodesy.Origin(*ref)
+                tf = frame_transform(f, ns, self.origin, system)
+                out.append((topic("tf", src), "foxglove.FrameTransform", FRAME_TRANSFORM, tf))
+        elif abbrev == "LogBookEntry":
+            entry = foxglove_log(data, ns, system)
+            out.append((topic("log", src), "foxglove.Log", LOG, entry))
+        return out
+
+
 @dataclass
 class Result:
     """What an export wrote: messages per channel (topic)."""
@@ -291,7 +322,7 @@ def write_mcap(
             )
         return ch
 
-    origin: geodesy.Origin | None = None
+    views = FoxgloveViews()
     failure: Exception | None = None
     try:
         while True:
@@ -317,22 +348,7 @@ def write_mcap(
             )
             writer.add_message(channel_id=ch, log_time=ns, data=_dumps(data), publish_time=ns)
             counts[name] = counts.get(name, 0) + 1
-            extras: list[tuple[str, str, Any, dict[str, Any]]] = []
-            if abbrev == "EstimatedState":
-                f = data.get("fields", {})
-                fix = location_fix(f, ns, system)
-                if all(math.isfinite(fix[k]) for k in ("latitude", "longitude", "altitude")):
-                    extras.append((topic("fix", src), "foxglove.LocationFix", LOCATION_FIX, fix))
-                    if origin is None:
-                        ref = [float(f.get(k, 0.0)) for k in ("lat", "lon", "height")]
-                        origin = geodesy.Origin(*ref)
-                    tf = frame_transform(f, ns, origin, system)
-                    extras.append(
-                        (topic("tf", src), "foxglove.FrameTransform", FRAME_TRANSFORM, tf)
-                    )
-            elif abbrev == "LogBookEntry":
-                entry = foxglove_log(data, ns, system)
-                extras.append((topic("log", src), "foxglove.Log", LOG, entry))
+            extras = views.of(data, ns, system)
             for xname, sname, schema, payload in extras:
                 ch = channel(xname, sname, schema, meta)
                 writer.add_message(
