@@ -195,6 +195,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     listen.set_defaults(_net=_listen)
 
+    from imcgen.commands import fxbridge as fxbridge_cmd
+
+    fxbridge_cmd.add_arguments(sub, common, fxbridge_cmd.run)
+
     peers = sub.add_parser(
         "peers",
         parents=[common],

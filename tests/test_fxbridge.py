@@ -1,0 +1,231 @@
+"""`imcgen net foxglove`: a message an imc.net node sends arrives on the Foxglove
+WebSocket (subprotocol foxglove.sdk.v1) as the same canonical JSON; a client's message
+goes out as IMC only with --allow-send. Loopback only."""
+
+from __future__ import annotations
+
+import asyncio
+import importlib
+import json
+import os
+import re
+import socket
+import struct
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from conftest import IMC_5_4_31, ROOT
+from imcgen.tools import packages
+
+pytest.importorskip("foxglove")
+websockets = pytest.importorskip("websockets")
+
+
+def free_udp_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def start_bridge(*extra: str) -> tuple[subprocess.Popen[str], int, int]:
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "generator"))
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "imcgen",
+            "net",
+            "foxglove",
+            "--spec",
+            str(IMC_5_4_31),
+            "--host",
+            "127.0.0.1",
+            "--port",
+            "0",
+            "--ws-port",
+            "0",
+            "--multicast-group",
+            "",
+            "--no-broadcast",
+            "--discovery-ports",
+            str(free_udp_port()),
+            "--announce-period",
+            "0",
+            "--heartbeat-period",
+            "0",
+            "--duration",
+            "60",
+            *extra,
+        ],
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    assert proc.stderr is not None
+    for line in proc.stderr:
+        m = re.search(r"UDP port (\d+); Foxglove on ws://127\.0\.0\.1:(\d+)", line)
+        if m:
+            return proc, int(m.group(1)), int(m.group(2))
+    proc.wait()
+    raise AssertionError("the bridge did not start")
+
+
+def sender(imc: Any) -> Any:
+    net = importlib.import_module(f"{imc.__name__}.net")
+    return net.Node(
+        0x4E01,
+        "fx-sender",
+        host="127.0.0.1",
+        port=0,
+        multicast_group=None,
+        broadcast=None,
+        discovery_ports=None,
+        announce_period=None,
+        heartbeat_period=None,
+    )
+
+
+async def next_text(ws: Any, op: str) -> dict[str, Any]:
+    while True:
+        frame = await asyncio.wait_for(ws.recv(), 20)
+        if isinstance(frame, str):
+            data: dict[str, Any] = json.loads(frame)
+            if data.get("op") == op:
+                return data
+
+
+def test_a_sent_message_arrives_as_the_same_json() -> None:
+    imc = packages.package(IMC_5_4_31.read_bytes(), path=IMC_5_4_31)
+    proc, udp, ws_port = start_bridge()
+
+    async def main() -> tuple[dict[str, Any], dict[str, Any], int, dict[str, Any]]:
+        async with sender(imc) as node:
+            msg = imc.from_json(
+                {"abbrev": "EstimatedState", "fields": {"lat": 0.7, "lon": -0.15, "depth": 2.5}}
+            )
+            url = f"ws://127.0.0.1:{ws_port}"
+            async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as ws:
+                assert ws.subprotocol == "foxglove.sdk.v1"
+                await next_text(ws, "serverInfo")
+                # garbage first: the bridge keeps serving
+                node.send_bytes(b"\x00garbage\xff" * 3, ("127.0.0.1", udp))
+                channel = None
+                while channel is None:
+                    node.send(msg, ("127.0.0.1", udp))
+                    try:
+                        adv = await asyncio.wait_for(next_text(ws, "advertise"), 1)
+                    except TimeoutError:
+                        continue
+                    for c in adv["channels"]:
+                        if c["topic"] == "/imc/4e01/EstimatedState":
+                            channel = c
+                assert channel["encoding"] == "json"
+                assert channel["schemaEncoding"] == "jsonschema"
+                schema = json.loads(channel["schema"])
+                sub = {"op": "subscribe", "subscriptions": [{"id": 7, "channelId": channel["id"]}]}
+                await ws.send(json.dumps(sub))
+                while True:
+                    node.send(msg, ("127.0.0.1", udp))
+                    try:
+                        frame = await asyncio.wait_for(ws.recv(), 1)
+                    except TimeoutError:
+                        continue
+                    if isinstance(frame, bytes) and frame[0] == 1:
+                        (sub_id,) = struct.unpack_from("<I", frame, 1)
+                        got = json.loads(frame[13:])
+                        return got, schema, sub_id, msg.to_json()
+
+    try:
+        got, schema, sub_id, want = asyncio.run(main())
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert sub_id == 7
+    assert got["abbrev"] == "EstimatedState" and got["src"] == 0x4E01
+    assert got["fields"] == want["fields"]
+    assert got["fields"]["depth"] == 2.5 and got["fields"]["lat"] == 0.7
+    jsonschema = pytest.importorskip("jsonschema")
+    jsonschema.Draft202012Validator(schema).validate(got)
+
+
+def test_client_publish_is_off_unless_allowed() -> None:
+    proc, _, ws_port = start_bridge()
+
+    async def caps() -> list[str]:
+        url = f"ws://127.0.0.1:{ws_port}"
+        async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as ws:
+            info = await next_text(ws, "serverInfo")
+            return list(info.get("capabilities", []))
+
+    try:
+        assert "clientPublish" not in asyncio.run(caps())
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    proc, _, ws_port = start_bridge("--allow-send")
+    try:
+        assert "clientPublish" in asyncio.run(caps())
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+
+
+def test_a_client_message_goes_out_as_imc_when_allowed() -> None:
+    imc = packages.package(IMC_5_4_31.read_bytes(), path=IMC_5_4_31)
+    proc, udp, ws_port = start_bridge("--allow-send")
+
+    async def main() -> dict[str, Any]:
+        async with sender(imc) as node:
+            got: asyncio.Queue[Any] = asyncio.Queue()
+            node.subscribe("PlanControl", callback=lambda m, rec: got.put_nowait(m))
+            url = f"ws://127.0.0.1:{ws_port}"
+            async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as ws:
+                await next_text(ws, "serverInfo")
+                adv = {
+                    "op": "advertise",
+                    "channels": [
+                        {
+                            "id": 3,
+                            "topic": "/imc/send/0x4e01",
+                            "encoding": "json",
+                            "schemaName": "imc.PlanControl",
+                        }
+                    ],
+                }
+                await ws.send(json.dumps(adv))
+                payload = {"abbrev": "PlanControl", "fields": {"op": 1, "plan_id": "rows"}}
+                for _ in range(40):
+                    # the bridge learns where 0x4e01 is from its Announce
+                    node.send(node.announce_message(), ("127.0.0.1", udp))
+                    await ws.send(b"\x01" + struct.pack("<I", 3) + json.dumps(payload).encode())
+                    try:
+                        m = await asyncio.wait_for(got.get(), 0.5)
+                    except TimeoutError:
+                        continue
+                    out: dict[str, Any] = m.to_json()
+                    return out
+        raise AssertionError("no PlanControl came through")
+
+    try:
+        out = asyncio.run(main())
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert out["fields"]["plan_id"] == "rows" and out["fields"]["op"] == 1
+    assert out["dst"] == 0x4E01
+
+
+def test_the_bridge_needs_a_spec(tmp_path: Path) -> None:
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "generator"))
+    r = subprocess.run(
+        [sys.executable, "-m", "imcgen", "net", "foxglove", "--duration", "0"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        check=False,
+    )
+    assert r.returncode == 1 and "Traceback" not in r.stderr
