@@ -19,6 +19,10 @@ and the one escape rule. Every identifier a backend writes is made here.
   appended until it is free; names are taken in spec order, so the first keeps its
   spelling. Rust alone writes a keyword as a raw identifier (``r#type``), but for those
   that cannot be one (``self``, ``crate``, ...), which take the ``_``.
+- **ROS 2** (`RosNames`) allows no trailing ``_`` and no ``__``, so its escape rule
+  numbers a name instead (``num_samples_2``, ``ImcHeader2``); a name that already
+  follows ROS 2's rules keeps its spelling, any other is put in its case (``numSamples``:
+  ``num_samples``), and the mapping is one-to-one, inverted by the same object.
 - **A field's own enumeration or bitfield** (`enum_in_message`) is a type named after
   the field, in CamelCase, in its message's scope: nested in the message's type where
   the language nests types (C++, Python), else (Rust) prefixed with the message's type
