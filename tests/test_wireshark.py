@@ -101,7 +101,7 @@ def home(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def dissector(spec_path: Path, out: Path) -> Path:
-    files = wireshark.render(load(spec_path))
+    files = wireshark.render(layout(load(spec_path)))
     lua = out / "imc.lua"
     text = files["imc.lua"]
     assert isinstance(text, str)
@@ -338,26 +338,38 @@ def test_tshark_udp_shows_every_field(corpus: str, tmp_path: Path, home: Path) -
 @pytest.mark.parametrize("corpus", list(CORPORA))
 def test_tshark_tcp_reassembles_and_resyncs(corpus: str, tmp_path: Path, home: Path) -> None:
     """Every good vector (both orders) in one TCP stream cut into segments of
-    several sizes, each bad-CRC vector and a few garbage bytes between them: every
-    good packet comes out once, in order, as over UDP; the rest is skipped."""
+    several sizes, each bad-CRC vector and a few garbage bytes between them, then
+    every well-framed negative vector: every good packet comes out once, in order,
+    as over UDP; the bad CRCs are skipped; each negative one raises its expert info."""
     spec_path = _spec_or_skip(corpus)
     spec = load(spec_path)
     vs = vectors(corpus, Codec(spec))
     good = [v for v in vs if v.message is not None]
     bad = [v for v in vs if v.expert == "imc.expert.bad_crc"]
+    # well-framed packets whose payload is wrong: packets of the stream, flagged
+    framed = [
+        v
+        for v in vs
+        if v.expert is not None
+        and v.expert not in ("imc.expert.bad_sync", "imc.expert.truncated", "imc.expert.bad_crc")
+    ]
     stream = bytearray()
     for i, v in enumerate(good):
         stream += v.data
         if i < len(bad):
             stream += bad[i].data + b"\x00\x13"
+    for v in framed:
+        stream += v.data
     pcap = tmp_path / "tcp.pcap"
     tcp_pcap(pcap, bytes(stream))
     root = tshark(pcap, dissector(spec_path, tmp_path), home)
     protos = [p for packet in root.findall("packet") for p in imc_protos(packet)]
-    assert len(protos) == len(good)
+    assert len(protos) == len(good) + len(framed)
     check = Checker(layout(spec))
     for v, proto in zip(good, protos):
         check.packet(proto, v.message or {}, v.byte_order, v.case)
+    for v, proto in zip(framed, protos[len(good) :]):
+        assert v.expert in experts(proto), (v.case, v.expert, experts(proto))
     skipped = [
         f
         for packet in root.findall("packet")
@@ -451,3 +463,92 @@ def test_display_filter_and_heuristic(tmp_path: Path, home: Path) -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split() == ["2", "big-endian", "3", "little-endian"]
+
+
+@needs_tshark
+@pytest.mark.parametrize("corpus", list(CORPORA))
+def test_tcp_finds_the_framers_packets(corpus: str, tmp_path: Path, home: Path) -> None:
+    """Each stream vector (conformance/streams/: garbage, bad CRCs, cut packets, false
+    syncs, both orders) as a TCP connection of its own, cut into segments: the
+    dissector shows exactly the packets the reference framer finds, in order. A stream
+    that ends inside a candidate (`truncated`) may hide the packets after it: the
+    dissector waits for the rest of that candidate as a live stream must, so there it
+    shows the packets before it."""
+    spec_path = _spec_or_skip(corpus)
+    folder = ROOT / "conformance" / "streams" / corpus
+    if not folder.is_dir():
+        pytest.skip(f"no stream vectors for {corpus}")
+    streams = []
+    for meta_path in sorted(folder.glob("*.json")):
+        meta = json.loads(meta_path.read_text())
+        data = meta_path.with_suffix(".bin").read_bytes()
+        if data:
+            streams.append((meta, data))
+    assert streams
+    pcap = tmp_path / "streams.pcap"
+    with pcap.open("wb") as f:
+        w = PcapWriter(f)
+        for i, (_, data) in enumerate(streams):
+            tcp = TcpStream(w, sport=41000 + i, dport=7001)
+            for seg in segments(data):
+                tcp.send(1700000000 + i, seg)
+    root = tshark(pcap, dissector(spec_path, tmp_path), home)
+    shown: dict[int, list[tuple[str, str, str]]] = {}
+    for packet in root.findall("packet"):
+        tcp_proto = next(p for p in packet.findall("proto") if p.get("name") == "tcp")
+        sport = next(
+            int(str(x.get("show")))
+            for x in tcp_proto.iter("field")
+            if x.get("name") == "tcp.srcport"
+        )
+        for proto in imc_protos(packet):
+            items = {str(x.get("name")): x for x in children(proto)}
+            key = tuple(str(items[n].get("value")) for n in ("imc.sync", "imc.mgid", "imc.crc"))
+            shown.setdefault(sport - 41000, []).append(key)  # type: ignore[arg-type]
+    for i, (meta, data) in enumerate(streams):
+        want = []
+        for ev in meta["events"]:
+            if ev["kind"] == "packet":
+                p = data[ev["offset"] : ev["offset"] + ev["length"]]
+                want.append((p[0:2].hex(), p[2:4].hex(), p[-2:].hex()))
+        got = shown.get(i, [])
+        truncated = any(ev.get("reason") == "truncated" for ev in meta["events"])
+        if truncated:
+            assert got == want[: len(got)], meta["case"]
+        else:
+            assert got == want, meta["case"]
+
+
+@needs_tshark
+def test_port_preference(tmp_path: Path, home: Path) -> None:
+    """A datagram on a port of no table that does not start with the sync number is
+    no IMC; with the port added in the preferences it is, flagged as a bad sync."""
+    pcap = tmp_path / "p.pcap"
+    data = b"\x12\x34" + bytes(30)
+    with pcap.open("wb") as f:
+        PcapWriter(f).frame(1, udp_frame(data, "127.0.0.1", "127.0.0.1", 40000, 7777))
+    lua = dissector(PROJECT_SPEC, tmp_path)
+    assert not imc_protos(tshark(pcap, lua, home).findall("packet")[0])
+    env = dict(os.environ, HOME=str(home), XDG_CONFIG_HOME=str(home / ".config"))
+    assert TSHARK is not None
+    proc = subprocess.run(
+        [
+            TSHARK,
+            "-n",
+            "-r",
+            str(pcap),
+            "-X",
+            f"lua_script:{lua}",
+            "-o",
+            "imc.udp_ports:7777",
+            "-T",
+            "pdml",
+        ],
+        capture_output=True,
+        env=env,
+        timeout=300,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    (proto,) = imc_protos(ET.fromstring(proc.stdout).findall("packet")[0])
+    assert experts(proto) == {"imc.expert.bad_sync"}
