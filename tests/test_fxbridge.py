@@ -13,6 +13,8 @@ import socket
 import struct
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 from typing import Any
 
@@ -57,7 +59,7 @@ def start_bridge(*extra: str) -> tuple[subprocess.Popen[str], int, int]:
             "--heartbeat-period",
             "0",
             "--duration",
-            "60",
+            "120",
             *extra,
         ],
         stderr=subprocess.PIPE,
@@ -68,6 +70,8 @@ def start_bridge(*extra: str) -> tuple[subprocess.Popen[str], int, int]:
     for line in proc.stderr:
         m = re.search(r"UDP port (\d+); Foxglove on ws://127\.0\.0\.1:(\d+)", line)
         if m:
+            # the rest of its stderr is read as it comes (a full pipe would stall it)
+            threading.Thread(target=proc.stderr.read, daemon=True).start()
             return proc, int(m.group(1)), int(m.group(2))
     proc.wait()
     raise AssertionError("the bridge did not start")
@@ -113,7 +117,9 @@ def test_a_sent_message_arrives_as_the_same_json() -> None:
                 # garbage first: the bridge keeps serving
                 node.send_bytes(b"\x00garbage\xff" * 3, ("127.0.0.1", udp))
                 channel = None
+                deadline = time.monotonic() + 40
                 while channel is None:
+                    assert time.monotonic() < deadline, "no channel advertised"
                     node.send(msg, ("127.0.0.1", udp))
                     try:
                         adv = await asyncio.wait_for(next_text(ws, "advertise"), 1)
@@ -128,6 +134,7 @@ def test_a_sent_message_arrives_as_the_same_json() -> None:
                 sub = {"op": "subscribe", "subscriptions": [{"id": 7, "channelId": channel["id"]}]}
                 await ws.send(json.dumps(sub))
                 while True:
+                    assert time.monotonic() < deadline + 20, "no message on the channel"
                     node.send(msg, ("127.0.0.1", udp))
                     try:
                         frame = await asyncio.wait_for(ws.recv(), 1)
