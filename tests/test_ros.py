@@ -169,6 +169,17 @@ def test_a_rosbag_of_a_genuine_log_reads_back(env: dict[str, str], tmp_path: Pat
             abbrev = c.topic.rpartition("/")[2]
             assert c.msgtype == conv.type_of(abbrev)
             assert c.msgcount == sum(1 for t, _ in got if t == c.topic)
+    # a reader with no types of its own reads the bag by the definitions it holds
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    seen = 0
+    with AnyReader([bag], default_typestore=get_typestore(Stores.EMPTY)) as any_reader:
+        for c, _, raw in any_reader.messages():
+            msg = any_reader.deserialize(raw, c.msgtype)
+            assert conv.from_ros(msg)["abbrev"] == c.topic.rpartition("/")[2]
+            seen += 1
+    assert seen == len(got)
     # a bag folder that exists is refused in one line
     r = log(env, "rosbag", str(IDLE), "-o", str(bag))
     assert r.returncode == 1 and "already exists" in r.stderr and "Traceback" not in r.stderr
