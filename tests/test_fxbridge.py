@@ -158,6 +158,64 @@ def test_a_sent_message_arrives_as_the_same_json() -> None:
     jsonschema.Draft202012Validator(schema).validate(got)
 
 
+async def one_message(node: Any, msg: Any, udp: int, ws_port: int, drop: bool) -> dict[str, Any]:
+    """Subscribe to the sender's EstimatedState channel and take one message; with
+    `drop`, the connection is then cut without a close handshake, mid-stream."""
+    url = f"ws://127.0.0.1:{ws_port}"
+    ws = await websockets.connect(url, subprotocols=["foxglove.sdk.v1"])
+    deadline = time.monotonic() + 40
+    channel = None
+    while channel is None:
+        assert time.monotonic() < deadline, "no channel advertised"
+        node.send(msg, ("127.0.0.1", udp))
+        try:
+            adv = await asyncio.wait_for(next_text(ws, "advertise"), 1)
+        except TimeoutError:
+            continue
+        channel = next((c for c in adv["channels"] if c["topic"].endswith("/EstimatedState")), None)
+    sub = {"op": "subscribe", "subscriptions": [{"id": 1, "channelId": channel["id"]}]}
+    await ws.send(json.dumps(sub))
+    while True:
+        assert time.monotonic() < deadline + 20, "no message on the channel"
+        for _ in range(50):  # a stream the client is in the middle of when cut
+            node.send(msg, ("127.0.0.1", udp))
+        try:
+            frame = await asyncio.wait_for(ws.recv(), 1)
+        except TimeoutError:
+            continue
+        if isinstance(frame, bytes) and frame[0] == 1:
+            got: dict[str, Any] = json.loads(frame[13:])
+            break
+    if drop:
+        ws.transport.abort()
+    else:
+        await ws.close()
+    return got
+
+
+def test_a_client_cut_mid_stream_leaves_the_bridge_serving() -> None:
+    imc = packages.package(IMC_5_4_31.read_bytes(), path=IMC_5_4_31)
+    proc, udp, ws_port = start_bridge()
+
+    async def main() -> list[dict[str, Any]]:
+        async with sender(imc) as node:
+            msg = imc.from_json({"abbrev": "EstimatedState", "fields": {"depth": 1.0}})
+            first = await one_message(node, msg, udp, ws_port, drop=True)
+            for _ in range(200):  # published to no one now
+                node.send(msg, ("127.0.0.1", udp))
+            await asyncio.sleep(0.2)
+            second = await one_message(node, msg, udp, ws_port, drop=False)
+            return [first, second]
+
+    try:
+        got = asyncio.run(main())
+        assert proc.poll() is None, "the bridge stopped"
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert [g["fields"]["depth"] for g in got] == [1.0, 1.0]
+
+
 def test_client_publish_is_off_unless_allowed() -> None:
     proc, _, ws_port = start_bridge()
 
