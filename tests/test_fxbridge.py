@@ -101,6 +101,27 @@ async def next_text(ws: Any, op: str) -> dict[str, Any]:
                 return data
 
 
+async def take(ws: Any, node: Any, msg: Any, udp: int, channel: int, sub_id: int) -> bytes:
+    """Subscribe to a channel and take its first message, as the server frames it.
+    A channel made while the client was connecting may be advertised to it before the
+    server counts it as advertised (foxglove-sdk answers "Unknown channel ID"): the
+    subscription is then asked for again."""
+    sub = {"op": "subscribe", "subscriptions": [{"id": sub_id, "channelId": channel}]}
+    await ws.send(json.dumps(sub))
+    deadline = time.monotonic() + 30
+    while True:
+        assert time.monotonic() < deadline, "no message on the channel"
+        node.send(msg, ("127.0.0.1", udp))
+        try:
+            frame = await asyncio.wait_for(ws.recv(), 1)
+        except TimeoutError:
+            continue
+        if isinstance(frame, bytes) and frame[0] == 1:
+            return bytes(frame)
+        if isinstance(frame, str) and "Unknown channel" in json.loads(frame).get("message", ""):
+            await ws.send(json.dumps(sub))
+
+
 def test_a_sent_message_arrives_as_the_same_json() -> None:
     imc = packages.package(IMC_5_4_31.read_bytes(), path=IMC_5_4_31)
     proc, udp, ws_port = start_bridge()
@@ -131,19 +152,9 @@ def test_a_sent_message_arrives_as_the_same_json() -> None:
                 assert channel["encoding"] == "json"
                 assert channel["schemaEncoding"] == "jsonschema"
                 schema = json.loads(channel["schema"])
-                sub = {"op": "subscribe", "subscriptions": [{"id": 7, "channelId": channel["id"]}]}
-                await ws.send(json.dumps(sub))
-                while True:
-                    assert time.monotonic() < deadline + 20, "no message on the channel"
-                    node.send(msg, ("127.0.0.1", udp))
-                    try:
-                        frame = await asyncio.wait_for(ws.recv(), 1)
-                    except TimeoutError:
-                        continue
-                    if isinstance(frame, bytes) and frame[0] == 1:
-                        (sub_id,) = struct.unpack_from("<I", frame, 1)
-                        got = json.loads(frame[13:])
-                        return got, schema, sub_id, msg.to_json()
+                frame = await take(ws, node, msg, udp, channel["id"], 7)
+                (sub_id,) = struct.unpack_from("<I", frame, 1)
+                return json.loads(frame[13:]), schema, sub_id, msg.to_json()
 
     try:
         got, schema, sub_id, want = asyncio.run(main())
@@ -173,19 +184,9 @@ async def one_message(node: Any, msg: Any, udp: int, ws_port: int, drop: bool) -
         except TimeoutError:
             continue
         channel = next((c for c in adv["channels"] if c["topic"].endswith("/EstimatedState")), None)
-    sub = {"op": "subscribe", "subscriptions": [{"id": 1, "channelId": channel["id"]}]}
-    await ws.send(json.dumps(sub))
-    while True:
-        assert time.monotonic() < deadline + 20, "no message on the channel"
-        for _ in range(50):  # a stream the client is in the middle of when cut
-            node.send(msg, ("127.0.0.1", udp))
-        try:
-            frame = await asyncio.wait_for(ws.recv(), 1)
-        except TimeoutError:
-            continue
-        if isinstance(frame, bytes) and frame[0] == 1:
-            got: dict[str, Any] = json.loads(frame[13:])
-            break
+    for _ in range(50):  # a stream the client is in the middle of when cut
+        node.send(msg, ("127.0.0.1", udp))
+    got: dict[str, Any] = json.loads((await take(ws, node, msg, udp, channel["id"], 1))[13:])
     if drop:
         ws.transport.abort()
     else:
