@@ -9,6 +9,8 @@
     imcgen log decode [HEX...]                packets from hex arguments, or stdin as a stream
     imcgen log usd LOG... -o mission.usdc     the vehicles as a time-sampled OpenUSD stage
     imcgen log plot LOG... -o tracks.png      a map of the tracks and depth over time
+    imcgen log rosbag LOG -o BAG              a rosbag2 of the spec's ROS 2 messages
+    imcgen log mcap LOG -o mission.mcap       an MCAP file for Foxglove
 
 LOG is a log folder (``Data.lsf.gz`` with its ``IMC.xml.gz``) or a data file; export
 and cat also take a tree of log folders. A thin layer over ``imcgen.tools.log``:
@@ -185,6 +187,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from imcgen.commands import usd as logusd_cmd
 
     logusd_cmd.add_arguments(sub, common)
+    from imcgen.commands import ros as ros_cmd
+
+    ros_cmd.add_arguments(sub, common, filters)
+    from imcgen.commands import mcapexport as mcap_cmd
+
+    mcap_cmd.add_arguments(sub, common, filters)
 
 
 def _int(text: str) -> int:
@@ -472,6 +480,18 @@ def _usd(args: argparse.Namespace) -> int:
     return logusd_cmd.run(args)
 
 
+def _rosbag(args: argparse.Namespace) -> int:
+    from imcgen.commands import ros as ros_cmd
+
+    return ros_cmd.run(args)
+
+
+def _mcap(args: argparse.Namespace) -> int:
+    from imcgen.commands import mcapexport as mcap_cmd
+
+    return mcap_cmd.run(args)
+
+
 _COMMANDS = {
     "info": _info,
     "dump": _dump,
@@ -481,4 +501,6 @@ _COMMANDS = {
     "decode": _decode,
     "usd": _usd,
     "plot": _usd,
+    "rosbag": _rosbag,
+    "mcap": _mcap,
 }
