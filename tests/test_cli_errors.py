@@ -231,6 +231,8 @@ SUBCOMMANDS = {
     ],
     "cat": lambda out: ["log", "cat", "{log}", "-o", str(out / "c.lsf")],
     "pcap": lambda out: ["log", "pcap", "{log}", "-o", str(out / "p.pcap")],
+    "mcap": lambda out: ["log", "mcap", "{log}", "-o", str(out / "m.mcap")],
+    "rosbag": lambda out: ["log", "rosbag", "{log}", "-o", str(out / "bag")],
     "export netcdf": lambda out: [
         "log",
         "export",
@@ -278,6 +280,23 @@ def _packets_out(world: dict[str, Any], sub: str, r: Any, out: Path) -> int | No
         info = imcgen(world, "log", "info", str(out / "c.lsf"), "--json", "--spec", str(IMC_5_4_31))
         assert info.returncode == 0, info.stderr
         return int(json.loads(info.stdout)["packets"])
+    if sub == "mcap":  # the IMC channels' messages (Foxglove's channels come beside them)
+        from mcap.reader import make_reader
+
+        with (out / "m.mcap").open("rb") as f:
+            summary = make_reader(f).get_summary()
+        assert summary is not None and summary.statistics is not None
+        schemas = summary.schemas
+        imc = {
+            c.id for c in summary.channels.values() if schemas[c.schema_id].name.startswith("imc.")
+        }
+        assert imc
+        return sum(n for c, n in summary.statistics.channel_message_counts.items() if c in imc)
+    if sub == "rosbag":
+        from rosbags.highlevel import AnyReader
+
+        with AnyReader([out / "bag"]) as bag:
+            return int(bag.message_count)
     if sub == "pcap":  # the records after the 24-byte header, each with a 16-byte header
         data, off, n = (out / "p.pcap").read_bytes(), 24, 0
         while off + 16 <= len(data):
@@ -570,7 +589,18 @@ def test_help_tells_the_whole_truth() -> None:
     log = sub.choices["log"]
     log_help = log.format_help()
     names = next(a for a in log._actions if isinstance(a, argparse._SubParsersAction)).choices
-    assert set(names) == {"info", "dump", "export", "cat", "decode", "pcap", "usd", "plot"}
+    assert set(names) == {
+        "info",
+        "dump",
+        "export",
+        "cat",
+        "decode",
+        "pcap",
+        "mcap",
+        "rosbag",
+        "usd",
+        "plot",
+    }
     for n in names:
         assert f"    {n}" in log_help and n in cli.COMMANDS["log"][1]
 

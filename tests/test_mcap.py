@@ -183,7 +183,7 @@ def test_a_corrupt_log_keeps_what_came_before(tmp_path: Path) -> None:
     (folder / "Data.lsf.gz").write_bytes(bytes(data))
     out = tmp_path / "cut.mcap"
     r = log("mcap", str(folder), "-o", str(out), "-m", "EstimatedState")
-    assert r.returncode == 1
+    assert r.returncode == 3  # read in part, as log export says it
     err = r.stderr.strip().splitlines()
     assert "corrupt gzip" in err[-1] and "Traceback" not in r.stderr
     _, rows = read(out)

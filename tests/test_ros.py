@@ -195,7 +195,7 @@ def test_a_corrupt_log_keeps_what_came_before(env: dict[str, str], tmp_path: Pat
     (folder / "Data.lsf.gz").write_bytes(bytes(data))
     bag = tmp_path / "bag"
     r = log(env, "rosbag", str(folder), "-o", str(bag), "-m", "EstimatedState")
-    assert r.returncode == 1, r.stderr
+    assert r.returncode == 3, r.stderr  # read in part, as log export says it
     last = r.stderr.strip().splitlines()[-1]
     assert "corrupt gzip" in last and "Traceback" not in r.stderr
     spec = packages.spec_file(gzip.decompress((IDLE / "IMC.xml.gz").read_bytes()))

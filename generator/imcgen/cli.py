@@ -28,8 +28,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "imcgen.commands.log",
         (
             "read LSF logs: info, dump, export (CSV, JSON lines, Parquet, NetCDF, MAT, KML, "
-            "GPX, GeoJSON), cat, decode, pcap (for Wireshark), usd (an OpenUSD stage), "
-            "plot (a map and depth)"
+            "GPX, GeoJSON), cat, decode, pcap (for Wireshark), mcap (for Foxglove), rosbag "
+            "(ROS 2), usd (an OpenUSD stage), plot (a map and depth)"
         ),
     ),
     "preview": (

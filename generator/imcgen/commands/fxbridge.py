@@ -26,14 +26,18 @@ def add_arguments(sub: Any, common: argparse.ArgumentParser, action: Any) -> Non
         "FrameTransform and Log beside them. With --allow-send, a client's messages on "
         "/imc/send/<system> go out as IMC to that system.",
     )
-    q.add_argument("--ws-host", default="127.0.0.1", help="address to serve (127.0.0.1)")
-    q.add_argument("--ws-port", type=int, default=8765, help="port to serve (8765; 0: any)")
+    q.add_argument("--ws-host", default="127.0.0.1", help="address to serve (default: 127.0.0.1)")
+    q.add_argument(
+        "--ws-port", type=int, default=8765, help="port to serve (default: 8765; 0: any)"
+    )
     q.add_argument(
         "--allow-send",
         action="store_true",
         help="let Foxglove clients send messages (on /imc/send/<system>); off by default",
     )
-    q.add_argument("--duration", type=float, help="stop after this many seconds")
+    q.add_argument(
+        "--duration", type=float, help="stop after this many seconds (default: serve until Ctrl-C)"
+    )
     q.set_defaults(_net=action)
 
 

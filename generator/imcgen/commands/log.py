@@ -483,13 +483,15 @@ def _usd(args: argparse.Namespace) -> int:
 def _rosbag(args: argparse.Namespace) -> int:
     from imcgen.commands import ros as ros_cmd
 
-    return ros_cmd.run(args)
+    log = _open(args.log, args.spec, args.message)
+    return ros_cmd.run(args, log, lib.resolve(_filters(args), log.start))
 
 
 def _mcap(args: argparse.Namespace) -> int:
     from imcgen.commands import mcapexport as mcap_cmd
 
-    return mcap_cmd.run(args)
+    log = _open(args.log, args.spec, args.message)
+    return mcap_cmd.run(args, log, lib.resolve(_filters(args), log.start))
 
 
 _COMMANDS = {

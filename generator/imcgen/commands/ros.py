@@ -6,17 +6,18 @@ imcgen log rosbag LOG -o BAG [--storage mcap|sqlite3] [-m NAME] [--from T] [--to
 A topic per message type and source system (``/imc/<src hex>/<abbrev>``), CDR, the
 types those of the interface package ``imcgen generate --backend ros2`` writes for the
 log's spec. A cut or corrupt log: everything before the fault is in the bag, the
-problem is one line on stderr and the exit status 1.
+problem is one line on stderr and the exit status that of ``log export`` (3: read in
+part).
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+from imcgen import report
 from imcgen.tools.log import reader as lib
 
 
@@ -35,63 +36,52 @@ def add_arguments(
         "--storage",
         choices=("mcap", "sqlite3"),
         default="mcap",
-        help="rosbag2's storage (default: mcap)",
+        help="rosbag2's storage: mcap or sqlite3 (default: mcap)",
     )
 
 
-def _fail(text: str) -> int:
-    print(f"imcgen log: {text}", file=sys.stderr)
-    return 1
-
-
-def run(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace, log: lib.OpenLog, filters: dict[str, Any]) -> int:
+    """The bag of ``log`` (opened by ``imcgen log``, with a spec that fits it), with the
+    exit status and the one line for every problem of ``log export``."""
     from imcgen.codegen.layout import Layout
     from imcgen.spec.loader import load
     from imcgen.tools import packages
     from imcgen.tools import ros as librs
 
     if args.out.exists():
-        return _fail(f"{args.out}: already exists (a bag is written into a new folder)")
-    spec_path = args.spec or lib.find_spec(args.log)
-    if spec_path is None and args.log.exists():
-        return _fail(f"{args.log}: the log has no spec (IMC.xml): pass --spec")
-    pkg, reader = lib.open_log(args.log, args.spec)
-    assert spec_path is not None
+        return report.error(f"{args.out}: already exists (a bag is written into a new folder)")
+    pkg = log.pkg
     try:
-        conv = librs.RosConverter(
-            Layout(load(packages.spec_file(lib.spec_bytes(spec_path)))), pkg.module
-        )
+        conv = librs.RosConverter(Layout(load(packages.spec_file(pkg.xml))), pkg.module)
     except librs.RosError as e:
-        return _fail(str(e))
-    filters = {"src": args.src, "src_ent": args.src_ent, "start": args.start, "end": args.end}
+        return report.error(str(e))
     progress = lib.Progress("rosbag")
     skipped = 0
 
     def messages() -> Iterator[Any]:
         nonlocal skipped
-        for n, m in enumerate(reader.messages(message=args.message, **filters), 1):
-            if isinstance(m, pkg.lsf.Packet):
+        for n, m in enumerate(log.reader.messages(message=args.message, **filters), 1):
+            if isinstance(m, log.lsf.Packet):
                 skipped += 1  # a packet its spec cannot decode
                 continue
             yield m
             if n % 1000 == 0:
                 progress.update(n)
 
-    status = 0
+    faults: list[str] = []
+    counts: dict[str, int] = {}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
     try:
         counts = librs.write_rosbag(args.out, conv, messages(), storage=args.storage)
-    except pkg.lsf.LogError as e:
-        progress.done()
-        return _fail(f"{e} (the bag holds every message before it)")
+    except log.lsf.LogError as e:
+        faults.append(str(e))
     except librs.RosError as e:
+        return report.error(str(e))
+    finally:
         progress.done()
-        return _fail(str(e))
-    progress.done()
-    for p in reader.problems:
-        print(f"imcgen log: warning: {p}", file=sys.stderr)
-    print(
-        f"{sum(counts.values()):,} messages on {len(counts)} topics into {args.out}"
-        + (f" ({skipped} undecodable packets left out)" if skipped else ""),
-        file=sys.stderr,
-    )
-    return status
+    if skipped:
+        report.warn(f"{skipped} packet(s) the spec cannot decode left out")
+    faults = log.faults() + faults
+    if not faults:
+        report.note(f"{sum(counts.values()):,} messages on {len(counts)} topics into {args.out}")
+    return report.finish(log.reader.problems, faults, lib.PARTIAL)
