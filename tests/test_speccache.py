@@ -92,7 +92,7 @@ def test_a_corrupt_entry_is_loaded_anew(cache: Path, tmp_path: Path, junk: bytes
     (entry,) = entries(cache)
     entry.write_bytes(junk)
     assert load(path) == good
-    assert pickle.loads(entry.read_bytes()) == good  # written again
+    assert pickle.loads(entry.read_bytes()) == (good, [])  # written again
 
 
 def test_an_entry_of_another_spec_is_not_taken(cache: Path, tmp_path: Path) -> None:
@@ -104,7 +104,7 @@ def test_an_entry_of_another_spec_is_not_taken(cache: Path, tmp_path: Path) -> N
     (entry,) = entries(cache)
     from dataclasses import replace
 
-    entry.write_bytes(pickle.dumps(replace(good, md5="0" * 32, name="Other")))
+    entry.write_bytes(pickle.dumps((replace(good, md5="0" * 32, name="Other"), [])))
     assert load(path) == good
 
 

@@ -14,7 +14,8 @@ from imcgen.codegen import backends
 from imcgen.codegen.layout import Layout
 from imcgen.codegen.render import write_tree
 from imcgen.forked import Link, Worker
-from imcgen.spec.loader import load
+from imcgen.spec.diagnostics import summarise
+from imcgen.spec.loader import load_checked
 
 DEFAULT_SPEC = "spec/IMC.xml"
 DEFAULT_OUT = "generated"
@@ -212,12 +213,18 @@ def generate(
     names: list[str] | None = None,
     quiet: bool = True,
     jobs: int | None = None,
+    strict: bool = False,
 ) -> list[str]:
     """Generate the named backends (all by default) into out/<backend>/, rendered by
     up to `jobs` processes (default: one per core; 1 renders in this process).
-    Returns the paths written or removed, relative to out, each backend's in order."""
+    Returns the paths written or removed, relative to out, each backend's in order.
+    The spec's warnings go to stderr (of each rule the first few) and generation goes
+    on; `strict` makes them errors (SpecError, nothing generated)."""
+    spec, warnings = load_checked(spec_path, strict=strict)
+    for line in summarise(warnings):
+        print(line, file=sys.stderr)
     # the one layout of the run, passed to every backend
-    lay = Layout(load(spec_path))
+    lay = Layout(spec)
     selected = names or backends.names()
     # What is loaded by now (the model, the modules) stays: the garbage collector need
     # not scan it again and again while the backends render (and in a forked child its
@@ -263,6 +270,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "-v", "--verbose", action="store_true", help="list every file written or removed"
     )
+    p.add_argument(
+        "--strict",
+        action="store_true",
+        help="make the spec's warnings errors: generate nothing from a spec with any",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -279,7 +291,12 @@ def run(args: argparse.Namespace) -> int:
             return 1
     try:
         changed = generate(
-            args.spec, args.out, args.backend, quiet=not args.verbose, jobs=args.jobs
+            args.spec,
+            args.out,
+            args.backend,
+            quiet=not args.verbose,
+            jobs=args.jobs,
+            strict=args.strict,
         )
     except (RuntimeError, OSError) as e:
         # a backend's formatter missing or failing, an unwritable --out: say what, no traceback

@@ -7,6 +7,7 @@ import sys
 
 from imcgen.codegen.layout import layout
 from imcgen.spec.check import check_spec
+from imcgen.spec.diagnostics import strict, summarise
 from imcgen.spec.loader import parse
 
 
@@ -17,19 +18,33 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="after the ok line, print each message's wire fingerprint: ID ABBREV FINGERPRINT",
     )
+    p.add_argument(
+        "--strict",
+        action="store_true",
+        help="make every warning an error (for spec editors and CI)",
+    )
+    p.add_argument(
+        "--all-warnings",
+        action="store_true",
+        help="print every warning (default: of each rule the first few, then how many more)",
+    )
     p.description = (
         "Check IMC.xml specs: the loader's problems (unreadable file, malformed XML,"
         " missing or non-integer attributes) and the checker's consistency rules"
-        " (see imcgen.spec.check)."
+        " (see imcgen.spec.check). An error means the spec cannot be laid out or"
+        " generated; a warning is suspicious but generable (docs/spec-editors.md"
+        " lists each rule's level)."
     )
     p.epilog = (
         "Every problem of every SPEC is reported in one run, on stderr, as"
         " FILE:LINE: error: MESSAGE or FILE:LINE: warning: MESSAGE, sorted by line"
-        " (line 0: the file itself could not be read), then FILE: N error(s) for a SPEC"
+        " (line 0: the file itself could not be read); of each rule's warnings the first"
+        " few, then FILE: warning: ... and N more of this kind (--all-warnings prints"
+        " them all); then FILE: N error(s) for a SPEC"
         " with errors. For each SPEC without errors, one line FILE: ok: NAME VERSION,"
         " counts, MD5 and wire fingerprint"
         " (a hash of every byte layout: see imcgen.spec.fingerprint) goes to stdout. Exit status 0 when no SPEC has an error (warnings"
-        " do not fail a spec), 1 otherwise."
+        " do not fail a spec, except with --strict), 1 otherwise."
     )
 
 
@@ -39,8 +54,14 @@ def run(args: argparse.Namespace) -> int:
         spec, diags = parse(path)
         if spec is not None:
             diags = diags + check_spec(spec)
-        for d in sorted(diags):
-            print(d, file=sys.stderr)
+        if args.strict:
+            diags = strict(diags)
+        if args.all_warnings:
+            lines = [str(d) for d in sorted(diags)]
+        else:
+            lines = summarise(diags)
+        for line in lines:
+            print(line, file=sys.stderr)
         errors = sum(1 for d in diags if d.severity == "error")
         if errors or spec is None:
             print(f"{path}: {errors} error(s)", file=sys.stderr)

@@ -1,7 +1,7 @@
 """A cache of loaded and checked specs, so that a build step that runs `imcgen generate`
 on every build does not parse and check an unchanged spec each time.
 
-An entry is the pickled model of one spec file, in imcgen's user cache
+An entry is the pickled model of one spec file and its warnings, in imcgen's user cache
 (resources.user_cache_dir()/specs-<version>/), named by a key made of:
 
 - the MD5 of the spec's bytes (an edited spec is a new key: never served stale),
@@ -26,6 +26,7 @@ from pathlib import Path
 
 from imcgen import __version__
 from imcgen.resources import user_cache_dir
+from imcgen.spec.diagnostics import Diagnostic
 from imcgen.spec.model import Spec
 
 #: the most specs the cache holds (a live preview of an edited spec adds one per save)
@@ -56,26 +57,30 @@ def key(path: str, data: bytes, checked: bool) -> str:
     return h.hexdigest()
 
 
-def get(entry: str, path: str, md5: str) -> Spec | None:
-    """The cached model, or None when there is none or it cannot be read."""
+def get(entry: str, path: str, md5: str) -> tuple[Spec, list[Diagnostic]] | None:
+    """The cached model and its warnings, or None when there is none or it cannot be
+    read."""
     try:
         with (folder() / f"{entry}.pickle").open("rb") as f:
-            spec = pickle.load(f)
+            spec, warnings = pickle.load(f)
     except Exception:  # noqa: BLE001 - missing, truncated, corrupt, foreign: load anew
         return None
     if not isinstance(spec, Spec) or spec.md5 != md5 or spec.path != path:
         return None
-    return spec
+    if not isinstance(warnings, list) or not all(isinstance(w, Diagnostic) for w in warnings):
+        return None
+    return spec, warnings
 
 
-def put(entry: str, spec: Spec) -> None:
-    """Keep the model; silently nothing where the cache cannot be written."""
+def put(entry: str, spec: Spec, warnings: list[Diagnostic] | None = None) -> None:
+    """Keep the model and its warnings; silently nothing where the cache cannot be
+    written."""
     where = folder()
     tmp = where / f"{entry}.{os.getpid()}.tmp"
     try:
         where.mkdir(parents=True, exist_ok=True)
         with tmp.open("wb") as f:
-            pickle.dump(spec, f, protocol=pickle.HIGHEST_PROTOCOL)
+            pickle.dump((spec, list(warnings or [])), f, protocol=pickle.HIGHEST_PROTOCOL)
         os.replace(tmp, where / f"{entry}.pickle")
         _prune(where)
     except Exception:  # noqa: BLE001 - a full disk, a read-only home, an unpicklable model

@@ -6,7 +6,8 @@ diagnostics (unreadable files, malformed XML, missing or non-integer attributes)
 are separate and do not overlap with these: a message whose id the loader could
 not read (`model.UNREAD_ID`) is not reported again here.
 
-Errors (a spec with any of them produces no code):
+Errors (the spec cannot be laid out on the wire or generated; a spec with any of
+them produces no code):
 
 - header: not IMC's 20-byte header, i.e. exactly the fields sync uint16_t
   (fixed="true" with a value: the spec's synchronisation number, 0xFE54 for IMC
@@ -24,31 +25,42 @@ Errors (a spec with any of them produces no code):
   not an identifier; an unknown type; a `message-type` on a field that is not
   `message`/`message-list`, or one that names no message or group; both
   `enum-def` and `bitfield-def`; an `enum-def`/`bitfield-def` naming nothing;
-  values (enumerated, bitfield or special) on a non-integer field; a value id that
-  does not fit the field's type (a global definition is checked against every field
-  that uses it, and reported at that field); `min`, `max` or `value` that is not a
-  number of the field's kind, not finite, outside the type, `min` > `max`, a
-  `value` outside `min`..`max`; `min`/`max`/`value` on a non-numeric field; a
-  `fixed` field without a `value`.
+  values (enumerated, bitfield or special) on a non-integer field; `min`, `max` or
+  `value` that is not a number of the field's kind, not finite, outside the type,
+  `min` > `max`, a `value` outside `min`..`max`; `min`/`max`/`value` on a
+  non-numeric field; a `fixed` field without a `value`.
 - enumerations and bitfields (global and inline): a duplicate value id or abbrev;
   a value abbrev not made of letters, digits and underscores; a duplicate global
   definition abbrev.
-- bitfield values must each be one of: 0 (no bit set, e.g. CLoopsMask NONE); a
-  single bit; the all-ones mask of the field's width (CLoopsMask ALL 0xFFFFFFFF on
+
+Warnings (suspicious but generable, as DUNE builds it: reported with what was done,
+and generation goes on; `--strict` makes them errors). Each names its rule, so that
+many of one kind are summarised (imcgen.spec.diagnostics.summarise):
+
+- value-range: a value id (enumerated, bitfield or special) that does not fit the
+  field's type: left out of the generated constants (the loader keeps it in
+  `Enumeration.unfit`). A global definition is checked against every field that
+  uses it and reported at that field; a value that fits the widest of them stays,
+  and a narrower field is a plain integer (as the layout makes it anyway).
+- bitfield-value: bitfield values should each be one of: 0 (no bit set, e.g.
+  CLoopsMask NONE); a single bit; the all-ones mask of the field's width (CLoopsMask ALL 0xFFFFFFFF on
   a uint32_t; a global definition may use the all-ones mask of any field that uses
   it, or of any integer width when no field does); the union of two or more of the
   bitfield's single-bit values (a named combination, e.g. PlanStatistics ALL 0x07);
   or a multi-bit mask that overlaps no other value (a sub-field, e.g.
   BmsData.battery_status EC 0x0007). Anything else, e.g. 0x03 next to 0x01 with no
-  0x02, is an error: it is neither a set of flags nor a field of its own.
+  0x02 (UamJanusPacket FORWARD_CAPABILITY 0x16, likely a typo for 0x10), is neither
+  a set of flags nor a field of its own: it is generated as written.
+- category: a message category not listed in `<categories>`; unit: a field unit not
+  declared in `<units>`; prefix: an inline enumeration or bitfield without a
+  `prefix`; values-unit: a field whose `unit` says the opposite of its
+  `enum-def`/`bitfield-def` (Enumerated/Bitfield); types: a `<types>` entry that is
+  not an IMC type or whose size differs from IMC's; redeclared: a unit, flag or
+  category declared twice.
+- The loader's warnings (imcgen.spec.loader): attribute/element (what IMC.xml does
+  not have) and format-characters (stripped from a numeric attribute).
 
-Warnings (reported, but the spec is still usable):
-
-- a message category not listed in `<categories>`; a field unit not declared in
-  `<units>`; an inline enumeration or bitfield without a `prefix`; a field whose
-  `unit` says the opposite of its `enum-def`/`bitfield-def` (Enumerated/Bitfield);
-  a `<types>` entry that is not an IMC type or whose size differs from IMC's; a unit,
-  flag or category declared twice.
+docs/spec-editors.md has the table of every rule's level.
 """
 
 from __future__ import annotations
@@ -104,8 +116,8 @@ class _Checker:
     def error(self, line: int, message: str) -> None:
         self.diags.append(Diagnostic(self.spec.path, line, message))
 
-    def warning(self, line: int, message: str) -> None:
-        self.diags.append(Diagnostic(self.spec.path, line, message, "warning"))
+    def warning(self, line: int, message: str, rule: str) -> None:
+        self.diags.append(Diagnostic(self.spec.path, line, message, "warning", rule))
 
     # -- header and footer ---------------------------------------------------------
 
@@ -187,12 +199,14 @@ class _Checker:
         for t in self.spec.types:
             wire = WIRE_TYPES.get(t.name)
             if wire is None:
-                self.warning(t.line, f"type {t.name!r} in <types> is not an IMC type")
+                self.warning(t.line, f"type {t.name!r} in <types> is not an IMC type", "types")
             elif t.size != wire.size:
                 size = "no size" if t.size is None else f"size {t.size}"
                 ims = "has no fixed size" if wire.size is None else f"is {wire.size} bytes"
                 self.warning(
-                    t.line, f"type {t.name} has {size} in <types>, but IMC's {t.name} {ims}"
+                    t.line,
+                    f"type {t.name} has {size} in <types>, but IMC's {t.name} {ims}",
+                    "types",
                 )
 
     def vocabularies(self) -> None:
@@ -204,7 +218,11 @@ class _Checker:
             seen: dict[str, int] = {}
             for name, line in items:
                 if name in seen:
-                    self.warning(line, f"{kind} {name!r} is already declared at line {seen[name]}")
+                    self.warning(
+                        line,
+                        f"{kind} {name!r} is already declared at line {seen[name]}",
+                        "redeclared",
+                    )
                 elif name:
                     seen[name] = line
 
@@ -308,7 +326,9 @@ class _Checker:
                     )
             if m.category is not None and m.category not in categories:
                 self.warning(
-                    m.line, f"message {name}: category {m.category!r} is not listed in <categories>"
+                    m.line,
+                    f"message {name}: category {m.category!r} is not listed in <categories>",
+                    "category",
                 )
             if m.min_message_size > MAX_PACKET_SIZE:
                 self.error(
@@ -346,7 +366,7 @@ class _Checker:
         self.numbers(f, t, what)
         units = {u.abbrev for u in self.spec.units}
         if f.unit is not None and f.unit not in units:
-            self.warning(f.line, f"{what}: unit {f.unit!r} is not declared in <units>")
+            self.warning(f.line, f"{what}: unit {f.unit!r} is not declared in <units>", "unit")
 
     def inline(self, f: Field, t: WireType, what: str) -> None:
         if f.message_type is None:
@@ -378,7 +398,9 @@ class _Checker:
                 self.error(f.line, f"{what}: {attr} {ref!r} names nothing in {kinds}{hint}")
             elif f.unit != unit:
                 self.warning(
-                    f.line, f"{what}: {attr} on a field with unit {f.unit!r}, not {unit!r}"
+                    f.line,
+                    f"{what}: {attr} on a field with unit {f.unit!r}, not {unit!r}",
+                    "values-unit",
                 )
         v = f.values
         if v is None:
@@ -389,22 +411,30 @@ class _Checker:
             return
         is_global = f.enum_def is not None or f.bitfield_def is not None
         if is_global:
-            for val in v.values:
+            for val in sorted((*v.values, *v.unfit), key=lambda x: x.line):
                 if not t.min_value <= val.id <= t.max_value:  # type: ignore[operator]
-                    self.error(
+                    done = (
+                        "left out of the generated constants"
+                        if val in v.unfit
+                        else "the field is generated as a plain integer"
+                    )
+                    self.warning(
                         f.line,
                         f"{what}: {kind} {v.abbrev} has value {val.abbrev} ({val.id_text})"
-                        f" that does not fit {_range(t)}",
+                        f" that does not fit {_range(t)}; {done}",
+                        "value-range",
                     )
             return
-        for val in v.values:
-            if not t.min_value <= val.id <= t.max_value:  # type: ignore[operator]
-                self.error(
-                    val.line, f"{what}: value {val.abbrev} ({val.id_text}) does not fit {_range(t)}"
-                )
+        for val in v.unfit:
+            self.warning(
+                val.line,
+                f"{what}: value {val.abbrev} ({val.id_text}) does not fit {_range(t)};"
+                " left out of the generated constants",
+                "value-range",
+            )
         self.values(v, what)
         if v.kind != "special" and not v.prefix:
-            self.warning(f.line, f"{what}: {kind} has no prefix")
+            self.warning(f.line, f"{what}: {kind} has no prefix", "prefix")
         if v.kind == "bitfield":
             self.bits(v, what, [t.bits])
 
@@ -453,10 +483,12 @@ class _Checker:
                 continue  # a named combination of the bitfield's bits
             if all(m & n == 0 for m in ids if m != n and m not in all_ones):
                 continue  # a sub-field of its own (an all-ones ALL overlaps everything)
-            self.error(
+            self.warning(
                 v.line,
                 f"{what}: value {v.abbrev} ({v.id_text}) is not a single bit, and neither combines"
-                " the bitfield's single-bit values nor stays clear of its other values",
+                " the bitfield's single-bit values nor stays clear of its other values;"
+                " generated as written",
+                "bitfield-value",
             )
 
     def numbers(self, f: Field, t: WireType, what: str) -> None:

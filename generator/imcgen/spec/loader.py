@@ -10,7 +10,18 @@ or external), a wrong root element, missing or non-integer attributes all become
 diagnostics, never exceptions; so do an empty required attribute, a `fixed` or
 `stable` that is neither true nor false, and a chain of inline messages too deep to
 size. Attributes and child elements IMC.xml does not have are warned about (a
-misspelt `enum_def` would otherwise be dropped silently).
+misspelt `enum_def` would otherwise be dropped silently); `<groups>` (IMC's old
+id ranges, `<group abbrev min max>`) is known and ignored.
+
+Two things the loader mends, with a warning each (DUNE builds such specs):
+
+- a numeric attribute (`min`, `max`, `value`, a value's `id`) wrapped in invisible
+  Unicode format characters (category Cf, e.g. U+202A/U+202C, which an editor's
+  bidi handling left in IMC 5.4.8..5.4.10): they are stripped;
+- an enumeration, bitfield or special value whose id does not fit the field's
+  integer type (for a global definition: the widest field it types) is kept apart,
+  in `Enumeration.unfit`, out of `values`, so that no backend generates a constant
+  its type cannot hold (the checker warns about each).
 
 What the loader reports and what the checker (`imcgen.spec.check`) reports do not
 overlap. The loader reports what it cannot read: a message whose `id` is missing,
@@ -22,12 +33,14 @@ from __future__ import annotations
 
 import hashlib
 import textwrap
+import unicodedata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from imcgen.spec.diagnostics import Diagnostic, SpecError
 from imcgen.spec.model import (
     UNREAD_ID,
+    WIRE_TYPES,
     Category,
     Enumeration,
     Field,
@@ -39,6 +52,7 @@ from imcgen.spec.model import (
     Unit,
     Value,
     ValuesKind,
+    WireType,
     inline_min_sizes,
 )
 
@@ -58,6 +72,7 @@ _KNOWN_ATTRIBUTES: dict[str, frozenset[str]] = {
     "def": frozenset({"abbrev", "name", "prefix"}),
     "value": frozenset({"id", "abbrev", "name"}),
     "message-group": frozenset({"abbrev", "name"}),
+    "group": frozenset({"abbrev", "name", "min", "max"}),
     "message-type": frozenset({"abbrev"}),
     "message": frozenset(
         {"id", "name", "abbrev", "category", "source", "flags", "used-by", "stable"}
@@ -94,6 +109,7 @@ _KNOWN_CHILDREN: dict[str, frozenset[str]] = {
             "enumerations",
             "bitfields",
             "message-groups",
+            "groups",
             "header",
             "footer",
             "message",
@@ -115,6 +131,8 @@ _KNOWN_CHILDREN: dict[str, frozenset[str]] = {
     "message-groups": frozenset({"description", "message-group"}),
     "message-group": frozenset({"description", "message-type"}),
     "message-type": frozenset(),
+    "groups": frozenset({"description", "group"}),
+    "group": frozenset({"description"}),
     "header": frozenset({"description", "field"}),
     "footer": frozenset({"description", "field"}),
     "message": frozenset({"description", "field"}),
@@ -144,8 +162,27 @@ class _Loader:
         line = el if isinstance(el, int) else _line(el)
         self.diags.append(Diagnostic(self.path, line, message))
 
-    def warning(self, el: _Element, message: str) -> None:
-        self.diags.append(Diagnostic(self.path, _line(el), message, "warning"))
+    def warning(self, el: _Element, message: str, rule: str) -> None:
+        self.diags.append(Diagnostic(self.path, _line(el), message, "warning", rule))
+
+    def number(self, el: _Element, attr: str, what: str) -> str | None:
+        """A numeric attribute's text, stripped of invisible format characters
+        (with a warning): the checker reads what is left."""
+        raw: str | None = el.get(attr)
+        if raw is None:
+            return None
+        found = sorted({c for c in raw if unicodedata.category(c) == "Cf"})
+        if not found:
+            return raw
+        kept = "".join(c for c in raw if unicodedata.category(c) != "Cf")
+        names = ", ".join(f"U+{ord(c):04X}" for c in found)
+        self.warning(
+            el,
+            f"{what}: {attr} {raw!r} holds invisible format characters ({names});"
+            f" stripped, read as {kept.strip()!r}",
+            "format-characters",
+        )
+        return kept
 
     def vocabulary(self, root: _Element) -> None:
         """Warn about attributes and child elements that IMC.xml does not have."""
@@ -157,13 +194,17 @@ class _Loader:
             if known_attrs is not None:
                 for name in el.attrib:
                     if name not in known_attrs and not name.startswith(_XSI):
-                        self.warning(el, f"<{el.tag}> has an unknown attribute '{name}'")
+                        self.warning(
+                            el, f"<{el.tag}> has an unknown attribute '{name}'", "attribute"
+                        )
             known_children = _KNOWN_CHILDREN.get(el.tag)
             if known_children is None:
                 continue
             for child in el:
                 if isinstance(child.tag, str) and child.tag not in known_children:
-                    self.warning(child, f"unknown element <{child.tag}> in <{el.tag}>")
+                    self.warning(
+                        child, f"unknown element <{child.tag}> in <{el.tag}>", "element"
+                    )
 
     def req(self, el: _Element, attr: str, what: str) -> str:
         v: str | None = el.get(attr)
@@ -186,7 +227,7 @@ class _Loader:
         return word == "true"
 
     def integer(self, el: _Element, attr: str, what: str) -> int | None:
-        raw = el.get(attr)
+        raw = self.number(el, attr, what)
         if raw is None:
             self.error(el, f"{what} has no '{attr}' attribute")
             return None
@@ -220,10 +261,11 @@ class _Loader:
             ident = self.integer(v, "id", f"value of {what}")
             if ident is None:
                 continue
+            raw = v.get("id") or ""
             out.append(
                 Value(
                     id=ident,
-                    id_text=(v.get("id") or "").strip(),
+                    id_text="".join(c for c in raw if unicodedata.category(c) != "Cf").strip(),
                     name=v.get("name", ""),
                     abbrev=self.req(v, "abbrev", f"value of {what}"),
                     description=_text(v.find("description")),
@@ -232,21 +274,27 @@ class _Loader:
             )
         return tuple(out)
 
-    def defs(self, section: _Element | None, kind: ValuesKind) -> tuple[Enumeration, ...]:
+    def defs(
+        self, section: _Element | None, kind: ValuesKind, widths: dict[str, WireType]
+    ) -> tuple[Enumeration, ...]:
+        """The global definitions of a kind; `widths`: the widest integer field that
+        each one types (a value that does not fit it goes to `unfit`)."""
         if section is None:
             return ()
         out = []
         for d in section.findall("def"):
             abbrev = self.req(d, "abbrev", f"{kind} definition")
+            values, unfit = _fit(self.values(d, f"{kind} {abbrev}"), widths.get(abbrev))
             out.append(
                 Enumeration(
                     kind=kind,
                     name=d.get("name", abbrev),
                     abbrev=abbrev,
                     prefix=d.get("prefix"),
-                    values=self.values(d, f"{kind} {abbrev}"),
+                    values=values,
                     description=_text(d.find("description")),
                     line=_line(d),
+                    unfit=unfit,
                 )
             )
         return tuple(out)
@@ -275,15 +323,17 @@ class _Loader:
             kind: ValuesKind = (
                 "bitfield" if unit == "Bitfield" else "enum" if unit == "Enumerated" else "special"
             )
+            own, unfit = _fit(self.values(f, what), WIRE_TYPES.get(type_name))
             values = Enumeration(
                 kind=kind,
                 name=f.get("name", abbrev),
                 abbrev=abbrev,
                 prefix=f.get("prefix"),
-                values=self.values(f, what),
+                values=own,
                 description="",
                 line=_line(f),
                 owner=owner,
+                unfit=unfit,
             )
         fixed = self.boolean(f, "fixed", False, what)
         return Field(
@@ -292,9 +342,9 @@ class _Loader:
             type_name=type_name,
             line=_line(f),
             unit=unit,
-            min=f.get("min"),
-            max=f.get("max"),
-            value=f.get("value"),
+            min=self.number(f, "min", what),
+            max=self.number(f, "max", what),
+            value=self.number(f, "value", what),
             fixed=fixed,
             prefix=f.get("prefix"),
             enum_def=enum_def,
@@ -373,8 +423,8 @@ class _Loader:
             Category(self.req(c, "name", "category"), _line(c))
             for c in root.findall("categories/category")
         )
-        enumerations = self.defs(root.find("enumerations"), "enum")
-        bitfields = self.defs(root.find("bitfields"), "bitfield")
+        enumerations = self.defs(root.find("enumerations"), "enum", _widest(root, "enum-def"))
+        bitfields = self.defs(root.find("bitfields"), "bitfield", _widest(root, "bitfield-def"))
         enums = {e.abbrev: e for e in enumerations}
         bits = {e.abbrev: e for e in bitfields}
 
@@ -487,6 +537,33 @@ class _Loader:
         )
 
 
+def _fit(
+    values: tuple[Value, ...], wire: WireType | None
+) -> tuple[tuple[Value, ...], tuple[Value, ...]]:
+    """The values whose id fits the integer type `wire`, and those that do not (all
+    fit when `wire` is not an integer type: the checker reports that)."""
+    if wire is None or wire.min_value is None or wire.max_value is None:
+        return values, ()
+    lo, hi = wire.min_value, wire.max_value
+    return (
+        tuple(v for v in values if lo <= v.id <= hi),
+        tuple(v for v in values if not lo <= v.id <= hi),
+    )
+
+
+def _widest(root: _Element, attr: str) -> dict[str, WireType]:
+    """For each global definition named by `attr` (enum-def, bitfield-def): the widest
+    integer type of the message fields that name it (as the layout sizes it)."""
+    out: dict[str, WireType] = {}
+    for f in root.iterfind("message/field"):
+        ref, t = f.get(attr), WIRE_TYPES.get(f.get("type") or "")
+        if ref is None or t is None or not t.is_integer:
+            continue
+        if ref not in out or t.bits > out[ref].bits:
+            out[ref] = t
+    return out
+
+
 def _replace(obj: Field, **changes: object) -> Field:
     from dataclasses import replace
 
@@ -544,8 +621,17 @@ def parse_bytes(data: bytes, path: str) -> tuple[Spec | None, list[Diagnostic]]:
 def load(path: str | Path, check: bool = True) -> Spec:
     """Load and check a spec; raise SpecError with every error if it is broken.
     A spec loaded before, unchanged, comes from the cache of loaded specs (see
-    imcgen.spec.cache)."""
+    imcgen.spec.cache). Warnings are dropped: `load_checked` returns them."""
+    return load_checked(path, check)[0]
+
+
+def load_checked(
+    path: str | Path, check: bool = True, strict: bool = False
+) -> tuple[Spec, list[Diagnostic]]:
+    """`load`, and the warnings of the loader and the checker (sorted by line), which
+    a cached model keeps too; `strict` makes them errors (SpecError)."""
     from imcgen.spec import cache as speccache
+    from imcgen.spec.diagnostics import strict as as_errors
 
     p = str(path)
     try:
@@ -557,15 +643,21 @@ def load(path: str | Path, check: bool = True) -> Spec:
         entry = speccache.key(p, data, check)
         hit = speccache.get(entry, p, hashlib.md5(data).hexdigest())
         if hit is not None:
-            return hit
+            spec, warnings = hit
+            if strict and warnings:
+                raise SpecError(as_errors(warnings))
+            return spec, warnings
         spec, diags = parse_bytes(data, p)
     if check:
         from imcgen.spec.check import check_spec
 
         diags = diags + (check_spec(spec) if spec is not None else [])
     errors = [d for d in diags if d.severity == "error"]
+    warnings = sorted(d for d in diags if d.severity == "warning")
     if errors or spec is None:
-        raise SpecError(sorted(errors))
+        raise SpecError(sorted(errors + as_errors(warnings)) if strict else sorted(errors))
     if entry is not None:
-        speccache.put(entry, spec)
-    return spec
+        speccache.put(entry, spec, warnings)
+    if strict and warnings:
+        raise SpecError(as_errors(warnings))
+    return spec, warnings

@@ -162,6 +162,10 @@ class Enumeration:
     description: str
     line: int
     owner: str | None = None  # message abbrev for inline ones; None for global
+    #: values the spec lists whose id does not fit the field's integer type (for a
+    #: global definition: the widest field it types): out of `values`, so that no
+    #: backend generates them; the checker warns about each
+    unfit: tuple[Value, ...] = ()
 
     @property
     def is_global(self) -> bool:
