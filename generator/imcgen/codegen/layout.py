@@ -202,6 +202,40 @@ class Layout:
         )
 
     @cached_property
+    def held(self) -> dict[str, tuple[str, ...]]:
+        """For each message (by abbrev): the messages it holds as the one type of an
+        inline or list field, and those they hold, and so on (TrexPlan: TrexToken and
+        TrexAttribute), in id order, itself left out (a cycle ends where it started).
+        A codec that reads a message's fields in line needs every one of them
+        complete (C++: each one's header in the unit that compiles the message)."""
+        direct = {
+            m.abbrev: {f.target.abbrev for f in m.fields if f.target is not None}
+            for m in self.messages
+        }
+        ids = {m.abbrev: m.id for m in self.messages}
+        out: dict[str, tuple[str, ...]] = {}
+        for start, first in direct.items():
+            seen: set[str] = set()
+            stack = list(first)
+            while stack:
+                abbrev = stack.pop()
+                if abbrev in seen or abbrev == start:
+                    continue
+                seen.add(abbrev)
+                stack.extend(direct.get(abbrev, ()))
+            out[start] = tuple(sorted(seen, key=lambda a: ids[a]))
+        return out
+
+    def held_closure(self, abbrevs: Iterable[str]) -> tuple[str, ...]:
+        """The messages named and every message they hold (`held`), in id order:
+        what a unit compiling those messages needs complete."""
+        names = set(abbrevs)
+        for a in list(names):
+            names.update(self.held.get(a, ()))
+        ids = {m.abbrev: m.id for m in self.messages}
+        return tuple(sorted(names, key=lambda a: ids.get(a, -1)))
+
+    @cached_property
     def wire_fingerprint(self) -> str:
         """The fingerprint of every byte layout of the spec (see imcgen.spec.fingerprint)."""
         return fingerprint.spec_fingerprint(self.spec)

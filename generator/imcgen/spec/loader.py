@@ -202,9 +202,7 @@ class _Loader:
                 continue
             for child in el:
                 if isinstance(child.tag, str) and child.tag not in known_children:
-                    self.warning(
-                        child, f"unknown element <{child.tag}> in <{el.tag}>", "element"
-                    )
+                    self.warning(child, f"unknown element <{child.tag}> in <{el.tag}>", "element")
 
     def req(self, el: _Element, attr: str, what: str) -> str:
         v: str | None = el.get(attr)

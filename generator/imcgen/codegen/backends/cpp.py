@@ -214,10 +214,12 @@ class CppMessage:
         return [self.fields[i] for i in run.indexes]
 
 
-def chunk_headers(chunk: list[CppMessage]) -> list[str]:
+def chunk_headers(chunk: list[CppMessage], lay: Layout) -> list[str]:
     """The message headers a translation unit of `chunk` includes: its messages' own
-    and those of the structs they hold by one type."""
-    return sorted({m.file for m in chunk} | {r for m in chunk for r in m.refs})
+    and those of every message they hold by one type, transitively (`Layout.held`:
+    TrexPlan holds TrexToken, which holds TrexAttribute; a header only declares them)."""
+    held = lay.held_closure(m.abbrev for m in chunk)
+    return sorted({m.file for m in chunk} | {cpp_type(a) for a in held})
 
 
 def enum_context(e: Enumeration, name: str, underlying: str) -> CppEnum:
@@ -421,6 +423,6 @@ def render(lay: Layout) -> dict[str, str | bytes]:
     for m in ctx["messages"]:  # type: ignore[attr-defined]
         jobs[f"include/imc/messages/{m.file}.hpp"] = ("message.hpp.j2", {**ctx, "m": m})
     for source, chunk in ctx["chunks"]:  # type: ignore[attr-defined]
-        headers = chunk_headers(chunk)
+        headers = chunk_headers(chunk, lay)
         jobs[source] = ("messages.cpp.j2", {**ctx, "chunk": chunk, "chunk_headers": headers})
     return render_backend(env, jobs, RUNTIME)
