@@ -27,6 +27,7 @@ PYTHON_SOURCES = [
     "conformance/differential",
     "conformance/fuzz",
     "conformance/run",
+    "conformance/sweep",
     "conformance/testee",
 ]
 
