@@ -356,8 +356,9 @@ def test_history_fcec5cb_rpm_op_moved_to_acoustic_release(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     # Rpm (250) lost op, which went to a new message AcousticRelease (217).
-    # Both files have AcousticStatus UNSUPPORTED = 666 in a uint8_t, which the checker
-    # rejects: a problem both share is a warning, and the diff goes on (--strict: exit 1).
+    # Both files have AcousticStatus UNSUPPORTED = 666 in a uint8_t: a checker warning
+    # (the value is left out of the generated constants), which the diff, comparing
+    # checker errors only, does not show; --strict (any checker error) passes too.
     before, after, result = _history("fcec5cb", check=False)
     assert _full_rows(result.changes) == [
         ("version_not_bumped", None, None, None, "breaking", "none"),
@@ -365,20 +366,14 @@ def test_history_fcec5cb_rpm_op_moved_to_acoustic_release(
         ("field_removed", "Rpm", 250, "op", "breaking", "breaking"),
     ]
     _cross_check(before, after, result.changes)
-    problem = ":2386: {}: field AcousticStatus.status: value UNSUPPORTED (666) does not fit uint8_t"
     assert main(["diff", str(before), str(after)]) == 2
     captured = capsys.readouterr()
     assert "field_removed  op" in captured.out
-    assert f"{before}{problem.format('warning')}" in captured.err
-    assert f"{after}{problem.format('warning')}" in captured.err
-    assert "2 checker error(s) shown as warnings (both specs have them)" in captured.err
-    assert main(["diff", "--strict", str(before), str(after)]) == 1
-    captured = capsys.readouterr()
-    assert captured.out == ""
-    assert f"{before}{problem.format('error')}" in captured.err
-    assert f"{after}{problem.format('error')}" in captured.err
+    assert "UNSUPPORTED (666)" not in captured.err
+    assert "checker error(s)" not in captured.err
+    assert main(["diff", "--strict", str(before), str(after)]) == 2
+    assert "field_removed  op" in capsys.readouterr().out
     assert main(["diff", "--no-check", str(before), str(after)]) == 2
-    assert "(--no-check)" in capsys.readouterr().err
 
 
 def test_history_881dc16_typed_entity_parameter_editor(capsys: pytest.CaptureFixture[str]) -> None:
