@@ -31,7 +31,9 @@ from testee import NoReply, Testee
 BACKENDS = runner.discover_backends()
 #: IMC 5.5's sync number (0xFE55) on a few messages: every backend takes the spec's sync
 IMC_55 = ROOT / "spec" / "tests" / "imc55.xml"
-SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, IMC_55]
+#: OceanScan's fork (an excerpt of its IMC.xml 5.5.10): 0xFE55, two levels of nesting
+OCEANSCAN_55 = ROOT / "spec" / "tests" / "oceanscan" / "imc-5.5.10-excerpt.xml"
+SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, IMC_55, OCEANSCAN_55]
 N_RANDOM = 20
 REPLY_TIMEOUT = 10.0
 
@@ -116,10 +118,12 @@ def test_runner_passes_every_backend_on_every_spec(
         print(f"\nconformance/run over {len(SPECS)} specs x {BACKENDS}: {took:.1f} s")
 
 
-def test_the_5_5_corpus_is_framed_with_its_sync() -> None:
-    """imc55's vectors start with 0xFE55 in the order they were written; the 5.4 sync
-    is among what a 5.5 decoder rejects."""
-    vectors = corpus.load_vectors(corpus.corpus_dir_for(IMC_55))
+@pytest.mark.parametrize("path", [IMC_55, OCEANSCAN_55], ids=["imc55", "oceanscan-5.5"])
+def test_the_5_5_corpus_is_framed_with_its_sync(path: Path) -> None:
+    """The 5.5 corpora's vectors (LSTS's messages under 0xFE55, and OceanScan's fork)
+    start with 0xFE55 in the order they were written, both orders among them; the
+    5.4 sync is among what a 5.5 decoder rejects."""
+    vectors = corpus.load_vectors(corpus.corpus_dir_for(path))
     good = [v for v in vectors if "error" not in v]
     assert len(good) > 50
     for v in good:
@@ -127,7 +131,12 @@ def test_the_5_5_corpus_is_framed_with_its_sync() -> None:
         assert head == (b"\x55\xfe" if v["byte_order"] == "little" else b"\xfe\x55"), v["case"]
     assert {"big"} <= {v["byte_order"] for v in good}
     rejected = {v["case"]: v["error"] for v in vectors if "error" in v}
-    assert rejected["imc55/bad-sync-5-4"] == rejected["imc55/bad-sync-5-4-big-endian"] == "bad_sync"
+    name = corpus.corpus_dir_for(path).name
+    assert (
+        rejected[f"{name}/bad-sync-5-4"]
+        == rejected[f"{name}/bad-sync-5-4-big-endian"]
+        == "bad_sync"
+    )
 
 
 #: the backends that run the whole of IMC 5.4.31 under the 5.5 sync (all four run the
