@@ -21,6 +21,8 @@ from pathlib import Path
 import pytest
 from conftest import IMC_5_4_31, PROJECT_SPEC, SHARED
 from imcgen.codegen.backends import cpp
+from imcgen.codegen.layout import Layout
+from imcgen.codegen.naming import cpp_type
 from imcgen.spec import load
 from imcgen.spec.model import Spec
 
@@ -51,7 +53,7 @@ def held(spec: Spec, abbrev: str) -> set[str]:
 
 def units(spec: Spec, monkeypatch: pytest.MonkeyPatch, grouping: str) -> dict[str, str]:
     monkeypatch.setattr(cpp, "COST_PER_SOURCE", GROUPINGS[grouping])
-    files = cpp.render(spec)
+    files = cpp.render(Layout(spec))
     return {
         rel: text
         for rel, text in files.items()
@@ -67,8 +69,8 @@ def check_includes(spec: Spec, sources: dict[str, str]) -> int:
         compiled = set(
             re.findall(r"^std::unique_ptr<Message> (\w+)::create\(\)", text, re.MULTILINE)
         )
-        abbrevs = {cpp.type_name(m.abbrev): m.abbrev for m in spec.messages}
-        need = {cpp.type_name(h) for c in compiled for h in held(spec, abbrevs[c])}
+        abbrevs = {cpp_type(m.abbrev): m.abbrev for m in spec.messages}
+        need = {cpp_type(h) for c in compiled for h in held(spec, abbrevs[c])}
         have = set(INCLUDE.findall(text))
         assert need <= have, f"{rel} lacks {sorted(need - have)}"
         assert compiled <= have, rel
@@ -133,7 +135,7 @@ def test_units_of_every_grouping_compile(
 ) -> None:
     spec = load(PROJECT_SPEC)
     monkeypatch.setattr(cpp, "COST_PER_SOURCE", GROUPINGS[grouping])
-    files = cpp.render(spec)
+    files = cpp.render(Layout(spec))
     write(files, tmp_path)
     rels = sorted(r for r in files if r.startswith("src/messages_"))
     assert len(rels) == (len(spec.messages) if grouping == "each-alone" else 1)
@@ -148,7 +150,7 @@ def test_a_two_level_nesting_across_units_compiles(tmp_path: Path) -> None:
     path = tmp_path / "IMC-5.1.0.xml"
     path.write_bytes(gzip.decompress(IMC_5_1_0.read_bytes()))
     spec = load(path)
-    files = cpp.render(spec)
+    files = cpp.render(Layout(spec))
     (unit,) = [
         r
         for r, t in files.items()
