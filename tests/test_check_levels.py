@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 from conftest import ROOT
+from imcgen.codegen import backends
 from imcgen.spec import load, parse
 from imcgen.spec.check import check_spec
 from imcgen.spec.diagnostics import Diagnostic, summarise
@@ -25,6 +26,7 @@ WARNINGS = ROOT / "spec" / "tests" / "warnings.xml"
 OCEANSCAN = ROOT / "spec" / "tests" / "oceanscan" / "imc-5.5.10-excerpt.xml"
 #: the values of warnings.xml that do not fit their field: in no generated file
 UNFIT = ("UNSUPPORTED", "NINTH", "UNKNOWN", "MAYBE")
+UNFIT_NAMES = ("Unsupported", "Ninth bit", "Maybe")
 
 
 def imcgen(*args: str | Path, cache: Path | None = None) -> subprocess.CompletedProcess[str]:
@@ -128,14 +130,17 @@ def test_every_backend_leaves_unfit_values_out(tmp_path: Path) -> None:
     texts = {
         p: p.read_text(encoding="utf-8", errors="replace")
         for p in tmp_path.rglob("*")
-        if p.is_file() and p.suffix in (".py", ".pyi", ".hpp", ".cpp", ".rs", ".md", ".html")
+        if p.is_file()
+        and p.suffix in (".py", ".pyi", ".hpp", ".cpp", ".rs", ".md", ".html", ".lua", ".json")
     }
-    for backend in ("cpp", "rust", "python", "pyo3", "docs"):
+    for backend in backends.names():
         mine = {p: t for p, t in texts.items() if p.relative_to(tmp_path).parts[0] == backend}
         assert mine, backend
-        for word in UNFIT:
+        # the Wireshark dissector names values by their name, the others by their abbrev
+        words = UNFIT_NAMES if backend == "wireshark" else UNFIT
+        for word in words:
             assert not [p for p, t in mine.items() if word in t], (backend, word)
-        if backend != "pyo3":  # the PyO3 layer re-exports the Rust crate's constants
+        if backend in ("cpp", "rust", "python", "docs", "jsonschema"):
             assert any("FORWARD_CAPABILITY" in t for t in mine.values()), backend
         if backend in ("cpp", "rust", "python"):  # the default, stripped of U+202A/U+202C
             assert any("2.094395" in t for t in mine.values()), backend
