@@ -28,6 +28,7 @@ PYTHON_SOURCES = [
     "conformance/differential",
     "conformance/fuzz",
     "conformance/run",
+    "conformance/sweep",
     "conformance/testee",
 ]
 
