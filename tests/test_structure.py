@@ -98,13 +98,47 @@ def test_the_graph_is_read() -> None:
     """Imports of each kind are seen: relative, from a package, and by name."""
     g = graph()
     assert "imcgen.spec.model" in g["imcgen.codegen.layout"]
-    assert {"imcgen.codegen.generate", "imcgen.commands.log", "imcgen.commands.net"} <= g[
+    assert {"imcgen.commands.generate", "imcgen.commands.log", "imcgen.commands.net"} <= g[
         "imcgen.cli"
     ]
     assert {"imcgen.codegen.backends.cpp", "imcgen.codegen.backends.docs"} <= g[
         "imcgen.codegen.backends"
     ]
     assert "imcgen.codegen.backends" in g["imcgen.codegen.generate"]
+
+
+#: the layers, lowest first: a module imports only from its own layer or one below
+LAYERS = {
+    "base": ("imcgen", "imcgen.resources", "imcgen.report", "imcgen.forked"),
+    "spec": ("imcgen.spec",),
+    "codegen": ("imcgen.codegen", "imcgen.diff"),
+    "tools": ("imcgen.tools", "imcgen.log"),
+    "commands": ("imcgen.commands",),
+    "cli": ("imcgen.cli", "imcgen.__main__"),
+}
+
+
+def layer(module: str) -> int:
+    best, rank = -1, -1
+    for i, prefixes in enumerate(LAYERS.values()):
+        for p in prefixes:
+            if (module == p or module.startswith(p + ".")) and len(p) > best:
+                best, rank = len(p), i
+    assert rank >= 0, f"{module} is in no layer"
+    return rank
+
+
+def test_the_layers_run_downwards() -> None:
+    """The spec imports nothing above it, code generation nothing of the tools or
+    commands, the tools no command: no import runs back up (the folders show it)."""
+    g = graph()
+    up = [
+        f"{a} -> {b}"
+        for a, bs in sorted(g.items())
+        for b in sorted(bs)
+        if b.startswith("imcgen") and layer(b) > layer(a)
+    ]
+    assert up == [], "imports that run back up:\n" + "\n".join(up)
 
 
 def test_a_cycle_is_found() -> None:

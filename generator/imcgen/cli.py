@@ -19,10 +19,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "check an IMC.xml and print every problem as file:line: error: message",
     ),
     "generate": (
-        "imcgen.codegen.generate",
+        "imcgen.commands.generate",
         "generate code from an IMC.xml (default: spec/IMC.xml into generated/)",
     ),
-    "docs": ("imcgen.codegen.docs", "write documentation for spec editors (Markdown or HTML)"),
+    "docs": ("imcgen.commands.docs", "write documentation for spec editors (Markdown or HTML)"),
     "diff": ("imcgen.commands.diff", "compare two IMC.xml versions for wire and API compatibility"),
     "log": (
         "imcgen.commands.log",
@@ -33,7 +33,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         ),
     ),
     "preview": (
-        "imcgen.tools.preview",
+        "imcgen.commands.preview",
         "serve live HTML docs of a spec on localhost, rebuilt on every change",
     ),
     "conformance": (

@@ -17,22 +17,18 @@ for facts other tools compute, such as a wire fingerprint).
 
 from __future__ import annotations
 
-import argparse
 import re
-import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import jinja2
 from markupsafe import Markup
 
 from imcgen import __version__
-from imcgen.codegen.render import banner_lines, make_environment, render_all, write_tree
+from imcgen.codegen.render import banner_lines, make_environment, render_all
 from imcgen.resources import templates_root
 from imcgen.spec.fingerprint import message_fingerprints, spec_fingerprint
-from imcgen.spec.loader import load
 from imcgen.spec.model import Enumeration, Field, Message, Spec, Value
 
 if TYPE_CHECKING:
@@ -425,56 +421,3 @@ def render_compare(old: Spec, new: Spec) -> dict[str, str]:
 
 
 # -- command line -------------------------------------------------------------------
-
-
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--spec",
-        default=DEFAULT_SPEC,
-        help=f"the IMC.xml (or IMC.xml.gz) to read (default: {DEFAULT_SPEC})",
-    )
-    p.add_argument(
-        "--out", required=True, metavar="DIR", help="folder to write the pages into (required)"
-    )
-    p.add_argument(
-        "--format",
-        choices=list(FORMATS),
-        default=None,
-        help=f"md: Markdown pages; html: self-contained HTML pages"
-        f" (default: {DEFAULT_FORMAT}, or html with --compare)",
-    )
-    p.add_argument(
-        "--compare",
-        metavar="OLD",
-        help="an older IMC.xml (default: none): mark every message changed since OLD (added, wire-breaking,"
-        " compatible, docs only), show old and new field tables side by side, and add a"
-        " changes page (HTML; implies --format html)",
-    )
-    p.add_argument(
-        "-v",
-        "--verbose",
-        action="store_true",
-        help="list every file written or removed (default: only the count)",
-    )
-
-
-def run(args: argparse.Namespace) -> int:
-    spec = load(args.spec)
-    old = load(args.compare) if args.compare else None
-    if old is not None and args.format == "md":
-        print("imcgen docs: --compare is shown in HTML only; use --format html", file=sys.stderr)
-        return 1
-    args.format = args.format or ("html" if old is not None else DEFAULT_FORMAT)
-    files = render_docs(spec, args.format, compare=old)
-    log = (lambda s: print(s, file=sys.stderr)) if args.verbose else None
-    try:
-        changed = write_tree(Path(args.out), files, log=log)
-    except OSError as e:
-        print(f"imcgen docs: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
-        return 1
-    if not getattr(args, "quiet", False):
-        print(
-            f"{len(files)} {args.format} page(s) for {spec.name} {spec.version}"
-            f" ({len(spec.messages)} messages) in {args.out}, {len(changed)} changed"
-        )
-    return 0
