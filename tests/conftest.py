@@ -17,3 +17,35 @@ EDGE_SPEC = ROOT / "spec" / "tests" / "edge.xml"
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT
+
+
+#: the modules whose every test builds a toolchain's output (C++, Rust, the native
+#: module, a wheel), drives a browser, tshark or a fuzzer, or runs every backend over the
+#: corpus: they run in the full suite only. A test elsewhere that does the same carries
+#: ``@pytest.mark.slow`` itself. The quick tier: ``python3 -m pytest -m "not slow"``.
+SLOW_MODULES = frozenset(
+    {
+        "test_benches",
+        "test_conformance",
+        "test_cpp",
+        "test_differential",
+        "test_format_cpp",
+        "test_format_rust",
+        "test_framer",
+        "test_install",
+        "test_jsonschema",
+        "test_lsf_native",
+        "test_preview",
+        "test_python_native",
+        "test_rust",
+        "test_rust_lsf",
+        "test_wireshark",
+    }
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    for item in items:
+        module = getattr(item, "module", None)
+        if module is not None and module.__name__ in SLOW_MODULES:
+            item.add_marker(pytest.mark.slow)
