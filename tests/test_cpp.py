@@ -358,6 +358,63 @@ def test_encode_depth_limit_in_both_byte_orders(generated: dict[str, Path], tmp_
     run([str(build_consumer(tmp_path, f"add_subdirectory({generated['edge']} imc)", DEPTH_MAIN))])
 
 
+# The CRC-16 by every method this CPU runs (the table always; PCLMULQDQ and
+# VPCLMULQDQ folding where there) against a bit-at-a-time CRC-16/ARC: the check
+# value, every length 0 to 600, then random lengths up to 70,000, each at every
+# one of the 16 alignments, from a random starting CRC; and crc16 itself, which
+# picks the method by length and CPU. Prints the methods it tested.
+CRC_MAIN = r"""
+#include <cstdio>
+#include <random>
+#include <vector>
+#include <imc/crc16.hpp>
+
+using imc::detail::Crc16Method;
+
+static std::uint16_t bitwise(const std::uint8_t* p, std::size_t n, std::uint16_t c) {
+  for (std::size_t i = 0; i < n; ++i) {
+    c = static_cast<std::uint16_t>(c ^ p[i]);
+    for (int b = 0; b < 8; ++b)
+      c = static_cast<std::uint16_t>((c & 1u) ? (c >> 1) ^ 0xA001u : c >> 1);
+  }
+  return c;
+}
+
+int main() {
+  std::mt19937_64 rng(32);
+  std::vector<std::uint8_t> data(70000 + 16);
+  for (auto& b : data) b = static_cast<std::uint8_t>(rng());
+  const std::uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  if (imc::crc16(check, 9) != 0xBB3D) return 1;
+  const Crc16Method methods[] = {Crc16Method::table, Crc16Method::pclmul, Crc16Method::vpclmul};
+  int bad = 0;
+  for (int t = 0; t < 1200; ++t) {
+    const std::size_t n = t <= 600 ? static_cast<std::size_t>(t) : rng() % 70001;
+    for (std::size_t align = 0; align < 16; ++align) {
+      const std::uint8_t* p = data.data() + align;
+      const auto start = static_cast<std::uint16_t>(rng());
+      const std::uint16_t want = bitwise(p, n, start);
+      bool ok = imc::crc16(p, n, start) == want;
+      for (const Crc16Method m : methods)
+        ok = ok && (!imc::detail::crc16_supported(m) || imc::detail::crc16_by(m, p, n, start) == want);
+      if (!ok && bad++ < 5) std::printf("length %zu, alignment %zu: wrong\n", n, align);
+    }
+  }
+  for (const Crc16Method m : methods)
+    if (imc::detail::crc16_supported(m)) std::printf("method %d\n", static_cast<int>(m));
+  return bad == 0 ? 0 : 2;
+}
+"""
+
+
+def test_crc16_every_method_matches_bitwise(generated: dict[str, Path], tmp_path: Path) -> None:
+    """The folding CRC-16 against the bit-at-a-time one over random lengths 0 to
+    70,000 at all 16 alignments (on this machine's CPU, every method it runs)."""
+    program = build_consumer(tmp_path, f"add_subdirectory({generated['IMC']} imc)", CRC_MAIN)
+    out = run([str(program)])
+    assert "method 0" in out
+
+
 # The decode depth limit where messages are read in line two levels deep (a
 # TrexPlan's tokens, each with its list of attributes): a token is at depth 2,
 # an attribute at 3. Into a new message (a new token is read by its own

@@ -104,7 +104,12 @@ def test_rustfmt_clean(crate: Path) -> None:
         check=False,
     )
     assert done.returncode == 0, done.stdout[-4000:]
-    assert not any("unsafe" in Path(s).read_text().replace("unsafe_code", "") for s in sources)
+    # The crate denies unsafe code; only the CRC's carry-less folding allows it
+    # (its SIMD loads, and its calls into code built for the CPU's features).
+    unsafe = [s for s in sources if "unsafe" in Path(s).read_text().replace("unsafe_code", "")]
+    assert [Path(s).name for s in unsafe] == ["crc.rs"]
+    crc = Path(unsafe[0]).read_text()
+    assert crc.count("#[allow(unsafe_code)]") == 1
 
 
 def test_clippy_clean(crate: Path) -> None:

@@ -1,12 +1,29 @@
-// CRC-16/ARC, slicing-by-16: sixteen 256-entry tables, built at compile time,
-// fold sixteen bytes per step. Only the first two bytes of each step depend on
-// the running CRC, so the other fourteen lookups do not wait for it.
+// CRC-16/ARC, two ways that give the same result on every input:
+//
+// - slicing-by-16: sixteen 256-entry tables, built at compile time, fold
+//   sixteen bytes per step. Only the first two bytes of each step depend on
+//   the running CRC, so the other fourteen lookups do not wait for it. It runs
+//   everywhere, and takes the inputs under 64 bytes.
+// - folding by carry-less multiplication (x86-64): 16-byte blocks are folded
+//   into accumulators by PCLMULQDQ, four accumulators of 16 bytes (64 bytes a
+//   step; AVX encoding), or with VPCLMULQDQ four of 64 bytes (256 a step); the accumulators
+//   are folded into one, the last partial block joined to it, and the CRC of
+//   the resulting 16 bytes is taken by the table. Chosen once at run time by
+//   the CPU's features. The constants and why they are what they are:
+//   scripts/crc16_fold_constants.py.
 #include "imc/crc16.hpp"
 
 #include <array>
 #include <cstring>
 
 #include "imc/wire.hpp"
+
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#define IMC_CRC16_CLMUL 1
+#include <immintrin.h>
+#else
+#define IMC_CRC16_CLMUL 0
+#endif
 
 namespace imc {
 namespace {
@@ -46,9 +63,8 @@ std::uint32_t look(std::uint64_t w, int byte, std::size_t table) noexcept {
   return tables[table][(w >> (8 * byte)) & 0xFFu];
 }
 
-}  // namespace
-
-std::uint16_t crc16(const std::uint8_t* data, std::size_t size, std::uint16_t crc) noexcept {
+/// Slicing-by-16.
+std::uint16_t crc16_table(const std::uint8_t* data, std::size_t size, std::uint16_t crc) noexcept {
   std::uint32_t c = crc;
   while (size >= 16) {
     const std::uint64_t w0 = load_le64(data);
@@ -77,6 +93,240 @@ std::uint16_t crc16(const std::uint8_t* data, std::size_t size, std::uint16_t cr
   while (size-- > 0)
     c = (c >> 8) ^ tables[0][(c ^ *data++) & 0xFFu];
   return static_cast<std::uint16_t>(c);
+}
+
+#if IMC_CRC16_CLMUL
+
+// --- folding by carry-less multiplication -------------------------------------
+//
+// A 16-byte block loaded little-endian stands for the polynomial whose x^(127-i)
+// coefficient is bit i of the register (the CRC is reflected). Folding an
+// accumulator by D bits multiplies its low half by k_low = x^(D+63) mod P and
+// its high half by k_high = x^(D-1) mod P, each stored reflected in 64 bits
+// (see scripts/crc16_fold_constants.py, which prints these):
+//
+//   D     k_low               k_high
+constexpr std::uint64_t k128_low = 0xCCD0000000000000u, k128_high = 0xC100000000000000u;
+constexpr std::uint64_t k256_low = 0xC991000000000000u, k256_high = 0x5001000000000000u;
+constexpr std::uint64_t k384_low = 0xAAA4000000000000u, k384_high = 0xAC91000000000000u;
+constexpr std::uint64_t k512_low = 0xC450000000000000u, k512_high = 0x8101000000000000u;
+constexpr std::uint64_t k1024_low = 0xCDD1000000000000u, k1024_high = 0xD000000000000000u;
+constexpr std::uint64_t k1536_low = 0x5F79000000000000u, k1536_high = 0xF4D1000000000000u;
+constexpr std::uint64_t k2048_low = 0xC540000000000000u, k2048_high = 0x5100000000000000u;
+
+// The 128-bit code is built for AVX too: in its VEX encoding the fold runs
+// twice as fast as in the SSE one on a Zen 5 (16 against 8 GB/s).
+#define IMC_CRC16_PCLMUL __attribute__((target("pclmul,avx")))
+#define IMC_CRC16_VPCLMUL __attribute__((target("pclmul,avx,avx2,avx512f,avx512bw,vpclmulqdq")))
+
+IMC_CRC16_PCLMUL inline __m128i pair(std::uint64_t low, std::uint64_t high) noexcept {
+  return _mm_set_epi64x(static_cast<long long>(high), static_cast<long long>(low));
+}
+
+IMC_CRC16_PCLMUL inline __m128i load128(const std::uint8_t* p) noexcept {
+  return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+}
+
+/// x folded by the distance of k (pair(k_low, k_high)), xored with `next`.
+IMC_CRC16_PCLMUL inline __m128i fold128(__m128i x, __m128i k, __m128i next) noexcept {
+  return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x00),
+                                     _mm_clmulepi64_si128(x, k, 0x11)),
+                       next);
+}
+
+/// The CRC of the message whose full 16-byte blocks x holds folded and whose
+/// last n (< 16) bytes are at `tail`. Leading zero bytes do not change a CRC
+/// that starts at 0, so x's 16 bytes and the tail, after 16 - n zero bytes, are
+/// two blocks: one more fold leaves 16 bytes, whose CRC the table takes.
+IMC_CRC16_PCLMUL std::uint16_t finish128(__m128i x, const std::uint8_t* tail,
+                                         std::size_t n) noexcept {
+  alignas(16) std::uint8_t block[32] = {};
+  if (n != 0) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(block + 16 - n), x);
+    std::memcpy(block + 32 - n, tail, n);
+    x = fold128(load128(block), pair(k128_low, k128_high), load128(block + 16));
+  }
+  _mm_store_si128(reinterpret_cast<__m128i*>(block), x);
+  return crc16_table(block, 16, 0);
+}
+
+/// The 16-byte blocks from p on folded into x (16 a step), then finish128.
+IMC_CRC16_PCLMUL std::uint16_t blocks128(__m128i x, const std::uint8_t* p,
+                                         std::size_t size) noexcept {
+  const __m128i k128 = pair(k128_low, k128_high);
+  while (size >= 16) {
+    x = fold128(x, k128, load128(p));
+    p += 16;
+    size -= 16;
+  }
+  return finish128(x, p, size);
+}
+
+/// PCLMULQDQ: four 16-byte accumulators, 64 bytes a step. size >= 16.
+IMC_CRC16_PCLMUL std::uint16_t crc16_pclmul(const std::uint8_t* p, std::size_t size,
+                                            std::uint16_t crc) noexcept {
+  if (size < 16) return crc16_table(p, size, crc);
+  __m128i x0 = _mm_xor_si128(load128(p), _mm_cvtsi32_si128(crc));
+  if (size >= 64) {
+    __m128i x1 = load128(p + 16);
+    __m128i x2 = load128(p + 32);
+    __m128i x3 = load128(p + 48);
+    p += 64;
+    size -= 64;
+    const __m128i k512 = pair(k512_low, k512_high);
+    while (size >= 64) {
+      x0 = fold128(x0, k512, load128(p));
+      x1 = fold128(x1, k512, load128(p + 16));
+      x2 = fold128(x2, k512, load128(p + 32));
+      x3 = fold128(x3, k512, load128(p + 48));
+      p += 64;
+      size -= 64;
+    }
+    // x0 is 48 bytes ahead of x3, x1 32, x2 16.
+    const __m128i zero = _mm_setzero_si128();
+    x0 = _mm_xor_si128(
+        _mm_xor_si128(fold128(x0, pair(k384_low, k384_high), zero),
+                      fold128(x1, pair(k256_low, k256_high), zero)),
+        fold128(x2, pair(k128_low, k128_high), x3));
+  } else {
+    p += 16;
+    size -= 16;
+  }
+  return blocks128(x0, p, size);
+}
+
+IMC_CRC16_VPCLMUL inline __m512i load512(const std::uint8_t* p) noexcept {
+  return _mm512_loadu_si512(p);
+}
+
+/// Each 16-byte lane of x folded by the distance of its lane of k, xored with `next`.
+IMC_CRC16_VPCLMUL inline __m512i fold512(__m512i x, __m512i k, __m512i next) noexcept {
+  // 0x96: the xor of the three operands.
+  return _mm512_ternarylogic_epi64(_mm512_clmulepi64_epi128(x, k, 0x00),
+                                   _mm512_clmulepi64_epi128(x, k, 0x11), next, 0x96);
+}
+
+IMC_CRC16_VPCLMUL inline __m512i pair512(std::uint64_t low, std::uint64_t high) noexcept {
+  const auto l = static_cast<long long>(low);
+  const auto h = static_cast<long long>(high);
+  return _mm512_set_epi64(h, l, h, l, h, l, h, l);
+}
+
+/// Lane i (0 to 3) of z. (The masked form: GCC 12's unmasked one warns of its
+/// own uninitialised operand.)
+template <int i>
+IMC_CRC16_VPCLMUL inline __m128i lane(__m512i z) noexcept {
+  return _mm512_maskz_extracti32x4_epi32(0xF, z, i);
+}
+
+/// VPCLMULQDQ: four 64-byte accumulators, 256 bytes a step; under 256 bytes, PCLMULQDQ.
+IMC_CRC16_VPCLMUL std::uint16_t crc16_vpclmul(const std::uint8_t* p, std::size_t size,
+                                              std::uint16_t crc) noexcept {
+  if (size < 256) return crc16_pclmul(p, size, crc);
+  const __m512i first = _mm512_set_epi64(0, 0, 0, 0, 0, 0, 0, crc);
+  __m512i z0 = _mm512_xor_si512(load512(p), first);
+  __m512i z1 = load512(p + 64);
+  __m512i z2 = load512(p + 128);
+  __m512i z3 = load512(p + 192);
+  p += 256;
+  size -= 256;
+  const __m512i k2048 = pair512(k2048_low, k2048_high);
+  while (size >= 256) {
+    z0 = fold512(z0, k2048, load512(p));
+    z1 = fold512(z1, k2048, load512(p + 64));
+    z2 = fold512(z2, k2048, load512(p + 128));
+    z3 = fold512(z3, k2048, load512(p + 192));
+    p += 256;
+    size -= 256;
+  }
+  // Into one 64-byte accumulator (z0 is 192 bytes ahead of z3, z1 128, z2 64) ...
+  const __m512i zero = _mm512_setzero_si512();
+  __m512i z = _mm512_ternarylogic_epi64(fold512(z0, pair512(k1536_low, k1536_high), zero),
+                                        fold512(z1, pair512(k1024_low, k1024_high), zero),
+                                        fold512(z2, pair512(k512_low, k512_high), z3), 0x96);
+  const __m512i k512 = pair512(k512_low, k512_high);
+  while (size >= 64) {
+    z = fold512(z, k512, load512(p));
+    p += 64;
+    size -= 64;
+  }
+  // ... then its four lanes into one (lane 0 is 48 bytes ahead of lane 3).
+  const __m512i lanes = _mm512_set_epi64(0, 0, static_cast<long long>(k128_high),
+                                         static_cast<long long>(k128_low),
+                                         static_cast<long long>(k256_high),
+                                         static_cast<long long>(k256_low),
+                                         static_cast<long long>(k384_high),
+                                         static_cast<long long>(k384_low));
+  const __m512i t = fold512(z, lanes, zero);  // lane 3: multiplied by 0
+  const __m128i x = _mm_xor_si128(_mm_xor_si128(lane<0>(t), lane<1>(t)),
+                                  _mm_xor_si128(lane<2>(t), lane<3>(z)));
+  return blocks128(x, p, size);
+}
+
+#undef IMC_CRC16_PCLMUL
+#undef IMC_CRC16_VPCLMUL
+
+#endif  // IMC_CRC16_CLMUL
+
+using Crc16Fn = std::uint16_t (*)(const std::uint8_t*, std::size_t, std::uint16_t) noexcept;
+
+Crc16Fn function_of(detail::Crc16Method method) noexcept {
+  switch (method) {
+#if IMC_CRC16_CLMUL
+    case detail::Crc16Method::pclmul:
+      return &crc16_pclmul;
+    case detail::Crc16Method::vpclmul:
+      return &crc16_vpclmul;
+#endif
+    default:
+      return &crc16_table;
+  }
+}
+
+/// Below this many bytes, the table method (it is as fast there, and needs no fold to finish).
+constexpr std::size_t min_fold_size = 64;
+
+}  // namespace
+
+namespace detail {
+
+bool crc16_supported(Crc16Method method) noexcept {
+  switch (method) {
+    case Crc16Method::table:
+      return true;
+#if IMC_CRC16_CLMUL
+    case Crc16Method::pclmul:
+      __builtin_cpu_init();
+      return __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("avx");
+    case Crc16Method::vpclmul:
+      __builtin_cpu_init();
+      return crc16_supported(Crc16Method::pclmul) && __builtin_cpu_supports("avx2") &&
+             __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("vpclmulqdq");
+#endif
+    default:
+      return false;
+  }
+}
+
+Crc16Method crc16_method() noexcept {
+  static const Crc16Method best = crc16_supported(Crc16Method::vpclmul)  ? Crc16Method::vpclmul
+                                  : crc16_supported(Crc16Method::pclmul) ? Crc16Method::pclmul
+                                                                         : Crc16Method::table;
+  return best;
+}
+
+std::uint16_t crc16_by(Crc16Method method, const std::uint8_t* data, std::size_t size,
+                       std::uint16_t crc) noexcept {
+  return function_of(method)(data, size, crc);
+}
+
+}  // namespace detail
+
+std::uint16_t crc16(const std::uint8_t* data, std::size_t size, std::uint16_t crc) noexcept {
+  if (size < min_fold_size) return crc16_table(data, size, crc);
+  static const Crc16Fn best = function_of(detail::crc16_method());
+  return best(data, size, crc);
 }
 
 }  // namespace imc
