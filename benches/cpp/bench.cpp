@@ -85,6 +85,13 @@ struct Series {
   std::vector<double> ns;
 };
 
+/// The goal of a row (issue 32), printed beside it: at most `ratio` times the
+/// time of row `of` of the same table (0: the floor), or none (ratio 0).
+struct Goal {
+  double ratio = 0;
+  std::size_t of = 0;
+};
+
 /// Runs the figures interleaved for about `seconds` each; the first is the floor.
 template <class... F>
 std::vector<Series> interleaved(double seconds, std::vector<const char*> names, F&... fs) {
@@ -229,6 +236,16 @@ auto decode_new_of(const std::vector<std::uint8_t>& packet) {
   };
 }
 
+/// The goals of measure's rows: decode into a new message, into a reused one,
+/// encode (x floor), the other byte order's decode and encode (x this order's).
+template <class M>
+std::vector<Goal> goals_of() {
+  if constexpr (std::is_same_v<M, imc::TrexPlan>)
+    return {{}, {2.0, 0}, {1.5, 0}, {2.0, 0}, {2.0, 2}, {2.0, 3}, {}, {}};
+  else
+    return {{}, {1.3, 0}, {}, {}, {1.3, 2}, {1.3, 3}};
+}
+
 template <class M>
 std::vector<Series> measure(const M& message, double seconds, std::size_t& size) {
   std::vector<std::uint8_t> packet = *imc::encode(message);
@@ -331,17 +348,74 @@ std::vector<Series> beside_dune(const std::vector<std::uint8_t>& packet, double 
 }
 #endif
 
-void report(const char* name, std::size_t size, const std::vector<Series>& series) {
+/// The median over the rounds of row i's time over row j's, and the middle half's spread.
+struct Ratio {
+  double median, low, high;
+};
+Ratio ratio_of(const std::vector<Series>& series, std::size_t i, std::size_t j) {
+  std::vector<double> ratio;
+  for (std::size_t r = 0; r < series[i].ns.size(); ++r)
+    ratio.push_back(series[i].ns[r] / series[j].ns[r]);
+  return {quantile(ratio, 0.5), quantile(ratio, 0.25), quantile(ratio, 0.75)};
+}
+
+/// "goal 1.30x floor: met" and the like, or nothing for a row without a goal.
+void print_goal(const std::vector<Series>& series, std::size_t i, Goal goal) {
+  if (goal.ratio == 0) return;
+  const Ratio r = ratio_of(series, i, goal.of);
+  if (goal.of == 0)
+    std::printf("  goal %.2fx floor: %s", goal.ratio, r.median <= goal.ratio ? "met" : "MISSED");
+  else
+    std::printf("  %.2fx of \"%s\" (middle half %.2f-%.2f), goal %.2fx: %s", r.median,
+                series[goal.of].what, r.low, r.high, goal.ratio,
+                r.median <= goal.ratio ? "met" : "MISSED");
+}
+
+void report(const char* name, std::size_t size, const std::vector<Series>& series,
+            const std::vector<Goal>& goals) {
   std::printf("%s (%zu-byte packet; %zu rounds)\n", name, size, series[0].ns.size());
-  for (const Series& s : series) {
-    std::vector<double> ratio;
-    for (std::size_t r = 0; r < s.ns.size(); ++r)
-      ratio.push_back(s.ns[r] / series[0].ns[r]);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    const Ratio r = ratio_of(series, i, 0);
     const double ns = quantile(s.ns, 0.5);
     const double per_s = 1e9 / ns;
-    std::printf("  %-34s %9.1f ns  %12.0f /s  %8.1f MB/s  %5.2fx floor (middle half %.2f-%.2f)\n",
-                s.what, ns, per_s, per_s * static_cast<double>(size) / 1e6, quantile(ratio, 0.5),
-                quantile(ratio, 0.25), quantile(ratio, 0.75));
+    std::printf("  %-34s %9.1f ns  %12.0f /s  %8.1f MB/s  %5.2fx floor (middle half %.2f-%.2f)",
+                s.what, ns, per_s, per_s * static_cast<double>(size) / 1e6, r.median, r.low,
+                r.high);
+    print_goal(series, i, i < goals.size() ? goals[i] : Goal{});
+    std::printf("\n");
+  }
+}
+
+/// The CRC-16 at 128 B, 1 KiB, 64 KiB and 1 MiB: crc16 (the method it picks
+/// by length and CPU) beside the table method alone, in the same rounds.
+/// Goals: at least 15 GB/s from 1 KiB on; at 128 B, no slower than the table.
+void report_crc(double seconds) {
+  std::vector<std::uint8_t> block(1024 * 1024);
+  for (std::size_t i = 0; i < block.size(); ++i)
+    block[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 13);
+  const char check[] = "123456789";
+  std::printf("CRC-16/ARC (check value 0x%04X; crc16 folds with method %d: 0 table, 1 PCLMULQDQ, "
+              "2 VPCLMULQDQ)\n",
+              imc::crc16(reinterpret_cast<const std::uint8_t*>(check), 9),
+              static_cast<int>(imc::detail::crc16_method()));
+  for (const std::size_t n : {std::size_t{128}, std::size_t{1024}, std::size_t{64 * 1024},
+                              block.size()}) {
+    auto crc = [&] { sink = imc::crc16(block.data(), n); };
+    auto table = [&] {
+      sink = imc::detail::crc16_by(imc::detail::Crc16Method::table, block.data(), n);
+    };
+    const auto series = interleaved(seconds / 2, {"crc16", "table"}, crc, table);
+    const double fast = static_cast<double>(n) / quantile(series[0].ns, 0.5);
+    const double slow = static_cast<double>(n) / quantile(series[1].ns, 0.5);
+    const Ratio r = ratio_of(series, 0, 1);
+    std::printf("  %8zu B: %6.2f GB/s (table method %5.2f GB/s; %.2fx its time, middle half "
+                "%.2f-%.2f)",
+                n, fast, slow, r.median, r.low, r.high);
+    if (n >= 1024)
+      std::printf("  goal 15 GB/s: %s\n", fast >= 15 ? "met" : "MISSED");
+    else
+      std::printf("  goal no slower than the table: %s\n", r.median <= 1.0 ? "met" : "MISSED");
   }
 }
 
@@ -377,8 +451,8 @@ int main(int argc, char** argv) {
   std::size_t tp_size = 0;
   const auto es = measure(load_case<imc::EstimatedState>("estimated_state"), seconds, es_size);
   const auto tp = measure(load_case<imc::TrexPlan>("trex_plan"), seconds, tp_size);
-  report("EstimatedState", es_size, es);
-  report("TrexPlan", tp_size, tp);
+  report("EstimatedState", es_size, es, goals_of<imc::EstimatedState>());
+  report("TrexPlan", tp_size, tp, goals_of<imc::TrexPlan>());
 #if IMC_BENCH_DUNE
   report_beside_dune(
       "EstimatedState",
@@ -387,14 +461,6 @@ int main(int argc, char** argv) {
                      beside_dune(*imc::encode(load_case<imc::TrexPlan>("trex_plan")), seconds));
 #endif
 
-  std::vector<std::uint8_t> block(64 * 1024);
-  for (std::size_t i = 0; i < block.size(); ++i)
-    block[i] = static_cast<std::uint8_t>(i * 131 + 7);
-  auto crc = [&] { sink = imc::crc16(block.data(), block.size()); };
-  const double crc_ns = quantile(interleaved(seconds, {"crc"}, crc)[0].ns, 0.5);
-  const char check[] = "123456789";
-  std::printf("CRC-16: %.2f GB/s (check value 0x%04X)\n",
-              static_cast<double>(block.size()) / crc_ns,
-              imc::crc16(reinterpret_cast<const std::uint8_t*>(check), 9));
+  report_crc(seconds);
   return 0;
 }
