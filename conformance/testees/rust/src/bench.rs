@@ -20,7 +20,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use imc::{crc16, decode, decode_into, encode, encode_into, ByteOrder, Packet};
+use imc::{crc16, crc16_table, decode, decode_into, encode, encode_into, ByteOrder, Packet};
 
 /// Nanoseconds since the bench started, by the monotonic wall clock. (The
 /// thread CPU time Linux shows in /proc/thread-self/schedstat, used before,
@@ -181,11 +181,43 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     let mut enc_vec = || {
         black_box(encode(black_box(&packet), ByteOrder::Little).expect("encodes"));
     };
+    // The same packet big-endian (every number swapped).
+    let big = encode(&packet, ByteOrder::Big).expect("encodes");
+    let mut reused_big = Packet::default();
+    let mut dec_into_big = || {
+        decode_into(black_box(&big), &mut reused_big).expect("decodes");
+        black_box(&reused_big);
+    };
+    let mut buf_big = vec![0u8; n];
+    let mut enc_big = || {
+        black_box(encode_into(black_box(&packet), ByteOrder::Big, &mut buf_big).expect("encodes"));
+    };
     let rounds = ((secs / BATCH_SECS) as usize).max(5);
     let now = clock();
     let ns = match objects_alone(&packet) {
-        Some(mut objects) => interleaved!(rounds, now, floor, dec, dec_into, enc, enc_vec, objects),
-        None => interleaved!(rounds, now, floor, dec, dec_into, enc, enc_vec),
+        Some(mut objects) => interleaved!(
+            rounds,
+            now,
+            floor,
+            dec,
+            dec_into,
+            enc,
+            enc_vec,
+            dec_into_big,
+            enc_big,
+            objects
+        ),
+        None => interleaved!(
+            rounds,
+            now,
+            floor,
+            dec,
+            dec_into,
+            enc,
+            enc_vec,
+            dec_into_big,
+            enc_big
+        ),
     };
     let names = [
         "floor (copy+CRC)",
@@ -193,21 +225,55 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
         "decode_into (reused)",
         "encode_into",
         "encode (Vec)",
+        "big-endian decode_into",
+        "big-endian encode_into",
         "new packet, no decode",
     ];
+    // Issue 32's goals: (row, at most this many times the time of row `of`).
+    let goals: &[(usize, f64, usize)] = if name == "TrexPlan" {
+        &[
+            (1, 2.0, 0),
+            (2, 1.5, 0),
+            (3, 2.0, 0),
+            (5, 2.0, 2),
+            (6, 2.0, 3),
+        ]
+    } else {
+        &[(1, 1.3, 0), (5, 1.3, 2), (6, 1.3, 3)]
+    };
     println!("{name}: {n} bytes; {rounds} rounds");
-    for (what, series) in names.iter().zip(&ns) {
-        let ratio: Vec<f64> = series.iter().zip(&ns[0]).map(|(a, b)| a / b).collect();
+    for (i, (what, series)) in names.iter().zip(&ns).enumerate() {
+        let (ratio, low, high) = ratio_of(series, &ns[0]);
         let median = quantile(series, 0.5);
-        println!(
-            "{name:<15} {what:<22} {median:>9.1} ns  {:>12.0} /s  {:>8.1} MB/s  {:>5.2}x floor (middle half {:.2}-{:.2})",
+        print!(
+            "{name:<15} {what:<22} {median:>9.1} ns  {:>12.0} /s  {:>8.1} MB/s  {ratio:>5.2}x floor (middle half {low:.2}-{high:.2})",
             1e9 / median,
             n as f64 * 1e3 / median,
-            quantile(&ratio, 0.5),
-            quantile(&ratio, 0.25),
-            quantile(&ratio, 0.75),
         );
+        if let Some(&(_, goal, of)) = goals.iter().find(|g| g.0 == i) {
+            let (ratio, low, high) = ratio_of(series, &ns[of]);
+            let verdict = if ratio <= goal { "met" } else { "MISSED" };
+            if of == 0 {
+                print!("  goal {goal:.2}x floor: {verdict}");
+            } else {
+                print!(
+                    "  {ratio:.2}x of \"{}\" (middle half {low:.2}-{high:.2}), goal {goal:.2}x: {verdict}",
+                    names[of]
+                );
+            }
+        }
+        println!();
     }
+}
+
+/// The median over the rounds of `a`'s time over `b`'s, and the middle half's spread.
+fn ratio_of(a: &[f64], b: &[f64]) -> (f64, f64, f64) {
+    let ratio: Vec<f64> = a.iter().zip(b).map(|(x, y)| x / y).collect();
+    (
+        quantile(&ratio, 0.5),
+        quantile(&ratio, 0.25),
+        quantile(&ratio, 0.75),
+    )
 }
 
 fn main() {
@@ -239,16 +305,44 @@ fn main() {
             .unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()));
         case(name, message, secs);
     }
+    // The CRC-16 at 128 B, 1 KiB, 64 KiB and 1 MiB: crc16 (the method it picks
+    // by length and CPU) beside the table method alone, in the same rounds.
+    // Goals: at least 15 GB/s from 1 KiB on; at 128 B, no slower than the table.
     let data: Vec<u8> = (0..1 << 20)
         .map(|i: u32| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
         .collect();
-    let mut crc = || {
-        black_box(crc16(black_box(&data)));
-    };
-    let now = clock();
-    let ns = interleaved!(((secs / BATCH_SECS) as usize).max(5), now, crc);
-    println!(
-        "CRC-16/ARC over 1 MiB: {:.2} GB/s",
-        data.len() as f64 / quantile(&ns[0], 0.5)
-    );
+    println!("CRC-16/ARC (check value 0x{:04X})", crc16(b"123456789"));
+    for n in [128, 1024, 64 * 1024, 1 << 20] {
+        let bytes = &data[..n];
+        let mut fast = || {
+            black_box(crc16(black_box(bytes)));
+        };
+        let mut table = || {
+            black_box(crc16_table(0, black_box(bytes)));
+        };
+        let now = clock();
+        let ns = interleaved!(
+            ((secs / 2.0 / BATCH_SECS) as usize).max(5),
+            now,
+            fast,
+            table
+        );
+        let (ratio, low, high) = ratio_of(&ns[0], &ns[1]);
+        let gbs = n as f64 / quantile(&ns[0], 0.5);
+        print!(
+            "  {n:>8} B: {gbs:>6.2} GB/s (table method {:>5.2} GB/s; {ratio:.2}x its time, middle half {low:.2}-{high:.2})",
+            n as f64 / quantile(&ns[1], 0.5)
+        );
+        if n >= 1024 {
+            println!(
+                "  goal 15 GB/s: {}",
+                if gbs >= 15.0 { "met" } else { "MISSED" }
+            );
+        } else {
+            println!(
+                "  goal no slower than the table: {}",
+                if ratio <= 1.0 { "met" } else { "MISSED" }
+            );
+        }
+    }
 }
