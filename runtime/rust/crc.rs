@@ -72,7 +72,9 @@ pub fn crc16_update(crc: u16, data: &[u8]) -> u16 {
 }
 
 /// The table method (slicing-by-16) alone, whatever the length (what
-/// `crc16_update` uses under 64 bytes and where the CPU cannot fold).
+/// `crc16_update` uses under 64 bytes and where the CPU cannot fold), for
+/// benchmarks.
+#[doc(hidden)]
 pub fn crc16_table(mut crc: u16, data: &[u8]) -> u16 {
     let t = &TABLES;
     let mut chunks = data.chunks_exact(SLICES);
