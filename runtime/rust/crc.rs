@@ -129,8 +129,8 @@ pub(crate) mod fold {
     use core::arch::x86_64::{
         __m128i, __m512i, _mm512_clmulepi64_epi128, _mm512_extracti32x4_epi32, _mm512_loadu_si512,
         _mm512_set_epi64, _mm512_setzero_si512, _mm512_ternarylogic_epi64, _mm512_xor_si512,
-        _mm_clmulepi64_si128, _mm_cvtsi32_si128, _mm_loadu_si128, _mm_set_epi64x,
-        _mm_setzero_si128, _mm_storeu_si128, _mm_xor_si128,
+        _mm_blendv_epi8, _mm_clmulepi64_si128, _mm_cvtsi32_si128, _mm_loadu_si128, _mm_set_epi64x,
+        _mm_setzero_si128, _mm_shuffle_epi8, _mm_storeu_si128, _mm_xor_si128,
     };
 
     /// (fold distance in bits, the low half's constant, the high half's).
@@ -305,38 +305,50 @@ pub(crate) mod fold {
         )
     }
 
-    /// The CRC of the message whose full 16-byte blocks x holds folded and whose
-    /// last bytes (under 16) are `tail`. Leading zero bytes do not change a CRC
-    /// that starts at 0, so x's 16 bytes and the tail, after 16 - n zero bytes,
-    /// are two blocks: one more fold leaves 16 bytes, whose CRC the table takes.
-    #[target_feature(enable = "pclmulqdq,avx")]
-    fn finish128(mut x: __m128i, tail: &[u8]) -> u16 {
-        let mut block = [0u8; 32];
-        let n = tail.len();
-        if n != 0 {
-            let (head, last) = block.split_at_mut(32 - n);
-            store128((&mut head[16 - n..]).try_into().expect("16 bytes"), x);
-            last.copy_from_slice(tail);
-            x = fold128(
-                load128(block16(&block, 0)),
-                pair(K128),
-                load128(block16(&block, 16)),
-            );
+    /// Byte masks for `_mm_shuffle_epi8`: 16 bytes from offset n move a
+    /// register's bytes 16 - n places up (zeros below), from 16 + n, n places down.
+    static SHIFT_MASKS: [u8; 48] = {
+        let mut m = [0x80u8; 48];
+        let mut i = 0;
+        while i < 16 {
+            m[16 + i] = i as u8;
+            i += 1;
         }
-        let (first, _) = block.split_at_mut(16);
-        store128(first.try_into().expect("16 bytes"), x);
-        super::crc16_table(0, &block[..16])
+        m
+    };
+
+    /// The CRC of the message `all` whose blocks up to its last `n` (< 16)
+    /// bytes x holds folded; `all` is 16 bytes or more. Leading zero bytes do
+    /// not change a CRC that starts at 0, so x's 16 bytes and the tail, after
+    /// 16 - n zero bytes, are two blocks: the first is x moved 16 - n bytes up,
+    /// the second x's top n bytes moved down with the tail above them (the
+    /// message's last 16 bytes, of which the tail is the top n). One more fold
+    /// leaves 16 bytes, whose CRC the table takes.
+    #[target_feature(enable = "pclmulqdq,avx")]
+    fn finish128(mut x: __m128i, all: &[u8], n: usize) -> u16 {
+        if n != 0 {
+            let up = load128(block16(&SHIFT_MASKS, n));
+            let down = load128(block16(&SHIFT_MASKS, 16 + n));
+            let first = _mm_shuffle_epi8(x, up);
+            // up's bytes under 16 - n have their top bit set: there, x's moved down.
+            let last = load128(block16(all, all.len() - 16));
+            let second = _mm_blendv_epi8(last, _mm_shuffle_epi8(x, down), up);
+            x = fold128(first, pair(K128), second);
+        }
+        let mut block = [0u8; 16];
+        store128(&mut block, x);
+        super::crc16_table(0, &block)
     }
 
-    /// The 16-byte blocks of `data` folded into x, then `finish128`.
+    /// The 16-byte blocks of `all` from `at` on folded into x, then `finish128`.
     #[target_feature(enable = "pclmulqdq,avx")]
-    fn blocks128(mut x: __m128i, data: &[u8]) -> u16 {
+    fn blocks128(mut x: __m128i, all: &[u8], mut at: usize) -> u16 {
         let k = pair(K128);
-        let mut blocks = data.chunks_exact(16);
-        for b in &mut blocks {
-            x = fold128(x, k, load128(block16(b, 0)));
+        while all.len() - at >= 16 {
+            x = fold128(x, k, load128(block16(all, at)));
+            at += 16;
         }
-        finish128(x, blocks.remainder())
+        finish128(x, all, all.len() - at)
     }
 
     /// PCLMULQDQ: four 16-byte accumulators, 64 bytes a step.
@@ -347,7 +359,7 @@ pub(crate) mod fold {
         }
         let first = _mm_xor_si128(load128(block16(data, 0)), _mm_cvtsi32_si128(i32::from(crc)));
         if data.len() < 64 {
-            return blocks128(first, &data[16..]);
+            return blocks128(first, data, 16);
         }
         let mut x = [
             first,
@@ -371,7 +383,7 @@ pub(crate) mod fold {
             ),
             fold128(x[2], pair(K128), x[3]),
         );
-        blocks128(one, steps.remainder())
+        blocks128(one, data, data.len() - steps.remainder().len())
     }
 
     #[target_feature(enable = "pclmulqdq,avx,avx2,avx512f,avx512bw,vpclmulqdq")]
@@ -454,7 +466,7 @@ pub(crate) mod fold {
                 _mm512_extracti32x4_epi32::<3>(one),
             ),
         );
-        blocks128(x, rest.remainder())
+        blocks128(x, data, data.len() - rest.remainder().len())
     }
 }
 

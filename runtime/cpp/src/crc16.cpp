@@ -134,18 +134,31 @@ IMC_CRC16_PCLMUL inline __m128i fold128(__m128i x, __m128i k, __m128i next) noex
                        next);
 }
 
+/// Byte masks for _mm_shuffle_epi8: 16 bytes from offset n move a register's
+/// bytes 16 - n places up (zeros below), from offset 16 + n, n places down.
+alignas(64) constexpr std::uint8_t shift_masks[48] = {
+    0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80,
+    0,    1,    2,    3,    4,    5,    6,    7,    8,    9,    10,   11,   12,   13,   14,   15,
+    0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80};
+
 /// The CRC of the message whose full 16-byte blocks x holds folded and whose
-/// last n (< 16) bytes are at `tail`. Leading zero bytes do not change a CRC
-/// that starts at 0, so x's 16 bytes and the tail, after 16 - n zero bytes, are
-/// two blocks: one more fold leaves 16 bytes, whose CRC the table takes.
-IMC_CRC16_PCLMUL std::uint16_t finish128(__m128i x, const std::uint8_t* tail,
+/// last n (< 16) bytes end at `end`, at least 16 bytes into the message.
+/// Leading zero bytes do not change a CRC that starts at 0, so x's 16 bytes
+/// and the tail, after 16 - n zero bytes, are two blocks: the first is x moved
+/// 16 - n bytes up, the second x's top n bytes moved down with the tail above
+/// them (the message's last 16 bytes, of which the tail is the top n). One
+/// more fold leaves 16 bytes, whose CRC the table takes.
+IMC_CRC16_PCLMUL std::uint16_t finish128(__m128i x, const std::uint8_t* end,
                                          std::size_t n) noexcept {
-  alignas(16) std::uint8_t block[32] = {};
   if (n != 0) {
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(block + 16 - n), x);
-    std::memcpy(block + 32 - n, tail, n);
-    x = fold128(load128(block), pair(k128_low, k128_high), load128(block + 16));
+    const __m128i up = load128(shift_masks + n);
+    const __m128i down = load128(shift_masks + 16 + n);
+    const __m128i first = _mm_shuffle_epi8(x, up);
+    // up's bytes under 16 - n have their top bit set: there, x's moved down.
+    const __m128i second = _mm_blendv_epi8(load128(end - 16), _mm_shuffle_epi8(x, down), up);
+    x = fold128(first, pair(k128_low, k128_high), second);
   }
+  alignas(16) std::uint8_t block[16];
   _mm_store_si128(reinterpret_cast<__m128i*>(block), x);
   return crc16_table(block, 16, 0);
 }
@@ -159,7 +172,7 @@ IMC_CRC16_PCLMUL std::uint16_t blocks128(__m128i x, const std::uint8_t* p,
     p += 16;
     size -= 16;
   }
-  return finish128(x, p, size);
+  return finish128(x, p + size, size);
 }
 
 /// PCLMULQDQ: four 16-byte accumulators, 64 bytes a step. size >= 16.
