@@ -321,7 +321,7 @@ def test_imc_generate_runs_imcgen_for_a_users_spec(tmp_path: Path) -> None:
 
 # Encoding a chain of messages (Nests, then a Flagged; edge spec) deeper than the limit fails
 # with too_deep in both byte orders, at the same place: the other byte order
-# has an encoder of its own (detail::encode_swapped). One as deep as the limit
+# has an instantiation of its own (detail::encode_in_order<true>). One as deep as the limit
 # encodes in both, to the same message.
 DEPTH_MAIN = r"""
 #include <cstring>
