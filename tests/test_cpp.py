@@ -415,11 +415,26 @@ def test_crc16_every_method_matches_bitwise(generated: dict[str, Path], tmp_path
     assert "method 0" in out
 
 
+def test_crc16_table_alone_where_there_is_no_folding(
+    generated: dict[str, Path], tmp_path: Path
+) -> None:
+    """Built as for a machine without the folding (-DIMC_CRC16_CLMUL=0, what a
+    compiler other than GCC and Clang, or a CPU other than x86, gets), warning-free,
+    crc16 is the table method alone and still right."""
+    (tmp_path / "src").mkdir()
+    how = f"add_subdirectory({generated['IMC']} imc)"
+    (tmp_path / "src" / "CMakeLists.txt").write_text(CONSUMER_CMAKE.format(how=how))
+    (tmp_path / "src" / "main.cpp").write_text(CRC_MAIN)
+    cmake_build(tmp_path / "src", tmp_path / "build", flags=f"-O1 {STRICT} -DIMC_CRC16_CLMUL=0")
+    out = run([str(tmp_path / "build" / "consumer")])
+    assert out.split() == ["method", "0"]
+
+
 # The decode depth limit where messages are read in line two levels deep (a
 # TrexPlan's tokens, each with its list of attributes): a token is at depth 2,
 # an attribute at 3. Into a new message (a new token is read by its own
 # decoder) and into one that holds the elements already (read in line), in
-# both byte orders (the other order is one routine for every type).
+# both byte orders (the other order is the same decoder built with Swap).
 DEPTH2_MAIN = r"""
 #include <cstdio>
 #include <imc/imc.hpp>

@@ -18,11 +18,17 @@
 
 #include "imc/wire.hpp"
 
+// The folding needs x86 and GCC's or Clang's target attributes; elsewhere, or
+// built with -DIMC_CRC16_CLMUL=0, the table method alone.
+#ifndef IMC_CRC16_CLMUL
 #if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
 #define IMC_CRC16_CLMUL 1
-#include <immintrin.h>
 #else
 #define IMC_CRC16_CLMUL 0
+#endif
+#endif
+#if IMC_CRC16_CLMUL
+#include <immintrin.h>
 #endif
 
 namespace imc {
