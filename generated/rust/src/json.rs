@@ -133,7 +133,7 @@ pub fn from_hex(s: &str) -> Result<Vec<u8>, Error> {
         }
     }
     let b = s.as_bytes();
-    if b.len() % 2 != 0 {
+    if !b.len().is_multiple_of(2) {
         return Err(bad("hex of odd length"));
     }
     b.chunks_exact(2)

@@ -42,7 +42,7 @@
 //! in step with the spec.
 
 #![no_std]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 extern crate alloc;
 #[cfg(feature = "std")]
@@ -65,7 +65,7 @@ mod text;
 mod wire;
 
 pub use bitflags;
-pub use crc::{crc16, crc16_update};
+pub use crc::{crc16, crc16_table, crc16_update};
 pub use enums::*;
 pub use error::{Error, ErrorKind};
 pub use message::{abbrev_of, id_of, Message};

@@ -32,7 +32,7 @@ template <class G>
 struct IsInline<InlineOf<G>> : std::true_type {};
 
 /// An Inline<T> whose T a field decoder reads in line, through the decoder's
-/// own cursor (and encode_nested writes through encode_host_order<T>): T
+/// own cursor (and encode_nested writes through encode_in_order<Swap, T>): T
 /// holds no inline message, or only ones of one type each that hold none.
 /// Two levels at most, so that no message's decoder grows without bound.
 template <class H>
@@ -80,35 +80,37 @@ std::size_t payload_size(std::size_t base, const Variable&... fields) noexcept {
 
 // --- encode -----------------------------------------------------------------
 //
-// The encoders below write the host's byte order only, so no store tests the
-// order. A packet asked for in the other order is written by encode_swapped
-// instead, one routine for every message type, through the message's
-// visit_fields (as decode_swapped reads one).
-
-/// Writes the fields of m in the byte order that is not the host's (out of
-/// line, src/codec.cpp): the same bytes and errors as the message's own
-/// encoder with every multi-byte value swapped, one virtual call per field.
-bool encode_swapped(Writer& w, const Message& m) noexcept;
+// The encoders below are built twice, for the host's byte order and for the
+// other one (Swap), so that no store tests the order: each message's
+// encode_fields picks one by the writer's order, once.
 
 // Out of line (src/codec.cpp), so that each message's codec stays small to compile.
-/// Writes the 2-byte length and the bytes at p; returns the end.
+/// Writes the 2-byte length (swapped when Swap) and the bytes at p; returns the end.
+template <bool Swap>
 std::uint8_t* encode_text(std::uint8_t* p, const std::string& v) noexcept;
+template <bool Swap>
 std::uint8_t* encode_bytes(std::uint8_t* p, const std::vector<std::uint8_t>& v) noexcept;
+extern template std::uint8_t* encode_text<false>(std::uint8_t*, const std::string&) noexcept;
+extern template std::uint8_t* encode_text<true>(std::uint8_t*, const std::string&) noexcept;
+extern template std::uint8_t* encode_bytes<false>(std::uint8_t*,
+                                                  const std::vector<std::uint8_t>&) noexcept;
+extern template std::uint8_t* encode_bytes<true>(std::uint8_t*,
+                                                 const std::vector<std::uint8_t>&) noexcept;
 /// An inline message of a type known only at run time (a group or any).
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 
-template <class M>
-bool encode_host_order(Writer& w, const M& m) noexcept;
+template <bool Swap, class M>
+bool encode_in_order(Writer& w, const M& m) noexcept;
 
 /// An inline message: its id (or the null id), then its fields one level
 /// deeper. H is InlineBase for a field of a group or of any type, whose
 /// message's calls are virtual (and follow the writer's byte order), or
 /// Inline<T> for a field of the one final type T, whose id is then a constant;
-/// only the host-order encoders below nest those. When T is read in line
-/// (IsReadInLine), its fields are written by encode_host_order<T>, which the
-/// compiler may inline here, whatever source T's own functions are in;
-/// otherwise by T's encode_fields (a direct call: T is final).
-template <class H>
+/// only the encoders below nest those, with Swap the writer's order. When T is
+/// read in line (IsReadInLine), its fields are written by encode_in_order<Swap, T>,
+/// which the compiler may inline here, whatever source T's own functions are
+/// in; otherwise by T's encode_fields (a direct call: T is final).
+template <bool Swap = false, class H>
 bool encode_nested(Writer& w, const H& h, const char* where) noexcept {
   const auto* m = h.get();
   if (m == nullptr) {
@@ -118,8 +120,8 @@ bool encode_nested(Writer& w, const H& h, const char* where) noexcept {
   w.put(m->message_id());
   if (!w.enter(where)) return false;
   bool ok = false;
-  if constexpr (IsReadInLine<H>::value) {
-    ok = encode_host_order(w, *m);
+  if constexpr (IsReadInLine<H>::value && !Swap) {
+    ok = encode_in_order<false>(w, *m);
   } else {
     ok = m->encode_fields(w);
   }
@@ -127,16 +129,29 @@ bool encode_nested(Writer& w, const H& h, const char* where) noexcept {
   return ok;
 }
 
-/// An inline message of the one type T (from the host-order encoders below).
+/// An inline message of the one type T.
 template <class T>
 bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
   return encode_nested(w, h, where);
 }
 
+/// An inline message from the encoders below, whose writer swaps when Swap
+/// does: one read in line is written in that order here; any other by its
+/// own encode_fields, which follows the writer's order.
+template <bool Swap, class H>
+IMC_ALWAYS_INLINE bool encode_inline_in_order(Writer& w, const H& h, const char* where) noexcept {
+  if constexpr (IsReadInLine<H>::value) {
+    return encode_nested<Swap>(w, h, where);
+  } else {
+    return encode_inline(w, h, where);
+  }
+}
+
 /// Writes the fields of a message of variable size through a cursor of its
 /// own, which the compiler keeps in a register (the writer's would go
 /// through memory after every field), and hands it to the writer around
-/// nested messages.
+/// nested messages. Every multi-byte value is swapped when Swap is.
+template <bool Swap>
 struct EncodeVisitor {
   Writer& w;
   std::uint8_t* p;
@@ -145,29 +160,29 @@ struct EncodeVisitor {
   IMC_ALWAYS_INLINE bool operator()(const char* name, const T& value) noexcept {
     if constexpr (IsInline<T>::value) {
       w.seek(p);
-      const bool ok = encode_inline(w, value, name);
+      const bool ok = encode_inline_in_order<Swap>(w, value, name);
       p = w.position();
       return ok;
     } else {
-      store(p, false, value);
+      store(p, Swap, value);
       p += sizeof(T);
       return true;
     }
   }
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
-    p = encode_text(p, v);
+    p = encode_text<Swap>(p, v);
     return true;
   }
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
-    p = encode_bytes(p, v);
+    p = encode_bytes<Swap>(p, v);
     return true;
   }
   template <class H>
   IMC_ALWAYS_INLINE bool operator()(const char* name, const std::vector<H>& list) noexcept {
-    store(p, false, static_cast<std::uint16_t>(list.size()));
+    store(p, Swap, static_cast<std::uint16_t>(list.size()));
     w.seek(p + sizeof(std::uint16_t));
     for (const H& h : list) {
-      if (!encode_inline(w, h, name)) return false;
+      if (!encode_inline_in_order<Swap>(w, h, name)) return false;
     }
     p = w.position();
     return true;
@@ -175,26 +190,28 @@ struct EncodeVisitor {
 };
 
 /// For messages of fixed size: plain writes through a local cursor.
+template <bool Swap>
 struct EncodeFixedVisitor {
   std::uint8_t* p;
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
-    store(p, false, value);
+    store(p, Swap, value);
     p += sizeof(T);
     return true;
   }
 };
 
-/// Writes the fields of m in the host's byte order.
-template <class M>
-bool encode_host_order(Writer& w, const M& m) noexcept {
+/// Writes the fields of m in the host's byte order, or in the other one when
+/// Swap (the writer's order).
+template <bool Swap, class M>
+bool encode_in_order(Writer& w, const M& m) noexcept {
   if constexpr (M::IS_FIXED) {
-    EncodeFixedVisitor v{w.position()};
+    EncodeFixedVisitor<Swap> v{w.position()};
     M::for_each_field(m, v);
     w.skip(M::MIN_SIZE);
     return true;
   } else {
-    EncodeVisitor v{w, w.position()};
+    EncodeVisitor<Swap> v{w, w.position()};
     const bool ok = M::for_each_field(m, v);
     w.seek(v.p);
     return ok;
@@ -204,8 +221,8 @@ bool encode_host_order(Writer& w, const M& m) noexcept {
 /// The encoder of every message, in the writer's byte order.
 template <class M>
 bool encode_fields(Writer& w, const M& m) noexcept {
-  if (w.swaps()) return encode_swapped(w, m);
-  return encode_host_order(w, m);
+  if (w.swaps()) return encode_in_order<true>(w, m);
+  return encode_in_order<false>(w, m);
 }
 
 // --- decode -----------------------------------------------------------------
@@ -220,15 +237,10 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 // copies short strings in line; any other is a direct call to its
 // decode_fields.
 //
-// Those decoders read the host's byte order only, so no load tests the order.
-// A packet in the other order (rare: IMC senders write their host's order,
-// and nearly every host is little-endian) is read by decode_swapped instead,
-// one routine for every message type, through the message's visit_fields.
-
-/// Reads the fields of m from a reader whose packet is not in the host's
-/// byte order (out of line, src/codec.cpp): the same checks and errors as the
-/// message's own decoder, one virtual call per field.
-bool decode_swapped(Reader& r, Message& m);
+// Those decoders are built twice, for the host's byte order and for the other
+// one (Swap), so that no load tests the order: each message's decode_fields
+// picks one by the packet's order, once. A nested message that is not read in
+// line follows the reader's order through its own decode_fields.
 
 /// Out of line (src/codec.cpp), so that each plaintext or rawdata field is
 /// one call rather than a copy routine of its own: puts the n bytes at p into
@@ -295,16 +307,17 @@ bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const cha
 /// in line (an inline field's or a list element's). There a string as long as
 /// the one it replaces (in a reused message) is copied in line, where each
 /// field's branches are predicted on their own; elsewhere a string is one
-/// call, which is less code to compile.
-template <bool Leaf = false>
+/// call, which is less code to compile. Swap: every multi-byte value is
+/// swapped (the packet is not in the host's byte order).
+template <bool Leaf = false, bool Swap = false>
 class FieldDecoder {
  public:
-  /// r reads a packet in the host's byte order.
+  /// r reads a packet in the host's byte order (Swap false) or in the other one.
   explicit FieldDecoder(Reader& r) noexcept : r_(r), p_(r.position()), end_(r.end()) {}
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
-    if constexpr (IsReadInLine<T>::value) {
+    if constexpr (IsReadInLine<T>::value && !Swap) {
       std::uint16_t id = 0;
       bool entered = false;
       if (!take(id, name)) return false;
@@ -338,7 +351,7 @@ class FieldDecoder {
     // Every element takes at least its 2-byte id: a count the payload can't
     // hold is refused before any element is read.
     if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
-    if constexpr (IsReadInLine<H>::value) {
+    if constexpr (IsReadInLine<H>::value && !Swap) {
       // Every element is one level deeper: one depth check, at the first that
       // is not null (the lists an element holds check their own level).
       list.resize(count);
@@ -404,13 +417,13 @@ class FieldDecoder {
         return ok;
       }
     }
-    FieldDecoder<true> fields(r_, p_, end_);
+    FieldDecoder<true, Swap> fields(r_, p_, end_);
     const bool ok = static_cast<T&>(*ptr).decode_with(fields);
     p_ = fields.p_;
     return ok;
   }
 
-  template <bool>
+  template <bool, bool>
   friend class FieldDecoder;
 
   /// The decoder of a nested message read in line, at p (the cursor of the enclosing one).
@@ -423,7 +436,7 @@ class FieldDecoder {
 
   template <class T>
   IMC_ALWAYS_INLINE void load_next(T& value) noexcept {
-    load(p_, false, value);
+    load(p_, Swap, value);
     p_ += sizeof(T);
   }
 
@@ -455,33 +468,41 @@ class FieldDecoder {
 };
 
 /// For messages of fixed size: one bounds check, then plain reads in the
-/// host's byte order through a local cursor (which the compiler keeps in a register).
+/// host's byte order (or swapped, when Swap) through a local cursor (which
+/// the compiler keeps in a register).
+template <bool Swap>
 struct DecodeFixedVisitor {
   const std::uint8_t* p;
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char*, T& value) noexcept {
-    load(p, false, value);
+    load(p, Swap, value);
     p += sizeof(T);
     return true;
   }
 };
 
-/// The decoder of every message: a packet in the other byte order goes to
-/// decode_swapped; a message of fixed size is one bounds check and plain
-/// loads; one of variable size lists its fields to a FieldDecoder.
-template <class M>
-bool decode_fields(Reader& r, M& m) {
-  if (r.swaps()) return decode_swapped(r, m);
+/// Reads m in the host's byte order, or in the other one when Swap: a
+/// message of fixed size is one bounds check and plain loads; one of
+/// variable size lists its fields to a FieldDecoder.
+template <bool Swap, class M>
+bool decode_in_order(Reader& r, M& m) {
   if constexpr (M::IS_FIXED) {
     if (r.remaining() < M::MIN_SIZE) return r.fail(Errc::bad_payload, M::ABBREV.data());
-    DecodeFixedVisitor v{r.position()};
+    DecodeFixedVisitor<Swap> v{r.position()};
     M::for_each_field(m, v);
     r.skip(M::MIN_SIZE);
     return true;
   } else {
-    FieldDecoder<> d(r);
+    FieldDecoder<false, Swap> d(r);
     return m.decode_with(d) && d.finish();
   }
+}
+
+/// The decoder of every message, in the packet's byte order.
+template <class M>
+bool decode_fields(Reader& r, M& m) {
+  if (r.swaps()) return decode_in_order<true>(r, m);
+  return decode_in_order<false>(r, m);
 }
 
 // --- visitors ---------------------------------------------------------------
