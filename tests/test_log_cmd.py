@@ -259,7 +259,7 @@ def test_progress_only_on_a_terminal_after_a_second(monkeypatch: pytest.MonkeyPa
     import io
 
     sys.path.insert(0, str(ROOT / "generator"))
-    from imcgen.tools.log import reader as lib
+    from imcgen.tools.log import progress as lib
 
     class Tty(io.StringIO):
         def isatty(self) -> bool:
