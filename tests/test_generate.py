@@ -50,13 +50,14 @@ def test_generate_is_deterministic_and_bannered(tmp_path: Path) -> None:
     ta, tb = tree(a), tree(b)
     assert ta, "generate produced no files"
     assert ta == tb
-    spec_md5 = __import__("hashlib").md5(PROJECT_SPEC.read_bytes()).hexdigest()
     for rel, data in ta.items():
         if rel.endswith((".png", ".lock")):
             continue
         head = data[:2048]
         assert GENERATED_MARK.encode() in head, f"{rel} has no banner"
-        assert spec_md5.encode() in head, f"{rel} banner does not name the spec MD5"
+        # the spec by name; its MD5 only in the few files that carry it
+        # (tests/test_build_cpp.py), so that an edit rewrites only what it changed
+        assert b"from the IMC spec" in head, f"{rel} banner does not name the spec"
 
 
 def test_generate_writes_only_changed_files(tmp_path: Path) -> None:

@@ -668,6 +668,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
         "cmake/ImcGenerate.cmake": ("ImcGenerate.cmake.j2", ctx),
         "include/imc/imc.hpp": ("imc.hpp.j2", ctx),
         "include/imc/spec.hpp": ("spec.hpp.j2", ctx),
+        "include/imc/sync.hpp": ("sync.hpp.j2", ctx),
         "include/imc/enums.hpp": ("enums.hpp.j2", ctx),
         "include/imc/messages.hpp": ("messages.hpp.j2", ctx),
         "include/imc/groups.hpp": ("groups.hpp.j2", ctx),

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "imc/error.hpp"
-#include "imc/spec.hpp"
+#include "imc/sync.hpp"
 #include "imc/wire.hpp"
 
 namespace imc {
@@ -25,10 +25,6 @@ inline constexpr std::size_t footer_size = 2;
 inline constexpr std::size_t max_packet_size = 65535;
 /// The id an inline message field carries when it holds nothing.
 inline constexpr std::uint16_t null_message_id = 0xFFFF;
-/// The synchronisation number of the spec's header (0xFE54 for IMC 5.4.x, 0xFE55
-/// for 5.5.x): a packet starts with it, byte-swapped when the writer used the
-/// other byte order.
-inline constexpr std::uint16_t sync_number = spec::sync;
 
 /// The header values a packet carries besides the message (DUNE's defaults).
 struct Header {
