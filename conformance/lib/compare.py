@@ -6,6 +6,7 @@ Floats compare by exact value at their width (a testee may write 0.1 or
 
 from __future__ import annotations
 
+import json
 import math
 import struct
 from typing import Any
@@ -106,3 +107,57 @@ def message_diff(
 def _short(v: Any) -> str:
     r = repr(v)
     return r if len(r) <= 60 else r[:57] + "..."
+
+
+def _float_form(v: Any, type_name: str) -> float | str:
+    x = json_to_float(v)
+    if x is None:
+        raise ValueError(f"{v!r} is not a float")
+    x = round_to(x, type_name)
+    if math.isnan(x):
+        return "NaN"
+    if math.isinf(x):
+        return "Infinity" if x > 0 else "-Infinity"
+    return x
+
+
+def _canonical(spec: Spec, m: dict[str, Any], top: bool) -> dict[str, Any]:
+    msg: Message = spec.by_abbrev[m["abbrev"]]
+    out: dict[str, Any] = {"abbrev": m["abbrev"]}
+    if top:
+        for k in HEADER_KEYS:
+            out[k] = _float_form(m[k], "fp64_t") if k == "timestamp" else m[k]
+    given = m.get("fields", {})
+    fields: dict[str, Any] = {}
+    for f in msg.fields:
+        v = given[f.abbrev]
+        kind = f.type.kind
+        if kind == "float":
+            v = _float_form(v, f.type_name)
+        elif kind == "message":
+            v = None if v is None else _canonical(spec, v, False)
+        elif kind not in ("int", "plaintext", "rawdata"):
+            v = [None if e is None else _canonical(spec, e, False) for e in v]
+        fields[f.abbrev] = v
+    out["fields"] = fields
+    if top and m.get("extra"):
+        out["extra"] = m["extra"]
+    return out
+
+
+def canonical_text(spec: Spec, message: dict[str, Any]) -> str:
+    """The one canonical JSON text of a message (ARCHITECTURE.md), the reference every
+    testee's "json" is compared with byte for byte: compact, keys in the order abbrev,
+    timestamp, src, src_ent, dst, dst_ent, fields (in spec order), extra; floats at their
+    width as Python's repr writes them; every code point past U+007E escaped."""
+    return json.dumps(_canonical(spec, message, True), separators=(",", ":"), ensure_ascii=True)
+
+
+def text_diff(want: str, got: Any) -> str:
+    """'' when got is the text want; else where they first differ."""
+    if not isinstance(got, str):
+        return f"json: expected a string, got {_short(got)}"
+    if got == want:
+        return ""
+    at = next((i for i, (a, b) in enumerate(zip(want, got)) if a != b), min(len(want), len(got)))
+    return f"json text differs at {at}: got {got[max(0, at - 20) : at + 20]!r}, want {want[max(0, at - 20) : at + 20]!r}"

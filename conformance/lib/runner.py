@@ -14,7 +14,7 @@ from typing import Any
 import corpus
 import imcpy_adapter
 import streams
-from compare import first_byte_diff, message_diff
+from compare import canonical_text, first_byte_diff, message_diff, text_diff
 from imcgen.spec import load
 from imcgen.spec.model import Spec
 from randmsg import RandomMessages
@@ -33,7 +33,7 @@ DEFAULT_SPECS = [
     SHARED / "IMC-5.4.30.xml",
     SHARED / "IMC-5.4.31.xml",
 ]
-CHECKS = ("decode", "re-encode", "encode", "rejects", "random", "stream")
+CHECKS = ("decode", "json", "re-encode", "encode", "rejects", "random", "stream")
 BATCH = 400
 #: the row of imcpy's serializer called in-process, on every spec where a message
 #: has the layout it has in 5.4.30 (the `imcpy` row is its testee, on 5.4.30 only)
@@ -227,6 +227,21 @@ def _result(row: str, spec: str, check: str, case: str, err: str, na: str = "") 
     return Result(row, spec, check, case, not err, err)
 
 
+def _json_result(
+    row: str, label: str, case: str, spec: Spec, want: dict[str, Any], d: dict[str, Any] | NoReply
+) -> Result:
+    """The "json" column: the decode reply's "json", the testee's own canonical text
+    of the message, is byte for byte the reference text of the expected message
+    (not applicable for a testee that sends none: the peers, an outside testee)."""
+    err = _reply_error(d)
+    if err:
+        return _result(row, label, "json", case, err, unsupported(d))
+    assert isinstance(d, dict)
+    if "json" not in d:
+        return _result(row, label, "json", case, "", "not applicable: the testee sends no JSON text")
+    return _result(row, label, "json", case, text_diff(canonical_text(spec, want), d["json"]))
+
+
 def _batched(t: Testee, reqs: list[Any]) -> list[dict[str, Any] | NoReply]:
     out: list[dict[str, Any] | NoReply] = []
     for i in range(0, len(reqs), BATCH):
@@ -260,6 +275,7 @@ def check_corpus(
             assert isinstance(d, dict)
             err = message_diff(spec, v["message"], d.get("message")) or ""
         run.add(_result(row, label, "decode", case, err, unsupported(d)), listed)
+        run.add(_json_result(row, label, case, spec, v["message"], d), listed)
         if isinstance(d, dict) and d.get("ok"):
             rerr = _hex_diff(re_, v["bin"])
         else:

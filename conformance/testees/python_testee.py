@@ -128,7 +128,11 @@ def main() -> int:
                 except ValueError:
                     return error("bad_value", "'hex' is not a hex string")
                 msg = imc.decode(buf, strict=strict)
-                return {"ok": True, "message": msg.to_json()}
+                doc = msg.to_json()
+                # the canonical text: compact, keys in the dict's (spec) order, floats
+                # as repr writes them, every code point past U+007E escaped
+                text = json.dumps(doc, separators=(",", ":"), ensure_ascii=True)
+                return {"ok": True, "message": doc, "json": text}
             if op == "encode":
                 order = req.get("byte_order", "little")
                 if order not in ("little", "big"):

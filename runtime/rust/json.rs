@@ -37,11 +37,9 @@ pub fn int<T: TryFrom<i64> + TryFrom<u64>>(v: &Value) -> Result<T, Error> {
         T::try_from(u).map_err(|_| range())
     } else if let Some(i) = v.as_i64() {
         T::try_from(i).map_err(|_| range())
-    } else if v
-        .as_f64()
-        .is_some_and(|x| x.fract() == 0.0 && x.abs() >= 9.2e18)
-    {
+    } else if v.as_f64().is_some_and(|x| !(-9.2e18..9.2e18).contains(&x)) {
         // serde_json reads an integer past 64 bits as a float: out of every range
+        // (a float of that size is a whole number; no `fract` in no_std's core)
         Err(range())
     } else {
         Err(bad(format!("{v} is not an integer")))
@@ -433,6 +431,195 @@ impl Packet {
             message,
             extra,
         })
+    }
+}
+
+impl Packet {
+    /// The canonical JSON text of the packet: the one text every imcgen backend
+    /// writes for it (see [`text`]).
+    pub fn to_json_text(&self) -> String {
+        text(&self.to_json())
+    }
+}
+
+impl Message {
+    /// The canonical JSON text of `{"abbrev":..,"fields":{..}}` (see [`text`]).
+    pub fn to_json_text(&self) -> String {
+        text(&self.to_json())
+    }
+}
+
+/// The keys of a message object in the order of the canonical text.
+const MESSAGE_KEYS: [&str; 8] = [
+    "abbrev",
+    "timestamp",
+    "src",
+    "src_ent",
+    "dst",
+    "dst_ent",
+    "fields",
+    "extra",
+];
+
+/// The canonical JSON text of a value of canonical JSON, byte for byte what every
+/// imcgen backend writes: compact; a message's keys in the order abbrev,
+/// timestamp, src, src_ent, dst, dst_ent, fields (in spec order), extra; integers
+/// in decimal; floats as Python's `repr` writes them (the shortest digits that read
+/// back to the same fp64, positional for decimal exponents -4 to 15, else
+/// `d.ddde+XX`, always with a `.` or an exponent); every code point outside
+/// U+0020..U+007E escaped (`\n`, `\"`, ..., else `\u00xx`).
+pub fn text(v: &Value) -> String {
+    let mut out = String::new();
+    write_value(&mut out, v);
+    out
+}
+
+fn write_value(out: &mut String, v: &Value) {
+    match v {
+        Value::Null => out.push_str("null"),
+        Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        Value::Number(n) => {
+            if let Some(u) = n.as_u64() {
+                out.push_str(&format!("{u}"));
+            } else if let Some(i) = n.as_i64() {
+                out.push_str(&format!("{i}"));
+            } else {
+                write_float(out, n.as_f64().unwrap_or(f64::NAN));
+            }
+        }
+        Value::String(s) => write_string(out, s),
+        Value::Array(a) => {
+            out.push('[');
+            for (i, x) in a.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                write_value(out, x);
+            }
+            out.push(']');
+        }
+        Value::Object(o) => match o.get("abbrev").and_then(Value::as_str) {
+            Some(abbrev) => write_message(out, abbrev, o),
+            None => write_object(out, o.iter().map(|(k, x)| (k.as_str(), x))),
+        },
+    }
+}
+
+fn write_object<'a>(out: &mut String, items: impl Iterator<Item = (&'a str, &'a Value)>) {
+    out.push('{');
+    for (i, (k, x)) in items.enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        write_string(out, k);
+        out.push(':');
+        write_value(out, x);
+    }
+    out.push('}');
+}
+
+/// A message object: its keys in the canonical order, its fields in spec order
+/// (keys the message does not have, in a value not made by this crate, after them).
+fn write_message(out: &mut String, abbrev: &str, o: &Map) {
+    let names = Message::default_for_abbrev(abbrev).map_or(&[][..], |m| m.field_names());
+    let fields = o.get("fields").and_then(Value::as_object);
+    let known = MESSAGE_KEYS.iter().filter_map(|k| o.get_key_value(*k));
+    let others = o.iter().filter(|(k, _)| !MESSAGE_KEYS.contains(&k.as_str()));
+    let ordered = known.chain(others).map(|(k, x)| (k.as_str(), x));
+    out.push('{');
+    for (i, (k, x)) in ordered.enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        write_string(out, k);
+        out.push(':');
+        match (k, fields) {
+            ("fields", Some(f)) => write_object(
+                out,
+                names
+                    .iter()
+                    .filter_map(|n| f.get_key_value(*n))
+                    .chain(f.iter().filter(|(n, _)| !names.contains(&n.as_str())))
+                    .map(|(n, y)| (n.as_str(), y)),
+            ),
+            _ => write_value(out, x),
+        }
+    }
+    out.push('}');
+}
+
+fn write_string(out: &mut String, s: &str) {
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            '\u{8}' => out.push_str("\\b"),
+            '\u{c}' => out.push_str("\\f"),
+            ' '..='~' => out.push(c),
+            _ => {
+                let mut units = [0u16; 2];
+                for u in c.encode_utf16(&mut units) {
+                    out.push_str(&format!("\\u{u:04x}"));
+                }
+            }
+        }
+    }
+    out.push('"');
+}
+
+/// A finite float as Python's `repr` writes it, from the shortest digits that
+/// read back to it (those of Rust's `{:e}`); NaN and the infinities as strings.
+fn write_float(out: &mut String, x: f64) {
+    if x.is_nan() {
+        out.push_str("\"NaN\"");
+        return;
+    }
+    if x.is_infinite() {
+        out.push_str(if x > 0.0 { "\"Infinity\"" } else { "\"-Infinity\"" });
+        return;
+    }
+    let sci = format!("{x:e}");
+    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    let (negative, mantissa) = match mantissa.strip_prefix('-') {
+        Some(m) => (true, m),
+        None => (false, mantissa),
+    };
+    let digits: String = mantissa.chars().filter(|c| *c != '.').collect();
+    if negative {
+        out.push('-');
+    }
+    // the decimal point's place: x = 0.DIGITS * 10^point
+    let point = exp + 1;
+    let n = i32::try_from(digits.len()).unwrap_or(i32::MAX);
+    if -4 < point && point <= 16 {
+        if point <= 0 {
+            out.push_str("0.");
+            out.extend(core::iter::repeat_n('0', point.unsigned_abs() as usize));
+            out.push_str(&digits);
+        } else if point < n {
+            let (int, frac) = digits.split_at(point.unsigned_abs() as usize);
+            out.push_str(int);
+            out.push('.');
+            out.push_str(frac);
+        } else {
+            out.push_str(&digits);
+            out.extend(core::iter::repeat_n('0', (point - n).unsigned_abs() as usize));
+            out.push_str(".0");
+        }
+    } else {
+        let (first, rest) = digits.split_at(1);
+        out.push_str(first);
+        if !rest.is_empty() {
+            out.push('.');
+            out.push_str(rest);
+        }
+        let e = point - 1;
+        out.push_str(&format!("e{}{:02}", if e < 0 { '-' } else { '+' }, e.unsigned_abs()));
     }
 }
 

@@ -52,6 +52,8 @@ pub trait MessageType:
     const FLAGS: &'static [&'static str];
     /// Whether the spec marks the message deprecated.
     const DEPRECATED: bool;
+    /// The fields' wire names (their JSON keys), in spec order.
+    const FIELD_NAMES: &'static [&'static str];
 
     /// The payload size of the message at nesting `depth`.
     fn size_at(&self, depth: usize) -> Result<usize, Error>;

@@ -70,8 +70,12 @@ std::string decode(const json::Value& request) {
   if (imc::Error e = imc::decode(bytes, *kept, options); e || !(*kept == **message)) {
     return error_reply({imc::Errc::bad_value, "testee: decoding into a reused message differs"});
   }
-  std::string out = "{\"ok\":true,\"message\":";
-  json::write_message(out, **message);
+  std::string text;
+  json::write_message(text, **message);
+  // the message as an object, then the same text as a string: the runner
+  // compares the text byte for byte with every other backend's
+  std::string out = "{\"ok\":true,\"message\":" + text + ",\"json\":";
+  json::write_string(out, text);
   out += '}';
   return out;
 }

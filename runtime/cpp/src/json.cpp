@@ -310,9 +310,22 @@ namespace {
 constexpr char hex_digits[] = "0123456789abcdef";
 
 void write_code_point_escape(std::string& out, unsigned c) {
-  out += "\\u00";
+  out += "\\u";
+  out += hex_digits[(c >> 12) & 0xF];
+  out += hex_digits[(c >> 8) & 0xF];
   out += hex_digits[(c >> 4) & 0xF];
   out += hex_digits[c & 0xF];
+}
+
+/// A code point past U+FFFF as its UTF-16 surrogate pair, each escaped.
+void write_escape(std::string& out, unsigned c) {
+  if (c > 0xFFFF) {
+    c -= 0x10000;
+    write_code_point_escape(out, 0xD800 | (c >> 10));
+    write_code_point_escape(out, 0xDC00 | (c & 0x3FF));
+  } else {
+    write_code_point_escape(out, c);
+  }
 }
 
 void write_ascii_char(std::string& out, unsigned char c) {
@@ -357,13 +370,32 @@ void write_integer(std::string& out, T value) {
 }  // namespace
 
 void write_string(std::string& out, std::string_view utf8) {
+  // Every code point past U+007E escaped (the canonical text); a byte that does
+  // not start a well-formed UTF-8 sequence is taken as the code point of its value.
   out += '"';
-  for (char ch : utf8) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= 0x80) {
-      out += ch;
-    } else {
+  const std::size_t n = utf8.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(utf8[i]);
+    if (c < 0x80) {
       write_ascii_char(out, c);
+      continue;
+    }
+    const std::size_t len = c >= 0xF0   ? std::size_t{4}
+                            : c >= 0xE0 ? std::size_t{3}
+                            : c >= 0xC0 ? std::size_t{2}
+                                        : std::size_t{1};
+    unsigned cp = len == 4 ? c & 0x07u : len == 3 ? c & 0x0Fu : c & 0x1Fu;
+    bool ok = len > 1 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(utf8[i + k]);
+      ok = (cc & 0xC0) == 0x80;
+      cp = (cp << 6) | (cc & 0x3Fu);
+    }
+    if (ok) {
+      write_escape(out, cp);
+      i += len - 1;
+    } else {
+      write_escape(out, c);
     }
   }
   out += '"';
@@ -374,8 +406,7 @@ void write_latin1(std::string& out, std::string_view bytes) {
   for (char ch : bytes) {
     const auto c = static_cast<unsigned char>(ch);
     if (c >= 0x80) {
-      out += static_cast<char>(0xC0 | (c >> 6));
-      out += static_cast<char>(0x80 | (c & 0x3F));
+      write_code_point_escape(out, c);
     } else {
       write_ascii_char(out, c);
     }
@@ -392,12 +423,53 @@ void write_number(std::string& out, double value) {
     out += value < 0 ? "\"-Infinity\"" : "\"Infinity\"";
     return;
   }
+  // The shortest digits that read back to the value, laid out as Python's repr
+  // does (the canonical text): positional for decimal exponents -4 to 15, else
+  // d.ddde+XX; always with a '.' or an exponent, so -0.0 stays -0.0.
   char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, value);
-  std::string_view text(buf, static_cast<std::size_t>(r.ptr - buf));
-  out += text;
-  // Keep it a float in every reader's eyes (-0.0 stays -0.0).
-  if (text.find_first_of(".e") == std::string_view::npos) out += ".0";
+  auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::scientific);
+  std::string_view sci(buf, static_cast<std::size_t>(r.ptr - buf));
+  const std::size_t e_at = sci.find('e');
+  std::string_view mantissa = sci.substr(0, e_at);
+  int exp = 0;
+  std::from_chars(sci.data() + e_at + 1 + (sci[e_at + 1] == '+' ? 1 : 0), sci.data() + sci.size(),
+                  exp);
+  if (!mantissa.empty() && mantissa.front() == '-') {
+    out += '-';
+    mantissa.remove_prefix(1);
+  }
+  std::string digits;
+  for (char c : mantissa) {
+    if (c != '.') digits += c;
+  }
+  const int point = exp + 1;  // value = 0.DIGITS * 10^point
+  const int n = static_cast<int>(digits.size());
+  if (point > -4 && point <= 16) {
+    if (point <= 0) {
+      out += "0.";
+      out.append(static_cast<std::size_t>(-point), '0');
+      out += digits;
+    } else if (point < n) {
+      out.append(digits, 0, static_cast<std::size_t>(point));
+      out += '.';
+      out.append(digits, static_cast<std::size_t>(point), std::string::npos);
+    } else {
+      out += digits;
+      out.append(static_cast<std::size_t>(point - n), '0');
+      out += ".0";
+    }
+  } else {
+    out += digits[0];
+    if (n > 1) {
+      out += '.';
+      out.append(digits, 1, std::string::npos);
+    }
+    const int e = point - 1;
+    out += e < 0 ? "e-" : "e+";
+    const int mag = e < 0 ? -e : e;
+    if (mag < 10) out += '0';
+    out += std::to_string(mag);
+  }
 }
 
 void write_number(std::string& out, float value) {

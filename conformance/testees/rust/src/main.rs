@@ -108,7 +108,7 @@ fn handle(line: &[u8]) -> Value {
                 ..DecodeOptions::default()
             };
             match decode_with(&bytes, &opts) {
-                Ok(p) => json!({"ok": true, "message": p.to_json()}),
+                Ok(p) => json!({"ok": true, "message": p.to_json(), "json": p.to_json_text()}),
                 Err(e) => failed(&e),
             }
         }
