@@ -112,4 +112,8 @@ def test_only_the_spec_files_carry_its_md5_and_version(tmp_path: Path) -> None:
         for p in (tmp_path / "cpp").rglob("*")
         if p.is_file() and b"5.4.31" in p.read_bytes()
     )
-    assert set(cpp_version) <= {"include/imc/spec.hpp", "CMakeLists.txt", "cmake/imcConfig.cmake.in"}
+    assert set(cpp_version) <= {
+        "include/imc/spec.hpp",
+        "CMakeLists.txt",
+        "cmake/imcConfig.cmake.in",
+    }

@@ -238,7 +238,9 @@ def _json_result(
         return _result(row, label, "json", case, err, unsupported(d))
     assert isinstance(d, dict)
     if "json" not in d:
-        return _result(row, label, "json", case, "", "not applicable: the testee sends no JSON text")
+        return _result(
+            row, label, "json", case, "", "not applicable: the testee sends no JSON text"
+        )
     return _result(row, label, "json", case, text_diff(canonical_text(spec, want), d["json"]))
 
 

@@ -38,6 +38,23 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+class _PrintDir(argparse.Action):
+    """--cmake-dir, --cargo-dir: print one of imcgen's data folders and exit."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: object,
+        option_string: str | None = None,
+    ) -> None:
+        from imcgen import resources
+
+        folder = resources.cmake_dir() if self.dest == "cmake_dir" else resources.cargo_dir()
+        print(folder)
+        parser.exit()
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command line. Every command is listed; a command's module (and what it
     imports) is loaded only for `only`, the command being run, so that a build step's
@@ -49,6 +66,19 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         "reads an IMC.xml, checks it, and emits codecs and documentation.",
     )
     parser.add_argument("--version", action="version", version=f"imcgen {__version__}")
+    parser.add_argument(
+        "--cmake-dir",
+        action=_PrintDir,
+        nargs=0,
+        help="print the folder of imcgenConfig.cmake (find_package(imcgen), imc_generate()) and exit",
+    )
+    parser.add_argument(
+        "--cargo-dir",
+        action=_PrintDir,
+        nargs=0,
+        help="print the folder of the crate imc that generates itself from $IMC_SPEC at build "
+        "time (a path dependency) and exit",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (modname, help_) in COMMANDS.items():
         p = sub.add_parser(name, help=help_, description=help_[0].upper() + help_[1:] + ".")

@@ -1,5 +1,5 @@
-"""Where imcgen's data lives: the templates, the hand-written runtimes and the
-conformance suite.
+"""Where imcgen's data lives: the templates, the hand-written runtimes, the
+conformance suite, the CMake package config and the build-time crate.
 
 In a checkout they are the top-level folders `templates/`, `runtime/` and
 `conformance/` beside `generator/`. In an installed distribution (wheel or sdist)
@@ -51,6 +51,17 @@ def user_cache_dir() -> Path:
         return Path(os.environ["IMCGEN_CACHE_DIR"])
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "imcgen"
+
+
+def cmake_dir() -> Path:
+    """The folder holding imcgenConfig.cmake (find_package(imcgen), imc_generate())."""
+    return data_root("cmake")
+
+
+def cargo_dir() -> Path:
+    """The crate `imc` that generates itself from $IMC_SPEC at build time (a path
+    dependency of a user's Cargo project)."""
+    return data_root("crates") / "imc"
 
 
 def conformance_root() -> Path:

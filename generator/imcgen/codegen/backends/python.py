@@ -450,6 +450,7 @@ _NOTE = "Copied from {path} by imcgen: do not edit here, edit that file."
 RUNTIME = (
     RuntimeCopy("python", RUNTIME_FILES, note=_NOTE, dest="imc/_pure/", comment="#"),
     RuntimeCopy("python", PACKAGE_MODULES, note=_NOTE, dest="imc/", comment="#"),
+    RuntimeCopy("python", ("build_backend.py",), note=_NOTE, dest="_build/", comment="#"),
 )
 
 
