@@ -29,9 +29,16 @@ add_executable(app main.cpp)
 target_link_libraries(app PRIVATE imc::imc)
 """
 
-MAIN = """#include <imc/imc.hpp>
-int main() { return imc::make_message("Event") ? 0 : 1; }
-"""
+
+def readme_program(tree: Path) -> str:
+    """The minimal program of the generated tree's README (its ```cpp block)."""
+    blocks = re.findall(r"```cpp\n(.*?)```", (tree / "README.md").read_text(), re.DOTALL)
+    assert len(blocks) == 1, "the README has one C++ program"
+    return str(blocks[0])
+
+
+# the project's warning flags (tests/test_cpp.py), the README's program included
+STRICT = "-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wold-style-cast -Werror"
 
 NEW_MESSAGE = """  <message id="661" name="Build Probe" abbrev="BuildProbe" category="Autonomy">
     <description>A message added by the test.</description>
@@ -58,11 +65,26 @@ def test_a_spec_edit_recompiles_only_what_it_changed(tmp_path: Path) -> None:
     spec.write_text(text)
     generate(spec, tmp_path / "gen", ["cpp"])
     (tmp_path / "CMakeLists.txt").write_text(PROJECT)
-    (tmp_path / "main.cpp").write_text(MAIN)
+    (tmp_path / "main.cpp").write_text(readme_program(tmp_path / "gen" / "cpp"))
     build = tmp_path / "build"
-    run(["cmake", "-G", "Ninja", "-S", str(tmp_path), "-B", str(build)], tmp_path)
+    run(
+        [
+            "cmake",
+            "-G",
+            "Ninja",
+            "-S",
+            str(tmp_path),
+            "-B",
+            str(build),
+            f"-DCMAKE_CXX_FLAGS={STRICT}",
+        ],
+        tmp_path,
+    )
     first = compiled(run(["ninja", "-C", str(build)], tmp_path))
     assert len(first) > 5, first
+    # the README's program runs: the message back as canonical JSON
+    printed = run([str(build / "app")], tmp_path)
+    assert printed.startswith('{"abbrev":"TrexObservation","timestamp":-1.0,"src":4660,'), printed
     assert compiled(run(["ninja", "-C", str(build)], tmp_path)) == []
 
     # the same spec with one message's description reworded: its header alone changes

@@ -48,7 +48,7 @@ def run(cmd: list[str], cwd: Path, env: dict[str, str] | None = None) -> str:
 
 def readme_block(lang: str, marker: str) -> str:
     """The README's ```lang block that contains marker."""
-    blocks = re.findall(rf"```{lang}\n(.*?)```", README.read_text(), re.S)
+    blocks = re.findall(rf"```{lang}\n(.*?)```", README.read_text(), re.DOTALL)
     found = [b for b in blocks if marker in b]
     assert len(found) == 1, f"the README has {len(found)} {lang} blocks with {marker!r}"
     return found[0]

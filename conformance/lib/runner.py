@@ -232,10 +232,10 @@ def _json_result(
 ) -> Result:
     """The "json" column: the decode reply's "json", the testee's own canonical text
     of the message, is byte for byte the reference text of the expected message
-    (not applicable for a testee that sends none: the peers, an outside testee)."""
-    err = _reply_error(d)
-    if err:
-        return _result(row, label, "json", case, err, unsupported(d))
+    (not applicable for a testee that sends none: the peers, an outside testee; nor
+    when the decode failed, which the decode column counts)."""
+    if _reply_error(d):
+        return _result(row, label, "json", case, "", "not applicable: the decode failed")
     assert isinstance(d, dict)
     if "json" not in d:
         return _result(

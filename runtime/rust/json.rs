@@ -572,7 +572,7 @@ fn write_string(out: &mut String, s: &str) {
 }
 
 /// A finite float as Python's `repr` writes it, from the shortest digits that
-/// read back to it (those of Rust's `{:e}`); NaN and the infinities as strings.
+/// read back to it; NaN and the infinities as strings.
 fn write_float(out: &mut String, x: f64) {
     if x.is_nan() {
         out.push_str("\"NaN\"");
@@ -582,7 +582,14 @@ fn write_float(out: &mut String, x: f64) {
         out.push_str(if x > 0.0 { "\"Infinity\"" } else { "\"-Infinity\"" });
         return;
     }
-    let sci = format!("{x:e}");
+    // the shortest digits' count, then the value correctly rounded to that many
+    // digits (ties to even, as Python's repr: `{:e}` alone breaks a tie upwards)
+    let shortest = format!("{x:e}");
+    let count = shortest
+        .split('e')
+        .next()
+        .map_or(1, |m| m.bytes().filter(u8::is_ascii_digit).count());
+    let sci = format!("{x:.*e}", count.saturating_sub(1));
     let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
     let exp: i32 = exp.parse().unwrap_or(0);
     let (negative, mantissa) = match mantissa.strip_prefix('-') {

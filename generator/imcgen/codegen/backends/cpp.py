@@ -664,6 +664,7 @@ def render(spec: Spec) -> dict[str, str | bytes]:
     env.filters.update(_cpp_layout.filters())
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
+        "README.md": ("README.md.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),
         "cmake/ImcGenerate.cmake": ("ImcGenerate.cmake.j2", ctx),
         "include/imc/imc.hpp": ("imc.hpp.j2", ctx),

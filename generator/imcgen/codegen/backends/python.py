@@ -435,6 +435,7 @@ TEMPLATES = {
     "imc/_pure/_spec.py": "_spec.py.j2",
     "imc/_native.pyi": "_native.pyi.j2",
     "pyproject.toml": "pyproject.toml.j2",
+    "README.md": "README.md.j2",
 }
 
 
