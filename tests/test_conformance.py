@@ -88,6 +88,8 @@ def test_runner_passes_every_backend_on_every_spec(
             cells = rows[b]
             expect = {
                 "decode": n_pos + n_exact,
+                # every backend's own canonical text, byte for byte the reference's
+                "json": n_pos,
                 "re-encode": n_pos,
                 "encode": n_pos + n_min,
                 "random": N_RANDOM * len(spec.messages),
