@@ -9,6 +9,7 @@ IMC 5.4.31, and for spec/IMC.xml exactly the committed generated/.
 from __future__ import annotations
 
 import filecmp
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -66,6 +67,10 @@ def test_wheel_carries_templates_runtimes_and_corpus(dists: dict[str, Path]) -> 
         "imcgen/_data/runtime/python/runtime.py",
         "imcgen/_data/runtime/rust/crc.rs",
         "imcgen/_data/conformance/run",
+        "imcgen/_data/cmake/imcgenConfig.cmake",
+        "imcgen/_data/crates/imc/Cargo.toml",
+        "imcgen/_data/crates/imc/build.rs",
+        "imcgen/_data/crates/imc/src/lib.rs",
     ):
         assert rel in names, rel
     assert any(n.startswith("imcgen/_data/conformance/corpus/") for n in names)
@@ -101,3 +106,56 @@ def test_installed_imcgen_generates_every_backend(
         env=env,
     )
     assert tree_differences(ROOT / "generated", mine) == []
+
+
+FIND_PACKAGE_PROJECT = """cmake_minimum_required(VERSION 3.16)
+project(user LANGUAGES CXX)
+find_package(imcgen CONFIG REQUIRED)
+imc_generate(SPEC ${CMAKE_SOURCE_DIR}/IMC.xml)
+add_executable(app main.cpp)
+target_link_libraries(app PRIVATE imc::imc)
+"""
+
+FIND_PACKAGE_MAIN = """#include <imc/imc.hpp>
+int main() { return imc::make_message("Event") ? 0 : 1; }
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(
+    shutil.which("cmake") is None or shutil.which("ninja") is None, reason="cmake and ninja"
+)
+def test_find_package_imcgen_from_the_wheel(dists: dict[str, Path], tmp_path: Path) -> None:
+    """`imcgen --cmake-dir` of the wheel in a clean venv: find_package(imcgen) and
+    imc_generate() build a program with nothing generated first, with the venv's imcgen."""
+    venv = tmp_path / "venv"
+    run(sys.executable, "-m", "venv", venv, cwd=tmp_path)
+    run(venv / "bin" / "python", "-m", "pip", "install", "--quiet", dists["wheel"], cwd=tmp_path)
+    clean = {"PATH": str(venv / "bin"), "HOME": str(tmp_path)}
+    cmake_dir = Path(run(venv / "bin" / "imcgen", "--cmake-dir", cwd=tmp_path, env=clean).strip())
+    assert cmake_dir.is_relative_to(venv) and (cmake_dir / "imcgenConfig.cmake").is_file()
+    src = tmp_path / "user"
+    src.mkdir()
+    (src / "CMakeLists.txt").write_text(FIND_PACKAGE_PROJECT)
+    (src / "main.cpp").write_text(FIND_PACKAGE_MAIN)
+    (src / "IMC.xml").write_bytes(PROJECT_SPEC.read_bytes())
+    # the compilers and cmake from the system; no imcgen on PATH: the venv's is found
+    # beside the package
+    env = {"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
+    build = tmp_path / "build"
+    run(
+        "cmake",
+        "-G",
+        "Ninja",
+        "-S",
+        src,
+        "-B",
+        build,
+        f"-Dimcgen_DIR={cmake_dir}",
+        cwd=tmp_path,
+        env=env,
+    )
+    cache = (build / "CMakeCache.txt").read_text()
+    assert f"IMC_IMCGEN_PROGRAM:FILEPATH={venv}/bin/imcgen" in cache
+    run("ninja", "-C", build, cwd=tmp_path, env=env)
+    run(build / "app", cwd=tmp_path, env=env)
