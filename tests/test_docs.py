@@ -586,10 +586,13 @@ def test_docs_backend_writes_markdown_and_html(tmp_path: Path) -> None:
         "docs/html/autonomy.html",
         "docs/html/enumerations.html",
         "docs/html/index.html",
+        "docs/markdown/README.md",
         "docs/markdown/autonomy.md",
         "docs/markdown/enumerations.md",
         "docs/markdown/index.md",
     ]
+    readme = t1["docs/markdown/README.md"]
+    assert b"[index.md](index.md)" in readme and load(PROJECT_SPEC).md5.encode() not in readme
     assert generate(PROJECT_SPEC, tmp_path / "g1", ["docs"]) == []
 
 

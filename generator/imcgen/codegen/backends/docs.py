@@ -4,7 +4,7 @@
 
 from __future__ import annotations
 
-from imcgen.codegen.docs import render_docs
+from imcgen.codegen.docs import environment, render_docs
 from imcgen.spec.model import Spec
 
 NAME = "docs"
@@ -25,7 +25,14 @@ PARTS = tuple(FOLDERS.values())
 def render_part(spec: Spec, part: str) -> dict[str, str | bytes]:
     """The files of one folder of PARTS (their paths start with it)."""
     fmt = next(f for f, folder in FOLDERS.items() if folder == part)
-    return {f"{part}/{rel}": text for rel, text in render_docs(spec, fmt).items()}
+    files: dict[str, str | bytes] = {
+        f"{part}/{rel}": text for rel, text in render_docs(spec, fmt).items()
+    }
+    if fmt == "md":
+        # what the tree is and how it was made (beside the pages: the docs' parts are
+        # written folder by folder, and nothing is kept beside them)
+        files[f"{part}/README.md"] = environment(spec, fmt).get_template("README.md.j2").render()
+    return files
 
 
 def render(spec: Spec) -> dict[str, str | bytes]:
