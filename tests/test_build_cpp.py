@@ -124,7 +124,8 @@ def test_only_the_spec_files_carry_its_md5_and_version(tmp_path: Path) -> None:
         "docs/markdown/index.md",
         "pyo3/Cargo.lock",
         "pyo3/Cargo.toml",
-        "python/imc/_pure/_spec.py",
+        # (python/: one module holds every message, so every spec edit rewrites it)
+        "python/imc/_pure/messages.py",
         "python/pyproject.toml",
         "rust/Cargo.toml",
         "rust/src/lib.rs",

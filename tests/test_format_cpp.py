@@ -217,6 +217,8 @@ def test_long_names_and_texts_stay_clean(tmp_path: Path) -> None:
     spec.write_text(head + "</footer>" + body, encoding="utf-8")
     generate(spec, tmp_path / "out", ["cpp"])
     out = tmp_path / "out" / "cpp"
-    assert "IMC-Fork-Of-A-Lab 5.4.31-rc7" in (out / "src" / "factory.cpp").read_text()
+    # the long name in every banner, the version in imc/spec.hpp alone
+    assert "the IMC-Fork-Of-A-Lab spec" in (out / "src" / "factory.cpp").read_text()
+    assert '"5.4.31-rc7"' in (out / "include" / "imc" / "spec.hpp").read_text()
     files = sorted(p for p in out.rglob("*") if p.suffix in cpp.CPP_SUFFIXES)
     assert unformatted(files, out / ".clang-format") == ""

@@ -28,7 +28,11 @@ fn main() {
         .arg(&out)
         .status()
         .unwrap_or_else(|e| panic!("imc: could not run {imcgen:?} ({e}): is imcgen installed?"));
-    assert!(status.success(), "imc: imcgen generate failed on {}", spec.display());
+    assert!(
+        status.success(),
+        "imc: imcgen generate failed on {}",
+        spec.display()
+    );
     write_root(&out.join("rust").join("src"));
 }
 

@@ -524,7 +524,9 @@ fn write_message(out: &mut String, abbrev: &str, o: &Map) {
     let names = Message::default_for_abbrev(abbrev).map_or(&[][..], |m| m.field_names());
     let fields = o.get("fields").and_then(Value::as_object);
     let known = MESSAGE_KEYS.iter().filter_map(|k| o.get_key_value(*k));
-    let others = o.iter().filter(|(k, _)| !MESSAGE_KEYS.contains(&k.as_str()));
+    let others = o
+        .iter()
+        .filter(|(k, _)| !MESSAGE_KEYS.contains(&k.as_str()));
     let ordered = known.chain(others).map(|(k, x)| (k.as_str(), x));
     out.push('{');
     for (i, (k, x)) in ordered.enumerate() {
@@ -579,7 +581,11 @@ fn write_float(out: &mut String, x: f64) {
         return;
     }
     if x.is_infinite() {
-        out.push_str(if x > 0.0 { "\"Infinity\"" } else { "\"-Infinity\"" });
+        out.push_str(if x > 0.0 {
+            "\"Infinity\""
+        } else {
+            "\"-Infinity\""
+        });
         return;
     }
     // the shortest digits' count, then the value correctly rounded to that many
@@ -615,7 +621,10 @@ fn write_float(out: &mut String, x: f64) {
             out.push_str(frac);
         } else {
             out.push_str(&digits);
-            out.extend(core::iter::repeat_n('0', (point - n).unsigned_abs() as usize));
+            out.extend(core::iter::repeat_n(
+                '0',
+                (point - n).unsigned_abs() as usize,
+            ));
             out.push_str(".0");
         }
     } else {
@@ -626,7 +635,11 @@ fn write_float(out: &mut String, x: f64) {
             out.push_str(rest);
         }
         let e = point - 1;
-        out.push_str(&format!("e{}{:02}", if e < 0 { '-' } else { '+' }, e.unsigned_abs()));
+        out.push_str(&format!(
+            "e{}{:02}",
+            if e < 0 { '-' } else { '+' },
+            e.unsigned_abs()
+        ));
     }
 }
 

@@ -33,7 +33,8 @@ def banner_lines(spec: Spec) -> list[str]:
     """The first lines of every generated file. No spec-wide value (the MD5, the
     version) is in them: a spec edit then rewrites, and a build recompiles, only the
     files whose own content changed. The few files that carry the MD5 say so
-    themselves (C++ imc/spec.hpp, Rust lib.rs, Python _spec.py, the docs' index)."""
+    themselves (C++ imc/spec.hpp, Rust lib.rs, Python's messages module, the docs'
+    index, the package versions)."""
     return [
         f"{GENERATED_MARK} {__version__} from the {spec.name} spec.",
         "Do not edit: change the spec or the templates and regenerate.",
