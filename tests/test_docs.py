@@ -531,7 +531,10 @@ def test_every_file_starts_with_the_banner(
     for rel, text in {**lsts_md, **lsts_html}.items():
         assert text.startswith(BANNER_START), rel
         head = text.split("-->", 1)[0]
-        assert lsts.version in head and lsts.md5 in head and "Do not edit" in head, rel
+        # the spec by name; its version and MD5 on the index alone, so that an edit
+        # of the spec rewrites only the pages it changed
+        assert f"the {lsts.name} spec" in head and "Do not edit" in head, rel
+        assert lsts.md5 not in head, rel
 
 
 def test_rendering_is_deterministic(

@@ -5,19 +5,22 @@ The model says what the spec holds; the layout says how a codec lays it out: eac
 field's shape (scalar, enumeration, bitfield, text, bytes, an inline message of one
 type, of a set or of any type, a list of each), the ids an inline field may hold, the
 fixed, minimum and base sizes of each message, the runs of fixed-size fields a decoder
-bounds-checks together, the wire width of each global enumeration, and the one policy
-by which a name that collides with a language's reserved words, or with another name,
-is resolved. Backends read it and only spell: identifiers, type names, literals.
-(prost-build's ``Context`` plays this part there.)
+bounds-checks together, the wire width of each global enumeration. Backends read it
+and only spell: identifiers (all of them from ``imcgen.codegen.naming``, which holds
+the one policy by which a name that collides with a language's reserved words, or
+with another name, is resolved), type names, literals. (prost-build's ``Context``
+plays this part there.)
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Literal, TypeVar, cast
 
+# the one policy for names, which naming holds (kept here for the names' old callers)
+from imcgen.codegen.naming import free_name, unique_names
 from imcgen.spec import fingerprint
 from imcgen.spec.model import (
     VARIABLE_PREFIX_SIZE,
@@ -29,6 +32,8 @@ from imcgen.spec.model import (
     Spec,
     WireType,
 )
+
+T = TypeVar("T")
 
 #: What a field is, for every language.
 Shape = Literal[
@@ -165,10 +170,12 @@ class GroupLayout:
 
 
 class Layout:
-    """The layout of one spec. Build it with `layout(spec)`."""
+    """The layout of one spec: `Layout(spec)`, built once per run and passed to each
+    backend (nothing keeps it but who holds it)."""
 
     def __init__(self, spec: Spec) -> None:
         self.spec = spec
+        self._derived: dict[str, object] = {}
         self.enum_wire = _global_widths(spec)
         self.messages: tuple[MessageLayout, ...] = tuple(self._message(m) for m in spec.messages)
         self.groups: tuple[GroupLayout, ...] = tuple(
@@ -210,6 +217,21 @@ class Layout:
         return any(
             f.allowed_ids is None for m in self.messages for f in m.fields if f.holds_messages
         )
+
+    @cached_property
+    def uses_set_or_any(self) -> bool:
+        """Whether a field may hold messages of more than one type (of a set, or of
+        any type: see uses_any)."""
+        return any(f.holds_messages and not f.one_type for m in self.messages for f in m.fields)
+
+    def derived(self, key: str, build: Callable[[Layout], T]) -> T:
+        """What a backend builds from this layout once, for itself and another backend
+        of the same run (the Rust crate's context, which the PyO3 crate reads too):
+        `build(self)` the first time `key` is asked for, the same object after. It is
+        shared, so a reader must not change it."""
+        if key not in self._derived:
+            self._derived[key] = build(self)
+        return cast(T, self._derived[key])
 
     def enum_width(self, e: Enumeration) -> WireType:
         """The integer type of a global enumeration or bitfield: the widest of the
@@ -313,58 +335,10 @@ def _global_widths(spec: Spec) -> dict[tuple[str, str], WireType]:
     return width
 
 
-_CACHE: dict[int, tuple[Spec, Layout]] = {}
-
-
 def layout(spec: Spec) -> Layout:
-    """The layout of a spec, built once per spec object."""
-    hit = _CACHE.get(id(spec))
-    if hit is not None and hit[0] is spec:
-        return hit[1]
-    made = Layout(spec)
-    _CACHE[id(spec)] = (spec, made)
-    return made
-
-
-# --- names ---------------------------------------------------------------------------
-
-
-def unique_names(
-    names: Iterable[str],
-    spell: Callable[[str], str],
-    reserved: Iterable[str] = (),
-    mark: str = "_",
-) -> list[str]:
-    """The one policy for names, in every language: each name spelled by the
-    language's rule; a spelling that is reserved (a keyword, a name the language or the
-    runtime already uses) or that an earlier name of the same scope took gets `mark`
-    appended until it is free. Names are taken in spec order, so the first keeps its
-    spelling."""
-    taken = set(reserved)
-    out: list[str] = []
-    for name in names:
-        ident = spell(name)
-        while ident in taken:
-            ident += mark
-        taken.add(ident)
-        out.append(ident)
-    return out
-
-
-def free_name(
-    ident: str,
-    taken: Iterable[str] | set[str] | frozenset[str],
-    mark: str = "_",
-    also: Iterable[set[str] | frozenset[str]] = (),
-) -> str:
-    """`ident`, with `mark` appended until it is not in `taken` (the same policy as
-    unique_names, for one name) nor in any set of `also` (names reserved besides, so
-    that a caller need not make the union of a growing `taken` and them each time)."""
-    pool = taken if isinstance(taken, set | frozenset) else set(taken)
-    others = tuple(also)
-    while ident in pool or any(ident in p for p in others):
-        ident += mark
-    return ident
+    """The layout of a spec, built now (``Layout(spec)``): a caller that needs it more
+    than once keeps it."""
+    return Layout(spec)
 
 
 __all__ = [
