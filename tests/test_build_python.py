@@ -89,7 +89,9 @@ def tree_differences(a: Path, b: Path) -> list[str]:
         for name, sub in cmp.subdirs.items():
             walk(sub, f"{rel}{name}/")
 
-    walk(filecmp.dircmp(a, b, ignore=[]), "")
+    # as the project's freshness checks see trees: __pycache__ (the build backend's
+    # bytecode, which git ignores too) aside; cargo's target/ would count
+    walk(filecmp.dircmp(a, b), "")
     return found
 
 
@@ -99,11 +101,12 @@ def test_native_build_in_place_leaves_the_tree_as_it_was(venv: Path, tmp_path: P
     gen, fresh = tmp_path / "generated", tmp_path / "fresh"
     generate(PROJECT_SPEC, gen, ["python", "pyo3", "rust"])
     generate(PROJECT_SPEC, fresh, ["python", "pyo3", "rust"])
-    cargo = shutil.which("cargo")
-    assert cargo is not None
-    # maturin from this environment (the build's one requirement), cargo from PATH
+    cargo, maturin = shutil.which("cargo"), shutil.which("maturin")
+    assert cargo is not None and maturin is not None
+    # maturin from this environment (the build's one requirement: its module and its
+    # program), cargo from PATH
     env = {
-        "PATH": f"{venv / 'bin'}:{Path(cargo).parent}:/usr/bin:/bin",
+        "PATH": f"{venv / 'bin'}:{Path(maturin).parent}:{Path(cargo).parent}:/usr/bin:/bin",
         "HOME": str(Path.home()),
         "PYTHONPATH": str(Path(__import__("maturin").__file__).parents[1]),
     }
