@@ -22,6 +22,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
+from imcgen import report
 from imcgen.codegen.docs import render_compare, render_docs
 from imcgen.spec.diagnostics import Diagnostic, SpecError
 from imcgen.spec.loader import load
@@ -148,7 +149,7 @@ class Builder:
                         if self.errors
                         else f"{len(self.pages)} page(s)"
                     )
-                    print(f"imcgen preview: rebuilt ({state})", file=sys.stderr, flush=True)
+                    report.note(f"rebuilt ({state})")
             except Exception as e:  # noqa: BLE001 - whatever fails, keep serving the last build
                 print(f"imcgen preview: rebuild failed: {e}", file=sys.stderr, flush=True)
 
@@ -226,7 +227,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--spec", required=True, type=Path, metavar="FILE", help="the IMC.xml to preview and watch"
     )
     p.add_argument(
-        "--compare", type=Path, metavar="OLD", help="mark the changes against this older IMC.xml"
+        "--compare",
+        type=Path,
+        metavar="OLD",
+        help="mark the changes against this older IMC.xml (default: none)",
     )
     p.add_argument(
         "--port",
