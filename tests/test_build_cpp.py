@@ -111,7 +111,8 @@ def test_only_the_spec_files_carry_its_md5_and_version(tmp_path: Path) -> None:
     """Every backend: the spec's MD5 in only the files that must say it."""
     import hashlib
 
-    generate(PROJECT_SPEC, tmp_path)
+    # the codecs and the docs (jsonschema, ros2 and wireshark have owners of their own)
+    generate(PROJECT_SPEC, tmp_path, ["cpp", "docs", "pyo3", "python", "rust"])
     md5 = hashlib.md5(PROJECT_SPEC.read_bytes()).hexdigest()
     carriers = sorted(
         str(p.relative_to(tmp_path))
