@@ -531,7 +531,10 @@ def test_every_file_starts_with_the_banner(
     for rel, text in {**lsts_md, **lsts_html}.items():
         assert text.startswith(BANNER_START), rel
         head = text.split("-->", 1)[0]
-        assert lsts.version in head and lsts.md5 in head and "Do not edit" in head, rel
+        # the spec by name; its version and MD5 on the index alone, so that an edit
+        # of the spec rewrites only the pages it changed
+        assert f"the {lsts.name} spec" in head and "Do not edit" in head, rel
+        assert lsts.md5 not in head, rel
 
 
 def test_rendering_is_deterministic(
@@ -586,10 +589,13 @@ def test_docs_backend_writes_markdown_and_html(tmp_path: Path) -> None:
         "docs/html/autonomy.html",
         "docs/html/enumerations.html",
         "docs/html/index.html",
+        "docs/markdown/README.md",
         "docs/markdown/autonomy.md",
         "docs/markdown/enumerations.md",
         "docs/markdown/index.md",
     ]
+    readme = t1["docs/markdown/README.md"]
+    assert b"[index.md](index.md)" in readme and load(PROJECT_SPEC).md5.encode() not in readme
     assert generate(PROJECT_SPEC, tmp_path / "g1", ["docs"]) == []
 
 

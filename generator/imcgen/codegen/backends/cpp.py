@@ -411,10 +411,12 @@ def render(lay: Layout) -> dict[str, str | bytes]:
     env.filters.update(linebreak.FILTERS)
     jobs: dict[str, tuple[str, dict[str, object]]] = {
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
+        "README.md": ("README.md.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),
         "cmake/ImcGenerate.cmake": ("ImcGenerate.cmake.j2", ctx),
         "include/imc/imc.hpp": ("imc.hpp.j2", ctx),
         "include/imc/spec.hpp": ("spec.hpp.j2", ctx),
+        "include/imc/sync.hpp": ("sync.hpp.j2", ctx),
         "include/imc/enums.hpp": ("enums.hpp.j2", ctx),
         "include/imc/messages.hpp": ("messages.hpp.j2", ctx),
         "include/imc/groups.hpp": ("groups.hpp.j2", ctx),

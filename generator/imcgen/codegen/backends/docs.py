@@ -4,7 +4,7 @@
 
 from __future__ import annotations
 
-from imcgen.codegen.docs import render_docs
+from imcgen.codegen.docs import environment, render_docs
 from imcgen.codegen.layout import Layout
 
 NAME = "docs"
@@ -26,7 +26,16 @@ def render_part(lay: Layout, part: str) -> dict[str, str | bytes]:
     """The files of one folder of PARTS (their paths start with it). The docs read
     the model (`lay.spec`), not the layout."""
     fmt = next(f for f, folder in FOLDERS.items() if folder == part)
-    return {f"{part}/{rel}": text for rel, text in render_docs(lay.spec, fmt).items()}
+    files: dict[str, str | bytes] = {
+        f"{part}/{rel}": text for rel, text in render_docs(lay.spec, fmt).items()
+    }
+    if fmt == "md":
+        # what the tree is and how it was made (beside the pages: the docs' parts are
+        # written folder by folder, and nothing is kept beside them)
+        files[f"{part}/README.md"] = (
+            environment(lay.spec, fmt).get_template("README.md.j2").render()
+        )
+    return files
 
 
 def render(lay: Layout) -> dict[str, str | bytes]:

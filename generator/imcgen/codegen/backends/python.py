@@ -530,6 +530,7 @@ TEMPLATES = {
     "imc/_pure/_spec.py": "_spec.py.j2",
     "imc/_native.pyi": "_native.pyi.j2",
     "pyproject.toml": "pyproject.toml.j2",
+    "README.md": "README.md.j2",
 }
 
 
@@ -550,6 +551,7 @@ _NOTE = "Copied from {path} by imcgen: do not edit here, edit that file."
 RUNTIME = (
     RuntimeCopy("python", RUNTIME_FILES, note=_NOTE, dest="imc/_pure/", comment="#"),
     RuntimeCopy("python", PACKAGE_MODULES, note=_NOTE, dest="imc/", comment="#"),
+    RuntimeCopy("python", ("build_backend.py",), note=_NOTE, dest="_build/", comment="#"),
 )
 
 
