@@ -5,6 +5,6 @@
 //! its documentation is that crate's.
 
 #![no_std]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 include!(concat!(env!("OUT_DIR"), "/imcgen/rust/src/crate_items.rs"));
