@@ -670,7 +670,7 @@ def test_gzipped_specs_are_read_by_every_command(world: dict[str, Any], tmp_path
     assert r.returncode == 0, r.stderr
     assert (
         "22407368013bd2a0edb929a3c736d20d"
-        in (out / "python" / "imc" / "_pure" / "_spec.py").read_text()
+        in (out / "python" / "imc" / "_pure" / "messages.py").read_text()
     )
     # a gzip cut short is one diagnostic naming the file
     cut = tmp_path / "cut.xml.gz"
