@@ -569,7 +569,8 @@ def test_help_tells_the_whole_truth() -> None:
     epilogs = set()
     for name, p, a in _actions(parser, "imcgen"):
         text = a.help or ""
-        if a.option_strings and not a.required and "default" not in text:
+        prints_and_exits = text.endswith(" and exit")  # as --help and --version: no default
+        if a.option_strings and not a.required and "default" not in text and not prints_and_exits:
             bad.append(f"{name} {a.option_strings[0]}: no default in {text!r}")
         if not text:
             bad.append(f"{name} {a.dest}: no help")
