@@ -395,12 +395,13 @@ void report_crc(double seconds) {
   for (std::size_t i = 0; i < block.size(); ++i)
     block[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 13);
   const char check[] = "123456789";
-  std::printf("CRC-16/ARC (check value 0x%04X; crc16 folds with method %d: 0 table, 1 PCLMULQDQ, "
-              "2 VPCLMULQDQ)\n",
-              imc::crc16(reinterpret_cast<const std::uint8_t*>(check), 9),
-              static_cast<int>(imc::detail::crc16_method()));
-  for (const std::size_t n : {std::size_t{128}, std::size_t{1024}, std::size_t{64 * 1024},
-                              block.size()}) {
+  std::printf(
+      "CRC-16/ARC (check value 0x%04X; crc16 folds with method %d: 0 table, 1 PCLMULQDQ, "
+      "2 VPCLMULQDQ)\n",
+      imc::crc16(reinterpret_cast<const std::uint8_t*>(check), 9),
+      static_cast<int>(imc::detail::crc16_method()));
+  for (const std::size_t n :
+       {std::size_t{128}, std::size_t{1024}, std::size_t{64 * 1024}, block.size()}) {
     auto crc = [&] { sink = imc::crc16(block.data(), n); };
     auto table = [&] {
       sink = imc::detail::crc16_by(imc::detail::Crc16Method::table, block.data(), n);
@@ -409,9 +410,10 @@ void report_crc(double seconds) {
     const double fast = static_cast<double>(n) / quantile(series[0].ns, 0.5);
     const double slow = static_cast<double>(n) / quantile(series[1].ns, 0.5);
     const Ratio r = ratio_of(series, 0, 1);
-    std::printf("  %8zu B: %6.2f GB/s (table method %5.2f GB/s; %.2fx its time, middle half "
-                "%.2f-%.2f)",
-                n, fast, slow, r.median, r.low, r.high);
+    std::printf(
+        "  %8zu B: %6.2f GB/s (table method %5.2f GB/s; %.2fx its time, middle half "
+        "%.2f-%.2f)",
+        n, fast, slow, r.median, r.low, r.high);
     if (n >= 1024)
       std::printf("  goal 15 GB/s: %s\n", fast >= 15 ? "met" : "MISSED");
     else

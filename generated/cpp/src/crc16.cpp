@@ -138,9 +138,8 @@ IMC_CRC16_PCLMUL inline __m128i load128(const std::uint8_t* p) noexcept {
 
 /// x folded by the distance of k (pair(k_low, k_high)), xored with `next`.
 IMC_CRC16_PCLMUL inline __m128i fold128(__m128i x, __m128i k, __m128i next) noexcept {
-  return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x00),
-                                     _mm_clmulepi64_si128(x, k, 0x11)),
-                       next);
+  return _mm_xor_si128(
+      _mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x00), _mm_clmulepi64_si128(x, k, 0x11)), next);
 }
 
 /// Byte masks for _mm_shuffle_epi8: 16 bytes from offset n move a register's
@@ -206,10 +205,9 @@ IMC_CRC16_PCLMUL std::uint16_t crc16_pclmul(const std::uint8_t* p, std::size_t s
     }
     // x0 is 48 bytes ahead of x3, x1 32, x2 16.
     const __m128i zero = _mm_setzero_si128();
-    x0 = _mm_xor_si128(
-        _mm_xor_si128(fold128(x0, pair(k384_low, k384_high), zero),
-                      fold128(x1, pair(k256_low, k256_high), zero)),
-        fold128(x2, pair(k128_low, k128_high), x3));
+    x0 = _mm_xor_si128(_mm_xor_si128(fold128(x0, pair(k384_low, k384_high), zero),
+                                     fold128(x1, pair(k256_low, k256_high), zero)),
+                       fold128(x2, pair(k128_low, k128_high), x3));
   } else {
     p += 16;
     size -= 16;
@@ -273,15 +271,13 @@ IMC_CRC16_VPCLMUL std::uint16_t crc16_vpclmul(const std::uint8_t* p, std::size_t
     size -= 64;
   }
   // ... then its four lanes into one (lane 0 is 48 bytes ahead of lane 3).
-  const __m512i lanes = _mm512_set_epi64(0, 0, static_cast<long long>(k128_high),
-                                         static_cast<long long>(k128_low),
-                                         static_cast<long long>(k256_high),
-                                         static_cast<long long>(k256_low),
-                                         static_cast<long long>(k384_high),
-                                         static_cast<long long>(k384_low));
+  const __m512i lanes =
+      _mm512_set_epi64(0, 0, static_cast<long long>(k128_high), static_cast<long long>(k128_low),
+                       static_cast<long long>(k256_high), static_cast<long long>(k256_low),
+                       static_cast<long long>(k384_high), static_cast<long long>(k384_low));
   const __m512i t = fold512(z, lanes, zero);  // lane 3: multiplied by 0
-  const __m128i x = _mm_xor_si128(_mm_xor_si128(lane<0>(t), lane<1>(t)),
-                                  _mm_xor_si128(lane<2>(t), lane<3>(z)));
+  const __m128i x =
+      _mm_xor_si128(_mm_xor_si128(lane<0>(t), lane<1>(t)), _mm_xor_si128(lane<2>(t), lane<3>(z)));
   return blocks128(x, p, size);
 }
 
