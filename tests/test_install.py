@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 from conftest import IMC_5_4_31, PROJECT_SPEC, ROOT
+from imcgen.codegen import backends
 
 
 def run(*args: str | Path, cwd: Path, env: dict[str, str] | None = None) -> str:
@@ -90,7 +91,7 @@ def test_installed_imcgen_generates_every_backend(
     work.mkdir()
     out = work / "out"
     run(venv / "bin" / "imcgen", "generate", "--spec", IMC_5_4_31, "--out", out, cwd=work, env=env)
-    assert {p.name for p in out.iterdir()} == {"cpp", "docs", "pyo3", "python", "rust"}
+    assert {p.name for p in out.iterdir()} == set(backends.names())
     assert (out / "cpp" / "include" / "imc" / "messages" / "EstimatedState.hpp").is_file()
     assert (out / "rust" / "src" / "lib.rs").is_file()
     assert (out / "python" / "imc" / "_pure" / "messages.py").is_file()
