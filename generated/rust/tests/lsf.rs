@@ -68,12 +68,12 @@ fn mixed_log() -> (Vec<u8>, Vec<u64>) {
         state ^= state << 13;
         state ^= state >> 17;
         state ^= state << 5;
-        if state % 7 == 0 {
+        if state.is_multiple_of(7) {
             // garbage, sometimes with a sync in it
             log.extend_from_slice(&[0x54, 0xFE, 0x11][..(state as usize % 3) + 1]);
         }
         offs.push(log.len() as u64);
-        let order = if i % 3 == 0 {
+        let order = if i.is_multiple_of(3) {
             ByteOrder::Big
         } else {
             ByteOrder::Little
@@ -84,10 +84,11 @@ fn mixed_log() -> (Vec<u8>, Vec<u64>) {
                 b"xyz",
                 0x1E,
                 1000.0 + f64::from(i),
-                i % 2 == 0,
+                i.is_multiple_of(2),
             ));
         } else {
-            log.extend(encode(&packet(i, if i % 2 == 0 { 0x1E } else { 0x2F }), order).unwrap());
+            let src = if i.is_multiple_of(2) { 0x1E } else { 0x2F };
+            log.extend(encode(&packet(i, src), order).unwrap());
         }
     }
     (log, offs)
@@ -466,8 +467,8 @@ fn writer_files_plain_and_gzipped() {
     for name in ["Data.lsf", "Data.lsf.gz"] {
         let path = dir.join(name);
         let mut w = LogWriter::create(&path).unwrap().member_size(1000);
-        for i in 0..200 {
-            let order = if i % 2 == 0 {
+        for i in 0..200u32 {
+            let order = if i.is_multiple_of(2) {
                 ByteOrder::Little
             } else {
                 ByteOrder::Big
