@@ -37,6 +37,11 @@ RUNS = {
         [sys.executable, str(BENCHES / "python" / "bench.py"), "--time", "0.05"],
         ["python-native", "python-pure", "imcpy"],
     ),
+    # the pure package only: the native one's cold build is minutes (the bench's point)
+    "python build": (
+        [str(BENCHES / "python" / "build"), "--spec", str(ROOT / "spec" / "IMC.xml"), "--pure"],
+        ["IMC.xml, pure: cold build", "s wall", "reference work"],
+    ),
     "rust": (
         [str(BENCHES / "rust" / "run"), "--seconds", "0.05", "--no-build-time"],
         # every row of issue 32 beside its goal, the CRC at four sizes, the machine
