@@ -44,8 +44,29 @@ SLOW_MODULES = frozenset(
 )
 
 
+#: single tests of the other modules that build a compiled testee or native module
+#: from a cold cache, or wait on processes and signals for seconds
+SLOW_TESTS = frozenset(
+    {
+        "test_describe::test_describe_matches_the_model",
+        "test_net::test_exchange_between_implementations",
+        "test_net::test_discover_and_exchange_10000_both_ways",
+        "test_net::test_cli_listen_record_peers_send",
+        "test_net::test_survives_a_flood_of_garbage",
+        "test_net::test_node_in_process",
+        "test_log_usd::test_usdz_ctrl_c",
+        "test_log_usd::test_usdz_worker_fails",
+        "test_log_usd::test_usdz_equals_usdc",
+        "test_conformance_cmd::test_imcgen_conformance_installed_outside_the_repo",
+    }
+)
+
+
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     for item in items:
         module = getattr(item, "module", None)
-        if module is not None and module.__name__ in SLOW_MODULES:
+        name = getattr(item, "originalname", item.name)
+        if module is not None and (
+            module.__name__ in SLOW_MODULES or f"{module.__name__}::{name}" in SLOW_TESTS
+        ):
             item.add_marker(pytest.mark.slow)

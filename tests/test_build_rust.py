@@ -64,7 +64,7 @@ def test_the_crate_has_the_generated_crates_features_and_dependencies(tmp_path: 
     assert shipped["package"]["rust-version"] == generated["package"]["rust-version"]
     # the crate-level lint attributes too (the generated lib.rs's, e.g. deny(unsafe_code))
     attrs = re.findall(
-        r"^#!\[[a-z]+\([a-z_]+\)\]$", (tmp_path / "rust/src/lib.rs").read_text(), re.M
+        r"^#!\[[a-z]+\([a-z_]+\)\]$", (tmp_path / "rust/src/lib.rs").read_text(), re.MULTILINE
     )
     assert attrs and set(attrs) <= set((cargo_dir() / "src/lib.rs").read_text().splitlines()), attrs
 

@@ -698,8 +698,10 @@ def test_usdz_ctrl_c(tmp_path: Path, how: str) -> None:
     marks = tmp_path / "marks"
     marks.mkdir()
     code = f"""
-import sys, time
+import signal, sys, time
 from pathlib import Path
+# Ctrl-C as at a terminal, even when this test runs where SIGINT is ignored (a background job)
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sys.path.insert(0, {str(ROOT / "generator")!r})
 sys.path.insert(0, {str(ROOT / "tests")!r})
 from imcgen.tools.log import stage, usd as logusd
