@@ -41,8 +41,9 @@ from imcgen.diff.engine import diff_specs
 from imcgen.diff.format import FORMATS, format_kinds
 from imcgen.spec.check import check_spec
 from imcgen.spec.diagnostics import Diagnostic
-from imcgen.spec.loader import MAX_SPEC_BYTES, parse, parse_bytes
+from imcgen.spec.loader import parse, parse_bytes
 from imcgen.spec.model import Spec
+from imcgen.spec.source import MAX_SPEC_BYTES
 
 CheckMode = Literal["strict", "shared", "off"]
 #: How long one git command may take.

@@ -6,6 +6,7 @@
 - ``fingerprint``: wire fingerprints; ``cache``: loaded and checked specs on disk.
 """
 
-from imcgen.spec.loader import MAX_SPEC_BYTES, load, parse, parse_bytes
+from imcgen.spec.loader import load, parse, parse_bytes
+from imcgen.spec.source import MAX_SPEC_BYTES
 
 __all__ = ["MAX_SPEC_BYTES", "load", "parse", "parse_bytes"]

@@ -55,12 +55,10 @@ from imcgen.spec.model import (
     WireType,
     inline_min_sizes,
 )
+from imcgen.spec.source import MAX_SPEC_BYTES, Unreadable, gunzip, read_spec_file
 
 if TYPE_CHECKING:
     from lxml.etree import _Element
-
-#: The largest spec file the loader reads (LSTS's IMC.xml is under 1 MiB).
-MAX_SPEC_BYTES = 64 * 1024 * 1024
 
 #: The attributes IMC.xml gives each element; anything else gets a warning.
 _KNOWN_ATTRIBUTES: dict[str, frozenset[str]] = {
@@ -568,65 +566,15 @@ def _replace(obj: Field, **changes: object) -> Field:
     return replace(obj, **changes)  # type: ignore[arg-type]
 
 
-class _Unreadable(ValueError):
-    pass
-
-
-def _read(path: Path) -> bytes:
-    """The file's bytes; only a regular file of at most MAX_SPEC_BYTES (so neither a
-    FIFO nor /dev/zero can hang the loader or fill memory)."""
-    import stat
-
-    st = path.stat()
-    if stat.S_ISDIR(st.st_mode):
-        raise _Unreadable("is a directory")
-    if not stat.S_ISREG(st.st_mode):
-        raise _Unreadable("not a regular file")
-    with path.open("rb") as f:
-        data = f.read(MAX_SPEC_BYTES + 1)
-    if len(data) > MAX_SPEC_BYTES:
-        raise _Unreadable(f"larger than {MAX_SPEC_BYTES} bytes")
-    return gunzip(data)
-
-
-def gunzip(data: bytes) -> bytes:
-    """The XML of a spec that may be gzipped (``IMC.xml.gz``, as every DUNE log carries
-    it; told by its first bytes, not its name): every member, at most MAX_SPEC_BYTES
-    of XML, so a small file cannot fill memory."""
-    import zlib
-
-    if data[:2] != b"\x1f\x8b":
-        return data
-    out: list[bytes] = []
-    size = 0
-    rest = data
-    while rest:
-        d = zlib.decompressobj(31)
-        try:
-            piece = d.decompress(rest, MAX_SPEC_BYTES + 1 - size)
-        except zlib.error as e:
-            raise _Unreadable(f"corrupt gzip ({e})") from None
-        size += len(piece)
-        out.append(piece)
-        if size > MAX_SPEC_BYTES or d.unconsumed_tail:
-            raise _Unreadable(f"larger than {MAX_SPEC_BYTES} bytes of XML")
-        if not d.eof:
-            raise _Unreadable("the gzip stream is cut short")
-        rest = d.unused_data
-        if rest and rest[:2] != b"\x1f\x8b":
-            break  # bytes after the last member: ignored, as gzip(1) does
-    return b"".join(out)
-
-
 def parse(path: str | Path) -> tuple[Spec | None, list[Diagnostic]]:
     """Load a spec, returning the model (None if it could not be built) and the
     loader's diagnostics. The checker's rules are not run here."""
     p = str(path)
     try:
-        data = _read(Path(p))
+        data = read_spec_file(Path(p))
     except OSError as e:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e.strerror or e}")]
-    except _Unreadable as e:
+    except Unreadable as e:
         return None, [Diagnostic(p, 0, f"cannot read spec: {e}")]
     return parse_bytes(data, p)
 
@@ -638,7 +586,7 @@ def parse_bytes(data: bytes, path: str) -> tuple[Spec | None, list[Diagnostic]]:
         return None, [Diagnostic(path, 0, f"cannot read spec: larger than {MAX_SPEC_BYTES} bytes")]
     try:
         data = gunzip(data)
-    except _Unreadable as e:
+    except Unreadable as e:
         return None, [Diagnostic(path, 0, f"cannot read spec: {e}")]
     loader = _Loader(path)
     spec = loader.load(data)
@@ -666,8 +614,8 @@ def load_checked(
 
     p = str(path)
     try:
-        data = _read(Path(p))
-    except (OSError, _Unreadable):
+        data = read_spec_file(Path(p))
+    except (OSError, Unreadable):
         spec, diags = parse(p)  # says why it cannot be read
         entry = None
     else:

@@ -167,7 +167,7 @@ class Package:
 
 def read_spec(path: Path) -> bytes:
     """A spec file's XML (gzipped or not), or a PackageError naming the file."""
-    from imcgen.spec.loader import MAX_SPEC_BYTES, gunzip
+    from imcgen.spec.source import MAX_SPEC_BYTES, gunzip
 
     try:
         if not path.is_file():
