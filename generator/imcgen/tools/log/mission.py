@@ -98,6 +98,21 @@ def prim_name(text: str) -> str:
     return name
 
 
+def time_ordered(cols: dict[str, Any]) -> tuple[dict[str, Any], int]:
+    """One vehicle's columns in time order (stable), a sample stamped like the one before
+    it dropped (a stage, a track and a trajectory have one sample a time); and how many
+    were dropped."""
+    np = need_numpy()
+    order = np.argsort(cols["timestamp"], kind="stable")
+    cols = {k: v[order] for k, v in cols.items()}
+    t = cols["timestamp"]
+    dup = np.zeros(len(t), dtype=bool)
+    dup[1:] = t[1:] == t[:-1]
+    if not dup.any():
+        return cols, 0
+    return {k: v[~dup] for k, v in cols.items()}, int(dup.sum())
+
+
 def read_mission(paths: Sequence[Path], spec: Path | None = None, command: str = "usd") -> Mission:
     """The EstimatedState of every vehicle in the logs (folders, data files or trees of
     log folders), merged in time order; their Announce names; the executed plans.
@@ -133,18 +148,12 @@ def read_mission(paths: Sequence[Path], spec: Path | None = None, command: str =
                 {k: np.asarray(table[k][keep], dtype=np.float64) for k in ("timestamp", *FIELDS)}
             )
     for s, parts in sorted(pieces.items()):
-        cols = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-        order = np.argsort(cols["timestamp"], kind="stable")
-        cols = {k: v[order] for k, v in cols.items()}
-        t = cols["timestamp"]
-        dup = np.zeros(len(t), dtype=bool)
-        dup[1:] = t[1:] == t[:-1]
-        if dup.any():
+        cols, dropped = time_ordered({k: np.concatenate([p[k] for p in parts]) for k in parts[0]})
+        if dropped:
             mission.warnings.append(
-                f"0x{s:04X}: {int(dup.sum())} EstimatedState stamped like the one before "
+                f"0x{s:04X}: {dropped} EstimatedState stamped like the one before "
                 "dropped (one time sample per time)"
             )
-            cols = {k: v[~dup] for k, v in cols.items()}
         label = names.get(s, f"0x{s:04X}")
         mission.vehicles.append(Vehicle(s, names.get(s, f"system_0x{s:04X}"), cols, label))
     _unique_names(mission.vehicles)

@@ -127,18 +127,14 @@ def read_tracks(
     src = np.asarray(table["src"])
     for s in sorted(set(src.tolist())):
         keep = src == s
-        cols = {k: np.asarray(table[k][keep], dtype=np.float64) for k in ("timestamp", *FIELDS)}
-        order = np.argsort(cols["timestamp"], kind="stable")
-        cols = {k: v[order] for k, v in cols.items()}
-        t = cols["timestamp"]
-        dup = np.zeros(len(t), dtype=bool)
-        dup[1:] = t[1:] == t[:-1]
-        if dup.any():
+        cols, dropped = mission.time_ordered(
+            {k: np.asarray(table[k][keep], dtype=np.float64) for k in ("timestamp", *FIELDS)}
+        )
+        if dropped:
             out.warnings.append(
-                f"{path}: 0x{s:04X}: {int(dup.sum())} EstimatedState stamped like the one "
+                f"{path}: 0x{s:04X}: {dropped} EstimatedState stamped like the one "
                 "before dropped (one position a time)"
             )
-            cols = {k: v[~dup] for k, v in cols.items()}
         lat, lon, h = geodesy.positions_deg(cols)
         raw = {k: cols[k] for k in FIELDS}
         out.tracks.append(Track(s, out.system_label(s), cols["timestamp"], lat, lon, h, raw))
