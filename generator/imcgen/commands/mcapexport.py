@@ -14,7 +14,7 @@ before the fault, the problem is one line on stderr and the exit status that of
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -58,17 +58,7 @@ def run(args: argparse.Namespace, log: lib.OpenLog, filters: dict[str, Any]) -> 
     except log.lsf.LogError:
         systems = {}  # the export below meets the fault and says so
     progress = lib.Progress("mcap")
-    skipped = 0
-
-    def messages() -> Iterator[Any]:
-        nonlocal skipped
-        for n, m in enumerate(log.reader.messages(message=args.message, **filters), 1):
-            if isinstance(m, log.lsf.Packet):
-                skipped += 1  # a packet its spec cannot decode
-                continue
-            yield m
-            if n % 1000 == 0:
-                progress.update(n)
+    messages = lib.Decoded(log, args.message, filters, progress)
 
     result = lib_mcap.Result()
     faults: list[str] = []
@@ -78,7 +68,7 @@ def run(args: argparse.Namespace, log: lib.OpenLog, filters: dict[str, Any]) -> 
             args.out,
             lay,
             pkg.xml,
-            messages(),
+            iter(messages),
             systems=systems,
             compression=args.compression,
             result=result,
@@ -87,8 +77,8 @@ def run(args: argparse.Namespace, log: lib.OpenLog, filters: dict[str, Any]) -> 
         faults.append(str(e))
     finally:
         progress.done()
-    if skipped:
-        report.warn(f"{skipped} packet(s) the spec cannot decode left out")
+    if messages.skipped:
+        report.warn(f"{messages.skipped} packet(s) the spec cannot decode left out")
     faults = log.faults() + faults
     if not faults:
         report.note(

@@ -13,7 +13,7 @@ part).
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -56,31 +56,21 @@ def run(args: argparse.Namespace, log: lib.OpenLog, filters: dict[str, Any]) -> 
     except librs.RosError as e:
         return report.error(str(e))
     progress = lib.Progress("rosbag")
-    skipped = 0
-
-    def messages() -> Iterator[Any]:
-        nonlocal skipped
-        for n, m in enumerate(log.reader.messages(message=args.message, **filters), 1):
-            if isinstance(m, log.lsf.Packet):
-                skipped += 1  # a packet its spec cannot decode
-                continue
-            yield m
-            if n % 1000 == 0:
-                progress.update(n)
+    messages = lib.Decoded(log, args.message, filters, progress)
 
     faults: list[str] = []
     counts: dict[str, int] = {}
     args.out.parent.mkdir(parents=True, exist_ok=True)
     try:
-        counts = librs.write_rosbag(args.out, conv, messages(), storage=args.storage)
+        counts = librs.write_rosbag(args.out, conv, iter(messages), storage=args.storage)
     except log.lsf.LogError as e:
         faults.append(str(e))
     except librs.RosError as e:
         return report.error(str(e))
     finally:
         progress.done()
-    if skipped:
-        report.warn(f"{skipped} packet(s) the spec cannot decode left out")
+    if messages.skipped:
+        report.warn(f"{messages.skipped} packet(s) the spec cannot decode left out")
     faults = log.faults() + faults
     if not faults:
         report.note(f"{sum(counts.values()):,} messages on {len(counts)} topics into {args.out}")

@@ -17,7 +17,7 @@ from types import ModuleType
 from typing import Any, NamedTuple, TextIO
 
 from imcgen.forked import map_forked
-from imcgen.tools.log.opening import HEADER_COLUMNS, LogCommandError, opened_log, read_all
+from imcgen.tools.log.opening import HEADER_COLUMNS, LogCommandError, OpenLog, opened_log, read_all
 from imcgen.tools.log.progress import Progress
 from imcgen.tools.log.times import resolve
 
@@ -358,3 +358,25 @@ class CatResult(NamedTuple):
 def read_stdin_chunks(stream: io.BufferedReader | Any, size: int = 1 << 16) -> Iterator[bytes]:
     while chunk := stream.read(size):
         yield chunk
+
+
+class Decoded:
+    """The messages of an opened log that its spec decodes, in order (the filters as
+    ``reader.messages`` takes them), with a progress report every 1,000 packets; the
+    packets it cannot decode are left out and counted in ``skipped``."""
+
+    def __init__(
+        self, log: OpenLog, message: list[str] | None, filters: dict[str, Any], progress: Progress
+    ) -> None:
+        self.log, self.message, self.filters, self.progress = log, message, filters, progress
+        self.skipped = 0
+
+    def __iter__(self) -> Iterator[Any]:
+        packet = self.log.lsf.Packet
+        for n, m in enumerate(self.log.reader.messages(message=self.message, **self.filters), 1):
+            if isinstance(m, packet):
+                self.skipped += 1
+                continue
+            yield m
+            if n % 1000 == 0:
+                self.progress.update(n)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from imcgen.tools.log.export import (
     CatResult,
+    Decoded,
     _cell,
     _dumps,
     _fields_of,
@@ -86,6 +87,7 @@ __all__ = [
     "PARTIAL",
     "SPEC_NAMES",
     "CatResult",
+    "Decoded",
     "LogCommandError",
     "LogInfo",
     "OpenLog",
