@@ -19,11 +19,12 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from conftest import IMC_5_4_31, PROJECT_SPEC, SHARED
+from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, SHARED
 from imcgen.codegen.backends import cpp
 from imcgen.codegen.layout import Layout
 from imcgen.codegen.naming import cpp_type
 from imcgen.spec import load
+from imcgen.spec.loader import parse_bytes
 from imcgen.spec.model import Spec
 
 VERSIONS = SHARED / "imc" / "versions"
@@ -161,3 +162,31 @@ def test_a_two_level_nesting_across_units_compiles(tmp_path: Path) -> None:
     assert "Reference::create()" not in text or "DesiredSpeed::create()" not in text
     write(files, tmp_path / "cpp")
     syntax_check(tmp_path / "cpp", [unit])
+
+
+@pytest.mark.skipif(shutil.which("g++") is None, reason="g++ is needed")
+def test_an_unused_enumeration_over_255_compiles(tmp_path: Path) -> None:
+    """A global enumeration no field types, with a value over 255 (and one with a
+    negative value): its C++ enum class is wide enough to hold them, so enums.hpp
+    compiles (as a uint8_t enum it was a narrowing error)."""
+    text = EDGE_SPEC.read_text(encoding="utf-8").replace(
+        "</enumerations>",
+        """<def name="Wide Unused" abbrev="WideUnused" prefix="WU">
+      <value id="0" name="Zero" abbrev="ZERO"/>
+      <value id="300" name="Wide" abbrev="WIDE"/>
+    </def>
+    <def name="Signed Unused" abbrev="SignedUnused" prefix="SU">
+      <value id="-1" name="Minus one" abbrev="MINUS_ONE"/>
+    </def>
+  </enumerations>""",
+    )
+    spec, diags = parse_bytes(text.encode(), "edge-unused.xml")
+    assert spec is not None, diags
+    files = cpp.render(Layout(spec))
+    enums = files["include/imc/enums.hpp"]
+    assert isinstance(enums, str)
+    assert "enum class WideUnused : std::uint16_t {" in enums
+    assert "enum class SignedUnused : std::int8_t {" in enums
+    write(files, tmp_path)
+    (tmp_path / "enums.cpp").write_text('#include "imc/enums.hpp"\n', encoding="utf-8")
+    syntax_check(tmp_path, ["enums.cpp"])

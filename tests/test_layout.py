@@ -11,6 +11,7 @@ import pytest
 from conftest import EDGE_SPEC
 from imcgen.codegen.layout import Layout, free_name, layout, unique_names
 from imcgen.spec import load
+from imcgen.spec.check import check_spec
 from imcgen.spec.loader import parse_bytes
 from imcgen.spec.model import Spec
 
@@ -193,6 +194,47 @@ def test_global_width_is_the_widest_and_types_only_its_width() -> None:
     flagged = {f.abbrev: f for f in lay.by_abbrev["Flagged"].fields}
     for abbrev in ("mode", "other_mode"):  # uint8_t fields of a uint16_t enumeration
         assert flagged[abbrev].shape == "int" and flagged[abbrev].values is None
+
+
+@pytest.mark.parametrize(
+    ("kind", "ids", "width"),
+    [
+        ("enum", [0, 255], "uint8_t"),
+        ("enum", [0, 300], "uint16_t"),
+        ("enum", [70000], "uint32_t"),
+        ("enum", [-1, 200], "int16_t"),
+        ("enum", [0x1_0000_0000], "int64_t"),
+        ("bitfield", [0x01, 0x80], "uint32_t"),
+        ("bitfield", [0x1_0000_0000], "int64_t"),
+    ],
+)
+def test_an_unused_global_is_as_wide_as_its_values(kind: str, ids: list[int], width: str) -> None:
+    """A global enumeration or bitfield no field types: the smallest type that holds
+    every value (unsigned from uint8_t, from uint32_t for a bitfield; signed when one
+    is negative); every value is kept."""
+    values = "".join(f'<value id="{i}" name="V{n}" abbrev="V{n}"/>' for n, i in enumerate(ids))
+    d = f'<def name="Unused" abbrev="Unused" prefix="UN">{values}</def>'
+    spec = edge_with(**({"enumerations": d} if kind == "enum" else {"bitfields": d}))
+    (e,) = [e for e in (*spec.enumerations, *spec.bitfields) if e.abbrev == "Unused"]
+    assert Layout(spec).enum_width(e).name == width
+    assert [v.id for v in e.values] == ids and e.unfit == ()
+
+
+def test_an_unused_value_no_integer_holds_is_left_out() -> None:
+    """A value past int64_t in an unused enumeration: no IMC type holds it, so it is
+    left out of the constants (the checker warns) and the rest sizes the type."""
+    spec = edge_with(
+        enumerations="""
+    <def name="Unused" abbrev="Unused" prefix="UN">
+      <value id="1" name="One" abbrev="ONE"/>
+      <value id="0x10000000000000000" name="Huge" abbrev="HUGE"/>
+    </def>"""
+    )
+    (e,) = [e for e in spec.enumerations if e.abbrev == "Unused"]
+    assert [v.abbrev for v in e.values] == ["ONE"] and [v.abbrev for v in e.unfit] == ["HUGE"]
+    assert Layout(spec).enum_width(e).name == "uint8_t"
+    (warning,) = [d for d in check_spec(spec) if d.rule == "value-range"]
+    assert "HUGE (0x10000000000000000) fits no IMC integer type" in warning.message
 
 
 # -- names ------------------------------------------------------------------------------

@@ -269,7 +269,8 @@ class Layout:
 
     def enum_width(self, e: Enumeration) -> WireType:
         """The integer type of a global enumeration or bitfield: the widest of the
-        fields it types (uint8_t for an unused enumeration, uint32_t for a bitfield)."""
+        fields it types; for an unused one, the smallest that holds its values
+        (uint8_t or wider for an enumeration, uint32_t or wider for a bitfield)."""
         return self.enum_wire[(e.kind, e.abbrev)]
 
     def _message(self, m: Message) -> MessageLayout:
@@ -365,8 +366,28 @@ def _global_widths(spec: Spec) -> dict[tuple[str, str], WireType]:
             if prev is None or f.type.bits > prev.bits:
                 width[key] = f.type
     for e in (*spec.enumerations, *spec.bitfields):
-        width.setdefault((e.kind, e.abbrev), WIRE_TYPES["uint32_t" if e.is_bitfield else "uint8_t"])
+        if (e.kind, e.abbrev) not in width:
+            width[(e.kind, e.abbrev)] = _unused_width(e)
     return width
+
+
+def _unused_width(e: Enumeration) -> WireType:
+    """The integer type of a global enumeration or bitfield no field types: the
+    smallest unsigned type that holds every value (from uint8_t; from uint32_t for a
+    bitfield), a signed one when a value is negative, int64_t when no unsigned one
+    holds them (the loader leaves out what int64_t cannot hold)."""
+    ids = [v.id for v in e.values]
+    if any(i < 0 for i in ids):
+        names: tuple[str, ...] = ("int8_t", "int16_t", "int32_t")
+    elif e.is_bitfield:
+        names = ("uint32_t",)
+    else:
+        names = ("uint8_t", "uint16_t", "uint32_t")
+    for name in names:
+        t = WIRE_TYPES[name]
+        if all((t.min_value or 0) <= i <= (t.max_value or 0) for i in ids):
+            return t
+    return WIRE_TYPES["int64_t"]
 
 
 def layout(spec: Spec) -> Layout:

@@ -41,7 +41,10 @@ many of one kind are summarised (imcgen.spec.diagnostics.summarise):
   field's type: left out of the generated constants (the loader keeps it in
   `Enumeration.unfit`). A global definition is checked against every field that
   uses it and reported at that field; a value that fits the widest of them stays,
-  and a narrower field is a plain integer (as the layout makes it anyway).
+  and a narrower field is a plain integer (as the layout makes it anyway). A global
+  definition no field uses is as wide as its values need (the layout's
+  `enum_width`): only a value that no IMC integer type holds is left out, and
+  reported at the value.
 - bitfield-value: bitfield values should each be one of: 0 (no bit set, e.g.
   CLoopsMask NONE); a single bit; the all-ones mask of the field's width (CLoopsMask ALL 0xFFFFFFFF on
   a uint32_t; a global definition may use the all-ones mask of any field that uses
@@ -240,12 +243,29 @@ class _Checker:
                 elif d.abbrev:
                     seen[d.abbrev] = d.line
                 self.values(d, f"{kind} {d.abbrev}")
+                for val in d.unfit if not self.users(d) else ():
+                    self.warning(
+                        val.line,
+                        f"{kind} {d.abbrev}: value {val.abbrev} ({val.id_text}) fits no IMC"
+                        " integer type; left out of the generated constants",
+                        "value-range",
+                    )
         for d in self.spec.bitfields:
             users = [f for m in self.spec.messages for f in m.fields if f.bitfield_def == d.abbrev]
             widths = sorted({f.type.bits for f in users if f.type.is_integer}) or list(
                 _INTEGER_WIDTHS
             )
             self.bits(d, f"bitfield {d.abbrev}", widths)
+
+    def users(self, d: Enumeration) -> list[Field]:
+        """The integer fields a global enumeration or bitfield types."""
+        attr = "bitfield_def" if d.is_bitfield else "enum_def"
+        return [
+            f
+            for m in self.spec.messages
+            for f in m.fields
+            if getattr(f, attr) == d.abbrev and f.type.is_integer
+        ]
 
     def groups(self) -> None:
         seen: dict[str, int] = {}

@@ -274,13 +274,16 @@ class _Loader:
         self, section: _Element | None, kind: ValuesKind, widths: dict[str, WireType]
     ) -> tuple[Enumeration, ...]:
         """The global definitions of a kind; `widths`: the widest integer field that
-        each one types (a value that does not fit it goes to `unfit`)."""
+        each one types (a value that does not fit it goes to `unfit`; for one no field
+        types, a value that no IMC integer type holds, past int64_t)."""
         if section is None:
             return ()
         out = []
         for d in section.findall("def"):
             abbrev = self.req(d, "abbrev", f"{kind} definition")
-            values, unfit = _fit(self.values(d, f"{kind} {abbrev}"), widths.get(abbrev))
+            values, unfit = _fit(
+                self.values(d, f"{kind} {abbrev}"), widths.get(abbrev, WIRE_TYPES["int64_t"])
+            )
             out.append(
                 Enumeration(
                     kind=kind,
