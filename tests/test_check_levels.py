@@ -23,7 +23,7 @@ from imcgen.spec.diagnostics import Diagnostic, summarise
 from imcgen.spec.loader import load_checked
 
 WARNINGS = ROOT / "spec" / "tests" / "warnings.xml"
-OCEANSCAN = ROOT / "spec" / "tests" / "oceanscan" / "imc-5.5.10-excerpt.xml"
+OCEANSCAN = ROOT / "spec" / "tests" / "oceanscan" / "IMC-5.5.10.xml"
 #: the values of warnings.xml that do not fit their field: in no generated file
 UNFIT = ("UNSUPPORTED", "NINTH", "UNKNOWN", "MAYBE")
 UNFIT_NAMES = ("Unsupported", "Ninth bit", "Maybe")
@@ -169,21 +169,25 @@ def test_every_backend_leaves_unfit_values_out(tmp_path: Path) -> None:
 
 
 def test_many_warnings_of_one_rule_are_summarised() -> None:
-    """OceanScan's spec has no <categories>: each of its twelve messages warns."""
+    """OceanScan's 5.5.10 has no <categories>: each of its 388 messages warns; the
+    first three are printed, then one line for the rest. Its one other warning
+    (UamJanusPacket's FORWARD_CAPABILITY 0x16) is printed in full."""
     spec, diags = parse(OCEANSCAN)
     assert spec is not None
     diags = diags + check_spec(spec)
-    assert [d.rule for d in diags] == ["category"] * 12
+    category = [d for d in diags if d.rule == "category"]
+    (bitfield,) = [d for d in diags if d.rule != "category"]
+    assert len(category) == len(spec.messages) == 388 and bitfield.rule == "bitfield-value"
     lines = summarise(diags)
-    assert lines[:3] == [str(d) for d in diags[:3]]
-    assert (
-        lines[3]
-        == f"{OCEANSCAN}: warning: ... and 9 more of this kind (category, like line {diags[0].line})"
-    )
-    assert len(lines) == 4
+    rest = f"{OCEANSCAN}: warning: ... and 385 more of this kind (category, like line"
+    assert lines == [
+        *(str(d) for d in category[:3]),
+        str(bitfield),
+        f"{rest} {category[0].line})",
+    ]
     r = imcgen("check", OCEANSCAN)
     assert r.returncode == 0 and r.stderr.splitlines() == lines
-    assert len(imcgen("check", "--all-warnings", OCEANSCAN).stderr.splitlines()) == 12
+    assert len(imcgen("check", "--all-warnings", OCEANSCAN).stderr.splitlines()) == 389
     # one more than shown is shown, not summarised; errors never are
     four = [Diagnostic("x", i, f"w{i}", "warning", "r") for i in range(4)]
     assert summarise(four) == [str(d) for d in four]

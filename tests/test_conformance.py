@@ -31,8 +31,8 @@ from testee import NoReply, Testee
 BACKENDS = runner.discover_backends()
 #: IMC 5.5's sync number (0xFE55) on a few messages: every backend takes the spec's sync
 IMC_55 = ROOT / "spec" / "tests" / "imc55.xml"
-#: OceanScan's fork (an excerpt of its IMC.xml 5.5.10): 0xFE55, two levels of nesting
-OCEANSCAN_55 = ROOT / "spec" / "tests" / "oceanscan" / "imc-5.5.10-excerpt.xml"
+#: OceanScan's fork (its IMC.xml 5.5.10, 388 messages): 0xFE55, two levels of nesting
+OCEANSCAN_55 = ROOT / "spec" / "tests" / "oceanscan" / "IMC-5.5.10.xml"
 SPECS = [PROJECT_SPEC, EDGE_SPEC, IMC_5_4_30, IMC_5_4_31, IMC_55, OCEANSCAN_55]
 N_RANDOM = 20
 REPLY_TIMEOUT = 10.0

@@ -1,6 +1,7 @@
 """The committed conformance corpus: rebuilding it gives the same bytes, every
 vector agrees with the reference codec, and every positive vector imcpy (DUNE's
-serializer, IMC 5.4.30) can express is serialized by imcpy to the same bytes."""
+serializer, IMC 5.4.30) can express is serialized by imcpy to the same bytes (for an
+IMC 5.5 spec, sync 0xFE55: the same bytes between the sync and the CRC)."""
 
 from __future__ import annotations
 
@@ -100,7 +101,7 @@ def test_imcpy_serializes_every_vector_it_can(capsys: pytest.CaptureFixture[str]
             if "error" in v:
                 continue
             m: dict[str, Any] = dict(v["message"])
-            if not imcpy_adapter.same_layout(spec, imcpy_spec, m):
+            if not imcpy_adapter.same_layout(spec, imcpy_spec, m, any_sync=True):
                 skipped["message not in IMC 5.4.30 with this layout"] += 1
                 continue
             m.pop("extra", None)  # imcpy drops leftover bytes: compare without them
@@ -112,6 +113,11 @@ def test_imcpy_serializes_every_vector_it_can(capsys: pytest.CaptureFixture[str]
             except imcpy_adapter.Unsupported as e:
                 skipped[str(e)] += 1
                 continue
+            if spec.sync != imcpy_spec.sync:
+                # IMC 5.5 (0xFE55): imcpy writes 5.4's sync, and so its CRC: the rest,
+                # header and payload, must be the same bytes
+                assert got[:2] == b"\x54\xfe" and want[:2] == b"\x55\xfe"
+                got, want = got[2:-2], want[2:-2]
             checked[d.name] += 1
             if got != want:
                 at = next(
@@ -125,6 +131,8 @@ def test_imcpy_serializes_every_vector_it_can(capsys: pytest.CaptureFixture[str]
     )
     assert not mismatches, mismatches[:10]
     assert checked["imc"] >= 60 and checked["IMC-5.4.30"] >= 1400 and checked["IMC-5.4.31"] >= 500
+    # OceanScan 5.5.10's LSTS messages, past the sync
+    assert checked["oceanscan-5.5"] >= 1500 and checked["imc55"] >= 30
     # skips are only for what imcpy cannot express or does not know
     assert set(skipped) <= {
         "message not in IMC 5.4.30 with this layout",

@@ -175,9 +175,10 @@ def _int_fields(msg: Message) -> list[Field]:
     return [f for f in msg.fields if f.type.is_integer]
 
 
-def _undefined(f: Field) -> int:
+def _undefined(f: Field) -> int | None:
     """The smallest value of the field's type (from 0 up, then down) that the
-    enumeration does not define; for a bitfield, the lowest bit it does not define."""
+    enumeration does not define; for a bitfield, the lowest bit it does not define;
+    None when it defines them all (OceanScan 5.5.10's uint8_t bitfields of 8 bits)."""
     assert f.values is not None
     t = WIRE_TYPES[f.type_name]
     used = {v.id for v in f.values.values}
@@ -188,12 +189,12 @@ def _undefined(f: Field) -> int:
         for bit in range(t.bits):
             if not mask & (1 << bit):
                 return 1 << bit
-        raise CaseError(f"{f.abbrev}: every bit is defined")
+        return None
     lo, hi = t.min_value or 0, t.max_value or 0
     for v in list(range(hi + 1)) + list(range(-1, lo - 1, -1)):
         if v not in used:
             return v
-    raise CaseError(f"{f.abbrev}: every value is defined")
+    return None
 
 
 def sweep(spec: Spec, kind: str, case: dict[str, Any]) -> Iterator[dict[str, Any]]:
@@ -238,6 +239,8 @@ def sweep(spec: Spec, kind: str, case: dict[str, Any]) -> Iterator[dict[str, Any
                         "message": {"abbrev": m.abbrev, "fields": {f.abbrev: v.id}},
                     }
                 u = _undefined(f)
+                if u is None:
+                    continue
                 yield {
                     "name": f"enum-{m.abbrev}-{f.abbrev}-undefined",
                     "notes": f"{m.abbrev}.{f.abbrev} = {u}, "
@@ -291,10 +294,19 @@ def build_file(case_file: Path) -> dict[str, bytes]:
 
     def expand() -> Iterator[dict[str, Any]]:
         for c in doc["cases"]:
-            if "sweep" in c:
-                yield from sweep(spec, c["sweep"], c)
-            else:
+            if "sweep" not in c:
                 yield c
+            elif c.get("byte_order", "little") == "little":
+                yield from sweep(spec, c["sweep"], c)
+            elif c["byte_order"] == "big" and c["sweep"] != "imcpy-random":
+                # the sweep's messages big-endian, named big-endian-<name>
+                for case in sweep(spec, c["sweep"], c):
+                    yield {**case, "name": f"big-endian-{case['name']}", "byte_order": "big"}
+            else:
+                raise CaseError(
+                    f"{case_file.name}: sweep {c['sweep']}: byte_order {c['byte_order']!r}"
+                    " (a sweep of messages may be big-endian; imcpy writes little-endian)"
+                )
 
     for case in expand():
         name = case["name"]

@@ -94,11 +94,12 @@ def _layout(spec: Spec, abbrev: str) -> tuple[object, ...] | None:
     return (msg.id, tuple((f.abbrev, f.type_name, f.allowed) for f in msg.fields))
 
 
-def same_layout(spec: Spec, imcpy_spec: Spec, m: dict[str, Any]) -> bool:
+def same_layout(spec: Spec, imcpy_spec: Spec, m: dict[str, Any], any_sync: bool = False) -> bool:
     """Whether m, a message of `spec`, means the same bytes in imcpy's spec
-    (IMC 5.4.30): the specs have one sync number, and it and every message inside it
-    have the same id and fields there."""
-    if spec.sync != imcpy_spec.sync:
+    (IMC 5.4.30): the specs have one sync number (any_sync: or not, for a caller that
+    compares the packets past the sync and before the CRC, as for IMC 5.5's 0xFE55),
+    and it and every message inside it have the same id and fields there."""
+    if spec.sync != imcpy_spec.sync and not any_sync:
         return False
     if _layout(spec, m["abbrev"]) != _layout(imcpy_spec, m["abbrev"]):
         return False
@@ -107,6 +108,6 @@ def same_layout(spec: Spec, imcpy_spec: Spec, m: dict[str, Any]) -> bool:
         v = m.get("fields", {}).get(f.abbrev)
         inner = [v] if f.type.kind == "message" else v if f.type.kind == "message-list" else []
         for e in inner or []:
-            if e is not None and not same_layout(spec, imcpy_spec, e):
+            if e is not None and not same_layout(spec, imcpy_spec, e, any_sync):
                 return False
     return True

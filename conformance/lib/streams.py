@@ -46,7 +46,10 @@ def _codec(corpus: str, codecs: dict[str, Codec]) -> Codec:
 
 def _part_bytes(part: dict[str, Any], corpus: str, codecs: dict[str, Codec]) -> bytes:
     if "vector" in part:
-        data = (CORPUS / corpus / f"{part['vector']}.bin").read_bytes()
+        path = CORPUS / corpus / f"{part['vector']}.bin"
+        if not path.is_file():
+            raise CaseError(f"{corpus}: no vector {part['vector']!r} with bytes in the corpus")
+        data = path.read_bytes()
     elif "message" in part:
         codec = _codec(corpus, codecs)
         m = complete(codec.spec, _message(codec.spec, part))
