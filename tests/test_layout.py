@@ -166,8 +166,8 @@ def test_global_widths(edge: Layout) -> None:
 
 def test_global_width_is_the_widest_and_types_only_its_width() -> None:
     """A global enumeration is as wide as the widest field it types; a field of
-    another width stays a plain integer. An unused enumeration is a uint8_t, an unused
-    bitfield a uint32_t."""
+    another width stays a plain integer. An unused enumeration of small values is a uint8_t,
+    an unused bitfield of 32 bits or fewer a uint32_t."""
     spec = edge_with(
         messages="""
   <message id="1101" name="Wide" abbrev="Wide" category="Edge">
