@@ -87,7 +87,10 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
             by_message[channel.metadata["message"]] += 1
     assert dict(by_message) == {k: v for k, v in info["counts"].items() if k in KEEP}
     assert by_topic["/imc/001e/fix"] == by_topic["/imc/001e/EstimatedState"] > 800
-    assert by_topic["/imc/001e/log"] == by_topic["/imc/001e/LogBookEntry"] > 0
+    # LogBookEntry comes from many entities: a channel each, named by its label
+    books = {t: n for t, n in by_topic.items() if t.startswith("/imc/001e/LogBookEntry/")}
+    assert by_topic["/imc/001e/log"] == sum(books.values()) > 0
+    assert "/imc/001e/LogBookEntry/Plan_Engine" in books
     assert summary.statistics.message_count == len(rows)
     assert {c.topic for c in summary.channels.values()} == set(by_topic)
     # every payload valid against its schema; the Foxglove ones by name
@@ -113,7 +116,9 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
             assert set(data) >= {"abbrev", "timestamp", "src", "fields"}
     # foxglove.Log levels from LogBookEntry types
     levels = {0: 2, 1: 3, 2: 4, 3: 5, 4: 1}
-    entries = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/LogBookEntry")]
+    entries = [
+        json.loads(m.data) for _, c, m in rows if c.metadata.get("message") == "LogBookEntry"
+    ]
     logs = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/log")]
     assert [e["level"] for e in logs] == [levels[e["fields"]["type"]] for e in entries]
     assert [e["message"] for e in logs] == [e["fields"]["text"] for e in entries]

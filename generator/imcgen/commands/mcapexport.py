@@ -4,9 +4,10 @@
 imcgen log mcap LOG -o mission.mcap [--compression zstd|lz4|none] [-m NAME] [--from T]
                 [--to T] [--src ID] [--src-ent ID]
 
-A channel per message type and source system with the message's JSON Schema and its
-canonical JSON, foxglove.LocationFix from EstimatedState and foxglove.Log from
-LogBookEntry, the spec attached. A cut or corrupt log: the file holds everything
+A channel per message type and source system (and entity, where the log has several)
+with the message's JSON Schema and its canonical JSON, foxglove.LocationFix,
+FrameTransform and PoseInFrame from EstimatedState and foxglove.Log from LogBookEntry,
+the spec attached. A cut or corrupt log: the file holds everything
 before the fault, the problem is one line on stderr and the exit status that of
 ``log export`` (3: read in part).
 """
@@ -53,32 +54,35 @@ def run(args: argparse.Namespace, log: lib.OpenLog, filters: dict[str, Any]) -> 
         return report.error(str(e))
     pkg = log.pkg
     lay = Layout(load(packages.spec_file(pkg.xml)))
+    lib.read_all(log)  # once into memory, for the export's passes; a fault is one of log.faults()
     try:
         systems = lib.system_name(log.reader, pkg.module)
     except log.lsf.LogError:
         systems = {}  # the export below meets the fault and says so
     progress = lib.Progress("mcap")
-    messages = lib.Decoded(log, args.message, filters, progress)
-
     result = lib_mcap.Result()
     faults: list[str] = []
     args.out.parent.mkdir(parents=True, exist_ok=True)
     try:
-        lib_mcap.export(
+        lib_mcap.export_log(
             args.out,
             lay,
             pkg.xml,
-            iter(messages),
+            log.reader,
+            pkg.module.decode,
+            message=args.message,
+            filters=filters,
             systems=systems,
             compression=args.compression,
             result=result,
+            progress=progress,
         )
     except log.lsf.LogError as e:
         faults.append(str(e))
     finally:
         progress.done()
-    if messages.skipped:
-        report.warn(f"{messages.skipped} packet(s) the spec cannot decode left out")
+    if result.skipped:
+        report.warn(f"{result.skipped} packet(s) the spec cannot decode left out")
     faults = log.faults() + faults
     if not faults:
         report.note(
