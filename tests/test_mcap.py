@@ -103,6 +103,8 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
         "imc.EstimatedState",
     } <= names
     assert by_topic["/imc/001e/tf"] == by_topic["/imc/001e/EstimatedState"]
+    assert by_topic["/imc/001e/pose"] == by_topic["/imc/001e/EstimatedState"]
+    assert "foxglove.PoseInFrame" in names
     # the spec attached, its name and MD5 as metadata
     xml = gzip.decompress((IDLE / "IMC.xml.gz").read_bytes())
     assert [(a.name, a.data) for a in attachments] == [("IMC.xml", xml)]
@@ -153,7 +155,12 @@ def test_location_fix_is_where_wgs84_puts_it(tmp_path: Path) -> None:
     # the pose: the same place in the world frame (east, north, up at the first
     # state's reference point), the vehicle's forward axis along its heading
     tfs = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/tf")]
-    assert len(tfs) == len(states)
+    poses = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/pose")]
+    assert len(tfs) == len(states) == len(poses)
+    # the PoseInFrame is the FrameTransform's pose, in the world frame
+    for tf, p in zip(tfs, poses):
+        assert p["frame_id"] == "world" and p["timestamp"] == tf["timestamp"]
+        assert p["pose"] == {"position": tf["translation"], "orientation": tf["rotation"]}
     first = states[0]["fields"]
     origin = geodesy.Origin(first["lat"], first["lon"], first["height"])
     for s, fix, tf in zip(states, fixes, tfs):

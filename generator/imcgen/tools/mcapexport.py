@@ -1,7 +1,8 @@
 """A log as an MCAP file for Foxglove (the ``mcap`` library: the optional extra ``mcap``).
 
 - a channel per message type and source system, ``/imc/<src as 4 hex digits>/<Abbrev>``
-  (the rosbag2 export's topics), ``json`` messages whose schema (``jsonschema``
+  (the rosbag2 export's topics), and per entity where the log has several,
+  ``/imc/<src>/<Abbrev>/<entity label>`` (`Topics`), ``json`` messages whose schema (``jsonschema``
   encoding) is the message's JSON Schema (`imcgen.codegen.backends.jsonschema`,
   self-contained), the payload the message's canonical JSON; log and publish time
   the IMC timestamp (ns; 0 for a negative or non-finite one);
@@ -10,7 +11,8 @@
   displaced by x, y, z along the NED axes, on WGS-84 exactly as the OpenUSD export
   places it: `imcgen.tools.log.geodesy`) on ``/imc/<src>/fix``, the vehicle's pose as
   ``foxglove.FrameTransform`` from frame ``world`` (east, north, up at the first
-  EstimatedState's reference point) to the system's frame on ``/imc/<src>/tf``, and
+  EstimatedState's reference point) to the system's frame on ``/imc/<src>/tf``, the
+  same pose as ``foxglove.PoseInFrame`` in frame ``world`` on ``/imc/<src>/pose``, and
   ``foxglove.Log`` from each LogBookEntry on ``/imc/<src>/log``;
 - the log's spec as an attachment (``IMC.xml``), its name, version and MD5 as
   metadata (``imc``); chunked, zstd (or lz4, or none).
@@ -119,6 +121,30 @@ FRAME_TRANSFORM = {
     "required": ["timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"],
 }
 
+_QUATERNION = {
+    "type": "object",
+    "properties": {k: {"type": "number"} for k in ("x", "y", "z", "w")},
+    "required": ["x", "y", "z", "w"],
+}
+
+#: Foxglove's foxglove.PoseInFrame, as its JSON Schema
+POSE_IN_FRAME = {
+    "$schema": jsonschema.DIALECT,
+    "title": "foxglove.PoseInFrame",
+    "description": "A timestamped pose for an object or reference frame in 3D space",
+    "type": "object",
+    "properties": {
+        "timestamp": _TIME,
+        "frame_id": {"type": "string"},
+        "pose": {
+            "type": "object",
+            "properties": {"position": _VECTOR, "orientation": _QUATERNION},
+            "required": ["position", "orientation"],
+        },
+    },
+    "required": ["timestamp", "frame_id", "pose"],
+}
+
 #: the frame every vehicle's FrameTransform is in: east, north, up at the origin (the
 #: first EstimatedState's reference point), as ROS and Foxglove have a world frame
 WORLD_FRAME = "world"
@@ -148,11 +174,63 @@ def _stamp(ns: int) -> dict[str, int]:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
+def _ecef(lat: float, lon: float, height: float) -> tuple[float, float, float]:
+    """Geodetic (rad, rad, m) to ECEF (m) on WGS-84 (geodesy.ecef, for one point)."""
+    s, c = math.sin(lat), math.cos(lat)
+    n = geodesy.WGS84_A / math.sqrt(1.0 - geodesy.WGS84_E2 * s * s)
+    return (
+        (n + height) * c * math.cos(lon),
+        (n + height) * c * math.sin(lon),
+        (n * (1.0 - geodesy.WGS84_E2) + height) * s,
+    )
+
+
+_Vec = tuple[float, float, float]
+
+
+def _ned_axes(lat: float, lon: float) -> tuple[_Vec, _Vec, _Vec]:
+    """The north, east and down axes at (lat, lon) in ECEF (geodesy.ned_axes)."""
+    sl, cl, so, co = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
+    return (-sl * co, -sl * so, cl), (-so, co, 0.0), (-cl * co, -cl * so, -sl)
+
+
+def _position(f: dict[str, Any]) -> _Vec:
+    """An EstimatedState's position in ECEF: its (lat, lon, height) displaced by
+    (x, y, z) along the NED axes there (geodesy.ecef_positions, for one sample)."""
+    lat, lon = float(f.get("lat", 0.0)), float(f.get("lon", 0.0))
+    base = _ecef(lat, lon, float(f.get("height", 0.0)))
+    x, y, z = (float(f.get(k, 0.0)) for k in ("x", "y", "z"))
+    n, e, d = _ned_axes(lat, lon)
+    return (
+        base[0] + x * n[0] + y * e[0] + z * d[0],
+        base[1] + x * n[1] + y * e[1] + z * d[1],
+        base[2] + x * n[2] + y * e[2] + z * d[2],
+    )
+
+
+class LocalFrame:
+    """The world frame of the pose views: east, north, up at a geodetic origin (rad,
+    rad, m): its ECEF point and NED axes."""
+
+    def __init__(self, lat: float, lon: float, height: float) -> None:
+        self.point = _ecef(lat, lon, height)
+        self.axes = _ned_axes(lat, lon)
+
+    def ned(self, p: _Vec) -> _Vec:
+        """An ECEF point in the origin's NED frame (m)."""
+        d = (p[0] - self.point[0], p[1] - self.point[1], p[2] - self.point[2])
+        n, e, down = self.axes
+        return (
+            d[0] * n[0] + d[1] * n[1] + d[2] * n[2],
+            d[0] * e[0] + d[1] * e[1] + d[2] * e[2],
+            d[0] * down[0] + d[1] * down[1] + d[2] * down[2],
+        )
+
+
 def location_fix(fields: dict[str, Any], ns: int, frame: str) -> dict[str, Any]:
     """An EstimatedState's position as a foxglove.LocationFix (degrees, metres above
     the WGS-84 ellipsoid)."""
-    cols = {k: [float(fields.get(k, 0.0))] for k in ("lat", "lon", "height", "x", "y", "z")}
-    lat, lon, h = geodesy.geodetic(geodesy.ecef_positions(cols)[0])
+    lat, lon, h = geodesy.geodetic(_position(fields))
     return {
         "timestamp": _stamp(ns),
         "frame_id": frame,
@@ -204,26 +282,53 @@ def _quaternion(m: Any) -> dict[str, float]:
     return {"x": float(x), "y": float(y), "z": float(z), "w": float(w)}
 
 
+def _rotation(phi: float, theta: float, psi: float) -> list[list[float]]:
+    """IMC's attitude (body FRD to NED: R = Rz(psi) Ry(theta) Rx(phi), as
+    geodesy.rotations) turned to body FLU in the world frame's ENU axes."""
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    r = (
+        (cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf),
+        (sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf),
+        (-st, ct * sf, ct * cf),
+    )
+    # ENU <- NED swaps north and east and turns down to up; FRD -> FLU negates y, z
+    rows = (r[1], r[0], tuple(-v for v in r[2]))
+    return [[row[0], -row[1], -row[2]] for row in rows]
+
+
+def pose(fields: dict[str, Any], origin: LocalFrame) -> tuple[dict[str, float], dict[str, float]]:
+    """An EstimatedState's pose in the world frame (east, north, up at `origin`): its
+    position (exact on WGS-84) and the vehicle's (forward, left, up) attitude, as
+    Foxglove's Vector3 and Quaternion."""
+    n, e, d = origin.ned(_position(fields))
+    angles = (float(fields.get(k, 0.0)) for k in ("phi", "theta", "psi"))
+    return {"x": e, "y": n, "z": -d}, _quaternion(_rotation(*angles))
+
+
 def frame_transform(
-    fields: dict[str, Any], ns: int, origin: geodesy.Origin, child: str
+    fields: dict[str, Any], ns: int, origin: LocalFrame, child: str
 ) -> dict[str, Any]:
-    """An EstimatedState's pose as a foxglove.FrameTransform from the world frame (east,
-    north, up at `origin`) to the vehicle's (forward, left, up): its position in the
-    origin's NED frame (exact on WGS-84: geodesy.local_ned) and its attitude (IMC's
-    body-to-NED Euler angles), both turned to those axes."""
-    np = geodesy.need_numpy()
-    keys = ("lat", "lon", "height", "x", "y", "z", "phi", "theta", "psi")
-    cols = {k: np.array([float(fields.get(k, 0.0))]) for k in keys}
-    ned = geodesy.local_ned(cols, origin)[0]
-    r = geodesy.rotations(cols["phi"], cols["theta"], cols["psi"])[0]
-    enu_ned = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-    frd_flu = np.diag([1.0, -1.0, -1.0])
+    """An EstimatedState's pose as a foxglove.FrameTransform from the world frame to
+    the vehicle's (`pose`)."""
+    translation, rotation = pose(fields, origin)
     return {
         "timestamp": _stamp(ns),
         "parent_frame_id": WORLD_FRAME,
         "child_frame_id": child,
-        "translation": {"x": float(ned[1]), "y": float(ned[0]), "z": float(-ned[2])},
-        "rotation": _quaternion((enu_ned @ r @ frd_flu).tolist()),
+        "translation": translation,
+        "rotation": rotation,
+    }
+
+
+def pose_in_frame(fields: dict[str, Any], ns: int, origin: LocalFrame) -> dict[str, Any]:
+    """An EstimatedState's pose as a foxglove.PoseInFrame in the world frame (`pose`)."""
+    position, orientation = pose(fields, origin)
+    return {
+        "timestamp": _stamp(ns),
+        "frame_id": WORLD_FRAME,
+        "pose": {"position": position, "orientation": orientation},
     }
 
 
@@ -241,13 +346,13 @@ def foxglove_log(data: dict[str, Any], ns: int, system: str) -> dict[str, Any]:
 
 
 class FoxgloveViews:
-    """The messages of Foxglove's well-known schemas an IMC message gives (LocationFix
-    and FrameTransform from EstimatedState, Log from LogBookEntry), as (topic, schema
+    """The messages of Foxglove's well-known schemas an IMC message gives (LocationFix,
+    FrameTransform and PoseInFrame from EstimatedState, Log from LogBookEntry), as (topic, schema
     name, schema, payload): the MCAP export's and the live bridge's. It keeps the world
     frame's origin, the first EstimatedState's reference point."""
 
     def __init__(self) -> None:
-        self.origin: geodesy.Origin | None = None
+        self.origin: LocalFrame | None = None
 
     def of(
         self, data: dict[str, Any], ns: int, system: str
@@ -262,9 +367,11 @@ class FoxgloveViews:
                 out.append((topic("fix", src), "foxglove.LocationFix", LOCATION_FIX, fix))
                 if self.origin is None:
                     ref = [float(f.get(k, 0.0)) for k in ("lat", "lon", "height")]
-                    self.origin = geodesy.Origin(*ref)
+                    self.origin = LocalFrame(*ref)
                 tf = frame_transform(f, ns, self.origin, system)
                 out.append((topic("tf", src), "foxglove.FrameTransform", FRAME_TRANSFORM, tf))
+                at = pose_in_frame(f, ns, self.origin)
+                out.append((topic("pose", src), "foxglove.PoseInFrame", POSE_IN_FRAME, at))
         elif abbrev == "LogBookEntry":
             entry = foxglove_log(data, ns, system)
             out.append((topic("log", src), "foxglove.Log", LOG, entry))
