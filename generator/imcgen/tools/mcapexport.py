@@ -509,10 +509,13 @@ def entity_labels(topics: Topics, reader: Any, decode: Any, info_id: int) -> Non
 
 
 def _open_writer(out: BinaryIO, lay: Layout, spec_xml: bytes, compression: str) -> Any:
-    """mcap's Writer on `out`, started: the header, the spec attached, its metadata."""
-    mw = _writer_module()
-    kinds = {"zstd": mw.CompressionType.ZSTD, "lz4": mw.CompressionType.LZ4}
-    writer = mw.Writer(out, compression=kinds.get(compression, mw.CompressionType.NONE))
+    """The MCAP writer on `out` (`imcgen.tools.mcapwrite`: mcap's records, the
+    messages packed into chunks in one step each), started: the header, the spec's
+    metadata, the spec attached."""
+    _writer_module()
+    from imcgen.tools.mcapwrite import ChunkedWriter
+
+    writer = ChunkedWriter(out, compression)
     writer.start(profile="", library=f"imcgen {__version__}")
     spec = lay.spec
     writer.add_metadata(
@@ -595,31 +598,26 @@ class _Sink:
 
 
 class _LocalSink(_Sink):
-    """A sink whose writer is in this process."""
+    """A sink whose writer is in this process (its ids are the sink's: both count from
+    1 in the same order)."""
 
     def __init__(
         self, out: BinaryIO, lay: Layout, spec_xml: bytes, compression: str, result: Result
     ) -> None:
         super().__init__(lay, result)
         self.writer = _open_writer(out, lay, spec_xml, compression)
-        self.ids: dict[int, int] = {}
 
     def _schema(self, name: str, data: bytes) -> None:
-        self.ids[-len(self.schemas)] = self.writer.register_schema(
-            name=name, encoding="jsonschema", data=data
-        )
+        self.writer.register_schema(name=name, encoding="jsonschema", data=data)
 
     def _channel(self, name: str, schema: int, meta: dict[str, str]) -> None:
-        self.flush()  # the messages before it keep their order
-        ch = self.writer.register_channel(
-            topic=name, message_encoding="json", schema_id=self.ids[-schema], metadata=meta
+        self.flush()  # the messages before it keep their place
+        self.writer.register_channel(
+            topic=name, message_encoding="json", schema_id=schema, metadata=meta
         )
-        self.ids[len(self.channels)] = ch
 
     def flush(self) -> None:
-        add, ids = self.writer.add_message, self.ids
-        for ch, ns, data in self.batch:
-            add(ids[ch], ns, data, ns)
+        self.writer.add_messages(self.batch)
         self.batch.clear()
 
     def close(self) -> None:
@@ -632,25 +630,18 @@ def _sink_worker(path: str, lay: Layout, spec_xml: bytes, compression: str) -> A
     def run(link: Any) -> int:
         with open(path, "wb") as out:
             writer = _open_writer(out, lay, spec_xml, compression)
-            schemas: dict[int, int] = {}
-            channels: dict[int, int] = {}
-            add = writer.add_message
             while True:
                 op = link.recv()
                 if op is None or op[0] == "end":
                     break
                 if op[0] == "batch":
-                    for ch, ns, data in op[1]:
-                        add(channels[ch], ns, data, ns)
+                    writer.add_messages(op[1])
                 elif op[0] == "schema":
-                    _, sid, name, data = op
-                    schemas[sid] = writer.register_schema(
-                        name=name, encoding="jsonschema", data=data
-                    )
+                    writer.register_schema(name=op[2], encoding="jsonschema", data=op[3])
                 else:
-                    _, cid, name, sid, meta = op
-                    channels[cid] = writer.register_channel(
-                        topic=name, message_encoding="json", schema_id=schemas[sid], metadata=meta
+                    _, _, name, sid, meta = op
+                    writer.register_channel(
+                        topic=name, message_encoding="json", schema_id=sid, metadata=meta
                     )
             writer.finish()
         return 0
