@@ -295,3 +295,95 @@ def test_the_bridge_needs_a_spec(tmp_path: Path) -> None:
         check=False,
     )
     assert r.returncode == 1 and "Traceback" not in r.stderr
+
+
+def rss_kib(pid: int) -> int:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1])
+    raise AssertionError("no VmRSS")
+
+
+async def advertised(ws: Any, node: Any, msg: Any, udp: int, topic: str) -> dict[str, Any]:
+    deadline = time.monotonic() + 40
+    while True:
+        assert time.monotonic() < deadline, f"{topic} not advertised"
+        node.send(msg, ("127.0.0.1", udp))
+        try:
+            adv = await asyncio.wait_for(next_text(ws, "advertise"), 1)
+        except TimeoutError:
+            continue
+        for c in adv["channels"]:
+            if c["topic"] == topic:
+                return dict(c)
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads the RSS from /proc")
+def test_a_client_that_stops_reading_neither_stalls_nor_grows_the_bridge() -> None:
+    """One client subscribes and never reads while a peer sends 64 MB of messages:
+    the bridge's memory stays within its per-client queue (--backlog 32) and the
+    sockets' buffers, and a second client still gets every message to the last."""
+    imc = packages.package(IMC_5_4_31.read_bytes(), path=IMC_5_4_31)
+    proc, udp, ws_port = start_bridge("--backlog", "32")
+    topic = "/imc/4e01/LogBookEntry"
+    text = "x" * 16_000
+
+    def entry(n: int) -> Any:
+        return imc.from_json({"abbrev": "LogBookEntry", "fields": {"text": f"{n} {text}"}})
+
+    async def main() -> tuple[int, int, int, bool]:
+        async with sender(imc) as node:
+            url = f"ws://127.0.0.1:{ws_port}"
+            # the slow client: a small receive buffer, and it never reads after subscribing
+            sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+            sock.connect(("127.0.0.1", ws_port))
+            slow = await websockets.connect(
+                url, sock=sock, subprotocols=["foxglove.sdk.v1"], max_queue=2
+            )
+            fast = await websockets.connect(url, subprotocols=["foxglove.sdk.v1"], max_size=None)
+            channel = await advertised(fast, node, entry(0), udp, topic)
+            await take(fast, node, entry(0), udp, channel["id"], 1)
+            await take(slow, node, entry(0), udp, channel["id"], 2)
+            before = rss_kib(proc.pid)
+            got = 0
+            last = False
+
+            async def read() -> None:
+                nonlocal got, last
+                while True:
+                    frame = await fast.recv()
+                    if isinstance(frame, bytes) and frame[0] == 1:
+                        got += 1
+                        if b'"text":"last"' in frame:
+                            last = True
+                            return
+
+            reading = asyncio.create_task(read())
+            for n in range(4000):  # 64 MB
+                node.send(entry(n), ("127.0.0.1", udp))
+                if n % 20 == 19:
+                    await asyncio.sleep(0.005)
+            done = imc.from_json({"abbrev": "LogBookEntry", "fields": {"text": "last"}})
+            for _ in range(100):
+                if reading.done():
+                    break
+                node.send(done, ("127.0.0.1", udp))
+                await asyncio.sleep(0.1)
+            await asyncio.wait_for(reading, 20)
+            after = rss_kib(proc.pid)
+            served = proc.poll() is None
+            slow.transport.abort()
+            await fast.close()
+            return before, after, got, last and served
+
+    try:
+        before, after, got, ok = asyncio.run(main())
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert ok, "the second client did not get the last message, or the bridge stopped"
+    assert got > 1000  # most of the stream reached the reading client
+    # what the slow client was not sent is dropped, not kept: a few dozen KiB here,
+    # where an unbounded queue (--backlog 1000000) grows by some 30 MB
+    assert after - before < 8 * 1024, f"the bridge grew by {after - before} KiB"

@@ -9,9 +9,20 @@ client channel whose topic is ``/imc/send/<system>`` (a name as announced, or an
 such as ``0x001e``), each JSON payload is a canonical message, sent as IMC to that
 system by the node. Without it, the server does not offer client publish.
 
-The SDK's server keeps what it sends each client in a bounded queue and drops the
-oldest for a slow client; the bridge counts what it published, what clients sent, and
-what it refused (`BridgeStats`).
+A slow client (one that stops reading): foxglove-sdk keeps what it sends each client
+in a queue of its own of ``backlog`` messages (``message_backlog_size``, default 1024)
+and drops the oldest when it is full, so the server neither blocks nor grows; other
+clients are served as before. The SDK does not tell its caller how many it dropped (its
+Python API has no such count), so the bridge cannot report them; what is the bridge's
+own is bounded too: at most `MAX_CHANNELS` channels (a message that would need another
+is refused and counted), and no queue of its own (each message is handed to the SDK as
+it arrives). The bridge counts what it published, what clients sent, and what it refused
+(`BridgeStats`).
+
+Channels: as the MCAP export's, ``/imc/<src>/<Abbrev>``, and per entity,
+``/imc/<src>/<Abbrev>/<entity label>``, once a source has sent a message type from a
+second entity (live, the bridge cannot know it beforehand: the messages before that
+stay on the first channel). Labels come from the EntityInfo messages it has seen.
 """
 
 from __future__ import annotations
@@ -28,6 +39,12 @@ from imcgen.tools import mcapexport
 
 #: the topic prefix of a client channel whose messages go out as IMC
 SEND_PREFIX = "/imc/send/"
+
+#: the most channels the bridge makes (a flood of made-up sources cannot grow it more)
+MAX_CHANNELS = 4096
+
+#: foxglove-sdk's default per-client queue (messages)
+BACKLOG = 1024
 
 
 class BridgeError(Exception):
@@ -65,6 +82,7 @@ class Bridge:
         port: int = 8765,
         allow_send: bool = False,
         name: str = "imcgen",
+        backlog: int = BACKLOG,
     ) -> None:
         fg = _foxglove()
         self.fg = fg
@@ -78,6 +96,9 @@ class Bridge:
         self._client_topics: dict[tuple[int, int], str] = {}
         self._lock = threading.Lock()
         self._views = mcapexport.FoxgloveViews()
+        self._topics = mcapexport.Topics()
+        self._entities: dict[tuple[int, int], int] = {}
+        self.backlog = backlog
         self._node: Any = None
         self._loop: asyncio.AbstractEventLoop | None = None
         caps = [fg.Capability.ClientPublish] if allow_send else []
@@ -102,6 +123,7 @@ class Bridge:
                 server_listener=Listener() if allow_send else None,
                 supported_encodings=["json"],
                 context=self.context,
+                message_backlog_size=backlog,
             )
         except Exception as e:  # noqa: BLE001 (the SDK's error for a port taken, ...)
             raise BridgeError(f"cannot serve Foxglove on {host}:{port}: {e}") from None
@@ -117,7 +139,7 @@ class Bridge:
         """Publish every message `node` receives; send clients' messages through it."""
         self._node = node
         self._loop = loop
-        node.subscribe(callback=lambda msg, rec: self.publish(msg.to_json()))
+        node.subscribe(callback=lambda msg, rec: self.publish(mcapexport.message_dict(msg)))
 
     def _schema(self, name: str, schema: Any) -> Any:
         s = self._schemas.get(name)
@@ -128,9 +150,14 @@ class Bridge:
             )
         return s
 
-    def _channel(self, topic: str, schema_name: str, schema: Any, meta: dict[str, str]) -> Any:
+    def _channel(
+        self, topic: str, schema_name: str, schema: Any, meta: dict[str, str]
+    ) -> Any | None:
         ch = self._channels.get(topic)
         if ch is None:
+            if len(self._channels) >= MAX_CHANNELS:
+                self.stats.refuse("too many channels")
+                return None
             ch = self._channels[topic] = self.fg.Channel(
                 topic,
                 schema=self._schema(schema_name, schema),
@@ -151,22 +178,31 @@ class Bridge:
         if abbrev not in self.layout.by_abbrev:
             return
         src = int(data.get("src", 0xFFFF))
+        ent = int(data.get("src_ent", 0xFF))
         ns = mcapexport.nanoseconds(data.get("timestamp"))
         system = self._system(src)
         meta = {"src": str(src), "system": system}
         lay = self.layout
+        mgid = lay.by_abbrev[abbrev].id
+        topics = self._topics
+        topics.learn(data)
+        if self._entities.setdefault((mgid, src), ent) != ent:
+            topics.several.add((mgid, src))
+        several = (mgid, src) in topics.several
         ch = self._channel(
-            mcapexport.topic(abbrev, src),
+            topics.of(mgid, abbrev, src, ent),
             f"imc.{abbrev}",
             lambda: jsonschema.message_schema(lay, abbrev),
-            {**meta, "message": abbrev},
+            {**meta, "message": abbrev, **({"src_ent": str(ent)} if several else {})},
         )
+        if ch is None:
+            return
         ch.log(json.dumps(data, separators=(",", ":"), allow_nan=False), log_time=ns)
         self.stats.published += 1
         for topic, sname, schema, payload in self._views.of(data, ns, system):
-            self._channel(topic, sname, schema, meta).log(
-                json.dumps(payload, separators=(",", ":"), allow_nan=False), log_time=ns
-            )
+            view = self._channel(topic, sname, schema, meta)
+            if view is not None:
+                view.log(json.dumps(payload, separators=(",", ":"), allow_nan=False), log_time=ns)
 
     # -- the SDK's ServerListener (called on the SDK's threads) ----------------------
 
