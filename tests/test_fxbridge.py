@@ -304,18 +304,22 @@ def rss_kib(pid: int) -> int:
     raise AssertionError("no VmRSS")
 
 
-async def advertised(ws: Any, node: Any, msg: Any, udp: int, topic: str) -> dict[str, Any]:
+async def advertised(
+    ws: Any, node: Any, msg: Any, udp: int, topic: str, seen: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """The channel of `topic` once advertised (sending `msg` until it is); `seen` keeps
+    every channel advertised on `ws` so far, across calls."""
+    seen = {} if seen is None else seen
     deadline = time.monotonic() + 40
-    while True:
+    while topic not in seen:
         assert time.monotonic() < deadline, f"{topic} not advertised"
         node.send(msg, ("127.0.0.1", udp))
         try:
             adv = await asyncio.wait_for(next_text(ws, "advertise"), 1)
         except TimeoutError:
             continue
-        for c in adv["channels"]:
-            if c["topic"] == topic:
-                return dict(c)
+        seen.update({c["topic"]: dict(c) for c in adv["channels"]})
+    return dict(seen[topic])
 
 
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads the RSS from /proc")
@@ -387,3 +391,40 @@ def test_a_client_that_stops_reading_neither_stalls_nor_grows_the_bridge() -> No
     # what the slow client was not sent is dropped, not kept: a few dozen KiB here,
     # where an unbounded queue (--backlog 1000000) grows by some 30 MB
     assert after - before < 8 * 1024, f"the bridge grew by {after - before} KiB"
+
+
+def test_a_channel_per_entity_and_the_pose_in_frame() -> None:
+    """A source that sends a type from a second entity gets a channel per entity from
+    then on; an EstimatedState gives a foxglove.PoseInFrame valid against its schema."""
+    imc = packages.package(IMC_5_4_31.read_bytes(), path=IMC_5_4_31)
+    proc, udp, ws_port = start_bridge()
+
+    def state(ent: int) -> Any:
+        m = imc.from_json({"abbrev": "EstimatedState", "fields": {"lat": 0.7, "x": 3.0}})
+        m.src_ent = ent
+        return m
+
+    async def main() -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+        async with sender(imc) as node:
+            url = f"ws://127.0.0.1:{ws_port}"
+            async with websockets.connect(url, subprotocols=["foxglove.sdk.v1"]) as ws:
+                seen: dict[str, Any] = {}
+                plain = await advertised(ws, node, state(1), udp, "/imc/4e01/EstimatedState", seen)
+                split = await advertised(
+                    ws, node, state(2), udp, "/imc/4e01/EstimatedState/entity2", seen
+                )
+                pose = await advertised(ws, node, state(2), udp, "/imc/4e01/pose", seen)
+                frame = await take(ws, node, state(2), udp, pose["id"], 5)
+                assert plain["topic"] != split["topic"]
+                return pose, json.loads(frame[13:]), split
+
+    try:
+        pose, got, split = asyncio.run(main())
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert pose["schemaName"] == "foxglove.PoseInFrame" and got["frame_id"] == "world"
+    assert set(got["pose"]) == {"position", "orientation"}
+    assert split["schemaName"] == "imc.EstimatedState"
+    jsonschema = pytest.importorskip("jsonschema")
+    jsonschema.Draft202012Validator(json.loads(pose["schema"])).validate(got)
