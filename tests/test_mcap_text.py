@@ -82,6 +82,26 @@ def test_non_finite_floats_and_leftover_bytes_take_the_general_path() -> None:
     assert fast_text(texts, imc.encode(state)) is None
 
 
+def test_texts_and_bytes_every_byte_value() -> None:
+    imc, lay = package(IMC_5_4_31)
+    texts = canonical.Texts(lay)
+    every = bytes(range(256)).decode("latin-1")
+    entry = imc.from_json(
+        {"abbrev": "LogBookEntry", "fields": {"context": every, "text": '"\\%s%%d'}}
+    )
+    blob = imc.from_json({"abbrev": "DevDataBinary", "fields": {"value": bytes(range(256)).hex()}})
+    for msg in (entry, blob):
+        for order in ("little", "big"):
+            packet = imc.encode(msg, byte_order=order)
+            text = fast_text(texts, packet)
+            assert text is not None and text.encode() == mcapexport.message_text(msg)
+    # a length that runs past the payload, and leftover bytes: the general path
+    packet = bytearray(imc.encode(entry))
+    assert fast_text(texts, bytes(packet[:-30]) + bytes(packet[-2:])) is None
+    entry.extra = b"\x00"
+    assert fast_text(texts, imc.encode(entry)) is None
+
+
 def test_the_fast_text_is_the_packages_over_a_genuine_log() -> None:
     pkg, reader = loglib.open_log(IDLE)
     lay = Layout(load(packages.spec_file(pkg.xml)))
