@@ -755,6 +755,21 @@ def write_log_mcap(
     return _write_log(sink, lay, reader, decode, **kw)
 
 
+def default_jobs() -> int:
+    """2 (the writer forked) when the machine has a core to spare: two cores or more,
+    ``fork``, and a load average below the cores less one; else 1. The file is the
+    same either way; on a machine whose cores are all busy, the second process only
+    adds the pipe's work."""
+    cores = os.cpu_count() or 1
+    if cores < 2 or not hasattr(os, "fork"):
+        return 1
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        return 2
+    return 2 if load < cores - 0.5 else 1
+
+
 def export_log(
     path: Path,
     lay: Layout,
@@ -767,12 +782,12 @@ def export_log(
     jobs: int | None = None,
     **kw: Any,
 ) -> Result:
-    """`write_log_mcap` into a new file at `path`; with ``jobs`` > 1 (default: when the
-    machine has two cores or more and can fork) the MCAP writer runs in a forked
-    worker while this process reads the log and makes the payloads."""
+    """`write_log_mcap` into a new file at `path`; with ``jobs`` > 1 (default:
+    `default_jobs`) the MCAP writer runs in a forked worker while this process reads
+    the log and makes the payloads."""
     result = result if result is not None else Result()
     if jobs is None:
-        jobs = min(2, os.cpu_count() or 1) if hasattr(os, "fork") else 1
+        jobs = default_jobs()
     if jobs > 1:
         path.write_bytes(b"")  # the worker opens it; a folder or a denied path fails here
         forked_sink = _ForkedSink(path, lay, spec_xml, compression, result)
