@@ -869,11 +869,15 @@ def _write_log(
                 if not ch:
                     result.skipped += 1
                     continue
-                text = fast(mgid, len(data) - _FRAME, data) if mgid not in viewed else None
+                text = fast(mgid, len(data) - _FRAME, data)
                 if text is not None:
                     ns = round(ts * 1e9) if 0.0 < ts < _MAX_SECONDS else 0
                     put((ch, ns, text.encode()))
                     counts[ch] += 1
+                    if mgid in viewed:  # the views' fields from the text: no decode
+                        src = p.src
+                        sink.views(views, json.loads(text), ns, names.get(src, f"0x{src:04X}"))
+                        put = sink.batch.append
                     continue
                 try:
                     m = decode(data)
