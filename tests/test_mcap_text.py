@@ -31,7 +31,7 @@ def package(spec: Path) -> tuple[ModuleType, Layout]:
     return packages.package(spec.read_bytes(), path=spec), Layout(load(spec))
 
 
-def fast_text(texts: canonical.Texts, packet: bytes) -> str | None:
+def fast_text(texts: canonical.Texts, packet: bytes) -> bytes | None:
     o = "<" if packet[0] == 0x54 else ">"
     mgid, size = struct.unpack_from(o + "HH", packet, 2)
     return texts.text(mgid, size, packet)
@@ -57,7 +57,7 @@ def test_the_fast_text_is_the_packages_over_the_corpus(spec: Path, corpus: str) 
         if text is None:
             slow += 1
             continue
-        assert text.encode() == mcapexport.message_text(msg), case.name
+        assert text == mcapexport.message_text(msg), case.name
         # the same message big-endian
         big = imc.encode(msg, byte_order="big")
         assert fast_text(texts, big) == text, case.name
@@ -72,12 +72,12 @@ def test_non_finite_floats_and_leftover_bytes_take_the_general_path() -> None:
     texts = canonical.Texts(lay)
     state = imc.EstimatedState.from_json({"abbrev": "EstimatedState", "fields": {"x": 1.5}})
     packet = imc.encode(state)
-    assert fast_text(texts, packet) == mcapexport.message_text(state).decode()
+    assert fast_text(texts, packet) == mcapexport.message_text(state)
     for value in (float("nan"), float("inf"), float("-inf")):
         state.x = value
         assert fast_text(texts, imc.encode(state)) is None
     state.x = -0.0
-    assert '"x":-0.0' in (fast_text(texts, imc.encode(state)) or "")
+    assert b'"x":-0.0' in (fast_text(texts, imc.encode(state)) or b"")
     state.x, state.extra = 1.5, b"\x01"
     assert fast_text(texts, imc.encode(state)) is None
 
@@ -94,7 +94,7 @@ def test_texts_and_bytes_every_byte_value() -> None:
         for order in ("little", "big"):
             packet = imc.encode(msg, byte_order=order)
             text = fast_text(texts, packet)
-            assert text is not None and text.encode() == mcapexport.message_text(msg)
+            assert text is not None and text == mcapexport.message_text(msg)
     # a length that runs past the payload, and leftover bytes: the general path
     packet = bytearray(imc.encode(entry))
     assert fast_text(texts, bytes(packet[:-30]) + bytes(packet[-2:])) is None
@@ -110,7 +110,7 @@ def test_the_fast_text_is_the_packages_over_a_genuine_log() -> None:
     for p in reader.packets():
         text = texts.text(p.mgid, len(p.data) - 22, p.data)
         if text is not None:
-            assert text.encode() == mcapexport.message_text(pkg.module.decode(p.data))
+            assert text == mcapexport.message_text(pkg.module.decode(p.data))
             fast += 1
     assert fast > 30_000
 

@@ -6,7 +6,7 @@ enumerations, bitfields, fp32 and fp64: most of what a vehicle logs), the layout
 gives one struct format for the header and the payload together and one text template
 with the keys in the canonical order (ARCHITECTURE.md): abbrev, timestamp, src, src_ent,
 dst, dst_ent, then the fields in spec order. A packet is then one ``unpack_from`` and
-one ``%``: integers in decimal (``%d``), floats as Python's repr (``%r``: the shortest
+one ``%`` on a bytes template: integers in decimal (``%d``), floats as Python's repr (``%r``: the shortest
 text that reads back to the double the field's width gives, as the package's
 ``json.dumps`` writes it; -0.0 stays -0.0).
 
@@ -62,7 +62,8 @@ class _Plan:
             + ',"timestamp":%r,"src":%d,"src_ent":%d,"dst":%d,"dst_ent":%d,'
         )
         parts = [_key(f.abbrev) + (":%r" if f.wire.is_float else ":%d") for f in m.fields]
-        self.template = head + '"fields":{' + ",".join(parts) + "}}"
+        # bytes: %r of a float is its ascii(), the repr; no text to encode after
+        self.template = (head + '"fields":{' + ",".join(parts) + "}}").encode()
 
 
 def _plannable(m: MessageLayout) -> bool:
@@ -118,7 +119,7 @@ class _TextPlan:
         ]
         self.template = head + '"fields":{' + ",".join(parts) + "}}"
 
-    def text(self, size: int, data: bytes) -> str | None:
+    def text(self, size: int, data: bytes) -> bytes | None:
         o = data[0] != _SYNC_LITTLE
         values: list[Any] = list(_HEAD[o].unpack_from(data))
         total = values[0]
@@ -142,7 +143,7 @@ class _TextPlan:
             return None  # a field past the packet: the package's decoder says why
         if pos != end or not math.isfinite(total):
             return None  # leftover bytes (extra), a length past the payload, NaN, infinity
-        return self.template % tuple(values)
+        return (self.template % tuple(values)).encode()
 
 
 class Texts:
@@ -164,8 +165,8 @@ class Texts:
     def covers(self, mgid: int) -> bool:
         return mgid in self._plans or mgid in self._text_plans
 
-    def text(self, mgid: int, size: int, data: bytes) -> str | None:
-        """The canonical JSON of a whole packet ``data`` (header, payload and footer,
+    def text(self, mgid: int, size: int, data: bytes) -> bytes | None:
+        """The canonical JSON text (UTF-8, all ASCII) of a whole packet ``data`` (header, payload and footer,
         its CRC checked by the caller) of id ``mgid`` whose header gives the payload
         ``size``; None when the general path must make it."""
         plan = self._plans.get(mgid)

@@ -872,7 +872,7 @@ def _write_log(
                 text = fast(mgid, len(data) - _FRAME, data)
                 if text is not None:
                     ns = round(ts * 1e9) if 0.0 < ts < _MAX_SECONDS else 0
-                    put((ch, ns, text.encode()))
+                    put((ch, ns, text))
                     counts[ch] += 1
                     if mgid in viewed:  # the views' fields from the text: no decode
                         src = p.src
