@@ -16,6 +16,11 @@
   ``foxglove.Log`` from each LogBookEntry on ``/imc/<src>/log``;
 - the log's spec as an attachment (``IMC.xml``), its name, version and MD5 as
   metadata (``imc``); chunked, zstd (or lz4, or none).
+
+A log's export (`export_log`) reads its packets, not decoded messages: the payload of
+most messages is made from the packet's bytes (`imcgen.tools.canonical`, the same text
+as the package's), the file written by imcgen's chunk writer (`imcgen.tools.mcapwrite`,
+mcap's record classes), in a forked worker when a core is idle (`default_jobs`).
 """
 
 from __future__ import annotations
