@@ -161,6 +161,35 @@ class MessageLayout:
     def run_fields(self, run: Run) -> list[FieldLayout]:
         return [self.fields[i] for i in run.indexes]
 
+    @cached_property
+    def places(self) -> tuple[tuple[int, int], ...]:
+        """Where each field starts, for code that reads a payload in place (the
+        views): the number of variable-size fields before it, and its offset in
+        bytes from the end of the last of those (from the start when none)."""
+        out: list[tuple[int, int]] = []
+        segment = offset = 0
+        for f in self.fields:
+            out.append((segment, offset))
+            if f.size is None:
+                segment, offset = segment + 1, 0
+            else:
+                offset += f.size
+        return tuple(out)
+
+    @property
+    def variable_count(self) -> int:
+        """How many of its fields have a variable size."""
+        return sum(f.size is None for f in self.fields)
+
+    @property
+    def tail_size(self) -> int:
+        """The bytes of the fixed-size fields after its last variable-size one (all
+        of them when it has none)."""
+        tail = 0
+        for f in self.fields:
+            tail = 0 if f.size is None else tail + f.size
+        return tail
+
 
 @dataclass(frozen=True)
 class GroupLayout:
