@@ -64,6 +64,7 @@ RUNTIME_FILES = (
     "include/imc/framer.hpp",
     "include/imc/json.hpp",
     "include/imc/message.hpp",
+    "include/imc/view.hpp",
     "include/imc/wire.hpp",
     "src/codec.cpp",
     "src/crc16.cpp",
@@ -420,6 +421,7 @@ def render(lay: Layout) -> dict[str, str | bytes]:
         "include/imc/enums.hpp": ("enums.hpp.j2", ctx),
         "include/imc/messages.hpp": ("messages.hpp.j2", ctx),
         "include/imc/groups.hpp": ("groups.hpp.j2", ctx),
+        "include/imc/views.hpp": ("views.hpp.j2", ctx),
         "src/factory.cpp": ("factory.cpp.j2", ctx),
     }
     for m in ctx["messages"]:  # type: ignore[attr-defined]

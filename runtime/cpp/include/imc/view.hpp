@@ -1,0 +1,393 @@
+// Borrowing views of packets: the runtime half of imc/views.hpp (generated),
+// which has a view class per message. A view reads its fields where they lie
+// in the packet's bytes, so reading one allocates nothing. imc::view::parse
+// checks the packet once, as imc::decode does (sync, size, CRC, message id,
+// then every length, count, inline id and the nesting), and reports the same
+// error kinds; after that the accessors read without checks. A view borrows
+// the bytes: they must outlive it. Header-only: nothing of it is compiled
+// into the library.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <iterator>
+#include <limits>
+#include <memory>
+#include <string_view>
+
+#include "imc/crc16.hpp"
+#include "imc/error.hpp"
+#include "imc/message.hpp"
+#include "imc/sync.hpp"
+#include "imc/wire.hpp"
+
+namespace imc::view {
+
+/// An inline message of a type known only at run time (a field of a group or
+/// of any type): its id and where its fields lie. Null when the field holds
+/// none. as<V>() is the view of that type (null when it is another one).
+class Any {
+ public:
+  Any() = default;
+  Any(std::uint16_t id, const std::uint8_t* p, bool swap) noexcept : id_(id), p_(p), swap_(swap) {}
+
+  explicit operator bool() const noexcept { return p_ != nullptr; }
+  /// The message id (null_message_id when null).
+  std::uint16_t id() const noexcept { return p_ != nullptr ? id_ : null_message_id; }
+  std::string_view abbrev() const noexcept { return imc::message_abbrev(id()); }
+  /// The view of type V, or a null one when this holds another type or nothing.
+  template <class V>
+  V as() const noexcept {
+    return p_ != nullptr && id_ == V::ID ? V(p_, swap_) : V();
+  }
+  /// The bytes of its fields.
+  ByteView bytes() const noexcept;
+  /// A new owning message of the same fields (nullptr when null).
+  std::unique_ptr<Message> to_owned() const;
+
+ private:
+  std::uint16_t id_ = null_message_id;
+  const std::uint8_t* p_ = nullptr;
+  bool swap_ = false;
+};
+
+namespace detail {
+
+// Defined in imc/views.hpp, by message id: the end of the fields of message
+// `id` at p (checked already), and the check of them.
+struct Check;
+const std::uint8_t* skip_any(std::uint16_t id, const std::uint8_t* p, bool swap) noexcept;
+const std::uint8_t* check_any(Check& c, std::uint16_t id, const std::uint8_t* p);
+
+template <class T>
+IMC_ALWAYS_INLINE T load(const std::uint8_t* p, bool swap) noexcept {
+  T value{};
+  imc::detail::load(p, swap, value);
+  return value;
+}
+
+IMC_ALWAYS_INLINE std::uint16_t load_u16(const std::uint8_t* p, bool swap) noexcept {
+  return load<std::uint16_t>(p, swap);
+}
+
+/// A plaintext's or rawdata's bytes at p (its length first).
+IMC_ALWAYS_INLINE std::string_view text(const std::uint8_t* p, bool swap) noexcept {
+  return {reinterpret_cast<const char*>(p + 2), load_u16(p, swap)};
+}
+IMC_ALWAYS_INLINE ByteView bytes(const std::uint8_t* p, bool swap) noexcept {
+  return {p + 2, load_u16(p, swap)};
+}
+
+// --- the end of a field checked already ---------------------------------
+
+IMC_ALWAYS_INLINE const std::uint8_t* after_sized(const std::uint8_t* p, bool swap) noexcept {
+  return p + 2 + load_u16(p, swap);
+}
+
+template <class V>
+IMC_ALWAYS_INLINE const std::uint8_t* after_inline(const std::uint8_t* p, bool swap) noexcept {
+  const std::uint16_t id = load_u16(p, swap);
+  return id == null_message_id ? p + 2 : V::skip_fields(p + 2, swap);
+}
+
+inline const std::uint8_t* after_inline_any(const std::uint8_t* p, bool swap) noexcept {
+  const std::uint16_t id = load_u16(p, swap);
+  return id == null_message_id ? p + 2 : skip_any(id, p + 2, swap);
+}
+
+template <class V>
+inline const std::uint8_t* after_list(const std::uint8_t* p, bool swap) noexcept {
+  std::uint16_t n = load_u16(p, swap);
+  p += 2;
+  for (; n != 0; --n)
+    p = after_inline<V>(p, swap);
+  return p;
+}
+
+inline const std::uint8_t* after_list_any(const std::uint8_t* p, bool swap) noexcept {
+  std::uint16_t n = load_u16(p, swap);
+  p += 2;
+  for (; n != 0; --n)
+    p = after_inline_any(p, swap);
+  return p;
+}
+
+// --- the checks of parse -------------------------------------------------
+//
+// In imc::decode's order and with its error kinds. Each returns the end of
+// what it checked, or nullptr (the error set) at the first failure; given
+// nullptr it returns nullptr, so that a message's check is a chain.
+
+struct Check {
+  const std::uint8_t* end;
+  bool swap;
+  unsigned depth;  // of the message being checked: the top-level one is 1
+  unsigned max_depth;
+  Error error{};
+
+  const std::uint8_t* fail(Errc code, const char* where) noexcept {
+    error = Error(code, where);
+    return nullptr;
+  }
+  std::size_t left(const std::uint8_t* p) const noexcept {
+    return static_cast<std::size_t>(end - p);
+  }
+
+  /// n bytes of fixed-size fields.
+  const std::uint8_t* fixed(const std::uint8_t* p, std::size_t n, const char* where) noexcept {
+    if (p == nullptr) return nullptr;
+    if (left(p) < n) return fail(Errc::bad_payload, where);
+    return p + n;
+  }
+  /// A plaintext or rawdata.
+  const std::uint8_t* sized(const std::uint8_t* p, const char* where) noexcept {
+    if (p == nullptr) return nullptr;
+    if (left(p) < 2) return fail(Errc::bad_payload, where);
+    const std::size_t n = load_u16(p, swap);
+    if (left(p) - 2 < n) return fail(Errc::bad_payload, where);
+    return p + 2 + n;
+  }
+  /// The id of an inline message (into id).
+  const std::uint8_t* id(const std::uint8_t* p, std::uint16_t& id, const char* where) noexcept {
+    if (left(p) < 2) return fail(Errc::bad_payload, where);
+    id = load_u16(p, swap);
+    return p + 2;
+  }
+  /// The fields of an inline message one level deeper.
+  template <class Fields>
+  const std::uint8_t* nested(const std::uint8_t* p, const char* where, Fields&& fields) {
+    if (depth >= max_depth) return fail(Errc::too_deep, where);
+    ++depth;
+    p = fields(p);
+    --depth;
+    return p;
+  }
+  /// An inline message of the one type V.
+  template <class V>
+  const std::uint8_t* inline_one(const std::uint8_t* p, const char* where) {
+    if (p == nullptr) return nullptr;
+    std::uint16_t i = 0;
+    if ((p = id(p, i, where)) == nullptr || i == null_message_id) return p;
+    if (i != V::ID) return fail(Errc::bad_inline, where);
+    return nested(p, where, [this](const std::uint8_t* q) { return V::check_fields(*this, q); });
+  }
+  /// An inline message of any type `allows` takes.
+  const std::uint8_t* inline_any(const std::uint8_t* p, bool (*allows)(std::uint16_t) noexcept,
+                                 const char* where) {
+    if (p == nullptr) return nullptr;
+    std::uint16_t i = 0;
+    if ((p = id(p, i, where)) == nullptr || i == null_message_id) return p;
+    if (!allows(i) || imc::message_abbrev(i).empty()) return fail(Errc::bad_inline, where);
+    return nested(p, where, [this, i](const std::uint8_t* q) { return check_any(*this, i, q); });
+  }
+  /// A message-list of V (an element's fields checked by element(p)).
+  template <class Element>
+  const std::uint8_t* list(const std::uint8_t* p, const char* where, Element&& element) {
+    if (p == nullptr) return nullptr;
+    if (left(p) < 2) return fail(Errc::bad_payload, where);
+    std::uint16_t n = load_u16(p, swap);
+    p += 2;
+    // every element takes at least its 2-byte id
+    if (left(p) / 2 < n) return fail(Errc::bad_payload, where);
+    for (; n != 0 && p != nullptr; --n)
+      p = element(p);
+    return p;
+  }
+  template <class V>
+  const std::uint8_t* list_one(const std::uint8_t* p, const char* where) {
+    return list(p, where, [this, where](const std::uint8_t* q) { return inline_one<V>(q, where); });
+  }
+  const std::uint8_t* list_any(const std::uint8_t* p, bool (*allows)(std::uint16_t) noexcept,
+                               const char* where) {
+    return list(p, where, [this, allows, where](const std::uint8_t* q) {
+      return inline_any(q, allows, where);
+    });
+  }
+};
+
+/// A new owning message of type M from the fields at [p, end), checked already.
+template <class M>
+void read_owned(M& m, const std::uint8_t* p, const std::uint8_t* end, bool swap) {
+  Reader r(p, end, swap, std::numeric_limits<unsigned>::max());
+  m.decode_fields(r);
+}
+
+/// An element of a message-list of V: its id, then its fields.
+template <class V>
+IMC_ALWAYS_INLINE V element(const std::uint8_t*& p, bool swap) noexcept {
+  const std::uint16_t id = load_u16(p, swap);
+  if (id == null_message_id) {
+    p += 2;
+    return V();
+  }
+  V v(p + 2, swap);
+  p = v.view_end();
+  return v;
+}
+
+template <>
+IMC_ALWAYS_INLINE Any element<Any>(const std::uint8_t*& p, bool swap) noexcept {
+  const std::uint16_t id = load_u16(p, swap);
+  p += 2;
+  if (id == null_message_id) return Any();
+  Any v(id, p, swap);
+  p = skip_any(id, p, swap);
+  return v;
+}
+
+/// The field of a view at p: an inline message of the one type V, or null.
+template <class V>
+IMC_ALWAYS_INLINE V inline_one(const std::uint8_t* p, bool swap) noexcept {
+  return load_u16(p, swap) == null_message_id ? V() : V(p + 2, swap);
+}
+IMC_ALWAYS_INLINE Any inline_any(const std::uint8_t* p, bool swap) noexcept {
+  const std::uint16_t id = load_u16(p, swap);
+  return id == null_message_id ? Any() : Any(id, p + 2, swap);
+}
+
+}  // namespace detail
+
+/// A message-list in place: size(), and an input range of the elements' views
+/// (V for a list of one type, whose null elements are null views; Any for a
+/// list of a group or of any type).
+template <class V>
+class List {
+ public:
+  class iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = V;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const V*;
+    using reference = V;
+
+    iterator() = default;
+    iterator(const std::uint8_t* p, std::uint16_t left, bool swap) noexcept
+        : p_(p), left_(left), swap_(swap) {
+      step();
+    }
+    V operator*() const noexcept { return v_; }
+    iterator& operator++() noexcept {
+      --left_;
+      step();
+      return *this;
+    }
+    void operator++(int) noexcept { ++*this; }
+    friend bool operator==(const iterator& a, const iterator& b) noexcept {
+      return a.left_ == b.left_;
+    }
+    friend bool operator!=(const iterator& a, const iterator& b) noexcept { return !(a == b); }
+
+   private:
+    void step() noexcept {
+      if (left_ != 0) v_ = detail::element<V>(p_, swap_);
+    }
+    const std::uint8_t* p_ = nullptr;
+    std::uint16_t left_ = 0;
+    bool swap_ = false;
+    V v_{};
+  };
+
+  List() = default;
+  /// The list whose count is at p.
+  List(const std::uint8_t* p, bool swap) noexcept
+      : p_(p + 2), size_(detail::load_u16(p, swap)), swap_(swap) {}
+
+  std::size_t size() const noexcept { return size_; }
+  bool empty() const noexcept { return size_ == 0; }
+  iterator begin() const noexcept { return iterator(p_, size_, swap_); }
+  iterator end() const noexcept { return iterator(); }
+
+ private:
+  const std::uint8_t* p_ = nullptr;
+  std::uint16_t size_ = 0;
+  bool swap_ = false;
+};
+
+/// A packet, checked: its header, its message (Any; as<V>() for a type's
+/// view) and the payload bytes after the message's last field.
+class Packet {
+ public:
+  Header header;
+  Any message;
+  ByteView extra;
+  bool swapped = false;  ///< not in the host's byte order
+
+  /// The message's view of type V (null when the packet holds another type).
+  template <class V>
+  V as() const noexcept {
+    return message.as<V>();
+  }
+  /// A new owning message, header and extra bytes included: what imc::decode
+  /// gives for the same bytes.
+  std::unique_ptr<Message> to_owned() const {
+    std::unique_ptr<Message> m = message.to_owned();
+    if (m) {
+      m->header = header;
+      m->extra.assign(extra.begin(), extra.end());
+    }
+    return m;
+  }
+};
+
+/// Checks a packet as imc::decode does, the same errors in the same order,
+/// and gives its view (which borrows packet's bytes).
+inline Result<Packet> parse(ByteView packet, const DecodeOptions& options = {}) {
+  const std::uint8_t* p = packet.data();
+  if (packet.size() < 2) return Error(Errc::truncated, "shorter than the sync number");
+  std::uint16_t sync = 0;
+  std::memcpy(&sync, p, 2);
+  Packet out;
+  if (sync == imc::sync_number) {
+    out.swapped = false;
+  } else if (sync == imc::detail::byteswap(imc::sync_number)) {
+    out.swapped = true;
+  } else {
+    return Error(Errc::bad_sync, "not this spec's sync number");
+  }
+  if (packet.size() < header_size) return Error(Errc::truncated, "shorter than the header");
+  const bool swap = out.swapped;
+  const std::uint16_t id = detail::load_u16(p + 2, swap);
+  const std::uint16_t size = detail::load_u16(p + 4, swap);
+  out.header.timestamp = detail::load<double>(p + 6, swap);
+  out.header.src = detail::load_u16(p + 14, swap);
+  out.header.src_ent = p[16];
+  out.header.dst = detail::load_u16(p + 17, swap);
+  out.header.dst_ent = p[19];
+  if (packet.size() < header_size + size + footer_size) {
+    return Error(Errc::truncated, "shorter than the size in its header");
+  }
+  if (crc16(p, header_size + size) != detail::load_u16(p + header_size + size, swap)) {
+    return Error(Errc::bad_crc, "CRC-16 mismatch");
+  }
+  if (imc::message_abbrev(id).empty())
+    return Error(Errc::unknown_message, "message id not in the spec");
+  const std::uint8_t* payload = p + header_size;
+  detail::Check c{payload + size, swap, 1, options.max_depth};
+  const std::uint8_t* last = detail::check_any(c, id, payload);
+  if (last == nullptr) return c.error;
+  if (last != c.end && options.strict)
+    return Error(Errc::bad_payload, "bytes after the last field");
+  out.message = Any(id, payload, swap);
+  out.extra = ByteView(last, static_cast<std::size_t>(c.end - last));
+  return out;
+}
+
+inline ByteView Any::bytes() const noexcept {
+  if (p_ == nullptr) return {};
+  return {p_, static_cast<std::size_t>(detail::skip_any(id_, p_, swap_) - p_)};
+}
+
+inline std::unique_ptr<Message> Any::to_owned() const {
+  if (p_ == nullptr) return nullptr;
+  std::unique_ptr<Message> m = make_message(id_);
+  if (m) {
+    const ByteView b = bytes();
+    Reader r(b.begin(), b.end(), swap_, std::numeric_limits<unsigned>::max());
+    m->decode_fields(r);
+  }
+  return m;
+}
+
+}  // namespace imc::view
