@@ -39,6 +39,7 @@ SLOW_MODULES = frozenset(
         "test_python_native",
         "test_rust",
         "test_rust_lsf",
+        "test_views",
         "test_wireshark",
     }
 )

@@ -5,10 +5,12 @@
 //   {"op":"decode","hex":"54fe...","strict":false}
 //   {"op":"encode","message":M,"byte_order":"little"}
 //   {"op":"frame","hex":"...","chunk":N}   (imc::framing::Framer, N bytes at a time)
+//   {"op":"view","hex":"54fe...","strict":false}   (imc::view::parse, then to_owned)
 // Every line gets a reply; a line that is not a request is a bad_value reply.
 // Each packet that decodes is also decoded into a message kept from the last
 // packet of the same id (storage reused); a difference is a bad_value reply.
 #include <algorithm>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -19,6 +21,7 @@
 #include "imc/imc.hpp"
 #include "imc/json.hpp"
 #include "imc/spec.hpp"
+#include "imc/views.hpp"
 #if __has_include("imc_describe_table.hpp")
 // IMC_TESTEE_MESSAGE_TYPES(X): every message type of the generated library,
 // written by conformance/backends/cpp.py from the generated headers.
@@ -74,6 +77,191 @@ std::string decode(const json::Value& request) {
   json::write_message(text, **message);
   // the message as an object, then the same text as a string: the runner
   // compares the text byte for byte with every other backend's
+  std::string out = "{\"ok\":true,\"message\":" + text + ",\"json\":";
+  json::write_string(out, text);
+  out += '}';
+  return out;
+}
+
+/// A text of every field of a message (floats by their bits, bytes in hex),
+/// written alike from an owning message (Owned) and from a view (Viewed).
+void put_hex(std::string& out, const void* data, std::size_t n) {
+  json::write_hex(out, static_cast<const std::uint8_t*>(data), n);
+}
+
+template <class T>
+void put_number(std::string& out, T v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    put_hex(out, &v, sizeof v);
+    out += sizeof v == 4 ? "f" : "d";
+  } else if constexpr (std::is_signed_v<T>) {
+    out += std::to_string(static_cast<long long>(v));
+  } else {
+    out += std::to_string(static_cast<unsigned long long>(v));
+  }
+}
+
+class Owned final : public imc::FieldVisitor {
+ public:
+  explicit Owned(std::string& out) : out_(out) {}
+  void message(imc::Message* m) {
+    if (m == nullptr) {
+      out_ += "null";
+      return;
+    }
+    out_ += m->message_abbrev();
+    out_ += '{';
+    m->visit_fields(*this);
+    out_ += '}';
+  }
+  bool field(const char* n, std::int8_t& v) override { return number(n, v); }
+  bool field(const char* n, std::uint8_t& v) override { return number(n, v); }
+  bool field(const char* n, std::int16_t& v) override { return number(n, v); }
+  bool field(const char* n, std::uint16_t& v) override { return number(n, v); }
+  bool field(const char* n, std::int32_t& v) override { return number(n, v); }
+  bool field(const char* n, std::uint32_t& v) override { return number(n, v); }
+  bool field(const char* n, std::int64_t& v) override { return number(n, v); }
+  bool field(const char* n, float& v) override { return number(n, v); }
+  bool field(const char* n, double& v) override { return number(n, v); }
+  bool field(const char* n, std::string& v) override {
+    name(n);
+    put_hex(out_, v.data(), v.size());
+    return true;
+  }
+  bool field(const char* n, std::vector<std::uint8_t>& v) override {
+    name(n);
+    put_hex(out_, v.data(), v.size());
+    return true;
+  }
+  bool field(const char* n, imc::InlineRef v) override {
+    name(n);
+    message(v.handle.get());
+    return true;
+  }
+  bool field(const char* n, imc::ListRef& v) override {
+    name(n);
+    out_ += '[';
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i > 0) out_ += ',';
+      message(v.at(i).get());
+    }
+    out_ += ']';
+    return true;
+  }
+
+ private:
+  void name(const char* n) {
+    out_ += n;
+    out_ += '=';
+  }
+  template <class T>
+  bool number(const char* n, T v) {
+    name(n);
+    put_number(out_, v);
+    out_ += ';';
+    return true;
+  }
+  std::string& out_;
+};
+
+template <class T>
+struct IsList : std::false_type {};
+template <class V>
+struct IsList<imc::view::List<V>> : std::true_type {};
+
+struct Viewed {
+  std::string& out;
+  template <class T>
+  bool operator()(const char* n, const T& v) {
+    out += n;
+    out += '=';
+    put(v);
+    if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) out += ';';
+    return true;
+  }
+  template <class T>
+  void put(const T& v) {
+    if constexpr (std::is_enum_v<T>) {
+      put_number(out, static_cast<std::underlying_type_t<T>>(v));
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      put_number(out, v);
+    } else if constexpr (std::is_same_v<T, std::string_view>) {
+      put_hex(out, v.data(), v.size());
+    } else if constexpr (std::is_same_v<T, imc::ByteView>) {
+      put_hex(out, v.data(), v.size());
+    } else if constexpr (std::is_same_v<T, imc::view::Any>) {
+      if (!v) {
+        out += "null";
+      } else if (!imc::views::with_view(v, [this](const auto& typed) {
+                   put(typed);
+                   return true;
+                 })) {
+        out += "?";
+      }
+    } else if constexpr (IsList<T>::value) {
+      out += '[';
+      bool first = true;
+      for (const auto& e : v) {
+        if (!first) out += ',';
+        first = false;
+        put(e);
+      }
+      out += ']';
+    } else if (!v) {
+      out += "null";
+    } else {
+      out += T::ABBREV;
+      out += '{';
+      v.for_each_field(*this);
+      out += '}';
+    }
+  }
+};
+
+/// The packet read through imc::view::parse: the same reply as decode's (the
+/// message made by to_owned()), or, when the view and the decoder disagree
+/// (error kind, fields read in place, the owning message, its bytes
+/// re-encoded), a bad_value reply that says so.
+std::string view(const json::Value& request) {
+  const json::Value* hex = request.find("hex");
+  const json::Value* strict = request.find("strict");
+  std::vector<std::uint8_t> bytes;
+  if (hex == nullptr || !hex->is_string() || !json::read_hex(hex->text(), bytes)) {
+    return error_reply({imc::Errc::bad_value, "hex: not a string of hex digits"});
+  }
+  imc::DecodeOptions options;
+  if (strict != nullptr) {
+    if (!strict->is_bool()) return error_reply({imc::Errc::bad_value, "strict: not a boolean"});
+    options.strict = strict->boolean();
+  }
+  auto packet = imc::view::parse(bytes, options);
+  auto decoded = imc::decode(bytes, options);
+  if (packet.error().code != decoded.error().code) {
+    return error_reply({imc::Errc::bad_value, "testee: the view and the decoder disagree"});
+  }
+  if (!packet) return error_reply(packet.error());
+  std::unique_ptr<imc::Message> owned = packet->to_owned();
+  if (!owned || !(*owned == **decoded)) {
+    return error_reply({imc::Errc::bad_value, "testee: to_owned() differs from decode"});
+  }
+  std::string in_place;
+  std::string by_decode;
+  Viewed{in_place}.put(packet->message);
+  Owned(by_decode).message(decoded->get());
+  if (in_place != by_decode) {
+    return error_reply({imc::Errc::bad_value, "testee: the view's fields differ from decode's"});
+  }
+  const auto order = packet->swapped == (imc::host_byte_order() == imc::ByteOrder::little)
+                         ? imc::ByteOrder::big
+                         : imc::ByteOrder::little;
+  auto again = imc::encode(*owned, order);
+  const std::size_t size =
+      imc::header_size + packet->message.bytes().size() + packet->extra.size() + imc::footer_size;
+  if (!again || again->size() != size || std::memcmp(again->data(), bytes.data(), size) != 0) {
+    return error_reply({imc::Errc::bad_value, "testee: to_owned() re-encodes to other bytes"});
+  }
+  std::string text;
+  json::write_message(text, *owned);
   std::string out = "{\"ok\":true,\"message\":" + text + ",\"json\":";
   json::write_string(out, text);
   out += '}';
@@ -198,6 +386,7 @@ std::string reply(const std::string& line) {
   if (op->text() == "decode") return decode(*request);
   if (op->text() == "encode") return encode(*request);
   if (op->text() == "frame") return frame(*request);
+  if (op->text() == "view") return view(*request);
   return error_reply({imc::Errc::bad_value, "unknown op"});
 }
 

@@ -1,0 +1,91 @@
+"""The borrowing views (C++ imc/views.hpp, Rust `imc::view`) read every packet as the
+owning decoder does: for every corpus vector of the project's spec, edge.xml and IMC
+5.4.31, and for each valid vector cut short inside its payload (size and CRC made to
+fit, so that the payload's own lengths run past its end), each testee's `view` request
+(the packet checked and read in place, then `to_owned()`) gives the same reply as its
+`decode`: the same message, or the same error kind. The testee itself checks, for
+each packet the view takes, that the fields read in place equal the owning message's,
+field by field, and that `to_owned()` equals the decoded message and re-encodes to the
+packet's own bytes; any difference is a bad_value reply, which no decode gives here."""
+
+from __future__ import annotations
+
+import json
+import struct
+import sys
+from typing import Any
+
+import pytest
+from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
+
+sys.path.insert(0, str(ROOT / "conformance" / "lib"))
+
+from refcodec import crc16
+from testee import NoReply, Testee
+
+CORPUS = ROOT / "conformance" / "corpus"
+SPECS = {"imc": PROJECT_SPEC, "edge": EDGE_SPEC, "IMC-5.4.31": IMC_5_4_31}
+BACKENDS = ["cpp", "rust"]
+
+
+def _cut(packet: bytes, keep: int) -> bytes:
+    """The packet with only the first `keep` bytes of its payload, its size and CRC
+    made to fit (in the packet's byte order)."""
+    big = packet[:2] == b"\xfe\x54"
+    order = ">" if big else "<"
+    head = bytearray(packet[:20])
+    struct.pack_into(order + "H", head, 4, keep)
+    body = bytes(head) + packet[20 : 20 + keep]
+    return body + struct.pack(order + "H", crc16(body))
+
+
+def _requests(folder: str) -> list[dict[str, Any]]:
+    out: list[dict[str, Any]] = []
+    for meta in sorted((CORPUS / folder).glob("*.json")):
+        case = json.loads(meta.read_text())
+        binary = meta.with_suffix(".bin")
+        if case.get("op") != "decode" or not binary.is_file():
+            continue
+        packet = binary.read_bytes()
+        request: dict[str, Any] = {"hex": packet.hex()}
+        if "strict" in case:
+            request["strict"] = case["strict"]
+        out.append(request)
+        if "message" in case and len(packet) >= 22:
+            size = struct.unpack((">" if packet[:2] == b"\xfe\x54" else "<") + "H", packet[4:6])[0]
+            for keep in sorted({size // 3, size // 2, size - 1} - {size} if size else set()):
+                out.append({"hex": _cut(packet, keep).hex()})
+    return out
+
+
+def _reply(r: dict[str, Any] | NoReply) -> object:
+    if isinstance(r, NoReply):
+        return ("no reply", r.why)
+    if r.get("ok"):
+        return ("message", r.get("json"))
+    return ("error", r.get("error"), r.get("detail") if r.get("error") == "bad_value" else "")
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("folder", list(SPECS))
+def test_views_read_every_corpus_vector_as_the_decoder(backend: str, folder: str) -> None:
+    requests = _requests(folder)
+    assert len(requests) > 50, folder
+    t = Testee(backend, SPECS[folder], reply_timeout=30.0, max_restarts=0)
+    info = t.start()
+    assert isinstance(info, dict) and info["ok"], (info, t.stderr_tail())
+    try:
+        decoded = t.request_batch([{"op": "decode", **r} for r in requests], restart=False)
+        viewed = t.request_batch([{"op": "view", **r} for r in requests], restart=False)
+    finally:
+        t.stop()
+    wrong = []
+    kinds: set[object] = set()
+    for r, d, v in zip(requests, decoded, viewed, strict=True):
+        want, got = _reply(d), _reply(v)
+        kinds.add(want[0] if want[0] == "message" else want[1])
+        if want != got or want[0] == "no reply":
+            wrong.append(f"{r['hex'][:48]}...: decode {want}, view {got}")
+    assert not wrong, f"{len(wrong)} of {len(requests)}: {wrong[:6]}"
+    # what the vectors reach: messages and payload errors at least
+    assert {"message", "bad_payload"} <= kinds, kinds
