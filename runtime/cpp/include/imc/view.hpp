@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <string_view>
+#include <type_traits>
 
 #include "imc/crc16.hpp"
 #include "imc/error.hpp"
@@ -213,27 +214,24 @@ void read_owned(M& m, const std::uint8_t* p, const std::uint8_t* end, bool swap)
   m.decode_fields(r);
 }
 
-/// An element of a message-list of V: its id, then its fields.
+/// The element of a message-list of V whose id is at p (V: a view type, null
+/// for a null element, or Any), and where the next element starts.
 template <class V>
-IMC_ALWAYS_INLINE V element(const std::uint8_t*& p, bool swap) noexcept {
-  const std::uint16_t id = load_u16(p, swap);
-  if (id == null_message_id) {
-    p += 2;
-    return V();
-  }
-  V v(p + 2, swap);
-  p = v.view_end();
-  return v;
+IMC_ALWAYS_INLINE V element(const std::uint8_t* p, bool swap) noexcept {
+  return load_u16(p, swap) == null_message_id ? V() : V(p + 2, swap);
 }
-
 template <>
-IMC_ALWAYS_INLINE Any element<Any>(const std::uint8_t*& p, bool swap) noexcept {
+IMC_ALWAYS_INLINE Any element<Any>(const std::uint8_t* p, bool swap) noexcept {
   const std::uint16_t id = load_u16(p, swap);
-  p += 2;
-  if (id == null_message_id) return Any();
-  Any v(id, p, swap);
-  p = skip_any(id, p, swap);
-  return v;
+  return id == null_message_id ? Any() : Any(id, p + 2, swap);
+}
+template <class V>
+IMC_ALWAYS_INLINE const std::uint8_t* after_element(const std::uint8_t* p, bool swap) noexcept {
+  if constexpr (std::is_same_v<V, Any>) {
+    return after_inline_any(p, swap);
+  } else {
+    return after_inline<V>(p, swap);
+  }
 }
 
 /// The field of a view at p: an inline message of the one type V, or null.
@@ -254,6 +252,9 @@ IMC_ALWAYS_INLINE Any inline_any(const std::uint8_t* p, bool swap) noexcept {
 template <class V>
 class List {
  public:
+  // It holds where the element starts, not its view, which it makes on
+  // demand: a view kept in it went through memory, and reading a view just
+  // stored stalls (a TrexPlan's walk took 2x as long).
   class iterator {
    public:
     using iterator_category = std::input_iterator_tag;
@@ -264,13 +265,11 @@ class List {
 
     iterator() = default;
     iterator(const std::uint8_t* p, std::uint16_t left, bool swap) noexcept
-        : p_(p), left_(left), swap_(swap) {
-      step();
-    }
-    V operator*() const noexcept { return v_; }
+        : p_(p), left_(left), swap_(swap) {}
+    V operator*() const noexcept { return detail::element<V>(p_, swap_); }
     iterator& operator++() noexcept {
+      p_ = detail::after_element<V>(p_, swap_);
       --left_;
-      step();
       return *this;
     }
     void operator++(int) noexcept { ++*this; }
@@ -280,13 +279,9 @@ class List {
     friend bool operator!=(const iterator& a, const iterator& b) noexcept { return !(a == b); }
 
    private:
-    void step() noexcept {
-      if (left_ != 0) v_ = detail::element<V>(p_, swap_);
-    }
     const std::uint8_t* p_ = nullptr;
     std::uint16_t left_ = 0;
     bool swap_ = false;
-    V v_{};
   };
 
   List() = default;
