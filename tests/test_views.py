@@ -6,17 +6,23 @@ fit, so that the payload's own lengths run past its end), each testee's `view` r
 `decode`: the same message, or the same error kind. The testee itself checks, for
 each packet the view takes, that the fields read in place equal the owning message's,
 field by field, and that `to_owned()` equals the decoded message and re-encodes to the
-packet's own bytes; any difference is a bad_value reply, which no decode gives here."""
+packet's own bytes; any difference is a bad_value reply, which no decode gives here.
+The generated views.hpp compiles warning-free with the strict flags of the library's
+own build, with g++ and clang++, every view instantiated."""
 
 from __future__ import annotations
 
 import json
+import shutil
 import struct
+import subprocess
 import sys
+from pathlib import Path
 from typing import Any
 
 import pytest
 from conftest import EDGE_SPEC, IMC_5_4_31, PROJECT_SPEC, ROOT
+from imcgen.codegen.generate import generate
 
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
@@ -89,3 +95,46 @@ def test_views_read_every_corpus_vector_as_the_decoder(backend: str, folder: str
     assert not wrong, f"{len(wrong)} of {len(requests)}: {wrong[:6]}"
     # what the vectors reach: messages and payload errors at least
     assert {"message", "bad_payload"} <= kinds, kinds
+
+
+#: the library's strict flags (tests/test_cpp.py)
+STRICT = "-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wold-style-cast -Werror"
+COMPILERS = [c for c in ("g++", "clang++") if shutil.which(c)]
+
+#: every view's accessors and for_each_field instantiated through with_view
+EVERY_VIEW = r"""
+#include <cstddef>
+#include <string_view>
+#include "imc/views.hpp"
+
+struct Count {
+  std::size_t n = 0;
+  template <class T>
+  bool operator()(const char*, const T&) {
+    ++n;
+    return true;
+  }
+};
+
+std::size_t fields(imc::ByteView packet) {
+  auto v = imc::view::parse(packet);
+  if (!v) return 0;
+  Count count;
+  imc::views::with_view(v->message, [&count](const auto& typed) {
+    return typed.for_each_field(count) && typed.to_owned().message_id() != 0;
+  });
+  return count.n + v->to_owned()->payload_size();
+}
+"""
+
+
+@pytest.mark.parametrize("cxx", COMPILERS)
+@pytest.mark.parametrize("folder", list(SPECS))
+def test_views_header_is_warning_free(cxx: str, folder: str, tmp_path: Path) -> None:
+    generate(SPECS[folder], tmp_path, ["cpp"])
+    source = tmp_path / "every_view.cpp"
+    source.write_text(EVERY_VIEW)
+    include = tmp_path / "cpp" / "include"
+    cmd = [cxx, "-std=c++17", "-fsyntax-only", *STRICT.split(), f"-I{include}", str(source)]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600, check=False)
+    assert done.returncode == 0, done.stderr[-4000:]
