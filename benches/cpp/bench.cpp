@@ -13,8 +13,13 @@
 // spread of the middle half of them. Two rows decode and encode the packet in
 // the byte order that is not the host's, which goes through one routine for
 // every type. For TrexPlan, two last rows, for scale: a decoder written by
-// hand for that one message (by_hand below), and the making and freeing of a
-// new message's objects alone, with no decoding (objects_alone).
+// hand for that one message (by_hand below), the making and freeing of a
+// new message's objects alone, with no decoding (objects_alone), and the
+// borrowing view (imc/views.hpp): parse alone, parse and walk every field,
+// parse and to_owned(). The last row of each message is the floor the goals
+// of issue 32 were set with: the same copy, and the CRC by the table method
+// (the one before carry-less multiplication, still the fallback); each goal
+// is printed against both floors.
 #include <time.h>
 
 #include <algorithm>
@@ -30,6 +35,7 @@
 
 #include "imc/imc.hpp"
 #include "imc/json.hpp"
+#include "imc/views.hpp"
 
 #if IMC_BENCH_DUNE
 #include <DUNE/IMC/Definitions.hpp>
@@ -228,6 +234,54 @@ auto floor_of(const std::vector<std::uint8_t>& packet, std::vector<std::uint8_t>
   };
 }
 
+/// The floor the goals of issue 32 were set with: the same copy, and the CRC-16
+/// by the table method (before the carry-less multiplication made it 4x faster).
+auto table_floor_of(const std::vector<std::uint8_t>& packet, std::vector<std::uint8_t>& copy) {
+  return [&packet, &copy] {
+    std::memcpy(copy.data(), packet.data(), packet.size());
+    sink = imc::detail::crc16_by(imc::detail::Crc16Method::table, copy.data(), copy.size() - 2);
+  };
+}
+
+/// Every field of a TrexPlan read through its view, as a user walks it: each
+/// number, and each string's length and first byte.
+std::uint32_t walk(const imc::view::Packet& packet) {
+  const auto text = [](std::string_view s) {
+    return static_cast<std::uint32_t>(s.size() +
+                                      (s.empty() ? 0 : static_cast<unsigned char>(s[0])));
+  };
+  const auto plan = packet.as<imc::views::TrexPlan>();
+  std::uint32_t sum = text(plan.reactor());
+  for (const auto token : plan.tokens()) {
+    if (!token) continue;
+    sum += text(token.timeline()) + text(token.predicate());
+    for (const auto a : token.attributes()) {
+      if (!a) continue;
+      sum += text(a.name()) + static_cast<std::uint32_t>(a.attr_type()) + text(a.min()) +
+             text(a.max());
+    }
+  }
+  return sum;
+}
+
+/// The same sum from the owning message, to check the walk.
+std::uint32_t walk_owned(const imc::TrexPlan& plan) {
+  const auto text = [](const std::string& s) {
+    return static_cast<std::uint32_t>(s.size() +
+                                      (s.empty() ? 0 : static_cast<unsigned char>(s[0])));
+  };
+  std::uint32_t sum = text(plan.reactor);
+  for (const auto& token : plan.tokens) {
+    if (!token) continue;
+    sum += text(token->timeline) + text(token->predicate);
+    for (const auto& a : token->attributes) {
+      if (!a) continue;
+      sum += text(a->name) + static_cast<std::uint32_t>(a->attr_type) + text(a->min) + text(a->max);
+    }
+  }
+  return sum;
+}
+
 /// Our decoder into a new message, which it frees.
 auto decode_new_of(const std::vector<std::uint8_t>& packet) {
   return [&packet] {
@@ -237,11 +291,13 @@ auto decode_new_of(const std::vector<std::uint8_t>& packet) {
 }
 
 /// The goals of measure's rows: decode into a new message, into a reused one,
-/// encode (x floor), the other byte order's decode and encode (x this order's).
+/// encode (x floor), the other byte order's decode and encode (x this order's);
+/// for TrexPlan's view, parse and walk every field (1.3x floor) and parse and
+/// to_owned() (a new message: 2x).
 template <class M>
 std::vector<Goal> goals_of() {
   if constexpr (std::is_same_v<M, imc::TrexPlan>)
-    return {{}, {2.0, 0}, {1.5, 0}, {2.0, 0}, {2.0, 2}, {2.0, 3}, {}, {}};
+    return {{}, {2.0, 0}, {1.5, 0}, {2.0, 0}, {2.0, 2}, {2.0, 3}, {}, {}, {}, {1.3, 0}, {2.0, 0}};
   else
     return {{}, {1.3, 0}, {}, {}, {1.3, 2}, {1.3, 3}};
 }
@@ -278,19 +334,42 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
                                     "other byte order: encode"};
   std::vector<Series> series;
   M by_hand_into;
+  auto table_floor = table_floor_of(packet, copy);
+  bool views_agree = true;
   if constexpr (std::is_same_v<M, imc::TrexPlan>) {
     auto decode_by_hand = [&] { sink = by_hand::decode(packet, by_hand_into); };
     auto make_objects = [&] { sink = objects_alone(message); };
+    auto view_parse = [&] {
+      auto v = imc::view::parse(packet);
+      sink = v.ok() ? v->message.id() : 0;
+    };
+    auto view_walk = [&] {
+      auto v = imc::view::parse(packet);
+      sink = v.ok() ? walk(*v) : 0;
+    };
+    auto view_owned = [&] {
+      auto v = imc::view::parse(packet);
+      sink = v.ok() ? v->to_owned()->message_id() : 0;
+    };
     names.push_back("by hand, for scale");
     names.push_back("new msg's objects alone, no decode");
+    names.push_back("view: parse (checks) alone");
+    names.push_back("view: parse + walk every field");
+    names.push_back("view: parse + to_owned (new msg)");
+    names.push_back("floor, table CRC (the goals')");
     series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
-                         encode_swapped, decode_by_hand, make_objects);
+                         encode_swapped, decode_by_hand, make_objects, view_parse, view_walk,
+                         view_owned, table_floor);
+    auto v = imc::view::parse(packet);
+    views_agree = v.ok() && *v->to_owned() == message && walk(*v) == walk_owned(message);
   } else {
     by_hand_into = message;
+    names.push_back("floor, table CRC (the goals')");
     series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
-                         encode_swapped);
+                         encode_swapped, table_floor);
   }
-  if (!(into == message) || !(into_swapped == message) || !(by_hand_into == message)) {
+  if (!(into == message) || !(into_swapped == message) || !(by_hand_into == message) ||
+      !views_agree) {
     std::fprintf(stderr, "imc-bench: %s does not round-trip\n", M::ABBREV.data());
     std::exit(1);
   }
@@ -360,12 +439,17 @@ Ratio ratio_of(const std::vector<Series>& series, std::size_t i, std::size_t j) 
 }
 
 /// "goal 1.30x floor: met" and the like, or nothing for a row without a goal.
+/// A goal against the floor is given against both floors: today's (row 0),
+/// and the one the goal was set with (the last row: the table CRC).
 void print_goal(const std::vector<Series>& series, std::size_t i, Goal goal) {
   if (goal.ratio == 0) return;
   const Ratio r = ratio_of(series, i, goal.of);
-  if (goal.of == 0)
-    std::printf("  goal %.2fx floor: %s", goal.ratio, r.median <= goal.ratio ? "met" : "MISSED");
-  else
+  if (goal.of == 0) {
+    const Ratio t = ratio_of(series, i, series.size() - 1);
+    std::printf("  goal %.2fx floor: %s; %.2fx the goals' floor: %s", goal.ratio,
+                r.median <= goal.ratio ? "met" : "MISSED", t.median,
+                t.median <= goal.ratio ? "met" : "MISSED");
+  } else
     std::printf("  %.2fx of \"%s\" (middle half %.2f-%.2f), goal %.2fx: %s", r.median,
                 series[goal.of].what, r.low, r.high, goal.ratio,
                 r.median <= goal.ratio ? "met" : "MISSED");
