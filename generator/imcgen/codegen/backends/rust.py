@@ -43,7 +43,16 @@ DESCRIPTION = "a Rust crate (no_std + alloc; serde feature for canonical JSON)"
 COST = 2.5
 
 #: runtime files copied into src/ as they are (after the banner)
-RUNTIME_FILES = ("codec.rs", "crc.rs", "error.rs", "json.rs", "packet.rs", "text.rs", "wire.rs")
+RUNTIME_FILES = (
+    "codec.rs",
+    "crc.rs",
+    "error.rs",
+    "json.rs",
+    "packet.rs",
+    "text.rs",
+    "view.rs",
+    "wire.rs",
+)
 FRAMER_FILES = ("framer.rs",)  # packets out of a byte stream, copied the same way
 LSF_FILES = ("lsf.rs",)  # LSF logs (feature `lsf`), copied the same way
 RUNTIME = RuntimeCopy(
@@ -443,6 +452,7 @@ def render(lay: Layout) -> dict[str, str | bytes]:
         },
         "src/message.rs": ("message.rs.j2", ctx),
         "src/groups.rs": ("groups.rs.j2", ctx),
+        "src/views.rs": ("views.rs.j2", ctx),
         "tests/roundtrip.rs": ("roundtrip.rs.j2", ctx),
         "tests/lsf.rs": ("lsf_test.rs.j2", ctx),
     }

@@ -1,0 +1,697 @@
+//! Borrowing views of packets (feature `view`): [`parse`] checks a packet once
+//! as [`crate::decode`] does (sync, size, CRC, message id, then every length,
+//! count, inline id and the nesting), with the same error kinds, and gives a
+//! [`Packet`] whose message is read in place: each message has a view here of
+//! the same name ([`View`]) whose accessors read its fields from the packet's
+//! bytes, lists as iterators ([`List`], [`AnyList`]) and inline messages as
+//! views too (`Option<V>`, or [`Any`] for a field of a group or of any type),
+//! and `to_owned()` makes the owning message. Reading a view allocates nothing.
+//!
+//! ```ignore
+//! let packet = imc::view::parse(&bytes)?;
+//! if let Some(plan) = packet.get::<imc::view::TrexPlan>() {
+//!     for token in plan.tokens().iter().flatten() {
+//!         println!("{:?}", token.predicate());
+//!     }
+//! }
+//! ```
+
+use core::marker::PhantomData;
+
+use crate::crc::crc16;
+use crate::error::{Error, ErrorKind};
+use crate::packet::{DecodeOptions, Header, FOOTER_SIZE, HEADER_SIZE, NULL_ID, SYNC};
+use crate::Message;
+
+pub use crate::views::*;
+
+/// What the view of every message is.
+pub trait View<'a>: Copy + core::fmt::Debug {
+    /// The message id.
+    const ID: u16;
+    /// The view of the fields at the start of `b`, which [`parse`] has checked.
+    #[doc(hidden)]
+    fn at(b: &'a [u8], big: bool) -> Self;
+    /// How many bytes the fields at the start of `b` take (checked already).
+    #[doc(hidden)]
+    fn skip(b: &[u8], big: bool) -> usize;
+    /// Checks the fields at the start of `b` as the decoder does; their size.
+    #[doc(hidden)]
+    fn check(c: &mut Check, b: &[u8]) -> Result<usize, Error>;
+    /// The bytes of its fields.
+    fn bytes(self) -> &'a [u8];
+}
+
+/// An inline message of a type known only at run time (a field of a group or
+/// of any type): its id and its fields in place; [`Any::get`] gives the view
+/// of its type.
+#[derive(Clone, Copy, Debug)]
+pub struct Any<'a> {
+    id: u16,
+    b: &'a [u8],
+    big: bool,
+}
+
+impl<'a> Any<'a> {
+    /// The message id.
+    pub fn id(self) -> u16 {
+        self.id
+    }
+
+    /// The abbreviation of its type.
+    pub fn abbrev(self) -> &'static str {
+        crate::abbrev_of(self.id).unwrap_or("")
+    }
+
+    /// The view of type `V`, or `None` when it holds another type.
+    pub fn get<V: View<'a>>(self) -> Option<V> {
+        (self.id == V::ID).then(|| V::at(self.b, self.big))
+    }
+
+    /// The bytes of its fields.
+    pub fn bytes(self) -> &'a [u8] {
+        let n = skip_any(self.id, self.b, self.big);
+        self.b.get(..n).unwrap_or(self.b)
+    }
+
+    /// A new owning message of the same fields.
+    pub fn to_owned(self) -> Message {
+        let b = self.bytes();
+        let read = if self.big {
+            Message::decode_id_at(self.id, &mut rt::reader::<crate::BigEndian>(b), 1)
+        } else {
+            Message::decode_id_at(self.id, &mut rt::reader::<crate::LittleEndian>(b), 1)
+        };
+        read.ok().flatten().unwrap_or_default()
+    }
+}
+
+/// A message-list of one type in place: its elements' views, `None` for a
+/// null element.
+#[derive(Clone, Copy, Debug)]
+pub struct List<'a, V> {
+    b: &'a [u8],
+    len: u16,
+    big: bool,
+    v: PhantomData<V>,
+}
+
+impl<'a, V: View<'a>> List<'a, V> {
+    #[doc(hidden)]
+    pub fn at(b: &'a [u8], at: usize, big: bool) -> Self {
+        Self {
+            b: rt::tail(b, at + 2),
+            len: rt::u16_at(b, at, big),
+            big,
+            v: PhantomData,
+        }
+    }
+
+    /// How many elements it has.
+    pub fn len(&self) -> usize {
+        usize::from(self.len)
+    }
+
+    /// Whether it has none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Its elements, in order.
+    pub fn iter(&self) -> Iter<'a, V> {
+        Iter {
+            b: self.b,
+            at: 0,
+            left: self.len,
+            big: self.big,
+            v: PhantomData,
+        }
+    }
+}
+
+impl<'a, V: View<'a>> IntoIterator for List<'a, V> {
+    type Item = Option<V>;
+    type IntoIter = Iter<'a, V>;
+    fn into_iter(self) -> Iter<'a, V> {
+        self.iter()
+    }
+}
+
+/// The elements of a [`List`].
+#[derive(Clone, Debug)]
+pub struct Iter<'a, V> {
+    b: &'a [u8],
+    at: usize,
+    left: u16,
+    big: bool,
+    v: PhantomData<V>,
+}
+
+impl<'a, V: View<'a>> Iterator for Iter<'a, V> {
+    type Item = Option<V>;
+
+    #[inline]
+    fn next(&mut self) -> Option<Option<V>> {
+        if self.left == 0 {
+            return None;
+        }
+        self.left -= 1;
+        let id = rt::u16_at(self.b, self.at, self.big);
+        let start = self.at + 2;
+        if id == NULL_ID {
+            self.at = start;
+            return Some(None);
+        }
+        let fields = rt::tail(self.b, start);
+        self.at = start + V::skip(fields, self.big);
+        Some(Some(V::at(fields, self.big)))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (usize::from(self.left), Some(usize::from(self.left)))
+    }
+}
+
+impl<'a, V: View<'a>> ExactSizeIterator for Iter<'a, V> {}
+
+/// A message-list of a group or of any type in place: its elements, `None`
+/// for a null element.
+#[derive(Clone, Copy, Debug)]
+pub struct AnyList<'a> {
+    b: &'a [u8],
+    len: u16,
+    big: bool,
+}
+
+impl<'a> AnyList<'a> {
+    #[doc(hidden)]
+    pub fn at(b: &'a [u8], at: usize, big: bool) -> Self {
+        Self {
+            b: rt::tail(b, at + 2),
+            len: rt::u16_at(b, at, big),
+            big,
+        }
+    }
+
+    /// How many elements it has.
+    pub fn len(&self) -> usize {
+        usize::from(self.len)
+    }
+
+    /// Whether it has none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Its elements, in order.
+    pub fn iter(&self) -> AnyIter<'a> {
+        AnyIter {
+            b: self.b,
+            at: 0,
+            left: self.len,
+            big: self.big,
+        }
+    }
+}
+
+impl<'a> IntoIterator for AnyList<'a> {
+    type Item = Option<Any<'a>>;
+    type IntoIter = AnyIter<'a>;
+    fn into_iter(self) -> AnyIter<'a> {
+        self.iter()
+    }
+}
+
+/// The elements of an [`AnyList`].
+#[derive(Clone, Debug)]
+pub struct AnyIter<'a> {
+    b: &'a [u8],
+    at: usize,
+    left: u16,
+    big: bool,
+}
+
+impl<'a> Iterator for AnyIter<'a> {
+    type Item = Option<Any<'a>>;
+
+    fn next(&mut self) -> Option<Option<Any<'a>>> {
+        if self.left == 0 {
+            return None;
+        }
+        self.left -= 1;
+        let id = rt::u16_at(self.b, self.at, self.big);
+        let start = self.at + 2;
+        if id == NULL_ID {
+            self.at = start;
+            return Some(None);
+        }
+        let b = rt::tail(self.b, start);
+        self.at = start + skip_any(id, b, self.big);
+        Some(Some(Any {
+            id,
+            b,
+            big: self.big,
+        }))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (usize::from(self.left), Some(usize::from(self.left)))
+    }
+}
+
+impl ExactSizeIterator for AnyIter<'_> {}
+
+/// A packet checked by [`parse`]: its header, its message in place and the
+/// payload bytes after the message's last field.
+#[derive(Clone, Copy, Debug)]
+pub struct Packet<'a> {
+    /// The header.
+    pub header: Header,
+    /// The message.
+    pub message: Any<'a>,
+    /// Payload bytes after the last field.
+    pub extra: &'a [u8],
+    /// Whether the packet is big-endian.
+    pub big_endian: bool,
+}
+
+impl<'a> Packet<'a> {
+    /// The message's view of type `V`, or `None` when it is another type.
+    pub fn get<V: View<'a>>(&self) -> Option<V> {
+        self.message.get::<V>()
+    }
+
+    /// A new owning packet: what [`crate::decode`] gives for the same bytes.
+    pub fn to_owned(&self) -> crate::Packet {
+        crate::Packet {
+            header: self.header,
+            message: self.message.to_owned(),
+            extra: self.extra.to_vec(),
+        }
+    }
+}
+
+/// Checks a packet at the start of `buf` as [`crate::decode`] does, and gives
+/// its view, which borrows `buf`.
+pub fn parse(buf: &[u8]) -> Result<Packet<'_>, Error> {
+    parse_with(buf, &DecodeOptions::default())
+}
+
+/// [`parse`] with options: the same checks, in the same order, with the same
+/// error kinds as [`crate::decode_with`].
+pub fn parse_with<'a>(buf: &'a [u8], opts: &DecodeOptions) -> Result<Packet<'a>, Error> {
+    let big = match buf.get(..2) {
+        Some(head) if head == SYNC.to_le_bytes() => false,
+        Some(head) if head == SYNC.to_be_bytes() => true,
+        Some(_) => {
+            return Err(Error::new(
+                ErrorKind::BadSync,
+                "not this spec's sync number",
+            ))
+        }
+        None => return Err(truncated()),
+    };
+    if buf.len() < HEADER_SIZE {
+        return Err(truncated());
+    }
+    let id = rt::u16_at(buf, 2, big);
+    let size = usize::from(rt::u16_at(buf, 4, big));
+    let header = Header {
+        timestamp: rt::f64_at(buf, 6, big),
+        src: rt::u16_at(buf, 14, big),
+        src_ent: rt::u8_at(buf, 16, big),
+        dst: rt::u16_at(buf, 17, big),
+        dst_ent: rt::u8_at(buf, 19, big),
+    };
+    let end = HEADER_SIZE + size;
+    if buf.len() < end + FOOTER_SIZE {
+        return Err(truncated());
+    }
+    if crc16(&buf[..end]) != rt::u16_at(buf, end, big) {
+        return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
+    }
+    if crate::abbrev_of(id).is_none() {
+        return Err(Error::new(
+            ErrorKind::UnknownMessage,
+            "no message has this id",
+        ));
+    }
+    let payload = &buf[HEADER_SIZE..end];
+    let mut c = Check {
+        big,
+        depth: 1,
+        max_depth: opts.max_depth,
+    };
+    let n = check_any(&mut c, id, payload)?;
+    let extra = &payload[n..];
+    if opts.strict && !extra.is_empty() {
+        return Err(Error::new(
+            ErrorKind::BadPayload,
+            "bytes left after the last field",
+        ));
+    }
+    Ok(Packet {
+        header,
+        message: Any {
+            id,
+            b: payload,
+            big,
+        },
+        extra,
+        big_endian: big,
+    })
+}
+
+fn truncated() -> Error {
+    Error::new(
+        ErrorKind::Truncated,
+        "the buffer is shorter than the packet",
+    )
+}
+
+#[cold]
+fn past_end() -> Error {
+    Error::new(
+        ErrorKind::BadPayload,
+        "a field runs past the end of the payload",
+    )
+}
+
+#[cold]
+fn not_allowed() -> Error {
+    Error::new(
+        ErrorKind::BadInline,
+        "an inline message of a type the field does not allow",
+    )
+}
+
+#[cold]
+fn too_deep() -> Error {
+    Error::new(ErrorKind::TooDeep, "inline messages nest past the limit")
+}
+
+/// The state of [`parse`]'s checks: the byte order and the nesting depth.
+#[doc(hidden)]
+#[derive(Debug)]
+pub struct Check {
+    big: bool,
+    depth: usize,
+    max_depth: usize,
+}
+
+impl Check {
+    /// The u16 at `at`.
+    #[inline(always)]
+    fn u16(&self, b: &[u8], at: usize) -> Result<u16, Error> {
+        match b.get(at..at + 2) {
+            Some(&[x, y]) => Ok(if self.big {
+                u16::from_be_bytes([x, y])
+            } else {
+                u16::from_le_bytes([x, y])
+            }),
+            _ => Err(past_end()),
+        }
+    }
+
+    /// `n` bytes of fixed-size fields at `at`; where they end.
+    #[inline(always)]
+    pub fn fixed(&self, b: &[u8], at: usize, n: usize) -> Result<usize, Error> {
+        if b.len() - at < n {
+            return Err(past_end());
+        }
+        Ok(at + n)
+    }
+
+    /// A plaintext or rawdata at `at`; where it ends.
+    #[inline(always)]
+    pub fn sized(&self, b: &[u8], at: usize) -> Result<usize, Error> {
+        let n = usize::from(self.u16(b, at)?);
+        self.fixed(b, at + 2, n)
+    }
+
+    /// The fields of an inline message of type `id` one level deeper, at `at`.
+    #[inline(always)]
+    fn nested(
+        &mut self,
+        b: &[u8],
+        at: usize,
+        check: impl FnOnce(&mut Self, &[u8]) -> Result<usize, Error>,
+    ) -> Result<usize, Error> {
+        if self.depth + 1 > self.max_depth {
+            return Err(too_deep());
+        }
+        self.depth += 1;
+        let n = check(self, rt::tail(b, at));
+        self.depth -= 1;
+        Ok(at + n?)
+    }
+
+    /// An inline message of the one type `V` at `at`; where it ends.
+    #[inline(always)]
+    pub fn inline<'a, V: View<'a>>(&mut self, b: &[u8], at: usize) -> Result<usize, Error> {
+        let id = self.u16(b, at)?;
+        if id == NULL_ID {
+            return Ok(at + 2);
+        }
+        if id != V::ID {
+            return Err(not_allowed());
+        }
+        self.nested(b, at + 2, V::check)
+    }
+
+    /// An inline message of a group (`allowed`) or of any type (`None`) at `at`.
+    pub fn inline_any(
+        &mut self,
+        b: &[u8],
+        at: usize,
+        allowed: Option<&[u16]>,
+    ) -> Result<usize, Error> {
+        let id = self.u16(b, at)?;
+        if id == NULL_ID {
+            return Ok(at + 2);
+        }
+        if !allowed.is_none_or(|ids| ids.contains(&id)) || crate::abbrev_of(id).is_none() {
+            return Err(not_allowed());
+        }
+        self.nested(b, at + 2, |c, fields| check_any(c, id, fields))
+    }
+
+    /// A list's count at `at`, which its elements' ids alone must fit after it.
+    #[inline(always)]
+    fn count(&self, b: &[u8], at: usize) -> Result<usize, Error> {
+        let n = usize::from(self.u16(b, at)?);
+        if b.len() - at - 2 < n * 2 {
+            return Err(Error::new(
+                ErrorKind::BadPayload,
+                "a list count runs past the payload",
+            ));
+        }
+        Ok(n)
+    }
+
+    /// A message-list of the one type `V` at `at`; where it ends.
+    #[inline(always)]
+    pub fn list<'a, V: View<'a>>(&mut self, b: &[u8], at: usize) -> Result<usize, Error> {
+        let mut at_ = at + 2;
+        for _ in 0..self.count(b, at)? {
+            at_ = self.inline::<V>(b, at_)?;
+        }
+        Ok(at_)
+    }
+
+    /// A message-list of a group (`allowed`) or of any type (`None`) at `at`.
+    pub fn list_any(
+        &mut self,
+        b: &[u8],
+        at: usize,
+        allowed: Option<&[u16]>,
+    ) -> Result<usize, Error> {
+        let mut at_ = at + 2;
+        for _ in 0..self.count(b, at)? {
+            at_ = self.inline_any(b, at_, allowed)?;
+        }
+        Ok(at_)
+    }
+}
+
+/// What the generated views read with: values at an offset of a checked
+/// packet (a read past the end, which a checked packet never asks for, gives
+/// zeros rather than a panic).
+#[doc(hidden)]
+pub mod rt {
+    use alloc::boxed::Box;
+
+    use crate::error::{Error, ErrorKind};
+    use crate::packet::{MessageType, NULL_ID};
+    use crate::wire::{BigEndian, LittleEndian, Order, Reader};
+    use crate::Message;
+
+    use super::{Any, AnyList, List, View};
+
+    /// `b` from `at` on (empty past its end).
+    #[inline(always)]
+    pub fn tail(b: &[u8], at: usize) -> &[u8] {
+        b.get(at..).unwrap_or_default()
+    }
+
+    #[inline(always)]
+    fn array<const N: usize>(b: &[u8], at: usize) -> [u8; N] {
+        match tail(b, at).first_chunk::<N>() {
+            Some(a) => *a,
+            None => [0; N],
+        }
+    }
+
+    macro_rules! value_at {
+        ($($name:ident: $ty:ty),* $(,)?) => {$(
+            /// The value at `at`, in the packet's byte order.
+            #[inline(always)]
+            pub fn $name(b: &[u8], at: usize, big: bool) -> $ty {
+                let a = array::<{ core::mem::size_of::<$ty>() }>(b, at);
+                if big {
+                    <$ty>::from_be_bytes(a)
+                } else {
+                    <$ty>::from_le_bytes(a)
+                }
+            }
+        )*};
+    }
+
+    value_at!(
+        u8_at: u8, i8_at: i8, u16_at: u16, i16_at: i16, u32_at: u32, i32_at: i32, i64_at: i64,
+        f32_at: f32, f64_at: f64,
+    );
+
+    /// The bytes of the plaintext or rawdata at `at`.
+    #[inline(always)]
+    pub fn sized(b: &[u8], at: usize, big: bool) -> &[u8] {
+        let n = usize::from(u16_at(b, at, big));
+        let t = tail(b, at + 2);
+        t.get(..n).unwrap_or(t)
+    }
+
+    /// Where the plaintext or rawdata at `at` ends.
+    #[inline(always)]
+    pub fn after_sized(b: &[u8], at: usize, big: bool) -> usize {
+        at + 2 + usize::from(u16_at(b, at, big))
+    }
+
+    /// The inline message of the one type `V` at `at` (its id first).
+    #[inline(always)]
+    pub fn inline<'a, V: View<'a>>(b: &'a [u8], at: usize, big: bool) -> Option<V> {
+        (u16_at(b, at, big) != NULL_ID).then(|| V::at(tail(b, at + 2), big))
+    }
+
+    /// The inline message of a group or of any type at `at` (its id first).
+    #[inline(always)]
+    pub fn inline_any(b: &[u8], at: usize, big: bool) -> Option<super::Any<'_>> {
+        let id = u16_at(b, at, big);
+        (id != NULL_ID).then(|| super::Any {
+            id,
+            b: tail(b, at + 2),
+            big,
+        })
+    }
+
+    /// Where the inline message of the one type `V` at `at` ends.
+    #[inline(always)]
+    pub fn after_inline<'a, V: View<'a>>(b: &[u8], at: usize, big: bool) -> usize {
+        if u16_at(b, at, big) == NULL_ID {
+            at + 2
+        } else {
+            at + 2 + V::skip(tail(b, at + 2), big)
+        }
+    }
+
+    /// Where the inline message of a group or of any type at `at` ends.
+    pub fn after_inline_any(b: &[u8], at: usize, big: bool) -> usize {
+        let id = u16_at(b, at, big);
+        if id == NULL_ID {
+            at + 2
+        } else {
+            at + 2 + super::skip_any(id, tail(b, at + 2), big)
+        }
+    }
+
+    /// Where the message-list of the one type `V` at `at` ends.
+    pub fn after_list<'a, V: View<'a>>(b: &[u8], at: usize, big: bool) -> usize {
+        let mut end = at + 2;
+        for _ in 0..u16_at(b, at, big) {
+            end = after_inline::<V>(b, end, big);
+        }
+        end
+    }
+
+    /// Where the message-list of a group or of any type at `at` ends.
+    pub fn after_list_any(b: &[u8], at: usize, big: bool) -> usize {
+        let mut end = at + 2;
+        for _ in 0..u16_at(b, at, big) {
+            end = after_inline_any(b, end, big);
+        }
+        end
+    }
+
+    /// A reader of the fields `b` (checked already), with no nesting limit.
+    pub fn reader<O: Order>(b: &[u8]) -> Reader<'_, O> {
+        Reader::new(b, usize::MAX)
+    }
+
+    /// The owning message of the fields `b` (checked already).
+    pub fn owned<T: MessageType>(b: &[u8], big: bool) -> T {
+        let read = if big {
+            T::decode_at(&mut reader::<BigEndian>(b), 1)
+        } else {
+            T::decode_at(&mut reader::<LittleEndian>(b), 1)
+        };
+        read.unwrap_or_default()
+    }
+
+    /// The error of an inline message of an id the spec does not have.
+    #[cold]
+    pub fn unknown_id() -> Error {
+        Error::new(ErrorKind::BadInline, "an inline message of an unknown id")
+    }
+
+    /// Whether an inline field's view and the owning message's field agree.
+    pub fn eq_inline<V: PartialEq<T>, T>(v: Option<V>, m: &Option<Box<T>>) -> bool {
+        match (v, m) {
+            (None, None) => true,
+            (Some(v), Some(m)) => v == **m,
+            _ => false,
+        }
+    }
+
+    /// Whether a message-list's elements and the owning message's agree.
+    pub fn eq_list<'a, V: View<'a> + PartialEq<T>, T>(l: List<'a, V>, m: &[Option<T>]) -> bool {
+        l.len() == m.len()
+            && l.iter().zip(m).all(|(v, m)| match (v, m) {
+                (None, None) => true,
+                (Some(v), Some(m)) => v == *m,
+                _ => false,
+            })
+    }
+
+    /// Whether `a` holds a `V` that agrees with `m`.
+    pub fn eq_as<'a, V: View<'a> + PartialEq<T>, T>(a: &Any<'a>, m: &T) -> bool {
+        a.get::<V>().is_some_and(|v| v == *m)
+    }
+
+    /// Whether an inline field of a group or of any type agrees with the owning one.
+    pub fn eq_inline_any(v: Option<Any<'_>>, m: &Option<Box<Message>>) -> bool {
+        match (v, m) {
+            (None, None) => true,
+            (Some(v), Some(m)) => v == **m,
+            _ => false,
+        }
+    }
+
+    /// Whether a message-list of a group or of any type agrees with the owning one.
+    pub fn eq_list_any(l: AnyList<'_>, m: &[Option<Message>]) -> bool {
+        l.len() == m.len()
+            && l.iter().zip(m).all(|(v, m)| match (v, m) {
+                (None, None) => true,
+                (Some(v), Some(m)) => v == *m,
+                _ => false,
+            })
+    }
+}
