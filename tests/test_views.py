@@ -8,11 +8,13 @@ each packet the view takes, that the fields read in place equal the owning messa
 field by field, and that `to_owned()` equals the decoded message and re-encodes to the
 packet's own bytes; any difference is a bad_value reply, which no decode gives here.
 The generated views.hpp compiles warning-free with the strict flags of the library's
-own build, with g++ and clang++, every view instantiated."""
+own build, with g++ and clang++, every view instantiated; the Rust crate with its
+feature `view` is clippy-clean (-D warnings) with std and without (no_std)."""
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import struct
 import subprocess
@@ -137,4 +139,24 @@ def test_views_header_is_warning_free(cxx: str, folder: str, tmp_path: Path) -> 
     include = tmp_path / "cpp" / "include"
     cmd = [cxx, "-std=c++17", "-fsyntax-only", *STRICT.split(), f"-I{include}", str(source)]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=600, check=False)
+    assert done.returncode == 0, done.stderr[-4000:]
+
+
+@pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
+@pytest.mark.parametrize("std", [True, False], ids=["std", "no_std"])
+@pytest.mark.parametrize("folder", list(SPECS))
+def test_rust_views_are_clippy_clean(folder: str, std: bool) -> None:
+    out = ROOT / ".cache" / "rust-tests" / f"views-{Path(SPECS[folder]).stem}"
+    generate(SPECS[folder], out, ["rust"])
+    features = ["--features", "view"] if std else ["--no-default-features", "--features", "view"]
+    env = dict(os.environ, CARGO_TARGET_DIR=str(ROOT / ".cache" / "rust-tests" / "target"))
+    done = subprocess.run(
+        ["cargo", "clippy", "--quiet", *features, "--", "-D", "warnings"],
+        cwd=out / "rust",
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr[-4000:]

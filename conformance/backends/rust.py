@@ -22,7 +22,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 TESTEE = ROOT / "conformance" / "testees" / "rust"
 #: the dependency line of the testee's Cargo.toml that prepare() repoints
-IMC_DEP = 'imc = { path = "../../../generated/rust", features = ["serde"] }'
+IMC_DEP = 'imc = { path = "../../../generated/rust", features = ["serde", "view"] }'
 #: cargo profile of the testee: debug builds the 349-message crate in a fraction
 #: of the release time, and the testee's speed does not matter
 PROFILE = os.environ.get("IMCGEN_RUST_PROFILE", "dev")
@@ -84,7 +84,7 @@ def stage(crate: Path, dest: Path, name: str) -> None:
     manifest = (TESTEE / "Cargo.toml").read_text()
     if IMC_DEP not in manifest:
         raise RuntimeError(f"{TESTEE / 'Cargo.toml'} lacks the line {IMC_DEP!r}")
-    manifest = manifest.replace(IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde"] }}')
+    manifest = manifest.replace(IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde", "view"] }}')
     manifest = manifest.replace('name = "imc-testee"\nversion', f'name = "{name}"\nversion')
     manifest = manifest.replace('[[bin]]\nname = "imc-testee"', f'[[bin]]\nname = "{name}"')
     _write(dest / "Cargo.toml", manifest)

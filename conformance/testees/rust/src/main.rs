@@ -66,6 +66,61 @@ fn frame(req: &serde_json::Map<String, Value>) -> Value {
     json!({"ok": true, "events": events})
 }
 
+/// The packet read through `imc::view::parse`: the same reply as decode's (the
+/// message made by `to_owned()`), or, when the view and the decoder disagree
+/// (error kind, fields read in place, the owning message, its bytes
+/// re-encoded), a bad_value reply that says so.
+fn view(req: &serde_json::Map<String, Value>) -> Value {
+    let Some(text) = req.get("hex").and_then(Value::as_str) else {
+        return error("bad_value", "view needs 'hex' (string)");
+    };
+    let strict = match req.get("strict") {
+        None => false,
+        Some(Value::Bool(b)) => *b,
+        Some(_) => return error("bad_value", "'strict' must be a boolean"),
+    };
+    let bytes = match from_hex(text) {
+        Ok(b) => b,
+        Err(e) => return failed(&e),
+    };
+    let opts = DecodeOptions {
+        strict,
+        ..DecodeOptions::default()
+    };
+    let decoded = decode_with(&bytes, &opts);
+    let packet = match (imc::view::parse_with(&bytes, &opts), &decoded) {
+        (Ok(v), Ok(_)) => v,
+        (Err(e), Err(d)) if e.kind() == d.kind() => return failed(&e),
+        _ => return error("bad_value", "testee: the view and the decoder disagree"),
+    };
+    let Ok(decoded) = decoded else {
+        return error("bad_value", "testee: unreachable");
+    };
+    if packet.message != decoded.message {
+        return error(
+            "bad_value",
+            "testee: the view's fields differ from decode's",
+        );
+    }
+    let owned = packet.to_owned();
+    // as text: a NaN (a timestamp may be one) is not equal to itself
+    if owned.to_json_text() != decoded.to_json_text() {
+        return error("bad_value", "testee: to_owned() differs from decode");
+    }
+    let order = if packet.big_endian {
+        ByteOrder::Big
+    } else {
+        ByteOrder::Little
+    };
+    let size =
+        imc::HEADER_SIZE + packet.message.bytes().len() + packet.extra.len() + imc::FOOTER_SIZE;
+    match encode(&owned, order) {
+        Ok(again) if bytes.get(..size) == Some(&again[..]) => {}
+        _ => return error("bad_value", "testee: to_owned() re-encodes to other bytes"),
+    }
+    json!({"ok": true, "message": owned.to_json(), "json": owned.to_json_text()})
+}
+
 fn handle(line: &[u8]) -> Value {
     if line.len() > MAX_LINE {
         return error("bad_value", "request line too long");
@@ -112,6 +167,7 @@ fn handle(line: &[u8]) -> Value {
                 Err(e) => failed(&e),
             }
         }
+        Some("view") => view(req),
         Some("encode") => {
             let order = match req.get("byte_order").map(|v| v.as_str()) {
                 None | Some(Some("little")) => ByteOrder::Little,
