@@ -7,7 +7,12 @@
 //! Decode is measured twice: `decode` (a new `Packet` each time) and
 //! `decode_into` (one `Packet` reused, as a receive loop would). For TrexPlan,
 //! a last row makes and drops a new packet of the same shape without decoding
-//! (`objects_alone`): what `decode` pays besides decoding. The figures
+//! (`objects_alone`): what `decode` pays besides decoding. The borrowing
+//! view (feature `view`): `view::parse` alone, parse and `to_owned()`, and for
+//! TrexPlan parse and walk every field. The last row of each message is the
+//! floor the goals of issue 32 were set with: the same copy, and the CRC by
+//! the table method (the one before carry-less multiplication, still the
+//! fallback); each goal against the floor is printed against both. The figures
 //! of a message are measured interleaved, in rounds of one short batch each;
 //! a figure is the median over the rounds and a ratio the median of the
 //! rounds' own ratios, with the spread of the middle half of them.
@@ -142,6 +147,39 @@ fn objects_alone(_: &Packet) -> Option<fn()> {
     None
 }
 
+/// Every field of a TrexPlan read through its view, as a user walks it: each
+/// number, and each string's length and first byte. (Built with the feature
+/// `trex-plan-objects`, as `objects_alone`; elsewhere `None`.)
+#[cfg(feature = "trex-plan-objects")]
+fn walk(bytes: &[u8]) -> Option<impl FnMut() + '_> {
+    fn text(s: &[u8]) -> u32 {
+        s.len() as u32 + u32::from(s.first().copied().unwrap_or(0))
+    }
+    fn sum(p: &imc::view::Packet<'_>) -> u32 {
+        let Some(plan) = p.get::<imc::view::TrexPlan>() else {
+            return 0;
+        };
+        let mut sum = text(plan.reactor());
+        for token in plan.tokens().iter().flatten() {
+            sum += text(token.timeline()) + text(token.predicate());
+            for a in token.attributes().iter().flatten() {
+                sum += text(a.name()) + u32::from(a.attr_type().0) + text(a.min()) + text(a.max());
+            }
+        }
+        sum
+    }
+    imc::view::parse(bytes).ok()?.get::<imc::view::TrexPlan>()?;
+    Some(move || {
+        let p = imc::view::parse(black_box(bytes)).expect("parses");
+        black_box(sum(&p));
+    })
+}
+
+#[cfg(not(feature = "trex-plan-objects"))]
+fn walk(_: &[u8]) -> Option<fn()> {
+    None
+}
+
 /// The bench's cases: canonical JSON files in the folder --cases names
 /// (benches/cases/, shared with the C++ and Python benches, so that their
 /// figures compare).
@@ -192,34 +230,31 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     let mut enc_big = || {
         black_box(encode_into(black_box(&packet), ByteOrder::Big, &mut buf_big).expect("encodes"));
     };
+    // The view: parse alone, and parse then to_owned (a new packet).
+    let viewed = imc::view::parse(&bytes).expect("parses").to_owned();
+    assert_eq!(
+        viewed.to_json_text(),
+        packet.to_json_text(),
+        "the view agrees"
+    );
+    let mut view_parse = || {
+        black_box(imc::view::parse(black_box(&bytes)).expect("parses"));
+    };
+    let mut view_owned = || {
+        black_box(
+            imc::view::parse(black_box(&bytes))
+                .expect("parses")
+                .to_owned(),
+        );
+    };
+    let mut table_copy = vec![0u8; n];
+    let mut table_floor = || {
+        table_copy.copy_from_slice(black_box(&bytes));
+        black_box(crc16_table(0, &table_copy));
+    };
     let rounds = ((secs / BATCH_SECS) as usize).max(5);
     let now = clock();
-    let ns = match objects_alone(&packet) {
-        Some(mut objects) => interleaved!(
-            rounds,
-            now,
-            floor,
-            dec,
-            dec_into,
-            enc,
-            enc_vec,
-            dec_into_big,
-            enc_big,
-            objects
-        ),
-        None => interleaved!(
-            rounds,
-            now,
-            floor,
-            dec,
-            dec_into,
-            enc,
-            enc_vec,
-            dec_into_big,
-            enc_big
-        ),
-    };
-    let names = [
+    let mut names = vec![
         "floor (copy+CRC)",
         "decode",
         "decode_into (reused)",
@@ -227,20 +262,69 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
         "encode (Vec)",
         "big-endian decode_into",
         "big-endian encode_into",
-        "new packet, no decode",
     ];
+    let ns = match (objects_alone(&packet), walk(&bytes)) {
+        (Some(mut objects), Some(mut view_walk)) => {
+            names.extend([
+                "new packet, no decode",
+                "view: parse alone",
+                "view: parse + walk",
+            ]);
+            interleaved!(
+                rounds,
+                now,
+                floor,
+                dec,
+                dec_into,
+                enc,
+                enc_vec,
+                dec_into_big,
+                enc_big,
+                objects,
+                view_parse,
+                view_walk,
+                view_owned,
+                table_floor
+            )
+        }
+        _ => {
+            names.push("view: parse alone");
+            interleaved!(
+                rounds,
+                now,
+                floor,
+                dec,
+                dec_into,
+                enc,
+                enc_vec,
+                dec_into_big,
+                enc_big,
+                view_parse,
+                view_owned,
+                table_floor
+            )
+        }
+    };
+    names.extend(["view: parse + to_owned", "floor, table CRC (goals')"]);
     // Issue 32's goals: (row, at most this many times the time of row `of`).
-    let goals: &[(usize, f64, usize)] = if name == "TrexPlan" {
+    let goals: &[(&str, f64, &str)] = if name == "TrexPlan" {
         &[
-            (1, 2.0, 0),
-            (2, 1.5, 0),
-            (3, 2.0, 0),
-            (5, 2.0, 2),
-            (6, 2.0, 3),
+            ("decode", 2.0, "floor (copy+CRC)"),
+            ("decode_into (reused)", 1.5, "floor (copy+CRC)"),
+            ("encode_into", 2.0, "floor (copy+CRC)"),
+            ("big-endian decode_into", 2.0, "decode_into (reused)"),
+            ("big-endian encode_into", 2.0, "encode_into"),
+            ("view: parse + walk", 1.3, "floor (copy+CRC)"),
+            ("view: parse + to_owned", 2.0, "floor (copy+CRC)"),
         ]
     } else {
-        &[(1, 1.3, 0), (5, 1.3, 2), (6, 1.3, 3)]
+        &[
+            ("decode", 1.3, "floor (copy+CRC)"),
+            ("big-endian decode_into", 1.3, "decode_into (reused)"),
+            ("big-endian encode_into", 1.3, "encode_into"),
+        ]
     };
+    let row = |what: &str| names.iter().position(|n| *n == what).unwrap_or(0);
     println!("{name}: {n} bytes; {rounds} rounds");
     for (i, (what, series)) in names.iter().zip(&ns).enumerate() {
         let (ratio, low, high) = ratio_of(series, &ns[0]);
@@ -250,11 +334,14 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
             1e9 / median,
             n as f64 * 1e3 / median,
         );
-        if let Some(&(_, goal, of)) = goals.iter().find(|g| g.0 == i) {
+        if let Some(&(_, goal, of)) = goals.iter().find(|g| row(g.0) == i) {
+            let of = row(of);
             let (ratio, low, high) = ratio_of(series, &ns[of]);
             let verdict = if ratio <= goal { "met" } else { "MISSED" };
             if of == 0 {
-                print!("  goal {goal:.2}x floor: {verdict}");
+                let (table, _, _) = ratio_of(series, &ns[ns.len() - 1]);
+                let then = if table <= goal { "met" } else { "MISSED" };
+                print!("  goal {goal:.2}x floor: {verdict}; {table:.2}x the goals' floor: {then}");
             } else {
                 print!(
                     "  {ratio:.2}x of \"{}\" (middle half {low:.2}-{high:.2}), goal {goal:.2}x: {verdict}",
