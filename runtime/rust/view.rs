@@ -64,6 +64,7 @@ impl<'a> Any<'a> {
     }
 
     /// The view of type `V`, or `None` when it holds another type.
+    #[inline]
     pub fn get<V: View<'a>>(self) -> Option<V> {
         (self.id == V::ID).then(|| V::at(self.b, self.big))
     }
@@ -98,6 +99,7 @@ pub struct List<'a, V> {
 
 impl<'a, V: View<'a>> List<'a, V> {
     #[doc(hidden)]
+    #[inline]
     pub fn at(b: &'a [u8], at: usize, big: bool) -> Self {
         Self {
             b: rt::tail(b, at + 2),
@@ -108,6 +110,7 @@ impl<'a, V: View<'a>> List<'a, V> {
     }
 
     /// How many elements it has.
+    #[inline]
     pub fn len(&self) -> usize {
         usize::from(self.len)
     }
@@ -118,6 +121,7 @@ impl<'a, V: View<'a>> List<'a, V> {
     }
 
     /// Its elements, in order.
+    #[inline]
     pub fn iter(&self) -> Iter<'a, V> {
         Iter {
             b: self.b,
@@ -185,6 +189,7 @@ pub struct AnyList<'a> {
 
 impl<'a> AnyList<'a> {
     #[doc(hidden)]
+    #[inline]
     pub fn at(b: &'a [u8], at: usize, big: bool) -> Self {
         Self {
             b: rt::tail(b, at + 2),
@@ -194,6 +199,7 @@ impl<'a> AnyList<'a> {
     }
 
     /// How many elements it has.
+    #[inline]
     pub fn len(&self) -> usize {
         usize::from(self.len)
     }
@@ -204,6 +210,7 @@ impl<'a> AnyList<'a> {
     }
 
     /// Its elements, in order.
+    #[inline]
     pub fn iter(&self) -> AnyIter<'a> {
         AnyIter {
             b: self.b,
@@ -604,6 +611,7 @@ pub mod rt {
     }
 
     /// Where the inline message of a group or of any type at `at` ends.
+    #[inline]
     pub fn after_inline_any(b: &[u8], at: usize, big: bool) -> usize {
         let id = u16_at(b, at, big);
         if id == NULL_ID {
@@ -614,6 +622,7 @@ pub mod rt {
     }
 
     /// Where the message-list of the one type `V` at `at` ends.
+    #[inline]
     pub fn after_list<'a, V: View<'a>>(b: &[u8], at: usize, big: bool) -> usize {
         let mut end = at + 2;
         for _ in 0..u16_at(b, at, big) {
@@ -623,6 +632,7 @@ pub mod rt {
     }
 
     /// Where the message-list of a group or of any type at `at` ends.
+    #[inline]
     pub fn after_list_any(b: &[u8], at: usize, big: bool) -> usize {
         let mut end = at + 2;
         for _ in 0..u16_at(b, at, big) {
