@@ -44,14 +44,15 @@ RUNS = {
     ),
     "rust": (
         [str(BENCHES / "rust" / "run"), "--seconds", "0.05", "--no-build-time"],
-        # every row of issue 32 beside its goal, the CRC at four sizes, the machine
+        # every row of issue 32 beside its goal (against both floors), the views, the CRC at
+        # four sizes, the machine
         ["EstimatedState", "TrexPlan", "floor", "big-endian decode_into", "goal 1.50x floor"]
-        + ["1048576 B", "table method", "reference work"],
+        + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"],
     ),
     "cpp": (
         [str(BENCHES / "cpp" / "run"), "--seconds", "0.05", "--no-build-time"],
         ["EstimatedState", "TrexPlan", "floor", "other byte order: encode", "goal 1.50x floor"]
-        + ["1048576 B", "table method", "reference work"],
+        + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"],
     ),
 }
 
