@@ -84,7 +84,9 @@ def stage(crate: Path, dest: Path, name: str) -> None:
     manifest = (TESTEE / "Cargo.toml").read_text()
     if IMC_DEP not in manifest:
         raise RuntimeError(f"{TESTEE / 'Cargo.toml'} lacks the line {IMC_DEP!r}")
-    manifest = manifest.replace(IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde", "view"] }}')
+    manifest = manifest.replace(
+        IMC_DEP, f'imc = {{ path = "{crate}", features = ["serde", "view"] }}'
+    )
     manifest = manifest.replace('name = "imc-testee"\nversion', f'name = "{name}"\nversion')
     manifest = manifest.replace('[[bin]]\nname = "imc-testee"', f'[[bin]]\nname = "{name}"')
     _write(dest / "Cargo.toml", manifest)
