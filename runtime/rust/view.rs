@@ -662,6 +662,24 @@ pub mod rt {
         Error::new(ErrorKind::BadInline, "an inline message of an unknown id")
     }
 
+    /// Whether a field's value in the view and in the owning message agree.
+    #[inline(always)]
+    pub fn same<T: PartialEq>(a: T, b: T) -> bool {
+        a == b
+    }
+
+    /// Whether an fp32_t field agrees: the same bits (a NaN agrees with itself).
+    #[inline(always)]
+    pub fn same_f32(a: f32, b: f32) -> bool {
+        a.to_bits() == b.to_bits()
+    }
+
+    /// Whether an fp64_t field agrees: the same bits.
+    #[inline(always)]
+    pub fn same_f64(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits()
+    }
+
     /// Whether an inline field's view and the owning message's field agree.
     pub fn eq_inline<V: PartialEq<T>, T>(v: Option<V>, m: &Option<Box<T>>) -> bool {
         match (v, m) {
