@@ -33,8 +33,9 @@
 //! for [`Packet`] and [`Message`]), `lsf` (LSF logs, [`lsf`]: `.lsf`,
 //! multi-member `.lsf.gz` and log folders read and written, through
 //! `flate2`), `lsf-bz2` (`.lsf.bz2` too, through `bzip2`) and `lsf-zlib-rs`
-//! (gzip through zlib-rs). Without `std` the crate is `no_std` and needs only
-//! `alloc`.
+//! (gzip through zlib-rs) and `view` ([`view`]: packets read in place,
+//! without allocating: `view::parse`, a view per message, `to_owned()`).
+//! Without `std` the crate is `no_std` and needs only `alloc`.
 //!
 //! Generate this crate from your own `IMC.xml` with
 //! `imcgen generate --backend rust --spec IMC.xml --out DIR` and depend on
@@ -62,6 +63,10 @@ mod message;
 mod messages;
 mod packet;
 mod text;
+#[cfg(feature = "view")]
+pub mod view;
+#[cfg(feature = "view")]
+mod views;
 mod wire;
 
 pub use bitflags;
