@@ -29,7 +29,11 @@ from imcgen.codegen.backends import python as backend
 from imcgen.codegen.generate import generate
 from imcgen.codegen.layout import Layout
 from imcgen.codegen.render import GENERATED_MARK
+from imcgen.spec import load as load_spec
 from imcgen.tools import packages as pkgcache
+
+sys.path.insert(0, str(ROOT / "conformance" / "lib"))
+from compare import canonical_text  # the reference text (conformance/lib)
 
 RUFF = [sys.executable, "-m", "ruff"]
 
@@ -151,7 +155,7 @@ def test_json_missing_fields_are_zero_not_the_spec_value(lsts: ModuleType) -> No
     # the keyword constructor takes the spec's `value` (Rows.hstep 30); the canonical
     # JSON's missing field is 0, as in a DUNE message never set, so bytes match imcpy
     assert lsts.Rows().hstep == 30.0 and lsts.Rows().alternation == 50
-    rows = lsts.Rows.from_json({"abbrev": "Rows"})
+    rows = lsts.Rows.from_dict({"abbrev": "Rows"})
     assert rows.hstep == 0.0 and rows.alternation == 0
     import imcpy
 
@@ -338,11 +342,118 @@ def test_enums_scoped_and_global(imc: ModuleType, edge: ModuleType) -> None:
     # an undefined value is decoded, kept and shown as its integer
     raw = imc.encode(imc.TrexCommand(command=200))
     back = imc.decode(raw)
-    assert back.command == 200 and back.to_json()["fields"]["command"] == 200
+    assert back.command == 200 and back.to_dict()["fields"]["command"] == 200
     assert imc.encode(back) == raw
     member = imc.TrexCommand(command=cmd.ENABLE)
-    assert member.to_json()["fields"]["command"] == 1
-    assert type(member.to_json()["fields"]["command"]) is int
+    assert member.to_dict()["fields"]["command"] == 1
+    assert type(member.to_dict()["fields"]["command"]) is int
+
+
+def test_enum_fields_read_back_as_members(
+    imc: ModuleType, edge: ModuleType, lsts: ModuleType
+) -> None:
+    """An enumerated field reads back as its IntEnum member when the value is defined,
+    as a plain int when not; set by int or by member, constructed, decoded or read
+    from JSON alike."""
+    state = lsts.VehicleState(op_mode=2)
+    assert state.op_mode is lsts.VehicleState.OperationMode(2)
+    assert lsts.decode(lsts.encode(state)).op_mode is lsts.VehicleState.OperationMode(2)
+    cmd = imc.TrexCommand.Command
+    msg = imc.TrexCommand()
+    assert msg.command is cmd.DISABLE  # the default, 0
+    for value in (2, cmd.POST_GOAL):
+        msg.command = value
+        assert msg.command is cmd.POST_GOAL
+        assert imc.decode(imc.encode(msg)).command is cmd.POST_GOAL
+        assert imc.from_json(msg.to_json()).command is cmd.POST_GOAL
+        assert imc.from_dict(msg.to_dict()).command is cmd.POST_GOAL
+    msg.command = 200  # no member: a plain int, kept as it is
+    for got in (msg, imc.decode(imc.encode(msg)), imc.from_json(msg.to_json())):
+        assert type(got.command) is int and got.command == 200
+    # a global enumeration, in two fields; an inline one with a negative value
+    flagged = edge.Flagged(mode=7, other_mode=1, level=-1)
+    back = edge.decode(edge.encode(flagged))
+    for m in (flagged, back):
+        assert m.mode is edge.Mode.FAILED and m.other_mode is edge.Mode.RUNNING
+        assert m.level is edge.Flagged.Level.LOW
+    back.mode, back.level = 3, -2
+    back = edge.decode(edge.encode(back))
+    assert type(back.mode) is int and back.mode == 3
+    assert type(back.level) is int and back.level == -2
+    # what is not an int reads back as set, and fails when encoded
+    msg.command = "2"
+    assert msg.command == "2"
+    with pytest.raises(imc.IMCError) as e:
+        imc.encode(msg)
+    assert kind_of(e) == "bad_value"
+
+
+def test_bitfields_read_back_as_flags(edge: ModuleType) -> None:
+    """A bitfield reads back as its IntFlag when every set bit is one of its flags
+    (0, no flag set, too), as a plain int when any bit is undefined."""
+    import enum
+
+    bits8, bits32, health = edge.Flagged.Bits8, edge.Flagged.Bits32, edge.HealthFlags
+    cases = [
+        ("b8", bits8, 0x81, True),
+        ("b8", bits8, 0x80, True),
+        ("b8", bits8, 0, True),
+        ("b8", bits8, 0x02, False),
+        ("b8", bits8, 0x83, False),
+        ("b32", bits32, 0x80000001, True),
+        ("b32", bits32, 0x80000000, True),
+        ("b32", bits32, 0x40000000, False),
+        ("health", health, 0x8003, True),
+        ("health", health, 0x0004, False),
+    ]
+    for attr, cls, value, defined in cases:
+        msg = edge.Flagged(**{attr: value})
+        back = edge.decode(edge.encode(msg))
+        for got in (getattr(msg, attr), getattr(back, attr)):
+            assert got == value, (attr, value)
+            if defined:
+                assert type(got) is cls and isinstance(got, enum.IntFlag), (attr, value)
+            else:
+                assert type(got) is int, (attr, value)
+        assert edge.from_json(msg.to_json()) == msg
+    msg = edge.Flagged(b8=bits8.FIRST | bits8.LAST)
+    assert msg.b8 is bits8.FIRST | bits8.LAST and bits8.LAST in msg.b8
+    msg.b8 = bits8.FIRST
+    assert msg.b8 is bits8.FIRST
+
+
+def test_json_text_and_dict(imc: ModuleType, edge: ModuleType) -> None:
+    """to_json() is the canonical text, from_json() reads a text (str or bytes);
+    to_dict() and from_dict() the same as a dict; neither takes the other's form."""
+    msg = imc.Event(topic="t\u00e9", data="a=1")
+    msg.src, msg.timestamp = 4, 2.0
+    text = msg.to_json()
+    assert text == (
+        '{"abbrev":"Event","timestamp":2.0,"src":4,"src_ent":255,"dst":65535,"dst_ent":255,'
+        '"fields":{"topic":"t\\u00c3\\u00a9","data":"a=1"}}'  # the UTF-8 bytes, as Latin-1
+    )
+    assert msg.to_dict() == json.loads(text)
+    assert imc.from_json(text) == msg == imc.Event.from_json(bytearray(text, "ascii"))
+    assert imc.from_dict(json.loads(text)) == msg
+    floats = edge.Floats(f64=float("nan"), f32=-0.0)
+    assert '"f64":"NaN"' in floats.to_json() and '"f32":-0.0' in floats.to_json()
+    bad: list[tuple[str, Any, str]] = [
+        ("bad_value", lambda: imc.from_json(json.loads(text)), "from_dict"),
+        ("bad_value", lambda: imc.Event.from_json(json.loads(text)), "from_dict"),
+        ("bad_value", lambda: imc.from_json(None), "NoneType"),
+        ("bad_value", lambda: imc.from_json("{"), "not a JSON text"),
+        ("bad_value", lambda: imc.from_json(b"\xff\xfe{"), "not a JSON text"),
+        ("bad_value", lambda: imc.from_json('{"abbrev":"Event","timestamp":NaN}'), "NaN"),
+        ("bad_value", lambda: imc.from_json("[]"), "object"),
+        ("bad_value", lambda: imc.from_dict(text), "from_json"),
+        ("unknown_message", lambda: imc.from_json('{"abbrev":"Nope"}'), "Nope"),
+        ("bad_value", lambda: imc.TrexCommand.from_json(text), "not a TrexCommand"),
+        ("too_deep", lambda: imc.from_json("[" * 100_000 + "]" * 100_000), "deep"),
+    ]
+    for kind, call, words in bad:
+        with pytest.raises(imc.IMCError) as e:
+            call()
+        assert kind_of(e) == kind and words in str(e.value), (kind, str(e.value))
 
 
 def test_groups_are_abstract_bases(edge: ModuleType, lsts: ModuleType) -> None:
@@ -383,7 +494,7 @@ def test_inline_fields_accept_only_allowed(imc: ModuleType, edge: ModuleType) ->
     with pytest.raises(edge.BadInline):
         edge.encode(drawing)
     with pytest.raises(edge.BadInline):
-        drawing.to_json()
+        drawing.to_dict()
 
 
 # -- round trips ---------------------------------------------------------------------------------
@@ -435,9 +546,13 @@ def random_message(mod: ModuleType, cls: type, rng: random.Random, depth: int = 
     return msg
 
 
+SPEC_OF = {"imc": PROJECT_SPEC, "edge": EDGE_SPEC, "lsts": IMC_5_4_30}
+
+
 @pytest.mark.parametrize("which", ["imc", "edge", "lsts"])
 def test_round_trips_every_message(which: str, request: pytest.FixtureRequest) -> None:
     mod: ModuleType = request.getfixturevalue(which)
+    spec = load_spec(SPEC_OF[which])
     rng = random.Random(which)
     for cls in mod.MESSAGES:
         for _ in range(3):
@@ -449,10 +564,19 @@ def test_round_trips_every_message(which: str, request: pytest.FixtureRequest) -
                 back = mod.decode(raw, strict=True)
                 assert back == msg, cls.ABBREV
                 assert mod.encode(back, byte_order=order) == raw
-            data = json.loads(json.dumps(msg.to_json(), allow_nan=False))
-            assert mod.from_json(data) == msg
-            assert cls.from_json(data) == msg
-            assert mod.encode(mod.from_json(data)) == mod.encode(msg)
+            # to_json: the canonical text (the conformance runner's reference), which
+            # from_json reads back; to_dict: the same as a dict, which from_dict reads
+            text = msg.to_json()
+            assert type(text) is str
+            data = msg.to_dict()
+            assert text == canonical_text(spec, data), cls.ABBREV
+            assert json.loads(text) == json.loads(json.dumps(data, allow_nan=False))
+            assert mod.from_json(text) == msg == cls.from_json(text)
+            assert mod.from_json(text.encode()) == msg
+            assert mod.from_dict(data) == msg
+            assert cls.from_dict(data) == msg
+            assert mod.encode(mod.from_dict(data)) == mod.encode(msg)
+            assert mod.from_json(text).to_json() == text
             if cls.FIXED_SIZE is not None:
                 assert len(mod.encode(msg)) == 22 + cls.FIXED_SIZE
 
@@ -473,10 +597,10 @@ def test_extra_bytes_kept_and_strict(imc: ModuleType) -> None:
     raw = packet(imc, imc.Event.ID, payload)
     msg = imc.decode(raw)
     assert msg.extra == b"\xa1\xb2" and msg.topic == "t"
-    assert msg.to_json()["extra"] == "a1b2"
+    assert msg.to_dict()["extra"] == "a1b2"
     assert imc.encode(msg) == raw
-    assert imc.encode(imc.from_json(msg.to_json())) == raw
-    assert "extra" not in imc.decode(imc.encode(imc.Event())).to_json()
+    assert imc.encode(imc.from_dict(msg.to_dict())) == raw
+    assert "extra" not in imc.decode(imc.encode(imc.Event())).to_dict()
     with pytest.raises(imc.IMCError) as e:
         imc.decode(raw, strict=True)
     assert kind_of(e) == "bad_payload"
@@ -494,23 +618,23 @@ def test_plaintext_is_lossless(imc: ModuleType) -> None:
         msg = imc.decode(raw)
         assert isinstance(msg.topic, str)
         assert imc.encode(msg) == raw
-        assert msg.to_json()["fields"]["topic"] == data.decode("latin-1")
-        assert imc.encode(imc.from_json(msg.to_json())) == raw
+        assert msg.to_dict()["fields"]["topic"] == data.decode("latin-1")
+        assert imc.encode(imc.from_dict(msg.to_dict())) == raw
     assert (
         imc.decode(imc.encode(imc.Event(topic="ação"))).topic == "ação"
     )  # valid UTF-8 reads naturally
     with pytest.raises(imc.BadValue):
-        imc.Event.from_json({"abbrev": "Event", "fields": {"topic": "\u0100"}})  # not a byte
+        imc.Event.from_dict({"abbrev": "Event", "fields": {"topic": "\u0100"}})  # not a byte
 
 
 def test_float_json(edge: ModuleType) -> None:
     msg = edge.Floats(f32=0.1, f64=-0.0, bounded=math.nan, step=math.inf)
-    j = msg.to_json()["fields"]
+    j = msg.to_dict()["fields"]
     f32_of_0_1 = struct.unpack("<f", struct.pack("<f", 0.1))[0]
     assert j["f32"] == f32_of_0_1 and json.loads(json.dumps(j["f32"])) == f32_of_0_1
     assert math.copysign(1.0, j["f64"]) == -1.0
     assert j["bounded"] == "NaN" and j["step"] == "Infinity"
-    back = edge.from_json({"abbrev": "Floats", "fields": j})
+    back = edge.from_dict({"abbrev": "Floats", "fields": j})
     assert back.bounded != back.bounded and back.step == math.inf
     assert edge.encode(back) == edge.encode(msg)
     tiny = edge.decode(edge.encode(edge.Floats(f32=1e-45, f64=5e-324)))
@@ -543,7 +667,7 @@ def test_too_deep(edge: ModuleType) -> None:
     chain = edge.Nest()
     for _ in range(32):
         chain = edge.Nest(child=chain)
-    for call in (edge.encode, lambda m: m.to_json()):
+    for call in (edge.encode, lambda m: m.to_dict()):
         with pytest.raises(edge.TooDeep):
             call(chain)
     loop = edge.Nest()
@@ -551,12 +675,12 @@ def test_too_deep(edge: ModuleType) -> None:
     with pytest.raises(edge.TooDeep):
         edge.encode(loop)
     with pytest.raises(edge.TooDeep):
-        loop.to_json()
+        loop.to_dict()
     deep_json: Any = None
     for _ in range(40):
         deep_json = {"abbrev": "Nest", "fields": {"child": deep_json}}
     with pytest.raises(edge.TooDeep):
-        edge.from_json(deep_json)
+        edge.from_dict(deep_json)
 
 
 # -- errors ---------------------------------------------------------------------------------------
@@ -591,35 +715,35 @@ def test_every_error_kind(imc: ModuleType, edge: ModuleType) -> None:
         ("out_of_range", lambda: edge.encode(edge.Floats(f32=1e39))),
         (
             "out_of_range",
-            lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": 300}}),
+            lambda: imc.from_dict({"abbrev": "TrexCommand", "fields": {"command": 300}}),
         ),
         ("too_long", lambda: imc.encode(imc.Event(topic="x" * 65536))),
         ("too_long", lambda: imc.encode(imc.Event(topic="x" * 40000, data="y" * 40000))),
-        ("bad_value", lambda: imc.from_json({"abbrev": "Event", "fields": {"nope": 1}})),
-        ("bad_value", lambda: imc.from_json({"abbrev": "Event", "colour": 1})),
-        ("bad_value", lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": "1"}})),
-        ("bad_value", lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": 1.0}})),
+        ("bad_value", lambda: imc.from_dict({"abbrev": "Event", "fields": {"nope": 1}})),
+        ("bad_value", lambda: imc.from_dict({"abbrev": "Event", "colour": 1})),
+        ("bad_value", lambda: imc.from_dict({"abbrev": "TrexCommand", "fields": {"command": "1"}})),
+        ("bad_value", lambda: imc.from_dict({"abbrev": "TrexCommand", "fields": {"command": 1.0}})),
         (
             "bad_value",
-            lambda: imc.from_json({"abbrev": "TrexCommand", "fields": {"command": True}}),
+            lambda: imc.from_dict({"abbrev": "TrexCommand", "fields": {"command": True}}),
         ),
-        ("bad_value", lambda: imc.from_json([])),
-        ("bad_value", lambda: edge.from_json({"abbrev": "Blobs", "fields": {"data": "abc"}})),
-        ("bad_value", lambda: edge.from_json({"abbrev": "Floats", "fields": {"f32": "nan"}})),
-        ("bad_value", lambda: edge.from_json({"abbrev": "Capitals", "fields": {"camid": 1}})),
+        ("bad_value", lambda: imc.from_dict([])),
+        ("bad_value", lambda: edge.from_dict({"abbrev": "Blobs", "fields": {"data": "abc"}})),
+        ("bad_value", lambda: edge.from_dict({"abbrev": "Floats", "fields": {"f32": "nan"}})),
+        ("bad_value", lambda: edge.from_dict({"abbrev": "Capitals", "fields": {"camid": 1}})),
         ("bad_value", lambda: imc.encode(imc.Event(topic=b"bytes"))),
         ("bad_value", lambda: imc.encode(imc.TrexCommand(command=1.5))),
         ("bad_value", lambda: imc.decode("54fe")),
-        ("unknown_message", lambda: imc.from_json({"abbrev": "Nope"})),
+        ("unknown_message", lambda: imc.from_dict({"abbrev": "Nope"})),
         (
             "bad_inline",
-            lambda: edge.from_json(
+            lambda: edge.from_dict(
                 {"abbrev": "Drawing", "fields": {"main": {"abbrev": "AllInts"}}}
             ),
         ),
         (
             "bad_inline",
-            lambda: edge.from_json(
+            lambda: edge.from_dict(
                 {"abbrev": "Drawing", "fields": {"anything": [{"abbrev": "Nope"}]}}
             ),
         ),
@@ -669,7 +793,7 @@ def test_hostile_input_only_raises_imc_errors(lsts: ModuleType) -> None:
         except lsts.IMCError as e:
             assert e.kind in lsts.ERROR_KINDS
             continue
-        assert lsts.decode(lsts.encode(msg)).to_json() == msg.to_json()
+        assert lsts.decode(lsts.encode(msg)).to_dict() == msg.to_dict()
 
 
 # -- imcpy agreement (IMC 5.4.30) ----------------------------------------------------------------
@@ -752,7 +876,7 @@ def test_bytes_agree_with_imcpy(lsts: ModuleType) -> None:
         ref = bytes(imcpy.Packet.serialize(theirs))
         assert lsts.encode(mine) == ref, mine.ABBREV
         assert lsts.decode(ref) == mine
-        assert lsts.encode(lsts.from_json(lsts.decode(ref).to_json())) == ref
+        assert lsts.encode(lsts.from_dict(lsts.decode(ref).to_dict())) == ref
 
 
 # -- the generated code --------------------------------------------------------------------------
@@ -825,8 +949,10 @@ def roundtrip(raw: bytes) -> bytes:
     if isinstance(msg, imc.TrexOperation) and msg.token is not None:
         names: list[str] = [a.name for a in msg.token.attributes if a is not None]
         print(names, msg.op == imc.TrexOperation.Operation.POST_GOAL)
-    data: dict[str, object] = msg.to_json()
-    again: imc.TrexToken = imc.TrexToken.from_json(data)
+    data: dict[str, object] = msg.to_dict()
+    again: imc.TrexToken = imc.TrexToken.from_dict(data)
+    text: str = again.to_json()
+    assert imc.TrexToken.from_json(text) == again and imc.from_json(text.encode()) == again
     return imc.encode(again, byte_order="big")
 
 try:
@@ -948,9 +1074,9 @@ def test_identifiers_are_escaped(tmp_path: Path) -> None:
     msg.self_ = kw(value=4)
     back = mod.decode(mod.encode(msg))
     assert back == msg and back.timestamp == 9.0 and back.timestamp_ == 2.5
-    fields = msg.to_json()["fields"]
+    fields = msg.to_dict()["fields"]
     assert list(fields) == ["class", "list", "timestamp", "extra", "Value", "kind", "self"]
-    assert mod.from_json(msg.to_json()) == msg
+    assert mod.from_dict(msg.to_dict()) == msg
     for cmd in (
         [*RUFF, "check", *backend.RUFF_ARGS, str(folder)],
         [*RUFF, "format", "--check", *backend.RUFF_ARGS, str(folder)],

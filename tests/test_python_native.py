@@ -194,7 +194,7 @@ def test_same_bytes_as_pure_for_every_message(lsts: ModuleType) -> None:
         for order in ("little", "big"):
             data = lsts.encode(mine, byte_order=order)
             assert data == pure_encode(theirs, byte_order=order), cls.__name__
-            assert pure.decode(data).to_json() == lsts.decode(data).to_json()
+            assert pure.decode(data).to_dict() == lsts.decode(data).to_dict()
 
 
 def test_generated_crate_is_rustfmt_clean(built: Builds) -> None:
@@ -285,7 +285,10 @@ data: bytes = imc.encode(plan, byte_order="big")
 kind: str = imc.IMCError.kind
 cmd = imc.TrexCommand(command=imc.TrexCommand.Command.ENABLE)
 value: int = cmd.command
+member: imc.TrexCommand.Command | int = cmd.command
 again = imc.from_json(plan.to_json())
+same: imc.Message = imc.from_dict(plan.to_dict())
+text: str = same.to_json()
 print(summary(data), kind, value, again == plan, imc.IMPLEMENTATION)
 """
 

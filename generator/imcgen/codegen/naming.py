@@ -292,7 +292,8 @@ def rust_nested_enum(message_type: str, f: Field, taken: set[str]) -> str:
 PY_KEYWORDS = frozenset(keyword.kwlist)
 #: attributes every message class has; a field whose name would clash gets a "_"
 PY_RESERVED_ATTRS = frozenset(
-    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json", "self"}
+    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "self"}
+    | {"to_json", "from_json", "to_dict", "from_dict"}
     # builtins the annotations in a message class's body use
     | {"bytes", "float", "int", "list", "str"}
 )
@@ -305,6 +306,8 @@ PY_RESERVED_CLASS_ATTRS = frozenset(
 #: the runtime helpers the messages module may import (python.RUNTIME_HELPERS)
 PY_RUNTIME_HELPERS = (
     "check_inline",
+    "read_enum",
+    "read_flags",
     "read_inline",
     "read_list",
     "write_inline",
@@ -335,6 +338,7 @@ PY_RESERVED_MODULE_NAMES = frozenset(
         "encode",
         "enum",
         "frames",
+        "from_dict",
         "from_json",
         "pair",
         *PY_RUNTIME_HELPERS,

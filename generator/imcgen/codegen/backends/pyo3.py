@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from imcgen.codegen.backends import python as python_backend
 from imcgen.codegen.backends import rust as rust_backend
 from imcgen.codegen.backends._shared import field_doc, package_version
 from imcgen.codegen.backends.rust import RustField, RustMessage
@@ -34,7 +35,7 @@ COST = 1.5
 
 #: the modules of runtime.rs, in runtime/ (errors, field info, overrides, setters and
 #: getters, writers, the base class and registry, packet decode and encode)
-RUNTIME_MODULES = ("errors", "info", "message", "overrides", "packet", "values", "writers")
+RUNTIME_MODULES = ("enums", "errors", "info", "message", "overrides", "packet", "values", "writers")
 #: the hand-written runtime (the module's base class, codec glue, the framer, the
 #: rows of an LSF log's table), in src/
 RUNTIME = RuntimeCopy(
@@ -83,6 +84,8 @@ class PyField:
     doc: str
     wire: str = ""  # runtime Wire variant (scalar shapes)
     write: str = ""  # Writer method (scalar shapes)
+    #: enumerated and bitfield fields: the index of python-pure's class in VALUE_CLASSES
+    values_index: int | None = None
 
     @property
     def index(self) -> int:
@@ -163,6 +166,9 @@ def context(lay: Layout) -> dict[str, object]:
     ]
     group_ident = {g["abbrev"]: g["ident"] for g in groups}
     messages: list[PyMessage] = []
+    #: python-pure's enumeration and bitfield classes the fields read back as, by path
+    value_classes: dict[str, int] = {}
+    value_bitfield: list[bool] = []
     for ml in lay.messages:
         m = ml.message
         rm = rmsgs[m.abbrev]
@@ -177,10 +183,16 @@ def context(lay: Layout) -> dict[str, object]:
             chain=chain,
             info=rust_info(rm.ident),
         )
-        for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True):
+        classes = python_backend.enum_classes(ml, names)
+        for fl, attr, cls in zip(ml.fields, py_field_attrs(m), classes, strict=True):
             f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))
             if not fl.holds_messages:
                 f.wire, f.write = WIRES[fl.wire.name]
+            if cls is not None:
+                if cls not in value_classes:
+                    value_classes[cls] = len(value_classes)
+                    value_bitfield.append(fl.shape == "bitfield")
+                f.values_index = value_classes[cls]
             pmsg.fields.append(f)
         messages.append(pmsg)
     by_id = sorted(messages, key=lambda x: x.id)
@@ -188,6 +200,7 @@ def context(lay: Layout) -> dict[str, object]:
         "messages": messages,
         "by_id": by_id,
         "groups": groups,
+        "value_classes": list(zip(value_classes, value_bitfield, strict=True)),
         "crate_version": package_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
     }

@@ -54,6 +54,8 @@ _LIST: tuple[Shape, ...] = ("list", "list_set", "list_any")
 #: the runtime helpers the messages module may import, with the shapes needing them
 RUNTIME_HELPERS: dict[str, tuple[Shape, ...]] = {
     "check_inline": _INLINE,
+    "read_enum": ("enum",),
+    "read_flags": ("bitfield",),
     "read_inline": _INLINE,
     "read_list": _LIST,
     "write_inline": _INLINE,
@@ -248,8 +250,31 @@ class FieldCtx:
 
     @property
     def docstring(self) -> str:
-        """The property's docstring text (inline message fields)."""
-        return docstring(self.doc, self.description, width=80)
+        """The property's docstring text (inline message, enumerated and bitfield
+        fields)."""
+        if self.enum_cls is None:
+            return docstring(self.doc, self.description, width=80)
+        what = "IntFlag" if self.layout.shape == "bitfield" else "IntEnum"
+        defined = (
+            "when every set bit is one of its flags"
+            if self.layout.shape == "bitfield"
+            else "when it defines the value"
+        )
+        reads = (
+            f"Reads back as a {self.enum_cls} ({what}) {defined}, as a plain int otherwise; "
+            "takes an int or a member."
+        )
+        return docstring(self.doc, self.description, reads, width=80)
+
+    @property
+    def reader(self) -> str:
+        """The runtime function a property of enumerated or bitfield values reads with."""
+        return "read_flags" if self.layout.shape == "bitfield" else "read_enum"
+
+    @property
+    def getter_hint(self) -> str:
+        """The type the property reads back: the member's class or a plain int."""
+        return f"{self.enum_cls} | int" if self.enum_cls else self.hint
 
     @property
     def slot(self) -> str:
@@ -270,8 +295,9 @@ class FieldCtx:
 
     @property
     def is_property(self) -> bool:
-        """An inline message is a property (its setter checks the type)."""
-        return self.layout.is_inline
+        """An inline message is a property (its setter checks the type), and so is a
+        field of enumerated or bitfield values (its getter gives the member)."""
+        return self.layout.is_inline or self.enum_cls is not None
 
     @property
     def param_hint(self) -> str:
@@ -432,6 +458,13 @@ def _message_ctx(ml: MessageLayout, names: PyNames, structs: dict[str, str]) -> 
     )
 
 
+def enum_classes(ml: MessageLayout, names: PyNames) -> list[str | None]:
+    """The class of each field's enumerated or bitfield values, as python-pure's
+    messages module names it (``VehicleState.OperationMode``, or a global one's
+    name), or None for a field of plain values."""
+    return [f.enum_cls for f in _message_ctx(ml, names, {}).fields]
+
+
 def context(lay: Layout) -> dict[str, object]:
     spec = lay.spec
     names = PyNames(spec)
@@ -496,6 +529,7 @@ PACKAGE_FROM_MESSAGES = [
     "WIRE_FINGERPRINT",
     "WIRE_FINGERPRINTS",
     "decode",
+    "from_dict",
     "from_json",
 ]
 #: what ``imc`` takes from the framer (imc._pure.framer; the compiled module has its own)
