@@ -128,7 +128,7 @@ def test_a_sent_message_arrives_as_the_same_json() -> None:
 
     async def main() -> tuple[dict[str, Any], dict[str, Any], int, dict[str, Any]]:
         async with sender(imc) as node:
-            msg = imc.from_json(
+            msg = imc.from_dict(
                 {"abbrev": "EstimatedState", "fields": {"lat": 0.7, "lon": -0.15, "depth": 2.5}}
             )
             url = f"ws://127.0.0.1:{ws_port}"
@@ -154,7 +154,7 @@ def test_a_sent_message_arrives_as_the_same_json() -> None:
                 schema = json.loads(channel["schema"])
                 frame = await take(ws, node, msg, udp, channel["id"], 7)
                 (sub_id,) = struct.unpack_from("<I", frame, 1)
-                return json.loads(frame[13:]), schema, sub_id, msg.to_json()
+                return json.loads(frame[13:]), schema, sub_id, msg.to_dict()
 
     try:
         got, schema, sub_id, want = asyncio.run(main())
@@ -200,7 +200,7 @@ def test_a_client_cut_mid_stream_leaves_the_bridge_serving() -> None:
 
     async def main() -> list[dict[str, Any]]:
         async with sender(imc) as node:
-            msg = imc.from_json({"abbrev": "EstimatedState", "fields": {"depth": 1.0}})
+            msg = imc.from_dict({"abbrev": "EstimatedState", "fields": {"depth": 1.0}})
             first = await one_message(node, msg, udp, ws_port, drop=True)
             for _ in range(200):  # published to no one now
                 node.send(msg, ("127.0.0.1", udp))
@@ -271,7 +271,7 @@ def test_a_client_message_goes_out_as_imc_when_allowed() -> None:
                         m = await asyncio.wait_for(got.get(), 0.5)
                     except TimeoutError:
                         continue
-                    out: dict[str, Any] = m.to_json()
+                    out: dict[str, Any] = m.to_dict()
                     return out
         raise AssertionError("no PlanControl came through")
 

@@ -248,7 +248,7 @@ def samples_of(pkg: Any, *logs: Path) -> dict[int, list[dict[str, float]]]:
     out: dict[int, list[dict[str, float]]] = {}
     for log in logs:
         for m in pkg.lsf.open(log).messages("EstimatedState"):
-            f = m.to_json()["fields"]
+            f = m.to_dict()["fields"]
             out.setdefault(m.src, []).append({**f, "timestamp": m.timestamp})
     for v in out.values():
         v.sort(key=lambda s: s["timestamp"])

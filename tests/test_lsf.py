@@ -483,9 +483,9 @@ def test_native_implementation_reads_the_same(project_build: Path, tmp_path: Pat
     )
     nl = importlib.import_module("imc_lsf_native.lsf")
     pl = importlib.import_module("imc_lsf_pure_project.lsf")
-    got_native = [m.to_json() for m in nl.open(data).messages()]
-    got_pure = [m.to_json() for m in pl.open(data).messages()]
-    assert got_native == got_pure == [native.decode(native.encode(m)).to_json() for m in msgs]
+    got_native = [m.to_dict() for m in nl.open(data).messages()]
+    got_pure = [m.to_dict() for m in pl.open(data).messages()]
+    assert got_native == got_pure == [native.decode(native.encode(m)).to_dict() for m in msgs]
     tn = nl.read_table(data, "TrexCommand")
     tp = pl.read_table(data, "TrexCommand")
     assert tn.names == tp.names and len(tn) == 500

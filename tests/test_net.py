@@ -605,16 +605,13 @@ def test_cli_listen_record_peers_send(
     assert [p.hex() for p in recorded[:n]] == sent["rec"]
     (cli_sent,) = (tmp_path / "send.out").read_text().splitlines()
     assert len(recorded) == n + 1
-    assert json.loads(cli_sent) == imc31.decode(recorded[n]).to_json()
+    assert json.loads(cli_sent) == imc31.decode(recorded[n]).to_dict()
     assert json.loads(cli_sent)["fields"] == {"sessid": 4242}
     printed = (tmp_path / "print.out").read_text().splitlines()
     (tcp_sent,) = (tmp_path / "tcp.out").read_text().splitlines()
     assert json.loads(printed.pop()) == json.loads(tcp_sent)  # over TCP, as sent
     assert json.loads(tcp_sent)["fields"] == {"sessid": 4343}
-    assert printed == [
-        json.dumps(imc31.decode(bytes.fromhex(h)).to_json(), separators=(",", ":"))
-        for h in sent["printer"]
-    ]
+    assert printed == [imc31.decode(bytes.fromhex(h)).to_json() for h in sent["printer"]]
     peers = (tmp_path / "peers.out").read_text()
     assert peers.splitlines()[0].split() == ["ID", "NAME", "TYPE", "HEARD", "ADDRESS", "SERVICES"]
     rows = {line.split()[1]: line.split() for line in peers.splitlines()[1:]}

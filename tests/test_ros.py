@@ -54,9 +54,9 @@ def test_every_corpus_message_round_trips_to_the_same_bytes(spec: Path, corpus: 
             continue
         packet = case.with_suffix(".bin").read_bytes()
         msg = imc.decode(packet)
-        back = round_trip(conv, msg.to_json())
-        assert back == msg.to_json(), case.name
-        again = imc.encode(imc.from_json(back), byte_order=vector.get("byte_order", "little"))
+        back = round_trip(conv, msg.to_dict())
+        assert back == msg.to_dict(), case.name
+        again = imc.encode(imc.from_dict(back), byte_order=vector.get("byte_order", "little"))
         assert again == packet, case.name
         done += 1
     assert done > (500 if corpus == "IMC-5.4.31" else 10)
@@ -87,7 +87,7 @@ def test_nulls_groups_and_extra_as_ros2_has_them() -> None:
     assert list(getattr(ros, names.nulls[m.abbrev][f.abbrev])) == [0, 2]
     assert ros.header.src == 7 and ros.header.timestamp == 1.5
     back = round_trip(conv, data)
-    canonical = imc.from_json(data).to_json()
+    canonical = imc.from_dict(data).to_dict()
     assert back == canonical and back["fields"][f.abbrev][1] is not None
     # the header's leftover bytes
     data = {"abbrev": m.abbrev, "fields": {}, "extra": "a1b2"}
@@ -100,7 +100,7 @@ def test_an_any_field_holds_the_inline_bytes() -> None:
     inner = {"abbrev": "EstimatedState", "fields": {"lat": 0.5, "depth": 3.0}}
     data = {"abbrev": "PlanControl", "fields": {"arg": inner, "plan_id": "p\u00e9"}}
     ros = conv.to_ros(data)
-    packet = imc.encode(imc.from_json(inner))
+    packet = imc.encode(imc.from_dict(inner))
     assert ros.arg.mgid == 350 and bytes(ros.arg.data) == packet[20:-2]
     assert bytes(ros.plan_id) == b"p\xe9"  # plaintext: its bytes (Latin-1 in the JSON)
     assert conv.to_ros({"abbrev": "PlanControl", "fields": {}}).arg.mgid == 0xFFFF
@@ -150,7 +150,7 @@ def test_a_rosbag_of_a_genuine_log_reads_back(env: dict[str, str], tmp_path: Pat
     from imcgen.tools.log import reader as lib
 
     _, reader = lib.open_log(IDLE)
-    want = [m.to_json() for m in reader.messages(message=list(KEEP))]
+    want = [m.to_dict() for m in reader.messages(message=list(KEEP))]
     assert len(want) > 500
     got = list(read_rosbag(bag, conv))
 

@@ -128,18 +128,15 @@ def main() -> int:
                 except ValueError:
                     return error("bad_value", "'hex' is not a hex string")
                 msg = imc.decode(buf, strict=strict)
-                doc = msg.to_json()
-                # the canonical text: compact, keys in the dict's (spec) order, floats
-                # as repr writes them, every code point past U+007E escaped
-                text = json.dumps(doc, separators=(",", ":"), ensure_ascii=True)
-                return {"ok": True, "message": doc, "json": text}
+                # the implementation's own canonical text, and its dict
+                return {"ok": True, "message": msg.to_dict(), "json": msg.to_json()}
             if op == "encode":
                 order = req.get("byte_order", "little")
                 if order not in ("little", "big"):
                     return error("bad_value", "'byte_order' must be 'little' or 'big'")
                 if "message" not in req:
                     return error("bad_value", "encode needs 'message'")
-                msg = imc.from_json(req["message"])
+                msg = imc.from_dict(req["message"])
                 return {"ok": True, "hex": imc.encode(msg, byte_order=order).hex()}
             if op == "frame":
                 return frame(req)

@@ -462,7 +462,7 @@ def _decode(args: argparse.Namespace) -> int:
                 status = 1
                 continue
             try:
-                print(lib._dumps(imc.decode(data).to_json()))
+                print(lib._dumps(imc.decode(data).to_dict()))
             except imc.IMCError as e:
                 print(lib._dumps({"error": e.kind, "detail": e.detail}))
                 status = 1

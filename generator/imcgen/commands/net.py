@@ -321,7 +321,8 @@ class _Context:
 
 
 def _json_line(msg: Any) -> str:
-    return json.dumps(msg.to_json(), separators=(",", ":"))
+    text: str = msg.to_json()  # the canonical JSON text
+    return text
 
 
 def _say(node: Any) -> None:
@@ -504,7 +505,7 @@ def _read_messages(ctx: _Context, text: str) -> list[Any]:
     out = []
     for item in items:
         try:
-            out.append(ctx.pkg.from_json(item))
+            out.append(ctx.pkg.from_dict(item))
         except ctx.pkg.IMCError as e:
             raise PackageError(f"not a message of {ctx.pkg.SPEC_NAME}: {e}") from None
     return out

@@ -117,7 +117,7 @@ class Bridge:
         """Publish every message `node` receives; send clients' messages through it."""
         self._node = node
         self._loop = loop
-        node.subscribe(callback=lambda msg, rec: self.publish(msg.to_json()))
+        node.subscribe(callback=lambda msg, rec: self.publish(msg.to_dict()))
 
     def _schema(self, name: str, schema: Any) -> Any:
         s = self._schemas.get(name)
@@ -193,7 +193,7 @@ class Bridge:
         except ValueError:
             pass
         try:
-            msg = self.imc.from_json(json.loads(data))
+            msg = self.imc.from_dict(json.loads(data))
         except (ValueError, self.imc.IMCError):
             self.stats.refuse("not a message")
             return

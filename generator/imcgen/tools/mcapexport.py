@@ -333,7 +333,7 @@ def write_mcap(
             except Exception as e:  # noqa: BLE001 (raised again once the file is finished)
                 failure = e
                 break
-            data = m if isinstance(m, dict) else m.to_json()
+            data = m if isinstance(m, dict) else m.to_dict()
             abbrev = data["abbrev"]
             src = int(data.get("src", 0xFFFF))
             ns = nanoseconds(data.get("timestamp"))

@@ -231,7 +231,8 @@ def package_for(
     needs: str | None = None,
 ) -> Package:
     """The package for a spec: the installed ``imc`` when its wire fingerprints are the
-    spec's for every message of the spec and it has ``imc.<needs>``, else the spec's own
+    spec's for every message of the spec, it has ``imc.<needs>`` and today's API
+    (``Message.to_dict``), else the spec's own
     package generated into the cache. ``path``: the user's file (diagnostics name it);
     ``spec``: how the spec is named in what the command prints (default ``path``)."""
     prints = fingerprints(xml, path)
@@ -241,7 +242,10 @@ def package_for(
         theirs = getattr(mine, "WIRE_FINGERPRINTS", {})
         same = all(theirs.get(i) == fp for i, fp in prints.items())
         has = needs is None or importlib.util.find_spec(f"{mine.__name__}.{needs}") is not None
-        if same and has:
+        # a package from before to_json() gave the text (and to_dict() the dict) has
+        # not the API the tools call
+        current = hasattr(getattr(mine, "Message", None), "to_dict")
+        if same and has and current:
             return Package(mine, "installed", name, xml)
     folder, modname = generated(xml, who, path)
     return Package(load(folder, modname), "generated", name, xml, folder)

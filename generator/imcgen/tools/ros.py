@@ -5,7 +5,7 @@ The ROS 2 side is the interface package the ``ros2`` backend generates for the s
 held by `rosbags` (pure Python, no ROS install: the optional extra ``ros``) as typed
 message classes registered from the generated ``.msg`` texts. The IMC side is the
 canonical JSON dict (`ARCHITECTURE.md`) or a message object of the spec's generated
-``imc`` package (``to_json()`` of it).
+``imc`` package (``to_dict()`` of it).
 
     conv = RosConverter(Layout(spec), imc)      # imc: the spec's generated package
     ros_msg = conv.to_ros(imc_msg)              # a rosbags message object
@@ -109,8 +109,8 @@ class RosConverter:
 
     def to_ros(self, msg: Any) -> Any:
         """The ROS 2 message (a rosbags object) of an IMC message: its canonical JSON
-        dict or a message object of the package (which has ``to_json``)."""
-        data = msg if isinstance(msg, dict) else msg.to_json()
+        dict or a message object of the package (which has ``to_dict``)."""
+        data = msg if isinstance(msg, dict) else msg.to_dict()
         return self._to_ros(data, top=True)
 
     def _rosmsg(self, abbrev: str) -> RosMessage:
@@ -166,7 +166,7 @@ class RosConverter:
         cls = self._classes[ANY_TYPE]
         if inline is None:
             return cls(mgid=NULL_MESSAGE_ID, data=self._bytes(b""))
-        packet = self.imc.encode(self.imc.from_json(inline))
+        packet = self.imc.encode(self.imc.from_dict(inline))
         return cls(mgid=self._id[inline["abbrev"]], data=self._bytes(packet[HEADER_SIZE:-2]))
 
     # -- ROS 2 to IMC --------------------------------------------------------------
@@ -236,7 +236,7 @@ class RosConverter:
         body = head + data
         packet = body + struct.pack("<H", self.imc.crc16(body))
         try:
-            inner = self.imc.decode(packet, strict=True).to_json()
+            inner = self.imc.decode(packet, strict=True).to_dict()
         except self.imc.IMCError as e:
             raise RosError(f"an ImcAny of id {mgid} does not decode: {e}") from None
         return {"abbrev": inner["abbrev"], "fields": inner["fields"]}
@@ -283,7 +283,7 @@ def write_rosbag(
             except Exception as e:  # noqa: BLE001 (raised again once the bag is closed)
                 failure = e
                 break
-            data = msg if isinstance(msg, dict) else msg.to_json()
+            data = msg if isinstance(msg, dict) else msg.to_dict()
             name = topic(data["abbrev"], int(data.get("src", 0xFFFF)))
             conn = conns.get(name)
             if conn is None:

@@ -51,7 +51,7 @@ def dump_lines(
         elif isinstance(m, lsf.Packet):
             yield _dumps(_raw_json(reader, m))
         else:
-            yield _dumps(m.to_json())
+            yield _dumps(m.to_dict())
         if progress is not None and n % 1000 == 0:
             progress.update(n)
 
@@ -63,7 +63,7 @@ def decode_lines(imc: ModuleType, chunks: Iterable[bytes]) -> Iterator[tuple[boo
             yield False, _dumps({"skipped": ev.length, "offset": ev.offset, "reason": ev.reason})
             continue
         try:
-            yield True, _dumps(imc.decode(ev.data).to_json())
+            yield True, _dumps(imc.decode(ev.data).to_dict())
         except imc.IMCError as e:
             yield False, _dumps({"offset": ev.offset, "error": e.kind, "detail": e.detail})
 
@@ -81,11 +81,11 @@ def text_cell(v: str) -> str:
 
 def _cell(v: Any, imc: ModuleType) -> Any:
     if isinstance(v, imc.Message):
-        return _dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
+        return _dumps({"abbrev": v.ABBREV, "fields": v.to_dict()["fields"]})
     if isinstance(v, list):
         return _dumps(
             [
-                None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]}
+                None if x is None else {"abbrev": x.ABBREV, "fields": x.to_dict()["fields"]}
                 for x in v
             ]
         )

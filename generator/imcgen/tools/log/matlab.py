@@ -124,12 +124,12 @@ def _objects(np: Any, col: Any) -> Any:
         elif isinstance(v, list):
             out[i, 0] = json.dumps(
                 [
-                    None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]}
+                    None if x is None else {"abbrev": x.ABBREV, "fields": x.to_dict()["fields"]}
                     for x in v
                 ]
             )
         else:
-            out[i, 0] = json.dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
+            out[i, 0] = json.dumps({"abbrev": v.ABBREV, "fields": v.to_dict()["fields"]})
     return out
 
 
