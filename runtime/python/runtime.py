@@ -515,21 +515,24 @@ _HEADER_TYPES = {
 }
 
 M = TypeVar("M", bound=Message)
-E = TypeVar("E", bound=enum.IntEnum)
+E = TypeVar("E", bound=enum.Enum)
 F = TypeVar("F", bound=enum.IntFlag)
 
 
 # -- enumerated and bitfield values -------------------------------------------------------
 
 
-def read_enum(value: int, cls: type[E]) -> E | int:
-    """An enumerated field's value as read: its member when ``cls`` defines it, the
-    value as it is otherwise (an undefined int, or a member or other value as set)."""
-    if type(value) is int:
-        member = cls._value2member_map_.get(value)
-        if member is not None:
-            return member  # type: ignore[return-value]
-    return value
+# A field of enumerated or bitfield values is a property over a slot holding the value
+# as set or decoded. Its getter looks a plain int up in the class's own value -> member
+# dict (value_members; a module global, as looking it up on the class costs more than
+# the rest); a miss is the int itself, or for a bitfield read_flags. Any other value
+# (a member, a bool, a wrong type) is returned as it is.
+
+
+def value_members(cls: type[E]) -> dict[int, E]:
+    """The class's value -> member dict (enum's own, which for an IntFlag also gains
+    each combination of flags made)."""
+    return cls._value2member_map_  # type: ignore[return-value]
 
 
 def read_flags(value: int, cls: type[F]) -> F | int:

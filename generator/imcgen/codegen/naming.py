@@ -38,7 +38,7 @@ import re
 from collections.abc import Callable, Iterable
 from typing import Literal
 
-from imcgen.spec.model import Field, Message, Spec
+from imcgen.spec.model import Enumeration, Field, Message, Spec
 
 # -- words and cases --------------------------------------------------------------------
 
@@ -306,8 +306,8 @@ PY_RESERVED_CLASS_ATTRS = frozenset(
 #: the runtime helpers the messages module may import (python.RUNTIME_HELPERS)
 PY_RUNTIME_HELPERS = (
     "check_inline",
-    "read_enum",
     "read_flags",
+    "value_members",
     "read_inline",
     "read_list",
     "write_inline",
@@ -484,6 +484,25 @@ class PyNames:
         self.messages = dict(zip((m.abbrev for m in spec.messages), names[:n]))
         self.groups = dict(zip((g.abbrev for g in spec.groups), names[n : len(abbrevs)]))
         self.enums: dict[tuple[str, str], str] = dict(zip(kinds, names[len(abbrevs) :]))
+
+    def value_classes(
+        self, m: Message, values: Iterable[Enumeration | None]
+    ) -> list[tuple[str, str | None] | None]:
+        """For each field of `m`, given the enumeration or bitfield typing it (None for
+        a field of plain values): the class its values read back as, as python-pure's
+        messages module names it (``VehicleState.OperationMode``, or a global one's
+        name), and for a field's own the name of the class nested in the message's."""
+        out: list[tuple[str, str | None] | None] = []
+        taken = set(PY_RESERVED_CLASS_ATTRS)
+        for f, e in zip(m.fields, values, strict=True):
+            if e is None:
+                out.append(None)
+            elif e.is_global:
+                out.append((self.enums[(e.kind, e.abbrev)], None))
+            else:
+                nested = py_nested_enum(f, taken)
+                out.append((f"{py_class(m.abbrev)}.{nested}", nested))
+        return out
 
 
 # -- ROS 2 ------------------------------------------------------------------------------

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from imcgen.codegen.backends import python as python_backend
 from imcgen.codegen.backends import rust as rust_backend
 from imcgen.codegen.backends._shared import field_doc, package_version
 from imcgen.codegen.backends.rust import RustField, RustMessage
@@ -183,12 +182,13 @@ def context(lay: Layout) -> dict[str, object]:
             chain=chain,
             info=rust_info(rm.ident),
         )
-        classes = python_backend.enum_classes(ml, names)
-        for fl, attr, cls in zip(ml.fields, py_field_attrs(m), classes, strict=True):
+        classes = names.value_classes(m, [fl.values for fl in ml.fields])
+        for fl, attr, value_class in zip(ml.fields, py_field_attrs(m), classes, strict=True):
             f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))
             if not fl.holds_messages:
                 f.wire, f.write = WIRES[fl.wire.name]
-            if cls is not None:
+            if value_class is not None:
+                cls = value_class[0]
                 if cls not in value_classes:
                     value_classes[cls] = len(value_classes)
                     value_bitfield.append(fl.shape == "bitfield")

@@ -25,14 +25,11 @@ from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout, Shape
 from imcgen.codegen.linebreak import STYLES, wrap_words
 from imcgen.codegen.linebreak.python import GLOBALS as LINEBREAK
 from imcgen.codegen.naming import (
-    PY_RESERVED_CLASS_ATTRS,
     PY_RUNTIME_HELPERS,
     PyNames,
-    py_class,
     py_field_attrs,
     py_ids,
     py_member,
-    py_nested_enum,
     py_slot,
     py_struct,
 )
@@ -54,8 +51,8 @@ _LIST: tuple[Shape, ...] = ("list", "list_set", "list_any")
 #: the runtime helpers the messages module may import, with the shapes needing them
 RUNTIME_HELPERS: dict[str, tuple[Shape, ...]] = {
     "check_inline": _INLINE,
-    "read_enum": ("enum",),
     "read_flags": ("bitfield",),
+    "value_members": ("enum", "bitfield"),
     "read_inline": _INLINE,
     "read_list": _LIST,
     "write_inline": _INLINE,
@@ -267,9 +264,10 @@ class FieldCtx:
         return docstring(self.doc, self.description, reads, width=80)
 
     @property
-    def reader(self) -> str:
-        """The runtime function a property of enumerated or bitfield values reads with."""
-        return "read_flags" if self.layout.shape == "bitfield" else "read_enum"
+    def members_var(self) -> str:
+        """The module global holding the value -> member dict of the field's class."""
+        assert self.enum_cls is not None
+        return "_MEMBERS_" + self.enum_cls.replace(".", "__")
 
     @property
     def getter_hint(self) -> str:
@@ -434,17 +432,13 @@ def _message_ctx(ml: MessageLayout, names: PyNames, structs: dict[str, str]) -> 
         _field_ctx(fl, attr, names) for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True)
     ]
     enums: list[EnumCtx] = []
-    taken = set(PY_RESERVED_CLASS_ATTRS)
-    for fl, fc in zip(ml.fields, fields, strict=True):
-        e = fl.values
-        if e is None:
+    classes = names.value_classes(m, [fl.values for fl in ml.fields])
+    for fl, fc, value_class in zip(ml.fields, fields, classes, strict=True):
+        if value_class is None:
             continue
-        if e.is_global:
-            fc.enum_cls = names.enums[(e.kind, e.abbrev)]
-            continue
-        cls = py_nested_enum(fl.field, taken)
-        fc.enum_cls = f"{py_class(m.abbrev)}.{cls}"
-        enums.append(_enum_ctx(e, cls))
+        fc.enum_cls, nested = value_class
+        if nested is not None and fl.values is not None:
+            enums.append(_enum_ctx(fl.values, nested))
     bases = [names.groups[g] for g in m.groups if g in names.groups] or ["Message"]
     return MessageCtx(
         layout=ml,
@@ -456,13 +450,6 @@ def _message_ctx(ml: MessageLayout, names: PyNames, structs: dict[str, str]) -> 
         ops=_ops(ml, fields, structs),
         enums=enums,
     )
-
-
-def enum_classes(ml: MessageLayout, names: PyNames) -> list[str | None]:
-    """The class of each field's enumerated or bitfield values, as python-pure's
-    messages module names it (``VehicleState.OperationMode``, or a global one's
-    name), or None for a field of plain values."""
-    return [f.enum_cls for f in _message_ctx(ml, names, {}).fields]
 
 
 def context(lay: Layout) -> dict[str, object]:
@@ -491,6 +478,10 @@ def context(lay: Layout) -> dict[str, object]:
     global_enums = [
         _enum_ctx(e, names.enums[(e.kind, e.abbrev)]) for e in (*spec.enumerations, *spec.bitfields)
     ]
+    # the value -> member dict of each class a field reads its values back as
+    value_members = {
+        f.members_var: f.enum_cls for mc in messages for f in mc.fields if f.enum_cls is not None
+    }
     shapes = {fl.shape for ml in lay.messages for fl in ml.fields}
     helpers = [h for h, needs in RUNTIME_HELPERS.items() if shapes.intersection(needs)]
     # one dict of allowed ids per message used as a single inline target
@@ -507,6 +498,7 @@ def context(lay: Layout) -> dict[str, object]:
         "helpers": helpers,
         "has_enums": bool(global_enums) or any(mc.enums for mc in messages),
         "single_targets": targets,
+        "value_members": list(value_members.items()),
         "all_ids": sorted((mc.layout.id, mc.cls) for mc in messages),
         "registry_groups": [(py_str(g.abbrev), g.cls) for g in groups],
         "package_version": package_version(spec.version, spec.md5),
