@@ -87,7 +87,10 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
             by_message[channel.metadata["message"]] += 1
     assert dict(by_message) == {k: v for k, v in info["counts"].items() if k in KEEP}
     assert by_topic["/imc/001e/fix"] == by_topic["/imc/001e/EstimatedState"] > 800
-    assert by_topic["/imc/001e/log"] == by_topic["/imc/001e/LogBookEntry"] > 0
+    # LogBookEntry comes from many entities: a channel each, named by its label
+    books = {t: n for t, n in by_topic.items() if t.startswith("/imc/001e/LogBookEntry/")}
+    assert by_topic["/imc/001e/log"] == sum(books.values()) > 0
+    assert "/imc/001e/LogBookEntry/Plan_Engine" in books
     assert summary.statistics.message_count == len(rows)
     assert {c.topic for c in summary.channels.values()} == set(by_topic)
     # every payload valid against its schema; the Foxglove ones by name
@@ -100,6 +103,8 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
         "imc.EstimatedState",
     } <= names
     assert by_topic["/imc/001e/tf"] == by_topic["/imc/001e/EstimatedState"]
+    assert by_topic["/imc/001e/pose"] == by_topic["/imc/001e/EstimatedState"]
+    assert "foxglove.PoseInFrame" in names
     # the spec attached, its name and MD5 as metadata
     xml = gzip.decompress((IDLE / "IMC.xml.gz").read_bytes())
     assert [(a.name, a.data) for a in attachments] == [("IMC.xml", xml)]
@@ -113,7 +118,9 @@ def test_an_mcap_of_a_genuine_log(tmp_path: Path) -> None:
             assert set(data) >= {"abbrev", "timestamp", "src", "fields"}
     # foxglove.Log levels from LogBookEntry types
     levels = {0: 2, 1: 3, 2: 4, 3: 5, 4: 1}
-    entries = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/LogBookEntry")]
+    entries = [
+        json.loads(m.data) for _, c, m in rows if c.metadata.get("message") == "LogBookEntry"
+    ]
     logs = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/log")]
     assert [e["level"] for e in logs] == [levels[e["fields"]["type"]] for e in entries]
     assert [e["message"] for e in logs] == [e["fields"]["text"] for e in entries]
@@ -148,7 +155,12 @@ def test_location_fix_is_where_wgs84_puts_it(tmp_path: Path) -> None:
     # the pose: the same place in the world frame (east, north, up at the first
     # state's reference point), the vehicle's forward axis along its heading
     tfs = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/tf")]
-    assert len(tfs) == len(states)
+    poses = [json.loads(m.data) for _, c, m in rows if c.topic.endswith("/pose")]
+    assert len(tfs) == len(states) == len(poses)
+    # the PoseInFrame is the FrameTransform's pose, in the world frame
+    for tf, p in zip(tfs, poses):
+        assert p["frame_id"] == "world" and p["timestamp"] == tf["timestamp"]
+        assert p["pose"] == {"position": tf["translation"], "orientation": tf["rotation"]}
     first = states[0]["fields"]
     origin = geodesy.Origin(first["lat"], first["lon"], first["height"])
     for s, fix, tf in zip(states, fixes, tfs):
