@@ -70,7 +70,7 @@ def test_the_fast_text_is_the_packages_over_the_corpus(spec: Path, corpus: str) 
 def test_non_finite_floats_and_leftover_bytes_take_the_general_path() -> None:
     imc, lay = package(IMC_5_4_31)
     texts = canonical.Texts(lay)
-    state = imc.EstimatedState.from_json({"abbrev": "EstimatedState", "fields": {"x": 1.5}})
+    state = imc.EstimatedState.from_dict({"abbrev": "EstimatedState", "fields": {"x": 1.5}})
     packet = imc.encode(state)
     assert fast_text(texts, packet) == mcapexport.message_text(state)
     for value in (float("nan"), float("inf"), float("-inf")):
@@ -86,10 +86,10 @@ def test_texts_and_bytes_every_byte_value() -> None:
     imc, lay = package(IMC_5_4_31)
     texts = canonical.Texts(lay)
     every = bytes(range(256)).decode("latin-1")
-    entry = imc.from_json(
+    entry = imc.from_dict(
         {"abbrev": "LogBookEntry", "fields": {"context": every, "text": '"\\%s%%d'}}
     )
-    blob = imc.from_json({"abbrev": "DevDataBinary", "fields": {"value": bytes(range(256)).hex()}})
+    blob = imc.from_dict({"abbrev": "DevDataBinary", "fields": {"value": bytes(range(256)).hex()}})
     for msg in (entry, blob):
         for order in ("little", "big"):
             packet = imc.encode(msg, byte_order=order)

@@ -38,7 +38,7 @@ import re
 from collections.abc import Callable, Iterable
 from typing import Literal
 
-from imcgen.spec.model import Field, Message, Spec
+from imcgen.spec.model import Enumeration, Field, Message, Spec
 
 # -- words and cases --------------------------------------------------------------------
 
@@ -292,7 +292,8 @@ def rust_nested_enum(message_type: str, f: Field, taken: set[str]) -> str:
 PY_KEYWORDS = frozenset(keyword.kwlist)
 #: attributes every message class has; a field whose name would clash gets a "_"
 PY_RESERVED_ATTRS = frozenset(
-    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "to_json", "from_json", "self"}
+    {"timestamp", "src", "src_ent", "dst", "dst_ent", "extra", "self"}
+    | {"to_json", "from_json", "to_dict", "from_dict"}
     # builtins the annotations in a message class's body use
     | {"bytes", "float", "int", "list", "str"}
 )
@@ -305,6 +306,8 @@ PY_RESERVED_CLASS_ATTRS = frozenset(
 #: the runtime helpers the messages module may import (python.RUNTIME_HELPERS)
 PY_RUNTIME_HELPERS = (
     "check_inline",
+    "read_flags",
+    "value_members",
     "read_inline",
     "read_list",
     "write_inline",
@@ -335,6 +338,7 @@ PY_RESERVED_MODULE_NAMES = frozenset(
         "encode",
         "enum",
         "frames",
+        "from_dict",
         "from_json",
         "pair",
         *PY_RUNTIME_HELPERS,
@@ -480,6 +484,25 @@ class PyNames:
         self.messages = dict(zip((m.abbrev for m in spec.messages), names[:n]))
         self.groups = dict(zip((g.abbrev for g in spec.groups), names[n : len(abbrevs)]))
         self.enums: dict[tuple[str, str], str] = dict(zip(kinds, names[len(abbrevs) :]))
+
+    def value_classes(
+        self, m: Message, values: Iterable[Enumeration | None]
+    ) -> list[tuple[str, str | None] | None]:
+        """For each field of `m`, given the enumeration or bitfield typing it (None for
+        a field of plain values): the class its values read back as, as python-pure's
+        messages module names it (``VehicleState.OperationMode``, or a global one's
+        name), and for a field's own the name of the class nested in the message's."""
+        out: list[tuple[str, str | None] | None] = []
+        taken = set(PY_RESERVED_CLASS_ATTRS)
+        for f, e in zip(m.fields, values, strict=True):
+            if e is None:
+                out.append(None)
+            elif e.is_global:
+                out.append((self.enums[(e.kind, e.abbrev)], None))
+            else:
+                nested = py_nested_enum(f, taken)
+                out.append((f"{py_class(m.abbrev)}.{nested}", nested))
+        return out
 
 
 # -- ROS 2 ------------------------------------------------------------------------------

@@ -229,7 +229,7 @@ class Bridge:
         except ValueError:
             pass
         try:
-            msg = self.imc.from_json(json.loads(data))
+            msg = self.imc.from_dict(json.loads(data))
         except (ValueError, self.imc.IMCError):
             self.stats.refuse("not a message")
             return

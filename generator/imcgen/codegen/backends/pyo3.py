@@ -34,7 +34,7 @@ COST = 1.5
 
 #: the modules of runtime.rs, in runtime/ (errors, field info, overrides, setters and
 #: getters, writers, the base class and registry, packet decode and encode)
-RUNTIME_MODULES = ("errors", "info", "message", "overrides", "packet", "values", "writers")
+RUNTIME_MODULES = ("enums", "errors", "info", "message", "overrides", "packet", "values", "writers")
 #: the hand-written runtime (the module's base class, codec glue, the framer, the
 #: rows of an LSF log's table), in src/
 RUNTIME = RuntimeCopy(
@@ -83,6 +83,8 @@ class PyField:
     doc: str
     wire: str = ""  # runtime Wire variant (scalar shapes)
     write: str = ""  # Writer method (scalar shapes)
+    #: enumerated and bitfield fields: the index of python-pure's class in VALUE_CLASSES
+    values_index: int | None = None
 
     @property
     def index(self) -> int:
@@ -163,6 +165,9 @@ def context(lay: Layout) -> dict[str, object]:
     ]
     group_ident = {g["abbrev"]: g["ident"] for g in groups}
     messages: list[PyMessage] = []
+    #: python-pure's enumeration and bitfield classes the fields read back as, by path
+    value_classes: dict[str, int] = {}
+    value_bitfield: list[bool] = []
     for ml in lay.messages:
         m = ml.message
         rm = rmsgs[m.abbrev]
@@ -177,10 +182,17 @@ def context(lay: Layout) -> dict[str, object]:
             chain=chain,
             info=rust_info(rm.ident),
         )
-        for fl, attr in zip(ml.fields, py_field_attrs(m), strict=True):
+        classes = names.value_classes(m, [fl.values for fl in ml.fields])
+        for fl, attr, value_class in zip(ml.fields, py_field_attrs(m), classes, strict=True):
             f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))
             if not fl.holds_messages:
                 f.wire, f.write = WIRES[fl.wire.name]
+            if value_class is not None:
+                cls = value_class[0]
+                if cls not in value_classes:
+                    value_classes[cls] = len(value_classes)
+                    value_bitfield.append(fl.shape == "bitfield")
+                f.values_index = value_classes[cls]
             pmsg.fields.append(f)
         messages.append(pmsg)
     by_id = sorted(messages, key=lambda x: x.id)
@@ -188,6 +200,7 @@ def context(lay: Layout) -> dict[str, object]:
         "messages": messages,
         "by_id": by_id,
         "groups": groups,
+        "value_classes": list(zip(value_classes, value_bitfield, strict=True)),
         "crate_version": package_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
     }
