@@ -70,14 +70,32 @@ fn encode<'py>(
     runtime::encode_packet(msg, byte_order, max_depth)
 }
 
-/// A message from its canonical JSON form, whatever its type.
+/// A message from its canonical JSON text, whatever its type.
 #[pyfunction]
-fn from_json(py: Python<'_>, data: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+fn from_json(py: Python<'_>, text: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
     Ok(py
         .get_type::<Message>()
-        .call_method1("from_json", (data,))?
+        .call_method1("from_json", (text,))?
         .unbind())
 }
+
+/// A message from its canonical JSON form as a dict, whatever its type.
+#[pyfunction]
+fn from_dict(py: Python<'_>, data: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+    Ok(py
+        .get_type::<Message>()
+        .call_method1("from_dict", (data,))?
+        .unbind())
+}
+
+/// python-pure's enumeration and bitfield classes that fields read back as (a
+/// path in its messages module; true for a bitfield), in the order of the
+/// generated getters' indexes.
+static VALUE_CLASSES: &[(&str, bool)] = &[
+    ("TrexCommand.Command", false),
+    ("TrexOperation.Operation", false),
+    ("TrexAttribute.AttributeType", false),
+];
 
 /// Give `ours` the class attributes of python-pure's `theirs` that are plain
 /// values or classes (ids, names, sizes, flags, field tables, nested
@@ -111,7 +129,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<runtime::Field>()?;
     share_class_attributes(&base, &pure_runtime.getattr("Message")?)?;
     let methods = pure_runtime.getattr("Message")?.getattr("__dict__")?;
-    for name in ["__repr__", "to_json", "from_json"] {
+    for name in ["__repr__", "to_json", "to_dict", "from_json", "from_dict"] {
         base.setattr(name, methods.get_item(name)?)?;
     }
     base.setattr("__hash__", py.None())?;
@@ -153,6 +171,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         let cls = item.cast_into::<PyType>()?;
         share_class_attributes(&cls, &pure.getattr(cls.name()?)?)?;
     }
+    runtime::init_values(py, &pure, VALUE_CLASSES)?;
     let registry = runtime::Registry::new(
         by_id.clone().unbind(),
         by_abbrev.clone().unbind(),
@@ -165,6 +184,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(decode, m)?)?;
     m.add_function(wrap_pyfunction!(encode, m)?)?;
     m.add_function(wrap_pyfunction!(from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(from_dict, m)?)?;
     m.add("IMPLEMENTATION", "native")?;
     m.add("SPEC_MD5", rs::SPEC_MD5)?;
     let mut names = vec![
@@ -174,6 +194,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "SPEC_MD5",
         "decode",
         "encode",
+        "from_dict",
         "from_json",
     ];
     names.push("TrexObservation");

@@ -246,7 +246,7 @@ impl TrexCommand {
             return Ok(v);
         }
         match index {
-            0 => Ok(runtime::int_to_py(py, i64::from(this.inner.command.0))),
+            0 => runtime::values_to_py(py, 0, i64::from(this.inner.command.0)),
             1 => runtime::text_to_py(py, this.inner.goal_id.as_bytes()),
             2 => runtime::text_to_py(py, this.inner.goal_xml.as_bytes()),
             _ => Err(runtime::no_field(index)),
@@ -376,7 +376,7 @@ impl TrexOperation {
             return Ok(v);
         }
         match index {
-            0 => Ok(runtime::int_to_py(py, i64::from(this.inner.op.0))),
+            0 => runtime::values_to_py(py, 1, i64::from(this.inner.op.0)),
             1 => runtime::text_to_py(py, this.inner.goal_id.as_bytes()),
             2 => {
                 if let Some(v) = &this.py_token {
@@ -519,7 +519,7 @@ impl TrexAttribute {
         }
         match index {
             0 => runtime::text_to_py(py, this.inner.name.as_bytes()),
-            1 => Ok(runtime::int_to_py(py, i64::from(this.inner.attr_type.0))),
+            1 => runtime::values_to_py(py, 2, i64::from(this.inner.attr_type.0)),
             2 => runtime::text_to_py(py, this.inner.min.as_bytes()),
             3 => runtime::text_to_py(py, this.inner.max.as_bytes()),
             _ => Err(runtime::no_field(index)),

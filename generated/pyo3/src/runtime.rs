@@ -8,10 +8,11 @@
 //!
 //! The Python API is python-pure's, exactly: the enumeration and error classes
 //! *are* python-pure's (imported from `imc._pure`), and so are `to_json`,
-//! `from_json`, `__eq__` and `__repr__`, which only read attributes. What is
-//! compiled is storage and the codec: a message object holds the generated
-//! Rust struct; decoding is the Rust crate's `decode`; encoding writes from the
-//! Rust struct (or, for what Python code has replaced, from the Python values).
+//! `to_dict`, `from_json`, `from_dict`, `__eq__` and `__repr__`, which only read
+//! attributes. What is compiled is storage and the codec: a message object holds
+//! the generated Rust struct; decoding is the Rust crate's `decode`; encoding
+//! writes from the Rust struct (or, for what Python code has replaced, from the
+//! Python values).
 //!
 //! Python-pure keeps any value assigned to an attribute and checks it only when
 //! encoding. So do we: a value that converts losslessly to the Rust field is
@@ -25,7 +26,8 @@
 //! through them are what `encode` writes.
 //!
 //! Its modules, from the bottom up: [`errors`] (python-pure's exception classes
-//! raised from the codec's error kinds), [`info`] (what the generic code knows of
+//! raised from the codec's error kinds), [`enums`] (python-pure's enumeration and
+//! bitfield members, cached, for reading those fields), [`info`] (what the generic code knows of
 //! each message class: wire types, `Info`, the `Field` descriptor, `Allowed`),
 //! [`overrides`] (values kept as Python gave them), [`values`] (setting fields
 //! from Python and reading them into Python), [`message`] (the `Message` base
@@ -34,6 +36,7 @@
 //! packet-level `decode` and `encode`). The generated code uses them through
 //! the names re-exported here.
 
+mod enums;
 mod errors;
 mod info;
 mod message;
@@ -46,6 +49,7 @@ mod writers;
 // spec's code uses only some of it
 #[allow(unused_imports)]
 pub use self::{
+    enums::{init_values, values_to_py},
     errors::{codec_error, error, init_errors, ok},
     info::{add_fields, no_field, Allowed, Field, GetFn, Info, SetFn, Wire, WriteFn},
     message::{restore, Message, Registry},

@@ -6,8 +6,12 @@ and the canonical JSON form.
     import imc
     msg = imc.decode(packet)            # any message, either byte order
     packet = imc.encode(msg)            # little-endian; byte_order="big" for big
-    data = msg.to_json()                # canonical JSON as a dict
-    same = imc.from_json(data)
+    text = msg.to_json()                # the canonical JSON text (str)
+    same = imc.from_json(text)
+    data = msg.to_dict()                # the same as a dict; imc.from_dict(data)
+
+Enumerated fields read back as their ``IntEnum`` member (bitfields as their
+``IntFlag``) when the value is defined, and as a plain ``int`` when it is not.
 
 Every error is an ``imc.IMCError`` whose ``kind`` is one of ``imc.ERROR_KINDS``.
 Plaintext fields are ``str`` decoded from UTF-8 with ``surrogateescape``, so any
@@ -35,6 +39,7 @@ from ._pure.messages import (
     TrexPlan,
     TrexToken,
     decode,
+    from_dict,
     from_json,
 )
 from ._pure.runtime import (
@@ -94,6 +99,7 @@ __all__ = [
     "decode",
     "encode",
     "frames",
+    "from_dict",
     "from_json",
 ]
 

@@ -20,6 +20,7 @@ from ._pure.messages import TrexOperation as TrexOperation
 from ._pure.messages import TrexPlan as TrexPlan
 from ._pure.messages import TrexToken as TrexToken
 from ._pure.messages import decode as decode
+from ._pure.messages import from_dict as from_dict
 from ._pure.messages import from_json as from_json
 from ._pure.runtime import Message as Message
 from ._pure.runtime import encode as encode
@@ -44,5 +45,6 @@ __all__ = [
     "decode",
     "encode",
     "frames",
+    "from_dict",
     "from_json",
 ]

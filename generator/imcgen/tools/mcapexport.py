@@ -400,22 +400,19 @@ def _dumps(obj: Any) -> bytes:
     return json.dumps(obj, separators=(",", ":"), allow_nan=False).encode()
 
 
-# -- the package's messages as canonical JSON, whichever API it has ----------------------
-# (the package's Message.to_json gives the canonical dict today; the Python API being
-# changed makes it the canonical text, with to_dict the dict: both are taken)
+# -- the package's messages as canonical JSON --------------------------------------------
 
 
 def message_dict(m: Any) -> dict[str, Any]:
     """A package message's canonical JSON as a dict."""
-    to_dict = getattr(m, "to_dict", None)
-    data = to_dict() if to_dict is not None else m.to_json()
-    return json.loads(data) if isinstance(data, (str, bytes)) else data  # type: ignore[no-any-return]
+    data: dict[str, Any] = m.to_dict()
+    return data
 
 
 def message_text(m: Any) -> bytes:
     """A package message's canonical JSON text."""
-    data = m.to_json()
-    return data.encode() if isinstance(data, str) else _dumps(data)
+    text: str = m.to_json()
+    return text.encode()
 
 
 #: the messages Foxglove's views are made of (FoxgloveViews): always decoded

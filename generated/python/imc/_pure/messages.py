@@ -22,6 +22,7 @@ from .runtime import (
     pair,
     read_inline,
     read_list,
+    value_members,
     write_inline,
     write_list,
 )
@@ -125,7 +126,7 @@ class TrexCommand(Message):
     This message is used to control TREX execution
     """
 
-    __slots__ = ("command", "goal_id", "goal_xml")
+    __slots__ = ("_command", "goal_id", "goal_xml")
 
     ID = 652
     ABBREV = "TrexCommand"
@@ -150,8 +151,6 @@ class TrexCommand(Message):
         REQUEST_PLAN = 4
         REPORT_PLAN = 5
 
-    #: Command (Enumerated). Values: TrexCommand.Command.
-    command: int
     #: Goal Id. The id of the goal, if applicable (OP == POST_GOAL || OP == RECALL_GOAL)
     goal_id: str
     #: Goal XML. The goal encoded as XML, if applicable (OP == POST_GOAL)
@@ -175,12 +174,28 @@ class TrexCommand(Message):
         self.dst = dst
         self.dst_ent = dst_ent
         self.extra = b""
-        self.command = command
+        self._command = command
         self.goal_id = goal_id
         self.goal_xml = goal_xml
 
+    @property
+    def command(self) -> TrexCommand.Command | int:
+        """Command (Enumerated).
+
+        Reads back as a TrexCommand.Command (IntEnum) when it defines the value, as a
+        plain int otherwise; takes an int or a member.
+        """
+        value = self._command
+        if type(value) is int:
+            return _MEMBERS_TrexCommand__Command.get(value, value)
+        return value
+
+    @command.setter
+    def command(self, value: int) -> None:
+        self._command = value
+
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.command = p[pos]
+        self._command = p[pos]
         pos += 1
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.goal_id = p[pos + 2 : end].decode("utf-8", "surrogateescape")
@@ -191,7 +206,7 @@ class TrexCommand(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        out.append(_S_B[o].pack(self.command))
+        out.append(_S_B[o].pack(self._command))
         encoded = self.goal_id.encode("utf-8", "surrogateescape")
         out += (U16_PACK[o](len(encoded)), encoded)
         encoded = self.goal_xml.encode("utf-8", "surrogateescape")
@@ -204,7 +219,7 @@ class TrexOperation(Message):
     This message is used to control TREX execution
     """
 
-    __slots__ = ("_token", "goal_id", "op")
+    __slots__ = ("_op", "_token", "goal_id")
 
     ID = 655
     ABBREV = "TrexOperation"
@@ -226,8 +241,6 @@ class TrexOperation(Message):
         REQUEST_PLAN = 4
         REPORT_PLAN = 5
 
-    #: Operation (Enumerated). Values: TrexOperation.Operation.
-    op: int
     #: Goal Id. The id of the goal, if applicable (OP == POST_GOAL || OP == RECALL_GOAL)
     goal_id: str
 
@@ -249,9 +262,25 @@ class TrexOperation(Message):
         self.dst = dst
         self.dst_ent = dst_ent
         self.extra = b""
-        self.op = op
+        self._op = op
         self.goal_id = goal_id
         self._token = check_inline(token, TrexToken, "TrexOperation.token")
+
+    @property
+    def op(self) -> TrexOperation.Operation | int:
+        """Operation (Enumerated).
+
+        Reads back as a TrexOperation.Operation (IntEnum) when it defines the value, as
+        a plain int otherwise; takes an int or a member.
+        """
+        value = self._op
+        if type(value) is int:
+            return _MEMBERS_TrexOperation__Operation.get(value, value)
+        return value
+
+    @op.setter
+    def op(self, value: int) -> None:
+        self._op = value
 
     @property
     def token(self) -> TrexToken | None:
@@ -266,7 +295,7 @@ class TrexOperation(Message):
         self._token = check_inline(value, TrexToken, "TrexOperation.token")
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
-        self.op = p[pos]
+        self._op = p[pos]
         pos += 1
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.goal_id = p[pos + 2 : end].decode("utf-8", "surrogateescape")
@@ -275,7 +304,7 @@ class TrexOperation(Message):
         return pos
 
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
-        out.append(_S_B[o].pack(self.op))
+        out.append(_S_B[o].pack(self._op))
         encoded = self.goal_id.encode("utf-8", "surrogateescape")
         out += (U16_PACK[o](len(encoded)), encoded)
         write_inline(out, o, budget, self._token, TrexToken)
@@ -284,7 +313,7 @@ class TrexOperation(Message):
 class TrexAttribute(Message):
     """TREX Attribute (TrexAttribute, 656)."""
 
-    __slots__ = ("attr_type", "max", "min", "name")
+    __slots__ = ("_attr_type", "max", "min", "name")
 
     ID = 656
     ABBREV = "TrexAttribute"
@@ -309,8 +338,6 @@ class TrexAttribute(Message):
 
     #: Attribute Name. Name of this attribute.
     name: str
-    #: Attribute type (Enumerated). Values: TrexAttribute.AttributeType.
-    attr_type: int
     #: Minimum. Lower bound of this interval. Empty text means no bound.
     min: str
     #: Maximum. Upper bound of this interval. Empty text means no bound.
@@ -336,15 +363,31 @@ class TrexAttribute(Message):
         self.dst_ent = dst_ent
         self.extra = b""
         self.name = name
-        self.attr_type = attr_type
+        self._attr_type = attr_type
         self.min = min
         self.max = max
+
+    @property
+    def attr_type(self) -> TrexAttribute.AttributeType | int:
+        """Attribute type (Enumerated).
+
+        Reads back as a TrexAttribute.AttributeType (IntEnum) when it defines the value,
+        as a plain int otherwise; takes an int or a member.
+        """
+        value = self._attr_type
+        if type(value) is int:
+            return _MEMBERS_TrexAttribute__AttributeType.get(value, value)
+        return value
+
+    @attr_type.setter
+    def attr_type(self, value: int) -> None:
+        self._attr_type = value
 
     def _read(self, p: bytes, pos: int, o: int, budget: int) -> int:
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.name = p[pos + 2 : end].decode("utf-8", "surrogateescape")
         pos = end
-        self.attr_type = p[pos]
+        self._attr_type = p[pos]
         pos += 1
         end = pos + 2 + U16_UNPACK[o](p, pos)[0]
         self.min = p[pos + 2 : end].decode("utf-8", "surrogateescape")
@@ -357,7 +400,7 @@ class TrexAttribute(Message):
     def _write(self, out: list[bytes], o: int, budget: int) -> None:
         encoded = self.name.encode("utf-8", "surrogateescape")
         out += (U16_PACK[o](len(encoded)), encoded)
-        out.append(_S_B[o].pack(self.attr_type))
+        out.append(_S_B[o].pack(self._attr_type))
         encoded = self.min.encode("utf-8", "surrogateescape")
         out += (U16_PACK[o](len(encoded)), encoded)
         encoded = self.max.encode("utf-8", "surrogateescape")
@@ -539,6 +582,12 @@ class Event(Message):
         out += (U16_PACK[o](len(encoded)), encoded)
 
 
+# The value -> member dict of each enumeration and bitfield a field reads back as.
+_MEMBERS_TrexCommand__Command = value_members(TrexCommand.Command)
+_MEMBERS_TrexOperation__Operation = value_members(TrexOperation.Operation)
+_MEMBERS_TrexAttribute__AttributeType = value_members(TrexAttribute.AttributeType)
+
+
 # Messages by id, for decoding inline fields.
 _IDS_TrexAttribute: dict[int, type[TrexAttribute]] = {656: TrexAttribute}
 _IDS_TrexToken: dict[int, type[TrexToken]] = {657: TrexToken}
@@ -574,6 +623,11 @@ def decode(
     return _decode(buf, _BY_ID, strict, max_depth)
 
 
-def from_json(data: Any) -> Message:
-    """A message from its canonical JSON form, whatever its type."""
-    return Message.from_json(data)
+def from_json(text: str | bytes | bytearray) -> Message:
+    """A message from its canonical JSON text, whatever its type."""
+    return Message.from_json(text)
+
+
+def from_dict(data: Any) -> Message:
+    """A message from its canonical JSON form as a dict, whatever its type."""
+    return Message.from_dict(data)

@@ -9,10 +9,13 @@ holds everything that is the same for every spec.
 
 Values and their Python types:
 
-- integer fields (enumerated and bitfield ones too) are ``int``; a decoded value
-  is a plain ``int`` even when it names no value of its enumeration, so nothing is
-  lost. The ``IntEnum``/``IntFlag`` classes are ``int`` subclasses and can be
-  assigned directly.
+- integer fields are ``int``. An enumerated field reads back as the member of its
+  ``IntEnum`` when its value is one the enumeration defines, and as a plain ``int``
+  when it is not, so nothing is lost; a bitfield reads back as its ``IntFlag`` when
+  every set bit (or combination) is one a flag defines (0 as the empty flag), and as
+  a plain ``int`` when any bit is undefined. Setting takes an ``int`` or a member
+  (both are ``int``); a value that is not an ``int`` at all reads back as it was set
+  and fails at encode, as any other field's.
 - ``fp32_t``/``fp64_t`` fields are ``float``; an fp32 value is rounded to single
   precision when it is written (and in ``to_json``).
 - ``rawdata`` fields are ``bytes``.
@@ -34,7 +37,9 @@ as Latin-1 (one code point per byte).
 from __future__ import annotations
 
 import bisect
+import enum
 import functools
+import json
 import math
 import reprlib
 import struct
@@ -443,8 +448,9 @@ class Message:
             parts.append(f"extra={self.extra!r}")
         return f"{type(self).__name__}({', '.join(parts)})"
 
-    def to_json(self) -> dict[str, Any]:
-        """The canonical JSON form of this message as a top-level message."""
+    def to_dict(self) -> dict[str, Any]:
+        """The canonical JSON form of this message as a top-level message, as a dict
+        (what ``json.loads`` makes of ``to_json()``'s text)."""
         out: dict[str, Any] = {"abbrev": self.ABBREV}
         out["timestamp"] = _float_json(_check_float(self.timestamp, "fp64_t", "timestamp"))
         for attr in _HEADER_ATTRS[1:]:
@@ -455,13 +461,50 @@ class Message:
             out["extra"] = extra.hex()
         return out
 
+    def to_json(self) -> str:
+        """The canonical JSON text of this message as a top-level message: the same
+        bytes the C++ and Rust codecs write (compact, keys in spec order, floats as
+        ``repr`` writes them, every code point past U+007E escaped)."""
+        return _CANONICAL.encode(self.to_dict())
+
     @classmethod
-    def from_json(cls, data: Any) -> Self:
-        """A message from its canonical JSON form (missing values take defaults)."""
+    def from_dict(cls, data: Any) -> Self:
+        """A message from its canonical JSON form as a dict (missing values take
+        defaults)."""
         msg = _message_from_json(data, cls._registry)
         if not isinstance(msg, cls):
             raise BadValue(f"{msg.ABBREV} is not a {cls.__name__}")
         return msg
+
+    @classmethod
+    def from_json(cls, text: str | bytes | bytearray) -> Self:
+        """A message from its canonical JSON text (missing values take defaults)."""
+        return cls.from_dict(parse_json(text))
+
+
+def parse_json(text: Any) -> Any:
+    """The value of a JSON text, as from_json reads it: bad_value for anything but a
+    JSON text (a dict is from_dict's), for NaN or Infinity as bare words (the
+    canonical JSON writes them as strings) and for input that is not JSON;
+    too_deep for arrays or objects nested past the parser's recursion limit."""
+    if not isinstance(text, (str, bytes, bytearray)):
+        hint = " (for a dict use from_dict)" if isinstance(text, dict) else ""
+        raise BadValue(f"from_json takes the JSON text, not {type(text).__name__}{hint}")
+    try:
+        return json.loads(text, parse_constant=_no_json_constant)
+    except RecursionError:
+        raise TooDeep("the JSON text is nested too deep") from None
+    except ValueError as e:  # JSONDecodeError, UnicodeDecodeError, too many digits
+        raise BadValue(f"not a JSON text: {e}") from None
+
+
+def _no_json_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not JSON (the canonical JSON writes it as a string)")
+
+
+#: the canonical text's encoder: compact, dict order kept, ASCII only (json escapes
+#: every code point outside U+0020..U+007E), floats by repr
+_CANONICAL = json.JSONEncoder(separators=(",", ":"), ensure_ascii=True, allow_nan=False)
 
 
 _HEADER_ATTRS = ("timestamp", "src", "src_ent", "dst", "dst_ent")
@@ -475,6 +518,46 @@ _HEADER_TYPES = {
 }
 
 M = TypeVar("M", bound=Message)
+E = TypeVar("E", bound=enum.Enum)
+F = TypeVar("F", bound=enum.IntFlag)
+
+
+# -- enumerated and bitfield values -------------------------------------------------------
+
+
+# A field of enumerated or bitfield values is a property over a slot holding the value
+# as set or decoded. Its getter looks a plain int up in the class's own value -> member
+# dict (value_members; a module global, as looking it up on the class costs more than
+# the rest); a miss is the int itself, or for a bitfield read_flags. Any other value
+# (a member, a bool, a wrong type) is returned as it is.
+
+
+def value_members(cls: type[E]) -> dict[int, E]:
+    """The class's value -> member dict (enum's own, which for an IntFlag also gains
+    each combination of flags made)."""
+    return cls._value2member_map_  # type: ignore[return-value]
+
+
+def read_flags(value: int, cls: type[F]) -> F | int:
+    """A bitfield's value as read: its ``IntFlag`` when every set bit is one of
+    ``cls``'s flags (0 too: no flag set), the value as it is otherwise."""
+    if type(value) is int:
+        member = cls._value2member_map_.get(value)
+        if member is not None:
+            return member  # type: ignore[return-value]
+        if value >= 0 and not value & ~_flag_bits(cls):
+            return cls(value)  # a combination: enum keeps it for the next lookup
+    return value
+
+
+@functools.cache
+def _flag_bits(cls: type[enum.IntFlag]) -> int:
+    """Every bit some flag of ``cls`` sets."""
+    bits = 0
+    for member in cls.__members__.values():
+        bits |= member.value
+    return bits
+
 
 # -- reading ----------------------------------------------------------------------
 
@@ -841,7 +924,8 @@ _ZERO: dict[str, int | float] = {
 
 def _message_from_json(data: Any, registry: Registry) -> Message:
     if not isinstance(data, dict):
-        raise BadValue(f"a message must be an object, not {type(data).__name__}")
+        hint = " (for the JSON text use from_json)" if isinstance(data, (str, bytes)) else ""
+        raise BadValue(f"a message must be an object, not {type(data).__name__}{hint}")
     unknown = sorted(str(k) for k in data if k not in _TOP_KEYS)
     if unknown:
         raise BadValue(f"unknown key {unknown[0]!r}")

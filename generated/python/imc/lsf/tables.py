@@ -138,11 +138,11 @@ def _plain(v: Any) -> Any:
             return v.encode("utf-8", "surrogateescape").decode("latin-1")
         return v
     if isinstance(v, Message):
-        return json.dumps({"abbrev": v.ABBREV, "fields": v.to_json()["fields"]})
+        return json.dumps({"abbrev": v.ABBREV, "fields": v.to_dict()["fields"]})
     if isinstance(v, list):
         return json.dumps(
             [
-                None if x is None else {"abbrev": x.ABBREV, "fields": x.to_json()["fields"]}
+                None if x is None else {"abbrev": x.ABBREV, "fields": x.to_dict()["fields"]}
                 for x in v
             ]
         )
