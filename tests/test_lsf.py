@@ -368,6 +368,153 @@ def test_corrupt_gzip_raises_after_what_it_read(
     assert got == msgs[: len(got)]
 
 
+def _members_begun(gz: bytes) -> int:
+    """The gzip members a stream begins (a last one cut short or corrupt included),
+    counted here with zlib apart from the reader."""
+    begun, rest = 0, gz
+    while rest[:2] == b"\x1f\x8b":
+        begun += 1
+        d = zlib.decompressobj(31)
+        try:
+            d.decompress(rest)
+        except zlib.error:
+            break
+        if not d.eof:
+            break
+        rest = d.unused_data
+    return begun
+
+
+def _gz_log(lsf: ModuleType, imc: ModuleType, path: Path, seed: int) -> list[Any]:
+    msgs = _messages(imc, 3000, seed)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with lsf.LogWriter(path, member_size=8192) as w:
+        w.write_all(msgs)
+    return msgs
+
+
+_HEADER_COLUMNS = ("timestamp", "src", "src_ent", "dst", "dst_ent")
+
+
+def _header_rows(log: Any) -> list[tuple[Any, ...]]:
+    """The header columns of ``log.headers()``, one tuple per packet."""
+    rows: list[tuple[Any, ...]] = []
+    for h in log.headers():
+        cols = [h[k] for k in ("mgid", *_HEADER_COLUMNS)]
+        cols = [c.tolist() if hasattr(c, "tolist") else c for c in cols]
+        assert len({len(c) for c in cols}) == 1
+        rows.extend(zip(*cols, strict=True))
+    return rows
+
+
+def _packet_rows(packets: list[Any]) -> list[tuple[Any, ...]]:
+    return [(p.mgid, p.timestamp, p.src, p.src_ent, p.dst, p.dst_ent) for p in packets]
+
+
+def test_load_keeps_what_came_before_a_corrupt_gzip(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path
+) -> None:
+    """``load()`` on a corrupt gzip raises nothing: the packets before the fault are
+    kept and counted, the fault is the last problem, later reads give them again."""
+    path = tmp_path / "Data.lsf.gz"
+    msgs = _gz_log(lsf, imc, path, 13)
+    data = bytearray(path.read_bytes())
+    mid = len(data) // 2
+    data[mid : mid + 64] = bytes(64)
+    path.write_bytes(bytes(data))
+    # what a streaming read gives before the error, independently of load()
+    streamed: list[Any] = []
+    with pytest.raises(lsf.LogError, match="corrupt gzip") as fault:
+        streamed.extend(lsf.open(path).packets())
+    assert len(streamed) > 500
+    for use_numpy in (True, False):
+        log = lsf.open(path, use_numpy=use_numpy)
+        assert not log.loaded
+        assert log.load() is log and log.loaded
+        assert log.problems[-1] == str(fault.value)
+        assert log.stats.packets == len(streamed)
+        assert log.stats.gzip_members == _members_begun(bytes(data))
+        assert log.stats.gzip_members > 1
+        for _ in range(2):  # kept: read again without the file
+            got = list(log.packets())
+            assert [(p.offset, p.data) for p in got] == [(p.offset, p.data) for p in streamed]
+            assert log.problems[-1] == str(fault.value)
+        assert list(log.messages()) == msgs[: len(streamed)]
+        assert _header_rows(log) == _packet_rows(streamed)
+        log.load()  # once only
+        assert log.problems.count(str(fault.value)) == 1
+    # headers() without load(): the columns before the fault, then the error
+    rows: list[Any] = []
+    log = lsf.open(path)
+    with pytest.raises(lsf.LogError, match="corrupt gzip"):
+        for h in log.headers():
+            rows.extend(h["mgid"].tolist())
+    assert rows == [p.mgid for p in streamed]
+
+
+def test_load_keeps_what_came_before_a_cut_gzip(
+    lsf: ModuleType, imc: ModuleType, tmp_path: Path
+) -> None:
+    path = tmp_path / "whole" / "Data.lsf.gz"
+    _gz_log(lsf, imc, path, 14)
+    whole = path.read_bytes()
+    assert lsf.open(path).load().stats.gzip_members == _members_begun(whole)
+    cut = tmp_path / "cut" / "Data.lsf.gz"
+    cut.parent.mkdir()
+    cut.write_bytes(whole[: len(whole) * 3 // 5])
+    plain = gzip.GzipFile(fileobj=io.BytesIO(cut.read_bytes()))
+    got = b""
+    try:
+        while chunk := plain.read(1):
+            got += chunk
+    except EOFError:
+        pass
+    expect = _framer_view(imc, got)[0]
+    assert len(expect) > 1000
+    log = lsf.open(cut)
+    with pytest.warns(lsf.LogWarning, match="cut short"):
+        log.load()
+    assert "cut short" in log.problems[-1]
+    assert log.stats.packets == len(expect)
+    assert log.stats.gzip_members == _members_begun(cut.read_bytes())
+    assert log.stats.gzip_members < _members_begun(whole)
+    packets = list(log.packets())
+    assert [(p.offset, p.data) for p in packets] == expect
+    assert _header_rows(log) == _packet_rows(packets)
+    assert log.stats.gzip_members == _members_begun(cut.read_bytes())
+
+
+def test_gzip_members_counted_in_stats(lsf: ModuleType, imc: ModuleType, tmp_path: Path) -> None:
+    """``stats.gzip_members``: every member of a genuine log (its counts.json), None
+    for plain or bz2 data and for bytes."""
+    for folder in LOG_FOLDERS:
+        counts = json.loads((folder / "counts.json").read_text())
+        log = _quiet(lsf.open, folder)
+        assert log.stats.gzip_members is None
+        assert sum(1 for _ in log.packets()) == counts["packets"]
+        assert log.stats.gzip_members == counts["gzip_members"]
+    data = b"".join(imc.encode(m) for m in _messages(imc, 50, 15))
+    (tmp_path / "Data.lsf").write_bytes(data)
+    (tmp_path / "Data.lsf.bz2").write_bytes(bz2.compress(data))
+    for source in (data, tmp_path / "Data.lsf", tmp_path / "Data.lsf.bz2"):
+        log = lsf.open(source).load()
+        assert log.stats.packets == 50 and log.stats.gzip_members is None
+
+
+def test_headers_are_the_packets_headers(lsf: ModuleType, imc: ModuleType) -> None:
+    """``headers()``: the header columns of every packet, both byte orders, garbage
+    between, with numpy and without, across blocks."""
+    data = _damaged(imc, 5)
+    for use_numpy in (True, False):
+        log = lsf.open(data, use_numpy=use_numpy)
+        rows = _header_rows(log)
+        packets = list(log.packets())
+        assert len(packets) > 200
+        assert rows == _packet_rows(packets)
+        assert log.stats.packets == len(rows)
+        assert {p.big_endian for p in packets} == {True, False}
+
+
 def test_not_a_log(lsf: ModuleType, tmp_path: Path) -> None:
     with pytest.raises(lsf.LogError, match="not a log folder"):
         lsf.open(tmp_path)

@@ -293,7 +293,7 @@ def _native_rows(
     the pure path reports in its own words): the caller then reads the log itself."""
     np = _np
     records = _native_records()
-    if np is None or records is None or log._kept is not None or log._use_numpy is False:
+    if np is None or records is None or log.loaded or log._use_numpy is False:
         return None
     source: Any = log._bytes if log._bytes is not None else str(log.data_path)
     # every multi-byte field of the row, header ones included, is swapped in a
