@@ -13,10 +13,12 @@ conformance plug-in makes into the testee's cache.
 from __future__ import annotations
 
 import bz2
+import dataclasses
 import gzip
 import importlib
 import json
 import sys
+import tempfile
 import warnings
 from pathlib import Path
 from types import ModuleType
@@ -106,6 +108,9 @@ def test_genuine_tables_equal_the_pure_ones(lsf: ModuleType, folder: Path, store
         assert len(ta) == counts["counts"].get(message, 0)
         assert a.stats == b.stats
         assert a.stats.packets == counts["packets"]
+        # natively read, the gzip members are counted as the pure reader counts them
+        want = counts["gzip_members"] if stored == "folder" else None
+        assert a.stats.gzip_members == b.stats.gzip_members == want
     assert calls and all(calls)
     # filters: a source, entities, a window
     t0 = counts["ts_first"]
@@ -248,7 +253,10 @@ def test_bzip2_tables_are_read_natively(lsf: ModuleType, tmp_path: Path, streams
         assert native.stats.packets == counts["packets"]
         gz = _open(lsf, folder, spec)
         _equal(ta, gz.table(message))
-        assert native.stats == gz.stats
+        # the same stats but the gzip members, which only the gzipped log has
+        assert native.stats.gzip_members is None
+        assert gz.stats.gzip_members == counts["gzip_members"]
+        assert dataclasses.replace(native.stats, gzip_members=gz.stats.gzip_members) == gz.stats
 
 
 def test_damaged_bzip2_falls_back_to_the_pure_words(
@@ -298,3 +306,41 @@ def test_large_logs_equal_the_pure_ones(lsf: ModuleType, imc: ModuleType) -> Non
             _equal(ta, tb)
             assert a.stats == b.stats
             assert len(ta) > 2000
+
+
+def test_load_keeps_what_came_before_a_corrupt_gzip(lsf: ModuleType, imc: ModuleType) -> None:
+    """The compiled package's reader keeps, on ``load()``, every packet before a
+    corrupt gzip member (the fault the last problem, nothing raised); its tables
+    are then read from what was kept, and equal a streaming read's up to the fault."""
+    data = _made_log(imc)
+    members = [gzip.compress(data[i : i + 20000]) for i in range(0, len(data), 20000)]
+    gz = b"".join(members)
+    bad = bytearray(gz)
+    mid = len(gz) // 2
+    bad[mid : mid + 50] = bytes(50)
+    starts = [sum(len(m) for m in members[:i]) for i in range(len(members))]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "Data.lsf.gz"
+        path.write_bytes(bytes(bad))
+        streamed: list[Any] = []
+        with pytest.raises(lsf.LogError, match="corrupt gzip in member") as fault:
+            streamed.extend(_quiet_open(lsf, path).packets())
+        log = _quiet_open(lsf, path).load()
+        assert log.loaded and log.problems[-1] == str(fault.value)
+        assert log.stats.packets == len(streamed) > 1000
+        # the members begun: those starting before the damage, and the damaged one
+        assert log.stats.gzip_members == sum(s <= mid for s in starts) > 1
+        assert [(p.offset, p.data) for p in log.packets()] == [(p.offset, p.data) for p in streamed]
+        ids = [i for h in log.headers() for i in h["mgid"].tolist()]
+        assert ids == [p.mgid for p in streamed]
+        t = log.table("EstimatedState")
+        size = 22 + imc.EstimatedState.FIXED_SIZE
+        want = [p for p in streamed if p.mgid == imc.EstimatedState.ID and len(p.data) == size]
+        assert len(t) == len(want) > 500
+        assert t["timestamp"].tolist() == [p.timestamp for p in want]
+
+
+def _quiet_open(lsf: ModuleType, path: Path) -> Any:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return lsf.open(path)

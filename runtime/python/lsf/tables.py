@@ -310,10 +310,12 @@ def _native_rows(
         f.end,
         log._verify_crc,
     )
-    rows_buf, rows, first, step, short, packets, counts, skipped, times, problems, error = got
+    rows_buf, rows, first, step, short, packets, counts, skipped, times, members = got[:10]
+    problems, error = got[10:]
     if problems or error is not None:
         return None
     st = LogStats(packets, Counter(counts), Counter(), [Skipped(*s) for s in skipped])
+    st.gzip_members = members
     if times is not None:
         st.first_time, st.last_time, st.min_time, st.max_time = times
     if short:
