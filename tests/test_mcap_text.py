@@ -170,3 +170,33 @@ def test_one_process_or_two_write_the_same_file(tmp_path: Path) -> None:
     two = export(tmp_path, "two.mcap", 2)
     assert one.read_bytes() == two.read_bytes()
     assert one.stat().st_size > 100_000
+
+
+def test_entity_sets_from_the_readers_headers(tmp_path: Path) -> None:
+    """``entity_sets`` reads the reader's public header columns: the same pairs with
+    numpy columns and with lists, as counted from the packets; a corrupt gzip ends
+    the count at the fault (nothing raised), a bug in it is not hidden."""
+    pkg, reader = loglib.open_log(IDLE)
+    several: dict[tuple[int, int], set[int]] = {}
+    for p in reader.packets():
+        several.setdefault((p.mgid, p.src), set()).add(p.src_ent)
+    want = {k for k, v in several.items() if len(v) > 1}
+    assert len(want) > 5
+    assert mcapexport.entity_sets(reader) == want
+    lists = pkg.lsf.open(IDLE, spec=reader.log_spec, use_numpy=False)
+    assert isinstance(next(iter(lists.headers()))["mgid"], list)
+    assert mcapexport.entity_sets(lists) == want
+    data = bytearray((IDLE / "Data.lsf.gz").read_bytes())
+    data[len(data) // 2 : len(data) // 2 + 64] = bytes(64)
+    (tmp_path / "Data.lsf.gz").write_bytes(bytes(data))
+    cut = pkg.lsf.open(tmp_path / "Data.lsf.gz", spec=reader.log_spec)
+    assert mcapexport.entity_sets(cut) <= want
+    assert loglib.is_log_error(pkg.lsf.LogError("a fault"))
+    assert not loglib.is_log_error(RuntimeError("a bug"))
+
+    class Broken:
+        def headers(self) -> Any:
+            raise RuntimeError("a bug")
+
+    with pytest.raises(RuntimeError, match="a bug"):
+        mcapexport.entity_sets(Broken())

@@ -29,7 +29,6 @@ import contextlib
 import json
 import math
 import os
-import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,6 +38,7 @@ from imcgen import __version__, forked
 from imcgen.codegen.backends import jsonschema
 from imcgen.codegen.layout import Layout
 from imcgen.tools.log import geodesy
+from imcgen.tools.log.opening import is_log_error
 
 
 class McapError(Exception):
@@ -462,8 +462,8 @@ class Topics:
 
 def entity_sets(reader: Any) -> set[tuple[int, int]]:
     """The (message id, src) pairs of a log (every packet, the filters aside) with
-    more than one source entity: from the header columns the reader keeps (numpy,
-    vectorised), else from its packets one by one. A fault of the log ends the count
+    more than one source entity: from the reader's header columns (``headers()``;
+    vectorised with numpy, else one packet at a time). A fault of the log ends the count
     where it is (the export meets it again and says so)."""
     seen: dict[tuple[int, int], int] = {}
     several: set[tuple[int, int]] = set()
@@ -472,26 +472,23 @@ def entity_sets(reader: Any) -> set[tuple[int, int]]:
         if seen.setdefault(pair, ent) != ent:
             several.add(pair)
 
-    lsf = sys.modules.get(type(reader).__module__.rpartition(".")[0])
-    headers = getattr(getattr(lsf, "headers", None), "_headers", None)
-    blocks = getattr(reader, "_blocks", None)
-    np: Any = None
-    with contextlib.suppress(ImportError):
-        import numpy as np
-    # a fault of the log (the reader's LogError) ends the count where it is
-    with contextlib.suppress(Exception):
-        if np is not None and callable(headers) and callable(blocks):
-            for block in blocks():
-                h = headers(block)
-                if isinstance(h["mgid"], list) or not len(h["mgid"]):
-                    continue
-                key = (h["mgid"].astype(np.uint64) << 24) | (h["src"].astype(np.uint64) << 8)
-                key |= h["src_ent"].astype(np.uint64)
-                for k in np.unique(key).tolist():
-                    note((k >> 24, (k >> 8) & 0xFFFF), k & 0xFF)
-        else:
-            for p in reader.packets():
-                note((p.mgid, p.src), p.src_ent)
+    try:
+        for h in reader.headers():
+            mgid, src, ent = h["mgid"], h["src"], h["src_ent"]
+            if isinstance(mgid, list):  # no numpy: the columns are lists
+                for m, s, e in zip(mgid, src, ent, strict=True):
+                    note((m, s), e)
+                continue
+            import numpy as np  # the reader gave numpy columns
+
+            key = (mgid.astype(np.uint64) << 24) | (src.astype(np.uint64) << 8)
+            key |= ent.astype(np.uint64)
+            for k in np.unique(key).tolist():
+                note((k >> 24, (k >> 8) & 0xFFFF), k & 0xFF)
+    except Exception as e:
+        # a fault of the log (the reader's LogError) ends the count where it is
+        if not is_log_error(e):
+            raise
     return several
 
 

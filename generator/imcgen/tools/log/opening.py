@@ -41,8 +41,10 @@ class LogCommandError(Exception):
 
 def is_log_error(e: BaseException) -> bool:
     """Whether ``e`` is the ``LogError`` of some package's ``imc.lsf`` (each generated
-    package has its own class)."""
-    return type(e).__name__ == "LogError" and type(e).__module__.endswith(".lsf")
+    package has its own class, defined in ``imc.lsf.base`` since ``imc.lsf`` is a
+    package of modules)."""
+    module = type(e).__module__
+    return type(e).__name__ == "LogError" and (module.endswith(".lsf") or ".lsf." in module)
 
 
 def spec_bytes(path: Path) -> bytes:
@@ -222,18 +224,10 @@ def _misfits(imc: ModuleType, sample: list[tuple[int, int, float]]) -> str:
 
 
 def read_all(log: OpenLog) -> list[str]:
-    """Reads the log once into memory (``reader.load()``), keeping what was read before
-    a fault (a corrupt compressed stream: the runtime's own ``load`` drops it); returns
-    the faults met (empty when the whole log was read)."""
-    reader = log.reader
-    if getattr(reader, "_kept", None) is not None:
-        return log.faults()
-    blocks: list[Any] = []
-    try:
-        blocks.extend(reader._blocks())  # what came before a fault stays in the list
-    except log.lsf.LogError as e:
-        reader._read_problems.append(str(e))
-    reader._kept = (blocks, reader.stats, list(reader._read_problems))
+    """Reads the log once into memory (``reader.load()``: what was read before a fault
+    is kept, and the fault is one of ``reader.problems``); returns the faults met
+    (empty when the whole log was read)."""
+    log.reader.load()
     return log.faults()
 
 
