@@ -35,9 +35,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// `step`; how many packets of `mgid` passed the filter but were too short
 /// for `itemsize` (not in the rows); the packet count; the count by id (a
 /// dict); the skipped ranges as (offset, length, reason); (first, last, min,
-/// max) timestamps or None; the problems read around (a gzip or bzip2 stream
-/// cut short, bytes after the last gzip member); and the error that ended
-/// the read, or None.
+/// max) timestamps or None; the gzip members begun (None: the log is not
+/// gzip); the problems read around (a gzip or bzip2 stream cut short, bytes
+/// after the last gzip member); and the error that ended the read, or None.
 #[pyfunction]
 #[pyo3(signature = (source, mgid, itemsize, fields, src = None, src_ent = None, start = None, end = None, verify_crc = true))]
 #[allow(clippy::too_many_arguments)]
@@ -125,6 +125,7 @@ fn _lsf_records<'py>(
             counts.into_any(),
             skipped.into_any(),
             times.into_pyobject(py)?.into_any(),
+            found.members.into_pyobject(py)?.into_any(),
             PyList::new(py, &found.problems)?.into_any(),
             found.error.into_pyobject(py)?.into_any(),
         ],
@@ -209,6 +210,7 @@ struct Found {
     times: Option<[f64; 4]>,
     problems: Vec<String>,
     error: Option<String>,
+    members: Option<usize>,
 }
 
 /// Scans the whole log, counting every packet, and gives `row` the offset,
@@ -260,6 +262,7 @@ fn scan(
         times,
         problems: scanner.problems().to_vec(),
         error: error.map(|e: LogError| e.to_string()),
+        members: scanner.members(),
     }
 }
 

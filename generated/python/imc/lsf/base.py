@@ -86,6 +86,9 @@ class LogStats:
     last_time: float | None = None
     min_time: float | None = None
     max_time: float | None = None
+    #: the gzip members begun (a last one cut short or corrupt included); None when
+    #: the data is not gzip
+    gzip_members: int | None = None
 
     @property
     def skipped_bytes(self) -> int:

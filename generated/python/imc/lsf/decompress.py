@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
 
-from .base import LogError
+from .base import LogError, LogStats
 
 _READ_SIZE = 1 << 20
 
@@ -22,15 +22,16 @@ _READ_SIZE = 1 << 20
 # -- bytes: files, gzip members, bz2 streams ------------------------------------------------
 
 
-def _chunks(path: Path, problems: list[str]) -> Iterator[bytes]:
+def _chunks(path: Path, problems: list[str], stats: LogStats | None = None) -> Iterator[bytes]:
     """The decompressed bytes of a data file, in pieces. A cut compressed stream
     ends the data with a problem noted; a corrupt one raises LogError (after the
-    bytes before it were given)."""
+    bytes before it were given). ``stats.gzip_members`` counts the gzip members
+    begun as they are read (it stays None for a file that is not gzip)."""
     with builtins.open(path, "rb") as f:
         head = f.read(3)
         f.seek(0)
         if head[:2] == b"\x1f\x8b":
-            yield from _gzip_chunks(f, path, problems)
+            yield from _gzip_chunks(f, path, problems, stats)
         elif head == b"BZh":
             yield from _bz2_chunks(f, path, problems)
         else:
@@ -38,13 +39,18 @@ def _chunks(path: Path, problems: list[str]) -> Iterator[bytes]:
                 yield chunk
 
 
-def _gzip_chunks(f: BinaryIO, path: Path, problems: list[str]) -> Iterator[bytes]:
+def _gzip_chunks(
+    f: BinaryIO, path: Path, problems: list[str], stats: LogStats | None = None
+) -> Iterator[bytes]:
     """Every member of a gzip stream, one after the other (DUNE starts a new member
-    about every 128 KiB and at each flush)."""
+    about every 128 KiB and at each flush); the members begun (a last one cut short
+    or corrupt included, as the Rust reader counts them) go into ``stats``."""
     d = zlib.decompressobj(31)
     member, fed, consumed = 1, False, 0
     while data := f.read(_READ_SIZE):
         while data:
+            if not fed and stats is not None:
+                stats.gzip_members = member
             try:
                 out = d.decompress(data)
             except zlib.error as e:

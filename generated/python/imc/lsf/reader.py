@@ -187,22 +187,47 @@ class LogReader:
 
     # -- blocks --
 
-    def _raw_chunks(self) -> Iterator[bytes]:
+    def _raw_chunks(self, stats: LogStats) -> Iterator[bytes]:
         if self._bytes is not None:
             yield self._bytes
             return
         assert self.data_path is not None
-        yield from _chunks(self.data_path, self._read_problems)
+        yield from _chunks(self.data_path, self._read_problems, stats)
 
     def load(self) -> Self:
         """Reads the log once and keeps its packets in memory: later reads do not
-        read or decompress the file again."""
+        read or decompress the file again.
+
+        A fault that ends the read (a corrupt compressed stream) does not raise
+        here: every packet read before it is kept, ``stats`` counts them, and the
+        fault's text is the last of ``problems`` (later reads give the kept packets
+        and raise nothing). Calling it again does nothing."""
         if self._kept is None:
-            blocks = list(self._blocks())
+            blocks: list[_Block] = []
+            try:
+                blocks.extend(self._blocks())
+            except LogError as e:
+                self._read_problems.append(str(e))
             self._kept = (blocks, self.stats, list(self._read_problems))
         return self
 
+    @property
+    def loaded(self) -> bool:
+        """Whether the log is kept in memory (``load()``)."""
+        return self._kept is not None
+
     _kept: tuple[list[_Block], LogStats, list[str]] | None = None
+
+    def headers(self) -> Iterator[dict[str, Any]]:
+        """The header columns of every packet of the log, from its start, a block
+        of packets at a time: dicts of ``mgid`` and ``HEADER_COLUMNS`` (timestamp,
+        src, src_ent, dst, dst_ent), one item per packet in log order (numpy arrays,
+        or lists without numpy), nothing decoded and no filter. ``stats`` is filled
+        as by ``packets()``; a fault of the log raises LogError after the blocks
+        before it (after ``load()``, the kept blocks are given and nothing raises)."""
+        for block in self._blocks():
+            if len(block.offsets):
+                yield _headers(block)
 
     def _blocks(self) -> Iterator[_Block]:
         """Blocks of found packets; resets and fills ``stats``."""
@@ -217,6 +242,7 @@ class LogReader:
                 st.last_time,
                 st.min_time,
                 st.max_time,
+                st.gzip_members,
             )
             self._read_problems[:] = problems
             yield from blocks
@@ -226,7 +252,7 @@ class LogReader:
         scanner = _Scanner(self._use_numpy, self._verify_crc)
         pending: list[bytes] = []
         size = 0
-        chunks = self._raw_chunks()
+        chunks = self._raw_chunks(self.stats)
         done = False
         while not done:
             try:

@@ -296,7 +296,7 @@ def _native_rows(
     the pure path reports in its own words): the caller then reads the log itself."""
     np = _np
     records = _native_records()
-    if np is None or records is None or log._kept is not None or log._use_numpy is False:
+    if np is None or records is None or log.loaded or log._use_numpy is False:
         return None
     source: Any = log._bytes if log._bytes is not None else str(log.data_path)
     # every multi-byte field of the row, header ones included, is swapped in a
@@ -313,10 +313,12 @@ def _native_rows(
         f.end,
         log._verify_crc,
     )
-    rows_buf, rows, first, step, short, packets, counts, skipped, times, problems, error = got
+    rows_buf, rows, first, step, short, packets, counts, skipped, times, members = got[:10]
+    problems, error = got[10:]
     if problems or error is not None:
         return None
     st = LogStats(packets, Counter(counts), Counter(), [Skipped(*s) for s in skipped])
+    st.gzip_members = members
     if times is not None:
         st.first_time, st.last_time, st.min_time, st.max_time = times
     if short:
