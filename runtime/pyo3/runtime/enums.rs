@@ -44,9 +44,11 @@ pub fn init_values(
         }
         let mut small: Vec<Option<Py<PyAny>>> = (0..SMALL).map(|_| None).collect();
         let mut bits = 0i64;
+        let mut any = false;
         let members = cls.getattr("__members__")?.call_method0("values")?;
         for member in members.try_iter()? {
             let member = member?;
+            any = true;
             let value: i64 = member.extract()?;
             bits |= value;
             if let Some(slot) = usize::try_from(value).ok().and_then(|i| small.get_mut(i)) {
@@ -62,7 +64,9 @@ pub fn init_values(
                 .cast_into::<PyDict>()?
                 .unbind(),
             cls: cls.unbind(),
-            bits: bitfield.then_some(bits),
+            // a bitfield without a flag (every value left out by the checker) makes
+            // nothing: it is read as an enumeration with no member
+            bits: (*bitfield && any).then_some(bits),
         });
     }
     // A second import of the module finds them set: nothing to do.

@@ -540,12 +540,13 @@ def value_members(cls: type[E]) -> dict[int, E]:
 
 def read_flags(value: int, cls: type[F]) -> F | int:
     """A bitfield's value as read: its ``IntFlag`` when every set bit is one of
-    ``cls``'s flags (0 too: no flag set), the value as it is otherwise."""
+    ``cls``'s flags (0 too: no flag set), the value as it is otherwise (always, for a
+    class whose every value the spec's checker left out: it has no flag)."""
     if type(value) is int:
         member = cls._value2member_map_.get(value)
         if member is not None:
             return member  # type: ignore[return-value]
-        if value >= 0 and not value & ~_flag_bits(cls):
+        if value >= 0 and cls.__members__ and not value & ~_flag_bits(cls):
             return cls(value)  # a combination: enum keeps it for the next lookup
     return value
 
