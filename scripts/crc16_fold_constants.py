@@ -23,8 +23,23 @@ register's convention, so each constant is taken one power lower:
     for H:  reflect64(x^(D+63) mod P),    for L:  reflect64(x^(D-1) mod P).
 
 The folded value is then congruent to the message so far (mod P) and under 128
-bits, so its CRC-16 with initial value 0 (16 bytes, by the table method) is the
-message's CRC.
+bits, so its CRC-16 with initial value 0 is the message's CRC.
+
+The Rust runtime takes that last CRC of 16 bytes by carry-less multiplication
+too (the table's 16 look-ups were a third of a 108-byte packet's CRC), in two
+steps. First the 128 bits, M = H1 * x^96 + H0 * x^64 + L (H1 and H0 the low
+half's two 32-bit quarters, L the high half), become 64:
+
+    M  ==  H1 * (x^96 mod P) + H0 * (x^64 mod P) + L   (mod P),
+
+each product 31 + 15 bits wide; with the constants reflected in 33 bits (bit j:
+x^(32-j)) the two products come out in the same 64-bit convention as L.
+Then Barrett's reduction of V * x^16 (V that 64-bit value): with
+mu = floor(x^80 / P) = x^64 + mu_low, the quotient is
+q = floor(V * mu / x^64) = V + floor(V * mu_low / x^64), whose reflected low 64
+bits are V ^ (clmul(V, reflect64(mu_low)) << 1); the CRC is the low 16 terms
+of q * P, and only q's low 16 terms count there: with P's low 16 terms reflected
+(0xA001: bits 0, 13 and 15) that product is three shifts and xors.
 """
 
 from __future__ import annotations
@@ -58,10 +73,37 @@ def fold_constants(distance: int) -> tuple[int, int]:
     return reflect64(xpow_mod(distance + 63)), reflect64(xpow_mod(distance - 1))
 
 
+def reflect(r: int, bits: int) -> int:
+    """r (bit e: x^e, e < bits) with bit e moved to bit bits - 1 - e."""
+    return int(f"{r:0{bits}b}"[::-1], 2)
+
+
+def xpow_div(n: int) -> int:
+    """floor(x^n / P), as an integer whose bit e is the coefficient of x^e."""
+    q, r = 0, 1 << n
+    while r.bit_length() > 16:
+        shift = r.bit_length() - 17
+        q |= 1 << shift
+        r ^= POLY << shift
+    return q
+
+
+def reduction_constants() -> tuple[int, int, int]:
+    """(for the low half's low quarter, for its high quarter, Barrett's mu_low):
+    reflect33(x^96 mod P), reflect33(x^64 mod P), reflect64(floor(x^80 / P) - x^64)."""
+    mu = xpow_div(80)
+    assert mu >> 64 == 1
+    return reflect(xpow_mod(96), 33), reflect(xpow_mod(64), 33), reflect(mu ^ (1 << 64), 64)
+
+
 def main() -> None:
     for d in DISTANCES:
         low, high = fold_constants(d)
         print(f"fold by {d:4} bits: low half 0x{low:016X}, high half 0x{high:016X}")
+    q1, q0, mu = reduction_constants()
+    print(
+        f"128 to 64 bits: low quarter 0x{q1:X}, high quarter 0x{q0:X}; Barrett mu_low 0x{mu:016X}"
+    )
 
 
 if __name__ == "__main__":

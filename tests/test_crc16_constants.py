@@ -67,3 +67,35 @@ def test_runtimes_hold_the_derived_constants() -> None:
         m = re.search(rf"\({distance}, 0x([0-9A-F_]+), 0x([0-9A-F_]+)\)", rust)
         assert m, distance
         assert (int(m[1].replace("_", ""), 16), int(m[2].replace("_", ""), 16)) == (low, high)
+
+
+def reduce_to_crc(x: int) -> int:
+    """The Rust runtime's last step (crc.rs, `fold::reduce`) in Python: the CRC
+    of the 16 bytes x (little-endian) by two folds and Barrett's reduction."""
+    q1, q0, mu = constants.reduction_constants()
+    mask = (1 << 64) - 1
+    low, high = x & mask, x >> 64
+    v = clmul(low & 0xFFFF_FFFF, q1) ^ clmul(low >> 32, q0) ^ high
+    assert v <= mask
+    q = (v ^ (clmul(v, mu) << 1)) & mask
+    q16 = q >> 48
+    return ((q16 ^ (q16 << 13) ^ (q16 << 15)) >> 15) & 0xFFFF
+
+
+def test_reduction_by_the_constants_gives_the_crc() -> None:
+    rng = random.Random(3216)
+    blocks = [rng.randbytes(16) for _ in range(2000)]
+    blocks += [bytes(16), b"\xff" * 16] + [(1 << i).to_bytes(16, "little") for i in range(128)]
+    for block in blocks:
+        assert reduce_to_crc(int.from_bytes(block, "little")) == bytewise(block), block.hex()
+
+
+def test_rust_runtime_holds_the_reduction_constants() -> None:
+    rust = (ROOT / "runtime" / "rust" / "crc.rs").read_text()
+    m = re.search(
+        r"REDUCE: \(u64, u64, u64\) = \(\s*0x([0-9A-F_]+),\s*0x([0-9A-F_]+),\s*0x([0-9A-F_]+),?\s*\)",
+        rust,
+    )
+    assert m
+    held = tuple(int(g.replace("_", ""), 16) for g in m.groups())
+    assert held == constants.reduction_constants()
