@@ -12,7 +12,7 @@
 //! - folding by carry-less multiplication (x86-64, module `fold`): 16-byte
 //!   blocks folded into four accumulators by PCLMULQDQ (64 bytes a step), or
 //!   by VPCLMULQDQ into four 64-byte ones (256 a step), then into one, whose
-//!   CRC the table takes. Chosen at run time by the CPU's features with `std`
+//!   CRC a last fold and Barrett's reduction take. Chosen at run time by the CPU's features with `std`
 //!   (`is_x86_feature_detected!`), and by the build's target features without
 //!   it. The constants and why they are what they are:
 //!   `scripts/crc16_fold_constants.py` in imcgen.
@@ -133,8 +133,9 @@ pub(crate) mod fold {
     use core::arch::x86_64::{
         __m128i, __m512i, _mm512_clmulepi64_epi128, _mm512_extracti32x4_epi32, _mm512_loadu_si512,
         _mm512_set_epi64, _mm512_setzero_si512, _mm512_ternarylogic_epi64, _mm512_xor_si512,
-        _mm_blendv_epi8, _mm_clmulepi64_si128, _mm_cvtsi32_si128, _mm_loadu_si128, _mm_set_epi64x,
-        _mm_setzero_si128, _mm_shuffle_epi8, _mm_storeu_si128, _mm_xor_si128,
+        _mm_and_si128, _mm_blendv_epi8, _mm_clmulepi64_si128, _mm_cvtsi128_si64, _mm_cvtsi32_si128,
+        _mm_loadu_si128, _mm_set_epi64x, _mm_setzero_si128, _mm_shuffle_epi8, _mm_srli_epi64,
+        _mm_srli_si128, _mm_xor_si128,
     };
 
     /// (fold distance in bits, the low half's constant, the high half's).
@@ -287,12 +288,6 @@ pub(crate) mod fold {
     }
 
     #[target_feature(enable = "pclmulqdq,avx")]
-    fn store128(b: &mut [u8; 16], x: __m128i) {
-        // SAFETY: 16 writable bytes; the store needs no alignment.
-        unsafe { _mm_storeu_si128(b.as_mut_ptr().cast(), x) }
-    }
-
-    #[target_feature(enable = "pclmulqdq,avx")]
     fn pair((low, high): (u64, u64)) -> __m128i {
         _mm_set_epi64x(high as i64, low as i64)
     }
@@ -327,7 +322,7 @@ pub(crate) mod fold {
     /// 16 - n zero bytes, are two blocks: the first is x moved 16 - n bytes up,
     /// the second x's top n bytes moved down with the tail above them (the
     /// message's last 16 bytes, of which the tail is the top n). One more fold
-    /// leaves 16 bytes, whose CRC the table takes.
+    /// leaves 16 bytes, whose CRC `reduce` takes.
     #[target_feature(enable = "pclmulqdq,avx")]
     fn finish128(mut x: __m128i, all: &[u8], n: usize) -> u16 {
         if n != 0 {
@@ -339,9 +334,36 @@ pub(crate) mod fold {
             let second = _mm_blendv_epi8(last, _mm_shuffle_epi8(x, down), up);
             x = fold128(first, pair(K128), second);
         }
-        let mut block = [0u8; 16];
-        store128(&mut block, x);
-        super::crc16_table(0, &block)
+        reduce(x)
+    }
+
+    /// (x^96 mod P and x^64 mod P, each reflected in 33 bits; Barrett's
+    /// floor(x^80 / P) - x^64 reflected in 64): `reduce`'s constants, which
+    /// `scripts/crc16_fold_constants.py` derives and explains.
+    const REDUCE: (u64, u64, u64) = (0x1_8552_0000, 0x1_9102_0000, 0xF87F_F5FF_E7FF_DFFF);
+
+    /// The CRC-16 (from 0) of the 16 bytes x, by carry-less multiplication:
+    /// the low half's two 32-bit quarters folded onto the high half (64 bits
+    /// congruent to x mod P), then Barrett's reduction of those 64 bits times
+    /// x^16. Three multiplications, two of them side by side, where the
+    /// table took sixteen look-ups (a third of a 108-byte packet's CRC).
+    #[target_feature(enable = "pclmulqdq,avx")]
+    fn reduce(x: __m128i) -> u16 {
+        let (q1, q0, mu) = REDUCE;
+        let k = _mm_set_epi64x(q0 as i64, q1 as i64);
+        let low_quarter = _mm_and_si128(x, _mm_set_epi64x(0, 0xFFFF_FFFF));
+        let v = _mm_xor_si128(
+            _mm_xor_si128(
+                _mm_clmulepi64_si128::<0x00>(low_quarter, k),
+                _mm_clmulepi64_si128::<0x10>(_mm_srli_epi64::<32>(x), k),
+            ),
+            _mm_srli_si128::<8>(x),
+        );
+        let p = _mm_clmulepi64_si128::<0x00>(v, _mm_set_epi64x(0, mu as i64));
+        // The quotient's reflected low 64 bits; its low 16 terms are the top 16.
+        let q = (_mm_cvtsi128_si64(v) ^ (_mm_cvtsi128_si64(p) << 1)) as u64 >> 48;
+        // The low 16 terms of q * P: P's low terms reflected are 0xA001.
+        (((q ^ (q << 13) ^ (q << 15)) >> 15) & 0xFFFF) as u16
     }
 
     /// The 16-byte blocks of `all` from `at` on folded into x, then `finish128`.

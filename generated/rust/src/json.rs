@@ -364,6 +364,27 @@ pub fn unknown_field(abbrev: &str, key: &str) -> Error {
     bad(format!("{abbrev} has no field {key:?}"))
 }
 
+/// Call `set` with each member of `fields` in the map's order, given the
+/// index of its key in `names` (a message's `FIELD_NAMES`); a key not there
+/// is an error. Not generic, so each message's `from_json_fields` holds only
+/// a match on the index: the map's iteration and the key comparisons are
+/// compiled once here instead of once per message.
+#[inline(never)]
+pub fn each_field(
+    fields: &Map,
+    abbrev: &str,
+    names: &[&str],
+    set: &mut dyn FnMut(usize, &Value) -> Result<(), Error>,
+) -> Result<(), Error> {
+    for (key, v) in fields {
+        match names.iter().position(|n| *n == key) {
+            Some(i) => set(i, v)?,
+            None => return Err(unknown_field(abbrev, key)),
+        }
+    }
+    Ok(())
+}
+
 impl Message {
     /// `{"abbrev":..,"fields":{..}}`, the canonical JSON of an inline message.
     pub fn to_json(&self) -> Value {

@@ -77,14 +77,14 @@ impl MessageType for TrexObservation {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "timeline" => m.timeline = json::plaintext(v)?,
-                "predicate" => m.predicate = json::plaintext(v)?,
-                "attributes" => m.attributes = json::plaintext(v)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.timeline = json::plaintext(v)?,
+                1 => m.predicate = json::plaintext(v)?,
+                _ => m.attributes = json::plaintext(v)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
@@ -154,14 +154,14 @@ impl MessageType for TrexCommand {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "command" => m.command = TrexCommandCommand(json::int(v)?),
-                "goal_id" => m.goal_id = json::plaintext(v)?,
-                "goal_xml" => m.goal_xml = json::plaintext(v)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.command = TrexCommandCommand(json::int(v)?),
+                1 => m.goal_id = json::plaintext(v)?,
+                _ => m.goal_xml = json::plaintext(v)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
@@ -229,14 +229,14 @@ impl MessageType for TrexOperation {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "op" => m.op = TrexOperationOp(json::int(v)?),
-                "goal_id" => m.goal_id = json::plaintext(v)?,
-                "token" => m.token = json::inline(v, depth)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.op = TrexOperationOp(json::int(v)?),
+                1 => m.goal_id = json::plaintext(v)?,
+                _ => m.token = json::inline(v, depth)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
@@ -308,15 +308,15 @@ impl MessageType for TrexAttribute {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "name" => m.name = json::plaintext(v)?,
-                "attr_type" => m.attr_type = TrexAttributeAttrType(json::int(v)?),
-                "min" => m.min = json::plaintext(v)?,
-                "max" => m.max = json::plaintext(v)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.name = json::plaintext(v)?,
+                1 => m.attr_type = TrexAttributeAttrType(json::int(v)?),
+                2 => m.min = json::plaintext(v)?,
+                _ => m.max = json::plaintext(v)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
@@ -385,14 +385,14 @@ impl MessageType for TrexToken {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "timeline" => m.timeline = json::plaintext(v)?,
-                "predicate" => m.predicate = json::plaintext(v)?,
-                "attributes" => m.attributes = json::list(v, depth)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.timeline = json::plaintext(v)?,
+                1 => m.predicate = json::plaintext(v)?,
+                _ => m.attributes = json::list(v, depth)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
@@ -453,13 +453,13 @@ impl MessageType for TrexPlan {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "reactor" => m.reactor = json::plaintext(v)?,
-                "tokens" => m.tokens = json::list(v, depth)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.reactor = json::plaintext(v)?,
+                _ => m.tokens = json::list(v, depth)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
@@ -524,13 +524,13 @@ impl MessageType for Event {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        for (key, v) in fields {
-            match key.as_str() {
-                "topic" => m.topic = json::plaintext(v)?,
-                "data" => m.data = json::plaintext(v)?,
-                _ => return Err(json::unknown_field(Self::ABBREV, key)),
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
+            match i {
+                0 => m.topic = json::plaintext(v)?,
+                _ => m.data = json::plaintext(v)?,
             }
-        }
+            Ok(())
+        })?;
         Ok(m)
     }
 }
