@@ -192,7 +192,7 @@ struct Viewed {
     } else if constexpr (std::is_same_v<T, imc::view::Any>) {
       if (!v) {
         out += "null";
-      } else if (!imc::views::with_view(v, [this](const auto& typed) {
+      } else if (!imc::views::with_view(v, [&](const auto& typed) {
                    put(typed);
                    return true;
                  })) {
