@@ -59,7 +59,7 @@ SLOW_TESTS = frozenset(
         "test_log_usd::test_usdz_worker_fails",
         "test_log_usd::test_usdz_equals_usdc",
         "test_conformance_cmd::test_imcgen_conformance_installed_outside_the_repo",
-        "test_sweep::test_oceanscan_specs_build_and_run_in_every_backend",
+        "test_sweep::test_oceanscan_specs_build_and_run",
     }
 )
 

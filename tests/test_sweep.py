@@ -161,23 +161,30 @@ def test_oceanscan_specs_check_and_generate_in_every_backend(tmp_path: Path) -> 
     assert any("WifiNetwork" in p.read_text(encoding="utf-8") for p in rust)
 
 
-def test_oceanscan_specs_build_and_run_in_every_backend(tmp_path: Path) -> None:
-    """The sweep's sample mode on OceanScan's newest 5.5 (5.5.10) and newest 5.4 we
-    have (5.4.25): the conformance run of every backend builds the C++ library, the
-    Rust crate and the PyO3 module, round-trips 2 random messages of every message,
-    and (5.5.10) runs the fork's whole corpus and its stream."""
-    r, results = sweep(tmp_path, "--sample", "oceanscan-", "--random", "2")
-    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+def test_oceanscan_specs_build_and_run(tmp_path: Path) -> None:
+    """The sweep's sample mode on OceanScan's newest 5.5 (5.5.10) in every backend: the
+    conformance run builds the C++ library, the Rust crate and the PyO3 module (the
+    builds test_conformance made of it, from the cache), round-trips 2 random messages
+    of every message and runs the fork's whole corpus and its stream; on the newest 5.4
+    we have (5.4.25), the C++ library and the Rust crate (its PyO3 module and pure
+    package in the full `conformance/sweep`, whose results conformance/README.md gives:
+    the suite stays inside its time)."""
     n_pos = sum("error" not in v for v in corpus.load_vectors(corpus.CORPUS / "oceanscan-5.5"))
-    for name, label, count in (
-        ("oceanscan-5.5.10", "oceanscan-5.5", 388),
-        ("oceanscan-5.4.25", "IMC-5.4.25", 221),
+    for name, label, count, chosen in (
+        ("oceanscan-5.5.10", "oceanscan-5.5", 388, []),
+        ("oceanscan-5.4.25", "IMC-5.4.25", 221, ["cpp", "rust"]),
     ):
+        work = tmp_path / name
+        only = [a for b in chosen for a in ("--backend", b)]
+        r, results = sweep(work, "--sample", name, "--random", "2", *only)
+        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
         assert results[name]["generated"] is True and results[name]["conformance"]["ok"] is True
-        doc = json.loads((tmp_path / f"{name}.json").read_text())
+        doc = json.loads((work / f"{name}.json").read_text())
         assert doc["ok"] and doc["misses"] == 0 and not doc["errors"], doc["errors"]
         rows = doc["matrix"][label]
-        for b in runner.discover_backends():
+        ran = chosen or runner.discover_backends()
+        assert set(ran) <= set(rows)  # and imcpy's serializer, a peer, where it applies
+        for b in ran:
             assert rows[b]["random"]["passed"] == rows[b]["random"]["total"] == 2 * count
             if name == "oceanscan-5.5.10":
                 assert rows[b]["re-encode"]["passed"] == rows[b]["re-encode"]["total"] == n_pos
