@@ -37,6 +37,7 @@ from typing import Any, BinaryIO
 from imcgen import __version__, forked
 from imcgen.codegen.backends import jsonschema
 from imcgen.codegen.layout import Layout
+from imcgen.tools.faults import UpToFault
 from imcgen.tools.log import geodesy
 from imcgen.tools.log.opening import is_log_error
 
@@ -707,16 +708,9 @@ def write_mcap(
     result = result if result is not None else Result()
     sink = _LocalSink(out, lay, spec_xml, compression, result)
     views = FoxgloveViews()
-    failure: Exception | None = None
+    read = UpToFault(messages)
     try:
-        while True:
-            try:
-                m = next(messages)
-            except StopIteration:
-                break
-            except Exception as e:  # noqa: BLE001 (raised again once the file is finished)
-                failure = e
-                break
+        for m in read:
             data = m if isinstance(m, dict) else message_dict(m)
             text = _dumps(data) if isinstance(m, dict) else message_text(m)
             abbrev = data["abbrev"]
@@ -730,8 +724,7 @@ def write_mcap(
                 sink.flush()
     finally:
         sink.finish()
-    if failure is not None:
-        raise failure
+    read.raise_fault()
     return result
 
 
