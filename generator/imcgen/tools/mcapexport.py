@@ -37,7 +37,6 @@ from typing import Any, BinaryIO
 from imcgen import __version__, forked
 from imcgen.codegen.backends import jsonschema
 from imcgen.codegen.layout import Layout
-from imcgen.tools.faults import UpToFault
 from imcgen.tools.log import geodesy
 from imcgen.tools.log.opening import is_log_error
 
@@ -708,9 +707,16 @@ def write_mcap(
     result = result if result is not None else Result()
     sink = _LocalSink(out, lay, spec_xml, compression, result)
     views = FoxgloveViews()
-    read = UpToFault(messages)
+    failure: Exception | None = None
     try:
-        for m in read:
+        while True:
+            try:
+                m = next(messages)
+            except StopIteration:
+                break
+            except Exception as e:  # noqa: BLE001 (raised again once the file is finished)
+                failure = e
+                break
             data = m if isinstance(m, dict) else message_dict(m)
             text = _dumps(data) if isinstance(m, dict) else message_text(m)
             abbrev = data["abbrev"]
@@ -724,7 +730,8 @@ def write_mcap(
                 sink.flush()
     finally:
         sink.finish()
-    read.raise_fault()
+    if failure is not None:
+        raise failure
     return result
 
 

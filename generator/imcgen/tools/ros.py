@@ -30,7 +30,6 @@ from imcgen.codegen.backends import ros2
 from imcgen.codegen.backends.ros2 import ANY_TYPE, HEADER_TYPE, RosInterface, RosMessage
 from imcgen.codegen.layout import Layout
 from imcgen.spec.model import HEADER_SIZE, NULL_MESSAGE_ID
-from imcgen.tools.faults import UpToFault
 
 
 class RosError(Exception):
@@ -274,9 +273,16 @@ def write_rosbag(
     plugin = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}[storage]
     counts: dict[str, int] = {}
     conns: dict[str, Any] = {}
-    read = UpToFault(messages)
+    failure: Exception | None = None
     with Writer(out, version=8, storage_plugin=plugin) as writer:
-        for msg in read:
+        while True:
+            try:
+                msg = next(messages)
+            except StopIteration:
+                break
+            except Exception as e:  # noqa: BLE001 (raised again once the bag is closed)
+                failure = e
+                break
             data = msg if isinstance(msg, dict) else msg.to_dict()
             name = topic(data["abbrev"], int(data.get("src", 0xFFFF)))
             conn = conns.get(name)
@@ -289,7 +295,8 @@ def write_rosbag(
             ns = int(stamp * 1e9) if math.isfinite(stamp) and stamp > 0 else 0
             writer.write(conn, ns, conv.serialize(ros_msg))
             counts[name] = counts.get(name, 0) + 1
-    read.raise_fault()  # the bag is closed with every message before the fault
+    if failure is not None:
+        raise failure
     return counts
 
 
