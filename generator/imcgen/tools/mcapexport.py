@@ -29,7 +29,6 @@ import contextlib
 import json
 import math
 import os
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, BinaryIO
@@ -690,51 +689,6 @@ class _ForkedSink(_Sink):
         self.worker.stop()
 
 
-def write_mcap(
-    out: BinaryIO,
-    lay: Layout,
-    spec_xml: bytes,
-    messages: Iterator[Any],
-    systems: dict[int, str] | None = None,
-    compression: str = "zstd",
-    result: Result | None = None,
-) -> Result:
-    """The MCAP of messages (the package's message objects or canonical dicts) into
-    `out`, a channel per message type and source. An error of `messages` (a cut or
-    corrupt log) is raised after the file is finished with every message before it
-    (`result` then holds the counts)."""
-    names = systems or {}
-    result = result if result is not None else Result()
-    sink = _LocalSink(out, lay, spec_xml, compression, result)
-    views = FoxgloveViews()
-    failure: Exception | None = None
-    try:
-        while True:
-            try:
-                m = next(messages)
-            except StopIteration:
-                break
-            except Exception as e:  # noqa: BLE001 (raised again once the file is finished)
-                failure = e
-                break
-            data = m if isinstance(m, dict) else message_dict(m)
-            text = _dumps(data) if isinstance(m, dict) else message_text(m)
-            abbrev = data["abbrev"]
-            src = int(data.get("src", 0xFFFF))
-            ns = nanoseconds(data.get("timestamp"))
-            system = names.get(src, f"0x{src:04X}")
-            ch = sink.imc_channel(topic(abbrev, src), abbrev, src, None, system)
-            sink.put(ch, ns, text)
-            sink.views(views, data, ns, system)
-            if len(sink.batch) >= 4096:
-                sink.flush()
-    finally:
-        sink.finish()
-    if failure is not None:
-        raise failure
-    return result
-
-
 def write_log_mcap(
     out: BinaryIO,
     lay: Layout,
@@ -896,9 +850,3 @@ def _write_log(
     if failure is not None:
         raise failure
     return result
-
-
-def export(path: Path, lay: Layout, spec_xml: bytes, messages: Iterator[Any], **kw: Any) -> Result:
-    """`write_mcap` into a new file at `path`."""
-    with path.open("wb") as f:
-        return write_mcap(f, lay, spec_xml, messages, **kw)
