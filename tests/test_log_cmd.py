@@ -55,6 +55,8 @@ def test_info_and_the_cache(env: dict[str, str]) -> None:
     assert info["spec"]["log"].startswith("IMC 5.4.31 (MD5 22407368013bd2a0edb929a3c736d20d")
     assert info["spec"]["compatible"] is True
     assert info["skipped"] == {}
+    # counted in the one read of the data, as DUNE wrote them
+    assert info["gzip_members"] == counts["gzip_members"] > 1
     # the package was generated from the log's own spec, once
     found = list(
         (Path(env["XDG_CACHE_HOME"]) / "imcgen" / "packages").glob(

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from imcgen.tools.log.opening import OpenLog, gzip_members, opened_log
+from imcgen.tools.log.opening import OpenLog, opened_log
 
 
 @dataclass
@@ -24,7 +24,8 @@ class LogInfo:
     skipped: dict[str, int]
     raw: dict[str, int]
     problems: list[str] = field(default_factory=list)
-    #: gzip members in the data file (None: not gzip)
+    #: gzip members in the data file, counted in the one read: the members begun, a
+    #: last one cut short or corrupt included (None: not gzip)
     gzip_members: int | None = None
 
     def to_json(self) -> dict[str, Any]:
@@ -109,7 +110,7 @@ def info(path: Path, spec: Path | None = None) -> LogInfo:
         skipped=skipped,
         raw={reader.name_of(i): c for i, c in sorted(st.raw.items())},
         problems=list(reader.problems) + ([error] if error is not None else []),
-        gzip_members=gzip_members(path),
+        gzip_members=st.gzip_members,
     )
     if faults:
         raise PartialResult(result, faults[-1])

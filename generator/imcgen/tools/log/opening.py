@@ -7,7 +7,6 @@ from __future__ import annotations
 import importlib
 import os
 import warnings
-import zlib
 from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
@@ -229,35 +228,6 @@ def read_all(log: OpenLog) -> list[str]:
     (empty when the whole log was read)."""
     log.reader.load()
     return log.faults()
-
-
-def gzip_members(path: Path) -> int | None:
-    """How many gzip members the log's data file holds (None: it is not gzip), up to
-    a fault."""
-    data = _data_file(path)
-    with data.open("rb") as f:
-        if f.read(2) != b"\x1f\x8b":
-            return None
-        f.seek(0)
-        members = 0
-        d = zlib.decompressobj(31)
-        started = False
-        while chunk := f.read(1 << 20):
-            while chunk:
-                try:
-                    d.decompress(chunk)
-                except zlib.error:
-                    return members
-                started = True
-                if not d.eof:
-                    break
-                members += 1
-                chunk = d.unused_data
-                started = False
-                if chunk and chunk[:2] != b"\x1f\x8b"[: len(chunk[:2])]:
-                    return members
-                d = zlib.decompressobj(31)
-        return members + (1 if started else 0)
 
 
 def find_logs(paths: Sequence[Path]) -> list[Path]:
