@@ -35,7 +35,7 @@ from typing import Any
 
 from imcgen.codegen.backends import jsonschema
 from imcgen.codegen.layout import Layout
-from imcgen.tools import mcapexport
+from imcgen.tools import foxglove, mcapexport
 
 #: the topic prefix of a client channel whose messages go out as IMC
 SEND_PREFIX = "/imc/send/"
@@ -95,7 +95,7 @@ class Bridge:
         self._schemas: dict[str, Any] = {}
         self._client_topics: dict[tuple[int, int], str] = {}
         self._lock = threading.Lock()
-        self._views = mcapexport.FoxgloveViews()
+        self._views = foxglove.FoxgloveViews()
         self._topics = mcapexport.Topics()
         self._entities: dict[tuple[int, int], int] = {}
         self.backlog = backlog
@@ -179,7 +179,7 @@ class Bridge:
             return
         src = int(data.get("src", 0xFFFF))
         ent = int(data.get("src_ent", 0xFF))
-        ns = mcapexport.nanoseconds(data.get("timestamp"))
+        ns = foxglove.nanoseconds(data.get("timestamp"))
         system = self._system(src)
         meta = {"src": str(src), "system": system}
         lay = self.layout
