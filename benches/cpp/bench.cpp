@@ -313,8 +313,8 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   auto decode_reused = [&] { sink = static_cast<std::uint32_t>(imc::decode(packet, into).code); };
   std::vector<std::uint8_t> out;
   auto encode = [&] { sink = static_cast<std::uint32_t>(imc::encode(message, out).code); };
-  // The byte order that is not the host's: one routine for every type
-  // (detail::decode_swapped and encode_swapped).
+  // The byte order that is not the host's: each message's codec compiled a
+  // second time with Swap (imc/codec.hpp).
   const imc::ByteOrder other = imc::host_byte_order() == imc::ByteOrder::little
                                    ? imc::ByteOrder::big
                                    : imc::ByteOrder::little;
