@@ -49,6 +49,7 @@ RUNTIME_FILES = (
     "error.rs",
     "json.rs",
     "packet.rs",
+    "swap.rs",
     "text.rs",
     "view.rs",
     "wire.rs",
