@@ -5,7 +5,7 @@
 //! code.)
 //!
 //! The swap walks the fields as the decoder reads them, by each message's
-//! plan ([`Swap`]s, data that `message::swaps_of` gives by id), and stops where
+//! plan (data: steps and counts, which `message::swaps_of` gives by id), and stops where
 //! the payload is malformed: a field past its end, an inline message of an id
 //! the spec lacks, nesting past the limit. The decoder then fails at that
 //! point or before it, having read only bytes the walk swapped, so a
@@ -16,26 +16,23 @@ use alloc::vec::Vec;
 
 use crate::packet::NULL_ID;
 
-/// One step of a message's swap plan: what its next fields are on the wire.
-/// The count is of fields (of bytes for [`Swap::Keep`]).
-#[doc(hidden)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Swap {
-    /// One-byte fields, this many bytes: left as they are.
-    Keep(u16),
-    /// Two-byte numbers.
-    Two(u16),
-    /// Four-byte numbers.
-    Four(u16),
-    /// Eight-byte numbers.
-    Eight(u16),
-    /// Plaintext or rawdata fields: a u16 length, then that many bytes.
-    Sized(u16),
-    /// Inline message fields: a u16 id (or null), then that message's fields.
-    Inline(u16),
-    /// Message-lists: a u16 count, then each element as an inline message.
-    List(u16),
-}
+// The steps of a message's swap plan (`message::swaps_of`), each followed by a
+// count: of fields, and for KEEP also of bytes.
+
+/// One-byte fields: left as they are.
+pub(crate) const KEEP: u8 = 0;
+/// Two-byte numbers.
+pub(crate) const TWO: u8 = 1;
+/// Four-byte numbers.
+pub(crate) const FOUR: u8 = 2;
+/// Eight-byte numbers.
+pub(crate) const EIGHT: u8 = 3;
+/// Plaintext or rawdata fields: a u16 length, then that many bytes.
+pub(crate) const SIZED: u8 = 4;
+/// Inline message fields: a u16 id (or null), then that message's fields.
+pub(crate) const INLINE: u8 = 5;
+/// Message-lists: a u16 count, then each element as an inline message.
+pub(crate) const LIST: u8 = 6;
 
 /// Payloads up to this size are swapped in a buffer on the stack.
 pub(crate) const STACK_SIZE: usize = 256;
@@ -68,33 +65,34 @@ pub(crate) fn with_little<R>(id: u16, b: &[u8], max_depth: usize, f: impl FnOnce
 
 /// The fields of `plan` at the start of `b`, at nesting `depth`, swapped: the
 /// bytes they take, or `None` where the walk stops.
-fn fields(b: &mut [u8], plan: &[Swap], depth: usize, max_depth: usize) -> Option<usize> {
+fn fields(b: &mut [u8], plan: &[u8], depth: usize, max_depth: usize) -> Option<usize> {
     let mut at = 0;
-    for &step in plan {
-        at = match step {
-            Swap::Keep(n) => at + usize::from(n),
-            Swap::Two(n) => numbers::<2>(b, at, n, |c| {
+    for step in plan.chunks_exact(2) {
+        let n = step[1];
+        at = match step[0] {
+            KEEP => at + usize::from(n),
+            TWO => numbers::<2>(b, at, n, |c| {
                 *c = u16::from_be_bytes(*c).to_le_bytes();
             })?,
-            Swap::Four(n) => numbers::<4>(b, at, n, |c| {
+            FOUR => numbers::<4>(b, at, n, |c| {
                 *c = u32::from_be_bytes(*c).to_le_bytes();
             })?,
-            Swap::Eight(n) => numbers::<8>(b, at, n, |c| {
+            EIGHT => numbers::<8>(b, at, n, |c| {
                 *c = u64::from_be_bytes(*c).to_le_bytes();
             })?,
-            Swap::Sized(n) => {
+            SIZED => {
                 for _ in 0..n {
                     at += 2 + usize::from(prefix(b, at)?);
                 }
                 at
             }
-            Swap::Inline(n) => {
+            INLINE => {
                 for _ in 0..n {
                     at = inline(b, at, depth, max_depth)?;
                 }
                 at
             }
-            Swap::List(n) => {
+            LIST => {
                 for _ in 0..n {
                     let count = prefix(b, at)?;
                     at += 2;
@@ -104,6 +102,7 @@ fn fields(b: &mut [u8], plan: &[Swap], depth: usize, max_depth: usize) -> Option
                 }
                 at
             }
+            _ => return None,
         };
     }
     Some(at)
@@ -115,7 +114,7 @@ fn fields(b: &mut [u8], plan: &[Swap], depth: usize, max_depth: usize) -> Option
 fn numbers<const N: usize>(
     b: &mut [u8],
     at: usize,
-    n: u16,
+    n: u8,
     swap: impl Fn(&mut [u8; N]),
 ) -> Option<usize> {
     let end = at + N * usize::from(n);

@@ -188,7 +188,7 @@ class MessageLayout:
     def swaps(self) -> tuple[tuple[SwapStep, int], ...]:
         """How a big-endian payload of this message is put into little-endian order in
         place, field by field: steps (kind, count), consecutive fields of a kind merged
-        into one step, the count of fields (for "keep" also its bytes), at most 65535."""
+        into one step, the count of fields (for "keep" also its bytes), at most 255."""
         out: list[tuple[SwapStep, int]] = []
         for f in self.fields:
             if f.size is not None:
@@ -199,7 +199,7 @@ class MessageLayout:
                 step, n = "inline", 1
             else:
                 step, n = "sized", 1
-            if out and out[-1][0] == step and out[-1][1] + n <= 0xFFFF:
+            if out and out[-1][0] == step and out[-1][1] + n <= 0xFF:
                 out[-1] = (step, out[-1][1] + n)
             else:
                 out.append((step, n))
