@@ -153,32 +153,6 @@ def test_runs(edge: Layout) -> None:
     assert mixed.fixed_size is None and mixed.base_size == 1 + 8 + 2 + 2 + 2 + 4 + 4
 
 
-def test_swap_plans(edge: Layout) -> None:
-    """A message's swap plan (how a big-endian payload is put into little-endian order)
-    has a step per field, consecutive fields of one kind merged, counts at most 255."""
-    ints = edge.by_abbrev["AllInts"]
-    assert ints.swaps == (("keep", 2), ("two", 2), ("four", 2), ("eight", 1))
-    assert edge.by_abbrev["Empty"].swaps == ()
-    assert edge.by_abbrev["Drawing"].swaps == (
-        ("inline", 1),
-        ("list", 1),
-        ("inline", 1),
-        ("list", 1),
-    )
-    fields = "\n".join(
-        f'    <field name="F{i}" abbrev="f{i}" type="{t}"/>'
-        for i, t in enumerate(["uint8_t"] * 300 + ["plaintext", "rawdata", "int16_t", "fp32_t"])
-    )
-    spec = edge_with(
-        f"""
-  <message id="1100" name="Wide" abbrev="Wide" category="Edge">
-{fields}
-  </message>"""
-    )
-    wide = Layout(spec).by_abbrev["Wide"]
-    assert wide.swaps == (("keep", 255), ("keep", 45), ("sized", 2), ("two", 1), ("four", 1))
-
-
 # -- global enumeration widths ----------------------------------------------------------
 
 

@@ -6,8 +6,7 @@ use alloc::vec::Vec;
 
 use crate::crc::crc16;
 use crate::error::{Error, ErrorKind};
-use crate::swap;
-use crate::wire::{ByteOrder, Reader, Writer};
+use crate::wire::{BigEndian, ByteOrder, LittleEndian, Order, Reader, Writer};
 use crate::Message;
 
 /// Bytes before the payload.
@@ -62,7 +61,7 @@ pub trait MessageType:
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error>;
     /// Read the payload (no header, no CRC).
     #[inline]
-    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
+    fn decode_at<O: Order>(r: &mut Reader<'_, O>, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
         m.decode_into_at(r, depth)?;
         Ok(m)
@@ -70,8 +69,11 @@ pub trait MessageType:
     /// Read the payload (no header, no CRC) into `self`, reusing its storage:
     /// the capacity of its lists and byte strings, the boxes of its inline
     /// messages. After an error `self` is valid but holds a mix of old and new values.
-    /// The payload is little-endian (see [`Reader`]).
-    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error>;
+    fn decode_into_at<O: Order>(
+        &mut self,
+        r: &mut Reader<'_, O>,
+        depth: usize,
+    ) -> Result<(), Error>;
 
     /// The payload's size in bytes, without encoding it.
     fn payload_size(&self) -> Result<usize, Error> {
@@ -185,9 +187,6 @@ pub fn decode(buf: &[u8]) -> Result<Packet, Error> {
 pub fn decode_with(buf: &[u8], opts: &DecodeOptions) -> Result<Packet, Error> {
     let mut packet = Packet::default();
     decode_into_with(buf, opts, &mut packet)?;
-    // A big-endian payload past swap::STACK_SIZE was swapped in the buffer
-    // of `extra` (see `decode_big`): a new packet keeps no more than it holds.
-    packet.extra.shrink_to_fit();
     Ok(packet)
 }
 
@@ -207,8 +206,8 @@ pub fn decode_into_with(
     packet: &mut Packet,
 ) -> Result<(), Error> {
     match buf.get(..2) {
-        Some(head) if head == SYNC_LE => decode_ordered(buf, opts, packet, false),
-        Some(head) if head == SYNC_BE => decode_ordered(buf, opts, packet, true),
+        Some(head) if head == SYNC_LE => decode_ordered::<LittleEndian>(buf, opts, packet),
+        Some(head) if head == SYNC_BE => decode_ordered::<BigEndian>(buf, opts, packet),
         Some(_) => Err(Error::new(
             ErrorKind::BadSync,
             "not this spec's sync number",
@@ -217,121 +216,51 @@ pub fn decode_into_with(
     }
 }
 
-/// The number at `at` of a header or footer (checked to be there), in the
-/// packet's byte order.
-macro_rules! value_at {
-    ($($name:ident: $ty:ty),* $(,)?) => {$(
-        #[inline(always)]
-        fn $name(b: &[u8], at: usize, big: bool) -> $ty {
-            let mut a = [0; core::mem::size_of::<$ty>()];
-            if let Some(s) = b.get(at..at + a.len()) {
-                a.copy_from_slice(s);
-            }
-            if big {
-                <$ty>::from_be_bytes(a)
-            } else {
-                <$ty>::from_le_bytes(a)
-            }
-        }
-    )*};
-}
-
-value_at!(u16_at: u16, f64_at: f64);
-
-/// [`decode_into_with`] for a packet big-endian or not (its sync number read).
-#[inline(always)]
-fn decode_ordered(
+/// [`decode_into_with`] for a packet in byte order `O` (its sync number read).
+fn decode_ordered<O: Order>(
     buf: &[u8],
     opts: &DecodeOptions,
     packet: &mut Packet,
-    big: bool,
 ) -> Result<(), Error> {
-    let Some(head) = buf.get(..HEADER_SIZE) else {
+    if buf.len() < HEADER_SIZE {
         return Err(truncated());
-    };
-    let id = u16_at(head, 2, big);
-    let size = usize::from(u16_at(head, 4, big));
+    }
+    let mut r = Reader::<O>::new(&buf[2..HEADER_SIZE], opts.max_depth);
+    let id = r.u16()?;
+    let size = usize::from(r.u16()?);
     let header = Header {
-        timestamp: f64_at(head, 6, big),
-        src: u16_at(head, 14, big),
-        src_ent: head[16],
-        dst: u16_at(head, 17, big),
-        dst_ent: head[19],
+        timestamp: r.f64()?,
+        src: r.u16()?,
+        src_ent: r.u8()?,
+        dst: r.u16()?,
+        dst_ent: r.u8()?,
     };
     let end = HEADER_SIZE + size;
     let Some(crc_bytes) = buf.get(end..end + FOOTER_SIZE) else {
         return Err(truncated());
     };
-    if crc16(&buf[..end]) != u16_at(crc_bytes, 0, big) {
+    let crc = Reader::<O>::new(crc_bytes, 0).u16()?;
+    if crc16(&buf[..end]) != crc {
         return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
     }
-    let payload = &buf[HEADER_SIZE..end];
-    if big {
-        decode_big(id, payload, opts, packet)?;
-    } else {
-        let n = decode_payload(id, payload, opts, &mut packet.message)?;
-        packet.extra.clear();
-        packet.extra.extend_from_slice(&payload[n..]);
-    }
-    packet.header = header;
-    Ok(())
-}
-
-/// Decode the big-endian `payload` of message `id` into `packet`'s message
-/// and extra bytes: its copy swapped into little-endian order, decoded. The
-/// copy is on the stack up to [`swap::STACK_SIZE`] bytes, else in the buffer
-/// of `packet.extra` (so a stream decoded into one packet allocates it once).
-#[inline(never)]
-fn decode_big(
-    id: u16,
-    payload: &[u8],
-    opts: &DecodeOptions,
-    packet: &mut Packet,
-) -> Result<(), Error> {
-    if payload.len() <= swap::STACK_SIZE {
-        let extra = swap::with_little(id, payload, opts.max_depth, |b| {
-            decode_payload(id, b, opts, &mut packet.message).map(|n| &payload[n..])
-        })?;
-        packet.extra.clear();
-        packet.extra.extend_from_slice(extra);
-        return Ok(());
-    }
-    let mut copy = core::mem::take(&mut packet.extra);
-    copy.clear();
-    copy.extend_from_slice(payload);
-    swap::to_little(id, &mut copy, opts.max_depth);
-    let read = decode_payload(id, &copy, opts, &mut packet.message);
-    // The bytes past the message were not swapped: they are the packet's own.
-    let n = *read.as_ref().unwrap_or(&0);
-    copy.drain(..n);
-    packet.extra = copy;
-    read.map(|_| ())
-}
-
-/// Decode the little-endian `payload` of message `id` into `message`: the
-/// bytes the message took (the rest are its extra bytes).
-#[inline(always)]
-fn decode_payload(
-    id: u16,
-    payload: &[u8],
-    opts: &DecodeOptions,
-    message: &mut Message,
-) -> Result<usize, Error> {
-    let mut r = Reader::new(payload, opts.max_depth);
-    if !message.decode_id_into_at(id, &mut r, 1)? {
+    let mut r = Reader::<O>::new(&buf[HEADER_SIZE..end], opts.max_depth);
+    if !packet.message.decode_id_into_at(id, &mut r, 1)? {
         return Err(Error::new(
             ErrorKind::UnknownMessage,
             "no message has this id",
         ));
     }
-    let extra = r.rest().len();
-    if opts.strict && extra != 0 {
+    let extra = r.rest();
+    if opts.strict && !extra.is_empty() {
         return Err(Error::new(
             ErrorKind::BadPayload,
             "bytes left after the last field",
         ));
     }
-    Ok(payload.len() - extra)
+    packet.header = header;
+    packet.extra.clear();
+    packet.extra.extend_from_slice(extra);
+    Ok(())
 }
 
 fn truncated() -> Error {

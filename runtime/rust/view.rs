@@ -77,12 +77,11 @@ impl<'a> Any<'a> {
 
     /// A new owning message of the same fields.
     pub fn to_owned(self) -> Message {
-        let read = |b: &[u8]| Message::decode_id_at(self.id, &mut rt::reader(b), 1);
         let b = self.bytes();
         let read = if self.big {
-            crate::swap::with_little(self.id, b, usize::MAX, read)
+            Message::decode_id_at(self.id, &mut rt::reader::<crate::BigEndian>(b), 1)
         } else {
-            read(b)
+            Message::decode_id_at(self.id, &mut rt::reader::<crate::LittleEndian>(b), 1)
         };
         read.ok().flatten().unwrap_or_default()
     }
@@ -531,7 +530,7 @@ pub mod rt {
 
     use crate::error::{Error, ErrorKind};
     use crate::packet::{MessageType, NULL_ID};
-    use crate::wire::Reader;
+    use crate::wire::{BigEndian, LittleEndian, Order, Reader};
     use crate::Message;
 
     use super::{Any, AnyList, List, View};
@@ -642,19 +641,17 @@ pub mod rt {
         end
     }
 
-    /// A reader of the little-endian fields `b` (checked already), with no
-    /// nesting limit.
-    pub fn reader(b: &[u8]) -> Reader<'_> {
+    /// A reader of the fields `b` (checked already), with no nesting limit.
+    pub fn reader<O: Order>(b: &[u8]) -> Reader<'_, O> {
         Reader::new(b, usize::MAX)
     }
 
     /// The owning message of the fields `b` (checked already).
     pub fn owned<T: MessageType>(b: &[u8], big: bool) -> T {
-        let read = |b: &[u8]| T::decode_at(&mut reader(b), 1);
         let read = if big {
-            crate::swap::with_little(T::ID, b, usize::MAX, read)
+            T::decode_at(&mut reader::<BigEndian>(b), 1)
         } else {
-            read(b)
+            T::decode_at(&mut reader::<LittleEndian>(b), 1)
         };
         read.unwrap_or_default()
     }

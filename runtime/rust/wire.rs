@@ -1,6 +1,7 @@
 //! Byte order and the bounds-checked cursors that read and write a payload.
 
 use alloc::vec::Vec;
+use core::marker::PhantomData;
 
 use crate::error::{Error, ErrorKind};
 use crate::text::Text;
@@ -15,13 +16,47 @@ pub enum ByteOrder {
     Big,
 }
 
+/// A byte order known when the code is compiled. Every decoder is built
+/// once for each order, so no read tests which order it is in: the packet's
+/// sync number picks the decoder once.
+pub trait Order: Copy + core::fmt::Debug + sealed::Sealed {
+    /// The run-time value of this order.
+    const ORDER: ByteOrder;
+}
+
+/// [`ByteOrder::Little`] as a type, for a [`Reader`].
+#[derive(Debug, Clone, Copy)]
+pub struct LittleEndian;
+
+/// [`ByteOrder::Big`] as a type, for a [`Reader`].
+#[derive(Debug, Clone, Copy)]
+pub struct BigEndian;
+
+impl Order for LittleEndian {
+    const ORDER: ByteOrder = ByteOrder::Little;
+}
+
+impl Order for BigEndian {
+    const ORDER: ByteOrder = ByteOrder::Big;
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::LittleEndian {}
+    impl Sealed for super::BigEndian {}
+}
+
 macro_rules! reader_methods {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(
             #[doc = concat!("Read one `", stringify!($ty), "`.")]
             #[inline(always)]
             pub fn $name(&mut self) -> Result<$ty, Error> {
-                Ok(<$ty>::from_le_bytes(self.array()?))
+                let b = self.array()?;
+                Ok(match O::ORDER {
+                    ByteOrder::Little => <$ty>::from_le_bytes(b),
+                    ByteOrder::Big => <$ty>::from_be_bytes(b),
+                })
             }
         )*
     };
@@ -39,26 +74,23 @@ macro_rules! writer_methods {
     };
 }
 
-/// A cursor over a little-endian payload being decoded. Every read checks
-/// the bounds and fails with `bad_payload` past the end.
-///
-/// The decoders are compiled once, for little-endian payloads: a big-endian
-/// packet's payload is first copied with its numbers swapped into
-/// little-endian order (`crate::swap`), then read through a `Reader` too.
+/// A cursor over a payload being decoded in byte order `O`. Every read
+/// checks the bounds and fails with `bad_payload` past the end.
 #[derive(Debug, Clone)]
-pub struct Reader<'a> {
+pub struct Reader<'a, O: Order> {
     /// The bytes not read yet: a read is one length check, then a split.
     rest: &'a [u8],
     max_depth: usize,
+    order: PhantomData<O>,
 }
 
-impl<'a> Reader<'a> {
-    /// A reader over the little-endian payload `buf`, refusing inline nesting
-    /// past `max_depth`.
+impl<'a, O: Order> Reader<'a, O> {
+    /// A reader over `buf`, refusing inline nesting past `max_depth`.
     pub fn new(buf: &'a [u8], max_depth: usize) -> Self {
         Self {
             rest: buf,
             max_depth,
+            order: PhantomData,
         }
     }
 
@@ -81,6 +113,7 @@ impl<'a> Reader<'a> {
         Ok(Self {
             rest: self.advance(N)?,
             max_depth: self.max_depth,
+            order: PhantomData,
         })
     }
 

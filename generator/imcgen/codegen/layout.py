@@ -51,14 +51,6 @@ Shape = Literal[
     "list_any",
 ]
 
-#: A step of a message's swap plan (MessageLayout.swaps): one-byte fields, left as they
-#: are; numbers of 2, 4 or 8 bytes; plaintext or rawdata (a u16 length, then bytes); inline
-#: messages (a u16 id, then that message's fields); message-lists (a u16 count, then each
-#: element as an inline message).
-SwapStep = Literal["keep", "two", "four", "eight", "sized", "inline", "list"]
-
-_SWAP_BY_SIZE: dict[int, SwapStep] = {1: "keep", 2: "two", 4: "four", 8: "eight"}
-
 #: Where an integer field's values come from, when it has any.
 ValuesRole = Literal["enum", "bitfield", "special"]
 
@@ -182,27 +174,6 @@ class MessageLayout:
                 segment, offset = segment + 1, 0
             else:
                 offset += f.size
-        return tuple(out)
-
-    @cached_property
-    def swaps(self) -> tuple[tuple[SwapStep, int], ...]:
-        """How a big-endian payload of this message is put into little-endian order in
-        place, field by field: steps (kind, count), consecutive fields of a kind merged
-        into one step, the count of fields (for "keep" also its bytes), at most 255."""
-        out: list[tuple[SwapStep, int]] = []
-        for f in self.fields:
-            if f.size is not None:
-                step, n = _SWAP_BY_SIZE[f.size], 1
-            elif f.is_list:
-                step, n = "list", 1
-            elif f.is_inline:
-                step, n = "inline", 1
-            else:
-                step, n = "sized", 1
-            if out and out[-1][0] == step and out[-1][1] + n <= 0xFF:
-                out[-1] = (step, out[-1][1] + n)
-            else:
-                out.append((step, n))
         return tuple(out)
 
     @property

@@ -49,7 +49,6 @@ RUNTIME_FILES = (
     "error.rs",
     "json.rs",
     "packet.rs",
-    "swap.rs",
     "text.rs",
     "view.rs",
     "wire.rs",
