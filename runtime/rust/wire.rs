@@ -1,7 +1,6 @@
 //! Byte order and the bounds-checked cursors that read and write a payload.
 
 use alloc::vec::Vec;
-use core::marker::PhantomData;
 
 use crate::error::{Error, ErrorKind};
 use crate::text::Text;
@@ -16,36 +15,6 @@ pub enum ByteOrder {
     Big,
 }
 
-/// A byte order known when the code is compiled. Every decoder is built
-/// once for each order, so no read tests which order it is in: the packet's
-/// sync number picks the decoder once.
-pub trait Order: Copy + core::fmt::Debug + sealed::Sealed {
-    /// The run-time value of this order.
-    const ORDER: ByteOrder;
-}
-
-/// [`ByteOrder::Little`] as a type, for a [`Reader`].
-#[derive(Debug, Clone, Copy)]
-pub struct LittleEndian;
-
-/// [`ByteOrder::Big`] as a type, for a [`Reader`].
-#[derive(Debug, Clone, Copy)]
-pub struct BigEndian;
-
-impl Order for LittleEndian {
-    const ORDER: ByteOrder = ByteOrder::Little;
-}
-
-impl Order for BigEndian {
-    const ORDER: ByteOrder = ByteOrder::Big;
-}
-
-mod sealed {
-    pub trait Sealed {}
-    impl Sealed for super::LittleEndian {}
-    impl Sealed for super::BigEndian {}
-}
-
 macro_rules! reader_methods {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(
@@ -53,9 +22,10 @@ macro_rules! reader_methods {
             #[inline(always)]
             pub fn $name(&mut self) -> Result<$ty, Error> {
                 let b = self.array()?;
-                Ok(match O::ORDER {
-                    ByteOrder::Little => <$ty>::from_le_bytes(b),
-                    ByteOrder::Big => <$ty>::from_be_bytes(b),
+                Ok(if self.big {
+                    <$ty>::from_be_bytes(b)
+                } else {
+                    <$ty>::from_le_bytes(b)
                 })
             }
         )*
@@ -74,23 +44,27 @@ macro_rules! writer_methods {
     };
 }
 
-/// A cursor over a payload being decoded in byte order `O`. Every read
+/// A cursor over a payload being decoded in either byte order. Every read
 /// checks the bounds and fails with `bad_payload` past the end.
+///
+/// The order is a run-time value, as the [`Writer`]'s is: the decoders are
+/// compiled once for both orders, each read of a number choosing between
+/// two byte swaps (a conditional move, no branch).
 #[derive(Debug, Clone)]
-pub struct Reader<'a, O: Order> {
+pub struct Reader<'a> {
     /// The bytes not read yet: a read is one length check, then a split.
     rest: &'a [u8],
     max_depth: usize,
-    order: PhantomData<O>,
+    big: bool,
 }
 
-impl<'a, O: Order> Reader<'a, O> {
-    /// A reader over `buf`, refusing inline nesting past `max_depth`.
-    pub fn new(buf: &'a [u8], max_depth: usize) -> Self {
+impl<'a> Reader<'a> {
+    /// A reader over `buf` in `order`, refusing inline nesting past `max_depth`.
+    pub fn new(buf: &'a [u8], order: ByteOrder, max_depth: usize) -> Self {
         Self {
             rest: buf,
             max_depth,
-            order: PhantomData,
+            big: order == ByteOrder::Big,
         }
     }
 
@@ -113,7 +87,7 @@ impl<'a, O: Order> Reader<'a, O> {
         Ok(Self {
             rest: self.advance(N)?,
             max_depth: self.max_depth,
-            order: PhantomData,
+            big: self.big,
         })
     }
 
