@@ -22,11 +22,11 @@ macro_rules! reader_methods {
             #[inline(always)]
             pub fn $name(&mut self) -> Result<$ty, Error> {
                 let b = self.array()?;
-                Ok(if self.big {
-                    <$ty>::from_be_bytes(b)
-                } else {
-                    <$ty>::from_le_bytes(b)
-                })
+                if self.big {
+                    other_order();
+                    return Ok(<$ty>::from_be_bytes(b));
+                }
+                Ok(<$ty>::from_le_bytes(b))
             }
         )*
     };
@@ -44,12 +44,20 @@ macro_rules! writer_methods {
     };
 }
 
+/// Marks the big-endian side of a read as the less likely one, so that the
+/// compiler keeps a branch there (predicted, off the data's path) rather than
+/// a conditional move: a length read chooses where the next field starts, and
+/// a conditional move put its two cycles on that chain of dependent reads.
+#[cold]
+#[inline(always)]
+fn other_order() {}
+
 /// A cursor over a payload being decoded in either byte order. Every read
 /// checks the bounds and fails with `bad_payload` past the end.
 ///
 /// The order is a run-time value, as the [`Writer`]'s is: the decoders are
-/// compiled once for both orders, each read of a number choosing between
-/// two byte swaps (a conditional move, no branch).
+/// compiled once for both orders (compiled once per order, they were half
+/// the crate's code), each read of a number testing it.
 #[derive(Debug, Clone)]
 pub struct Reader<'a> {
     /// The bytes not read yet: a read is one length check, then a split.
