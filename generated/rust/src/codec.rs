@@ -10,7 +10,7 @@ use alloc::vec::Vec;
 
 use crate::error::{Error, ErrorKind};
 use crate::packet::{MessageType, NULL_ID};
-use crate::wire::{Order, Reader, Writer};
+use crate::wire::{Reader, Writer};
 use crate::Message;
 
 /// The bytes of an inline id (or null).
@@ -69,8 +69,8 @@ pub fn write_inline<T: MessageType>(
 }
 
 /// Read an inline message of one type into `v`, reusing its box.
-pub fn read_inline_into<T: MessageType, O: Order>(
-    r: &mut Reader<'_, O>,
+pub fn read_inline_into<T: MessageType>(
+    r: &mut Reader<'_>,
     v: &mut Option<Box<T>>,
     depth: usize,
 ) -> Result<(), Error> {
@@ -120,8 +120,8 @@ pub fn write_inline_any(
 
 /// Read an inline message of a group (`allowed`) or of any type (`None`)
 /// into `v`, reusing its box (and the message's storage when it has the same id).
-pub fn read_inline_any_into<O: Order>(
-    r: &mut Reader<'_, O>,
+pub fn read_inline_any_into(
+    r: &mut Reader<'_>,
     v: &mut Option<Box<Message>>,
     allowed: Option<&[u16]>,
     depth: usize,
@@ -137,8 +137,8 @@ pub fn read_inline_any_into<O: Order>(
 
 /// The checks before an element of a group or of any type: allowed (for any
 /// type: an id the spec has), then not too deep.
-fn check_element<O: Order>(
-    r: &Reader<'_, O>,
+fn check_element(
+    r: &Reader<'_>,
     id: u16,
     allowed: Option<&[u16]>,
     depth: usize,
@@ -156,8 +156,8 @@ fn unknown_id() -> Error {
     Error::new(ErrorKind::BadInline, "an inline message of an unknown id")
 }
 
-fn read_element_into<O: Order>(
-    r: &mut Reader<'_, O>,
+fn read_element_into(
+    r: &mut Reader<'_>,
     id: u16,
     m: &mut Message,
     depth: usize,
@@ -201,7 +201,7 @@ pub fn write_list<T: MessageType>(
 
 /// Every element takes at least its 2-byte id: a count the payload cannot
 /// hold fails when it is read, before any element (or allocation).
-fn read_count<O: Order>(r: &mut Reader<'_, O>) -> Result<usize, Error> {
+fn read_count(r: &mut Reader<'_>) -> Result<usize, Error> {
     let n = usize::from(r.u16()?);
     if r.rest().len() < n * ID_SIZE {
         return Err(Error::new(
@@ -213,8 +213,8 @@ fn read_count<O: Order>(r: &mut Reader<'_, O>) -> Result<usize, Error> {
 }
 
 /// Read a message-list of one type into `v`, reusing its elements and capacity.
-pub fn read_list_into<T: MessageType, O: Order>(
-    r: &mut Reader<'_, O>,
+pub fn read_list_into<T: MessageType>(
+    r: &mut Reader<'_>,
     v: &mut Vec<Option<T>>,
     depth: usize,
 ) -> Result<(), Error> {
@@ -228,8 +228,8 @@ pub fn read_list_into<T: MessageType, O: Order>(
 }
 
 #[inline(always)]
-fn read_elements_into<T: MessageType, O: Order>(
-    r: &mut Reader<'_, O>,
+fn read_elements_into<T: MessageType>(
+    r: &mut Reader<'_>,
     v: &mut Vec<Option<T>>,
     depth: usize,
 ) -> Result<(), Error> {
@@ -292,8 +292,8 @@ pub fn write_list_any(
 
 /// Read a message-list of a group (`allowed`) or of any type (`None`) into
 /// `v`, reusing its elements (those of the same id keep their storage) and capacity.
-pub fn read_list_any_into<O: Order>(
-    r: &mut Reader<'_, O>,
+pub fn read_list_any_into(
+    r: &mut Reader<'_>,
     v: &mut Vec<Option<Message>>,
     allowed: Option<&[u16]>,
     depth: usize,

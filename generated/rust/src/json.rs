@@ -358,6 +358,131 @@ pub fn put(o: &mut Map, key: &str, v: Value) {
     o.insert(key.to_owned(), v);
 }
 
+/// Insert `key:` the JSON of an integer (of an enumeration, of a bitfield's bits).
+#[inline(never)]
+pub fn put_int(o: &mut Map, key: &str, x: impl Into<Value>) {
+    put(o, key, x.into());
+}
+
+/// Insert `key:` the JSON of an fp32.
+#[inline(never)]
+pub fn put_fp32(o: &mut Map, key: &str, x: f32) {
+    put(o, key, from_fp32(x));
+}
+
+/// Insert `key:` the JSON of an fp64.
+#[inline(never)]
+pub fn put_fp64(o: &mut Map, key: &str, x: f64) {
+    put(o, key, from_fp64(x));
+}
+
+/// Insert `key:` the JSON of plaintext.
+#[inline(never)]
+pub fn put_plaintext(o: &mut Map, key: &str, t: &Text) {
+    put(o, key, from_plaintext(t));
+}
+
+/// Insert `key:` the JSON of rawdata.
+#[inline(never)]
+pub fn put_rawdata(o: &mut Map, key: &str, b: &[u8]) {
+    put(o, key, from_rawdata(b));
+}
+
+// The setters: a field from its JSON value. Each message's `from_json_fields`
+// calls one per field, in a match on the field's index whose every arm is one
+// such call (no `?` of its own to compile).
+
+/// Set an integer field (or an enumeration's value) from a JSON integer.
+#[inline(never)]
+pub fn set_int<T: TryFrom<i64> + TryFrom<u64>>(x: &mut T, v: &Value) -> Result<(), Error> {
+    *x = int(v)?;
+    Ok(())
+}
+
+/// Set a bitfield from a JSON integer, unknown bits kept.
+#[inline(never)]
+pub fn set_bits<F: bitflags::Flags>(x: &mut F, v: &Value) -> Result<(), Error>
+where
+    F::Bits: TryFrom<i64> + TryFrom<u64>,
+{
+    *x = F::from_bits_retain(int(v)?);
+    Ok(())
+}
+
+/// Set an fp32 field.
+#[inline(never)]
+pub fn set_fp32(x: &mut f32, v: &Value) -> Result<(), Error> {
+    *x = fp32(v)?;
+    Ok(())
+}
+
+/// Set an fp64 field.
+#[inline(never)]
+pub fn set_fp64(x: &mut f64, v: &Value) -> Result<(), Error> {
+    *x = fp64(v)?;
+    Ok(())
+}
+
+/// Set a plaintext field.
+#[inline(never)]
+pub fn set_plaintext(x: &mut Text, v: &Value) -> Result<(), Error> {
+    *x = plaintext(v)?;
+    Ok(())
+}
+
+/// Set a rawdata field.
+#[inline(never)]
+pub fn set_rawdata(x: &mut Vec<u8>, v: &Value) -> Result<(), Error> {
+    *x = rawdata(v)?;
+    Ok(())
+}
+
+/// Set an inline message field of one type.
+#[inline(never)]
+pub fn set_inline<T: MessageType>(
+    x: &mut Option<Box<T>>,
+    v: &Value,
+    depth: usize,
+) -> Result<(), Error> {
+    *x = inline(v, depth)?;
+    Ok(())
+}
+
+/// Set an inline message field of a group (`allowed`) or of any type.
+#[inline(never)]
+pub fn set_inline_any(
+    x: &mut Option<Box<Message>>,
+    v: &Value,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<(), Error> {
+    *x = inline_any(v, allowed, depth)?;
+    Ok(())
+}
+
+/// Set a message-list field of one type.
+#[inline(never)]
+pub fn set_list<T: MessageType>(
+    x: &mut Vec<Option<T>>,
+    v: &Value,
+    depth: usize,
+) -> Result<(), Error> {
+    *x = list(v, depth)?;
+    Ok(())
+}
+
+/// Set a message-list field of a group (`allowed`) or of any type.
+#[inline(never)]
+pub fn set_list_any(
+    x: &mut Vec<Option<Message>>,
+    v: &Value,
+    allowed: Option<&[u16]>,
+    depth: usize,
+) -> Result<(), Error> {
+    *x = list_any(v, allowed, depth)?;
+    Ok(())
+}
+
 /// The error for a key a message does not have.
 #[inline(never)]
 pub fn unknown_field(abbrev: &str, key: &str) -> Error {

@@ -81,7 +81,7 @@ pub use packet::{
     MAX_PAYLOAD_SIZE, NULL_ID, SYNC,
 };
 pub use text::{SmallBytes, Text};
-pub use wire::{BigEndian, ByteOrder, LittleEndian, Order, Reader, Writer};
+pub use wire::{ByteOrder, Reader, Writer};
 
 /// The version of the spec this crate was generated from.
 pub const SPEC_VERSION: &str = "5.4.31";

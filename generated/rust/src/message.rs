@@ -10,7 +10,7 @@ use crate::error::Error;
 use crate::json;
 use crate::messages::*;
 use crate::packet::MessageType;
-use crate::wire::{Order, Reader, Writer};
+use crate::wire::{Reader, Writer};
 
 /// Any message of the spec.
 ///
@@ -128,11 +128,7 @@ impl Message {
 
     /// Read the payload of message `id` at nesting `depth`; `None` for an id
     /// the spec does not define.
-    pub fn decode_id_at<O: Order>(
-        id: u16,
-        r: &mut Reader<'_, O>,
-        depth: usize,
-    ) -> Result<Option<Self>, Error> {
+    pub fn decode_id_at(id: u16, r: &mut Reader<'_>, depth: usize) -> Result<Option<Self>, Error> {
         let Some(mut m) = Self::default_for_id(id) else {
             return Ok(None);
         };
@@ -144,10 +140,10 @@ impl Message {
     /// which first becomes that message unless it already is (then its
     /// storage is reused); `Ok(false)`, `self` unchanged, for an id the spec
     /// does not define.
-    pub fn decode_id_into_at<O: Order>(
+    pub fn decode_id_into_at(
         &mut self,
         id: u16,
-        r: &mut Reader<'_, O>,
+        r: &mut Reader<'_>,
         depth: usize,
     ) -> Result<bool, Error> {
         if self.id() != id && !self.reset_to(id) {
@@ -158,11 +154,7 @@ impl Message {
     }
 
     /// Read the payload of the message `self` is at nesting `depth`, reusing its storage.
-    pub fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        depth: usize,
-    ) -> Result<(), Error> {
+    pub fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
         match self {
             Self::TrexObservation(m) => m.decode_into_at(r, depth),
             Self::TrexCommand(m) => m.decode_into_at(r, depth),

@@ -10,7 +10,7 @@ use alloc::vec::Vec;
 
 use crate::crc::crc16;
 use crate::error::{Error, ErrorKind};
-use crate::wire::{BigEndian, ByteOrder, LittleEndian, Order, Reader, Writer};
+use crate::wire::{ByteOrder, Reader, Writer};
 use crate::Message;
 
 /// Bytes before the payload.
@@ -65,7 +65,7 @@ pub trait MessageType:
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error>;
     /// Read the payload (no header, no CRC).
     #[inline]
-    fn decode_at<O: Order>(r: &mut Reader<'_, O>, depth: usize) -> Result<Self, Error> {
+    fn decode_at(r: &mut Reader<'_>, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
         m.decode_into_at(r, depth)?;
         Ok(m)
@@ -73,11 +73,7 @@ pub trait MessageType:
     /// Read the payload (no header, no CRC) into `self`, reusing its storage:
     /// the capacity of its lists and byte strings, the boxes of its inline
     /// messages. After an error `self` is valid but holds a mix of old and new values.
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        depth: usize,
-    ) -> Result<(), Error>;
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error>;
 
     /// The payload's size in bytes, without encoding it.
     fn payload_size(&self) -> Result<usize, Error> {
@@ -210,8 +206,8 @@ pub fn decode_into_with(
     packet: &mut Packet,
 ) -> Result<(), Error> {
     match buf.get(..2) {
-        Some(head) if head == SYNC_LE => decode_ordered::<LittleEndian>(buf, opts, packet),
-        Some(head) if head == SYNC_BE => decode_ordered::<BigEndian>(buf, opts, packet),
+        Some(head) if head == SYNC_LE => decode_ordered(buf, opts, packet, false),
+        Some(head) if head == SYNC_BE => decode_ordered(buf, opts, packet, true),
         Some(_) => Err(Error::new(
             ErrorKind::BadSync,
             "not this spec's sync number",
@@ -220,34 +216,61 @@ pub fn decode_into_with(
     }
 }
 
-/// [`decode_into_with`] for a packet in byte order `O` (its sync number read).
-fn decode_ordered<O: Order>(
+/// The number at `at` of a header or footer (checked to be there), in the
+/// packet's byte order.
+macro_rules! value_at {
+    ($($name:ident: $ty:ty),* $(,)?) => {$(
+        #[inline(always)]
+        fn $name(b: &[u8], at: usize, big: bool) -> $ty {
+            let mut a = [0; core::mem::size_of::<$ty>()];
+            if let Some(s) = b.get(at..at + a.len()) {
+                a.copy_from_slice(s);
+            }
+            if big {
+                <$ty>::from_be_bytes(a)
+            } else {
+                <$ty>::from_le_bytes(a)
+            }
+        }
+    )*};
+}
+
+value_at!(u16_at: u16, f64_at: f64);
+
+/// [`decode_into_with`] for a packet big-endian or not (its sync number read).
+#[inline(always)]
+fn decode_ordered(
     buf: &[u8],
     opts: &DecodeOptions,
     packet: &mut Packet,
+    big: bool,
 ) -> Result<(), Error> {
-    if buf.len() < HEADER_SIZE {
+    let Some(head) = buf.get(..HEADER_SIZE) else {
         return Err(truncated());
-    }
-    let mut r = Reader::<O>::new(&buf[2..HEADER_SIZE], opts.max_depth);
-    let id = r.u16()?;
-    let size = usize::from(r.u16()?);
+    };
+    let id = u16_at(head, 2, big);
+    let size = usize::from(u16_at(head, 4, big));
     let header = Header {
-        timestamp: r.f64()?,
-        src: r.u16()?,
-        src_ent: r.u8()?,
-        dst: r.u16()?,
-        dst_ent: r.u8()?,
+        timestamp: f64_at(head, 6, big),
+        src: u16_at(head, 14, big),
+        src_ent: head[16],
+        dst: u16_at(head, 17, big),
+        dst_ent: head[19],
     };
     let end = HEADER_SIZE + size;
     let Some(crc_bytes) = buf.get(end..end + FOOTER_SIZE) else {
         return Err(truncated());
     };
-    let crc = Reader::<O>::new(crc_bytes, 0).u16()?;
-    if crc16(&buf[..end]) != crc {
+    if crc16(&buf[..end]) != u16_at(crc_bytes, 0, big) {
         return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
     }
-    let mut r = Reader::<O>::new(&buf[HEADER_SIZE..end], opts.max_depth);
+    let payload = &buf[HEADER_SIZE..end];
+    let order = if big {
+        ByteOrder::Big
+    } else {
+        ByteOrder::Little
+    };
+    let mut r = Reader::new(payload, order, opts.max_depth);
     if !packet.message.decode_id_into_at(id, &mut r, 1)? {
         return Err(Error::new(
             ErrorKind::UnknownMessage,

@@ -81,13 +81,11 @@ impl<'a> Any<'a> {
 
     /// A new owning message of the same fields.
     pub fn to_owned(self) -> Message {
-        let b = self.bytes();
-        let read = if self.big {
-            Message::decode_id_at(self.id, &mut rt::reader::<crate::BigEndian>(b), 1)
-        } else {
-            Message::decode_id_at(self.id, &mut rt::reader::<crate::LittleEndian>(b), 1)
-        };
-        read.ok().flatten().unwrap_or_default()
+        let mut r = rt::reader(self.bytes(), self.big);
+        Message::decode_id_at(self.id, &mut r, 1)
+            .ok()
+            .flatten()
+            .unwrap_or_default()
     }
 }
 
@@ -534,7 +532,7 @@ pub mod rt {
 
     use crate::error::{Error, ErrorKind};
     use crate::packet::{MessageType, NULL_ID};
-    use crate::wire::{BigEndian, LittleEndian, Order, Reader};
+    use crate::wire::Reader;
     use crate::Message;
 
     use super::{Any, AnyList, List, View};
@@ -646,18 +644,18 @@ pub mod rt {
     }
 
     /// A reader of the fields `b` (checked already), with no nesting limit.
-    pub fn reader<O: Order>(b: &[u8]) -> Reader<'_, O> {
-        Reader::new(b, usize::MAX)
+    pub fn reader(b: &[u8], big: bool) -> Reader<'_> {
+        let order = if big {
+            crate::ByteOrder::Big
+        } else {
+            crate::ByteOrder::Little
+        };
+        Reader::new(b, order, usize::MAX)
     }
 
     /// The owning message of the fields `b` (checked already).
     pub fn owned<T: MessageType>(b: &[u8], big: bool) -> T {
-        let read = if big {
-            T::decode_at(&mut reader::<BigEndian>(b), 1)
-        } else {
-            T::decode_at(&mut reader::<LittleEndian>(b), 1)
-        };
-        read.unwrap_or_default()
+        T::decode_at(&mut reader(b, big), 1).unwrap_or_default()
     }
 
     /// The error of an inline message of an id the spec does not have.

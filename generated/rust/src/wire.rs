@@ -5,7 +5,6 @@
 //! Byte order and the bounds-checked cursors that read and write a payload.
 
 use alloc::vec::Vec;
-use core::marker::PhantomData;
 
 use crate::error::{Error, ErrorKind};
 use crate::text::Text;
@@ -20,36 +19,6 @@ pub enum ByteOrder {
     Big,
 }
 
-/// A byte order known when the code is compiled. Every decoder is built
-/// once for each order, so no read tests which order it is in: the packet's
-/// sync number picks the decoder once.
-pub trait Order: Copy + core::fmt::Debug + sealed::Sealed {
-    /// The run-time value of this order.
-    const ORDER: ByteOrder;
-}
-
-/// [`ByteOrder::Little`] as a type, for a [`Reader`].
-#[derive(Debug, Clone, Copy)]
-pub struct LittleEndian;
-
-/// [`ByteOrder::Big`] as a type, for a [`Reader`].
-#[derive(Debug, Clone, Copy)]
-pub struct BigEndian;
-
-impl Order for LittleEndian {
-    const ORDER: ByteOrder = ByteOrder::Little;
-}
-
-impl Order for BigEndian {
-    const ORDER: ByteOrder = ByteOrder::Big;
-}
-
-mod sealed {
-    pub trait Sealed {}
-    impl Sealed for super::LittleEndian {}
-    impl Sealed for super::BigEndian {}
-}
-
 macro_rules! reader_methods {
     ($($name:ident: $ty:ty),* $(,)?) => {
         $(
@@ -57,10 +26,11 @@ macro_rules! reader_methods {
             #[inline(always)]
             pub fn $name(&mut self) -> Result<$ty, Error> {
                 let b = self.array()?;
-                Ok(match O::ORDER {
-                    ByteOrder::Little => <$ty>::from_le_bytes(b),
-                    ByteOrder::Big => <$ty>::from_be_bytes(b),
-                })
+                if self.big {
+                    other_order();
+                    return Ok(<$ty>::from_be_bytes(b));
+                }
+                Ok(<$ty>::from_le_bytes(b))
             }
         )*
     };
@@ -78,23 +48,35 @@ macro_rules! writer_methods {
     };
 }
 
-/// A cursor over a payload being decoded in byte order `O`. Every read
+/// Marks the big-endian side of a read as the less likely one, so that the
+/// compiler keeps a branch there (predicted, off the data's path) rather than
+/// a conditional move: a length read chooses where the next field starts, and
+/// a conditional move put its two cycles on that chain of dependent reads.
+#[cold]
+#[inline(always)]
+fn other_order() {}
+
+/// A cursor over a payload being decoded in either byte order. Every read
 /// checks the bounds and fails with `bad_payload` past the end.
+///
+/// The order is a run-time value, as the [`Writer`]'s is: the decoders are
+/// compiled once for both orders (compiled once per order, they were half
+/// the crate's code), each read of a number testing it.
 #[derive(Debug, Clone)]
-pub struct Reader<'a, O: Order> {
+pub struct Reader<'a> {
     /// The bytes not read yet: a read is one length check, then a split.
     rest: &'a [u8],
     max_depth: usize,
-    order: PhantomData<O>,
+    big: bool,
 }
 
-impl<'a, O: Order> Reader<'a, O> {
-    /// A reader over `buf`, refusing inline nesting past `max_depth`.
-    pub fn new(buf: &'a [u8], max_depth: usize) -> Self {
+impl<'a> Reader<'a> {
+    /// A reader over `buf` in `order`, refusing inline nesting past `max_depth`.
+    pub fn new(buf: &'a [u8], order: ByteOrder, max_depth: usize) -> Self {
         Self {
             rest: buf,
             max_depth,
-            order: PhantomData,
+            big: order == ByteOrder::Big,
         }
     }
 
@@ -117,7 +99,7 @@ impl<'a, O: Order> Reader<'a, O> {
         Ok(Self {
             rest: self.advance(N)?,
             max_depth: self.max_depth,
-            order: PhantomData,
+            big: self.big,
         })
     }
 

@@ -274,3 +274,62 @@ proptest! {
         }
     }
 }
+
+/// `packet` encoded in `order`, its payload cut to `keep` bytes (the size and
+/// the CRC made right again, so that the decoder reaches the payload).
+fn cut_to(packet: &Packet, order: ByteOrder, keep: usize) -> Vec<u8> {
+    let number = |v: u16| match order {
+        ByteOrder::Big => v.to_be_bytes(),
+        ByteOrder::Little => v.to_le_bytes(),
+    };
+    let mut bytes = encode(packet, order).unwrap();
+    bytes.truncate(HEADER_SIZE + keep);
+    bytes[4..6].copy_from_slice(&number(u16::try_from(keep).unwrap()));
+    let crc = crc16(&bytes);
+    bytes.extend_from_slice(&number(crc));
+    bytes
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// A big-endian packet decodes, and fails, as the little-endian one of
+    /// the same values does: the same packet or the same error, with its
+    /// payload cut anywhere, under any nesting limit, strict or not, into a
+    /// new packet or into one reused (half the time with 300 extra bytes, so
+    /// that a cut also falls past the message).
+    #[test]
+    fn both_byte_orders_decode_and_fail_alike(
+        entropy in proptest::collection::vec(any::<u8>(), 0..256),
+        cut in any::<u16>(),
+        depth in 0usize..4,
+        long in any::<bool>(),
+    ) {
+        let mut reused = [Packet::default(), Packet::default()];
+        for (i, &id) in ALL_IDS.iter().enumerate() {
+            let start = (i * 3) % (entropy.len() + 1);
+            let mut packet = arb_packet(&mut Src { bytes: &entropy[start..], pos: 0 }, id);
+            if long {
+                packet.extra.resize(300, 0xA5);
+            }
+            let payload = packet.encoded_size().unwrap() - HEADER_SIZE - FOOTER_SIZE;
+            let keep = usize::from(cut) % (payload + 1);
+            let le = cut_to(&packet, ByteOrder::Little, keep);
+            let be = cut_to(&packet, ByteOrder::Big, keep);
+            for max_depth in [depth, DEFAULT_MAX_DEPTH] {
+                for strict in [false, true] {
+                    let opts = DecodeOptions { strict, max_depth };
+                    let new = decode_with(&le, &opts);
+                    prop_assert_eq!(&decode_with(&be, &opts), &new, "id {} cut to {}", id, keep);
+                    let [a, b] = &mut reused;
+                    let into = decode_into_with(&le, &opts, a);
+                    prop_assert_eq!(decode_into_with(&be, &opts, b), into.clone());
+                    if into.is_ok() {
+                        prop_assert_eq!(&*a, &*b);
+                        prop_assert_eq!(Ok(&*a), new.as_ref());
+                    }
+                }
+            }
+        }
+    }
+}

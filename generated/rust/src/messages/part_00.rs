@@ -13,7 +13,7 @@ use crate::error::Error;
 use crate::json;
 use crate::packet::MessageType;
 use crate::text::Text;
-use crate::wire::{Order, Reader, Writer};
+use crate::wire::{Reader, Writer};
 use crate::Message;
 
 /// TREX Observation (`TrexObservation`, id 651).
@@ -54,11 +54,7 @@ impl MessageType for TrexObservation {
         Ok(())
     }
 
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        _depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
         r.text_into(&mut self.timeline)?;
         r.text_into(&mut self.predicate)?;
         r.text_into(&mut self.attributes)?;
@@ -68,23 +64,21 @@ impl MessageType for TrexObservation {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "timeline", json::from_plaintext(&self.timeline));
-        json::put(&mut o, "predicate", json::from_plaintext(&self.predicate));
-        json::put(&mut o, "attributes", json::from_plaintext(&self.attributes));
+        json::put_plaintext(&mut o, "timeline", &self.timeline);
+        json::put_plaintext(&mut o, "predicate", &self.predicate);
+        json::put_plaintext(&mut o, "attributes", &self.attributes);
         o
     }
 
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.timeline = json::plaintext(v)?,
-                1 => m.predicate = json::plaintext(v)?,
-                _ => m.attributes = json::plaintext(v)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_plaintext(&mut m.timeline, v),
+            1 => json::set_plaintext(&mut m.predicate, v),
+            _ => json::set_plaintext(&mut m.attributes, v),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
@@ -131,11 +125,7 @@ impl MessageType for TrexCommand {
         Ok(())
     }
 
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        _depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
         self.command = TrexCommandCommand(r.u8()?);
         r.text_into(&mut self.goal_id)?;
         r.text_into(&mut self.goal_xml)?;
@@ -145,23 +135,21 @@ impl MessageType for TrexCommand {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "command", json::Value::from(self.command.0));
-        json::put(&mut o, "goal_id", json::from_plaintext(&self.goal_id));
-        json::put(&mut o, "goal_xml", json::from_plaintext(&self.goal_xml));
+        json::put_int(&mut o, "command", self.command.0);
+        json::put_plaintext(&mut o, "goal_id", &self.goal_id);
+        json::put_plaintext(&mut o, "goal_xml", &self.goal_xml);
         o
     }
 
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.command = TrexCommandCommand(json::int(v)?),
-                1 => m.goal_id = json::plaintext(v)?,
-                _ => m.goal_xml = json::plaintext(v)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_int(&mut m.command.0, v),
+            1 => json::set_plaintext(&mut m.goal_id, v),
+            _ => json::set_plaintext(&mut m.goal_xml, v),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
@@ -206,11 +194,7 @@ impl MessageType for TrexOperation {
         Ok(())
     }
 
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
         self.op = TrexOperationOp(r.u8()?);
         r.text_into(&mut self.goal_id)?;
         codec::read_inline_into(r, &mut self.token, depth)?;
@@ -220,8 +204,8 @@ impl MessageType for TrexOperation {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "op", json::Value::from(self.op.0));
-        json::put(&mut o, "goal_id", json::from_plaintext(&self.goal_id));
+        json::put_int(&mut o, "op", self.op.0);
+        json::put_plaintext(&mut o, "goal_id", &self.goal_id);
         json::put(&mut o, "token", json::from_inline(&self.token));
         o
     }
@@ -229,14 +213,12 @@ impl MessageType for TrexOperation {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.op = TrexOperationOp(json::int(v)?),
-                1 => m.goal_id = json::plaintext(v)?,
-                _ => m.token = json::inline(v, depth)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_int(&mut m.op.0, v),
+            1 => json::set_plaintext(&mut m.goal_id, v),
+            _ => json::set_inline(&mut m.token, v, depth),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
@@ -283,11 +265,7 @@ impl MessageType for TrexAttribute {
     }
 
     #[inline]
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        _depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
         r.text_into(&mut self.name)?;
         self.attr_type = TrexAttributeAttrType(r.u8()?);
         r.text_into(&mut self.min)?;
@@ -298,25 +276,23 @@ impl MessageType for TrexAttribute {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "name", json::from_plaintext(&self.name));
-        json::put(&mut o, "attr_type", json::Value::from(self.attr_type.0));
-        json::put(&mut o, "min", json::from_plaintext(&self.min));
-        json::put(&mut o, "max", json::from_plaintext(&self.max));
+        json::put_plaintext(&mut o, "name", &self.name);
+        json::put_int(&mut o, "attr_type", self.attr_type.0);
+        json::put_plaintext(&mut o, "min", &self.min);
+        json::put_plaintext(&mut o, "max", &self.max);
         o
     }
 
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.name = json::plaintext(v)?,
-                1 => m.attr_type = TrexAttributeAttrType(json::int(v)?),
-                2 => m.min = json::plaintext(v)?,
-                _ => m.max = json::plaintext(v)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_plaintext(&mut m.name, v),
+            1 => json::set_int(&mut m.attr_type.0, v),
+            2 => json::set_plaintext(&mut m.min, v),
+            _ => json::set_plaintext(&mut m.max, v),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
@@ -362,11 +338,7 @@ impl MessageType for TrexToken {
     }
 
     #[inline]
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
         r.text_into(&mut self.timeline)?;
         r.text_into(&mut self.predicate)?;
         codec::read_list_into(r, &mut self.attributes, depth)?;
@@ -376,8 +348,8 @@ impl MessageType for TrexToken {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "timeline", json::from_plaintext(&self.timeline));
-        json::put(&mut o, "predicate", json::from_plaintext(&self.predicate));
+        json::put_plaintext(&mut o, "timeline", &self.timeline);
+        json::put_plaintext(&mut o, "predicate", &self.predicate);
         json::put(&mut o, "attributes", json::from_list(&self.attributes));
         o
     }
@@ -385,14 +357,12 @@ impl MessageType for TrexToken {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.timeline = json::plaintext(v)?,
-                1 => m.predicate = json::plaintext(v)?,
-                _ => m.attributes = json::list(v, depth)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_plaintext(&mut m.timeline, v),
+            1 => json::set_plaintext(&mut m.predicate, v),
+            _ => json::set_list(&mut m.attributes, v, depth),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
@@ -432,11 +402,7 @@ impl MessageType for TrexPlan {
         Ok(())
     }
 
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, depth: usize) -> Result<(), Error> {
         r.text_into(&mut self.reactor)?;
         codec::read_list_into(r, &mut self.tokens, depth)?;
         Ok(())
@@ -445,7 +411,7 @@ impl MessageType for TrexPlan {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "reactor", json::from_plaintext(&self.reactor));
+        json::put_plaintext(&mut o, "reactor", &self.reactor);
         json::put(&mut o, "tokens", json::from_list(&self.tokens));
         o
     }
@@ -453,13 +419,11 @@ impl MessageType for TrexPlan {
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.reactor = json::plaintext(v)?,
-                _ => m.tokens = json::list(v, depth)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_plaintext(&mut m.reactor, v),
+            _ => json::set_list(&mut m.tokens, v, depth),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
@@ -503,11 +467,7 @@ impl MessageType for Event {
         Ok(())
     }
 
-    fn decode_into_at<O: Order>(
-        &mut self,
-        r: &mut Reader<'_, O>,
-        _depth: usize,
-    ) -> Result<(), Error> {
+    fn decode_into_at(&mut self, r: &mut Reader<'_>, _depth: usize) -> Result<(), Error> {
         r.text_into(&mut self.topic)?;
         r.text_into(&mut self.data)?;
         Ok(())
@@ -516,21 +476,19 @@ impl MessageType for Event {
     #[cfg(feature = "serde")]
     fn to_json_fields(&self) -> json::Map {
         let mut o = json::Map::new();
-        json::put(&mut o, "topic", json::from_plaintext(&self.topic));
-        json::put(&mut o, "data", json::from_plaintext(&self.data));
+        json::put_plaintext(&mut o, "topic", &self.topic);
+        json::put_plaintext(&mut o, "data", &self.data);
         o
     }
 
     #[cfg(feature = "serde")]
     fn from_json_fields(fields: &json::Map, _depth: usize) -> Result<Self, Error> {
         let mut m = Self::default();
-        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut |i, v| {
-            match i {
-                0 => m.topic = json::plaintext(v)?,
-                _ => m.data = json::plaintext(v)?,
-            }
-            Ok(())
-        })?;
+        let mut set = |i: usize, v: &json::Value| match i {
+            0 => json::set_plaintext(&mut m.topic, v),
+            _ => json::set_plaintext(&mut m.data, v),
+        };
+        json::each_field(fields, Self::ABBREV, Self::FIELD_NAMES, &mut set)?;
         Ok(m)
     }
 }
