@@ -6,8 +6,8 @@
 //! size (one byte at a time included) and reports, in stream order, each
 //! packet it finds ([`Event::Packet`]: its stream offset and bytes, header to
 //! CRC, for [`decode`](crate::decode)) and each range of bytes it skipped
-//! ([`Event::Skipped`], with a [`SkipReason`]). [`FrameReader`] does the same
-//! over a [`std::io::Read`].
+//! ([`Event::Skipped`], with a [`SkipReason`]). `FrameReader` (feature
+//! `std`) does the same over a `std::io::Read`.
 //!
 //! It resynchronises as DUNE does: it looks for [`SYNC`] in either byte
 //! order, reads the size field, checks the CRC-16, and on any failure moves

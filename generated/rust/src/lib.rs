@@ -29,11 +29,11 @@
 //! [`Text`], the bytes as they came.
 //!
 //! Features: `std` (default), `serde` (canonical JSON via `serde_json`:
-//! [`Packet::to_json`], [`Packet::from_json`], and `Serialize`/`Deserialize`
-//! for [`Packet`] and [`Message`]), `lsf` (LSF logs, [`lsf`]: `.lsf`,
+//! `Packet::to_json`, `Packet::from_json`, and `Serialize`/`Deserialize`
+//! for [`Packet`] and [`Message`]), `lsf` (LSF logs, module `lsf`: `.lsf`,
 //! multi-member `.lsf.gz` and log folders read and written, through
 //! `flate2`), `lsf-bz2` (`.lsf.bz2` too, through `bzip2`) and `lsf-zlib-rs`
-//! (gzip through zlib-rs) and `view` ([`view`]: packets read in place,
+//! (gzip through zlib-rs) and `view` (module `view`: packets read in place,
 //! without allocating: `view::parse`, a view per message, `to_owned()`).
 //! Without `std` the crate is `no_std` and needs only `alloc`.
 //!
