@@ -27,14 +27,17 @@ TARGET = CACHE / "target"
 pytestmark = pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
 
 
-def cargo(crate: Path, *args: str, timeout: int = 900) -> subprocess.CompletedProcess[str]:
-    env = dict(
+def cargo(
+    crate: Path, *args: str, timeout: int = 900, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess[str]:
+    full = dict(
         os.environ, CARGO_TARGET_DIR=str(TARGET), CARGO_TERM_COLOR="never", PROPTEST_CASES="24"
     )
+    full.update(env or {})
     done = subprocess.run(
         ["cargo", *args],
         cwd=crate,
-        env=env,
+        env=full,
         capture_output=True,
         text=True,
         timeout=timeout,
@@ -105,6 +108,27 @@ def test_rustfmt_clean(crate: Path) -> None:
 def test_clippy_clean(crate: Path) -> None:
     cargo(
         crate, "clippy", "--quiet", "--all-targets", "--features", "serde", "--", "-D", "warnings"
+    )
+
+
+@pytest.mark.parametrize("spec", [PROJECT_SPEC, EDGE_SPEC], ids=["imc", "edge"])
+@pytest.mark.parametrize(
+    "features",
+    [
+        [],
+        ["--no-default-features"],
+        ["--no-default-features", "--features", "serde"],
+        ["--all-features"],
+    ],
+    ids=["default", "no_std", "no_std-serde", "all"],
+)
+def test_docs_build_without_broken_links(spec: Path, features: list[str]) -> None:
+    """`cargo doc` with -D warnings: no intra-doc link names an item that a feature left
+    out (the docs' text is the same for every spec: the two small ones cover it)."""
+    out = CACHE / spec.stem
+    generate(spec, out, ["rust"])
+    cargo(
+        out / "rust", "doc", "--no-deps", "--quiet", *features, env={"RUSTDOCFLAGS": "-D warnings"}
     )
 
 
