@@ -98,7 +98,7 @@ def test_python_identifiers() -> None:
     assert naming.py_class_spelling("2D") == "M2D"
     assert naming.py_slot("token", True) == "_token" and naming.py_slot("x", False) == "x"
     assert naming.py_ids("Shape") == "_IDS_Shape" and naming.py_struct("2d") == "_S_2d"
-    assert naming.pyo3_slot("token") == "py_token"
+    assert naming.pyo3_fns("TrexOperation") == "trex_operation"
     assert naming.rust_info("TrexOperation") == "TREX_OPERATION_INFO"
 
 

@@ -417,9 +417,10 @@ def py_slot(attr: str, behind_property: bool) -> str:
     return "_" + attr if behind_property else attr
 
 
-def pyo3_slot(attr: str) -> str:
-    """The compiled class's member that keeps a field's Python object once read."""
-    return f"py_{attr}"
+def pyo3_fns(struct: str) -> str:
+    """The prefix of the PyO3 crate's functions of a message class
+    (``trex_operation``: ``trex_operation_get``, ``_set``, ``_write``)."""
+    return rust_const(struct).lower()
 
 
 def rust_info(struct: str) -> str:

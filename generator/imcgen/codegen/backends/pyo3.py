@@ -19,12 +19,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from imcgen.codegen.backends import rust as rust_backend
-from imcgen.codegen.backends._shared import field_doc, package_version
+from imcgen.codegen.backends._shared import package_version
 from imcgen.codegen.backends.rust import RustField, RustMessage
 from imcgen.codegen.layout import FieldLayout, Layout, MessageLayout
 from imcgen.codegen.linebreak.rust import GLOBALS as LINEBREAK
 from imcgen.codegen.linebreak.rust import Expr, rs_ids
-from imcgen.codegen.naming import PyNames, py_field_attrs, pyo3_slot, rust_info
+from imcgen.codegen.naming import PyNames, py_field_attrs, pyo3_fns, rust_info
 from imcgen.codegen.render import RuntimeCopy, environment, render_backend
 
 NAME = "pyo3"
@@ -80,7 +80,6 @@ class PyField:
     #: the field of the Rust crate's struct
     rust: RustField
     attr: str  # the Python attribute (python-pure's)
-    doc: str
     wire: str = ""  # runtime Wire variant (scalar shapes)
     write: str = ""  # Writer method (scalar shapes)
     #: enumerated and bitfield fields: the index of python-pure's class in VALUE_CLASSES
@@ -101,10 +100,6 @@ class PyField:
         that holds messages)."""
         return self.layout.holds_messages
 
-    @property
-    def slot(self) -> str:
-        return pyo3_slot(self.attr)
-
 
 @dataclass
 class PyMessage:
@@ -112,9 +107,6 @@ class PyMessage:
     #: the Rust crate's struct
     rust: RustMessage
     cls: str
-    doc: list[str]
-    base: str  # the Rust type of the Python base class
-    chain: list[str]  # group structs between Message and this class
     info: str  # the static Info
     fields: list[PyField] = field(default_factory=list)
 
@@ -131,9 +123,9 @@ class PyMessage:
         return self.layout.id
 
     @property
-    def boxed(self) -> bool:
-        """Whether it is boxed in the Rust Message enum."""
-        return self.rust.boxed
+    def fns(self) -> str:
+        """The prefix of its functions (`trex_operation`_get, _set, _write)."""
+        return pyo3_fns(self.rust.ident)
 
     @property
     def lazy(self) -> list[PyField]:
@@ -151,19 +143,6 @@ def context(lay: Layout) -> dict[str, object]:
     rctx = rust_backend.context(lay)
     names = PyNames(spec)
     rmsgs: dict[str, RustMessage] = {m.abbrev: m for m in rctx["messages"]}  # type: ignore[attr-defined]
-    rgroups = {g["abbrev"]: g for g in rctx["groups"]}  # type: ignore[attr-defined]
-    groups = [
-        {
-            "ident": rgroups[g.abbrev]["ident"],
-            "cls": names.groups[g.abbrev],
-            "abbrev": g.abbrev,
-            "doc": rust_backend.doc_lines(
-                f"Message group {g.name}: the messages a field of this group may hold."
-            ),
-        }
-        for g in spec.groups
-    ]
-    group_ident = {g["abbrev"]: g["ident"] for g in groups}
     messages: list[PyMessage] = []
     #: python-pure's enumeration and bitfield classes the fields read back as, by path
     value_classes: dict[str, int] = {}
@@ -171,20 +150,10 @@ def context(lay: Layout) -> dict[str, object]:
     for ml in lay.messages:
         m = ml.message
         rm = rmsgs[m.abbrev]
-        chain = [group_ident[g] for g in m.groups if g in group_ident]
-        pmsg = PyMessage(
-            layout=ml,
-            rust=rm,
-            cls=names.messages[m.abbrev],
-            doc=rust_backend.doc_lines(f"{m.name} ({m.abbrev}, {m.id}).")
-            + ([""] + rust_backend.doc_lines(m.description) if m.description else []),
-            base=chain[-1] if chain else "Message",
-            chain=chain,
-            info=rust_info(rm.ident),
-        )
+        pmsg = PyMessage(layout=ml, rust=rm, cls=names.messages[m.abbrev], info=rust_info(rm.ident))
         classes = names.value_classes(m, [fl.values for fl in ml.fields])
         for fl, attr, value_class in zip(ml.fields, py_field_attrs(m), classes, strict=True):
-            f = PyField(layout=fl, rust=rm.field(fl), attr=attr, doc=field_doc(fl.field))
+            f = PyField(layout=fl, rust=rm.field(fl), attr=attr)
             if not fl.holds_messages:
                 f.wire, f.write = WIRES[fl.wire.name]
             if value_class is not None:
@@ -196,10 +165,27 @@ def context(lay: Layout) -> dict[str, object]:
             pmsg.fields.append(f)
         messages.append(pmsg)
     by_id = sorted(messages, key=lambda x: x.id)
+    fields = [f for m in messages for f in m.fields]
+    holds_messages = any(f.lazy for f in fields)
+    # what messages.rs uses of the runtime (a spec may have no scalar field, or no
+    # field that holds messages)
+    uses = ["self"]
+    if any(not f.lazy for f in fields):
+        uses.append("ok")
+    if holds_messages:
+        uses.append("Allowed")
+    if fields:
+        uses += ["Body", "Info", "Message"]
+    else:
+        uses.append("Info")
+    if any(not f.lazy for f in fields):
+        uses.append("Wire")
     return {
         "messages": messages,
         "by_id": by_id,
-        "groups": groups,
+        "holds_messages": holds_messages,
+        "any_fields": bool(fields),
+        "runtime_uses": uses,
         "value_classes": list(zip(value_classes, value_bitfield, strict=True)),
         "crate_version": package_version(spec.version, spec.md5),
         "pyo3_version": PYO3_VERSION,
