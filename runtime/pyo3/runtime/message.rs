@@ -185,16 +185,20 @@ impl Message {
             .and_then(|id| id.extract::<u16>().ok())
             .and_then(|id| info_by_id(py, id));
         let msg = info.and_then(|i| rs::Message::default_for_id(i.id));
-        match (info, msg) {
-            (Some(info), Some(msg)) => Self {
-                info: Some(info),
-                body: Body {
-                    msg,
-                    over: Overrides::default(),
-                },
-                ..Self::default()
+        // (built field by field: `..Self::default()` would make and drop a second message)
+        let (info, msg) = match msg {
+            Some(msg) => (info, msg),
+            None => (None, rs::Message::default()),
+        };
+        Self {
+            info,
+            header: rs::Header::default(),
+            extra: Vec::new(),
+            over: Overrides::default(),
+            body: Body {
+                msg,
+                over: Overrides::default(),
             },
-            _ => Self::default(),
         }
     }
 
