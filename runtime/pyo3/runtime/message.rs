@@ -101,10 +101,37 @@ pub struct Message {
 /// The classes of the spec by id (sorted), for `Message::new`.
 static INFOS: PyOnceLock<&'static [&'static Info]> = PyOnceLock::new();
 
-/// Give `Message::new` the spec's classes, sorted by id.
+/// The classes of the spec by the address of their type object (sorted), for
+/// `Message::new` to find a class's `Info` without an attribute lookup.
+static BY_TYPE: PyOnceLock<Vec<(usize, &'static Info)>> = PyOnceLock::new();
+
+/// Give `Message::new` the spec's classes, sorted by id, once `make_classes`
+/// made their Python classes.
 pub fn init_infos(py: Python<'_>, infos: &'static [&'static Info]) {
     // A second import of the module finds them set: nothing to do.
     let _ = INFOS.set(py, infos);
+    let mut by_type: Vec<(usize, &'static Info)> = infos
+        .iter()
+        .filter_map(|i| Some((i.cls.get(py)?.bind(py).as_type_ptr() as usize, *i)))
+        .collect();
+    by_type.sort_unstable_by_key(|(t, _)| *t);
+    let _ = BY_TYPE.set(py, by_type);
+}
+
+/// The `Info` of the class `cls`: of a class `make_classes` made, found by
+/// its address; of a subclass of one, by its `ID` attribute.
+fn info_of_class(cls: &Bound<'_, PyType>) -> Option<&'static Info> {
+    let py = cls.py();
+    if let Some(by_type) = BY_TYPE.get(py) {
+        let tp = cls.as_type_ptr() as usize;
+        if let Ok(i) = by_type.binary_search_by_key(&tp, |(t, _)| *t) {
+            return Some(by_type[i].1);
+        }
+    }
+    cls.getattr(intern!(py, "ID"))
+        .ok()
+        .and_then(|id| id.extract::<u16>().ok())
+        .and_then(|id| info_by_id(py, id))
 }
 
 /// The class of message `id`.
@@ -178,12 +205,7 @@ impl Message {
         _args: &Bound<'_, PyTuple>,
         _kwargs: Option<&Bound<'_, PyDict>>,
     ) -> Self {
-        let py = cls.py();
-        let info = cls
-            .getattr(intern!(py, "ID"))
-            .ok()
-            .and_then(|id| id.extract::<u16>().ok())
-            .and_then(|id| info_by_id(py, id));
+        let info = info_of_class(cls);
         let msg = info.and_then(|i| rs::Message::default_for_id(i.id));
         // (built field by field: `..Self::default()` would make and drop a second message)
         let (info, msg) = match msg {
