@@ -8,9 +8,6 @@
 //! classes and its JSON code: `import imc` picks this module when it is
 //! built from the same spec (and `IMC_PURE` is unset or 0).
 
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 mod framer;
 mod lsf;
 mod messages;
@@ -18,29 +15,10 @@ mod messages;
 mod runtime;
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple, PyType};
+use pyo3::types::PyTuple;
 
 use imc as rs;
-use messages::*;
 use runtime::Message;
-
-/// The Python object of a decoded message, with its header and leftover bytes.
-fn wrap_message(
-    py: Python<'_>,
-    m: rs::Message,
-    header: rs::Header,
-    extra: Vec<u8>,
-) -> PyResult<Py<PyAny>> {
-    match m {
-        rs::Message::TrexObservation(inner) => TrexObservation::wrap_with(py, inner, header, extra),
-        rs::Message::TrexCommand(inner) => TrexCommand::wrap_with(py, inner, header, extra),
-        rs::Message::TrexOperation(inner) => TrexOperation::wrap_with(py, inner, header, extra),
-        rs::Message::TrexAttribute(inner) => TrexAttribute::wrap_with(py, *inner, header, extra),
-        rs::Message::TrexToken(inner) => TrexToken::wrap_with(py, inner, header, extra),
-        rs::Message::TrexPlan(inner) => TrexPlan::wrap_with(py, inner, header, extra),
-        rs::Message::Event(inner) => Event::wrap_with(py, inner, header, extra),
-    }
-}
 
 /// The message in one packet (either byte order).
 ///
@@ -56,7 +34,8 @@ fn decode(
     max_depth: usize,
 ) -> PyResult<Py<PyAny>> {
     let packet = runtime::decode_packet(buf, strict, max_depth)?;
-    wrap_message(py, packet.message, packet.header, packet.extra)
+    let info = messages::info_of(&packet.message);
+    runtime::wrap(py, info, packet.message, packet.header, packet.extra)
 }
 
 /// The packet of a top-level message, little-endian unless byte_order="big".
@@ -97,21 +76,6 @@ static VALUE_CLASSES: &[(&str, bool)] = &[
     ("TrexAttribute.AttributeType", false),
 ];
 
-/// Give `ours` the class attributes of python-pure's `theirs` that are plain
-/// values or classes (ids, names, sizes, flags, field tables, nested
-/// enumerations): the same objects, so both implementations share them.
-fn share_class_attributes(ours: &Bound<'_, PyType>, theirs: &Bound<'_, PyAny>) -> PyResult<()> {
-    let items = theirs.getattr("__dict__")?.call_method0("items")?;
-    for item in items.try_iter()? {
-        let (key, value): (String, Bound<'_, PyAny>) = item?.extract()?;
-        if key.starts_with("__") || value.hasattr("__get__")? {
-            continue;
-        }
-        ours.setattr(key.as_str(), value)?;
-    }
-    Ok(())
-}
-
 #[pymodule]
 #[pyo3(name = "_native")]
 fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -127,8 +91,9 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let base = py.get_type::<Message>();
     m.add_class::<Message>()?;
     m.add_class::<runtime::Field>()?;
-    share_class_attributes(&base, &pure_runtime.getattr("Message")?)?;
-    let methods = pure_runtime.getattr("Message")?.getattr("__dict__")?;
+    let pure_base = pure_runtime.getattr("Message")?;
+    runtime::share_class_attributes(&base, &pure_base)?;
+    let methods = pure_base.getattr("__dict__")?;
     for name in ["__repr__", "to_json", "to_dict", "from_json", "from_dict"] {
         base.setattr(name, methods.get_item(name)?)?;
     }
@@ -136,48 +101,17 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runtime::restore, m)?)?;
     base.setattr("_restore", m.getattr("_restore")?)?;
 
-    let groups = PyDict::new(py);
-    let by_id = PyDict::new(py);
-    let by_abbrev = PyDict::new(py);
-    m.add_class::<TrexObservation>()?;
-    TrexObservation::add_fields(py)?;
-    by_id.set_item(651, py.get_type::<TrexObservation>())?;
-    by_abbrev.set_item("TrexObservation", py.get_type::<TrexObservation>())?;
-    m.add_class::<TrexCommand>()?;
-    TrexCommand::add_fields(py)?;
-    by_id.set_item(652, py.get_type::<TrexCommand>())?;
-    by_abbrev.set_item("TrexCommand", py.get_type::<TrexCommand>())?;
-    m.add_class::<TrexOperation>()?;
-    TrexOperation::add_fields(py)?;
-    by_id.set_item(655, py.get_type::<TrexOperation>())?;
-    by_abbrev.set_item("TrexOperation", py.get_type::<TrexOperation>())?;
-    m.add_class::<TrexAttribute>()?;
-    TrexAttribute::add_fields(py)?;
-    by_id.set_item(656, py.get_type::<TrexAttribute>())?;
-    by_abbrev.set_item("TrexAttribute", py.get_type::<TrexAttribute>())?;
-    m.add_class::<TrexToken>()?;
-    TrexToken::add_fields(py)?;
-    by_id.set_item(657, py.get_type::<TrexToken>())?;
-    by_abbrev.set_item("TrexToken", py.get_type::<TrexToken>())?;
-    m.add_class::<TrexPlan>()?;
-    TrexPlan::add_fields(py)?;
-    by_id.set_item(658, py.get_type::<TrexPlan>())?;
-    by_abbrev.set_item("TrexPlan", py.get_type::<TrexPlan>())?;
-    m.add_class::<Event>()?;
-    Event::add_fields(py)?;
-    by_id.set_item(660, py.get_type::<Event>())?;
-    by_abbrev.set_item("Event", py.get_type::<Event>())?;
-    for item in by_abbrev.values().iter() {
-        let cls = item.cast_into::<PyType>()?;
-        share_class_attributes(&cls, &pure.getattr(cls.name()?)?)?;
-    }
+    // python-pure's group and message classes made again over the compiled base
+    let classes = runtime::make_classes(&base, &pure, messages::INFOS)?;
+    runtime::init_infos(py, messages::INFOS);
     runtime::init_values(py, &pure, VALUE_CLASSES)?;
     let registry = runtime::Registry::new(
-        by_id.clone().unbind(),
-        by_abbrev.clone().unbind(),
-        groups.unbind(),
+        classes.by_id.clone().unbind(),
+        classes.by_abbrev.unbind(),
+        classes.groups.clone().unbind(),
     );
     base.setattr("_registry", Bound::new(py, registry)?)?;
+    let by_id = classes.by_id;
 
     let messages = PyTuple::new(py, by_id.values().iter())?;
     m.add("MESSAGES", messages)?;
@@ -188,24 +122,22 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("IMPLEMENTATION", "native")?;
     m.add("SPEC_MD5", rs::SPEC_MD5)?;
     let mut names = vec![
-        "IMPLEMENTATION",
-        "MESSAGES",
-        "Message",
-        "SPEC_MD5",
-        "decode",
-        "encode",
-        "from_dict",
-        "from_json",
+        "IMPLEMENTATION".to_owned(),
+        "MESSAGES".to_owned(),
+        "Message".to_owned(),
+        "SPEC_MD5".to_owned(),
+        "decode".to_owned(),
+        "encode".to_owned(),
+        "from_dict".to_owned(),
+        "from_json".to_owned(),
     ];
-    names.push("TrexObservation");
-    names.push("TrexCommand");
-    names.push("TrexOperation");
-    names.push("TrexAttribute");
-    names.push("TrexToken");
-    names.push("TrexPlan");
-    names.push("Event");
+    for cls in classes.groups.values().iter().chain(by_id.values().iter()) {
+        let name = cls.getattr("__name__")?.extract::<String>()?;
+        m.add(name.as_str(), &cls)?;
+        names.push(name);
+    }
     framer::register(m)?;
-    names.extend(framer::NAMES);
+    names.extend(framer::NAMES.iter().map(|n| (*n).to_owned()));
     lsf::register(m)?;
     m.add("__all__", names)?;
     Ok(())

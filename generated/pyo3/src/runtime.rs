@@ -2,17 +2,20 @@
 // Do not edit: change the spec or the templates and regenerate.
 // (hand-written runtime, copied from runtime/pyo3/runtime.rs)
 
-//! The hand-written part of the compiled `imc` module: the `Message` base class
-//! (header, leftover bytes), value conversion between Python and the Rust
-//! codec's types, the packet-level `decode` and `encode`, and errors.
+//! The hand-written part of the compiled `imc` module: the `Message` base
+//! class, value conversion between Python and the Rust codec's types, the
+//! packet-level `decode` and `encode`, and errors.
 //!
 //! The Python API is python-pure's, exactly: the enumeration and error classes
 //! *are* python-pure's (imported from `imc._pure`), and so are `to_json`,
 //! `to_dict`, `from_json`, `from_dict`, `__eq__` and `__repr__`, which only read
-//! attributes. What is compiled is storage and the codec: a message object holds
-//! the generated Rust struct; decoding is the Rust crate's `decode`; encoding
-//! writes from the Rust struct (or, for what Python code has replaced, from the
-//! Python values).
+//! attributes. What is compiled is storage and the codec: `Message` is the one
+//! compiled class of a message, and the spec's message and group classes are
+//! Python subclasses of it made at import; a message object holds the Rust
+//! crate's `Message` enum; decoding is the Rust crate's `decode`; encoding
+//! writes from the Rust message (or, for what Python code has replaced, from
+//! the Python values). Per message, only plain functions are generated: read,
+//! set and write a field by index.
 //!
 //! Python-pure keeps any value assigned to an attribute and checks it only when
 //! encoding. So do we: a value that converts losslessly to the Rust field is
@@ -27,11 +30,12 @@
 //!
 //! Its modules, from the bottom up: [`errors`] (python-pure's exception classes
 //! raised from the codec's error kinds), [`enums`] (python-pure's enumeration and
-//! bitfield members, cached, for reading those fields), [`info`] (what the generic code knows of
-//! each message class: wire types, `Info`, the `Field` descriptor, `Allowed`),
+//! bitfield members, cached, for reading those fields), [`info`] (what the
+//! generic code knows of each message class: wire types, `Info`, the `Field`
+//! descriptor, the making of the class, `Allowed`),
 //! [`overrides`] (values kept as Python gave them), [`values`] (setting fields
 //! from Python and reading them into Python), [`message`] (the `Message` base
-//! class and the `Registry` of classes), [`writers`] (writing what Python
+//! class, the objects made from Rust messages, the `Registry` of classes), [`writers`] (writing what Python
 //! holds, inline messages and message-lists included) and [`packet`] (the
 //! packet-level `decode` and `encode`). The generated code uses them through
 //! the names re-exported here.
@@ -51,8 +55,11 @@ mod writers;
 pub use self::{
     enums::{init_values, values_to_py},
     errors::{codec_error, error, init_errors, ok},
-    info::{add_fields, no_field, Allowed, Field, GetFn, Info, SetFn, Wire, WriteFn},
-    message::{restore, Message, Registry},
+    info::{
+        get_none, make_class, make_classes, no_field, set_none, share_class_attributes, write_none,
+        Allowed, Classes, Field, GetFn, Info, SetFn, Wire, WriteFn,
+    },
+    message::{init_infos, restore, wrap, wrap_inline, Body, Message, Registry},
     overrides::Overrides,
     packet::{decode_packet, encode_packet},
     values::{
@@ -60,9 +67,8 @@ pub use self::{
         set_raw, set_text, text_bytes, text_to_py,
     },
     writers::{
-        check_depth, check_inline, write_inline_any_rs, write_inline_one, write_inline_py,
-        write_inline_rs, write_kept, write_list_any_rs, write_list_one, write_list_py,
-        write_list_rs, PyMessage,
+        check_depth, check_inline, write_body, write_inline_any_rs, write_inline_py,
+        write_inline_rs, write_kept, write_list_any_rs, write_list_py, write_list_rs,
     },
 };
 

@@ -2,12 +2,24 @@
 // Do not edit: change the spec or the templates and regenerate.
 // (hand-written runtime, copied from runtime/pyo3/runtime/message.rs)
 
-//! The base class of every message (`Message`: header, leftover bytes, the
-//! constructor, equality, pickling) and the `Registry` of the spec's classes.
+//! The base class of every message (`Message`: the Rust message, header,
+//! leftover bytes, the constructor, equality, pickling), the making of message
+//! objects from Rust messages, and the `Registry` of the spec's classes.
+//!
+//! `Message` is the one compiled class of a message: the classes of the spec's
+//! messages and groups are Python subclasses of it made at import
+//! ([`super::info::make_class`]), so that PyO3's code for a class (its type
+//! object, allocation, deallocation, borrow checking) is compiled once, not once
+//! per message. An object of a message class holds the Rust crate's
+//! `Message` enum and the class's [`Info`]; the generated per-message functions
+//! that `Info` points to read, set and write its fields by index.
 
 use pyo3::exceptions::PyTypeError;
+use pyo3::ffi;
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyList, PyString, PyTuple, PyType};
 
 use imc as rs;
 use rs::ErrorKind;
@@ -61,9 +73,20 @@ pub fn restore(py: Python<'_>, abbrev: &str, state: &Bound<'_, PyDict>) -> PyRes
     Ok(obj.unbind())
 }
 
-/// Base of every message class: the header fields of a top-level message
-/// (unused when the message is inlined) and the payload bytes after the last
-/// field. Instantiate a message class, not this one.
+/// The message state the generated per-message code reads and writes: the
+/// Rust message, and the Python values of its fields that it does not hold.
+#[derive(Debug, Default)]
+pub struct Body {
+    /// The Rust message (of the object's class).
+    pub msg: rs::Message,
+    /// Field values Python set that the Rust fields cannot hold as given, and
+    /// the Python objects of fields that hold messages once read (by field index).
+    pub over: Overrides,
+}
+
+/// Base of every message class: the Rust message, the header fields of a
+/// top-level message (unused when the message is inlined) and the payload bytes
+/// after the last field. Instantiate a message class, not this one.
 #[pyclass(module = "imc", name = "Message", subclass)]
 #[derive(Debug, Default)]
 pub struct Message {
@@ -75,30 +98,136 @@ pub struct Message {
     pub extra: Vec<u8>,
     /// Header values or `extra` that Python set and the fields cannot hold.
     pub over: Overrides,
+    /// The message and its fields' Python values.
+    pub body: Body,
 }
 
-impl Message {
-    /// A message base with the default header.
-    pub fn new(info: &'static Info) -> Self {
-        Self {
-            info: Some(info),
-            ..Self::default()
-        }
-    }
+/// The classes of the spec by id (sorted), for `Message::new`.
+static INFOS: PyOnceLock<&'static [&'static Info]> = PyOnceLock::new();
 
-    /// A message base with a decoded header and leftover bytes.
-    pub fn with_header(info: &'static Info, header: rs::Header, extra: Vec<u8>) -> Self {
-        Self {
-            info: Some(info),
-            header,
-            extra,
-            over: Overrides::default(),
+/// The classes of the spec by the address of their type object (sorted), for
+/// `Message::new` to find a class's `Info` without an attribute lookup.
+static BY_TYPE: PyOnceLock<Vec<(usize, &'static Info)>> = PyOnceLock::new();
+
+/// Give `Message::new` the spec's classes, sorted by id, once `make_classes`
+/// made their Python classes.
+pub fn init_infos(py: Python<'_>, infos: &'static [&'static Info]) {
+    // A second import of the module finds them set: nothing to do.
+    let _ = INFOS.set(py, infos);
+    let mut by_type: Vec<(usize, &'static Info)> = infos
+        .iter()
+        .filter_map(|i| Some((i.cls.get(py)?.bind(py).as_type_ptr() as usize, *i)))
+        .collect();
+    by_type.sort_unstable_by_key(|(t, _)| *t);
+    let _ = BY_TYPE.set(py, by_type);
+}
+
+/// The `Info` of the class `cls`: of a class `make_classes` made, found by
+/// its address; of a subclass of one, by its `ID` attribute.
+fn info_of_class(cls: &Bound<'_, PyType>) -> Option<&'static Info> {
+    let py = cls.py();
+    if let Some(by_type) = BY_TYPE.get(py) {
+        let tp = cls.as_type_ptr() as usize;
+        if let Ok(i) = by_type.binary_search_by_key(&tp, |(t, _)| *t) {
+            return Some(by_type[i].1);
         }
     }
+    cls.getattr(intern!(py, "ID"))
+        .ok()
+        .and_then(|id| id.extract::<u16>().ok())
+        .and_then(|id| info_by_id(py, id))
+}
+
+/// The class of message `id`.
+fn info_by_id(py: Python<'_>, id: u16) -> Option<&'static Info> {
+    let infos = INFOS.get(py)?;
+    infos
+        .binary_search_by_key(&id, |i| i.id)
+        .ok()
+        .map(|i| infos[i])
+}
+
+/// The Python object of a Rust message of class `info` (the generated
+/// `info_of(&msg)`), with a header and leftover bytes.
+pub fn wrap(
+    py: Python<'_>,
+    info: &'static Info,
+    msg: rs::Message,
+    header: rs::Header,
+    extra: Vec<u8>,
+) -> PyResult<Py<PyAny>> {
+    let Some(cls) = info.cls.get(py) else {
+        return Err(error(
+            py,
+            ErrorKind::UnknownMessage,
+            format!("no class made for {}", info.abbrev),
+        ));
+    };
+    let state = Message {
+        info: Some(info),
+        header,
+        extra,
+        over: Overrides::default(),
+        body: Body {
+            msg,
+            over: Overrides::default(),
+        },
+    };
+    let obj = Bound::new(py, state)?;
+    let cls = cls.bind(py);
+    // SAFETY: `obj` is a new `Message` object that nothing else holds; `cls` is
+    // a subclass of `Message` that `make_class` made without instance dict or
+    // slots, so the two have one layout (checked there, as CPython checks an
+    // assignment to `__class__`): the object becomes one of `cls` exactly as
+    // `obj.__class__ = cls` would make it, the new (heap) type referenced and
+    // the old one released. Nothing of the object depends on its type but
+    // its methods and deallocation, which `cls` inherits from `Message`.
+    unsafe {
+        let raw = obj.as_ptr();
+        let old = (*raw).ob_type;
+        ffi::Py_INCREF(cls.as_ptr());
+        (*raw).ob_type = cls.as_type_ptr();
+        ffi::Py_DECREF(old.cast());
+    }
+    Ok(obj.into_any().unbind())
+}
+
+/// The Python object of an inline Rust message of class `info`.
+pub fn wrap_inline(py: Python<'_>, info: &'static Info, msg: rs::Message) -> PyResult<Py<PyAny>> {
+    wrap(py, info, msg, rs::Header::default(), Vec::new())
 }
 
 #[pymethods]
 impl Message {
+    /// An object of a message class with the default values; of no message
+    /// class (`Message` itself, a group) an object `__init__` refuses.
+    #[new]
+    #[classmethod]
+    #[pyo3(signature = (*_args, **_kwargs))]
+    fn new(
+        cls: &Bound<'_, PyType>,
+        _args: &Bound<'_, PyTuple>,
+        _kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> Self {
+        let info = info_of_class(cls);
+        let msg = info.and_then(|i| rs::Message::default_for_id(i.id));
+        // (built field by field: `..Self::default()` would make and drop a second message)
+        let (info, msg) = match msg {
+            Some(msg) => (info, msg),
+            None => (None, rs::Message::default()),
+        };
+        Self {
+            info,
+            header: rs::Header::default(),
+            extra: Vec::new(),
+            over: Overrides::default(),
+            body: Body {
+                msg,
+                over: Overrides::default(),
+            },
+        }
+    }
+
     /// Keyword arguments set the attributes of the same names; a message-list
     /// given as None is an empty list.
     #[pyo3(signature = (*args, **kwargs))]

@@ -13,9 +13,9 @@ use imc as rs;
 use rs::{ByteOrder, ErrorKind, Writer};
 
 use super::errors::{codec_error, error, ok};
-use super::info::{Info, Wire};
+use super::info::Wire;
 use super::message::{Message, DST, DST_ENT, EXTRA, SRC, SRC_ENT, TIMESTAMP};
-use super::writers::{set_encode_limit, write_kept};
+use super::writers::{set_encode_limit, write_body, write_kept};
 
 /// The bytes of a `bytes`, `bytearray` or `memoryview`, borrowed when possible.
 fn with_buffer<R>(buf: &Bound<'_, PyAny>, f: impl FnOnce(&[u8]) -> R) -> PyResult<R> {
@@ -74,11 +74,8 @@ pub fn encode_packet<'py>(
             }
         },
     };
-    let base = msg.cast::<Message>().ok().and_then(|m| {
-        let b = m.try_borrow().ok()?;
-        b.info.map(|i| (i, b.header, b.over.is_empty()))
-    });
-    let Some((info, header, plain_header)) = base else {
+    let base = msg.cast::<Message>().ok().and_then(|m| m.try_borrow().ok());
+    let Some(base) = base.filter(|b| b.info.is_some()) else {
         let name = msg.get_type().name()?;
         return Err(error(
             py,
@@ -88,30 +85,23 @@ pub fn encode_packet<'py>(
     };
     let previous = set_encode_limit(max_depth);
     let result = SCRATCH.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut buf) => write_packet(msg, info, header, plain_header, order, &mut buf, py),
-        Err(_) => write_packet(
-            msg,
-            info,
-            header,
-            plain_header,
-            order,
-            &mut vec![0; rs::MAX_PACKET_SIZE],
-            py,
-        ),
+        Ok(mut buf) => write_packet(&base, order, &mut buf, py),
+        Err(_) => write_packet(&base, order, &mut vec![0; rs::MAX_PACKET_SIZE], py),
     });
     set_encode_limit(previous);
     result
 }
 
 fn write_packet<'py>(
-    msg: &Bound<'py, PyAny>,
-    info: &'static Info,
-    header: rs::Header,
-    plain_header: bool,
+    base: &Message,
     order: ByteOrder,
     buf: &mut [u8],
     py: Python<'py>,
 ) -> PyResult<Bound<'py, PyBytes>> {
+    let Some(info) = base.info else {
+        return Err(error(py, ErrorKind::BadValue, "expected a message"));
+    };
+    let header = base.header;
     let too_long = || {
         error(
             py,
@@ -123,14 +113,13 @@ fn write_packet<'py>(
     ok(py, w.u16(rs::SYNC))?;
     ok(py, w.u16(info.id))?;
     ok(py, w.u16(0))?; // the size, once known
-    if plain_header {
+    if base.over.is_empty() {
         ok(py, w.f64(header.timestamp))?;
         ok(py, w.u16(header.src))?;
         ok(py, w.u8(header.src_ent))?;
         ok(py, w.u16(header.dst))?;
         ok(py, w.u8(header.dst_ent))?;
     } else {
-        let base = msg.cast::<Message>()?.try_borrow()?;
         let fields = [
             (TIMESTAMP, Wire::F64, "timestamp"),
             (SRC, Wire::U16, "src"),
@@ -154,9 +143,8 @@ fn write_packet<'py>(
             }
         }
     }
-    (info.write)(msg, &mut w, 1)?;
+    write_body(py, info, &base.body, &mut w, 1)?;
     {
-        let base = msg.cast::<Message>()?.try_borrow()?;
         let r = match base.over.value(EXTRA) {
             Some(v) => {
                 let v = v.bind(py);

@@ -149,16 +149,16 @@ pub fn raw_to_py(py: Python<'_>, v: &[u8]) -> Py<PyAny> {
 }
 
 /// A Python `list` of Rust messages (`None` for a null element), each made a
-/// Python object by `wrap`.
-pub fn list_to_py<T>(
+/// Python object by `wrap` (the generated `wrap_any`).
+pub fn list_to_py<T: Into<rs::Message>>(
     py: Python<'_>,
     items: Vec<Option<T>>,
-    wrap: fn(Python<'_>, T) -> PyResult<Py<PyAny>>,
+    wrap: fn(Python<'_>, rs::Message) -> PyResult<Py<PyAny>>,
 ) -> PyResult<Py<PyAny>> {
     let objects = items
         .into_iter()
         .map(|m| match m {
-            Some(m) => wrap(py, m),
+            Some(m) => wrap(py, m.into()),
             None => Ok(py.None()),
         })
         .collect::<PyResult<Vec<_>>>()?;
@@ -166,13 +166,13 @@ pub fn list_to_py<T>(
 }
 
 /// An inline Rust message as a Python object, or `None`.
-pub fn inline_to_py<T>(
+pub fn inline_to_py<T: Into<rs::Message>>(
     py: Python<'_>,
     item: Option<Box<T>>,
-    wrap: fn(Python<'_>, T) -> PyResult<Py<PyAny>>,
+    wrap: fn(Python<'_>, rs::Message) -> PyResult<Py<PyAny>>,
 ) -> PyResult<Py<PyAny>> {
     match item {
         None => Ok(py.None()),
-        Some(m) => wrap(py, *m),
+        Some(m) => wrap(py, (*m).into()),
     }
 }

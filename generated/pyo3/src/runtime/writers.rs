@@ -7,14 +7,13 @@
 
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyByteArray, PyBytes, PyFloat, PyInt, PyList, PyString, PyTuple};
-use pyo3::PyClass;
 
 use imc as rs;
 use rs::{ErrorKind, Writer};
 
 use super::errors::{codec_error, error, ok};
-use super::info::{Allowed, Wire};
-use super::message::Message;
+use super::info::{Allowed, Info, Wire};
+use super::message::{Body, Message};
 use super::values::text_bytes;
 use super::DEFAULT_MAX_DEPTH;
 
@@ -155,6 +154,24 @@ pub(super) fn set_encode_limit(max: usize) -> usize {
     ENCODE_LIMIT.with(|l| l.replace(max))
 }
 
+/// Write the payload of a message of class `info` at nesting `depth`: the Rust
+/// crate writes it, unless Python set a value its Rust fields cannot hold or
+/// read a field that holds messages (then the class's own writer does).
+#[inline]
+pub fn write_body(
+    py: Python<'_>,
+    info: &'static Info,
+    body: &Body,
+    w: &mut Writer<'_>,
+    depth: usize,
+) -> PyResult<()> {
+    if body.over.is_empty() {
+        ok(py, body.msg.encode_at(w, depth))
+    } else {
+        (info.write)(py, body, w, depth)
+    }
+}
+
 /// Write one inline message Python holds (`None` for null), of a type `allowed`
 /// accepts, inlined in a message at `depth`.
 pub fn write_inline_py(
@@ -168,24 +185,16 @@ pub fn write_inline_py(
     if value.is_none() {
         return w.u16(rs::NULL_ID).map_err(|e| codec_error(py, &e));
     }
-    let info = match value.cast::<Message>() {
-        Ok(m) => m.try_borrow()?.info,
-        Err(_) => None,
+    let Ok(m) = value.cast::<Message>() else {
+        return Err(not_allowed(value, what));
     };
-    let Some(info) = info.filter(|i| allowed.allows(i.id)) else {
+    let m = m.try_borrow()?;
+    let Some(info) = m.info.filter(|i| allowed.allows(i.id)) else {
         return Err(not_allowed(value, what));
     };
     check_depth(py, depth + 1, encode_limit())?;
     w.u16(info.id).map_err(|e| codec_error(py, &e))?;
-    (info.write)(value, w, depth + 1)
-}
-
-/// What the generic writers need of a message class.
-pub trait PyMessage: PyClass {
-    /// The message id.
-    const ID: u16;
-    /// Write the payload at nesting `depth` (1 at the top).
-    fn write_fields(&self, py: Python<'_>, w: &mut Writer<'_>, depth: usize) -> PyResult<()>;
+    write_body(py, info, &m.body, w, depth + 1)
 }
 
 fn not_allowed(value: &Bound<'_, PyAny>, what: &str) -> PyErr {
@@ -199,54 +208,6 @@ fn not_allowed(value: &Bound<'_, PyAny>, what: &str) -> PyErr {
         ErrorKind::BadInline,
         format!("{what}: {name} is not allowed here"),
     )
-}
-
-/// Write one inline message Python holds (`None` for null) of the one type
-/// `T` the field allows, inlined in a message at `depth`.
-pub fn write_inline_one<T: PyMessage>(
-    w: &mut Writer<'_>,
-    value: &Bound<'_, PyAny>,
-    depth: usize,
-    what: &str,
-) -> PyResult<()> {
-    let py = value.py();
-    if value.is_none() {
-        return ok(py, w.u16(rs::NULL_ID));
-    }
-    let Ok(m) = value.cast::<T>() else {
-        return Err(not_allowed(value, what));
-    };
-    check_depth(py, depth + 1, encode_limit())?;
-    ok(py, w.u16(T::ID))?;
-    m.try_borrow()?.write_fields(py, w, depth + 1)
-}
-
-/// Write a message-list Python holds (a `list` or `tuple`) of the one type `T`.
-pub fn write_list_one<T: PyMessage>(
-    w: &mut Writer<'_>,
-    value: &Bound<'_, PyAny>,
-    depth: usize,
-    what: &str,
-) -> PyResult<()> {
-    let py = value.py();
-    if let Ok(l) = value.cast::<PyList>() {
-        ok(py, w.count(list_count(py, l.len(), what)?))?;
-        for item in l.iter() {
-            write_inline_one::<T>(w, &item, depth, what)?;
-        }
-    } else if let Ok(t) = value.cast::<PyTuple>() {
-        ok(py, w.count(list_count(py, t.len(), what)?))?;
-        for item in t.iter() {
-            write_inline_one::<T>(w, &item, depth, what)?;
-        }
-    } else {
-        return Err(error(
-            py,
-            ErrorKind::BadValue,
-            format!("{what}: expected a list"),
-        ));
-    }
-    Ok(())
 }
 
 fn list_count(py: Python<'_>, n: usize, what: &str) -> PyResult<usize> {
