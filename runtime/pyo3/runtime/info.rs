@@ -162,9 +162,6 @@ impl Field {
     }
 }
 
-/// `Py_TPFLAGS_HAVE_GC`.
-const GC_FLAG: u64 = 1 << 14;
-
 /// Make the Python class of a message (or, with no `info`, of a group): a
 /// subclass of `bases` named `name`, in module `imc`, without an instance dict
 /// (`__slots__ = ()`), with a [`Field`] for every field of the message. The
