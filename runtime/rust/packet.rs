@@ -202,8 +202,8 @@ pub fn decode_into_with(
     packet: &mut Packet,
 ) -> Result<(), Error> {
     match buf.get(..2) {
-        Some(head) if head == SYNC_LE => decode_ordered(buf, opts, packet, false),
-        Some(head) if head == SYNC_BE => decode_ordered(buf, opts, packet, true),
+        Some(head) if head == SYNC_LE => decode_ordered(buf, opts, packet, ByteOrder::Little),
+        Some(head) if head == SYNC_BE => decode_ordered(buf, opts, packet, ByteOrder::Big),
         Some(_) => Err(Error::new(
             ErrorKind::BadSync,
             "not this spec's sync number",
@@ -212,61 +212,35 @@ pub fn decode_into_with(
     }
 }
 
-/// The number at `at` of a header or footer (checked to be there), in the
-/// packet's byte order.
-macro_rules! value_at {
-    ($($name:ident: $ty:ty),* $(,)?) => {$(
-        #[inline(always)]
-        fn $name(b: &[u8], at: usize, big: bool) -> $ty {
-            let mut a = [0; core::mem::size_of::<$ty>()];
-            if let Some(s) = b.get(at..at + a.len()) {
-                a.copy_from_slice(s);
-            }
-            if big {
-                <$ty>::from_be_bytes(a)
-            } else {
-                <$ty>::from_le_bytes(a)
-            }
-        }
-    )*};
-}
-
-value_at!(u16_at: u16, f64_at: f64);
-
-/// [`decode_into_with`] for a packet big-endian or not (its sync number read).
+/// [`decode_into_with`] for a packet in byte order `order` (its sync number read).
 #[inline(always)]
 fn decode_ordered(
     buf: &[u8],
     opts: &DecodeOptions,
     packet: &mut Packet,
-    big: bool,
+    order: ByteOrder,
 ) -> Result<(), Error> {
-    let Some(head) = buf.get(..HEADER_SIZE) else {
+    if buf.len() < HEADER_SIZE {
         return Err(truncated());
-    };
-    let id = u16_at(head, 2, big);
-    let size = usize::from(u16_at(head, 4, big));
+    }
+    let mut r = Reader::new(&buf[2..HEADER_SIZE], order, opts.max_depth);
+    let id = r.u16()?;
+    let size = usize::from(r.u16()?);
     let header = Header {
-        timestamp: f64_at(head, 6, big),
-        src: u16_at(head, 14, big),
-        src_ent: head[16],
-        dst: u16_at(head, 17, big),
-        dst_ent: head[19],
+        timestamp: r.f64()?,
+        src: r.u16()?,
+        src_ent: r.u8()?,
+        dst: r.u16()?,
+        dst_ent: r.u8()?,
     };
     let end = HEADER_SIZE + size;
     let Some(crc_bytes) = buf.get(end..end + FOOTER_SIZE) else {
         return Err(truncated());
     };
-    if crc16(&buf[..end]) != u16_at(crc_bytes, 0, big) {
+    if crc16(&buf[..end]) != Reader::new(crc_bytes, order, 0).u16()? {
         return Err(Error::new(ErrorKind::BadCrc, "the CRC-16 does not match"));
     }
-    let payload = &buf[HEADER_SIZE..end];
-    let order = if big {
-        ByteOrder::Big
-    } else {
-        ByteOrder::Little
-    };
-    let mut r = Reader::new(payload, order, opts.max_depth);
+    let mut r = Reader::new(&buf[HEADER_SIZE..end], order, opts.max_depth);
     if !packet.message.decode_id_into_at(id, &mut r, 1)? {
         return Err(Error::new(
             ErrorKind::UnknownMessage,
