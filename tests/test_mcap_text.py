@@ -17,7 +17,7 @@ import pytest
 from conftest import EDGE_SPEC, IMC_5_4_31, ROOT, SHARED
 from imcgen.codegen.layout import Layout
 from imcgen.spec.loader import load
-from imcgen.tools import canonical, foxglove, mcapexport, packages
+from imcgen.tools import canonical, mcapexport, packages, ros
 from imcgen.tools.log import reader as loglib
 
 mcap_reader = pytest.importorskip("mcap.reader")
@@ -151,7 +151,7 @@ def test_a_channel_per_entity_where_the_log_has_several(tmp_path: Path) -> None:
             data = json.loads(message.data)
             got[(data["abbrev"], data["src"], data["src_ent"])] += 1
             several = len(entities[(reader.id_of(data["abbrev"]), data["src"])]) > 1
-            plain = foxglove.topic(data["abbrev"], data["src"])
+            plain = ros.topic(data["abbrev"], data["src"])
             if several:
                 # its own channel, named by the entity's label
                 assert int(meta["src_ent"]) == data["src_ent"]

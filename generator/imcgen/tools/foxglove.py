@@ -14,6 +14,7 @@ from typing import Any
 
 from imcgen.codegen.backends import jsonschema
 from imcgen.tools.log import geodesy
+from imcgen.tools.ros import topic
 
 _TIME = {
     "type": "object",
@@ -123,10 +124,6 @@ LOG_LEVELS = {0: 2, 1: 3, 2: 4, 3: 5, 4: 1}
 
 #: the largest timestamp (s) whose nanoseconds fit MCAP's unsigned 64 bits
 MAX_SECONDS = 18_446_744_073.0
-
-
-def topic(abbrev: str, src: int) -> str:
-    return f"/imc/{src:04x}/{abbrev}"
 
 
 def nanoseconds(t: Any) -> int:

@@ -32,8 +32,9 @@ from typing import Any, BinaryIO
 from imcgen import __version__, forked
 from imcgen.codegen.backends import jsonschema
 from imcgen.codegen.layout import Layout
-from imcgen.tools.foxglove import MAX_SECONDS, FoxgloveViews, nanoseconds, topic
+from imcgen.tools.foxglove import MAX_SECONDS, FoxgloveViews, nanoseconds
 from imcgen.tools.log.opening import is_log_error
+from imcgen.tools.ros import topic
 
 
 class McapError(Exception):
