@@ -9,7 +9,7 @@ use imc as rs;
 use rs::{ByteOrder, ErrorKind, Writer};
 
 use super::errors::{codec_error, error, ok};
-use super::info::Wire;
+use super::info::{Info, Wire};
 use super::message::{Message, DST, DST_ENT, EXTRA, SRC, SRC_ENT, TIMESTAMP};
 use super::writers::{set_encode_limit, write_body, write_kept};
 
@@ -71,7 +71,7 @@ pub fn encode_packet<'py>(
         },
     };
     let base = msg.cast::<Message>().ok().and_then(|m| m.try_borrow().ok());
-    let Some(base) = base.filter(|b| b.info.is_some()) else {
+    let Some((base, info)) = base.and_then(|b| b.info.map(|i| (b, i))) else {
         let name = msg.get_type().name()?;
         return Err(error(
             py,
@@ -81,22 +81,21 @@ pub fn encode_packet<'py>(
     };
     let previous = set_encode_limit(max_depth);
     let result = SCRATCH.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut buf) => write_packet(&base, order, &mut buf, py),
-        Err(_) => write_packet(&base, order, &mut vec![0; rs::MAX_PACKET_SIZE], py),
+        Ok(mut buf) => write_packet(&base, info, order, &mut buf, py),
+        Err(_) => write_packet(&base, info, order, &mut vec![0; rs::MAX_PACKET_SIZE], py),
     });
     set_encode_limit(previous);
     result
 }
 
+/// The packet of `base`, a message of class `info`.
 fn write_packet<'py>(
     base: &Message,
+    info: &'static Info,
     order: ByteOrder,
     buf: &mut [u8],
     py: Python<'py>,
 ) -> PyResult<Bound<'py, PyBytes>> {
-    let Some(info) = base.info else {
-        return Err(error(py, ErrorKind::BadValue, "expected a message"));
-    };
     let header = base.header;
     let too_long = || {
         error(
