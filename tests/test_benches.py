@@ -47,12 +47,14 @@ RUNS = {
         # every row of issue 32 beside its goal (against both floors), the views, the CRC at
         # four sizes, the machine
         ["EstimatedState", "TrexPlan", "floor", "big-endian decode_into", "goal 1.50x floor"]
-        + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"],
+        + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"]
+        + ["lengths alone", "the lengths' chain"],
     ),
     "cpp": (
         [str(BENCHES / "cpp" / "run"), "--seconds", "0.05", "--no-build-time"],
         ["EstimatedState", "TrexPlan", "floor", "other byte order: encode", "goal 1.50x floor"]
-        + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"],
+        + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"]
+        + ["lengths alone", "the lengths' chain"],
     ),
 }
 

@@ -16,7 +16,9 @@
 // hand for that one message (by_hand below), the making and freeing of a
 // new message's objects alone, with no decoding (objects_alone), and the
 // borrowing view (imc/views.hpp): parse alone, parse and walk every field,
-// parse and to_owned(). The last row of each message is the floor the goals
+// parse and to_owned(); and the lengths' chain alone (by_hand::lengths), the
+// one sequence of dependent loads every decoder of that packet follows, set
+// beside the goals in nanoseconds. The last row of each message is the floor the goals
 // of issue 32 were set with: the same copy, and the CRC by the table method
 // (the one before carry-less multiplication, still the fallback); each goal
 // is printed against both floors.
@@ -204,6 +206,39 @@ bool decode(const std::vector<std::uint8_t>& packet, imc::TrexPlan& m) {
   return c.p == c.end;
 }
 
+/// The one chain every decoder of this packet follows, and no more: each
+/// string's length says where the next field starts, so the walk is a
+/// sequence of loads, each waiting for the one before. No check, no copy, no
+/// message: a lower bound of any decoder (and view walk) of TrexPlan that
+/// reads its lengths in order, set beside the goals by report_chain.
+std::uint32_t lengths(const std::vector<std::uint8_t>& packet) {
+  const std::uint8_t* p = packet.data() + imc::header_size;
+  const auto next = [&p] {
+    std::uint16_t n = 0;
+    std::memcpy(&n, p, 2);
+    return n;
+  };
+  std::uint32_t sum = 0;
+  p += 2 + next();  // reactor
+  const std::uint16_t tokens = next();
+  p += 2;
+  for (std::uint16_t t = 0; t < tokens; ++t) {
+    p += 2;           // the token's id
+    p += 2 + next();  // timeline
+    p += 2 + next();  // predicate
+    const std::uint16_t attributes = next();
+    p += 2;
+    for (std::uint16_t a = 0; a < attributes; ++a) {
+      p += 2;           // the attribute's id
+      p += 2 + next();  // name
+      sum += *p++;      // attr_type
+      p += 2 + next();  // min
+      p += 2 + next();  // max
+    }
+  }
+  return sum + static_cast<std::uint32_t>(p - packet.data());
+}
+
 }  // namespace by_hand
 
 /// For scale, not a codec: what decoding into a new TrexPlan must do besides
@@ -282,6 +317,19 @@ std::uint32_t walk_owned(const imc::TrexPlan& plan) {
   return sum;
 }
 
+/// The sum of the attributes' attr_type, to check by_hand::lengths's walk.
+std::uint32_t attr_sum(const imc::TrexPlan& plan) {
+  std::uint32_t sum = 0;
+  for (const auto& token : plan.tokens)
+    if (token)
+      for (const auto& a : token->attributes)
+        if (a) sum += static_cast<std::uint32_t>(a->attr_type);
+  return sum;
+}
+
+/// The row of by_hand::lengths, which report_chain finds by its name.
+constexpr const char* lengths_row = "lengths alone (no check, no copy)";
+
 /// Our decoder into a new message, which it frees.
 auto decode_new_of(const std::vector<std::uint8_t>& packet) {
   return [&packet] {
@@ -338,6 +386,7 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   bool views_agree = true;
   if constexpr (std::is_same_v<M, imc::TrexPlan>) {
     auto decode_by_hand = [&] { sink = by_hand::decode(packet, by_hand_into); };
+    auto lengths_alone = [&] { sink = by_hand::lengths(packet); };
     auto make_objects = [&] { sink = objects_alone(message); };
     auto view_parse = [&] {
       auto v = imc::view::parse(packet);
@@ -356,12 +405,15 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
     names.push_back("view: parse (checks) alone");
     names.push_back("view: parse + walk every field");
     names.push_back("view: parse + to_owned (new msg)");
+    names.push_back(lengths_row);
     names.push_back("floor, table CRC (the goals')");
     series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
                          encode_swapped, decode_by_hand, make_objects, view_parse, view_walk,
-                         view_owned, table_floor);
+                         view_owned, lengths_alone, table_floor);
     auto v = imc::view::parse(packet);
-    views_agree = v.ok() && *v->to_owned() == message && walk(*v) == walk_owned(message);
+    views_agree = v.ok() && *v->to_owned() == message && walk(*v) == walk_owned(message) &&
+                  by_hand::lengths(packet) ==
+                      packet.size() - imc::footer_size + std::size_t{attr_sum(message)};
   } else {
     by_hand_into = message;
     names.push_back("floor, table CRC (the goals')");
@@ -471,6 +523,30 @@ void report(const char* name, std::size_t size, const std::vector<Series>& serie
   }
 }
 
+/// Each decode goal against the floor in nanoseconds, beside the lengths' chain (the
+/// row of by_hand::lengths): a goal under it is out of reach of any decoder
+/// that reads each length before it knows where the next field starts.
+void report_chain(const std::vector<Series>& series, const std::vector<Goal>& goals) {
+  std::size_t row = 0;
+  while (row < series.size() && std::strcmp(series[row].what, lengths_row) != 0)
+    ++row;
+  if (row == series.size()) return;
+  const double chain = quantile(series[row].ns, 0.5);
+  const double today = quantile(series[0].ns, 0.5);
+  const double then = quantile(series.back().ns, 0.5);
+  std::printf("  the lengths' chain, %.1f ns, beside each decode goal against the floor, in ns:\n",
+              chain);
+  for (std::size_t i = 0; i < goals.size() && i < series.size(); ++i) {
+    // An encoder knows every length before it writes: no chain of loads.
+    if (goals[i].ratio == 0 || goals[i].of != 0 || std::strstr(series[i].what, "encode")) continue;
+    const double a = goals[i].ratio * today;
+    const double b = goals[i].ratio * then;
+    std::printf("    %-34s %7.1f (today's floor: %s), %7.1f (the goals' floor: %s)\n",
+                series[i].what, a, a < chain ? "under the chain" : "above it", b,
+                b < chain ? "under the chain" : "above it");
+  }
+}
+
 /// The CRC-16 at 128 B, 1 KiB, 64 KiB and 1 MiB: crc16 (the method it picks
 /// by length and CPU) beside the table method alone, in the same rounds.
 /// Goals: at least 15 GB/s from 1 KiB on; at 128 B, no slower than the table.
@@ -539,6 +615,7 @@ int main(int argc, char** argv) {
   const auto tp = measure(load_case<imc::TrexPlan>("trex_plan"), seconds, tp_size);
   report("EstimatedState", es_size, es, goals_of<imc::EstimatedState>());
   report("TrexPlan", tp_size, tp, goals_of<imc::TrexPlan>());
+  report_chain(tp, goals_of<imc::TrexPlan>());
 #if IMC_BENCH_DUNE
   report_beside_dune(
       "EstimatedState",

@@ -9,7 +9,9 @@
 //! a last row makes and drops a new packet of the same shape without decoding
 //! (`objects_alone`): what `decode` pays besides decoding. The borrowing
 //! view (feature `view`): `view::parse` alone, parse and `to_owned()`, and for
-//! TrexPlan parse and walk every field. The last row of each message is the
+//! TrexPlan parse and walk every field; and the lengths' chain alone
+//! (`lengths`), the one sequence of dependent loads every decoder of that
+//! packet follows, set beside the decode goals in nanoseconds. The last row of each message is the
 //! floor the goals of issue 32 were set with: the same copy, and the CRC by
 //! the table method (the one before carry-less multiplication, still the
 //! fallback); each goal against the floor is printed against both. The figures
@@ -180,6 +182,78 @@ fn walk(_: &[u8]) -> Option<fn()> {
     None
 }
 
+/// The one chain every decoder of a TrexPlan packet follows, and no more: each
+/// string's length says where the next field starts, so the walk is a
+/// sequence of loads, each waiting for the one before. No copy, no message,
+/// no check but the slices' bounds: a lower bound of any decoder (and view
+/// walk) that reads the lengths in order. The sum of the attributes' `attr_type`, and the offset
+/// the walk ends at (the footer's, which `case` checks).
+fn lengths(packet: &[u8]) -> (usize, usize) {
+    // One 16-bit load a length (two byte loads and a shift would lengthen the chain).
+    let next = |at: usize| {
+        let two: [u8; 2] = packet[at..at + 2].try_into().expect("in the packet");
+        usize::from(u16::from_le_bytes(two))
+    };
+    let mut p = 20;
+    let mut sum = 0;
+    p += 2 + next(p); // reactor
+    let tokens = next(p);
+    p += 2;
+    for _ in 0..tokens {
+        p += 2; // the token's id
+        p += 2 + next(p); // timeline
+        p += 2 + next(p); // predicate
+        let attributes = next(p);
+        p += 2;
+        for _ in 0..attributes {
+            p += 2; // the attribute's id
+            p += 2 + next(p); // name
+            sum += usize::from(packet[p]); // attr_type
+            p += 1;
+            p += 2 + next(p); // min
+            p += 2 + next(p); // max
+        }
+    }
+    (sum, p)
+}
+
+/// The row of `lengths`, set beside the goals by `report_chain`.
+const LENGTHS_ROW: &str = "lengths alone (no copy)";
+
+/// Each decode goal against the floor in nanoseconds, beside the lengths'
+/// chain: a goal under it is out of reach of any decoder that reads each
+/// length before it knows where the next field starts. (An encoder knows
+/// every length before it writes: its goals are left out.)
+fn report_chain(names: &[&str], ns: &[Vec<f64>], goals: &[(&str, f64, &str)]) {
+    let Some(row) = names.iter().position(|n| *n == LENGTHS_ROW) else {
+        return;
+    };
+    let chain = quantile(&ns[row], 0.5);
+    let today = quantile(&ns[0], 0.5);
+    let then = quantile(&ns[ns.len() - 1], 0.5);
+    println!(
+        "  the lengths' chain, {chain:.1} ns, beside each decode goal against the floor, in ns:"
+    );
+    let side = |goal: f64| {
+        if goal < chain {
+            "under the chain"
+        } else {
+            "above it"
+        }
+    };
+    for &(what, goal, of) in goals {
+        if of != names[0] || what.contains("encode") {
+            continue;
+        }
+        let (a, b) = (goal * today, goal * then);
+        println!(
+            "    {what:<24} {a:>7.1} (today's floor: {}), {b:>7.1} (the goals' floor: {})",
+            side(a),
+            side(b)
+        );
+    }
+}
+
 /// The bench's cases: canonical JSON files in the folder --cases names
 /// (benches/cases/, shared with the C++ and Python benches, so that their
 /// figures compare).
@@ -263,8 +337,19 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
         "big-endian decode_into",
         "big-endian encode_into",
     ];
+    let mut chain = || {
+        black_box(lengths(black_box(&bytes)));
+    };
+    let trex_plan = name == "TrexPlan";
+    if trex_plan {
+        assert_eq!(
+            lengths(&bytes).1,
+            n - 2,
+            "the lengths' walk ends at the footer"
+        );
+    }
     let ns = match (objects_alone(&packet), walk(&bytes)) {
-        (Some(mut objects), Some(mut view_walk)) => {
+        (Some(mut objects), Some(mut view_walk)) if trex_plan => {
             names.extend([
                 "new packet, no decode",
                 "view: parse alone",
@@ -284,6 +369,7 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
                 view_parse,
                 view_walk,
                 view_owned,
+                chain,
                 table_floor
             )
         }
@@ -305,7 +391,11 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
             )
         }
     };
-    names.extend(["view: parse + to_owned", "floor, table CRC (goals')"]);
+    names.push("view: parse + to_owned");
+    if names.contains(&"view: parse + walk") {
+        names.push(LENGTHS_ROW);
+    }
+    names.push("floor, table CRC (goals')");
     // Issue 32's goals: (row, at most this many times the time of row `of`).
     let goals: &[(&str, f64, &str)] = if name == "TrexPlan" {
         &[
@@ -351,6 +441,7 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
         }
         println!();
     }
+    report_chain(&names, &ns, goals);
 }
 
 /// The median over the rounds of `a`'s time over `b`'s, and the middle half's spread.
