@@ -316,6 +316,105 @@ def test_pickle_in_another_process(imc: ModuleType, edge: ModuleType) -> None:
         assert type(back) is type(m) and back == m
 
 
+# -- reference cycles -----------------------------------------------------------------------
+
+
+class _Tag:
+    """A plain Python object in (or held only by) a cycle: freed with the cycle."""
+
+    back: Any = None
+
+
+def _cycles(edge: ModuleType) -> dict[str, Any]:
+    """Ways a message holds itself through the values it keeps, each a function
+    giving the message (the one reference from outside the cycle) and a tag that
+    lives as long as the cycle does."""
+
+    class Sub(edge.Nest):  # type: ignore[name-defined,misc]
+        """A user's subclass, with attributes of its own."""
+
+    def inline_self() -> tuple[Any, _Tag]:
+        n, tag = edge.Nest(), _Tag()
+        n.child = n  # an inline field of any message type holding the message itself
+        n.dst = tag
+        return n, tag
+
+    def inline_back() -> tuple[Any, _Tag]:
+        outer, inner, tag = edge.Nest(), edge.Nest(), _Tag()
+        outer.child = inner
+        inner.src = tag  # the inline message holds an object that refers back
+        tag.back = outer
+        return outer, tag
+
+    def list_self() -> tuple[Any, _Tag]:
+        d, tag = edge.Drawing(), _Tag()
+        d.anything = [d, tag]  # a message-list holding the message
+        return d, tag
+
+    def read_then_set() -> tuple[Any, _Tag]:
+        n, tag = edge.decode(edge.encode(edge.Nest(child=edge.Nest()))), _Tag()
+        n.child.child = n  # the child's object, made once read, holds its parent
+        n.timestamp = tag
+        return n, tag
+
+    def read_list_then_append() -> tuple[Any, _Tag]:
+        d, tag = edge.decode(edge.encode(edge.Drawing(anything=[edge.Empty()]))), _Tag()
+        d.anything.append(d)
+        d.anything[0].extra = tag
+        return d, tag
+
+    def header_back() -> tuple[Any, _Tag]:
+        n, tag = edge.Nest(), _Tag()
+        n.src_ent = tag  # a header value kept as given
+        tag.back = n
+        return n, tag
+
+    def extra_back() -> tuple[Any, _Tag]:
+        n, tag = edge.Empty(), _Tag()
+        n.extra = tag
+        tag.back = n
+        return n, tag
+
+    def scalar_back() -> tuple[Any, _Tag]:
+        b, tag = edge.Blobs(), _Tag()
+        b.text = tag  # a field value kept as given until encode
+        tag.back = b
+        return b, tag
+
+    def subclass_attribute() -> tuple[Any, _Tag]:
+        s, tag = Sub(), _Tag()
+        s.me = s
+        s.tag = tag
+        return s, tag
+
+    def subclass_field() -> tuple[Any, _Tag]:
+        s, tag = Sub(), _Tag()
+        s.child = edge.Nest(child=s)
+        s.tag = tag
+        return s, tag
+
+    return {f.__name__: f for f in list(locals().values()) if callable(f) and f is not Sub}
+
+
+def test_reference_cycles_are_collected(edge: ModuleType) -> None:
+    """A message that holds itself through the values it keeps (inline and list
+    fields, values kept as given, the header, a subclass's attributes) lives while
+    referenced and is freed by the cycle collector once dropped, as any Python
+    object (a collection while it is referenced leaves it, tag and all)."""
+    import gc
+    import weakref
+
+    for name, make in _cycles(edge).items():
+        msg, tag = make()
+        ref = weakref.ref(tag)
+        del tag
+        gc.collect()
+        assert ref() is not None, f"{name}: collected while referenced"
+        del msg
+        gc.collect()
+        assert ref() is None, f"{name}: the cycle outlived its last reference"
+
+
 # -- enumerations, bitfields, groups --------------------------------------------------------
 
 
