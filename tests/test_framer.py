@@ -292,6 +292,35 @@ def test_api(imc: ModuleType) -> None:
     ]
 
 
+def test_frames_of_a_stream_that_holds_them_are_collected(imc: ModuleType) -> None:
+    """A stream (or an iterable of chunks) that holds its own `frames` iterator is a
+    reference cycle: freed by the cycle collector once dropped, as in plain Python."""
+    import gc
+    import weakref
+
+    good = imc.encode(imc.TrexCommand())
+
+    class Stream(io.BytesIO):
+        frames: Any = None
+
+    class Chunks:
+        frames: Any = None
+
+        def __iter__(self) -> Any:
+            yield good
+
+    for make in (lambda: Stream(good + good), Chunks):
+        source = make()
+        source.frames = imc.frames(source)
+        assert next(source.frames) == imc.Frame(0, good)
+        ref = weakref.ref(source)
+        gc.collect()
+        assert ref() is source
+        del source
+        gc.collect()
+        assert ref() is None, "the stream outlived its last reference"
+
+
 # -- C++ -------------------------------------------------------------------------------------
 
 CPP_CACHE = ROOT / ".cache" / "cpp-tests"
