@@ -7,9 +7,8 @@
 use std::collections::VecDeque;
 
 use pyo3::exceptions::{PyStopIteration, PyTypeError, PyValueError};
-use pyo3::gc::PyVisit;
 use pyo3::prelude::*;
-use pyo3::PyTraverseError;
+use pyo3::pyclass::{PyTraverseError, PyVisit};
 use pyo3::types::{PyByteArray, PyBytes, PyList, PyMemoryView, PyTuple};
 
 use imc::framer::{Event, Framer as RsFramer};

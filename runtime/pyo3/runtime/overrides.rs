@@ -1,9 +1,8 @@
 //! Values kept as Python gave them: what the Rust fields cannot hold as given,
 //! checked and written at encode time.
 
-use pyo3::gc::PyVisit;
 use pyo3::prelude::*;
-use pyo3::PyTraverseError;
+use pyo3::pyclass::{PyTraverseError, PyVisit};
 
 /// The attributes of one object whose value Python set and the Rust field
 /// cannot hold as given; checked and written when encoding. Empty (no
