@@ -415,6 +415,32 @@ def test_reference_cycles_are_collected(edge: ModuleType) -> None:
         assert ref() is None, f"{name}: the cycle outlived its last reference"
 
 
+def test_collections_while_fields_are_read_and_set(edge: ModuleType) -> None:
+    """The cycle collector running while a message's fields are read, set and
+    encoded (python-native: while the object is borrowed) neither fails nor
+    frees what is in use, a cycle through the message among it."""
+    import gc
+
+    shapes = [edge.Square(side=float(i), label=str(i)) for i in range(200)]
+    raw = edge.encode(edge.Drawing(shapes=shapes, anything=[edge.Nest(child=edge.Empty())]))
+    threshold = gc.get_threshold()
+    collections = sum(s["collections"] for s in gc.get_stats())
+    gc.set_threshold(1)  # a collection at almost every allocation
+    try:
+        for _ in range(3):
+            d = edge.decode(raw)
+            d.anything.append(d)
+            assert [s.label for s in d.shapes] == [str(i) for i in range(200)]
+            d.shapes = [edge.Square(side=s.side * 2) for s in d.shapes]
+            d.anything.pop()
+            back = edge.decode(edge.encode(d))
+            assert [s.side for s in back.shapes] == [2.0 * i for i in range(200)]
+            assert type(back.anything[0].child) is edge.Empty
+    finally:
+        gc.set_threshold(*threshold)
+    assert sum(s["collections"] for s in gc.get_stats()) > collections + 100
+
+
 # -- enumerations, bitfields, groups --------------------------------------------------------
 
 
