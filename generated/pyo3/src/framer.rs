@@ -12,6 +12,7 @@ use std::collections::VecDeque;
 
 use pyo3::exceptions::{PyStopIteration, PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::pyclass::{PyTraverseError, PyVisit};
 use pyo3::types::{PyByteArray, PyBytes, PyList, PyMemoryView, PyTuple};
 
 use imc::framer::{Event, Framer as RsFramer};
@@ -257,6 +258,23 @@ pub struct Frames {
 impl Frames {
     fn __iter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
         slf
+    }
+
+    /// The stream it reads, for the cycle collector (a stream that holds its
+    /// own iterator is a cycle). Skipped by PyO3 while `__next__` runs.
+    fn __traverse__(&self, visit: PyVisit<'_>) -> Result<(), PyTraverseError> {
+        visit.call(&self.read)?;
+        visit.call(&self.chunks)
+    }
+
+    /// Let go of the stream, to break a cycle the collector found: the
+    /// iterator ends. The stream is dropped after the borrow ends.
+    fn __clear__(slf: &Bound<'_, Self>) {
+        let stream = match slf.try_borrow_mut() {
+            Ok(mut f) => (f.read.take(), f.chunks.take()),
+            Err(_) => return,
+        };
+        drop(stream);
     }
 
     fn __next__(&mut self, py: Python<'_>) -> PyResult<Py<PyAny>> {

@@ -18,6 +18,7 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::ffi;
 use pyo3::intern;
 use pyo3::prelude::*;
+use pyo3::pyclass::{PyTraverseError, PyVisit};
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple, PyType};
 
@@ -302,6 +303,29 @@ impl Message {
             }
         }
         Ok(true.into_pyobject(py)?.to_owned().into_any().unbind())
+    }
+
+    /// The Python objects the message holds, for the cycle collector: the
+    /// values kept of its fields (the objects of inline and list fields among
+    /// them) and of its header and `extra`. (PyO3 skips the call while the
+    /// object is borrowed mutably; then the collector counts what it holds as
+    /// referenced from outside, and frees nothing of it that pass.)
+    fn __traverse__(&self, visit: PyVisit<'_>) -> Result<(), PyTraverseError> {
+        self.over.traverse(visit)?;
+        self.body.over.traverse(visit)
+    }
+
+    /// Drop the Python objects the message holds, to break a cycle the
+    /// collector found: the fields that held them read as the Rust message
+    /// has them (an inline or list field as empty). They are dropped after
+    /// the borrow ends, since dropping one may run Python code that reads
+    /// this message.
+    fn __clear__(slf: &Bound<'_, Self>) {
+        let kept = match slf.try_borrow_mut() {
+            Ok(mut m) => (m.over.take(), m.body.over.take()),
+            Err(_) => return,
+        };
+        drop(kept);
     }
 
     /// Pickling, `copy.copy` and `copy.deepcopy`: the message's class, by

@@ -6,6 +6,7 @@
 //! checked and written at encode time.
 
 use pyo3::prelude::*;
+use pyo3::pyclass::{PyTraverseError, PyVisit};
 
 /// The attributes of one object whose value Python set and the Rust field
 /// cannot hold as given; checked and written when encoding. Empty (no
@@ -54,5 +55,21 @@ impl Overrides {
                 self.0 = None;
             }
         }
+    }
+
+    /// Visit every value kept, for the cycle collector (the holder's
+    /// `__traverse__`).
+    pub fn traverse(&self, visit: PyVisit<'_>) -> Result<(), PyTraverseError> {
+        for (_, v) in self.0.iter().flatten() {
+            visit.call(v)?;
+        }
+        Ok(())
+    }
+
+    /// Give up every value kept (the holder's `__clear__`), to be dropped by
+    /// the caller once it no longer borrows the holder.
+    #[inline]
+    pub fn take(&mut self) -> Self {
+        std::mem::take(self)
     }
 }
