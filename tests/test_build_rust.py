@@ -101,8 +101,10 @@ def test_the_readme_recipe_builds_first_time_and_after_every_spec_edit(tmp_path:
     assert re.search(r"Fresh app v", out) and re.search(r"Fresh imc v", out), out
 
 
-#: the generated crate's feature sets: no_std alone and with serde (lsf needs std),
-#: std alone, with serde, with each lsf feature, and with all of them
+#: the generated crate's feature sets: no_std alone and with serde, std alone, with
+#: serde, with each lsf feature that builds alone (lsf-gzip needs a backend: below),
+#: the lsf features without default features (they bring std themselves; the native
+#: module's set among them), and all of them
 FEATURE_SETS = [
     ("--no-default-features",),
     ("--no-default-features", "--features", "serde"),
@@ -111,6 +113,11 @@ FEATURE_SETS = [
     ("--features", "lsf"),
     ("--features", "lsf-bz2"),
     ("--features", "lsf-zlib-rs"),
+    ("--features", "lsf-core"),
+    ("--features", "lsf-miniz"),
+    ("--features", "lsf-bzip2"),
+    ("--no-default-features", "--features", "lsf-core"),
+    ("--no-default-features", "--features", "lsf-zlib-rs,lsf-bzip2"),
     ("--all-features",),
 ]
 
@@ -127,7 +134,63 @@ def crate(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.mark.parametrize("flags", FEATURE_SETS, ids=lambda f: " ".join(f) or "default")
 def test_every_feature_combination_compiles(crate: Path, flags: tuple[str, ...]) -> None:
     features = tomllib.loads((crate / "Cargo.toml").read_text())["features"]
-    named = {flags[i + 1] for i, flag in enumerate(flags) if flag == "--features"}
+    named = {
+        f for i, flag in enumerate(flags) if flag == "--features" for f in flags[i + 1].split(",")
+    }
     assert named <= set(features), f"the crate has no feature {named - set(features)}"
     env = dict(os.environ, CARGO_TARGET_DIR=str(TARGET / "features"), CARGO_TERM_COLOR="never")
     run(["cargo", "check", "--lib", "--quiet", *flags], crate, env)
+
+
+@pytest.mark.slow
+@needs_cargo
+def test_lsf_gzip_alone_chooses_no_backend(crate: Path) -> None:
+    """`lsf-gzip` asks flate2 for no backend: alone it stops at flate2's own
+    message, so a build gets exactly the backend someone chose."""
+    env = dict(os.environ, CARGO_TARGET_DIR=str(TARGET / "features"), CARGO_TERM_COLOR="never")
+    done = subprocess.run(
+        ["cargo", "check", "--lib", "--quiet", "--features", "lsf-gzip"],
+        cwd=crate,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=1200,
+    )
+    assert done.returncode != 0, done.stderr[-3000:]
+    assert "You need to choose a zlib backend" in done.stderr, done.stderr[-3000:]
+
+
+def _crates(crate: Path, features: str) -> set[str]:
+    """The crates a build of `crate` with `features` (and its defaults) compiles,
+    dev-dependencies left out, by cargo tree."""
+    out = run(
+        ["cargo", "tree", "-e", "normal", "--prefix", "none", "--features", features],
+        crate,
+        dict(os.environ, CARGO_TERM_COLOR="never"),
+    )
+    return set(re.findall(r"^(\S+) v\d", out, re.MULTILINE))
+
+
+#: per lsf feature: the compression crates it builds, and those it must not
+LSF_CRATES = {
+    "lsf": ({"flate2", "miniz_oxide"}, {"zlib-rs", "bzip2"}),
+    "lsf-bz2": ({"flate2", "miniz_oxide", "bzip2"}, {"zlib-rs"}),
+    "lsf-zlib-rs": ({"flate2", "zlib-rs"}, {"miniz_oxide", "bzip2"}),
+    "lsf-miniz": ({"flate2", "miniz_oxide"}, {"zlib-rs", "bzip2"}),
+    "lsf-core": (set(), {"flate2", "miniz_oxide", "zlib-rs", "bzip2"}),
+    "lsf-bzip2": ({"bzip2"}, {"flate2", "miniz_oxide", "zlib-rs"}),
+    "lsf-zlib-rs,lsf-bzip2": ({"flate2", "zlib-rs", "bzip2"}, {"miniz_oxide"}),
+}
+
+
+@needs_cargo
+@pytest.mark.parametrize("features", sorted(LSF_CRATES))
+def test_each_lsf_feature_builds_only_its_compressions(crate: Path, features: str) -> None:
+    """`lsf` (and `lsf-bz2`) keep gzip through miniz_oxide; the backend features
+    build their backend alone; `lsf-core` and `lsf-bzip2` no gzip crate at all."""
+    wanted, unwanted = LSF_CRATES[features]
+    crates = _crates(crate, features)
+    assert "imc" in crates, crates
+    assert wanted <= crates, sorted(wanted - crates)
+    assert not unwanted & crates, sorted(unwanted & crates)

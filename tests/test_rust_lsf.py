@@ -3,8 +3,10 @@ generated test tests/lsf.rs runs with cargo, on logs it makes itself (both byte
 orders, garbage, unknown ids, gzip of many members counted, a gzip cut short,
 bytes after the last member, a corrupt one, bzip2) and on the genuine DUNE logs in
 ../shared/logs, whose per-message counts, timestamps and gzip members it checks
-against their independent counts.json. The crate is clippy-clean with the features
-on, and builds without them.
+against their independent counts.json. It runs with `lsf,lsf-bz2` (gzip through
+miniz_oxide), with the native module's `lsf-zlib-rs,lsf-bzip2` (zlib-rs alone) and
+with `lsf-core` alone (plain LSF, gzip refused with an error naming the features).
+The crate is clippy-clean with each of those sets on, and builds without them.
 """
 
 from __future__ import annotations
@@ -60,6 +62,19 @@ EXPECTED_TESTS = {
     "writer_files_plain_and_gzipped",
     "bzip2_logs",
     "genuine_logs",
+    "gzip_without_a_gzip_feature_is_refused",
+}
+
+#: the tests that need gzip, bzip2, or no gzip feature at all
+NEEDS_GZIP = {"gzip_of_many_members_and_a_cut_one", "gzip_members_are_counted", "genuine_logs"}
+NEEDS_BZIP2 = {"bzip2_logs"}
+NEEDS_NO_GZIP = {"gzip_without_a_gzip_feature_is_refused"}
+
+#: the feature sets the test runs with: whether each has gzip and bzip2
+LSF_FEATURE_SETS = {
+    "lsf,lsf-bz2": (True, True),
+    "lsf-zlib-rs,lsf-bzip2": (True, True),
+    "lsf-core": (False, False),
 }
 
 
@@ -81,36 +96,36 @@ def _test_run(out: str) -> tuple[set[str], int, int]:
     return ran, int(passed), total
 
 
+@pytest.mark.parametrize("features", sorted(LSF_FEATURE_SETS))
 def test_lsf_tests_pass_with_genuine_logs(
-    crate: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    crate: Path, features: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     assert len(FOLDERS) == 2, FOLDERS
     expect = tmp_path / "expect.txt"
     _expectations(expect)
     monkeypatch.setenv("IMC_LSF_EXPECT", str(expect))
-    done = cargo(crate, "test", "--features", "lsf,lsf-bz2", "--test", "lsf", "--", "--nocapture")
+    done = cargo(crate, "test", "--features", features, "--test", "lsf", "--", "--nocapture")
     out = done.stdout
     ran, passed, total = _test_run(out)
-    # every test of tests/lsf.rs ran and passed, none ignored or filtered out
-    written = re.findall(r"#\[test\]\s*fn (\w+)", (crate / "tests" / "lsf.rs").read_text())
-    assert EXPECTED_TESTS <= set(written), sorted(EXPECTED_TESTS - set(written))
-    assert ran == set(written), out[-3000:]
-    assert passed == total == len(written), out[-3000:]
+    # every test of tests/lsf.rs that the features compile ran and passed, none
+    # ignored or filtered out
+    written = set(re.findall(r"#\[test\]\s*fn (\w+)", (crate / "tests" / "lsf.rs").read_text()))
+    assert EXPECTED_TESTS <= written, sorted(EXPECTED_TESTS - written)
+    gzip, bzip2 = LSF_FEATURE_SETS[features]
+    wanted = written - (NEEDS_NO_GZIP if gzip else NEEDS_GZIP)
+    wanted -= set() if bzip2 else NEEDS_BZIP2
+    assert ran == wanted, (sorted(ran ^ wanted), out[-3000:])
+    assert passed == total == len(wanted), out[-3000:]
+    if not gzip:
+        return
     for folder in FOLDERS:
         c = json.loads((folder / "counts.json").read_text())
         checked = f"{folder} {c['packets']} packets, {c['gzip_members']} gzip members"
         assert f"genuine log checked: {checked}" in out, out[-3000:]
 
 
-def test_lsf_is_clippy_clean(crate: Path) -> None:
+@pytest.mark.parametrize("features", sorted(f"{s},serde" for s in LSF_FEATURE_SETS))
+def test_lsf_is_clippy_clean(crate: Path, features: str) -> None:
     cargo(
-        crate,
-        "clippy",
-        "--quiet",
-        "--all-targets",
-        "--features",
-        "lsf,lsf-bz2,serde",
-        "--",
-        "-D",
-        "warnings",
+        crate, "clippy", "--quiet", "--all-targets", "--features", features, "--", "-D", "warnings"
     )
