@@ -194,3 +194,43 @@ def test_each_lsf_feature_builds_only_its_compressions(crate: Path, features: st
     assert "imc" in crates, crates
     assert wanted <= crates, sorted(wanted - crates)
     assert not unwanted & crates, sorted(unwanted & crates)
+
+
+APP_WITH_OWN_BACKEND = """[package]
+name = "app"
+version = "0.1.0"
+edition = "2021"
+
+[dependencies]
+imc = {{ path = "{crate}", features = ["lsf-gzip"] }}
+# the user's own choice of gzip backend, on the same flate2
+flate2 = {{ version = "=1.1.11", default-features = false, features = ["zlib-rs"] }}
+"""
+
+APP_MAIN = """fn main() {
+    let mut w = imc::lsf::LogWriter::new(Vec::new(), true);
+    let packet = imc::Packet::new(imc::Event::default());
+    w.write(&packet, imc::ByteOrder::Little).expect("writes");
+    let gz = w.finish().expect("finishes");
+    let log = imc::lsf::LogReader::from_bytes(gz);
+    let n = log.packets(imc::lsf::Filter::new()).expect("reads").count();
+    println!("{n}");
+}
+"""
+
+
+@pytest.mark.slow
+@needs_cargo
+def test_lsf_gzip_takes_the_backend_of_the_users_flate2(crate: Path, tmp_path: Path) -> None:
+    """`lsf-gzip` and the user's own flate2 dependency with its backend: the program
+    writes and reads back a gzipped log, and the build has that backend alone."""
+    app = tmp_path / "app"
+    (app / "src").mkdir(parents=True)
+    (app / "Cargo.toml").write_text(APP_WITH_OWN_BACKEND.format(crate=crate))
+    (app / "src" / "main.rs").write_text(APP_MAIN)
+    env = dict(os.environ, CARGO_TARGET_DIR=str(TARGET / "features"), CARGO_TERM_COLOR="never")
+    out = run(["cargo", "run", "--quiet"], app, env)
+    assert out.strip() == "1", out
+    tree = run(["cargo", "tree", "-e", "normal", "--prefix", "none"], app, env)
+    crates = set(re.findall(r"^(\S+) v\d", tree, re.MULTILINE))
+    assert {"imc", "flate2", "zlib-rs"} <= crates and "miniz_oxide" not in crates, sorted(crates)

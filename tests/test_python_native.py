@@ -264,6 +264,31 @@ def test_generated_cargo_lock_matches_the_manifests(spec: Path, tmp_path: Path) 
     assert lock.read_bytes() == written
 
 
+def test_the_extension_builds_one_gzip_backend(tmp_path: Path) -> None:
+    """The extension decompresses gzip through zlib-rs alone: by cargo tree on its
+    lock, neither miniz_oxide (flate2's default backend, which the crate's `lsf`
+    feature chooses) nor anything of it is built, nor the crate's own `lsf`."""
+    import re
+
+    from imcgen.codegen.generate import generate
+
+    generate(PROJECT_SPEC, tmp_path, ["pyo3", "rust"])
+    done = subprocess.run(
+        ["cargo", "tree", "--locked", "-e", "normal,features", "--prefix", "none"],
+        cwd=tmp_path / "pyo3",
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    crates = set(re.findall(r"^(\S+) v\d", done.stdout, re.MULTILINE))
+    assert {"imc", "flate2", "zlib-rs", "bzip2", "libbz2-rs-sys"} <= crates, sorted(crates)
+    assert "miniz_oxide" not in crates, sorted(crates)
+    features = set(re.findall(r'^imc feature "([\w-]+)"', done.stdout, re.MULTILINE))
+    assert {"lsf-zlib-rs", "lsf-bzip2"} <= features, sorted(features)
+    assert not {"lsf", "lsf-bz2", "lsf-miniz"} & features, sorted(features)
+
+
 STUB_PROGRAM = """
 from __future__ import annotations
 

@@ -118,9 +118,11 @@ def test_clippy_clean(crate: Path) -> None:
         [],
         ["--no-default-features"],
         ["--no-default-features", "--features", "serde"],
+        ["--no-default-features", "--features", "lsf-core"],
+        ["--no-default-features", "--features", "lsf-zlib-rs,lsf-bzip2"],
         ["--all-features"],
     ],
-    ids=["default", "no_std", "no_std-serde", "all"],
+    ids=["default", "no_std", "no_std-serde", "lsf-core", "lsf-zlib-rs-bzip2", "all"],
 )
 def test_docs_build_without_broken_links(spec: Path, features: list[str]) -> None:
     """`cargo doc` with -D warnings: no intra-doc link names an item that a feature left

@@ -43,7 +43,7 @@
 //!   decode) is given as a [`RawPacket`] and counted in [`LogStats::raw`].
 //!
 //! [`LogWriter`] writes LSF, gzipped (a new member every so many bytes, as
-//! DUNE does; a feature with gzip, `lsf-gzip` and a backend) or not.
+//! DUNE does; gzip needs `lsf`, or `lsf-gzip` and a backend) or not.
 
 use alloc::boxed::Box;
 use alloc::collections::BTreeMap;
