@@ -32,9 +32,13 @@
 //! `Packet::to_json`, `Packet::from_json`, and `Serialize`/`Deserialize`
 //! for [`Packet`] and [`Message`]), `lsf` (LSF logs, module `lsf`: `.lsf`,
 //! multi-member `.lsf.gz` and log folders read and written, through
-//! `flate2`), `lsf-bz2` (`.lsf.bz2` too, through `bzip2`) and `lsf-zlib-rs`
-//! (gzip through zlib-rs) and `view` (module `view`: packets read in place,
-//! without allocating: `view::parse`, a view per message, `to_owned()`).
+//! `flate2` and miniz_oxide), `lsf-bz2` (`.lsf.bz2` too, through `bzip2`),
+//! `lsf-zlib-rs` (gzip through zlib-rs), `lsf-core` (the module with plain
+//! `.lsf` only) and, over it, `lsf-gzip` (gzip through `flate2` with no
+//! backend chosen: `lsf-miniz`, `lsf-zlib-rs` or your own flate2 feature),
+//! `lsf-bzip2` (bzip2 without gzip), and `view` (module `view`: packets read
+//! in place, without allocating: `view::parse`, a view per message,
+//! `to_owned()`).
 //! Without `std` the crate is `no_std` and needs only `alloc`.
 //!
 //! Generate this crate from your own `IMC.xml` with
@@ -57,7 +61,7 @@ pub mod framer;
 pub mod groups;
 #[cfg(feature = "serde")]
 pub mod json;
-#[cfg(feature = "lsf")]
+#[cfg(feature = "lsf-core")]
 pub mod lsf;
 mod message;
 mod messages;

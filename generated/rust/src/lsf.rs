@@ -2,15 +2,18 @@
 // Do not edit: change the spec or the templates and regenerate.
 // (hand-written runtime, copied from runtime/rust/lsf.rs)
 
-//! LSF logs: DUNE's log files, read and written (feature `lsf`).
+//! LSF logs: DUNE's log files, read and written (feature `lsf`, or
+//! `lsf-core` with the compressions chosen one by one: see the crate's
+//! Cargo.toml).
 //!
 //! DUNE logs into a folder `log/<system>/<date>/<time>[_<label>]/` holding
 //! `Data.lsf.gz` (the packets back to back, no file header; the gzip stream is
 //! made of many members), `IMC.xml.gz` (the spec DUNE was built with),
 //! `Config.ini` and `Output.txt`. [`LogReader::open`] takes such a folder or a
 //! data file (`.lsf`, `.lsf.gz` with any number of members, `.lsf.bz2` with
-//! the feature `lsf-bz2`; the compression is told by the first bytes, not the
-//! name) and gives its packets raw ([`LogReader::packets`]: header and bytes,
+//! the feature `lsf-bz2` or `lsf-bzip2`; the compression is told by the first
+//! bytes, not the name; a compression whose feature is off is an error that
+//! names it) and gives its packets raw ([`LogReader::packets`]: header and bytes,
 //! nothing decoded) or decoded ([`LogReader::messages`]), filtered on the
 //! header by message id, source system and entity and a time window
 //! ([`Filter`]) without decoding the rest:
@@ -44,7 +47,7 @@
 //!   decode) is given as a [`RawPacket`] and counted in [`LogStats::raw`].
 //!
 //! [`LogWriter`] writes LSF, gzipped (a new member every so many bytes, as
-//! DUNE does) or not.
+//! DUNE does; gzip needs `lsf`, or `lsf-gzip` and a backend) or not.
 
 use alloc::boxed::Box;
 use alloc::collections::BTreeMap;
@@ -53,7 +56,11 @@ use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 use core::fmt;
 use std::fs::File;
-use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
+#[cfg(feature = "lsf-gzip")]
+use std::io::BufRead;
+#[cfg(any(feature = "lsf-gzip", feature = "lsf-bzip2"))]
+use std::io::BufReader;
+use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use crate::crc::crc16;
@@ -344,16 +351,19 @@ impl Filter {
 enum Input<'a> {
     Slice(&'a [u8]),
     Reader(Box<dyn Read + 'a>),
+    #[cfg(feature = "lsf-gzip")]
     Gzip(Box<GzMembers<'a>>),
 }
 
 /// The first bytes of every gzip member.
+#[cfg(feature = "lsf-gzip")]
 const GZIP_MAGIC: [u8; 2] = [0x1F, 0x8B];
 
 /// A gzip stream of any number of members (DUNE starts one about every
 /// 128 KiB), decompressed one member after the other over one buffered
 /// reader, and counted: when a member ends and bytes remain, a new decoder
 /// reads on from the byte after it.
+#[cfg(feature = "lsf-gzip")]
 struct GzMembers<'a> {
     /// The member being read; `None` once the stream is over.
     member: Option<flate2::bufread::GzDecoder<BufReader<Box<dyn Read + 'a>>>>,
@@ -363,6 +373,7 @@ struct GzMembers<'a> {
     trailing: Option<u64>,
 }
 
+#[cfg(feature = "lsf-gzip")]
 impl<'a> GzMembers<'a> {
     fn new(stored: Box<dyn Read + 'a>) -> Self {
         let first = flate2::bufread::GzDecoder::new(BufReader::with_capacity(READ_SIZE, stored));
@@ -374,6 +385,7 @@ impl<'a> GzMembers<'a> {
     }
 }
 
+#[cfg(feature = "lsf-gzip")]
 impl Read for GzMembers<'_> {
     fn read(&mut self, out: &mut [u8]) -> io::Result<usize> {
         loop {
@@ -453,8 +465,9 @@ impl<'a> Scanner<'a> {
     }
 
     /// A scanner of a log's bytes as they are stored, compressed or not (told
-    /// by the first bytes): a gzip stream of any number of members, a bzip2
-    /// stream (feature `lsf-bz2`), or plain LSF.
+    /// by the first bytes): a gzip stream of any number of members (a
+    /// feature with gzip: `lsf`, or `lsf-gzip` and a backend), a bzip2
+    /// stream (feature `lsf-bz2` or `lsf-bzip2`), or plain LSF.
     pub fn from_stored(mut reader: impl Read + 'a, name: &str) -> Result<Self, LogError> {
         let mut head = [0u8; 3];
         let mut got = 0;
@@ -470,15 +483,18 @@ impl<'a> Scanner<'a> {
         let compression = Compression::of(&head[..got]);
         let input = match compression {
             Compression::None => Input::Reader(Box::new(whole)),
+            #[cfg(feature = "lsf-gzip")]
             Compression::Gzip => Input::Gzip(Box::new(GzMembers::new(Box::new(whole)))),
-            #[cfg(feature = "lsf-bz2")]
+            #[cfg(not(feature = "lsf-gzip"))]
+            Compression::Gzip => return Err(LogError::new(format!("{name}: {NO_GZIP}"))),
+            #[cfg(feature = "lsf-bzip2")]
             Compression::Bzip2 => Input::Reader(Box::new(bzip2::read::MultiBzDecoder::new(
                 BufReader::with_capacity(READ_SIZE, whole),
             ))),
-            #[cfg(not(feature = "lsf-bz2"))]
+            #[cfg(not(feature = "lsf-bzip2"))]
             Compression::Bzip2 => {
                 return Err(LogError::new(format!(
-                    "{name}: a bzip2 log needs the crate feature lsf-bz2"
+                    "{name}: a bzip2 log needs the crate feature lsf-bz2 (or lsf-bzip2)"
                 )))
             }
         };
@@ -536,6 +552,7 @@ impl<'a> Scanner<'a> {
     /// is not gzip.
     pub fn members(&self) -> Option<usize> {
         match &self.input {
+            #[cfg(feature = "lsf-gzip")]
             Input::Gzip(g) => Some(g.count),
             _ => None,
         }
@@ -544,7 +561,9 @@ impl<'a> Scanner<'a> {
     fn window(&self) -> &[u8] {
         match &self.input {
             Input::Slice(s) => s,
-            Input::Reader(_) | Input::Gzip(_) => &self.buf,
+            Input::Reader(_) => &self.buf,
+            #[cfg(feature = "lsf-gzip")]
+            Input::Gzip(_) => &self.buf,
         }
     }
 
@@ -556,6 +575,7 @@ impl<'a> Scanner<'a> {
                 return;
             }
             Input::Reader(r) => r,
+            #[cfg(feature = "lsf-gzip")]
             Input::Gzip(g) => &mut **g,
         };
         // keep from the next byte to scan, or from what the framer still
@@ -614,6 +634,7 @@ impl<'a> Scanner<'a> {
             }
         }
         self.buf.truncate(filled);
+        #[cfg(feature = "lsf-gzip")]
         if let Input::Gzip(g) = &mut self.input {
             if let Some(n) = g.trailing.take() {
                 self.problems.push(format!(
@@ -704,7 +725,9 @@ impl<'a> Scanner<'a> {
             let stop = win_len.min(fed_i + FRAMER_STEP);
             let chunk = match &self.input {
                 Input::Slice(s) => &s[fed_i..stop],
-                Input::Reader(_) | Input::Gzip(_) => &self.buf[fed_i..stop],
+                Input::Reader(_) => &self.buf[fed_i..stop],
+                #[cfg(feature = "lsf-gzip")]
+                Input::Gzip(_) => &self.buf[fed_i..stop],
             };
             if let Some(r) = self.resync.as_mut() {
                 r.framer.feed(chunk, &mut events);
@@ -1007,10 +1030,20 @@ impl Iterator for Messages<'_> {
     }
 }
 
+/// Why gzip is refused when the crate has no gzip backend.
+#[cfg(not(feature = "lsf-gzip"))]
+const NO_GZIP: &str =
+    "gzip needs the crate feature lsf (or lsf-gzip with a backend: lsf-miniz or lsf-zlib-rs)";
+
 /// Where a [`LogWriter`] writes: plain, or a gzip member at a time.
 enum Sink<W: Write> {
     Plain(W),
-    Gzip(flate2::write::GzEncoder<W>),
+    #[cfg(feature = "lsf-gzip")]
+    // boxed: zlib-rs's encoder holds its state inline, kilobytes
+    Gzip(Box<flate2::write::GzEncoder<W>>),
+    /// Gzip asked for, without a gzip feature: every write is refused.
+    #[cfg(not(feature = "lsf-gzip"))]
+    NoGzip,
     /// Between members, or after an error.
     Gone,
 }
@@ -1020,17 +1053,25 @@ enum Sink<W: Write> {
 /// as DUNE does), so a log cut short loses at most its last member.
 pub struct LogWriter<W: Write> {
     sink: Sink<W>,
+    #[cfg_attr(not(feature = "lsf-gzip"), allow(dead_code))]
     member_size: usize,
+    #[cfg_attr(not(feature = "lsf-gzip"), allow(dead_code))]
     in_member: usize,
+    #[cfg(feature = "lsf-gzip")]
     level: flate2::Compression,
     /// Packets written.
     pub packets: u64,
 }
 
 impl LogWriter<BufWriter<File>> {
-    /// A new data file: gzipped if its name ends in `.gz`.
+    /// A new data file: gzipped if its name ends in `.gz` (an error, before
+    /// the file is made, when the crate has no gzip feature).
     pub fn create(path: impl AsRef<Path>) -> Result<Self, LogError> {
         let path = path.as_ref();
+        #[cfg(not(feature = "lsf-gzip"))]
+        if path.extension().is_some_and(|x| x == "gz") {
+            return Err(LogError::new(format!("{}: {NO_GZIP}", path.display())));
+        }
         let f =
             File::create(path).map_err(|e| LogError::io(format!("{}: {e}", path.display()), e))?;
         let gz = path.extension().is_some_and(|x| x == "gz");
@@ -1039,17 +1080,23 @@ impl LogWriter<BufWriter<File>> {
 }
 
 impl<W: Write> LogWriter<W> {
-    /// A writer of packets into `out`, gzipped or not.
+    /// A writer of packets into `out`, gzipped or not (without a gzip
+    /// feature, a gzipped one refuses every write, with an
+    /// [`io::ErrorKind::Unsupported`] error).
     pub fn new(out: W, gzip: bool) -> Self {
+        #[cfg(feature = "lsf-gzip")]
         let level = flate2::Compression::default();
         LogWriter {
-            sink: if gzip {
-                Sink::Gzip(flate2::write::GzEncoder::new(out, level))
-            } else {
-                Sink::Plain(out)
+            sink: match gzip {
+                false => Sink::Plain(out),
+                #[cfg(feature = "lsf-gzip")]
+                true => Sink::Gzip(Box::new(flate2::write::GzEncoder::new(out, level))),
+                #[cfg(not(feature = "lsf-gzip"))]
+                true => Sink::NoGzip,
             },
             member_size: 128 << 10,
             in_member: 0,
+            #[cfg(feature = "lsf-gzip")]
             level,
             packets: 0,
         }
@@ -1065,6 +1112,7 @@ impl<W: Write> LogWriter<W> {
     pub fn write_raw(&mut self, packet: &[u8]) -> io::Result<()> {
         match &mut self.sink {
             Sink::Plain(w) => w.write_all(packet)?,
+            #[cfg(feature = "lsf-gzip")]
             Sink::Gzip(z) => {
                 z.write_all(packet)?;
                 self.in_member += packet.len();
@@ -1072,6 +1120,8 @@ impl<W: Write> LogWriter<W> {
                     self.new_member()?;
                 }
             }
+            #[cfg(not(feature = "lsf-gzip"))]
+            Sink::NoGzip => return Err(io::Error::new(io::ErrorKind::Unsupported, NO_GZIP)),
             Sink::Gone => return Err(io::Error::other("the log writer failed before")),
         }
         self.packets += 1;
@@ -1084,10 +1134,11 @@ impl<W: Write> LogWriter<W> {
         self.write_raw(&bytes)
     }
 
+    #[cfg(feature = "lsf-gzip")]
     fn new_member(&mut self) -> io::Result<()> {
         if let Sink::Gzip(z) = core::mem::replace(&mut self.sink, Sink::Gone) {
             let w = z.finish()?;
-            self.sink = Sink::Gzip(flate2::write::GzEncoder::new(w, self.level));
+            self.sink = Sink::Gzip(Box::new(flate2::write::GzEncoder::new(w, self.level)));
             self.in_member = 0;
         }
         Ok(())
@@ -1097,7 +1148,10 @@ impl<W: Write> LogWriter<W> {
     pub fn finish(mut self) -> io::Result<W> {
         let mut w = match core::mem::replace(&mut self.sink, Sink::Gone) {
             Sink::Plain(w) => w,
+            #[cfg(feature = "lsf-gzip")]
             Sink::Gzip(z) => z.finish()?,
+            #[cfg(not(feature = "lsf-gzip"))]
+            Sink::NoGzip => return Err(io::Error::new(io::ErrorKind::Unsupported, NO_GZIP)),
             Sink::Gone => return Err(io::Error::other("the log writer failed before")),
         };
         w.flush()?;
