@@ -1,11 +1,12 @@
-"""The header columns (timestamp, source, destination, ...) of a block's packets."""
+"""The header columns (timestamp, source, destination, ...) of a block's packets, and
+the packets that pass a header filter."""
 
 from __future__ import annotations
 
 import struct
 from typing import Any
 
-from .base import _SYNC_HI, HEADER_SIZE, _np
+from .base import _SYNC_HI, HEADER_SIZE, _Filter, _np
 from .crc import _rows
 from .scan import _Block
 
@@ -91,3 +92,32 @@ def _gather_headers(buf: bytes, offs: Any) -> dict[str, Any]:
         for k in out:
             out[k][big] = swapped[k].reshape(len(big))
     return out
+
+
+def _selected(block: _Block, h: dict[str, Any], f: _Filter) -> Any:
+    """Indices of the block's packets (``h``: their header columns) that pass the
+    filter."""
+    n = len(block.offsets)
+    if _np is not None and not isinstance(h["mgid"], list):
+        keep = _np.ones(n, bool)
+        for key, wanted in (("mgid", f.ids), ("src", f.src), ("src_ent", f.src_ent)):
+            if wanted is None:
+                continue
+            if len(wanted) == 1:
+                keep &= h[key] == next(iter(wanted))
+            else:
+                keep &= _np.isin(h[key], list(wanted))
+        if f.start is not None:
+            keep &= h["timestamp"] >= f.start
+        if f.end is not None:
+            keep &= h["timestamp"] < f.end
+        return _np.flatnonzero(keep)
+    return [
+        i
+        for i in range(n)
+        if (f.ids is None or h["mgid"][i] in f.ids)
+        and (f.src is None or h["src"][i] in f.src)
+        and (f.src_ent is None or h["src_ent"][i] in f.src_ent)
+        and (f.start is None or h["timestamp"][i] >= f.start)
+        and (f.end is None or h["timestamp"][i] < f.end)
+    ]

@@ -1,6 +1,6 @@
-"""One message of a log as columns (numpy arrays): ``Table`` and how it is read, by
-the compiled module's row gatherer, vectorised from the packets' bytes, or decoded
-one by one.
+"""One message of a log as columns (numpy arrays): ``Table``, and its columns made
+from what the reader gives (``_Columns``): the compiled module's row gatherer, blocks
+of packets read vectorised from their bytes, or messages decoded one by one.
 """
 
 from __future__ import annotations
@@ -9,26 +9,23 @@ import json
 import sys
 from collections import Counter
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-from .. import IMCError, Message, Skipped, decode
+from .. import Message, Skipped
 from .base import (
-    _BY_ID,
     _SYNC_HI,
     FOOTER_SIZE,
     HEADER_SIZE,
     LogError,
     LogStats,
+    Packet,
     _Filter,
     _np,
     _optional,
 )
 from .crc import _rows
-from .headers import _HEADER_LAYOUT, _HEADER_TYPES, HEADER_COLUMNS, _headers
-
-if TYPE_CHECKING:
-    from .reader import LogReader
-
+from .headers import _HEADER_LAYOUT, _HEADER_TYPES, HEADER_COLUMNS, _headers, _selected
+from .scan import _Block
 
 # -- tables ------------------------------------------------------------------------------------
 
@@ -146,120 +143,123 @@ def _plain(v: Any) -> Any:
     return v
 
 
-def _table(
-    log: LogReader,
-    message: str | int | type[Message],
-    fields: Sequence[str] | None,
-    src: Any,
-    src_ent: Any,
-    start: float | None,
-    end: float | None,
-    header: bool,
-) -> Table:
-    if _np is None:
-        raise ImportError("read_table needs numpy: pip install numpy")
-    np = _np
-    ident = log.id_of(message)
-    abbrev = log.name_of(ident)
-    cls = _BY_ID.get(ident)
-    if cls is None or ident not in log.decodable:
-        raise LogError(
-            f"{abbrev}: this package does not decode it in this log "
-            f"({'not in the package' if cls is None else 'its layout differs from the log spec'})"
-        )
-    infos = list(cls._FIELDS)
-    keys = [fi.key for fi in infos]
-    if fields is None:
-        wanted = keys
-    else:
-        wanted = list(fields)
-        unknown = [f for f in wanted if f not in keys and f not in HEADER_COLUMNS]
-        if unknown:
-            raise LogError(f"{abbrev} has no field {unknown[0]!r} (fields: {', '.join(keys)})")
-        wanted = [f for f in wanted if f not in HEADER_COLUMNS]
-    hdr = list(HEADER_COLUMNS) if header else []
-    enums = {}
-    if log.log_spec is not None:
-        enums = {k: v for k, v in log.log_spec.enums.get(abbrev, {}).items() if k in wanted}
-    f = log._filter(ident, src, src_ent, start, end)
-    fixed = cls.FIXED_SIZE
-    pieces: dict[str, list[Any]] = {k: [] for k in (*hdr, *wanted)}
-    if fixed is not None:
-        layout = [(k, t, o) for k, t, o in _HEADER_LAYOUT if k in hdr]
-        pos = HEADER_SIZE
-        for fi in infos:
-            t = _NUMPY_TYPES[fi.wire]
-            layout.append((fi.key, t, pos))
-            pos += _SIZES[t]
-        native = _native_rows(log, ident, f, layout, HEADER_SIZE + fixed, [*hdr, *wanted])
-        if native is not None:
-            return Table(abbrev, native, enums)
-        for found in log._blocks():
-            block = found
-            if isinstance(found.offsets, list):  # read by the framer alone
-                block = found._replace(
-                    offsets=np.asarray(found.offsets, np.int64),
-                    lengths=np.asarray(found.lengths, np.int64),
-                    cache={},
-                )
-            h = _headers(block)
-            sel = log._selected(block, h, f)
-            if not len(sel):
-                continue
-            every = len(sel) == len(block.offsets)
-            offs = block.offsets if every else block.offsets[sel]
-            lens = block.lengths if every else block.lengths[sel]
-            good = lens >= HEADER_SIZE + fixed + FOOTER_SIZE
-            if not good.all():
-                log.stats.raw[ident] += int((~good).sum())
-                sel, offs = sel[good], offs[good]
-            if not len(offs):
-                continue
-            cols = _fixed_columns(block.buf, offs, layout, HEADER_SIZE + fixed, [*hdr, *wanted])
-            for k, piece in pieces.items():
-                col = cols[k]
-                if piece:
-                    # more than one block: copies, not views that keep whole blocks alive
-                    if len(piece) == 1:
-                        piece[0] = _native(piece[0]).copy()
-                    col = _native(col).copy()
-                piece.append(col)
-    else:
-        for p in log.packets(ident, src=src, src_ent=src_ent, start=start, end=end):
-            try:
-                msg = decode(p.data)
-            except IMCError:
-                log.stats.raw[ident] += 1
-                continue
-            for k in hdr:
-                pieces[k].append(getattr(p, k))
-            for fi in infos:
-                if fi.key in pieces:
-                    pieces[fi.key].append(getattr(msg, fi.attr))
-        numeric: dict[str, str | None] = {fi.key: _NUMPY_TYPES.get(fi.wire) for fi in infos}
-        numeric.update(_HEADER_TYPES)
-        columns: dict[str, Any] = {}
-        for k, v in pieces.items():
-            kind = numeric.get(k)
-            if kind:
-                columns[k] = np.array(v, dtype=kind)
-            else:
-                arr = np.empty(len(v), dtype=object)
-                arr[:] = v
-                columns[k] = arr
-        return Table(abbrev, columns, enums)
-    types = dict(_HEADER_TYPES)
-    for fi in infos:
-        types[fi.key] = _NUMPY_TYPES[fi.wire]
-    columns = {}
-    for k, v in pieces.items():
-        if len(v) == 1:
-            columns[k] = v[0]
-        elif v:
-            columns[k] = np.concatenate([_native(x) for x in v])
+class _Columns:
+    """The columns of one message's table as its packets come in: the fields asked for
+    (checked here), and, for a fixed-size message, where each column lies in the
+    packet (``layout``, for the vectorised reads)."""
+
+    def __init__(
+        self, cls: type[Message], abbrev: str, fields: Sequence[str] | None, header: bool
+    ) -> None:
+        infos = list(cls._FIELDS)
+        keys = [fi.key for fi in infos]
+        if fields is None:
+            wanted = keys
         else:
-            columns[k] = np.zeros(0, types[k])
-    return Table(abbrev, columns, enums)
+            wanted = list(fields)
+            unknown = [f for f in wanted if f not in keys and f not in HEADER_COLUMNS]
+            if unknown:
+                raise LogError(f"{abbrev} has no field {unknown[0]!r} (fields: {', '.join(keys)})")
+            wanted = [f for f in wanted if f not in HEADER_COLUMNS]
+        hdr = list(HEADER_COLUMNS) if header else []
+        self._infos = infos
+        self._hdr = hdr
+        #: the message's fields asked for (the header columns apart)
+        self.wanted = wanted
+        #: every column, in the table's order
+        self.names = [*hdr, *wanted]
+        self._pieces: dict[str, list[Any]] = {k: [] for k in self.names}
+        #: a fixed-size packet's size, and each column's name, numpy type and offset in
+        #: it (None and empty for a message of variable size)
+        self.itemsize: int | None = None
+        self.layout: list[tuple[str, str, int]] = []
+        fixed = cls.FIXED_SIZE
+        if fixed is not None:
+            self.itemsize = HEADER_SIZE + fixed
+            self.layout = [(k, t, o) for k, t, o in _HEADER_LAYOUT if k in hdr]
+            pos = HEADER_SIZE
+            for fi in infos:
+                t = _NUMPY_TYPES[fi.wire]
+                self.layout.append((fi.key, t, pos))
+                pos += _SIZES[t]
+
+    def add_block(self, found: _Block, f: _Filter) -> int:
+        """The packets of a block that pass the filter, read vectorised from their
+        bytes (a fixed-size message); returns how many of them are too short to hold
+        it (given raw)."""
+        np = _np
+        assert np is not None and self.itemsize is not None
+        block = found
+        if isinstance(found.offsets, list):  # read by the framer alone
+            block = found._replace(
+                offsets=np.asarray(found.offsets, np.int64),
+                lengths=np.asarray(found.lengths, np.int64),
+                cache={},
+            )
+        h = _headers(block)
+        sel = _selected(block, h, f)
+        if not len(sel):
+            return 0
+        every = len(sel) == len(block.offsets)
+        offs = block.offsets if every else block.offsets[sel]
+        lens = block.lengths if every else block.lengths[sel]
+        good = lens >= self.itemsize + FOOTER_SIZE
+        short = 0
+        if not good.all():
+            short = int((~good).sum())
+            sel, offs = sel[good], offs[good]
+        if not len(offs):
+            return short
+        cols = _fixed_columns(block.buf, offs, self.layout, self.itemsize, self.names)
+        for k, piece in self._pieces.items():
+            col = cols[k]
+            if piece:
+                # more than one block: copies, not views that keep whole blocks alive
+                if len(piece) == 1:
+                    piece[0] = _native(piece[0]).copy()
+                col = _native(col).copy()
+            piece.append(col)
+        return short
+
+    def add(self, p: Packet, msg: Message) -> None:
+        """A packet and its message, decoded (a message of variable size)."""
+        for k in self._hdr:
+            self._pieces[k].append(getattr(p, k))
+        for fi in self._infos:
+            if fi.key in self._pieces:
+                self._pieces[fi.key].append(getattr(msg, fi.attr))
+
+    def columns(self) -> dict[str, Any]:
+        """The columns of what was added: numpy arrays (of objects for what is not
+        a number)."""
+        np = _np
+        assert np is not None
+        columns: dict[str, Any] = {}
+        if self.itemsize is None:
+            numeric: dict[str, str | None] = {
+                fi.key: _NUMPY_TYPES.get(fi.wire) for fi in self._infos
+            }
+            numeric.update(_HEADER_TYPES)
+            for k, v in self._pieces.items():
+                kind = numeric.get(k)
+                if kind:
+                    columns[k] = np.array(v, dtype=kind)
+                else:
+                    arr = np.empty(len(v), dtype=object)
+                    arr[:] = v
+                    columns[k] = arr
+            return columns
+        types = dict(_HEADER_TYPES)
+        for fi in self._infos:
+            types[fi.key] = _NUMPY_TYPES[fi.wire]
+        for k, v in self._pieces.items():
+            if len(v) == 1:
+                columns[k] = v[0]
+            elif v:
+                columns[k] = np.concatenate([_native(x) for x in v])
+            else:
+                columns[k] = np.zeros(0, types[k])
+        return columns
 
 
 def _native_records() -> Any:
@@ -276,26 +276,23 @@ def _native_records() -> Any:
 
 
 def _native_rows(
-    log: LogReader,
-    ident: int,
-    f: _Filter,
-    layout: list[tuple[str, str, int]],
-    itemsize: int,
-    wanted: list[str],
-) -> dict[str, Any] | None:
-    """The columns of a fixed-size message read in Rust (the compiled module): the log
-    framed, filtered and each row's bytes gathered there, no Python object per
-    message; the columns are views through one structured dtype (of the log's bytes
-    themselves when the rows lie there evenly spaced and little-endian, as in the pure
-    path, else of the rows copied once); plain, gzip and bzip2 logs alike. None when
-    it does not apply (the pure implementation, a log kept in memory, numpy turned off)
-    or when the read was not clean (a cut or corrupt stream, whose problems and error
-    the pure path reports in its own words): the caller then reads the log itself."""
+    source: bytes | str, verify_crc: bool, ident: int, f: _Filter, cols: _Columns
+) -> tuple[dict[str, Any], LogStats] | None:
+    """The columns of a fixed-size message read in Rust (the compiled module), and
+    the stats of that read: the log (its bytes, or its data file's path) framed,
+    filtered and each row's bytes gathered there, no Python object per message; the
+    columns are views through one structured dtype (of the log's bytes themselves
+    when the rows lie there evenly spaced and little-endian, as in the pure path, else
+    of the rows copied once); plain, gzip and bzip2 logs alike (the reader does not
+    ask for a log it keeps in memory, or when numpy is turned off). None when it does
+    not apply (the pure implementation, a message of variable size) or when the read
+    was not clean (a cut or corrupt stream, whose problems and error the pure path
+    reports in its own words): the caller then reads the log itself."""
     np = _np
     records = _native_records()
-    if np is None or records is None or log.loaded or log._use_numpy is False:
+    if np is None or records is None or cols.itemsize is None:
         return None
-    source: Any = log._bytes if log._bytes is not None else str(log.data_path)
+    layout, itemsize, wanted = cols.layout, cols.itemsize, cols.names
     # every multi-byte field of the row, header ones included, is swapped in a
     # big-endian packet
     swaps = [(o, _SIZES[t]) for _, t, o in layout if _SIZES[t] > 1]
@@ -308,7 +305,7 @@ def _native_rows(
         None if f.src_ent is None else sorted(f.src_ent),
         f.start,
         f.end,
-        log._verify_crc,
+        verify_crc,
     )
     rows_buf, rows, first, step, short, packets, counts, skipped, times, members = got[:10]
     problems, error = got[10:]
@@ -320,8 +317,6 @@ def _native_rows(
         st.first_time, st.last_time, st.min_time, st.max_time = times
     if short:
         st.raw[ident] += short
-    log.stats = st
-    log._read_problems.clear()
     want = [x for x in layout if x[0] in wanted]
     dtype = np.dtype(
         {
@@ -338,7 +333,7 @@ def _native_rows(
         rec = np.ndarray((rows,), dtype, buffer=source, offset=first, strides=(step,))
     else:
         rec = np.zeros(0, dtype)
-    return {k: rec[k] for k in wanted}
+    return {k: rec[k] for k in wanted}, st
 
 
 def _fixed_columns(
