@@ -1,7 +1,9 @@
 """The generator's structure: no import cycle among imcgen's modules, counting every
 import (at module level or inside a function, where a cycle is easiest to hide) and
 the modules loaded by name (``importlib.import_module``: the command table's module
-names, a package loading its own submodules by name)."""
+names, a package loading its own submodules by name). And none in the hand-written
+Python runtime (``imc.lsf``, ``imc.net``), counting the imports for the type checker
+alone too."""
 
 from __future__ import annotations
 
@@ -11,19 +13,28 @@ from pathlib import Path
 from conftest import ROOT
 
 PACKAGE = ROOT / "generator" / "imcgen"
+#: the hand-written Python runtime, read as the package ``imc`` it is copied into
+RUNTIME = ROOT / "runtime" / "python"
 
 
-def module_name(path: Path) -> str:
-    rel = path.relative_to(PACKAGE.parent).with_suffix("")
-    parts = list(rel.parts)
+def module_name(path: Path, top: Path = PACKAGE, package: str = "imcgen") -> str:
+    """The module a file of the folder ``top`` is, the folder being the package
+    ``package``."""
+    rel = path.relative_to(top).with_suffix("")
+    parts = [package, *rel.parts]
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
 
 
-def imports(path: Path, modules: set[str]) -> set[str]:
-    """The imcgen modules that the file imports, anywhere in it."""
-    name = module_name(path)
+def imports(
+    path: Path, modules: set[str], top: Path = PACKAGE, package: str = "imcgen"
+) -> set[str]:
+    """The package's modules that the file imports, anywhere in it (for imcgen, also
+    those it names for importlib: the runtime names none, and its texts such as
+    ``"imc.net"`` are logger names)."""
+    name = module_name(path, top, package)
+    by_name = package == "imcgen"
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
@@ -39,6 +50,8 @@ def imports(path: Path, modules: set[str]) -> set[str]:
             for a in node.names:
                 sub = f"{base}.{a.name}"
                 found.add(sub if sub in modules else base)
+        elif not by_name:
+            continue
         elif isinstance(node, ast.Constant) and isinstance(node.value, str):
             found.add(node.value)  # a module named for importlib (cli.COMMANDS)
         elif (
@@ -52,10 +65,10 @@ def imports(path: Path, modules: set[str]) -> set[str]:
     return {m for m in found if m in modules and m != name}
 
 
-def graph() -> dict[str, set[str]]:
-    files = sorted(PACKAGE.rglob("*.py"))
-    modules = {module_name(p) for p in files}
-    return {module_name(p): imports(p, modules) for p in files}
+def graph(top: Path = PACKAGE, package: str = "imcgen") -> dict[str, set[str]]:
+    files = sorted(top.rglob("*.py"))
+    modules = {module_name(p, top, package) for p in files}
+    return {module_name(p, top, package): imports(p, modules, top, package) for p in files}
 
 
 def cycles(g: dict[str, set[str]]) -> list[list[str]]:
@@ -151,3 +164,32 @@ def test_a_cycle_is_found() -> None:
 def test_no_import_cycle_in_the_generator() -> None:
     found = cycles(graph())
     assert found == [], f"import cycles among imcgen's modules: {found}"
+
+
+def test_no_import_cycle_in_the_python_runtime() -> None:
+    """imc.lsf and imc.net run one way: the lower modules know nothing of ``Node`` or
+    ``LogReader`` (what they need of them is a Protocol or a parameter), not even for
+    the type checker alone."""
+    g = graph(RUNTIME, "imc")
+    # the graph is read: relative imports, and the package's face
+    assert {"imc.lsf.base", "imc.lsf.tables"} <= g["imc.lsf.reader"]
+    assert "imc.net.node" in g["imc.net"]
+    found = cycles(g)
+    assert found == [], f"import cycles in runtime/python: {found}"
+
+
+def test_an_import_for_the_type_checker_is_counted(tmp_path: Path) -> None:
+    """The check itself: a loop closed by an import under ``if TYPE_CHECKING:`` (as
+    tcp.py took ``Node`` from node.py, which imports tcp.py) is a cycle."""
+    (tmp_path / "net").mkdir()
+    (tmp_path / "net" / "__init__.py").write_text("from .node import Node\n")
+    (tmp_path / "net" / "node.py").write_text("from .tcp import Link\n")
+    (tmp_path / "net" / "tcp.py").write_text(
+        "from typing import TYPE_CHECKING\n\nif TYPE_CHECKING:\n    from .node import Node\n"
+    )
+    (tmp_path / "net" / "udp.py").write_text(
+        'import logging\n\nlog = logging.getLogger("imc.net")\n'
+    )
+    g = graph(tmp_path, "imc")
+    assert g["imc.net.udp"] == set()
+    assert cycles(g) == [["imc.net.node", "imc.net.tcp"]]
