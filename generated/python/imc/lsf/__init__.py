@@ -39,9 +39,10 @@ become columns without one Python object per message); without numpy it uses
 The package's modules, from the bottom up: ``base`` (sizes, errors, ``Packet``, the
 statistics), ``spec`` (the log's own IMC.xml), ``decompress`` (gzip members, bz2),
 ``crc`` and ``scan`` (finding and checking packets, vectorised with numpy),
-``headers`` (a block's header columns), ``tables`` (``Table``, ``read_table``'s
-work), ``reader`` (``LogReader``, ``open``, ``read_table``) and ``writer``
-(``LogWriter``). This module gives their public names.
+``headers`` (a block's header columns, the header filter), ``tables`` (``Table``,
+and its columns made from what the reader gives), ``reader`` (``LogReader``,
+``open``, ``read_table``) and ``writer`` (``LogWriter``); each imports only those
+before it. This module gives their public names.
 """
 
 from __future__ import annotations

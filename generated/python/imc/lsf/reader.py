@@ -17,10 +17,10 @@ from typing import Any, Self
 from .. import SPEC_MD5, SPEC_VERSION, WIRE_FINGERPRINTS, IMCError, Message, decode
 from .base import _BY_ABBREV, _BY_ID, LogError, LogStats, LogWarning, Packet, _Filter, _np, _set
 from .decompress import _chunks
-from .headers import _headers
+from .headers import _headers, _selected
 from .scan import _Block, _Scanner
 from .spec import LogSpec, _holds
-from .tables import Table, _table
+from .tables import Table, _Columns, _native_rows
 
 #: names of a log folder's data file, in the order they are looked for
 DATA_NAMES = ("Data.lsf.gz", "Data.lsf", "Data.lsf.bz2")
@@ -302,33 +302,6 @@ class LogReader:
         st.max_time = tmax if st.max_time is None else max(st.max_time, tmax)
         return block
 
-    def _selected(self, block: _Block, h: dict[str, Any], f: _Filter) -> Any:
-        """Indices of the block's packets that pass the filter."""
-        n = len(block.offsets)
-        if _np is not None and not isinstance(h["mgid"], list):
-            keep = _np.ones(n, bool)
-            for key, wanted in (("mgid", f.ids), ("src", f.src), ("src_ent", f.src_ent)):
-                if wanted is None:
-                    continue
-                if len(wanted) == 1:
-                    keep &= h[key] == next(iter(wanted))
-                else:
-                    keep &= _np.isin(h[key], list(wanted))
-            if f.start is not None:
-                keep &= h["timestamp"] >= f.start
-            if f.end is not None:
-                keep &= h["timestamp"] < f.end
-            return _np.flatnonzero(keep)
-        return [
-            i
-            for i in range(n)
-            if (f.ids is None or h["mgid"][i] in f.ids)
-            and (f.src is None or h["src"][i] in f.src)
-            and (f.src_ent is None or h["src_ent"][i] in f.src_ent)
-            and (f.start is None or h["timestamp"][i] >= f.start)
-            and (f.end is None or h["timestamp"][i] < f.end)
-        ]
-
     def _filter(
         self,
         message: Any,
@@ -358,7 +331,7 @@ class LogReader:
         f = self._filter(message, src, src_ent, start, end)
         for block in self._blocks():
             h = _headers(block)
-            sel = self._selected(block, h, f)
+            sel = _selected(block, h, f)
             buf, base = block.buf, block.base
             offs, lens = block.offsets, block.lengths
             mg, ts, sr, se, ds, de = (
@@ -430,7 +403,46 @@ class LogReader:
         header: bool = True,
     ) -> Table:
         """The packets of one message as columns (see ``read_table``)."""
-        return _table(self, message, fields, src, src_ent, start, end, header)
+        if _np is None:
+            raise ImportError("read_table needs numpy: pip install numpy")
+        ident = self.id_of(message)
+        abbrev = self.name_of(ident)
+        cls = _BY_ID.get(ident)
+        if cls is None or ident not in self.decodable:
+            raise LogError(
+                f"{abbrev}: this package does not decode it in this log "
+                f"({'not in the package' if cls is None else 'its layout differs from the log spec'})"
+            )
+        cols = _Columns(cls, abbrev, fields, header)
+        enums = {}
+        if self.log_spec is not None:
+            enums = {
+                k: v for k, v in self.log_spec.enums.get(abbrev, {}).items() if k in cols.wanted
+            }
+        f = self._filter(ident, src, src_ent, start, end)
+        # a fixed-size message: its rows gathered by the compiled module, else read
+        # vectorised from the blocks' bytes; any other: decoded one by one
+        if cols.itemsize is not None:
+            if not self.loaded and self._use_numpy is not False:
+                source = self._bytes if self._bytes is not None else str(self.data_path)
+                native = _native_rows(source, self._verify_crc, ident, f, cols)
+                if native is not None:
+                    self.stats = native[1]
+                    self._read_problems.clear()
+                    return Table(abbrev, native[0], enums)
+            for block in self._blocks():
+                short = cols.add_block(block, f)
+                if short:
+                    self.stats.raw[ident] += short
+        else:
+            for p in self.packets(ident, src=src, src_ent=src_ent, start=start, end=end):
+                try:
+                    msg = decode(p.data)
+                except IMCError:
+                    self.stats.raw[ident] += 1
+                    continue
+                cols.add(p, msg)
+        return Table(abbrev, cols.columns(), enums)
 
     def __iter__(self) -> Iterator[Message | Packet]:
         return self.messages()

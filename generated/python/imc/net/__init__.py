@@ -40,8 +40,9 @@ without them raises ``SpecUnsupported``.
 The package's modules: ``base`` (DUNE's ports and periods, the errors, the spec's
 messages a node needs, service lists, this host's addresses), ``peers`` (``Peer``,
 the peer table, ``Received``, ``Stats``, ``Subscription``), ``udp`` (the node's socket
-and the discovery socket), ``tcp`` (``TcpLink``) and ``node`` (``Node``, over them).
-This module gives their public names.
+and the discovery socket), ``tcp`` (``TcpLink``) and ``node`` (``Node``, over them);
+each imports only those before it (a subscription and a TCP link know their node as a
+Protocol of what they need of it). This module gives their public names.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ import logging
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Self
+from typing import Protocol, Self
 
 from .. import Message
 from .base import (
@@ -24,10 +24,6 @@ from .base import (
 )
 
 log = logging.getLogger("imc.net")
-
-if TYPE_CHECKING:
-    from .node import Node
-
 
 # -- what the node knows ------------------------------------------------------------
 
@@ -112,6 +108,21 @@ Source = int | str
 MessageType = str | int | type[Message]
 
 
+class _SubscriptionNode(Protocol):
+    """What a subscription needs of its node (a ``Node``): the peers heard (a source
+    given by name is matched through them), the counts (of messages dropped) and the
+    node's subscriptions (a closed one leaves them)."""
+
+    @property
+    def peers_by_id(self) -> dict[int, Peer]: ...
+
+    @property
+    def stats(self) -> Stats: ...
+
+    @property
+    def _subscriptions(self) -> set[Subscription]: ...
+
+
 class Subscription:
     """Messages of some types from some sources, as they arrive.
 
@@ -123,7 +134,7 @@ class Subscription:
 
     def __init__(
         self,
-        node: Node,
+        node: _SubscriptionNode,
         types: Iterable[MessageType],
         src: Source | Iterable[Source] | None,
         callback: Callback | None,

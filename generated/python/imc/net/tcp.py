@@ -8,18 +8,35 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from .. import Frame, Framer, Message
 from .base import Address, NetError
+from .peers import Received, Stats
 
 log = logging.getLogger("imc.net")
 
-if TYPE_CHECKING:
-    from .node import Node
-
 #: bytes read from the stream at once
 _TCP_CHUNK = 65536
+
+
+class _LinkNode(Protocol):
+    """What a link needs of its node (a ``Node``): the packets it sends made (the
+    header filled in), the packets it receives handled, the byte ranges its framer
+    skips noted and counted, and its place among the node's links, which it leaves
+    once shut."""
+
+    @property
+    def stats(self) -> Stats: ...
+
+    @property
+    def _links(self) -> set[TcpLink]: ...
+
+    def _encode(self, msg: Message, dst: int | None) -> bytes: ...
+
+    def _on_packet(self, data: bytes, transport: str, address: Address) -> Received | None: ...
+
+    def _note_bad(self, kind: str, detail: str, address: Address) -> None: ...
 
 
 class TcpLink:
@@ -28,7 +45,7 @@ class TcpLink:
 
     def __init__(
         self,
-        node: Node,
+        node: _LinkNode,
         reader: asyncio.StreamReader,
         writer: asyncio.StreamWriter,
         server_side: bool,
