@@ -357,3 +357,28 @@ def test_pure_forced_by_environment(built: Builds) -> None:
         assert run.returncode == 0, run.stderr
         got[value] = run.stdout.strip()
     assert got == {"1": "pure", "0": "native"}
+
+
+def test_a_rebuild_after_another_specs_build_links_its_own_library(built: Builds) -> None:
+    """Every spec's build shares one cargo target folder, where a cdylib has one
+    file for all packages. Rebuilt one after the other with their crates fresh to
+    cargo (their sources unchanged since their last build), the edge spec's and
+    then the project spec's package each still get their own compiled module."""
+    for name in ("project", "edge"):
+        built[name]  # built once, cached
+    for name in ("edge", "project"):
+        spec = SPECS[name].resolve()
+        (PLUGIN.cache_dir(spec) / "python-native.done").unlink()
+        folder = Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: None))
+        done = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                "import imc, imc._native as n; print(n.SPEC_MD5 == imc.SPEC_MD5)",
+            ],
+            cwd=folder,
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert done.stdout.strip() == "True", (name, done.stdout, done.stderr[-2000:])

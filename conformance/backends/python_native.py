@@ -8,7 +8,11 @@ program as python-pure's) over that package.
 
 Cargo's target folder is shared by every spec (``$IMCGEN_CACHE/pyo3-target``),
 so PyO3 and the other dependencies are compiled once; a lock file serialises
-builds, which all produce the same library path.
+builds, which all produce the same library path. A cdylib's file has no
+per-package name in the target folder, so when another spec's build wrote it
+last and cargo finds this spec's crate fresh, it would leave the other spec's
+library there: the build then touches the crate's sources first, so cargo
+links this one again.
 """
 
 from __future__ import annotations
@@ -72,8 +76,15 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
     target.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, CARGO_TARGET_DIR=str(target), PYO3_BUILD_EXTENSION_MODULE="1")
     env.setdefault("PYO3_PYTHON", sys.executable)
+    manifest = build_dir / "pyo3" / "Cargo.toml"
+    owner = target / "release" / "lib_native.owner"
     with open(target / "imcgen.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
+        if not owner.is_file() or owner.read_text() != str(manifest):
+            # the library there is another spec's (or nobody knows whose)
+            for src in (build_dir / "pyo3").rglob("*.rs"):
+                src.touch()
+        owner.unlink(missing_ok=True)
         log("cargo build --release (the first build compiles PyO3 too)")
         proc = subprocess.run(
             [
@@ -82,7 +93,7 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
                 "--release",
                 "--quiet",
                 "--manifest-path",
-                str(build_dir / "pyo3" / "Cargo.toml"),
+                str(manifest),
             ],
             stdout=sys.stderr,
             stderr=sys.stderr,
@@ -91,6 +102,7 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
         )
         if proc.returncode != 0:
             raise RuntimeError(f"cargo build failed ({proc.returncode})")
+        owner.write_text(str(manifest))
         shutil.copy(target / "release" / "lib_native.so", package / "imc" / "_native.so")
     check = subprocess.run(
         [sys.executable, "-c", "import imc, sys; sys.exit(imc.IMPLEMENTATION != 'native')"],
