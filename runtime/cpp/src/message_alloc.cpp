@@ -1,7 +1,9 @@
 // Message::operator new and delete: a small per-thread cache of freed blocks.
 //
 // Decoding a message makes one heap object per nested message: a TrexPlan of
-// 10 tokens of 5 attributes makes 60, of two sizes, and an application that
+// 10 tokens of 5 attributes makes 60, of two sizes, and 11 message-lists
+// (std::vector<Inline<T>>, whose std::allocator is specialised in
+// imc/message.hpp to take its blocks here too), and an application that
 // decodes one packet after another frees as many before the next decode.
 // General-purpose allocators keep only a few freed blocks of one size at hand
 // (glibc's per-thread cache holds 7 of each), so most of those 60 went to
@@ -122,9 +124,9 @@ void keep(FreeBlock* b, std::size_t c) noexcept {
   ::operator delete(block);
 }
 
-}  // namespace
-
-void* Message::operator new(std::size_t size) {
+/// A block of at least `size` bytes: a freed one of its class when the cache
+/// holds one.
+inline void* take_block(std::size_t size) {
   const std::size_t c = class_of(size);
   if (c < class_count) {
     if (FreeBlock* b = cache.head[c]) {
@@ -137,7 +139,8 @@ void* Message::operator new(std::size_t size) {
   return ::operator new(size);
 }
 
-void Message::operator delete(void* block, std::size_t size) noexcept {
+/// Frees a block that take_block(size) gave: into the cache, when its class has room.
+inline void give_block(void* block, std::size_t size) noexcept {
   const std::size_t c = class_of(size);
   if (block != nullptr && c < class_count && cache.state == Cache::State::open &&
       cache.count[c] < most_kept.count[c]) {
@@ -147,7 +150,24 @@ void Message::operator delete(void* block, std::size_t size) noexcept {
   free_slow(block, size);
 }
 
+}  // namespace
+
+void* Message::operator new(std::size_t size) {
+  return take_block(size);
+}
+
+void Message::operator delete(void* block, std::size_t size) noexcept {
+  give_block(block, size);
+}
+
 namespace detail {
+void* cached_block(std::size_t size) {
+  return take_block(size);
+}
+void free_cached_block(void* block, std::size_t size) noexcept {
+  give_block(block, size);
+}
+
 std::size_t cached_message_bytes() noexcept {
   std::size_t bytes = 0;
   for (std::size_t c = 0; c < class_count; ++c)
@@ -170,6 +190,15 @@ void* Message::operator new(std::size_t size) {
 void Message::operator delete(void* block, std::size_t) noexcept {
   ::operator delete(block);
 }
+
+namespace detail {
+void* cached_block(std::size_t size) {
+  return ::operator new(size);
+}
+void free_cached_block(void* block, std::size_t) noexcept {
+  ::operator delete(block);
+}
+}  // namespace detail
 
 #endif  // IMC_MESSAGE_CACHE
 

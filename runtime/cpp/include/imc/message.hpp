@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -96,6 +97,10 @@ class Message {
 namespace detail {
 /// The bytes of freed message blocks the calling thread's cache holds (for tests).
 std::size_t cached_message_bytes() noexcept;
+/// A block of `size` bytes from that cache, and its return (the storage of
+/// message-lists: see std::allocator<Inline<T>> below).
+void* cached_block(std::size_t size);
+void free_cached_block(void* block, std::size_t size) noexcept;
 }  // namespace detail
 
 /// A new default message of that id or abbrev, or null when the spec has none.
@@ -222,6 +227,66 @@ class InlineOf : public InlineBase {
 };
 
 using InlineAny = InlineOf<AnyMessage>;
+
+namespace detail {
+/// What std::allocator is for a vector of inline handles H: std::allocator's
+/// interface, its blocks from the per-thread cache that messages come from.
+template <class H>
+struct ListAllocator {
+  using value_type = H;
+  using size_type = std::size_t;
+  using difference_type = std::ptrdiff_t;
+  using propagate_on_container_move_assignment = std::true_type;
+  using is_always_equal = std::true_type;
+
+  H* allocate(std::size_t n) {
+    if (n > max_size()) throw std::bad_array_new_length();
+    return static_cast<H*>(cached_block(n * sizeof(H)));
+  }
+  void deallocate(H* block, std::size_t n) noexcept { free_cached_block(block, n * sizeof(H)); }
+
+  // std::allocator's members until C++20, which the library's
+  // allocator_traits<std::allocator<T>> calls.
+  std::size_t max_size() const noexcept { return static_cast<std::size_t>(-1) / sizeof(H); }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  void destroy(U* p) noexcept {
+    p->~U();
+  }
+};
+}  // namespace detail
+
+}  // namespace imc
+
+/// The storage of a message-list (std::vector<imc::Inline<T>> or of
+/// imc::InlineOf<G>) comes from the per-thread cache of freed message blocks
+/// (src/message_alloc.cpp), as the messages it holds do: decoding a TrexPlan
+/// into a new message makes 11 lists of two sizes, more than the allocator's
+/// own cache keeps of one size. A program-defined specialisation with
+/// std::allocator's members, all allocators equal; the vector's type is unchanged.
+template <class T>
+class std::allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::Inline<T>> {
+ public:
+  allocator() noexcept = default;
+  template <class U>
+  allocator(const allocator<U>&) noexcept {}  // NOLINT: implicit, as std::allocator's
+  friend bool operator==(const allocator&, const allocator&) noexcept { return true; }
+  friend bool operator!=(const allocator&, const allocator&) noexcept { return false; }
+};
+template <class G>
+class std::allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::InlineOf<G>> {
+ public:
+  allocator() noexcept = default;
+  template <class U>
+  allocator(const allocator<U>&) noexcept {}  // NOLINT: implicit, as std::allocator's
+  friend bool operator==(const allocator&, const allocator&) noexcept { return true; }
+  friend bool operator!=(const allocator&, const allocator&) noexcept { return false; }
+};
+
+namespace imc {
 
 /// A message-list field, type-erased for visitors: a vector of inline handles.
 class ListRef {
