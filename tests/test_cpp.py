@@ -497,6 +497,16 @@ int main(int argc, char** argv) {
     auto again = std::make_unique<imc::TrexAttribute>();
     if (!off && imc::detail::cached_message_bytes() >= held) return 12;
   }
+  {
+    // A message-list's storage (std::vector<imc::Inline<T>>) comes from the cache too.
+    const std::size_t before = imc::detail::cached_message_bytes();
+    { std::vector<imc::Inline<imc::TrexAttribute>> list(40); }  // 320 bytes, no message in it
+    const std::size_t after = imc::detail::cached_message_bytes();
+    if (after != (off ? 0 : before + 40 * sizeof(imc::Inline<imc::TrexAttribute>))) {
+      std::printf("the cache holds %zu bytes after a list, %zu before\n", after, before);
+      return 13;
+    }
+  }
   imc::TrexPlan plan;
   plan.reactor = "navigator";
   for (int t = 0; t < 10; ++t) {

@@ -116,6 +116,19 @@ struct InlineAccess;
 
 /// What all inline message handles share: they own one message or nothing.
 class InlineBase {
+ protected:
+  /// A new M from args; with none, default-initialised, as M::create() makes
+  /// it: every member has an initialiser, and make_unique<M>() would first
+  /// zero the whole object.
+  template <class M, class... Args>
+  static std::unique_ptr<M> make_new(Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) {
+      return std::unique_ptr<M>(new M);
+    } else {
+      return std::make_unique<M>(std::forward<Args>(args)...);
+    }
+  }
+
  public:
   Message* get() const noexcept { return ptr_.get(); }
   explicit operator bool() const noexcept { return ptr_ != nullptr; }
@@ -159,7 +172,7 @@ class Inline : public InlineBase {
 
   template <class... Args>
   T& emplace(Args&&... args) {
-    auto p = std::make_unique<T>(std::forward<Args>(args)...);
+    auto p = make_new<T>(std::forward<Args>(args)...);
     T& ref = *p;
     ptr_ = std::move(p);
     return ref;
@@ -208,7 +221,7 @@ class InlineOf : public InlineBase {
   template <class M, class... Args>
   M& emplace(Args&&... args) {
     static_assert(G::allows(M::ID), "this field does not allow that message type");
-    auto p = std::make_unique<M>(std::forward<Args>(args)...);
+    auto p = make_new<M>(std::forward<Args>(args)...);
     M& ref = *p;
     ptr_ = std::move(p);
     return ref;
