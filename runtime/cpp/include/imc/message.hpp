@@ -280,8 +280,9 @@ struct ListAllocator {
 /// into a new message makes 11 lists of two sizes, more than the allocator's
 /// own cache keeps of one size. A program-defined specialisation with
 /// std::allocator's members, all allocators equal; the vector's type is unchanged.
+namespace std {
 template <class T>
-class std::allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::Inline<T>> {
+class allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::Inline<T>> {
  public:
   allocator() noexcept = default;
   template <class U>
@@ -290,7 +291,7 @@ class std::allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::In
   friend bool operator!=(const allocator&, const allocator&) noexcept { return false; }
 };
 template <class G>
-class std::allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::InlineOf<G>> {
+class allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::InlineOf<G>> {
  public:
   allocator() noexcept = default;
   template <class U>
@@ -298,6 +299,7 @@ class std::allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::
   friend bool operator==(const allocator&, const allocator&) noexcept { return true; }
   friend bool operator!=(const allocator&, const allocator&) noexcept { return false; }
 };
+}  // namespace std
 
 namespace imc {
 
