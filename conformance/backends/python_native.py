@@ -103,7 +103,11 @@ def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
         if proc.returncode != 0:
             raise RuntimeError(f"cargo build failed ({proc.returncode})")
         owner.write_text(str(manifest))
-        shutil.copy(target / "release" / "lib_native.so", package / "imc" / "_native.so")
+        # a new file, not the old one rewritten: a process that loaded the old
+        # library keeps its mapping (rewriting a mapped library crashes it)
+        tmp = package / "imc" / f"_native.so.{os.getpid()}.tmp"
+        shutil.copy(target / "release" / "lib_native.so", tmp)
+        os.replace(tmp, package / "imc" / "_native.so")
     check = subprocess.run(
         [sys.executable, "-c", "import imc, sys; sys.exit(imc.IMPLEMENTATION != 'native')"],
         cwd=package,
