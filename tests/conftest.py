@@ -46,7 +46,8 @@ SLOW_MODULES = frozenset(
 
 
 #: single tests of the other modules that build a compiled testee or native module
-#: from a cold cache, or wait on processes and signals for seconds
+#: from a cold cache, or wait on processes and signals for seconds, or take seconds of
+#: their own (the OpenUSD fleet and plots, the cycle collector run again and again)
 SLOW_TESTS = frozenset(
     {
         "test_describe::test_describe_matches_the_model",
@@ -60,6 +61,13 @@ SLOW_TESTS = frozenset(
         "test_log_usd::test_usdz_equals_usdc",
         "test_conformance_cmd::test_imcgen_conformance_installed_outside_the_repo",
         "test_sweep::test_oceanscan_specs_build_and_run",
+        "test_fxbridge::test_a_client_cut_mid_stream_leaves_the_bridge_serving",
+        "test_log_cmd::test_cat_merges_and_cuts",
+        "test_log_cmd::test_bad_input",
+        "test_python_api::test_reference_cycles_are_collected",
+        "test_log_usd::test_fleet",
+        "test_log_usd::test_genuine_logs",
+        "test_log_usd::test_plot",
     }
 )
 
