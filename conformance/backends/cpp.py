@@ -10,6 +10,10 @@ changed). All build output goes to stderr.
 Environment:
 - IMCGEN_CPP_SANITIZE=1: build with AddressSanitizer and UndefinedBehaviorSanitizer
   (into build_dir/build-asan; any report aborts the testee);
+- IMCGEN_CPP_SIZE=1: build the library with IMC_OPTIMIZE_FOR_SIZE (its table-driven
+  codecs; into build_dir/build-size-...), which must give the same bytes and errors.
+  An environment variable rather than a second plug-in, which the runner would run
+  in every full test run: tests/test_cpp_size.py runs the corpus of one spec in it;
 - CXX: the compiler (CMake's usual variable); the build folder is per compiler.
 """
 
@@ -40,8 +44,13 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     describe_dir = build_dir / "describe"
     write_describe_table(build_dir / "imc" / "cpp", describe_dir)
     sanitize = os.environ.get("IMCGEN_CPP_SANITIZE", "") not in ("", "0")
+    size = os.environ.get("IMCGEN_CPP_SIZE", "") not in ("", "0")
     cxx = os.environ.get("CXX", "c++")
-    flavour = ("asan-" if sanitize else "") + re.sub(r"[^A-Za-z0-9_.+-]", "_", Path(cxx).name)
+    flavour = (
+        ("asan-" if sanitize else "")
+        + ("size-" if size else "")
+        + re.sub(r"[^A-Za-z0-9_.+-]", "_", Path(cxx).name)
+    )
     build = build_dir / f"build-{flavour}"
     flags = f"-O1 {WARNINGS}" + (f" -g {SANITIZERS}" if sanitize else "")
     if not (build / "build.ninja").is_file():
@@ -61,6 +70,7 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
                 f"-DCMAKE_CXX_COMPILER={cxx}",
                 f"-DCMAKE_CXX_FLAGS={flags}",
                 f"-DCMAKE_EXE_LINKER_FLAGS={SANITIZERS if sanitize else ''}",
+                f"-DIMC_OPTIMIZE_FOR_SIZE={'ON' if size else 'OFF'}",
             ],
             "cmake configure",
         )

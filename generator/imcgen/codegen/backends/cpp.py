@@ -59,6 +59,7 @@ FLOAT_TYPES = {"fp32_t": "float", "fp64_t": "double"}
 RUNTIME_FILES = (
     ".clang-format",
     "include/imc/codec.hpp",
+    "include/imc/compact.hpp",
     "include/imc/crc16.hpp",
     "include/imc/error.hpp",
     "include/imc/framer.hpp",
@@ -67,6 +68,7 @@ RUNTIME_FILES = (
     "include/imc/view.hpp",
     "include/imc/wire.hpp",
     "src/codec.cpp",
+    "src/compact.cpp",
     "src/crc16.cpp",
     "src/framer.cpp",
     "src/json.cpp",
