@@ -608,6 +608,9 @@ void report_beside_dune(const char* name, const std::vector<Series>& series) {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 0.5;
+  // "codecs": the two messages' rows only (benches/cpp/run --size runs the
+  // bench built over the library's IMC_OPTIMIZE_FOR_SIZE build so).
+  const bool codecs_only = argc > 2 && std::strcmp(argv[2], "codecs") == 0;
 
   std::size_t es_size = 0;
   std::size_t tp_size = 0;
@@ -616,6 +619,7 @@ int main(int argc, char** argv) {
   report("EstimatedState", es_size, es, goals_of<imc::EstimatedState>());
   report("TrexPlan", tp_size, tp, goals_of<imc::TrexPlan>());
   report_chain(tp, goals_of<imc::TrexPlan>());
+  if (codecs_only) return 0;
 #if IMC_BENCH_DUNE
   report_beside_dune(
       "EstimatedState",

@@ -30,7 +30,7 @@ class Members {
   void* operator[](std::size_t i) const noexcept { return at_[i]; }
 
  private:
-  std::array<void*, 64> local_{};
+  std::array<void*, 64> local_;  // not zeroed: members() writes the first count
   std::unique_ptr<void*[]> heap_;
   void** at_ = local_.data();
 };
@@ -56,14 +56,30 @@ constexpr std::size_t fixed_size(Kind k) noexcept {
   }
 }
 
-/// Copies a scalar of n bytes between the member and the wire, swapping its
+/// Copies a scalar of N bytes between the member and the wire, swapping its
 /// bytes when swap (the packet is not in the host's byte order).
+template <std::size_t N>
+void copy_swapped(std::uint8_t* to, const std::uint8_t* from, bool swap) noexcept {
+  typename UintOfSize<N>::type bits;
+  std::memcpy(&bits, from, N);
+  if (swap) bits = byteswap(bits);
+  std::memcpy(to, &bits, N);
+}
+
+/// The same for n = 1, 2, 4 or 8 (a field's fixed_size).
 void copy_scalar(std::uint8_t* to, const std::uint8_t* from, std::size_t n, bool swap) noexcept {
-  if (!swap || n == 1) {
-    std::memcpy(to, from, n);
-  } else {
-    for (std::size_t i = 0; i < n; ++i)
-      to[i] = from[n - 1 - i];
+  switch (n) {
+    case 1:
+      *to = *from;
+      break;
+    case 2:
+      copy_swapped<2>(to, from, swap);
+      break;
+    case 4:
+      copy_swapped<4>(to, from, swap);
+      break;
+    default:
+      copy_swapped<8>(to, from, swap);
   }
 }
 
@@ -128,7 +144,11 @@ class Decoder {
     if (!take(n, where)) return false;
     if (remaining() < n) return fail(Errc::bad_payload, where);
     using Char = typename Bytes::value_type;
-    out.assign(reinterpret_cast<const Char*>(p_), reinterpret_cast<const Char*>(p_ + n));
+    if (out.size() == n) {
+      copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);  // a reused message's
+    } else {
+      out.assign(reinterpret_cast<const Char*>(p_), reinterpret_cast<const Char*>(p_ + n));
+    }
     p_ += n;
     return true;
   }
