@@ -28,6 +28,7 @@ SLOW_MODULES = frozenset(
         "test_benches",
         "test_conformance",
         "test_cpp",
+        "test_cpp_size",
         "test_differential",
         "test_format_cpp",
         "test_format_rust",
