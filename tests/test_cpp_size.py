@@ -89,7 +89,12 @@ def test_imc_generate_forwards_optimize_for_size(tmp_path: Path) -> None:
 
 def test_corpus_clean_in_size_mode_under_asan_and_ubsan() -> None:
     """conformance/run --backend cpp on the edge spec with IMCGEN_CPP_SIZE=1: every
-    vector byte-exact, every reject of the same error kind, no sanitizer report."""
+    vector byte-exact, every reject of the same error kind, no sanitizer report. The
+    size mode's testee builds are removed first, so that the library checked after the
+    run is the one it built."""
+    testees = ROOT / ".cache" / "testee" / "cpp"
+    for old in testees.glob("*/build-asan-size-*"):
+        shutil.rmtree(old)
     out = run(
         [str(ROOT / "conformance" / "run"), "--backend", "cpp", "--spec", str(EDGE_SPEC)],
         cwd=ROOT,
@@ -97,7 +102,7 @@ def test_corpus_clean_in_size_mode_under_asan_and_ubsan() -> None:
         timeout=1500,
     )
     assert "OK" in out
-    libraries = list((ROOT / ".cache" / "testee" / "cpp").glob("*/build-asan-size-*/imc/libimc.a"))
+    libraries = list(testees.glob("*/build-asan-size-*/imc/libimc.a"))
     assert libraries, "the testee was not built in its size mode"
     for library in libraries:
         check_table_driven(library)
