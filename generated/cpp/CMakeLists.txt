@@ -24,6 +24,42 @@ add_library(imc
   src/packet.cpp
 )
 add_library(imc::imc ALIAS imc)
+
+# IMC_OPTIMIZE_FOR_SIZE, as protobuf's optimize_for = CODE_SIZE: every message's
+# codec and visitor are one table of its fields, walked by one routine for all
+# types (src/compact.cpp), instead of code compiled for each type (imc/codec.hpp).
+# The library then builds in about a third of the time, with less code, and
+# decodes and encodes messages with nested messages several times slower (see
+# README.md). The API, the bytes and the errors are the same either way.
+option(IMC_OPTIMIZE_FOR_SIZE "table-driven codecs: a faster build and less code, slower codecs" OFF)
+if(IMC_OPTIMIZE_FOR_SIZE)
+  target_sources(imc PRIVATE src/compact.cpp)
+  target_compile_definitions(imc PRIVATE IMC_OPTIMIZE_FOR_SIZE=1)
+  # The compiled codecs' out-of-line part: nothing calls it then.
+  set_source_files_properties(src/codec.cpp PROPERTIES HEADER_FILE_ONLY ON)
+  # The message sources are light then: compiled as two unity sources (each
+  # parses the headers once), in about 80 % of their CPU time one by one, and
+  # no precompiled header pays for itself. An edit of one message recompiles
+  # its half of them.
+  set_target_properties(imc PROPERTIES
+    UNITY_BUILD ON
+    UNITY_BUILD_BATCH_SIZE 1)
+  set_source_files_properties(
+    src/codec.cpp
+    src/compact.cpp
+    src/crc16.cpp
+    src/framer.cpp
+    src/json.cpp
+    src/message_alloc.cpp
+    src/packet.cpp
+    src/factory.cpp
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  set(imc_pch_size_default OFF)
+  set(imc_codec_header ${CMAKE_CURRENT_SOURCE_DIR}/include/imc/compact.hpp)
+else()
+  set(imc_pch_size_default ON)
+  set(imc_codec_header ${CMAKE_CURRENT_SOURCE_DIR}/include/imc/codec.hpp)
+endif()
 target_compile_features(imc PUBLIC cxx_std_17)
 set_target_properties(imc PROPERTIES
   CXX_EXTENSIONS OFF
@@ -40,20 +76,21 @@ if(NOT IMC_MESSAGE_CACHE)
   target_compile_definitions(imc PRIVATE IMC_MESSAGE_CACHE=0)
 endif()
 
-# Precompiled headers: the standard headers and the runtime's codec.hpp, which
-# nearly every source includes, are parsed once rather than once per source.
+# Precompiled headers: the standard headers and the runtime's codec.hpp (or
+# compact.hpp), which nearly every source includes, are parsed once rather than
+# once per source.
 # Off by default under a compiler launcher such as ccache, which without its
 # pch_defines,time_macros sloppiness caches no source that uses one.
 if(CMAKE_CXX_COMPILER_LAUNCHER)
   set(imc_pch_default OFF)
 else()
-  set(imc_pch_default ON)
+  set(imc_pch_default ${imc_pch_size_default})
 endif()
 option(IMC_PRECOMPILE_HEADERS "precompile the standard headers and codec.hpp for the library's sources" ${imc_pch_default})
 if(IMC_PRECOMPILE_HEADERS)
   target_precompile_headers(imc PRIVATE
     <cstddef> <cstdint> <cstring> <memory> <string> <string_view> <type_traits> <vector>
-    ${CMAKE_CURRENT_SOURCE_DIR}/include/imc/codec.hpp)
+    ${imc_codec_header})
   # Small sources that need little of it, compiled while the header is.
   set_source_files_properties(src/crc16.cpp src/message_alloc.cpp
     PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -3,8 +3,17 @@
 //
 // The codecs of TrexObservation, TrexCommand, TrexOperation, TrexAttribute, TrexToken, TrexPlan,
 // Event: each function hands the message's field list to the runtime's generic codec (a message of
-// variable size reads its fields through the runtime's FieldDecoder).
+// variable size reads its fields through the runtime's FieldDecoder). Built with
+// IMC_OPTIMIZE_FOR_SIZE, each hands the message's table of its fields to the runtime's table-driven
+// codec (imc/compact.hpp) instead.
+#ifndef IMC_OPTIMIZE_FOR_SIZE
+#define IMC_OPTIMIZE_FOR_SIZE 0  // the CMake option of that name defines it to 1
+#endif
+#if IMC_OPTIMIZE_FOR_SIZE
+#include "imc/compact.hpp"
+#else
 #include "imc/codec.hpp"
+#endif
 #include "imc/messages/Event.hpp"
 #include "imc/messages/TrexAttribute.hpp"
 #include "imc/messages/TrexCommand.hpp"
@@ -14,6 +23,135 @@
 #include "imc/messages/TrexToken.hpp"
 
 namespace imc {
+#if IMC_OPTIMIZE_FOR_SIZE
+
+namespace compact = detail::compact;
+
+namespace {
+
+/// A message type's field table: its members' addresses and the fields' kinds.
+template <class T>
+struct Fields;
+
+template <>
+struct Fields<TrexObservation> {
+  using T = TrexObservation;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.timeline);
+    out[1] = compact::at(s.predicate);
+    out[2] = compact::at(s.attributes);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::timeline)>("timeline"),
+      compact::field<decltype(T::predicate)>("predicate"),
+      compact::field<decltype(T::attributes)>("attributes"),
+  };
+  static constexpr compact::Table table{fields, 3, false, 6, &members};
+};
+
+template <>
+struct Fields<TrexCommand> {
+  using T = TrexCommand;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.command);
+    out[1] = compact::at(s.goal_id);
+    out[2] = compact::at(s.goal_xml);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::command)>("command"),
+      compact::field<decltype(T::goal_id)>("goal_id"),
+      compact::field<decltype(T::goal_xml)>("goal_xml"),
+  };
+  static constexpr compact::Table table{fields, 3, false, 5, &members};
+};
+
+template <>
+struct Fields<TrexOperation> {
+  using T = TrexOperation;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.op);
+    out[1] = compact::at(s.goal_id);
+    out[2] = compact::at(s.token);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::op)>("op"),
+      compact::field<decltype(T::goal_id)>("goal_id"),
+      compact::field<decltype(T::token)>("token"),
+  };
+  static constexpr compact::Table table{fields, 3, false, 11, &members};
+};
+
+template <>
+struct Fields<TrexAttribute> {
+  using T = TrexAttribute;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.name);
+    out[1] = compact::at(s.attr_type);
+    out[2] = compact::at(s.min);
+    out[3] = compact::at(s.max);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::name)>("name"),
+      compact::field<decltype(T::attr_type)>("attr_type"),
+      compact::field<decltype(T::min)>("min"),
+      compact::field<decltype(T::max)>("max"),
+  };
+  static constexpr compact::Table table{fields, 4, false, 7, &members};
+};
+
+template <>
+struct Fields<TrexToken> {
+  using T = TrexToken;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.timeline);
+    out[1] = compact::at(s.predicate);
+    out[2] = compact::at(s.attributes);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::timeline)>("timeline"),
+      compact::field<decltype(T::predicate)>("predicate"),
+      compact::field<decltype(T::attributes)>("attributes"),
+  };
+  static constexpr compact::Table table{fields, 3, false, 6, &members};
+};
+
+template <>
+struct Fields<TrexPlan> {
+  using T = TrexPlan;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.reactor);
+    out[1] = compact::at(s.tokens);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::reactor)>("reactor"),
+      compact::field<decltype(T::tokens)>("tokens"),
+  };
+  static constexpr compact::Table table{fields, 2, false, 4, &members};
+};
+
+template <>
+struct Fields<Event> {
+  using T = Event;
+  static void members(Message& m, void** out) noexcept {
+    auto& s = static_cast<T&>(m);
+    out[0] = compact::at(s.topic);
+    out[1] = compact::at(s.data);
+  }
+  static constexpr compact::Field fields[] = {
+      compact::field<decltype(T::topic)>("topic"),
+      compact::field<decltype(T::data)>("data"),
+  };
+  static constexpr compact::Table table{fields, 2, false, 4, &members};
+};
+
+}  // namespace
+#endif
 
 // TrexObservation
 
@@ -28,6 +166,26 @@ std::unique_ptr<Message> create_TrexObservation() {
   return TrexObservation::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t TrexObservation::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<TrexObservation>::table);
+}
+
+bool TrexObservation::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<TrexObservation>::table);
+}
+
+bool TrexObservation::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<TrexObservation>::table);
+}
+
+bool TrexObservation::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<TrexObservation>::table);
+}
+
+#else
 
 std::size_t TrexObservation::payload_size() const noexcept {
   return detail::payload_size(6, timeline, predicate, attributes);
@@ -45,6 +203,8 @@ bool TrexObservation::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
 
+#endif
+
 // TrexCommand
 
 std::unique_ptr<Message> TrexCommand::create() {
@@ -58,6 +218,26 @@ std::unique_ptr<Message> create_TrexCommand() {
   return TrexCommand::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t TrexCommand::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<TrexCommand>::table);
+}
+
+bool TrexCommand::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<TrexCommand>::table);
+}
+
+bool TrexCommand::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<TrexCommand>::table);
+}
+
+bool TrexCommand::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<TrexCommand>::table);
+}
+
+#else
 
 std::size_t TrexCommand::payload_size() const noexcept {
   return detail::payload_size(5, goal_id, goal_xml);
@@ -75,6 +255,8 @@ bool TrexCommand::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
 
+#endif
+
 // TrexOperation
 
 std::unique_ptr<Message> TrexOperation::create() {
@@ -88,6 +270,26 @@ std::unique_ptr<Message> create_TrexOperation() {
   return TrexOperation::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t TrexOperation::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<TrexOperation>::table);
+}
+
+bool TrexOperation::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<TrexOperation>::table);
+}
+
+bool TrexOperation::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<TrexOperation>::table);
+}
+
+bool TrexOperation::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<TrexOperation>::table);
+}
+
+#else
 
 std::size_t TrexOperation::payload_size() const noexcept {
   return detail::payload_size(5, goal_id, token);
@@ -105,6 +307,8 @@ bool TrexOperation::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
 
+#endif
+
 // TrexAttribute
 
 std::unique_ptr<Message> TrexAttribute::create() {
@@ -118,6 +322,26 @@ std::unique_ptr<Message> create_TrexAttribute() {
   return TrexAttribute::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t TrexAttribute::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<TrexAttribute>::table);
+}
+
+bool TrexAttribute::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<TrexAttribute>::table);
+}
+
+bool TrexAttribute::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<TrexAttribute>::table);
+}
+
+bool TrexAttribute::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<TrexAttribute>::table);
+}
+
+#else
 
 std::size_t TrexAttribute::payload_size() const noexcept {
   return detail::payload_size(7, name, min, max);
@@ -135,6 +359,8 @@ bool TrexAttribute::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
 
+#endif
+
 // TrexToken
 
 std::unique_ptr<Message> TrexToken::create() {
@@ -148,6 +374,26 @@ std::unique_ptr<Message> create_TrexToken() {
   return TrexToken::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t TrexToken::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<TrexToken>::table);
+}
+
+bool TrexToken::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<TrexToken>::table);
+}
+
+bool TrexToken::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<TrexToken>::table);
+}
+
+bool TrexToken::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<TrexToken>::table);
+}
+
+#else
 
 std::size_t TrexToken::payload_size() const noexcept {
   return detail::payload_size(6, timeline, predicate, attributes);
@@ -165,6 +411,8 @@ bool TrexToken::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
 
+#endif
+
 // TrexPlan
 
 std::unique_ptr<Message> TrexPlan::create() {
@@ -178,6 +426,26 @@ std::unique_ptr<Message> create_TrexPlan() {
   return TrexPlan::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t TrexPlan::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<TrexPlan>::table);
+}
+
+bool TrexPlan::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<TrexPlan>::table);
+}
+
+bool TrexPlan::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<TrexPlan>::table);
+}
+
+bool TrexPlan::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<TrexPlan>::table);
+}
+
+#else
 
 std::size_t TrexPlan::payload_size() const noexcept {
   return detail::payload_size(4, reactor, tokens);
@@ -195,6 +463,8 @@ bool TrexPlan::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
 
+#endif
+
 // Event
 
 std::unique_ptr<Message> Event::create() {
@@ -208,6 +478,26 @@ std::unique_ptr<Message> create_Event() {
   return Event::create();
 }
 }  // namespace detail
+
+#if IMC_OPTIMIZE_FOR_SIZE
+
+std::size_t Event::payload_size() const noexcept {
+  return compact::payload_size(*this, Fields<Event>::table);
+}
+
+bool Event::encode_fields(Writer& writer) const noexcept {
+  return compact::encode_fields(writer, *this, Fields<Event>::table);
+}
+
+bool Event::decode_fields(Reader& reader) {
+  return compact::decode_fields(reader, *this, Fields<Event>::table);
+}
+
+bool Event::visit_fields(FieldVisitor& visitor) {
+  return compact::visit_fields(*this, visitor, Fields<Event>::table);
+}
+
+#else
 
 std::size_t Event::payload_size() const noexcept {
   return detail::payload_size(4, topic, data);
@@ -224,5 +514,7 @@ bool Event::decode_fields(Reader& reader) {
 bool Event::visit_fields(FieldVisitor& visitor) {
   return detail::visit_fields(*this, visitor);
 }
+
+#endif
 
 }  // namespace imc
