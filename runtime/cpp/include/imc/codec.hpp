@@ -44,11 +44,6 @@ struct IsReadInLine<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES || T::NES
 // follows those 2 bytes in each variable-size field (the generated function
 // names only those fields).
 
-/// An inline message's bytes: its id, then its fields (none when null).
-inline std::size_t inline_size(const InlineBase& v) noexcept {
-  return 2 + (v ? v.get()->payload_size() : 0);
-}
-
 /// The bytes of a variable-size field after its first 2.
 inline std::size_t size_after_prefix(const std::string& v) noexcept {
   return v.size();
@@ -59,12 +54,46 @@ inline std::size_t size_after_prefix(const std::vector<std::uint8_t>& v) noexcep
 inline std::size_t size_after_prefix(const InlineBase& v) noexcept {
   return v ? v.get()->payload_size() : 0;
 }
+template <class T>
+std::size_t size_after_prefix(const Inline<T>& v) noexcept;
 template <class H>
 std::size_t size_after_prefix(const std::vector<H>& list) noexcept {
-  std::size_t n = 0;
-  for (const InlineBase& h : list)
-    n += inline_size(h);
+  std::size_t n = 2 * list.size();
+  for (const H& h : list)
+    n += size_after_prefix(h);
   return n;
+}
+
+/// Adds up the payload of a message read in line (IsReadInLine) field by
+/// field, where its type is complete: in line, not one virtual call per
+/// list element (a TrexPlan's 60 messages were a fifth of its encode).
+struct SizeVisitor {
+  std::size_t n = 0;
+  template <class T>
+  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
+    if constexpr (IsInline<T>::value || !is_scalar_v<T>) {
+      n += 2 + size_after_prefix(value);
+    } else {
+      n += sizeof(T);
+    }
+    return true;
+  }
+};
+
+/// An inline message of the one type T: one read in line is sized in line.
+template <class T>
+std::size_t size_after_prefix(const Inline<T>& v) noexcept {
+  const T* m = v.get();
+  if (m == nullptr) return 0;
+  if constexpr (T::IS_FIXED) {
+    return T::MIN_SIZE;
+  } else if constexpr (IsReadInLine<Inline<T>>::value) {
+    SizeVisitor size;
+    T::for_each_field(*m, size);
+    return size.n;
+  } else {
+    return m->T::payload_size();
+  }
 }
 
 /// The payload size of a message of variable size: base (the bytes of its
@@ -166,8 +195,23 @@ struct EncodeVisitor {
       return true;
     }
   }
+  /// A plaintext: in line when it is short and the buffer has room for a
+  /// whole 16-byte word after its length (the fields after it overwrite what
+  /// the word puts past its end), so that its write is two stores and not a
+  /// call with a jump by length. A string holds at least capacity() + 1
+  /// bytes from data(), and every library keeps 15 or more without a heap block.
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
-    p = encode_text<Swap>(p, v);
+    constexpr std::size_t word = 16;
+    const std::size_t n = v.size();
+    if (n <= word && v.capacity() >= word - 1 &&
+        w.room(p) >= static_cast<std::ptrdiff_t>(2 + word)) {
+      std::uint8_t* const at = p;
+      p = at + 2 + n;
+      store(at, Swap, static_cast<std::uint16_t>(n));
+      std::memcpy(at + 2, v.data(), word);
+    } else {
+      p = encode_text<Swap>(p, v);
+    }
     return true;
   }
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
