@@ -37,6 +37,19 @@ struct IsReadInLine : std::false_type {};
 template <class T>
 struct IsReadInLine<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES || T::NESTS_ONLY_LEAVES> {};
 
+/// Whether s holds at least 15 characters' room (capacity() + 1 >= 16 bytes
+/// from data()): always, in the three standard libraries known here, whose
+/// strings keep 15 (libstdc++, MSVC's) or 22 (libc++) without a heap block;
+/// elsewhere asked.
+IMC_ALWAYS_INLINE bool holds_a_word(const std::string& s) noexcept {
+#if defined(__GLIBCXX__) || defined(_LIBCPP_VERSION) || defined(_MSVC_STL_VERSION)
+  static_cast<void>(s);
+  return true;
+#else
+  return s.capacity() >= 15;
+#endif
+}
+
 // --- size -------------------------------------------------------------------
 //
 // A message's MIN_SIZE counts each fixed-size field and the 2-byte length,
@@ -203,8 +216,7 @@ struct EncodeVisitor {
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
     constexpr std::size_t word = 16;
     const std::size_t n = v.size();
-    if (n <= word && v.capacity() >= word - 1 &&
-        w.room(p) >= static_cast<std::ptrdiff_t>(2 + word)) {
+    if (n <= word && holds_a_word(v) && w.room(p) >= static_cast<std::ptrdiff_t>(2 + word)) {
       std::uint8_t* const at = p;
       p = at + 2 + n;
       store(at, Swap, static_cast<std::uint16_t>(n));
@@ -495,7 +507,26 @@ class FieldDecoder {
   template <class Bytes>
   IMC_ALWAYS_INLINE bool sized(const char* name, Bytes& out) {
     std::uint16_t n = 0;
-    if (!take(n, name)) return false;
+    if constexpr (Leaf && std::is_same_v<Bytes, std::string>) {
+      if (remaining() >= 2 + 16) {
+        load_next(n);
+        if (out.size() == n && n < 16 && holds_a_word(out)) {
+          // As long as the string it replaces, with 16 bytes of payload
+          // left: one 16-byte word, then the terminator, within the
+          // capacity() + 1 bytes the string holds (what the word puts past
+          // the terminator is storage the string does not use), with no
+          // jump by length and no other bounds check.
+          std::memcpy(out.data(), p_, 16);
+          out.data()[n] = '\0';
+          p_ += n;
+          return true;
+        }
+      } else if (!take(n, name)) {
+        return false;
+      }
+    } else if (!take(n, name)) {
+      return false;
+    }
     if (remaining() < n) return r_.fail(Errc::bad_payload, name);
     if (Leaf && out.size() == n && n <= 16) {
       copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);
