@@ -463,6 +463,152 @@ def test_decode_depth_limit_two_levels_in_line(generated: dict[str, Path], tmp_p
     run([str(build_consumer(tmp_path, f"add_subdirectory({generated['IMC']} imc)", DEPTH2_MAIN))])
 
 
+# Short strings are written in line as one 16-byte word where the packet has room
+# for it (the fields after it overwrite the rest), and read into a string of the
+# same length as one 16-byte word and its terminator where the payload has 18
+# bytes left. This program encodes 400 random TrexPlans (strings of 0 to 45
+# characters: most short, some with a heap block; null elements; strings at the
+# packet's end, where the word does not fit) in both byte orders and checks every
+# payload byte against one serialised here, field by field; then decodes each
+# into one reused message that holds the previous plan, a plan of the same shape
+# (every string as long as before, other characters), and checks the fields and
+# each string's terminator.
+STRINGS_MAIN = r"""
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+#include <imc/imc.hpp>
+
+static std::mt19937 rng(28);
+
+static std::string text(std::size_t n) {
+  std::string s;
+  for (std::size_t i = 0; i < n; ++i) s += static_cast<char>('a' + rng() % 26);
+  return s;
+}
+static std::size_t length() { return rng() % 10 < 8 ? rng() % 16 : 16 + rng() % 30; }
+
+struct Out {
+  bool big;
+  std::vector<std::uint8_t> b;
+  void u16(std::size_t v) {
+    const auto lo = static_cast<std::uint8_t>(v), hi = static_cast<std::uint8_t>(v >> 8);
+    b.push_back(big ? hi : lo);
+    b.push_back(big ? lo : hi);
+  }
+  void str(const std::string& s) {
+    u16(s.size());
+    b.insert(b.end(), s.begin(), s.end());
+  }
+};
+
+static std::vector<std::uint8_t> payload(const imc::TrexPlan& p, bool big) {
+  Out o{big, {}};
+  o.str(p.reactor);
+  o.u16(p.tokens.size());
+  for (const auto& t : p.tokens) {
+    if (!t) { o.u16(0xFFFF); continue; }
+    o.u16(imc::TrexToken::ID);
+    o.str(t->timeline);
+    o.str(t->predicate);
+    o.u16(t->attributes.size());
+    for (const auto& a : t->attributes) {
+      if (!a) { o.u16(0xFFFF); continue; }
+      o.u16(imc::TrexAttribute::ID);
+      o.str(a->name);
+      o.b.push_back(static_cast<std::uint8_t>(a->attr_type));
+      o.str(a->min);
+      o.str(a->max);
+    }
+  }
+  return o.b;
+}
+
+// Every string of p, in wire order.
+static std::vector<std::string*> strings(imc::TrexPlan& p) {
+  std::vector<std::string*> out{&p.reactor};
+  for (auto& t : p.tokens) {
+    if (!t) continue;
+    out.push_back(&t->timeline);
+    out.push_back(&t->predicate);
+    for (auto& a : t->attributes) {
+      if (!a) continue;
+      out.insert(out.end(), {&a->name, &a->min, &a->max});
+    }
+  }
+  return out;
+}
+
+static imc::TrexPlan random_plan() {
+  imc::TrexPlan p;
+  p.reactor = text(length());
+  const auto tokens = static_cast<unsigned>(rng() % 5);
+  for (unsigned i = 0; i < tokens; ++i) {
+    auto& h = p.tokens.emplace_back();
+    if (rng() % 8 == 0) continue;  // a null element
+    auto& t = h.emplace();
+    t.timeline = text(length());
+    t.predicate = text(length());
+    const auto attributes = static_cast<unsigned>(rng() % 5);
+    for (unsigned j = 0; j < attributes; ++j) {
+      auto& ah = t.attributes.emplace_back();
+      if (rng() % 8 == 0) continue;
+      auto& a = ah.emplace();
+      a.name = text(length());
+      a.attr_type = static_cast<imc::TrexAttribute::AttrType>(rng() % 7);
+      a.min = text(length());
+      a.max = text(length());
+    }
+  }
+  return p;
+}
+
+int main() {
+  int bad = 0;
+  imc::TrexPlan into;
+  for (int i = 0; i < 400 && bad < 5; ++i) {
+    imc::TrexPlan p = random_plan();
+    for (const bool big : {false, true}) {
+      const auto order = big ? imc::ByteOrder::big : imc::ByteOrder::little;
+      auto packet = imc::encode(p, order);
+      const std::vector<std::uint8_t> want = payload(p, big);
+      if (!packet || packet->size() != 22 + want.size() ||
+          std::memcmp(packet->data() + 20, want.data(), want.size()) != 0) {
+        std::printf("plan %d (%s): payload bytes wrong\n", i, big ? "big" : "little");
+        ++bad;
+      }
+    }
+    if (!(*p.clone() == p)) {
+      std::printf("plan %d: clone differs\n", i);
+      ++bad;
+    }
+    // The same shape, other characters: every string as long as the one it replaces.
+    imc::TrexPlan same = p;
+    for (std::string* s : strings(same)) *s = text(s->size());
+    for (imc::TrexPlan* next : {&p, &same}) {
+      for (const bool big : {false, true}) {
+        auto packet = imc::encode(*next, big ? imc::ByteOrder::big : imc::ByteOrder::little);
+        const imc::Error e = imc::decode(*packet, into);
+        bool ok = !e && into == *next;
+        for (std::string* s : strings(into)) ok = ok && std::strlen(s->c_str()) == s->size();
+        if (!ok) {
+          std::printf("plan %d: decoded into a reused message wrong\n", i);
+          ++bad;
+        }
+      }
+    }
+  }
+  return bad == 0 ? 0 : 1;
+}
+"""
+
+
+def test_strings_written_and_read_in_line(generated: dict[str, Path], tmp_path: Path) -> None:
+    run([str(build_consumer(tmp_path, f"add_subdirectory({generated['IMC']} imc)", STRINGS_MAIN))])
+
+
 # --- the message cache ------------------------------------------------------------
 
 # Messages are allocated through a per-thread cache of freed blocks
