@@ -299,7 +299,9 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 /// one call rather than a copy routine of its own: puts the n bytes at p into
 /// out. Into a string or vector of that size already (a reused message), it
 /// is just the copy.
-void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n);
+/// A string's bytes are read as one 16-byte word where the payload, which
+/// ends at `end`, has that many left.
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n, const std::uint8_t* end);
 void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n);
 
 /// The fields of an inline message, one level deeper. M is Message for a
@@ -531,7 +533,11 @@ class FieldDecoder {
     if (Leaf && out.size() == n && n <= 16) {
       copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);
     } else {
-      read_bytes(out, p_, n);
+      if constexpr (std::is_same_v<Bytes, std::string>) {
+        read_bytes(out, p_, n, end_);
+      } else {
+        read_bytes(out, p_, n);
+      }
     }
     p_ += n;
     return true;
