@@ -360,10 +360,11 @@ bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const cha
 ///
 /// Leaf is true for the decoder that leaf() below hands a nested message read
 /// in line (an inline field's or a list element's). There a string as long as
-/// the one it replaces (in a reused message) is copied in line, where each
-/// field's branches are predicted on their own; elsewhere a string is one
-/// call, which is less code to compile. Swap: every multi-byte value is
-/// swapped (the packet is not in the host's byte order).
+/// the one it replaces (in a reused message), with 18 bytes of payload left,
+/// is copied in line as one 16-byte word, and a rawdata as long as before by
+/// copy_short; any other, and every one elsewhere, is one call (read_bytes),
+/// which is less code to compile. Swap: every multi-byte value is swapped
+/// (the packet is not in the host's byte order).
 template <bool Leaf = false, bool Swap = false>
 class FieldDecoder {
  public:
@@ -530,14 +531,12 @@ class FieldDecoder {
       return false;
     }
     if (remaining() < n) return r_.fail(Errc::bad_payload, name);
-    if (Leaf && out.size() == n && n <= 16) {
-      copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);
+    if constexpr (std::is_same_v<Bytes, std::string>) {
+      read_bytes(out, p_, n, end_);  // a leaf's other strings too: less code to compile
+    } else if (Leaf && out.size() == n && n <= 16) {
+      copy_short(out.data(), p_, n);
     } else {
-      if constexpr (std::is_same_v<Bytes, std::string>) {
-        read_bytes(out, p_, n, end_);
-      } else {
-        read_bytes(out, p_, n);
-      }
+      read_bytes(out, p_, n);
     }
     p_ += n;
     return true;
