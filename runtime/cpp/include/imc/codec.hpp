@@ -216,7 +216,8 @@ struct EncodeVisitor {
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
     constexpr std::size_t word = 16;
     const std::size_t n = v.size();
-    if (n <= word && holds_a_word(v) && w.room(p) >= static_cast<std::ptrdiff_t>(2 + word)) {
+    if (IMC_LIKELY(n <= word && holds_a_word(v) &&
+                   w.room(p) >= static_cast<std::ptrdiff_t>(2 + word))) {
       std::uint8_t* const at = p;
       p = at + 2 + n;
       store(at, Swap, static_cast<std::uint16_t>(n));
@@ -511,16 +512,17 @@ class FieldDecoder {
   IMC_ALWAYS_INLINE bool sized(const char* name, Bytes& out) {
     std::uint16_t n = 0;
     if constexpr (Leaf && std::is_same_v<Bytes, std::string>) {
-      if (remaining() >= 2 + 16) {
+      if (IMC_LIKELY(remaining() >= 2 + 16)) {
         load_next(n);
-        if (out.size() == n && n < 16 && holds_a_word(out)) {
+        if (IMC_LIKELY(out.size() == n && n < 16 && holds_a_word(out))) {
           // As long as the string it replaces, with 16 bytes of payload
           // left: one 16-byte word, then the terminator, within the
           // capacity() + 1 bytes the string holds (what the word puts past
           // the terminator is storage the string does not use), with no
           // jump by length and no other bounds check.
-          std::memcpy(out.data(), p_, 16);
-          out.data()[n] = '\0';
+          char* const to = out.data();  // once: the word's store may alias out
+          std::memcpy(to, p_, 16);
+          to[n] = '\0';
           p_ += n;
           return true;
         }

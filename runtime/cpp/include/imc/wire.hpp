@@ -18,6 +18,14 @@
 #define IMC_ALWAYS_INLINE inline __attribute__((always_inline))
 #endif
 
+/// Tells the compiler which way a branch of the codec mostly goes, so that
+/// it lays that way out straight.
+#if defined(__GNUC__) || defined(__clang__)
+#define IMC_LIKELY(x) __builtin_expect(!!(x), 1)
+#else
+#define IMC_LIKELY(x) (x)
+#endif
+
 namespace imc {
 
 /// The order of the bytes of every multi-byte value of a packet, CRC included.
