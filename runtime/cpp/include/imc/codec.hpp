@@ -453,11 +453,11 @@ class FieldDecoder {
   template <class T>
   IMC_ALWAYS_INLINE bool leaf(Inline<T>& h, std::uint16_t id, const char* name, bool& entered) {
     std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
-    if (id == null_message_id) {
+    if (IMC_UNLIKELY(id == null_message_id)) {
       ptr.reset();
       return true;
     }
-    if (id != T::ID) return r_.fail(Errc::bad_inline, name);
+    if (IMC_UNLIKELY(id != T::ID)) return r_.fail(Errc::bad_inline, name);
     if (!entered) {
       if (!r_.enter(name)) return false;
       entered = true;

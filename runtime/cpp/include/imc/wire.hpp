@@ -22,8 +22,10 @@
 /// it lays that way out straight.
 #if defined(__GNUC__) || defined(__clang__)
 #define IMC_LIKELY(x) __builtin_expect(!!(x), 1)
+#define IMC_UNLIKELY(x) __builtin_expect(!!(x), 0)
 #else
 #define IMC_LIKELY(x) (x)
+#define IMC_UNLIKELY(x) (x)
 #endif
 
 namespace imc {
