@@ -71,8 +71,13 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
   return encode_nested(w, h, where);
 }
 
-void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n) {
-  if (out.size() == n) {
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n, const std::uint8_t* end) {
+  if (out.size() == n && n < 16 && end - p >= 16 && holds_a_word(out)) {
+    // As FieldDecoder's leaves do in line: one word, then the terminator.
+    char* const to = &out[0];
+    std::memcpy(to, p, 16);
+    to[n] = '\0';
+  } else if (out.size() == n) {
     copy_short(reinterpret_cast<std::uint8_t*>(&out[0]), p, n);
   } else if (n < construct_short_by_size.size() && n <= local_string_capacity &&
              out.capacity() <= local_string_capacity) {

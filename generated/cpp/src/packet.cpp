@@ -64,8 +64,8 @@ bool Message::fields_equal(const Message& other) const {
   // Encoding is one-to-one, so equal bytes are equal fields.
   std::vector<std::uint8_t> a(size);
   std::vector<std::uint8_t> b(size);
-  Writer wa(a.data(), false, unlimited);
-  Writer wb(b.data(), false, unlimited);
+  Writer wa(a.data(), a.data() + a.size(), false, unlimited);
+  Writer wb(b.data(), b.data() + b.size(), false, unlimited);
   return encode_fields(wa) && other.encode_fields(wb) && a == b;
 }
 
@@ -73,7 +73,7 @@ std::unique_ptr<Message> Message::clone() const {
   std::unique_ptr<Message> copy = make_message(message_id());
   if (!copy) return copy;
   std::vector<std::uint8_t> bytes(payload_size());
-  Writer w(bytes.data(), false, unlimited);
+  Writer w(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
   Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
   if (encode_fields(w)) copy->decode_fields(r);
   copy->header = header;
@@ -174,7 +174,7 @@ Error encode(const Message& message, std::vector<std::uint8_t>& out, ByteOrder o
   if (total > max_packet_size) return {Errc::too_long, "packet over 65535 bytes"};
   out.resize(total);
   const std::size_t payload = total - header_size - footer_size;
-  Writer w(out.data(), order != host_byte_order(), default_max_depth);
+  Writer w(out.data(), out.data() + total, order != host_byte_order(), default_max_depth);
   const Header& h = message.header;
   w.put(sync_number);
   w.put(message.message_id());

@@ -40,17 +40,42 @@ struct IsReadInLine : std::false_type {};
 template <class T>
 struct IsReadInLine<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES || T::NESTS_ONLY_LEAVES> {};
 
+/// Built with AddressSanitizer, strings are read and written by their length
+/// only: libc++'s and MSVC's strings tell the sanitizer that the bytes past
+/// size() are not in use, and the 16-byte word would be reported as an overflow.
+#if defined(__SANITIZE_ADDRESS__)
+#define IMC_DETAIL_STRING_WORDS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define IMC_DETAIL_STRING_WORDS 0
+#endif
+#endif
+#ifndef IMC_DETAIL_STRING_WORDS
+#define IMC_DETAIL_STRING_WORDS 1
+#endif
+
+/// Whether s holds at least 15 characters' room (capacity() + 1 >= 16 bytes
+/// from data()): always, in the three standard libraries known here, whose
+/// strings keep 15 (libstdc++, MSVC's) or 22 (libc++) without a heap block;
+/// elsewhere asked. Never under AddressSanitizer (above).
+IMC_ALWAYS_INLINE bool holds_a_word(const std::string& s) noexcept {
+#if !IMC_DETAIL_STRING_WORDS
+  static_cast<void>(s);
+  return false;
+#elif defined(__GLIBCXX__) || defined(_LIBCPP_VERSION) || defined(_MSVC_STL_VERSION)
+  static_cast<void>(s);
+  return true;
+#else
+  return s.capacity() >= 15;
+#endif
+}
+
 // --- size -------------------------------------------------------------------
 //
 // A message's MIN_SIZE counts each fixed-size field and the 2-byte length,
 // count or id that starts each variable-size one; its payload_size adds what
 // follows those 2 bytes in each variable-size field (the generated function
 // names only those fields).
-
-/// An inline message's bytes: its id, then its fields (none when null).
-inline std::size_t inline_size(const InlineBase& v) noexcept {
-  return 2 + (v ? v.get()->payload_size() : 0);
-}
 
 /// The bytes of a variable-size field after its first 2.
 inline std::size_t size_after_prefix(const std::string& v) noexcept {
@@ -62,12 +87,46 @@ inline std::size_t size_after_prefix(const std::vector<std::uint8_t>& v) noexcep
 inline std::size_t size_after_prefix(const InlineBase& v) noexcept {
   return v ? v.get()->payload_size() : 0;
 }
+template <class T>
+std::size_t size_after_prefix(const Inline<T>& v) noexcept;
 template <class H>
 std::size_t size_after_prefix(const std::vector<H>& list) noexcept {
-  std::size_t n = 0;
-  for (const InlineBase& h : list)
-    n += inline_size(h);
+  std::size_t n = 2 * list.size();
+  for (const H& h : list)
+    n += size_after_prefix(h);
   return n;
+}
+
+/// Adds up the payload of a message read in line (IsReadInLine) field by
+/// field, where its type is complete: in line, not one virtual call per
+/// list element (a TrexPlan's 60 messages were a fifth of its encode).
+struct SizeVisitor {
+  std::size_t n = 0;
+  template <class T>
+  IMC_ALWAYS_INLINE bool operator()(const char*, const T& value) noexcept {
+    if constexpr (IsInline<T>::value || !is_scalar_v<T>) {
+      n += 2 + size_after_prefix(value);
+    } else {
+      n += sizeof(T);
+    }
+    return true;
+  }
+};
+
+/// An inline message of the one type T: one read in line is sized in line.
+template <class T>
+std::size_t size_after_prefix(const Inline<T>& v) noexcept {
+  const T* m = v.get();
+  if (m == nullptr) return 0;
+  if constexpr (T::IS_FIXED) {
+    return T::MIN_SIZE;
+  } else if constexpr (IsReadInLine<Inline<T>>::value) {
+    SizeVisitor size;
+    T::for_each_field(*m, size);
+    return size.n;
+  } else {
+    return m->T::payload_size();
+  }
 }
 
 /// The payload size of a message of variable size: base (the bytes of its
@@ -169,8 +228,23 @@ struct EncodeVisitor {
       return true;
     }
   }
+  /// A plaintext: in line when it is short and the buffer has room for a
+  /// whole 16-byte word after its length (the fields after it overwrite what
+  /// the word puts past its end), so that its write is two stores and not a
+  /// call with a jump by length. A string holds at least capacity() + 1
+  /// bytes from data(), and every library keeps 15 or more without a heap block.
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::string& v) noexcept {
-    p = encode_text<Swap>(p, v);
+    constexpr std::size_t word = 16;
+    const std::size_t n = v.size();
+    if (IMC_LIKELY(n <= word && holds_a_word(v) &&
+                   w.room(p) >= static_cast<std::ptrdiff_t>(2 + word))) {
+      std::uint8_t* const at = p;
+      p = at + 2 + n;
+      store(at, Swap, static_cast<std::uint16_t>(n));
+      std::memcpy(at + 2, v.data(), word);
+    } else {
+      p = encode_text<Swap>(p, v);
+    }
     return true;
   }
   IMC_ALWAYS_INLINE bool operator()(const char*, const std::vector<std::uint8_t>& v) noexcept {
@@ -246,7 +320,9 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 /// one call rather than a copy routine of its own: puts the n bytes at p into
 /// out. Into a string or vector of that size already (a reused message), it
 /// is just the copy.
-void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n);
+/// A string's bytes are read as one 16-byte word where the payload, which
+/// ends at `end`, has that many left.
+void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n, const std::uint8_t* end);
 void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n);
 
 /// The fields of an inline message, one level deeper. M is Message for a
@@ -305,10 +381,11 @@ bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const cha
 ///
 /// Leaf is true for the decoder that leaf() below hands a nested message read
 /// in line (an inline field's or a list element's). There a string as long as
-/// the one it replaces (in a reused message) is copied in line, where each
-/// field's branches are predicted on their own; elsewhere a string is one
-/// call, which is less code to compile. Swap: every multi-byte value is
-/// swapped (the packet is not in the host's byte order).
+/// the one it replaces (in a reused message), with 18 bytes of payload left,
+/// is copied in line as one 16-byte word, and a rawdata as long as before by
+/// copy_short; any other, and every one elsewhere, is one call (read_bytes),
+/// which is less code to compile. Swap: every multi-byte value is swapped
+/// (the packet is not in the host's byte order).
 template <bool Leaf = false, bool Swap = false>
 class FieldDecoder {
  public:
@@ -396,11 +473,11 @@ class FieldDecoder {
   template <class T>
   IMC_ALWAYS_INLINE bool leaf(Inline<T>& h, std::uint16_t id, const char* name, bool& entered) {
     std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
-    if (id == null_message_id) {
+    if (IMC_UNLIKELY(id == null_message_id)) {
       ptr.reset();
       return true;
     }
-    if (id != T::ID) return r_.fail(Errc::bad_inline, name);
+    if (IMC_UNLIKELY(id != T::ID)) return r_.fail(Errc::bad_inline, name);
     if (!entered) {
       if (!r_.enter(name)) return false;
       entered = true;
@@ -454,10 +531,32 @@ class FieldDecoder {
   template <class Bytes>
   IMC_ALWAYS_INLINE bool sized(const char* name, Bytes& out) {
     std::uint16_t n = 0;
-    if (!take(n, name)) return false;
+    if constexpr (Leaf && std::is_same_v<Bytes, std::string>) {
+      if (IMC_LIKELY(remaining() >= 2 + 16)) {
+        load_next(n);
+        if (IMC_LIKELY(out.size() == n && n < 16 && holds_a_word(out))) {
+          // As long as the string it replaces, with 16 bytes of payload
+          // left: one 16-byte word, then the terminator, within the
+          // capacity() + 1 bytes the string holds (what the word puts past
+          // the terminator is storage the string does not use), with no
+          // jump by length and no other bounds check.
+          char* const to = out.data();  // once: the word's store may alias out
+          std::memcpy(to, p_, 16);
+          to[n] = '\0';
+          p_ += n;
+          return true;
+        }
+      } else if (!take(n, name)) {
+        return false;
+      }
+    } else if (!take(n, name)) {
+      return false;
+    }
     if (remaining() < n) return r_.fail(Errc::bad_payload, name);
-    if (Leaf && out.size() == n && n <= 16) {
-      copy_short(reinterpret_cast<std::uint8_t*>(out.data()), p_, n);
+    if constexpr (std::is_same_v<Bytes, std::string>) {
+      read_bytes(out, p_, n, end_);  // a leaf's other strings too: less code to compile
+    } else if (Leaf && out.size() == n && n <= 16) {
+      copy_short(out.data(), p_, n);
     } else {
       read_bytes(out, p_, n);
     }

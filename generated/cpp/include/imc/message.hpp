@@ -272,6 +272,11 @@ struct ListAllocator {
   void destroy(U* p) noexcept {
     p->~U();
   }
+
+  // Every instance is equal. Hidden friends, found by argument-dependent
+  // lookup through the base of both std::allocator specialisations below.
+  friend bool operator==(const ListAllocator&, const ListAllocator&) noexcept { return true; }
+  friend bool operator!=(const ListAllocator&, const ListAllocator&) noexcept { return false; }
 };
 }  // namespace detail
 
@@ -282,7 +287,9 @@ struct ListAllocator {
 /// (src/message_alloc.cpp), as the messages it holds do: decoding a TrexPlan
 /// into a new message makes 11 lists of two sizes, more than the allocator's
 /// own cache keeps of one size. A program-defined specialisation with
-/// std::allocator's members, all allocators equal; the vector's type is unchanged.
+/// std::allocator's members, all allocators equal (ListAllocator's == and !=);
+/// the vector's type is unchanged. Each needs its own converting constructor:
+/// C++17 cannot specialise std::allocator for both handle kinds at once.
 namespace std {
 template <class T>
 class allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::Inline<T>> {
@@ -290,8 +297,6 @@ class allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::Inline<
   allocator() noexcept = default;
   template <class U>
   allocator(const allocator<U>&) noexcept {}  // NOLINT: implicit, as std::allocator's
-  friend bool operator==(const allocator&, const allocator&) noexcept { return true; }
-  friend bool operator!=(const allocator&, const allocator&) noexcept { return false; }
 };
 template <class G>
 class allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::InlineOf<G>> {
@@ -299,8 +304,6 @@ class allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::Inlin
   allocator() noexcept = default;
   template <class U>
   allocator(const allocator<U>&) noexcept {}  // NOLINT: implicit, as std::allocator's
-  friend bool operator==(const allocator&, const allocator&) noexcept { return true; }
-  friend bool operator!=(const allocator&, const allocator&) noexcept { return false; }
 };
 }  // namespace std
 

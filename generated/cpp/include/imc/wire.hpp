@@ -21,6 +21,16 @@
 #define IMC_ALWAYS_INLINE inline __attribute__((always_inline))
 #endif
 
+/// Tells the compiler which way a branch of the codec mostly goes, so that
+/// it lays that way out straight.
+#if defined(__GNUC__) || defined(__clang__)
+#define IMC_LIKELY(x) __builtin_expect(!!(x), 1)
+#define IMC_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#else
+#define IMC_LIKELY(x) (x)
+#define IMC_UNLIKELY(x) (x)
+#endif
+
 namespace imc {
 
 /// The order of the bytes of every multi-byte value of a packet, CRC included.
@@ -209,11 +219,17 @@ class Reader {
 };
 
 /// Writes values into a buffer that the caller sized with the message's
-/// payload_size(), so it never checks bounds.
+/// payload_size(), so it never checks bounds. Given the buffer's end, a
+/// field writer may store a whole word past a field where that many bytes
+/// are left (room()): the fields that follow overwrite them.
 class Writer {
  public:
+  /// A writer that knows no end: room() is always 0.
   Writer(std::uint8_t* out, bool swap, unsigned max_depth)
-      : p_(out), swap_(swap), max_depth_(max_depth) {}
+      : p_(out), end_(out), swap_(swap), max_depth_(max_depth) {}
+  /// A writer of the buffer [out, end).
+  Writer(std::uint8_t* out, std::uint8_t* end, bool swap, unsigned max_depth)
+      : p_(out), end_(end), swap_(swap), max_depth_(max_depth) {}
 
   template <class T>
   void put(T value) noexcept {
@@ -244,9 +260,12 @@ class Writer {
   void skip(std::size_t n) noexcept { p_ += n; }
   /// Moves on to p, where a caller writing through a cursor of its own stopped.
   void seek(std::uint8_t* p) noexcept { p_ = p; }
+  /// The bytes from p to the buffer's end (0 when the writer knows no end).
+  std::ptrdiff_t room(const std::uint8_t* p) const noexcept { return end_ - p; }
 
  private:
   std::uint8_t* p_;
+  std::uint8_t* end_;
   bool swap_;
   unsigned depth_ = 1;  // the top-level message is depth 1
   unsigned max_depth_;

@@ -37,12 +37,29 @@ struct IsReadInLine : std::false_type {};
 template <class T>
 struct IsReadInLine<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES || T::NESTS_ONLY_LEAVES> {};
 
+/// Built with AddressSanitizer, strings are read and written by their length
+/// only: libc++'s and MSVC's strings tell the sanitizer that the bytes past
+/// size() are not in use, and the 16-byte word would be reported as an overflow.
+#if defined(__SANITIZE_ADDRESS__)
+#define IMC_DETAIL_STRING_WORDS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define IMC_DETAIL_STRING_WORDS 0
+#endif
+#endif
+#ifndef IMC_DETAIL_STRING_WORDS
+#define IMC_DETAIL_STRING_WORDS 1
+#endif
+
 /// Whether s holds at least 15 characters' room (capacity() + 1 >= 16 bytes
 /// from data()): always, in the three standard libraries known here, whose
 /// strings keep 15 (libstdc++, MSVC's) or 22 (libc++) without a heap block;
-/// elsewhere asked.
+/// elsewhere asked. Never under AddressSanitizer (above).
 IMC_ALWAYS_INLINE bool holds_a_word(const std::string& s) noexcept {
-#if defined(__GLIBCXX__) || defined(_LIBCPP_VERSION) || defined(_MSVC_STL_VERSION)
+#if !IMC_DETAIL_STRING_WORDS
+  static_cast<void>(s);
+  return false;
+#elif defined(__GLIBCXX__) || defined(_LIBCPP_VERSION) || defined(_MSVC_STL_VERSION)
   static_cast<void>(s);
   return true;
 #else

@@ -41,8 +41,9 @@ struct Event final : Message {
   std::string data;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
+  /// Always inlined, so that an encoder's cursor stays in a register.
   template <class Self, class Visitor>
-  static bool for_each_field(Self& self, Visitor&& visit) {
+  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("topic", self.topic) && visit("data", self.data);
   }
 

@@ -53,8 +53,9 @@ struct TrexAttribute final : Message {
   std::string max;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
+  /// Always inlined, so that an encoder's cursor stays in a register.
   template <class Self, class Visitor>
-  static bool for_each_field(Self& self, Visitor&& visit) {
+  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("name", self.name) && visit("attr_type", self.attr_type) &&
            visit("min", self.min) && visit("max", self.max);
   }

@@ -53,8 +53,9 @@ struct TrexCommand final : Message {
   std::string goal_xml;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
+  /// Always inlined, so that an encoder's cursor stays in a register.
   template <class Self, class Visitor>
-  static bool for_each_field(Self& self, Visitor&& visit) {
+  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("command", self.command) && visit("goal_id", self.goal_id) &&
            visit("goal_xml", self.goal_xml);
   }

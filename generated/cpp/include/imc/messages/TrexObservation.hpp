@@ -43,8 +43,9 @@ struct TrexObservation final : Message {
   std::string attributes;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
+  /// Always inlined, so that an encoder's cursor stays in a register.
   template <class Self, class Visitor>
-  static bool for_each_field(Self& self, Visitor&& visit) {
+  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("timeline", self.timeline) && visit("predicate", self.predicate) &&
            visit("attributes", self.attributes);
   }

@@ -53,8 +53,9 @@ struct TrexOperation final : Message {
   Inline<TrexToken> token;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
+  /// Always inlined, so that an encoder's cursor stays in a register.
   template <class Self, class Visitor>
-  static bool for_each_field(Self& self, Visitor&& visit) {
+  IMC_ALWAYS_INLINE static bool for_each_field(Self& self, Visitor&& visit) {
     return visit("op", self.op) && visit("goal_id", self.goal_id) && visit("token", self.token);
   }
 
