@@ -300,6 +300,14 @@ impl<'a> Writer<'a> {
                 return Ok(());
             }
         }
+        self.text_exactly(t)
+    }
+
+    /// [`Writer::text`] byte for byte: a long text, a writer that writes
+    /// nothing ahead, or the end of the buffer. Out of line, so that each of
+    /// the encoders' texts compiles to the short path and one call.
+    #[inline(never)]
+    fn text_exactly(&mut self, t: &Text) -> Result<(), Error> {
         self.bytes(t.as_bytes())
     }
 }
