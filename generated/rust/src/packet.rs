@@ -299,7 +299,7 @@ fn write_packet(packet: &Packet, order: ByteOrder, out: &mut [u8]) -> Result<(),
     let payload = size - HEADER_SIZE - FOOTER_SIZE;
     let h = &packet.header;
     let (body, footer) = out.split_at_mut(size - FOOTER_SIZE);
-    let mut w = Writer::new(body, order);
+    let mut w = Writer::filling(body, order);
     w.u16(SYNC)?;
     w.u16(packet.message.id())?;
     w.count(payload)?;

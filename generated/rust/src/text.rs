@@ -79,6 +79,16 @@ impl SmallBytes {
         }
     }
 
+    /// The inline buffer and the length, when the bytes are inline: the
+    /// buffer's bytes past the length are initialised but mean nothing.
+    #[inline(always)]
+    pub(crate) fn inline_block(&self) -> Option<(&[u8; Self::INLINE], usize)> {
+        match &self.0 {
+            Repr::Inline(n, buf) => Some((buf, usize::from(*n))),
+            Repr::Heap(_) => None,
+        }
+    }
+
     /// The bytes.
     pub fn as_slice(&self) -> &[u8] {
         match &self.0 {

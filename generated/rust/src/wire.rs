@@ -7,7 +7,7 @@
 use alloc::vec::Vec;
 
 use crate::error::{Error, ErrorKind};
-use crate::text::Text;
+use crate::text::{SmallBytes, Text};
 
 /// The byte order of every multi-byte value of a packet, CRC included.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -185,15 +185,30 @@ pub struct Writer<'a> {
     buf: &'a mut [u8],
     pos: usize,
     big: bool,
+    /// Whether the bytes past the position may be written before their turn
+    /// (see [`Writer::filling`]).
+    ahead: bool,
 }
 
 impl<'a> Writer<'a> {
-    /// A writer into `buf` in `order`.
+    /// A writer into `buf` in `order`. It writes no byte past its position.
     pub fn new(buf: &'a mut [u8], order: ByteOrder) -> Self {
         Self {
             buf,
             pos: 0,
             big: order == ByteOrder::Big,
+            ahead: false,
+        }
+    }
+
+    /// A writer that will fill `buf` to its end (the packet's encoder checks
+    /// that it did), so a write may put scratch bytes past its own end, which
+    /// the writes after it cover: a short text is written as its whole
+    /// inline buffer, one fixed-size copy instead of a call of `memcpy`.
+    pub(crate) fn filling(buf: &'a mut [u8], order: ByteOrder) -> Self {
+        Self {
+            ahead: true,
+            ..Self::new(buf, order)
         }
     }
 
@@ -213,6 +228,7 @@ impl<'a> Writer<'a> {
             buf: self.advance(N)?,
             pos: 0,
             big,
+            ahead: false,
         })
     }
 
@@ -265,5 +281,77 @@ impl<'a> Writer<'a> {
     pub fn bytes(&mut self, b: &[u8]) -> Result<(), Error> {
         self.count(b.len())?;
         self.raw(b)
+    }
+
+    /// Write a plaintext: a u16 length, then the bytes. When this writer
+    /// fills its buffer and has room, an inline text is written as its
+    /// length and its whole inline buffer (one bounds check, a fixed-size
+    /// copy), then the position steps over its bytes only.
+    #[inline(always)]
+    pub fn text(&mut self, t: &Text) -> Result<(), Error> {
+        const BLOCK: usize = 2 + SmallBytes::INLINE;
+        if let (true, Some((inline, n))) = (self.ahead, t.0.inline_block()) {
+            if let Some(dst) = self.buf.get_mut(self.pos..self.pos + BLOCK) {
+                let len = n as u16;
+                let (head, tail) = dst.split_at_mut(2);
+                head.copy_from_slice(&if self.big {
+                    len.to_be_bytes()
+                } else {
+                    len.to_le_bytes()
+                });
+                tail.copy_from_slice(inline);
+                self.pos += 2 + n;
+                return Ok(());
+            }
+        }
+        self.text_exactly(t)
+    }
+
+    /// [`Writer::text`] byte for byte: a long text, a writer that writes
+    /// nothing ahead, or the end of the buffer. Out of line, so that each of
+    /// the encoders' texts compiles to the short path and one call.
+    #[inline(never)]
+    fn text_exactly(&mut self, t: &Text) -> Result<(), Error> {
+        self.bytes(t.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A text written by a plain writer and by a filling one: the same bytes up
+    /// to the position, in both orders and at every length around the inline
+    /// limit, with room after it and with none; the plain writer leaves every
+    /// byte past its position as it was.
+    #[test]
+    fn texts_written_ahead_give_the_same_bytes() {
+        for order in [ByteOrder::Little, ByteOrder::Big] {
+            for n in 0..=40usize {
+                let text = Text::from((0..n as u8).map(|i| i + 1).collect::<Vec<u8>>());
+                for room in [0usize, 1, 29, 30, 40] {
+                    let size = 2 + n + room;
+                    let mut plain = alloc::vec![0xAAu8; size];
+                    let mut ahead = alloc::vec![0xAAu8; size];
+                    let mut w = Writer::new(&mut plain, order);
+                    w.text(&text).expect("fits");
+                    assert_eq!(w.position(), 2 + n);
+                    let mut f = Writer::filling(&mut ahead, order);
+                    f.text(&text).expect("fits");
+                    assert_eq!(f.position(), 2 + n);
+                    assert_eq!(plain[..2 + n], ahead[..2 + n]);
+                    assert!(plain[2 + n..].iter().all(|&b| b == 0xAA));
+                    let len = n as u16;
+                    let want = match order {
+                        ByteOrder::Little => len.to_le_bytes(),
+                        ByteOrder::Big => len.to_be_bytes(),
+                    };
+                    assert_eq!(plain[..2], want);
+                    assert_eq!(&plain[2..2 + n], text.as_bytes());
+                }
+                let mut short = alloc::vec![0u8; 1 + n];
+                assert!(Writer::filling(&mut short, order).text(&text).is_err());
+            }
+        }
     }
 }

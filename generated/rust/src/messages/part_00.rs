@@ -48,9 +48,9 @@ impl MessageType for TrexObservation {
     }
 
     fn encode_at(&self, w: &mut Writer<'_>, _depth: usize) -> Result<(), Error> {
-        w.bytes(self.timeline.as_bytes())?;
-        w.bytes(self.predicate.as_bytes())?;
-        w.bytes(self.attributes.as_bytes())?;
+        w.text(&self.timeline)?;
+        w.text(&self.predicate)?;
+        w.text(&self.attributes)?;
         Ok(())
     }
 
@@ -120,8 +120,8 @@ impl MessageType for TrexCommand {
 
     fn encode_at(&self, w: &mut Writer<'_>, _depth: usize) -> Result<(), Error> {
         w.u8(self.command.0)?;
-        w.bytes(self.goal_id.as_bytes())?;
-        w.bytes(self.goal_xml.as_bytes())?;
+        w.text(&self.goal_id)?;
+        w.text(&self.goal_xml)?;
         Ok(())
     }
 
@@ -189,7 +189,7 @@ impl MessageType for TrexOperation {
 
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error> {
         w.u8(self.op.0)?;
-        w.bytes(self.goal_id.as_bytes())?;
+        w.text(&self.goal_id)?;
         codec::write_inline(w, &self.token, depth)?;
         Ok(())
     }
@@ -257,10 +257,10 @@ impl MessageType for TrexAttribute {
     }
 
     fn encode_at(&self, w: &mut Writer<'_>, _depth: usize) -> Result<(), Error> {
-        w.bytes(self.name.as_bytes())?;
+        w.text(&self.name)?;
         w.u8(self.attr_type.0)?;
-        w.bytes(self.min.as_bytes())?;
-        w.bytes(self.max.as_bytes())?;
+        w.text(&self.min)?;
+        w.text(&self.max)?;
         Ok(())
     }
 
@@ -331,8 +331,8 @@ impl MessageType for TrexToken {
     }
 
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error> {
-        w.bytes(self.timeline.as_bytes())?;
-        w.bytes(self.predicate.as_bytes())?;
+        w.text(&self.timeline)?;
+        w.text(&self.predicate)?;
         codec::write_list(w, &self.attributes, depth)?;
         Ok(())
     }
@@ -397,7 +397,7 @@ impl MessageType for TrexPlan {
     }
 
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error> {
-        w.bytes(self.reactor.as_bytes())?;
+        w.text(&self.reactor)?;
         codec::write_list(w, &self.tokens, depth)?;
         Ok(())
     }
@@ -462,8 +462,8 @@ impl MessageType for Event {
     }
 
     fn encode_at(&self, w: &mut Writer<'_>, _depth: usize) -> Result<(), Error> {
-        w.bytes(self.topic.as_bytes())?;
-        w.bytes(self.data.as_bytes())?;
+        w.text(&self.topic)?;
+        w.text(&self.data)?;
         Ok(())
     }
 
