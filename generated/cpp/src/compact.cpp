@@ -20,7 +20,7 @@ namespace imc::detail::compact {
 namespace {
 
 /// The members' addresses of one message: on the stack for up to 64 fields
-/// (IMC 5.4.31 has at most 27), on the heap beyond.
+/// (the largest message of the LSTS specs has 27), on the heap beyond.
 class Members {
  public:
   Members(Message& m, const Table& t) {
