@@ -58,6 +58,7 @@ FLOAT_TYPES = {"fp32_t": "float", "fp64_t": "double"}
 #: The runtime files copied into the output, relative to runtime/cpp/.
 RUNTIME_FILES = (
     ".clang-format",
+    "cmake/ImcGenerate.cmake",
     "include/imc/codec.hpp",
     "include/imc/compact.hpp",
     "include/imc/crc16.hpp",
@@ -83,7 +84,7 @@ RUNTIME = RuntimeCopy(
     "cpp",
     RUNTIME_FILES,
     note="(Runtime: copied from {path}.)",
-    comments={".clang-format": "#"},
+    comments={".clang-format": "#", "cmake/ImcGenerate.cmake": "#"},
     finish=linebreak.fit_opening_comment,
 )
 
@@ -416,7 +417,6 @@ def render(lay: Layout) -> dict[str, str | bytes]:
         "CMakeLists.txt": ("CMakeLists.txt.j2", ctx),
         "README.md": ("README.md.j2", ctx),
         "cmake/imcConfig.cmake.in": ("imcConfig.cmake.in.j2", ctx),
-        "cmake/ImcGenerate.cmake": ("ImcGenerate.cmake.j2", ctx),
         "include/imc/imc.hpp": ("imc.hpp.j2", ctx),
         "include/imc/spec.hpp": ("spec.hpp.j2", ctx),
         "include/imc/sync.hpp": ("sync.hpp.j2", ctx),

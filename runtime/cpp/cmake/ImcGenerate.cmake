@@ -1,14 +1,19 @@
-{{ banner("#") }}
-#
 # imc_generate(SPEC <IMC.xml> [OUT <dir>] [IMCGEN <command...>] [OPTIMIZE_FOR_SIZE])
 #
 # Generates the C++ codec for your own IMC.xml with imcgen and adds it to the
 # build as the target imc::imc (so do not also find_package(imc) in that
 # project). The code is generated when the project is configured, and again
-# on every build after the spec changes: the spec is a configure dependency.
-# OUT defaults to ${CMAKE_CURRENT_BINARY_DIR}/imcgen; IMCGEN to the imcgen
-# program on PATH. OPTIMIZE_FOR_SIZE builds the library with its option
-# IMC_OPTIMIZE_FOR_SIZE (table-driven codecs: a third of the build, slower codecs).
+# on every build after the spec changes: the spec is a configure dependency,
+# and imcgen rewrites only the files whose bytes change, so only what the edit
+# changed recompiles. OUT defaults to ${CMAKE_CURRENT_BINARY_DIR}/imcgen;
+# IMCGEN to the imcgen program found in ${IMCGEN_PROGRAM_HINTS} (which
+# imcgenConfig.cmake sets to the bin/ beside its package), else on PATH.
+# OPTIMIZE_FOR_SIZE builds the library with its option IMC_OPTIMIZE_FOR_SIZE
+# (table-driven codecs: a third of the build, slower codecs).
+#
+# One file for both ways in: imcgen's CMake package (find_package(imcgen))
+# includes it, and every generated C++ tree ships a copy as
+# cmake/ImcGenerate.cmake.
 function(imc_generate)
   set(size "${IMC_OPTIMIZE_FOR_SIZE}")  # the caller's value of the option, if any
   cmake_parse_arguments(IMC "OPTIMIZE_FOR_SIZE" "SPEC;OUT" "IMCGEN" ${ARGN})
@@ -20,7 +25,7 @@ function(imc_generate)
     set(IMC_OUT "${CMAKE_CURRENT_BINARY_DIR}/imcgen")
   endif()
   if(NOT IMC_IMCGEN)
-    find_program(IMC_IMCGEN_PROGRAM imcgen REQUIRED)
+    find_program(IMC_IMCGEN_PROGRAM imcgen HINTS ${IMCGEN_PROGRAM_HINTS} REQUIRED)
     set(IMC_IMCGEN "${IMC_IMCGEN_PROGRAM}")
   endif()
   execute_process(
