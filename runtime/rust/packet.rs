@@ -268,11 +268,13 @@ fn truncated() -> Error {
 }
 
 /// Encode a packet into a new buffer of exactly its size: the size pass of
-/// [`Packet::encoded_size`], then the one pass of [`encode_into`] into it.
+/// [`Packet::encoded_size`], then the one pass of [`encode_into`] into it
+/// (the size field written with the header).
 pub fn encode(packet: &Packet, order: ByteOrder) -> Result<Vec<u8>, Error> {
-    let mut buf = vec![0u8; packet.encoded_size()?];
-    let n = encode_into(packet, order, &mut buf)?;
-    debug_assert_eq!(n, buf.len());
+    let size = packet.encoded_size()?;
+    let mut buf = vec![0u8; size];
+    let n = write_packet(packet, order, &mut buf, Some(size - HEADER_SIZE - FOOTER_SIZE))?;
+    debug_assert_eq!(n, size);
     Ok(buf)
 }
 
@@ -293,7 +295,11 @@ pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<
     let len = buf.len();
     let capped = len > MAX_PACKET_SIZE;
     let buf = &mut buf[..len.min(MAX_PACKET_SIZE)];
-    write_packet(packet, order, buf).map_err(|e| {
+    // A message of fixed-size fields has its size field written with the
+    // header: filled in at the end, it is the last store before the CRC
+    // reads the header back, which then waits for every store before it.
+    let known = packet.message.fixed_size().map(|n| n + packet.extra.len());
+    write_packet(packet, order, buf, known).map_err(|e| {
         if capped && e.kind() == ErrorKind::TooLong && e.detail() == TOO_SMALL {
             Error::new(ErrorKind::TooLong, "the packet passes 65535 bytes")
         } else {
@@ -302,8 +308,15 @@ pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<
     })
 }
 
-/// [`encode_into`]'s one pass into `buf` (at most 65535 bytes long).
-fn write_packet(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<usize, Error> {
+/// [`encode_into`]'s one pass into `buf` (at most 65535 bytes long); the
+/// payload's size is written with the header when it is `known` (and
+/// corrected at the end if it was not right), else filled in at the end.
+fn write_packet(
+    packet: &Packet,
+    order: ByteOrder,
+    buf: &mut [u8],
+    known: Option<usize>,
+) -> Result<usize, Error> {
     let Some(limit) = buf.len().checked_sub(FOOTER_SIZE) else {
         return Err(Error::new(ErrorKind::TooLong, TOO_SMALL));
     };
@@ -312,7 +325,8 @@ fn write_packet(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<usi
     let h = &packet.header;
     w.u16(SYNC)?;
     w.u16(packet.message.id())?;
-    w.u16(0)?; // the payload's size, filled in below
+    let guess = known.and_then(|n| u16::try_from(n).ok()).unwrap_or(0);
+    w.u16(guess)?;
     w.f64(h.timestamp)?;
     w.u16(h.src)?;
     w.u8(h.src_ent)?;
@@ -323,7 +337,9 @@ fn write_packet(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<usi
     let end = w.position();
     // At most 65533 bytes, so the payload's size fits its u16.
     let payload = (end - HEADER_SIZE) as u16;
-    Writer::new(&mut buf[4..6], order).u16(payload)?;
+    if payload != guess {
+        Writer::new(&mut buf[4..6], order).u16(payload)?;
+    }
     let crc = crc16(&buf[..end]);
     Writer::new(&mut buf[end..end + FOOTER_SIZE], order).u16(crc)?;
     Ok(end + FOOTER_SIZE)
