@@ -273,7 +273,8 @@ fn truncated() -> Error {
 pub fn encode(packet: &Packet, order: ByteOrder) -> Result<Vec<u8>, Error> {
     let size = packet.encoded_size()?;
     let mut buf = vec![0u8; size];
-    let n = write_packet(packet, order, &mut buf, Some(size - HEADER_SIZE - FOOTER_SIZE))?;
+    let payload = size - HEADER_SIZE - FOOTER_SIZE;
+    let n = write_packet(packet, order, &mut buf, Some(payload))?;
     debug_assert_eq!(n, size);
     Ok(buf)
 }
