@@ -6,7 +6,7 @@ use std::io::{self, BufRead, Read, Write};
 
 use imc::framer::{Event, Framer};
 use imc::json::{from_hex, to_hex, Value};
-use imc::{decode_with, encode, ByteOrder, DecodeOptions, Error, ErrorKind, Packet};
+use imc::{decode_with, encode, encode_into, ByteOrder, DecodeOptions, Error, ErrorKind, Packet};
 use serde_json::json;
 
 /// `describe_rows()`: every message type's constants (written by
@@ -121,6 +121,31 @@ fn view(req: &serde_json::Map<String, Value>) -> Value {
     json!({"ok": true, "message": owned.to_json(), "json": owned.to_json_text()})
 }
 
+/// The encode reply: the bytes of `encode`, once `encode_into` is seen to give
+/// the same (so every corpus vector checks both): the same bytes into a buffer
+/// of exactly their size and into one of 65536 bytes, where no byte past the
+/// packet's end plus 30 is written (its docs), or the same error kind.
+fn encoded(packet: &Packet, order: ByteOrder) -> Value {
+    const FILL: u8 = 0xA5;
+    let mut buf = vec![FILL; imc::MAX_PACKET_SIZE + 1];
+    match (encode(packet, order), encode_into(packet, order, &mut buf)) {
+        (Ok(b), Ok(n)) => {
+            let untouched = buf.get(n + 30..).unwrap_or(&[]).iter().all(|&x| x == FILL);
+            let mut exact = vec![0u8; b.len()];
+            let exactly = encode_into(packet, order, &mut exact) == Ok(b.len()) && exact == b;
+            if buf[..n] != b[..] || !untouched || !exactly {
+                return error(
+                    "bad_value",
+                    "testee: encode_into writes other bytes than encode",
+                );
+            }
+            json!({"ok": true, "hex": to_hex(&b)})
+        }
+        (Err(e), Err(f)) if e.kind() == f.kind() => failed(&e),
+        _ => error("bad_value", "testee: encode_into and encode disagree"),
+    }
+}
+
 fn handle(line: &[u8]) -> Value {
     if line.len() > MAX_LINE {
         return error("bad_value", "request line too long");
@@ -177,8 +202,8 @@ fn handle(line: &[u8]) -> Value {
             let Some(message) = req.get("message") else {
                 return error("bad_value", "encode needs 'message'");
             };
-            match Packet::from_json(message).and_then(|p| encode(&p, order)) {
-                Ok(b) => json!({"ok": true, "hex": to_hex(&b)}),
+            match Packet::from_json(message) {
+                Ok(p) => encoded(&p, order),
                 Err(e) => failed(&e),
             }
         }
