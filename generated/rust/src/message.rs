@@ -17,7 +17,15 @@ use crate::wire::{Reader, Writer};
 /// A message is held by value, except the few largest (over 96 bytes),
 /// which are boxed: the enum stays the size of a common message, so a
 /// `Packet` is cheap to move and to return.
+// The tag is a whole word (`repr(u64)`), so every message starts 8 bytes in,
+// at its own alignment: LLVM then writes a new message's default straight into
+// the enum (`reset_to`, which a new packet's decode goes through) instead of
+// building some on the stack and copying them in, a copy whose loads straddled
+// the stores just made and stalled (EstimatedState's `decode` took 0.78x of
+// its time). The cost: no niche, so an `Option<Message>` (an element of a list
+// of any message) is 8 bytes longer than a `Message`.
 #[derive(Debug, Clone, PartialEq)]
+#[repr(u64)]
 pub enum Message {
     /// TREX Observation (id 651).
     TrexObservation(TrexObservation),
@@ -92,6 +100,19 @@ impl Message {
             Self::TrexToken(_) => TrexToken::NAME,
             Self::TrexPlan(_) => TrexPlan::NAME,
             Self::Event(_) => Event::NAME,
+        }
+    }
+
+    /// The payload size when every field of the message has a fixed size.
+    pub(crate) fn fixed_size(&self) -> Option<usize> {
+        match self {
+            Self::TrexObservation(_) => TrexObservation::FIXED_SIZE,
+            Self::TrexCommand(_) => TrexCommand::FIXED_SIZE,
+            Self::TrexOperation(_) => TrexOperation::FIXED_SIZE,
+            Self::TrexAttribute(_) => TrexAttribute::FIXED_SIZE,
+            Self::TrexToken(_) => TrexToken::FIXED_SIZE,
+            Self::TrexPlan(_) => TrexPlan::FIXED_SIZE,
+            Self::Event(_) => Event::FIXED_SIZE,
         }
     }
 

@@ -10,7 +10,7 @@ use alloc::vec::Vec;
 
 use crate::crc::crc16;
 use crate::error::{Error, ErrorKind};
-use crate::wire::{ByteOrder, Reader, Writer};
+use crate::wire::{ByteOrder, Reader, Writer, TOO_SMALL};
 use crate::Message;
 
 /// Bytes before the payload.
@@ -271,38 +271,67 @@ fn truncated() -> Error {
     )
 }
 
-/// Encode a packet into a new buffer of exactly its size.
+/// Encode a packet into a new buffer of exactly its size: the size pass of
+/// [`Packet::encoded_size`], then the one pass of [`encode_into`] into it
+/// (the size field written with the header).
 pub fn encode(packet: &Packet, order: ByteOrder) -> Result<Vec<u8>, Error> {
     let size = packet.encoded_size()?;
     let mut buf = vec![0u8; size];
-    write_packet(packet, order, &mut buf)?;
+    let payload = size - HEADER_SIZE - FOOTER_SIZE;
+    let n = write_packet(packet, order, &mut buf, Some(payload))?;
+    debug_assert_eq!(n, size);
     Ok(buf)
 }
 
-/// Encode a packet into `buf` without allocating; returns the bytes written.
-/// A buffer too small for the packet is `too_long`.
+/// Encode a packet into `buf` without allocating; returns the bytes written,
+/// `buf[..n]`. A buffer too small for the packet is `too_long`, as is a packet
+/// over 65535 bytes.
+///
+/// The packet is written in one pass, its size field and CRC filled in at the
+/// end: no size pass first. So a short text (30 bytes or fewer) is written as
+/// its length and its whole inline block where `buf` has room for it, and the
+/// fields after it cover the extra bytes; at the packet's end they are not
+/// covered. **Bytes of `buf` past the returned length may be overwritten**
+/// (at most 30 of them, and never past `buf`'s end); their contents are
+/// unspecified. After an error every byte of `buf` is unspecified.
 pub fn encode_into(packet: &Packet, order: ByteOrder, buf: &mut [u8]) -> Result<usize, Error> {
-    let size = packet.encoded_size()?;
-    let Some(out) = buf.get_mut(..size) else {
-        return Err(Error::new(
-            ErrorKind::TooLong,
-            "the buffer is too small for the packet",
-        ));
-    };
-    write_packet(packet, order, out)?;
-    Ok(size)
+    // The largest buffer the writer gets: the packet's own limit; bytes of the
+    // caller's buffer past 65535 are never written.
+    let len = buf.len();
+    let capped = len > MAX_PACKET_SIZE;
+    let buf = &mut buf[..len.min(MAX_PACKET_SIZE)];
+    // A message of fixed-size fields has its size field written with the
+    // header: filled in at the end, it is the last store before the CRC
+    // reads the header back, which then waits for every store before it.
+    let known = packet.message.fixed_size().map(|n| n + packet.extra.len());
+    write_packet(packet, order, buf, known).map_err(|e| {
+        if capped && e.kind() == ErrorKind::TooLong && e.detail() == TOO_SMALL {
+            Error::new(ErrorKind::TooLong, "the packet passes 65535 bytes")
+        } else {
+            e
+        }
+    })
 }
 
-/// Write the packet into `out`, which is exactly its encoded size.
-fn write_packet(packet: &Packet, order: ByteOrder, out: &mut [u8]) -> Result<(), Error> {
-    let size = out.len();
-    let payload = size - HEADER_SIZE - FOOTER_SIZE;
+/// [`encode_into`]'s one pass into `buf` (at most 65535 bytes long); the
+/// payload's size is written with the header when it is `known` (and
+/// corrected at the end if it was not right), else filled in at the end.
+fn write_packet(
+    packet: &Packet,
+    order: ByteOrder,
+    buf: &mut [u8],
+    known: Option<usize>,
+) -> Result<usize, Error> {
+    let Some(limit) = buf.len().checked_sub(FOOTER_SIZE) else {
+        return Err(Error::new(ErrorKind::TooLong, TOO_SMALL));
+    };
+    // The header and payload: the footer's two bytes are kept back.
+    let mut w = Writer::filling(&mut buf[..limit], order);
     let h = &packet.header;
-    let (body, footer) = out.split_at_mut(size - FOOTER_SIZE);
-    let mut w = Writer::filling(body, order);
     w.u16(SYNC)?;
     w.u16(packet.message.id())?;
-    w.count(payload)?;
+    let guess = known.and_then(|n| u16::try_from(n).ok()).unwrap_or(0);
+    w.u16(guess)?;
     w.f64(h.timestamp)?;
     w.u16(h.src)?;
     w.u8(h.src_ent)?;
@@ -310,11 +339,13 @@ fn write_packet(packet: &Packet, order: ByteOrder, out: &mut [u8]) -> Result<(),
     w.u8(h.dst_ent)?;
     packet.message.encode_at(&mut w, 1)?;
     w.raw(&packet.extra)?;
-    if w.position() != body.len() {
-        return Err(Error::new(
-            ErrorKind::BadValue,
-            "the message changed size while encoding",
-        ));
+    let end = w.position();
+    // At most 65533 bytes, so the payload's size fits its u16.
+    let payload = (end - HEADER_SIZE) as u16;
+    if payload != guess {
+        Writer::new(&mut buf[4..6], order).u16(payload)?;
     }
-    Writer::new(footer, order).u16(crc16(body))
+    let crc = crc16(&buf[..end]);
+    Writer::new(&mut buf[end..end + FOOTER_SIZE], order).u16(crc)?;
+    Ok(end + FOOTER_SIZE)
 }

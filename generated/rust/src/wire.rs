@@ -178,6 +178,9 @@ fn past_end() -> Error {
     )
 }
 
+/// The detail of the `too_long` error of a write past the buffer's end.
+pub(crate) const TOO_SMALL: &str = "the buffer is too small for the packet";
+
 /// A cursor over a caller's buffer being encoded into. Every write checks the
 /// bounds and fails with `too_long` past the end.
 #[derive(Debug)]
@@ -201,10 +204,12 @@ impl<'a> Writer<'a> {
         }
     }
 
-    /// A writer that will fill `buf` to its end (the packet's encoder checks
-    /// that it did), so a write may put scratch bytes past its own end, which
-    /// the writes after it cover: a short text is written as its whole
-    /// inline buffer, one fixed-size copy instead of a call of `memcpy`.
+    /// A writer that may put scratch bytes past its position, before their
+    /// turn (never past `buf`'s end): a short text is written as its whole
+    /// inline buffer, one fixed-size copy instead of a call of `memcpy`. The
+    /// writes after it cover the extra bytes; those past the last write are
+    /// left as scratch, which [`crate::encode_into`] documents (at most 30
+    /// bytes past the packet's end).
     pub(crate) fn filling(buf: &'a mut [u8], order: ByteOrder) -> Self {
         Self {
             ahead: true,
@@ -241,10 +246,7 @@ impl<'a> Writer<'a> {
                 self.pos = end;
                 Ok(s)
             }
-            None => Err(Error::new(
-                ErrorKind::TooLong,
-                "the buffer is too small for the packet",
-            )),
+            None => Err(Error::new(ErrorKind::TooLong, TOO_SMALL)),
         }
     }
 

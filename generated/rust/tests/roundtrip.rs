@@ -15,6 +15,9 @@ use proptest::prelude::*;
 struct Src<'a> {
     bytes: &'a [u8],
     pos: usize,
+    /// Texts of 0 to 39 bytes (across the 30 bytes a text holds inline)
+    /// instead of 0 to 4.
+    wide: bool,
 }
 
 macro_rules! draw {
@@ -67,6 +70,10 @@ impl Src<'_> {
     }
 
     fn text(&mut self) -> Text {
+        if self.wide {
+            let n = usize::from(self.byte() % 40);
+            return Text::from((0..n).map(|_| self.byte()).collect::<Vec<u8>>());
+        }
         Text::from(self.bytes())
     }
 
@@ -206,7 +213,7 @@ proptest! {
         let mut reused = Packet::default();
         for (i, &id) in ALL_IDS.iter().enumerate() {
             let start = (i * 7) % (entropy.len() + 1);
-            let mut s = Src { bytes: &entropy[start..], pos: 0 };
+            let mut s = Src { bytes: &entropy[start..], pos: 0, wide: false };
             let packet = arb_packet(&mut s, id);
             let bytes = encode(&packet, order).unwrap();
             prop_assert_eq!(bytes.len(), packet.encoded_size().unwrap());
@@ -218,7 +225,7 @@ proptest! {
             // this id (other lists, texts and nulls): its storage is reused.
             decode_into(&bytes, &mut reused).unwrap();
             prop_assert_eq!(&reused, &packet);
-            let other = arb_packet(&mut Src { bytes: &entropy[start / 2..], pos: 1 }, id);
+            let other = arb_packet(&mut Src { bytes: &entropy[start / 2..], pos: 1, wide: false }, id);
             decode_into(&encode(&other, order).unwrap(), &mut reused).unwrap();
             prop_assert_eq!(&reused, &other);
             decode_into(&bytes, &mut reused).unwrap();
@@ -248,7 +255,7 @@ proptest! {
     ) {
         for (i, &id) in ALL_IDS.iter().enumerate() {
             let start = (i * 5) % (entropy.len() + 1);
-            let mut s = Src { bytes: &entropy[start..], pos: 0 };
+            let mut s = Src { bytes: &entropy[start..], pos: 0, wide: false };
             let packet = arb_packet(&mut s, id);
             let mut bytes = encode(&packet, ByteOrder::Little).unwrap();
             let payload = bytes.len() - HEADER_SIZE - FOOTER_SIZE;
@@ -308,7 +315,7 @@ proptest! {
         let mut reused = [Packet::default(), Packet::default()];
         for (i, &id) in ALL_IDS.iter().enumerate() {
             let start = (i * 3) % (entropy.len() + 1);
-            let mut packet = arb_packet(&mut Src { bytes: &entropy[start..], pos: 0 }, id);
+            let mut packet = arb_packet(&mut Src { bytes: &entropy[start..], pos: 0, wide: false }, id);
             if long {
                 packet.extra.resize(300, 0xA5);
             }
@@ -332,4 +339,108 @@ proptest! {
             }
         }
     }
+}
+
+/// `packet` encoded the two-pass way, as a reference for the one pass of
+/// `encode_into`: the size from `encoded_size`, the payload written by a plain
+/// `Writer` (which writes no byte ahead of its position) into a buffer of
+/// exactly that size, then the CRC.
+fn two_pass(packet: &Packet, order: ByteOrder) -> Vec<u8> {
+    let size = packet.encoded_size().unwrap();
+    let mut out = vec![0u8; size];
+    let body = size - FOOTER_SIZE;
+    let mut w = Writer::new(&mut out[..body], order);
+    let h = &packet.header;
+    w.u16(SYNC).unwrap();
+    w.u16(packet.message.id()).unwrap();
+    w.count(body - HEADER_SIZE).unwrap();
+    w.f64(h.timestamp).unwrap();
+    w.u16(h.src).unwrap();
+    w.u8(h.src_ent).unwrap();
+    w.u16(h.dst).unwrap();
+    w.u8(h.dst_ent).unwrap();
+    packet.message.encode_at(&mut w, 1).unwrap();
+    w.raw(&packet.extra).unwrap();
+    assert_eq!(w.position(), body);
+    let crc = crc16(&out[..body]);
+    Writer::new(&mut out[body..], order).u16(crc).unwrap();
+    out
+}
+
+/// How many bytes past the packet `encode_into` may overwrite (its docs).
+const SCRATCH: usize = 30;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// `encode_into` writes in one pass what the two-pass reference writes,
+    /// size field and CRC included, for every message with texts of 0 to 39
+    /// bytes, in both orders; into a buffer one byte too short, and every
+    /// shorter one, it is `too_long`, and the same buffer then encodes right;
+    /// no byte of the caller's buffer past the packet's end plus 30 is
+    /// written.
+    #[test]
+    fn encode_into_is_the_two_pass_encode_in_one(
+        entropy in proptest::collection::vec(any::<u8>(), 0..512),
+        big in any::<bool>(),
+    ) {
+        let order = if big { ByteOrder::Big } else { ByteOrder::Little };
+        for (i, &id) in ALL_IDS.iter().enumerate() {
+            let start = (i * 11) % (entropy.len() + 1);
+            let packet = arb_packet(&mut Src { bytes: &entropy[start..], pos: 0, wide: true }, id);
+            let want = two_pass(&packet, order);
+            let n = want.len();
+            let size = u16::try_from(n - HEADER_SIZE - FOOTER_SIZE).unwrap();
+            let size = if big { size.to_be_bytes() } else { size.to_le_bytes() };
+            prop_assert_eq!(&want[4..6], &size[..]);
+            prop_assert_eq!(&encode(&packet, order).unwrap(), &want, "id {}", id);
+            let mut buf = vec![0xAAu8; n + SCRATCH + 8];
+            for short in 0..n {
+                let e = encode_into(&packet, order, &mut buf[..short]).unwrap_err();
+                prop_assert_eq!(e.kind(), ErrorKind::TooLong, "id {} into {} bytes", id, short);
+            }
+            prop_assert_eq!(encode_into(&packet, order, &mut buf[..n]), Ok(n));
+            prop_assert_eq!(&buf[..n], &want[..]);
+            buf.fill(0xAA);
+            prop_assert_eq!(encode_into(&packet, order, &mut buf), Ok(n));
+            prop_assert_eq!(&buf[..n], &want[..], "id {} into a longer buffer", id);
+            prop_assert!(buf[n + SCRATCH..].iter().all(|&b| b == 0xAA), "id {}: written past {}", id, n + SCRATCH);
+            prop_assert_eq!(decode(&buf).unwrap(), packet);
+        }
+    }
+}
+
+/// A packet of exactly 65535 bytes encodes, into a buffer of that size and
+/// into a longer one (whose bytes past 65535 stay as they were); one byte more
+/// is `too_long` from `encode` and from `encode_into`, whatever the buffer.
+#[test]
+fn the_largest_packet_encodes_and_one_byte_more_is_too_long() {
+    let mut packet = Packet::new(Message::default_for_id(ALL_IDS[0]).unwrap());
+    let base = packet.encoded_size().unwrap();
+    packet.extra = (0..MAX_PACKET_SIZE - base).map(|i| i as u8).collect();
+    for order in [ByteOrder::Little, ByteOrder::Big] {
+        let want = two_pass(&packet, order);
+        assert_eq!(want.len(), MAX_PACKET_SIZE);
+        assert_eq!(encode(&packet, order).unwrap(), want);
+        let mut buf = vec![0xAAu8; MAX_PACKET_SIZE + 100];
+        assert_eq!(encode_into(&packet, order, &mut buf), Ok(MAX_PACKET_SIZE));
+        assert_eq!(&buf[..MAX_PACKET_SIZE], &want[..]);
+        assert!(buf[MAX_PACKET_SIZE..].iter().all(|&b| b == 0xAA));
+        let n = encode_into(&packet, order, &mut buf[..MAX_PACKET_SIZE]);
+        assert_eq!(n, Ok(MAX_PACKET_SIZE));
+        let e = encode_into(&packet, order, &mut buf[..MAX_PACKET_SIZE - 1]).unwrap_err();
+        assert_eq!(e.kind(), ErrorKind::TooLong);
+    }
+    packet.extra.push(0);
+    let e = encode(&packet, ByteOrder::Little).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::TooLong);
+    for len in [MAX_PACKET_SIZE, MAX_PACKET_SIZE + 1, MAX_PACKET_SIZE + 100] {
+        let mut buf = vec![0xAAu8; len];
+        let e = encode_into(&packet, ByteOrder::Little, &mut buf).unwrap_err();
+        assert_eq!(e.kind(), ErrorKind::TooLong, "into {} bytes", len);
+        assert!(buf[MAX_PACKET_SIZE..].iter().all(|&b| b == 0xAA));
+    }
+    let mut buf = vec![0u8; MAX_PACKET_SIZE + 100];
+    let e = encode_into(&packet, ByteOrder::Little, &mut buf).unwrap_err();
+    assert_eq!(e.detail(), "the packet passes 65535 bytes");
 }
