@@ -472,7 +472,9 @@ def test_decode_depth_limit_two_levels_in_line(generated: dict[str, Path], tmp_p
 # payload byte against one serialised here, field by field; then decodes each
 # into one reused message that holds the previous plan, a plan of the same shape
 # (every string as long as before, other characters), and checks the fields and
-# each string's terminator.
+# each string's terminator; and decodes each into a new message, whose strings
+# are made in place from 15 bytes and cut to their length where the payload has
+# 16 left, and checks the same.
 STRINGS_MAIN = r"""
 #include <cstdio>
 #include <cstring>
@@ -595,6 +597,17 @@ int main() {
         for (std::string* s : strings(into)) ok = ok && std::strlen(s->c_str()) == s->size();
         if (!ok) {
           std::printf("plan %d: decoded into a reused message wrong\n", i);
+          ++bad;
+        }
+        // Into a new message: each string made anew (in line from 15 bytes
+        // and cut, where the payload has 16 left).
+        auto fresh = imc::decode(*packet);
+        auto* plan = fresh.ok() ? dynamic_cast<imc::TrexPlan*>(fresh->get()) : nullptr;
+        ok = plan != nullptr && *plan == *next;
+        if (plan != nullptr)
+          for (std::string* s : strings(*plan)) ok = ok && std::strlen(s->c_str()) == s->size();
+        if (!ok) {
+          std::printf("plan %d: decoded into a new message wrong\n", i);
           ++bad;
         }
       }
