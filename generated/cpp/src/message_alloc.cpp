@@ -55,20 +55,28 @@ struct FreeBlock {
 };
 
 /// One thread's cache. Zero-initialised and trivially destructible, so that
-/// reaching it costs no initialisation check; the lists are released at the
-/// thread's end by a Releaser, made on the first block the thread keeps.
+/// reaching it costs no initialisation check. room[c] is how many more blocks
+/// class c takes: 0 in every class until the thread keeps its first block
+/// (free_slow then opens the cache and makes the Releaser that empties it
+/// when the thread ends), and 0 again from then on. So the common delete
+/// tests one count, and saves no register for a call.
 struct Cache {
   FreeBlock* head[class_count];
-  std::uint32_t count[class_count];
+  std::uint32_t room[class_count];
   /// What the thread's cache does with a freed block.
   enum class State : unsigned char {
-    unused,  // no block kept yet: the first one makes the Releaser
-    open,    // blocks are kept
-    closed,  // the thread is ending: blocks are no longer kept
+    unused,  // no block kept yet (every room 0): the first one opens the cache
+    open,    // blocks are kept, up to each class's room
+    closed,  // the thread is ending: blocks are no longer kept (every room 0)
   } state;
 };
 
 thread_local Cache cache;
+
+/// The most blocks of class c a thread keeps.
+constexpr std::uint32_t most_kept(std::size_t c) noexcept {
+  return static_cast<std::uint32_t>(bytes_per_class / ((c + 1) * granule));
+}
 
 struct Releaser {
   Releaser() = default;
@@ -77,17 +85,19 @@ struct Releaser {
   ~Releaser() {
     cache.state = Cache::State::closed;
     for (std::size_t c = 0; c < class_count; ++c) {
+      cache.room[c] = 0;
       while (FreeBlock* b = cache.head[c]) {
         cache.head[c] = b->next;
         ::operator delete(b);
       }
-      cache.count[c] = 0;
     }
   }
 };
 
-void make_releaser() {
+void open_cache() {
   thread_local Releaser releaser;
+  for (std::size_t c = 0; c < class_count; ++c)
+    cache.room[c] = most_kept(c);
   cache.state = Cache::State::open;
 }
 
@@ -96,31 +106,21 @@ constexpr std::size_t class_of(std::size_t size) noexcept {
   return (size - 1) / granule;
 }
 
-/// The most blocks of each class a thread keeps.
-struct MostKept {
-  std::uint32_t count[class_count];
-  constexpr MostKept() noexcept : count{} {
-    for (std::size_t c = 0; c < class_count; ++c)
-      count[c] = static_cast<std::uint32_t>(bytes_per_class / ((c + 1) * granule));
-  }
-};
-constexpr MostKept most_kept;
-
 void keep(FreeBlock* b, std::size_t c) noexcept {
   b->next = cache.head[c];
   cache.head[c] = b;
-  ++cache.count[c];
+  --cache.room[c];
 }
 
 /// Operator delete's other cases, out of line so that the common one (a
-/// block kept) is a few loads and stores with one bound from a table: a null
-/// block, a large one, a full class, the thread's first block (which makes
-/// its Releaser) and a thread that is ending.
+/// block kept) is a few loads and stores and one count tested: a null block,
+/// a large one, a full class, the thread's first block (which opens its
+/// cache) and a thread that is ending.
 [[gnu::noinline]] void free_slow(void* block, std::size_t size) noexcept {
   if (block == nullptr) return;
   const std::size_t c = class_of(size);
   if (c < class_count && cache.state == Cache::State::unused) {
-    make_releaser();
+    open_cache();
     keep(static_cast<FreeBlock*>(block), c);
     return;
   }
@@ -134,7 +134,7 @@ inline void* take_block(std::size_t size) {
   if (c < class_count) {
     if (FreeBlock* b = cache.head[c]) {
       cache.head[c] = b->next;
-      --cache.count[c];
+      ++cache.room[c];
       return b;
     }
     return ::operator new((c + 1) * granule);
@@ -145,8 +145,7 @@ inline void* take_block(std::size_t size) {
 /// Frees a block that take_block(size) gave: into the cache, when its class has room.
 inline void give_block(void* block, std::size_t size) noexcept {
   const std::size_t c = class_of(size);
-  if (block != nullptr && c < class_count && cache.state == Cache::State::open &&
-      cache.count[c] < most_kept.count[c]) {
+  if (block != nullptr && c < class_count && cache.room[c] != 0) {
     keep(static_cast<FreeBlock*>(block), c);
     return;
   }
@@ -172,9 +171,10 @@ void free_cached_block(void* block, std::size_t size) noexcept {
 }
 
 std::size_t cached_message_bytes() noexcept {
+  if (cache.state != Cache::State::open) return 0;
   std::size_t bytes = 0;
   for (std::size_t c = 0; c < class_count; ++c)
-    bytes += cache.count[c] * (c + 1) * granule;
+    bytes += (most_kept(c) - cache.room[c]) * (c + 1) * granule;
   return bytes;
 }
 }  // namespace detail

@@ -50,6 +50,8 @@ namespace {
 constexpr unsigned unlimited = std::numeric_limits<unsigned>::max();
 }  // namespace
 
+const Header detail::default_header{};
+
 Message::~Message() = default;
 Message::Message(const Message&) = default;
 Message::Message(Message&&) noexcept = default;

@@ -70,6 +70,22 @@ IMC_ALWAYS_INLINE bool holds_a_word(const std::string& s) noexcept {
 #endif
 }
 
+/// Whether s holds no heap block and so may be made anew in place, with 15
+/// characters and no allocation: its capacity is the one the three standard
+/// libraries known here keep in the string itself (15 in libstdc++ and MSVC's,
+/// 22 in libc++ on 64-bit targets; a heap block's is always more). Never
+/// under AddressSanitizer (above), nor elsewhere.
+IMC_ALWAYS_INLINE bool holds_no_block(const std::string& s) noexcept {
+#if IMC_DETAIL_STRING_WORDS && (defined(__GLIBCXX__) || defined(_MSVC_STL_VERSION))
+  return s.capacity() == 15;
+#elif IMC_DETAIL_STRING_WORDS && defined(_LIBCPP_VERSION)
+  return sizeof(std::string) == 24 && s.capacity() == 22;
+#else
+  static_cast<void>(s);
+  return false;
+#endif
+}
+
 // --- size -------------------------------------------------------------------
 //
 // A message's MIN_SIZE counts each fixed-size field and the 2-byte length,
@@ -543,6 +559,16 @@ class FieldDecoder {
           char* const to = out.data();  // once: the word's store may alias out
           std::memcpy(to, p_, 16);
           to[n] = '\0';
+          p_ += n;
+          return true;
+        }
+        if (IMC_LIKELY(n < 16 && holds_no_block(out))) {
+          // A new string (in a new message), or one of another length with
+          // no heap block to keep: made in place from 15 bytes (a constant
+          // length, so the copy is two moves and no call), then cut to n.
+          out.~basic_string();
+          ::new (static_cast<void*>(&out)) std::string(reinterpret_cast<const char*>(p_), 15);
+          out.erase(n);
           p_ += n;
           return true;
         }

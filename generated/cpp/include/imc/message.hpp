@@ -44,6 +44,15 @@ struct Header {
 
 class FieldVisitor;
 
+namespace detail {
+/// A default Header (src/packet.cpp), which a new message's header is copied
+/// from: one 16-byte copy, where its five members' initialisers are five
+/// stores of their own widths (the compiler does not merge them across the
+/// padding between them). Out of line, so that the compiler cannot split the
+/// copy back into the members' stores.
+extern const Header default_header;
+}  // namespace detail
+
 /// Every message type derives from Message. Its fields are plain public members.
 class Message {
  public:
@@ -89,7 +98,8 @@ class Message {
   friend bool operator!=(const Message& a, const Message& b) { return !(a == b); }
 
  protected:
-  Message() = default;  // inline: a new message is made on every decode
+  // Inline: a new message is made on every decode.
+  Message() noexcept : header(detail::default_header) {}
   // Out of line, so that every message type's copy does not inline them again.
   Message(const Message&);
   Message(Message&&) noexcept;
