@@ -280,6 +280,24 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     let mut dec = || {
         black_box(decode(black_box(&bytes)).expect("decodes"));
     };
+    // For a profiler or `perf stat`: IMC_BENCH_PROFILE=TrexPlan:decode runs
+    // that case's new-message decode alone, `secs` million times (so counted
+    // events divide by the count; `:decode_into` is the reused one), and skips
+    // every other row and case.
+    if let Ok(only) = std::env::var("IMC_BENCH_PROFILE") {
+        let Some(row) = only.strip_prefix(name).and_then(|r| r.strip_prefix(':')) else {
+            return;
+        };
+        let mut reused = Packet::default();
+        for _ in 0..(secs * 1e6) as u64 {
+            if row == "decode" {
+                dec();
+            } else {
+                decode_into(black_box(&bytes), &mut reused).expect("decodes");
+            }
+        }
+        return;
+    }
     // A stream decoded into one packet: its storage (lists, boxes) is reused.
     let mut reused = Packet::default();
     let mut dec_into = || {
@@ -482,6 +500,9 @@ fn main() {
         let message = serde_json::from_str(&text)
             .unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()));
         case(name, message, secs);
+    }
+    if std::env::var_os("IMC_BENCH_PROFILE").is_some() {
+        return;
     }
     // The CRC-16 at 128 B, 1 KiB, 64 KiB and 1 MiB: crc16 (the method it picks
     // by length and CPU) beside the table method alone, in the same rounds.
