@@ -235,9 +235,12 @@ fn read_elements_into<T: MessageType>(
 ) -> Result<(), Error> {
     let n = read_count(r)?;
     v.truncate(n);
-    v.reserve(n.min(64).saturating_sub(v.len()));
+    reserve_for(v, n);
     for i in 0..n {
         let id = r.u16()?;
+        // A new element is pushed as `None` and then given its default in
+        // place. (Pushed as `Some(T::default())`, the default was built on
+        // the stack and copied, and the copy's loads stalled on the stores.)
         if i == v.len() {
             v.push(None);
         }
@@ -254,6 +257,20 @@ fn read_elements_into<T: MessageType>(
             .decode_into_at(r, depth + 1)?;
     }
     Ok(())
+}
+
+/// Room for `n` elements (64 at most ahead of time: the count is not yet
+/// proven by the elements). A list with no storage yet (a new message's) is
+/// allocated directly, not through the growth path.
+#[inline(always)]
+fn reserve_for<E>(v: &mut Vec<E>, n: usize) {
+    if v.capacity() == 0 {
+        if n > 0 {
+            *v = Vec::with_capacity(n.min(64));
+        }
+    } else {
+        v.reserve(n.min(64).saturating_sub(v.len()));
+    }
 }
 
 /// Size of a message-list of a group or of any type.
@@ -300,7 +317,7 @@ pub fn read_list_any_into(
 ) -> Result<(), Error> {
     let n = read_count(r)?;
     v.truncate(n);
-    v.reserve(n.min(64).saturating_sub(v.len()));
+    reserve_for(v, n);
     for i in 0..n {
         let id = r.u16()?;
         if i == v.len() {
