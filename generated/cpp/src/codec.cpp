@@ -73,17 +73,11 @@ bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
 
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n, const std::uint8_t* end) {
   if (out.size() == n && n < 16 && end - p >= 16 && holds_a_word(out)) {
-    // As FieldDecoder's leaves do in line: one word, then the terminator.
-    char* const to = &out[0];
-    std::memcpy(to, p, 16);
-    to[n] = '\0';
+    overwrite_by_word(out, p, n);  // as FieldDecoder's leaves do in line
   } else if (out.size() == n) {
     copy_short(reinterpret_cast<std::uint8_t*>(&out[0]), p, n);
   } else if (n < 16 && end - p >= 16 && holds_no_block(out)) {
-    // As FieldDecoder's leaves do in line: made in place from 15 bytes, then cut.
-    out.~basic_string();
-    ::new (static_cast<void*>(&out)) std::string(reinterpret_cast<const char*>(p), 15);
-    out.erase(n);
+    remake_short(out, p, n);  // as FieldDecoder's leaves do in line
   } else if (n < construct_short_by_size.size() && n <= local_string_capacity &&
              out.capacity() <= local_string_capacity) {
     construct_short_by_size[n](out, p);  // out has no heap block to keep

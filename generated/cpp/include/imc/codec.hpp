@@ -86,6 +86,27 @@ IMC_ALWAYS_INLINE bool holds_no_block(const std::string& s) noexcept {
 #endif
 }
 
+/// Reads n < 16 bytes at p into out, as long as them, when holds_a_word(out)
+/// and 16 bytes from p are readable: one 16-byte word, then the terminator,
+/// within the capacity() + 1 bytes the string holds (what the word puts past
+/// the terminator is storage the string does not use), with no jump by length.
+IMC_ALWAYS_INLINE void overwrite_by_word(std::string& out, const std::uint8_t* p,
+                                         std::size_t n) noexcept {
+  char* const to = out.data();  // once: the word's store may alias out
+  std::memcpy(to, p, 16);
+  to[n] = '\0';
+}
+
+/// Makes out anew from the n < 16 bytes at p, when holds_no_block(out) and 16
+/// bytes from p are readable: made in place from 15 bytes (a constant length,
+/// so the copy is two moves and no call), then cut to n.
+IMC_ALWAYS_INLINE void remake_short(std::string& out, const std::uint8_t* p,
+                                    std::size_t n) noexcept {
+  out.~basic_string();
+  ::new (static_cast<void*>(&out)) std::string(reinterpret_cast<const char*>(p), 15);
+  out.erase(n);
+}
+
 // --- size -------------------------------------------------------------------
 //
 // A message's MIN_SIZE counts each fixed-size field and the 2-byte length,
@@ -552,23 +573,15 @@ class FieldDecoder {
         load_next(n);
         if (IMC_LIKELY(out.size() == n && n < 16 && holds_a_word(out))) {
           // As long as the string it replaces, with 16 bytes of payload
-          // left: one 16-byte word, then the terminator, within the
-          // capacity() + 1 bytes the string holds (what the word puts past
-          // the terminator is storage the string does not use), with no
-          // jump by length and no other bounds check.
-          char* const to = out.data();  // once: the word's store may alias out
-          std::memcpy(to, p_, 16);
-          to[n] = '\0';
+          // left: no other bounds check.
+          overwrite_by_word(out, p_, n);
           p_ += n;
           return true;
         }
         if (IMC_LIKELY(n < 16 && holds_no_block(out))) {
           // A new string (in a new message), or one of another length with
-          // no heap block to keep: made in place from 15 bytes (a constant
-          // length, so the copy is two moves and no call), then cut to n.
-          out.~basic_string();
-          ::new (static_cast<void*>(&out)) std::string(reinterpret_cast<const char*>(p_), 15);
-          out.erase(n);
+          // no heap block to keep.
+          remake_short(out, p_, n);
           p_ += n;
           return true;
         }
