@@ -1,4 +1,5 @@
-// Packets: the header, the CRC, and the top-level decode and encode.
+// Packets: the header, the CRC, and the top-level decode and encode; and the
+// inline messages of a type known only at run time, which both codecs share.
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -83,6 +84,27 @@ std::unique_ptr<Message> Message::clone() const {
 void InlineRef::set(std::unique_ptr<Message> m) noexcept {
   detail::InlineAccess::ptr(handle) = std::move(m);
 }
+
+namespace detail {
+
+bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
+  return encode_nested(w, h, where);
+}
+
+bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {
+  std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
+  if (id == null_message_id) {
+    ptr.reset();
+    return true;
+  }
+  if (!ptr || ptr->message_id() != id) {
+    ptr = make_message(id);
+    if (!ptr) return r.fail(Errc::bad_inline, where);
+  }
+  return decode_nested(r, *ptr, where);
+}
+
+}  // namespace detail
 
 namespace {
 
