@@ -2,9 +2,9 @@
 // Do not edit: change the spec or the templates and regenerate.
 // (Runtime: copied from runtime/cpp/src/codec.cpp.)
 // The out-of-line parts of the generic codec (imc/codec.hpp), shared by every
-// message type: encoding variable-length fields and inline messages; reading
-// plaintext and rawdata bytes, and inline messages of a type known only at
-// run time.
+// message type: encoding variable-length fields, and reading plaintext and
+// rawdata bytes. (Inline messages of a type known only at run time are in
+// src/packet.cpp, which the table-driven codec shares.)
 #include "imc/codec.hpp"
 
 #include <array>
@@ -67,10 +67,6 @@ template std::uint8_t* encode_bytes<false>(std::uint8_t*,
                                            const std::vector<std::uint8_t>&) noexcept;
 template std::uint8_t* encode_bytes<true>(std::uint8_t*, const std::vector<std::uint8_t>&) noexcept;
 
-bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  return encode_nested(w, h, where);
-}
-
 void read_bytes(std::string& out, const std::uint8_t* p, std::size_t n, const std::uint8_t* end) {
   if (out.size() == n && n < 16 && end - p >= 16 && holds_a_word(out)) {
     overwrite_by_word(out, p, n);  // as FieldDecoder's leaves do in line
@@ -92,19 +88,6 @@ void read_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size
   } else {
     out.assign(p, p + n);
   }
-}
-
-bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {
-  std::unique_ptr<Message>& ptr = InlineAccess::ptr(h);
-  if (id == null_message_id) {
-    ptr.reset();
-    return true;
-  }
-  if (!ptr || ptr->message_id() != id) {
-    ptr = make_message(id);
-    if (!ptr) return r.fail(Errc::bad_inline, where);
-  }
-  return decode_nested(r, *ptr, where);
 }
 
 }  // namespace imc::detail

@@ -97,18 +97,8 @@ std::size_t inline_size(const InlineBase& h) noexcept {
 
 // --- encode -----------------------------------------------------------------
 
-bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  const Message* m = h.get();
-  if (m == nullptr) {
-    w.put(null_message_id);
-    return true;
-  }
-  w.put(m->message_id());
-  if (!w.enter(where)) return false;
-  const bool ok = m->encode_fields(w);
-  w.leave();
-  return ok;
-}
+// An inline message: detail::encode_inline (imc/message.hpp), as the compiled
+// codec's of a group or of any type.
 
 template <class Bytes>
 void encode_sized(Writer& w, const Bytes& v) noexcept {
@@ -157,27 +147,14 @@ class Decoder {
   }
 
   /// An inline message whose id, read already, is `id`, reusing the message
-  /// the handle holds when it is of that type (as decode_inline and
-  /// decode_dynamic_inline do).
+  /// the handle holds when it is of that type: through the reader (at this
+  /// cursor), by detail::decode_dynamic_inline, as the compiled codec's of a
+  /// group or of any type.
   bool inline_message(InlineBase& h, std::uint16_t id, bool (*allows)(std::uint16_t) noexcept,
                       const char* where) {
-    InlineRef ref{h, allows};
-    if (id == null_message_id) {
-      ref.set(nullptr);
-      return true;
-    }
-    if (!allows(id)) return fail(Errc::bad_inline, where);
-    Message* m = h.get();
-    if (m == nullptr || m->message_id() != id) {
-      std::unique_ptr<Message> made = make_message(id);
-      if (!made) return fail(Errc::bad_inline, where);
-      m = made.get();
-      ref.set(std::move(made));
-    }
-    if (!r_.enter(where)) return false;
+    if (id != null_message_id && !allows(id)) return fail(Errc::bad_inline, where);
     r_.seek(p_);
-    const bool ok = m->decode_fields(r_);
-    r_.leave();
+    const bool ok = decode_dynamic_inline(r_, h, id, where);
     p_ = r_.position();
     return ok;
   }

@@ -192,8 +192,8 @@ extern template std::uint8_t* encode_bytes<false>(std::uint8_t*,
                                                   const std::vector<std::uint8_t>&) noexcept;
 extern template std::uint8_t* encode_bytes<true>(std::uint8_t*,
                                                  const std::vector<std::uint8_t>&) noexcept;
-/// An inline message of a type known only at run time (a group or any).
-bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
+/// An inline message of a type known only at run time (a group or any):
+/// detail::encode_inline, in imc/message.hpp.
 
 template <bool Swap, class M>
 bool encode_in_order(Writer& w, const M& m) noexcept;
@@ -373,10 +373,8 @@ bool decode_nested(Reader& r, M& m, const char* where) {
   return ok;
 }
 
-/// Reads an inline message of any type the field allows (out of line: it
-/// makes the message by id and decodes it through its virtual decode_fields).
-/// Reuses the message h holds when it is of the same type.
-bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where);
+// An inline message of any type the field allows: detail::decode_dynamic_inline,
+// in imc/message.hpp.
 
 /// An inline message of group G (or any message) whose id, read already, is `id`.
 template <class G>

@@ -342,6 +342,19 @@ struct InlineRef {
   void set(std::unique_ptr<Message> m) noexcept;
 };
 
+namespace detail {
+// The codec of an inline message of a type known only at run time (a field of
+// a group or of any type), through its virtual calls: one for both codecs
+// (imc/codec.hpp, and imc/compact.hpp's table-driven one), in src/packet.cpp.
+
+/// Writes its id (or the null id), then its fields one level deeper.
+bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
+/// Reads the fields of message `id` (read already; not checked against the
+/// field's types) one level deeper, reusing the message h holds when it is of
+/// that type; the null id empties h.
+bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where);
+}  // namespace detail
+
 /// Sees every field of a message in spec order, with its wire name; returns
 /// false to stop. Enumerations and bitfields are seen as their integer type.
 class FieldVisitor {
