@@ -9,7 +9,15 @@ field by field, and that `to_owned()` equals the decoded message and re-encodes 
 packet's own bytes; any difference is a bad_value reply, which no decode gives here.
 The generated views.hpp compiles warning-free with the strict flags of the library's
 own build, with g++ and clang++, every view instantiated; the Rust crate with its
-feature `view` is clippy-clean (-D warnings) with std and without (no_std)."""
+feature `view` is clippy-clean (-D warnings) with std and without (no_std).
+
+C++ `imc::view::walk`, the one-pass checked walk (tests/views/walk_check.cpp): for every
+corpus vector of the three specs and its cuts, and for mutations of each valid packet that
+nests messages (every truncation length, size and CRC made to fit; every payload byte
+flipped, the CRC fixed; max_depth from 1 to 4), walk fails iff imc::decode fails, with the
+same error kind; on success its events equal the ones built from the owning message decode
+gives (its fields recursed, floats by their bits), and its header, id, extra bytes and byte
+order equal decode's. Built with ASan and UBSan for the project's spec and edge.xml."""
 
 from __future__ import annotations
 
@@ -103,7 +111,8 @@ def test_views_read_every_corpus_vector_as_the_decoder(backend: str, folder: str
 STRICT = "-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wold-style-cast -Werror"
 COMPILERS = [c for c in ("g++", "clang++") if shutil.which(c)]
 
-#: every view's accessors and for_each_field instantiated through with_view
+#: every view's accessors and for_each_field instantiated through with_view, and every
+#: message's walk_fields (both byte orders) through imc::view::walk
 EVERY_VIEW = r"""
 #include <cstddef>
 #include <string_view>
@@ -125,7 +134,9 @@ std::size_t fields(imc::ByteView packet) {
   imc::views::with_view(v->message, [&count](const auto& typed) {
     return typed.for_each_field(count) && typed.to_owned().message_id() != 0;
   });
-  return count.n + v->to_owned()->payload_size();
+  std::size_t events = 0;
+  auto walked = imc::view::walk(packet, [&events](const char*, const auto&) { ++events; });
+  return count.n + v->to_owned()->payload_size() + (walked ? events : 0);
 }
 """
 
@@ -160,3 +171,119 @@ def test_rust_views_are_clippy_clean(folder: str, std: bool) -> None:
         check=False,
     )
     assert done.returncode == 0, done.stderr[-4000:]
+
+
+# --- C++: imc::view::walk, the one-pass checked walk ---------------------------------------
+
+CPP_CACHE = ROOT / ".cache" / "cpp-tests"
+#: the default max_depth (imc::default_max_depth)
+MAX_DEPTH = 32
+
+
+def _order(packet: bytes) -> str:
+    return ">" if packet[:2] == b"\xfe\x54" else "<"
+
+
+def _nests(fields: object) -> bool:
+    """Whether canonical JSON fields hold an inline message or a message-list."""
+    if isinstance(fields, dict):
+        return "abbrev" in fields or any(_nests(v) for v in fields.values())
+    if isinstance(fields, list):
+        return any(isinstance(v, dict) for v in fields)
+    return False
+
+
+def _with_crc(body: bytes) -> bytes:
+    return body + struct.pack(_order(body) + "H", crc16(body))
+
+
+def _walk_lines(folder: str, per_folder: int = 30) -> list[str]:
+    """The checker's input lines: every corpus request of the folder (and its cuts) at
+    the default max_depth; and for up to `per_folder` valid packets that nest messages,
+    every truncation length, every payload byte flipped (two ways, the CRC fixed) and
+    max_depth 1 to 4."""
+    lines = [
+        f"{int(bool(r.get('strict')))} {MAX_DEPTH} {r['hex'] or '-'}" for r in _requests(folder)
+    ]
+    nested: list[bytes] = []
+    for meta in sorted((CORPUS / folder).glob("*.json")):
+        case = json.loads(meta.read_text())
+        binary = meta.with_suffix(".bin")
+        if case.get("op") == "decode" and "message" in case and binary.is_file():
+            if _nests(case["message"].get("fields")):
+                nested.append(binary.read_bytes())
+    for packet in nested[:per_folder]:
+        order = _order(packet)
+        size = struct.unpack(order + "H", packet[4:6])[0]
+        for keep in range(size):
+            lines.append(f"0 {MAX_DEPTH} {_cut(packet, keep).hex()}")
+        body = packet[: 20 + size]
+        for at in range(20, 20 + size):
+            for flip in (0xFF, 0x01):
+                mutated = bytearray(body)
+                mutated[at] ^= flip
+                lines.append(f"0 {MAX_DEPTH} {_with_crc(bytes(mutated)).hex()}")
+        for depth in range(1, 5):
+            lines.append(f"1 {depth} {packet.hex()}")
+    return lines
+
+
+def _build_walk_check(folder: str, sanitize: bool) -> Path:
+    import test_cpp
+
+    name = f"walk-{folder}" + ("-asan" if sanitize else "")
+    out = CPP_CACHE / name
+    generate(SPECS[folder], out / "imc", ["cpp"])
+    src = out / "src"
+    src.mkdir(parents=True, exist_ok=True)
+    cmake = test_cpp.CONSUMER_CMAKE.format(how=f"add_subdirectory({out / 'imc' / 'cpp'} imc)")
+    for file, text in (
+        ("CMakeLists.txt", cmake),
+        ("main.cpp", (ROOT / "tests" / "views" / "walk_check.cpp").read_text()),
+    ):
+        if not (src / file).is_file() or (src / file).read_text() != text:
+            (src / file).write_text(text)
+    san = "-fsanitize=address,undefined -fno-sanitize-recover=all"
+    flags = f"-O1 -g {test_cpp.STRICT}" + (f" {san}" if sanitize else "")
+    defs = [f"-DCMAKE_EXE_LINKER_FLAGS={san}"] if sanitize else []
+    test_cpp.cmake_build(src, out / "build", *defs, flags=flags)
+    return out / "build" / "consumer"
+
+
+def _walk_check(folder: str, sanitize: bool) -> None:
+    program = _build_walk_check(folder, sanitize)
+    lines = _walk_lines(folder)
+    env = dict(os.environ, ASAN_OPTIONS="abort_on_error=1:detect_leaks=1")
+    done = subprocess.run(
+        [str(program)],
+        input="\n".join(lines) + "\n",
+        capture_output=True,
+        text=True,
+        timeout=900,
+        env=env,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-4000:]
+    replies = done.stdout.splitlines()
+    assert len(replies) == len(lines), (len(replies), len(lines), done.stderr[-2000:])
+    wrong = [
+        f"{line[:60]}...: {reply[:600]}"
+        for line, reply in zip(lines, replies, strict=True)
+        if reply.startswith("MISMATCH")
+    ]
+    assert not wrong, f"{len(wrong)} of {len(lines)}: {wrong[:4]}"
+    kinds = set(replies)
+    # what the inputs reach: walked packets and each kind of error a walk can stop at
+    assert {"ok", "bad_payload", "bad_crc", "too_deep", "truncated"} <= kinds, kinds
+    if folder == "edge":
+        assert "bad_inline" in kinds, kinds
+
+
+@pytest.mark.parametrize("folder", list(SPECS))
+def test_cpp_walk_agrees_with_decode(folder: str) -> None:
+    _walk_check(folder, sanitize=False)
+
+
+@pytest.mark.parametrize("folder", ["imc", "edge"])
+def test_cpp_walk_clean_under_asan_and_ubsan(folder: str) -> None:
+    _walk_check(folder, sanitize=True)

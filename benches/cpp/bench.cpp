@@ -299,6 +299,22 @@ std::uint32_t walk(const imc::view::Packet& packet) {
   return sum;
 }
 
+/// The same sum by imc::view::walk, which checks the packet as it visits it
+/// (one pass, no parse first); 0 when the packet does not check.
+std::uint32_t walk_in_one_pass(const std::vector<std::uint8_t>& packet) {
+  std::uint32_t sum = 0;
+  const auto visit = [&sum](const char*, auto value) {
+    using T = decltype(value);
+    if constexpr (std::is_same_v<T, std::string_view>) {
+      sum += static_cast<std::uint32_t>(value.size() +
+                                        (value.empty() ? 0 : static_cast<unsigned char>(value[0])));
+    } else if constexpr (std::is_enum_v<T>) {
+      sum += static_cast<std::uint32_t>(value);
+    }
+  };
+  return imc::view::walk(packet, visit).ok() ? sum : 0;
+}
+
 /// The same sum from the owning message, to check the walk.
 std::uint32_t walk_owned(const imc::TrexPlan& plan) {
   const auto text = [](const std::string& s) {
@@ -345,7 +361,8 @@ auto decode_new_of(const std::vector<std::uint8_t>& packet) {
 template <class M>
 std::vector<Goal> goals_of() {
   if constexpr (std::is_same_v<M, imc::TrexPlan>)
-    return {{}, {2.0, 0}, {1.5, 0}, {2.0, 0}, {2.0, 2}, {2.0, 3}, {}, {}, {}, {1.3, 0}, {2.0, 0}};
+    return {{}, {2.0, 0}, {1.5, 0}, {2.0, 0}, {2.0, 2}, {2.0, 3},
+            {}, {},       {},       {1.3, 0}, {2.0, 0}, {1.3, 0}};
   else
     return {{}, {1.3, 0}, {}, {}, {1.3, 2}, {1.3, 3}};
 }
@@ -400,18 +417,21 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
       auto v = imc::view::parse(packet);
       sink = v.ok() ? v->to_owned()->message_id() : 0;
     };
+    auto view_walk_one_pass = [&] { sink = walk_in_one_pass(packet); };
     names.push_back("by hand, for scale");
     names.push_back("new msg's objects alone, no decode");
     names.push_back("view: parse (checks) alone");
     names.push_back("view: parse + walk every field");
     names.push_back("view: parse + to_owned (new msg)");
+    names.push_back("view: walk in one pass (checks as it goes)");
     names.push_back(lengths_row);
     names.push_back("floor, table CRC (the goals')");
     series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
                          encode_swapped, decode_by_hand, make_objects, view_parse, view_walk,
-                         view_owned, lengths_alone, table_floor);
+                         view_owned, view_walk_one_pass, lengths_alone, table_floor);
     auto v = imc::view::parse(packet);
     views_agree = v.ok() && *v->to_owned() == message && walk(*v) == walk_owned(message) &&
+                  walk_in_one_pass(packet) == walk_owned(message) &&
                   by_hand::lengths(packet) ==
                       packet.size() - imc::footer_size + std::size_t{attr_sum(message)};
   } else {
