@@ -94,7 +94,7 @@ const std::uint8_t* skip_any(std::uint16_t id, const std::uint8_t* p, bool swap)
 const std::uint8_t* check_any(Check& c, std::uint16_t id, const std::uint8_t* p);
 template <bool Swap, class Visit>
 const std::uint8_t* walk_any(Walker<Swap>& w, std::uint16_t id, const std::uint8_t* p,
-                             Visit& visit);
+                             unsigned room, Visit& visit);
 
 template <class T>
 IMC_ALWAYS_INLINE T load(const std::uint8_t* p, bool swap) noexcept {
@@ -260,30 +260,34 @@ IMC_ALWAYS_INLINE T get(const std::uint8_t* p) noexcept {
   return value;
 }
 
+// The nesting is not counted in the Walker but passed down by value as
+// `room`, how many levels may still nest below the message being walked
+// (max_depth less its depth, the top-level one's being 1): a count in memory
+// would be stored and loaded around every nested message, and a visitor's
+// own counters (which may alias it) with it.
 template <bool Swap>
 struct Walker {
   const std::uint8_t* end;
-  unsigned depth;  // of the message being walked: the top-level one is 1
-  unsigned max_depth;
   Error error{};
 
   const std::uint8_t* fail(Errc code, const char* where) noexcept {
     error = Error(code, where);
     return nullptr;
   }
-  IMC_ALWAYS_INLINE std::size_t left(const std::uint8_t* p) const noexcept {
-    return static_cast<std::size_t>(end - p);
-  }
-  /// n bytes of fixed-size fields (visited by the caller after it).
+  /// Whether n bytes are left at p. Compared as addresses, p + n against the
+  /// end, since p + n is where the walk goes next: one compare, no length
+  /// left to compute first (and as integers, since p + n may lie past the
+  /// packet's bytes when the check fails).
   IMC_ALWAYS_INLINE bool has(const std::uint8_t* p, std::size_t n) const noexcept {
-    return IMC_LIKELY(left(p) >= n);
+    return IMC_LIKELY(reinterpret_cast<std::uintptr_t>(p) + n <=
+                      reinterpret_cast<std::uintptr_t>(end));
   }
   /// A plaintext (as std::string_view) or rawdata (as ByteView).
   template <class As, class Visit>
   IMC_ALWAYS_INLINE const std::uint8_t* sized(const std::uint8_t* p, const char* where,
                                               Visit& visit) {
     const std::size_t n = get<Swap, std::uint16_t>(p);
-    if (IMC_UNLIKELY(left(p) < 2 + n)) return fail(Errc::bad_payload, where);
+    if (!has(p, 2 + n)) return fail(Errc::bad_payload, where);
     if constexpr (std::is_same_v<As, std::string_view>) {
       visit(where, std::string_view(reinterpret_cast<const char*>(p + 2), n));
     } else {
@@ -294,72 +298,72 @@ struct Walker {
   /// An inline message of the one type V, or a list element of it.
   template <class V, class Visit>
   IMC_ALWAYS_INLINE const std::uint8_t* inline_one(const std::uint8_t* p, const char* where,
-                                                   Visit& visit) {
+                                                   unsigned room, Visit& visit) {
     const std::uint16_t i = get<Swap, std::uint16_t>(p);
-    if (IMC_UNLIKELY(left(p) < 2)) return fail(Errc::bad_payload, where);
+    if (!has(p, 2)) return fail(Errc::bad_payload, where);
     p += 2;
     if (IMC_UNLIKELY(i != V::ID)) {
       if (i != null_message_id) return fail(Errc::bad_inline, where);
       visit(where, Null{});
       return p;
     }
-    if (IMC_UNLIKELY(depth >= max_depth)) return fail(Errc::too_deep, where);
-    ++depth;
+    if (IMC_UNLIKELY(room == 0)) return fail(Errc::too_deep, where);
     visit(where, Enter{V::ID});
-    p = V::walk_fields(*this, p, visit);
+    p = V::walk_fields(*this, p, room - 1, visit);
     if (IMC_UNLIKELY(p == nullptr)) return nullptr;
-    --depth;
     visit(where, Leave{V::ID});
     return p;
   }
   /// An inline message of any type `allows` takes, or a list element of one.
   template <class Visit>
   const std::uint8_t* inline_any(const std::uint8_t* p, bool (*allows)(std::uint16_t) noexcept,
-                                 const char* where, Visit& visit) {
+                                 const char* where, unsigned room, Visit& visit) {
     const std::uint16_t i = get<Swap, std::uint16_t>(p);
-    if (IMC_UNLIKELY(left(p) < 2)) return fail(Errc::bad_payload, where);
+    if (!has(p, 2)) return fail(Errc::bad_payload, where);
     p += 2;
     if (i == null_message_id) {
       visit(where, Null{});
       return p;
     }
     if (!allows(i) || imc::message_abbrev(i).empty()) return fail(Errc::bad_inline, where);
-    if (depth >= max_depth) return fail(Errc::too_deep, where);
-    ++depth;
+    if (room == 0) return fail(Errc::too_deep, where);
     visit(where, Enter{i});
-    p = walk_any(*this, i, p, visit);
+    p = walk_any(*this, i, p, room - 1, visit);
     if (p == nullptr) return nullptr;
-    --depth;
     visit(where, Leave{i});
     return p;
   }
-  /// A message-list: its count, then each element by element(p).
-  template <class Visit, class Element>
-  IMC_ALWAYS_INLINE const std::uint8_t* list(const std::uint8_t* p, const char* where, Visit& visit,
-                                             Element&& element) {
-    std::uint16_t n = get<Swap, std::uint16_t>(p);
-    // the count, and at least its 2-byte id for every element (Check::list)
-    if (IMC_UNLIKELY(left(p) < 2 + 2 * std::size_t{n})) return fail(Errc::bad_payload, where);
-    p += 2;
+  /// A message-list's count, checked (at least its 2-byte id for every
+  /// element, as Check::list); nullptr at an error.
+  IMC_ALWAYS_INLINE const std::uint8_t* count(const std::uint8_t* p, std::uint16_t& n,
+                                              const char* where) {
+    n = get<Swap, std::uint16_t>(p);
+    if (!has(p, 2 + 2 * std::size_t{n})) return fail(Errc::bad_payload, where);
+    return p + 2;
+  }
+  /// A message-list of V (its elements walked in line, not through a call each).
+  template <class V, class Visit>
+  IMC_ALWAYS_INLINE const std::uint8_t* list_one(const std::uint8_t* p, const char* where,
+                                                 unsigned room, Visit& visit) {
+    std::uint16_t n = 0;
+    if (IMC_UNLIKELY((p = count(p, n, where)) == nullptr)) return nullptr;
     visit(where, ListBegin{n});
     for (; n != 0; --n)
-      if (IMC_UNLIKELY((p = element(p)) == nullptr)) return nullptr;
+      if (IMC_UNLIKELY((p = inline_one<V>(p, where, room, visit)) == nullptr)) return nullptr;
     visit(where, ListEnd{});
     return p;
   }
-  template <class V, class Visit>
-  IMC_ALWAYS_INLINE const std::uint8_t* list_one(const std::uint8_t* p, const char* where,
-                                                 Visit& visit) {
-    return list(p, where, visit, [this, where, &visit](const std::uint8_t* q) {
-      return inline_one<V>(q, where, visit);
-    });
-  }
+  /// A message-list of a group or of any type.
   template <class Visit>
   const std::uint8_t* list_any(const std::uint8_t* p, bool (*allows)(std::uint16_t) noexcept,
-                               const char* where, Visit& visit) {
-    return list(p, where, visit, [this, allows, where, &visit](const std::uint8_t* q) {
-      return inline_any(q, allows, where, visit);
-    });
+                               const char* where, unsigned room, Visit& visit) {
+    std::uint16_t n = 0;
+    if ((p = count(p, n, where)) == nullptr) return nullptr;
+    visit(where, ListBegin{n});
+    for (; n != 0; --n)
+      if ((p = inline_any(p, allows, where, room, visit)) == nullptr) return nullptr;
+    visit(where, ListEnd{});
+    return p;
   }
 };
 
@@ -572,9 +576,10 @@ inline Error frame(ByteView packet, Framed& out) noexcept {
 
 template <bool Swap, class Visit>
 Result<Walked> walk_framed(const Framed& f, Visit& visit, const DecodeOptions& options) {
-  Walker<Swap> w{f.payload + f.size, 1, options.max_depth};
+  Walker<Swap> w{f.payload + f.size};
+  const unsigned room = options.max_depth > 1 ? options.max_depth - 1 : 0;
   visit("", Enter{f.id});
-  const std::uint8_t* last = walk_any(w, f.id, f.payload, visit);
+  const std::uint8_t* last = walk_any(w, f.id, f.payload, room, visit);
   if (last == nullptr) return w.error;
   if (last != w.end && options.strict)
     return Error(Errc::bad_payload, "bytes after the last field");
