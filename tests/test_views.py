@@ -197,11 +197,69 @@ def _with_crc(body: bytes) -> bytes:
     return body + struct.pack(_order(body) + "H", crc16(body))
 
 
+#: for IMC 5.4.31, whose corpus holds no nested message: the bench's TrexPlan (a list of
+#: lists), and a PlanControl holding a plan (inline messages of any type and of a group)
+NESTED_5_4_31 = [
+    json.loads((ROOT / "benches" / "cases" / "trex_plan.json").read_text()),
+    {
+        "abbrev": "PlanControl",
+        "fields": {
+            "plan_id": "p",
+            "arg": {
+                "abbrev": "PlanSpecification",
+                "fields": {
+                    "plan_id": "x",
+                    "maneuvers": [
+                        {
+                            "abbrev": "PlanManeuver",
+                            "fields": {
+                                "maneuver_id": "m",
+                                "data": {"abbrev": "Goto", "fields": {"lat": 0.5}},
+                            },
+                        },
+                        None,
+                    ],
+                },
+            },
+        },
+    },
+]
+_ENCODED: dict[str, list[bytes]] = {}
+
+
+def _encoded(folder: str) -> list[bytes]:
+    """NESTED_5_4_31 encoded in both byte orders by the C++ testee (none for the other
+    folders, whose corpus has nested messages)."""
+    if folder != "IMC-5.4.31":
+        return []
+    if folder not in _ENCODED:
+        t = Testee("cpp", SPECS[folder], reply_timeout=30.0, max_restarts=0)
+        info = t.start()
+        assert isinstance(info, dict) and info["ok"], (info, t.stderr_tail())
+        try:
+            requests = [
+                {"op": "encode", "message": m, "byte_order": order}
+                for m in NESTED_5_4_31
+                for order in ("little", "big")
+            ]
+            replies = t.request_batch(requests, restart=False)
+        finally:
+            t.stop()
+        packets = []
+        for r in replies:
+            assert isinstance(r, dict) and r.get("ok"), r
+            packets.append(bytes.fromhex(r["hex"]))
+        _ENCODED[folder] = packets
+    return _ENCODED[folder]
+
+
 def _walk_lines(folder: str, per_folder: int = 30) -> list[str]:
     """The checker's input lines: every corpus request of the folder (and its cuts) at
-    the default max_depth; and for up to `per_folder` valid packets that nest messages,
-    every truncation length, every payload byte flipped (two ways, the CRC fixed) and
-    max_depth 1 to 4."""
+    the default max_depth; and for up to `per_folder` valid packets that nest messages
+    (and the packets of `_encoded`),
+    every truncation length, every payload byte flipped (two ways, the CRC fixed),
+    max_depth 1 to 4, and the frame's errors (cut short, the CRC or the sync number
+    wrong, an id not in the spec)."""
     lines = [
         f"{int(bool(r.get('strict')))} {MAX_DEPTH} {r['hex'] or '-'}" for r in _requests(folder)
     ]
@@ -212,7 +270,7 @@ def _walk_lines(folder: str, per_folder: int = 30) -> list[str]:
         if case.get("op") == "decode" and "message" in case and binary.is_file():
             if _nests(case["message"].get("fields")):
                 nested.append(binary.read_bytes())
-    for packet in nested[:per_folder]:
+    for packet in nested[:per_folder] + _encoded(folder):
         order = _order(packet)
         size = struct.unpack(order + "H", packet[4:6])[0]
         for keep in range(size):
@@ -225,6 +283,18 @@ def _walk_lines(folder: str, per_folder: int = 30) -> list[str]:
                 lines.append(f"0 {MAX_DEPTH} {_with_crc(bytes(mutated)).hex()}")
         for depth in range(1, 5):
             lines.append(f"1 {depth} {packet.hex()}")
+        # the frame's own errors, which come before the first visit
+        unknown = bytearray(body)
+        struct.pack_into(order + "H", unknown, 2, 0xFFFE)
+        for framed in (
+            packet[:1],
+            packet[:10],
+            packet[:-1],
+            packet[:-1] + bytes([packet[-1] ^ 1]),
+            bytes([packet[0] ^ 1]) + packet[1:],
+            _with_crc(bytes(unknown)),
+        ):
+            lines.append(f"0 {MAX_DEPTH} {framed.hex() or '-'}")
     return lines
 
 
@@ -274,7 +344,8 @@ def _walk_check(folder: str, sanitize: bool) -> None:
     assert not wrong, f"{len(wrong)} of {len(lines)}: {wrong[:4]}"
     kinds = set(replies)
     # what the inputs reach: walked packets and each kind of error a walk can stop at
-    assert {"ok", "bad_payload", "bad_crc", "too_deep", "truncated"} <= kinds, kinds
+    assert {"ok", "bad_payload", "too_deep", "truncated", "bad_crc", "bad_sync"} <= kinds, kinds
+    assert "unknown_message" in kinds, kinds
     if folder == "edge":
         assert "bad_inline" in kinds, kinds
 

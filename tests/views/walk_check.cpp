@@ -169,8 +169,10 @@ std::string check(const std::vector<std::uint8_t>& bytes, const imc::DecodeOptio
   Expected(expected).message("", &m);
   if (events != expected) return "MISMATCH events: " + events + " against: " + expected;
   const imc::Header& h = walked->header;
-  if (walked->id != m.message_id() || h.timestamp != m.header.timestamp || h.src != m.header.src ||
-      h.src_ent != m.header.src_ent || h.dst != m.header.dst || h.dst_ent != m.header.dst_ent) {
+  // the timestamp by its bits (it may be a NaN)
+  if (walked->id != m.message_id() || std::memcmp(&h.timestamp, &m.header.timestamp, 8) != 0 ||
+      h.src != m.header.src || h.src_ent != m.header.src_ent || h.dst != m.header.dst ||
+      h.dst_ent != m.header.dst_ent) {
     return "MISMATCH header or id";
   }
   if (std::vector<std::uint8_t>(walked->extra.begin(), walked->extra.end()) != m.extra)
