@@ -296,7 +296,8 @@ struct Walker {
     return p + 2 + n;
   }
   /// An inline message of the one type V, or a list element of it.
-  template <class V, class Visit>
+  /// (Deep false: room is known not to be 0.)
+  template <class V, bool Deep = true, class Visit>
   IMC_ALWAYS_INLINE const std::uint8_t* inline_one(const std::uint8_t* p, const char* where,
                                                    unsigned room, Visit& visit) {
     const std::uint16_t i = get<Swap, std::uint16_t>(p);
@@ -307,7 +308,9 @@ struct Walker {
       visit(where, Null{});
       return p;
     }
-    if (IMC_UNLIKELY(room == 0)) return fail(Errc::too_deep, where);
+    if constexpr (Deep) {
+      if (IMC_UNLIKELY(room == 0)) return fail(Errc::too_deep, where);
+    }
     visit(where, Enter{V::ID});
     p = V::walk_fields(*this, p, room - 1, visit);
     if (IMC_UNLIKELY(p == nullptr)) return nullptr;
@@ -348,8 +351,15 @@ struct Walker {
     std::uint16_t n = 0;
     if (IMC_UNLIKELY((p = count(p, n, where)) == nullptr)) return nullptr;
     visit(where, ListBegin{n});
-    for (; n != 0; --n)
-      if (IMC_UNLIKELY((p = inline_one<V>(p, where, room, visit)) == nullptr)) return nullptr;
+    if (IMC_LIKELY(room != 0)) {
+      // the nesting checked once for every element
+      for (; n != 0; --n)
+        if (IMC_UNLIKELY((p = inline_one<V, false>(p, where, room, visit)) == nullptr))
+          return nullptr;
+    } else {
+      for (; n != 0; --n)
+        if ((p = inline_one<V>(p, where, room, visit)) == nullptr) return nullptr;
+    }
     visit(where, ListEnd{});
     return p;
   }
