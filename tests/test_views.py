@@ -267,9 +267,13 @@ def _walk_lines(folder: str, per_folder: int = 30) -> list[str]:
     for meta in sorted((CORPUS / folder).glob("*.json")):
         case = json.loads(meta.read_text())
         binary = meta.with_suffix(".bin")
-        if case.get("op") == "decode" and "message" in case and binary.is_file():
-            if _nests(case["message"].get("fields")):
-                nested.append(binary.read_bytes())
+        if (
+            case.get("op") == "decode"
+            and "message" in case
+            and binary.is_file()
+            and _nests(case["message"].get("fields"))
+        ):
+            nested.append(binary.read_bytes())
     for packet in nested[:per_folder] + _encoded(folder):
         order = _order(packet)
         size = struct.unpack(order + "H", packet[4:6])[0]

@@ -16,7 +16,9 @@
 // hand for that one message (by_hand below), the making and freeing of a
 // new message's objects alone, with no decoding (objects_alone), and the
 // borrowing view (imc/views.hpp): parse alone, parse and walk every field,
-// parse and to_owned(); and the lengths' chain alone (by_hand::lengths), the
+// parse and to_owned(), and imc::view::walk (the one-pass walk that checks
+// each field as it visits it, the same sum as the walk after parse); and the
+// lengths' chain alone (by_hand::lengths), the
 // one sequence of dependent loads every decoder of that packet follows, set
 // beside the goals in nanoseconds. The last row of each message is the floor the goals
 // of issue 32 were set with: the same copy, and the CRC by the table method
