@@ -64,6 +64,11 @@ class TrexObservation {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -107,6 +112,11 @@ class TrexCommand {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -150,6 +160,11 @@ class TrexOperation {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -198,6 +213,11 @@ class TrexAttribute {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -243,6 +263,11 @@ class TrexToken {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -283,6 +308,11 @@ class TrexPlan {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -323,6 +353,11 @@ class Event {
   static byte_ptr skip_fields(byte_ptr p, bool swap) noexcept;
   /// Checks the fields at p as the decoder does; nullptr at an error (in c).
   static byte_ptr check_fields(check& c, byte_ptr p);
+  /// Checks the fields at p as check_fields does, visiting each just after its
+  /// check (imc::view::walk; room: the levels that may still nest below it);
+  /// nullptr at an error (in w).
+  template <bool Swap, class Visit>
+  static byte_ptr walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room, Visit& visit);
 
  private:
   byte_ptr p_ = nullptr;
@@ -371,6 +406,17 @@ inline byte_ptr TrexObservation::check_fields(check& c, byte_ptr p) {
   return p;
 }
 
+template <bool Swap, class Visit>
+inline byte_ptr TrexObservation::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned,
+                                             Visit& visit) {
+  p = w.template sized<std::string_view>(p, "timeline", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template sized<std::string_view>(p, "predicate", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template sized<std::string_view>(p, "attributes", visit);
+  return p;
+}
+
 // TrexCommand
 
 inline TrexCommand::TrexCommand(byte_ptr p, bool swap) noexcept : p_(p), swap_(swap) {
@@ -405,6 +451,18 @@ inline byte_ptr TrexCommand::check_fields(check& c, byte_ptr p) {
   p = c.fixed(p, 1, "command");
   p = c.sized(p, "goal_id");
   p = c.sized(p, "goal_xml");
+  return p;
+}
+
+template <bool Swap, class Visit>
+inline byte_ptr TrexCommand::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned,
+                                         Visit& visit) {
+  if (!w.has(p, 1)) return w.fail(::imc::Errc::bad_payload, "command");
+  visit("command", rt::detail::get<Swap, Owned::Command>(p));
+  p += 1;
+  p = w.template sized<std::string_view>(p, "goal_id", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template sized<std::string_view>(p, "goal_xml", visit);
   return p;
 }
 
@@ -445,6 +503,18 @@ inline byte_ptr TrexOperation::check_fields(check& c, byte_ptr p) {
   p = c.fixed(p, 1, "op");
   p = c.sized(p, "goal_id");
   p = c.inline_one<TrexToken>(p, "token");
+  return p;
+}
+
+template <bool Swap, class Visit>
+inline byte_ptr TrexOperation::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room,
+                                           Visit& visit) {
+  if (!w.has(p, 1)) return w.fail(::imc::Errc::bad_payload, "op");
+  visit("op", rt::detail::get<Swap, Owned::Op>(p));
+  p += 1;
+  p = w.template sized<std::string_view>(p, "goal_id", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template inline_one<TrexToken>(p, "token", room, visit);
   return p;
 }
 
@@ -489,6 +559,20 @@ inline byte_ptr TrexAttribute::check_fields(check& c, byte_ptr p) {
   return p;
 }
 
+template <bool Swap, class Visit>
+IMC_ALWAYS_INLINE byte_ptr TrexAttribute::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p,
+                                                      unsigned, Visit& visit) {
+  p = w.template sized<std::string_view>(p, "name", visit);
+  if (p == nullptr) return nullptr;
+  if (!w.has(p, 1)) return w.fail(::imc::Errc::bad_payload, "attr_type");
+  visit("attr_type", rt::detail::get<Swap, Owned::AttrType>(p));
+  p += 1;
+  p = w.template sized<std::string_view>(p, "min", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template sized<std::string_view>(p, "max", visit);
+  return p;
+}
+
 // TrexToken
 
 inline TrexToken::TrexToken(byte_ptr p, bool swap) noexcept : p_(p), swap_(swap) {
@@ -529,6 +613,17 @@ inline byte_ptr TrexToken::check_fields(check& c, byte_ptr p) {
   return p;
 }
 
+template <bool Swap, class Visit>
+IMC_ALWAYS_INLINE byte_ptr TrexToken::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p,
+                                                  unsigned room, Visit& visit) {
+  p = w.template sized<std::string_view>(p, "timeline", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template sized<std::string_view>(p, "predicate", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template list_one<TrexAttribute>(p, "attributes", room, visit);
+  return p;
+}
+
 // TrexPlan
 
 inline TrexPlan::TrexPlan(byte_ptr p, bool swap) noexcept : p_(p), swap_(swap) {
@@ -564,6 +659,15 @@ inline byte_ptr TrexPlan::check_fields(check& c, byte_ptr p) {
   return p;
 }
 
+template <bool Swap, class Visit>
+inline byte_ptr TrexPlan::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned room,
+                                      Visit& visit) {
+  p = w.template sized<std::string_view>(p, "reactor", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template list_one<TrexToken>(p, "tokens", room, visit);
+  return p;
+}
+
 // Event
 
 inline Event::Event(byte_ptr p, bool swap) noexcept : p_(p), swap_(swap) {
@@ -596,6 +700,15 @@ inline byte_ptr Event::skip_fields(byte_ptr p, bool swap) noexcept {
 inline byte_ptr Event::check_fields(check& c, byte_ptr p) {
   p = c.sized(p, "topic");
   p = c.sized(p, "data");
+  return p;
+}
+
+template <bool Swap, class Visit>
+inline byte_ptr Event::walk_fields(rt::detail::Walker<Swap>& w, byte_ptr p, unsigned,
+                                   Visit& visit) {
+  p = w.template sized<std::string_view>(p, "topic", visit);
+  if (p == nullptr) return nullptr;
+  p = w.template sized<std::string_view>(p, "data", visit);
   return p;
 }
 
@@ -665,6 +778,29 @@ inline const std::uint8_t* check_any(Check& c, std::uint16_t id, const std::uint
       return ::imc::views::Event::check_fields(c, p);
     default:
       return c.fail(Errc::bad_inline, "an inline message of an unknown id");
+  }
+}
+
+template <bool Swap, class Visit>
+const std::uint8_t* walk_any(Walker<Swap>& w, std::uint16_t id, const std::uint8_t* p,
+                             unsigned room, Visit& visit) {
+  switch (id) {
+    case 651:
+      return ::imc::views::TrexObservation::walk_fields(w, p, room, visit);
+    case 652:
+      return ::imc::views::TrexCommand::walk_fields(w, p, room, visit);
+    case 655:
+      return ::imc::views::TrexOperation::walk_fields(w, p, room, visit);
+    case 656:
+      return ::imc::views::TrexAttribute::walk_fields(w, p, room, visit);
+    case 657:
+      return ::imc::views::TrexToken::walk_fields(w, p, room, visit);
+    case 658:
+      return ::imc::views::TrexPlan::walk_fields(w, p, room, visit);
+    case 660:
+      return ::imc::views::Event::walk_fields(w, p, room, visit);
+    default:
+      return w.fail(Errc::bad_inline, "an inline message of an unknown id");
   }
 }
 
