@@ -514,6 +514,18 @@ pub struct Walk<'v, V> {
     max_depth: usize,
 }
 
+/// The fields of a `T` at the start of `b` walked, a function of its own: what
+/// a field of a group or of any type calls (through `walk_any`'s switch by
+/// id), where a field of one type has its walk inline.
+#[doc(hidden)]
+#[inline(never)]
+pub fn walk_as<'a, T: View<'a>, V: Visit<'a>, const BIG: bool>(
+    w: &mut Walk<'_, V>,
+    b: &'a [u8],
+) -> Result<&'a [u8], Error> {
+    T::walk::<V, BIG>(w, b)
+}
+
 /// The `N` bytes of fixed-size fields at the start of `b`, and the rest.
 #[doc(hidden)]
 #[inline(always)]

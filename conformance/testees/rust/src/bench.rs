@@ -9,7 +9,9 @@
 //! a last row makes and drops a new packet of the same shape without decoding
 //! (`objects_alone`): what `decode` pays besides decoding. The borrowing
 //! view (feature `view`): `view::parse` alone, parse and `to_owned()`, and for
-//! TrexPlan parse and walk every field; and the lengths' chain alone
+//! TrexPlan parse and walk every field, and `view::walk`, the walk that checks
+//! each field as it visits it in one pass (its sum checked against parse and
+//! walk's); and the lengths' chain alone
 //! (`lengths`), the one sequence of dependent loads every decoder of that
 //! packet follows, set beside the decode goals in nanoseconds. The last row of each message is the
 //! floor the goals of issue 32 were set with: the same copy, and the CRC by
@@ -154,31 +156,78 @@ fn objects_alone(_: &Packet) -> Option<fn()> {
 /// `trex-plan-objects`, as `objects_alone`; elsewhere `None`.)
 #[cfg(feature = "trex-plan-objects")]
 fn walk(bytes: &[u8]) -> Option<impl FnMut() + '_> {
-    fn text(s: &[u8]) -> u32 {
-        s.len() as u32 + u32::from(s.first().copied().unwrap_or(0))
-    }
-    fn sum(p: &imc::view::Packet<'_>) -> u32 {
-        let Some(plan) = p.get::<imc::view::TrexPlan>() else {
-            return 0;
-        };
-        let mut sum = text(plan.reactor());
-        for token in plan.tokens().iter().flatten() {
-            sum += text(token.timeline()) + text(token.predicate());
-            for a in token.attributes().iter().flatten() {
-                sum += text(a.name()) + u32::from(a.attr_type().0) + text(a.min()) + text(a.max());
-            }
-        }
-        sum
-    }
     imc::view::parse(bytes).ok()?.get::<imc::view::TrexPlan>()?;
     Some(move || {
         let p = imc::view::parse(black_box(bytes)).expect("parses");
-        black_box(sum(&p));
+        black_box(walk_sum(&p));
     })
+}
+
+/// What `walk`'s user reads of a string: its length and first byte.
+fn text(s: &[u8]) -> u32 {
+    s.len() as u32 + u32::from(s.first().copied().unwrap_or(0))
+}
+
+/// The sum `walk` makes of a parsed TrexPlan.
+#[cfg(feature = "trex-plan-objects")]
+fn walk_sum(p: &imc::view::Packet<'_>) -> u32 {
+    let Some(plan) = p.get::<imc::view::TrexPlan>() else {
+        return 0;
+    };
+    let mut sum = text(plan.reactor());
+    for token in plan.tokens().iter().flatten() {
+        sum += text(token.timeline()) + text(token.predicate());
+        for a in token.attributes().iter().flatten() {
+            sum += text(a.name()) + u32::from(a.attr_type().0) + text(a.min()) + text(a.max());
+        }
+    }
+    sum
 }
 
 #[cfg(not(feature = "trex-plan-objects"))]
 fn walk(_: &[u8]) -> Option<fn()> {
+    None
+}
+
+/// The same sum through `view::walk`, the one-pass checked walk: every
+/// plaintext's length and first byte and every uint8_t (in a TrexPlan, the
+/// attributes' `attr_type`), as its visitor sees them. (The visitor holds its
+/// sum itself: a closure adding to a variable of its caller's makes the walk
+/// reload the variable's address after each store, and add in memory.)
+fn one_pass_sum(bytes: &[u8]) -> Result<u32, imc::Error> {
+    struct Sum(u32);
+    impl<'a> imc::view::Visit<'a> for Sum {
+        #[inline(always)]
+        fn field(&mut self, _: &'static str, v: imc::view::Value<'a>) {
+            match v {
+                imc::view::Value::Text(s) => self.0 += text(s),
+                imc::view::Value::U8(x) => self.0 += u32::from(x),
+                _ => {}
+            }
+        }
+    }
+    let mut sum = Sum(0);
+    imc::view::walk(bytes, &mut sum)?;
+    Ok(sum.0)
+}
+
+/// The walk in one pass as a row, once its sum is seen to equal `walk`'s (for
+/// a TrexPlan).
+#[cfg(feature = "trex-plan-objects")]
+fn walk_one_pass(bytes: &[u8]) -> Option<impl FnMut() + '_> {
+    let parsed = walk_sum(&imc::view::parse(bytes).ok()?);
+    assert_eq!(
+        one_pass_sum(bytes).expect("walks"),
+        parsed,
+        "the walk in one pass agrees with parse + walk"
+    );
+    Some(move || {
+        black_box(one_pass_sum(black_box(bytes)).expect("walks"));
+    })
+}
+
+#[cfg(not(feature = "trex-plan-objects"))]
+fn walk_one_pass(_: &[u8]) -> Option<fn()> {
     None
 }
 
@@ -216,6 +265,9 @@ fn lengths(packet: &[u8]) -> (usize, usize) {
     }
     (sum, p)
 }
+
+/// The row of `walk_one_pass`.
+const ONE_PASS_ROW: &str = "view: walk in one pass (checks as it goes)";
 
 /// The row of `lengths`, set beside the goals by `report_chain`.
 const LENGTHS_ROW: &str = "lengths alone (no copy)";
@@ -282,20 +334,31 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     };
     // For a profiler or `perf stat`: IMC_BENCH_PROFILE=TrexPlan:decode runs
     // that case's new-message decode alone, `secs` million times (so counted
-    // events divide by the count; `:decode_into` is the reused one), and skips
-    // every other row and case.
+    // events divide by the count; `:decode_into` is the reused one, `:walk` the
+    // view's walk in one pass, `:parse_walk` parse + walk), and skips every
+    // other row and case.
     if let Ok(only) = std::env::var("IMC_BENCH_PROFILE") {
         let Some(row) = only.strip_prefix(name).and_then(|r| r.strip_prefix(':')) else {
             return;
         };
         let mut reused = Packet::default();
+        let mut parse_walk = walk(&bytes);
         for _ in 0..(secs * 1e6) as u64 {
             if row == "decode" {
                 dec();
+            } else if row == "walk" {
+                black_box(one_pass_sum(black_box(&bytes)).expect("walks"));
+            } else if row == "parse_walk" {
+                if let Some(f) = parse_walk.as_mut() {
+                    f();
+                }
             } else {
                 decode_into(black_box(&bytes), &mut reused).expect("decodes");
             }
         }
+        return;
+    }
+    if name != "TrexPlan" && std::env::var_os("IMC_BENCH_WALK").is_some() {
         return;
     }
     // A stream decoded into one packet: its storage (lists, boxes) is reused.
@@ -366,12 +429,37 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
             "the lengths' walk ends at the footer"
         );
     }
-    let ns = match (objects_alone(&packet), walk(&bytes)) {
-        (Some(mut objects), Some(mut view_walk)) if trex_plan => {
+    // For quick pairs while working on the walk: IMC_BENCH_WALK=1 measures
+    // only the goals' floor, the walk in one pass and the lengths' chain, in
+    // rounds of short batches (100 calls each, so that few are cut by another
+    // process on a busy machine), and prints each figure's fastest tenth and
+    // the walk's time against the others.
+    if trex_plan && std::env::var_os("IMC_BENCH_WALK").is_some() {
+        if let Some(mut one_pass) = walk_one_pass(&bytes) {
+            let mut ns = [Vec::new(), Vec::new(), Vec::new()];
+            for _ in 0..(secs * 2000.0) as usize {
+                ns[0].push(batch_ns(&mut table_floor, 100, &now));
+                ns[1].push(batch_ns(&mut one_pass, 100, &now));
+                ns[2].push(batch_ns(&mut chain, 100, &now));
+            }
+            let rounds = ns[0].len();
+            let [floor_, walk_, chain_] = ns.map(|v| quantile(&v, 0.1));
+            println!(
+                "{name}, fastest tenth of {} rounds: {ONE_PASS_ROW} {walk_:.1} ns, the goals' floor {floor_:.1} ns ({:.3}x), the lengths' chain {chain_:.1} ns ({:.3}x)",
+                rounds,
+                walk_ / floor_,
+                walk_ / chain_,
+            );
+        }
+        return;
+    }
+    let ns = match (objects_alone(&packet), walk(&bytes), walk_one_pass(&bytes)) {
+        (Some(mut objects), Some(mut view_walk), Some(mut one_pass)) if trex_plan => {
             names.extend([
                 "new packet, no decode",
                 "view: parse alone",
                 "view: parse + walk",
+                ONE_PASS_ROW,
             ]);
             interleaved!(
                 rounds,
@@ -386,6 +474,7 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
                 objects,
                 view_parse,
                 view_walk,
+                one_pass,
                 view_owned,
                 chain,
                 table_floor
@@ -423,6 +512,7 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
             ("big-endian decode_into", 2.0, "decode_into (reused)"),
             ("big-endian encode_into", 2.0, "encode_into"),
             ("view: parse + walk", 1.3, "floor (copy+CRC)"),
+            (ONE_PASS_ROW, 1.3, "floor (copy+CRC)"),
             ("view: parse + to_owned", 2.0, "floor (copy+CRC)"),
         ]
     } else {
@@ -501,7 +591,9 @@ fn main() {
             .unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()));
         case(name, message, secs);
     }
-    if std::env::var_os("IMC_BENCH_PROFILE").is_some() {
+    if std::env::var_os("IMC_BENCH_PROFILE").is_some()
+        || std::env::var_os("IMC_BENCH_WALK").is_some()
+    {
         return;
     }
     // The CRC-16 at 128 B, 1 KiB, 64 KiB and 1 MiB: crc16 (the method it picks
