@@ -41,6 +41,7 @@ SLOW_MODULES = frozenset(
         "test_rust",
         "test_rust_lsf",
         "test_views",
+        "test_views_walk_rust",
         "test_wireshark",
     }
 )

@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import struct
 import subprocess
 import sys
@@ -36,9 +37,7 @@ sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 import rust as rust_plugin  # conformance/backends/rust.py
 from refcodec import Codec, crc16
 
-pytestmark = pytest.mark.skipif(
-    __import__("shutil").which("cargo") is None, reason="cargo is not installed"
-)
+pytestmark = pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
 
 #: reads {"hex", "strict"?, "max_depth"?} lines; writes, for each, decode's reply and walk's
 CHECKER = r"""
@@ -174,8 +173,8 @@ def _run(exe: Path, requests: list[dict[str, Any]]) -> list[dict[str, Any]]:
 class Expect:
     """The events a walk of a decoded message gives, from its canonical JSON and the spec."""
 
-    def __init__(self, spec: str) -> None:
-        self.model = load(Path(spec), check=False)
+    def __init__(self, spec: Path) -> None:
+        self.model = load(spec, check=False)
 
     def message(self, name: str, abbrev: str, fields: dict[str, Any]) -> list[list[Any]]:
         m = self.model.by_abbrev[abbrev]
@@ -249,7 +248,8 @@ def _wrong(
     kinds: set[str] = set()
     for req, r in zip(requests, replies, strict=True):
         d, w, events = r["decode"], r["walk"], r["events"]
-        where = f"{req['hex'][:40]}... {dict((k, v) for k, v in req.items() if k != 'hex')}"
+        options = {k: v for k, v in req.items() if k != "hex"}
+        where = f"{req['hex'][:40]}... {options}"
         if d["ok"] != w["ok"] or (not d["ok"] and d["error"] != w["error"]):
             wrong.append(f"{where}: decode {d}, walk {w}")
             continue
@@ -300,11 +300,11 @@ def _depth(events: list[list[Any]]) -> int:
     return top
 
 
-def _bench_cases(spec: str) -> list[dict[str, Any]]:
+def _bench_cases(spec: Path) -> list[dict[str, Any]]:
     """The benches' cases (benches/cases: the 1015-byte TrexPlan of 10 tokens of 5
     attributes...) that the spec has, encoded in both byte orders by the reference codec:
     nested packets where a spec's corpus has few or none."""
-    model = load(Path(spec), check=False)
+    model = load(spec, check=False)
     codec = Codec(model)
     out = []
     for case in sorted((ROOT / "benches" / "cases").glob("*.json")):
