@@ -436,16 +436,27 @@ fn case(name: &str, message: serde_json::Value, secs: f64) {
     // the walk's time against the others.
     if trex_plan && std::env::var_os("IMC_BENCH_WALK").is_some() {
         if let Some(mut one_pass) = walk_one_pass(&bytes) {
-            let mut ns = [Vec::new(), Vec::new(), Vec::new()];
+            let mut crc_alone = || {
+                black_box(crc16(&black_box(&bytes)[..n - 2]));
+            };
+            // the CRC, then the lengths' chain, which does not wait for it: how
+            // much of the one the processor runs beside the other
+            let mut crc_chain = || {
+                black_box(crc16(&black_box(&bytes)[..n - 2]));
+                black_box(lengths(black_box(&bytes)));
+            };
+            let mut ns = [(); 5].map(|_| Vec::new());
             for _ in 0..(secs * 2000.0) as usize {
                 ns[0].push(batch_ns(&mut table_floor, 100, &now));
                 ns[1].push(batch_ns(&mut one_pass, 100, &now));
                 ns[2].push(batch_ns(&mut chain, 100, &now));
+                ns[3].push(batch_ns(&mut crc_alone, 100, &now));
+                ns[4].push(batch_ns(&mut crc_chain, 100, &now));
             }
             let rounds = ns[0].len();
-            let [floor_, walk_, chain_] = ns.map(|v| quantile(&v, 0.1));
+            let [floor_, walk_, chain_, crc_, both] = ns.map(|v| quantile(&v, 0.1));
             println!(
-                "{name}, fastest tenth of {} rounds: {ONE_PASS_ROW} {walk_:.1} ns, the goals' floor {floor_:.1} ns ({:.3}x), the lengths' chain {chain_:.1} ns ({:.3}x)",
+                "{name}, fastest tenth of {} rounds: {ONE_PASS_ROW} {walk_:.1} ns, the goals' floor {floor_:.1} ns ({:.3}x), the lengths' chain {chain_:.1} ns ({:.3}x); the packet's CRC alone {crc_:.1} ns, the CRC then the chain {both:.1} ns",
                 rounds,
                 walk_ / floor_,
                 walk_ / chain_,
