@@ -7,6 +7,11 @@
 //! views too (`Option<V>`, or [`Any`] for a field of a group or of any type),
 //! and `to_owned()` makes the owning message. Reading a view allocates nothing.
 //!
+//! [`walk`] reads a packet in one pass instead: it checks each field as the
+//! decoder does just before it gives it to a visitor ([`Visit`], any
+//! `FnMut(&'static str, Value)`), with no view made and no field found twice
+//! (`parse` then the accessors walk the packet's lengths twice).
+//!
 //! ```ignore
 //! let packet = imc::view::parse(&bytes)?;
 //! if let Some(plan) = packet.get::<imc::view::TrexPlan>() {
