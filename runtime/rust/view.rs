@@ -51,6 +51,7 @@ pub trait View<'a>: Copy + core::fmt::Debug {
     fn walk<V: Visit<'a>, const BIG: bool>(
         w: &mut Walk<'_, V>,
         b: &'a [u8],
+        room: usize,
     ) -> Result<&'a [u8], Error>;
 }
 
@@ -488,16 +489,14 @@ pub fn walk_with<'a, V: Visit<'a>>(
     opts: &DecodeOptions,
 ) -> Result<Walked<'a>, Error> {
     let (header, id, payload, big) = frame(buf)?;
-    let mut w = Walk {
-        visit,
-        depth: 1,
-        max_depth: opts.max_depth,
-    };
+    let mut w = Walk { visit };
+    // how many levels of nesting the packet's message may hold
+    let room = opts.max_depth.saturating_sub(1);
     w.visit.field("", Value::Enter(id));
     let extra = if big {
-        walk_any::<V, true>(&mut w, id, payload)?
+        walk_any::<V, true>(&mut w, id, payload, room)?
     } else {
-        walk_any::<V, false>(&mut w, id, payload)?
+        walk_any::<V, false>(&mut w, id, payload, room)?
     };
     if opts.strict && !extra.is_empty() {
         return Err(leftover());
@@ -511,12 +510,11 @@ pub fn walk_with<'a, V: Visit<'a>>(
     })
 }
 
-/// The state of [`walk`]: the visitor and the nesting depth.
+/// The state of [`walk`]: the visitor. (The nesting room left is passed by
+/// value: a depth in memory would be stored at every element.)
 #[doc(hidden)]
 pub struct Walk<'v, V> {
     visit: &'v mut V,
-    depth: usize,
-    max_depth: usize,
 }
 
 /// The fields of a `T` at the start of `b` walked, a function of its own: what
@@ -527,8 +525,9 @@ pub struct Walk<'v, V> {
 pub fn walk_as<'a, T: View<'a>, V: Visit<'a>, const BIG: bool>(
     w: &mut Walk<'_, V>,
     b: &'a [u8],
+    room: usize,
 ) -> Result<&'a [u8], Error> {
-    T::walk::<V, BIG>(w, b)
+    T::walk::<V, BIG>(w, b, room)
 }
 
 /// The `N` bytes of fixed-size fields at the start of `b`, and the rest.
@@ -571,16 +570,6 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         self.visit.field(name, value);
     }
 
-    /// One level deeper, as the decoder checks it.
-    #[inline(always)]
-    fn deeper(&mut self) -> Result<(), Error> {
-        if self.depth + 1 > self.max_depth {
-            return Err(too_deep());
-        }
-        self.depth += 1;
-        Ok(())
-    }
-
     /// The inline message (or list element) of the one type `T` at the start
     /// of `b`; the rest.
     #[inline(always)]
@@ -588,6 +577,7 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         &mut self,
         name: &'static str,
         b: &'a [u8],
+        room: usize,
     ) -> Result<&'a [u8], Error> {
         let (id, rest) = prefix::<BIG>(b)?;
         if id == usize::from(NULL_ID) {
@@ -597,11 +587,12 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         if id != usize::from(T::ID) {
             return Err(not_allowed());
         }
-        self.deeper()?;
+        if room == 0 {
+            return Err(too_deep());
+        }
         self.visit.field(name, Value::Enter(T::ID));
-        let rest = T::walk::<V, BIG>(self, rest)?;
+        let rest = T::walk::<V, BIG>(self, rest, room - 1)?;
         self.visit.field(name, Value::Leave(T::ID));
-        self.depth -= 1;
         Ok(rest)
     }
 
@@ -613,6 +604,7 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         name: &'static str,
         b: &'a [u8],
         allowed: Option<&[u16]>,
+        room: usize,
     ) -> Result<&'a [u8], Error> {
         let (id, rest) = prefix::<BIG>(b)?;
         let id = id as u16; // from a u16
@@ -623,11 +615,12 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         if !allowed.is_none_or(|ids| ids.contains(&id)) || crate::abbrev_of(id).is_none() {
             return Err(not_allowed());
         }
-        self.deeper()?;
+        if room == 0 {
+            return Err(too_deep());
+        }
         self.visit.field(name, Value::Enter(id));
-        let rest = walk_any::<V, BIG>(self, id, rest)?;
+        let rest = walk_any::<V, BIG>(self, id, rest, room - 1)?;
         self.visit.field(name, Value::Leave(id));
-        self.depth -= 1;
         Ok(rest)
     }
 
@@ -656,10 +649,11 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         &mut self,
         name: &'static str,
         b: &'a [u8],
+        room: usize,
     ) -> Result<&'a [u8], Error> {
         let (n, mut b) = self.count::<BIG>(name, b)?;
         for _ in 0..n {
-            b = self.inline::<T, BIG>(name, b)?;
+            b = self.inline::<T, BIG>(name, b, room)?;
         }
         self.visit.field(name, Value::ListEnd);
         Ok(b)
@@ -673,10 +667,11 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
         name: &'static str,
         b: &'a [u8],
         allowed: Option<&[u16]>,
+        room: usize,
     ) -> Result<&'a [u8], Error> {
         let (n, mut b) = self.count::<BIG>(name, b)?;
         for _ in 0..n {
-            b = self.inline_any::<BIG>(name, b, allowed)?;
+            b = self.inline_any::<BIG>(name, b, allowed, room)?;
         }
         self.visit.field(name, Value::ListEnd);
         Ok(b)
