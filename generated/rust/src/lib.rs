@@ -38,7 +38,7 @@
 //! backend chosen: `lsf-miniz`, `lsf-zlib-rs` or your own flate2 feature),
 //! `lsf-bzip2` (bzip2 without gzip), and `view` (module `view`: packets read
 //! in place, without allocating: `view::parse`, a view per message,
-//! `to_owned()`).
+//! `to_owned()`; `view::walk`, every field checked and visited in one pass).
 //! Without `std` the crate is `no_std` and needs only `alloc`.
 //!
 //! Generate this crate from your own `IMC.xml` with

@@ -11,6 +11,11 @@
 //! views too (`Option<V>`, or [`Any`] for a field of a group or of any type),
 //! and `to_owned()` makes the owning message. Reading a view allocates nothing.
 //!
+//! [`walk`] reads a packet in one pass instead: it checks each field as the
+//! decoder does just before it gives it to a visitor ([`Visit`], any
+//! `FnMut(&'static str, Value)`), with no view made and no field found twice
+//! (`parse` then the accessors walk the packet's lengths twice).
+//!
 //! ```ignore
 //! let packet = imc::view::parse(&bytes)?;
 //! if let Some(plan) = packet.get::<imc::view::TrexPlan>() {
@@ -44,6 +49,14 @@ pub trait View<'a>: Copy + core::fmt::Debug {
     fn check(c: &mut Check, b: &[u8]) -> Result<usize, Error>;
     /// The bytes of its fields.
     fn bytes(self) -> &'a [u8];
+    /// Checks and visits the fields at the start of `b` as [`walk`] does (in
+    /// the order `BIG`); the bytes after them.
+    #[doc(hidden)]
+    fn walk<V: Visit<'a>, const BIG: bool>(
+        w: &mut Walk<'_, V>,
+        b: &'a [u8],
+        room: usize,
+    ) -> Result<&'a [u8], Error>;
 }
 
 /// An inline message of a type known only at run time (a field of a group or
@@ -309,6 +322,33 @@ pub fn parse(buf: &[u8]) -> Result<Packet<'_>, Error> {
 /// [`parse`] with options: the same checks, in the same order, with the same
 /// error kinds as [`crate::decode_with`].
 pub fn parse_with<'a>(buf: &'a [u8], opts: &DecodeOptions) -> Result<Packet<'a>, Error> {
+    let (header, id, payload, big) = frame(buf)?;
+    let mut c = Check {
+        big,
+        depth: 1,
+        max_depth: opts.max_depth,
+    };
+    let n = check_any(&mut c, id, payload)?;
+    let extra = &payload[n..];
+    if opts.strict && !extra.is_empty() {
+        return Err(leftover());
+    }
+    Ok(Packet {
+        header,
+        message: Any {
+            id,
+            b: payload,
+            big,
+        },
+        extra,
+        big_endian: big,
+    })
+}
+
+/// The checks before the payload's, in [`crate::decode`]'s order: sync, size,
+/// CRC, a known message id. The header, the id, the payload and the order.
+#[inline]
+fn frame(buf: &[u8]) -> Result<(Header, u16, &[u8], bool), Error> {
     let big = match buf.get(..2) {
         Some(head) if head == SYNC.to_le_bytes() => false,
         Some(head) if head == SYNC.to_be_bytes() => true,
@@ -345,30 +385,301 @@ pub fn parse_with<'a>(buf: &'a [u8], opts: &DecodeOptions) -> Result<Packet<'a>,
             "no message has this id",
         ));
     }
-    let payload = &buf[HEADER_SIZE..end];
-    let mut c = Check {
-        big,
-        depth: 1,
-        max_depth: opts.max_depth,
-    };
-    let n = check_any(&mut c, id, payload)?;
-    let extra = &payload[n..];
-    if opts.strict && !extra.is_empty() {
-        return Err(Error::new(
-            ErrorKind::BadPayload,
-            "bytes left after the last field",
-        ));
+    Ok((header, id, &buf[HEADER_SIZE..end], big))
+}
+
+#[cold]
+fn leftover() -> Error {
+    Error::new(ErrorKind::BadPayload, "bytes left after the last field")
+}
+
+/// A field's value as [`walk`] gives it to the visitor: a number (an
+/// enumerated or bitfield field as its integer), a plaintext's or a rawdata's
+/// bytes in place, or one of the events of the structure: an inline message or
+/// a list element of type id begins (`Enter`) or ends (`Leave`), holds none
+/// (`Null`), a message-list of that many elements begins (`ListBegin`) or ends
+/// (`ListEnd`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value<'a> {
+    /// uint8_t (and an enumeration or bitfield of that width)
+    U8(u8),
+    /// int8_t
+    I8(i8),
+    /// uint16_t
+    U16(u16),
+    /// int16_t
+    I16(i16),
+    /// uint32_t
+    U32(u32),
+    /// int32_t
+    I32(i32),
+    /// int64_t
+    I64(i64),
+    /// fp32_t
+    F32(f32),
+    /// fp64_t
+    F64(f64),
+    /// plaintext, as the views' accessors give it
+    Text(&'a [u8]),
+    /// rawdata
+    Bytes(&'a [u8]),
+    /// an inline message or list element of this id: its fields follow
+    Enter(u16),
+    /// the fields of the inline message or list element of this id are over
+    Leave(u16),
+    /// an inline message field or list element holding none
+    Null,
+    /// a message-list of this many elements: they follow
+    ListBegin(usize),
+    /// the message-list's elements are over
+    ListEnd,
+}
+
+/// What [`walk`] calls for each field; any `FnMut(&'static str, Value)` is one.
+pub trait Visit<'a> {
+    /// One field (or event) of the walk: the field's name on the wire (the
+    /// spec's abbrev; a list element's events carry the list's name, the
+    /// packet's own message's `Enter` and `Leave` the name "") and its value.
+    fn field(&mut self, name: &'static str, value: Value<'a>);
+}
+
+impl<'a, F: FnMut(&'static str, Value<'a>)> Visit<'a> for F {
+    #[inline(always)]
+    fn field(&mut self, name: &'static str, value: Value<'a>) {
+        self(name, value);
     }
-    Ok(Packet {
+}
+
+/// What [`walk`] gives once every field has been visited: the header, the
+/// message id, the payload bytes after the message's last field and the order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Walked<'a> {
+    /// The header.
+    pub header: Header,
+    /// The message id.
+    pub id: u16,
+    /// Payload bytes after the last field.
+    pub extra: &'a [u8],
+    /// Whether the packet is big-endian.
+    pub big: bool,
+}
+
+/// Checks the packet at the start of `buf` as [`crate::decode`] does and gives
+/// `visit` each of its fields in wire order, in one pass: each field is
+/// checked just before it is visited (a run of fixed-size fields together).
+///
+/// The events: `("", Enter(id))` first and `("", Leave(id))` last for the
+/// packet's message; between them each field's value in wire order, an
+/// inline message as `Enter(id)`, its fields, `Leave(id)` (or `Null`) under
+/// the field's name, and a message-list as `ListBegin(len)`, each element as
+/// an inline message, `ListEnd`, all under the list's name.
+///
+/// Errors: sync, size, CRC and a known message id are checked before the first
+/// call; then the payload's checks come in the decoder's order with its error
+/// kinds, so `walk` fails exactly when [`crate::decode`] does, with the same
+/// kind. The first failure ends the walk: `visit` has seen the fields before
+/// it (and not the last `Leave`), which it must then not trust as a packet.
+pub fn walk<'a, V: Visit<'a>>(buf: &'a [u8], visit: &mut V) -> Result<Walked<'a>, Error> {
+    walk_with(buf, visit, &DecodeOptions::default())
+}
+
+/// [`walk`] with options: the checks, their order and error kinds of
+/// [`crate::decode_with`] (strict: bytes after the last field are an error,
+/// found before the last `Leave`).
+#[inline]
+pub fn walk_with<'a, V: Visit<'a>>(
+    buf: &'a [u8],
+    visit: &mut V,
+    opts: &DecodeOptions,
+) -> Result<Walked<'a>, Error> {
+    let (header, id, payload, big) = frame(buf)?;
+    let mut w = Walk { visit };
+    // how many levels of nesting the packet's message may hold
+    let room = opts.max_depth.saturating_sub(1);
+    w.visit.field("", Value::Enter(id));
+    let extra = if big {
+        walk_any::<V, true>(&mut w, id, payload, room)?
+    } else {
+        walk_any::<V, false>(&mut w, id, payload, room)?
+    };
+    if opts.strict && !extra.is_empty() {
+        return Err(leftover());
+    }
+    w.visit.field("", Value::Leave(id));
+    Ok(Walked {
         header,
-        message: Any {
-            id,
-            b: payload,
-            big,
-        },
+        id,
         extra,
-        big_endian: big,
+        big,
     })
+}
+
+/// The state of [`walk`]: the visitor. (The nesting room left is passed by
+/// value: a depth in memory would be stored at every element.)
+#[doc(hidden)]
+pub struct Walk<'v, V> {
+    visit: &'v mut V,
+}
+
+/// The fields of a `T` at the start of `b` walked, a function of its own: what
+/// a field of a group or of any type calls (through `walk_any`'s switch by
+/// id), where a field of one type has its walk inline.
+#[doc(hidden)]
+#[inline(never)]
+pub fn walk_as<'a, T: View<'a>, V: Visit<'a>, const BIG: bool>(
+    w: &mut Walk<'_, V>,
+    b: &'a [u8],
+    room: usize,
+) -> Result<&'a [u8], Error> {
+    T::walk::<V, BIG>(w, b, room)
+}
+
+/// The `N` bytes of fixed-size fields at the start of `b`, and the rest.
+#[doc(hidden)]
+#[inline(always)]
+pub fn fixed<const N: usize>(b: &[u8]) -> Result<(&[u8; N], &[u8]), Error> {
+    match b.split_first_chunk::<N>() {
+        Some(split) => Ok(split),
+        None => Err(past_end()),
+    }
+}
+
+/// The u16 at the start of `b` (a length, count or id), and the rest.
+#[inline(always)]
+fn prefix<const BIG: bool>(b: &[u8]) -> Result<(usize, &[u8]), Error> {
+    let (two, rest) = fixed::<2>(b)?;
+    let n = if BIG {
+        u16::from_be_bytes(*two)
+    } else {
+        u16::from_le_bytes(*two)
+    };
+    Ok((usize::from(n), rest))
+}
+
+/// The plaintext or rawdata at the start of `b`, and the rest.
+#[doc(hidden)]
+#[inline(always)]
+pub fn sized<const BIG: bool>(b: &[u8]) -> Result<(&[u8], &[u8]), Error> {
+    let (n, rest) = prefix::<BIG>(b)?;
+    match rest.split_at_checked(n) {
+        Some(split) => Ok(split),
+        None => Err(past_end()),
+    }
+}
+
+impl<'a, V: Visit<'a>> Walk<'_, V> {
+    /// A leaf field.
+    #[inline(always)]
+    pub fn leaf(&mut self, name: &'static str, value: Value<'a>) {
+        self.visit.field(name, value);
+    }
+
+    /// The inline message (or list element) of the one type `T` at the start
+    /// of `b`; the rest.
+    #[inline(always)]
+    pub fn inline<T: View<'a>, const BIG: bool>(
+        &mut self,
+        name: &'static str,
+        b: &'a [u8],
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (id, rest) = prefix::<BIG>(b)?;
+        if id == usize::from(NULL_ID) {
+            self.visit.field(name, Value::Null);
+            return Ok(rest);
+        }
+        if id != usize::from(T::ID) {
+            return Err(not_allowed());
+        }
+        if room == 0 {
+            return Err(too_deep());
+        }
+        self.visit.field(name, Value::Enter(T::ID));
+        let rest = T::walk::<V, BIG>(self, rest, room - 1)?;
+        self.visit.field(name, Value::Leave(T::ID));
+        Ok(rest)
+    }
+
+    /// The inline message (or list element) of a group (`allowed`) or of any
+    /// type (`None`) at the start of `b`; the rest.
+    #[inline]
+    pub fn inline_any<const BIG: bool>(
+        &mut self,
+        name: &'static str,
+        b: &'a [u8],
+        allowed: Option<&[u16]>,
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (id, rest) = prefix::<BIG>(b)?;
+        let id = id as u16; // from a u16
+        if id == NULL_ID {
+            self.visit.field(name, Value::Null);
+            return Ok(rest);
+        }
+        if !allowed.is_none_or(|ids| ids.contains(&id)) || crate::abbrev_of(id).is_none() {
+            return Err(not_allowed());
+        }
+        if room == 0 {
+            return Err(too_deep());
+        }
+        self.visit.field(name, Value::Enter(id));
+        let rest = walk_any::<V, BIG>(self, id, rest, room - 1)?;
+        self.visit.field(name, Value::Leave(id));
+        Ok(rest)
+    }
+
+    /// A list's count at the start of `b`, which its elements' ids alone must
+    /// fit after it; the rest.
+    #[inline(always)]
+    fn count<const BIG: bool>(
+        &mut self,
+        name: &'static str,
+        b: &'a [u8],
+    ) -> Result<(usize, &'a [u8]), Error> {
+        let (n, rest) = prefix::<BIG>(b)?;
+        if rest.len() < n * 2 {
+            return Err(Error::new(
+                ErrorKind::BadPayload,
+                "a list count runs past the payload",
+            ));
+        }
+        self.visit.field(name, Value::ListBegin(n));
+        Ok((n, rest))
+    }
+
+    /// The message-list of the one type `T` at the start of `b`; the rest.
+    #[inline(always)]
+    pub fn list<T: View<'a>, const BIG: bool>(
+        &mut self,
+        name: &'static str,
+        b: &'a [u8],
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (n, mut b) = self.count::<BIG>(name, b)?;
+        for _ in 0..n {
+            b = self.inline::<T, BIG>(name, b, room)?;
+        }
+        self.visit.field(name, Value::ListEnd);
+        Ok(b)
+    }
+
+    /// The message-list of a group (`allowed`) or of any type (`None`) at the
+    /// start of `b`; the rest.
+    #[inline]
+    pub fn list_any<const BIG: bool>(
+        &mut self,
+        name: &'static str,
+        b: &'a [u8],
+        allowed: Option<&[u16]>,
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (n, mut b) = self.count::<BIG>(name, b)?;
+        for _ in 0..n {
+            b = self.inline_any::<BIG>(name, b, allowed, room)?;
+        }
+        self.visit.field(name, Value::ListEnd);
+        Ok(b)
+    }
 }
 
 fn truncated() -> Error {

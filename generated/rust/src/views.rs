@@ -69,6 +69,21 @@ impl<'a> vw::View<'a> for TrexObservation<'a> {
         Ok(at)
     }
 
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        _: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("timeline", vw::Value::Text(v));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("predicate", vw::Value::Text(v));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("attributes", vw::Value::Text(v));
+        Ok(b)
+    }
+
     #[inline]
     fn bytes(self) -> &'a [u8] {
         let n = rt::after_sized(self.b, self.s[1], self.big);
@@ -143,6 +158,21 @@ impl<'a> vw::View<'a> for TrexCommand<'a> {
         Ok(at)
     }
 
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        _: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (r, b) = vw::fixed::<1>(b)?;
+        w.leaf("command", vw::Value::U8(rt::u8_at(r, 0, BIG)));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("goal_id", vw::Value::Text(v));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("goal_xml", vw::Value::Text(v));
+        Ok(b)
+    }
+
     #[inline]
     fn bytes(self) -> &'a [u8] {
         let n = rt::after_sized(self.b, self.s[0], self.big);
@@ -215,6 +245,20 @@ impl<'a> vw::View<'a> for TrexOperation<'a> {
         let at = c.sized(b, at)?;
         let at = c.inline::<TrexToken>(b, at)?;
         Ok(at)
+    }
+
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (r, b) = vw::fixed::<1>(b)?;
+        w.leaf("op", vw::Value::U8(rt::u8_at(r, 0, BIG)));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("goal_id", vw::Value::Text(v));
+        let b = vw::Walk::inline::<TrexToken, BIG>(w, "token", b, room)?;
+        Ok(b)
     }
 
     #[inline]
@@ -304,6 +348,23 @@ impl<'a> vw::View<'a> for TrexAttribute<'a> {
         Ok(at)
     }
 
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        _: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("name", vw::Value::Text(v));
+        let (r, b) = vw::fixed::<1>(b)?;
+        w.leaf("attr_type", vw::Value::U8(rt::u8_at(r, 0, BIG)));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("min", vw::Value::Text(v));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("max", vw::Value::Text(v));
+        Ok(b)
+    }
+
     #[inline]
     fn bytes(self) -> &'a [u8] {
         let n = rt::after_sized(self.b, self.s[1], self.big);
@@ -384,6 +445,20 @@ impl<'a> vw::View<'a> for TrexToken<'a> {
         Ok(at)
     }
 
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("timeline", vw::Value::Text(v));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("predicate", vw::Value::Text(v));
+        let b = vw::Walk::list::<TrexAttribute, BIG>(w, "attributes", b, room)?;
+        Ok(b)
+    }
+
     #[inline]
     fn bytes(self) -> &'a [u8] {
         let n = rt::after_list::<TrexAttribute>(self.b, self.s[1], self.big);
@@ -448,6 +523,18 @@ impl<'a> vw::View<'a> for TrexPlan<'a> {
         let at = c.sized(b, 0)?;
         let at = c.list::<TrexToken>(b, at)?;
         Ok(at)
+    }
+
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        room: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("reactor", vw::Value::Text(v));
+        let b = vw::Walk::list::<TrexToken, BIG>(w, "tokens", b, room)?;
+        Ok(b)
     }
 
     #[inline]
@@ -515,6 +602,19 @@ impl<'a> vw::View<'a> for Event<'a> {
         Ok(at)
     }
 
+    #[inline(always)]
+    fn walk<V: vw::Visit<'a>, const BIG: bool>(
+        w: &mut vw::Walk<'_, V>,
+        b: &'a [u8],
+        _: usize,
+    ) -> Result<&'a [u8], Error> {
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("topic", vw::Value::Text(v));
+        let (v, b) = vw::sized::<BIG>(b)?;
+        w.leaf("data", vw::Value::Text(v));
+        Ok(b)
+    }
+
     #[inline]
     fn bytes(self) -> &'a [u8] {
         let n = rt::after_sized(self.b, self.s[0], self.big);
@@ -570,6 +670,27 @@ pub fn check_any(c: &mut vw::Check, id: u16, b: &[u8]) -> Result<usize, Error> {
         657 => TrexToken::check(c, b),
         658 => TrexPlan::check(c, b),
         660 => Event::check(c, b),
+        _ => Err(rt::unknown_id()),
+    }
+}
+
+/// Checks and visits the fields of message `id` at the start of `b` (see
+/// [`vw::walk`]); the bytes after them.
+#[doc(hidden)]
+pub fn walk_any<'a, V: vw::Visit<'a>, const BIG: bool>(
+    w: &mut vw::Walk<'_, V>,
+    id: u16,
+    b: &'a [u8],
+    room: usize,
+) -> Result<&'a [u8], Error> {
+    match id {
+        651 => vw::walk_as::<TrexObservation, V, BIG>(w, b, room),
+        652 => vw::walk_as::<TrexCommand, V, BIG>(w, b, room),
+        655 => vw::walk_as::<TrexOperation, V, BIG>(w, b, room),
+        656 => vw::walk_as::<TrexAttribute, V, BIG>(w, b, room),
+        657 => vw::walk_as::<TrexToken, V, BIG>(w, b, room),
+        658 => vw::walk_as::<TrexPlan, V, BIG>(w, b, room),
+        660 => vw::walk_as::<Event, V, BIG>(w, b, room),
         _ => Err(rt::unknown_id()),
     }
 }
