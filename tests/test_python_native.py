@@ -15,6 +15,7 @@ testee's cache, so a conformance run and these tests build each spec once.
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from collections.abc import Callable
@@ -357,6 +358,26 @@ def test_pure_forced_by_environment(built: Builds) -> None:
         assert run.returncode == 0, run.stderr
         got[value] = run.stdout.strip()
     assert got == {"1": "pure", "0": "native"}
+
+
+def test_the_testee_uses_the_build_made_here(built: Builds) -> None:
+    """conformance/testee's python-native for a spec runs the package these tests built
+    (PLUGIN.cache_dir is the testee's build folder): a conformance run and these tests,
+    the benches and the log tools' tests build each spec once between them."""
+    folder = built["project"]
+    done = subprocess.run(
+        [str(ROOT / "conformance" / "testee"), "--backend", "python-native"]
+        + ["--spec", str(PROJECT_SPEC)],
+        input='{"op":"info"}\n',
+        capture_output=True,
+        text=True,
+        timeout=1800,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert f"using the cached build {folder}" in done.stderr, done.stderr[-3000:]
+    info = json.loads(done.stdout)
+    assert info["ok"] and info["backend"] == "python-native" and info["messages"] == 7, info
 
 
 def test_a_rebuild_after_another_specs_build_links_its_own_library(built: Builds) -> None:

@@ -30,6 +30,15 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 TESTEE = ROOT / "conformance" / "testees" / "python_testee.py"
+#: what conformance/testee's cache key hashes (besides the spec): cache_dir() must give
+#: the folder the testee builds in, so that a build made by either serves both
+TESTEE_KEY_ROOTS = [
+    ROOT / "templates",
+    ROOT / "runtime",
+    ROOT / "generator" / "imcgen",
+    ROOT / "conformance" / "backends",
+    ROOT / "conformance" / "testees",
+]
 
 
 def runtime_hash() -> str:
@@ -51,13 +60,24 @@ def cache_dir(spec_path: Path) -> Path:
     testee.__file__ = loader.path
     loader.exec_module(testee)
     md5 = hashlib.md5(spec_path.read_bytes()).hexdigest()
-    src = [ROOT / "templates", ROOT / "generator" / "imcgen", ROOT / "conformance" / "backends"]
-    key = f"{md5}-{testee.tree_hash(*[p for p in src if p.exists()])}"
+    # the roots conformance/testee hashes into its key, in its order (with fewer, the
+    # key differed from the testee's and every spec was built twice: once here for the
+    # tests and benches, once by the testee for conformance/run)
+    key = f"{md5}-{testee.tree_hash(*[p for p in TESTEE_KEY_ROOTS if p.exists()])}"
     return Path(os.environ.get("IMCGEN_CACHE", ROOT / ".cache" / "testee")) / "python-native" / key
 
 
 def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
-    """Generate and build the package for a spec; returns the folder holding ``imc``."""
+    """Generate and build the package for a spec; returns the folder holding ``imc``.
+    One build at a time per folder: the testee calls this under its own prepare lock,
+    the tests and benches that share the folder (cache_dir()) without it."""
+    build_dir.mkdir(parents=True, exist_ok=True)
+    with open(build_dir / "python-native.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        return _build(spec_path, build_dir, log)
+
+
+def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
     package = build_dir / "python"
     done = build_dir / "python-native.done"
     stamp = runtime_hash()
