@@ -160,13 +160,12 @@ def test_testee_answers_and_survives_hostile_lines(tmp_path: Path) -> None:
         '{"op":"encode","message":{"abbrev":"TrexCommand","fields":{"command":1,"goal_id":"g\\u00ff"}}}',
         "[" * 5000,
     ]
-    env = dict(os.environ, IMCGEN_CACHE=str(CACHE / "testee"))
+    # the testee's own cache (the build conformance/run made of this spec, when it ran first)
     done = subprocess.run(
         [str(ROOT / "conformance" / "testee"), "--backend", "rust", "--spec", str(PROJECT_SPEC)],
         input="\n".join(lines) + "\n",
         capture_output=True,
         text=True,
-        env=env,
         timeout=900,
         check=False,
     )
