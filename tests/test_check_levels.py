@@ -216,7 +216,6 @@ def test_warnings_spec_runs_clean_in_every_backend(tmp_path: Path) -> None:
         text=True,
         timeout=3600,
         check=False,
-        env=dict(os.environ, CARGO_BUILD_JOBS="1"),
     )
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     rows = json.loads(out.read_text())

@@ -29,6 +29,9 @@ from imcgen.spec.check import check_spec
 VERSIONS = SHARED / "imc" / "versions"
 OCEANSCAN = ROOT / "spec" / "tests" / "oceanscan"
 SWEEP = ROOT / "conformance" / "sweep"
+#: the sweep builds with one cargo job unless told (it is meant to run beside other work);
+#: these tests give its builds the machine's cores, as cargo would (no build flag changes)
+SWEEP_ENV = dict(os.environ, CARGO_BUILD_JOBS=str(os.cpu_count() or 1))
 sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
 import corpus
@@ -105,7 +108,7 @@ def test_oldest_builds_and_runs_in_cpp_and_rust(tmp_path: Path) -> None:
         text=True,
         timeout=3600,
         check=False,
-        env=dict(os.environ, CARGO_BUILD_JOBS="1"),
+        env=SWEEP_ENV,
     )
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     (result,) = json.loads((tmp_path / "sweep.json").read_text()).values()
@@ -132,7 +135,7 @@ def sweep(tmp: Path, *args: str) -> tuple[subprocess.CompletedProcess[str], dict
         text=True,
         timeout=7200,
         check=False,
-        env=dict(os.environ, CARGO_BUILD_JOBS="1"),
+        env=SWEEP_ENV,
     )
     results = json.loads((tmp / "sweep.json").read_text()) if (tmp / "sweep.json").exists() else {}
     return r, results
