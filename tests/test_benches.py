@@ -54,7 +54,8 @@ RUNS = {
         [str(BENCHES / "cpp" / "run"), "--seconds", "0.05", "--no-build-time"],
         ["EstimatedState", "TrexPlan", "floor", "other byte order: encode", "goal 1.50x floor"]
         + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"]
-        + ["lengths alone", "the lengths' chain", "view: walk in one pass"],
+        + ["lengths alone", "the lengths' chain", "view: walk in one pass"]
+        + ["lengths, each load bounds-checked"],
     ),
 }
 

@@ -20,7 +20,9 @@
 // each field as it visits it, the same sum as the walk after parse); and the
 // lengths' chain alone (by_hand::lengths), the
 // one sequence of dependent loads every decoder of that packet follows, set
-// beside the goals in nanoseconds. The last row of each message is the floor the goals
+// beside the goals in nanoseconds, and that chain with each load
+// bounds-checked (by_hand::lengths_checked), as a safe walk must. The last
+// row of each message is the floor the goals
 // of issue 32 were set with: the same copy, and the CRC by the table method
 // (the one before carry-less multiplication, still the fallback); each goal
 // is printed against both floors.
@@ -241,6 +243,54 @@ std::uint32_t lengths(const std::vector<std::uint8_t>& packet) {
   return sum + static_cast<std::uint32_t>(p - packet.data());
 }
 
+/// The same chain with a bounds check before each load, as a safe walk must
+/// make them (and as the Rust bench's `lengths` does, by its slice indexing):
+/// each check beside the load it guards, off the chain; 0 when cut short.
+std::uint32_t lengths_checked(const std::vector<std::uint8_t>& packet) {
+  const std::uint8_t* p = packet.data() + imc::header_size;
+  const auto end = reinterpret_cast<std::uintptr_t>(packet.data() + packet.size() - 2);
+  const auto has = [end](const std::uint8_t* q, std::size_t n) {
+    return reinterpret_cast<std::uintptr_t>(q) + n <= end;
+  };
+  // the 2-byte prefix at p, if there (else `ok` false)
+  bool ok = true;
+  const auto next = [&p, &has, &ok] {
+    std::uint16_t n = 0;
+    if (has(p, 2)) {
+      std::memcpy(&n, p, 2);
+    } else {
+      ok = false;
+    }
+    return n;
+  };
+  // a string: its length, then past it, if it is all there
+  const auto skip = [&p, &has, &ok, &next] {
+    const std::size_t n = next();
+    if (!ok || !has(p, 2 + n)) return false;
+    p += 2 + n;
+    return true;
+  };
+  std::uint32_t sum = 0;
+  if (!skip()) return 0;  // reactor
+  std::uint16_t tokens = next();
+  if (!ok) return 0;
+  p += 2;
+  for (; tokens != 0; --tokens) {
+    p += 2;                            // the token's id
+    if (!skip() || !skip()) return 0;  // timeline, predicate
+    std::uint16_t attributes = next();
+    if (!ok) return 0;
+    p += 2;
+    for (; attributes != 0; --attributes) {
+      p += 2;                               // the attribute's id
+      if (!skip() || !has(p, 1)) return 0;  // name
+      sum += *p++;                          // attr_type
+      if (!skip() || !skip()) return 0;     // min, max
+    }
+  }
+  return sum + static_cast<std::uint32_t>(p - packet.data());
+}
+
 }  // namespace by_hand
 
 /// For scale, not a codec: what decoding into a new TrexPlan must do besides
@@ -406,6 +456,7 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
   if constexpr (std::is_same_v<M, imc::TrexPlan>) {
     auto decode_by_hand = [&] { sink = by_hand::decode(packet, by_hand_into); };
     auto lengths_alone = [&] { sink = by_hand::lengths(packet); };
+    auto lengths_checked = [&] { sink = by_hand::lengths_checked(packet); };
     auto make_objects = [&] { sink = objects_alone(message); };
     auto view_parse = [&] {
       auto v = imc::view::parse(packet);
@@ -427,15 +478,18 @@ std::vector<Series> measure(const M& message, double seconds, std::size_t& size)
     names.push_back("view: parse + to_owned (new msg)");
     names.push_back("view: walk in one pass (checks as it goes)");
     names.push_back(lengths_row);
+    names.push_back("lengths, each load bounds-checked");
     names.push_back("floor, table CRC (the goals')");
-    series = interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
-                         encode_swapped, decode_by_hand, make_objects, view_parse, view_walk,
-                         view_owned, view_walk_one_pass, lengths_alone, table_floor);
+    series =
+        interleaved(seconds, names, floor, decode, decode_reused, encode, decode_swapped,
+                    encode_swapped, decode_by_hand, make_objects, view_parse, view_walk, view_owned,
+                    view_walk_one_pass, lengths_alone, lengths_checked, table_floor);
     auto v = imc::view::parse(packet);
     views_agree = v.ok() && *v->to_owned() == message && walk(*v) == walk_owned(message) &&
                   walk_in_one_pass(packet) == walk_owned(message) &&
                   by_hand::lengths(packet) ==
-                      packet.size() - imc::footer_size + std::size_t{attr_sum(message)};
+                      packet.size() - imc::footer_size + std::size_t{attr_sum(message)} &&
+                  by_hand::lengths_checked(packet) == by_hand::lengths(packet);
   } else {
     by_hand_into = message;
     names.push_back("floor, table CRC (the goals')");
