@@ -554,7 +554,9 @@ struct Framed {
   Header header;
 };
 
-inline Error frame(ByteView packet, Framed& out) noexcept {
+// Always in line in walk(): out of line, its Framed went through memory and
+// its call and Error result cost about 1.5 % of TrexPlan's walk.
+IMC_ALWAYS_INLINE Error frame(ByteView packet, Framed& out) noexcept {
   const std::uint8_t* p = packet.data();
   if (packet.size() < 2) return Error(Errc::truncated, "shorter than the sync number");
   std::uint16_t sync = 0;
