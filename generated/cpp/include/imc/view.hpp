@@ -499,49 +499,6 @@ class Packet {
   }
 };
 
-/// Checks a packet as imc::decode does, the same errors in the same order,
-/// and gives its view (which borrows packet's bytes).
-inline Result<Packet> parse(ByteView packet, const DecodeOptions& options = {}) {
-  const std::uint8_t* p = packet.data();
-  if (packet.size() < 2) return Error(Errc::truncated, "shorter than the sync number");
-  std::uint16_t sync = 0;
-  std::memcpy(&sync, p, 2);
-  Packet out;
-  if (sync == imc::sync_number) {
-    out.swapped = false;
-  } else if (sync == imc::detail::byteswap(imc::sync_number)) {
-    out.swapped = true;
-  } else {
-    return Error(Errc::bad_sync, "not this spec's sync number");
-  }
-  if (packet.size() < header_size) return Error(Errc::truncated, "shorter than the header");
-  const bool swap = out.swapped;
-  const std::uint16_t id = detail::load_u16(p + 2, swap);
-  const std::uint16_t size = detail::load_u16(p + 4, swap);
-  out.header.timestamp = detail::load<double>(p + 6, swap);
-  out.header.src = detail::load_u16(p + 14, swap);
-  out.header.src_ent = p[16];
-  out.header.dst = detail::load_u16(p + 17, swap);
-  out.header.dst_ent = p[19];
-  if (packet.size() < header_size + size + footer_size) {
-    return Error(Errc::truncated, "shorter than the size in its header");
-  }
-  if (crc16(p, header_size + size) != detail::load_u16(p + header_size + size, swap)) {
-    return Error(Errc::bad_crc, "CRC-16 mismatch");
-  }
-  if (imc::message_abbrev(id).empty())
-    return Error(Errc::unknown_message, "message id not in the spec");
-  const std::uint8_t* payload = p + header_size;
-  detail::Check c{payload + size, swap, 1, options.max_depth};
-  const std::uint8_t* last = detail::check_any(c, id, payload);
-  if (last == nullptr) return c.error;
-  if (last != c.end && options.strict)
-    return Error(Errc::bad_payload, "bytes after the last field");
-  out.message = Any(id, payload, swap);
-  out.extra = ByteView(last, static_cast<std::size_t>(c.end - last));
-  return out;
-}
-
 namespace detail {
 
 /// The packet's header checked as imc::decode does (sync, size, CRC, a known
@@ -588,6 +545,29 @@ IMC_ALWAYS_INLINE Error frame(ByteView packet, Framed& out) noexcept {
   out.payload = p + header_size;
   return Error();
 }
+
+}  // namespace detail
+
+/// Checks a packet as imc::decode does, the same errors in the same order,
+/// and gives its view (which borrows packet's bytes).
+inline Result<Packet> parse(ByteView packet, const DecodeOptions& options = {}) {
+  detail::Framed f;
+  const Error e = detail::frame(packet, f);
+  if (e.code != Errc::ok) return e;
+  detail::Check c{f.payload + f.size, f.swap, 1, options.max_depth};
+  const std::uint8_t* last = detail::check_any(c, f.id, f.payload);
+  if (last == nullptr) return c.error;
+  if (last != c.end && options.strict)
+    return Error(Errc::bad_payload, "bytes after the last field");
+  Packet out;
+  out.header = f.header;
+  out.swapped = f.swap;
+  out.message = Any(f.id, f.payload, f.swap);
+  out.extra = ByteView(last, static_cast<std::size_t>(c.end - last));
+  return out;
+}
+
+namespace detail {
 
 template <bool Swap, class Visit>
 Result<Walked> walk_framed(const Framed& f, Visit& visit, const DecodeOptions& options) {
