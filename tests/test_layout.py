@@ -196,6 +196,34 @@ def test_global_width_is_the_widest_and_types_only_its_width() -> None:
         assert flagged[abbrev].shape == "int" and flagged[abbrev].values is None
 
 
+def test_who_is_held_by_type_and_who_holds_itself() -> None:
+    """held_by_type: some field holds the message as its one type; holds_itself: it
+    holds itself through such fields, directly or at some depth (what a codec must not
+    put in line in its own code). edge.xml has neither cycle; these specs make both."""
+    spec = edge_with(
+        messages="""
+  <message id="1102" name="Ring A" abbrev="RingA" category="Edge">
+    <field name="Next" abbrev="next" type="message-list" message-type="RingB"/>
+  </message>
+  <message id="1103" name="Ring B" abbrev="RingB" category="Edge">
+    <field name="Back" abbrev="back" type="message" message-type="RingA"/>
+  </message>
+  <message id="1104" name="Tree" abbrev="Tree" category="Edge">
+    <field name="Kids" abbrev="kids" type="message-list" message-type="Tree"/>
+  </message>
+  <message id="1105" name="Holder" abbrev="Holder" category="Edge">
+    <field name="Ring" abbrev="ring" type="message" message-type="RingA"/>
+  </message>"""
+    )
+    lay = Layout(spec)
+    selfish = {m.abbrev for m in lay.messages if m.holds_itself}
+    assert selfish == {"RingA", "RingB", "Tree"}
+    held = {m.abbrev for m in lay.messages if m.held_by_type}
+    assert {"RingA", "RingB", "Tree", "AllInts"} <= held
+    assert "Holder" not in held and not lay.by_abbrev["Holder"].holds_itself
+    assert not any(m.holds_itself for m in Layout(load(EDGE_SPEC)).messages)
+
+
 @pytest.mark.parametrize(
     ("kind", "ids", "width"),
     [

@@ -15,7 +15,7 @@ plays this part there.)
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Literal, TypeVar, cast
 
@@ -137,6 +137,11 @@ class MessageLayout:
     nests_messages: bool
     #: it nests messages, each field of one type that nests none itself
     nests_only_leaves: bool
+    #: some field (of any message) holds it as its one type
+    held_by_type: bool = False
+    #: it holds itself through fields of one type, at some depth, so that a codec
+    #: cannot put its code in line in its own (set by Layout, from `held`)
+    holds_itself: bool = False
 
     @property
     def id(self) -> int:
@@ -207,6 +212,20 @@ class Layout:
         self._derived: dict[str, object] = {}
         self.enum_wire = _global_widths(spec)
         self.messages: tuple[MessageLayout, ...] = tuple(self._message(m) for m in spec.messages)
+        # who holds whom by type, known once every message is laid out
+        targets, held = self.targets, self.held
+        self.messages = tuple(
+            replace(
+                ml,
+                held_by_type=ml.abbrev in targets,
+                holds_itself=any(
+                    f.target.abbrev == ml.abbrev or ml.abbrev in held[f.target.abbrev]
+                    for f in ml.fields
+                    if f.target is not None
+                ),
+            )
+            for ml in self.messages
+        )
         self.groups: tuple[GroupLayout, ...] = tuple(
             GroupLayout(
                 g, tuple(sorted(spec.by_abbrev[a].id for a in g.members if a in spec.by_abbrev))
