@@ -25,7 +25,7 @@ register's convention, so each constant is taken one power lower:
 The folded value is then congruent to the message so far (mod P) and under 128
 bits, so its CRC-16 with initial value 0 is the message's CRC.
 
-The Rust runtime takes that last CRC of 16 bytes by carry-less multiplication
+Both runtimes take that last CRC of 16 bytes by carry-less multiplication
 too (the table's 16 look-ups were a third of a 108-byte packet's CRC), in two
 steps. First the 128 bits, M = H1 * x^96 + H0 * x^64 + L (H1 and H0 the low
 half's two 32-bit quarters, L the high half), become 64:

@@ -70,7 +70,7 @@ def test_runtimes_hold_the_derived_constants() -> None:
 
 
 def reduce_to_crc(x: int) -> int:
-    """The Rust runtime's last step (crc.rs, `fold::reduce`) in Python: the CRC
+    """The runtimes' last step (crc.rs's `fold::reduce`, crc16.cpp's `reduce`) in Python: the CRC
     of the 16 bytes x (little-endian) by two folds and Barrett's reduction."""
     q1, q0, mu = constants.reduction_constants()
     mask = (1 << 64) - 1
@@ -98,4 +98,15 @@ def test_rust_runtime_holds_the_reduction_constants() -> None:
     )
     assert m
     held = tuple(int(g.replace("_", ""), 16) for g in m.groups())
+    assert held == constants.reduction_constants()
+
+
+def test_cpp_runtime_holds_the_reduction_constants() -> None:
+    cpp = (ROOT / "runtime" / "cpp" / "src" / "crc16.cpp").read_text()
+    m = re.search(
+        r"reduce_q1 = 0x([0-9A-F]+)u, reduce_q0 = 0x([0-9A-F]+)u,\s*reduce_mu = 0x([0-9A-F]+)u;",
+        cpp,
+    )
+    assert m
+    held = tuple(int(g, 16) for g in m.groups())
     assert held == constants.reduction_constants()
