@@ -11,9 +11,9 @@
 //   into accumulators by PCLMULQDQ, four accumulators of 16 bytes (64 bytes a
 //   step; AVX encoding), or with VPCLMULQDQ four of 64 bytes (256 a step); the accumulators
 //   are folded into one, the last partial block joined to it, and the CRC of
-//   the resulting 16 bytes is taken by the table. Chosen once at run time by
-//   the CPU's features. The constants and why they are what they are:
-//   scripts/crc16_fold_constants.py.
+//   the resulting 16 bytes is taken by two more folds and Barrett's reduction
+//   (as the Rust runtime does). Chosen once at run time by the CPU's features. The constants and
+//   why they are what they are: scripts/crc16_fold_constants.py.
 #include "imc/crc16.hpp"
 
 #include <array>
@@ -149,13 +149,41 @@ alignas(64) constexpr std::uint8_t shift_masks[48] = {
     0,    1,    2,    3,    4,    5,    6,    7,    8,    9,    10,   11,   12,   13,   14,   15,
     0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80, 0x80};
 
+// (x^96 mod P and x^64 mod P, each reflected in 33 bits; Barrett's
+// floor(x^80 / P) - x^64 reflected in 64): reduce's constants, which
+// scripts/crc16_fold_constants.py derives and explains.
+constexpr std::uint64_t reduce_q1 = 0x185520000u, reduce_q0 = 0x191020000u,
+                        reduce_mu = 0xF87FF5FFE7FFDFFFu;
+
+/// The CRC-16 (from 0) of the 16 bytes x, by carry-less multiplication: the
+/// low half's two 32-bit quarters folded onto the high half (64 bits
+/// congruent to x mod P), then Barrett's reduction of those 64 bits times
+/// x^16. Three multiplications, two of them side by side, where the table
+/// took sixteen look-ups after a store and two loads.
+IMC_CRC16_PCLMUL inline std::uint16_t reduce(__m128i x) noexcept {
+  const __m128i k = pair(reduce_q1, reduce_q0);
+  const __m128i low_quarter = _mm_and_si128(x, _mm_set_epi64x(0, 0xFFFFFFFF));
+  const __m128i v =
+      _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(low_quarter, k, 0x00),
+                                  _mm_clmulepi64_si128(_mm_srli_epi64(x, 32), k, 0x10)),
+                    _mm_srli_si128(x, 8));
+  const __m128i p =
+      _mm_clmulepi64_si128(v, _mm_set_epi64x(0, static_cast<long long>(reduce_mu)), 0x00);
+  // The quotient's reflected low 64 bits, v ^ p << 1: its low 16 terms are
+  // its top 16 bits (taken as a 16-bit word, which 32-bit x86 has too).
+  const auto q =
+      static_cast<std::uint32_t>(_mm_extract_epi16(_mm_xor_si128(v, _mm_slli_epi64(p, 1)), 3));
+  // The low 16 terms of q * P: P's low terms reflected are 0xA001.
+  return static_cast<std::uint16_t>((q ^ (q << 13) ^ (q << 15)) >> 15);
+}
+
 /// The CRC of the message whose full 16-byte blocks x holds folded and whose
 /// last n (< 16) bytes end at `end`, at least 16 bytes into the message.
 /// Leading zero bytes do not change a CRC that starts at 0, so x's 16 bytes
 /// and the tail, after 16 - n zero bytes, are two blocks: the first is x moved
 /// 16 - n bytes up, the second x's top n bytes moved down with the tail above
 /// them (the message's last 16 bytes, of which the tail is the top n). One
-/// more fold leaves 16 bytes, whose CRC the table takes.
+/// more fold leaves 16 bytes, whose CRC reduce takes.
 IMC_CRC16_PCLMUL std::uint16_t finish128(__m128i x, const std::uint8_t* end,
                                          std::size_t n) noexcept {
   if (n != 0) {
@@ -166,9 +194,7 @@ IMC_CRC16_PCLMUL std::uint16_t finish128(__m128i x, const std::uint8_t* end,
     const __m128i second = _mm_blendv_epi8(load128(end - 16), _mm_shuffle_epi8(x, down), up);
     x = fold128(first, pair(k128_low, k128_high), second);
   }
-  alignas(16) std::uint8_t block[16];
-  _mm_store_si128(reinterpret_cast<__m128i*>(block), x);
-  return crc16_table(block, 16, 0);
+  return reduce(x);
 }
 
 /// The 16-byte blocks from p on folded into x (16 a step), then finish128.
