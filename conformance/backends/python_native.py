@@ -30,15 +30,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 TESTEE = ROOT / "conformance" / "testees" / "python_testee.py"
-#: what conformance/testee's cache key hashes (besides the spec): cache_dir() must give
-#: the folder the testee builds in, so that a build made by either serves both
-TESTEE_KEY_ROOTS = [
-    ROOT / "templates",
-    ROOT / "runtime",
-    ROOT / "generator" / "imcgen",
-    ROOT / "conformance" / "backends",
-    ROOT / "conformance" / "testees",
-]
 
 
 def runtime_hash() -> str:
@@ -59,12 +50,9 @@ def cache_dir(spec_path: Path) -> Path:
     testee = types.ModuleType(loader.name)
     testee.__file__ = loader.path
     loader.exec_module(testee)
-    md5 = hashlib.md5(spec_path.read_bytes()).hexdigest()
-    # the roots conformance/testee hashes into its key, in its order (with fewer, the
-    # key differed from the testee's and every spec was built twice: once here for the
-    # tests and benches, once by the testee for conformance/run)
-    key = f"{md5}-{testee.tree_hash(*[p for p in TESTEE_KEY_ROOTS if p.exists()])}"
-    return Path(os.environ.get("IMCGEN_CACHE", ROOT / ".cache" / "testee")) / "python-native" / key
+    # the testee's own folder: a key of its own here once differed from the testee's,
+    # and every spec was built twice (for the tests and benches, and for conformance/run)
+    return testee.build_dir_for("python-native", hashlib.md5(spec_path.read_bytes()).hexdigest())
 
 
 def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
