@@ -638,10 +638,7 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
     ) -> Result<(usize, &'a [u8]), Error> {
         let (n, rest) = prefix::<BIG>(b)?;
         if rest.len() < n * 2 {
-            return Err(Error::new(
-                ErrorKind::BadPayload,
-                "a list count runs past the payload",
-            ));
+            return Err(count_past_end());
         }
         self.visit.field(name, Value::ListBegin(n));
         Ok((n, rest))
@@ -695,6 +692,12 @@ fn past_end() -> Error {
         ErrorKind::BadPayload,
         "a field runs past the end of the payload",
     )
+}
+
+/// A list count whose elements' ids alone would not fit in the payload.
+#[cold]
+fn count_past_end() -> Error {
+    Error::new(ErrorKind::BadPayload, "a list count runs past the payload")
 }
 
 #[cold]
@@ -801,10 +804,7 @@ impl Check {
     fn count(&self, b: &[u8], at: usize) -> Result<usize, Error> {
         let n = usize::from(self.u16(b, at)?);
         if b.len() - at - 2 < n * 2 {
-            return Err(Error::new(
-                ErrorKind::BadPayload,
-                "a list count runs past the payload",
-            ));
+            return Err(count_past_end());
         }
         Ok(n)
     }
