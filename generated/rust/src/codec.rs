@@ -16,22 +16,11 @@ use crate::Message;
 /// The bytes of an inline id (or null).
 const ID_SIZE: usize = 2;
 
-fn too_deep() -> Error {
-    Error::new(ErrorKind::TooDeep, "inline messages nest past the limit")
-}
-
-fn not_allowed() -> Error {
-    Error::new(
-        ErrorKind::BadInline,
-        "an inline message of a type the field does not allow",
-    )
-}
-
 /// Fail with `too_deep` when an inline message at `depth` passes `max`.
 #[inline]
 pub fn check_depth(depth: usize, max: usize) -> Result<(), Error> {
     if depth > max {
-        Err(too_deep())
+        Err(Error::too_deep())
     } else {
         Ok(())
     }
@@ -80,7 +69,7 @@ pub fn read_inline_into<T: MessageType>(
         return Ok(());
     }
     if id != T::ID {
-        return Err(not_allowed());
+        return Err(Error::not_allowed());
     }
     check_depth(depth + 1, r.max_depth())?;
     v.get_or_insert_with(Box::default)
@@ -109,7 +98,7 @@ pub fn write_inline_any(
         None => w.u16(NULL_ID),
         Some(m) => {
             if !allows(allowed, m.id()) {
-                return Err(not_allowed());
+                return Err(Error::not_allowed());
             }
             check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
             w.u16(m.id())?;
@@ -144,16 +133,12 @@ fn check_element(
     depth: usize,
 ) -> Result<(), Error> {
     if !allows(allowed, id) {
-        return Err(not_allowed());
+        return Err(Error::not_allowed());
     }
     if allowed.is_none() && crate::abbrev_of(id).is_none() {
-        return Err(unknown_id());
+        return Err(Error::unknown_id());
     }
     check_depth(depth + 1, r.max_depth())
-}
-
-fn unknown_id() -> Error {
-    Error::new(ErrorKind::BadInline, "an inline message of an unknown id")
 }
 
 fn read_element_into(
@@ -165,7 +150,7 @@ fn read_element_into(
     if m.decode_id_into_at(id, r, depth + 1)? {
         Ok(())
     } else {
-        Err(unknown_id())
+        Err(Error::unknown_id())
     }
 }
 
@@ -250,7 +235,7 @@ fn read_elements_into<T: MessageType>(
             continue;
         }
         if id != T::ID {
-            return Err(not_allowed());
+            return Err(Error::not_allowed());
         }
         check_depth(depth + 1, r.max_depth())?;
         slot.get_or_insert_with(T::default)
@@ -296,7 +281,7 @@ pub fn write_list_any(
             None => w.u16(NULL_ID)?,
             Some(m) => {
                 if !allows(allowed, m.id()) {
-                    return Err(not_allowed());
+                    return Err(Error::not_allowed());
                 }
                 check_depth(depth + 1, crate::packet::DEFAULT_MAX_DEPTH)?;
                 w.u16(m.id())?;

@@ -92,6 +92,39 @@ impl Error {
     pub fn detail(&self) -> &str {
         &self.0.detail
     }
+
+    // The errors that the decoders, the views and the wire reader all raise,
+    // made here once. Cold: each is off its caller's hot path.
+
+    /// A field whose bytes run past the payload's end.
+    #[cold]
+    pub(crate) fn past_end() -> Self {
+        Self::new(
+            ErrorKind::BadPayload,
+            "a field runs past the end of the payload",
+        )
+    }
+
+    /// An inline message of a type its field does not allow.
+    #[cold]
+    pub(crate) fn not_allowed() -> Self {
+        Self::new(
+            ErrorKind::BadInline,
+            "an inline message of a type the field does not allow",
+        )
+    }
+
+    /// An inline message of an id the spec does not have.
+    #[cold]
+    pub(crate) fn unknown_id() -> Self {
+        Self::new(ErrorKind::BadInline, "an inline message of an unknown id")
+    }
+
+    /// Inline messages nested past the decode options' limit.
+    #[cold]
+    pub(crate) fn too_deep() -> Self {
+        Self::new(ErrorKind::TooDeep, "inline messages nest past the limit")
+    }
 }
 
 impl fmt::Display for Error {

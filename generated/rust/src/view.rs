@@ -540,7 +540,7 @@ pub fn walk_as<'a, T: View<'a>, V: Visit<'a>, const BIG: bool>(
 pub fn fixed<const N: usize>(b: &[u8]) -> Result<(&[u8; N], &[u8]), Error> {
     match b.split_first_chunk::<N>() {
         Some(split) => Ok(split),
-        None => Err(past_end()),
+        None => Err(Error::past_end()),
     }
 }
 
@@ -563,7 +563,7 @@ pub fn sized<const BIG: bool>(b: &[u8]) -> Result<(&[u8], &[u8]), Error> {
     let (n, rest) = prefix::<BIG>(b)?;
     match rest.split_at_checked(n) {
         Some(split) => Ok(split),
-        None => Err(past_end()),
+        None => Err(Error::past_end()),
     }
 }
 
@@ -589,10 +589,10 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
             return Ok(rest);
         }
         if id != usize::from(T::ID) {
-            return Err(not_allowed());
+            return Err(Error::not_allowed());
         }
         if room == 0 {
-            return Err(too_deep());
+            return Err(Error::too_deep());
         }
         self.visit.field(name, Value::Enter(T::ID));
         let rest = T::walk::<V, BIG>(self, rest, room - 1)?;
@@ -617,10 +617,10 @@ impl<'a, V: Visit<'a>> Walk<'_, V> {
             return Ok(rest);
         }
         if !allowed.is_none_or(|ids| ids.contains(&id)) || crate::abbrev_of(id).is_none() {
-            return Err(not_allowed());
+            return Err(Error::not_allowed());
         }
         if room == 0 {
-            return Err(too_deep());
+            return Err(Error::too_deep());
         }
         self.visit.field(name, Value::Enter(id));
         let rest = walk_any::<V, BIG>(self, id, rest, room - 1)?;
@@ -686,31 +686,10 @@ fn truncated() -> Error {
     )
 }
 
-#[cold]
-fn past_end() -> Error {
-    Error::new(
-        ErrorKind::BadPayload,
-        "a field runs past the end of the payload",
-    )
-}
-
 /// A list count whose elements' ids alone would not fit in the payload.
 #[cold]
 fn count_past_end() -> Error {
     Error::new(ErrorKind::BadPayload, "a list count runs past the payload")
-}
-
-#[cold]
-fn not_allowed() -> Error {
-    Error::new(
-        ErrorKind::BadInline,
-        "an inline message of a type the field does not allow",
-    )
-}
-
-#[cold]
-fn too_deep() -> Error {
-    Error::new(ErrorKind::TooDeep, "inline messages nest past the limit")
 }
 
 /// The state of [`parse`]'s checks: the byte order and the nesting depth.
@@ -732,7 +711,7 @@ impl Check {
             } else {
                 u16::from_le_bytes([x, y])
             }),
-            _ => Err(past_end()),
+            _ => Err(Error::past_end()),
         }
     }
 
@@ -740,7 +719,7 @@ impl Check {
     #[inline(always)]
     pub fn fixed(&self, b: &[u8], at: usize, n: usize) -> Result<usize, Error> {
         if b.len() - at < n {
-            return Err(past_end());
+            return Err(Error::past_end());
         }
         Ok(at + n)
     }
@@ -761,7 +740,7 @@ impl Check {
         check: impl FnOnce(&mut Self, &[u8]) -> Result<usize, Error>,
     ) -> Result<usize, Error> {
         if self.depth + 1 > self.max_depth {
-            return Err(too_deep());
+            return Err(Error::too_deep());
         }
         self.depth += 1;
         let n = check(self, rt::tail(b, at));
@@ -777,7 +756,7 @@ impl Check {
             return Ok(at + 2);
         }
         if id != V::ID {
-            return Err(not_allowed());
+            return Err(Error::not_allowed());
         }
         self.nested(b, at + 2, V::check)
     }
@@ -794,7 +773,7 @@ impl Check {
             return Ok(at + 2);
         }
         if !allowed.is_none_or(|ids| ids.contains(&id)) || crate::abbrev_of(id).is_none() {
-            return Err(not_allowed());
+            return Err(Error::not_allowed());
         }
         self.nested(b, at + 2, |c, fields| check_any(c, id, fields))
     }
@@ -841,7 +820,7 @@ impl Check {
 pub mod rt {
     use alloc::boxed::Box;
 
-    use crate::error::{Error, ErrorKind};
+    use crate::error::Error;
     use crate::packet::{MessageType, NULL_ID};
     use crate::wire::Reader;
     use crate::Message;
@@ -972,7 +951,7 @@ pub mod rt {
     /// The error of an inline message of an id the spec does not have.
     #[cold]
     pub fn unknown_id() -> Error {
-        Error::new(ErrorKind::BadInline, "an inline message of an unknown id")
+        Error::unknown_id()
     }
 
     /// Whether a field's value in the view and in the owning message agree.

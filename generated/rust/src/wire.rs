@@ -111,7 +111,7 @@ impl<'a> Reader<'a> {
                 self.rest = tail;
                 Ok(head)
             }
-            None => Err(past_end()),
+            None => Err(Error::past_end()),
         }
     }
 
@@ -122,7 +122,7 @@ impl<'a> Reader<'a> {
                 self.rest = tail;
                 Ok(*head)
             }
-            None => Err(past_end()),
+            None => Err(Error::past_end()),
         }
     }
 
@@ -153,7 +153,7 @@ impl<'a> Reader<'a> {
         let n = usize::from(self.u16()?);
         let rest = self.rest;
         let Some(tail) = rest.get(n..) else {
-            return Err(past_end());
+            return Err(Error::past_end());
         };
         self.rest = tail;
         t.0.assign_prefix(rest, n);
@@ -168,14 +168,6 @@ impl<'a> Reader<'a> {
         v.extend_from_slice(b);
         Ok(())
     }
-}
-
-#[cold]
-fn past_end() -> Error {
-    Error::new(
-        ErrorKind::BadPayload,
-        "a field runs past the end of the payload",
-    )
 }
 
 /// The detail of the `too_long` error of a write past the buffer's end.
