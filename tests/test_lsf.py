@@ -20,7 +20,6 @@ import json
 import random
 import shutil
 import struct
-import sys
 import tempfile
 import warnings
 import zlib
@@ -590,10 +589,9 @@ def project_build() -> Path:
     """The folder holding the package of spec/IMC.xml with its compiled module, built
     from this tree by conformance/backends' python-native plug-in (as
     tests/test_python_native.py builds it, into the conformance testee's cache)."""
-    from test_python_native import PLUGIN
+    from test_python_native import native_build
 
-    spec = PROJECT_SPEC.resolve()
-    return Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: print(m, file=sys.stderr)))
+    return native_build(PROJECT_SPEC)
 
 
 def _package_copy(build: Path, folder: Path, native: bool) -> Path:

@@ -17,7 +17,6 @@ import dataclasses
 import gzip
 import importlib
 import json
-import sys
 import tempfile
 import warnings
 from pathlib import Path
@@ -27,7 +26,7 @@ from typing import Any
 import pytest
 from conftest import IMC_5_4_31, SHARED
 from imcgen.tools import packages as pkgcache
-from test_python_native import PLUGIN
+from test_python_native import native_build
 
 np = pytest.importorskip("numpy")
 
@@ -38,8 +37,7 @@ NAME = "imc_lsf_native31"
 
 @pytest.fixture(scope="module")
 def imc() -> ModuleType:
-    spec = IMC_5_4_31.resolve()
-    folder = Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: print(m, file=sys.stderr)))
+    folder = native_build(IMC_5_4_31)
     mod = pkgcache.load(folder, NAME)
     assert mod.IMPLEMENTATION == "native"
     return mod

@@ -726,7 +726,9 @@ def native_dir() -> Path:
     tests/test_python_native.py builds it (into the conformance testee's cache)."""
     plugin = _native_plugin()
     spec = SHARED / "imc" / "IMC-5.4.30.xml"
-    return Path(plugin.build(spec, plugin.cache_dir(spec), lambda m: print(m, file=sys.stderr)))
+    log = lambda m: print(m, file=sys.stderr)
+    # unoptimised unless the optimised build is there (test_python_native.native_build)
+    return Path(plugin.build(spec, plugin.cache_dir(spec), log, optimized=False))
 
 
 @pytest.fixture(params=["pure", "native"])

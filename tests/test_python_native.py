@@ -57,14 +57,21 @@ PLUGIN = _plugin()
 SPECS = {"project": PROJECT_SPEC, "edge": EDGE_SPEC, "lsts30": IMC_5_4_30}
 
 
+def native_build(spec: Path) -> Path:
+    """The folder holding the package of `spec` with its compiled module, built by the
+    python-native plug-in into the conformance testee's cache as the testee builds it:
+    unoptimised (opt-level 0, release's settings otherwise) unless the optimised build is
+    there. The tests check behaviour, which either build shows the same."""
+    spec = spec.resolve()
+    log = lambda msg: print(msg, file=sys.stderr)
+    return Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), log, optimized=False))
+
+
 class Builds(dict[str, Path]):
     """Spec name -> folder holding the built package, built on first use."""
 
     def __missing__(self, name: str) -> Path:
-        spec = SPECS[name].resolve()
-        folder = Path(
-            PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda msg: print(msg, file=sys.stderr))
-        )
+        folder = native_build(SPECS[name])
         self[name] = folder
         return folder
 
@@ -390,7 +397,7 @@ def test_a_rebuild_after_another_specs_build_links_its_own_library(built: Builds
     for name in ("edge", "project"):
         spec = SPECS[name].resolve()
         (PLUGIN.cache_dir(spec) / "python-native.done").unlink()
-        folder = Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: None))
+        folder = Path(PLUGIN.build(spec, PLUGIN.cache_dir(spec), lambda m: None, optimized=False))
         done = subprocess.run(
             [
                 sys.executable,

@@ -1,10 +1,17 @@
 """conformance/testee plug-in for python-native: the compiled ``imc._native``.
 
 prepare() generates, for the spec, the Rust crate, the package folder and the PyO3
-crate into build_dir (rust/, python/, pyo3/), builds the extension with cargo in
-release mode and puts it into the package as ``imc/_native``, checks that
-``import imc`` picks it, and returns the argv of the Python testee (the same
-program as python-pure's) over that package.
+crate into build_dir (rust/, python/, pyo3/), builds the extension with cargo
+and puts it into the package as ``imc/_native``, checks that ``import imc`` picks
+it, and returns the argv of the Python testee (the same program as python-pure's)
+over that package.
+
+Two builds: the optimised one (cargo's release profile, as maturin builds it for a
+user), which the benches ask for, and the unoptimised one (the profile
+``imcgen-check``: release with opt-level 0, so with release's lack of debug
+assertions and of overflow checks), which the testee and the tests ask for: they
+check behaviour, which it shows the same, and it builds in about 0.4x the CPU time.
+An optimised build already made serves those too.
 
 Cargo's target folder is shared by every spec (``$IMCGEN_CACHE/pyo3-target``),
 so PyO3 and the other dependencies are compiled once; a lock file serialises
@@ -19,12 +26,10 @@ from __future__ import annotations
 
 import fcntl
 import hashlib
-import importlib.machinery
 import os
 import shutil
 import subprocess
 import sys
-import types
 from collections.abc import Callable
 from pathlib import Path
 
@@ -44,32 +49,43 @@ def runtime_hash() -> str:
 
 def cache_dir(spec_path: Path) -> Path:
     """The build folder conformance/testee gives python-native for this spec."""
-    loader = importlib.machinery.SourceFileLoader(
-        "conformance_testee", str(ROOT / "conformance" / "testee")
-    )
-    testee = types.ModuleType(loader.name)
-    testee.__file__ = loader.path
-    loader.exec_module(testee)
+    sys.path.insert(0, str(ROOT / "conformance" / "lib"))
+    from testee import build_dir  # conformance/lib/testee.py
+
     # the testee's own folder: a key of its own here once differed from the testee's,
     # and every spec was built twice (for the tests and benches, and for conformance/run)
-    return testee.build_dir_for("python-native", hashlib.md5(spec_path.read_bytes()).hexdigest())
+    return build_dir("python-native", spec_path)
 
 
-def build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
+#: the unoptimised build's cargo profile, defined on cargo's command line
+CHECK_PROFILE = [
+    *("--profile", "imcgen-check"),
+    *("--config", 'profile.imcgen-check.inherits="release"'),
+    *("--config", "profile.imcgen-check.opt-level=0"),
+]
+
+
+def build(
+    spec_path: Path, build_dir: Path, log: Callable[[str], None], optimized: bool = True
+) -> Path:
     """Generate and build the package for a spec; returns the folder holding ``imc``.
-    One build at a time per folder: the testee calls this under its own prepare lock,
-    the tests and benches that share the folder (cache_dir()) without it."""
+    optimized=False: the unoptimised build, unless the optimised one is there (for
+    behaviour, not speed). One build at a time per folder: the testee calls this under
+    its own prepare lock, the tests and benches that share the folder (cache_dir())
+    without it."""
     build_dir.mkdir(parents=True, exist_ok=True)
     with open(build_dir / "python-native.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        return _build(spec_path, build_dir, log)
+        return _build(spec_path, build_dir, log, optimized)
 
 
-def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path:
+def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None], optimized: bool) -> Path:
     package = build_dir / "python"
     done = build_dir / "python-native.done"
     stamp = runtime_hash()
-    if done.is_file() and done.read_text().strip() == stamp:
+    profile = "release" if optimized else "imcgen-check"
+    made = done.read_text().split() if done.is_file() else []
+    if made and made[0] == stamp and (made[1:] == ["release"] or made[1:] == [profile]):
         log(f"using the cached build {package}")
         return package
     sys.path.insert(0, str(ROOT / "generator"))
@@ -85,7 +101,7 @@ def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path
     env = dict(os.environ, CARGO_TARGET_DIR=str(target), PYO3_BUILD_EXTENSION_MODULE="1")
     env.setdefault("PYO3_PYTHON", sys.executable)
     manifest = build_dir / "pyo3" / "Cargo.toml"
-    owner = target / "release" / "lib_native.owner"
+    owner = target / profile / "lib_native.owner"
     with open(target / "imcgen.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not owner.is_file() or owner.read_text() != str(manifest):
@@ -93,12 +109,12 @@ def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path
             for src in (build_dir / "pyo3").rglob("*.rs"):
                 src.touch()
         owner.unlink(missing_ok=True)
-        log("cargo build --release (the first build compiles PyO3 too)")
+        log(f"cargo build --profile {profile} (the first build compiles PyO3 too)")
         proc = subprocess.run(
             [
                 "cargo",
                 "build",
-                "--release",
+                *(["--release"] if optimized else CHECK_PROFILE),
                 "--quiet",
                 "--manifest-path",
                 str(manifest),
@@ -114,7 +130,7 @@ def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path
         # a new file, not the old one rewritten: a process that loaded the old
         # library keeps its mapping (rewriting a mapped library crashes it)
         tmp = package / "imc" / f"_native.so.{os.getpid()}.tmp"
-        shutil.copy(target / "release" / "lib_native.so", tmp)
+        shutil.copy(target / profile / "lib_native.so", tmp)
         os.replace(tmp, package / "imc" / "_native.so")
     check = subprocess.run(
         [sys.executable, "-c", "import imc, sys; sys.exit(imc.IMPLEMENTATION != 'native')"],
@@ -126,10 +142,10 @@ def _build(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> Path
     )
     if check.returncode != 0:
         raise RuntimeError(f"import imc from {package} does not give the compiled module")
-    done.write_text(stamp + "\n")
+    done.write_text(f"{stamp} {profile}\n")
     return package
 
 
 def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
-    package = build(spec_path, build_dir, log)
+    package = build(spec_path, build_dir, log, optimized=False)
     return [sys.executable, str(TESTEE), "--path", str(package), "--backend", "python-native"]

@@ -7,12 +7,15 @@ not a hang. A testee that dies or hangs is restarted for the rest of the batch.
 
 from __future__ import annotations
 
+import hashlib
+import importlib.machinery
 import json
 import os
 import queue
 import subprocess
 import tempfile
 import threading
+import types
 from pathlib import Path
 from typing import IO, Any
 
@@ -20,6 +23,18 @@ ROOT = Path(__file__).resolve().parents[2]
 TESTEE = ROOT / "conformance" / "testee"
 
 Reply = dict[str, Any]
+
+
+def build_dir(backend: str, spec: Path) -> Path:
+    """The cache folder conformance/testee builds `backend` for the spec in (its
+    build_dir_for(): keyed by the spec's MD5 and the source trees), for the users of a
+    plug-in's build outside the testee: the tests and benches that reuse it."""
+    loader = importlib.machinery.SourceFileLoader("conformance_testee", str(TESTEE))
+    script = types.ModuleType(loader.name)
+    script.__file__ = loader.path
+    loader.exec_module(script)
+    folder: Path = script.build_dir_for(backend, hashlib.md5(spec.read_bytes()).hexdigest())
+    return folder
 
 
 class NoReply:
