@@ -10,14 +10,15 @@ timestamp by its bits), id, extra bytes and byte order are the decoder's. When i
 events it gave are a prefix of the ones of a walk that fails later (the bytes decoded with a
 larger nesting limit, where that makes it succeed), and never hold the packet's last `Leave`.
 
-The checker is a small Rust program (CHECKER below) built beside the Rust testee against the
-crate generated for each spec (feature `view`, dev profile)."""
+The checker is a small Rust program (CHECKER below) built beside the Rust testee, against the
+crate the testee builds for each spec (features `serde` and `view`, the testee's dev profile), in
+the testee's build folder and cargo target: the crate compiles once for both."""
 
 from __future__ import annotations
 
+import fcntl
 import json
 import math
-import os
 import shutil
 import struct
 import subprocess
@@ -36,6 +37,7 @@ sys.path.insert(0, str(ROOT / "conformance" / "lib"))
 
 import rust as rust_plugin  # conformance/backends/rust.py
 from refcodec import Codec, crc16
+from testee import build_dir
 
 pytestmark = pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo is not installed")
 
@@ -125,37 +127,42 @@ FLOATS = {"fp32_t": ("F32", "<f", "<I"), "fp64_t": ("F64", "<d", "<Q")}
 
 
 def _checker(folder: str) -> Path:
-    """The checker built (dev profile) against the crate generated for the spec of
-    `folder`, staged as one more binary of the Rust testee's crate (its lock file and
-    dependencies)."""
+    """The checker built against the crate the Rust testee builds for the spec of
+    `folder`, as one more binary of the testee's crate (its lock file, dependencies and
+    profile): in the testee's own build folder and cargo target, under its prepare lock,
+    so that the `imc` crate (features serde and view) and serde_json are compiled once
+    for the conformance run, the views' tests and this checker."""
     spec = SPECS[folder]
-    work = ROOT / ".cache" / "rust-tests" / f"walk-{Path(spec).stem}"
-    generate(spec, work / "imc", ["rust"])
-    crate = work / "imc" / "rust"
-    staged = work / "checker"
-    rust_plugin.stage(crate, staged, "imc-walk-testee")
-    (staged / "src" / "walk_check.rs").write_text(CHECKER)
-    manifest = (staged / "Cargo.toml").read_text()
-    if "walk_check.rs" not in manifest:
-        manifest = manifest.replace(
-            "[dependencies]",
-            '[[bin]]\nname = "imc-walk-check"\npath = "src/walk_check.rs"\n\n[dependencies]',
-            1,
+    work = build_dir("rust", Path(spec).resolve())
+    work.mkdir(parents=True, exist_ok=True)
+    name = f"imc-walk-check-{work.name[:12]}"  # one per spec in the shared target
+    with open(work / "prepare.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        # what rust_plugin.prepare() generates (write_tree rewrites only what changed)
+        generate(spec, work / "imc", ["rust"])
+        staged = work / "walk-check"
+        rust_plugin.stage(work / "imc" / "rust", staged, "imc-walk-testee")
+        (staged / "src" / "walk_check.rs").write_text(CHECKER)
+        manifest = (staged / "Cargo.toml").read_text()
+        if "walk_check.rs" not in manifest:
+            manifest = manifest.replace(
+                "[dependencies]",
+                f'[[bin]]\nname = "{name}"\npath = "src/walk_check.rs"\n\n[dependencies]',
+                1,
+            )
+            (staged / "Cargo.toml").write_text(manifest)
+        target = rust_plugin.target_dir(work)
+        done = subprocess.run(
+            ["cargo", "build", "--quiet", "-j2", "--bin", name, "--profile", rust_plugin.PROFILE],
+            cwd=staged,
+            env=rust_plugin.cargo_env(work),
+            capture_output=True,
+            text=True,
+            timeout=1800,
+            check=False,
         )
-        (staged / "Cargo.toml").write_text(manifest)
-    target = ROOT / ".cache" / "rust-tests" / "target"
-    env = dict(os.environ, CARGO_TARGET_DIR=str(target))
-    done = subprocess.run(
-        ["cargo", "build", "--quiet", "-j2", "--bin", "imc-walk-check"],
-        cwd=staged,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=1800,
-        check=False,
-    )
     assert done.returncode == 0, done.stderr[-4000:]
-    return target / "debug" / "imc-walk-check"
+    return target / ("debug" if rust_plugin.PROFILE == "dev" else rust_plugin.PROFILE) / name
 
 
 def _run(exe: Path, requests: list[dict[str, Any]]) -> list[dict[str, Any]]:

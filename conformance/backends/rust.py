@@ -32,6 +32,17 @@ def target_dir(build_dir: Path) -> Path:
     return Path(os.environ.get("IMCGEN_CARGO_TARGET", build_dir.parent / "cargo-target"))
 
 
+def cargo_env(build_dir: Path) -> dict[str, str]:
+    """The environment of the testee's cargo build, and of a program built beside it in
+    its target that shares its dependencies' builds (tests/test_views_walk_rust.py's
+    checker): the shared target folder, and no debug information in the dev profile.
+    The checks are of behaviour, which a build without it shows the same (a panic still
+    names its file and line), and the 349-message crate builds in about 0.8x the CPU."""
+    return dict(
+        os.environ, CARGO_TARGET_DIR=str(target_dir(build_dir)), CARGO_PROFILE_DEV_DEBUG="0"
+    )
+
+
 def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> list[str]:
     if shutil.which("cargo") is None:
         raise RuntimeError("cargo is not installed")
@@ -49,7 +60,7 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
 
     target = target_dir(build_dir)
     log(f"cargo build ({PROFILE}) of the testee for {spec_path.name} in {testee}")
-    env = dict(os.environ, CARGO_TARGET_DIR=str(target))
+    env = cargo_env(build_dir)
     cmd = [
         "cargo",
         "build",
