@@ -52,7 +52,11 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
         + re.sub(r"[^A-Za-z0-9_.+-]", "_", Path(cxx).name)
     )
     build = build_dir / f"build-{flavour}"
-    flags = f"-O1 {WARNINGS}" + (f" -g {SANITIZERS}" if sanitize else "")
+    # -O0 for the plain and size builds: the checks are of behaviour (bytes, values and
+    # error kinds), which unoptimised code shows as optimised code does, and a library of
+    # 349 messages compiles in about 0.6x the CPU time of -O1. The sanitizers' build, which
+    # looks for undefined behaviour, stays at -O1.
+    flags = (f"-O1 {WARNINGS} -g {SANITIZERS}") if sanitize else f"-O0 {WARNINGS}"
     if not (build / "build.ninja").is_file():
         log(f"configuring the cpp testee for {spec_path.name} in {build}")
         _run(
