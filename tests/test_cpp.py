@@ -12,6 +12,7 @@ IMC-5.4.31 is built once per session, with g++ only.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import shutil
@@ -219,9 +220,22 @@ def test_builds_warning_free(generated: dict[str, Path], spec: str, cxx: str) ->
     cmake_build(generated[spec], CACHE / f"build-{spec}-{cxx}", *defs, cxx=cxx)
 
 
-def test_lsts_spec_builds_warning_free(generated: dict[str, Path]) -> None:
+def lsts_library() -> tuple[Path, Path]:
+    """IMC-5.4.31's library generated and built (g++, -O1 and the strict flags) under
+    .cache/cpp-tests: (the project, its build folder). Built once for this module and
+    tests/test_views.py's walk check, which links against it."""
+    project, build = CACHE / IMC_5_4_31.stem / "cpp", CACHE / "build-IMC-5.4.31-g++"
+    CACHE.mkdir(parents=True, exist_ok=True)
+    with open(CACHE / "build-IMC-5.4.31-g++.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        generate(IMC_5_4_31, project.parent, ["cpp"])
+        cmake_build(project, build)
+    return project, build
+
+
+def test_lsts_spec_builds_warning_free() -> None:
     """IMC-5.4.31 (349 messages), once, with g++."""
-    cmake_build(generated["IMC-5.4.31"], CACHE / "build-IMC-5.4.31-g++")
+    lsts_library()
 
 
 @pytest.mark.parametrize(

@@ -302,15 +302,33 @@ def _walk_lines(folder: str, per_folder: int = 30) -> list[str]:
     return lines
 
 
+#: the library built elsewhere, as the checker's imc::imc
+IMPORTED = """add_library(imc::imc STATIC IMPORTED)
+set_target_properties(imc::imc PROPERTIES
+  IMPORTED_LOCATION {library}
+  INTERFACE_INCLUDE_DIRECTORIES {include}
+  INTERFACE_COMPILE_FEATURES cxx_std_17)"""
+
+
 def _build_walk_check(folder: str, sanitize: bool) -> Path:
+    """The checker (tests/views/walk_check.cpp, -O1 -g and the library's strict flags).
+    IMC 5.4.31's links against the library tests/test_cpp.py builds (g++, -O1 and the
+    same flags without -g, which changes no code: the walk's behaviour is what is checked)
+    instead of building the 349 messages' sources a second time; the other specs' and
+    the sanitizers' builds compile the library in with add_subdirectory."""
     import test_cpp
 
     name = f"walk-{folder}" + ("-asan" if sanitize else "")
     out = CPP_CACHE / name
-    generate(SPECS[folder], out / "imc", ["cpp"])
+    if folder == "IMC-5.4.31" and not sanitize:
+        project, library = test_cpp.lsts_library()
+        how = IMPORTED.format(library=library / "libimc.a", include=project / "include")
+    else:
+        generate(SPECS[folder], out / "imc", ["cpp"])
+        how = f"add_subdirectory({out / 'imc' / 'cpp'} imc)"
     src = out / "src"
     src.mkdir(parents=True, exist_ok=True)
-    cmake = test_cpp.CONSUMER_CMAKE.format(how=f"add_subdirectory({out / 'imc' / 'cpp'} imc)")
+    cmake = test_cpp.CONSUMER_CMAKE.format(how=how)
     for file, text in (
         ("CMakeLists.txt", cmake),
         ("main.cpp", (ROOT / "tests" / "views" / "walk_check.cpp").read_text()),
