@@ -60,10 +60,17 @@ RUNS = {
 }
 
 
+#: the environment of a run besides PYTHONPATH: the Rust bench built without the optimiser
+#: (its release profile at opt-level 0, which halves the build's CPU time): the test checks
+#: that the command builds, runs and prints its rows, which an unoptimised build shows the
+#: same; its figures are not checked
+ENV = {"rust": {"CARGO_PROFILE_RELEASE_OPT_LEVEL": "0"}}
+
+
 @pytest.mark.parametrize("name", list(RUNS))
 def test_bench_runs(name: str) -> None:
     argv, words = RUNS[name]
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "generator"))
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "generator"), **ENV.get(name, {}))
     done = subprocess.run(
         argv,
         cwd=ROOT,
