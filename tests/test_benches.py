@@ -60,11 +60,18 @@ RUNS = {
 }
 
 
-#: the environment of a run besides PYTHONPATH: the Rust bench built without the optimiser
-#: (its release profile at opt-level 0, which halves the build's CPU time): the test checks
-#: that the command builds, runs and prints its rows, which an unoptimised build shows the
-#: same; its figures are not checked
-ENV = {"rust": {"CARGO_PROFILE_RELEASE_OPT_LEVEL": "0"}}
+#: the environment of a run besides PYTHONPATH: the Rust bench, and the compiled Python
+#: module the log and Python benches load, built without the optimiser (the bench's release
+#: profile at opt-level 0; the python-native plug-in's unoptimised build, the one the
+#: conformance testee and the tests use, so that each spec's module is built once): these
+#: runs check that the command builds, runs and prints its rows, which an unoptimised build
+#: shows the same; its figures are not checked
+UNOPTIMIZED_NATIVE = {"IMCGEN_NATIVE_OPTIMIZED": "0"}
+ENV = {
+    "rust": {"CARGO_PROFILE_RELEASE_OPT_LEVEL": "0"},
+    "log": UNOPTIMIZED_NATIVE,
+    "python": UNOPTIMIZED_NATIVE,
+}
 
 
 @pytest.mark.parametrize("name", list(RUNS))

@@ -66,13 +66,16 @@ CHECK_PROFILE = [
 
 
 def build(
-    spec_path: Path, build_dir: Path, log: Callable[[str], None], optimized: bool = True
+    spec_path: Path, build_dir: Path, log: Callable[[str], None], optimized: bool | None = None
 ) -> Path:
     """Generate and build the package for a spec; returns the folder holding ``imc``.
     optimized=False: the unoptimised build, unless the optimised one is there (for
-    behaviour, not speed). One build at a time per folder: the testee calls this under
-    its own prepare lock, the tests and benches that share the folder (cache_dir())
-    without it."""
+    behaviour, not speed); None: the optimised one unless $IMCGEN_NATIVE_OPTIMIZED is 0
+    (tests/test_benches.py's smoke runs of the benches, whose figures are not checked).
+    One build at a time per folder: the testee calls this under its own prepare lock,
+    the tests and benches that share the folder (cache_dir()) without it."""
+    if optimized is None:
+        optimized = os.environ.get("IMCGEN_NATIVE_OPTIMIZED", "1") != "0"
     build_dir.mkdir(parents=True, exist_ok=True)
     with open(build_dir / "python-native.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
