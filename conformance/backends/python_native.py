@@ -54,7 +54,8 @@ def cache_dir(spec_path: Path) -> Path:
 
     # the testee's own folder: a key of its own here once differed from the testee's,
     # and every spec was built twice (for the tests and benches, and for conformance/run)
-    return build_dir("python-native", spec_path)
+    folder: Path = build_dir("python-native", spec_path)
+    return folder
 
 
 #: the unoptimised build's cargo profile, defined on cargo's command line
