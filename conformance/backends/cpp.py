@@ -14,6 +14,11 @@ Environment:
   codecs; into build_dir/build-size-...), which must give the same bytes and errors.
   An environment variable rather than a second plug-in, which the runner would run
   in every full test run: tests/test_cpp_size.py runs the corpus of one spec in it;
+- IMCGEN_CPP_OPT: the optimisation flag of the plain and size builds (default -O0:
+  the checks are of behaviour, which unoptimised code shows as optimised code does, and
+  the library compiles in about 0.6x the CPU time of -O1; -O2 for a long differential
+  or stream run); another value gets its own build folder. The sanitizers' build, which
+  looks for undefined behaviour, is at -O1;
 - CXX: the compiler (CMake's usual variable); the build folder is per compiler.
 """
 
@@ -46,17 +51,15 @@ def prepare(spec_path: Path, build_dir: Path, log: Callable[[str], None]) -> lis
     sanitize = os.environ.get("IMCGEN_CPP_SANITIZE", "") not in ("", "0")
     size = os.environ.get("IMCGEN_CPP_SIZE", "") not in ("", "0")
     cxx = os.environ.get("CXX", "c++")
+    opt = "-O1" if sanitize else os.environ.get("IMCGEN_CPP_OPT", "-O0")
     flavour = (
         ("asan-" if sanitize else "")
         + ("size-" if size else "")
+        + ("" if sanitize or opt == "-O0" else re.sub(r"[^A-Za-z0-9]", "", opt) + "-")
         + re.sub(r"[^A-Za-z0-9_.+-]", "_", Path(cxx).name)
     )
     build = build_dir / f"build-{flavour}"
-    # -O0 for the plain and size builds: the checks are of behaviour (bytes, values and
-    # error kinds), which unoptimised code shows as optimised code does, and a library of
-    # 349 messages compiles in about 0.6x the CPU time of -O1. The sanitizers' build, which
-    # looks for undefined behaviour, stays at -O1.
-    flags = (f"-O1 {WARNINGS} -g {SANITIZERS}") if sanitize else f"-O0 {WARNINGS}"
+    flags = f"{opt} {WARNINGS}" + (f" -g {SANITIZERS}" if sanitize else "")
     if not (build / "build.ninja").is_file():
         log(f"configuring the cpp testee for {spec_path.name} in {build}")
         _run(

@@ -67,16 +67,16 @@ CHECK_PROFILE = [
 
 
 def build(
-    spec_path: Path, build_dir: Path, log: Callable[[str], None], optimized: bool | None = None
+    spec_path: Path, build_dir: Path, log: Callable[[str], None], optimized: bool = True
 ) -> Path:
     """Generate and build the package for a spec; returns the folder holding ``imc``.
     optimized=False: the unoptimised build, unless the optimised one is there (for
-    behaviour, not speed); None: the optimised one unless $IMCGEN_NATIVE_OPTIMIZED is 0
-    (tests/test_benches.py's smoke runs of the benches, whose figures are not checked).
+    behaviour, not speed). $IMCGEN_NATIVE_OPTIMIZED, when set, chooses instead: 0 for
+    the unoptimised one (tests/test_benches.py's smoke runs of the benches, whose figures
+    are not checked), 1 for the optimised one (a long differential run of the testee).
     One build at a time per folder: the testee calls this under its own prepare lock,
     the tests and benches that share the folder (cache_dir()) without it."""
-    if optimized is None:
-        optimized = os.environ.get("IMCGEN_NATIVE_OPTIMIZED", "1") != "0"
+    optimized = os.environ.get("IMCGEN_NATIVE_OPTIMIZED", "1" if optimized else "0") != "0"
     build_dir.mkdir(parents=True, exist_ok=True)
     with open(build_dir / "python-native.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
