@@ -35,11 +35,15 @@ def target_dir(build_dir: Path) -> Path:
 def cargo_env(build_dir: Path) -> dict[str, str]:
     """The environment of the testee's cargo build, and of a program built beside it in
     its target that shares its dependencies' builds (tests/test_views_walk_rust.py's
-    checker): the shared target folder, and no debug information in the dev profile.
-    The checks are of behaviour, which a build without it shows the same (a panic still
-    names its file and line), and the 349-message crate builds in about 0.8x the CPU."""
+    checker): the shared target folder; in the dev profile, no debug information and no
+    incremental cache (a build is made once, for checks of behaviour, which a build
+    without them shows the same: a panic still names its file and line). IMC 5.4.30's
+    crate and testee then build in about 0.7x the CPU time."""
     return dict(
-        os.environ, CARGO_TARGET_DIR=str(target_dir(build_dir)), CARGO_PROFILE_DEV_DEBUG="0"
+        os.environ,
+        CARGO_TARGET_DIR=str(target_dir(build_dir)),
+        CARGO_PROFILE_DEV_DEBUG="0",
+        CARGO_PROFILE_DEV_INCREMENTAL="false",
     )
 
 
