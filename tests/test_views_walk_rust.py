@@ -142,7 +142,9 @@ def _checker(folder: str) -> Path:
         generate(spec, work / "imc", ["rust"])
         staged = work / "walk-check"
         rust_plugin.stage(work / "imc" / "rust", staged, "imc-walk-testee")
-        (staged / "src" / "walk_check.rs").write_text(CHECKER)
+        source = staged / "src" / "walk_check.rs"
+        if not source.is_file() or source.read_text() != CHECKER:  # else cargo builds it again
+            source.write_text(CHECKER)
         manifest = (staged / "Cargo.toml").read_text()
         if "walk_check.rs" not in manifest:
             manifest = manifest.replace(
