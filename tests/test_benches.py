@@ -51,7 +51,9 @@ RUNS = {
         + ["lengths alone", "the lengths' chain", "view: walk in one pass"],
     ),
     "cpp": (
-        [str(BENCHES / "cpp" / "run"), "--seconds", "0.05", "--no-build-time"],
+        # built at -O1: the rows are checked, not the figures (0.74x the CPU of -O2 here; at
+        # -O0 the build saves more but the bench's own rounds take 5x longer)
+        [str(BENCHES / "cpp" / "run"), "--seconds", "0.05", "--no-build-time", "--opt=-O1"],
         ["EstimatedState", "TrexPlan", "floor", "other byte order: encode", "goal 1.50x floor"]
         + ["1048576 B", "table method", "reference work", "view: parse + walk", "goals' floor"]
         + ["lengths alone", "the lengths' chain", "view: walk in one pass"]
