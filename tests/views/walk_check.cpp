@@ -93,7 +93,7 @@ class Expected final : public imc::FieldVisitor {
   bool field(const char* n, imc::ListRef& v) override {
     put_event(out_, n, "list " + std::to_string(v.size()));
     for (std::size_t i = 0; i < v.size(); ++i)
-      message(n, v.at(i).get());
+      message(n, v.get(i));
     put_event(out_, n, "end");
     return true;
   }

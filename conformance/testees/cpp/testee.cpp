@@ -143,7 +143,7 @@ class Owned final : public imc::FieldVisitor {
     out_ += '[';
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (i > 0) out_ += ',';
-      message(v.at(i).get());
+      message(v.get(i));
     }
     out_ += ']';
     return true;

@@ -274,6 +274,17 @@ class Layout:
             out[start] = tuple(sorted(seen, key=lambda a: ids[a]))
         return out
 
+    def holds_by_value(self, f: FieldLayout) -> bool:
+        """Whether a codec may hold a message-list's elements by value, in the list's
+        own storage rather than each behind a pointer: the list holds one known type
+        (shape list, not a group or any) that cannot hold itself
+        (`MessageLayout.holds_itself`), so that the type is of finite size and
+        complete where the list is. An inline field, and a list of a type that can
+        hold itself, stay behind a pointer."""
+        if f.shape != "list" or f.target is None:
+            return False
+        return not self.by_abbrev[f.target.abbrev].holds_itself
+
     def held_closure(self, abbrevs: Iterable[str]) -> tuple[str, ...]:
         """The messages named and every message they hold (`held`), in id order:
         what a unit compiling those messages needs complete."""

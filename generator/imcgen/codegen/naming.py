@@ -170,7 +170,7 @@ CPP_MESSAGE_MEMBERS = _table(
 
 #: Names in C++ namespace imc that message, enum and group names must not take.
 CPP_NAMESPACE_NAMES = _table(
-    "Message Header Inline InlineOf InlineAny InlineBase AnyMessage ListRef InlineRef "
+    "Message Header Inline InlineOf InlineAny InlineValue InlineBase AnyMessage ListRef InlineRef "
     "FieldVisitor ConstFieldVisitor Reader Writer ByteOrder ByteView Errc Error "
     "Result DecodeOptions is_bitfield any decode encode packet_size crc16 "
     "make_message message_id message_abbrev error_name detail framing groups json "

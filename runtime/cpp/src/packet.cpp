@@ -88,7 +88,19 @@ void InlineRef::set(std::unique_ptr<Message> m) noexcept {
 namespace detail {
 
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  return encode_nested(w, h, where);
+  return encode_inline(w, h.get(), where);
+}
+
+namespace {
+/// A message or null seen as an inline handle, for encode_nested.
+struct Held {
+  const Message* m;
+  const Message* get() const noexcept { return m; }
+};
+}  // namespace
+
+bool encode_inline(Writer& w, const Message* m, const char* where) noexcept {
+  return encode_nested(w, Held{m}, where);
 }
 
 bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {

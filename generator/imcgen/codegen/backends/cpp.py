@@ -194,8 +194,12 @@ class CppMessage:
     enums: tuple[CppEnum, ...]
     specials: tuple[CppSpecial, ...]
     fields: tuple[CppField, ...]
-    #: the structs its fields hold by one type (declared before it), see `chunk_headers`
+    #: the structs its fields hold by one type behind a pointer (declared before it),
+    #: see `chunk_headers`
     refs: tuple[str, ...]
+    #: the headers of the structs its lists hold by value (`Layout.holds_by_value`),
+    #: which it includes: a list's element type is complete where the list is
+    includes: tuple[str, ...]
 
     @property
     def abbrev(self) -> str:
@@ -251,8 +255,9 @@ def global_enums(lay: Layout) -> list[CppEnum]:
     ]
 
 
-def field_type(f: FieldLayout, globals_: dict[str, CppEnum]) -> str:
-    """The member type of a field not typed by an enumeration of its own."""
+def field_type(f: FieldLayout, globals_: dict[str, CppEnum], by_value: bool = False) -> str:
+    """The member type of a field not typed by an enumeration of its own; `by_value`:
+    a message-list that holds its elements by value (`Layout.holds_by_value`)."""
     shape = f.shape
     if shape in ("enum", "bitfield") and f.global_values:
         assert f.values is not None
@@ -266,7 +271,7 @@ def field_type(f: FieldLayout, globals_: dict[str, CppEnum]) -> str:
     if shape == "rawdata":
         return "std::vector<std::uint8_t>"
     if f.target is not None:
-        handle = f"Inline<{cpp_type(f.target.abbrev)}>"
+        handle = f"{'InlineValue' if by_value else 'Inline'}<{cpp_type(f.target.abbrev)}>"
     elif f.group is not None:
         handle = f"InlineOf<groups::{cpp_type(f.group.abbrev)}>"
     else:
@@ -283,7 +288,7 @@ def _field_doc(f: Field) -> str:
     return doc
 
 
-def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessage:
+def message_context(lay: Layout, ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessage:
     m = ml.message
     struct = cpp_type(m.abbrev)
     idents = cpp_members((f.abbrev for f in m.fields), struct)
@@ -293,7 +298,7 @@ def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessa
     fields: list[CppField] = []
     for fl, member in zip(ml.fields, idents, strict=True):
         f = fl.field
-        ctype = field_type(fl, globals_)
+        ctype = field_type(fl, globals_, lay.holds_by_value(fl))
         values: CppEnum | None = None
         if fl.values is not None:
             if fl.values.is_global:
@@ -321,7 +326,12 @@ def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessa
         elif fl.shape == "float":
             default = float_literal(float(f.default or 0.0), f.type_name)
         fields.append(CppField(fl, member, ctype, default, default_name, _field_doc(f)))
-    refs = sorted({cpp_type(f.target.abbrev) for f in ml.fields if f.target is not None} - {struct})
+    targets = {f.target.abbrev for f in ml.fields if f.target is not None} - {m.abbrev}
+    by_value = {
+        f.target.abbrev for f in ml.fields if f.target is not None and lay.holds_by_value(f)
+    }
+    refs = sorted(cpp_type(a) for a in targets - by_value)
+    includes = sorted(cpp_type(a) for a in by_value)
     doc = f"{one_line(m.name)} ({m.id})."
     if m.description:
         doc += " " + sentence(m.description)
@@ -334,6 +344,7 @@ def message_context(ml: MessageLayout, globals_: dict[str, CppEnum]) -> CppMessa
         specials=tuple(specials),
         fields=tuple(fields),
         refs=tuple(refs),
+        includes=tuple(includes),
     )
 
 
@@ -379,7 +390,7 @@ def context(lay: Layout) -> dict[str, object]:
         e.abbrev: by_abbrev[cpp_type(e.abbrev)]
         for e in list(spec.enumerations) + list(spec.bitfields)
     }
-    messages = [message_context(ml, globals_) for ml in lay.by_id]
+    messages = [message_context(lay, ml, globals_) for ml in lay.by_id]
     groups = [
         {
             "name": cpp_type(g.group.abbrev),
