@@ -71,13 +71,7 @@ bool Message::fields_equal(const Message& other) const {
 
 std::unique_ptr<Message> Message::clone() const {
   std::unique_ptr<Message> copy = make_message(message_id());
-  if (!copy) return copy;
-  std::vector<std::uint8_t> bytes(payload_size());
-  Writer w(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
-  Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
-  if (encode_fields(w)) copy->decode_fields(r);
-  copy->header = header;
-  copy->extra = extra;
+  if (copy) detail::assign_by_wire(*copy, *this);
   return copy;
 }
 
@@ -86,6 +80,15 @@ void InlineRef::set(std::unique_ptr<Message> m) noexcept {
 }
 
 namespace detail {
+
+void assign_by_wire(Message& to, const Message& from) {
+  std::vector<std::uint8_t> bytes(from.payload_size());
+  Writer w(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
+  Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
+  if (from.encode_fields(w)) to.decode_fields(r);
+  to.header = from.header;
+  to.extra = from.extra;
+}
 
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
   return encode_inline(w, h.get(), where);

@@ -700,14 +700,17 @@ template <class H>
 void set_element(H& h, std::unique_ptr<Message> m) noexcept {
   InlineAccess::ptr(h) = std::move(m);
 }
-/// The same held by value: m's fields are moved into the T (a message of
-/// another type, which the callers refuse first, empties it).
+/// The same held by value: the T it holds (or a new one) is made a copy of
+/// m through the wire form (assign_by_wire: a move or copy of T here would
+/// be T's whole copy compiled for each list type, and this serves JSON, not
+/// the codec). A message of another type, which the callers refuse first,
+/// empties it.
 template <class T>
-void set_element(InlineValue<T>& h, std::unique_ptr<Message> m) noexcept {
+void set_element(InlineValue<T>& h, std::unique_ptr<Message> m) {
   if (m == nullptr || m->message_id() != T::ID) {
     h.reset();
   } else {
-    h = std::move(static_cast<T&>(*m));
+    assign_by_wire(h ? *h : h.emplace(), *m);
   }
 }
 

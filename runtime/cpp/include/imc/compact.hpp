@@ -79,11 +79,11 @@ struct ListOpsOf {
   static void set(void* v, std::size_t i, std::unique_ptr<Message> m) {
     H& h = list(v)[i];
     if constexpr (IsInlineValue<H>::value) {
-      using T = std::remove_reference_t<decltype(*h)>;
-      if (m == nullptr || m->message_id() != T::ID) {
+      // As the compiled codec's set_element: through the wire form.
+      if (m == nullptr || !H::allows(m->message_id())) {
         h.reset();
       } else {
-        h = std::move(static_cast<T&>(*m));
+        assign_by_wire(h ? *h : h.emplace(), *m);
       }
     } else {
       InlineRef{h, &H::allows}.set(std::move(m));

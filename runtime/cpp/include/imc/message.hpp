@@ -477,6 +477,12 @@ namespace detail {
 // a group or of any type), through its virtual calls: one for both codecs
 // (imc/codec.hpp, and imc/compact.hpp's table-driven one), in src/packet.cpp.
 
+/// Makes `to` a copy of `from`, a message of the same type (header, fields
+/// and extra bytes), through the wire form, as Message::clone does: one
+/// routine for every type, where a list element held by value would
+/// otherwise compile its type's copy in line.
+void assign_by_wire(Message& to, const Message& from);
+
 /// Writes its id (or the null id), then its fields one level deeper.
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 /// The same for the message m, or nothing (null): a list element of any handle.
