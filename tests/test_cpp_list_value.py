@@ -248,6 +248,7 @@ def run(cmd: list[str], env: dict[str, str] | None = None) -> str:
     return done.stdout
 
 
+@pytest.mark.slow  # builds the library twice (about 40 s from a cold cache)
 @pytest.mark.parametrize("mode", ["compiled-sanitized", "size"])
 def test_lists_by_value_round_trip(mode: str) -> None:
     base = CACHE / f"list-value-{mode}"
