@@ -91,8 +91,8 @@ const InlineBase& handle(void* member) noexcept {
 }
 
 /// An inline message's bytes: its id, then its fields (none when null).
-std::size_t inline_size(const InlineBase& h) noexcept {
-  return 2 + (h ? h.get()->payload_size() : 0);
+std::size_t inline_size(const Message* m) noexcept {
+  return 2 + (m != nullptr ? m->payload_size() : 0);
 }
 
 // --- encode -----------------------------------------------------------------
@@ -173,9 +173,12 @@ class Decoder {
     f.list->resize(v, count);
     for (std::size_t i = 0; i < count; ++i) {
       std::uint16_t id = 0;
-      if (!take(id, f.name) || !inline_message(f.list->at(v, i), id, f.allows, f.name)) {
-        return false;
-      }
+      if (!take(id, f.name)) return false;
+      if (id != null_message_id && !f.allows(id)) return fail(Errc::bad_inline, f.name);
+      r_.seek(p_);
+      const bool ok = f.list->decode(r_, v, i, id, f.name);
+      p_ = r_.position();
+      if (!ok) return false;
     }
     return true;
   }
@@ -194,11 +197,10 @@ class TableListRef final : public ListRef {
  public:
   TableListRef(void* list, const Field& f) noexcept : list_(list), f_(f) {}
   std::size_t size() const noexcept override { return f_.list->size(list_); }
-  const InlineBase& at(std::size_t i) const noexcept override { return f_.list->at(list_, i); }
-  InlineBase& at(std::size_t i) noexcept override { return f_.list->at(list_, i); }
+  Message* get(std::size_t i) const noexcept override { return f_.list->get(list_, i); }
   void resize(std::size_t n) override { f_.list->resize(list_, n); }
   void set(std::size_t i, std::unique_ptr<Message> m) override {
-    InlineRef{f_.list->at(list_, i), f_.allows}.set(std::move(m));
+    f_.list->set(list_, i, std::move(m));
   }
   bool allows(std::uint16_t id) const noexcept override { return f_.allows(id); }
 
@@ -236,13 +238,13 @@ std::size_t payload_size(const Message& m, const Table& t) noexcept {
         n += 2 + static_cast<const std::vector<std::uint8_t>*>(a[i])->size();
         break;
       case Kind::message:
-        n += inline_size(handle(a[i]));
+        n += inline_size(handle(a[i]).get());
         break;
       case Kind::list: {
         n += 2;
         const std::size_t count = f.list->size(a[i]);
         for (std::size_t j = 0; j < count; ++j)
-          n += inline_size(f.list->at(a[i], j));
+          n += inline_size(f.list->get(a[i], j));
         break;
       }
       default:
@@ -271,7 +273,7 @@ bool encode_fields(Writer& w, const Message& m, const Table& t) noexcept {
         const std::size_t count = f.list->size(a[i]);
         w.put(static_cast<std::uint16_t>(count));
         for (std::size_t j = 0; j < count; ++j) {
-          if (!encode_inline(w, f.list->at(a[i], j), f.name)) return false;
+          if (!encode_inline(w, f.list->get(a[i], j), f.name)) return false;
         }
         break;
       }

@@ -557,7 +557,7 @@ class FieldWriter final : public FieldVisitor {
     out_ += '[';
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (i != 0) out_ += ',';
-      write_inline(out_, v.at(i).get());
+      write_inline(out_, v.get(i));
     }
     out_ += ']';
     return true;

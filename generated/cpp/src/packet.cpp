@@ -74,13 +74,7 @@ bool Message::fields_equal(const Message& other) const {
 
 std::unique_ptr<Message> Message::clone() const {
   std::unique_ptr<Message> copy = make_message(message_id());
-  if (!copy) return copy;
-  std::vector<std::uint8_t> bytes(payload_size());
-  Writer w(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
-  Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
-  if (encode_fields(w)) copy->decode_fields(r);
-  copy->header = header;
-  copy->extra = extra;
+  if (copy) detail::assign_by_wire(*copy, *this);
   return copy;
 }
 
@@ -90,8 +84,29 @@ void InlineRef::set(std::unique_ptr<Message> m) noexcept {
 
 namespace detail {
 
+void assign_by_wire(Message& to, const Message& from) {
+  std::vector<std::uint8_t> bytes(from.payload_size());
+  Writer w(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
+  Reader r(bytes.data(), bytes.data() + bytes.size(), false, unlimited);
+  if (from.encode_fields(w)) to.decode_fields(r);
+  to.header = from.header;
+  to.extra = from.extra;
+}
+
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept {
-  return encode_nested(w, h, where);
+  return encode_inline(w, h.get(), where);
+}
+
+namespace {
+/// A message or null seen as an inline handle, for encode_nested.
+struct Held {
+  const Message* m;
+  const Message* get() const noexcept { return m; }
+};
+}  // namespace
+
+bool encode_inline(Writer& w, const Message* m, const char* where) noexcept {
+  return encode_nested(w, Held{m}, where);
 }
 
 bool decode_dynamic_inline(Reader& r, InlineBase& h, std::uint16_t id, const char* where) {

@@ -28,10 +28,12 @@ template <class T>
 struct IsInline : std::false_type {};
 template <class T>
 struct IsInline<Inline<T>> : std::true_type {};
+template <class T>
+struct IsInline<InlineValue<T>> : std::true_type {};
 template <class G>
 struct IsInline<InlineOf<G>> : std::true_type {};
 
-/// An Inline<T> whose T a field decoder reads in line, through the decoder's
+/// An Inline<T> (or InlineValue<T>) whose T a field decoder reads in line, through the decoder's
 /// own cursor (and encode_nested writes through encode_in_order<Swap, T>): T
 /// holds no inline message, or only ones of one type each that hold none.
 /// Two levels at most, so that no message's decoder grows without bound.
@@ -39,6 +41,8 @@ template <class H>
 struct IsReadInLine : std::false_type {};
 template <class T>
 struct IsReadInLine<Inline<T>> : std::bool_constant<!T::NESTS_MESSAGES || T::NESTS_ONLY_LEAVES> {};
+template <class T>
+struct IsReadInLine<InlineValue<T>> : IsReadInLine<Inline<T>> {};
 
 /// Built with AddressSanitizer, strings are read and written by their length
 /// only: libc++'s and MSVC's strings tell the sanitizer that the bytes past
@@ -126,6 +130,8 @@ inline std::size_t size_after_prefix(const InlineBase& v) noexcept {
 }
 template <class T>
 std::size_t size_after_prefix(const Inline<T>& v) noexcept;
+template <class T>
+std::size_t size_after_prefix(const InlineValue<T>& v) noexcept;
 template <class H>
 std::size_t size_after_prefix(const std::vector<H>& list) noexcept {
   std::size_t n = 2 * list.size();
@@ -150,10 +156,9 @@ struct SizeVisitor {
   }
 };
 
-/// An inline message of the one type T: one read in line is sized in line.
+/// An inline message of the one type T (m, or null): one read in line is sized in line.
 template <class T>
-std::size_t size_after_prefix(const Inline<T>& v) noexcept {
-  const T* m = v.get();
+std::size_t size_of_known(const T* m) noexcept {
   if (m == nullptr) return 0;
   if constexpr (T::IS_FIXED) {
     return T::MIN_SIZE;
@@ -164,6 +169,14 @@ std::size_t size_after_prefix(const Inline<T>& v) noexcept {
   } else {
     return m->T::payload_size();
   }
+}
+template <class T>
+std::size_t size_after_prefix(const Inline<T>& v) noexcept {
+  return size_of_known(v.get());
+}
+template <class T>
+std::size_t size_after_prefix(const InlineValue<T>& v) noexcept {
+  return size_of_known(v.get());
 }
 
 /// The payload size of a message of variable size: base (the bytes of its
@@ -201,7 +214,8 @@ bool encode_in_order(Writer& w, const M& m) noexcept;
 /// An inline message: its id (or the null id), then its fields one level
 /// deeper. H is InlineBase for a field of a group or of any type, whose
 /// message's calls are virtual (and follow the writer's byte order), or
-/// Inline<T> for a field of the one final type T, whose id is then a constant;
+/// Inline<T> or InlineValue<T> for a field or list element of the one final
+/// type T, whose id is then a constant;
 /// only the encoders below nest those, with Swap the writer's order. When T is
 /// read in line (IsReadInLine), its fields are written by encode_in_order<Swap, T>,
 /// which the compiler may inline here, whatever source T's own functions are
@@ -228,6 +242,10 @@ bool encode_nested(Writer& w, const H& h, const char* where) noexcept {
 /// An inline message of the one type T.
 template <class T>
 bool encode_inline(Writer& w, const Inline<T>& h, const char* where) noexcept {
+  return encode_nested(w, h, where);
+}
+template <class T>
+bool encode_inline(Writer& w, const InlineValue<T>& h, const char* where) noexcept {
   return encode_nested(w, h, where);
 }
 
@@ -397,6 +415,18 @@ bool decode_inline(Reader& r, Inline<T>& h, std::uint16_t id, const char* where)
   return decode_nested(r, static_cast<T&>(*ptr), where);
 }
 
+/// The same, held by value: the T that h holds is reused, or made in place.
+template <class T>
+bool decode_inline(Reader& r, InlineValue<T>& h, std::uint16_t id, const char* where) {
+  if (id == null_message_id) {
+    h.reset();
+    return true;
+  }
+  if (id != T::ID) return r.fail(Errc::bad_inline, where);
+  T& m = h ? *h : h.emplace();
+  return decode_nested(r, m, where);
+}
+
 /// The elements of a message-list, reusing the vector's elements.
 template <class H>
 bool decode_list(Reader& r, std::vector<H>& list, std::uint16_t count, const char* where) {
@@ -538,6 +568,28 @@ class FieldDecoder {
     return ok;
   }
 
+  /// The same for a list element held by value: the T that h holds is
+  /// reused, or made in place, and read in line in either case (its lists'
+  /// new elements are made in their own blocks, no heap block for each).
+  template <class T>
+  IMC_ALWAYS_INLINE bool leaf(InlineValue<T>& h, std::uint16_t id, const char* name,
+                              bool& entered) {
+    if (IMC_UNLIKELY(id == null_message_id)) {
+      h.reset();
+      return true;
+    }
+    if (IMC_UNLIKELY(id != T::ID)) return r_.fail(Errc::bad_inline, name);
+    if (!entered) {
+      if (!r_.enter(name)) return false;
+      entered = true;
+    }
+    T& m = h ? *h : h.emplace();
+    FieldDecoder<true, Swap> fields(r_, p_, end_);
+    const bool ok = m.decode_with(fields);
+    p_ = fields.p_;
+    return ok;
+  }
+
   template <bool, bool>
   friend class FieldDecoder;
 
@@ -646,17 +698,34 @@ bool decode_fields(Reader& r, M& m) {
 
 // --- visitors ---------------------------------------------------------------
 
+/// Puts m (of the handle's type, or null) into a list element: the handle takes it.
+template <class H>
+void set_element(H& h, std::unique_ptr<Message> m) noexcept {
+  InlineAccess::ptr(h) = std::move(m);
+}
+/// The same held by value: the T it holds (or a new one) is made a copy of
+/// m through the wire form (assign_by_wire: a move or copy of T here would
+/// be T's whole copy compiled for each list type, and this serves JSON, not
+/// the codec). A message of another type, which the callers refuse first,
+/// empties it.
+template <class T>
+void set_element(InlineValue<T>& h, std::unique_ptr<Message> m) {
+  if (m == nullptr || m->message_id() != T::ID) {
+    h.reset();
+  } else {
+    assign_by_wire(h ? *h : h.emplace(), *m);
+  }
+}
+
+/// A message-list of handles H (Inline<T>, InlineValue<T> or InlineOf<G>).
 template <class H>
 class VectorListRef final : public ListRef {
  public:
   explicit VectorListRef(std::vector<H>& v) : v_(v) {}
   std::size_t size() const noexcept override { return v_.size(); }
-  const InlineBase& at(std::size_t i) const noexcept override { return v_[i]; }
-  InlineBase& at(std::size_t i) noexcept override { return v_[i]; }
+  Message* get(std::size_t i) const noexcept override { return v_[i].get(); }
   void resize(std::size_t n) override { v_.resize(n); }
-  void set(std::size_t i, std::unique_ptr<Message> m) override {
-    InlineAccess::ptr(v_[i]) = std::move(m);
-  }
+  void set(std::size_t i, std::unique_ptr<Message> m) override { set_element(v_[i], std::move(m)); }
   bool allows(std::uint16_t id) const noexcept override { return H::allows(id); }
 
  private:

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -37,24 +38,70 @@ enum class Kind : std::uint8_t {
   text,     ///< plaintext: std::string
   bytes,    ///< rawdata: std::vector<std::uint8_t>
   message,  ///< an inline message: Inline<T> or InlineOf<G>, seen as its InlineBase
-  list,     ///< a message-list: std::vector<H> of inline handles
+  list,     ///< a message-list: std::vector<H> of inline handles, or of InlineValue<T>
 };
 
 /// The operations on a message-list's vector that depend on its element type.
 struct ListOps {
   std::size_t (*size)(const void* list) noexcept;
-  InlineBase& (*at)(void* list, std::size_t i) noexcept;
+  /// The message at i < size(), or null.
+  Message* (*get)(void* list, std::size_t i) noexcept;
   void (*resize)(void* list, std::size_t n);
+  /// Reads the element at i < size() whose id (read already, and allowed) is
+  /// `id` through the reader, one level deeper, reusing the message it holds;
+  /// the null id empties it.
+  bool (*decode)(Reader& r, void* list, std::size_t i, std::uint16_t id, const char* where);
+  /// Puts a message (of an allowed type, or null) at i < size().
+  void (*set)(void* list, std::size_t i, std::unique_ptr<Message> m);
 };
 
-/// ListOps for the vector type V (std::vector<Inline<T>> or of InlineOf<G>).
+/// ListOps for the vector type V (std::vector<Inline<T>>, of InlineOf<G> or
+/// of InlineValue<T>).
 template <class V>
 struct ListOpsOf {
-  static std::size_t size(const void* list) noexcept { return static_cast<const V*>(list)->size(); }
-  static InlineBase& at(void* list, std::size_t i) noexcept { return (*static_cast<V*>(list))[i]; }
-  static void resize(void* list, std::size_t n) { static_cast<V*>(list)->resize(n); }
-  static constexpr ListOps ops{&size, &at, &resize};
+  using H = typename V::value_type;
+  static V& list(void* v) noexcept { return *static_cast<V*>(v); }
+  static std::size_t size(const void* v) noexcept { return static_cast<const V*>(v)->size(); }
+  static Message* get(void* v, std::size_t i) noexcept { return list(v)[i].get(); }
+  static void resize(void* v, std::size_t n) { list(v).resize(n); }
+  static bool decode(Reader& r, void* v, std::size_t i, std::uint16_t id, const char* where) {
+    H& h = list(v)[i];
+    if constexpr (IsInlineValue<H>::value) {
+      if (id == null_message_id) {
+        h.reset();
+        return true;
+      }
+      if (!r.enter(where)) return false;
+      const bool ok = (h ? *h : h.emplace()).decode_fields(r);
+      r.leave();
+      return ok;
+    } else {
+      return decode_dynamic_inline(r, h, id, where);
+    }
+  }
+  static void set(void* v, std::size_t i, std::unique_ptr<Message> m) {
+    H& h = list(v)[i];
+    if constexpr (IsInlineValue<H>::value) {
+      // As the compiled codec's set_element: through the wire form.
+      if (m == nullptr || !H::allows(m->message_id())) {
+        h.reset();
+      } else {
+        assign_by_wire(h ? *h : h.emplace(), *m);
+      }
+    } else {
+      InlineRef{h, &H::allows}.set(std::move(m));
+    }
+  }
+  static constexpr ListOps ops{&size, &get, &resize, &decode, &set};
 };
+
+/// Whether M is a message-list's vector (of any inline handle).
+template <class M, class = void>
+struct IsList : std::false_type {};
+template <class M>
+struct IsList<M, std::void_t<typename M::value_type>>
+    : std::bool_constant<std::is_base_of_v<InlineBase, typename M::value_type> ||
+                         IsInlineValue<typename M::value_type>::value> {};
 
 /// One field of a message type, in wire order.
 struct Field {
@@ -114,7 +161,7 @@ constexpr Field field(const char* name) noexcept {
   } else if constexpr (std::is_base_of_v<InlineBase, M>) {
     return {name, Kind::message, false, &M::allows, nullptr};
   } else {
-    static_assert(std::is_base_of_v<InlineBase, typename M::value_type>, "not a field's type");
+    static_assert(IsList<M>::value, "not a field's type");
     return {name, Kind::list, false, &M::value_type::allows, &ListOpsOf<M>::ops};
   }
 }

@@ -200,6 +200,130 @@ class Inline : public InlineBase {
   }
 };
 
+/// A message-list's element of one message type T, or nothing, held by value:
+/// the T is stored in the handle (in the list's own block), with no heap
+/// block of its own and no virtual call to make, copy or destroy it. The
+/// generated code holds a message-list's elements so (std::vector<InlineValue<T>>)
+/// where its one type T cannot hold itself, and as Inline<T> where it can (a
+/// T in a T's list would be infinitely large); an inline field is always an
+/// Inline<T>. Its interface is Inline<T>'s, and what differs:
+/// - the T moves with the handle: a message-list's elements move when the
+///   vector grows (push_back, resize, insert), so a pointer or reference to an
+///   element, or to anything in it, does not outlive that;
+/// - it is a value: a const handle gives a const T, a copy copies the T (its
+///   copy constructor, not Message::clone), and a move leaves the source
+///   holding a moved-from T (reset() empties it).
+template <class T>
+class InlineValue {
+ public:
+  InlineValue() noexcept {}                             // NOLINT: the union's member stays unmade
+  InlineValue(std::nullptr_t) noexcept {}               // NOLINT: implicit on purpose
+  InlineValue(T message) { make(std::move(message)); }  // NOLINT: implicit on purpose
+  InlineValue(const InlineValue& other) {
+    if (other.full_) make(other.value_);
+  }
+  InlineValue(InlineValue&& other) noexcept {
+    if (other.full_) make(std::move(other.value_));
+  }
+  InlineValue& operator=(const InlineValue& other) {
+    if (this == &other) return *this;
+    if (!other.full_) {
+      reset();
+    } else if (full_) {
+      value_ = other.value_;
+    } else {
+      make(other.value_);
+    }
+    return *this;
+  }
+  InlineValue& operator=(InlineValue&& other) noexcept {
+    if (this == &other) return *this;
+    if (!other.full_) {
+      reset();
+    } else if (full_) {
+      value_ = std::move(other.value_);
+    } else {
+      make(std::move(other.value_));
+    }
+    return *this;
+  }
+  ~InlineValue() { reset(); }
+
+  static constexpr bool allows(std::uint16_t id) noexcept { return id == T::ID; }
+
+  T* get() noexcept { return full_ ? &value_ : nullptr; }
+  const T* get() const noexcept { return full_ ? &value_ : nullptr; }
+  T& operator*() noexcept { return value_; }
+  const T& operator*() const noexcept { return value_; }
+  T* operator->() noexcept { return get(); }
+  const T* operator->() const noexcept { return get(); }
+  explicit operator bool() const noexcept { return full_; }
+  void reset() noexcept {
+    if (full_) {
+      value_.~T();
+      full_ = false;
+    }
+  }
+
+  /// A new T from args (default-initialised with none), in place of the one it held.
+  template <class... Args>
+  T& emplace(Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) {
+      reset();
+      return make();
+    } else {
+      T made(std::forward<Args>(args)...);  // first: args may refer to the T held
+      reset();
+      return make(std::move(made));
+    }
+  }
+  InlineValue& operator=(T message) {
+    if (full_) {
+      value_ = std::move(message);
+    } else {
+      make(std::move(message));
+    }
+    return *this;
+  }
+  InlineValue& operator=(std::nullptr_t) noexcept {
+    reset();
+    return *this;
+  }
+
+  friend bool operator==(const InlineValue& a, const InlineValue& b) {
+    if (!a.full_ || !b.full_) return !a.full_ && !b.full_;
+    return a.value_.fields_equal(b.value_);
+  }
+  friend bool operator!=(const InlineValue& a, const InlineValue& b) { return !(a == b); }
+
+ private:
+  /// Makes the T in place (it held none); with no args default-initialised, as
+  /// `new T` is: every member has an initialiser, and T() would first zero
+  /// the whole object.
+  template <class... Args>
+  T& make(Args&&... args) {
+    if constexpr (sizeof...(Args) == 0) {
+      ::new (static_cast<void*>(&value_)) T;
+    } else {
+      ::new (static_cast<void*>(&value_)) T(std::forward<Args>(args)...);
+    }
+    full_ = true;
+    return value_;
+  }
+
+  union {
+    T value_;
+  };
+  bool full_ = false;
+};
+
+namespace detail {
+template <class H>
+struct IsInlineValue : std::false_type {};
+template <class T>
+struct IsInlineValue<InlineValue<T>> : std::true_type {};
+}  // namespace detail
+
 /// The "message group" any message satisfies: a field of type message without a message-type.
 struct AnyMessage {
   static constexpr std::string_view name = "Message";
@@ -292,17 +416,23 @@ struct ListAllocator {
 
 }  // namespace imc
 
-/// The storage of a message-list (std::vector<imc::Inline<T>> or of
-/// imc::InlineOf<G>) comes from the per-thread cache of freed message blocks
-/// (src/message_alloc.cpp), as the messages it holds do: decoding a TrexPlan
-/// into a new message makes 11 lists of two sizes, more than the allocator's
-/// own cache keeps of one size. A program-defined specialisation with
-/// std::allocator's members, all allocators equal (ListAllocator's == and !=);
-/// the vector's type is unchanged. Each needs its own converting constructor:
-/// C++17 cannot specialise std::allocator for both handle kinds at once.
+/// The storage of a message-list (std::vector<imc::Inline<T>>, of
+/// imc::InlineValue<T> or of imc::InlineOf<G>) comes from the per-thread cache of freed message
+/// blocks (src/message_alloc.cpp), as the messages it holds do: decoding a TrexPlan into a new
+/// message makes 11 lists of two sizes, more than the allocator's own cache keeps of one size. A
+/// program-defined specialisation with std::allocator's members, all allocators equal
+/// (ListAllocator's == and !=); the vector's type is unchanged. Each needs its own converting
+/// constructor: C++17 cannot specialise std::allocator for every handle kind at once.
 namespace std {
 template <class T>
 class allocator<imc::Inline<T>> : public imc::detail::ListAllocator<imc::Inline<T>> {
+ public:
+  allocator() noexcept = default;
+  template <class U>
+  allocator(const allocator<U>&) noexcept {}  // NOLINT: implicit, as std::allocator's
+};
+template <class T>
+class allocator<imc::InlineValue<T>> : public imc::detail::ListAllocator<imc::InlineValue<T>> {
  public:
   allocator() noexcept = default;
   template <class U>
@@ -319,15 +449,18 @@ class allocator<imc::InlineOf<G>> : public imc::detail::ListAllocator<imc::Inlin
 
 namespace imc {
 
-/// A message-list field, type-erased for visitors: a vector of inline handles.
+/// A message-list field, type-erased for visitors: a vector of inline handles
+/// (Inline<T>, InlineValue<T> or InlineOf<G>), whichever the list holds.
 class ListRef {
  public:
   virtual std::size_t size() const noexcept = 0;
-  virtual const InlineBase& at(std::size_t i) const noexcept = 0;
-  /// The element at i < size(), to decode into (it keeps the list's type).
-  virtual InlineBase& at(std::size_t i) noexcept = 0;
+  /// The message at i < size(), or null. It is the list's own: a list that
+  /// holds its elements by value (InlineValue<T>) moves them when it grows,
+  /// so the pointer lasts until the list is resized.
+  virtual Message* get(std::size_t i) const noexcept = 0;
   virtual void resize(std::size_t n) = 0;
-  /// Puts a message (of an allowed type, or null) at i < size().
+  /// Puts a message (of an allowed type, or null) at i < size(); into a list
+  /// that holds its elements by value, its fields are moved.
   virtual void set(std::size_t i, std::unique_ptr<Message> m) = 0;
   virtual bool allows(std::uint16_t id) const noexcept = 0;
 
@@ -347,8 +480,16 @@ namespace detail {
 // a group or of any type), through its virtual calls: one for both codecs
 // (imc/codec.hpp, and imc/compact.hpp's table-driven one), in src/packet.cpp.
 
+/// Makes `to` a copy of `from`, a message of the same type (header, fields
+/// and extra bytes), through the wire form, as Message::clone does: one
+/// routine for every type, where a list element held by value would
+/// otherwise compile its type's copy in line.
+void assign_by_wire(Message& to, const Message& from);
+
 /// Writes its id (or the null id), then its fields one level deeper.
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
+/// The same for the message m, or nothing (null): a list element of any handle.
+bool encode_inline(Writer& w, const Message* m, const char* where) noexcept;
 /// Reads the fields of message `id` (read already; not checked against the
 /// field's types) one level deeper, reusing the message h holds when it is of
 /// that type; the null id empties h.

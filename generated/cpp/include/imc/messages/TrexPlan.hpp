@@ -14,10 +14,9 @@
 #include <vector>
 
 #include "imc/message.hpp"
+#include "imc/messages/TrexToken.hpp"
 
 namespace imc {
-
-struct TrexToken;
 
 /// TREX Plan (658).
 struct TrexPlan final : Message {
@@ -39,7 +38,7 @@ struct TrexPlan final : Message {
   /// Reactor name
   std::string reactor;
   /// Tokens
-  std::vector<Inline<TrexToken>> tokens;
+  std::vector<InlineValue<TrexToken>> tokens;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
   /// Always inlined, so that an encoder's cursor stays in a register.

@@ -14,10 +14,9 @@
 #include <vector>
 
 #include "imc/message.hpp"
+#include "imc/messages/TrexAttribute.hpp"
 
 namespace imc {
-
-struct TrexAttribute;
 
 /// TREX Token (657).
 struct TrexToken final : Message {
@@ -41,7 +40,7 @@ struct TrexToken final : Message {
   /// Predicate
   std::string predicate;
   /// Attributes
-  std::vector<Inline<TrexAttribute>> attributes;
+  std::vector<InlineValue<TrexAttribute>> attributes;
 
   /// Calls visit(wire name, member) for each field in wire order, until one returns false.
   /// Always inlined, so that an encoder's cursor stays in a register.
