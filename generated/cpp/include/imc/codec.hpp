@@ -698,25 +698,12 @@ bool decode_fields(Reader& r, M& m) {
 
 // --- visitors ---------------------------------------------------------------
 
-/// Puts m (of the handle's type, or null) into a list element: the handle takes it.
+/// Puts m (of the handle's type, or null) into a list element: the handle takes
+/// it (a list element held by value: set_element in imc/message.hpp).
 template <class H>
 void set_element(H& h, std::unique_ptr<Message> m) noexcept {
   InlineAccess::ptr(h) = std::move(m);
 }
-/// The same held by value: the T it holds (or a new one) is made a copy of
-/// m through the wire form (assign_by_wire: a move or copy of T here would
-/// be T's whole copy compiled for each list type, and this serves JSON, not
-/// the codec). A message of another type, which the callers refuse first,
-/// empties it.
-template <class T>
-void set_element(InlineValue<T>& h, std::unique_ptr<Message> m) {
-  if (m == nullptr || m->message_id() != T::ID) {
-    h.reset();
-  } else {
-    assign_by_wire(h ? *h : h.emplace(), *m);
-  }
-}
-
 /// A message-list of handles H (Inline<T>, InlineValue<T> or InlineOf<G>).
 template <class H>
 class VectorListRef final : public ListRef {

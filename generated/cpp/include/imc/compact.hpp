@@ -82,12 +82,7 @@ struct ListOpsOf {
   static void set(void* v, std::size_t i, std::unique_ptr<Message> m) {
     H& h = list(v)[i];
     if constexpr (IsInlineValue<H>::value) {
-      // As the compiled codec's set_element: through the wire form.
-      if (m == nullptr || !H::allows(m->message_id())) {
-        h.reset();
-      } else {
-        assign_by_wire(h ? *h : h.emplace(), *m);
-      }
+      set_element(h, std::move(m));
     } else {
       InlineRef{h, &H::allows}.set(std::move(m));
     }

@@ -486,6 +486,21 @@ namespace detail {
 /// otherwise compile its type's copy in line.
 void assign_by_wire(Message& to, const Message& from);
 
+/// Puts m (of T, or null) into a list element held by value: the T it holds
+/// (or a new one) is made a copy of m through the wire form (assign_by_wire:
+/// a move or copy of T here would be T's whole copy compiled for each list
+/// type, and this serves JSON and the reflection, not the codecs). A message
+/// of another type, which the callers refuse first, empties it. One for both
+/// codecs' list references (imc/codec.hpp, imc/compact.hpp).
+template <class T>
+void set_element(InlineValue<T>& h, std::unique_ptr<Message> m) {
+  if (m == nullptr || m->message_id() != T::ID) {
+    h.reset();
+  } else {
+    assign_by_wire(h ? *h : h.emplace(), *m);
+  }
+}
+
 /// Writes its id (or the null id), then its fields one level deeper.
 bool encode_inline(Writer& w, const InlineBase& h, const char* where) noexcept;
 /// The same for the message m, or nothing (null): a list element of any handle.
