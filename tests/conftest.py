@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -74,6 +75,27 @@ SLOW_TESTS = frozenset(
 )
 
 
+#: modules that build into one folder of .cache between them (test_cpp's session
+#: fixture generates the C++ projects the others build against, test_framer builds
+#: test_cpp's fuzz folder): each such set is one group, which one pytest-xdist worker
+#: runs in order. Every other module is a group of its own, so that its module and
+#: session fixtures are made once. Folders shared by other means are locked where they
+#: are built (the conformance testees' `prepare.lock`, test_cpp's 5.4.31 library) or are
+#: cargo target folders, which cargo locks itself.
+SHARED_BUILDS = {
+    "test_cpp": "cpp-tests",
+    "test_cpp_list_value": "cpp-tests",
+    "test_framer": "cpp-tests",
+    "test_views": "cpp-tests",
+}
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
+    """`-n auto` (pyproject's default): a worker per core, at most four. Most slow tests
+    drive a build that uses every core already; more workers would only share them."""
+    return max(1, min(os.cpu_count() or 1, 4))
+
+
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     for item in items:
         module = getattr(item, "module", None)
@@ -82,3 +104,6 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
             module.__name__ in SLOW_MODULES or f"{module.__name__}::{name}" in SLOW_TESTS
         ):
             item.add_marker(pytest.mark.slow)
+        if module is not None:
+            group = SHARED_BUILDS.get(module.__name__, module.__name__)
+            item.add_marker(pytest.mark.xdist_group(group))
