@@ -456,7 +456,7 @@ class FieldDecoder {
 
   template <class T>
   IMC_ALWAYS_INLINE bool operator()(const char* name, T& value) {
-    if constexpr (IsReadInLine<T>::value && !Swap) {
+    if constexpr (IsReadInLine<T>::value) {
       std::uint16_t id = 0;
       bool entered = false;
       if (!take(id, name)) return false;
@@ -490,7 +490,7 @@ class FieldDecoder {
     // Every element takes at least its 2-byte id: a count the payload can't
     // hold is refused before any element is read.
     if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
-    if constexpr (IsReadInLine<H>::value && !Swap) {
+    if constexpr (IsReadInLine<H>::value) {
       // Every element is one level deeper: one depth check, at the first that
       // is not null (the lists an element holds check their own level).
       list.resize(count);
