@@ -369,7 +369,11 @@ bool encode_fields(Writer& w, const M& m) noexcept {
 // Those decoders are built twice, for the host's byte order and for the other
 // one (Swap), so that no load tests the order: each message's decode_fields
 // picks one by the packet's order, once. A nested message that is not read in
-// line follows the reader's order through its own decode_fields.
+// line follows the reader's order through its own decode_fields. In the other
+// order only list elements are read in line (a call each made a big-endian
+// TrexPlan 1.6x to 2.4x the host order's time; in line, 1.2x to 1.3x); an
+// inline field stays one call, which keeps the extra compile work to the
+// lists (about 5 % of the message sources' CPU).
 
 /// Out of line (src/codec.cpp), so that each plaintext or rawdata field is
 /// one call rather than a copy routine of its own: puts the n bytes at p into
@@ -493,7 +497,7 @@ class FieldDecoder {
     // Every element takes at least its 2-byte id: a count the payload can't
     // hold is refused before any element is read.
     if (remaining() / 2 < count) return r_.fail(Errc::bad_payload, name);
-    if constexpr (IsReadInLine<H>::value && !Swap) {
+    if constexpr (IsReadInLine<H>::value) {
       // Every element is one level deeper: one depth check, at the first that
       // is not null (the lists an element holds check their own level).
       list.resize(count);
