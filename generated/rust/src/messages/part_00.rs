@@ -256,6 +256,7 @@ impl MessageType for TrexAttribute {
         Ok(7 + self.name.len() + self.min.len() + self.max.len())
     }
 
+    #[inline]
     fn encode_at(&self, w: &mut Writer<'_>, _depth: usize) -> Result<(), Error> {
         w.text(&self.name)?;
         w.u8(self.attr_type.0)?;
@@ -330,6 +331,7 @@ impl MessageType for TrexToken {
             + codec::size_list(&self.attributes, depth)?)
     }
 
+    #[inline]
     fn encode_at(&self, w: &mut Writer<'_>, depth: usize) -> Result<(), Error> {
         w.text(&self.timeline)?;
         w.text(&self.predicate)?;
