@@ -91,9 +91,11 @@ SHARED_BUILDS = {
 
 
 def pytest_xdist_auto_num_workers(config: pytest.Config) -> int:
-    """`-n auto` (pyproject's default): a worker per core, at most four. Most slow tests
-    drive a build that uses every core already; more workers would only share them."""
-    return max(1, min(os.cpu_count() or 1, 4))
+    """`-n auto` (pyproject's default): a worker per core this process may run on, at most
+    four. Most slow tests drive a build that uses every core already; more workers would
+    only share them."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, min(cores or 1, 4))
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
